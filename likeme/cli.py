@@ -1,0 +1,65 @@
+"""The ``likeme`` command: a thin dispatcher over ``likeme.commands.<name>``.
+
+Each command module offers ``HELP`` (one line), ``add_arguments(parser)`` and
+``run(args) -> int``. Errors that likeme raises on purpose (LikemeError) become one
+line on stderr and exit status 2, never a traceback.
+"""
+
+from __future__ import annotations
+
+import argparse
+import importlib
+import sys
+from collections.abc import Sequence
+
+from likeme.core.errors import LikemeError
+
+__all__ = ["main", "COMMANDS"]
+
+COMMANDS: tuple[str, ...] = (
+    "learn", "infer", "evaluate", "show",
+    "watch", "look",
+    "explore", "imitate", "reproduce", "demo",
+)
+
+
+def _available() -> dict[str, object]:
+    mods = {}
+    for name in COMMANDS:
+        try:
+            mods[name] = importlib.import_module(f"likeme.commands.{name}")
+        except ModuleNotFoundError as exc:
+            if exc.name != f"likeme.commands.{name}":
+                raise
+    return mods
+
+
+def build_parser() -> argparse.ArgumentParser:
+    parser = argparse.ArgumentParser(
+        prog="likeme",
+        description="Goal-based imitation learning: explore, learn, watch, imitate or ask.")
+    sub = parser.add_subparsers(dest="command", metavar="COMMAND", required=True)
+    for name, mod in _available().items():
+        p = sub.add_parser(name, help=mod.HELP, description=mod.HELP)  # type: ignore[attr-defined]
+        mod.add_arguments(p)  # type: ignore[attr-defined]
+        p.set_defaults(_run=mod.run)  # type: ignore[attr-defined]
+    return parser
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    parser = build_parser()
+    args = parser.parse_args(argv)
+    try:
+        return int(args._run(args) or 0)
+    except LikemeError as exc:
+        print(f"likeme {args.command}: error: {exc}", file=sys.stderr)
+        return 2
+    except KeyboardInterrupt:
+        print(f"likeme {args.command}: interrupted", file=sys.stderr)
+        return 130
+    except BrokenPipeError:
+        return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,147 @@
+"""RGB-D frames, the camera model, and the recorded-frames folder format.
+
+A recording is a folder::
+
+    camera.json                        intrinsics, camera_to_table pose, table_radius, max_objects
+    background.color.png               the empty table, 8-bit RGB
+    background.depth.png               the empty table, 16-bit millimetres (0 = no reading)
+    000000.color.png / 000000.depth.png, 000001..., in time order
+
+The simulator writes it, a real-camera user records it, perception reads it.
+"""
+
+from __future__ import annotations
+
+import json
+from collections.abc import Iterable, Mapping
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from likeme.core.errors import CameraError
+
+__all__ = ["Camera", "Frame"]
+
+_REQUIRED = ("width", "height", "fx", "fy", "cx", "cy", "camera_to_table", "table_radius",
+             "max_objects")
+
+
+@dataclass(frozen=True)
+class Frame:
+    """One registered RGB-D image.
+
+    color: (H, W, 3) uint8, RGB.  depth: (H, W) uint16, millimetres, 0 = no reading.
+    time: seconds since the recording started [s].
+    """
+
+    color: np.ndarray
+    depth: np.ndarray
+    time: float = 0.0
+
+
+@dataclass(frozen=True)
+class Camera:
+    """A pinhole RGB-D camera and where it sits relative to the table.
+
+    Intrinsics in pixels; ``camera_to_table`` is the (4, 4) pose of the camera in the
+    table frame [m], camera axes as OpenCV's (x right, y down, z forward). The table
+    frame has its origin at the centre of the table top, z up; ``left`` is y > 0.
+    """
+
+    width: int
+    height: int
+    fx: float
+    fy: float
+    cx: float
+    cy: float
+    camera_to_table: np.ndarray
+    table_radius: float = 0.6
+    max_objects: int = 3
+    extra: Mapping[str, Any] = field(default_factory=dict)
+
+    @property
+    def intrinsics(self) -> np.ndarray:
+        """The (3, 3) matrix K."""
+        return np.array([[self.fx, 0.0, self.cx], [0.0, self.fy, self.cy], [0.0, 0.0, 1.0]])
+
+    def pixels_to_table(self, u: np.ndarray, v: np.ndarray, depth_m: np.ndarray) -> np.ndarray:
+        """Back-project pixels (u right, v down) with depth along the optical axis [m]
+        to table coordinates: (N, 3) [m]."""
+        u = np.asarray(u, dtype=float).ravel()
+        v = np.asarray(v, dtype=float).ravel()
+        z = np.asarray(depth_m, dtype=float).ravel()
+        cam = np.stack([(u - self.cx) / self.fx * z, (v - self.cy) / self.fy * z, z], axis=1)
+        pose = np.asarray(self.camera_to_table, dtype=float)
+        return cam @ pose[:3, :3].T + pose[:3, 3]
+
+    def to_json(self) -> dict[str, Any]:
+        out = dict(self.extra)
+        out.update(width=int(self.width), height=int(self.height), fx=float(self.fx),
+                   fy=float(self.fy), cx=float(self.cx), cy=float(self.cy),
+                   camera_to_table=np.asarray(self.camera_to_table, dtype=float).tolist(),
+                   table_radius=float(self.table_radius), max_objects=int(self.max_objects))
+        return out
+
+    @classmethod
+    def from_json(cls, data: Mapping[str, Any], where: str = "camera.json") -> Camera:
+        """Validate and build; every problem is a CameraError naming ``where``."""
+        if not isinstance(data, Mapping):
+            raise CameraError(f"{where}: expected a JSON object, got {type(data).__name__}")
+        missing = [k for k in _REQUIRED if k not in data]
+        if missing:
+            raise CameraError(f"{where}: missing key(s) {', '.join(missing)}; "
+                              f"required: {', '.join(_REQUIRED)}")
+        vals: dict[str, Any] = {}
+        for key in ("width", "height", "max_objects"):
+            vals[key] = _positive_int(data[key], key, where)
+        for key in ("fx", "fy", "cx", "cy", "table_radius"):
+            vals[key] = _finite_float(data[key], key, where)
+        for key in ("fx", "fy", "table_radius"):
+            if vals[key] <= 0:
+                raise CameraError(f"{where}: {key} must be > 0, got {vals[key]}")
+        pose = _pose(data["camera_to_table"], where)
+        extra = {k: v for k, v in data.items() if k not in _REQUIRED}
+        return cls(camera_to_table=pose, extra=extra, **vals)
+
+    def save(self, path: str | Path) -> None:
+        Path(path).write_text(json.dumps(self.to_json(), indent=1) + "\n")
+
+    @classmethod
+    def load(cls, path: str | Path) -> Camera:
+        path = Path(path)
+        try:
+            data = json.loads(path.read_text())
+        except FileNotFoundError:
+            raise CameraError(f"{path}: no such file") from None
+        except (json.JSONDecodeError, UnicodeDecodeError) as exc:
+            raise CameraError(f"{path}: not valid JSON ({exc})") from None
+        return cls.from_json(data, where=str(path))
+
+
+def _positive_int(value: object, key: str, where: str) -> int:
+    if isinstance(value, bool) or not isinstance(value, int) or value <= 0:
+        raise CameraError(f"{where}: {key} must be a positive integer, got {value!r}")
+    return value
+
+
+def _finite_float(value: object, key: str, where: str) -> float:
+    if isinstance(value, bool) or not isinstance(value, (int, float)) or not np.isfinite(value):
+        raise CameraError(f"{where}: {key} must be a finite number, got {value!r}")
+    return float(value)
+
+
+def _pose(value: Iterable[Any], where: str) -> np.ndarray:
+    try:
+        pose = np.asarray(value, dtype=float)
+    except (TypeError, ValueError):
+        raise CameraError(f"{where}: camera_to_table must be a 4x4 matrix of numbers") from None
+    if pose.shape != (4, 4) or not np.all(np.isfinite(pose)):
+        raise CameraError(f"{where}: camera_to_table must be a finite 4x4 matrix, "
+                          f"got shape {pose.shape}")
+    rot = pose[:3, :3]
+    if not np.allclose(rot @ rot.T, np.eye(3), atol=1e-3) or not np.allclose(pose[3], [0, 0, 0, 1]):
+        raise CameraError(f"{where}: camera_to_table is not a rigid transform "
+                          "(rotation not orthonormal or last row not 0 0 0 1)")
+    return pose

@@ -1,0 +1,87 @@
+"""The layer rule of DESIGN.md: a lower layer never imports a higher one, and
+likeme.core imports nothing but numpy and the standard library."""
+
+from __future__ import annotations
+
+import ast
+import sys
+from pathlib import Path
+
+import pytest
+
+PACKAGE = Path(__file__).resolve().parents[1] / "likeme"
+
+# Layer of each part of the package, lowest first. A module may import likeme
+# modules of its own layer or lower only.
+LAYERS = {
+    "likeme.core": 0,
+    "likeme.perception": 1,
+    "likeme.robot": 2,
+    "likeme.world": 3,
+    "likeme.explore": 4,
+    "likeme.imitate": 4,
+    "likeme.experiments": 5,
+    "likeme.commands": 6,
+    "likeme.cli": 6,
+    "likeme": 7,  # the package __init__
+}
+THIRD_PARTY = {
+    "likeme.core": {"numpy"},
+    "likeme.perception": {"numpy", "cv2"},
+}
+
+
+def _layer(module: str) -> int:
+    best = max((k for k in LAYERS if module == k or module.startswith(k + ".")), key=len)
+    return LAYERS[best]
+
+
+def _module_name(path: Path) -> str:
+    rel = path.relative_to(PACKAGE.parent).with_suffix("")
+    parts = list(rel.parts)
+    if parts[-1] == "__init__":
+        parts.pop()
+    return ".".join(parts)
+
+
+def _imports(path: Path) -> list[tuple[int, str]]:
+    tree = ast.parse(path.read_text(), filename=str(path))
+    found = []
+    for node in ast.walk(tree):
+        if isinstance(node, ast.Import):
+            found += [(node.lineno, a.name) for a in node.names]
+        elif isinstance(node, ast.ImportFrom) and node.level == 0 and node.module:
+            found.append((node.lineno, node.module))
+    return found
+
+
+MODULES = sorted(PACKAGE.rglob("*.py"))
+
+
+@pytest.mark.parametrize("path", MODULES, ids=lambda p: _module_name(p))
+def test_no_upward_imports(path: Path) -> None:
+    me = _module_name(path)
+    for lineno, name in _imports(path):
+        if name == "likeme" or name.startswith("likeme."):
+            assert _layer(name) <= _layer(me) or name == me, (
+                f"{path.name}:{lineno}: {me} (layer {_layer(me)}) imports {name} "
+                f"(layer {_layer(name)})")
+
+
+@pytest.mark.parametrize("part", sorted(THIRD_PARTY))
+def test_low_layers_import_only_what_they_may(part: str) -> None:
+    allowed = THIRD_PARTY[part] | set(sys.stdlib_module_names) | {"likeme"}
+    folder = PACKAGE / part.split(".", 1)[1]
+    for path in sorted(folder.rglob("*.py")):
+        for lineno, name in _imports(path):
+            top = name.split(".")[0]
+            assert top in allowed, f"{path}:{lineno}: {part} may not import {name}"
+
+
+def test_core_is_importable_without_heavy_dependencies() -> None:
+    import subprocess
+
+    code = ("import sys, likeme.core; bad = sorted(m for m in ('mujoco', 'mink', 'cv2', "
+            "'matplotlib', 'pgmpy') if m in sys.modules); print(','.join(bad))")
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
+    assert out.stdout.strip() == ""
