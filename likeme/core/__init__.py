@@ -1,0 +1,59 @@
+"""The probabilistic core of likeme: pure numpy, exact, domain-agnostic.
+
+Learn ``P(X_f | X_i, A)`` per object kind from the robot's own trials, infer the goal of a
+demonstration, choose the action most likely to reach it, and act or ask the human
+(the paper's section II, Algorithms 1 and 2).
+"""
+
+from likeme.core.batch import BatchDecision
+from likeme.core.datasets import DATASETS, dataset_info, dataset_text
+from likeme.core.decide import Decision, decide
+from likeme.core.domain import Domain
+from likeme.core.errors import (
+    CameraError,
+    DataError,
+    DomainError,
+    FrameError,
+    LikemeError,
+    ModelFileError,
+    UnknownNameError,
+    WorldError,
+)
+from likeme.core.evaluate import APPROACHES, demonstrations, evaluate
+from likeme.core.experience import Experience, count_experiences, read_counts, read_experiences
+from likeme.core.goals import GoalModel
+from likeme.core.inference import REASONS, check_tau
+from likeme.core.model import Model, learn, load_model
+from likeme.core.transitions import TransitionModel
+
+__all__ = [
+    "APPROACHES",
+    "BatchDecision",
+    "CameraError",
+    "DATASETS",
+    "DataError",
+    "Decision",
+    "Domain",
+    "DomainError",
+    "Experience",
+    "FrameError",
+    "GoalModel",
+    "LikemeError",
+    "Model",
+    "ModelFileError",
+    "REASONS",
+    "TransitionModel",
+    "UnknownNameError",
+    "WorldError",
+    "check_tau",
+    "count_experiences",
+    "dataset_info",
+    "dataset_text",
+    "decide",
+    "demonstrations",
+    "evaluate",
+    "learn",
+    "load_model",
+    "read_counts",
+    "read_experiences",
+]

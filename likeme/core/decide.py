@@ -1,0 +1,76 @@
+"""Decision: Algorithm 2 -- infer the goal, choose the MAP action, act or ask the human."""
+
+from __future__ import annotations
+
+from dataclasses import asdict, dataclass
+from typing import TYPE_CHECKING, Any
+
+from likeme.core.inference import REASONS, check_tau, goal_from_likelihood, reason_codes
+
+if TYPE_CHECKING:
+    from likeme.core.model import Model
+
+__all__ = ["Decision", "decide", "REASONS"]
+
+
+@dataclass(frozen=True)
+class Decision:
+    """One goal-based imitation decision.
+
+    ``goal`` is ``g_MAP`` of ``goal_posterior`` (a demonstration no goal explains takes the
+    goal aiming at ``final``, posterior 1). ``action`` is ``a_MAP`` of ``action_posterior`` =
+    ``P(A | X_i=current, G=goal)``, or None when no action can reach the goal (then the
+    posterior is all 0, ``p_success`` 0, reason ``impossible``). ``p_success`` is
+    ``P(X_f=target(goal) | current, action)``. ``reason``: ``confident`` (p >= tau),
+    ``uncertain`` (p < tau), ``impossible``, ``unexplored`` (the action was never tried
+    from ``current``; its probability is the prior's). ``ask_human`` is reason != confident.
+    """
+
+    kind: str
+    initial: str
+    final: str
+    current: str
+    goal: str | None
+    goal_posterior: dict[str, float]
+    action: str | None
+    action_posterior: dict[str, float]
+    p_success: float
+    ask_human: bool
+    reason: str
+    tau: float
+
+    def to_dict(self) -> dict[str, Any]:
+        """JSON-able dict of every field (None -> null)."""
+        return asdict(self)
+
+
+def decide(model: Model, *, kind: str, initial: str, final: str, tau: float = 0.5,
+           current: str | None = None) -> Decision:
+    """Algorithm 2 for one demonstration ``initial -> final`` of object ``kind``.
+
+    ``current`` is the robot's object's state (default: ``initial``); the robot may face the
+    object somewhere else than the human did, the goal still says where it should end.
+    """
+    tau = check_tau(tau)
+    gm = model.goals
+    d = gm.domain
+    k = d.index("kind", kind)
+    i = d.index("state", initial)
+    f = d.index("state", final)
+    current = initial if current is None else current
+    c = d.index("state", current)
+    post, g = goal_from_likelihood(gm.goal_likelihood(k, i, f), f, gm.fallback_goal_)
+    g = int(g)
+    goal_posterior = dict(zip(d.goal_names, post.tolist(), strict=True))
+    zero_actions = dict.fromkeys(d.actions, 0.0)
+    if g < 0 or not gm.reachable_[k, c, g]:
+        return Decision(kind, initial, final, current, None if g < 0 else d.goal_names[g],
+                        goal_posterior, None, zero_actions, 0.0, True, "impossible", tau)
+    p = float(gm.plan_p_success_[k, c, g])
+    code = int(reason_codes(True, gm.plan_explored_[k, c, g], p, tau))
+    row = gm.action_given_goal_[k, c, g]
+    return Decision(
+        kind, initial, final, current, d.goal_names[g], goal_posterior,
+        d.actions[int(gm.plan_action_[k, c, g])],
+        dict(zip(d.actions, row.tolist(), strict=True)),
+        p, code != 0, REASONS[code], tau)

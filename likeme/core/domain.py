@@ -1,0 +1,199 @@
+"""Domain: the named finite sets the model reasons over.
+
+States, actions and object kinds are tuples whose order is the *domain order*: it fixes
+array axes and breaks ties (the earlier name wins). A goal is a name with a target state
+("the object ends in that state"); by default there is one goal per state, named after it.
+"""
+
+from __future__ import annotations
+
+import tomllib
+from collections.abc import Mapping, Sequence
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+from likeme.core.errors import DomainError, UnknownNameError
+
+__all__ = ["Domain"]
+
+_AXES = ("state", "action", "kind", "goal")
+
+
+def _names(value: Any, what: str, where: str, *, required: bool = True) -> tuple[str, ...]:
+    if not isinstance(value, Sequence) or isinstance(value, str):
+        raise DomainError(f"{where}: {what} must be a list of names, got {value!r}")
+    names = tuple(value)
+    if required and not names:
+        raise DomainError(f"{where}: {what} must not be empty")
+    for n in names:
+        if not isinstance(n, str) or not n:
+            raise DomainError(f"{where}: every name in {what} must be a non-empty string, "
+                              f"got {n!r}")
+    dup = sorted({n for n in names if names.count(n) > 1})
+    if dup:
+        raise DomainError(f"{where}: duplicate name in {what}: {', '.join(dup)}")
+    return names
+
+
+@dataclass(frozen=True)
+class Domain:
+    """Named finite states, actions, goals and object kinds.
+
+    ``goals`` maps goal name -> target state (ordered); ``start_states`` are where
+    demonstrations start; ``mimic_table`` maps motion -> {final state -> action} for the
+    trajectory baseline (empty: the action named ``<motion>_<final>``).
+    """
+
+    states: tuple[str, ...]
+    actions: tuple[str, ...]
+    kinds: tuple[str, ...]
+    goals: Mapping[str, str] = field(default_factory=dict)
+    start_states: tuple[str, ...] = ()
+    mimic_table: Mapping[str, Mapping[str, str]] = field(default_factory=dict)
+
+    def __post_init__(self) -> None:
+        where = "domain"
+        object.__setattr__(self, "states", _names(self.states, "states", where))
+        object.__setattr__(self, "actions", _names(self.actions, "actions", where))
+        object.__setattr__(self, "kinds", _names(self.kinds, "kinds", where))
+        goals = dict(self.goals) if self.goals else {s: s for s in self.states}
+        for g, s in goals.items():
+            if not isinstance(g, str) or not g:
+                raise DomainError(f"{where}: goal names must be non-empty strings, got {g!r}")
+            if s not in self.states:
+                raise UnknownNameError("state", s, self.states, where=f"{where}: goal {g!r}")
+        object.__setattr__(self, "goals", goals)
+        starts = _names(self.start_states, "start_states", where, required=False)
+        for s in starts:
+            self.index("state", s)
+        object.__setattr__(self, "start_states", starts or self.states)
+        mimic = {}
+        for motion, table in dict(self.mimic_table).items():
+            if not isinstance(table, Mapping):
+                raise DomainError(f"{where}: mimic.{motion} must map final state -> action")
+            for s, a in table.items():
+                self.index("state", s)
+                self.index("action", a)
+            mimic[str(motion)] = dict(table)
+        object.__setattr__(self, "mimic_table", mimic)
+
+    # ------------------------------------------------------------------ construction
+    @classmethod
+    def default(cls) -> Domain:
+        """The paper's domain: three regions, six actions, three toy objects."""
+        return cls(
+            states=("left", "right", "off_table"),
+            actions=("place_left", "place_right", "place_off_table",
+                     "push_left", "push_right", "push_off_table"),
+            kinds=("pear", "lemon", "chicken"),
+            start_states=("left", "right"),
+        )
+
+    @classmethod
+    def from_dict(cls, d: Any, *, where: str = "domain") -> Domain:
+        """Build from a dict with ``states``, ``actions``, ``kinds`` and optional ``goals``,
+        ``start_states``, ``mimic``; errors name ``where``."""
+        if not isinstance(d, Mapping):
+            raise DomainError(f"{where}: a domain must be a table/object, got {type(d).__name__}")
+        unknown = sorted(set(d) - {"states", "actions", "kinds", "goals", "start_states", "mimic"})
+        if unknown:
+            raise DomainError(f"{where}: unknown domain key {unknown[0]!r}; valid: states, "
+                              "actions, kinds, goals, start_states, mimic")
+        for key in ("states", "actions", "kinds"):
+            if key not in d:
+                raise DomainError(f"{where}: missing key {key!r}")
+        goals = d.get("goals", {})
+        mimic = d.get("mimic", {})
+        if not isinstance(goals, Mapping) or not isinstance(mimic, Mapping):
+            raise DomainError(f"{where}: 'goals' and 'mimic' must be tables")
+        try:
+            return cls(states=_names(d["states"], "states", where),
+                       actions=_names(d["actions"], "actions", where),
+                       kinds=_names(d["kinds"], "kinds", where),
+                       goals=goals, start_states=d.get("start_states", ()), mimic_table=mimic)
+        except UnknownNameError as exc:
+            raise UnknownNameError(exc.what, exc.name, exc.valid, where=where) from None
+        except DomainError as exc:
+            msg = str(exc).removeprefix("domain: ")
+            raise DomainError(f"{where}: {msg}") from None
+
+    @classmethod
+    def from_toml(cls, path: str | Path) -> Domain:
+        """Read a domain TOML file (see :meth:`from_dict` for the keys)."""
+        path = Path(path)
+        try:
+            text = path.read_text(encoding="utf-8")
+        except OSError as exc:
+            raise DomainError(f"{path}: cannot read domain file ({exc.strerror})") from None
+        try:
+            data = tomllib.loads(text)
+        except tomllib.TOMLDecodeError as exc:
+            raise DomainError(f"{path}: not valid TOML ({exc})") from None
+        return cls.from_dict(data, where=str(path))
+
+    def to_dict(self) -> dict[str, Any]:
+        """JSON/TOML-able form; ``Domain.from_dict(d.to_dict()) == d``."""
+        d: dict[str, Any] = {"states": list(self.states), "actions": list(self.actions),
+                             "kinds": list(self.kinds), "goals": dict(self.goals),
+                             "start_states": list(self.start_states)}
+        if self.mimic_table:
+            d["mimic"] = {m: dict(t) for m, t in self.mimic_table.items()}
+        return d
+
+    # ------------------------------------------------------------------ queries
+    @property
+    def goal_names(self) -> tuple[str, ...]:
+        return tuple(self.goals)
+
+    @property
+    def motions(self) -> tuple[str, ...]:
+        """Demonstration motions: the ``[mimic]`` table's, else every ``m`` with an action
+        ``m_<state>`` (in action order)."""
+        if self.mimic_table:
+            return tuple(self.mimic_table)
+        found: list[str] = []
+        for a in self.actions:
+            for s in self.states:
+                m = a.removesuffix("_" + s)
+                if m != a and m and m not in found:
+                    found.append(m)
+        return tuple(found)
+
+    def mimic(self, *, motion: str, final: str) -> str:
+        """The trajectory baseline's action: repeat ``motion`` toward ``final``."""
+        self.index("state", final)
+        if motion not in self.motions:
+            raise UnknownNameError("motion", motion, self.motions)
+        if self.mimic_table:
+            action = self.mimic_table[motion].get(final)
+        else:
+            action = f"{motion}_{final}"
+        if action is None or action not in self.actions:
+            raise DomainError(f"domain: no action mimics motion {motion!r} toward {final!r}")
+        return action
+
+    def names(self, axis: str) -> tuple[str, ...]:
+        """The names along ``axis``: "state", "action", "kind" or "goal"."""
+        if axis == "goal":
+            return self.goal_names
+        if axis not in _AXES:
+            raise UnknownNameError("axis", axis, _AXES)
+        return getattr(self, axis + "s")
+
+    def index(self, axis: str, name: str, *, where: str = "") -> int:
+        """Position of ``name`` along ``axis``; raises UnknownNameError listing valid names."""
+        names = self.names(axis)
+        try:
+            return names.index(name)
+        except ValueError:
+            raise UnknownNameError(axis, name, names, where=where) from None
+
+    def targets(self) -> tuple[int, ...]:
+        """Target state index of each goal, in goal order."""
+        return tuple(self.states.index(s) for s in self.goals.values())
+
+    @property
+    def shape(self) -> tuple[int, int, int, int]:
+        """Shape of a counts array: ``(n_kinds, n_states, n_actions, n_states)``."""
+        return (len(self.kinds), len(self.states), len(self.actions), len(self.states))

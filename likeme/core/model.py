@@ -1,0 +1,154 @@
+"""Model: a domain, its learned transition model and goal model; learned from data, saved
+and loaded as a validated JSON file (``"format": "likeme-model"``, ``"version": 1``)."""
+
+from __future__ import annotations
+
+import json
+import os
+import tempfile
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from likeme.core.datasets import DATASETS, dataset_text
+from likeme.core.domain import Domain
+from likeme.core.errors import DataError, LikemeError, ModelFileError
+from likeme.core.experience import read_counts, read_experiences
+from likeme.core.goals import GoalModel
+from likeme.core.transitions import TransitionModel, check_prior
+
+__all__ = ["Model", "learn", "load_model", "FORMAT", "VERSION"]
+
+FORMAT = "likeme-model"
+VERSION = 1
+
+
+class Model:
+    """What the robot knows: ``domain``, ``transitions`` (fitted TransitionModel), ``goals``
+    (GoalModel) and the Dirichlet ``prior`` they were learned with."""
+
+    def __init__(self, transitions: TransitionModel) -> None:
+        self.transitions = transitions
+        self.goals = GoalModel(transitions)
+        self.domain: Domain = transitions.domain_
+        self.prior = float(transitions.prior)
+
+    @classmethod
+    def from_counts(cls, counts: np.ndarray, domain: Domain | None = None,
+                    prior: float = 0.0) -> Model:
+        """A model from a counts array ``(n_kinds, n_states, n_actions, n_states)``."""
+        domain = domain or Domain.default()
+        return cls(TransitionModel(domain=domain, prior=prior).fit_counts(counts))
+
+    @property
+    def counts(self) -> np.ndarray:
+        """``(n_kinds, n_states, n_actions, n_states)`` int64 trial counts."""
+        return self.transitions.counts_
+
+    def to_dict(self) -> dict[str, Any]:
+        return {"format": FORMAT, "version": VERSION, "domain": self.domain.to_dict(),
+                "prior": self.prior, "counts": self.counts.tolist()}
+
+    def save(self, path: str | Path) -> None:
+        """Write atomically (temp file in the same folder + rename): a failure leaves any
+        old file as it was. Raises ModelFileError."""
+        path = Path(path)
+        text = json.dumps(self.to_dict(), separators=(",", ":")) + "\n"
+        try:
+            fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp",
+                                       dir=path.parent)
+        except OSError as exc:
+            raise ModelFileError(f"{path}: cannot write model ({exc.strerror})") from None
+        try:
+            with os.fdopen(fd, "w", encoding="utf-8") as fh:
+                fh.write(text)
+                fh.flush()
+                os.fsync(fh.fileno())
+            os.replace(tmp, path)
+        except OSError as exc:
+            Path(tmp).unlink(missing_ok=True)
+            raise ModelFileError(f"{path}: cannot write model ({exc.strerror})") from None
+        except BaseException:
+            Path(tmp).unlink(missing_ok=True)
+            raise
+
+    def __repr__(self) -> str:
+        d = self.domain
+        return (f"Model(kinds={list(d.kinds)}, states={len(d.states)}, actions={len(d.actions)}, "
+                f"trials={int(self.counts.sum())}, prior={self.prior})")
+
+
+def _valid_counts(raw: Any, domain: Domain, where: str) -> np.ndarray:
+    arr = np.asarray(raw, dtype=object) if isinstance(raw, list) else None
+    if arr is None or arr.shape != domain.shape:
+        shape = None if arr is None else arr.shape
+        raise ModelFileError(f"{where}: counts have shape {shape}, the domain needs "
+                             f"(n_kinds, n_states, n_actions, n_states) = {domain.shape}")
+    for x in arr.flat:
+        if type(x) is not int or x < 0:
+            raise ModelFileError(f"{where}: counts must be non-negative integers, got {x!r}")
+    return arr.astype(np.int64)
+
+
+def load_model(path: str | Path) -> Model:
+    """Read and validate a model file (never pickle). Raises ModelFileError."""
+    path = Path(path)
+    try:
+        text = path.read_text(encoding="utf-8")
+    except FileNotFoundError:
+        raise ModelFileError(f"{path}: no such model file") from None
+    except (OSError, UnicodeDecodeError) as exc:
+        raise ModelFileError(f"{path}: cannot read model file ({exc})") from None
+    try:
+        data = json.loads(text)
+    except json.JSONDecodeError as exc:
+        raise ModelFileError(f"{path}: not a likeme model (invalid JSON, truncated? {exc.msg} "
+                             f"at line {exc.lineno})") from None
+    if not isinstance(data, dict) or data.get("format") != FORMAT:
+        raise ModelFileError(f"{path}: not a likeme model file (no \"format\": \"{FORMAT}\")")
+    if data.get("version") != VERSION:
+        raise ModelFileError(f"{path}: unsupported model version {data.get('version')!r}; "
+                             f"this likeme reads version {VERSION}")
+    for key in ("domain", "counts"):
+        if key not in data:
+            raise ModelFileError(f"{path}: model file has no {key!r}")
+    try:
+        domain = Domain.from_dict(data["domain"], where=f"{path}: domain")
+        prior = check_prior(data.get("prior", 0.0))
+    except LikemeError as exc:
+        raise ModelFileError(str(exc)) from None
+    counts = _valid_counts(data["counts"], domain, str(path))
+    return Model.from_counts(counts, domain, prior)
+
+
+def _domain(domain: Domain | str | Path | None) -> Domain:
+    if domain is None:
+        return Domain.default()
+    if isinstance(domain, Domain):
+        return domain
+    return Domain.from_toml(domain)
+
+
+def learn(source: str | Path, domain: Domain | str | Path | None = None,
+          prior: float = 0.0) -> Model:
+    """Learn a model from a JSON Lines log (``.jsonl``), a counts table (``.csv``) or a
+    built-in dataset name (``"gambit"``). ``domain``: a Domain, a TOML path or None (the
+    paper's). ``prior``: Dirichlet pseudo-count (0 = maximum likelihood)."""
+    dom = _domain(domain)
+    prior = check_prior(prior)
+    path = Path(source)
+    if not path.exists() and str(source) in DATASETS:
+        counts = read_counts(str(source), dom, text=dataset_text(str(source)))
+        return Model.from_counts(counts, dom, prior)
+    suffix = path.suffix.lower()
+    if suffix not in (".jsonl", ".csv"):
+        raise DataError(f"{path}: unknown input type {path.suffix or '(none)'!r}; valid: a .jsonl "
+                        f"log, a .csv counts table, or a dataset: {', '.join(DATASETS)}")
+    if not path.exists():
+        raise DataError(f"{path}: no such file")
+    if suffix == ".jsonl":
+        tm = TransitionModel(domain=dom, prior=prior).fit(read_experiences(path, dom))
+        return Model(tm)
+    return Model.from_counts(read_counts(path, dom), dom, prior)
+

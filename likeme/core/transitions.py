@@ -1,0 +1,96 @@
+"""TransitionModel: ``P(X_f | X_i, A)`` per object kind from trial counts (Fig. 2a,
+Algorithm 1 lines 1-6)."""
+
+from __future__ import annotations
+
+from collections.abc import Iterable
+
+import numpy as np
+
+from likeme.core.domain import Domain
+from likeme.core.errors import DataError
+from likeme.core.experience import Experience, count_experiences
+
+__all__ = ["TransitionModel", "check_prior"]
+
+
+def check_prior(prior: object) -> float:
+    """The Dirichlet pseudo-count as a float >= 0, or DataError."""
+    try:
+        p = float(prior)  # type: ignore[arg-type]
+    except (TypeError, ValueError):
+        raise DataError(f"prior must be a number >= 0, got {prior!r}") from None
+    if not np.isfinite(p) or p < 0:
+        raise DataError(f"prior must be a finite number >= 0, got {prior!r}")
+    return p
+
+
+def check_counts(counts: object, domain: Domain, *, where: str = "counts") -> np.ndarray:
+    """``counts`` as an int64 array of the domain's shape, non-negative integers, or DataError."""
+    arr = np.asarray(counts)
+    if arr.shape != domain.shape:
+        raise DataError(f"{where}: shape {arr.shape} does not match the domain's "
+                        f"(n_kinds, n_states, n_actions, n_states) = {domain.shape}")
+    if arr.dtype == object or not (np.issubdtype(arr.dtype, np.integer)
+                                   or np.issubdtype(arr.dtype, np.floating)):
+        raise DataError(f"{where}: counts must be numbers, got dtype {arr.dtype}")
+    if arr.size and (not np.all(np.isfinite(arr)) or np.any(arr < 0)
+                     or np.any(arr != np.floor(arr))):
+        raise DataError(f"{where}: counts must be non-negative integers")
+    return arr.astype(np.int64)
+
+
+class TransitionModel:
+    """Counts per (kind, state, action, next state) and the transition probabilities.
+
+    ``prior=0`` is maximum likelihood (the paper); ``prior>0`` adds a symmetric Dirichlet
+    pseudo-count to every next state (posterior mean). With ``prior=0`` an *unexplored*
+    (state, action) -- no trials -- has an all-zero row, never a silent uniform one.
+
+    Attributes after ``fit``:
+        counts_   (n_kinds, n_states, n_actions, n_states) int64
+        explored_ (n_kinds, n_states, n_actions) bool, any trial
+        probs_    (n_kinds, n_states, n_actions, n_states) float64, rows sum to 1 or are 0
+    """
+
+    def __init__(self, *, domain: Domain | None = None, prior: float = 0.0) -> None:
+        self.domain = domain
+        self.prior = prior
+
+    def fit(self, experiences: Iterable[Experience]) -> TransitionModel:
+        """Learn from trials ``(kind, state, action, next_state)``."""
+        domain = self.domain or Domain.default()
+        return self.fit_counts(count_experiences(experiences, domain))
+
+    def fit_counts(self, counts: np.ndarray) -> TransitionModel:
+        """Learn from a counts array ``(n_kinds, n_states, n_actions, n_states)``."""
+        domain = self.domain or Domain.default()
+        prior = check_prior(self.prior)
+        c = check_counts(counts, domain)
+        self.domain_ = domain
+        self.counts_ = c
+        self.counts_.setflags(write=False)
+        totals = c.sum(axis=-1, keepdims=True)
+        self.explored_ = totals[..., 0] > 0
+        denom = totals + prior * c.shape[-1]
+        with np.errstate(invalid="ignore", divide="ignore"):
+            probs = np.where(denom > 0, (c + prior) / np.where(denom > 0, denom, 1), 0.0)
+        self.probs_ = probs
+        self.probs_.setflags(write=False)
+        return self
+
+    def _check_fitted(self) -> None:
+        if not hasattr(self, "probs_"):
+            raise DataError("TransitionModel is not fitted; call fit() or fit_counts() first")
+
+    def proba(self, kind: str, state: str, action: str) -> dict[str, float]:
+        """``P(X_f | state, action)`` for ``kind`` as next state -> probability
+        (all 0 for an unexplored pair when ``prior=0``)."""
+        self._check_fitted()
+        d = self.domain_
+        row = self.probs_[d.index("kind", kind), d.index("state", state), d.index("action", action)]
+        return {s: float(p) for s, p in zip(d.states, row, strict=True)}
+
+    def __repr__(self) -> str:
+        n = int(self.counts_.sum()) if hasattr(self, "counts_") else None
+        return f"TransitionModel(prior={self.prior!r}, trials={n})"
