@@ -1,0 +1,151 @@
+"""``report.html``: the figures, Table I predicted / executed / paper side by side, the
+demonstrations one by one, and an account of where and why the numbers differ."""
+
+from __future__ import annotations
+
+import html
+import math
+import os
+from collections.abc import Mapping, Sequence
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from likeme.core import Model, learn
+from likeme.experiments.executed import ExecutedTable
+from likeme.experiments.paper import TABLE_I, TABLE_I_NOTE
+from likeme.experiments.table1 import APPROACHES
+
+__all__ = ["write_report", "gambit_distance"]
+
+_CSS = """body{font-family:sans-serif;max-width:1100px;margin:2em auto;color:#222}
+table{border-collapse:collapse;margin:.5em 1em .5em 0}td,th{border:1px solid #bbb;
+padding:2px 8px;text-align:right}th{background:#eee}.row{display:flex;flex-wrap:wrap}
+.bad{background:#fdd}.note{color:#555;font-size:90%}img{max-width:100%}"""
+
+
+def gambit_distance(model: Model) -> dict[str, float]:
+    """Per kind, the mean total-variation distance between this model's transition rows and
+    the Gambit robot's (the paper's data), over the (state, action) pairs both explored."""
+    gambit = learn("gambit").transitions
+    tm, dom = model.transitions, model.domain
+    out = {}
+    for kind in dom.kinds:
+        if kind not in gambit.domain.kinds:
+            continue
+        ki, gi = dom.index("kind", kind), gambit.domain.index("kind", kind)
+        both = tm.explored_[ki] & gambit.explored_[gi]
+        if both.any():
+            tv = 0.5 * np.abs(tm.probs_[ki] - gambit.probs_[gi]).sum(axis=-1)
+            out[kind] = float(tv[both].mean())
+    return out
+
+
+def _table(title: str, table: Mapping[str, Any] | None, kinds: Sequence[str],
+           compare: Mapping[str, Any] | None = None, margin: float = 0.0) -> str:
+    rows = [f"<div><h3>{html.escape(title)}</h3><table><tr><th></th>"
+            + "".join(f"<th>{a}</th>" for a in APPROACHES) + "</tr>"]
+    for motion in ("place", "push"):
+        rows.append(f"<tr><th colspan=4 style='text-align:left'>{motion} demonstration</th></tr>")
+        for kind in kinds:
+            cells = []
+            for a in APPROACHES:
+                try:
+                    v = float(table[kind][motion][a])  # type: ignore[index]
+                except (KeyError, TypeError):
+                    cells.append("<td>–</td>")
+                    continue
+                ref = None if compare is None else compare.get(kind, {}).get(motion, {}).get(a)
+                cls = " class=bad" if ref is not None and abs(v - ref) > margin else ""
+                cells.append(f"<td{cls}>{v:.3f}</td>")
+            rows.append(f"<tr><th>{kind}</th>{''.join(cells)}</tr>")
+    return "".join(rows) + "</table></div>"
+
+
+def _differences(predicted: Mapping[str, Any], executed: ExecutedTable | None,
+                 executions: int, kinds: Sequence[str]) -> list[str]:
+    out = []
+    if executed is None:
+        return ["<p>No executions were run (executed table empty).</p>"]
+    n = 4 * executions
+    for kind in kinds:
+        for motion in ("place", "push"):
+            for a in APPROACHES:
+                p = predicted[kind][motion][a]
+                e = executed.rates[kind][motion][a]
+                se = math.sqrt(max(p * (1 - p), 0.25 / n) / n)
+                if abs(e - p) > 2 * se:
+                    out.append(f"<li>{kind} / {motion} / {a}: predicted {p:.3f}, executed "
+                               f"{e:.3f} (more than twice the sampling error ±{se:.3f} of "
+                               f"{n} runs)</li>")
+    if not out:
+        return [f"<p>Every executed cell is within twice its sampling error ({n} runs a cell) "
+                "of the prediction: the model predicts what the robot then does.</p>"]
+    return ["<p>Cells where execution departs from prediction by more than sampling noise "
+            "explains:</p><ul>", *out, "</ul>"]
+
+
+def _demos(executed: ExecutedTable | None) -> str:
+    if executed is None:
+        return ""
+    rows = ["<table><tr><th>kind</th><th>shown</th><th>seen</th><th>goal</th><th>action</th>"
+            "<th>P(success)</th><th>decision</th><th>traj.</th><th>goal</th><th>inter.</th></tr>"]
+    for d in executed.demos:
+        s, dec = d.seen, d.decision
+        wrong = " class=bad" if (s.initial, s.final, s.motion) != (d.initial, d.final,
+                                                                   d.motion) else ""
+        rows.append(
+            f"<tr><td>{d.kind}</td><td>{d.initial}→{d.final} ({d.motion})</td><td{wrong}>"
+            f"{s.initial}→{s.final} ({s.motion})</td><td>{dec.goal}</td>"
+            f"<td>{dec.action or '–'}</td><td>{dec.p_success:.2f}</td>"
+            f"<td>{'ask human' if dec.ask_human else 'act'} ({dec.reason})</td>"
+            + "".join(f"<td>{d.rates[a]:.2f}</td>" for a in APPROACHES) + "</tr>")
+    return "".join(rows) + "</table>"
+
+
+def write_report(out: str | Path, *, model: Model, tau: float, predicted: Mapping[str, Any],
+                 executed: ExecutedTable | None, executions: int, source: str,
+                 kinds: Sequence[str] | None = None, notes: Sequence[str] = ()) -> Path:
+    """Write ``out/report.html`` (figures expected beside it as fig5.png, fig6.png)."""
+    out = Path(out)
+    kinds = tuple(predicted if kinds is None else kinds)
+    distance = gambit_distance(model)
+    parts = [f"<!doctype html><meta charset=utf-8><title>likeme report</title><style>{_CSS}"
+             "</style><h1>likeme: the paper's results, reproduced</h1>",
+             f"<p>Model: {html.escape(source)}. Threshold tau = {tau}. Executions per "
+             f"demonstration: {executions}.</p>", *[f"<p>{html.escape(n)}</p>" for n in notes],
+             "<h2>Fig. 5: the learned transition model</h2><img src=fig5.png>",
+             "<h2>Fig. 6: goal inference, action inference, success prediction</h2>"
+             "<img src=fig6.png>",
+             "<h2>Table I</h2><p class=note>Predicted: the model's probabilities (the paper's "
+             "method). Executed: each approach run on the robot. Paper: as printed. Red "
+             "cells differ from the paper by more than 0.1.</p><div class=row>",
+             _table("Predicted", predicted, kinds, TABLE_I, 0.1),
+             _table("Executed", None if executed is None else executed.rates, kinds,
+                    TABLE_I, 0.1),
+             _table("Paper (Gambit robot)", TABLE_I, kinds), "</div>",
+             "<h2>Where and why they differ</h2><h3>Predicted vs paper</h3>"
+             "<p>The paper's table comes from the Gambit's own 10 trials per state and action; "
+             "ours from this robot's exploration. Rates differ as far as the two robots' "
+             "transition models differ. Mean total-variation distance between our rows and "
+             "the Gambit's, per kind: "
+             + (", ".join(f"{k} {v:.3f}" for k, v in distance.items()) or "n/a")
+             + ". With 10 trials a row, each probability has a sampling error near ±0.15, so "
+             "distances up to about 0.2 are what two runs of the same robot would show.</p>"
+             f"<p class=note>{html.escape(TABLE_I_NOTE)}</p><h3>Executed vs predicted</h3>",
+             *_differences(predicted, executed, executions, kinds),
+             "<p>Execution tests the model on fresh trials (seeds unseen in exploration): "
+             "the gap is the model's estimation error plus the executions' own sampling "
+             "noise, plus perception: the trajectory baseline repeats the motion the robot "
+             "<em>saw</em>, and the human's help is judged by what the camera sees.</p>"]
+    if executed is not None:
+        parts.append(f"<p>Robot runs where perception and ground truth disagreed on the final "
+                     f"state: {executed.disagreements}.</p><h2>The demonstrations</h2>"
+                     "<p class=note>Rates per approach over the executions. Red: perception "
+                     "saw something other than what the human did.</p>" + _demos(executed))
+    path = out / "report.html"
+    tmp = out / "report.html.tmp"
+    tmp.write_text("\n".join(parts) + "\n")
+    os.replace(tmp, path)
+    return path

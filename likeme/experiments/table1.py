@@ -1,0 +1,97 @@
+"""Table I, predicted (the model's probabilities: the paper's method) and executed
+(every approach run on the robot), written as ``table1.json`` and ``table1.md``.
+
+JSON shape: ``{"tau", "trials", "executions", "predicted": {kind: {"place"|"push":
+{"trajectory", "goal_based", "interactive"}}}, "executed": {...same...}}``.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+from collections.abc import Mapping, Sequence
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from likeme.core import Model, evaluate
+from likeme.experiments.paper import TABLE_I
+
+__all__ = ["APPROACHES", "predicted_table", "exploration_trials", "write_table1",
+           "table_markdown"]
+
+APPROACHES = ("trajectory", "goal_based", "interactive")
+_TITLES = {"trajectory": "Trajectory", "goal_based": "Goal-Based",
+           "interactive": "Interactive Goal-Based"}
+_MOTION_TITLES = {"place": "Pick & Place Demonstration", "push": "Push Demonstration"}
+
+Table = Mapping[str, Mapping[str, Mapping[str, float]]]
+
+
+def predicted_table(model: Model, *, tau: float = 0.5,
+                    kinds: Sequence[str] | None = None) -> dict[str, Any]:
+    """``likeme.evaluate`` restricted to ``kinds`` (default all)."""
+    rates = evaluate(model, tau=tau)
+    kinds = tuple(model.domain.kinds if kinds is None else kinds)
+    return {k: rates[k] for k in kinds}
+
+
+def exploration_trials(model: Model) -> int | float:
+    """Trials per explored (kind, state, action): an int when all are equal, else the mean."""
+    n = model.transitions.counts_.sum(axis=-1)[model.transitions.explored_]
+    if n.size == 0:
+        return 0
+    return int(n[0]) if np.all(n == n[0]) else float(n.mean())
+
+
+def _atomic_write(path: Path, text: str) -> None:
+    tmp = path.with_name(path.name + ".tmp")
+    tmp.write_text(text)
+    os.replace(tmp, path)
+
+
+def write_table1(out: str | Path, *, tau: float, trials: int | float, executions: int,
+                 predicted: Table, executed: Table | None) -> tuple[Path, Path]:
+    """Write ``table1.json`` and ``table1.md`` into ``out``; returns their paths."""
+    out = Path(out)
+    out.mkdir(parents=True, exist_ok=True)
+    data = {"tau": tau, "trials": trials, "executions": executions,
+            "predicted": _plain(predicted), "executed": _plain(executed or {})}
+    _atomic_write(out / "table1.json", json.dumps(data, indent=1) + "\n")
+    _atomic_write(out / "table1.md", table_markdown(predicted, executed, tau=tau,
+                                                    trials=trials, executions=executions))
+    return out / "table1.json", out / "table1.md"
+
+
+def _plain(table: Table) -> dict[str, Any]:
+    return {k: {m: {a: round(float(v[a]), 4) for a in APPROACHES} for m, v in rows.items()}
+            for k, rows in table.items()}
+
+
+def _cell(table: Table | None, kind: str, motion: str, approach: str) -> str:
+    try:
+        return f"{float(table[kind][motion][approach]):.3f}"  # type: ignore[index]
+    except (KeyError, TypeError):
+        return "–"
+
+
+def table_markdown(predicted: Table, executed: Table | None, *, tau: float,
+                   trials: int | float, executions: int) -> str:
+    """Table I as Markdown: each cell ``predicted / executed / paper``."""
+    lines = [f"# Table I: success rates of imitation (tau = {tau})", "",
+             f"Each cell: **predicted** (the model's probability, the paper's method; "
+             f"{trials} exploration trials per state and action) / **executed** (run "
+             f"{executions} times per demonstration in the simulator) / **paper** "
+             "(Table I as printed, from the Gambit robot).", "",
+             "| | " + " | ".join(_TITLES[a] for a in APPROACHES) + " |",
+             "|---|" + "---|" * len(APPROACHES)]
+    motions = [m for m in _MOTION_TITLES if any(m in predicted[k] for k in predicted)]
+    for motion in motions:
+        lines.append(f"| **{_MOTION_TITLES[motion]}** |" + " |" * len(APPROACHES))
+        for kind in predicted:
+            cells = [" / ".join((_cell(predicted, kind, motion, a),
+                                 _cell(executed, kind, motion, a),
+                                 _cell(TABLE_I, kind, motion, a))) for a in APPROACHES]
+            lines.append(f"| {kind.capitalize()} | " + " | ".join(cells) + " |")
+    return "\n".join(lines) + "\n"

@@ -1,0 +1,136 @@
+"""Self-discovery (Algorithm 1): the robot tries every action from every start state,
+``trials`` times per object kind, and logs what it sees happen.
+
+    from likeme.explore import explore
+    result = explore(log="explore.jsonl", trials=10, seed=0, workers=2)
+    model = likeme.learn("explore.jsonl")
+
+The log is appended and flushed trial by trial; running the same call again runs
+only the trials that are missing (a torn last line is cut off and redone), so the
+finished log equals one uninterrupted run, line for line once sorted, apart from
+``wall_seconds``. Each trial's seed comes from (seed, kind, state, action, trial), so
+results depend neither on the order nor on the number of workers.
+"""
+
+from __future__ import annotations
+
+from collections import Counter
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+from likeme.core import Domain
+from likeme.core.errors import DataError
+from likeme.explore.log import LogWriter, read_log, trial_key
+from likeme.explore.pool import RobotPool
+from likeme.explore.progress import progress_bar
+from likeme.explore.seeds import trial_seed
+from likeme.explore.trial import OBJECT, TrialSpec, perceive_state, run_trial
+from likeme.robot import Robot
+
+__all__ = [
+    "explore", "plan_trials", "ExploreResult", "TrialSpec", "RobotPool", "simulated_robot",
+    "trial_seed", "read_log", "run_trial", "perceive_state", "progress_bar", "OBJECT",
+]
+
+
+def simulated_robot() -> Robot:
+    """The default robot factory: the embedded MuJoCo tabletop."""
+    from likeme.world import Tabletop
+
+    return Tabletop()
+
+
+@dataclass(frozen=True)
+class ExploreResult:
+    """What an exploration did.
+
+    records: the log records of the planned trials, sorted by (kind, state, action, trial).
+    ran / reused: trials run now / found already in the log.  torn_line: the line number of
+    a torn last line that was cut off and redone (0 if none).  disagreements: counts of
+    (kind, true_state, perceived next_state) over the planned trials where they differ.
+    """
+
+    log: Path
+    records: list[dict[str, Any]]
+    ran: int
+    reused: int
+    torn_line: int
+    disagreements: Counter
+
+    @property
+    def n_disagreements(self) -> int:
+        return sum(self.disagreements.values())
+
+
+def _names(domain: Domain, what: str, given: Sequence[str] | None,
+           default: Sequence[str]) -> tuple[str, ...]:
+    names = tuple(default if given is None else given)
+    for name in names:
+        domain.index(what, name)  # raises UnknownNameError listing the valid names
+    return names
+
+
+def plan_trials(domain: Domain, *, kinds: Sequence[str] | None = None,
+                states: Sequence[str] | None = None, actions: Sequence[str] | None = None,
+                trials: int = 10) -> list[TrialSpec]:
+    """Every (kind, state, action, trial) of an exploration, in domain order. Defaults are
+    the paper's: all kinds, the start (table) states, all actions, 10 trials."""
+    if isinstance(trials, bool) or not isinstance(trials, int) or trials < 1:
+        raise DataError(f"trials must be a positive integer, got {trials!r}")
+    kinds = _names(domain, "kind", kinds, domain.kinds)
+    states = _names(domain, "state", states, domain.start_states)
+    actions = _names(domain, "action", actions, domain.actions)
+    return [TrialSpec(k, s, a, t) for k in kinds for s in states for a in actions
+            for t in range(trials)]
+
+
+def _existing(log: Path, plan: list[TrialSpec], seed: int):
+    contents = read_log(log)
+    wanted = {tuple(spec): spec for spec in plan}
+    done: dict[tuple, dict[str, Any]] = {}
+    for record in contents.records:
+        key = trial_key(record)
+        if key in wanted and key not in done:
+            expected = trial_seed(seed, "explore", *key)
+            if record["seed"] != expected:
+                raise DataError(f"{log}: trial {'/'.join(map(str, key))} was recorded with "
+                                f"another --seed (its trial seed is {record['seed']}); rerun "
+                                "with that run's --seed or give a new --log")
+            done[key] = record
+    return contents, done
+
+
+def explore(robot: Callable[[], Robot] = simulated_robot, *, log: str | Path,
+            domain: Domain | None = None, kinds: Sequence[str] | None = None,
+            states: Sequence[str] | None = None, actions: Sequence[str] | None = None,
+            trials: int = 10, seed: int = 0, workers: int = 1,
+            progress: bool = False) -> ExploreResult:
+    """Run the missing trials of an exploration on robots built by ``robot`` (a picklable
+    factory, one robot per worker process) and append them to ``log``."""
+    domain = Domain.default() if domain is None else domain
+    log = Path(log)
+    plan = plan_trials(domain, kinds=kinds, states=states, actions=actions, trials=trials)
+    contents, done = _existing(log, plan, seed)
+    todo = [spec for spec in plan if tuple(spec) not in done]
+    jobs = [(spec, trial_seed(seed, "explore", *spec)) for spec in todo]
+    bar = progress_bar(len(plan), desc="explore", enabled=progress, initial=len(done))
+    wrong = sum(r["next_state"] != r.get("true_state", r["next_state"]) for r in done.values())
+    try:
+        with LogWriter(log, good_bytes=contents.good_bytes) as writer, \
+                RobotPool(robot, workers=workers) as pool:
+            for index, record in pool.run(run_trial, jobs):
+                writer.write(record)
+                done[tuple(todo[index])] = record
+                wrong += record["next_state"] != record["true_state"]
+                bar.update(1)
+                if wrong:
+                    bar.set_postfix_str(f"perception disagrees {wrong}")
+    finally:
+        bar.close()
+    records = [done[tuple(spec)] for spec in plan]
+    disagreements = Counter((r["kind"], r.get("true_state"), r["next_state"]) for r in records
+                            if "true_state" in r and r["true_state"] != r["next_state"])
+    return ExploreResult(log=log, records=records, ran=len(todo), reused=len(plan) - len(todo),
+                         torn_line=contents.torn_line, disagreements=disagreements)

@@ -1,0 +1,54 @@
+"""One trial of self-discovery (Algorithm 1, line 3): reset, act, look.
+
+The final state recorded as ``next_state`` is what the robot's camera sees, through
+the same perception that watches the human; the robot's ground truth goes beside it
+as ``true_state``, so a mis-calibrated camera shows up as disagreements.
+"""
+
+from __future__ import annotations
+
+import time
+from typing import Any, NamedTuple
+
+from likeme.perception import Background, detect
+from likeme.robot import Robot
+
+__all__ = ["TrialSpec", "OBJECT", "perceive_state", "run_trial"]
+
+#: The name of the one object on the table during exploration.
+OBJECT = "object"
+
+
+class TrialSpec(NamedTuple):
+    """Which trial: object kind, start state, action, and trial number (0-based)."""
+
+    kind: str
+    state: str
+    action: str
+    trial: int
+
+
+def perceive_state(robot: Robot, background: Background) -> str:
+    """The state of the (largest) object the camera sees now; ``off_table`` when it
+    sees none (an object that left the work area and the view)."""
+    detections = detect(robot.observe(), camera=robot.camera, background=background)
+    if not detections:
+        return "off_table"
+    return max(detections, key=lambda d: d.area_px).state
+
+
+def run_trial(robot: Robot, spec: TrialSpec, seed: int) -> dict[str, Any]:
+    """Run one trial from a fresh, seeded scene; return its log record."""
+    start = time.perf_counter()
+    robot.reset({OBJECT: (spec.kind, spec.state)}, seed=seed)
+    background = Background.from_frames([robot.observe_background()])
+    outcome = robot.act(OBJECT, spec.action)
+    perceived = perceive_state(robot, background)
+    return {
+        "kind": spec.kind, "state": spec.state, "action": spec.action,
+        "next_state": perceived, "true_state": outcome.final_state,
+        "completed": bool(outcome.completed), "reason": outcome.reason,
+        "seed": int(seed), "trial": int(spec.trial),
+        "sim_seconds": round(float(outcome.sim_seconds), 6),
+        "wall_seconds": round(time.perf_counter() - start, 3),
+    }

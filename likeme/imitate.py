@@ -1,0 +1,123 @@
+"""Goal-based imitation in the loop (Algorithm 2 on a robot): the human demonstrates,
+the robot watches through its camera, infers the goal, decides, and then either acts
+(and checks the result with its own eyes) or asks the human, who then does it.
+
+    from likeme.imitate import imitate
+    episode = imitate(model, Tabletop(), kind="pear", initial="left", final="right",
+                      motion="place", tau=0.5, seed=0)
+    episode.decision.action, episode.performer, episode.success
+"""
+
+from __future__ import annotations
+
+from dataclasses import asdict, dataclass
+from typing import Any
+
+from likeme.core import Decision, Model, decide
+from likeme.explore import OBJECT, perceive_state, trial_seed
+from likeme.perception import Background, watch
+from likeme.robot import Outcome
+
+__all__ = ["Seen", "Episode", "watch_demonstration", "human_helps", "imitate"]
+
+
+@dataclass(frozen=True)
+class Seen:
+    """What the robot saw in a demonstration: the moved object's initial and final
+    states and motion (``place`` lifted, ``push`` slid, ``none`` nothing moved), and how
+    many frames perception used / skipped as unusable."""
+
+    initial: str
+    final: str
+    motion: str
+    frames_used: int
+    frames_skipped: int
+
+
+def watch_demonstration(robot: Any, *, kind: str, initial: str, final: str, motion: str,
+                        seed: int) -> Seen:
+    """Set up one object of ``kind`` in ``initial``; the human moves it to ``final`` by
+    ``motion``; the robot watches the frames. ``robot`` is a Robot and a Demonstrator."""
+    robot.reset({OBJECT: (kind, initial)}, seed=seed)
+    background = Background.from_frames([robot.observe_background()])
+    frames = robot.demonstrate(OBJECT, motion=motion, target=final)
+    seen = watch(frames, camera=robot.camera, background=background)
+    tracks = sorted(seen.objects, key=lambda t: t.motion == "none")  # moved objects first
+    if not tracks:
+        return Seen("off_table", "off_table", "none", seen.frames_used, seen.frames_skipped)
+    track = tracks[0]
+    return Seen(track.initial, track.final, track.motion, seen.frames_used, seen.frames_skipped)
+
+
+def human_helps(robot: Any, *, kind: str, start: str, target: str, motion: str,
+                seed: int) -> str:
+    """Asked for help, the human moves the object from ``start`` to ``target``; the
+    state the robot then sees."""
+    robot.reset({OBJECT: (kind, start)}, seed=seed)
+    background = Background.from_frames([robot.observe_background()])
+    robot.demonstrate(OBJECT, motion=motion, target=target)
+    return perceive_state(robot, background)
+
+
+@dataclass(frozen=True)
+class Episode:
+    """One demonstration imitated.
+
+    demonstrated: what the human was told to do (initial, final, motion); seen: what the
+    robot perceived; current / decision: the robot's object's perceived start state and
+    Algorithm 2's decision; performer: ``robot`` (it acted) or ``human`` (it asked);
+    outcome: the robot's action outcome (None when the human did it); result: the final
+    state the robot saw; target: the inferred goal's target state; success: result == target
+    (the goal the robot inferred) and target == the demonstrated final state.
+    """
+
+    kind: str
+    demonstrated: dict[str, str]
+    seen: Seen
+    current: str
+    decision: Decision
+    performer: str
+    outcome: Outcome | None
+    result: str
+    target: str
+    success: bool
+
+    def to_dict(self) -> dict[str, Any]:
+        return {"kind": self.kind, "demonstrated": dict(self.demonstrated),
+                "seen": asdict(self.seen), "current": self.current,
+                "decision": self.decision.to_dict(), "performer": self.performer,
+                "outcome": None if self.outcome is None else asdict(self.outcome),
+                "result": self.result, "target": self.target, "success": self.success}
+
+
+def imitate(model: Model, robot: Any, *, kind: str, initial: str, final: str,
+            motion: str = "place", robot_from: str | None = None, tau: float = 0.5,
+            seed: int = 0) -> Episode:
+    """Watch a demonstration (``initial`` -> ``final`` by ``motion``), then imitate it on
+    an object starting in ``robot_from`` (default: ``initial``)."""
+    domain = model.domain
+    for what, name in (("kind", kind), ("state", initial), ("state", final)):
+        domain.index(what, name)
+    start = initial if robot_from is None else robot_from
+    domain.index("state", start)
+    seen = watch_demonstration(robot, kind=kind, initial=initial, final=final, motion=motion,
+                               seed=trial_seed(seed, "demonstrate", kind, initial, final, motion))
+    robot.reset({OBJECT: (kind, start)}, seed=trial_seed(seed, "imitate", kind, start))
+    background = Background.from_frames([robot.observe_background()])
+    current = perceive_state(robot, background)
+    decision = decide(model, kind=kind, initial=seen.initial, final=seen.final, tau=tau,
+                      current=current)
+    target = domain.goals[decision.goal]
+    outcome = None
+    if decision.ask_human:
+        robot.demonstrate(OBJECT, motion=motion if motion in domain.motions else "place",
+                          target=target)
+        performer = "human"
+    else:
+        outcome = robot.act(OBJECT, decision.action)
+        performer = "robot"
+    result = perceive_state(robot, background)
+    return Episode(kind=kind, demonstrated={"initial": initial, "final": final, "motion": motion},
+                   seen=seen, current=current, decision=decision, performer=performer,
+                   outcome=outcome, result=result, target=target,
+                   success=result == target and target == final)
