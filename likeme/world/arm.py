@@ -1,0 +1,156 @@
+"""A Gambit-like arm in MJCF, and differential inverse kinematics for it with mink.
+
+Joints (Gambit, paper III): base yaw, shoulder pitch, elbow pitch, forearm roll, wrist
+pitch, wrist roll, and a parallel-jaw gripper (two slides). Position actuators, gravity
+compensation on every link. With every joint at zero the arm stretches along +x and
+the hand points straight down, so the ``grip`` site (between the fingertips) has the
+world's orientation: a top-down grasp with yaw ``psi`` is the rotation ``Rz(psi)``, and
+the gripper closes along the site's x axis.
+"""
+
+from __future__ import annotations
+
+import mink
+import mujoco
+import numpy as np
+
+from likeme.world import layout
+
+__all__ = ["JOINTS", "FINGERS", "HOME", "READY", "GRIP_SITE", "arm_mjcf", "arm_actuators_mjcf",
+           "ArmIK", "MAX_OPENING"]
+
+JOINTS = ("base_yaw", "shoulder", "elbow", "forearm_roll", "wrist_pitch", "wrist_roll")
+FINGERS = ("finger_l", "finger_r")
+GRIP_SITE = "grip"
+MAX_OPENING = 0.09   # [m] distance between the finger pads, fully open
+SHOULDER_HEIGHT = 0.40  # [m] above the table top
+UPPER_ARM = 0.65     # [m] shoulder to elbow
+FOREARM = 0.65       # [m] elbow to wrist
+HAND = 0.155         # [m] wrist pitch axis to fingertips
+
+#: Home: folded up behind the table edge, the same after every action [rad].
+HOME = np.array([0.0, -1.45, 2.6, 0.0, 0.4, 0.0])
+#: The seed posture for inverse kinematics: elbow up, hand down [rad].
+READY = np.array([0.0, -0.6, 1.5, 0.0, -0.9, 0.0])
+
+_RANGES = {"base_yaw": (-2.6, 2.6), "shoulder": (-1.9, 1.3), "elbow": (-0.3, 2.9),
+           "forearm_roll": (-2.8, 2.8), "wrist_pitch": (-2.4, 2.4), "wrist_roll": (-3.1, 3.1)}
+_KP = {"base_yaw": 1500, "shoulder": 2500, "elbow": 2000, "forearm_roll": 300,
+       "wrist_pitch": 400, "wrist_roll": 200}
+_GREY = 'rgba="0.55 0.56 0.58 1"'
+_DARK = 'rgba="0.3 0.31 0.33 1"'
+
+
+def _link(group: int, mass: float) -> str:
+    return f'group="{group}" contype="0" conaffinity="0" mass="{mass}" {_GREY}'
+
+
+def arm_mjcf() -> str:
+    """The arm as a ``<body>`` tree for ``<worldbody>``, base at ``layout.ARM_BASE``."""
+    g = layout.GROUP_ARM
+    bx, by = layout.ARM_BASE
+    r = _RANGES
+    fing = (f'group="{g}" condim="4" friction="0.1 0.005 0.0001" {_DARK} '
+            'solref="0.004 1" mass="0.05"')
+    return f"""
+<body name="arm_turret" pos="{bx} {by} 0" gravcomp="1">
+  <joint name="base_yaw" axis="0 0 1" range="{r['base_yaw'][0]} {r['base_yaw'][1]}"
+         armature="0.05" damping="2"/>
+  <geom type="cylinder" size="0.07 {SHOULDER_HEIGHT / 2}" pos="0 0 {SHOULDER_HEIGHT / 2}"
+        {_link(g, 4)}/>
+  <body name="upper_arm" pos="0 0 {SHOULDER_HEIGHT}" gravcomp="1">
+    <joint name="shoulder" axis="0 1 0" range="{r['shoulder'][0]} {r['shoulder'][1]}"
+           armature="0.05" damping="2"/>
+    <geom type="capsule" fromto="0 0 0 {UPPER_ARM} 0 0" size="0.035" {_link(g, 1.5)}/>
+    <body name="forearm" pos="{UPPER_ARM} 0 0" gravcomp="1">
+      <joint name="elbow" axis="0 1 0" range="{r['elbow'][0]} {r['elbow'][1]}"
+             armature="0.05" damping="2"/>
+      <geom type="capsule" fromto="0 0 0 0.12 0 0" size="0.03" {_link(g, 0.5)}/>
+      <body name="forearm_link" pos="0.12 0 0" gravcomp="1">
+        <joint name="forearm_roll" axis="1 0 0"
+               range="{r['forearm_roll'][0]} {r['forearm_roll'][1]}" armature="0.01" damping="0.5"/>
+        <geom type="capsule" fromto="0 0 0 {FOREARM - 0.12} 0 0" size="0.027" {_link(g, 0.8)}/>
+        <body name="wrist" pos="{FOREARM - 0.12} 0 0" gravcomp="1">
+          <joint name="wrist_pitch" axis="0 1 0"
+                 range="{r['wrist_pitch'][0]} {r['wrist_pitch'][1]}" armature="0.01" damping="0.5"/>
+          <geom type="sphere" size="0.03" {_link(g, 0.3)}/>
+          <body name="hand" pos="0 0 -0.05" gravcomp="1">
+            <joint name="wrist_roll" axis="0 0 1"
+                   range="{r['wrist_roll'][0]} {r['wrist_roll'][1]}" armature="0.01" damping="0.3"/>
+            <geom type="box" size="0.06 0.025 0.015" pos="0 0 -0.02" {_link(g, 0.3)}/>
+            <site name="{GRIP_SITE}" pos="0 0 -0.105" size="0.005" group="5"/>
+            <body name="finger_l" pos="0 0 -0.035" gravcomp="1">
+              <joint name="finger_l" type="slide" axis="1 0 0" range="0 {MAX_OPENING / 2}"
+                     armature="0.01" damping="1"/>
+              <geom name="pad_l" type="box" size="0.005 0.02 0.035" pos="0.005 0 -0.035" {fing}/>
+            </body>
+            <body name="finger_r" pos="0 0 -0.035" gravcomp="1">
+              <joint name="finger_r" type="slide" axis="-1 0 0" range="0 {MAX_OPENING / 2}"
+                     armature="0.01" damping="1"/>
+              <geom name="pad_r" type="box" size="0.005 0.02 0.035" pos="-0.005 0 -0.035" {fing}/>
+            </body>
+          </body>
+        </body>
+      </body>
+    </body>
+  </body>
+</body>"""
+
+
+def arm_actuators_mjcf() -> str:
+    """Position actuators (one per joint, one per finger) for ``<actuator>``."""
+    rows = [f'<position name="{j}" joint="{j}" kp="{_KP[j]}" dampratio="1" '
+            f'ctrlrange="{_RANGES[j][0]} {_RANGES[j][1]}"/>' for j in JOINTS]
+    rows += [f'<position name="{f}" joint="{f}" kp="300" dampratio="1" forcerange="-12 12" '
+             f'ctrlrange="0 {MAX_OPENING / 2}"/>' for f in FINGERS]
+    return "\n".join(rows)
+
+
+def _arm_only_model() -> mujoco.MjModel:
+    xml = f"""<mujoco><compiler angle="radian"/><worldbody>{arm_mjcf()}</worldbody></mujoco>"""
+    return mujoco.MjModel.from_xml_string(xml)
+
+
+class ArmIK:
+    """Differential IK (mink + daqp) on a kinematic copy of the arm alone.
+
+    ``solve(q, position, yaw)`` moves from joint angles ``q`` (6,) [rad] towards the
+    top-down grip pose at ``position`` (3,) [m] with yaw ``yaw`` [rad]; it returns the new
+    joint angles and the remaining position error [m]. Joint limits are enforced.
+    """
+
+    def __init__(self, *, dt: float = 0.02, iterations: int = 2) -> None:
+        self.model = _arm_only_model()
+        self.configuration = mink.Configuration(self.model)
+        self.task = mink.FrameTask(GRIP_SITE, "site", position_cost=1.0, orientation_cost=0.3,
+                                   lm_damping=1e-3)
+        self.posture = mink.PostureTask(self.model, cost=1e-3)
+        q0 = np.zeros(self.model.nq)
+        q0[:6] = READY
+        self.posture.set_target(q0)
+        self.limits = [mink.ConfigurationLimit(self.model)]
+        self.dt = dt
+        self.iterations = iterations
+        self._site = self.model.site(GRIP_SITE).id
+
+    def solve(self, q: np.ndarray, position: np.ndarray, yaw: float, *,
+              iterations: int | None = None) -> tuple[np.ndarray, float]:
+        full = np.zeros(self.model.nq)
+        full[:6] = q
+        self.configuration.update(full)
+        c, s = np.cos(yaw), np.sin(yaw)
+        rot = mink.SO3.from_matrix(np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]]))
+        self.task.set_target(mink.SE3.from_rotation_and_translation(rot, np.asarray(position)))
+        for _ in range(iterations or self.iterations):
+            vel = mink.solve_ik(self.configuration, [self.task, self.posture], self.dt, "daqp",
+                                limits=self.limits)
+            self.configuration.integrate_inplace(vel, self.dt)
+        err = float(np.linalg.norm(self.configuration.data.site_xpos[self._site] - position))
+        return self.configuration.q[:6].copy(), err
+
+    def grip_position(self, q: np.ndarray) -> np.ndarray:
+        """Forward kinematics: the grip site position (3,) [m] for joint angles ``q`` (6,)."""
+        full = np.zeros(self.model.nq)
+        full[:6] = q
+        self.configuration.update(full)
+        return self.configuration.data.site_xpos[self._site].copy()

@@ -1,0 +1,93 @@
+"""The three object kinds: shapes and materials built from MJCF primitives.
+
+What makes each kind behave as the paper describes is its geometry and friction, not dice:
+
+- ``pear``: a wide body (9.6 cm, wider than the gripper's 9 cm opening) under a tapered,
+  slippery neck. The gripper can only close on the neck, where the pads meet an upward-
+  sloping surface with low friction, so the pear is squeezed down and out: place nearly
+  always fails (``not_lifted``). Its wide grippy body makes pushing reliable.
+- ``lemon``: a smooth ellipsoid. A grasp off the pad's centre line squeezes it out
+  sideways; pushed off-centre it rolls away from the pad. Unreliable both ways.
+- ``chicken``: a compact, grippy block (10 x 6.6 x 5.6 cm) that just fits the open
+  gripper: grasps work unless the perceived pose is off by more than the ~1.2 cm
+  clearance each side, and pushes carry it along.
+
+Randomisation per trial (``randomise``), uniform within these ranges, after restoring
+the nominal values:
+
+- sliding friction of each geom x ``FRICTION_SCALE`` (0.75 .. 1.25): more friction
+  helps grasps of lemon and pear neck, and makes the chicken tip rather than slide.
+- mass x ``MASS_SCALE`` (0.8 .. 1.2): heavier objects slip out of the grip more often.
+- pose: uniform in the state's area (``layout`` regions, see ``tabletop``), yaw uniform.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import mujoco
+import numpy as np
+
+from likeme.world import layout
+
+__all__ = ["KINDS", "Kind", "object_mjcf", "randomise", "FRICTION_SCALE", "MASS_SCALE"]
+
+FRICTION_SCALE = (0.75, 1.25)
+MASS_SCALE = (0.8, 1.2)
+
+
+@dataclass(frozen=True)
+class Kind:
+    """One object kind.
+
+    geoms: MJCF geom attributes (type, size, pos, friction) relative to the body origin,
+        which sits on the table under the object's centre.  mass: nominal total [kg].
+    rgba: colour (not skin-like in HSV).  half_extent: (3,) half size of the bounding
+        box in the body frame [m] (x is the major axis).  condim: contact dimension.
+    """
+
+    geoms: tuple[str, ...]
+    mass: float
+    rgba: str
+    half_extent: tuple[float, float, float]
+    condim: int = 4
+
+
+KINDS: dict[str, Kind] = {
+    "pear": Kind(
+        geoms=('type="ellipsoid" size="0.048 0.046 0.047" pos="0 0 0.047" '
+               'friction="0.7 0.01 0.001"',
+               'type="sphere" size="0.031" pos="0 0 0.100" friction="0.18 0.002 0.0001"',
+               'type="sphere" size="0.019" pos="0 0 0.134" friction="0.18 0.002 0.0001"'),
+        mass=0.22, rgba="0.62 0.76 0.22 1", half_extent=(0.048, 0.046, 0.0765)),
+    "lemon": Kind(
+        geoms=('type="ellipsoid" size="0.038 0.033 0.033" pos="0 0 0.033" '
+               'friction="0.45 0.005 0.003"',),
+        mass=0.11, rgba="0.95 0.92 0.12 1", half_extent=(0.038, 0.033, 0.033), condim=6),
+    "chicken": Kind(
+        geoms=('type="box" size="0.05 0.033 0.028" pos="0 0 0.028" friction="1.2 0.02 0.001"',),
+        mass=0.15, rgba="0.93 0.88 0.78 1", half_extent=(0.05, 0.033, 0.028)),
+}
+
+
+def object_mjcf(name: str, kind: str) -> str:
+    """A free-joint ``<body>`` named ``name`` of the given kind, parked below the floor."""
+    spec = KINDS[kind]
+    share = spec.mass / len(spec.geoms)
+    geoms = "\n".join(
+        f'<geom name="{name}_g{i}" {g} mass="{share:.6f}" rgba="{spec.rgba}" '
+        f'group="{layout.GROUP_OBJECTS}" condim="{spec.condim}" solref="0.004 1"/>'
+        for i, g in enumerate(spec.geoms))
+    return f'<body name="{name}" pos="0 0 -5"><freejoint name="{name}"/>\n{geoms}\n</body>'
+
+
+def randomise(model: mujoco.MjModel, nominal: mujoco.MjModel, name: str,
+              rng: np.random.Generator) -> None:
+    """Restore ``name``'s friction and mass from ``nominal``, then scale them randomly."""
+    body = model.body(name).id
+    geoms = np.flatnonzero(model.geom_bodyid == body)
+    model.geom_friction[geoms] = nominal.geom_friction[geoms]
+    model.geom_friction[geoms, 0] *= rng.uniform(*FRICTION_SCALE, size=len(geoms))
+    scale = rng.uniform(*MASS_SCALE)
+    model.body_mass[body] = nominal.body_mass[body] * scale
+    model.body_inertia[body] = nominal.body_inertia[body] * scale

@@ -1,0 +1,192 @@
+"""The six actions of paper III-D: ``place_<region>`` and ``push_<region>``.
+
+Skills see the object as perception would: its centroid and rotated-box major axis with
+seeded Gaussian noise (``SIGMA_XY``, ``SIGMA_YAW``), and its top from depth
+(``SIGMA_TOP``). Physics then decides what happens. A skill returns ``None`` when its
+motion completed, else the reason of ``likeme.robot.REASONS``; the caller reads the final
+state from the simulation (``state_of``).
+
+- place: above the centroid, gripper closing across the major axis, descend to
+  ``GRASP_DEPTH`` below the top, close, lift. Not up → ``not_lifted``; lost on the way →
+  ``dropped``; else carry to the target (a region centre, or over the off-table shelf)
+  and release.
+- push: gripper closed, pads facing the target, started behind the object on the line
+  from it to the target (region centre; straight out over the nearest edge for
+  ``off_table``), pushed until the state changes (+ ``PUSH_EXTRA``), or the target is
+  reached, or IK fails (``ik_failed``: beyond reach or joint limits).
+- Objects off the table are outside the arm's workspace: ``ik_failed`` (paper footnote 1).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from likeme.world import arm, layout
+from likeme.world.motion import Driver, IKFailed
+
+__all__ = ["SKILLS", "state_of", "SIGMA_XY", "SIGMA_YAW", "SIGMA_TOP", "perceive"]
+
+SIGMA_XY = 0.010    # [m] perceived centroid noise, per axis
+SIGMA_YAW = 0.10    # [rad] perceived major-axis noise
+SIGMA_TOP = 0.003   # [m] perceived top-height noise
+GRASP_DEPTH = 0.035  # [m] fingertips this far below the perceived top
+HOVER = 0.09        # [m] approach height above the object's top
+CARRY_Z = 0.22      # [m] grip height while carrying
+PUSH_Z = 0.015      # [m] fingertip height while pushing
+PUSH_GAP = 0.025    # [m] start this far behind the object's back
+PUSH_EXTRA = 0.03   # [m] keep pushing this far after the state changed
+SPEED = 0.25        # [m/s] Cartesian speed (descend, lift, push)
+CARRY_SPEED = 0.45  # [m/s]
+
+
+def state_of(data, body: int) -> str:
+    """The discrete state of ``body`` from its true pose: left, right or off_table."""
+    x, y, z = data.xipos[body]
+    if z < -0.02 or np.hypot(x, y) > layout.TABLE_RADIUS:
+        return "off_table"
+    return "left" if y > 0 else "right"
+
+
+def _corners(model, data, body: int) -> np.ndarray:
+    """World corners of the bounding boxes of the body's geoms: (8 * n_geoms, 3) [m]."""
+    out = []
+    signs = np.array([[sx, sy, sz] for sx in (-1, 1) for sy in (-1, 1) for sz in (-1, 1)])
+    for g in np.flatnonzero(model.geom_bodyid == body):
+        centre, half = model.geom_aabb[g, :3], model.geom_aabb[g, 3:]
+        local = centre + signs * half
+        out.append(data.geom_xpos[g] + local @ data.geom_xmat[g].reshape(3, 3).T)
+    return np.concatenate(out)
+
+
+def perceive(model, data, body: int, rng: np.random.Generator) -> tuple[np.ndarray, float, float]:
+    """Perceived (centroid (2,) [m], major-axis yaw [rad], top height [m])."""
+    corners = _corners(model, data, body)
+    xmat = data.xmat[body].reshape(3, 3)
+    centre = data.xpos[body][:2] + rng.normal(0.0, SIGMA_XY, 2)
+    yaw = float(np.arctan2(xmat[1, 0], xmat[0, 0]) + rng.normal(0.0, SIGMA_YAW))
+    top = float(corners[:, 2].max() + rng.normal(0.0, SIGMA_TOP))
+    return centre, yaw, top
+
+
+def _wrist_yaw(yaw: float, point: np.ndarray) -> float:
+    """``yaw`` modulo pi, nearest to the direction the base faces when reaching ``point``."""
+    bx, by = layout.ARM_BASE
+    facing = np.arctan2(point[1] - by, point[0] - bx)
+    return float(facing + (yaw - facing + np.pi / 2) % np.pi - np.pi / 2)
+
+
+def _on_table(centre: np.ndarray) -> bool:
+    return bool(np.hypot(*centre) <= layout.TABLE_RADIUS)
+
+
+def _home(drv: Driver) -> None:
+    drv.move_joints(arm.HOME, 1.0)
+
+
+def place(drv: Driver, body: int, target: str, rng: np.random.Generator) -> str | None:
+    model, data = drv.model, drv.data
+    centre, major, top = perceive(model, data, body, rng)
+    if not _on_table(centre):
+        return "ik_failed"
+    yaw = _wrist_yaw(major + np.pi / 2, centre)
+    grasp_z = max(top - GRASP_DEPTH, 0.012)
+    try:
+        drv.gripper(arm.MAX_OPENING)
+        drv.move_joints(drv.solve(np.array([*centre, top + HOVER]), yaw), 1.2)
+        drv.move_line(np.array([*centre, grasp_z]), yaw, SPEED)
+        drv.gripper(0.0)
+        drv.wait(0.4)
+        z0 = float(data.xipos[body][2])
+        drv.move_line(np.array([*centre, CARRY_Z]), yaw, SPEED)
+        drv.wait(0.1)
+        if data.xipos[body][2] - z0 < 0.05 or not _held(drv, body):
+            drv.gripper(arm.MAX_OPENING)
+            drv.wait(0.2)
+            return _retreat(drv, "not_lifted")
+        goal = _goal(target)
+        lost = drv.move_line(np.array([*goal, CARRY_Z]), yaw, CARRY_SPEED,
+                             stop=lambda: not _held(drv, body))
+        if lost:
+            return _retreat(drv, "dropped")
+        if target != "off_table":
+            bottom = _corners(model, data, body)[:, 2].min()
+            drv.move_line(np.array([*goal, CARRY_Z - bottom + 0.01]), yaw, SPEED)
+        drv.gripper(arm.MAX_OPENING)
+        drv.wait(0.3)
+        return _retreat(drv, None)
+    except IKFailed:
+        return _retreat(drv, "ik_failed")
+
+
+def _held(drv: Driver, body: int) -> bool:
+    return bool(np.linalg.norm(drv.data.xipos[body] - drv.grip_position()) < 0.08)
+
+
+def _goal(target: str) -> np.ndarray:
+    if target == "off_table":
+        return np.array(layout.OFF_TABLE_CENTRE)
+    return np.array(layout.REGION_CENTRES[target])
+
+
+def _retreat(drv: Driver, reason: str | None) -> str | None:
+    """Lift straight up (if possible) and go home."""
+    up = drv.ik.grip_position(drv.q_ref) + np.array([0.0, 0.0, 0.08])
+    try:
+        yaw = _current_yaw(drv)
+        drv.move_line(up, yaw, SPEED)
+    except IKFailed:
+        pass
+    _home(drv)
+    return reason
+
+
+def _current_yaw(drv: Driver) -> float:
+    xmat = drv.ik.configuration.data.site_xmat[drv.ik.model.site(arm.GRIP_SITE).id]
+    return float(np.arctan2(xmat[3], xmat[0]))
+
+
+def push(drv: Driver, body: int, target: str, rng: np.random.Generator) -> str | None:
+    model, data = drv.model, drv.data
+    centre, _, _ = perceive(model, data, body, rng)
+    if not _on_table(centre):
+        return "ik_failed"
+    start_state = state_of(data, body)
+    if target == "off_table":
+        side = 1.0 if centre[1] >= 0 else -1.0
+        goal = np.array([centre[0], side * (layout.TABLE_RADIUS + 0.12)])
+    else:
+        goal = _goal(target)
+    delta = goal - centre
+    if np.linalg.norm(delta) < 0.03:
+        return None
+    d = delta / np.linalg.norm(delta)
+    corners = _corners(model, data, body)[:, :2]
+    reach_back = float(np.max((corners - centre) @ -d))
+    start = centre - d * (reach_back + 0.01 + PUSH_GAP)
+    end = goal - d * 0.01
+    yaw = _wrist_yaw(float(np.arctan2(d[1], d[0])), start)
+
+    def changed() -> bool:
+        return state_of(data, body) != start_state
+
+    try:
+        drv.gripper(0.0)
+        drv.move_joints(drv.solve(np.array([*start, 0.12]), yaw), 1.2)
+        drv.move_line(np.array([*start, PUSH_Z]), yaw, SPEED)
+        if drv.move_line(np.array([*end, PUSH_Z]), yaw, SPEED,
+                         stop=changed if start_state != target else None):
+            here = drv.ik.grip_position(drv.q_ref)
+            try:
+                drv.move_line(np.array([*(here[:2] + d * PUSH_EXTRA), PUSH_Z]), yaw, SPEED)
+            except IKFailed:
+                pass
+        return _retreat(drv, None)
+    except IKFailed:
+        return _retreat(drv, "ik_failed")
+
+
+SKILLS = {
+    "place_left": (place, "left"), "place_right": (place, "right"),
+    "place_off_table": (place, "off_table"), "push_left": (push, "left"),
+    "push_right": (push, "right"), "push_off_table": (push, "off_table"),
+}

@@ -1,0 +1,185 @@
+"""Tabletop: the MuJoCo world as a ``likeme.robot.Robot`` and ``Demonstrator``.
+
+Compiled models are cached per object set (names and kinds); ``reset`` restores the
+nominal materials, randomises them and the poses from ``numpy.random.default_rng(seed)``
+and lets the objects settle with the arm at home. ``act`` never renders.
+
+Pose ranges (uniform): ``left`` x in [-0.35, 0.35], y in [0.08, 0.45] (``right``: y
+mirrored), within 0.5 m of the centre, at least ``MIN_SEPARATION`` apart; ``off_table``
+within 0.06 m of ``layout.OFF_TABLE_CENTRE`` on the shelf. Yaw uniform in [0, 2 pi).
+"""
+
+from __future__ import annotations
+
+import time
+from collections.abc import Mapping
+
+import mujoco
+import numpy as np
+
+from likeme.core.errors import UnknownNameError, WorldError
+from likeme.perception.frames import Camera, Frame
+from likeme.robot import Outcome
+from likeme.world import arm, layout, objects, scene, skills
+from likeme.world.motion import Driver, Unstable
+
+__all__ = ["Tabletop", "STATES", "ACTIONS", "SETTLE_SECONDS"]
+
+STATES = ("left", "right", "off_table")
+ACTIONS = tuple(skills.SKILLS)
+SETTLE_SECONDS = 0.3   # [s] objects settle after reset and after each action
+MAX_SIM_SECONDS = 30.0  # [s] an action that takes longer has timed out
+MIN_SEPARATION = 0.15  # [m] between objects at reset
+_X_RANGE, _Y_RANGE, _R_MAX = (-0.35, 0.35), (0.08, 0.45), 0.5
+
+
+class Tabletop:
+    """The simulated Gambit arm, Kinect and human on a round table.
+
+    width, height: camera image size [px].  noise: depth and colour noise on frames.
+    """
+
+    def __init__(self, *, width: int = 640, height: int = 480, noise: bool = True) -> None:
+        self._size = (width, height)
+        self._noise = noise
+        self._cache: dict[tuple, tuple[mujoco.MjModel, mujoco.MjModel]] = {}
+        self._ik = arm.ArmIK()
+        self.model: mujoco.MjModel | None = None
+        self.data: mujoco.MjData | None = None
+        self._kinect = None
+        self._kinect_model = None
+        self._kinds: dict[str, str] = {}
+        self._rng = np.random.default_rng(0)
+        self.ik_seconds = 0.0
+
+    # ---- Robot -------------------------------------------------------------------------
+    def reset(self, objects_: Mapping[str, tuple[str, str]], *, seed: int | None = None) -> None:
+        """Put the named objects on the scene: name -> (kind, state)."""
+        items = []
+        for name, (kind, state) in objects_.items():
+            if kind not in objects.KINDS:
+                raise UnknownNameError("object kind", kind, list(objects.KINDS), where=name)
+            if state not in STATES:
+                raise UnknownNameError("state", state, list(STATES), where=name)
+            items.append((name, kind))
+        key = tuple(items)
+        if key not in self._cache:
+            model = scene.build_model(items)
+            self._cache[key] = (model, scene.build_model(items))
+        self.model, nominal = self._cache[key]
+        self.data = mujoco.MjData(self.model)
+        self._kinds = dict(items)
+        seeds = np.random.SeedSequence(seed).spawn(3)
+        rng = np.random.default_rng(seeds[0])
+        self._rng = np.random.default_rng(seeds[1])
+        self._render_rng = np.random.default_rng(seeds[2])
+        placed: list[np.ndarray] = []
+        for name, (_kind, state) in objects_.items():
+            objects.randomise(self.model, nominal, name, rng)
+            self._place(name, state, rng, placed)
+        self._driver().q_ref = arm.HOME.copy()
+        self.data.qpos[self._driver().qadr] = arm.HOME
+        self.data.ctrl[:] = 0.0
+        self.data.ctrl[self._driver().act] = arm.HOME
+        mujoco.mj_forward(self.model, self.data)
+        try:
+            self._driver().wait(SETTLE_SECONDS)
+        except Unstable as exc:
+            raise WorldError(f"reset: the scene diverged while settling ({exc})") from exc
+
+    def act(self, name: str, action: str) -> Outcome:
+        """Perform ``action`` on object ``name``; physics decides the final state."""
+        if self.data is None:
+            raise WorldError("act: call reset() first")
+        if name not in self._kinds:
+            raise UnknownNameError("object", name, list(self._kinds), where="act")
+        if action not in skills.SKILLS:
+            raise UnknownNameError("action", action, list(skills.SKILLS), where="act")
+        skill, target = skills.SKILLS[action]
+        body = self.model.body(name).id
+        drv = self._driver()
+        t0, wall0, ik0 = self.data.time, time.perf_counter(), drv.ik_seconds
+        try:
+            reason = skill(drv, body, target, self._rng)
+            drv.wait(SETTLE_SECONDS)
+            if self.data.time - t0 > MAX_SIM_SECONDS:
+                reason = "timeout"
+        except Unstable:
+            reason = "unstable"
+        self.ik_seconds += drv.ik_seconds - ik0
+        return Outcome(final_state=skills.state_of(self.data, body), completed=reason is None,
+                       reason=reason, sim_seconds=float(self.data.time - t0),
+                       wall_seconds=time.perf_counter() - wall0)
+
+    @property
+    def camera(self) -> Camera:
+        return self._camera().camera
+
+    def observe(self) -> Frame:
+        """The current RGB-D frame (arm at home)."""
+        return self._camera().render(self.data, rng=self._render_rng, time=float(self.data.time))
+
+    def observe_background(self) -> Frame:
+        """The empty table: objects and hand hidden, arm at home."""
+        return self._camera().render(self.data, rng=self._render_rng, time=0.0,
+                                     hide_groups=(layout.GROUP_OBJECTS, layout.GROUP_HAND))
+
+    # ---- Demonstrator ------------------------------------------------------------------
+    def demonstrate(self, name: str, *, motion: str, target: str) -> list[Frame]:
+        """The human moves ``name`` to ``target`` by ``motion`` (place or push)."""
+        from likeme.world import human
+
+        if name not in self._kinds:
+            raise UnknownNameError("object", name, list(self._kinds), where="demonstrate")
+        if target not in STATES:
+            raise UnknownNameError("state", target, list(STATES), where="demonstrate")
+        if motion not in ("place", "push"):
+            raise UnknownNameError("motion", motion, ["place", "push"], where="demonstrate")
+        return human.demonstrate(self.model, self.data, body=name, motion=motion,
+                                 target=target, kinect=self._camera(), rng=self._render_rng)
+
+    def state(self, name: str) -> str:
+        """The true state of object ``name``."""
+        return skills.state_of(self.data, self.model.body(name).id)
+
+    def close(self) -> None:
+        if self._kinect is not None:
+            self._kinect.close()
+            self._kinect = None
+
+    # ---- internals ---------------------------------------------------------------------
+    def _driver(self) -> Driver:
+        if getattr(self, "_drv", None) is None or self._drv.data is not self.data:
+            self._drv = Driver(self.model, self.data, self._ik)
+        return self._drv
+
+    def _camera(self):
+        from likeme.world.camera import Kinect
+
+        if self.model is None:
+            self.reset({}, seed=0)
+        if self._kinect is None or self._kinect_model is not self.model:
+            if self._kinect is not None:
+                self._kinect.close()
+            w, h = self._size
+            self._kinect = Kinect(self.model, width=w, height=h, noise=self._noise)
+            self._kinect_model = self.model
+        return self._kinect
+
+    def _place(self, name: str, state: str, rng: np.random.Generator,
+               placed: list[np.ndarray]) -> None:
+        for _ in range(200):
+            if state == "off_table":
+                xy = np.array(layout.OFF_TABLE_CENTRE) + rng.uniform(-0.06, 0.06, 2)
+            else:
+                xy = np.array([rng.uniform(*_X_RANGE), rng.uniform(*_Y_RANGE)])
+                xy[1] *= 1.0 if state == "left" else -1.0
+                if np.hypot(*xy) > _R_MAX:
+                    continue
+            if all(np.linalg.norm(xy - p) >= MIN_SEPARATION for p in placed):
+                break
+        placed.append(xy)
+        z = layout.OFF_TABLE_SHELF_Z if state == "off_table" else 0.0
+        yaw = rng.uniform(0.0, 2 * np.pi)
+        adr = self.model.joint(name).qposadr[0]
+        self.data.qpos[adr:adr + 7] = [*xy, z + 0.001, np.cos(yaw / 2), 0.0, 0.0, np.sin(yaw / 2)]
