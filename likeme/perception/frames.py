@@ -13,6 +13,7 @@ The simulator writes it, a real-camera user records it, perception reads it.
 from __future__ import annotations
 
 import json
+import os
 from collections.abc import Iterable, Mapping
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -20,9 +21,9 @@ from typing import Any
 
 import numpy as np
 
-from likeme.core.errors import CameraError
+from likeme.core.errors import CameraError, FrameError
 
-__all__ = ["Camera", "Frame"]
+__all__ = ["Camera", "Frame", "validate_frame", "look_at"]
 
 _REQUIRED = ("width", "height", "fx", "fy", "cx", "cy", "camera_to_table", "table_radius",
              "max_objects")
@@ -76,6 +77,17 @@ class Camera:
         pose = np.asarray(self.camera_to_table, dtype=float)
         return cam @ pose[:3, :3].T + pose[:3, 3]
 
+    def table_to_pixels(self, points: np.ndarray) -> np.ndarray:
+        """Project (N, 3) table points [m] to (N, 2) pixels (u, v); NaN behind the camera."""
+        pts = np.asarray(points, dtype=float).reshape(-1, 3)
+        pose = np.asarray(self.camera_to_table, dtype=float)
+        cam = (pts - pose[:3, 3]) @ pose[:3, :3]
+        z = cam[:, 2]
+        with np.errstate(divide="ignore", invalid="ignore"):
+            uv = np.stack([self.fx * cam[:, 0] / z + self.cx, self.fy * cam[:, 1] / z + self.cy], 1)
+        uv[z <= 1e-9] = np.nan
+        return uv
+
     def to_json(self) -> dict[str, Any]:
         out = dict(self.extra)
         out.update(width=int(self.width), height=int(self.height), fx=float(self.fx),
@@ -106,7 +118,11 @@ class Camera:
         return cls(camera_to_table=pose, extra=extra, **vals)
 
     def save(self, path: str | Path) -> None:
-        Path(path).write_text(json.dumps(self.to_json(), indent=1) + "\n")
+        """Write camera.json atomically (temp file + os.replace)."""
+        path = Path(path)
+        tmp = path.with_name(path.name + ".tmp")
+        tmp.write_text(json.dumps(self.to_json(), indent=1) + "\n")
+        os.replace(tmp, path)
 
     @classmethod
     def load(cls, path: str | Path) -> Camera:
@@ -145,3 +161,52 @@ def _pose(value: Iterable[Any], where: str) -> np.ndarray:
         raise CameraError(f"{where}: camera_to_table is not a rigid transform "
                           "(rotation not orthonormal or last row not 0 0 0 1)")
     return pose
+
+
+def look_at(eye: Iterable[float], target: Iterable[float], *, up: Iterable[float] = (0, 0, 1),
+            width: int = 640, height: int = 480, fx: float = 525.0, fy: float = 525.0,
+            table_radius: float = 0.6, max_objects: int = 3) -> Camera:
+    """A camera at ``eye`` looking at ``target`` (table frame [m]); ``up`` is up in the image."""
+    eye_, tgt = np.asarray(eye, dtype=float), np.asarray(target, dtype=float)
+    z = tgt - eye_
+    z /= np.linalg.norm(z)
+    u = np.asarray(up, dtype=float)
+    y = -(u - (u @ z) * z)
+    if np.linalg.norm(y) < 1e-9:
+        raise CameraError(f"look_at: up {tuple(u)} is parallel to the viewing direction")
+    y /= np.linalg.norm(y)
+    x = np.cross(y, z)
+    pose = np.eye(4)
+    pose[:3, :3] = np.stack([x, y, z], axis=1)
+    pose[:3, 3] = eye_
+    return Camera(width=width, height=height, fx=fx, fy=fy, cx=(width - 1) / 2,
+                  cy=(height - 1) / 2, camera_to_table=pose, table_radius=table_radius,
+                  max_objects=max_objects)
+
+
+def validate_frame(frame: Frame, camera: Camera | None = None, where: str = "frame") -> Frame:
+    """Check a frame against the contract (and the camera's size); FrameError naming ``where``.
+
+    color (H, W, 3) uint8 RGB, depth (H, W) uint16 [mm]; a float depth (e.g. with NaNs) is
+    refused, not guessed at.
+    """
+    if not isinstance(frame, Frame):
+        raise FrameError(f"{where}: expected a Frame, got {type(frame).__name__}")
+    color, depth = frame.color, frame.depth
+    if not isinstance(color, np.ndarray) or not isinstance(depth, np.ndarray):
+        raise FrameError(f"{where}: color and depth must be numpy arrays")
+    if depth.ndim != 2:
+        raise FrameError(f"{where}: depth must be (H, W), got shape {depth.shape}")
+    if depth.dtype != np.uint16:
+        nan = " containing NaN" if depth.dtype.kind == "f" and np.isnan(depth).any() else ""
+        raise FrameError(f"{where}: depth must be uint16 millimetres, got {depth.dtype}{nan}")
+    if color.ndim != 3 or color.shape[2] != 3 or color.dtype != np.uint8:
+        raise FrameError(f"{where}: color must be (H, W, 3) uint8 RGB, "
+                         f"got shape {color.shape} {color.dtype}")
+    if color.shape[:2] != depth.shape:
+        raise FrameError(f"{where}: color is {color.shape[1]}x{color.shape[0]} but depth is "
+                         f"{depth.shape[1]}x{depth.shape[0]}")
+    if camera is not None and depth.shape != (camera.height, camera.width):
+        raise FrameError(f"{where}: image is {depth.shape[1]}x{depth.shape[0]} but the camera "
+                         f"says {camera.width}x{camera.height}")
+    return frame

@@ -1,0 +1,27 @@
+"""The eyes: RGB-D frames -> objects, their table states and the kind of demonstration.
+
+Pipeline (paper III-B, III-C): depth background subtraction (Background), HSV skin model
+(SkinModel), hand removal and object blobs (segment), centroid / rotated box / state
+(detect -> Detection), identities across frames (Tracker) and a demonstration summary
+(watch -> Watch of ObjectTrack). Frame folders: save_recording / load_recording.
+"""
+
+from likeme.perception.background import Background
+from likeme.perception.frames import Camera, Frame, look_at, validate_frame
+from likeme.perception.overlay import overlay
+from likeme.perception.recording import Recording, load_recording, read_frame, save_recording
+from likeme.perception.segment import Segmentation, UnusableFrameError, segment
+from likeme.perception.skin import SkinModel
+from likeme.perception.state import STATES, Detection, detect, region_of
+from likeme.perception.track import Tracker
+from likeme.perception.watch import LIFT_THRESHOLD, MOVE_THRESHOLD, ObjectTrack, Watch, watch
+
+__all__ = [
+    "Camera", "Frame", "look_at", "validate_frame",
+    "Recording", "load_recording", "save_recording", "read_frame",
+    "Background", "SkinModel",
+    "Segmentation", "UnusableFrameError", "segment",
+    "STATES", "Detection", "detect", "region_of",
+    "Tracker", "ObjectTrack", "Watch", "watch", "LIFT_THRESHOLD", "MOVE_THRESHOLD",
+    "overlay",
+]

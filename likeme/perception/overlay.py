@@ -1,0 +1,76 @@
+"""The picture a person wants when tuning thresholds: one frame with the background
+dimmed, foreground kept, the hand tinted magenta, the table edge and the region line,
+and each object's rotated box (drawn at its top height) with its state."""
+
+from __future__ import annotations
+
+import math
+
+import cv2
+import numpy as np
+
+from likeme.perception.background import Background
+from likeme.perception.frames import Camera, Frame
+from likeme.perception.segment import segment
+from likeme.perception.skin import SkinModel
+from likeme.perception.state import Detection, describe_blob
+
+__all__ = ["overlay"]
+
+_COLORS = {"left": (60, 200, 255), "right": (255, 170, 40), "off_table": (255, 60, 60)}
+
+
+def overlay(frame: Frame, *, camera: Camera, background: Background,
+            skin: SkinModel | None = None, step: int = 2,
+            min_area_frac: float = 0.003) -> tuple[np.ndarray, list[Detection]]:
+    """(H, W, 3) uint8 RGB picture and the frame's detections (all blobs, largest first)."""
+    skin = SkinModel.for_camera(camera.extra) if skin is None else skin
+    seg = segment(frame, camera=camera, background=background, skin=skin, step=step,
+                  min_area_frac=min_area_frac)
+    dets = [describe_blob(b, table_radius=camera.table_radius, step=step) for b in seg.blobs]
+    h, w = frame.depth.shape
+    grow = (w, h)
+    fg = cv2.resize(seg.foreground.astype(np.uint8), grow, interpolation=cv2.INTER_NEAREST)
+    hand = cv2.resize(seg.hand.astype(np.uint8), grow, interpolation=cv2.INTER_NEAREST)
+    img = frame.color.astype(np.float32)
+    img[fg == 0] *= 0.3
+    img[hand > 0] = 0.5 * img[hand > 0] + 0.5 * np.array([255, 0, 255], np.float32)
+    out = np.ascontiguousarray(img.astype(np.uint8))
+    _draw_table(out, camera)
+    for i, det in enumerate(dets):
+        _draw_detection(out, camera, det, i < camera.max_objects)
+    return out, dets
+
+
+def _poly(camera: Camera, pts: np.ndarray) -> np.ndarray | None:
+    uv = camera.table_to_pixels(pts)
+    if np.isnan(uv).any():
+        return None
+    return np.round(uv).astype(np.int32).reshape(-1, 1, 2)
+
+
+def _draw_table(img: np.ndarray, camera: Camera) -> None:
+    r = camera.table_radius
+    a = np.linspace(0, 2 * np.pi, 121)
+    edge = _poly(camera, np.stack([r * np.cos(a), r * np.sin(a), 0 * a], 1))
+    if edge is not None:
+        cv2.polylines(img, [edge], True, (255, 255, 255), 1, cv2.LINE_AA)
+    line = _poly(camera, np.array([[-r, 0, 0], [r, 0, 0]]))
+    if line is not None:
+        cv2.polylines(img, [line], False, (80, 80, 255), 1, cv2.LINE_AA)
+
+
+def _draw_detection(img: np.ndarray, camera: Camera, det: Detection, kept: bool) -> None:
+    (x, y), (length, width), c = det.centroid, det.size, math.cos(det.angle)
+    s = math.sin(det.angle)
+    ax, ay = np.array([c, s]) * length / 2, np.array([-s, c]) * width / 2
+    corners = [(x, y) + sx * ax + sy * ay for sx, sy in ((1, 1), (-1, 1), (-1, -1), (1, -1))]
+    pts = np.array([[px, py, det.height] for px, py in corners])
+    color = _COLORS.get(det.state, (255, 255, 255)) if kept else (128, 128, 128)
+    box = _poly(camera, pts)
+    if box is not None:
+        cv2.polylines(img, [box], True, color, 2, cv2.LINE_AA)
+    u, v = (int(round(q)) for q in det.pixel_centroid)
+    cv2.circle(img, (u, v), 3, color, -1)
+    label = f"{det.state} ({x:+.2f},{y:+.2f}) h={det.height:.2f}"
+    cv2.putText(img, label, (u + 6, v - 6), cv2.FONT_HERSHEY_SIMPLEX, 0.4, color, 1, cv2.LINE_AA)

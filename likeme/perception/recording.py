@@ -1,0 +1,182 @@
+"""Read and write a recorded-frames folder (the format of DESIGN.md).
+
+::
+
+    camera.json                          the Camera (intrinsics, camera_to_table, table_radius, ...)
+    background.color.png / .depth.png    the empty table
+    000000.color.png / 000000.depth.png  frames in time order (8-bit RGB, 16-bit mm, 0 = no reading)
+    times.txt                            optional: one time [s] per frame, else index / fps
+
+Folders are checked when opened (every frame has both files); frames are read lazily,
+each checked when read, and every problem is a FrameError or CameraError naming the file.
+"""
+
+from __future__ import annotations
+
+import os
+import re
+from collections.abc import Iterable, Iterator, Sequence
+from pathlib import Path
+
+import cv2
+import numpy as np
+
+from likeme.core.errors import FrameError
+from likeme.perception.frames import Camera, Frame, validate_frame
+
+__all__ = ["Recording", "load_recording", "save_recording", "read_frame", "write_frame"]
+
+_NAME = re.compile(r"^(\d+)\.(color|depth)\.png$")
+DEFAULT_FPS = 30.0
+
+
+class Recording(Sequence[Frame]):
+    """A frame folder: ``camera``, ``background`` (Frame), ``len(rec)``, ``rec[i]`` (lazy)."""
+
+    def __init__(self, folder: Path, camera: Camera, background: Frame,
+                 paths: list[tuple[Path, Path]], times: list[float]) -> None:
+        self.folder = folder
+        self.camera = camera
+        self.background = background
+        self.paths = paths
+        self.times = times
+
+    def __len__(self) -> int:
+        return len(self.paths)
+
+    def __getitem__(self, i):  # type: ignore[override]
+        if isinstance(i, slice):
+            return [self[j] for j in range(*i.indices(len(self)))]
+        color, depth = self.paths[i]
+        return read_frame(color, depth, camera=self.camera, time=self.times[i])
+
+    def __iter__(self) -> Iterator[Frame]:
+        for i in range(len(self)):
+            yield self[i]
+
+    def name(self, i: int) -> str:
+        """The file stem of frame ``i`` (e.g. ``'000012'``), for messages."""
+        return self.paths[i][0].name.split(".")[0]
+
+
+def read_frame(color_path: Path, depth_path: Path, *, camera: Camera | None = None,
+               time: float = 0.0) -> Frame:
+    """Read one colour + depth PNG pair; FrameError naming the file on any problem."""
+    color = _read_png(color_path)
+    if color.dtype != np.uint8 or color.ndim != 3 or color.shape[2] not in (3, 4):
+        raise FrameError(f"{color_path}: expected an 8-bit RGB PNG, got "
+                         f"{_describe(color)}")
+    code = cv2.COLOR_BGRA2RGB if color.shape[2] == 4 else cv2.COLOR_BGR2RGB
+    color = cv2.cvtColor(color, code)
+    depth = _read_png(depth_path)
+    if depth.ndim != 2 or depth.dtype != np.uint16:
+        raise FrameError(f"{depth_path}: expected a 16-bit single-channel PNG in millimetres, "
+                         f"got {_describe(depth)}")
+    frame = Frame(color=color, depth=depth, time=float(time))
+    where = f"{depth_path}"
+    if camera is not None and depth.shape != (camera.height, camera.width):
+        raise FrameError(f"{where}: image is {depth.shape[1]}x{depth.shape[0]} but camera.json "
+                         f"says {camera.width}x{camera.height}")
+    if color.shape[:2] != depth.shape:
+        raise FrameError(f"{color_path}: colour is {color.shape[1]}x{color.shape[0]} but "
+                         f"{depth_path.name} is {depth.shape[1]}x{depth.shape[0]}")
+    return validate_frame(frame, camera, where)
+
+
+def write_frame(folder: Path, stem: str, frame: Frame) -> None:
+    """Write ``stem.color.png`` and ``stem.depth.png`` atomically."""
+    _write_png(folder / f"{stem}.color.png", cv2.cvtColor(frame.color, cv2.COLOR_RGB2BGR))
+    _write_png(folder / f"{stem}.depth.png", frame.depth)
+
+
+def load_recording(folder: str | Path) -> Recording:
+    """Open a frame folder; checks camera.json, the background and that frames pair up."""
+    folder = Path(folder)
+    if not folder.is_dir():
+        raise FrameError(f"{folder}: no such folder")
+    camera = Camera.load(folder / "camera.json")
+    background = read_frame(folder / "background.color.png", folder / "background.depth.png",
+                            camera=camera)
+    stems: dict[int, dict[str, Path]] = {}
+    for path in folder.iterdir():
+        m = _NAME.match(path.name)
+        if m:
+            stems.setdefault(int(m.group(1)), {})[m.group(2)] = path
+    paths = []
+    for key in sorted(stems):
+        pair = stems[key]
+        for kind, other in (("color", "depth"), ("depth", "color")):
+            if kind not in pair:
+                missing = pair[other].name.replace(f".{other}.", f".{kind}.")
+                raise FrameError(f"{folder / missing}: missing ({kind} file of frame "
+                                 f"{pair[other].name.split('.')[0]})")
+        paths.append((pair["color"], pair["depth"]))
+    times = _times(folder, len(paths), camera)
+    return Recording(folder, camera, background, paths, times)
+
+
+def save_recording(folder: str | Path, camera: Camera, background: Frame,
+                   frames: Iterable[Frame], *, overwrite: bool = False) -> Path:
+    """Write a frame folder (creates it); refuses a folder holding a recording unless
+    ``overwrite``, which first removes its old frames. Returns the folder."""
+    folder = Path(folder)
+    if (folder / "camera.json").exists():
+        if not overwrite:
+            raise FrameError(f"{folder}: already holds a recording (camera.json); "
+                             "pass overwrite=True to replace it")
+        for path in folder.iterdir():
+            if _NAME.match(path.name) or path.name == "times.txt":
+                path.unlink()
+    folder.mkdir(parents=True, exist_ok=True)
+    validate_frame(background, camera, "background")
+    write_frame(folder, "background", background)
+    times = []
+    for i, frame in enumerate(frames):
+        validate_frame(frame, camera, f"frame {i}")
+        write_frame(folder, f"{i:06d}", frame)
+        times.append(float(frame.time))
+    tmp = folder / "times.txt.tmp"
+    tmp.write_text("".join(f"{t:.6f}\n" for t in times))
+    os.replace(tmp, folder / "times.txt")
+    camera.save(folder / "camera.json")
+    return folder
+
+
+def _times(folder: Path, n: int, camera: Camera) -> list[float]:
+    path = folder / "times.txt"
+    fps = camera.extra.get("fps", DEFAULT_FPS)
+    default = [i / float(fps) for i in range(n)] if isinstance(fps, (int, float)) and fps > 0 \
+        else [float(i) for i in range(n)]
+    if not path.exists():
+        return default
+    try:
+        times = [float(line) for line in path.read_text().split()]
+    except ValueError:
+        raise FrameError(f"{path}: expected one number (seconds) a line") from None
+    if len(times) != n or not all(np.isfinite(times)):
+        raise FrameError(f"{path}: has {len(times)} finite times for {n} frames")
+    return times
+
+
+def _read_png(path: Path) -> np.ndarray:
+    if not path.is_file():
+        raise FrameError(f"{path}: missing")
+    img = cv2.imread(str(path), cv2.IMREAD_UNCHANGED)
+    if img is None:
+        raise FrameError(f"{path}: not a readable PNG image")
+    return img
+
+
+def _write_png(path: Path, image: np.ndarray) -> None:
+    ok, buf = cv2.imencode(".png", image)
+    if not ok:
+        raise FrameError(f"{path}: OpenCV could not encode the image")
+    tmp = path.with_name(path.name + ".tmp")
+    tmp.write_bytes(buf.tobytes())
+    os.replace(tmp, path)
+
+
+def _describe(img: np.ndarray) -> str:
+    channels = 1 if img.ndim == 2 else img.shape[2]
+    bits = img.dtype.itemsize * 8
+    return f"{bits}-bit, {channels} channel(s), {img.shape[1]}x{img.shape[0]}"

@@ -1,0 +1,174 @@
+"""Foreground -> hand removal -> object blobs (paper III-B), on a subsampled grid.
+
+The masks are computed every ``step`` pixels (default 2: 320x240 for a Kinect), which keeps
+the pipeline fast; blob pixels carry their full-resolution (u, v) and depth.
+
+- foreground: nearer than the background by more than its tolerance;
+- skin: foreground pixels inside the HSV skin band; skin components that reach the table
+  edge (leave the projected table disc) or the image border are hands, and are removed
+  together with a thin fringe around them;
+- objects: the remaining connected components of at least ``min_area_frac`` of the table's
+  image area (authors' code: 0.3 %) that do not touch the image border.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import cv2
+import numpy as np
+
+from likeme.core.errors import FrameError
+from likeme.perception.background import Background
+from likeme.perception.frames import Camera, Frame, validate_frame
+from likeme.perception.skin import SkinModel
+
+__all__ = ["Blob", "Segmentation", "UnusableFrameError", "segment", "table_geometry"]
+
+MIN_VALID_FRACTION = 0.25  # a frame with fewer depth readings on the table is unusable
+HAND_FRINGE = 2            # [grid px] removed around a hand (its shaded, non-skin rim)
+
+
+class UnusableFrameError(FrameError):
+    """A frame that is well formed but cannot be read (e.g. no depth readings): skip it."""
+
+
+@dataclass(frozen=True, eq=False)
+class TableGeometry:
+    """Per-camera constants on the grid of ``step``: the table disc mask (h, w) bool, the
+    hand-seed region (outside the disc or on the image border) (h, w) uint8, table area
+    [full-res px], and the table-frame ray of every grid pixel (h, w, 3) (point = origin +
+    depth_m * ray)."""
+
+    step: int
+    table: np.ndarray
+    outside: np.ndarray
+    table_area_px: float
+    rays: np.ndarray
+    origin: np.ndarray
+
+
+@dataclass(frozen=True, eq=False)
+class Blob:
+    """One object component: full-res pixels u, v (N,), their table points (N, 3) [m]."""
+
+    u: np.ndarray
+    v: np.ndarray
+    points: np.ndarray
+
+
+@dataclass(frozen=True, eq=False)
+class Segmentation:
+    """Grid masks (h, w) bool and the object blobs, largest first."""
+
+    step: int
+    foreground: np.ndarray
+    skin: np.ndarray
+    hand: np.ndarray
+    blobs: list[Blob]
+
+
+_GEOMETRY: dict[tuple, TableGeometry] = {}
+
+
+def table_geometry(camera: Camera, step: int = 2) -> TableGeometry:
+    """The (cached) TableGeometry of a camera."""
+    pose = np.asarray(camera.camera_to_table, dtype=float)
+    key = (camera.width, camera.height, camera.fx, camera.fy, camera.cx, camera.cy,
+           pose.tobytes(), camera.table_radius, step)
+    if key not in _GEOMETRY:
+        if len(_GEOMETRY) > 32:
+            _GEOMETRY.clear()
+        _GEOMETRY[key] = _build_geometry(camera, pose, step)
+    return _GEOMETRY[key]
+
+
+def _build_geometry(camera: Camera, pose: np.ndarray, step: int) -> TableGeometry:
+    h, w = -(-camera.height // step), -(-camera.width // step)
+    vs, us = np.mgrid[0:camera.height:step, 0:camera.width:step].astype(np.float64)
+    cam = np.stack([(us - camera.cx) / camera.fx, (vs - camera.cy) / camera.fy,
+                    np.ones_like(us)], axis=-1)
+    rays = (cam @ pose[:3, :3].T).astype(np.float32)
+    # the table disc: where each grid pixel's ray meets the plane z = 0
+    with np.errstate(divide="ignore", invalid="ignore"):
+        s = -pose[2, 3] / rays[..., 2]
+        hit = pose[:3, 3] + s[..., None] * rays
+    table = (s > 0) & (np.hypot(hit[..., 0], hit[..., 1]) <= camera.table_radius)
+    inner = cv2.erode(table.astype(np.uint8), np.ones((3, 3), np.uint8), borderValue=0)
+    outside = (1 - inner).astype(np.uint8)
+    outside[[0, -1], :] = 1
+    outside[:, [0, -1]] = 1
+    area = float(table.sum()) * step * step
+    if area <= 0:
+        raise FrameError("camera.json: the table disc is not in the camera's view "
+                         "(check camera_to_table and table_radius)")
+    return TableGeometry(step=step, table=table, outside=outside, table_area_px=area,
+                         rays=rays.reshape(h, w, 3), origin=pose[:3, 3].astype(np.float32))
+
+
+def segment(frame: Frame, *, camera: Camera, background: Background, skin: SkinModel,
+            step: int = 2, min_area_frac: float = 0.003, where: str = "frame") -> Segmentation:
+    """Segment one frame. FrameError for a malformed frame, UnusableFrameError for one
+    with too few depth readings on the table."""
+    validate_frame(frame, camera, where)
+    if background.shape != frame.depth.shape:
+        raise FrameError(f"{where}: frame is {frame.depth.shape[::-1]} but the background is "
+                         f"{background.shape[::-1]}")
+    geo = table_geometry(camera, step)
+    depth = frame.depth[::step, ::step]
+    valid = np.count_nonzero(depth[geo.table]) / max(1, np.count_nonzero(geo.table))
+    if valid < MIN_VALID_FRACTION:
+        raise UnusableFrameError(f"{where}: unusable, only {valid:.0%} of the table has depth "
+                                 f"readings (need {MIN_VALID_FRACTION:.0%})")
+    fg = background.foreground(frame.depth, step=step)
+    skin_mask = np.zeros(fg.shape, np.uint8)
+    idx = np.flatnonzero(fg)
+    if idx.size:
+        vs, us = np.divmod(idx, fg.shape[1])
+        colors = frame.color[vs * step, us * step]
+        skin_mask.flat[idx[skin.classify(colors)]] = 1
+    hand = _hands(skin_mask, geo.outside)
+    objects = fg.copy()
+    if hand.any():
+        size = 2 * HAND_FRINGE + 1
+        ring = cv2.dilate(hand.astype(np.uint8), np.ones((size, size), np.uint8))
+        objects &= ring == 0
+    min_area = min_area_frac * geo.table_area_px / (step * step)
+    blobs = _blobs(objects, depth, geo, min_area)
+    return Segmentation(step=step, foreground=fg, skin=skin_mask.astype(bool), hand=hand,
+                        blobs=blobs)
+
+
+def _hands(skin: np.ndarray, outside: np.ndarray) -> np.ndarray:
+    """Skin components that have a pixel outside the table disc or on the image border."""
+    if not skin.any():
+        return np.zeros(skin.shape, bool)
+    n, labels = cv2.connectedComponents(skin, connectivity=8)
+    seeds = labels[(skin & outside).astype(bool)]
+    lut = np.zeros(n, bool)
+    lut[seeds] = True
+    lut[0] = False
+    return lut[labels]
+
+
+def _blobs(mask: np.ndarray, depth: np.ndarray, geo: TableGeometry,
+           min_area: float) -> list[Blob]:
+    m = cv2.morphologyEx(mask.astype(np.uint8), cv2.MORPH_OPEN, np.ones((3, 3), np.uint8))
+    n, labels, stats, _ = cv2.connectedComponentsWithStats(m, connectivity=8)
+    h, w = m.shape
+    keep = []
+    for i in range(1, n):
+        x, y, bw, bh, area = stats[i]
+        if area < min_area or x == 0 or y == 0 or x + bw >= w or y + bh >= h:
+            continue
+        keep.append((int(area), i))
+    blobs = []
+    for _, i in sorted(keep, reverse=True):
+        x, y, bw, bh, _ = stats[i]
+        sub = labels[y:y + bh, x:x + bw] == i
+        vs, us = np.nonzero(sub)
+        vs, us = vs + y, us + x
+        z = depth[vs, us].astype(np.float32) / 1000.0
+        pts = geo.origin + z[:, None] * geo.rays[vs, us]
+        blobs.append(Blob(u=us * geo.step, v=vs * geo.step, points=pts))
+    return blobs

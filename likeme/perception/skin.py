@@ -1,0 +1,105 @@
+"""An HSV skin-colour model (paper III-B).
+
+Hue on OpenCV's 0-180 scale, wrapping (hue 175 is 5 away from hue 0). The authors'
+released code used hue 0 +- 20, S > 50, V > 50: ``SkinModel.default()``.
+``SkinModel.fit(pixels)`` learns the band from sample skin pixels of your own camera.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping
+from dataclasses import asdict, dataclass
+from typing import Any
+
+import cv2
+import numpy as np
+
+from likeme.core.errors import CameraError, DataError
+
+__all__ = ["SkinModel"]
+
+
+@dataclass(frozen=True)
+class SkinModel:
+    """Skin iff circular |hue - hue_centre| <= hue_width, S > s_min and V > v_min.
+
+    hue_centre, hue_width on OpenCV's 0-180 scale; s_min, v_min on 0-255.
+    """
+
+    hue_centre: float = 0.0
+    hue_width: float = 20.0
+    s_min: float = 50.0
+    v_min: float = 50.0
+
+    @classmethod
+    def default(cls) -> SkinModel:
+        """The authors' thresholds: hue 0 +- 20, S > 50, V > 50."""
+        return cls()
+
+    @classmethod
+    def fit(cls, rgb_pixels: np.ndarray, *, coverage: float = 0.95) -> SkinModel:
+        """Fit the band to sample skin pixels, (N, 3) uint8 RGB (any shape ending in 3):
+        circular mean hue, a width covering ``coverage`` of the samples, and S, V minima
+        just below the ``1 - coverage`` quantile."""
+        px = np.asarray(rgb_pixels)
+        if px.dtype != np.uint8 or px.ndim < 2 or px.shape[-1] != 3 or px.size < 30:
+            raise DataError(f"SkinModel.fit: expected >= 10 uint8 RGB pixels (..., 3), got "
+                            f"shape {px.shape} {px.dtype}")
+        if not 0.5 <= coverage < 1.0:
+            raise DataError(f"SkinModel.fit: coverage must be in [0.5, 1), got {coverage}")
+        hsv = _hsv(px.reshape(-1, 3)).astype(float)
+        ang = hsv[:, 0] * (np.pi / 90.0)
+        centre = float(np.arctan2(np.sin(ang).mean(), np.cos(ang).mean()) * 90.0 / np.pi) % 180
+        dist = _hue_distance(hsv[:, 0], centre)
+        width = float(np.quantile(dist, coverage)) + 1.0
+        low = 1.0 - coverage
+        s_min = max(0.0, float(np.quantile(hsv[:, 1], low)) - 1.0)
+        v_min = max(0.0, float(np.quantile(hsv[:, 2], low)) - 1.0)
+        return cls(hue_centre=centre, hue_width=min(width, 90.0), s_min=s_min, v_min=v_min)
+
+    def classify(self, rgb: np.ndarray) -> np.ndarray:
+        """Boolean skin mask of the shape ``rgb.shape[:-1]``; rgb uint8 RGB (..., 3)."""
+        px = np.asarray(rgb, dtype=np.uint8)
+        hsv = _hsv(px.reshape(-1, 3))
+        ok = _hue_distance(hsv[:, 0], self.hue_centre) <= self.hue_width
+        ok &= hsv[:, 1] > self.s_min
+        ok &= hsv[:, 2] > self.v_min
+        return ok.reshape(px.shape[:-1])
+
+    def to_json(self) -> dict[str, float]:
+        return asdict(self)
+
+    @classmethod
+    def from_json(cls, data: Mapping[str, Any], where: str = "skin") -> SkinModel:
+        if not isinstance(data, Mapping):
+            raise CameraError(f"{where}: the skin model must be a JSON object")
+        unknown = sorted(set(data) - set(cls.__dataclass_fields__))
+        if unknown:
+            raise CameraError(f"{where}: unknown skin key(s) {', '.join(unknown)}; valid: "
+                              f"{', '.join(cls.__dataclass_fields__)}")
+        vals = {}
+        for key, value in data.items():
+            if isinstance(value, bool) or not isinstance(value, (int, float)) \
+                    or not np.isfinite(value):
+                raise CameraError(f"{where}: {key} must be a finite number, got {value!r}")
+            vals[key] = float(value)
+        return cls(**vals)
+
+    @classmethod
+    def for_camera(cls, extra: Mapping[str, Any]) -> SkinModel:
+        """The model stored in camera.json under "skin", else the default."""
+        return cls.from_json(extra["skin"], "camera.json skin") if "skin" in extra \
+            else cls.default()
+
+
+def _hsv(px: np.ndarray) -> np.ndarray:
+    """(N, 3) uint8 RGB -> (N, 3) int16 HSV (H 0-180)."""
+    if len(px) == 0:
+        return np.zeros((0, 3), np.int16)
+    return cv2.cvtColor(np.ascontiguousarray(px).reshape(-1, 1, 3),
+                        cv2.COLOR_RGB2HSV).reshape(-1, 3).astype(np.int16)
+
+
+def _hue_distance(hue: np.ndarray, centre: float) -> np.ndarray:
+    d = np.abs(hue - centre) % 180
+    return np.minimum(d, 180 - d)

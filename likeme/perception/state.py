@@ -1,0 +1,111 @@
+"""Blob -> Detection: centroid, rotated box and discrete state (paper III-C).
+
+Every blob pixel is back-projected with its depth to the table frame. The object's upper
+half (points above the middle of its visible height range) is its top: its mean (x, y) is
+the centroid -- the sides a tilted camera also sees would pull it towards the camera.
+The grasp box is the top's rotated box in the table frame: its major axis is the principal
+axis of the top's (x, y) points and its size their extents along the axes. (On rounded
+objects -- pear, lemon -- ``cv2.minAreaRect`` is ill-conditioned: measured on ray-cast
+ellipsoids its angle was off by up to 12 degrees against 3 for the principal axis;
+``rotated_box`` offers it, with an angle taken from the box corners, so the same on every
+OpenCV version, whose own angle convention changed in 4.5.1.) Angles are in [-pi/2, pi/2).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import cv2
+import numpy as np
+
+from likeme.perception.background import Background
+from likeme.perception.frames import Camera, Frame
+from likeme.perception.segment import Blob, segment
+from likeme.perception.skin import SkinModel
+
+__all__ = ["Detection", "detect", "region_of", "describe_blob", "rotated_box"]
+
+STATES = ("left", "right", "off_table")
+
+
+@dataclass(frozen=True)
+class Detection:
+    """One object seen in one frame.
+
+    centroid: (x, y) in the table frame [m].  angle: major axis in the table frame [rad],
+    in [-pi/2, pi/2).  size: (length, width) of the top's rotated box [m].  height: top of
+    the object above the table plane [m] (90th percentile).  area_px: full-res pixels.
+    pixel_centroid: (u, v) [px].  state: "left", "right" or "off_table".
+    """
+
+    centroid: tuple[float, float]
+    angle: float
+    size: tuple[float, float]
+    height: float
+    area_px: int
+    pixel_centroid: tuple[float, float]
+    state: str
+
+
+def region_of(x: float, y: float, table_radius: float) -> str:
+    """The default domain's regions: beyond the radius off_table; y > 0 left; else right."""
+    if math.hypot(x, y) > table_radius:
+        return "off_table"
+    return "left" if y > 0 else "right"
+
+
+def describe_blob(blob: Blob, *, table_radius: float, step: int = 2) -> Detection:
+    """Centroid, box, height and state of one blob."""
+    z = blob.points[:, 2]
+    z10, z90 = np.percentile(z, [10, 90])
+    top = blob.points[z >= 0.5 * (z10 + z90)]
+    if len(top) < 3:
+        top = blob.points
+    x, y = (float(c) for c in top[:, :2].mean(axis=0))
+    angle, size = _box(top[:, :2])
+    return Detection(centroid=(x, y), angle=angle, size=size, height=float(z90),
+                     area_px=int(len(blob.u)) * step * step,
+                     pixel_centroid=(float(blob.u.mean()), float(blob.v.mean())),
+                     state=region_of(x, y, table_radius))
+
+
+def _box(xy: np.ndarray) -> tuple[float, tuple[float, float]]:
+    """Major-axis angle (principal axis of the points) and extents along the axes [m]."""
+    d = xy - xy.mean(axis=0)
+    cov = d.T @ d / len(d)
+    _, vecs = np.linalg.eigh(cov)
+    major = vecs[:, 1]
+    angle = math.atan2(float(major[1]), float(major[0]))
+    angle = (angle + math.pi / 2) % math.pi - math.pi / 2
+    c, s = math.cos(angle), math.sin(angle)
+    along, across = d @ np.array([c, s]), d @ np.array([-s, c])
+    return angle, (float(np.ptp(along)), float(np.ptp(across)))
+
+
+def rotated_box(xy: np.ndarray) -> tuple[tuple[float, float], tuple[float, float], float]:
+    """``cv2.minAreaRect`` of (N, 2) points with a version-independent angle: (centre,
+    (length, width), major-axis angle in [-pi/2, pi/2)), computed from the box corners."""
+    rect = cv2.minAreaRect(np.ascontiguousarray(xy, dtype=np.float32))
+    corners = cv2.boxPoints(rect)
+    e1, e2 = corners[1] - corners[0], corners[2] - corners[1]
+    l1, l2 = float(np.hypot(*e1)), float(np.hypot(*e2))
+    major = e1 if l1 >= l2 else e2
+    angle = (math.atan2(float(major[1]), float(major[0])) + math.pi / 2) % math.pi - math.pi / 2
+    centre = (float(rect[0][0]), float(rect[0][1]))
+    return centre, (max(l1, l2), min(l1, l2)), angle
+
+
+def detect(frame: Frame, *, camera: Camera, background: Background,
+           skin: SkinModel | None = None, step: int = 2, min_area_frac: float = 0.003,
+           where: str = "frame") -> list[Detection]:
+    """The objects in one frame, largest first, at most ``camera.max_objects``.
+
+    skin: None uses camera.extra["skin"] if present, else SkinModel.default().
+    Raises FrameError (malformed frame) or UnusableFrameError (too few depth readings).
+    """
+    skin = SkinModel.for_camera(camera.extra) if skin is None else skin
+    seg = segment(frame, camera=camera, background=background, skin=skin, step=step,
+                  min_area_frac=min_area_frac, where=where)
+    return [describe_blob(b, table_radius=camera.table_radius, step=step)
+            for b in seg.blobs[:camera.max_objects]]

@@ -1,0 +1,118 @@
+"""Object identity across frames (paper III-B: the maximum number of objects is known and at
+most one object appears or disappears per frame).
+
+Each frame, detections are matched to tracks in three rounds:
+
+1. nearest centroid within ``gate`` [m] of a track's last known position (greedy, closest
+   pairs first);
+2. a detection left over goes to the nearest confirmed track that was not matched (an
+   object hidden by the hand, or carried far while hidden, keeps its identity): objects
+   do not appear from nowhere while one is missing;
+3. otherwise, if fewer than ``max_objects`` are known, the largest leftover detection
+   starts a tentative track, confirmed after ``confirm_frames`` frames in a row (a hand
+   fragment that flickers for a frame or two never becomes an object).
+
+The objects of the first frame are confirmed at once (the scene before the hand enters).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+from likeme.perception.state import Detection
+
+__all__ = ["Tracker", "Track"]
+
+
+@dataclass
+class Track:
+    """id; confirmed; seen: frame index -> Detection for the frames it was matched in."""
+
+    id: int
+    confirmed: bool
+    last: Detection
+    streak: int = 1
+    seen: dict[int, Detection] = field(default_factory=dict)
+
+
+class Tracker:
+    """Feed ``update(index, detections)`` frame by frame; read ``objects`` at the end."""
+
+    def __init__(self, *, max_objects: int = 3, gate: float = 0.2,
+                 confirm_frames: int = 3) -> None:
+        self.max_objects = max_objects
+        self.gate = gate
+        self.confirm_frames = confirm_frames
+        self.tracks: list[Track] = []
+        self.frames: list[int] = []
+        self._next_id = 0
+
+    @property
+    def objects(self) -> list[Track]:
+        """The confirmed tracks, by id."""
+        return [t for t in self.tracks if t.confirmed]
+
+    def update(self, index: int, detections: list[Detection]) -> None:
+        first = not self.frames
+        self.frames.append(index)
+        if first:
+            for det in detections[:self.max_objects]:
+                self._new(index, det, confirmed=True)
+            return
+        free = list(range(len(detections)))
+        matched: set[int] = set()
+        for group in (self.objects, [t for t in self.tracks if not t.confirmed]):
+            for ti, di in _greedy(group, detections, free, self.gate):
+                self._hit(group[ti], index, detections[di])
+                matched.add(id(group[ti]))
+                free.remove(di)
+        missing = [t for t in self.objects if id(t) not in matched]
+        for ti, di in _greedy(missing, detections, free, math.inf):
+            self._hit(missing[ti], index, detections[di])
+            matched.add(id(missing[ti]))
+            free.remove(di)
+        self.tracks = [t for t in self.tracks if t.confirmed or id(t) in matched]
+        for t in self.tracks:
+            if id(t) not in matched:
+                t.streak = 0
+        if free and len(self.objects) < self.max_objects:
+            di = max(free, key=lambda i: detections[i].area_px)
+            if not any(not t.confirmed for t in self.tracks):
+                self._new(index, detections[di], confirmed=self.confirm_frames <= 1)
+
+    def _new(self, index: int, det: Detection, *, confirmed: bool) -> None:
+        self.tracks.append(Track(id=-1, confirmed=confirmed, last=det, seen={index: det}))
+        if confirmed:
+            self._confirm(self.tracks[-1])
+
+    def _hit(self, track: Track, index: int, det: Detection) -> None:
+        track.last = det
+        track.seen[index] = det
+        track.streak += 1
+        if not track.confirmed and track.streak >= self.confirm_frames:
+            if len(self.objects) < self.max_objects:
+                self._confirm(track)
+
+    def _confirm(self, track: Track) -> None:
+        track.confirmed = True
+        track.id = self._next_id
+        self._next_id += 1
+
+
+def _greedy(tracks: list[Track], dets: list[Detection], free: list[int],
+            gate: float) -> list[tuple[int, int]]:
+    pairs = sorted((_dist(t.last, dets[d]), ti, d) for ti, t in enumerate(tracks) for d in free)
+    used_t: set[int] = set()
+    used_d: set[int] = set()
+    out = []
+    for dist, ti, d in pairs:
+        if dist <= gate and ti not in used_t and d not in used_d:
+            out.append((ti, d))
+            used_t.add(ti)
+            used_d.add(d)
+    return out
+
+
+def _dist(a: Detection, b: Detection) -> float:
+    return math.hypot(a.centroid[0] - b.centroid[0], a.centroid[1] - b.centroid[1])

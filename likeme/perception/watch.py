@@ -1,0 +1,155 @@
+"""A demonstration's frames -> per object: initial state, final state, place or push.
+
+An object *moved* when its state changed or its centroid moved more than
+``move_threshold`` [m]; it was *placed* when it also rose more than ``lift_threshold`` [m]
+above its resting height (its height in the first frames it was seen) in at least
+``min_lift_frames`` frames, else *pushed*; ``none`` when it did not move.
+
+An object that is not seen at the end was last seen off the table or within ``edge_margin``
+[m] of the table edge -> ``off_table`` (it fell or was carried out of view); otherwise its
+last known state is kept and ``seen_at_end`` is False (hidden: not a confident answer).
+Frames that cannot be used (no depth readings, unreadable or malformed files) are skipped
+and counted; a folder with no usable frame at all is an error.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Iterable
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+
+from likeme.core.errors import FrameError
+from likeme.perception.background import Background
+from likeme.perception.frames import Camera, Frame
+from likeme.perception.recording import Recording
+from likeme.perception.skin import SkinModel
+from likeme.perception.state import Detection, detect
+from likeme.perception.track import Track, Tracker
+
+__all__ = ["ObjectTrack", "Watch", "watch", "LIFT_THRESHOLD", "MOVE_THRESHOLD"]
+
+LIFT_THRESHOLD = 0.03  # [m]
+MOVE_THRESHOLD = 0.05  # [m]
+EDGE_MARGIN = 0.12     # [m]
+
+
+@dataclass(frozen=True)
+class ObjectTrack:
+    """One object through a demonstration. track: (frame index, (x, y) [m] or None) for
+    every usable frame; max_lift [m] above its resting height."""
+
+    id: int
+    initial: str
+    final: str
+    motion: str
+    centroid_start: tuple[float, float]
+    centroid_end: tuple[float, float]
+    max_lift: float
+    seen_at_end: bool
+    track: tuple[tuple[int, tuple[float, float] | None], ...]
+
+    def to_json(self) -> dict[str, Any]:
+        return {"id": self.id, "initial": self.initial, "final": self.final,
+                "motion": self.motion, "centroid_start": list(self.centroid_start),
+                "centroid_end": list(self.centroid_end), "max_lift": self.max_lift,
+                "seen_at_end": self.seen_at_end}
+
+
+@dataclass(frozen=True)
+class Watch:
+    """objects: the tracked objects, by id. skipped: (frame index, reason) per skipped frame."""
+
+    objects: tuple[ObjectTrack, ...]
+    frames_used: int
+    frames_skipped: int
+    skipped: tuple[tuple[int, str], ...] = ()
+
+    @property
+    def moved(self) -> tuple[ObjectTrack, ...]:
+        return tuple(o for o in self.objects if o.motion != "none")
+
+    def to_json(self) -> dict[str, Any]:
+        return {"objects": [o.to_json() for o in self.objects],
+                "frames_used": self.frames_used, "frames_skipped": self.frames_skipped}
+
+
+def watch(frames: Iterable[Frame] | Recording, *, camera: Camera | None = None,
+          background: Background | None = None, skin: SkinModel | None = None,
+          lift_threshold: float = LIFT_THRESHOLD, move_threshold: float = MOVE_THRESHOLD,
+          min_lift_frames: int = 2, edge_margin: float = EDGE_MARGIN, gate: float = 0.2,
+          step: int = 2) -> Watch:
+    """Watch a demonstration. With a Recording, camera and background default to its own."""
+    if isinstance(frames, Recording):
+        camera = camera or frames.camera
+        background = background or Background.from_frames([frames.background])
+    if camera is None or background is None:
+        raise FrameError("watch: camera and background are required for plain frame lists")
+    skin = SkinModel.for_camera(camera.extra) if skin is None else skin
+    tracker = Tracker(max_objects=camera.max_objects, gate=gate)
+    skipped: list[tuple[int, str]] = []
+    for index, frame, problem in _frames(frames):
+        if problem is None:
+            try:
+                dets = detect(frame, camera=camera, background=background, skin=skin,
+                              step=step, where=_where(frames, index))
+            except FrameError as exc:
+                problem = str(exc)
+        if problem is not None:
+            skipped.append((index, problem))
+            continue
+        tracker.update(index, dets)
+    if not tracker.frames:
+        first = skipped[0][1] if skipped else "no frames"
+        raise FrameError(f"watch: no usable frame ({len(skipped)} skipped; first: {first})")
+    objects = tuple(_summarise(t, tracker.frames, camera.table_radius, lift_threshold,
+                               move_threshold, min_lift_frames, edge_margin)
+                    for t in tracker.objects)
+    return Watch(objects=objects, frames_used=len(tracker.frames),
+                 frames_skipped=len(skipped), skipped=tuple(skipped))
+
+
+def _frames(frames: Iterable[Frame] | Recording):
+    if isinstance(frames, Recording):
+        for i in range(len(frames)):
+            try:
+                yield i, frames[i], None
+            except FrameError as exc:
+                yield i, None, str(exc)
+    else:
+        for i, frame in enumerate(frames):
+            yield i, frame, None
+
+
+def _where(frames: Any, index: int) -> str:
+    if isinstance(frames, Recording):
+        return str(frames.paths[index][1])
+    return f"frame {index}"
+
+
+def _summarise(t: Track, used: list[int], radius: float, lift_threshold: float,
+               move_threshold: float, min_lift_frames: int, edge_margin: float) -> ObjectTrack:
+    seen = [t.seen[i] for i in sorted(t.seen)]
+    first, last = seen[0], seen[-1]
+    seen_at_end = used[-1] in t.seen
+    final = last.state
+    if not seen_at_end and (last.state == "off_table"
+                            or math.hypot(*last.centroid) > radius - edge_margin):
+        final = "off_table"
+    rest = float(np.median([d.height for d in seen[:3]]))
+    lifts = np.array([d.height - rest for d in seen])
+    lifted = int(np.count_nonzero(lifts > lift_threshold)) >= min_lift_frames
+    moved = final != first.state or _dist(first, last) > move_threshold
+    motion = ("place" if lifted else "push") if moved else "none"
+    track = tuple((i, t.seen[i].centroid if i in t.seen else None)
+                  for i in used if i >= min(t.seen))
+    return ObjectTrack(id=t.id, initial=first.state, final=final, motion=motion,
+                       centroid_start=first.centroid, centroid_end=last.centroid,
+                       max_lift=float(max(lifts.max(), 0.0)), seen_at_end=seen_at_end,
+                       track=track)
+
+
+def _dist(a: Detection, b: Detection) -> float:
+    return math.hypot(a.centroid[0] - b.centroid[0], a.centroid[1] - b.centroid[1])
