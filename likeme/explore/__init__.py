@@ -15,7 +15,8 @@ results depend neither on the order nor on the number of workers.
 from __future__ import annotations
 
 from collections import Counter
-from collections.abc import Callable, Sequence
+from collections.abc import Callable, Iterator, Sequence
+from contextlib import contextmanager
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
@@ -102,13 +103,24 @@ def _existing(log: Path, plan: list[TrialSpec], seed: int):
     return contents, done
 
 
+@contextmanager
+def _maybe_pool(pool: RobotPool | None, robot: Callable[[], Robot],
+                workers: int) -> Iterator[RobotPool]:
+    if pool is not None:
+        yield pool
+        return
+    with RobotPool(robot, workers=workers) as own:
+        yield own
+
+
 def explore(robot: Callable[[], Robot] = simulated_robot, *, log: str | Path,
             domain: Domain | None = None, kinds: Sequence[str] | None = None,
             states: Sequence[str] | None = None, actions: Sequence[str] | None = None,
-            trials: int = 10, seed: int = 0, workers: int = 1,
-            progress: bool = False) -> ExploreResult:
+            trials: int = 10, seed: int = 0, workers: int = 1, progress: bool = False,
+            pool: RobotPool | None = None) -> ExploreResult:
     """Run the missing trials of an exploration on robots built by ``robot`` (a picklable
-    factory, one robot per worker process) and append them to ``log``."""
+    factory, one robot per worker process) and append them to ``log``. ``pool``: an open
+    RobotPool to use instead (its factory and workers win)."""
     domain = Domain.default() if domain is None else domain
     log = Path(log)
     plan = plan_trials(domain, kinds=kinds, states=states, actions=actions, trials=trials)
@@ -119,8 +131,8 @@ def explore(robot: Callable[[], Robot] = simulated_robot, *, log: str | Path,
     wrong = sum(r["next_state"] != r.get("true_state", r["next_state"]) for r in done.values())
     try:
         with LogWriter(log, good_bytes=contents.good_bytes) as writer, \
-                RobotPool(robot, workers=workers) as pool:
-            for index, record in pool.run(run_trial, jobs):
+                _maybe_pool(pool, robot, workers) as active:
+            for index, record in active.run(run_trial, jobs):
                 writer.write(record)
                 done[tuple(todo[index])] = record
                 wrong += record["next_state"] != record["true_state"]

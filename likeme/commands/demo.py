@@ -1,0 +1,110 @@
+"""``likeme demo``: the whole story on the simulated tabletop — explore, learn, show the model,
+watch and imitate a few demonstrations, reproduce the paper's figures and table."""
+
+from __future__ import annotations
+
+import argparse
+import time
+from pathlib import Path
+from typing import Any
+
+from likeme.commands.explore import default_workers
+
+HELP = "the whole story on the simulator: explore, learn, watch, imitate, reproduce"
+
+#: The demonstrations shown one by one: (kind, motion, from, to, robot's object from).
+EPISODES = (
+    ("pear", "place", "left", "right", None),
+    ("lemon", "push", "right", "off_table", None),
+    ("chicken", "place", "right", "left", None),
+    ("pear", "push", "left", "off_table", "right"),
+)
+
+
+def add_arguments(parser: argparse.ArgumentParser) -> None:
+    parser.add_argument("--out", default="likeme-report",
+                        help="folder for the log, model, figures and report")
+    parser.add_argument("--trials", type=int, default=10,
+                        help="exploration trials per kind, state and action (default 10)")
+    parser.add_argument("--executions", type=int, default=5,
+                        help="executions per demonstration and approach (default 5)")
+    parser.add_argument("--tau", type=float, default=0.5, help="act-or-ask threshold")
+    parser.add_argument("--seed", type=int, default=0, help="base seed (default 0)")
+    parser.add_argument("--workers", type=int, default=default_workers(),
+                        help="parallel worker processes (default: up to 2)")
+
+
+def model_lines(model: Any) -> list[str]:
+    """P(X_f | X_i, A) per kind, a row per action, a column block per explored start state."""
+    dom, tm = model.domain, model.transitions
+    short = {"off_table": "off"}
+    lines = []
+    for k, kind in enumerate(dom.kinds):
+        starts = [s for s in dom.states if tm.explored_[k, dom.index("state", s)].any()]
+        if not starts:
+            continue
+        width = 6 * len(dom.states)
+        lines.append(f"  {kind:<16}" + "".join(f"{'from ' + s:<{width + 3}}" for s in starts))
+        lines.append(" " * 18 + "".join("".join(f"{short.get(f, f):>6}" for f in dom.states)
+                                        + "   " for _ in starts))
+        for a, action in enumerate(dom.actions):
+            row = f"    {action:<14}"
+            for s in starts:
+                si = dom.index("state", s)
+                row += ("".join(f"{p:6.2f}" for p in tm.probs_[k, si, a])
+                        if tm.explored_[k, si, a] else f"{'unexplored':>{width}}") + "   "
+            lines.append(row)
+    return lines
+
+
+def _imitate_task(robot: Any, model: Any, episode: tuple, tau: float, seed: int) -> Any:
+    from likeme.imitate import imitate
+
+    kind, motion, initial, final, robot_from = episode
+    return imitate(model, robot, kind=kind, initial=initial, final=final, motion=motion,
+                   robot_from=robot_from, tau=tau, seed=seed)
+
+
+def run(args: argparse.Namespace) -> int:
+    from likeme.commands.explore import summary as explore_summary
+    from likeme.commands.imitate import story
+    from likeme.commands.reproduce import check
+    from likeme.core import learn
+    from likeme.experiments import reproduce
+    from likeme.explore import RobotPool, explore, simulated_robot
+
+    tau = check(args)
+    start = time.perf_counter()
+    out = Path(args.out)
+    out.mkdir(parents=True, exist_ok=True)
+    log = out / "explore.jsonl"
+    print(f"likeme demo: goal-based imitation on the simulated tabletop; everything goes "
+          f"into {out}/", flush=True)
+    with RobotPool(simulated_robot, workers=args.workers) as pool:
+        print(f"\n[1/4] self-discovery: the robot tries each action {args.trials} times per "
+              f"kind and table state, and watches what happens -> {log}", flush=True)
+        explored = explore(log=log, trials=args.trials, seed=args.seed, progress=True, pool=pool)
+        print("\n".join(explore_summary(explored)))
+        model = learn(log)
+        model.save(out / "model.json")
+        print(f"\n[2/4] learned model P(X_f | X_i, A) -> {out / 'model.json'}")
+        print("\n".join(model_lines(model)), flush=True)
+        print(f"\n[3/4] watching the human and imitating ({len(EPISODES)} demonstrations)",
+              flush=True)
+        jobs = [(model, ep, tau, args.seed) for ep in EPISODES]
+        episodes = dict(pool.run(_imitate_task, jobs))
+        for i in range(len(EPISODES)):
+            print(f"  demonstration {i + 1}:")
+            print("\n".join("    " + line for line in story(episodes[i])))
+        print(f"\n[4/4] reproducing the paper: Fig. 5, Fig. 6, Table I predicted and executed "
+              f"({args.executions} runs per demonstration and approach)", flush=True)
+        result = reproduce(out=out, trials=args.trials, executions=args.executions, tau=tau,
+                           seed=args.seed, progress=True, pool=pool)  # reuses the log
+    print((out / "table1.md").read_text().rstrip())
+    print(f"\ndone in {time.perf_counter() - start:.0f} s. Open {out / 'report.html'} "
+          f"(figures {out / 'fig5.png'}, {out / 'fig6.png'}; table {out / 'table1.md'}; "
+          f"log {log}; model {out / 'model.json'}).")
+    if result.executed is not None and result.executed.disagreements:
+        print(f"note: perception disagreed with ground truth on "
+              f"{result.executed.disagreements} executed runs (see the report)")
+    return 0

@@ -1,0 +1,59 @@
+"""``likeme explore``: self-discovery (Algorithm 1) on the simulated tabletop, logged and
+resumable."""
+
+from __future__ import annotations
+
+import argparse
+import os
+
+from likeme.explore import ExploreResult, explore
+
+HELP = "let the robot try its actions and log what it sees happen (resumable)"
+
+
+def default_workers() -> int:
+    return max(1, min(2, os.cpu_count() or 1))
+
+
+def add_arguments(parser: argparse.ArgumentParser) -> None:
+    parser.add_argument("--kinds", nargs="+", metavar="KIND", help="object kinds (default: all)")
+    parser.add_argument("--states", nargs="+", metavar="STATE",
+                        help="start states (default: the table states)")
+    parser.add_argument("--actions", nargs="+", metavar="ACTION",
+                        help="actions (default: all six)")
+    parser.add_argument("--trials", type=int, default=10,
+                        help="trials per kind, state and action (default 10, as the paper)")
+    parser.add_argument("--seed", type=int, default=0, help="base seed (default 0)")
+    parser.add_argument("--workers", type=int, default=default_workers(),
+                        help="parallel worker processes (default: up to 2)")
+    parser.add_argument("--log", required=True, help="JSON Lines log to append to / resume")
+    parser.add_argument("--quiet", action="store_true", help="no progress bar")
+
+
+def summary(result: ExploreResult) -> list[str]:
+    """The lines a user reads after an exploration."""
+    lines = [f"explored {len(result.records)} trials: {result.ran} run now, {result.reused} "
+             f"reused from {result.log}"]
+    if result.torn_line:
+        lines.append(f"  line {result.torn_line} of the log was torn (an interrupted run): "
+                     "cut off and redone")
+    n = result.n_disagreements
+    lines.append(f"perception disagreed with ground truth on {n} of {len(result.records)} "
+                 "final states" + (":" if n else " (camera calibration looks right)"))
+    for (kind, true, seen), count in sorted(result.disagreements.items()):
+        lines.append(f"  {kind}: really {true}, seen {seen}: {count}")
+    return lines
+
+
+def run(args: argparse.Namespace) -> int:
+    from likeme.core.errors import DataError
+
+    if args.workers < 1:
+        raise DataError(f"--workers must be >= 1, got {args.workers}")
+    result = explore(log=args.log, kinds=args.kinds, states=args.states, actions=args.actions,
+                     trials=args.trials, seed=args.seed, workers=args.workers,
+                     progress=not args.quiet)
+    for line in summary(result):
+        print(line)
+    print(f"next: likeme learn {args.log} -o model.json")
+    return 0

@@ -1,0 +1,78 @@
+"""``likeme imitate``: the human demonstrates, the robot watches, infers the goal, and acts
+or asks (Algorithm 2 in the loop, on the simulated tabletop)."""
+
+from __future__ import annotations
+
+import argparse
+import json
+
+from likeme.imitate import Episode
+
+HELP = "watch a simulated human, infer the goal, then imitate it or ask for help"
+
+
+def add_arguments(parser: argparse.ArgumentParser) -> None:
+    parser.add_argument("model", help="model file (likeme learn ... -o MODEL)")
+    parser.add_argument("--kind", default="pear", help="object kind (default pear)")
+    parser.add_argument("--from", dest="initial", default="left",
+                        help="where the human's object starts (default left)")
+    parser.add_argument("--to", dest="final", default="right",
+                        help="where the human puts it (default right)")
+    parser.add_argument("--motion", default="place", choices=("place", "push"),
+                        help="how the human moves it: place (lift) or push (slide)")
+    parser.add_argument("--robot-from", dest="robot_from", default=None,
+                        help="where the robot's object starts (default: as the human's)")
+    parser.add_argument("--tau", type=float, default=0.5,
+                        help="act when P(success) >= tau, else ask (default 0.5)")
+    parser.add_argument("--seed", type=int, default=0, help="seed (default 0)")
+    parser.add_argument("--json", action="store_true", help="print the episode as JSON")
+
+
+def story(ep: Episode) -> list[str]:
+    """The episode told in a few lines."""
+    d, s, demo = ep.decision, ep.seen, ep.demonstrated
+    posterior = ", ".join(f"{g} {p:.2f}" for g, p in d.goal_posterior.items())
+    lines = [f"human: moves the {ep.kind} {demo['initial']} -> {demo['final']} by "
+             f"{demo['motion']}",
+             f"robot saw: {s.initial} -> {s.final}, {s.motion} ({s.frames_used} frames"
+             + (f", {s.frames_skipped} unusable" if s.frames_skipped else "") + ")",
+             f"goal posterior: {posterior}  => goal {d.goal}",
+             f"its own object is {ep.current}"]
+    if d.action is None:
+        lines.append(f"no action of mine can reach {ep.target} from {ep.current} ({d.reason})")
+    else:
+        lines.append(f"best action: {d.action}, P(success) = {d.p_success:.2f} "
+                     f"(tau {d.tau}): {d.reason}")
+    if ep.performer == "human":
+        lines.append(f"robot: asks the human to put the {ep.kind} {ep.target}; the human does")
+    else:
+        o = ep.outcome
+        how = "completed" if o is not None and o.completed else f"failed ({o.reason})" if o else ""
+        lines.append(f"robot: {d.action} ... {how}")
+    lines.append(f"robot sees the {ep.kind} {ep.result}: "
+                 + ("success" if ep.success else "not the goal"))
+    return lines
+
+
+def run(args: argparse.Namespace) -> int:
+    from likeme.core import check_tau, load_model
+    from likeme.imitate import imitate
+    from likeme.world import Tabletop
+
+    tau = check_tau(args.tau)
+    model = load_model(args.model)
+    table = Tabletop()
+    try:
+        episode = imitate(model, table, kind=args.kind, initial=args.initial, final=args.final,
+                          motion=args.motion, robot_from=args.robot_from, tau=tau,
+                          seed=args.seed)
+    finally:
+        close = getattr(table, "close", None)
+        if callable(close):
+            close()
+    if args.json:
+        print(json.dumps(episode.to_dict()))
+    else:
+        for line in story(episode):
+            print(line)
+    return 0

@@ -1,0 +1,69 @@
+"""``likeme reproduce``: the paper's Fig. 5, Fig. 6 and Table I (predicted and executed) and
+an HTML report, from a model or after exploring."""
+
+from __future__ import annotations
+
+import argparse
+
+from likeme.commands.explore import default_workers
+from likeme.experiments import ReproduceResult
+
+HELP = "reproduce the paper's figures and Table I (predicted and executed) into a folder"
+
+
+def add_arguments(parser: argparse.ArgumentParser) -> None:
+    src = parser.add_mutually_exclusive_group()
+    src.add_argument("--model", help="model file, log (.jsonl), counts (.csv) or 'gambit'; "
+                                     "default: explore first")
+    src.add_argument("--trials", type=int, default=10,
+                     help="exploration trials per kind, state and action (default 10)")
+    parser.add_argument("--executions", type=int, default=10,
+                        help="executions per demonstration and approach (default 10; 0: "
+                             "predicted table only)")
+    parser.add_argument("--kinds", nargs="+", metavar="KIND", help="object kinds (default all)")
+    parser.add_argument("--tau", type=float, default=0.5, help="act-or-ask threshold")
+    parser.add_argument("--seed", type=int, default=0, help="base seed (default 0)")
+    parser.add_argument("--workers", type=int, default=default_workers(),
+                        help="parallel worker processes (default: up to 2)")
+    parser.add_argument("--out", required=True, help="folder for the figures, tables, report")
+    parser.add_argument("--quiet", action="store_true", help="no progress bars")
+
+
+def check(args: argparse.Namespace) -> float:
+    from likeme.core import check_tau
+    from likeme.core.errors import DataError
+
+    for name in ("trials", "workers"):
+        if getattr(args, name) < 1:
+            raise DataError(f"--{name} must be >= 1, got {getattr(args, name)}")
+    if args.executions < 0:
+        raise DataError(f"--executions must be >= 0, got {args.executions}")
+    return check_tau(args.tau)
+
+
+def summary(result: ReproduceResult) -> list[str]:
+    lines = []
+    if result.explored is not None:
+        from likeme.commands.explore import summary as explore_summary
+
+        lines += explore_summary(result.explored)
+    ex = result.executed
+    if ex is not None:
+        lines.append(f"executions: {ex.runs} run now, {ex.reused} reused; perception "
+                     f"disagreed with ground truth on {ex.disagreements} robot runs")
+    lines.append((result.out / "table1.md").read_text().rstrip())
+    lines.append("wrote " + ", ".join(str(p) for p in result.files.values()))
+    return lines
+
+
+def run(args: argparse.Namespace) -> int:
+    from likeme.experiments import reproduce
+
+    tau = check(args)
+    result = reproduce(out=args.out, model=args.model, trials=args.trials,
+                       executions=args.executions, tau=tau, seed=args.seed,
+                       workers=args.workers, kinds=args.kinds, progress=not args.quiet)
+    for line in summary(result):
+        print(line)
+    print(f"open {result.files['report.html']}")
+    return 0

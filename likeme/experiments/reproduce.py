@@ -1,0 +1,101 @@
+"""Reproduce the paper's results from any model, or explore first: Fig. 5, Fig. 6,
+Table I (predicted and executed) and report.html in one folder."""
+
+from __future__ import annotations
+
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+from likeme.core import Model, learn, load_model
+from likeme.experiments.cache import RunCache
+from likeme.experiments.executed import ExecutedTable, executed_table
+from likeme.experiments.figures import fig5, fig6
+from likeme.experiments.report import write_report
+from likeme.experiments.table1 import exploration_trials, predicted_table, write_table1
+from likeme.explore import ExploreResult, RobotPool, explore, simulated_robot
+
+__all__ = ["ReproduceResult", "reproduce", "model_from"]
+
+
+@dataclass(frozen=True)
+class ReproduceResult:
+    """The files written and the numbers behind them."""
+
+    out: Path
+    model: Model
+    source: str
+    explored: ExploreResult | None
+    predicted: dict[str, Any]
+    executed: ExecutedTable | None
+    files: dict[str, Path]
+
+
+def model_from(source: Model | str | Path) -> Model:
+    """A Model, a model file (``.json``), or anything ``learn`` reads (a ``.jsonl`` log, a
+    counts ``.csv``, the built-in ``gambit``)."""
+    if isinstance(source, Model):
+        return source
+    if Path(source).suffix == ".json":
+        return load_model(source)
+    return learn(source)
+
+
+def reproduce(*, out: str | Path, model: Model | str | Path | None = None,
+              robot: Callable[[], Any] = simulated_robot, trials: int = 10,
+              executions: int = 10, tau: float = 0.5, seed: int = 0, workers: int = 1,
+              kinds: Sequence[str] | None = None, progress: bool = False,
+              pool: RobotPool | None = None) -> ReproduceResult:
+    """Write ``fig5.png``, ``fig6.png``, ``table1.json``, ``table1.md``, ``report.html``
+    (and, when exploring, ``explore.jsonl`` and ``model.json``) into ``out``.
+
+    model: what to reproduce from; None explores first (``trials`` per state and action,
+    resumable: the log in ``out`` is reused). executions: runs per demonstration and
+    approach for the executed table (0: predicted only); finished runs are kept in
+    ``out/runs.jsonl`` and reused on the next call.
+    """
+    out = Path(out)
+    out.mkdir(parents=True, exist_ok=True)
+    own_pool = pool is None
+    pool = RobotPool(robot, workers=workers) if pool is None else pool
+    explored = None
+    try:
+        if model is None:
+            log = out / "explore.jsonl"
+            explored = explore(robot, log=log, kinds=kinds, trials=trials, seed=seed,
+                               progress=progress, pool=pool)
+            model = learn(log)
+            source = f"learned from {log.name} ({len(explored.records)} trials)"
+            model.save(out / "model.json")
+        else:
+            source = str(model) if not isinstance(model, Model) else "the given model"
+            model = model_from(model)
+        kinds = tuple(model.domain.kinds if kinds is None else kinds)
+        for kind in kinds:
+            model.domain.index("kind", kind)
+        executed = None
+        if executions > 0:
+            with RunCache(out / "runs.jsonl") as cache:
+                executed = executed_table(model, robot, executions=executions, tau=tau,
+                                          seed=seed, kinds=kinds, progress=progress,
+                                          cache=cache, pool=pool)
+    finally:
+        if own_pool:
+            pool.close()
+    predicted = predicted_table(model, tau=tau, kinds=kinds)
+    files = {"fig5": fig5(model, out / "fig5.png", kinds=kinds),
+             "fig6": fig6(model, out / "fig6.png", tau=tau, kinds=kinds)}
+    files["table1.json"], files["table1.md"] = write_table1(
+        out, tau=tau, trials=exploration_trials(model), executions=executions,
+        predicted=predicted, executed=None if executed is None else executed.rates)
+    notes = []
+    if explored is not None:
+        notes.append(f"Exploration: {len(explored.records)} trials ({explored.ran} run now, "
+                     f"{explored.reused} reused from the log); perception disagreed with the "
+                     f"simulator's ground truth on {explored.n_disagreements} final states.")
+    files["report.html"] = write_report(out, model=model, tau=tau, predicted=predicted,
+                                        executed=executed, executions=executions,
+                                        source=source, kinds=kinds, notes=notes)
+    return ReproduceResult(out=out, model=model, source=source, explored=explored,
+                           predicted=predicted, executed=executed, files=files)
