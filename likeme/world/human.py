@@ -1,0 +1,139 @@
+"""The simulated human demonstrator: a skin-coloured hand and a long forearm on a mocap body.
+
+The human always succeeds (paper IV), so its motion is scripted and kinematic: while the
+hand holds (``place``) or pushes (``push``) the object, the object's free joint follows the
+hand (qpos and qvel set every physics step); after release physics takes over and lets
+it settle (or fall, when it went over the edge). The hand's geoms do not collide.
+
+Hand frame: the origin is the palm's contact point, +x the heading (into the object),
+z up. The forearm runs back from the wrist, rising at ``_FOREARM_RISE``, and is long
+enough that in the image the skin always crosses the table's edge, as a person's arm
+reaching in does (perception removes skin blobs that touch the edge). ``place`` grasps
+the object from the human's side (+x, opposite the robot) so it stays visible from
+above, lifts it ``LIFT`` clear of the table, carries it and puts it down; ``push`` slides
+it along the table to the target (over the edge for ``off_table``) without lifting it.
+Targets: ``layout.REGION_CENTRES`` plus up to ``TARGET_JITTER`` from ``rng``; off the
+table towards ``layout.OFF_TABLE_CENTRE`` (radially outwards if that lies on the table).
+"""
+
+from __future__ import annotations
+
+import mujoco
+import numpy as np
+
+from likeme.core.errors import UnknownNameError, WorldError
+from likeme.perception.frames import Frame
+from likeme.world import layout
+from likeme.world._human_path import Segment, plan_place, plan_push, play
+
+__all__ = ["hand_mjcf", "demonstrate", "SKIN_RGBA", "LIFT", "TARGET_JITTER", "MOTIONS"]
+
+SKIN_RGBA = (0.86, 0.55, 0.42, 1.0)  # OpenCV HSV about (9, 130, 220): skin under the default model
+LIFT = 0.12             # [m] how far a place lifts the object's bottom above the table
+TARGET_JITTER = 0.04    # [m] uniform jitter of the put-down point around the region centre
+MOTIONS = ("place", "push")
+_FOREARM_LENGTH = 1.45  # [m] wrist to elbow-and-beyond: long, so it always leaves the table
+_FOREARM_RISE = np.radians(20.0)
+_MAX_SECONDS = 3.8      # [s] a demonstration is squeezed to at most this much simulated time
+
+
+def hand_mjcf() -> str:
+    """The mocap body ``layout.HAND_BODY`` (for ``<worldbody>``), parked at HAND_PARK."""
+    rgba = " ".join(f"{c:g}" for c in SKIN_RGBA)
+    common = f'group="{layout.GROUP_HAND}" contype="0" conaffinity="0" rgba="{rgba}" mass="0.01"'
+    end = (-_FOREARM_LENGTH * np.cos(_FOREARM_RISE), 0.0, _FOREARM_LENGTH * np.sin(_FOREARM_RISE))
+    park = " ".join(f"{v:g}" for v in layout.HAND_PARK)
+    name = layout.HAND_BODY
+    return "\n".join([
+        f'<body name="{name}" mocap="true" pos="{park}">',
+        f'  <geom name="{name}_palm" type="box" size="0.014 0.045 0.04" pos="-0.014 0 0" '
+        f'{common}/>',
+        f'  <geom name="{name}_thumb" type="capsule" size="0.011" '
+        f'fromto="-0.01 -0.045 -0.01 0.03 -0.05 -0.01" {common}/>',
+        f'  <geom name="{name}_fingers" type="box" size="0.02 0.012 0.035" '
+        f'pos="0.012 0.047 0" {common}/>',
+        f'  <geom name="{name}_forearm" type="capsule" size="0.036" '
+        f'fromto="-0.04 0 0 {end[0]:.4f} 0 {end[2]:.4f}" {common}/>',
+        "</body>",
+    ])
+
+
+def demonstrate(model: mujoco.MjModel, data: mujoco.MjData, *, body: str | int, motion: str,
+                target: str, kinect, rng: np.random.Generator, fps: float = 15.0,
+                trace: list | None = None) -> list[Frame]:
+    """Move object ``body`` to state ``target`` by ``motion`` and return the frames seen.
+
+    kinect: a ``likeme.world.camera.Kinect`` on ``model``; frames at ``fps`` of simulated
+    time, the first before the hand enters, the last after it left (<= 3.8 s, <= 58
+    frames). ``target``: a key of ``layout.REGION_CENTRES`` or ``"off_table"``.
+    trace: if given, gets one ``(time [s], (x, y, z) [m] of the object's bottom centre)``
+    per frame, for checking lift height. Advances ``data`` (physics) as it goes.
+    """
+    if motion not in MOTIONS:
+        raise UnknownNameError("motion", motion, MOTIONS, where="demonstrate")
+    valid = (*layout.REGION_CENTRES, "off_table")
+    if target not in valid:
+        raise UnknownNameError("target", target, valid, where="demonstrate")
+    if not fps > 0:
+        raise WorldError(f"demonstrate: fps must be > 0, got {fps!r}")
+    bid = _body_id(model, body)
+    hand_mocap = _hand_mocap(model)
+    joint = _free_joint(model, bid)
+    mujoco.mj_forward(model, data)
+    goal = _goal_xy(model, data, bid, target, rng)
+    plan = plan_place if motion == "place" else plan_push
+    segments: list[Segment] = plan(model, data, bid, goal, lift=LIFT,
+                                   off_table=target == "off_table")
+    segments = _squeeze(segments, _MAX_SECONDS)
+    return play(model, data, segments, bid=bid, joint=joint, mocap=hand_mocap,
+                kinect=kinect, rng=rng, fps=fps, trace=trace)
+
+
+def _goal_xy(model: mujoco.MjModel, data: mujoco.MjData, bid: int, target: str,
+             rng: np.random.Generator) -> np.ndarray:
+    """Where the object's centre should end (x, y) [m]."""
+    if target != "off_table":
+        jitter = rng.uniform(-TARGET_JITTER, TARGET_JITTER, size=2)
+        return np.asarray(layout.REGION_CENTRES[target], dtype=float) + jitter
+    centre = np.asarray(layout.OFF_TABLE_CENTRE, dtype=float)
+    if np.hypot(*centre) > layout.TABLE_RADIUS + 0.05:
+        return centre + rng.uniform(-0.02, 0.02, size=2)
+    xy = data.xpos[bid, :2]
+    radial = xy / max(np.hypot(*xy), 1e-6) if np.hypot(*xy) > 1e-3 else np.array([0.0, 1.0])
+    return radial * (layout.TABLE_RADIUS + 0.25)
+
+
+def _squeeze(segments: list[Segment], limit: float) -> list[Segment]:
+    total = sum(s.duration for s in segments)
+    if total <= limit:
+        return segments
+    return [s._replace(duration=s.duration * limit / total) for s in segments]
+
+
+def _body_id(model: mujoco.MjModel, body: str | int) -> int:
+    if isinstance(body, str):
+        bid = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_BODY, body)
+        if bid < 0:
+            names = [model.body(i).name for i in range(model.nbody)]
+            raise UnknownNameError("body", body, names, where="demonstrate")
+        return bid
+    if not 0 < int(body) < model.nbody:
+        raise WorldError(f"demonstrate: body id {body} not in 1..{model.nbody - 1}")
+    return int(body)
+
+
+def _hand_mocap(model: mujoco.MjModel) -> int:
+    bid = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_BODY, layout.HAND_BODY)
+    if bid < 0 or model.body_mocapid[bid] < 0:
+        raise WorldError(f"demonstrate: the model has no mocap body {layout.HAND_BODY!r} "
+                         "(insert likeme.world.human.hand_mjcf() into <worldbody>)")
+    return int(model.body_mocapid[bid])
+
+
+def _free_joint(model: mujoco.MjModel, bid: int) -> int:
+    start, count = model.body_jntadr[bid], model.body_jntnum[bid]
+    for j in range(start, start + count):
+        if model.jnt_type[j] == mujoco.mjtJoint.mjJNT_FREE:
+            return int(j)
+    raise WorldError(f"demonstrate: body {model.body(bid).name!r} has no free joint; "
+                     "the human moves free objects only")
