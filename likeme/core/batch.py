@@ -3,85 +3,110 @@ selection for all current states, with no Python loop over pairs."""
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
+from functools import cached_property
 from typing import TYPE_CHECKING
 
 import numpy as np
 
-from likeme.core.inference import CONFIDENT, IMPOSSIBLE, REASONS, check_tau, goal_from_likelihood
+from likeme.core.inference import CONFIDENT, REASONS, check_tau, goal_from_likelihood
 
 if TYPE_CHECKING:
     from likeme.core.domain import Domain
     from likeme.core.goals import GoalModel
 
-__all__ = ["BatchDecision", "decide_all"]
+__all__ = ["BatchDecision", "decide_all", "goal_likelihoods"]
 
 
 @dataclass(frozen=True)
 class BatchDecision:
     """Arrays of decisions; K kinds, S states, G goals, A actions, in domain order.
 
-    Attributes:
+    Computed at once:
         goal_posterior  (K, S_initial, S_final, G)  ``P(G | x_i, x_f)``
         goal            (K, S_initial, S_final) int, ``g_MAP``; -1 where no goal applies
-        action          (K, S_initial, S_final, S_current) int, ``a_MAP``; -1 = no action
-        p_success       (K, S_initial, S_final, S_current) predicted success of ``a_MAP``
-        reason          (K, S_initial, S_final, S_current) int8 index into ``REASONS``
-        action_posterior (K, S_current, G, A) ``P(A | X_i=current, G=g)``; index it with
-                        ``goal`` (it does not depend on the demonstration otherwise)
+        plan_action     (K, S_current, G + 1) int, ``a_MAP`` per (current, goal); -1 = none;
+                        the last column stands for "no goal"
+        plan_p_success  (K, S_current, G + 1) predicted success of that action
+        plan_reason     (K, S_current, G + 1) int8 index into ``REASONS``
+        action_posterior (K, S_current, G, A) ``P(A | X_i=current, G=g)``
+    Per decision (kind, initial, final, current), on first access:
+        action, p_success, reason, ask_human  (K, S_initial, S_final, S_current)
+    and with current = initial (the paper's case): :meth:`at_initial`.
     """
 
-    domain: Domain
+    goals: GoalModel = field(repr=False)
     tau: float
     goal_posterior: np.ndarray
     goal: np.ndarray
-    action: np.ndarray
-    p_success: np.ndarray
-    reason: np.ndarray
+    plan_action: np.ndarray
+    plan_p_success: np.ndarray
+    plan_reason: np.ndarray
     action_posterior: np.ndarray
-
-    @property
-    def ask_human(self) -> np.ndarray:
-        """(K, S_initial, S_final, S_current) bool: anything but ``confident`` asks."""
-        return self.reason != CONFIDENT
 
     @property
     def reasons(self) -> tuple[str, ...]:
         """Names of the ``reason`` codes."""
         return REASONS
 
+    @property
+    def domain(self) -> Domain:
+        return self.goals.domain
+
+    @cached_property
+    def _column(self) -> np.ndarray:  # (K, S_i, S_f) goal column of the padded plan tables
+        return self.goal % self.plan_action.shape[-1]  # -1 ("no goal") -> the last column
+
+    @cached_property
+    def _flat_initial(self) -> np.ndarray:
+        return self.goals.flat_base_initial_ + self._column
+
+    def _gather(self, table: np.ndarray, *, at_initial: bool) -> np.ndarray:
+        if at_initial:
+            return table.reshape(-1)[self._flat_initial]
+        return table.reshape(-1)[self.goals.flat_base_full_ + self._column[..., None]]
+
+    @cached_property
+    def action(self) -> np.ndarray:
+        """(K, S_initial, S_final, S_current) int, -1 = no action."""
+        return self._gather(self.plan_action, at_initial=False)
+
+    @cached_property
+    def p_success(self) -> np.ndarray:
+        """(K, S_initial, S_final, S_current) predicted success."""
+        return self._gather(self.plan_p_success, at_initial=False)
+
+    @cached_property
+    def reason(self) -> np.ndarray:
+        """(K, S_initial, S_final, S_current) int8 index into REASONS."""
+        return self._gather(self.plan_reason, at_initial=False)
+
+    @property
+    def ask_human(self) -> np.ndarray:
+        """(K, S_initial, S_final, S_current) bool: anything but ``confident`` asks."""
+        return self.reason != CONFIDENT
+
     def at_initial(self, name: str) -> np.ndarray:
-        """``(K, S, S)`` view of field ``name`` with current = initial (the paper's case)."""
-        arr = getattr(self, name)
-        return np.diagonal(arr, axis1=1, axis2=3).transpose(0, 2, 1)
+        """``(K, S_initial, S_final)`` decision field ``name`` ("action", "p_success",
+        "reason" or "ask_human") with the robot's object where the human's started."""
+        if name == "ask_human":
+            return self.at_initial("reason") != CONFIDENT
+        table = {"action": self.plan_action, "p_success": self.plan_p_success,
+                 "reason": self.plan_reason}[name]
+        return self._gather(table, at_initial=True)
 
 
 def goal_likelihoods(gm: GoalModel) -> np.ndarray:
     """``(K, S_initial, S_final, G)``: ``Σ_a P(a | x_i, G) P(x_f | x_i, a)``, batched matmul."""
-    lik = np.matmul(gm.action_given_goal_, gm.transitions.probs_)  # (K, S, G, S_final)
-    return np.swapaxes(lik, -1, -2)
+    return np.matmul(gm.probs_t_, gm.action_given_goal_t_)
 
 
 def decide_all(gm: GoalModel, *, tau: float = 0.5) -> BatchDecision:
     """Every (kind, initial, final, current) decision of ``gm`` at threshold ``tau``."""
     tau = check_tau(tau)
-    n_kinds, n_states, n_goals = gm.plan_action_.shape
-    final = np.arange(n_states)[None, None, :]
-    post, goal = goal_from_likelihood(goal_likelihoods(gm), final, gm.fallback_goal_)
-
-    # Plan tables over (kind, current, goal), padded with a "no goal" column at index G.
-    def pad(table: np.ndarray, value: float) -> np.ndarray:
-        return np.concatenate([table, np.full((n_kinds, n_states, 1), value, table.dtype)], -1)
-
-    reachable = gm.reachable_
-    act = pad(np.where(reachable, gm.plan_action_, -1), -1).ravel()
-    psucc = pad(gm.plan_p_success_, 0.0).ravel()
-    code = pad(gm.reason_codes(tau), IMPOSSIBLE).ravel()
-    g = np.where(goal < 0, n_goals, goal)  # (K, S_i, S_f)
-    kk = np.arange(n_kinds)[:, None, None, None]
-    cc = np.arange(n_states)[None, None, None, :]
-    flat = (kk * n_states + cc) * (n_goals + 1) + g[..., None]  # (K, S_i, S_f, S_c)
+    post, goal = goal_from_likelihood(goal_likelihoods(gm), gm.fallback_goal_,
+                                      gm.fallback_post_)
     return BatchDecision(
-        domain=gm.domain, tau=tau, goal_posterior=post, goal=goal,
-        action=act[flat], p_success=psucc[flat], reason=code[flat],
-        action_posterior=gm.action_given_goal_)
+        goals=gm, tau=tau, goal_posterior=post, goal=goal,
+        plan_action=gm.plan_action_padded_, plan_p_success=gm.plan_p_success_padded_,
+        plan_reason=gm.reason_codes(tau, padded=True), action_posterior=gm.action_given_goal_)

@@ -5,7 +5,7 @@ from __future__ import annotations
 from dataclasses import asdict, dataclass
 from typing import TYPE_CHECKING, Any
 
-from likeme.core.inference import REASONS, check_tau, goal_from_likelihood, reason_codes
+from likeme.core.inference import REASONS, check_tau, goal_from_likelihood_1, reason_code_1
 
 if TYPE_CHECKING:
     from likeme.core.model import Model
@@ -59,15 +59,14 @@ def decide(model: Model, *, kind: str, initial: str, final: str, tau: float = 0.
     f = d.index("state", final)
     current = initial if current is None else current
     c = d.index("state", current)
-    post, g = goal_from_likelihood(gm.goal_likelihood(k, i, f), f, gm.fallback_goal_)
-    g = int(g)
-    goal_posterior = dict(zip(d.goal_names, post.tolist(), strict=True))
+    post, g = goal_from_likelihood_1(gm.goal_likelihood(k, i, f).tolist(), f, gm.fallback_goal_)
+    goal_posterior = dict(zip(d.goal_names, post, strict=True))
     zero_actions = dict.fromkeys(d.actions, 0.0)
     if g < 0 or not gm.reachable_[k, c, g]:
         return Decision(kind, initial, final, current, None if g < 0 else d.goal_names[g],
                         goal_posterior, None, zero_actions, 0.0, True, "impossible", tau)
     p = float(gm.plan_p_success_[k, c, g])
-    code = int(reason_codes(True, gm.plan_explored_[k, c, g], p, tau))
+    code = reason_code_1(True, bool(gm.plan_explored_[k, c, g]), p, tau)
     row = gm.action_given_goal_[k, c, g]
     return Decision(
         kind, initial, final, current, d.goal_names[g], goal_posterior,

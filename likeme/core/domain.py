@@ -57,6 +57,9 @@ class Domain:
         object.__setattr__(self, "states", _names(self.states, "states", where))
         object.__setattr__(self, "actions", _names(self.actions, "actions", where))
         object.__setattr__(self, "kinds", _names(self.kinds, "kinds", where))
+        lookup = {axis: {n: j for j, n in enumerate(getattr(self, axis + "s"))}
+                  for axis in ("state", "action", "kind")}
+        object.__setattr__(self, "_lookup", lookup)
         goals = dict(self.goals) if self.goals else {s: s for s in self.states}
         for g, s in goals.items():
             if not isinstance(g, str) or not g:
@@ -64,6 +67,7 @@ class Domain:
             if s not in self.states:
                 raise UnknownNameError("state", s, self.states, where=f"{where}: goal {g!r}")
         object.__setattr__(self, "goals", goals)
+        lookup["goal"] = {g: j for j, g in enumerate(goals)}
         starts = _names(self.start_states, "start_states", where, required=False)
         for s in starts:
             self.index("state", s)
@@ -183,11 +187,10 @@ class Domain:
 
     def index(self, axis: str, name: str, *, where: str = "") -> int:
         """Position of ``name`` along ``axis``; raises UnknownNameError listing valid names."""
-        names = self.names(axis)
         try:
-            return names.index(name)
-        except ValueError:
-            raise UnknownNameError(axis, name, names, where=where) from None
+            return self._lookup[axis][name]  # type: ignore[attr-defined]
+        except (KeyError, TypeError):
+            raise UnknownNameError(axis, name, self.names(axis), where=where) from None
 
     def targets(self) -> tuple[int, ...]:
         """Target state index of each goal, in goal order."""

@@ -58,7 +58,7 @@ def evaluate(model: Model, *, tau: float = 0.5) -> dict[str, dict[str, dict[str,
     demos = demonstrations(d)
     probs = model.transitions.probs_
     p_goal = batch.at_initial("p_success")  # (K, S_i, S_f)
-    ask = batch.at_initial("reason") != 0
+    ask = batch.at_initial("ask_human")
     out: dict[str, dict[str, dict[str, float]]] = {}
     if not demos:
         return {kind: {} for kind in d.kinds}

@@ -20,10 +20,24 @@ import numpy as np
 
 from likeme.core.batch import BatchDecision, decide_all
 from likeme.core.errors import DataError
-from likeme.core.inference import argmax_first, goal_from_likelihood, reason_codes
+from likeme.core.inference import (
+    CONFIDENT,
+    IMPOSSIBLE,
+    UNEXPLORED,
+    argmax_first,
+    goal_from_likelihood_1,
+    reason_codes,
+)
 from likeme.core.transitions import TransitionModel
 
 __all__ = ["GoalModel"]
+
+
+def _pad(table: np.ndarray, value: object) -> np.ndarray:
+    """Append a "no goal" column along the last axis of a (K, S, G) table."""
+    extra = np.full((*table.shape[:-1], 1), value, dtype=table.dtype)
+    return np.concatenate([table, extra], axis=-1)
+
 
 class GoalModel:
     """Goal inference and goal-based action selection from a fitted TransitionModel.
@@ -32,11 +46,15 @@ class GoalModel:
         targets_            (n_goals,) int, target state of each goal
         action_given_goal_  (n_kinds, n_states, n_goals, n_actions) ``P(A | X_i, G=g)``
         reachable_          (n_kinds, n_states, n_goals) bool, some action can reach the target
-        plan_action_        (n_kinds, n_states, n_goals) int, ``a_MAP`` from a current state
+        plan_action_        (n_kinds, n_states, n_goals) int, ``a_MAP`` from a current state;
+                            -1 if unreachable
         plan_p_success_     (n_kinds, n_states, n_goals) ``P(X_f=target | current, a_MAP)``; 0 if
                             unreachable
         plan_explored_      (n_kinds, n_states, n_goals) bool, ``a_MAP`` was tried there
         fallback_goal_      (n_states,) int, first goal aiming at each state, -1 if none
+        fallback_post_      (n_states, n_goals) one-hot of ``fallback_goal_`` (0 row if none)
+    The ``*_padded_`` plan tables have one more goal column meaning "no goal"; the
+    ``flat_base_*_`` offsets index them flat by (kind, current) for the batched gathers.
     """
 
     def __init__(self, transitions: TransitionModel) -> None:
@@ -51,16 +69,34 @@ class GoalModel:
         self.reachable_ = total[..., 0] > 0
         self.action_given_goal_ = reach / np.where(total > 0, total, 1.0)
         a = argmax_first(reach)
-        self.plan_action_ = a
+        self.plan_action_ = np.where(self.reachable_, a, -1)
         self.plan_p_success_ = np.where(
             self.reachable_, np.take_along_axis(reach, a[..., None], axis=-1)[..., 0], 0.0)
         explored = transitions.explored_  # (K, S, A)
         self.plan_explored_ = np.take_along_axis(explored[:, :, None, :], a[..., None], -1)[..., 0]
+        # Contiguous transposes for the batched goal likelihoods (K, S_i, S_f, G).
+        self.probs_t_ = np.ascontiguousarray(np.swapaxes(probs, -1, -2))  # (K, S_i, S_f, A)
+        self.action_given_goal_t_ = np.ascontiguousarray(
+            np.swapaxes(self.action_given_goal_, -1, -2))  # (K, S_i, A, G)
         fb = np.full(len(d.states), -1, dtype=np.int64)
         for g in range(len(self.targets_) - 1, -1, -1):
             fb[self.targets_[g]] = g
         self.fallback_goal_ = fb
-        for arr in (self.action_given_goal_, self.plan_p_success_, self.plan_action_):
+        self.fallback_post_ = ((np.arange(len(self.targets_)) == fb[:, None])
+                               & (fb[:, None] >= 0)).astype(float)
+        self.plan_action_padded_ = _pad(self.plan_action_, -1)
+        self.plan_p_success_padded_ = _pad(self.plan_p_success_, 0.0)
+        reach_pad, explored_pad = _pad(self.reachable_, False), _pad(self.plan_explored_, False)
+        # Reason at any tau = fixed code (impossible / unexplored, else 0) + free * (p < tau).
+        self._fixed_code = np.where(~reach_pad, IMPOSSIBLE,
+                                    np.where(~explored_pad, UNEXPLORED, CONFIDENT)).astype(np.int8)
+        self._free = (reach_pad & explored_pad).astype(np.int8)
+        n_kinds, n_states, width = self.plan_action_padded_.shape
+        kk = np.arange(n_kinds)[:, None, None]
+        self.flat_base_initial_ = (kk * n_states + np.arange(n_states)[None, :, None]) * width
+        self.flat_base_full_ = (kk[..., None] * n_states + np.arange(n_states)) * width
+        for arr in (self.action_given_goal_, self.plan_p_success_, self.plan_action_,
+                    self.plan_action_padded_, self.plan_p_success_padded_):
             arr.setflags(write=False)
 
     # ------------------------------------------------------------------ single queries
@@ -72,11 +108,15 @@ class GoalModel:
         """``P(G | x_i, x_f)`` as goal -> probability (Fig. 2d)."""
         d = self.domain
         k, i, f = d.index("kind", kind), d.index("state", initial), d.index("state", final)
-        post, _ = goal_from_likelihood(self.goal_likelihood(k, i, f), f, self.fallback_goal_)
-        return dict(zip(d.goal_names, post.tolist(), strict=True))
+        lik = self.goal_likelihood(k, i, f).tolist()
+        post, _ = goal_from_likelihood_1(lik, f, self.fallback_goal_)
+        return dict(zip(d.goal_names, post, strict=True))
 
-    def reason_codes(self, tau: float) -> np.ndarray:
-        """``(n_kinds, n_states, n_goals)`` int8 index into REASONS of each plan at ``tau``."""
+    def reason_codes(self, tau: float, *, padded: bool = False) -> np.ndarray:
+        """``(n_kinds, n_states, n_goals)`` int8 index into REASONS of each plan at ``tau``
+        (``padded``: with the "no goal" column, always impossible)."""
+        if padded:
+            return self._fixed_code + (self.plan_p_success_padded_ < tau) * self._free
         return reason_codes(self.reachable_, self.plan_explored_, self.plan_p_success_, tau)
 
     def decide_all(self, tau: float = 0.5) -> BatchDecision:

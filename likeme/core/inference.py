@@ -6,7 +6,10 @@ import numpy as np
 
 from likeme.core.errors import DataError
 
-__all__ = ["REASONS", "check_tau", "argmax_first", "goal_from_likelihood", "reason_codes"]
+__all__ = [
+    "REASONS", "check_tau", "argmax_first", "goal_from_likelihood", "reason_codes",
+    "first_max", "goal_from_likelihood_1", "reason_code_1",
+]
 
 REASONS = ("confident", "uncertain", "impossible", "unexplored")
 CONFIDENT, UNCERTAIN, IMPOSSIBLE, UNEXPLORED = range(4)
@@ -25,28 +28,31 @@ def check_tau(tau: object) -> float:
 
 
 def argmax_first(x: np.ndarray, axis: int = -1) -> np.ndarray:
-    """Index of the maximum along ``axis``; near-equal values go to the earliest index."""
-    m = np.max(x, axis=axis, keepdims=True)
-    return np.argmax(x >= m - _TIE_RTOL * np.abs(m), axis=axis)
+    """Index of the maximum of non-negative ``x`` along ``axis``; values within a relative
+    1e-12 of it count as ties and go to the earliest index."""
+    m = x.max(axis=axis, keepdims=True)
+    m *= 1.0 - _TIE_RTOL
+    return (x >= m).argmax(axis=axis)
 
 
-def goal_from_likelihood(lik: np.ndarray, final: np.ndarray | int,
-                         fallback: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+def goal_from_likelihood(lik: np.ndarray, fallback_goal: np.ndarray,
+                         fallback_post: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """Goal posterior ``(..., n_goals)`` and MAP goal ``(...)`` from likelihoods ``(..., n_goals)``.
 
-    Where every likelihood is 0, the goal is ``fallback[final]`` (the goal aiming at the
-    observed final state) with posterior 1; -1 and an all-zero posterior if there is none.
+    ``lik`` is normalised in place and returned as the posterior. Where every likelihood
+    is 0, the goal is ``fallback_goal`` (the goal aiming at the observed final state;
+    broadcast to ``lik.shape[:-1]``) with posterior ``fallback_post`` (its one-hot row;
+    all 0 and goal -1 if no goal aims there).
     """
     total = lik.sum(axis=-1, keepdims=True)
     explained = total > 0
-    post = lik / np.where(explained, total, 1.0)
-    goal = np.where(explained[..., 0], argmax_first(post), fallback[final])
-    n_goals = lik.shape[-1]
-    onehot = (np.arange(n_goals) == goal[..., None]) & (goal[..., None] >= 0)
-    post = np.where(explained, post, onehot.astype(float))
+    post = np.divide(lik, np.where(explained, total, 1.0), out=lik)
+    goal = np.asarray(argmax_first(post))
+    if not explained.all():
+        unexplained = ~explained
+        np.copyto(goal, np.broadcast_to(fallback_goal, goal.shape), where=unexplained[..., 0])
+        np.copyto(post, np.broadcast_to(fallback_post, post.shape), where=unexplained)
     return post, goal
-
-
 
 
 def reason_codes(reachable: np.ndarray, explored: np.ndarray, p_success: np.ndarray,
@@ -56,3 +62,30 @@ def reason_codes(reachable: np.ndarray, explored: np.ndarray, p_success: np.ndar
     code = np.where(p_success >= tau, CONFIDENT, UNCERTAIN)
     code = np.where(explored, code, UNEXPLORED)
     return np.where(reachable, code, IMPOSSIBLE).astype(np.int8)
+
+
+# Scalar twins of the above for one decision (plain floats: no per-call numpy overhead).
+def first_max(values: list[float]) -> int:
+    """:func:`argmax_first` of a list."""
+    cut = max(values) * (1.0 - _TIE_RTOL)
+    return next(i for i, v in enumerate(values) if v >= cut)
+
+
+def goal_from_likelihood_1(lik: list[float], final: int,
+                           fallback: np.ndarray) -> tuple[list[float], int]:
+    """:func:`goal_from_likelihood` of one demonstration."""
+    total = sum(lik)
+    if total > 0:
+        post = [v / total for v in lik]
+        return post, first_max(post)
+    g = int(fallback[final])
+    return [float(j == g) for j in range(len(lik))], g
+
+
+def reason_code_1(reachable: bool, explored: bool, p_success: float, tau: float) -> int:
+    """:func:`reason_codes` of one decision."""
+    if not reachable:
+        return IMPOSSIBLE
+    if not explored:
+        return UNEXPLORED
+    return CONFIDENT if p_success >= tau else UNCERTAIN
