@@ -6,13 +6,13 @@ trying the pipeline; not a simulator (see likeme.world for that).
 from __future__ import annotations
 
 from collections.abc import Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
 
 from likeme.perception.frames import Camera, Frame
 
-__all__ = ["Ellipsoid", "render", "arm_towards", "SKIN_RGB"]
+__all__ = ["Ellipsoid", "render", "arm_towards", "demonstration", "SKIN_RGB"]
 
 SKIN_RGB = (222, 165, 135)    # hue ~ 10 (OpenCV scale), S ~ 100, V ~ 222: skin by default
 TABLE_RGB = (118, 128, 150)   # bluish grey: never skin
@@ -49,12 +49,98 @@ def arm_towards(hand: Sequence[float], *, from_angle: float, length: float = 0.9
                      yaw=float(from_angle))
 
 
+def demonstration(camera: Camera, objects: Sequence[Ellipsoid], *, mover: int,
+                  target: tuple[float, float], motion: str, rng: np.random.Generator,
+                  lift: float = 0.1, steps: int = 10, floor_z: float = -0.75,
+                  noise_mm: float = 2.0, dropout: float = 0.01) -> list[Frame]:
+    """Frames of a scripted demonstration: ``objects[mover]`` goes to ``target`` (x, y) [m]
+    by ``motion`` "place" (held from the side, lifted by ``lift``) or "push" (slid, the hand
+    behind it); a skin-coloured forearm reaches in past the table edge and leaves again.
+    A target beyond the table radius ends on the floor. 2 empty frames, 3 approaching,
+    ``steps`` moving (+ 2 lifting and 2 lowering for place), 3 withdrawing, 2 empty."""
+    obj = objects[mover]
+    start = np.array(obj.centre[:2], float)
+    goal = np.array(target, float)
+    rest_z = obj.centre[2]
+    heading = (goal - start) / max(np.linalg.norm(goal - start), 1e-9)
+    if motion == "push":
+        offset = -heading * (max(obj.axes[:2]) + 0.05)
+    else:
+        side = np.array([-heading[1], heading[0]])
+        side = side if side @ start >= 0 else -side      # the side nearer the edge
+        offset = side * (max(obj.axes[:2]) + 0.06)
+    arm_angle = float(np.arctan2(offset[1], offset[0]))
+    poses: list[tuple[np.ndarray, float, np.ndarray | None]] = []   # object xy, z, hand xyz
+    far = start + offset * 6
+    for _ in range(2):
+        poses.append((start, rest_z, None))
+    for a in np.linspace(0, 1, 4)[:3]:
+        hand = far + (start + offset - far) * (a + 1 / 3)
+        poses.append((start, rest_z, np.array([*hand, rest_z])))
+    path: list[tuple[np.ndarray, float]] = []
+    up = lift if motion == "place" else 0.0
+    if motion == "place":
+        path += [(start, rest_z + up * a) for a in (0.5, 1.0)]
+    path += [(start + (goal - start) * a, rest_z + up) for a in np.linspace(0, 1, steps)]
+    if motion == "place":
+        path += [(goal, rest_z + up * a) for a in (0.5, 0.0)]
+    for xy, z in path:
+        poses.append((xy, z, np.array([*(xy + offset), z])))
+    end_z = rest_z if np.hypot(*goal) <= camera.table_radius else floor_z + obj.axes[2]
+    back = goal + offset * 6
+    for a in (1 / 3, 2 / 3, 1.0):
+        hand = goal + offset + (back - goal - offset) * a
+        poses.append((goal, end_z, np.array([*hand, rest_z + 0.02])))
+    for _ in range(2):
+        poses.append((goal, end_z, None))
+    frames = []
+    for k, (xy, z, hand) in enumerate(poses):
+        shapes = list(objects)
+        shapes[mover] = replace(obj, centre=(float(xy[0]), float(xy[1]), float(z)))
+        if hand is not None:
+            shapes.append(arm_towards(hand, from_angle=arm_angle, length=1.6))
+        frames.append(render(camera, shapes, floor_z=floor_z, rng=rng, noise_mm=noise_mm,
+                             dropout=dropout, time=k / 15.0))
+    return frames
+
+
 def render(camera: Camera, shapes: Sequence[Ellipsoid] = (), *, floor_z: float = -0.75,
            rng: np.random.Generator | None = None, noise_mm: float = 0.0,
            dropout: float = 0.0, time: float = 0.0) -> Frame:
     """Ray-cast a frame: depth along the optical axis [mm] (+ N(0, noise_mm) and a
     ``dropout`` fraction of zero readings, from ``rng``), colour with simple shading."""
+    rays, o, base_depth, base_color = _base(camera, floor_z)
+    depth, color = base_depth.copy(), base_color.copy()
+    for shape in shapes:
+        win = _window(camera, shape)
+        if win is None:
+            continue
+        r0, r1, c0, c1 = win
+        s, shade = _hit(shape, o, rays[r0:r1, c0:c1])
+        d, c = depth[r0:r1, c0:c1], color[r0:r1, c0:c1]
+        nearer = s < d
+        d[nearer] = s[nearer]
+        c[nearer] = np.array(shape.color, np.float32) * shade[nearer][:, None]
+    mm = depth * 1000.0
+    if rng is not None and noise_mm > 0:
+        mm = mm + rng.normal(0.0, noise_mm, mm.shape)
+    mm = np.where(np.isfinite(mm) & (mm > 0) & (mm < 65535), np.round(mm), 0)
+    if rng is not None and dropout > 0:
+        mm[rng.random(mm.shape) < dropout] = 0
+    return Frame(color=np.clip(np.round(color), 0, 255).astype(np.uint8),
+                 depth=mm.astype(np.uint16), time=time)
+
+
+_BASE: dict[tuple, tuple] = {}
+
+
+def _base(camera: Camera, floor_z: float) -> tuple:
+    """Cached per camera: rays (H, W, 3) in the table frame, origin, table + floor images."""
     pose = np.asarray(camera.camera_to_table, dtype=float)
+    key = (camera.width, camera.height, camera.fx, camera.fy, camera.cx, camera.cy,
+           pose.tobytes(), camera.table_radius, floor_z)
+    if key in _BASE:
+        return _BASE[key]
     vs, us = np.mgrid[0:camera.height, 0:camera.width].astype(np.float64)
     cam = np.stack([(us - camera.cx) / camera.fx, (vs - camera.cy) / camera.fy,
                     np.ones_like(us)], -1)
@@ -68,20 +154,25 @@ def render(camera: Camera, shapes: Sequence[Ellipsoid] = (), *, floor_z: float =
     depth = np.where(on_table, s_table, np.where(s_floor > 0, s_floor, np.inf))
     color = np.where(on_table[..., None], np.array(TABLE_RGB, float),
                      np.array(FLOOR_RGB, float))
-    for shape in shapes:
-        s, shade = _hit(shape, o, rays)
-        nearer = s < depth
-        depth = np.where(nearer, s, depth)
-        color = np.where(nearer[..., None], np.array(shape.color, float) * shade[..., None],
-                         color)
-    mm = depth * 1000.0
-    if rng is not None and noise_mm > 0:
-        mm = mm + rng.normal(0.0, noise_mm, mm.shape)
-    mm = np.where(np.isfinite(mm) & (mm > 0) & (mm < 65535), np.round(mm), 0)
-    if rng is not None and dropout > 0:
-        mm[rng.random(mm.shape) < dropout] = 0
-    return Frame(color=np.clip(np.round(color), 0, 255).astype(np.uint8),
-                 depth=mm.astype(np.uint16), time=time)
+    _BASE.clear()
+    _BASE[key] = (rays, o, depth, color)
+    return _BASE[key]
+
+
+def _window(camera: Camera, shape: Ellipsoid) -> tuple[int, int, int, int] | None:
+    """The pixel window (rows r0:r1, cols c0:c1) holding the shape's bounding box."""
+    r = max(shape.axes)
+    cx, cy, cz = shape.centre
+    corners = np.array([[cx + a * r, cy + b * r, cz + c * r] for a in (-1, 1)
+                        for b in (-1, 1) for c in (-1, 1)])
+    uv = camera.table_to_pixels(corners)
+    if np.isnan(uv).any():
+        return 0, camera.height, 0, camera.width
+    c0, r0 = np.floor(uv.min(axis=0)).astype(int) - 1
+    c1, r1 = np.ceil(uv.max(axis=0)).astype(int) + 2
+    r0, c0 = max(r0, 0), max(c0, 0)
+    r1, c1 = min(r1, camera.height), min(c1, camera.width)
+    return (r0, r1, c0, c1) if r1 > r0 and c1 > c0 else None
 
 
 def _hit(shape: Ellipsoid, o: np.ndarray, rays: np.ndarray) -> tuple[np.ndarray, np.ndarray]:

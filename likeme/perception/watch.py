@@ -53,8 +53,9 @@ class ObjectTrack:
 
     def to_json(self) -> dict[str, Any]:
         return {"id": self.id, "initial": self.initial, "final": self.final,
-                "motion": self.motion, "centroid_start": list(self.centroid_start),
-                "centroid_end": list(self.centroid_end), "max_lift": self.max_lift,
+                "motion": self.motion, "centroid_start": [round(c, 4) for c in self.centroid_start],
+                "centroid_end": [round(c, 4) for c in self.centroid_end],
+                "max_lift": round(self.max_lift, 4),
                 "seen_at_end": self.seen_at_end}
 
 
