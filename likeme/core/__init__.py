@@ -24,7 +24,7 @@ from likeme.core.experience import Experience, count_experiences, read_counts, r
 from likeme.core.goals import GoalModel
 from likeme.core.inference import REASONS, check_tau
 from likeme.core.model import Model, learn, load_model
-from likeme.core.transitions import TransitionModel
+from likeme.core.transitions import TransitionModel, check_prior
 
 __all__ = [
     "APPROACHES",
@@ -45,6 +45,7 @@ __all__ = [
     "TransitionModel",
     "UnknownNameError",
     "WorldError",
+    "check_prior",
     "check_tau",
     "count_experiences",
     "dataset_info",
