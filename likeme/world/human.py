@@ -28,7 +28,7 @@ from likeme.world._human_path import Segment, plan_place, plan_push, play
 
 __all__ = ["hand_mjcf", "demonstrate", "SKIN_RGBA", "LIFT", "TARGET_JITTER", "MOTIONS"]
 
-SKIN_RGBA = (0.86, 0.55, 0.42, 1.0)  # OpenCV HSV about (9, 130, 220): skin under the default model
+SKIN_RGBA = (0.64, 0.37, 0.27, 1.0)  # rendered: OpenCV hue 8-11, S > 100, V > 60: skin by default
 LIFT = 0.12             # [m] how far a place lifts the object's bottom above the table
 TARGET_JITTER = 0.04    # [m] uniform jitter of the put-down point around the region centre
 MOTIONS = ("place", "push")
