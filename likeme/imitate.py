@@ -18,7 +18,7 @@ from likeme.explore import OBJECT, perceive_state, trial_seed
 from likeme.perception import Background, watch
 from likeme.robot import Outcome
 
-__all__ = ["Seen", "Episode", "watch_demonstration", "human_helps", "imitate"]
+__all__ = ["Seen", "Episode", "watch_demonstration", "human_helps", "true_state", "imitate"]
 
 
 @dataclass(frozen=True)
@@ -49,14 +49,21 @@ def watch_demonstration(robot: Any, *, kind: str, initial: str, final: str, moti
     return Seen(track.initial, track.final, track.motion, seen.frames_used, seen.frames_skipped)
 
 
+def true_state(robot: Any, name: str = OBJECT) -> str | None:
+    """The robot's ground truth for an object, when it offers one (``robot.state(name)``,
+    as the simulator does); None otherwise."""
+    state = getattr(robot, "state", None)
+    return state(name) if callable(state) else None
+
+
 def human_helps(robot: Any, *, kind: str, start: str, target: str, motion: str,
-                seed: int) -> str:
+                seed: int) -> tuple[str, str | None]:
     """Asked for help, the human moves the object from ``start`` to ``target``; the
-    state the robot then sees."""
+    state the robot then sees, and the ground truth (None if the robot has none)."""
     robot.reset({OBJECT: (kind, start)}, seed=seed)
     background = Background.from_frames([robot.observe_background()])
     robot.demonstrate(OBJECT, motion=motion, target=target)
-    return perceive_state(robot, background)
+    return perceive_state(robot, background), true_state(robot)
 
 
 @dataclass(frozen=True)
@@ -67,7 +74,8 @@ class Episode:
     robot perceived; current / decision: the robot's object's perceived start state and
     Algorithm 2's decision; performer: ``robot`` (it acted) or ``human`` (it asked);
     outcome: the robot's action outcome (None when the human did it); result: the final
-    state the robot saw; target: the inferred goal's target state; success: result == target
+    state the robot saw (result_true: the ground truth, None if unknown); target: the
+    inferred goal's target state; success: result == target
     (the goal the robot inferred) and target == the demonstrated final state.
     """
 
@@ -79,6 +87,7 @@ class Episode:
     performer: str
     outcome: Outcome | None
     result: str
+    result_true: str | None
     target: str
     success: bool
 
@@ -87,7 +96,8 @@ class Episode:
                 "seen": asdict(self.seen), "current": self.current,
                 "decision": self.decision.to_dict(), "performer": self.performer,
                 "outcome": None if self.outcome is None else asdict(self.outcome),
-                "result": self.result, "target": self.target, "success": self.success}
+                "result": self.result, "result_true": self.result_true,
+                "target": self.target, "success": self.success}
 
 
 def imitate(model: Model, robot: Any, *, kind: str, initial: str, final: str,
@@ -117,7 +127,8 @@ def imitate(model: Model, robot: Any, *, kind: str, initial: str, final: str,
         outcome = robot.act(OBJECT, decision.action)
         performer = "robot"
     result = perceive_state(robot, background)
+    truth = outcome.final_state if outcome is not None else true_state(robot)
     return Episode(kind=kind, demonstrated={"initial": initial, "final": final, "motion": motion},
                    seen=seen, current=current, decision=decision, performer=performer,
-                   outcome=outcome, result=result, target=target,
+                   outcome=outcome, result=result, result_true=truth, target=target,
                    success=result == target and target == final)

@@ -44,11 +44,11 @@ def model_lines(model: Any) -> list[str]:
         if not starts:
             continue
         width = 6 * len(dom.states)
-        lines.append(f"  {kind:<16}" + "".join(f"{'from ' + s:<{width + 3}}" for s in starts))
-        lines.append(" " * 18 + "".join("".join(f"{short.get(f, f):>6}" for f in dom.states)
+        lines.append(f"  {kind:<18}" + "".join(f"{'from ' + s:<{width + 3}}" for s in starts))
+        lines.append(" " * 20 + "".join("".join(f"{short.get(f, f):>6}" for f in dom.states)
                                         + "   " for _ in starts))
         for a, action in enumerate(dom.actions):
-            row = f"    {action:<14}"
+            row = f"    {action:<16}"
             for s in starts:
                 si = dom.index("state", s)
                 row += ("".join(f"{p:6.2f}" for p in tm.probs_[k, si, a])

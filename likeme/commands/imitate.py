@@ -49,7 +49,8 @@ def story(ep: Episode) -> list[str]:
         o = ep.outcome
         how = "completed" if o is not None and o.completed else f"failed ({o.reason})" if o else ""
         lines.append(f"robot: {d.action} ... {how}")
-    lines.append(f"robot sees the {ep.kind} {ep.result}: "
+    truth = "" if ep.result_true in (None, ep.result) else f" (really {ep.result_true})"
+    lines.append(f"robot sees the {ep.kind} {ep.result}{truth}: "
                  + ("success" if ep.success else "not the goal"))
     return lines
 

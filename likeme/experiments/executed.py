@@ -11,7 +11,7 @@ demonstration's start state:
   asked and does it (placing the object in the goal's target state), M times.
 
 A run succeeds when the object ends in the demonstrated final state (the robot's
-ground truth for its own actions; what the camera sees after the human's). Each run's
+ground truth; what its camera sees when a robot offers no ground truth). Each run's
 seed comes from (seed, kind, start, action, m), so identical runs — the same action from
 the same start, asked for by two approaches or two demonstrations — are run once and
 shared, which is exactly what running them again would give.
@@ -68,8 +68,9 @@ def _watch_task(robot: Any, kind: str, initial: str, final: str, motion: str,
 
 
 def _help_task(robot: Any, kind: str, start: str, target: str, seed: int) -> dict[str, Any]:
-    return {"next_state": human_helps(robot, kind=kind, start=start, target=target,
-                                      motion="place", seed=seed)}
+    seen, truth = human_helps(robot, kind=kind, start=start, target=target, motion="place",
+                              seed=seed)
+    return {"next_state": seen, "true_state": truth}
 
 
 def _run_all(pool: RobotPool, cache: RunCache, jobs: dict[tuple, tuple[Callable, tuple]],
@@ -159,7 +160,8 @@ def _score(plan: tuple, cache: RunCache, executions: int, seed: int) -> DemoRun:
     goal_based = robot_rate(decision.action)
     if decision.ask_human:
         helped = [cache.get(_help_key(k, i, target, m, seed)) for m in range(executions)]
-        interactive = float(np.mean([h["next_state"] == f for h in helped]))
+        interactive = float(np.mean([(h["true_state"] or h["next_state"]) == f
+                                     for h in helped]))
     else:
         interactive = goal_based
     rates = {"trajectory": robot_rate(traj), "goal_based": goal_based,

@@ -1,0 +1,117 @@
+"""Self-discovery on the real simulator and perception: a killed run resumed equals an
+uninterrupted one (sorted, minus wall_seconds), whatever the number of workers."""
+
+from __future__ import annotations
+
+import json
+import os
+import signal
+import subprocess
+import sys
+import time
+
+import pytest
+
+from likeme.core import learn
+from likeme.explore import explore
+
+ARGS = ["--kinds", "chicken", "--states", "left", "--actions", "push_right", "place_right",
+        "--trials", "4", "--seed", "11"]
+
+
+def _cli(*args: str, **kw) -> subprocess.CompletedProcess:
+    env = dict(os.environ, MUJOCO_GL=os.environ.get("MUJOCO_GL", "egl"))
+    return subprocess.run([sys.executable, "-m", "likeme.cli", *args], capture_output=True,
+                          text=True, env=env, timeout=300, **kw)
+
+
+def _canonical(path) -> list[str]:
+    rows = []
+    for line in path.read_text().splitlines():
+        record = json.loads(line)
+        assert record.pop("wall_seconds") >= 0
+        rows.append(json.dumps(record, sort_keys=True))
+    return sorted(rows)
+
+
+@pytest.fixture(scope="module")
+def uninterrupted(tmp_path_factory):
+    log = tmp_path_factory.mktemp("full") / "log.jsonl"
+    done = _cli("explore", *ARGS, "--workers", "1", "--quiet", "--log", str(log))
+    assert done.returncode == 0, done.stderr
+    return log, done.stdout
+
+
+def test_uninterrupted_log_is_complete_and_learnable(uninterrupted):
+    log, stdout = uninterrupted
+    records = [json.loads(line) for line in log.read_text().splitlines()]
+    assert len(records) == 8
+    assert {(r["action"], r["trial"]) for r in records} == {
+        (a, t) for a in ("push_right", "place_right") for t in range(4)}
+    for r in records:
+        assert r["kind"] == "chicken" and r["state"] == "left"
+        assert r["next_state"] in ("left", "right", "off_table")
+        assert r["true_state"] in ("left", "right", "off_table")
+        assert r["sim_seconds"] > 0
+    wrong = sum(r["next_state"] != r["true_state"] for r in records)
+    assert f"disagreed with ground truth on {wrong} of 8" in stdout
+    model = learn(log)
+    assert model.transitions.counts_.sum() == 8
+
+
+def test_killed_then_resumed_equals_uninterrupted(uninterrupted, tmp_path):
+    full, _ = uninterrupted
+    log = tmp_path / "log.jsonl"
+    env = dict(os.environ, MUJOCO_GL=os.environ.get("MUJOCO_GL", "egl"))
+    proc = subprocess.Popen([sys.executable, "-m", "likeme.cli", "explore", *ARGS,
+                             "--workers", "1", "--quiet", "--log", str(log)],
+                            stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, env=env)
+    deadline = time.monotonic() + 120
+    while time.monotonic() < deadline and proc.poll() is None:
+        if log.exists() and log.read_bytes().count(b"\n") >= 3:
+            break
+        time.sleep(0.02)
+    proc.send_signal(signal.SIGKILL)
+    proc.wait(timeout=30)
+    lines = log.read_bytes().count(b"\n")
+    assert 3 <= lines < 8, "the run should have been killed in the middle"
+    with open(log, "ab") as f:  # what a kill in the middle of a write leaves
+        f.write(b'{"kind": "chicken", "state": "left", "act')
+    resumed = _cli("explore", *ARGS, "--workers", "2", "--quiet", "--log", str(log))
+    assert resumed.returncode == 0, resumed.stderr
+    assert f"{8 - lines} run now, {lines} reused" in resumed.stdout
+    assert f"line {lines + 1} of the log was torn" in resumed.stdout
+    assert _canonical(log) == _canonical(full)
+    again = _cli("explore", *ARGS, "--quiet", "--log", str(log))
+    assert "0 run now, 8 reused" in again.stdout and _canonical(log) == _canonical(full)
+
+
+def test_bad_line_in_the_middle_is_an_error_with_its_number(uninterrupted, tmp_path):
+    full, _ = uninterrupted
+    log = tmp_path / "log.jsonl"
+    lines = full.read_text().splitlines()
+    log.write_text("\n".join([lines[0], "{broken", *lines[1:]]) + "\n")
+    before = log.read_bytes()
+    done = _cli("explore", *ARGS, "--quiet", "--log", str(log))
+    assert done.returncode == 2
+    assert "log.jsonl:2:" in done.stderr and "Traceback" not in done.stderr
+    assert len(done.stderr.strip().splitlines()) == 1
+    assert log.read_bytes() == before  # never silently dropped or rewritten
+
+
+def test_another_seed_on_the_same_log_is_refused(uninterrupted, tmp_path):
+    full, _ = uninterrupted
+    log = tmp_path / "log.jsonl"
+    log.write_bytes(full.read_bytes())
+    with pytest.raises(Exception, match="another --seed"):
+        explore(log=log, kinds=["chicken"], states=["left"], actions=["push_right"],
+                trials=4, seed=12)
+
+
+def test_unknown_names_and_bad_sizes_exit_2(tmp_path):
+    for args, word in ((["--kinds", "banana"], "banana"), (["--trials", "0"], "trials"),
+                       (["--actions", "fly"], "fly"), (["--workers", "0"], "workers")):
+        done = _cli("explore", *args, "--log", str(tmp_path / "x.jsonl"))
+        assert done.returncode == 2, (args, done.stderr)
+        assert word in done.stderr and "Traceback" not in done.stderr
+    assert not (tmp_path / "x.jsonl").exists()
