@@ -7,8 +7,11 @@ the pipeline fast; blob pixels carry their full-resolution (u, v) and depth.
 - skin: foreground pixels inside the HSV skin band; skin components that reach the table
   edge (leave the projected table disc) or the image border are hands, and are removed
   together with a thin fringe around them;
-- objects: the remaining connected components of at least ``min_area_frac`` of the table's
-  image area (authors' code: 0.3 %) that do not touch the image border.
+- objects: the remaining foreground, median-filtered (3x3: fills sensor dropouts, drops
+  speckle) and closed (5x5: bridges stripes of missing readings across an object), split
+  into connected components of at least ``min_area_frac`` of the table's image area
+  (authors' code: 0.3 %) that do not touch the image border; a blob's points are its
+  foreground pixels (never a pixel without a depth reading).
 """
 
 from __future__ import annotations
@@ -69,6 +72,7 @@ class Segmentation:
 
 
 _GEOMETRY: dict[tuple, TableGeometry] = {}
+_CLOSE = cv2.getStructuringElement(cv2.MORPH_ELLIPSE, (5, 5))
 
 
 def table_geometry(camera: Camera, step: int = 2) -> TableGeometry:
@@ -153,7 +157,9 @@ def _hands(skin: np.ndarray, outside: np.ndarray) -> np.ndarray:
 
 def _blobs(mask: np.ndarray, depth: np.ndarray, geo: TableGeometry,
            min_area: float) -> list[Blob]:
-    m = cv2.morphologyEx(mask.astype(np.uint8), cv2.MORPH_OPEN, np.ones((3, 3), np.uint8))
+    raw = mask.astype(np.uint8)
+    m = cv2.medianBlur(raw, 3)  # fills salt holes (dropouts) and drops speckle
+    m = cv2.morphologyEx(m, cv2.MORPH_CLOSE, _CLOSE)  # bridges gaps of up to 4 grid px
     n, labels, stats, _ = cv2.connectedComponentsWithStats(m, connectivity=8)
     h, w = m.shape
     keep = []
@@ -165,7 +171,7 @@ def _blobs(mask: np.ndarray, depth: np.ndarray, geo: TableGeometry,
     blobs = []
     for _, i in sorted(keep, reverse=True):
         x, y, bw, bh, _ = stats[i]
-        sub = labels[y:y + bh, x:x + bw] == i
+        sub = (labels[y:y + bh, x:x + bw] == i) & (raw[y:y + bh, x:x + bw] > 0)
         vs, us = np.nonzero(sub)
         vs, us = vs + y, us + x
         z = depth[vs, us].astype(np.float32) / 1000.0

@@ -5,9 +5,9 @@ Each frame, detections are matched to tracks in three rounds:
 
 1. nearest centroid within ``gate`` [m] of a track's last known position (greedy, closest
    pairs first);
-2. a detection left over goes to the nearest confirmed track that was not matched (an
-   object hidden by the hand, or carried far while hidden, keeps its identity): objects
-   do not appear from nowhere while one is missing;
+2. a detection left over goes to a confirmed track that was not matched, the most recently
+   seen first, then the nearest (an object hidden by the hand, or carried far while
+   hidden, keeps its identity): objects do not appear from nowhere while one is missing;
 3. otherwise, if fewer than ``max_objects`` are known, the largest leftover detection
    starts a tentative track, confirmed after ``confirm_frames`` frames in a row (a hand
    fragment that flickers for a frame or two never becomes an object).
@@ -68,7 +68,7 @@ class Tracker:
                 matched.add(id(group[ti]))
                 free.remove(di)
         missing = [t for t in self.objects if id(t) not in matched]
-        for ti, di in _greedy(missing, detections, free, math.inf):
+        for ti, di in _greedy(missing, detections, free, math.inf, recent_first=True):
             self._hit(missing[ti], index, detections[di])
             matched.add(id(missing[ti]))
             free.remove(di)
@@ -100,13 +100,16 @@ class Tracker:
         self._next_id += 1
 
 
-def _greedy(tracks: list[Track], dets: list[Detection], free: list[int],
-            gate: float) -> list[tuple[int, int]]:
-    pairs = sorted((_dist(t.last, dets[d]), ti, d) for ti, t in enumerate(tracks) for d in free)
+def _greedy(tracks: list[Track], dets: list[Detection], free: list[int], gate: float,
+            recent_first: bool = False) -> list[tuple[int, int]]:
+    """Closest pairs first; with ``recent_first``, tracks seen most recently first (one that
+    just vanished was carried off; one missing for long is hidden where it was)."""
+    pairs = sorted((-max(t.seen) if recent_first else 0, _dist(t.last, dets[d]), ti, d)
+                   for ti, t in enumerate(tracks) for d in free)
     used_t: set[int] = set()
     used_d: set[int] = set()
     out = []
-    for dist, ti, d in pairs:
+    for _, dist, ti, d in pairs:
         if dist <= gate and ti not in used_t and d not in used_d:
             out.append((ti, d))
             used_t.add(ti)
