@@ -117,7 +117,8 @@ def load_model(path: str | Path) -> Model:
         domain = Domain.from_dict(data["domain"], where=f"{path}: domain")
         prior = check_prior(data.get("prior", 0.0))
     except LikemeError as exc:
-        raise ModelFileError(str(exc)) from None
+        msg = str(exc)
+        raise ModelFileError(msg if msg.startswith(str(path)) else f"{path}: {msg}") from None
     counts = _valid_counts(data["counts"], domain, str(path))
     return Model.from_counts(counts, domain, prior)
 
