@@ -32,7 +32,8 @@ def run(args: argparse.Namespace) -> int:
     d = model.domain
     explored = model.transitions.explored_
     n_unexplored = int((~explored).sum())
-    print(f"learned from {args.input}: {int(model.counts.sum())} trials, {len(d.kinds)} kinds, "
+    n = int(model.counts.sum())
+    print(f"learned from {args.input}: {n} trial{'s' if n != 1 else ''}, {len(d.kinds)} kinds, "
           f"{len(d.states)} states, {len(d.actions)} actions, prior {prior:g}")
     if n_unexplored:
         print(f"unexplored (kind, state, action): {n_unexplored} of {explored.size}")
