@@ -1,0 +1,104 @@
+"""``likeme watch`` and ``likeme look`` in a real subprocess, on a recorded folder of
+procedural frames; bad input gives one stderr line, exit 2, no traceback."""
+
+from __future__ import annotations
+
+import json
+import subprocess
+import sys
+from pathlib import Path
+
+import cv2
+import numpy as np
+import pytest
+
+from likeme.perception import look_at, save_recording
+from likeme.perception.synthetic import Ellipsoid, demonstration, render
+
+PEAR = Ellipsoid((0.05, 0.28, 0.03), (0.05, 0.03, 0.03), (120, 180, 60), yaw=0.5)
+LEMON = Ellipsoid((-0.2, -0.25, 0.04), (0.04, 0.04, 0.04), (230, 210, 40))
+
+
+def likeme(*args: str, cwd: Path | None = None) -> subprocess.CompletedProcess:
+    return subprocess.run([sys.executable, "-m", "likeme.cli", *args], capture_output=True,
+                          text=True, timeout=120, cwd=cwd)
+
+
+@pytest.fixture(scope="module")
+def folder(tmp_path_factory):
+    camera = look_at((-0.5, 0.0, 1.5), (0.0, 0.0, 0.0), up=(1, 0, 0))
+    rng = np.random.default_rng(50)
+    frames = demonstration(camera, [PEAR, LEMON], mover=0, target=(0.05, -0.28),
+                           motion="place", rng=rng)
+    out = tmp_path_factory.mktemp("cli") / "demo"
+    return save_recording(out, camera, render(camera, rng=rng, noise_mm=2.0), frames)
+
+
+def _one_error_line(proc: subprocess.CompletedProcess, text: str) -> None:
+    assert proc.returncode == 2
+    lines = proc.stderr.strip().splitlines()
+    assert len(lines) == 1 and text in lines[0], proc.stderr
+    assert "Traceback" not in proc.stderr
+
+
+def test_watch_json(folder):
+    proc = likeme("watch", str(folder), "--json")
+    assert proc.returncode == 0, proc.stderr
+    out = json.loads(proc.stdout)
+    assert out["frames_used"] == 24 and out["frames_skipped"] == 0
+    moved = [o for o in out["objects"] if o["motion"] != "none"]
+    assert len(out["objects"]) == 2 and len(moved) == 1
+    assert {k: moved[0][k] for k in ("initial", "final", "motion")} == \
+        {"initial": "left", "final": "right", "motion": "place"}
+    assert set(moved[0]) >= {"id", "centroid_start", "centroid_end"}
+    assert abs(moved[0]["centroid_end"][1] + 0.28) < 0.01
+
+
+def test_watch_table(folder):
+    proc = likeme("watch", str(folder), "--track")
+    assert proc.returncode == 0, proc.stderr
+    assert "24 frames used, 0 skipped, 2 object(s)" in proc.stdout
+    assert "left -> right" in proc.stdout and "place" in proc.stdout
+
+
+def test_look_writes_an_overlay(folder, tmp_path):
+    out = tmp_path / "look.png"
+    proc = likeme("look", str(folder), "--frame", "10", "--out", str(out))
+    assert proc.returncode == 0, proc.stderr
+    img = cv2.imread(str(out))
+    assert img is not None and img.shape == (480, 640, 3)
+    assert "2 object(s)" in proc.stdout
+    proc = likeme("look", str(folder), "--frame", "3", cwd=tmp_path)
+    assert proc.returncode == 0 and (tmp_path / "look-000003.png").exists()
+
+
+def test_bad_input(folder, tmp_path):
+    _one_error_line(likeme("watch", str(tmp_path / "nowhere")), "no such folder")
+    _one_error_line(likeme("look", str(folder), "--frame", "99", "--out",
+                           str(tmp_path / "x.png")), "no frame 99")
+    _one_error_line(likeme("look", str(folder), "--frame", "1", "--out",
+                           str(tmp_path / "x.jpg")), "must end in .png")
+    _one_error_line(likeme("watch", str(folder), "--lift", "-1"), "--lift")
+    broken = tmp_path / "broken"
+    broken.mkdir()
+    for path in folder.iterdir():
+        (broken / path.name).write_bytes(path.read_bytes())
+    (broken / "000002.color.png").unlink()
+    _one_error_line(likeme("watch", str(broken)), "000002.color.png: missing")
+    (broken / "000002.depth.png").unlink()
+    data = json.loads((broken / "camera.json").read_text())
+    del data["cx"]
+    (broken / "camera.json").write_text(json.dumps(data))
+    _one_error_line(likeme("watch", str(broken), "--json"), "missing key(s) cx")
+
+
+def test_unusable_frames_warn_and_are_skipped(folder, tmp_path):
+    copy = tmp_path / "gaps"
+    copy.mkdir()
+    for path in folder.iterdir():
+        (copy / path.name).write_bytes(path.read_bytes())
+    cv2.imwrite(str(copy / "000005.depth.png"), np.zeros((480, 640), np.uint16))
+    proc = likeme("watch", str(copy), "--json")
+    assert proc.returncode == 0
+    assert json.loads(proc.stdout)["frames_skipped"] == 1
+    assert "000005" in proc.stderr and "skipped" in proc.stderr
