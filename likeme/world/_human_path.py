@@ -87,7 +87,6 @@ def play(model: mujoco.MjModel, data: mujoco.MjData, segments: list[Segment], *,
     """Step physics through the plan, rendering a frame every 1/fps of simulated time."""
     qadr, vadr = model.jnt_qposadr[joint], model.jnt_dofadr[joint]
     dt = model.opt.timestep
-    every = max(1, round(1.0 / (fps * dt)))
     frames: list[Frame] = []
 
     def shoot(step: int) -> None:
@@ -118,9 +117,9 @@ def play(model: mujoco.MjModel, data: mujoco.MjData, segments: list[Segment], *,
                 data.qvel[vadr + 3:vadr + 6] = 0.0
             mujoco.mj_step(model, data)
             step += 1
-            if step % every == 0:
+            if step * dt >= len(frames) / fps - 0.5 * dt:   # frame k at the step nearest k/fps
                 shoot(step)
-    if step % every != 0:
+    if frames[-1].time < step * dt - 0.5 * dt:
         shoot(step)
     return frames
 
