@@ -47,11 +47,10 @@ def goal_from_likelihood(lik: np.ndarray, fallback_goal: np.ndarray,
     total = lik.sum(axis=-1, keepdims=True)
     explained = total > 0
     post = np.divide(lik, np.where(explained, total, 1.0), out=lik)
-    goal = np.asarray(argmax_first(post))
+    goal = argmax_first(post)
     if not explained.all():
-        unexplained = ~explained
-        np.copyto(goal, np.broadcast_to(fallback_goal, goal.shape), where=unexplained[..., 0])
-        np.copyto(post, np.broadcast_to(fallback_post, post.shape), where=unexplained)
+        goal = np.where(explained[..., 0], goal, fallback_goal)
+        np.copyto(post, fallback_post, where=~explained)  # src broadcasts; in place
     return post, goal
 
 
