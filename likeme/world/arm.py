@@ -51,7 +51,7 @@ def arm_mjcf() -> str:
     bx, by = layout.ARM_BASE
     r = _RANGES
     fing = (f'group="{g}" condim="4" friction="0.1 0.005 0.0001" {_DARK} '
-            'solref="0.004 1" mass="0.05"')
+            'solref="0.01 1" mass="0.05"')
     return f"""
 <body name="arm_turret" pos="{bx} {by} 0" gravcomp="1">
   <joint name="base_yaw" axis="0 0 1" range="{r['base_yaw'][0]} {r['base_yaw'][1]}"
@@ -82,12 +82,12 @@ def arm_mjcf() -> str:
             <body name="finger_l" pos="0 0 -0.035" gravcomp="1">
               <joint name="finger_l" type="slide" axis="1 0 0" range="0 {MAX_OPENING / 2}"
                      armature="0.01" damping="1"/>
-              <geom name="pad_l" type="box" size="0.005 0.02 0.035" pos="0.005 0 -0.035" {fing}/>
+              <geom name="pad_l" type="box" size="0.005 0.03 0.035" pos="0.005 0 -0.035" {fing}/>
             </body>
             <body name="finger_r" pos="0 0 -0.035" gravcomp="1">
               <joint name="finger_r" type="slide" axis="-1 0 0" range="0 {MAX_OPENING / 2}"
                      armature="0.01" damping="1"/>
-              <geom name="pad_r" type="box" size="0.005 0.02 0.035" pos="-0.005 0 -0.035" {fing}/>
+              <geom name="pad_r" type="box" size="0.005 0.03 0.035" pos="-0.005 0 -0.035" {fing}/>
             </body>
           </body>
         </body>
@@ -119,7 +119,7 @@ class ArmIK:
     joint angles and the remaining position error [m]. Joint limits are enforced.
     """
 
-    def __init__(self, *, dt: float = 0.02, iterations: int = 2) -> None:
+    def __init__(self, *, dt: float = 0.02, iterations: int = 1) -> None:
         self.model = _arm_only_model()
         self.configuration = mink.Configuration(self.model)
         self.task = mink.FrameTask(GRIP_SITE, "site", position_cost=1.0, orientation_cost=0.3,

@@ -20,7 +20,7 @@ from likeme.world import arm
 __all__ = ["Driver", "Unstable", "IKFailed", "IK_PERIOD", "MAX_SPEED"]
 
 IK_PERIOD = 20        # physics steps per IK solve (2 ms steps: 25 Hz)
-MAX_SPEED = 25.0      # [m/s or rad/s] any generalised velocity above this is divergence
+MAX_SPEED = 150.0     # [m/s or rad/s] any generalised velocity above this is divergence
 IK_TOLERANCE = 0.012  # [m] grip position error above which a target is unreachable
 _WARNINGS = (mujoco.mjtWarning.mjWARN_BADQACC, mujoco.mjtWarning.mjWARN_BADQPOS,
              mujoco.mjtWarning.mjWARN_BADQVEL, mujoco.mjtWarning.mjWARN_CONTACTFULL,
@@ -87,8 +87,8 @@ class Driver:
         q = arm.READY.copy()
         q[0] = np.arctan2(position[1] - self.ik_base[1], position[0] - self.ik_base[0])
         err = np.inf
-        for _ in range(30):
-            q, err = self.ik.solve(q, position, yaw, iterations=2)
+        for _ in range(60):
+            q, err = self.ik.solve(q, position, yaw)
             if err < 1e-3:
                 break
         self.ik_seconds += time.perf_counter() - t

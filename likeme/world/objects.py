@@ -23,6 +23,7 @@ the nominal values:
 
 from __future__ import annotations
 
+import re
 from dataclasses import dataclass
 
 import mujoco
@@ -55,11 +56,13 @@ class Kind:
 
 KINDS: dict[str, Kind] = {
     "pear": Kind(
-        geoms=('type="ellipsoid" size="0.048 0.046 0.047" pos="0 0 0.047" '
+        geoms=('type="ellipsoid" size="0.036 0.036 0.008" pos="0 0 0.008" '
                'friction="0.7 0.01 0.001"',
-               'type="sphere" size="0.031" pos="0 0 0.100" friction="0.18 0.002 0.0001"',
-               'type="sphere" size="0.019" pos="0 0 0.134" friction="0.18 0.002 0.0001"'),
-        mass=0.22, rgba="0.62 0.76 0.22 1", half_extent=(0.048, 0.046, 0.0765)),
+               'type="ellipsoid" size="0.048 0.046 0.040" pos="0 0 0.040" '
+               'friction="0.7 0.01 0.001"',
+               'type="sphere" size="0.031" pos="0 0 0.088" friction="0.18 0.002 0.0001"',
+               'type="sphere" size="0.019" pos="0 0 0.120" friction="0.18 0.002 0.0001"'),
+        mass=0.22, rgba="0.62 0.76 0.22 1", half_extent=(0.048, 0.046, 0.0695)),
     "lemon": Kind(
         geoms=('type="ellipsoid" size="0.038 0.033 0.033" pos="0 0 0.033" '
                'friction="0.45 0.005 0.003"',),
@@ -73,12 +76,26 @@ KINDS: dict[str, Kind] = {
 def object_mjcf(name: str, kind: str) -> str:
     """A free-joint ``<body>`` named ``name`` of the given kind, parked below the floor."""
     spec = KINDS[kind]
-    share = spec.mass / len(spec.geoms)
+    density = spec.mass / sum(_volume(g) for g in spec.geoms)
     geoms = "\n".join(
-        f'<geom name="{name}_g{i}" {g} mass="{share:.6f}" rgba="{spec.rgba}" '
-        f'group="{layout.GROUP_OBJECTS}" condim="{spec.condim}" solref="0.004 1"/>'
+        f'<geom name="{name}_g{i}" {g} density="{density:.3f}" rgba="{spec.rgba}" '
+        f'group="{layout.GROUP_OBJECTS}" condim="{spec.condim}" solref="0.01 1"/>'
         for i, g in enumerate(spec.geoms))
     return f'<body name="{name}" pos="0 0 -5"><freejoint name="{name}"/>\n{geoms}\n</body>'
+
+
+def _volume(geom: str) -> float:
+    """Volume of a geom given as MJCF attributes [m^3] (sphere, ellipsoid, box, cylinder)."""
+    attrs = dict(re.findall(r'(\w+)="([^"]*)"', geom))
+    kind = attrs["type"]
+    size = [float(v) for v in attrs["size"].split()]
+    if kind == "sphere":
+        return 4 / 3 * np.pi * size[0] ** 3
+    if kind == "ellipsoid":
+        return 4 / 3 * np.pi * size[0] * size[1] * size[2]
+    if kind == "box":
+        return 8 * size[0] * size[1] * size[2]
+    return np.pi * size[0] ** 2 * 2 * size[1]  # cylinder
 
 
 def randomise(model: mujoco.MjModel, nominal: mujoco.MjModel, name: str,

@@ -13,12 +13,7 @@ from collections.abc import Sequence
 
 import mujoco
 
-from likeme.world import arm, camera, layout, objects
-
-try:  # the human demonstrator lands in a separate change
-    from likeme.world import human
-except ImportError:  # pragma: no cover
-    human = None
+from likeme.world import arm, camera, human, layout, objects
 
 __all__ = ["scene_mjcf", "build_model", "TIMESTEP"]
 
@@ -36,7 +31,7 @@ def _static() -> str:
 <geom name="floor" type="plane" size="3 3 0.1" pos="0 0 {-h}" rgba="0.42 0.40 0.38 1"
       group="{g}" {fric}/>
 <geom name="table_top" type="cylinder" size="{r} 0.02" pos="0 0 -0.02"
-      rgba="0.80 0.80 0.82 1" group="{g}" {fric}/>
+      rgba="0.66 0.68 0.72 1" group="{g}" {fric}/>
 <geom name="table_leg" type="cylinder" size="0.06 {(h - 0.04) / 2}" pos="0 0 {-(h + 0.04) / 2}"
       rgba="0.35 0.35 0.37 1" group="{g}" contype="0" conaffinity="0"/>
 <geom name="region_line" type="box" size="{r - 0.005} 0.006 0.0006" pos="0 0 0.0006"
@@ -59,7 +54,7 @@ def scene_mjcf(items: Sequence[tuple[str, str]]) -> str:
     bodies = "\n".join(objects.object_mjcf(name, kind) for name, kind in items)
     return f"""<mujoco model="likeme_tabletop">
 <compiler angle="radian" autolimits="true"/>
-<option timestep="{TIMESTEP}" integrator="implicitfast"/>
+<option timestep="{TIMESTEP}" integrator="implicitfast" cone="elliptic" impratio="10"/>
 <visual><global offwidth="640" offheight="480"/><quality shadowsize="0"/>
   <headlight ambient="0.35 0.35 0.35" diffuse="0.2 0.2 0.2"/></visual>
 <worldbody>
@@ -67,7 +62,7 @@ def scene_mjcf(items: Sequence[tuple[str, str]]) -> str:
 {arm.arm_mjcf()}
 {bodies}
 {camera.kinect_mjcf()}
-{human.hand_mjcf() if human is not None else ''}
+{human.hand_mjcf()}
 </worldbody>
 <contact><exclude body1="finger_l" body2="finger_r"/></contact>
 <actuator>
@@ -77,5 +72,14 @@ def scene_mjcf(items: Sequence[tuple[str, str]]) -> str:
 
 
 def build_model(items: Sequence[tuple[str, str]]) -> mujoco.MjModel:
-    """Compile the scene for ``items`` = [(name, kind), ...]."""
-    return mujoco.MjModel.from_xml_string(scene_mjcf(items))
+    """Compile the scene for ``items`` = [(name, kind), ...].
+
+    Each object's rotational inertia is made isotropic (its mean principal moment):
+    ``implicitfast`` integrates gyroscopic forces explicitly, which pumps energy into a
+    tumbling asymmetric body until it diverges; an isotropic body has none.
+    """
+    model = mujoco.MjModel.from_xml_string(scene_mjcf(items))
+    for name, _ in items:
+        body = model.body(name).id
+        model.body_inertia[body] = model.body_inertia[body].mean()
+    return model

@@ -94,6 +94,7 @@ def place(drv: Driver, body: int, target: str, rng: np.random.Generator) -> str 
         drv.gripper(arm.MAX_OPENING)
         drv.move_joints(drv.solve(np.array([*centre, top + HOVER]), yaw), 1.2)
         drv.move_line(np.array([*centre, grasp_z]), yaw, SPEED)
+        drv.wait(0.2)
         drv.gripper(0.0)
         drv.wait(0.4)
         z0 = float(data.xipos[body][2])
@@ -154,8 +155,10 @@ def push(drv: Driver, body: int, target: str, rng: np.random.Generator) -> str |
     if target == "off_table":
         side = 1.0 if centre[1] >= 0 else -1.0
         goal = np.array([centre[0], side * (layout.TABLE_RADIUS + 0.12)])
-    else:
+    elif target == start_state:
         goal = _goal(target)
+    else:  # across the line, perpendicular to it (paper III-D)
+        goal = np.array([np.clip(centre[0], -0.35, 0.35), _goal(target)[1]])
     delta = goal - centre
     if np.linalg.norm(delta) < 0.03:
         return None
