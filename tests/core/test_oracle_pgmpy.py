@@ -5,9 +5,9 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
+from core_pgmpy import engines, query
+from core_strategies import models
 from hypothesis import HealthCheck, given, settings
-from pgmpy_oracle import engines, query
-from strategies import models
 
 from likeme.core import decide, learn
 
@@ -42,7 +42,8 @@ def _agree(model, k, initial_states, engine_names=("BeliefPropagation", "Variabl
                 assert dec.p_success == pytest.approx(xf[gm.targets_[g]], abs=1e-9)
 
 
-@settings(max_examples=15, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@settings(max_examples=15, deadline=None, derandomize=True,
+          suppress_health_check=[HealthCheck.too_slow])
 @given(models(positive=True, max_states=3, max_actions=3))
 def test_random_domains_equal_pgmpy(model):
     for k in range(len(model.domain.kinds)):
