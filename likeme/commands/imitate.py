@@ -62,6 +62,12 @@ def run(args: argparse.Namespace) -> int:
 
     tau = check_tau(args.tau)
     model = load_model(args.model)
+    dom = model.domain
+    dom.index("kind", args.kind, where="--kind")
+    for flag, state in (("--from", args.initial), ("--to", args.final),
+                        ("--robot-from", args.robot_from)):
+        if state is not None:
+            dom.index("state", state, where=flag)
     table = Tabletop()
     try:
         episode = imitate(model, table, kind=args.kind, initial=args.initial, final=args.final,

@@ -1,0 +1,90 @@
+"""Reproduction end to end on reduced sizes: one kind, two trials, one execution, with the
+real simulator and perception."""
+
+from __future__ import annotations
+
+import json
+
+import numpy as np
+import pytest
+from matplotlib.image import imread
+
+from likeme.core import evaluate, learn
+from likeme.experiments import TABLE_I, reproduce
+
+APPROACHES = ("trajectory", "goal_based", "interactive")
+
+
+@pytest.fixture(scope="module")
+def small(tmp_path_factory):
+    out = tmp_path_factory.mktemp("reproduce")
+    return out, reproduce(out=out, kinds=["chicken"], trials=2, executions=1, seed=4)
+
+
+def _non_trivial(path):
+    img = imread(path)
+    assert img.ndim == 3 and img.shape[0] > 200 and img.shape[1] > 300
+    pixels = img[..., :3].reshape(-1, 3)
+    ink = np.mean(np.any(pixels < 0.9, axis=1))
+    colours = len(np.unique((pixels * 255).astype(np.uint8), axis=0))
+    assert ink > 0.03 and colours > 20, (path, ink, colours)
+
+
+def test_files_exist_and_figures_are_real_pictures(small):
+    out, result = small
+    for name in ("fig5.png", "fig6.png", "table1.json", "table1.md", "report.html",
+                 "explore.jsonl", "model.json", "runs.jsonl"):
+        assert (out / name).stat().st_size > 0, name
+    _non_trivial(out / "fig5.png")
+    _non_trivial(out / "fig6.png")
+    html = (out / "report.html").read_text()
+    assert "<img src=fig5.png>" in html and "<img src=fig6.png>" in html
+    assert "Paper" in html and f"{TABLE_I['chicken']['place']['goal_based']:.3f}" in html
+    assert "Where and why they differ" in html
+
+
+def test_table_has_every_cell_predicted_and_executed(small):
+    out, result = small
+    table = json.loads((out / "table1.json").read_text())
+    assert table["tau"] == 0.5 and table["trials"] == 2 and table["executions"] == 1
+    for which in ("predicted", "executed"):
+        for motion in ("place", "push"):
+            cell = table[which]["chicken"][motion]
+            assert set(cell) == set(APPROACHES)
+            assert all(0.0 <= cell[a] <= 1.0 for a in APPROACHES)
+    expected = evaluate(result.model)["chicken"]
+    for motion in ("place", "push"):
+        for a in APPROACHES:
+            assert table["predicted"]["chicken"][motion][a] == pytest.approx(
+                expected[motion][a], abs=1e-4)
+    md = (out / "table1.md").read_text()
+    rows = [line for line in md.splitlines() if line.startswith("| Chicken |")]
+    assert len(rows) == 2 and all(row.count(" / ") == 6 for row in rows)
+
+
+def test_executions_follow_the_decisions(small):
+    _, result = small
+    ex = result.executed
+    assert len(ex.demos) == 8 and ex.runs > 8
+    for d in ex.demos:
+        dec = d.decision
+        assert dec.ask_human == (dec.action is None or dec.p_success < dec.tau)
+        if not dec.ask_human:  # interactive runs exactly what goal-based runs
+            assert d.rates["interactive"] == d.rates["goal_based"]
+        assert d.rates["goal_based"] in (0.0, 1.0)  # one execution each
+
+
+def test_second_run_reuses_everything(small):
+    out, first = small
+    again = reproduce(out=out, kinds=["chicken"], trials=2, executions=1, seed=4)
+    assert again.explored.ran == 0 and again.executed.runs == 0
+    assert again.executed.rates == first.executed.rates
+    assert again.predicted == first.predicted
+
+
+def test_from_any_model_predicted_only(tmp_path):
+    result = reproduce(out=tmp_path, model="gambit", executions=0)
+    table = json.loads((tmp_path / "table1.json").read_text())
+    assert table["executed"] == {} and table["trials"] == 10
+    assert result.predicted == evaluate(learn("gambit"))
+    assert (tmp_path / "report.html").exists() and (tmp_path / "fig6.png").exists()
