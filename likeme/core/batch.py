@@ -9,7 +9,7 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
-from likeme.core.inference import CONFIDENT, REASONS, check_tau, goal_from_likelihood
+from likeme.core.inference import CONFIDENT, REASONS, check_tau, goal_posterior, map_goal
 
 if TYPE_CHECKING:
     from likeme.core.domain import Domain
@@ -23,21 +23,24 @@ class BatchDecision:
     """Arrays of decisions; K kinds, S states, G goals, A actions, in domain order.
 
     Computed at once:
-        goal_posterior  (K, S_initial, S_final, G)  ``P(G | x_i, x_f)``
+        goal_likelihood (K, S_initial, S_final, G)  ``Σ_a P(a | x_i, G) P(x_f | x_i, a)``
         goal            (K, S_initial, S_final) int, ``g_MAP``; -1 where no goal applies
         plan_action     (K, S_current, G + 1) int, ``a_MAP`` per (current, goal); -1 = none;
                         the last column stands for "no goal"
         plan_p_success  (K, S_current, G + 1) predicted success of that action
         plan_reason     (K, S_current, G + 1) int8 index into ``REASONS``
         action_posterior (K, S_current, G, A) ``P(A | X_i=current, G=g)``
-    Per decision (kind, initial, final, current), on first access:
+    On first access:
+        goal_posterior  (K, S_initial, S_final, G)  ``P(G | x_i, x_f)``
+    and per decision (kind, initial, final, current):
         action, p_success, reason, ask_human  (K, S_initial, S_final, S_current)
     and with current = initial (the paper's case): :meth:`at_initial`.
     """
 
     goals: GoalModel = field(repr=False)
     tau: float
-    goal_posterior: np.ndarray
+    goal_likelihood: np.ndarray
+    goal_total: np.ndarray = field(repr=False)
     goal: np.ndarray
     plan_action: np.ndarray
     plan_p_success: np.ndarray
@@ -52,6 +55,12 @@ class BatchDecision:
     @property
     def domain(self) -> Domain:
         return self.goals.domain
+
+    @cached_property
+    def goal_posterior(self) -> np.ndarray:
+        """(K, S_initial, S_final, G) ``P(G | x_i, x_f)``; an unexplained demonstration has
+        posterior 1 on the goal aiming at its final state."""
+        return goal_posterior(self.goal_likelihood, self.goal_total, self.goals.fallback_post_)
 
     @cached_property
     def _column(self) -> np.ndarray:  # (K, S_i, S_f) goal column of the padded plan tables
@@ -104,9 +113,9 @@ def goal_likelihoods(gm: GoalModel) -> np.ndarray:
 def decide_all(gm: GoalModel, *, tau: float = 0.5) -> BatchDecision:
     """Every (kind, initial, final, current) decision of ``gm`` at threshold ``tau``."""
     tau = check_tau(tau)
-    post, goal = goal_from_likelihood(goal_likelihoods(gm), gm.fallback_goal_,
-                                      gm.fallback_post_)
+    lik = goal_likelihoods(gm)
+    goal, total = map_goal(lik, gm.fallback_goal_)
     return BatchDecision(
-        goals=gm, tau=tau, goal_posterior=post, goal=goal,
+        goals=gm, tau=tau, goal_likelihood=lik, goal_total=total, goal=goal,
         plan_action=gm.plan_action_padded_, plan_p_success=gm.plan_p_success_padded_,
         plan_reason=gm.reason_codes(tau, padded=True), action_posterior=gm.action_given_goal_)

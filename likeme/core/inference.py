@@ -7,7 +7,7 @@ import numpy as np
 from likeme.core.errors import DataError
 
 __all__ = [
-    "REASONS", "check_tau", "argmax_first", "goal_from_likelihood", "reason_codes",
+    "REASONS", "check_tau", "argmax_first", "map_goal", "goal_posterior", "reason_codes",
     "first_max", "goal_from_likelihood_1", "reason_code_1",
 ]
 
@@ -35,23 +35,30 @@ def argmax_first(x: np.ndarray, axis: int = -1) -> np.ndarray:
     return (x >= m).argmax(axis=axis)
 
 
-def goal_from_likelihood(lik: np.ndarray, fallback_goal: np.ndarray,
-                         fallback_post: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """Goal posterior ``(..., n_goals)`` and MAP goal ``(...)`` from likelihoods ``(..., n_goals)``.
+def map_goal(lik: np.ndarray, fallback_goal: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """MAP goal ``(...)`` and the likelihood totals ``(..., 1)`` from goal likelihoods
+    ``(..., n_goals)`` (uniform goal prior: the posterior's argmax is the likelihood's).
 
-    ``lik`` is normalised in place and returned as the posterior. Where every likelihood
-    is 0, the goal is ``fallback_goal`` (the goal aiming at the observed final state;
-    broadcast to ``lik.shape[:-1]``) with posterior ``fallback_post`` (its one-hot row;
-    all 0 and goal -1 if no goal aims there).
+    Where every likelihood is 0 (no goal explains the demonstration), the goal is
+    ``fallback_goal`` (the goal aiming at the observed final state, broadcast to
+    ``lik.shape[:-1]``; -1 if no goal aims there).
     """
     total = lik.sum(axis=-1, keepdims=True)
+    goal = argmax_first(lik)
     explained = total > 0
-    post = np.divide(lik, np.where(explained, total, 1.0), out=lik)
-    goal = argmax_first(post)
     if not explained.all():
         goal = np.where(explained[..., 0], goal, fallback_goal)
-        np.copyto(post, fallback_post, where=~explained)  # src broadcasts; in place
-    return post, goal
+    return goal, total
+
+
+def goal_posterior(lik: np.ndarray, total: np.ndarray, fallback_post: np.ndarray) -> np.ndarray:
+    """``P(G | x_i, x_f)`` ``(..., n_goals)`` from the likelihoods and their totals; an
+    unexplained demonstration gets ``fallback_post`` (one-hot on the fallback goal, or 0)."""
+    explained = total > 0
+    post = lik / np.where(explained, total, 1.0)
+    if not explained.all():
+        np.copyto(post, fallback_post, where=~explained)  # src broadcasts
+    return post
 
 
 def reason_codes(reachable: np.ndarray, explored: np.ndarray, p_success: np.ndarray,
@@ -72,7 +79,7 @@ def first_max(values: list[float]) -> int:
 
 def goal_from_likelihood_1(lik: list[float], final: int,
                            fallback: np.ndarray) -> tuple[list[float], int]:
-    """:func:`goal_from_likelihood` of one demonstration."""
+    """:func:`map_goal` and :func:`goal_posterior` of one demonstration."""
     total = sum(lik)
     if total > 0:
         post = [v / total for v in lik]
