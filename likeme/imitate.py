@@ -37,16 +37,22 @@ class Seen:
 def watch_demonstration(robot: Any, *, kind: str, initial: str, final: str, motion: str,
                         seed: int) -> Seen:
     """Set up one object of ``kind`` in ``initial``; the human moves it to ``final`` by
-    ``motion``; the robot watches the frames. ``robot`` is a Robot and a Demonstrator."""
+    ``motion``; the robot watches the frames. ``robot`` is a Robot and a Demonstrator.
+
+    The final state is what the robot sees when it looks at the table after the human
+    has gone (as it does after its own actions): an object that fell out of view during
+    the demonstration, which the frames alone leave where it was last seen, is then
+    ``off_table``."""
     robot.reset({OBJECT: (kind, initial)}, seed=seed)
     background = Background.from_frames([robot.observe_background()])
     frames = robot.demonstrate(OBJECT, motion=motion, target=final)
     seen = watch(frames, camera=robot.camera, background=background)
+    after = perceive_state(robot, background)
     tracks = sorted(seen.objects, key=lambda t: t.motion == "none")  # moved objects first
     if not tracks:
-        return Seen("off_table", "off_table", "none", seen.frames_used, seen.frames_skipped)
+        return Seen("off_table", after, "none", seen.frames_used, seen.frames_skipped)
     track = tracks[0]
-    return Seen(track.initial, track.final, track.motion, seen.frames_used, seen.frames_skipped)
+    return Seen(track.initial, after, track.motion, seen.frames_used, seen.frames_skipped)
 
 
 def true_state(robot: Any, name: str = OBJECT) -> str | None:
