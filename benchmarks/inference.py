@@ -147,12 +147,15 @@ def paper_size(repeat: int) -> None:
     t_ours = per_call(one_ours, repeat=repeat) / len(demos)
     print(f"Paper's network (3 states, 6 actions, 3 goals), kind pear, {len(demos)} "
           "interesting demonstrations\n")
-    print(f"{'one decision (3 queries)':34s} {'time':>11s} {'likeme is':>12s}")
-    print(f"{'likeme.decide':34s} {fmt(t_ours):>11s} {'':>12s}")
+    print(f"{'one decision (3 queries)':28s} {'time':>11s} {'likeme is':>14s} "
+          f"{'one goal query':>15s}")
+    print(f"{'likeme.decide':28s} {fmt(t_ours):>11s}")
     for name, dec in deciders.items():
         t = per_call(lambda dec=dec: [dec.decide(i, f, targets) for i, f in demos],
                      repeat=max(2, repeat // 2), min_time=0.1) / len(demos)
-        print(f"{name:34s} {fmt(t):>11s} {t / t_ours:10.0f}x faster")
+        t_q = per_call(lambda dec=dec: dec._q("G", {"Xi": 1, "Xf": 0}),
+                       repeat=max(2, repeat // 2), min_time=0.1)
+        print(f"{name:28s} {fmt(t):>11s} {t / t_ours:12.0f}x {fmt(t_q):>15s}")
     n_demos = len(d.kinds) * len(d.states) ** 2
 
     def batch():

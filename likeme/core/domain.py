@@ -82,6 +82,11 @@ class Domain:
             mimic[str(motion)] = dict(table)
         object.__setattr__(self, "mimic_table", mimic)
 
+    def __hash__(self) -> int:  # the mapping fields are dicts; hash their items
+        return hash((self.states, self.actions, self.kinds, tuple(self.goals.items()),
+                     self.start_states, tuple((m, tuple(t.items()))
+                                              for m, t in self.mimic_table.items())))
+
     # ------------------------------------------------------------------ construction
     @classmethod
     def default(cls) -> Domain:

@@ -51,6 +51,7 @@ carry = { shelf = "lift_shelf", bin = "lift_bin" }
     assert d.mimic(motion="carry", final="bin") == "lift_bin"
     assert d.targets() == (1, 2)
     assert Domain.from_dict(d.to_dict()) == d
+    assert hash(Domain.from_dict(d.to_dict())) == hash(d)
 
 
 def test_defaults_for_a_minimal_domain():
