@@ -40,7 +40,7 @@ def plan_place(model: mujoco.MjModel, data: mujoco.MjData, bid: int, goal: np.nd
     yaw = float(np.arctan2(heading[1], heading[0]))
     com, corners = data.xpos[bid].copy(), _corners(model, data, bid)
     bottom, top = corners[:, 2].min(), corners[:, 2].max()
-    grasp_z = bottom + np.clip(0.5 * (top - bottom), 0.03, 0.06)
+    grasp_z = bottom + np.clip(0.5 * (top - bottom), 0.025, 0.06)
     contact = _point(com[:2] - (_support(corners, com, -heading) + _GAP) * heading, grasp_z)
     offset = com - contact
     up = np.array([0.0, 0.0, lift + 0.01 - bottom])
@@ -67,7 +67,7 @@ def plan_push(model: mujoco.MjModel, data: mujoco.MjData, bid: int, goal: np.nda
     heading = line / max(np.linalg.norm(line), 1e-9)
     yaw = float(np.arctan2(heading[1], heading[0]))
     bottom, top = corners[:, 2].min(), corners[:, 2].max()
-    push_z = bottom + np.clip(0.5 * (top - bottom), 0.025, 0.045)
+    push_z = bottom + np.clip(0.35 * (top - bottom), 0.02, 0.04)  # palm below the top
     contact = _point(com[:2] - (_support(corners, com, -heading) + _GAP) * heading, push_z)
     if off_table:
         reach = np.max(np.linalg.norm(corners[:, :2] - com[:2], axis=1))

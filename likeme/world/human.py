@@ -46,12 +46,12 @@ def hand_mjcf() -> str:
     name = layout.HAND_BODY
     return "\n".join([
         f'<body name="{name}" mocap="true" pos="{park}">',
-        f'  <geom name="{name}_palm" type="box" size="0.014 0.045 0.04" pos="-0.014 0 0" '
+        f'  <geom name="{name}_palm" type="box" size="0.014 0.045 0.03" pos="-0.014 0 0" '
         f'{common}/>',
         f'  <geom name="{name}_thumb" type="capsule" size="0.011" '
-        f'fromto="-0.02 -0.03 0.03 0.025 -0.045 0.0" {common}/>',
-        f'  <geom name="{name}_fingers" type="box" size="0.022 0.012 0.03" '
-        f'pos="0.01 0.04 0.005" {common}/>',
+        f'fromto="-0.02 -0.03 0.02 0.022 -0.045 0.0" {common}/>',
+        f'  <geom name="{name}_fingers" type="box" size="0.02 0.012 0.022" '
+        f'pos="0.008 0.04 0.004" {common}/>',
         f'  <geom name="{name}_forearm" type="capsule" size="0.036" '
         f'fromto="-0.04 0 0 {end[0]:.4f} 0 {end[2]:.4f}" {common}/>',
         "</body>",
