@@ -4,6 +4,7 @@ decide (Algorithm 2): the action, its chance of success, act or ask."""
 from __future__ import annotations
 
 import argparse
+import json
 
 from likeme.commands.show import table
 from likeme.core import Decision, check_tau, decide, load_model
@@ -60,8 +61,6 @@ def run(args: argparse.Namespace) -> int:
     d = decide(model, kind=args.kind, initial=args.initial, final=args.final, tau=tau,
                current=args.current)
     if args.json:
-        import json
-
         print(json.dumps(d.to_dict()))
     else:
         print(describe(d))
