@@ -18,7 +18,8 @@ class Decision:
     """One goal-based imitation decision.
 
     ``goal`` is ``g_MAP`` of ``goal_posterior`` (a demonstration no goal explains takes the
-    goal aiming at ``final``, posterior 1). ``action`` is ``a_MAP`` of ``action_posterior`` =
+    goal aiming at ``final``, posterior 1; None, all-zero posterior and reason ``impossible``
+    if no goal of a custom domain aims there). ``action`` is ``a_MAP`` of ``action_posterior`` =
     ``P(A | X_i=current, G=goal)``, or None when no action can reach the goal (then the
     posterior is all 0, ``p_success`` 0, reason ``impossible``). ``p_success`` is
     ``P(X_f=target(goal) | current, action)``. ``reason``: ``confident`` (p >= tau),
