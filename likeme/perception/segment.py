@@ -4,11 +4,12 @@ The masks are computed every ``step`` pixels (default 2: 320x240 for a Kinect), 
 the pipeline fast; blob pixels carry their full-resolution (u, v) and depth.
 
 - foreground: nearer than the background by more than its tolerance;
+- the foreground is median-filtered (3x3: fills sensor dropouts, drops speckle);
 - skin: foreground pixels inside the HSV skin band; skin components that reach the table
   edge (leave the projected table disc) or the image border are hands, and are removed
   together with a thin fringe around them;
-- objects: the remaining foreground, median-filtered (3x3: fills sensor dropouts, drops
-  speckle) and closed (5x5: bridges stripes of missing readings across an object), split
+- objects: the remaining foreground, closed (5x5: bridges stripes of missing readings
+  across an object), split
   into connected components of at least ``min_area_frac`` of the table's image area
   (authors' code: 0.3 %) that do not touch the image border; a blob's points are its
   foreground pixels (never a pixel without a depth reading).
@@ -47,6 +48,7 @@ class TableGeometry:
     table: np.ndarray
     outside: np.ndarray
     table_area_px: float
+    table_grid_px: int
     rays: np.ndarray
     origin: np.ndarray
 
@@ -107,6 +109,7 @@ def _build_geometry(camera: Camera, pose: np.ndarray, step: int) -> TableGeometr
         raise FrameError("camera.json: the table disc is not in the camera's view "
                          "(check camera_to_table and table_radius)")
     return TableGeometry(step=step, table=table, outside=outside, table_area_px=area,
+                         table_grid_px=int(table.sum()),
                          rays=rays.reshape(h, w, 3), origin=pose[:3, 3].astype(np.float32))
 
 
@@ -120,11 +123,13 @@ def segment(frame: Frame, *, camera: Camera, background: Background, skin: SkinM
                          f"{background.shape[::-1]}")
     geo = table_geometry(camera, step)
     depth = frame.depth[::step, ::step]
-    valid = np.count_nonzero(depth[geo.table]) / max(1, np.count_nonzero(geo.table))
+    reading = depth > 0
+    valid = np.count_nonzero(reading & geo.table) / geo.table_grid_px
     if valid < MIN_VALID_FRACTION:
         raise UnusableFrameError(f"{where}: unusable, only {valid:.0%} of the table has depth "
                                  f"readings (need {MIN_VALID_FRACTION:.0%})")
-    fg = background.foreground(frame.depth, step=step)
+    raw = ((depth < background.threshold(step)) & reading).view(np.uint8)
+    fg = cv2.medianBlur(raw, 3)  # fills salt holes (dropouts) and drops speckle
     skin_mask = np.zeros(fg.shape, np.uint8)
     idx = np.flatnonzero(fg)
     if idx.size:
@@ -132,48 +137,47 @@ def segment(frame: Frame, *, camera: Camera, background: Background, skin: SkinM
         colors = frame.color[vs * step, us * step]
         skin_mask.flat[idx[skin.classify(colors)]] = 1
     hand = _hands(skin_mask, geo.outside)
-    objects = fg.copy()
+    objects = fg
     if hand.any():
         size = 2 * HAND_FRINGE + 1
-        ring = cv2.dilate(hand.astype(np.uint8), np.ones((size, size), np.uint8))
-        objects &= ring == 0
+        ring = cv2.dilate(hand.view(np.uint8), np.ones((size, size), np.uint8))
+        objects = fg & (ring == 0)
     min_area = min_area_frac * geo.table_area_px / (step * step)
-    blobs = _blobs(objects, depth, geo, min_area)
-    return Segmentation(step=step, foreground=fg, skin=skin_mask.astype(bool), hand=hand,
-                        blobs=blobs)
+    blobs = _blobs(objects, raw, depth, geo, min_area)
+    return Segmentation(step=step, foreground=fg.astype(bool), skin=skin_mask.astype(bool),
+                        hand=hand, blobs=blobs)
 
 
 def _hands(skin: np.ndarray, outside: np.ndarray) -> np.ndarray:
-    """Skin components that have a pixel outside the table disc or on the image border."""
-    if not skin.any():
-        return np.zeros(skin.shape, bool)
-    n, labels = cv2.connectedComponents(skin, connectivity=8)
-    seeds = labels[(skin & outside).astype(bool)]
-    lut = np.zeros(n, bool)
-    lut[seeds] = True
-    lut[0] = False
-    return lut[labels]
+    """Skin components with a pixel outside the table disc or on the image border (their
+    outlines cross there), filled. Contours, not labels: a few dozen microseconds."""
+    hand = np.zeros(skin.shape, np.uint8)
+    contours, _ = cv2.findContours(skin, cv2.RETR_EXTERNAL, cv2.CHAIN_APPROX_NONE)
+    hands = [c for c in contours if outside[c[:, 0, 1], c[:, 0, 0]].any()]
+    if hands:
+        cv2.drawContours(hand, hands, -1, 1, thickness=cv2.FILLED)
+    return hand.astype(bool)
 
 
-def _blobs(mask: np.ndarray, depth: np.ndarray, geo: TableGeometry,
+def _blobs(mask: np.ndarray, raw: np.ndarray, depth: np.ndarray, geo: TableGeometry,
            min_area: float) -> list[Blob]:
-    raw = mask.astype(np.uint8)
-    m = cv2.medianBlur(raw, 3)  # fills salt holes (dropouts) and drops speckle
-    m = cv2.morphologyEx(m, cv2.MORPH_CLOSE, _CLOSE)  # bridges gaps of up to 4 grid px
-    n, labels, stats, _ = cv2.connectedComponentsWithStats(m, connectivity=8)
+    """Components of ``mask`` (uint8); their points are the ``raw`` foreground pixels."""
+    m = cv2.morphologyEx(mask, cv2.MORPH_CLOSE, _CLOSE)  # bridges gaps of up to 4 grid px
+    contours, _ = cv2.findContours(m, cv2.RETR_EXTERNAL, cv2.CHAIN_APPROX_SIMPLE)
     h, w = m.shape
-    keep = []
-    for i in range(1, n):
-        x, y, bw, bh, area = stats[i]
-        if area < min_area or x == 0 or y == 0 or x + bw >= w or y + bh >= h:
+    found = []
+    for c in contours:
+        x, y, bw, bh = cv2.boundingRect(c)
+        if x == 0 or y == 0 or x + bw >= w or y + bh >= h or bw * bh < min_area:
             continue
-        keep.append((int(area), i))
-    blobs = []
-    for _, i in sorted(keep, reverse=True):
-        x, y, bw, bh, _ = stats[i]
-        sub = (labels[y:y + bh, x:x + bw] == i) & (raw[y:y + bh, x:x + bw] > 0)
+        sub = np.zeros((bh, bw), np.uint8)
+        cv2.drawContours(sub, [c], -1, 1, thickness=cv2.FILLED, offset=(-x, -y))
+        sub &= raw[y:y + bh, x:x + bw]
         vs, us = np.nonzero(sub)
-        vs, us = vs + y, us + x
+        if len(vs) >= min_area:
+            found.append((len(vs), x, y, vs + y, us + x))
+    blobs = []
+    for _, _, _, vs, us in sorted(found, key=lambda f: (-f[0], f[1], f[2])):
         z = depth[vs, us].astype(np.float32) / 1000.0
         pts = geo.origin + z[:, None] * geo.rays[vs, us]
         blobs.append(Blob(u=us * geo.step, v=vs * geo.step, points=pts))

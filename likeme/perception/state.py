@@ -58,7 +58,10 @@ def region_of(x: float, y: float, table_radius: float) -> str:
 def describe_blob(blob: Blob, *, table_radius: float, step: int = 2) -> Detection:
     """Centroid, box, height and state of one blob."""
     z = blob.points[:, 2]
-    z10, z90 = np.percentile(z, [10, 90])
+    n = len(z)
+    k10, k90 = int(0.1 * (n - 1)), int(0.9 * (n - 1))
+    part = np.partition(z, (k10, k90))
+    z10, z90 = float(part[k10]), float(part[k90])
     top = blob.points[z >= 0.5 * (z10 + z90)]
     if len(top) < 3:
         top = blob.points
@@ -73,10 +76,8 @@ def describe_blob(blob: Blob, *, table_radius: float, step: int = 2) -> Detectio
 def _box(xy: np.ndarray) -> tuple[float, tuple[float, float]]:
     """Major-axis angle (principal axis of the points) and extents along the axes [m]."""
     d = xy - xy.mean(axis=0)
-    cov = d.T @ d / len(d)
-    _, vecs = np.linalg.eigh(cov)
-    major = vecs[:, 1]
-    angle = math.atan2(float(major[1]), float(major[0]))
+    sxx, syy, sxy = float(d[:, 0] @ d[:, 0]), float(d[:, 1] @ d[:, 1]), float(d[:, 0] @ d[:, 1])
+    angle = 0.5 * math.atan2(2 * sxy, sxx - syy)  # the major eigenvector of the 2x2 scatter
     angle = (angle + math.pi / 2) % math.pi - math.pi / 2
     c, s = math.cos(angle), math.sin(angle)
     along, across = d @ np.array([c, s]), d @ np.array([-s, c])

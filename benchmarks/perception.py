@@ -1,0 +1,120 @@
+"""Frames per second of the per-frame perception pipeline at 640x480 on one core.
+
+The pipeline is everything ``watch`` does per frame: depth background subtraction, skin
+classification, hand removal, connected components, back-projection, boxes, states and
+tracking. Frames are made first (not timed): a scripted ray-cast demonstration (three
+objects and a forearm reaching in) and, when ``likeme.world`` runs, a simulated human's
+demonstration. Each set is watched ``--repeat`` times; the best run counts. ``--step 1``
+is the full-resolution grid, the default ``2`` the 320x240 grid the library uses. Times
+are process CPU time by default (``--wall`` for wall-clock on an idle machine).
+
+    .venv/bin/python benchmarks/perception.py [--repeat 5] [--no-sim]
+"""
+
+from __future__ import annotations
+
+import argparse
+import time
+
+import cv2
+import numpy as np
+
+from likeme.perception import Background, SkinModel, Tracker, detect, look_at, segment, watch
+from likeme.perception.synthetic import Ellipsoid, demonstration, render
+
+OBJECTS = (Ellipsoid((0.05, 0.28, 0.03), (0.05, 0.03, 0.03), (120, 180, 60), yaw=0.5),
+           Ellipsoid((-0.2, -0.25, 0.04), (0.04, 0.04, 0.04), (230, 210, 40)),
+           Ellipsoid((0.3, -0.1, 0.035), (0.06, 0.035, 0.035), (160, 100, 50), yaw=-1.0))
+
+
+def synthetic_set():
+    camera = look_at((-0.5, 0.0, 1.5), (0.0, 0.0, 0.0), up=(1, 0, 0))
+    rng = np.random.default_rng(0)
+    frames = demonstration(camera, OBJECTS, mover=0, target=(0.05, -0.28), motion="place",
+                           rng=rng)
+    return "ray-cast place demo", camera, render(camera, rng=rng, noise_mm=2.0), frames
+
+
+def simulator_set():
+    from likeme.world import Tabletop
+
+    table = Tabletop()
+    table.reset({"pear": ("pear", "left"), "lemon": ("lemon", "right"),
+                 "chicken": ("chicken", "right")}, seed=3)
+    background = table.observe_background()
+    frames = table.demonstrate("lemon", motion="push", target="left")
+    camera = table.camera
+    table.close()
+    return "simulator push demo", camera, background, frames
+
+
+def best_of(fn, repeat: int) -> float:
+    """Best of ``repeat`` runs, in process CPU seconds (or wall seconds with --wall)."""
+    clock = time.perf_counter if WALL else time.process_time
+    best = float("inf")
+    for _ in range(repeat):
+        t0 = clock()
+        fn()
+        best = min(best, clock() - t0)
+    return best
+
+
+WALL = False
+
+
+def stages(camera, bg, frames, step: int, repeat: int) -> list[tuple[str, float]]:
+    skin = SkinModel.default()
+    n = len(frames)
+    t_fg = best_of(lambda: [bg.foreground(f.depth, step=step) for f in frames], repeat)
+    t_seg = best_of(lambda: [segment(f, camera=camera, background=bg, skin=skin, step=step)
+                             for f in frames], repeat)
+    t_det = best_of(lambda: [detect(f, camera=camera, background=bg, skin=skin, step=step)
+                             for f in frames], repeat)
+    dets = [detect(f, camera=camera, background=bg, skin=skin, step=step) for f in frames]
+
+    def track() -> None:
+        tracker = Tracker(max_objects=camera.max_objects)
+        for i, d in enumerate(dets):
+            tracker.update(i, d)
+
+    t_track = best_of(track, repeat)
+    t_watch = best_of(lambda: watch(frames, camera=camera, background=bg, skin=skin,
+                                    step=step), repeat)
+    return [("foreground (depth vs background)", t_fg / n),
+            ("segment (+ skin, hands, components)", t_seg / n),
+            ("detect (+ back-projection, boxes, states)", t_det / n),
+            ("tracking only", t_track / n),
+            ("watch: whole per-frame pipeline", t_watch / n)]
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--repeat", type=int, default=5)
+    parser.add_argument("--no-sim", action="store_true", help="skip the simulator's frames")
+    parser.add_argument("--wall", action="store_true",
+                        help="time in wall-clock seconds (default: process CPU time, which "
+                             "other load on a shared machine does not inflate)")
+    args = parser.parse_args()
+    global WALL
+    WALL = args.wall
+    cv2.setNumThreads(1)
+    sets = [synthetic_set()]
+    if not args.no_sim:
+        try:
+            sets.append(simulator_set())
+        except Exception as exc:  # noqa: BLE001 - the benchmark still runs without a GPU/EGL
+            print(f"(simulator frames skipped: {type(exc).__name__}: {exc})")
+    clock = "wall-clock" if WALL else "process CPU"
+    print(f"perception per frame, 640x480, one core (cv2.setNumThreads(1)), {clock} time, "
+          f"best of {args.repeat}; target >= 300 frames/s")
+    for name, camera, background, frames in sets:
+        bg = Background.from_frames([background])
+        for step in (2, 1):
+            print(f"\n{name}: {len(frames)} frames, grid step {step}")
+            print(f"  {'stage':<44}{'ms/frame':>9}{'frames/s':>10}")
+            for stage, sec in stages(camera, bg, frames, step, args.repeat):
+                print(f"  {stage:<44}{sec * 1e3:9.2f}{1 / sec:10.0f}")
+
+
+if __name__ == "__main__":
+    main()
