@@ -26,8 +26,8 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
                         help="folder for the log, model, figures and report")
     parser.add_argument("--trials", type=int, default=10,
                         help="exploration trials per kind, state and action (default 10)")
-    parser.add_argument("--executions", type=int, default=5,
-                        help="executions per demonstration and approach (default 5)")
+    parser.add_argument("--executions", type=int, default=10,
+                        help="executions per demonstration and approach (default 10)")
     parser.add_argument("--tau", type=float, default=0.5, help="act-or-ask threshold")
     parser.add_argument("--seed", type=int, default=0, help="base seed (default 0)")
     parser.add_argument("--workers", type=int, default=default_workers(),

@@ -64,26 +64,66 @@ def _table(title: str, table: Mapping[str, Any] | None, kinds: Sequence[str],
 
 
 def _differences(predicted: Mapping[str, Any], executed: ExecutedTable | None,
-                 executions: int, kinds: Sequence[str]) -> list[str]:
-    out = []
+                 executions: int, trials: float, kinds: Sequence[str]) -> list[str]:
+    """Cells whose executed rate departs from the predicted one by more than twice the
+    standard error of the difference of two binomial rates (the prediction rests on
+    ``trials`` per row, the execution on ``executions`` per demonstration; 4 demonstrations
+    a cell)."""
     if executed is None:
         return ["<p>No executions were run (executed table empty).</p>"]
-    n = 4 * executions
+    n_exec, n_pred = 4 * executions, 4 * max(float(trials), 1.0)
+    out = []
     for kind in kinds:
         for motion in ("place", "push"):
             for a in APPROACHES:
                 p = predicted[kind][motion][a]
                 e = executed.rates[kind][motion][a]
-                se = math.sqrt(max(p * (1 - p), 0.25 / n) / n)
+                q = min(max((p + e) / 2, 1 / n_exec), 1 - 1 / n_exec)
+                se = math.sqrt(q * (1 - q) * (1 / n_exec + 1 / n_pred))
                 if abs(e - p) > 2 * se:
                     out.append(f"<li>{kind} / {motion} / {a}: predicted {p:.3f}, executed "
-                               f"{e:.3f} (more than twice the sampling error ±{se:.3f} of "
-                               f"{n} runs)</li>")
+                               f"{e:.3f} (more than twice the standard error ±{se:.3f} of "
+                               "the difference)</li>")
     if not out:
-        return [f"<p>Every executed cell is within twice its sampling error ({n} runs a cell) "
-                "of the prediction: the model predicts what the robot then does.</p>"]
+        return ["<p>Every executed cell is within twice the standard error of its "
+                "difference from the prediction: the model predicts what the robot then "
+                "does, as far as this many runs can tell.</p>"]
     return ["<p>Cells where execution departs from prediction by more than sampling noise "
             "explains:</p><ul>", *out, "</ul>"]
+
+
+def _largest_rows(model: Model, limit: int = 4) -> str:
+    """The transition rows where this robot and the Gambit differ most, as a list."""
+    gambit = learn("gambit").transitions
+    tm, dom = model.transitions, model.domain
+    rows = []
+    for kind in dom.kinds:
+        if kind not in gambit.domain.kinds:
+            continue
+        ki, gi = dom.index("kind", kind), gambit.domain.index("kind", kind)
+        for si, state in enumerate(dom.states):
+            for ai, action in enumerate(dom.actions):
+                if tm.explored_[ki, si, ai] and gambit.explored_[gi, si, ai]:
+                    p, g = tm.probs_[ki, si, ai], gambit.probs_[gi, si, ai]
+                    tv = 0.5 * float(np.abs(p - g).sum())
+                    rows.append((tv, kind, state, action, p, g))
+    rows.sort(key=lambda r: -r[0])
+
+    def fmt(p: np.ndarray) -> str:
+        return ", ".join(f"{s} {v:.1f}" for s, v in zip(dom.states, p, strict=True) if v > 0)
+
+    items = [f"<li>{k}, {a} from {s}: here {fmt(p)}; Gambit {fmt(g)} (distance {tv:.2f})</li>"
+             for tv, k, s, a, p, g in rows[:limit] if tv > 0]
+    return "<p>Largest differences:</p><ul>" + "".join(items) + "</ul>" if items else ""
+
+
+def _misperceived(executed: ExecutedTable | None) -> str:
+    if executed is None:
+        return ""
+    wrong = [d for d in executed.demos
+             if (d.seen.initial, d.seen.final, d.seen.motion) != (d.initial, d.final, d.motion)]
+    return (f"Perception saw {len(wrong)} of {len(executed.demos)} demonstrations otherwise "
+            "than the human did them (red in the list below).")
 
 
 def _demos(executed: ExecutedTable | None) -> str:
@@ -106,7 +146,8 @@ def _demos(executed: ExecutedTable | None) -> str:
 
 def write_report(out: str | Path, *, model: Model, tau: float, predicted: Mapping[str, Any],
                  executed: ExecutedTable | None, executions: int, source: str,
-                 kinds: Sequence[str] | None = None, notes: Sequence[str] = ()) -> Path:
+                 trials: float = 10, kinds: Sequence[str] | None = None,
+                 notes: Sequence[str] = ()) -> Path:
     """Write ``out/report.html`` (figures expected beside it as fig5.png, fig6.png)."""
     out = Path(out)
     kinds = tuple(predicted if kinds is None else kinds)
@@ -131,14 +172,18 @@ def write_report(out: str | Path, *, model: Model, tau: float, predicted: Mappin
              "transition models differ. Mean total-variation distance between our rows and "
              "the Gambit's, per kind: "
              + (", ".join(f"{k} {v:.3f}" for k, v in distance.items()) or "n/a")
-             + ". With 10 trials a row, each probability has a sampling error near ±0.15, so "
-             "distances up to about 0.2 are what two runs of the same robot would show.</p>"
+             + ". With 10 trials a row, even two explorations of the same robot differ by up "
+             "to about 0.2 on its uncertain rows.</p>" + _largest_rows(model)
+             + "<p>The goal-based rates follow: where our robot is surer of its best action "
+             "than the Gambit was, predicted goal-based and interactive rates are higher.</p>"
              f"<p class=note>{html.escape(TABLE_I_NOTE)}</p><h3>Executed vs predicted</h3>",
-             *_differences(predicted, executed, executions, kinds),
+             *_differences(predicted, executed, executions, trials, kinds),
              "<p>Execution tests the model on fresh trials (seeds unseen in exploration): "
              "the gap is the model's estimation error plus the executions' own sampling "
-             "noise, plus perception: the trajectory baseline repeats the motion the robot "
-             "<em>saw</em>, and the human's help is judged by what the camera sees.</p>"]
+             "noise, plus perception: the robot decides from the demonstration it "
+             "<em>saw</em>, and the trajectory baseline repeats the motion it saw, so a "
+             "demonstration perception got wrong costs every approach on it. "
+             + _misperceived(executed) + "</p>"]
     if executed is not None:
         parts.append(f"<p>Robot runs where perception and ground truth disagreed on the final "
                      f"state: {executed.disagreements}.</p><h2>The demonstrations</h2>"

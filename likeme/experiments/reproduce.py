@@ -96,6 +96,7 @@ def reproduce(*, out: str | Path, model: Model | str | Path | None = None,
                      f"simulator's ground truth on {explored.n_disagreements} final states.")
     files["report.html"] = write_report(out, model=model, tau=tau, predicted=predicted,
                                         executed=executed, executions=executions,
-                                        source=source, kinds=kinds, notes=notes)
+                                        source=source, trials=exploration_trials(model),
+                                        kinds=kinds, notes=notes)
     return ReproduceResult(out=out, model=model, source=source, explored=explored,
                            predicted=predicted, executed=executed, files=files)
