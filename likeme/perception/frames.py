@@ -25,6 +25,8 @@ from likeme.core.errors import CameraError, FrameError
 
 __all__ = ["Camera", "Frame", "validate_frame", "look_at"]
 
+MAX_SIDE = 16384  # [px] largest accepted image side
+
 _REQUIRED = ("width", "height", "fx", "fy", "cx", "cy", "camera_to_table", "table_radius",
              "max_objects")
 
@@ -108,6 +110,9 @@ class Camera:
         vals: dict[str, Any] = {}
         for key in ("width", "height", "max_objects"):
             vals[key] = _positive_int(data[key], key, where)
+        for key, top in (("width", MAX_SIDE), ("height", MAX_SIDE), ("max_objects", 64)):
+            if vals[key] > top:
+                raise CameraError(f"{where}: {key} must be at most {top}, got {vals[key]}")
         for key in ("fx", "fy", "cx", "cy", "table_radius"):
             vals[key] = _finite_float(data[key], key, where)
         for key in ("fx", "fy", "table_radius"):

@@ -62,13 +62,13 @@ class Recording(Sequence[Frame]):
 def read_frame(color_path: Path, depth_path: Path, *, camera: Camera | None = None,
                time: float = 0.0) -> Frame:
     """Read one colour + depth PNG pair; FrameError naming the file on any problem."""
-    color = _read_png(color_path)
+    color = _read_png(color_path, camera)
     if color.dtype != np.uint8 or color.ndim != 3 or color.shape[2] not in (3, 4):
         raise FrameError(f"{color_path}: expected an 8-bit RGB PNG, got "
                          f"{_describe(color)}")
     code = cv2.COLOR_BGRA2RGB if color.shape[2] == 4 else cv2.COLOR_BGR2RGB
     color = cv2.cvtColor(color, code)
-    depth = _read_png(depth_path)
+    depth = _read_png(depth_path, camera)
     if depth.ndim != 2 or depth.dtype != np.uint16:
         raise FrameError(f"{depth_path}: expected a 16-bit single-channel PNG in millimetres, "
                          f"got {_describe(depth)}")
@@ -158,9 +158,19 @@ def _times(folder: Path, n: int, camera: Camera) -> list[float]:
     return times
 
 
-def _read_png(path: Path) -> np.ndarray:
+def _read_png(path: Path, camera: Camera | None = None) -> np.ndarray:
+    """Decode a PNG; its header is checked first (signature, and size against the camera,
+    so a huge image is refused before it is decoded)."""
     if not path.is_file():
         raise FrameError(f"{path}: missing")
+    with path.open("rb") as fh:
+        head = fh.read(24)
+    if len(head) < 24 or head[:8] != b"\x89PNG\r\n\x1a\n" or head[12:16] != b"IHDR":
+        raise FrameError(f"{path}: not a readable PNG image")
+    width, height = int.from_bytes(head[16:20], "big"), int.from_bytes(head[20:24], "big")
+    if camera is not None and (width, height) != (camera.width, camera.height):
+        raise FrameError(f"{path}: image is {width}x{height} but camera.json says "
+                         f"{camera.width}x{camera.height}")
     img = cv2.imread(str(path), cv2.IMREAD_UNCHANGED)
     if img is None:
         raise FrameError(f"{path}: not a readable PNG image")

@@ -59,6 +59,10 @@ def test_camera_json_missing_keys(folder):
     (folder / "camera.json").write_text(json.dumps(data))
     with pytest.raises(CameraError, match=r"camera\.json: missing key\(s\) fx, table_radius"):
         load_recording(folder)
+    data.update(fx=500.0, table_radius=0.6, width=10**9)
+    (folder / "camera.json").write_text(json.dumps(data))
+    with pytest.raises(CameraError, match="width must be at most"):
+        load_recording(folder)
     (folder / "camera.json").unlink()
     with pytest.raises(CameraError, match="no such file"):
         load_recording(folder)
