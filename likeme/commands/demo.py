@@ -4,6 +4,7 @@ watch and imitate a few demonstrations, reproduce the paper's figures and table.
 from __future__ import annotations
 
 import argparse
+import sys
 import time
 from pathlib import Path
 from typing import Any
@@ -66,6 +67,15 @@ def _imitate_task(robot: Any, model: Any, episode: tuple, tau: float, seed: int)
 
 
 def run(args: argparse.Namespace) -> int:
+    try:
+        return _run(args)
+    except KeyboardInterrupt:
+        print(f"likeme demo: interrupted; {args.out} keeps every finished trial and run: "
+              "run the same command again to resume", file=sys.stderr)
+        return 130
+
+
+def _run(args: argparse.Namespace) -> int:
     from likeme.commands.explore import summary as explore_summary
     from likeme.commands.imitate import story
     from likeme.commands.reproduce import check

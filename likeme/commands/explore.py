@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import argparse
 import os
+import sys
 
 from likeme.explore import ExploreResult, explore
 
@@ -50,9 +51,14 @@ def run(args: argparse.Namespace) -> int:
 
     if args.workers < 1:
         raise DataError(f"--workers must be >= 1, got {args.workers}")
-    result = explore(log=args.log, kinds=args.kinds, states=args.states, actions=args.actions,
-                     trials=args.trials, seed=args.seed, workers=args.workers,
-                     progress=not args.quiet)
+    try:
+        result = explore(log=args.log, kinds=args.kinds, states=args.states,
+                         actions=args.actions, trials=args.trials, seed=args.seed,
+                         workers=args.workers, progress=not args.quiet)
+    except KeyboardInterrupt:
+        print(f"likeme explore: interrupted; {args.log} keeps every finished trial: run the "
+              "same command again to resume", file=sys.stderr)
+        return 130
     for line in summary(result):
         print(line)
     print(f"next: likeme learn {args.log} -o model.json")
