@@ -38,8 +38,11 @@ EDGE_MARGIN = 0.12     # [m]
 
 @dataclass(frozen=True)
 class ObjectTrack:
-    """One object through a demonstration. track: (frame index, (x, y) [m] or None) for
-    every usable frame; max_lift [m] above its resting height."""
+    """One object through a demonstration: states, motion ("place", "push" or "none"),
+    first and last seen centroids (x, y) [m], max_lift [m] above its resting height,
+    track: (frame index, (x, y) [m] or None) for every usable frame from its first, and
+    seen_at_end: False when it was hidden in the last usable frame (final is then its
+    last known state, or off_table if it was last seen at or beyond the table edge)."""
 
     id: int
     initial: str
@@ -48,8 +51,8 @@ class ObjectTrack:
     centroid_start: tuple[float, float]
     centroid_end: tuple[float, float]
     max_lift: float
-    seen_at_end: bool
     track: tuple[tuple[int, tuple[float, float] | None], ...]
+    seen_at_end: bool = True
 
     def to_json(self) -> dict[str, Any]:
         return {"id": self.id, "initial": self.initial, "final": self.final,
