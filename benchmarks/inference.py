@@ -14,6 +14,7 @@ paper's size and at 100 states x 60 actions.
 from __future__ import annotations
 
 import argparse
+import os
 import time
 import warnings
 
@@ -96,8 +97,9 @@ class AgrumDecider:
         return g, a, float(self._q("Xf", {"Xi": i, "A": a})[targets[g]])
 
 
-def per_call(fn, *, repeat: int, min_time: float = 0.2) -> float:
-    """Best-of-``repeat`` mean time of one call [s]."""
+def per_call(fn, *, repeat: int, min_time: float = 0.05) -> float:
+    """Best-of-``repeat`` mean time of one call [s], each repeat a window of at least
+    ``min_time / 5`` (short windows: the best one dodges other processes on a shared machine)."""
     n = 1
     while True:
         t = time.perf_counter()
@@ -152,9 +154,9 @@ def paper_size(repeat: int) -> None:
     print(f"{'likeme.decide':28s} {fmt(t_ours):>11s}")
     for name, dec in deciders.items():
         t = per_call(lambda dec=dec: [dec.decide(i, f, targets) for i, f in demos],
-                     repeat=max(2, repeat // 2), min_time=0.1) / len(demos)
+                     repeat=max(2, repeat // 2), min_time=0.05) / len(demos)
         t_q = per_call(lambda dec=dec: dec._q("G", {"Xi": 1, "Xf": 0}),
-                       repeat=max(2, repeat // 2), min_time=0.1)
+                       repeat=max(2, repeat // 2))
         print(f"{name:28s} {fmt(t):>11s} {t / t_ours:12.0f}x {fmt(t_q):>15s}")
     n_demos = len(d.kinds) * len(d.states) ** 2
 
@@ -185,7 +187,7 @@ def large(repeat: int, *, n_states: int = 100, n_actions: int = 60, n_kinds: int
         b = model.goals.decide_all(tau=0.5)
         return b.at_initial("action"), b.at_initial("p_success"), b.at_initial("reason")
 
-    t_batch = per_call(batch, repeat=repeat, min_time=0.5)
+    t_batch = per_call(batch, repeat=repeat)
     t_one = per_call(lambda: likeme.decide(model, kind="k0", initial="s3", final="s7"),
                      repeat=repeat)
     print(f"\n{n_states} states x {n_actions} actions x {n_kinds} kinds ({n_states} goals)")
@@ -194,7 +196,7 @@ def large(repeat: int, *, n_states: int = 100, n_actions: int = 60, n_kinds: int
     print(f"  likeme.decide (one):  {fmt(t_one)}")
     ie = AgrumDecider(pyagrum_network(model, 0))
     targets = model.goals.targets_
-    t_agrum = per_call(lambda: ie.decide(3, 7, targets), repeat=2, min_time=0.2)
+    t_agrum = per_call(lambda: ie.decide(3, 7, targets), repeat=max(2, repeat // 3))
     print(f"  pyAgrum LazyPropagation, 3 queries: {fmt(t_agrum)}  "
           f"(likeme.decide {t_agrum / t_one:.0f}x faster; batched "
           f"{t_agrum / (t_batch / n_demos):.0f}x per demonstration)")
@@ -204,7 +206,9 @@ def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--quick", action="store_true", help="fewer repeats")
     args = parser.parse_args()
-    repeat = 3 if args.quick else 7
+    repeat = 3 if args.quick else 15
+    load = os.getloadavg()[0]
+    print(f"(load average {load:.1f} on {os.cpu_count()} cores; times are best of {repeat})\n")
     paper_size(repeat)
     large(repeat)
 
