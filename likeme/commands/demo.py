@@ -19,6 +19,7 @@ EPISODES = (
     ("lemon", "push", "right", "off_table", None),
     ("chicken", "place", "right", "left", None),
     ("pear", "push", "left", "off_table", "right"),
+    ("lemon", "place", "left", "right", "off_table"),
 )
 
 

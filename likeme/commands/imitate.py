@@ -12,7 +12,8 @@ HELP = "watch a simulated human, infer the goal, then imitate it or ask for help
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
-    parser.add_argument("model", help="model file (likeme learn ... -o MODEL)")
+    parser.add_argument("model", help="model file (likeme learn ... -o MODEL), or a log / "
+                                      "counts file / 'gambit' to learn from")
     parser.add_argument("--kind", default="pear", help="object kind (default pear)")
     parser.add_argument("--from", dest="initial", default="left",
                         help="where the human's object starts (default left)")
@@ -56,12 +57,13 @@ def story(ep: Episode) -> list[str]:
 
 
 def run(args: argparse.Namespace) -> int:
-    from likeme.core import check_tau, load_model
+    from likeme.core import check_tau
+    from likeme.experiments import model_from
     from likeme.imitate import imitate
     from likeme.world import Tabletop
 
     tau = check_tau(args.tau)
-    model = load_model(args.model)
+    model = model_from(args.model)
     dom = model.domain
     dom.index("kind", args.kind, where="--kind")
     for flag, state in (("--from", args.initial), ("--to", args.final),
