@@ -23,9 +23,9 @@ COMMANDS: tuple[str, ...] = (
 )
 
 
-def _available() -> dict[str, object]:
+def _available(names: Sequence[str] = COMMANDS) -> dict[str, object]:
     mods = {}
-    for name in COMMANDS:
+    for name in names:
         try:
             mods[name] = importlib.import_module(f"likeme.commands.{name}")
         except ModuleNotFoundError as exc:
@@ -34,12 +34,14 @@ def _available() -> dict[str, object]:
     return mods
 
 
-def build_parser() -> argparse.ArgumentParser:
+def build_parser(only: str | None = None) -> argparse.ArgumentParser:
+    """The argument parser; with ``only``, just that command's (so that running one
+    command does not import the others' dependencies)."""
     parser = argparse.ArgumentParser(
         prog="likeme",
         description="Goal-based imitation learning: explore, learn, watch, imitate or ask.")
     sub = parser.add_subparsers(dest="command", metavar="COMMAND", required=True)
-    for name, mod in _available().items():
+    for name, mod in _available((only,) if only else COMMANDS).items():
         p = sub.add_parser(name, help=mod.HELP, description=mod.HELP)  # type: ignore[attr-defined]
         mod.add_arguments(p)  # type: ignore[attr-defined]
         p.set_defaults(_run=mod.run)  # type: ignore[attr-defined]
@@ -47,7 +49,9 @@ def build_parser() -> argparse.ArgumentParser:
 
 
 def main(argv: Sequence[str] | None = None) -> int:
-    parser = build_parser()
+    argv = list(sys.argv[1:] if argv is None else argv)
+    only = argv[0] if argv and argv[0] in COMMANDS else None
+    parser = build_parser(only)
     args = parser.parse_args(argv)
     try:
         return int(args._run(args) or 0)
