@@ -6,8 +6,10 @@ from __future__ import annotations
 import argparse
 import os
 import sys
+from typing import TYPE_CHECKING
 
-from likeme.explore import ExploreResult, explore
+if TYPE_CHECKING:
+    from likeme.explore import ExploreResult
 
 HELP = "let the robot try its actions and log what it sees happen (resumable)"
 
@@ -48,6 +50,7 @@ def summary(result: ExploreResult) -> list[str]:
 
 def run(args: argparse.Namespace) -> int:
     from likeme.core.errors import DataError
+    from likeme.explore import explore
 
     if args.workers < 1:
         raise DataError(f"--workers must be >= 1, got {args.workers}")

@@ -5,8 +5,10 @@ from __future__ import annotations
 
 import argparse
 import json
+from typing import TYPE_CHECKING
 
-from likeme.imitate import Episode
+if TYPE_CHECKING:
+    from likeme.imitate import Episode
 
 HELP = "watch a simulated human, infer the goal, then imitate it or ask for help"
 

@@ -4,9 +4,12 @@ an HTML report, from a model or after exploring."""
 from __future__ import annotations
 
 import argparse
+from typing import TYPE_CHECKING
 
 from likeme.commands.explore import default_workers
-from likeme.experiments import ReproduceResult
+
+if TYPE_CHECKING:
+    from likeme.experiments import ReproduceResult
 
 HELP = "reproduce the paper's figures and Table I (predicted and executed) into a folder"
 
