@@ -15,10 +15,10 @@ import numpy as np
 from likeme.perception.frames import Frame
 from likeme.world import layout
 
-__all__ = ["Segment", "plan_place", "plan_push", "play"]
+__all__ = ["Segment", "plan_place", "plan_push", "play", "to_circle"]
 
 _HUMAN_HEADING = np.array([-1.0, 0.0])  # the human stands at +x and reaches towards -x
-_GAP = 0.004            # [m] palm to object surface
+_GAP = 0.008            # [m] palm to object surface (the fingertips touch it)
 _ENTRY = 0.12           # [m] the hand enters this far beyond the table edge
 _HAND_SPEED, _CARRY_SPEED, _PUSH_SPEED = 0.9, 0.6, 0.45  # [m/s] average speeds
 
@@ -71,7 +71,7 @@ def plan_push(model: mujoco.MjModel, data: mujoco.MjData, bid: int, goal: np.nda
     contact = _point(com[:2] - (_support(corners, com, -heading) + _GAP) * heading, push_z)
     if off_table:
         reach = np.max(np.linalg.norm(corners[:, :2] - com[:2], axis=1))
-        travel = _to_circle(com[:2], heading, layout.TABLE_RADIUS + reach + 0.02)
+        travel = to_circle(com[:2], heading, layout.TABLE_RADIUS + reach + 0.02)
     else:
         travel = float(np.linalg.norm(line))
     end = contact + np.append(travel * heading, 0.0)
@@ -126,7 +126,7 @@ def play(model: mujoco.MjModel, data: mujoco.MjData, segments: list[Segment], *,
 
 def _enter(contact: np.ndarray, heading: np.ndarray, yaw: float) -> list[Segment]:
     """Appear beyond the table edge behind the contact point, come in, touch."""
-    back = _to_circle(contact[:2], -heading, layout.TABLE_RADIUS + _ENTRY)
+    back = to_circle(contact[:2], -heading, layout.TABLE_RADIUS + _ENTRY)
     entry = _point(contact[:2] - back * heading, contact[2] + 0.15)
     near = _point(contact[:2] - 0.06 * heading, contact[2])
     return [_move(entry, near, yaw, _HAND_SPEED, least=0.3), Segment(0.2, near, contact, yaw)]
@@ -153,7 +153,7 @@ def _min_jerk(tau: float) -> tuple[float, float]:
     return (10 * tau**3 - 15 * tau**4 + 6 * tau**5, 30 * tau**2 - 60 * tau**3 + 30 * tau**4)
 
 
-def _to_circle(xy: np.ndarray, direction: np.ndarray, radius: float) -> float:
+def to_circle(xy: np.ndarray, direction: np.ndarray, radius: float) -> float:
     """Distance s >= 0 along ``direction`` (unit) from ``xy`` to the circle of ``radius``."""
     b = float(xy @ direction)
     c = float(xy @ xy) - radius**2

@@ -86,7 +86,8 @@ class Kinect:
         along the optical axis, 0 = no reading. ``hide_groups``: geom groups not drawn."""
         renderer = self._get_renderer()
         option = mujoco.MjvOption()
-        option.geomgroup[:] = 1
+        option.geomgroup[:] = 1        # MuJoCo hides groups 3-5 by default; the hand is 3
+        option.sitegroup[:] = 0        # markers are not things a camera sees
         for group in hide_groups:
             option.geomgroup[int(group)] = 0
         renderer.update_scene(data, camera=self._cam_id, scene_option=option)

@@ -13,7 +13,9 @@ the object from the human's side (+x, opposite the robot) so it stays visible fr
 above, lifts it ``LIFT`` clear of the table, carries it and puts it down; ``push`` slides
 it along the table to the target (over the edge for ``off_table``) without lifting it.
 Targets: ``layout.REGION_CENTRES`` plus up to ``TARGET_JITTER`` from ``rng``; off the
-table towards ``layout.OFF_TABLE_CENTRE`` (radially outwards if that lies on the table).
+table towards ``layout.OFF_TABLE_CENTRE`` (radially outwards if that lies on the table);
+if that path passes within ``CLEARANCE`` of another object, other seeded points of the
+target area are tried, so the human does not knock the other objects about.
 """
 
 from __future__ import annotations
@@ -24,13 +26,16 @@ import numpy as np
 from likeme.core.errors import UnknownNameError, WorldError
 from likeme.perception.frames import Frame
 from likeme.world import layout
-from likeme.world._human_path import Segment, plan_place, plan_push, play
+from likeme.world._human_path import Segment, plan_place, plan_push, play, to_circle
 
-__all__ = ["hand_mjcf", "demonstrate", "SKIN_RGBA", "LIFT", "TARGET_JITTER", "MOTIONS"]
+__all__ = ["hand_mjcf", "demonstrate", "SKIN_RGBA", "LIFT", "TARGET_JITTER", "CLEARANCE",
+           "MOTIONS"]
 
 SKIN_RGBA = (0.64, 0.37, 0.27, 1.0)  # rendered: OpenCV hue 8-11, S > 100, V > 60: skin by default
 LIFT = 0.12             # [m] how far a place lifts the object's bottom above the table
 TARGET_JITTER = 0.04    # [m] uniform jitter of the put-down point around the region centre
+CLEARANCE = 0.14        # [m] the object's path keeps this far from other objects' centres
+_N_CANDIDATES = 24      # seeded candidate end points tried in turn
 MOTIONS = ("place", "push")
 _FOREARM_LENGTH = 1.45  # [m] wrist to elbow-and-beyond: long, so it always leaves the table
 _FOREARM_RISE = np.radians(20.0)
@@ -49,9 +54,9 @@ def hand_mjcf() -> str:
         f'  <geom name="{name}_palm" type="box" size="0.014 0.045 0.03" pos="-0.014 0 0" '
         f'{common}/>',
         f'  <geom name="{name}_thumb" type="capsule" size="0.011" '
-        f'fromto="-0.02 -0.03 0.02 0.022 -0.045 0.0" {common}/>',
-        f'  <geom name="{name}_fingers" type="box" size="0.02 0.012 0.022" '
-        f'pos="0.008 0.04 0.004" {common}/>',
+        f'fromto="-0.024 -0.03 0.02 -0.006 -0.052 0.002" {common}/>',
+        f'  <geom name="{name}_fingers" type="box" size="0.013 0.012 0.022" '
+        f'pos="-0.013 0.05 0.004" {common}/>',
         f'  <geom name="{name}_forearm" type="capsule" size="0.036" '
         f'fromto="-0.04 0 0 {end[0]:.4f} 0 {end[2]:.4f}" {common}/>',
         "</body>",
@@ -80,7 +85,7 @@ def demonstrate(model: mujoco.MjModel, data: mujoco.MjData, *, body: str | int, 
     hand_mocap = _hand_mocap(model)
     joint = _free_joint(model, bid)
     mujoco.mj_forward(model, data)
-    goal = _goal_xy(model, data, bid, target, rng)
+    goal = _goal_xy(model, data, bid, target, motion, rng)
     plan = plan_place if motion == "place" else plan_push
     segments: list[Segment] = plan(model, data, bid, goal, lift=LIFT,
                                    off_table=target == "off_table")
@@ -90,17 +95,57 @@ def demonstrate(model: mujoco.MjModel, data: mujoco.MjData, *, body: str | int, 
 
 
 def _goal_xy(model: mujoco.MjModel, data: mujoco.MjData, bid: int, target: str,
-             rng: np.random.Generator) -> np.ndarray:
-    """Where the object's centre should end (x, y) [m]."""
-    if target != "off_table":
-        jitter = rng.uniform(-TARGET_JITTER, TARGET_JITTER, size=2)
-        return np.asarray(layout.REGION_CENTRES[target], dtype=float) + jitter
+             motion: str, rng: np.random.Generator) -> np.ndarray:
+    """Where the object's centre should end (x, y) [m]: the first of a few seeded candidate
+    points in the target area whose path keeps ``CLEARANCE`` from every other object (as a
+    person puts a thing down in a free spot), else the candidate with the most room."""
+    start = data.xpos[bid, :2].copy()
+    others = _other_objects(model, data, bid)
+    best, room = None, -1.0
+    for goal in _candidates(start, target, motion, rng):
+        path_end = goal
+        if target == "off_table" and motion == "push":   # the object falls at the edge
+            line = (goal - start) / max(np.linalg.norm(goal - start), 1e-9)
+            path_end = start + line * (to_circle(start, line, layout.TABLE_RADIUS) + 0.05)
+        gap = min((_distance_to_segment(p, start, path_end) for p in others), default=np.inf)
+        if gap >= CLEARANCE:
+            return goal
+        if gap > room:
+            best, room = goal, gap
+    return best
+
+
+def _candidates(start: np.ndarray, target: str, motion: str, rng: np.random.Generator):
+    """Candidate end points: the nominal one (jittered by TARGET_JITTER), then wider."""
     centre = np.asarray(layout.OFF_TABLE_CENTRE, dtype=float)
-    if np.hypot(*centre) > layout.TABLE_RADIUS + 0.05:
-        return centre + rng.uniform(-0.02, 0.02, size=2)
-    xy = data.xpos[bid, :2]
-    radial = xy / max(np.hypot(*xy), 1e-6) if np.hypot(*xy) > 1e-3 else np.array([0.0, 1.0])
-    return radial * (layout.TABLE_RADIUS + 0.25)
+    if target != "off_table":
+        centre, spread = np.asarray(layout.REGION_CENTRES[target], dtype=float), (0.15, 0.1)
+    elif np.hypot(*centre) > layout.TABLE_RADIUS + 0.05:  # the off-table shelf
+        spread = (0.08, 0.07) if motion == "place" else (0.3, 0.3)
+    else:                                               # no shelf: radially outwards
+        radial = start / max(np.hypot(*start), 1e-6) if np.hypot(*start) > 1e-3 else (0, 1)
+        centre, spread = np.asarray(radial) * (layout.TABLE_RADIUS + 0.25), (0.2, 0.2)
+    yield centre + rng.uniform(-TARGET_JITTER, TARGET_JITTER, size=2)
+    for _ in range(_N_CANDIDATES - 1):
+        goal = centre + rng.uniform(-1.0, 1.0, size=2) * spread
+        if target == "off_table" or np.hypot(*goal) < layout.TABLE_RADIUS - 0.12:
+            yield goal
+
+
+def _other_objects(model: mujoco.MjModel, data: mujoco.MjData, bid: int) -> list[np.ndarray]:
+    """(x, y) of the other free bodies that are in play (above the floor)."""
+    out = []
+    for j in np.flatnonzero(model.jnt_type == mujoco.mjtJoint.mjJNT_FREE):
+        other = model.jnt_bodyid[j]
+        if other != bid and data.xpos[other, 2] > layout.FLOOR_Z + 0.1:
+            out.append(data.xpos[other, :2].copy())
+    return out
+
+
+def _distance_to_segment(p: np.ndarray, a: np.ndarray, b: np.ndarray) -> float:
+    ab = b - a
+    t = np.clip((p - a) @ ab / max(ab @ ab, 1e-12), 0.0, 1.0)
+    return float(np.linalg.norm(p - (a + t * ab)))
 
 
 def _squeeze(segments: list[Segment], limit: float) -> list[Segment]:
