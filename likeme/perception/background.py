@@ -21,6 +21,7 @@ from likeme.perception.frames import Frame, validate_frame
 
 __all__ = ["Background"]
 
+MIN_DEPTH_MM = 200  # [mm] nearer readings are sensor junk, as no reading
 FILL_ITERATIONS = 4  # background holes up to ~2*4 px wide are filled from neighbours
 
 
@@ -47,9 +48,10 @@ class Background:
             raise FrameError(f"background: tolerance_mm must be >= 0, got {tolerance_mm}")
         if len(depths) == 1:
             bg = depths[0].astype(np.float32)
+            bg[bg < MIN_DEPTH_MM] = 0
         else:
             stack = np.stack(depths).astype(np.float32)
-            stack[stack == 0] = np.nan
+            stack[stack < MIN_DEPTH_MM] = np.nan
             with warnings.catch_warnings():
                 warnings.simplefilter("ignore", RuntimeWarning)  # all-NaN pixels: no reading
                 bg = np.nan_to_num(np.nanmedian(stack, axis=0), nan=0.0).astype(np.float32)
@@ -77,7 +79,7 @@ class Background:
         if d.shape != thr.shape:
             raise FrameError(f"depth is {depth.shape[1]}x{depth.shape[0]} but the background is "
                              f"{self.shape[1]}x{self.shape[0]}")
-        return (d < thr) & (d > 0)
+        return (d < thr) & (d >= MIN_DEPTH_MM)
 
 
 def _fill_holes(bg: np.ndarray) -> np.ndarray:

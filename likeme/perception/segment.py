@@ -3,7 +3,8 @@
 The masks are computed every ``step`` pixels (default 2: 320x240 for a Kinect), which keeps
 the pipeline fast; blob pixels carry their full-resolution (u, v) and depth.
 
-- foreground: nearer than the background by more than its tolerance;
+- foreground: a reading (>= MIN_DEPTH_MM) nearer than the background by more than its
+  tolerance; points higher than MAX_HEIGHT above the table are never objects;
 - the foreground is median-filtered (3x3: fills sensor dropouts, drops speckle);
 - skin: foreground pixels inside the HSV skin band; skin components that reach the table
   edge (leave the projected table disc) or the image border are hands, and are removed
@@ -30,6 +31,8 @@ from likeme.perception.skin import SkinModel
 __all__ = ["Blob", "Segmentation", "UnusableFrameError", "segment", "table_geometry"]
 
 MIN_VALID_FRACTION = 0.25  # a frame with fewer depth readings on the table is unusable
+MIN_DEPTH_MM = 200         # [mm] nearer readings are sensor junk (a Kinect reads from ~500)
+MAX_HEIGHT = 0.8           # [m] object points higher above the table are not objects
 HAND_FRINGE = 2            # [grid px] removed around a hand (its shaded, non-skin rim)
 
 
@@ -123,7 +126,7 @@ def segment(frame: Frame, *, camera: Camera, background: Background, skin: SkinM
                          f"{background.shape[::-1]}")
     geo = table_geometry(camera, step)
     depth = frame.depth[::step, ::step]
-    reading = depth > 0
+    reading = depth >= MIN_DEPTH_MM
     valid = np.count_nonzero(reading & geo.table) / geo.table_grid_px
     if valid < MIN_VALID_FRACTION:
         raise UnusableFrameError(f"{where}: unusable, only {valid:.0%} of the table has depth "
@@ -180,5 +183,10 @@ def _blobs(mask: np.ndarray, raw: np.ndarray, depth: np.ndarray, geo: TableGeome
     for _, _, _, vs, us in sorted(found, key=lambda f: (-f[0], f[1], f[2])):
         z = depth[vs, us].astype(np.float32) / 1000.0
         pts = geo.origin + z[:, None] * geo.rays[vs, us]
+        keep = pts[:, 2] <= MAX_HEIGHT
+        if np.count_nonzero(keep) < min_area:
+            continue
+        if not keep.all():
+            vs, us, pts = vs[keep], us[keep], pts[keep]
         blobs.append(Blob(u=us * geo.step, v=vs * geo.step, points=pts))
     return blobs

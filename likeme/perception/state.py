@@ -14,6 +14,7 @@ OpenCV version, whose own angle convention changed in 4.5.1.) Angles are in [-pi
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
 from dataclasses import dataclass
 
 import cv2
@@ -21,6 +22,7 @@ import numpy as np
 
 from likeme.perception.background import Background
 from likeme.perception.frames import Camera, Frame
+from likeme.perception.merge import split_merged
 from likeme.perception.segment import Blob, segment
 from likeme.perception.skin import SkinModel
 
@@ -99,14 +101,17 @@ def rotated_box(xy: np.ndarray) -> tuple[tuple[float, float], tuple[float, float
 
 def detect(frame: Frame, *, camera: Camera, background: Background,
            skin: SkinModel | None = None, step: int = 2, min_area_frac: float = 0.003,
-           where: str = "frame") -> list[Detection]:
+           priors: Sequence[tuple[float, float]] = (), where: str = "frame") -> list[Detection]:
     """The objects in one frame, largest first, at most ``camera.max_objects``.
 
     skin: None uses camera.extra["skin"] if present, else SkinModel.default().
+    priors: the objects' centroids (x, y) [m] in the previous frame, if known: a blob
+    holding two of them is split (touching objects; see ``merge``).
     Raises FrameError (malformed frame) or UnusableFrameError (too few depth readings).
     """
     skin = SkinModel.for_camera(camera.extra) if skin is None else skin
     seg = segment(frame, camera=camera, background=background, skin=skin, step=step,
                   min_area_frac=min_area_frac, where=where)
+    blobs = split_merged(seg.blobs, priors) if len(priors) >= 2 else seg.blobs
     return [describe_blob(b, table_radius=camera.table_radius, step=step)
-            for b in seg.blobs[:camera.max_objects]]
+            for b in blobs[:camera.max_objects]]

@@ -98,7 +98,7 @@ def watch(frames: Iterable[Frame] | Recording, *, camera: Camera | None = None,
         if problem is None:
             try:
                 dets = detect(frame, camera=camera, background=background, skin=skin,
-                              step=step, where=_where(frames, index))
+                              step=step, priors=tracker.previous(), where=_where(frames, index))
             except FrameError as exc:
                 problem = str(exc)
         if problem is not None:

@@ -13,7 +13,7 @@ from conftest import LEMON, OBJECTS, PEAR
 from likeme.core.errors import FrameError
 from likeme.perception import Frame, Tracker, watch
 from likeme.perception.state import Detection
-from likeme.perception.synthetic import arm_towards, demonstration, render
+from likeme.perception.synthetic import Ellipsoid, arm_towards, demonstration, render
 
 CASES = [  # mover, target, motion, initial, final
     (0, (0.05, -0.28), "push", "left", "right"),
@@ -103,3 +103,24 @@ def test_tracker_reidentifies_a_far_jump_while_missing():
     t.update(2, [_det(0.0, -0.5), _det(0.2, -0.3)])    # reappears 0.8 m away
     assert len(t.objects) == 2
     assert t.objects[0].last.centroid == (0.0, -0.5)
+
+
+def test_object_pushed_against_another_stays_two_objects(camera, background):
+    a = Ellipsoid((0.1, 0.25, 0.04), (0.04, 0.04, 0.04), (230, 210, 40))
+    b = Ellipsoid((0.1, -0.1, 0.035), (0.06, 0.035, 0.035), (120, 180, 60), yaw=0.3)
+    rng = np.random.default_rng(22)
+    scenes = [[a, b]] * 3
+    for y in np.linspace(0.25, -0.023, 8):  # a ends touching b: one blob
+        moved = replace(a, centre=(0.1, float(y), 0.04))
+        hand = arm_towards((0.1, float(y) + 0.09, 0.04), from_angle=math.pi / 2, length=1.6)
+        scenes.append([moved, b, hand])
+    scenes += [[moved, b]] * 3
+    frames = [render(camera, s, rng=rng, noise_mm=2.0, dropout=0.01) for s in scenes]
+    w = watch(frames, camera=camera, background=background)
+    assert len(w.objects) == 2
+    pushed = next(o for o in w.objects if o.motion != "none")
+    still = next(o for o in w.objects if o is not pushed)
+    assert (pushed.initial, pushed.final, pushed.motion) == ("left", "right", "push")
+    assert pushed.seen_at_end and math.dist(pushed.centroid_end, (0.1, -0.023)) < 0.015
+    assert (still.initial, still.final) == ("right", "right")
+    assert math.dist(still.centroid_end, (0.1, -0.1)) < 0.015
