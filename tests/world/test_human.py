@@ -18,8 +18,12 @@ from likeme.world.human import demonstrate, hand_mjcf
 R = layout.TABLE_RADIUS
 
 
-def _world(start=(0.10, -0.25)):
-    """Floor, table, one free box resting at ``start``, the Kinect and the hand; settled."""
+def _world(start=(0.10, -0.25), others=()):
+    """Floor, table, a free box resting at ``start`` (and one at each of ``others``), the
+    Kinect and the hand; settled."""
+    extra = "".join(f"""<body name="other{i}" pos="{x} {y} 0.0305"><freejoint/>
+<geom type="box" size="0.04 0.04 0.03" rgba="0.2 0.2 0.7 1" group="{layout.GROUP_OBJECTS}"
+      mass="0.15"/></body>""" for i, (x, y) in enumerate(others))
     model = mujoco.MjModel.from_xml_string(f"""<mujoco><option timestep="0.002"/>
 <visual><global offwidth="640" offheight="480"/>
 <headlight ambient="0.35 0.35 0.35" diffuse="0.2 0.2 0.2"/></visual><worldbody>
@@ -28,7 +32,7 @@ def _world(start=(0.10, -0.25)):
 <geom type="cylinder" size="{R} 0.02" pos="0 0 -0.02" rgba="0.8 0.8 0.82 1"/>
 <body name="box" pos="{start[0]} {start[1]} 0.0305"><freejoint/>
 <geom type="box" size="0.045 0.035 0.03" rgba="0.2 0.6 0.2 1" group="{layout.GROUP_OBJECTS}"
-      mass="0.15"/></body>
+      mass="0.15"/></body>{extra}
 {kinect_mjcf()}{hand_mjcf()}</worldbody></mujoco>""")
     data = mujoco.MjData(model)
     for _ in range(100):
@@ -148,6 +152,21 @@ def test_the_hand_renders_as_skin():
     assert _skin_share(*_world()) > 0.97
 
 
+@pytest.mark.parametrize("motion", ["place", "push"])
+def test_the_human_leaves_other_objects_alone(motion):
+    model, data = _world(others=[layout.REGION_CENTRES["left"]])
+    kinect = Kinect(model)
+    other = model.body("other0").id
+    before = data.xpos[other].copy()
+    demonstrate(model, data, body="box", motion=motion, target="left", kinect=kinect,
+                rng=np.random.default_rng(0))
+    kinect.close()
+    final = data.xpos[model.body("box").id, :2]
+    assert _state(final) == "left"
+    assert np.linalg.norm(data.xpos[other] - before) < 0.005
+    assert np.linalg.norm(final - before[:2]) > 0.1
+
+
 def test_same_seed_same_frames():
     a, b = _run("push", "left", seed=3)[2], _run("push", "left", seed=3)[2]
     assert len(a) == len(b)
@@ -181,8 +200,11 @@ def test_tabletop_demonstrations_are_read_back_by_perception(tmp_path):
         table.reset({"c": ("chicken", "right"), "p": ("pear", "left")}, seed=2)
         assert _skin_share(table.model, table.data) > 0.97        # under the scene's lights
         background = table.observe_background()
+        pear = table.data.xpos[table.model.body("p").id].copy()
         frames = table.demonstrate("c", motion="place", target="left")
         assert (table.state("c"), table.state("p")) == ("left", "left")
+        shift = table.data.xpos[table.model.body("p").id] - pear
+        assert np.linalg.norm(shift) < 0.01                      # put down clear of the pear
         save_recording(tmp_path / "demo", table.camera, background, frames)
         seen = watch(load_recording(tmp_path / "demo"))
         moved = [(o.initial, o.final, o.motion) for o in seen.objects if o.motion != "none"]
