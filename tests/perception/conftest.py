@@ -1,5 +1,5 @@
-"""Shared procedural scenes: a camera tilted over the table, its empty-table background and
-three objects (a green pear, a yellow lemon and a skin-coloured brown chicken)."""
+"""Fixtures of the perception tests: a camera tilted over the table and its empty-table
+background (scene parts in perception_scenes.py)."""
 
 from __future__ import annotations
 
@@ -7,12 +7,7 @@ import numpy as np
 import pytest
 
 from likeme.perception import Background, look_at
-from likeme.perception.synthetic import Ellipsoid, render
-
-PEAR = Ellipsoid((0.05, 0.28, 0.03), (0.05, 0.03, 0.03), (120, 180, 60), yaw=0.5)
-LEMON = Ellipsoid((-0.2, -0.25, 0.04), (0.04, 0.04, 0.04), (230, 210, 40))
-CHICKEN = Ellipsoid((0.3, -0.1, 0.035), (0.06, 0.035, 0.035), (160, 100, 50), yaw=-1.0)
-OBJECTS = (PEAR, LEMON, CHICKEN)
+from likeme.perception.synthetic import render
 
 
 @pytest.fixture(scope="session")

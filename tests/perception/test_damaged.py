@@ -7,9 +7,9 @@ import math
 
 import numpy as np
 import pytest
-from conftest import OBJECTS
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
+from perception_scenes import OBJECTS
 
 from likeme.core.errors import FrameError
 from likeme.perception import STATES, Frame, detect, watch

@@ -6,7 +6,7 @@ import math
 
 import numpy as np
 import pytest
-from conftest import CHICKEN, LEMON, OBJECTS, PEAR
+from perception_scenes import CHICKEN, LEMON, OBJECTS, PEAR
 
 from likeme.core.errors import FrameError
 from likeme.perception import Background, Frame, SkinModel, UnusableFrameError, detect

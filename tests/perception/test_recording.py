@@ -7,7 +7,7 @@ import json
 import cv2
 import numpy as np
 import pytest
-from conftest import OBJECTS
+from perception_scenes import OBJECTS
 
 from likeme.core.errors import CameraError, FrameError
 from likeme.perception import Background, Camera, load_recording, save_recording, watch

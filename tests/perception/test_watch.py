@@ -8,7 +8,7 @@ from dataclasses import replace
 
 import numpy as np
 import pytest
-from conftest import LEMON, OBJECTS, PEAR
+from perception_scenes import LEMON, OBJECTS, PEAR
 
 from likeme.core.errors import FrameError
 from likeme.perception import Frame, Tracker, watch
