@@ -39,7 +39,7 @@ def run(args: argparse.Namespace) -> int:
         index = numbers.index(args.frame)
         frame, name = rec[index], names[index]
     bg = Background.from_frames([rec.background], tolerance_mm=args.tolerance_mm)
-    image, dets = overlay(frame, camera=rec.camera, background=bg)
+    image, dets, seg = overlay(frame, camera=rec.camera, background=bg)
     out = Path(args.out or f"look-{name}.png")
     if out.suffix.lower() != ".png":
         raise DataError(f"--out {out}: must end in .png")
@@ -52,7 +52,10 @@ def run(args: argparse.Namespace) -> int:
         os.replace(tmp, out)
     except OSError as exc:
         raise DataError(f"{out}: cannot write ({exc.strerror})") from None
-    print(f"{out}: frame {name}, {len(dets)} object(s)")
+    px = seg.step * seg.step
+    print(f"{out}: frame {name}, {len(dets)} object(s); foreground "
+          f"{int(seg.foreground.sum()) * px} px, skin {int(seg.skin.sum()) * px} px, hand "
+          f"{int(seg.hand.sum()) * px} px (tolerance {bg.tolerance_mm:g} mm)")
     for i, d in enumerate(dets):
         extra = "" if i < rec.camera.max_objects else "  (beyond max_objects, ignored)"
         print(f"  {d.state:<9} centroid ({d.centroid[0]:+.3f}, {d.centroid[1]:+.3f}) m  "

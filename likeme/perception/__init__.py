@@ -8,7 +8,7 @@ Pipeline (paper III-B, III-C): depth background subtraction (Background), HSV sk
 
 from likeme.perception.background import Background
 from likeme.perception.frames import Camera, Frame, look_at, validate_frame
-from likeme.perception.overlay import overlay
+from likeme.perception.overlay import Overlay, overlay
 from likeme.perception.recording import Recording, load_recording, read_frame, save_recording
 from likeme.perception.segment import Segmentation, UnusableFrameError, segment
 from likeme.perception.skin import SkinModel
@@ -23,5 +23,5 @@ __all__ = [
     "Segmentation", "UnusableFrameError", "segment",
     "STATES", "Detection", "detect", "region_of",
     "Tracker", "ObjectTrack", "Watch", "watch", "LIFT_THRESHOLD", "MOVE_THRESHOLD",
-    "overlay",
+    "overlay", "Overlay",
 ]

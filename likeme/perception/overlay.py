@@ -5,25 +5,35 @@ and each object's rotated box (drawn at its top height) with its state."""
 from __future__ import annotations
 
 import math
+from typing import NamedTuple
 
 import cv2
 import numpy as np
 
 from likeme.perception.background import Background
 from likeme.perception.frames import Camera, Frame
-from likeme.perception.segment import segment
+from likeme.perception.segment import Segmentation, segment
 from likeme.perception.skin import SkinModel
 from likeme.perception.state import Detection, describe_blob
 
-__all__ = ["overlay"]
+__all__ = ["overlay", "Overlay"]
+
+
+class Overlay(NamedTuple):
+    """image: (H, W, 3) uint8 RGB; detections: all blobs, largest first (those beyond
+    max_objects drawn grey); segmentation: the masks behind the picture."""
+
+    image: np.ndarray
+    detections: list[Detection]
+    segmentation: Segmentation
 
 _COLORS = {"left": (60, 200, 255), "right": (255, 170, 40), "off_table": (255, 60, 60)}
 
 
 def overlay(frame: Frame, *, camera: Camera, background: Background,
             skin: SkinModel | None = None, step: int = 2,
-            min_area_frac: float = 0.003) -> tuple[np.ndarray, list[Detection]]:
-    """(H, W, 3) uint8 RGB picture and the frame's detections (all blobs, largest first)."""
+            min_area_frac: float = 0.003) -> Overlay:
+    """The picture of one frame, its detections and segmentation."""
     skin = SkinModel.for_camera(camera.extra) if skin is None else skin
     seg = segment(frame, camera=camera, background=background, skin=skin, step=step,
                   min_area_frac=min_area_frac)
@@ -39,7 +49,7 @@ def overlay(frame: Frame, *, camera: Camera, background: Background,
     _draw_table(out, camera)
     for i, det in enumerate(dets):
         _draw_detection(out, camera, det, i < camera.max_objects)
-    return out, dets
+    return Overlay(out, dets, seg)
 
 
 def _poly(camera: Camera, pts: np.ndarray) -> np.ndarray | None:
