@@ -15,6 +15,7 @@ from __future__ import annotations
 
 import os
 import re
+import zlib
 from collections.abc import Iterable, Iterator, Sequence
 from pathlib import Path
 
@@ -159,22 +160,42 @@ def _times(folder: Path, n: int, camera: Camera) -> list[float]:
 
 
 def _read_png(path: Path, camera: Camera | None = None) -> np.ndarray:
-    """Decode a PNG; its header is checked first (signature, and size against the camera,
-    so a huge image is refused before it is decoded)."""
+    """Decode a PNG. Its structure is checked first -- signature, size against the camera
+    (a huge image is refused before it is decoded), every chunk's CRC, the end chunk -- so
+    a truncated or corrupted file is one clear FrameError, not a libpng message."""
     if not path.is_file():
         raise FrameError(f"{path}: missing")
-    with path.open("rb") as fh:
-        head = fh.read(24)
+    data = path.read_bytes()
+    head = data[:24]
     if len(head) < 24 or head[:8] != b"\x89PNG\r\n\x1a\n" or head[12:16] != b"IHDR":
         raise FrameError(f"{path}: not a readable PNG image")
     width, height = int.from_bytes(head[16:20], "big"), int.from_bytes(head[20:24], "big")
     if camera is not None and (width, height) != (camera.width, camera.height):
         raise FrameError(f"{path}: image is {width}x{height} but camera.json says "
                          f"{camera.width}x{camera.height}")
-    img = cv2.imread(str(path), cv2.IMREAD_UNCHANGED)
+    problem = _png_chunks_problem(data)
+    if problem:
+        raise FrameError(f"{path}: damaged PNG ({problem})")
+    img = cv2.imdecode(np.frombuffer(data, np.uint8), cv2.IMREAD_UNCHANGED)
     if img is None:
         raise FrameError(f"{path}: not a readable PNG image")
     return img
+
+
+def _png_chunks_problem(data: bytes) -> str:
+    pos = 8
+    while pos + 12 <= len(data):
+        length = int.from_bytes(data[pos:pos + 4], "big")
+        end = pos + 12 + length
+        if end > len(data):
+            return "truncated"
+        kind = data[pos + 4:pos + 8]
+        if zlib.crc32(data[pos + 4:end - 4]) != int.from_bytes(data[end - 4:end], "big"):
+            return f"CRC mismatch in chunk {kind.decode('latin-1')!r}"
+        if kind == b"IEND":
+            return ""
+        pos = end
+    return "truncated"
 
 
 def _write_png(path: Path, image: np.ndarray) -> None:

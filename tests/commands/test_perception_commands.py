@@ -98,7 +98,15 @@ def test_unusable_frames_warn_and_are_skipped(folder, tmp_path):
     for path in folder.iterdir():
         (copy / path.name).write_bytes(path.read_bytes())
     cv2.imwrite(str(copy / "000005.depth.png"), np.zeros((480, 640), np.uint16))
+    data = (copy / "000008.depth.png").read_bytes()
+    (copy / "000008.depth.png").write_bytes(data[:len(data) // 2])          # truncated
+    data = bytearray((copy / "000011.color.png").read_bytes())
+    data[200:210] = b"0123456789"                                           # corrupted
+    (copy / "000011.color.png").write_bytes(bytes(data))
     proc = likeme("watch", str(copy), "--json")
     assert proc.returncode == 0
-    assert json.loads(proc.stdout)["frames_skipped"] == 1
-    assert "000005" in proc.stderr and "skipped" in proc.stderr
+    assert json.loads(proc.stdout)["frames_skipped"] == 3
+    lines = proc.stderr.strip().splitlines()
+    assert len(lines) == 3
+    assert all(line.startswith("likeme watch: warning: frame") for line in lines)
+    assert "unusable" in lines[0] and "truncated" in lines[1] and "CRC" in lines[2]
