@@ -33,7 +33,7 @@ __all__ = ["ObjectTrack", "Watch", "watch", "LIFT_THRESHOLD", "MOVE_THRESHOLD"]
 
 LIFT_THRESHOLD = 0.03  # [m]
 MOVE_THRESHOLD = 0.05  # [m]
-EDGE_MARGIN = 0.12     # [m]
+EDGE_MARGIN = 0.08     # [m]
 
 
 @dataclass(frozen=True)
