@@ -16,7 +16,7 @@ Noise model (``noise=True``; every random number comes from the ``rng`` passed t
 - no reading (0) outside the working range 0.5-4.5 m or where no surface is hit;
 - dropouts: 0.1 % of pixels at random, and 30 % of the pixels on a depth edge
   (a jump > 20 mm to a 4-neighbour), where a real Kinect loses its pattern;
-- colour: uniform integer noise in [-2, 2] grey levels per channel.
+- colour: uniform integer brightness noise in [-2, 2] grey levels per pixel.
 
 With ``noise=False`` depth is only rounded to millimetres and range-clipped.
 """
@@ -42,7 +42,7 @@ DEPTH_RANGE = (0.5, 4.5)         # [m] readings outside this range are 0 (no rea
 _SIGMA0, _SIGMA2, _Z0 = 1.2e-3, 1.9e-3, 0.4   # axial noise sigma(z) = s0 + s2 (z - z0)^2 [m]
 _DROPOUT = 1e-3                  # share of pixels lost at random
 _EDGE_JUMP, _EDGE_DROP = 0.020, 0.3   # depth edge [m] and share of edge pixels lost
-_COLOR_NOISE = 2                 # colour noise: uniform integers in [-2, 2] levels
+_COLOR_NOISE = 2                 # brightness noise: uniform integers in [-2, 2] levels
 
 
 def kinect_mjcf() -> str:
@@ -156,8 +156,8 @@ def _add_noise(color: np.ndarray, depth_m: np.ndarray,
     edge[:, :-1] |= jump_h
     lost = rng.random(depth_m.shape, dtype=np.float32)
     noisy[(depth_m <= 0) | (lost < _DROPOUT) | (edge & (lost > 1.0 - _EDGE_DROP))] = 0.0
-    shade = rng.integers(-_COLOR_NOISE, _COLOR_NOISE + 1, size=color.shape, dtype=np.int16)
-    shade += color
+    shade = rng.integers(-_COLOR_NOISE, _COLOR_NOISE + 1, size=(*color.shape[:2], 1),
+                         dtype=np.int16) + color
     return np.clip(shade, 0, 255).astype(np.uint8), noisy
 
 
