@@ -1,9 +1,11 @@
 """The eyes: RGB-D frames -> objects, their table states and the kind of demonstration.
 
 Pipeline (paper III-B, III-C): depth background subtraction (Background), HSV skin model
-(SkinModel), hand removal and object blobs (segment), centroid / rotated box / state
-(detect -> Detection), identities across frames (Tracker) and a demonstration summary
-(watch -> Watch of ObjectTrack). Frame folders: save_recording / load_recording.
+(SkinModel), hand removal and object blobs (segment), centroid / grasp box / state
+(detect -> Detection), touching objects split apart (merge), identities across frames
+(Tracker), a demonstration summary (watch -> Watch of ObjectTrack) and the tuning picture
+(overlay). Frame folders: save_recording / load_recording. Known-answer frames without a
+camera: likeme.perception.synthetic.
 """
 
 from likeme.perception.background import Background
