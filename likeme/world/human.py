@@ -85,6 +85,10 @@ def demonstrate(model: mujoco.MjModel, data: mujoco.MjData, *, body: str | int, 
     hand_mocap = _hand_mocap(model)
     joint = _free_joint(model, bid)
     mujoco.mj_forward(model, data)
+    xyz = data.xpos[bid]
+    if motion == "push" and (xyz[2] < -0.05 or np.hypot(*xyz[:2]) > layout.TABLE_RADIUS):
+        raise WorldError(f"demonstrate: {model.body(bid).name!r} is off the table; a push "
+                         "cannot slide it back up onto the table (use motion='place')")
     goal = _goal_xy(model, data, bid, target, motion, rng)
     plan = plan_place if motion == "place" else plan_push
     segments: list[Segment] = plan(model, data, bid, goal, lift=LIFT,

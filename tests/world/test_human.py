@@ -189,6 +189,10 @@ def test_bad_requests_are_clear_errors():
     with pytest.raises(WorldError, match="free joint"):
         demonstrate(model, data, body=layout.HAND_BODY, motion="push", target="left",
                     kinect=kinect, rng=rng)
+    data.qpos[:3] = (0.9, 0.0, layout.FLOOR_Z + 0.03)             # the box on the floor
+    with pytest.raises(WorldError, match="off the table"):
+        demonstrate(model, data, body="box", motion="push", target="left", kinect=kinect,
+                    rng=rng)
 
 
 def test_tabletop_demonstrations_are_read_back_by_perception(tmp_path):
