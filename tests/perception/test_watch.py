@@ -12,6 +12,8 @@ from perception_scenes import LEMON, OBJECTS, PEAR
 
 from likeme.core.errors import FrameError
 from likeme.perception import Frame, Tracker, watch
+from likeme.perception.merge import split_merged
+from likeme.perception.segment import Blob
 from likeme.perception.state import Detection
 from likeme.perception.synthetic import Ellipsoid, arm_towards, demonstration, render
 
@@ -124,3 +126,24 @@ def test_object_pushed_against_another_stays_two_objects(camera, background):
     assert pushed.seen_at_end and math.dist(pushed.centroid_end, (0.1, -0.023)) < 0.015
     assert (still.initial, still.final) == ("right", "right")
     assert math.dist(still.centroid_end, (0.1, -0.1)) < 0.015
+
+
+def _blob(xy):
+    pts = np.column_stack([xy, np.full(len(xy), 0.05)]).astype(np.float32)
+    idx = np.arange(len(xy))
+    return Blob(u=idx, v=idx, points=pts)
+
+
+def test_split_merged_only_when_an_object_vanished():
+    rng = np.random.default_rng(23)
+    a = rng.normal((0.0, 0.0), 0.015, (300, 2))
+    b = rng.normal((0.07, 0.0), 0.015, (300, 2))
+    merged = _blob(np.vstack([a, b]))
+    parts = split_merged([merged], [(0.0, 0.0), (0.07, 0.0)])
+    assert len(parts) == 2
+    centres = sorted(float(p.points[:, 0].mean()) for p in parts)
+    assert abs(centres[0]) < 0.01 and abs(centres[1] - 0.07) < 0.01
+    # both objects still seen apart: nothing is split, even with a prior inside a blob
+    assert len(split_merged([_blob(a), _blob(b)], [(0.0, 0.0), (0.01, 0.0)])) == 2
+    # one prior only: nothing to split
+    assert split_merged([merged], [(0.0, 0.0)]) == [merged]
