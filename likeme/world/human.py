@@ -29,12 +29,13 @@ from likeme.world import layout
 from likeme.world._human_path import Segment, plan_place, plan_push, play, to_circle
 
 __all__ = ["hand_mjcf", "demonstrate", "SKIN_RGBA", "LIFT", "TARGET_JITTER", "CLEARANCE",
-           "MOTIONS"]
+           "ARM_CLEARANCE", "MOTIONS"]
 
 SKIN_RGBA = (0.64, 0.37, 0.27, 1.0)  # rendered: OpenCV hue 8-11, S > 100, V > 60: skin by default
 LIFT = 0.12             # [m] how far a place lifts the object's bottom above the table
 TARGET_JITTER = 0.04    # [m] uniform jitter of the put-down point around the region centre
 CLEARANCE = 0.14        # [m] the object's path keeps this far from other objects' centres
+ARM_CLEARANCE = 0.3     # [m] ... and this far from the arm's base (layout.ARM_BASE)
 _N_CANDIDATES = 24      # seeded candidate end points tried in turn
 MOTIONS = ("place", "push")
 _FOREARM_LENGTH = 1.45  # [m] wrist to elbow-and-beyond: long, so it always leaves the table
@@ -101,18 +102,22 @@ def demonstrate(model: mujoco.MjModel, data: mujoco.MjData, *, body: str | int, 
 def _goal_xy(model: mujoco.MjModel, data: mujoco.MjData, bid: int, target: str,
              motion: str, rng: np.random.Generator) -> np.ndarray:
     """Where the object's centre should end (x, y) [m]: the first of a few seeded candidate
-    points in the target area whose path keeps ``CLEARANCE`` from every other object (as a
-    person puts a thing down in a free spot), else the candidate with the most room."""
+    points in the target area whose path keeps ``CLEARANCE`` from every other object and
+    ``ARM_CLEARANCE`` from the arm's base (as a person puts a thing down in a free spot),
+    else the candidate with the most room."""
     start = data.xpos[bid, :2].copy()
-    others = _other_objects(model, data, bid)
-    best, room = None, -1.0
+    obstacles = [(p, CLEARANCE) for p in _other_objects(model, data, bid)]
+    if hasattr(layout, "ARM_BASE"):
+        obstacles.append((np.asarray(layout.ARM_BASE, dtype=float), ARM_CLEARANCE))
+    best, room = None, -np.inf
     for goal in _candidates(start, target, motion, rng):
         path_end = goal
         if target == "off_table" and motion == "push":   # the object falls at the edge
             line = (goal - start) / max(np.linalg.norm(goal - start), 1e-9)
             path_end = start + line * (to_circle(start, line, layout.TABLE_RADIUS) + 0.05)
-        gap = min((_distance_to_segment(p, start, path_end) for p in others), default=np.inf)
-        if gap >= CLEARANCE:
+        gap = min((_distance_to_segment(p, start, path_end) - need for p, need in obstacles),
+                  default=np.inf)
+        if gap >= 0.0:
             return goal
         if gap > room:
             best, room = goal, gap
@@ -120,15 +125,22 @@ def _goal_xy(model: mujoco.MjModel, data: mujoco.MjData, bid: int, target: str,
 
 
 def _candidates(start: np.ndarray, target: str, motion: str, rng: np.random.Generator):
-    """Candidate end points: the nominal one (jittered by TARGET_JITTER), then wider."""
-    centre = np.asarray(layout.OFF_TABLE_CENTRE, dtype=float)
-    if target != "off_table":
+    """Candidate end points: the nominal one (jittered by TARGET_JITTER), then wider; a
+    push off the table tries directions around the nearest edge's."""
+    shelf = np.asarray(layout.OFF_TABLE_CENTRE, dtype=float)
+    has_shelf = np.hypot(*shelf) > layout.TABLE_RADIUS + 0.05
+    radial = np.arctan2(start[1], start[0]) if np.hypot(*start) > 1e-3 else np.pi / 2
+    if target == "off_table" and (motion == "push" or not has_shelf):
+        first = shelf if has_shelf else start + np.array([np.cos(radial), np.sin(radial)])
+        yield first + rng.uniform(-TARGET_JITTER, TARGET_JITTER, size=2)
+        for _ in range(_N_CANDIDATES - 1):
+            angle = radial + rng.uniform(-1.2, 1.2)
+            yield start + np.array([np.cos(angle), np.sin(angle)])
+        return
+    if target == "off_table":
+        centre, spread = shelf, np.array([0.08, 0.07])
+    else:
         centre, spread = np.asarray(layout.REGION_CENTRES[target], dtype=float), (0.15, 0.1)
-    elif np.hypot(*centre) > layout.TABLE_RADIUS + 0.05:  # the off-table shelf
-        spread = (0.08, 0.07) if motion == "place" else (0.3, 0.3)
-    else:                                               # no shelf: radially outwards
-        radial = start / max(np.hypot(*start), 1e-6) if np.hypot(*start) > 1e-3 else (0, 1)
-        centre, spread = np.asarray(radial) * (layout.TABLE_RADIUS + 0.25), (0.2, 0.2)
     yield centre + rng.uniform(-TARGET_JITTER, TARGET_JITTER, size=2)
     for _ in range(_N_CANDIDATES - 1):
         goal = centre + rng.uniform(-1.0, 1.0, size=2) * spread
