@@ -2,7 +2,8 @@
 
 Prints, for one full round of the paper's experiment (3 kinds x 2 table states x 6
 actions x ``--trials`` trials, 360 trials by default) run on ``--workers`` processes:
-simulated seconds per wall second for each skill (target >= 40), the share of the
+simulated seconds per wall second for each skill (target >= 40; also per CPU second of
+the worker, which other load on the machine does not change), the share of the
 skills' wall time spent in inverse kinematics (target < 25 %), and the round's wall
 time (target <= 180 s); then raw physics steps per second.
 
@@ -20,7 +21,7 @@ ACTIONS = ("place_left", "place_right", "place_off_table", "push_left", "push_ri
 _TABLE = None
 
 
-def _trial(job: tuple[str, str, str, int]) -> tuple[str, float, float, float, float]:
+def _trial(job: tuple[str, str, str, int]) -> tuple[str, float, float, float, float, float]:
     global _TABLE
     from likeme.world import Tabletop
 
@@ -30,9 +31,10 @@ def _trial(job: tuple[str, str, str, int]) -> tuple[str, float, float, float, fl
     t0 = time.perf_counter()
     _TABLE.reset({"obj": (kind, state)}, seed=seed)
     reset_wall = time.perf_counter() - t0
-    ik0 = _TABLE.ik_seconds
+    ik0, cpu0 = _TABLE.ik_seconds, time.process_time()
     out = _TABLE.act("obj", action)
-    return action, out.sim_seconds, out.wall_seconds, _TABLE.ik_seconds - ik0, reset_wall
+    cpu = time.process_time() - cpu0
+    return action, out.sim_seconds, out.wall_seconds, _TABLE.ik_seconds - ik0, reset_wall, cpu
 
 
 def physics_steps_per_second(steps: int = 20000) -> float:
@@ -61,15 +63,15 @@ def main() -> int:
         results = pool.map(_trial, jobs, chunksize=3)
     round_wall = time.perf_counter() - t0
     print(f"{'skill':16} {'trials':>6} {'sim s':>8} {'wall s':>8} {'x real time':>11} "
-          f"{'IK share':>8}")
+          f"{'(per CPU s)':>11} {'IK share':>8}")
     total_wall = total_ik = 0.0
     for action in ACTIONS:
         rows = [r for r in results if r[0] == action]
-        sim, wall, ik = (sum(r[i] for r in rows) for i in (1, 2, 3))
+        sim, wall, ik, cpu = (sum(r[i] for r in rows) for i in (1, 2, 3, 5))
         total_wall += wall
         total_ik += ik
         print(f"{action:16} {len(rows):6d} {sim:8.1f} {wall:8.2f} {sim / wall:11.1f} "
-              f"{ik / wall:8.1%}")
+              f"{sim / cpu:11.1f} {ik / wall:8.1%}")
     resets = sum(r[4] for r in results)
     print(f"\nIK share of all skill wall time: {total_ik / total_wall:.1%}  (target < 25 %)")
     print(f"reset wall time: {resets / len(results) * 1e3:.1f} ms per trial")

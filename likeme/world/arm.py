@@ -17,7 +17,7 @@ import numpy as np
 from likeme.world import layout
 
 __all__ = ["JOINTS", "FINGERS", "HOME", "READY", "GRIP_SITE", "arm_mjcf", "arm_actuators_mjcf",
-           "ArmIK", "MAX_OPENING"]
+           "ArmIK", "MAX_OPENING", "KNUCKLE"]
 
 JOINTS = ("base_yaw", "shoulder", "elbow", "forearm_roll", "wrist_pitch", "wrist_roll")
 FINGERS = ("finger_l", "finger_r")
@@ -27,6 +27,8 @@ SHOULDER_HEIGHT = 0.40  # [m] above the table top
 UPPER_ARM = 0.65     # [m] shoulder to elbow
 FOREARM = 0.65       # [m] elbow to wrist
 HAND = 0.155         # [m] wrist pitch axis to fingertips
+#: [m] radius of the rounded knuckle along each finger's outer face: the part that pushes.
+KNUCKLE = 0.012
 
 #: Home: folded up behind the table edge, the same after every action [rad].
 HOME = np.array([0.0, -1.45, 2.6, 0.0, 0.4, 0.0])
@@ -37,6 +39,10 @@ _RANGES = {"base_yaw": (-2.6, 2.6), "shoulder": (-1.9, 1.3), "elbow": (-0.3, 2.9
            "forearm_roll": (-2.8, 2.8), "wrist_pitch": (-2.4, 2.4), "wrist_roll": (-3.1, 3.1)}
 _KP = {"base_yaw": 1500, "shoulder": 2500, "elbow": 2000, "forearm_roll": 300,
        "wrist_pitch": 400, "wrist_roll": 200}
+#: Actuator torque limits [N m]: gravity is compensated, so these only move the arm and
+#: bound how hard it can press on the table or an object.
+_TORQUE = {"base_yaw": 120, "shoulder": 150, "elbow": 100, "forearm_roll": 20,
+           "wrist_pitch": 25, "wrist_roll": 15}
 _GREY = 'rgba="0.55 0.56 0.58 1"'
 _DARK = 'rgba="0.3 0.31 0.33 1"'
 
@@ -83,11 +89,15 @@ def arm_mjcf() -> str:
               <joint name="finger_l" type="slide" axis="1 0 0" range="0 {MAX_OPENING / 2}"
                      armature="0.01" damping="1"/>
               <geom name="pad_l" type="box" size="0.005 0.03 0.035" pos="0.005 0 -0.035" {fing}/>
+              <geom name="knuckle_l" type="capsule" size="{KNUCKLE}"
+                    fromto="0.01 0 -0.01 0.01 0 {-0.07 + KNUCKLE}" {fing}/>
             </body>
             <body name="finger_r" pos="0 0 -0.035" gravcomp="1">
               <joint name="finger_r" type="slide" axis="-1 0 0" range="0 {MAX_OPENING / 2}"
                      armature="0.01" damping="1"/>
               <geom name="pad_r" type="box" size="0.005 0.03 0.035" pos="-0.005 0 -0.035" {fing}/>
+              <geom name="knuckle_r" type="capsule" size="{KNUCKLE}"
+                    fromto="-0.01 0 -0.01 -0.01 0 {-0.07 + KNUCKLE}" {fing}/>
             </body>
           </body>
         </body>
@@ -100,7 +110,8 @@ def arm_mjcf() -> str:
 def arm_actuators_mjcf() -> str:
     """Position actuators (one per joint, one per finger) for ``<actuator>``."""
     rows = [f'<position name="{j}" joint="{j}" kp="{_KP[j]}" dampratio="1" '
-            f'ctrlrange="{_RANGES[j][0]} {_RANGES[j][1]}"/>' for j in JOINTS]
+            f'ctrlrange="{_RANGES[j][0]} {_RANGES[j][1]}" '
+            f'forcerange="{-_TORQUE[j]} {_TORQUE[j]}"/>' for j in JOINTS]
     rows += [f'<position name="{f}" joint="{f}" kp="300" dampratio="1" forcerange="-12 12" '
              f'ctrlrange="0 {MAX_OPENING / 2}"/>' for f in FINGERS]
     return "\n".join(rows)

@@ -20,7 +20,8 @@ from likeme.world import arm
 __all__ = ["Driver", "Unstable", "IKFailed", "IK_PERIOD", "MAX_SPEED"]
 
 IK_PERIOD = 20        # physics steps per IK solve (2 ms steps: 25 Hz)
-MAX_SPEED = 150.0     # [m/s or rad/s] any generalised velocity above this is divergence
+MAX_SPEED = 300.0     # [m/s or rad/s] any generalised velocity above this is divergence
+WORLD_BOX = 4.0       # [m] a body farther than this from the table centre was thrown off
 IK_TOLERANCE = 0.012  # [m] grip position error above which a target is unreachable
 _WARNINGS = (mujoco.mjtWarning.mjWARN_BADQACC, mujoco.mjtWarning.mjWARN_BADQPOS,
              mujoco.mjtWarning.mjWARN_BADQVEL, mujoco.mjtWarning.mjWARN_CONTACTFULL,
@@ -53,6 +54,8 @@ class Driver:
             raise Unstable("NaN in the state")
         if np.max(np.abs(d.qvel)) > MAX_SPEED:
             raise Unstable("speed blow-up")
+        if np.max(np.abs(d.xpos)) > WORLD_BOX:
+            raise Unstable("a body was thrown out of the scene")
         if any(d.warning[w].number for w in _WARNINGS):
             raise Unstable("MuJoCo warning")
 

@@ -1,10 +1,15 @@
 """The tabletop scene as MJCF, built in code from primitives (no meshes, no assets).
 
-Floor, a round table (``layout.TABLE_RADIUS``) with a blue line along the x axis between
-the ``left`` (y > 0) and ``right`` (y < 0) regions, a low off-table shelf at
-``layout.OFF_TABLE_CENTRE``, the arm on a pedestal at ``layout.ARM_BASE``, the objects,
-the Kinect and the human's hand. Lights cast no shadows. Physics: 2 ms steps,
-``implicitfast``.
+Floor; a round table (``layout.TABLE_RADIUS``) with a blue line along the x axis between
+the ``left`` (y > 0) and ``right`` (y < 0) regions (it collides as an invisible 30 cm
+thick disc, ``GROUP_COLLISION``, so deep contacts never push objects through a thin top);
+a low off-table shelf at ``layout.OFF_TABLE_CENTRE``; the arm on a pedestal at
+``layout.ARM_BASE``; the objects; the Kinect and the human's hand. Lights cast no shadows.
+
+Physics: 2 ms steps; ``implicit`` integration (``implicitfast`` let spinning objects that
+land on the floor gain energy until they diverged); elliptic friction cones with
+``impratio`` 3 (grasps do not creep); libccd for convex pairs (MuJoCo's native CCD made
+bogus deep box-cylinder contacts that threw objects off the table).
 """
 
 from __future__ import annotations
@@ -15,9 +20,10 @@ import mujoco
 
 from likeme.world import arm, camera, human, layout, objects
 
-__all__ = ["scene_mjcf", "build_model", "TIMESTEP"]
+__all__ = ["scene_mjcf", "build_model", "TIMESTEP", "GROUP_COLLISION"]
 
 TIMESTEP = 0.002  # [s]
+GROUP_COLLISION = 4  # invisible collision-only static geoms (not rendered by default)
 
 
 def _static() -> str:
@@ -31,7 +37,9 @@ def _static() -> str:
 <geom name="floor" type="plane" size="3 3 0.1" pos="0 0 {-h}" rgba="0.42 0.40 0.38 1"
       group="{g}" {fric}/>
 <geom name="table_top" type="cylinder" size="{r} 0.02" pos="0 0 -0.02"
-      rgba="0.66 0.68 0.72 1" group="{g}" {fric}/>
+      rgba="0.66 0.68 0.72 1" group="{g}" contype="0" conaffinity="0"/>
+<geom name="table_solid" type="cylinder" size="{r} 0.15" pos="0 0 -0.15" group="{GROUP_COLLISION}"
+      rgba="0 0 0 0" {fric}/>
 <geom name="table_leg" type="cylinder" size="0.06 {(h - 0.04) / 2}" pos="0 0 {-(h + 0.04) / 2}"
       rgba="0.35 0.35 0.37 1" group="{g}" contype="0" conaffinity="0"/>
 <geom name="region_line" type="box" size="{r - 0.005} 0.006 0.0006" pos="0 0 0.0006"
@@ -54,7 +62,8 @@ def scene_mjcf(items: Sequence[tuple[str, str]]) -> str:
     bodies = "\n".join(objects.object_mjcf(name, kind) for name, kind in items)
     return f"""<mujoco model="likeme_tabletop">
 <compiler angle="radian" autolimits="true"/>
-<option timestep="{TIMESTEP}" integrator="implicitfast" cone="elliptic" impratio="10"/>
+<option timestep="{TIMESTEP}" integrator="implicit" cone="elliptic" impratio="3">
+  <flag nativeccd="disable"/></option>
 <visual><global offwidth="640" offheight="480"/><quality shadowsize="0"/>
   <headlight ambient="0.35 0.35 0.35" diffuse="0.2 0.2 0.2"/></visual>
 <worldbody>

@@ -28,8 +28,8 @@ __all__ = ["SKILLS", "state_of", "SIGMA_XY", "SIGMA_YAW", "SIGMA_TOP", "perceive
 
 SIGMA_XY = 0.010    # [m] perceived centroid noise, per axis
 SIGMA_YAW = 0.10    # [rad] perceived major-axis noise
-SIGMA_TOP = 0.003   # [m] perceived top-height noise
-GRASP_DEPTH = 0.035  # [m] fingertips this far below the perceived top
+SIGMA_TOP = 0.006   # [m] perceived top-height noise (Kinect depth at ~1.7 m)
+GRASP_DEPTH = 0.030  # [m] fingertips this far below the perceived top
 HOVER = 0.09        # [m] approach height above the object's top
 CARRY_Z = 0.22      # [m] grip height while carrying
 PUSH_Z = 0.015      # [m] fingertip height while pushing
@@ -111,7 +111,8 @@ def place(drv: Driver, body: int, target: str, rng: np.random.Generator) -> str 
             return _retreat(drv, "dropped")
         if target != "off_table":
             bottom = _corners(model, data, body)[:, 2].min()
-            drv.move_line(np.array([*goal, CARRY_Z - bottom + 0.01]), yaw, SPEED)
+            grip_z = drv.grip_position()[2]
+            drv.move_line(np.array([*goal, max(grip_z - bottom + 0.01, PUSH_Z)]), yaw, SPEED)
         drv.gripper(arm.MAX_OPENING)
         drv.wait(0.3)
         return _retreat(drv, None)
@@ -165,9 +166,15 @@ def push(drv: Driver, body: int, target: str, rng: np.random.Generator) -> str |
     d = delta / np.linalg.norm(delta)
     corners = _corners(model, data, body)[:, :2]
     reach_back = float(np.max((corners - centre) @ -d))
-    start = centre - d * (reach_back + 0.01 + PUSH_GAP)
+    # how far the pusher's front is ahead of the grip site [m]: pad half-width when turned,
+    # else pad thickness plus the rounded knuckle
+    front = 0.03 if target == "off_table" else 0.01 + arm.KNUCKLE
+    start = centre - d * (reach_back + front + PUSH_GAP)
     end = goal - d * 0.01
-    yaw = _wrist_yaw(float(np.arctan2(d[1], d[0])), start)
+    # Pads face the push for left/right; turned parallel to the table's line for off_table
+    # (paper III-D), which pushes with the fingers' narrow side.
+    turn = np.pi / 2 if target == "off_table" else 0.0
+    yaw = _wrist_yaw(float(np.arctan2(d[1], d[0])) + turn, start)
 
     def changed() -> bool:
         return state_of(data, body) != start_state

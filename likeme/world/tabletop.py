@@ -180,6 +180,7 @@ class Tabletop:
                 break
         placed.append(xy)
         z = layout.OFF_TABLE_SHELF_Z if state == "off_table" else 0.0
+        z += objects.rest_height(self._kinds[name])
         yaw = rng.uniform(0.0, 2 * np.pi)
         adr = self.model.joint(name).qposadr[0]
         self.data.qpos[adr:adr + 7] = [*xy, z + 0.001, np.cos(yaw / 2), 0.0, 0.0, np.sin(yaw / 2)]

@@ -1,0 +1,54 @@
+"""The scene compiles from primitives, with the groups, names and colours others rely on."""
+
+import cv2
+import mujoco
+import numpy as np
+import pytest
+
+from likeme.world import arm, layout, objects, scene
+
+
+@pytest.mark.parametrize("items", [[], [("p", "pear")],
+                                   [("a", "pear"), ("b", "lemon"), ("c", "chicken")]])
+def test_scene_compiles_with_named_free_bodies(items):
+    model = scene.build_model(items)
+    assert model.opt.timestep == scene.TIMESTEP
+    for name, _ in items:
+        body = model.body(name).id
+        assert model.jnt_type[model.body_jntadr[body]] == mujoco.mjtJoint.mjJNT_FREE
+        geoms = np.flatnonzero(model.geom_bodyid == body)
+        assert set(model.geom_group[geoms]) == {layout.GROUP_OBJECTS}
+    assert model.camera(layout.CAMERA_NAME).id >= 0
+    assert model.body(layout.HAND_BODY).mocapid[0] >= 0
+    for j in (*arm.JOINTS, *arm.FINGERS):
+        assert model.actuator(j).trntype == mujoco.mjtTrn.mjTRN_JOINT
+
+
+def test_groups_of_arm_and_static_geoms():
+    model = scene.build_model([])
+    arm_bodies = {model.body(b).id for b in ("arm_turret", "upper_arm", "hand", "finger_l")}
+    for g in range(model.ngeom):
+        if model.geom_bodyid[g] in arm_bodies:
+            assert model.geom_group[g] == layout.GROUP_ARM
+        elif model.geom_bodyid[g] == 0:
+            assert model.geom_group[g] in (layout.GROUP_STATIC, scene.GROUP_COLLISION)
+
+
+def test_off_table_area_is_off_the_table():
+    assert np.hypot(*layout.OFF_TABLE_CENTRE) > layout.TABLE_RADIUS + 0.15
+    assert layout.OFF_TABLE_SHELF_Z < 0.0
+
+
+@pytest.mark.parametrize("kind", sorted(objects.KINDS))
+def test_object_colours_are_not_skin(kind):
+    rgba = np.array([float(v) for v in objects.KINDS[kind].rgba.split()[:3]])
+    for shade in (0.5, 0.8, 1.0):  # lit and shaded
+        pixel = np.clip(rgba * shade * 255, 0, 255).astype(np.uint8).reshape(1, 1, 3)
+        h, s, v = cv2.cvtColor(pixel, cv2.COLOR_RGB2HSV)[0, 0].astype(int)
+        assert not ((h <= 20 or h >= 160) and s > 50 and v > 50), (kind, h, s, v)
+
+
+def test_nominal_masses():
+    model = scene.build_model([(k, k) for k in objects.KINDS])
+    for kind, spec in objects.KINDS.items():
+        assert model.body_mass[model.body(kind).id] == pytest.approx(spec.mass, rel=1e-3)
