@@ -1,32 +1,49 @@
 """Run robot tasks in worker processes, each with its own robot.
 
 MuJoCo's EGL rendering and ``fork`` do not mix, so workers are started with the
-``spawn`` method; each builds one robot from the factory and keeps it for all the
-tasks it is given. With ``workers=1`` tasks run in this process, on one robot.
-Results come back as they finish, tagged with the task's index; determinism comes
-from the per-task seeds, not from the order.
+``spawn`` method (which re-imports the ``__main__`` script in each worker: scripts keep
+their work under ``if __name__ == "__main__":``). Each worker builds one robot from the
+factory and keeps it for all the tasks it is given. With ``workers=1`` tasks run in this
+process, on one robot. Results come back as they finish, tagged with the task's index;
+determinism comes from the per-task seeds, not from the order. A worker that dies (or
+whose robot cannot be built) stops the run with a WorldError, never a hang.
 """
 
 from __future__ import annotations
 
 import multiprocessing
+import multiprocessing.connection
+import os
 import signal
+import threading
 from collections.abc import Callable, Iterator, Sequence
+from concurrent.futures import FIRST_COMPLETED, Future, ProcessPoolExecutor, wait
+from concurrent.futures.process import BrokenProcessPool
 from typing import Any
+
+from likeme.core.errors import WorldError
 
 __all__ = ["RobotPool"]
 
 _ROBOT: Any = None
 
 
+def _exit_with_parent() -> None:
+    """Leave as soon as the parent process is gone (killed, not only exited)."""
+    parent = multiprocessing.parent_process()
+    if parent is not None:
+        multiprocessing.connection.wait([parent.sentinel])
+        os._exit(1)
+
+
 def _init_worker(factory: Callable[[], Any]) -> None:
     global _ROBOT
     signal.signal(signal.SIGINT, signal.SIG_IGN)  # the parent handles Ctrl-C
+    threading.Thread(target=_exit_with_parent, daemon=True).start()
     _ROBOT = factory()
 
 
-def _call(payload: tuple[int, Callable[..., Any], tuple[Any, ...]]) -> tuple[int, Any]:
-    index, task, args = payload
+def _call(index: int, task: Callable[..., Any], args: tuple[Any, ...]) -> tuple[int, Any]:
     return index, task(_ROBOT, *args)
 
 
@@ -35,6 +52,7 @@ class RobotPool:
 
     factory: a picklable callable returning a robot (e.g. ``likeme.world.Tabletop``).
     task: a module-level function ``task(robot, *args)``; jobs: a sequence of args tuples.
+    At most ``2 * workers`` tasks are queued at a time, so an interrupted run stops soon.
     """
 
     def __init__(self, factory: Callable[[], Any], *, workers: int = 1) -> None:
@@ -43,7 +61,7 @@ class RobotPool:
         self.factory = factory
         self.workers = workers
         self._robot: Any = None
-        self._pool: Any = None
+        self._executor: ProcessPoolExecutor | None = None
 
     def run(self, task: Callable[..., Any],
             jobs: Sequence[tuple[Any, ...]]) -> Iterator[tuple[int, Any]]:
@@ -56,18 +74,36 @@ class RobotPool:
             for index, args in enumerate(jobs):
                 yield index, task(self._robot, *args)
             return
-        if self._pool is None:
-            context = multiprocessing.get_context("spawn")
-            self._pool = context.Pool(self.workers, initializer=_init_worker,
-                                      initargs=(self.factory,))
-        payloads = [(i, task, tuple(args)) for i, args in enumerate(jobs)]
-        yield from self._pool.imap_unordered(_call, payloads, chunksize=1)
+        if self._executor is None:
+            self._executor = ProcessPoolExecutor(
+                self.workers, mp_context=multiprocessing.get_context("spawn"),
+                initializer=_init_worker, initargs=(self.factory,))
+        try:
+            yield from self._stream(task, jobs)
+        except BrokenProcessPool as exc:
+            self.close()
+            raise WorldError(f"a worker process died while building its robot or running a "
+                             f"task ({exc}); run with --workers 1 to see why (a script that "
+                             "starts workers keeps its work under "
+                             "if __name__ == '__main__')") from None
+
+    def _stream(self, task: Callable[..., Any],
+                jobs: Sequence[tuple[Any, ...]]) -> Iterator[tuple[int, Any]]:
+        assert self._executor is not None
+        pending: set[Future] = set()
+        queued = 0
+        while queued < len(jobs) or pending:
+            while queued < len(jobs) and len(pending) < 2 * self.workers:
+                pending.add(self._executor.submit(_call, queued, task, tuple(jobs[queued])))
+                queued += 1
+            done, pending = wait(pending, return_when=FIRST_COMPLETED)
+            for future in done:
+                yield future.result()
 
     def close(self) -> None:
-        if self._pool is not None:
-            self._pool.terminate()
-            self._pool.join()
-            self._pool = None
+        if self._executor is not None:
+            self._executor.shutdown(wait=True, cancel_futures=True)
+            self._executor = None
         close = getattr(self._robot, "close", None)
         if callable(close):
             close()
