@@ -16,7 +16,8 @@ from likeme.core import learn
 from likeme.explore import explore
 
 ARGS = ["--kinds", "chicken", "--states", "left", "--actions", "push_right", "place_right",
-        "--trials", "4", "--seed", "11"]
+        "--trials", "6", "--seed", "11"]
+N = 12
 
 
 def _cli(*args: str, **kw) -> subprocess.CompletedProcess:
@@ -34,6 +35,21 @@ def _canonical(path) -> list[str]:
     return sorted(rows)
 
 
+def _children(pid: int) -> list[int]:
+    """Processes whose parent is ``pid`` (Linux /proc)."""
+    found = []
+    for entry in os.listdir("/proc"):
+        if entry.isdigit():
+            try:
+                with open(f"/proc/{entry}/stat") as f:
+                    fields = f.read().rsplit(")", 1)[1].split()
+            except OSError:
+                continue
+            if int(fields[1]) == pid:
+                found.append(int(entry))
+    return found
+
+
 @pytest.fixture(scope="module")
 def uninterrupted(tmp_path_factory):
     log = tmp_path_factory.mktemp("full") / "log.jsonl"
@@ -45,18 +61,18 @@ def uninterrupted(tmp_path_factory):
 def test_uninterrupted_log_is_complete_and_learnable(uninterrupted):
     log, stdout = uninterrupted
     records = [json.loads(line) for line in log.read_text().splitlines()]
-    assert len(records) == 8
+    assert len(records) == N
     assert {(r["action"], r["trial"]) for r in records} == {
-        (a, t) for a in ("push_right", "place_right") for t in range(4)}
+        (a, t) for a in ("push_right", "place_right") for t in range(6)}
     for r in records:
         assert r["kind"] == "chicken" and r["state"] == "left"
         assert r["next_state"] in ("left", "right", "off_table")
         assert r["true_state"] in ("left", "right", "off_table")
         assert r["sim_seconds"] > 0
     wrong = sum(r["next_state"] != r["true_state"] for r in records)
-    assert f"disagreed with ground truth on {wrong} of 8" in stdout
+    assert f"disagreed with ground truth on {wrong} of {N}" in stdout
     model = learn(log)
-    assert model.transitions.counts_.sum() == 8
+    assert model.transitions.counts_.sum() == N
 
 
 def test_killed_then_resumed_equals_uninterrupted(uninterrupted, tmp_path):
@@ -64,26 +80,32 @@ def test_killed_then_resumed_equals_uninterrupted(uninterrupted, tmp_path):
     log = tmp_path / "log.jsonl"
     env = dict(os.environ, MUJOCO_GL=os.environ.get("MUJOCO_GL", "egl"))
     proc = subprocess.Popen([sys.executable, "-m", "likeme.cli", "explore", *ARGS,
-                             "--workers", "1", "--quiet", "--log", str(log)],
+                             "--workers", "2", "--quiet", "--log", str(log)],
                             stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, env=env)
     deadline = time.monotonic() + 120
     while time.monotonic() < deadline and proc.poll() is None:
         if log.exists() and log.read_bytes().count(b"\n") >= 3:
             break
         time.sleep(0.02)
+    workers = _children(proc.pid)
+    assert len(workers) >= 2, "two worker processes should be running"
     proc.send_signal(signal.SIGKILL)
     proc.wait(timeout=30)
     lines = log.read_bytes().count(b"\n")
-    assert 3 <= lines < 8, "the run should have been killed in the middle"
+    assert 3 <= lines < N, "the run should have been killed in the middle"
+    deadline = time.monotonic() + 20  # its workers leave with it
+    while time.monotonic() < deadline and any(os.path.exists(f"/proc/{p}") for p in workers):
+        time.sleep(0.1)
+    assert not [p for p in workers if os.path.exists(f"/proc/{p}")]
     with open(log, "ab") as f:  # what a kill in the middle of a write leaves
         f.write(b'{"kind": "chicken", "state": "left", "act')
     resumed = _cli("explore", *ARGS, "--workers", "2", "--quiet", "--log", str(log))
     assert resumed.returncode == 0, resumed.stderr
-    assert f"{8 - lines} run now, {lines} reused" in resumed.stdout
+    assert f"{N - lines} run now, {lines} reused" in resumed.stdout
     assert f"line {lines + 1} of the log was torn" in resumed.stdout
     assert _canonical(log) == _canonical(full)
     again = _cli("explore", *ARGS, "--quiet", "--log", str(log))
-    assert "0 run now, 8 reused" in again.stdout and _canonical(log) == _canonical(full)
+    assert f"0 run now, {N} reused" in again.stdout and _canonical(log) == _canonical(full)
 
 
 def test_bad_line_in_the_middle_is_an_error_with_its_number(uninterrupted, tmp_path):
