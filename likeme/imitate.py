@@ -68,7 +68,9 @@ def human_helps(robot: Any, *, kind: str, start: str, target: str, motion: str,
     state the robot then sees, and the ground truth (None if the robot has none)."""
     robot.reset({OBJECT: (kind, start)}, seed=seed)
     background = Background.from_frames([robot.observe_background()])
-    robot.demonstrate(OBJECT, motion=motion, target=target)
+    if target != start:  # already there: nothing for the human to do
+        robot.demonstrate(OBJECT, motion="place" if start == "off_table" else motion,
+                          target=target)
     return perceive_state(robot, background), true_state(robot)
 
 
@@ -126,8 +128,10 @@ def imitate(model: Model, robot: Any, *, kind: str, initial: str, final: str,
     target = domain.goals[decision.goal]
     outcome = None
     if decision.ask_human:
-        robot.demonstrate(OBJECT, motion=motion if motion in domain.motions else "place",
-                          target=target)
+        # the human helps the way it demonstrated, but lifts what lies off the table
+        helps = motion if motion in domain.motions and current != "off_table" else "place"
+        if target != current:  # already there: nothing for the human to do
+            robot.demonstrate(OBJECT, motion=helps, target=target)
         performer = "human"
     else:
         outcome = robot.act(OBJECT, decision.action)
