@@ -66,17 +66,17 @@ KINDS: dict[str, Kind] = {
                'friction="0.7 0.01 0.001"',
                'type="ellipsoid" size="0.048 0.046 0.040" pos="0 0 0.040" '
                'friction="0.7 0.01 0.001"',
-               'type="sphere" size="0.031" pos="0 0 0.088" friction="0.27 0.002 0.0001"',
-               'type="sphere" size="0.019" pos="0 0 0.120" friction="0.27 0.002 0.0001"'),
+               'type="sphere" size="0.031" pos="0 0 0.088" friction="0.25 0.002 0.0001"',
+               'type="sphere" size="0.019" pos="0 0 0.120" friction="0.25 0.002 0.0001"'),
         mass=0.22, rgba="0.62 0.76 0.22 1", half_extent=(0.048, 0.046, 0.0695)),
     "lemon": Kind(
-        geoms=('type="sphere" size="0.030" pos="0 0 0.030" friction="0.30 0.005 0.003"',
-               'type="sphere" size="0.019" pos="0.024 0 0.030" friction="0.30 0.005 0.003"',
-               'type="sphere" size="0.019" pos="-0.024 0 0.030" friction="0.30 0.005 0.003"'),
+        geoms=('type="sphere" size="0.030" pos="0 0 0.030" friction="0.26 0.005 0.003"',
+               'type="sphere" size="0.019" pos="0.024 0 0.030" friction="0.26 0.005 0.003"',
+               'type="sphere" size="0.019" pos="-0.024 0 0.030" friction="0.26 0.005 0.003"'),
         mass=0.11, rgba="0.95 0.92 0.12 1", half_extent=(0.043, 0.030, 0.030), condim=6),
     "chicken": Kind(
-        geoms=('type="box" size="0.05 0.033 0.028" pos="0 0 0.028" friction="1.2 0.02 0.001"',),
-        mass=0.15, rgba="0.93 0.88 0.78 1", half_extent=(0.05, 0.033, 0.028)),
+        geoms=('type="box" size="0.05 0.030 0.028" pos="0 0 0.028" friction="1.2 0.02 0.001"',),
+        mass=0.15, rgba="0.93 0.88 0.78 1", half_extent=(0.05, 0.030, 0.028)),
 }
 
 
