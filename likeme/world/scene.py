@@ -51,9 +51,9 @@ def _static() -> str:
       contype="0" conaffinity="0"/>
 <geom name="arm_pedestal" type="cylinder" size="0.1 {h / 2}" pos="{bx} {by} {-h / 2}"
       rgba="0.30 0.30 0.32 1" group="{g}" contype="0" conaffinity="0"/>
-<light name="sun" directional="true" pos="0 0 3" dir="0 0.2 -1" diffuse="0.7 0.7 0.7"
+<light name="sun" directional="true" pos="0 0 3" dir="0 0.2 -1" diffuse="0.5 0.5 0.5"
        specular="0.1 0.1 0.1" castshadow="false"/>
-<light name="fill" directional="true" pos="0 0 3" dir="0.3 -0.2 -1" diffuse="0.3 0.3 0.3"
+<light name="fill" directional="true" pos="0 0 3" dir="0.3 -0.2 -1" diffuse="0.2 0.2 0.2"
        specular="0 0 0" castshadow="false"/>"""
 
 
@@ -65,7 +65,7 @@ def scene_mjcf(items: Sequence[tuple[str, str]]) -> str:
 <option timestep="{TIMESTEP}" integrator="implicit" cone="elliptic" impratio="3">
   <flag nativeccd="disable"/></option>
 <visual><global offwidth="640" offheight="480"/><quality shadowsize="0"/>
-  <headlight ambient="0.35 0.35 0.35" diffuse="0.2 0.2 0.2"/></visual>
+  <headlight ambient="0.3 0.3 0.3" diffuse="0.1 0.1 0.1"/></visual>
 <worldbody>
 {_static()}
 {arm.arm_mjcf()}
