@@ -14,6 +14,7 @@ import numpy as np
 
 from likeme.perception.frames import Frame
 from likeme.world import layout
+from likeme.world.camera import Kinect
 
 __all__ = ["Segment", "plan_place", "plan_push", "play", "to_circle"]
 
@@ -82,7 +83,7 @@ def plan_push(model: mujoco.MjModel, data: mujoco.MjData, bid: int, goal: np.nda
 
 
 def play(model: mujoco.MjModel, data: mujoco.MjData, segments: list[Segment], *, bid: int,
-         joint: int, mocap: int, kinect, rng: np.random.Generator, fps: float,
+         joint: int, mocap: int, kinect: Kinect, rng: np.random.Generator, fps: float,
          trace: list | None) -> list[Frame]:
     """Step physics through the plan, rendering a frame every 1/fps of simulated time."""
     qadr, vadr = model.jnt_qposadr[joint], model.jnt_dofadr[joint]

@@ -27,6 +27,7 @@ from likeme.core.errors import UnknownNameError, WorldError
 from likeme.perception.frames import Frame
 from likeme.world import layout
 from likeme.world._human_path import Segment, plan_place, plan_push, play, to_circle
+from likeme.world.camera import Kinect
 
 __all__ = ["hand_mjcf", "demonstrate", "SKIN_RGBA", "LIFT", "TARGET_JITTER", "CLEARANCE",
            "ARM_CLEARANCE", "MOTIONS"]
@@ -65,7 +66,7 @@ def hand_mjcf() -> str:
 
 
 def demonstrate(model: mujoco.MjModel, data: mujoco.MjData, *, body: str | int, motion: str,
-                target: str, kinect, rng: np.random.Generator, fps: float = 15.0,
+                target: str, kinect: Kinect, rng: np.random.Generator, fps: float = 15.0,
                 trace: list | None = None) -> list[Frame]:
     """Move object ``body`` to state ``target`` by ``motion`` and return the frames seen.
 
