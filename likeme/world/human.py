@@ -32,7 +32,7 @@ from likeme.world.camera import Kinect
 __all__ = ["hand_mjcf", "demonstrate", "SKIN_RGBA", "LIFT", "TARGET_JITTER", "CLEARANCE",
            "ARM_CLEARANCE", "MOTIONS"]
 
-SKIN_RGBA = (0.64, 0.37, 0.27, 1.0)  # rendered: OpenCV hue 8-11, S > 100, V > 60: skin by default
+SKIN_RGBA = (0.74, 0.42, 0.30, 1.0)  # rendered: OpenCV hue 8-10, S > 100, V > 60: skin by default
 LIFT = 0.12             # [m] how far a place lifts the object's bottom above the table
 TARGET_JITTER = 0.04    # [m] uniform jitter of the put-down point around the region centre
 CLEARANCE = 0.14        # [m] the object's path keeps this far from other objects' centres
