@@ -117,6 +117,26 @@ def _largest_rows(model: Model, limit: int = 4) -> str:
     return "<p>Largest differences:</p><ul>" + "".join(items) + "</ul>" if items else ""
 
 
+def _exploration_errors(disagreements: Mapping[tuple, int] | None,
+                        trials: Mapping[str, int] | None) -> str:
+    """Per kind, how often exploration saw a final state other than the true one."""
+    if not disagreements:
+        return ""
+    items = []
+    for kind in dict.fromkeys(k for k, _, _ in disagreements):
+        rows = {(t, s): n for (k, t, s), n in disagreements.items() if k == kind}
+        total = sum(rows.values())
+        worst = ", ".join(f"really {t}, seen {s}: {n}" for (t, s), n in
+                          sorted(rows.items(), key=lambda r: -r[1])[:3])
+        of = f" of {trials[kind]}" if trials and kind in trials else ""
+        items.append(f"<li>{kind}: {total}{of} exploration trials ({worst})</li>")
+    return ("<p>Perception disagreed with the simulator's ground truth during exploration. The "
+            "model learns outcomes as the robot <em>saw</em> them, while executions are "
+            "scored by where the object really ended, so a kind the camera misjudges is "
+            "predicted to do better (or worse) than it then does:</p><ul>" + "".join(items)
+            + "</ul>")
+
+
 def _misperceived(executed: ExecutedTable | None) -> str:
     if executed is None:
         return ""
@@ -147,8 +167,12 @@ def _demos(executed: ExecutedTable | None) -> str:
 def write_report(out: str | Path, *, model: Model, tau: float, predicted: Mapping[str, Any],
                  executed: ExecutedTable | None, executions: int, source: str,
                  trials: float = 10, kinds: Sequence[str] | None = None,
-                 notes: Sequence[str] = ()) -> Path:
-    """Write ``out/report.html`` (figures expected beside it as fig5.png, fig6.png)."""
+                 notes: Sequence[str] = (), disagreements: Mapping[tuple, int] | None = None,
+                 explored_trials: Mapping[str, int] | None = None) -> Path:
+    """Write ``out/report.html`` (figures expected beside it as fig5.png, fig6.png).
+
+    disagreements: exploration's (kind, true state, seen state) -> count where perception
+    and ground truth differed; explored_trials: exploration trials per kind."""
     out = Path(out)
     kinds = tuple(predicted if kinds is None else kinds)
     distance = gambit_distance(model)
@@ -178,6 +202,7 @@ def write_report(out: str | Path, *, model: Model, tau: float, predicted: Mappin
              "than the Gambit was, predicted goal-based and interactive rates are higher.</p>"
              f"<p class=note>{html.escape(TABLE_I_NOTE)}</p><h3>Executed vs predicted</h3>",
              *_differences(predicted, executed, executions, trials, kinds),
+             _exploration_errors(disagreements, explored_trials),
              "<p>Execution tests the model on fresh trials (seeds unseen in exploration): "
              "the gap is the model's estimation error plus the executions' own sampling "
              "noise, plus perception: the robot decides from the demonstration it "

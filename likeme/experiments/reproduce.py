@@ -89,14 +89,20 @@ def reproduce(*, out: str | Path, model: Model | str | Path | None = None,
     files["table1.json"], files["table1.md"] = write_table1(
         out, tau=tau, trials=exploration_trials(model), executions=executions,
         predicted=predicted, executed=None if executed is None else executed.rates)
-    notes = []
+    notes, per_kind = [], None
     if explored is not None:
+        per_kind = {}
+        for record in explored.records:
+            per_kind[record["kind"]] = per_kind.get(record["kind"], 0) + 1
         notes.append(f"Exploration: {len(explored.records)} trials ({explored.ran} run now, "
                      f"{explored.reused} reused from the log); perception disagreed with the "
                      f"simulator's ground truth on {explored.n_disagreements} final states.")
     files["report.html"] = write_report(out, model=model, tau=tau, predicted=predicted,
                                         executed=executed, executions=executions,
                                         source=source, trials=exploration_trials(model),
-                                        kinds=kinds, notes=notes)
+                                        kinds=kinds, notes=notes,
+                                        disagreements=None if explored is None
+                                        else explored.disagreements,
+                                        explored_trials=per_kind)
     return ReproduceResult(out=out, model=model, source=source, explored=explored,
                            predicted=predicted, executed=executed, files=files)
