@@ -50,7 +50,7 @@ def story(ep: Episode) -> list[str]:
         lines.append(f"robot: asks the human to put the {ep.kind} {ep.target}; the human does")
     else:
         o = ep.outcome
-        how = "completed" if o is not None and o.completed else f"failed ({o.reason})" if o else ""
+        how = "" if o is None else "motion completed" if o.completed else f"failed ({o.reason})"
         lines.append(f"robot: {d.action} ... {how}")
     truth = "" if ep.result_true in (None, ep.result) else f" (really {ep.result_true})"
     lines.append(f"robot sees the {ep.kind} {ep.result}{truth}: "
