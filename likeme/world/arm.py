@@ -135,10 +135,6 @@ class ArmIK:
         self.configuration = mink.Configuration(self.model)
         self.task = mink.FrameTask(GRIP_SITE, "site", position_cost=1.0, orientation_cost=0.3,
                                    lm_damping=1e-3)
-        self.posture = mink.PostureTask(self.model, cost=1e-3)
-        q0 = np.zeros(self.model.nq)
-        q0[:6] = READY
-        self.posture.set_target(q0)
         self.limits = [mink.ConfigurationLimit(self.model)]
         self.dt = dt
         self.iterations = iterations
@@ -153,7 +149,7 @@ class ArmIK:
         rot = mink.SO3.from_matrix(np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]]))
         self.task.set_target(mink.SE3.from_rotation_and_translation(rot, np.asarray(position)))
         for _ in range(iterations or self.iterations):
-            vel = mink.solve_ik(self.configuration, [self.task, self.posture], self.dt, "daqp",
+            vel = mink.solve_ik(self.configuration, [self.task], self.dt, "daqp",
                                 limits=self.limits)
             self.configuration.integrate_inplace(vel, self.dt)
         err = float(np.linalg.norm(self.configuration.data.site_xpos[self._site] - position))

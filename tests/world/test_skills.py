@@ -1,7 +1,7 @@
 """Seeded statistics of the six skills: physics, not dice, makes the paper's behaviour.
 
 Each rate pools both directions (left -> right and right -> left), 30 trials a direction.
-Measured on these seeds: chicken place 0.87, push 0.92; pear place 0.22, push 0.77; lemon
+Measured on these seeds: chicken place 0.87, push 0.92; pear place 0.22, push 0.75; lemon
 place 0.58, push 0.55. Every threshold (and every lemon-chicken gap) is at least 3 binomial
 standard deviations from the measured rate.
 """
