@@ -43,8 +43,11 @@ def test_every_action_from_every_state_runs(table, kind):
 
 def test_same_seed_same_outcome_bit_for_bit():
     runs = []
-    for _ in range(2):
+    for history in (False, True):
         t = Tabletop()
+        if history:  # what ran before on the same instance must not matter
+            t.reset({"a": ("lemon", "left"), "b": ("chicken", "right")}, seed=5)
+            t.act("b", "push_off_table")
         t.reset({"a": ("lemon", "left"), "b": ("chicken", "right")}, seed=11)
         first = t.act("a", "push_right")
         second = t.act("b", "place_left")
