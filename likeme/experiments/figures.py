@@ -118,6 +118,7 @@ def fig6(model: Model, path: str | Path, *, tau: float = 0.5,
     sub_a.suptitle("(a) goal inference: P(G | x_i, x_f), true goal *", fontsize=10)
     sub_b.suptitle("(b) action inference: P(A | x_i, G = g_MAP), MAP action *", fontsize=10)
     sub_c.suptitle(f"(c) final state prediction, red line: tau = {tau}", fontsize=10)
+    sub_c.subplots_adjust(bottom=0.3, top=0.78)
     return _save(fig, Path(path))
 
 
