@@ -11,8 +11,8 @@ What makes each kind behave as the paper describes is its geometry and friction,
   low friction, rolling friction 3 mm). Grasped above its equator it is squeezed out; a
   rounded knuckle pushing it off-centre sends it rolling off the push line. Unreliable
   both ways.
-- ``chicken``: a compact, grippy block (10 x 6.6 x 5.6 cm) that just fits the open
-  gripper: grasps work unless the perceived pose is off by more than the ~1.2 cm
+- ``chicken``: a compact, grippy block (10 x 6 x 5.6 cm) that just fits the open
+  gripper: grasps work unless the perceived pose is off by more than the ~1.5 cm
   clearance each side (a finger lands on it), and its flat faces square up against the
   pusher.
 

@@ -10,10 +10,13 @@ state from the simulation (``state_of``).
   ``GRASP_DEPTH`` below the top, close, lift. Not up → ``not_lifted``; lost on the way →
   ``dropped``; else carry to the target (a region centre, or over the off-table shelf)
   and release.
-- push: gripper closed, pads facing the target, started behind the object on the line
-  from it to the target (region centre; straight out over the nearest edge for
-  ``off_table``), pushed until the state changes (+ ``PUSH_EXTRA``), or the target is
-  reached, or IK fails (``ik_failed``: beyond reach or joint limits).
+- push: gripper closed, started behind the object on the line from it to the target
+  (straight across the region line, or to the region's centre if already there; straight
+  out over the nearest edge for ``off_table``), pushed until the state changes
+  (+ ``PUSH_EXTRA``), or the target is reached, or IK fails (``ik_failed``: beyond reach
+  or joint limits). For left/right the front finger's rounded knuckle pushes; for
+  ``off_table`` the gripper is turned parallel to the table's line (paper III-D) and
+  pushes with the fingers' narrow side.
 - Objects off the table are outside the arm's workspace: ``ik_failed`` (paper footnote 1).
 """
 
