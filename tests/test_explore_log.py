@@ -66,7 +66,7 @@ def test_line_without_trial_is_an_error(tmp_path):
     log = tmp_path / "log.jsonl"
     log.write_text('{"kind": "pear", "state": "left", "action": "push_left", '
                    '"next_state": "left"}\n' + json.dumps(_record(0)) + "\n")
-    with pytest.raises(DataError, match=r":1: missing key\(s\) trial, seed"):
+    with pytest.raises(DataError, match=r":1: missing keys 'trial', 'seed'"):
         read_log(log)
 
 

@@ -9,16 +9,17 @@ from __future__ import annotations
 
 import csv
 import json
-from collections.abc import Iterable
+from collections.abc import Iterable, Sequence
 from pathlib import Path
-from typing import NamedTuple
+from typing import Any, NamedTuple
 
 import numpy as np
 
 from likeme.core.domain import Domain
 from likeme.core.errors import DataError
 
-__all__ = ["Experience", "read_experiences", "read_counts", "count_experiences", "FIELDS"]
+__all__ = ["Experience", "read_experiences", "read_counts", "count_experiences", "FIELDS",
+           "parse_record"]
 
 FIELDS = ("kind", "state", "action", "next_state")
 
@@ -43,6 +44,25 @@ def _open(path: Path) -> list[str]:
         raise DataError(f"{path}: cannot read ({exc.strerror})") from None
 
 
+def parse_record(line: str | bytes, where: str, required: Sequence[str] = FIELDS,
+                 what: str = "a line") -> dict[str, Any]:
+    """One JSON Lines line -> its object, which must hold the ``required`` keys.
+    DataError naming ``where`` (``path:line``) otherwise."""
+    try:
+        obj = json.loads(line)
+    except (json.JSONDecodeError, UnicodeDecodeError) as exc:
+        detail = exc.msg if isinstance(exc, json.JSONDecodeError) else "not UTF-8"
+        raise DataError(f"{where}: not valid JSON ({detail})") from None
+    if not isinstance(obj, dict):
+        raise DataError(f"{where}: expected a JSON object, got {type(obj).__name__}")
+    missing = [k for k in required if k not in obj]
+    if missing:
+        keys = "key" if len(missing) == 1 else "keys"
+        raise DataError(f"{where}: missing {keys} {', '.join(map(repr, missing))}; "
+                        f"{what} needs {', '.join(required)}")
+    return obj
+
+
 def _index(domain: Domain, where: str, values: Iterable[tuple[str, object]]) -> tuple[int, ...]:
     axes = {"kind": "kind", "state": "state", "action": "action", "next_state": "state"}
     out = []
@@ -60,16 +80,7 @@ def read_experiences(path: str | Path, domain: Domain) -> list[Experience]:
         if not line.strip():
             continue
         where = f"{path}:{n}"
-        try:
-            obj = json.loads(line)
-        except json.JSONDecodeError as exc:
-            raise DataError(f"{where}: not valid JSON ({exc.msg})") from None
-        if not isinstance(obj, dict):
-            raise DataError(f"{where}: expected a JSON object, got {type(obj).__name__}")
-        missing = [k for k in FIELDS if k not in obj]
-        if missing:
-            raise DataError(f"{where}: missing key {missing[0]!r}; a line needs "
-                            + ", ".join(FIELDS))
+        obj = parse_record(line, where)
         _index(domain, where, ((k, obj[k]) for k in FIELDS))
         out.append(Experience(*(obj[k] for k in FIELDS)))
     return out

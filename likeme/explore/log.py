@@ -18,6 +18,7 @@ from pathlib import Path
 from typing import Any, BinaryIO
 
 from likeme.core.errors import DataError
+from likeme.core.experience import parse_record
 
 __all__ = ["FIELDS", "LogContents", "read_log", "LogWriter", "trial_key"]
 
@@ -43,16 +44,7 @@ def trial_key(record: dict[str, Any]) -> tuple[str, str, str, int]:
 
 
 def _parse(line: bytes, where: str) -> dict[str, Any]:
-    try:
-        record = json.loads(line)
-    except (json.JSONDecodeError, UnicodeDecodeError) as exc:
-        raise DataError(f"{where}: not a JSON object ({exc.__class__.__name__})") from None
-    if not isinstance(record, dict):
-        raise DataError(f"{where}: expected a JSON object, got {type(record).__name__}")
-    missing = [k for k in _REQUIRED if k not in record]
-    if missing:
-        raise DataError(f"{where}: missing key(s) {', '.join(missing)}; an exploration log "
-                        f"line needs {', '.join(_REQUIRED)}")
+    record = parse_record(line, where, _REQUIRED, what="an exploration log line")
     if isinstance(record["trial"], bool) or not isinstance(record["trial"], int):
         raise DataError(f"{where}: 'trial' must be an integer, got {record['trial']!r}")
     return record
