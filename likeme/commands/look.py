@@ -3,12 +3,12 @@
 from __future__ import annotations
 
 import argparse
-import os
 from pathlib import Path
 
 import cv2
 
 from likeme.core.errors import DataError
+from likeme.core.files import write_atomic
 from likeme.perception import Background, load_recording, overlay
 
 HELP = "an overlay picture of one recorded frame: foreground, hand, object boxes, states"
@@ -46,12 +46,7 @@ def run(args: argparse.Namespace) -> int:
     ok, buf = cv2.imencode(".png", cv2.cvtColor(image, cv2.COLOR_RGB2BGR))
     if not ok:
         raise DataError(f"{out}: could not encode the picture")
-    try:
-        tmp = out.with_name(out.name + ".tmp")
-        tmp.write_bytes(buf.tobytes())
-        os.replace(tmp, out)
-    except OSError as exc:
-        raise DataError(f"{out}: cannot write ({exc.strerror})") from None
+    write_atomic(out, buf.tobytes())
     px = seg.step * seg.step
     print(f"{out}: frame {name}, {len(dets)} object(s); foreground "
           f"{int(seg.foreground.sum()) * px} px, skin {int(seg.skin.sum()) * px} px, hand "

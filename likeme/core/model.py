@@ -4,8 +4,6 @@ and loaded as a validated JSON file (``"format": "likeme-model"``, ``"version": 
 from __future__ import annotations
 
 import json
-import os
-import tempfile
 from pathlib import Path
 from typing import Any
 
@@ -15,6 +13,7 @@ from likeme.core.datasets import DATASETS, dataset_text
 from likeme.core.domain import Domain
 from likeme.core.errors import DataError, LikemeError, ModelFileError
 from likeme.core.experience import read_counts, read_experiences
+from likeme.core.files import write_atomic
 from likeme.core.goals import GoalModel
 from likeme.core.transitions import TransitionModel, check_prior
 
@@ -55,23 +54,7 @@ class Model:
         old file as it was. Raises ModelFileError."""
         path = Path(path)
         text = json.dumps(self.to_dict(), separators=(",", ":")) + "\n"
-        try:
-            fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp",
-                                       dir=path.parent)
-        except OSError as exc:
-            raise ModelFileError(f"{path}: cannot write model ({exc.strerror})") from None
-        try:
-            with os.fdopen(fd, "w", encoding="utf-8") as fh:
-                fh.write(text)
-                fh.flush()
-                os.fsync(fh.fileno())
-            os.replace(tmp, path)
-        except OSError as exc:
-            Path(tmp).unlink(missing_ok=True)
-            raise ModelFileError(f"{path}: cannot write model ({exc.strerror})") from None
-        except BaseException:
-            Path(tmp).unlink(missing_ok=True)
-            raise
+        write_atomic(path, text, error=ModelFileError, what="model")
 
     def __repr__(self) -> str:
         d = self.domain

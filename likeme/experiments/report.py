@@ -5,7 +5,6 @@ from __future__ import annotations
 
 import html
 import math
-import os
 from collections.abc import Mapping, Sequence
 from pathlib import Path
 from typing import Any
@@ -13,6 +12,7 @@ from typing import Any
 import numpy as np
 
 from likeme.core import Model, learn
+from likeme.core.files import write_atomic
 from likeme.experiments.executed import ExecutedTable
 from likeme.experiments.paper import TABLE_I, TABLE_I_NOTE
 from likeme.experiments.table1 import APPROACHES
@@ -214,8 +214,4 @@ def write_report(out: str | Path, *, model: Model, tau: float, predicted: Mappin
                      f"state: {executed.disagreements}.</p><h2>The demonstrations</h2>"
                      "<p class=note>Rates per approach over the executions. Red: perception "
                      "saw something other than what the human did.</p>" + _demos(executed))
-    path = out / "report.html"
-    tmp = out / "report.html.tmp"
-    tmp.write_text("\n".join(parts) + "\n")
-    os.replace(tmp, path)
-    return path
+    return write_atomic(out / "report.html", "\n".join(parts) + "\n")

@@ -8,7 +8,6 @@ JSON shape: ``{"tau", "trials", "executions", "predicted": {kind: {"place"|"push
 from __future__ import annotations
 
 import json
-import os
 from collections.abc import Mapping, Sequence
 from pathlib import Path
 from typing import Any
@@ -16,6 +15,7 @@ from typing import Any
 import numpy as np
 
 from likeme.core import Model, evaluate
+from likeme.core.files import write_atomic
 from likeme.experiments.paper import TABLE_I
 
 __all__ = ["APPROACHES", "predicted_table", "exploration_trials", "write_table1",
@@ -45,12 +45,6 @@ def exploration_trials(model: Model) -> int | float:
     return int(n[0]) if np.all(n == n[0]) else float(n.mean())
 
 
-def _atomic_write(path: Path, text: str) -> None:
-    tmp = path.with_name(path.name + ".tmp")
-    tmp.write_text(text)
-    os.replace(tmp, path)
-
-
 def write_table1(out: str | Path, *, tau: float, trials: int | float, executions: int,
                  predicted: Table, executed: Table | None) -> tuple[Path, Path]:
     """Write ``table1.json`` and ``table1.md`` into ``out``; returns their paths."""
@@ -58,8 +52,8 @@ def write_table1(out: str | Path, *, tau: float, trials: int | float, executions
     out.mkdir(parents=True, exist_ok=True)
     data = {"tau": tau, "trials": trials, "executions": executions,
             "predicted": _plain(predicted), "executed": _plain(executed or {})}
-    _atomic_write(out / "table1.json", json.dumps(data, indent=1) + "\n")
-    _atomic_write(out / "table1.md", table_markdown(predicted, executed, tau=tau,
+    write_atomic(out / "table1.json", json.dumps(data, indent=1) + "\n")
+    write_atomic(out / "table1.md", table_markdown(predicted, executed, tau=tau,
                                                     trials=trials, executions=executions))
     return out / "table1.json", out / "table1.md"
 
