@@ -12,7 +12,7 @@ import numpy as np
 
 from likeme.perception.background import Background
 from likeme.perception.frames import Camera, Frame
-from likeme.perception.segment import Segmentation, segment
+from likeme.perception.segment import MIN_AREA_FRAC, Segmentation, segment
 from likeme.perception.skin import SkinModel
 from likeme.perception.state import Detection, describe_blob
 
@@ -32,7 +32,7 @@ _COLORS = {"left": (60, 200, 255), "right": (255, 170, 40), "off_table": (255, 6
 
 def overlay(frame: Frame, *, camera: Camera, background: Background,
             skin: SkinModel | None = None, step: int = 2,
-            min_area_frac: float = 0.003) -> Overlay:
+            min_area_frac: float = MIN_AREA_FRAC) -> Overlay:
     """The picture of one frame, its detections and segmentation."""
     skin = SkinModel.for_camera(camera.extra) if skin is None else skin
     seg = segment(frame, camera=camera, background=background, skin=skin, step=step,

@@ -12,8 +12,9 @@ the pipeline fast; blob pixels carry their full-resolution (u, v) and depth.
 - objects: the remaining foreground, closed (5x5: bridges stripes of missing readings
   across an object), split
   into connected components of at least ``min_area_frac`` of the table's image area
-  (authors' code: 0.3 %) that do not touch the image border; a blob's points are its
-  foreground pixels (never a pixel without a depth reading).
+  (MIN_AREA_FRAC, 0.1 %; see there why not the authors' 0.3 %) that do not touch the
+  image border; a blob's points are its foreground pixels (never a pixel without a depth
+  reading).
 """
 
 from __future__ import annotations
@@ -28,12 +29,20 @@ from likeme.perception.background import Background
 from likeme.perception.frames import Camera, Frame, validate_frame
 from likeme.perception.skin import SkinModel
 
-__all__ = ["Blob", "Segmentation", "UnusableFrameError", "segment", "table_geometry"]
+__all__ = ["Blob", "Segmentation", "UnusableFrameError", "segment", "table_geometry",
+           "MIN_AREA_FRAC"]
 
 MIN_VALID_FRACTION = 0.25  # a frame with fewer depth readings on the table is unusable
 MIN_DEPTH_MM = 200         # [mm] nearer readings are sensor junk (a Kinect reads from ~500)
 MAX_HEIGHT = 0.8           # [m] object points higher above the table are not objects
 HAND_FRINGE = 2            # [grid px] removed around a hand (its shaded, non-skin rim)
+# Smallest object blob, as a fraction of the table's image area. The authors' code used
+# 0.3 %, i.e. 34 cm2 of a 60 cm-radius table: the top-down silhouette of the calibrated
+# lemon (8.6 x 6 cm) itself. Measured on simulator frames after exploration trials
+# (Kinect noise, step 2) the lemon's blob is 0.27-0.33 % of the table, so at 0.3 % about
+# half of all lemons vanished (seen off_table); depth speckle and floor noise stay below
+# 0.03 %. 0.1 % leaves a factor of ~3 on both sides.
+MIN_AREA_FRAC = 0.001
 
 
 class UnusableFrameError(FrameError):
@@ -117,7 +126,8 @@ def _build_geometry(camera: Camera, pose: np.ndarray, step: int) -> TableGeometr
 
 
 def segment(frame: Frame, *, camera: Camera, background: Background, skin: SkinModel,
-            step: int = 2, min_area_frac: float = 0.003, where: str = "frame") -> Segmentation:
+            step: int = 2, min_area_frac: float = MIN_AREA_FRAC,
+            where: str = "frame") -> Segmentation:
     """Segment one frame. FrameError for a malformed frame, UnusableFrameError for one
     with too few depth readings on the table."""
     validate_frame(frame, camera, where)

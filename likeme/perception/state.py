@@ -23,7 +23,7 @@ import numpy as np
 from likeme.perception.background import Background
 from likeme.perception.frames import Camera, Frame
 from likeme.perception.merge import split_merged
-from likeme.perception.segment import Blob, segment
+from likeme.perception.segment import MIN_AREA_FRAC, Blob, segment
 from likeme.perception.skin import SkinModel
 
 __all__ = ["Detection", "detect", "region_of", "describe_blob", "rotated_box"]
@@ -100,7 +100,8 @@ def rotated_box(xy: np.ndarray) -> tuple[tuple[float, float], tuple[float, float
 
 
 def detect(frame: Frame, *, camera: Camera, background: Background,
-           skin: SkinModel | None = None, step: int = 2, min_area_frac: float = 0.003,
+           skin: SkinModel | None = None, step: int = 2,
+           min_area_frac: float = MIN_AREA_FRAC,
            priors: Sequence[tuple[float, float]] = (), where: str = "frame") -> list[Detection]:
     """The objects in one frame, largest first, at most ``camera.max_objects``.
 

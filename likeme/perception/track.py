@@ -3,8 +3,8 @@ most one object appears or disappears per frame).
 
 Each frame, detections are matched to tracks in three rounds:
 
-1. nearest centroid within ``gate`` [m] of a track's last known position (greedy, closest
-   pairs first);
+1. centroid within ``gate`` [m] of a track's last known position (the most pairs, then the
+   least total distance: closest pairs first swaps identities on near ties);
 2. a detection left over goes to a confirmed track that was not matched, the most recently
    seen first, then the nearest (an object hidden by the hand, or carried far while
    hidden, keeps its identity): objects do not appear from nowhere while one is missing;
@@ -109,19 +109,42 @@ class Tracker:
 
 def _greedy(tracks: list[Track], dets: list[Detection], free: list[int], gate: float,
             recent_first: bool = False) -> list[tuple[int, int]]:
-    """Closest pairs first; with ``recent_first``, tracks seen most recently first (one that
-    just vanished was carried off; one missing for long is hidden where it was)."""
-    pairs = sorted((-max(t.seen) if recent_first else 0, _dist(t.last, dets[d]), ti, d)
-                   for ti, t in enumerate(tracks) for d in free)
-    used_t: set[int] = set()
-    used_d: set[int] = set()
-    out = []
-    for _, dist, ti, d in pairs:
-        if dist <= gate and ti not in used_t and d not in used_d:
-            out.append((ti, d))
-            used_t.add(ti)
-            used_d.add(d)
+    """Track-detection pairs within ``gate``: the most pairs, then the least total distance
+    (not closest pairs first: that swaps identities when two distances nearly tie). With
+    ``recent_first``, tracks seen most recently are matched first (one that just vanished
+    was carried off; one missing for long is hidden where it was)."""
+    groups = ([[ti for ti, t in enumerate(tracks) if max(t.seen) == last]
+               for last in sorted({max(t.seen) for t in tracks}, reverse=True)]
+              if recent_first else [list(range(len(tracks)))])
+    out: list[tuple[int, int]] = []
+    left = list(free)
+    for group in groups:
+        pairs = _best(group, left, lambda ti, d: _dist(tracks[ti].last, dets[d]), gate)
+        out.extend(pairs)
+        left = [d for d in left if d not in {d for _, d in pairs}]
     return out
+
+
+def _best(rows: list[int], cols: list[int], cost, gate: float) -> list[tuple[int, int]]:
+    """The assignment of rows to cols (cost <= gate) with the most pairs, then the least total
+    cost; exhaustive, as there are only a few objects (at most max_objects + 1 tracks)."""
+    c = {(r, k): cost(r, k) for r in rows for k in cols}
+    best: list = [0, 0.0, []]
+
+    def search(i: int, used: frozenset, pairs: list, total: float) -> None:
+        if i == len(rows):
+            if len(pairs) > best[0] or (len(pairs) == best[0] and total < best[1] - 1e-12):
+                best[:] = [len(pairs), total, list(pairs)]
+            return
+        search(i + 1, used, pairs, total)  # row i unmatched
+        for k in cols:
+            if k not in used and c[rows[i], k] <= gate:
+                pairs.append((rows[i], k))
+                search(i + 1, used | {k}, pairs, total + c[rows[i], k])
+                pairs.pop()
+
+    search(0, frozenset(), [], 0.0)
+    return best[2]
 
 
 def _dist(a: Detection, b: Detection) -> float:

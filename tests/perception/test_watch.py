@@ -107,6 +107,16 @@ def test_tracker_reidentifies_a_far_jump_while_missing():
     assert t.objects[0].last.centroid == (0.0, -0.5)
 
 
+def test_tracker_near_tie_keeps_identities():
+    # both objects jump out of the gate (e.g. after a garbage frame); closest pair first would
+    # give object 0 the nearer detection (0.294 m) and object 1 the far one; the least total
+    # distance keeps each on its own
+    t = Tracker(max_objects=3)
+    t.update(0, [_det(0.0, 0.0), _det(0.0, 1.0)])
+    t.update(1, [_det(0.3, 0.0), _det(-0.29, 0.05)])
+    assert [tr.last.centroid for tr in t.objects] == [(0.3, 0.0), (-0.29, 0.05)]
+
+
 def test_object_pushed_against_another_stays_two_objects(camera, background):
     a = Ellipsoid((0.1, 0.25, 0.04), (0.04, 0.04, 0.04), (230, 210, 40))
     b = Ellipsoid((0.1, -0.1, 0.035), (0.06, 0.035, 0.035), (120, 180, 60), yaw=0.3)
