@@ -3,6 +3,7 @@ Fig. 6 (a) goal inference, (b) action inference, (c) final-state prediction."""
 
 from __future__ import annotations
 
+import io
 from collections.abc import Sequence
 from pathlib import Path
 
@@ -13,6 +14,7 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
 from likeme.core import Model, decide, demonstrations  # noqa: E402
+from likeme.core.files import write_atomic
 
 __all__ = ["fig5", "fig6", "short_action"]
 
@@ -31,11 +33,12 @@ def short_action(action: str, states: Sequence[str]) -> str:
 def _save(fig: plt.Figure, path: Path) -> Path:
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
-    tmp = path.with_name(path.name + ".tmp.png")
-    fig.savefig(tmp, dpi=90)
-    plt.close(fig)
-    tmp.replace(path)
-    return path
+    buf = io.BytesIO()
+    try:
+        fig.savefig(buf, format="png", dpi=90)
+    finally:
+        plt.close(fig)
+    return write_atomic(path, buf.getvalue())
 
 
 def fig5(model: Model, path: str | Path, *, kinds: Sequence[str] | None = None) -> Path:

@@ -13,7 +13,6 @@ The simulator writes it, a real-camera user records it, perception reads it.
 from __future__ import annotations
 
 import json
-import os
 from collections.abc import Iterable, Mapping
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -22,6 +21,7 @@ from typing import Any
 import numpy as np
 
 from likeme.core.errors import CameraError, FrameError
+from likeme.core.files import write_atomic
 
 __all__ = ["Camera", "Frame", "validate_frame", "look_at"]
 
@@ -123,11 +123,8 @@ class Camera:
         return cls(camera_to_table=pose, extra=extra, **vals)
 
     def save(self, path: str | Path) -> None:
-        """Write camera.json atomically (temp file + os.replace)."""
-        path = Path(path)
-        tmp = path.with_name(path.name + ".tmp")
-        tmp.write_text(json.dumps(self.to_json(), indent=1) + "\n")
-        os.replace(tmp, path)
+        """Write camera.json atomically (likeme.core.files.write_atomic)."""
+        write_atomic(path, json.dumps(self.to_json(), indent=1) + "\n", error=CameraError)
 
     @classmethod
     def load(cls, path: str | Path) -> Camera:

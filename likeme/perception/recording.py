@@ -13,7 +13,6 @@ each checked when read, and every problem is a FrameError or CameraError naming 
 
 from __future__ import annotations
 
-import os
 import re
 import zlib
 from collections.abc import Iterable, Iterator, Sequence
@@ -23,6 +22,7 @@ import cv2
 import numpy as np
 
 from likeme.core.errors import FrameError
+from likeme.core.files import write_atomic
 from likeme.perception.frames import Camera, Frame, validate_frame
 
 __all__ = ["Recording", "load_recording", "save_recording", "read_frame", "write_frame"]
@@ -136,9 +136,7 @@ def save_recording(folder: str | Path, camera: Camera, background: Frame,
         validate_frame(frame, camera, f"frame {i}")
         write_frame(folder, f"{i:06d}", frame)
         times.append(float(frame.time))
-    tmp = folder / "times.txt.tmp"
-    tmp.write_text("".join(f"{t:.6f}\n" for t in times))
-    os.replace(tmp, folder / "times.txt")
+    write_atomic(folder / "times.txt", "".join(f"{t:.6f}\n" for t in times), error=FrameError)
     camera.save(folder / "camera.json")
     return folder
 
@@ -202,9 +200,7 @@ def _write_png(path: Path, image: np.ndarray) -> None:
     ok, buf = cv2.imencode(".png", image)
     if not ok:
         raise FrameError(f"{path}: OpenCV could not encode the image")
-    tmp = path.with_name(path.name + ".tmp")
-    tmp.write_bytes(buf.tobytes())
-    os.replace(tmp, path)
+    write_atomic(path, buf.tobytes(), error=FrameError)
 
 
 def _describe(img: np.ndarray) -> str:
