@@ -205,7 +205,12 @@ def write_report(out: str | Path, *, model: Model, tau: float, predicted: Mappin
              _exploration_errors(disagreements, explored_trials),
              "<p>Execution tests the model on fresh trials (seeds unseen in exploration): "
              "the gap is the model's estimation error plus the executions' own sampling "
-             "noise, plus perception: the robot decides from the demonstration it "
+             "noise. The error leans one way for goal-based and interactive imitation: "
+             "they run the action whose <em>estimated</em> success is highest, so they "
+             "pick the rows where exploration was lucky, and with 10 trials a row their "
+             "predicted rates are biased upwards (the winner's curse; more exploration "
+             "trials shrink it). Then there is perception: the robot decides from the "
+             "demonstration it "
              "<em>saw</em>, and the trajectory baseline repeats the motion it saw, so a "
              "demonstration perception got wrong costs every approach on it. "
              + _misperceived(executed) + "</p>"]
