@@ -6,14 +6,6 @@ import pytest
 
 from likeme.core import decide, demonstrations, learn
 from likeme.imitate import imitate, watch_demonstration
-from likeme.world import Tabletop
-
-
-@pytest.fixture(scope="module")
-def table():
-    t = Tabletop()
-    yield t
-    t.close()
 
 
 @pytest.fixture(scope="module")

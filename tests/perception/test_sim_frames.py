@@ -11,8 +11,6 @@ import pytest
 
 from likeme.perception import Background, load_recording, save_recording, watch
 
-world = pytest.importorskip("likeme.world")
-
 SCENE = {"pear": ("pear", "left"), "lemon": ("lemon", "right"), "chicken": ("chicken", "right")}
 CASES = [  # seed, object, motion, target (seeds whose scenes leave the path clear)
     (3, "lemon", "push", "left"),
@@ -21,12 +19,6 @@ CASES = [  # seed, object, motion, target (seeds whose scenes leave the path cle
     (6, "chicken", "place", "left"),
 ]
 
-
-@pytest.fixture(scope="module")
-def table():
-    t = world.Tabletop()
-    yield t
-    t.close()
 
 
 @pytest.mark.parametrize("seed, name, motion, target", CASES)

@@ -15,8 +15,6 @@ from likeme.perception import Background, detect
 from likeme.perception.segment import MIN_AREA_FRAC, segment, table_geometry
 from likeme.perception.skin import SkinModel
 
-world = pytest.importorskip("likeme.world")
-
 TRIALS = [  # start state, action, seed (from `likeme explore --kinds lemon --trials 10`)
     ("left", "push_left", 2643739248497581188),
     ("left", "push_right", 2525538709259701993),
@@ -24,12 +22,6 @@ TRIALS = [  # start state, action, seed (from `likeme explore --kinds lemon --tr
     ("left", "push_off_table", 6032036898724513423),
 ]
 
-
-@pytest.fixture(scope="module")
-def table():
-    t = world.Tabletop()
-    yield t
-    t.close()
 
 
 @pytest.mark.parametrize("state, action, seed", TRIALS)

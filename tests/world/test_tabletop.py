@@ -16,6 +16,7 @@ from likeme.world.tabletop import ACTIONS, STATES
 
 @pytest.fixture(scope="module")
 def table():
+    """Its own Tabletop (not the session's): some tests here break the scene on purpose."""
     t = Tabletop()
     yield t
     t.close()
