@@ -51,6 +51,19 @@ def _link(group: int, mass: float) -> str:
     return f'group="{group}" contype="0" conaffinity="0" mass="{mass}" {_GREY}'
 
 
+def _finger(side: str, sign: int, material: str) -> str:
+    """One jaw of the gripper: a pad and an outer knuckle on a slide that opens along
+    ``sign`` * x (``sign`` = 1 for the left finger, -1 for the right)."""
+    return f"""<body name="finger_{side}" pos="0 0 -0.035" gravcomp="1">
+  <joint name="finger_{side}" type="slide" axis="{sign} 0 0" range="0 {MAX_OPENING / 2}"
+         armature="0.01" damping="1"/>
+  <geom name="pad_{side}" type="box" size="0.005 0.03 0.035" pos="{0.005 * sign} 0 -0.035"
+        {material}/>
+  <geom name="knuckle_{side}" type="capsule" size="{KNUCKLE}"
+        fromto="{0.01 * sign} 0 -0.01 {0.01 * sign} 0 {-0.07 + KNUCKLE}" {material}/>
+</body>"""
+
+
 def arm_mjcf() -> str:
     """The arm as a ``<body>`` tree for ``<worldbody>``, base at ``layout.ARM_BASE``."""
     g = layout.GROUP_ARM
@@ -85,20 +98,8 @@ def arm_mjcf() -> str:
                    range="{r['wrist_roll'][0]} {r['wrist_roll'][1]}" armature="0.01" damping="0.3"/>
             <geom type="box" size="0.06 0.025 0.015" pos="0 0 -0.02" {_link(g, 0.3)}/>
             <site name="{GRIP_SITE}" pos="0 0 -0.105" size="0.005" group="5"/>
-            <body name="finger_l" pos="0 0 -0.035" gravcomp="1">
-              <joint name="finger_l" type="slide" axis="1 0 0" range="0 {MAX_OPENING / 2}"
-                     armature="0.01" damping="1"/>
-              <geom name="pad_l" type="box" size="0.005 0.03 0.035" pos="0.005 0 -0.035" {fing}/>
-              <geom name="knuckle_l" type="capsule" size="{KNUCKLE}"
-                    fromto="0.01 0 -0.01 0.01 0 {-0.07 + KNUCKLE}" {fing}/>
-            </body>
-            <body name="finger_r" pos="0 0 -0.035" gravcomp="1">
-              <joint name="finger_r" type="slide" axis="-1 0 0" range="0 {MAX_OPENING / 2}"
-                     armature="0.01" damping="1"/>
-              <geom name="pad_r" type="box" size="0.005 0.03 0.035" pos="-0.005 0 -0.035" {fing}/>
-              <geom name="knuckle_r" type="capsule" size="{KNUCKLE}"
-                    fromto="-0.01 0 -0.01 -0.01 0 {-0.07 + KNUCKLE}" {fing}/>
-            </body>
+            {_finger("l", 1, fing)}
+            {_finger("r", -1, fing)}
           </body>
         </body>
       </body>
