@@ -10,6 +10,7 @@ from pathlib import Path
 from typing import Any
 
 from likeme.commands.explore import default_workers
+from likeme.commands.show import model_tables
 
 HELP = "the whole story on the simulator: explore, learn, watch, imitate, reproduce"
 
@@ -34,29 +35,6 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--seed", type=int, default=0, help="base seed (default 0)")
     parser.add_argument("--workers", type=int, default=default_workers(),
                         help="parallel worker processes (default: up to 2)")
-
-
-def model_lines(model: Any) -> list[str]:
-    """P(X_f | X_i, A) per kind, a row per action, a column block per explored start state."""
-    dom, tm = model.domain, model.transitions
-    short = {"off_table": "off"}
-    lines = []
-    for k, kind in enumerate(dom.kinds):
-        starts = [s for s in dom.states if tm.explored_[k, dom.index("state", s)].any()]
-        if not starts:
-            continue
-        width = 6 * len(dom.states)
-        lines.append(f"  {kind:<18}" + "".join(f"{'from ' + s:<{width + 3}}" for s in starts))
-        lines.append(" " * 20 + "".join("".join(f"{short.get(f, f):>6}" for f in dom.states)
-                                        + "   " for _ in starts))
-        for a, action in enumerate(dom.actions):
-            row = f"    {action:<16}"
-            for s in starts:
-                si = dom.index("state", s)
-                row += ("".join(f"{p:6.2f}" for p in tm.probs_[k, si, a])
-                        if tm.explored_[k, si, a] else f"{'unexplored':>{width}}") + "   "
-            lines.append(row)
-    return lines
 
 
 def _imitate_task(robot: Any, model: Any, episode: tuple, tau: float, seed: int) -> Any:
@@ -99,7 +77,7 @@ def _run(args: argparse.Namespace) -> int:
         model = learn(log)
         model.save(out / "model.json")
         print(f"\n[2/4] learned model P(X_f | X_i, A) -> {out / 'model.json'}")
-        print("\n".join(model_lines(model)), flush=True)
+        print("\n\n".join(model_tables(model, explored_starts_only=True)), flush=True)
         print(f"\n[3/4] watching the human and imitating ({len(EPISODES)} demonstrations)",
               flush=True)
         jobs = [(model, ep, tau, args.seed) for ep in EPISODES]

@@ -8,7 +8,7 @@ from typing import Any
 
 from likeme.core import load_model
 
-__all__ = ["HELP", "add_arguments", "run", "table"]
+__all__ = ["HELP", "add_arguments", "run", "table", "model_tables"]
 
 HELP = "show a model's learned transition probabilities P(final | initial, action) per kind"
 
@@ -36,14 +36,17 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("model", metavar="MODEL", help="model file written by `likeme learn`")
 
 
-def run(args: argparse.Namespace) -> int:
-    model = load_model(args.model)
+def model_tables(model: Any, *, explored_starts_only: bool = False) -> list[str]:
+    """P(final | initial, action) as one table per kind (rows: initial state, action).
+    ``explored_starts_only`` leaves out the initial states never tried on that kind
+    (e.g. off the table, after an exploration from the table states)."""
     d, tm = model.domain, model.transitions
-    print(f"{args.model}: {int(model.counts.sum())} trials, prior {model.prior:g}; "
-          "rows: P(final state | initial state, action)")
+    out = []
     for k, kind in enumerate(d.kinds):
         rows = []
         for i, state in enumerate(d.states):
+            if explored_starts_only and not tm.explored_[k, i].any():
+                continue
             for a, action in enumerate(d.actions):
                 n = int(tm.counts_[k, i, a].sum())
                 probs = [float(p) for p in tm.probs_[k, i, a]]
@@ -53,7 +56,17 @@ def run(args: argparse.Namespace) -> int:
                                                       else probs), note])
                 else:
                     rows.append([state, action, n, *probs, ""])
+        if rows:
+            out.append(f"{kind}\n" + table(["initial", "action", "trials", *d.states, ""], rows,
+                                            indent="  "))
+    return out
+
+
+def run(args: argparse.Namespace) -> int:
+    model = load_model(args.model)
+    print(f"{args.model}: {int(model.counts.sum())} trials, prior {model.prior:g}; "
+          "rows: P(final state | initial state, action)")
+    for block in model_tables(model):
         print()
-        print(f"{kind}")
-        print(table(["initial", "action", "trials", *d.states, ""], rows, indent="  "))
+        print(block)
     return 0
