@@ -14,8 +14,8 @@ from dataclasses import asdict, dataclass
 from typing import Any
 
 from likeme.core import Decision, Model, decide
-from likeme.explore import OBJECT, perceive_state, trial_seed
-from likeme.perception import Background, watch
+from likeme.explore import OBJECT, perceive_state, start_scene, trial_seed
+from likeme.perception import watch
 from likeme.robot import Outcome
 
 __all__ = ["Seen", "Episode", "watch_demonstration", "human_helps", "true_state", "imitate"]
@@ -43,8 +43,7 @@ def watch_demonstration(robot: Any, *, kind: str, initial: str, final: str, moti
     has gone (as it does after its own actions): an object that fell out of view during
     the demonstration, which the frames alone leave where it was last seen, is then
     ``off_table``."""
-    robot.reset({OBJECT: (kind, initial)}, seed=seed)
-    background = Background.from_frames([robot.observe_background()])
+    background = start_scene(robot, kind, initial, seed=seed)
     frames = robot.demonstrate(OBJECT, motion=motion, target=final)
     seen = watch(frames, camera=robot.camera, background=background)
     after = perceive_state(robot, background)
@@ -66,8 +65,7 @@ def human_helps(robot: Any, *, kind: str, start: str, target: str, motion: str,
                 seed: int) -> tuple[str, str | None]:
     """Asked for help, the human moves the object from ``start`` to ``target``; the
     state the robot then sees, and the ground truth (None if the robot has none)."""
-    robot.reset({OBJECT: (kind, start)}, seed=seed)
-    background = Background.from_frames([robot.observe_background()])
+    background = start_scene(robot, kind, start, seed=seed)
     if target != start:  # already there: nothing for the human to do
         robot.demonstrate(OBJECT, motion="place" if start == "off_table" else motion,
                           target=target)
@@ -120,8 +118,7 @@ def imitate(model: Model, robot: Any, *, kind: str, initial: str, final: str,
     domain.index("state", start)
     seen = watch_demonstration(robot, kind=kind, initial=initial, final=final, motion=motion,
                                seed=trial_seed(seed, "demonstrate", kind, initial, final, motion))
-    robot.reset({OBJECT: (kind, start)}, seed=trial_seed(seed, "imitate", kind, start))
-    background = Background.from_frames([robot.observe_background()])
+    background = start_scene(robot, kind, start, seed=trial_seed(seed, "imitate", kind, start))
     current = perceive_state(robot, background)
     decision = decide(model, kind=kind, initial=seen.initial, final=seen.final, tau=tau,
                       current=current)

@@ -27,12 +27,13 @@ from likeme.explore.log import LogWriter, read_log, trial_key
 from likeme.explore.pool import RobotPool
 from likeme.explore.progress import progress_bar
 from likeme.explore.seeds import trial_seed
-from likeme.explore.trial import OBJECT, TrialSpec, perceive_state, run_trial
+from likeme.explore.trial import OBJECT, TrialSpec, perceive_state, run_trial, start_scene
 from likeme.robot import Robot
 
 __all__ = [
     "explore", "plan_trials", "ExploreResult", "TrialSpec", "RobotPool", "simulated_robot",
-    "trial_seed", "read_log", "run_trial", "perceive_state", "progress_bar", "OBJECT",
+    "trial_seed", "read_log", "run_trial", "perceive_state", "start_scene", "progress_bar",
+    "OBJECT",
 ]
 
 

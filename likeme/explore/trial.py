@@ -13,7 +13,7 @@ from typing import Any, NamedTuple
 from likeme.perception import Background, detect
 from likeme.robot import Robot
 
-__all__ = ["TrialSpec", "OBJECT", "perceive_state", "run_trial"]
+__all__ = ["TrialSpec", "OBJECT", "start_scene", "perceive_state", "run_trial"]
 
 #: The name of the one object on the table during exploration.
 OBJECT = "object"
@@ -28,6 +28,13 @@ class TrialSpec(NamedTuple):
     trial: int
 
 
+def start_scene(robot: Robot, kind: str, state: str, *, seed: int) -> Background:
+    """Lay out the one object (``OBJECT``) of ``kind`` in ``state`` from ``seed``, and
+    take the empty-table background as the system does when it starts."""
+    robot.reset({OBJECT: (kind, state)}, seed=seed)
+    return Background.from_frames([robot.observe_background()])
+
+
 def perceive_state(robot: Robot, background: Background) -> str:
     """The state of the (largest) object the camera sees now; ``off_table`` when it
     sees none (an object that left the work area and the view)."""
@@ -40,8 +47,7 @@ def perceive_state(robot: Robot, background: Background) -> str:
 def run_trial(robot: Robot, spec: TrialSpec, seed: int) -> dict[str, Any]:
     """Run one trial from a fresh, seeded scene; return its log record."""
     start = time.perf_counter()
-    robot.reset({OBJECT: (spec.kind, spec.state)}, seed=seed)
-    background = Background.from_frames([robot.observe_background()])
+    background = start_scene(robot, spec.kind, spec.state, seed=seed)
     outcome = robot.act(OBJECT, spec.action)
     perceived = perceive_state(robot, background)
     return {
