@@ -1,0 +1,149 @@
+"""Scene: the objects on the table, where each started and where the person left it.
+
+A scene file is JSON::
+
+    {"objects": [{"name": "a", "kind": "pear", "initial": "left", "final": "right"},
+                 {"name": "b", "kind": "lemon", "initial": "right"}]}
+
+``final`` omitted (or equal to ``initial``) is an object the person did not move.
+``likeme watch --json`` on a multi-move recording prints one that ``likeme infer --scene``
+accepts.
+"""
+
+from __future__ import annotations
+
+import json
+from collections.abc import Mapping, Sequence
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from likeme.core.domain import Domain
+from likeme.core.errors import DataError
+
+__all__ = ["SceneObject", "Scene", "MAX_SCENE_BYTES", "MAX_SCENE_OBJECTS"]
+
+#: A scene file larger than this is refused before it is read [bytes] (a table holds tens
+#: of objects; 1 MiB is thousands of lines of them).
+MAX_SCENE_BYTES = 1 << 20
+#: At most this many objects in one scene (far beyond a table's; bounds the work).
+MAX_SCENE_OBJECTS = 1000
+_OBJECT_KEYS = ("name", "kind", "initial", "final")
+
+
+@dataclass(frozen=True)
+class SceneObject:
+    """One object: its name, kind, state before the demonstration and after it."""
+
+    name: str
+    kind: str
+    initial: str
+    final: str
+
+    @property
+    def moved(self) -> bool:
+        return self.initial != self.final
+
+
+def _text(obj: Mapping[str, Any], key: str, where: str) -> str:
+    value = obj.get(key)
+    if not isinstance(value, str) or not value:
+        raise DataError(f"{where}: {key!r} must be a non-empty string, got {value!r}")
+    return value
+
+
+def _object(obj: Any, domain: Domain, where: str) -> SceneObject:
+    if not isinstance(obj, Mapping):
+        raise DataError(f"{where}: an object must be a JSON object, got {type(obj).__name__}")
+    unknown = sorted(set(obj) - set(_OBJECT_KEYS))
+    if unknown:
+        raise DataError(f"{where}: unknown key {unknown[0]!r}; valid: {', '.join(_OBJECT_KEYS)}")
+    name, kind, initial = (_text(obj, k, where) for k in ("name", "kind", "initial"))
+    final = _text(obj, "final", where) if obj.get("final") is not None else initial
+    domain.index("kind", kind, where=f"{where} ({name})")
+    for state in (initial, final):
+        domain.index("state", state, where=f"{where} ({name})")
+    return SceneObject(name=name, kind=kind, initial=initial, final=final)
+
+
+@dataclass(frozen=True)
+class Scene:
+    """Objects on one table, in order. Arrays (n_objects,) of domain indices:
+    ``kinds``, ``initial``, ``final``."""
+
+    domain: Domain
+    objects: tuple[SceneObject, ...]
+
+    @classmethod
+    def from_objects(cls, domain: Domain, objects: Sequence[SceneObject | Mapping[str, Any]],
+                     *, where: str = "scene") -> Scene:
+        if not isinstance(objects, Sequence) or isinstance(objects, str | bytes):
+            raise DataError(f"{where}: 'objects' must be a list")
+        if not objects:
+            raise DataError(f"{where}: a scene needs at least one object")
+        if len(objects) > MAX_SCENE_OBJECTS:
+            raise DataError(f"{where}: {len(objects)} objects; at most {MAX_SCENE_OBJECTS}")
+        parsed = tuple(o if isinstance(o, SceneObject) else
+                       _object(o, domain, f"{where}: objects[{j}]")
+                       for j, o in enumerate(objects))
+        seen: set[str] = set()
+        for o in parsed:
+            if o.name in seen:
+                raise DataError(f"{where}: two objects are named {o.name!r}")
+            seen.add(o.name)
+        return cls(domain=domain, objects=parsed)
+
+    @classmethod
+    def from_dict(cls, domain: Domain, data: Any, *, where: str = "scene") -> Scene:
+        if not isinstance(data, Mapping) or "objects" not in data:
+            raise DataError(f"{where}: a scene is a JSON object with an 'objects' list")
+        extra = sorted(set(data) - {"objects"})
+        if extra:
+            raise DataError(f"{where}: unknown key {extra[0]!r}; valid: objects")
+        return cls.from_objects(domain, data["objects"], where=where)
+
+    @classmethod
+    def read(cls, path: str | Path, domain: Domain) -> Scene:
+        """Read a scene file; every problem is one DataError naming the file."""
+        path = Path(path)
+        try:
+            size = path.stat().st_size
+            if size > MAX_SCENE_BYTES:
+                raise DataError(f"{path}: {size} bytes; a scene file is at most "
+                                f"{MAX_SCENE_BYTES} bytes")
+            text = path.read_text(encoding="utf-8")
+        except OSError as exc:
+            raise DataError(f"{path}: cannot read scene ({exc.strerror or exc})") from None
+        except UnicodeDecodeError:
+            raise DataError(f"{path}: a scene file must be UTF-8 JSON") from None
+        try:
+            data = json.loads(text)
+        except (json.JSONDecodeError, RecursionError) as exc:
+            raise DataError(f"{path}: not valid JSON ({exc})") from None
+        return cls.from_dict(domain, data, where=str(path))
+
+    def to_dict(self) -> dict[str, Any]:
+        return {"objects": [{"name": o.name, "kind": o.kind, "initial": o.initial,
+                             "final": o.final} for o in self.objects]}
+
+    def _indices(self, axis: str, attr: str) -> np.ndarray:
+        return np.fromiter((self.domain.index(axis, getattr(o, attr)) for o in self.objects),
+                           dtype=np.int64, count=len(self.objects))
+
+    @property
+    def kinds(self) -> np.ndarray:
+        return self._indices("kind", "kind")
+
+    @property
+    def initial(self) -> np.ndarray:
+        return self._indices("state", "initial")
+
+    @property
+    def final(self) -> np.ndarray:
+        return self._indices("state", "final")
+
+    @property
+    def names(self) -> tuple[str, ...]:
+        return tuple(o.name for o in self.objects)
