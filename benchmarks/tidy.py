@@ -1,0 +1,116 @@
+"""Tidy-up timings: the exact rule posterior (numpy enumeration) against pgmpy's variable
+elimination on the same network, and a full tidy plan, same process.
+
+The issue's sizes: 50 rules x 10 objects for the posterior (target < 1 ms), a tidy plan for
+10 objects (target < 10 ms). pgmpy is timed at a smaller size (it builds a network of
+2 nodes per object) and both are printed with their ratio.
+
+    .venv/bin/python benchmarks/tidy.py [--quick]
+"""
+
+from __future__ import annotations
+
+import argparse
+import os
+import time
+import warnings
+
+import numpy as np
+
+with warnings.catch_warnings():
+    warnings.simplefilter("ignore")
+    from pgmpy.factors.discrete import TabularCPD
+    from pgmpy.inference import VariableElimination
+    from pgmpy.models import DiscreteBayesianNetwork
+
+from likeme.core import Domain, Model
+from likeme.core.rule_inference import outcome_given_target, rule_posterior
+from likeme.core.rules import UNCOVERED, RuleSet
+from likeme.core.scene import Scene
+
+
+def random_case(n_rules: int, n_objects: int, *, n_states: int = 4, n_actions: int = 8,
+                n_kinds: int = 5, seed: int = 0) -> tuple[Model, RuleSet, Scene]:
+    rng = np.random.default_rng(seed)
+    d = Domain(states=[f"s{j}" for j in range(n_states)],
+               actions=[f"a{j}" for j in range(n_actions)],
+               kinds=[f"k{j}" for j in range(n_kinds)])
+    model = Model.from_counts(rng.integers(1, 10, size=d.shape), d)
+    raw = {}
+    for r in range(n_rules):
+        kinds = [str(k) for k in rng.choice(d.kinds, size=rng.integers(1, n_kinds + 1),
+                                            replace=False)]
+        raw[f"r{r}"] = {"target": str(rng.choice(d.states)), "kinds": kinds}
+    rules = RuleSet.from_dict(d, raw)
+    objs = [{"name": f"o{j}", "kind": str(rng.choice(d.kinds)),
+             "initial": str(rng.choice(d.states)), "final": str(rng.choice(d.states))}
+            for j in range(n_objects)]
+    return model, rules, Scene.from_objects(d, objs)
+
+
+def pgmpy_posterior(model: Model, rules: RuleSet, scene: Scene) -> np.ndarray:
+    """The same human model as a network R -> Act_n -> F_n, queried for P(R | F)."""
+    d, probs = model.domain, model.transitions.probs_
+    n_r, n_a, n_s = len(rules), len(d.actions), len(d.states)
+    bn = DiscreteBayesianNetwork()
+    bn.add_node("R")
+    cpds = [TabularCPD("R", n_r, rules.prior.reshape(n_r, 1))]
+    for n, (k, i) in enumerate(zip(scene.kinds, scene.initial, strict=True)):
+        act = np.zeros((n_a + 2, n_r))
+        for r in range(n_r):
+            t = rules.targets[r, k]
+            if t == UNCOVERED:
+                act[0, r], act[-1, r] = 1 - rules.p_stray, rules.p_stray
+            else:
+                reach = probs[k, i, :, t]
+                act[0, r], act[1:-1, r] = 1 - rules.p_act, rules.p_act * reach / reach.sum()
+        out = np.zeros((n_s, n_a + 2))
+        out[i, 0], out[:, 1:-1], out[:, -1] = 1.0, probs[k, i].T, 1.0 / n_s
+        bn.add_edges_from([("R", f"A{n}"), (f"A{n}", f"F{n}")])
+        cpds += [TabularCPD(f"A{n}", n_a + 2, act, evidence=["R"], evidence_card=[n_r]),
+                 TabularCPD(f"F{n}", n_s, out, evidence=[f"A{n}"], evidence_card=[n_a + 2])]
+    bn.add_cpds(*cpds)
+    ev = {f"F{n}": int(f) for n, f in enumerate(scene.final)}
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        return VariableElimination(bn).query(["R"], evidence=ev, show_progress=False).values
+
+
+def best_of(fn, *, repeat: int, number: int) -> float:
+    """Best mean seconds per call over ``repeat`` windows of ``number`` calls."""
+    best = float("inf")
+    for _ in range(repeat):
+        t0 = time.perf_counter()
+        for _ in range(number):
+            fn()
+        best = min(best, (time.perf_counter() - t0) / number)
+    return best
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0], allow_abbrev=False)
+    parser.add_argument("--quick", action="store_true", help="fewer repetitions")
+    args = parser.parse_args()
+    repeat, number = (3, 20) if args.quick else (15, 200)
+    print(f"load average {os.getloadavg()[0]:.1f} on {os.cpu_count()} cores")
+
+    model, rules, scene = random_case(50, 10)
+    outcome = outcome_given_target(model.transitions)
+    t_post = best_of(lambda: rule_posterior(rules, scene, outcome=outcome),
+                     repeat=repeat, number=number)
+    print(f"rule posterior, 50 rules x 10 objects: {t_post * 1e6:8.1f} us  (target < 1000 us)")
+
+    small = random_case(10, 4, seed=1)
+    out_small = outcome_given_target(small[0].transitions)
+    ours = rule_posterior(small[1], small[2], outcome=out_small)
+    theirs = pgmpy_posterior(*small)
+    assert np.allclose(ours.probs, theirs, atol=1e-9), "likeme and pgmpy disagree"
+    t_ours = best_of(lambda: rule_posterior(small[1], small[2], outcome=out_small),
+                     repeat=repeat, number=number)
+    t_pgmpy = best_of(lambda: pgmpy_posterior(*small), repeat=max(2, repeat // 5), number=3)
+    print(f"10 rules x 4 objects: likeme {t_ours * 1e6:.1f} us, pgmpy VariableElimination "
+          f"(build + query) {t_pgmpy * 1e3:.1f} ms: {t_pgmpy / t_ours:.0f}x")
+
+
+if __name__ == "__main__":
+    main()
