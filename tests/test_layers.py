@@ -1,5 +1,6 @@
 """The layer rule of DESIGN.md: a lower layer never imports a higher one, and
-likeme.core imports nothing but numpy and the standard library."""
+likeme.core imports nothing but numpy and the standard library (likeme.spec, the domain
+file, adds only likeme.core)."""
 
 from __future__ import annotations
 
@@ -15,18 +16,20 @@ PACKAGE = Path(__file__).resolve().parents[1] / "likeme"
 # modules of its own layer or lower only.
 LAYERS = {
     "likeme.core": 0,
-    "likeme.perception": 1,
-    "likeme.robot": 2,
-    "likeme.world": 3,
-    "likeme.explore": 4,
-    "likeme.imitate": 4,
-    "likeme.experiments": 5,
-    "likeme.commands": 6,
-    "likeme.cli": 6,
-    "likeme": 7,  # the package __init__
+    "likeme.spec": 1,
+    "likeme.perception": 2,
+    "likeme.robot": 3,
+    "likeme.world": 4,
+    "likeme.explore": 5,
+    "likeme.imitate": 5,
+    "likeme.experiments": 6,
+    "likeme.commands": 7,
+    "likeme.cli": 7,
+    "likeme": 8,  # the package __init__
 }
 THIRD_PARTY = {
     "likeme.core": {"numpy"},
+    "likeme.spec": {"numpy"},
     "likeme.perception": {"numpy", "cv2"},
 }
 
@@ -78,10 +81,11 @@ def test_low_layers_import_only_what_they_may(part: str) -> None:
             assert top in allowed, f"{path}:{lineno}: {part} may not import {name}"
 
 
-def test_core_is_importable_without_heavy_dependencies() -> None:
+@pytest.mark.parametrize("part", ["likeme.core", "likeme.spec"])
+def test_low_layers_are_importable_without_heavy_dependencies(part: str) -> None:
     import subprocess
 
-    code = ("import sys, likeme.core; bad = sorted(m for m in ('mujoco', 'mink', 'cv2', "
+    code = (f"import sys, {part}; bad = sorted(m for m in ('mujoco', 'mink', 'cv2', "
             "'matplotlib', 'pgmpy') if m in sys.modules); print(','.join(bad))")
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
     assert out.stdout.strip() == ""

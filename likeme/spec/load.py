@@ -1,0 +1,240 @@
+"""A domain file (TOML) or dict -> DomainSpec, with every value checked at the boundary.
+
+Top-level keys: ``states``, ``actions``, ``kinds``, ``goals``, ``start_states``, ``mimic``
+(today's names-only format), ``description``, ``[table]``, ``[regions.STATE]``,
+``[actions.NAME]``, ``[kinds.NAME]``, ``[motions.NAME]``, ``[costs]``, ``horizon``,
+``[rules.NAME]``. Rules for files that leave things out (documented in the README):
+
+- no ``[table]``: the paper's round table (``load_domain(None)``'s);
+- no ``[regions]``: a file with as many states as the paper's gets the paper's regions
+  *by position* (its i-th state the paper's i-th region); otherwise it has no geometry
+  (fine for learning and inference; perception and the simulator refuse it);
+- ``actions`` as a list: an action named ``<skill>_<state>`` is that skill aimed at that
+  state, any other name has no skill (a names-only action);
+- ``kinds`` as a list: the built-in kinds by name, other names undefined;
+- no ``[motions]``: one motion per skill, named after it, lifted for ``place``;
+- no ``mimic``: each motion is mimicked by its skill's action toward the final state.
+"""
+
+from __future__ import annotations
+
+import tomllib
+from collections.abc import Mapping
+from functools import lru_cache
+from importlib import resources
+from pathlib import Path
+from typing import Any
+
+from likeme.core.domain import Domain
+from likeme.core.errors import DomainError
+from likeme.spec import values as v
+from likeme.spec.actions import LIFTING_SKILLS, ActionSpec, MotionSpec
+from likeme.spec.builtin import BUILTIN_KINDS
+from likeme.spec.check import check_regions
+from likeme.spec.domain_spec import DomainSpec
+from likeme.spec.parse_geometry import parse_region, parse_table
+from likeme.spec.parse_kinds import parse_kind
+
+__all__ = ["load_domain", "parse_domain", "PAPER", "MAX_DOMAIN_BYTES"]
+
+PAPER = "paper"                  # the source name of the shipped default domain
+MAX_DOMAIN_BYTES = 1024 * 1024   # [bytes] the largest domain file read
+_KEYS = ("description", "states", "actions", "kinds", "goals", "start_states", "mimic",
+         "table", "regions", "motions", "costs", "horizon", "rules")
+
+
+def load_domain(path: str | Path | None) -> DomainSpec:
+    """The domain file at ``path``; None: the shipped paper domain."""
+    if path is None:
+        return _paper()
+    path = Path(path)
+    try:
+        size = path.stat().st_size
+        if size > MAX_DOMAIN_BYTES:
+            raise DomainError(f"{path}: domain file is {size} bytes; the limit is "
+                              f"{MAX_DOMAIN_BYTES}")
+        text = path.read_text(encoding="utf-8")
+    except OSError as exc:
+        raise DomainError(f"{path}: cannot read domain file ({exc.strerror or exc})") from None
+    except UnicodeDecodeError:
+        raise DomainError(f"{path}: domain file is not UTF-8 text") from None
+    return _parse_text(text, str(path), path.parent)
+
+
+@lru_cache(maxsize=1)
+def _paper() -> DomainSpec:
+    text = resources.files("likeme").joinpath("data/domains/paper.toml").read_text("utf-8")
+    return _parse_text(text, PAPER, None)
+
+
+def _parse_text(text: str, source: str, folder: Path | None) -> DomainSpec:
+    try:
+        data = tomllib.loads(text)
+    except tomllib.TOMLDecodeError as exc:
+        raise DomainError(f"{source}: not valid TOML ({exc})") from None
+    return parse_domain(data, where=source, folder=folder)
+
+
+def parse_domain(data: Any, *, where: str = "domain", folder: Path | None = None) -> DomainSpec:
+    """Build a DomainSpec from a parsed TOML/JSON dict; errors name ``where``."""
+    w = v.Where(where)
+    d = v.table(w, "", data)
+    v.keys(w, "", d, _KEYS, ("states",) if "regions" not in d else ())
+    states = _states(w, d)
+    actions = _actions(w, d.get("actions"), states)
+    kinds = _kinds(w, d.get("kinds"), folder)
+    table, regions = _geometry(w, d, states)
+    if "regions" in d and all(a.target is not None for a in actions.values()):
+        aimed = {a.target for a in actions.values()}
+        for s in states:
+            if s not in aimed:
+                raise w.error(f"regions.{s}", "is unreachable: no action targets it "
+                              f"(targets: {', '.join(t for t in states if t in aimed)})")
+    motions = _motions(w, d.get("motions"), actions)
+    domain = _domain(w, d, states, actions, kinds, motions)
+    return DomainSpec(domain=domain, table=table, regions=regions, actions=actions,
+                      kinds={k: s for k, s in kinds.items() if s is not None}, motions=motions,
+                      costs=dict(v.table(w, "costs", d.get("costs", {}))),
+                      rules=_rules(w, d.get("rules", {})), horizon=_horizon(w, d.get("horizon")),
+                      description=str(d.get("description", "")), source=where)
+
+
+def _states(w: v.Where, d: Mapping[str, Any]) -> tuple[str, ...]:
+    if "states" in d:
+        states = d["states"]
+        if not isinstance(states, list) or not states:
+            raise w.error("states", f"must be a non-empty list of names, got {states!r}")
+        return tuple(v.text(w, "states", s) for s in states)
+    return tuple(v.table(w, "regions", d["regions"]))
+
+
+def _actions(w: v.Where, raw: Any, states: tuple[str, ...]) -> dict[str, ActionSpec]:
+    if raw is None:
+        raise w.error("", "missing key 'actions'")
+    if isinstance(raw, list):
+        out = {}
+        for a in raw:
+            a = v.text(w, "actions", a)
+            skill, target = _split(a, states)
+            out[a] = ActionSpec(skill=skill, target=target)
+        return out
+    out = {}
+    for a, spec in v.table(w, "actions", raw).items():
+        key = f"actions.{a}"
+        spec = v.table(w, key, spec)
+        v.keys(w, key, spec, ("skill", "target", "params"), ("skill", "target"))
+        params = dict(v.table(w, f"{key}.params", spec.get("params", {})))
+        for p, value in params.items():
+            if not isinstance(value, bool | int | float | str):
+                raise w.error(f"{key}.params.{p}", f"must be a number, boolean or string, "
+                              f"got {value!r}")
+        out[a] = ActionSpec(skill=v.text(w, f"{key}.skill", spec["skill"]),
+                            target=v.name(w, f"{key}.target", spec["target"], states, "state"),
+                            params=params)
+    return out
+
+
+def _split(action: str, states: tuple[str, ...]) -> tuple[str | None, str | None]:
+    for s in sorted(states, key=len, reverse=True):
+        skill = action.removesuffix("_" + s)
+        if skill != action and skill:
+            return skill, s
+    return None, None
+
+
+def _kinds(w: v.Where, raw: Any, folder: Path | None) -> dict[str, Any]:
+    if raw is None:
+        raise w.error("", "missing key 'kinds'")
+    if isinstance(raw, list):
+        return {v.text(w, "kinds", k): BUILTIN_KINDS.get(k) for k in raw}
+    return {k: parse_kind(w, k, spec, folder) for k, spec in v.table(w, "kinds", raw).items()}
+
+
+def _geometry(w: v.Where, d: Mapping[str, Any], states: tuple[str, ...]):
+    if "regions" not in d:
+        if "table" in d:
+            raise w.error("table", "a [table] needs [regions.STATE] for every state")
+        if len(states) != len(_paper_states()):
+            return None, {}
+        paper = _paper()
+        return paper.table, dict(zip(states, paper.regions.values(), strict=True))
+    table = parse_table(w, d["table"]) if "table" in d else _paper().table
+    raw = v.table(w, "regions", d["regions"])
+    for s in raw:
+        if s not in states:
+            raise w.error(f"regions.{s}", f"is not a state; valid: {', '.join(states)}")
+    for s in states:
+        if s not in raw:
+            raise w.error("regions", f"missing [regions.{s}]: every state needs a region")
+    regions = {s: parse_region(w, s, raw[s], table) for s in states}
+    check_regions(w, states, list(regions.values()), table)
+    return table, regions
+
+
+def _paper_states() -> tuple[str, ...]:
+    return _paper().domain.states
+
+
+def _motions(w: v.Where, raw: Any, actions: Mapping[str, ActionSpec]) -> dict[str, MotionSpec]:
+    if raw is None:
+        skills = dict.fromkeys(a.skill for a in actions.values() if a.skill is not None)
+        return {s: MotionSpec(lifted=s in LIFTING_SKILLS, skill=s) for s in skills}
+    out = {}
+    skills = tuple(dict.fromkeys(a.skill for a in actions.values() if a.skill is not None))
+    for m, spec in v.table(w, "motions", raw).items():
+        key = f"motions.{m}"
+        spec = v.table(w, key, spec)
+        v.keys(w, key, spec, ("lifted", "skill"), ("lifted",))
+        skill = spec.get("skill")
+        if skill is not None:
+            v.name(w, f"{key}.skill", skill, skills, "skill")
+        out[m] = MotionSpec(lifted=v.flag(w, f"{key}.lifted", spec["lifted"]), skill=skill)
+    return out
+
+
+def _domain(w: v.Where, d: Mapping[str, Any], states, actions, kinds, motions) -> Domain:
+    names = {"states": list(states), "actions": list(actions), "kinds": list(kinds)}
+    for key in ("goals", "start_states"):
+        if key in d:
+            names[key] = d[key]
+    if "mimic" in d:
+        return Domain.from_dict({**names, "mimic": d["mimic"]}, where=w.source)
+    plain = Domain.from_dict(names, where=w.source)
+    derived = {m: {a.target: name for name, a in reversed(actions.items())
+                   if a.skill == spec.skill and a.target is not None}
+               for m, spec in motions.items() if spec.skill is not None}
+    derived = {m: dict(sorted(t.items(), key=lambda kv: states.index(kv[0])))
+               for m, t in derived.items() if t}
+    if not derived or _same_mimic(plain, derived):
+        return plain
+    return Domain.from_dict({**names, "mimic": derived}, where=w.source)
+
+
+def _same_mimic(plain: Domain, derived: Mapping[str, Mapping[str, str]]) -> bool:
+    """Whether the names-only Domain already mimics exactly as ``derived`` says."""
+    if tuple(derived) != plain.motions:
+        return False
+    for m, table in derived.items():
+        for s in plain.states:
+            try:
+                got = plain.mimic(motion=m, final=s)
+            except DomainError:
+                got = None
+            if got != table.get(s):
+                return False
+    return True
+
+
+def _rules(w: v.Where, raw: Any) -> dict[str, Any]:
+    rules = v.table(w, "rules", raw)
+    for name, rule in rules.items():
+        v.table(w, f"rules.{name}", rule)
+    return {k: dict(r) for k, r in rules.items()}
+
+
+def _horizon(w: v.Where, raw: Any) -> int | None:
+    if raw is None:
+        return None
+    if isinstance(raw, bool) or not isinstance(raw, int) or raw < 1:
+        raise w.error("horizon", f"must be a whole number >= 1, got {raw!r}")
+    return raw

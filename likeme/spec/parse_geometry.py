@@ -1,0 +1,121 @@
+"""[table] and [regions.*] of a domain file -> Table and Regions (see ``likeme.spec``)."""
+
+from __future__ import annotations
+
+from collections.abc import Mapping
+from typing import Any
+
+import numpy as np
+
+from likeme.spec import values as v
+from likeme.spec.regions import OUTSIDE_SPAWN, SPAWN_MARGIN, Region, Spawn
+from likeme.spec.shapes import SHAPES, Band, Disc, HalfPlane, Polygon, Rectangle, Shape
+from likeme.spec.table import Table
+
+__all__ = ["parse_table", "parse_region"]
+
+_SHAPE_KEYS = {"half_plane": ("normal", "offset"), "band": ("normal", "range"),
+               "rectangle": ("x", "y"), "disc": ("centre", "radius"), "polygon": ("points",),
+               "outside": ()}
+_REQUIRED = {**_SHAPE_KEYS, "half_plane": ("normal",), "disc": ("radius",)}
+_REGION_KEYS = ("shape", "reachable", "centre", "spawn")
+_TABLE_SHAPES = ("disc", "rectangle", "polygon")
+
+
+def parse_table(where: v.Where, raw: Any) -> Table:
+    d = v.table(where, "table", raw)
+    shape = v.name(where, "table.shape", d.get("shape"), _TABLE_SHAPES, "table shape")
+    v.keys(where, "table", d, ("shape", *_SHAPE_KEYS[shape]), _REQUIRED[shape])
+    return Table(_shape(where, "table", shape, d))
+
+
+def parse_region(where: v.Where, state: str, raw: Any, table: Table) -> Region:
+    key = f"regions.{state}"
+    d = v.table(where, key, raw)
+    shape_name = v.name(where, f"{key}.shape", d.get("shape"), SHAPES, "region shape")
+    if shape_name == "disc":  # a disc's own centre is its 'centre'; where objects go too
+        allowed = (*_REGION_KEYS, "radius")
+    else:
+        allowed = (*_REGION_KEYS, *_SHAPE_KEYS[shape_name])
+    v.keys(where, key, d, allowed, ("shape", *_REQUIRED[shape_name]))
+    shape = None if shape_name == "outside" else _shape(where, key, shape_name, d)
+    reachable = v.flag(where, f"{key}.reachable", d.get("reachable", shape is not None))
+    if "centre" in d:
+        centre = v.vector(where, f"{key}.centre", d["centre"], 2)
+    elif shape is None:
+        raise where.error(key, "an outside region needs centre = [x, y] (where objects "
+                               "put off the table land)")
+    else:
+        centre = None
+    region = Region(shape=shape, table=table, centre=centre or (0.0, 0.0),
+                    reachable=reachable, spawn=Spawn(x=(0.0, 1.0), y=(0.0, 1.0)))
+    spawn = _spawn(where, f"{key}.spawn", d.get("spawn"), region)
+    region = Region(shape=shape, table=table, centre=centre or _centroid(region, spawn),
+                    reachable=reachable, spawn=spawn)
+    return region
+
+
+def _shape(where: v.Where, key: str, shape: str, d: Mapping[str, Any]) -> Shape:
+    if shape == "half_plane":
+        normal = _normal(where, f"{key}.normal", d["normal"])
+        return HalfPlane(normal, v.number(where, f"{key}.offset", d.get("offset", 0.0)))
+    if shape == "band":
+        lo, hi = v.interval(where, f"{key}.range", d["range"])
+        return Band(_normal(where, f"{key}.normal", d["normal"]), lo, hi)
+    if shape == "rectangle":
+        return Rectangle(v.interval(where, f"{key}.x", d["x"]),
+                         v.interval(where, f"{key}.y", d["y"]))
+    if shape == "disc":
+        return Disc(v.vector(where, f"{key}.centre", d.get("centre", [0.0, 0.0]), 2),
+                    v.number(where, f"{key}.radius", d["radius"], positive=True))
+    points = d["points"]
+    if not isinstance(points, list) or len(points) < 3:
+        raise where.error(f"{key}.points", f"must list at least 3 points [x, y], got {points!r}")
+    pts = tuple(v.vector(where, f"{key}.points[{i}]", p, 2) for i, p in enumerate(points))
+    poly = Polygon(pts)
+    if abs(_area(pts)) < 1e-6:
+        raise where.error(f"{key}.points", "the polygon encloses no area")
+    return poly
+
+
+def _normal(where: v.Where, key: str, raw: Any) -> tuple[float, float]:
+    n = v.vector(where, key, raw, 2)
+    if n[0] == 0.0 and n[1] == 0.0:
+        raise where.error(key, "must not be the zero vector")
+    return n
+
+
+def _area(pts) -> float:
+    return 0.5 * sum(a[0] * b[1] - b[0] * a[1] for a, b in zip(pts, pts[1:] + pts[:1],
+                                                            strict=True))
+
+
+def _spawn(where: v.Where, key: str, raw: Any, region: Region) -> Spawn:
+    if raw is None:
+        if region.shape is None:
+            cx, cy = region.centre
+            return Spawn(x=(cx - OUTSIDE_SPAWN, cx + OUTSIDE_SPAWN),
+                         y=(cy - OUTSIDE_SPAWN, cy + OUTSIDE_SPAWN))
+        x0, x1, y0, y1 = region.table.bounds()
+        return Spawn(x=(x0, x1), y=(y0, y1), margin=SPAWN_MARGIN)
+    d = v.table(where, key, raw)
+    v.keys(where, key, d, ("x", "y", "max_radius", "margin"), ("x", "y"))
+    radius = d.get("max_radius")
+    return Spawn(x=v.interval(where, f"{key}.x", d["x"]), y=v.interval(where, f"{key}.y", d["y"]),
+                 max_radius=None if radius is None else v.number(where, f"{key}.max_radius",
+                                                                 radius, positive=True),
+                 margin=v.number(where, f"{key}.margin", d.get("margin", 0.0), minimum=0.0))
+
+
+def _centroid(region: Region, spawn: Spawn) -> tuple[float, float]:
+    """The mean of the spawn area's points in the region: a default centre [m]."""
+    xs = np.linspace(*spawn.x, 61)
+    ys = np.linspace(*spawn.y, 61)
+    grid = np.stack(np.meshgrid(xs, ys), -1).reshape(-1, 2)
+    keep = region.depth(grid) >= spawn.margin
+    if spawn.max_radius is not None:
+        keep &= np.hypot(*grid.T) <= spawn.max_radius
+    if not keep.any():
+        return (float(np.mean(spawn.x)), float(np.mean(spawn.y)))
+    c = grid[keep].mean(axis=0)
+    return (round(float(c[0]), 4), round(float(c[1]), 4))

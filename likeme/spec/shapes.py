@@ -1,0 +1,128 @@
+"""Plane shapes in the table frame: half-planes, bands, rectangles, discs, polygons.
+
+Every shape answers ``depth(xy)``: a signed distance-like measure [m], positive inside,
+zero on the boundary, negative outside (exact Euclidean distance for discs, half-planes,
+bands and polygons; for rectangles the distance to the nearest side line). ``xy`` is
+(..., 2) [m]; the answer is (...). A shape is *closed*: ``depth >= 0`` is inside.
+Shapes are frozen dataclasses of plain floats, so they compare, hash and round-trip.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+__all__ = ["HalfPlane", "Band", "Rectangle", "Disc", "Polygon", "Shape", "SHAPES"]
+
+
+def _xy(xy) -> np.ndarray:
+    return np.asarray(xy, dtype=float)
+
+
+def _unit(normal: tuple[float, float]) -> np.ndarray:
+    n = np.asarray(normal, dtype=float)
+    return n / np.linalg.norm(n)
+
+
+@dataclass(frozen=True)
+class HalfPlane:
+    """Points with ``unit(normal) . xy >= offset`` [m]."""
+
+    normal: tuple[float, float]
+    offset: float = 0.0
+
+    def depth(self, xy) -> np.ndarray:
+        return _xy(xy) @ _unit(self.normal) - self.offset
+
+    def to_dict(self) -> dict:
+        return {"shape": "half_plane", "normal": list(self.normal), "offset": self.offset}
+
+
+@dataclass(frozen=True)
+class Band:
+    """A strip across the table: ``low <= unit(normal) . xy <= high`` [m]."""
+
+    normal: tuple[float, float]
+    low: float
+    high: float
+
+    def depth(self, xy) -> np.ndarray:
+        t = _xy(xy) @ _unit(self.normal)
+        return np.minimum(t - self.low, self.high - t)
+
+    def to_dict(self) -> dict:
+        return {"shape": "band", "normal": list(self.normal), "range": [self.low, self.high]}
+
+
+@dataclass(frozen=True)
+class Rectangle:
+    """An axis-aligned rectangle: ``x[0] <= x <= x[1]`` and ``y[0] <= y <= y[1]`` [m]."""
+
+    x: tuple[float, float]
+    y: tuple[float, float]
+
+    def depth(self, xy) -> np.ndarray:
+        p = _xy(xy)
+        return np.minimum(np.minimum(p[..., 0] - self.x[0], self.x[1] - p[..., 0]),
+                          np.minimum(p[..., 1] - self.y[0], self.y[1] - p[..., 1]))
+
+    def vertices(self) -> np.ndarray:
+        (x0, x1), (y0, y1) = self.x, self.y
+        return np.array([[x0, y0], [x1, y0], [x1, y1], [x0, y1]])
+
+    def to_dict(self) -> dict:
+        return {"shape": "rectangle", "x": list(self.x), "y": list(self.y)}
+
+
+@dataclass(frozen=True)
+class Disc:
+    """Points within ``radius`` [m] of ``centre`` (x, y) [m]."""
+
+    centre: tuple[float, float]
+    radius: float
+
+    def depth(self, xy) -> np.ndarray:
+        d = _xy(xy) - np.asarray(self.centre)
+        return self.radius - np.hypot(d[..., 0], d[..., 1])
+
+    def vertices(self, n: int = 120) -> np.ndarray:
+        a = np.linspace(0.0, 2 * np.pi, n, endpoint=False)
+        return np.asarray(self.centre) + self.radius * np.stack([np.cos(a), np.sin(a)], 1)
+
+    def to_dict(self) -> dict:
+        return {"shape": "disc", "centre": list(self.centre), "radius": self.radius}
+
+
+@dataclass(frozen=True)
+class Polygon:
+    """A simple polygon (convex or not) through ``points`` ((x, y) [m], in order)."""
+
+    points: tuple[tuple[float, float], ...]
+
+    def depth(self, xy) -> np.ndarray:
+        p = _xy(xy)
+        v = np.asarray(self.points, dtype=float)
+        w = np.roll(v, -1, axis=0)
+        inside = np.zeros(p.shape[:-1], dtype=bool)
+        dist = np.full(p.shape[:-1], np.inf)
+        for a, b in zip(v, w, strict=True):
+            ab = b - a
+            t = np.clip(((p - a) @ ab) / (ab @ ab), 0.0, 1.0)
+            q = a + t[..., None] * ab
+            dist = np.minimum(dist, np.hypot(*(p - q).transpose(-1, *range(p.ndim - 1))))
+            crosses = (a[1] > p[..., 1]) != (b[1] > p[..., 1])
+            with np.errstate(divide="ignore", invalid="ignore"):
+                x_at = a[0] + (p[..., 1] - a[1]) * ab[0] / ab[1]
+            inside ^= crosses & (p[..., 0] < x_at)
+        return np.where(inside, dist, -dist)
+
+    def vertices(self) -> np.ndarray:
+        return np.asarray(self.points, dtype=float)
+
+    def to_dict(self) -> dict:
+        return {"shape": "polygon", "points": [list(p) for p in self.points]}
+
+
+Shape = HalfPlane | Band | Rectangle | Disc | Polygon
+SHAPES = ("half_plane", "band", "rectangle", "disc", "polygon", "outside")
