@@ -27,6 +27,7 @@ from typing import Any
 
 from likeme.core.domain import Domain
 from likeme.core.errors import DomainError
+from likeme.core.rules import RuleSet
 from likeme.spec import values as v
 from likeme.spec.actions import LIFTING_SKILLS, ActionSpec, MotionSpec
 from likeme.spec.builtin import BUILTIN_KINDS
@@ -95,7 +96,8 @@ def parse_domain(data: Any, *, where: str = "domain", folder: Path | None = None
     return DomainSpec(domain=domain, table=table, regions=regions, actions=actions,
                       kinds={k: s for k, s in kinds.items() if s is not None}, motions=motions,
                       costs=dict(v.table(w, "costs", d.get("costs", {}))),
-                      rules=_rules(w, d.get("rules", {})), horizon=_horizon(w, d.get("horizon")),
+                      rules=_rules(w, domain, d.get("rules", {})),
+                      horizon=_horizon(w, d.get("horizon")),
                       description=str(d.get("description", "")), source=where)
 
 
@@ -225,11 +227,11 @@ def _same_mimic(plain: Domain, derived: Mapping[str, Mapping[str, str]]) -> bool
     return True
 
 
-def _rules(w: v.Where, raw: Any) -> dict[str, Any]:
+def _rules(w: v.Where, domain: Domain, raw: Any) -> dict[str, Any]:
+    """The ``[rules]`` table, checked by the one rule parser (likeme.core.rules)."""
     rules = v.table(w, "rules", raw)
-    for name, rule in rules.items():
-        v.table(w, f"rules.{name}", rule)
-    return {k: dict(r) for k, r in rules.items()}
+    RuleSet.from_dict(domain, rules, where=w.source)
+    return {k: dict(r) if isinstance(r, Mapping) else r for k, r in rules.items()}
 
 
 def _horizon(w: v.Where, raw: Any) -> int | None:

@@ -159,8 +159,15 @@ def test_a_mesh_kind_names_the_file_relative_to_the_domain(tmp_path):
 def test_costs_rules_and_horizon_are_kept_raw(tmp_path):
     path = tmp_path / "extra.toml"
     path.write_text("horizon = 3\n" + _HEAD + _A + _B + _OUT + "[costs]\nask = 2.5\n"
-                    "[rules.fragile]\nkinds = [\"pear\"]\n")
+                    "[rules.fragile]\nkinds = [\"pear\"]\ntarget = \"a\"\n")
     spec = load_domain(path)
     assert spec.horizon == 3 and spec.costs == {"ask": 2.5}
-    assert spec.rules == {"fragile": {"kinds": ["pear"]}}
+    assert spec.rules == {"fragile": {"kinds": ["pear"], "target": "a"}}
     assert DomainSpec.from_dict(spec.to_dict()) == spec
+
+
+def test_a_bad_rule_names_file_and_key(tmp_path):
+    path = tmp_path / "rules.toml"
+    path.write_text(_HEAD + _A + _B + _OUT + "[rules.fragile]\ntarget = \"nowhere\"\n")
+    with pytest.raises(DomainError, match=r"rules\.toml: rules\.fragile\.target: unknown state"):
+        load_domain(path)
