@@ -6,6 +6,7 @@ demonstration, choose the action most likely to reach it, and act or ask the hum
 """
 
 from likeme.core.batch import BatchDecision
+from likeme.core.costs import Costs
 from likeme.core.datasets import DATASETS, dataset_info, dataset_text
 from likeme.core.decide import Decision, decide
 from likeme.core.domain import Domain
@@ -24,12 +25,15 @@ from likeme.core.experience import Experience, count_experiences, read_counts, r
 from likeme.core.goals import GoalModel
 from likeme.core.inference import REASONS, check_tau
 from likeme.core.model import Model, learn, load_model
+from likeme.core.plan import PLAN_REASONS, Plan, Planner, Step, plan
+from likeme.core.pursuit import pursuit_likelihood
 from likeme.core.transitions import TransitionModel, check_prior
 
 __all__ = [
     "APPROACHES",
     "BatchDecision",
     "CameraError",
+    "Costs",
     "DATASETS",
     "DataError",
     "Decision",
@@ -41,7 +45,11 @@ __all__ = [
     "LikemeError",
     "Model",
     "ModelFileError",
+    "PLAN_REASONS",
+    "Plan",
+    "Planner",
     "REASONS",
+    "Step",
     "TransitionModel",
     "UnknownNameError",
     "WorldError",
@@ -55,6 +63,8 @@ __all__ = [
     "evaluate",
     "learn",
     "load_model",
+    "plan",
+    "pursuit_likelihood",
     "read_counts",
     "read_experiences",
 ]

@@ -1,0 +1,171 @@
+"""Costs: what reaching a goal is worth, what acting, asking and failing cost, and how many
+steps the robot may plan ahead (the paper's footnote 2: tau from rewards and costs).
+
+Units are arbitrary but shared (e.g. seconds of a person's time). The planner
+(:mod:`likeme.core.plan`) maximises expected utility:
+
+- reaching the goal's target state is worth ``reward`` (R);
+- every action the robot takes costs ``act`` (one number, or per action name; unlisted
+  actions cost ``act_default``);
+- asking the human costs ``ask`` and reaches the goal for sure;
+- a failed task (the object where none of the robot's actions can bring it to the target,
+  or not at the target when the ``horizon`` H is used up) costs ``fail``.
+
+With H = 1 and no action cost, the robot acts exactly when
+``P(success) >= tau = 1 - ask / (reward + fail)``: the paper's threshold.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable, Mapping, Sequence
+from dataclasses import dataclass, field
+from types import MappingProxyType
+from typing import Any
+
+from likeme.core.errors import DataError, UnknownNameError
+
+__all__ = ["Costs", "COST_KEYS", "MAX_HORIZON"]
+
+COST_KEYS = ("reward", "act", "ask", "fail", "horizon")
+MAX_HORIZON = 1000  # steps; the policy table is (H, kinds, states, goals): bounds its memory
+_FLAGS = {"reward": "--reward", "act": "--cost-act", "ask": "--cost-ask",
+          "fail": "--cost-fail", "horizon": "--horizon"}
+
+
+def _number(value: object, name: str) -> float:
+    """A finite number >= 0, or DataError naming ``name``."""
+    if isinstance(value, bool):
+        raise DataError(f"{name} must be a number >= 0, got {value!r}")
+    try:
+        x = float(value)  # type: ignore[arg-type]
+    except (TypeError, ValueError):
+        raise DataError(f"{name} must be a number >= 0, got {value!r}") from None
+    if not math.isfinite(x) or x < 0:
+        raise DataError(f"{name} must be a finite number >= 0, got {value!r}")
+    return x
+
+
+def _horizon(value: object, name: str) -> int:
+    try:
+        ok = not isinstance(value, bool) and float(value) == int(value)  # type: ignore[arg-type]
+    except (TypeError, ValueError, OverflowError):
+        ok = False
+    if not ok or not 1 <= int(value) <= MAX_HORIZON:  # type: ignore[call-overload]
+        raise DataError(f"{name} must be a whole number of steps in 1..{MAX_HORIZON}, "
+                        f"got {value!r}")
+    return int(value)  # type: ignore[call-overload]
+
+
+@dataclass(frozen=True)
+class Costs:
+    """Reward, costs and horizon of the act-or-ask planner (see the module docstring).
+
+    ``tau`` is derived: ``1 - ask / (reward + fail)``, the ask option's utility on the
+    scale where failure is 0 and the goal 1 (:meth:`from_tau` keeps a given tau exactly).
+    Build from a file's ``[costs]`` table or flags with :meth:`from_mapping`.
+    """
+
+    reward: float = 1.0
+    ask: float = 0.5
+    fail: float = 0.0
+    act_default: float = 0.0
+    act: Mapping[str, float] = field(default_factory=dict)
+    horizon: int = 1
+    tau: float = field(default=math.nan, compare=False)
+
+    def __post_init__(self) -> None:
+        for key in ("reward", "ask", "fail", "act_default"):
+            object.__setattr__(self, key, _number(getattr(self, key), _label(key, "costs")))
+        acts = {str(a): _number(c, f"costs.act.{a}") for a, c in dict(self.act).items()}
+        object.__setattr__(self, "act", MappingProxyType(acts))
+        object.__setattr__(self, "horizon", _horizon(self.horizon, "costs.horizon"))
+        _check_scale(self.reward, self.ask, self.fail, lambda k: f"costs.{k}")
+        if math.isnan(self.tau):
+            object.__setattr__(self, "tau", 1.0 - self.ask / (self.reward + self.fail))
+
+    def __hash__(self) -> int:
+        return hash((self.reward, self.ask, self.fail, self.act_default,
+                     tuple(sorted(self.act.items())), self.horizon))
+
+    # ------------------------------------------------------------------ construction
+    @classmethod
+    def from_tau(cls, tau: float, *, horizon: int = 1) -> Costs:
+        """The paper's threshold as costs: reward 1, fail 0, ask 1 - tau, free actions;
+        ``tau`` is kept bit for bit (``1 - (1 - tau)`` may round)."""
+        from likeme.core.inference import check_tau  # noqa: PLC0415 (keeps costs import-light)
+
+        t = check_tau(tau)
+        return cls(reward=1.0, ask=1.0 - t, fail=0.0, horizon=horizon, tau=t)
+
+    @classmethod
+    def from_mapping(cls, values: Mapping[str, Any], *, actions: Sequence[str] | None = None,
+                     where: str = "costs", flags: bool = False) -> Costs:
+        """Costs from a mapping with keys ``reward``, ``act``, ``ask``, ``fail``, ``horizon``
+        (all optional; defaults: the paper's tau = 0.5, H = 1). ``act`` is a number or a
+        mapping action -> number; ``actions`` (the domain's) validates its names. Errors name
+        the key as ``where.key``, or the command-line flag when ``flags``."""
+        if not isinstance(values, Mapping):
+            raise DataError(f"{where} must be a table of {', '.join(COST_KEYS)}")
+        unknown = sorted(set(values) - set(COST_KEYS))
+        if unknown:
+            raise DataError(f"{where}: unknown key {unknown[0]!r}; valid: {', '.join(COST_KEYS)}")
+        name = (lambda k: _FLAGS[k]) if flags else (lambda k: f"{where}.{k}")
+        kw: dict[str, Any] = {k: _number(values[k], name(k))
+                              for k in ("reward", "ask", "fail") if k in values}
+        if "horizon" in values:
+            kw["horizon"] = _horizon(values["horizon"], name("horizon"))
+        if "act" in values:
+            kw["act_default"], kw["act"] = _act(values["act"], name("act"), actions)
+        d = cls()
+        _check_scale(kw.get("reward", d.reward), kw.get("ask", d.ask), kw.get("fail", d.fail),
+                     name)
+        return cls(**kw)
+
+    # ------------------------------------------------------------------ queries
+    def action_costs(self, actions: Sequence[str]) -> list[float]:
+        """The cost of each action in ``actions`` (domain order); an action named in
+        ``act`` that the domain does not have is an UnknownNameError."""
+        for a in self.act:
+            if a not in actions:
+                raise UnknownNameError("action", a, actions, where="costs.act")
+        return [self.act.get(a, self.act_default) for a in actions]
+
+    def to_dict(self) -> dict[str, Any]:
+        """JSON-able form (``act`` as the default and the per-action overrides)."""
+        return {"reward": self.reward, "ask": self.ask, "fail": self.fail,
+                "act": {"default": self.act_default, **self.act}, "horizon": self.horizon,
+                "tau": self.tau}
+
+
+def _check_scale(reward: float, ask: float, fail: float, name: Callable[[str], str]) -> None:
+    """reward + fail > 0 (something is at stake) and ask <= reward + fail (tau >= 0)."""
+    scale = reward + fail
+    if scale <= 0:
+        raise DataError(f"{name('reward')} + {name('fail')} must be > 0 (otherwise nothing "
+                        "is at stake)")
+    if ask > scale:
+        raise DataError(f"{name('ask')} = {ask:g} exceeds {name('reward')} + {name('fail')} = "
+                        f"{scale:g}: asking would be worse than failing (ask = reward + fail is "
+                        "tau = 0: the robot always tries)")
+
+
+def _label(key: str, where: str) -> str:
+    return f"{where}.{'act' if key == 'act_default' else key}"
+
+
+def _act(value: object, name: str,
+         actions: Sequence[str] | None) -> tuple[float, dict[str, float]]:
+    """``act`` as (default, per-action overrides)."""
+    if not isinstance(value, Mapping):
+        return _number(value, name), {}
+    default = 0.0
+    per: dict[str, float] = {}
+    for a, c in value.items():
+        if a == "default" and (actions is None or a not in actions):
+            default = _number(c, f"{name}.default")
+            continue
+        if actions is not None and a not in actions:
+            raise UnknownNameError("action", a, actions, where=name)
+        per[str(a)] = _number(c, f"{name}.{a}")
+    return default, per
