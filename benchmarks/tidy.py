@@ -24,9 +24,11 @@ with warnings.catch_warnings():
     from pgmpy.models import DiscreteBayesianNetwork
 
 from likeme.core import Domain, Model
+from likeme.core.costs import Costs
 from likeme.core.rule_inference import outcome_given_target, rule_posterior
 from likeme.core.rules import UNCOVERED, RuleSet
 from likeme.core.scene import Scene
+from likeme.core.tidy import TidyPlanner
 
 
 def random_case(n_rules: int, n_objects: int, *, n_states: int = 4, n_actions: int = 8,
@@ -99,6 +101,17 @@ def main() -> None:
     t_post = best_of(lambda: rule_posterior(rules, scene, outcome=outcome),
                      repeat=repeat, number=number)
     print(f"rule posterior, 50 rules x 10 objects: {t_post * 1e6:8.1f} us  (target < 1000 us)")
+
+    costs = Costs.from_tau(0.5, horizon=4)
+    current = {o.name: (o.kind, o.final) for o in scene.objects}
+    post = rule_posterior(rules, scene, outcome=outcome)
+    tidy = TidyPlanner(model, costs=costs)
+    tidy.plan(rules, post.rule, current)  # solves every (kind, target) once for these costs
+    t_plan = best_of(lambda: tidy.plan(rules, post.rule, current), repeat=repeat, number=number)
+    t_cold = best_of(lambda: TidyPlanner(model, costs=costs).plan(rules, post.rule, current),
+                     repeat=repeat, number=max(1, number // 10))
+    print(f"tidy plan, 10 objects, H = 4: {t_plan * 1e3:8.3f} ms with the policy solved, "
+          f"{t_cold * 1e3:.3f} ms from the model  (target < 10 ms)")
 
     small = random_case(10, 4, seed=1)
     out_small = outcome_given_target(small[0].transitions)

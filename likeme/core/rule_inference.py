@@ -33,6 +33,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from likeme.core.pursuit import pursuit_likelihood
 from likeme.core.rules import UNCOVERED, RuleSet
 from likeme.core.scene import Scene
 from likeme.core.transitions import TransitionModel
@@ -40,14 +41,15 @@ from likeme.core.transitions import TransitionModel
 __all__ = ["RulePosterior", "outcome_given_target", "rule_posterior", "satisfied"]
 
 
-def outcome_given_target(transitions: TransitionModel) -> np.ndarray:
-    """``L[k, i, f, t] = Σ_a P(a | x_i=i, X_f=t) P(x_f=f | x_i=i, a)`` for every kind,
-    start, end and target state ``(n_kinds, n_states, n_states, n_states)``; a start
-    from which no action reaches ``t`` has ``L[k, i, :, t] = 0``."""
-    probs = transitions.probs_  # (K, S_i, A, S_f)
-    total = probs.sum(axis=2, keepdims=True)  # (K, S_i, 1, S_t)
-    given = probs / np.where(total > 0, total, 1.0)  # P(a | i, t) over axis 2
-    return np.einsum("kiat,kiaf->kift", given, probs)
+def outcome_given_target(transitions: TransitionModel, *, horizon: int = 1) -> np.ndarray:
+    """``L[k, i, f, t]``: P(an object of kind k that starts in i ends in f | it is pursued
+    toward state t the way the robot would, for up to ``horizon`` steps), ``(n_kinds,
+    n_states, n_states, n_states)`` (:func:`likeme.core.pursuit.pursuit_likelihood` with
+    one target per state). At ``horizon=1`` it is Fig. 2d's
+    ``Σ_a P(a | x_i, X_f=t) P(x_f | x_i, a)``; a start from which nothing reaches ``t``
+    has ``L[k, i, :, t] = 0``."""
+    probs = transitions.probs_
+    return pursuit_likelihood(probs, np.arange(probs.shape[-1]), horizon)
 
 
 def satisfied(rules: RuleSet, kinds: np.ndarray, states: np.ndarray) -> np.ndarray:
