@@ -1,17 +1,20 @@
 """``likeme infer MODEL --kind K --from S --to S``: infer the goal of a demonstration and
-decide (Algorithm 2): the action, its chance of success, act or ask."""
+decide: act (which action, and the plan after it) or ask the human."""
 
 from __future__ import annotations
 
 import argparse
 import json
+from typing import Any
 
+from likeme.commands.costflags import add_cost_arguments, costs_from_args
 from likeme.commands.show import table
-from likeme.core import Decision, check_tau, decide, load_model
+from likeme.core import Costs, DomainError, Model, Plan, Planner, decide, load_model
+from likeme.core.pursuit import infer_goal
 
-__all__ = ["HELP", "add_arguments", "run", "describe"]
+__all__ = ["HELP", "add_arguments", "run", "describe", "plan_words"]
 
-HELP = "infer a demonstration's goal and decide: act (which action) or ask the human"
+HELP = "infer a demonstration's goal and decide: act (which action, which plan) or ask"
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
@@ -23,45 +26,125 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
                         help="state where the demonstration ended")
     parser.add_argument("--current", default=None, metavar="S",
                         help="state of the robot's object (default: the --from state)")
-    parser.add_argument("--tau", default="0.5", metavar="T",
-                        help="act only if P(success) >= T, else ask the human (default 0.5)")
+    parser.add_argument("--domain", default=None, metavar="FILE",
+                        help="domain file whose [costs] and horizon are the defaults")
+    add_cost_arguments(parser)
     parser.add_argument("--json", action="store_true", help="print the decision as JSON")
 
 
-def describe(d: Decision) -> str:
+def plan_words(p: Plan) -> str:
+    """The plan in a sentence, e.g. "push_right to centre, then push_right to right; ask if
+    the 1st push_right leaves it in left; P = 0.56 by itself"."""
+    if p.done:
+        return f"nothing to do: the {p.kind} already is in {p.target}"
+    if p.ask:
+        why = {"impossible": f"no action of mine reaches {p.target} from {p.current} "
+                             f"within {p.costs.horizon} step(s)",
+               "unexplored": f"{p.action} was never tried from {p.current}",
+               "uncertain": f"asking is worth more than acting (P = {p.p_act:.2f} if I act)"}
+        return f"ask the human ({p.reason}: {why[p.reason]})"
+    moves, contingencies = [], []
+    for n, (step, nxt) in enumerate(zip(p.line, p.line[1:], strict=False), start=1):
+        moves.append(step["action"] + (f" to {nxt['state']}" if nxt["state"] != step["state"]
+                                       else " again"))
+        for state, then in step["then"].items():
+            if state == nxt["state"] or then["do"] not in ("act", "ask"):
+                continue
+            what = "ask" if then["do"] == "ask" else then["action"]
+            contingencies.append(f"{what} if the {_ordinal(n)} {step['action']} leaves it "
+                                 f"in {state}")
+    if p.line[-1]["do"] == "ask":
+        moves.append("ask the human")
+    tail = f"P = {p.p_self:.2f} by itself"
+    if p.p_ask > 0:
+        tail += f", {p.p_ask:.2f} by asking"
+    tail += f"; {p.expected_actions:.1f} actions expected"
+    return "; ".join([", then ".join(moves), *contingencies, tail])
+
+
+def _ordinal(n: int) -> str:
+    return {1: "1st", 2: "2nd", 3: "3rd"}.get(n, f"{n}th")
+
+
+def describe(result: dict[str, Any], p: Plan | None) -> str:
     """The decision as a short human-readable report."""
-    lines = [f"{d.kind}: demonstrated {d.initial} -> {d.final}; robot's object is {d.current}",
-             ""]
-    lines.append(table(["goal", "P(goal | demonstration)", ""],
-                       [[g, p, "*" if g == d.goal else ""] for g, p in d.goal_posterior.items()]))
+    r = result
+    lines = [f"{r['kind']}: demonstrated {r['initial']} -> {r['final']}; robot's object is "
+             f"{r['current']}", ""]
+    title = "P(goal | demonstration)" + (f", plans of {r['horizon']} steps"
+                                         if r["horizon"] > 1 else "")
+    lines.append(table(["goal", title, ""], [[g, x, "*" if g == r["goal"] else ""]
+                                             for g, x in r["goal_posterior"].items()]))
+    if r["action_posterior"] is not None:
+        lines += ["", table(["action", f"P(action | {r['current']}, goal={r['goal']})", ""],
+                            [[a, x, "*" if a == r["action"] else ""]
+                             for a, x in r["action_posterior"].items()])]
     lines.append("")
-    title = f"P(action | {d.current}, goal={d.goal})"
-    lines.append(table(["action", title, ""],
-                       [[a, p, "*" if a == d.action else ""]
-                        for a, p in d.action_posterior.items()]))
-    lines.append("")
-    if d.reason == "impossible":
-        lines.append(f"decision: ask the human (impossible: no action of the robot reaches "
-                     f"{d.goal or d.final} from {d.current})")
-    elif d.reason == "unexplored":
-        lines.append(f"decision: ask the human (unexplored: {d.action} was never tried from "
-                     f"{d.current}; P(success) = {d.p_success:.4f} is the prior's)")
-    elif d.ask_human:
-        lines.append(f"decision: ask the human (uncertain: P(success) = {d.p_success:.4f} "
-                     f"< tau = {d.tau:g})")
-    else:
-        lines.append(f"decision: {d.action} (confident: P(success) = {d.p_success:.4f} "
-                     f">= tau = {d.tau:g})")
+    lines.append("decision: " + _verdict(r["final"], p))
+    if p is not None and not p.done and not p.ask:
+        lines.append(f"plan: {plan_words(p)}")
     return "\n".join(lines)
 
 
-def run(args: argparse.Namespace) -> int:
-    tau = check_tau(args.tau)
-    model = load_model(args.model)
-    d = decide(model, kind=args.kind, initial=args.initial, final=args.final, tau=tau,
-               current=args.current)
-    if args.json:
-        print(json.dumps(d.to_dict()))
+def _verdict(final: str, p: Plan | None) -> str:
+    if p is None:
+        return f"ask the human (impossible: no goal aims at {final})"
+    if p.done:
+        return plan_words(p)
+    if p.ask and p.reason != "uncertain":
+        return plan_words(p)
+    sign = "<" if p.ask else ">="
+    paper = p.costs.horizon == 1 and not p.costs.act_default and not any(p.costs.act.values())
+    how = (f"P(success) = {p.p_act:.4f} {sign} tau = {p.costs.tau:g}" if paper else
+           f"expected utility {p.expected_utility:.4f} "
+           f"{'= asking' if p.ask else 'vs asking ' + format(p.costs.reward - p.costs.ask, '.4f')}")
+    return f"{'ask the human' if p.ask else p.action} ({p.reason}: {how})"
+
+
+def _decision(model: Model, args: argparse.Namespace, costs: Costs) -> tuple[dict, Plan | None]:
+    d = model.domain
+    current = args.current or args.initial
+    if costs.horizon == 1:  # the paper's goal inference and action posterior
+        x = decide(model, kind=args.kind, initial=args.initial, final=args.final,
+                   tau=costs.tau, current=current)
+        posterior, goal, action_post = x.goal_posterior, x.goal, x.action_posterior
     else:
-        print(describe(d))
+        d.index("kind", args.kind, where="--kind")
+        d.index("state", current, where="--current")
+        posterior, goal = infer_goal(model, kind=args.kind, initial=args.initial,
+                                     final=args.final, horizon=costs.horizon)
+        action_post = None
+    p = None if goal is None else Planner(model).plan(kind=args.kind, current=current,
+                                                      goal=goal, costs=costs)
+    result = {"kind": args.kind, "initial": args.initial, "final": args.final,
+              "current": current, "goal": goal, "goal_posterior": posterior,
+              "action": None if p is None else p.action, "action_posterior": action_post,
+              "p_success": 0.0 if p is None else p.p_act,
+              "ask_human": True if p is None else p.ask,
+              "reason": "impossible" if p is None else p.reason, "tau": costs.tau,
+              "horizon": costs.horizon}
+    return result, p
+
+
+def run(args: argparse.Namespace) -> int:
+    model = load_model(args.model)
+    file_costs, file_horizon = {}, None
+    if args.domain is not None:
+        from likeme.spec import load_domain  # noqa: PLC0415 (only with --domain)
+
+        spec = load_domain(args.domain)
+        if spec.domain != model.domain:
+            raise DomainError(f"{args.domain}: this domain is not the model's ({args.model}); "
+                              "learn the model on it, or drop --domain")
+        file_costs, file_horizon = spec.costs, spec.horizon
+    costs = costs_from_args(args, actions=model.domain.actions, file_costs=file_costs,
+                            file_horizon=file_horizon)
+    result, p = _decision(model, args, costs)
+    if args.json:
+        result["plan"] = None if p is None else p.to_dict()
+        if result["action_posterior"] is None:
+            result["action_posterior"] = {}
+        print(json.dumps(result))
+    else:
+        print(describe(result, p))
     return 0

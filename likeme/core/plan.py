@@ -57,7 +57,7 @@ class Plan:
     ``policy[h - 1][j]``: the :class:`Step` in state ``states[j]`` with ``h`` steps left.
     ``line``: the likely course from ``current``, one dict per step (``state``, ``do``,
     ``action``, ``outcomes`` next state -> probability, ``then`` next state -> what the
-    policy does there).
+    policy does there: ``{"do": "act"|"ask"|"done"|"fail", "action": name or None}``).
     """
 
     kind: str
@@ -214,15 +214,25 @@ class Planner:
             nz = np.flatnonzero(row)
             step["action"] = d.actions[a]
             step["outcomes"] = {d.states[j]: float(row[j]) for j in nz}
-            step["then"] = {d.states[j]: ("done" if j == target else "fail"
-                                          if not alive_[j] or not h else _DO[int(codes[h - 1, j])])
-                            for j in nz}
+            step["then"] = {d.states[j]: self._then(j, h, target, alive_, t, codes) for j in nz}
             c = int(np.argmax(row * after)) if (row * after).any() else int(np.argmax(row))
-            if step["then"][d.states[c]] != "act":
-                line.append({"steps_left": h, "state": d.states[c], "do": step["then"][d.states[c]],
+            if step["then"][d.states[c]]["do"] != "act":
+                line.append({"steps_left": h, "state": d.states[c],
+                             "do": step["then"][d.states[c]]["do"],
                              "action": None, "outcomes": {}, "then": {}})
                 break
         return tuple(line)
+
+    def _then(self, j: int, h: int, target: int, alive_: np.ndarray, t: Tables,
+              codes: np.ndarray) -> dict[str, str | None]:
+        """What the policy does after an action's outcome ``j`` with ``h`` steps left."""
+        if j == target:
+            return {"do": "done", "action": None}
+        if not alive_[j] or not h:
+            return {"do": "fail", "action": None}
+        do = _DO[int(codes[h - 1, j])]
+        return {"do": do, "action": self.domain.actions[int(t.action[h - 1, 0, j, 0])]
+                if do == "act" else None}
 
 
 _DO = {CONFIDENT: "act", UNCERTAIN: "ask", IMPOSSIBLE: "ask", UNEXPLORED: "ask", _DONE: "done"}

@@ -18,9 +18,16 @@ of its own steps.
 
 from __future__ import annotations
 
+from typing import TYPE_CHECKING
+
 import numpy as np
 
-__all__ = ["pursuit_likelihood"]
+from likeme.core.inference import goal_from_likelihood_1
+
+if TYPE_CHECKING:
+    from likeme.core.model import Model
+
+__all__ = ["pursuit_likelihood", "infer_goal"]
 
 
 def _policy(probs: np.ndarray, r: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -52,3 +59,20 @@ def pursuit_likelihood(probs: np.ndarray, targets: np.ndarray, horizon: int) -> 
         end = np.where(np.moveaxis(stops, -1, 1)[..., None], eye, after)
         r = np.where(onehot[None] > 0, 1.0, r_new)
     raise AssertionError("horizon >= 1")  # pragma: no cover (Costs validates it)
+
+
+def infer_goal(model: Model, *, kind: str, initial: str, final: str,
+               horizon: int = 1) -> tuple[dict[str, float], str | None]:
+    """``P(G | x_i, x_f)`` over plans of up to ``horizon`` steps (uniform P(G)) and its MAP
+    goal; at ``horizon = 1`` the paper's (Fig. 2d). A demonstration no goal explains takes
+    the goal aiming at ``final`` (posterior 1), None if no goal aims there."""
+    d = model.domain
+    k, i, f = d.index("kind", kind), d.index("state", initial), d.index("state", final)
+    if horizon == 1:  # the paper's: exactly the numbers of Algorithm 2's decide
+        lik = model.goals.goal_likelihood(k, i, f).tolist()
+    else:
+        probs = model.transitions.probs_[k:k + 1]
+        lik = pursuit_likelihood(probs, model.goals.targets_, horizon)[0, i, f].tolist()
+    post, g = goal_from_likelihood_1(lik, f, model.goals.fallback_goal_)
+    return dict(zip(d.goal_names, post, strict=True)), (d.goal_names[g] if g >= 0 else None)
+
