@@ -10,7 +10,9 @@ and an action costs ``kappa = act / (reward + fail)``. With ``h`` steps left, in
     W_h(s')   = 1 at the target, 0 where no action sequence reaches it (dead), else V_h(s')
     W_0       = 1 at the target, 0 elsewhere (the horizon is used up: the task failed)
 
-``b`` is the action of largest ``Q_h`` (ties: earliest in domain order); the robot acts
+``b`` is the action of largest ``Q_h``; among ties, the one most likely to reach the target
+with this very step (so free actions never wait with a no-op before the move that gets
+there), then the earliest in domain order; the robot acts
 iff ``Q_h(s, b) >= tau`` and ``b`` can reach the target by itself (else asking is at least
 as good). At H = 1 with free actions ``Q_1(s, a) = P(target | s, a)`` exactly, so the rule
 is the paper's ``p >= tau`` bit for bit. Along with the value the same backup carries, for
@@ -85,6 +87,14 @@ def first_max(x: np.ndarray, axis: int) -> np.ndarray:
     return (x >= cut).argmax(axis=axis)
 
 
+def _best(qv: np.ndarray, now: np.ndarray) -> np.ndarray:
+    """The action of largest ``qv`` along axis 2; ties (as :func:`first_max`) go to the
+    largest ``now``, then to the earliest."""
+    m = qv.max(axis=2, keepdims=True)
+    tie = qv >= np.where(m >= 0, m * (1.0 - _TIE_RTOL), m * (1.0 + _TIE_RTOL))
+    return first_max(np.where(tie, now, -1.0), axis=2)
+
+
 def alive(probs: np.ndarray, targets: np.ndarray) -> np.ndarray:
     """``(n_kinds, n_states, n_goals)`` bool: some sequence of actions with nonzero
     probability leads from the state to the goal's target (the target itself is alive)."""
@@ -129,9 +139,10 @@ def solve(kernel: Kernel, probs: np.ndarray, step: np.ndarray, targets: np.ndarr
     extra[:, :, _SELF - 1][at_target] = 1.0
     out: dict[str, list[np.ndarray]] = {f: [] for f in Tables.__dataclass_fields__}
     kk, ss = np.arange(k)[:, None, None], np.arange(s)[None, :, None]
+    now = probs[..., targets]  # (K, S, A, G): P(target | s, a) in one step, the tie-break
     for _ in range(horizon):
         qv = kernel.backup(v) - kappa[None, None, :, None]  # (K, S, A, G)
-        best = first_max(qv, axis=2)  # (K, S, G)
+        best = _best(qv, now)  # (K, S, G)
         val = np.take_along_axis(qv, best[:, :, None], axis=2)[:, :, 0]
         rows = probs[kk, ss, best].transpose(0, 2, 1, 3)  # (K, G, S, S') chosen actions' rows
         pick = np.matmul(rows, extra.transpose(0, 3, 1, 2)).transpose(0, 2, 3, 1)  # (K, S, 3, G)
