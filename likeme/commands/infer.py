@@ -9,7 +9,7 @@ from typing import Any
 
 from likeme.commands.costflags import add_cost_arguments, costs_from_args
 from likeme.commands.show import table
-from likeme.core import Costs, DomainError, Model, Plan, Planner, decide, load_model
+from likeme.core import Costs, DataError, DomainError, Model, Plan, Planner, decide, load_model
 from likeme.core.pursuit import infer_goal
 
 __all__ = ["HELP", "add_arguments", "run", "describe", "plan_words"]
@@ -19,11 +19,15 @@ HELP = "infer a demonstration's goal and decide: act (which action, which plan) 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("model", metavar="MODEL", help="model file written by `likeme learn`")
-    parser.add_argument("--kind", required=True, help="object kind, e.g. pear")
-    parser.add_argument("--from", dest="initial", required=True, metavar="S",
+    parser.add_argument("--kind", help="object kind, e.g. pear")
+    parser.add_argument("--from", dest="initial", metavar="S",
                         help="state where the demonstration started")
-    parser.add_argument("--to", dest="final", required=True, metavar="S",
+    parser.add_argument("--to", dest="final", metavar="S",
                         help="state where the demonstration ended")
+    parser.add_argument("--scene", default=None, metavar="SCENE.json",
+                        help="instead of --kind/--from/--to: a demonstration of several "
+                             "objects; prints the rule posterior and the plan that finishes "
+                             "the job (rules from --domain's [rules], else one per goal)")
     parser.add_argument("--current", default=None, metavar="S",
                         help="state of the robot's object (default: the --from state)")
     parser.add_argument("--domain", default=None, metavar="FILE",
@@ -128,7 +132,7 @@ def _decision(model: Model, args: argparse.Namespace, costs: Costs) -> tuple[dic
 
 def run(args: argparse.Namespace) -> int:
     model = load_model(args.model)
-    file_costs, file_horizon = {}, None
+    file_costs, file_horizon, file_rules = {}, None, None
     if args.domain is not None:
         from likeme.spec import load_domain  # noqa: PLC0415 (only with --domain)
 
@@ -136,9 +140,22 @@ def run(args: argparse.Namespace) -> int:
         if spec.domain != model.domain:
             raise DomainError(f"{args.domain}: this domain is not the model's ({args.model}); "
                               "learn the model on it, or drop --domain")
-        file_costs, file_horizon = spec.costs, spec.horizon
+        file_costs, file_horizon, file_rules = spec.costs, spec.horizon, spec.rules
     costs = costs_from_args(args, actions=model.domain.actions, file_costs=file_costs,
                             file_horizon=file_horizon)
+    if args.scene is not None:
+        if any(x is not None for x in (args.kind, args.initial, args.final, args.current)):
+            raise DataError("--scene replaces --kind, --from, --to and --current: give one or "
+                            "the other")
+        from likeme.commands.scene_infer import infer_scene, print_scene  # noqa: PLC0415
+
+        print_scene(infer_scene(model, args.scene, raw_rules=file_rules, costs=costs),
+                    as_json=args.json)
+        return 0
+    missing = [f for f, v in (("--kind", args.kind), ("--from", args.initial),
+                              ("--to", args.final)) if v is None]
+    if missing:
+        raise DataError(f"give {', '.join(missing)} (or --scene SCENE.json)")
     result, p = _decision(model, args, costs)
     if args.json:
         result["plan"] = None if p is None else p.to_dict()
