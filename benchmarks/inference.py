@@ -203,7 +203,7 @@ def large(repeat: int, *, n_states: int = 100, n_actions: int = 60, n_kinds: int
 
 
 def main() -> None:
-    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0], allow_abbrev=False)
     parser.add_argument("--quick", action="store_true", help="fewer repeats")
     args = parser.parse_args()
     repeat = 3 if args.quick else 15

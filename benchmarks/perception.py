@@ -88,7 +88,7 @@ def stages(camera, bg, frames, step: int, repeat: int) -> list[tuple[str, float]
 
 
 def main() -> None:
-    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0], allow_abbrev=False)
     parser.add_argument("--repeat", type=int, default=5)
     parser.add_argument("--no-sim", action="store_true", help="skip the simulator's frames")
     parser.add_argument("--wall", action="store_true",

@@ -51,7 +51,7 @@ def physics_steps_per_second(steps: int = 20000) -> float:
 
 
 def main() -> int:
-    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0], allow_abbrev=False)
     ap.add_argument("--trials", type=int, default=10)
     ap.add_argument("--workers", type=int, default=2)
     args = ap.parse_args()

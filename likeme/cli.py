@@ -38,11 +38,12 @@ def build_parser(only: str | None = None) -> argparse.ArgumentParser:
     """The argument parser; with ``only``, just that command's (so that running one
     command does not import the others' dependencies)."""
     parser = argparse.ArgumentParser(
-        prog="likeme",
+        prog="likeme", allow_abbrev=False,
         description="Goal-based imitation learning: explore, learn, watch, imitate or ask.")
     sub = parser.add_subparsers(dest="command", metavar="COMMAND", required=True)
     for name, mod in _available((only,) if only else COMMANDS).items():
-        p = sub.add_parser(name, help=mod.HELP, description=mod.HELP)  # type: ignore[attr-defined]
+        p = sub.add_parser(name, help=mod.HELP, description=mod.HELP,  # type: ignore[attr-defined]
+                           allow_abbrev=False)
         mod.add_arguments(p)  # type: ignore[attr-defined]
         p.set_defaults(_run=mod.run)  # type: ignore[attr-defined]
     return parser

@@ -15,11 +15,13 @@ PACKAGE = Path(__file__).resolve().parents[1] / "likeme"
 # modules of its own layer or lower only.
 LAYERS = {
     "likeme.core": 0,
+    "likeme.spec": 0.5,  # the domain file: above core, below perception
     "likeme.perception": 1,
     "likeme.robot": 2,
     "likeme.world": 3,
     "likeme.explore": 4,
     "likeme.imitate": 4,
+    "likeme.testing": 4,  # conformance checker and scripted robot: run the loops' parts
     "likeme.experiments": 5,
     "likeme.commands": 6,
     "likeme.cli": 6,
@@ -85,3 +87,22 @@ def test_core_is_importable_without_heavy_dependencies() -> None:
             "'matplotlib', 'pgmpy') if m in sys.modules); print(','.join(bad))")
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
     assert out.stdout.strip() == ""
+
+
+def test_core_has_no_import_cycle() -> None:
+    """Every import counts, TYPE_CHECKING ones included: core's modules form a DAG."""
+    folder = PACKAGE / "core"
+    graph = {_module_name(p): {n for _, n in _imports(p) if n.startswith("likeme.core.")}
+             for p in sorted(folder.glob("*.py")) if p.name != "__init__.py"}
+    done: set[str] = set()
+
+    def visit(node: str, path: tuple[str, ...]) -> None:
+        assert node not in path, "import cycle: " + " -> ".join((*path, node))
+        if node in done:
+            return
+        for nxt in sorted(graph.get(node, ())):
+            visit(nxt, (*path, node))
+        done.add(node)
+
+    for module in graph:
+        visit(module, ())

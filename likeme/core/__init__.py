@@ -5,6 +5,7 @@ demonstration, choose the action most likely to reach it, and act or ask the hum
 (the paper's section II, Algorithms 1 and 2).
 """
 
+from likeme.core.act_or_ask import REASONS, act_or_ask, asks
 from likeme.core.batch import BatchDecision
 from likeme.core.datasets import DATASETS, dataset_info, dataset_text
 from likeme.core.decide import Decision, decide
@@ -22,7 +23,7 @@ from likeme.core.errors import (
 from likeme.core.evaluate import APPROACHES, demonstrations, evaluate
 from likeme.core.experience import Experience, count_experiences, read_counts, read_experiences
 from likeme.core.goals import GoalModel
-from likeme.core.inference import REASONS, check_tau
+from likeme.core.inference import check_tau
 from likeme.core.model import Model, learn, load_model
 from likeme.core.transitions import TransitionModel, check_prior
 
@@ -45,6 +46,8 @@ __all__ = [
     "TransitionModel",
     "UnknownNameError",
     "WorldError",
+    "act_or_ask",
+    "asks",
     "check_prior",
     "check_tau",
     "count_experiences",

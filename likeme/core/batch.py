@@ -5,17 +5,26 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 from functools import cached_property
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, Protocol
 
 import numpy as np
 
-from likeme.core.inference import CONFIDENT, REASONS, check_tau, goal_posterior, map_goal
+from likeme.core.act_or_ask import REASONS, asks
+from likeme.core.inference import goal_posterior
 
 if TYPE_CHECKING:
     from likeme.core.domain import Domain
-    from likeme.core.goals import GoalModel
 
-__all__ = ["BatchDecision", "decide_all", "goal_likelihoods"]
+__all__ = ["BatchDecision", "PlanTables"]
+
+
+class PlanTables(Protocol):
+    """What a BatchDecision reads of the goal model that made it (``GoalModel``)."""
+
+    domain: Domain
+    fallback_post_: np.ndarray
+    flat_base_initial_: np.ndarray
+    flat_base_full_: np.ndarray
 
 
 @dataclass(frozen=True)
@@ -37,7 +46,7 @@ class BatchDecision:
     and with current = initial (the paper's case): :meth:`at_initial`.
     """
 
-    goals: GoalModel = field(repr=False)
+    goals: PlanTables = field(repr=False)
     tau: float
     goal_likelihood: np.ndarray
     goal_total: np.ndarray = field(repr=False)
@@ -93,29 +102,13 @@ class BatchDecision:
     @property
     def ask_human(self) -> np.ndarray:
         """(K, S_initial, S_final, S_current) bool: anything but ``confident`` asks."""
-        return self.reason != CONFIDENT
+        return asks(self.reason)
 
     def at_initial(self, name: str) -> np.ndarray:
         """``(K, S_initial, S_final)`` decision field ``name`` ("action", "p_success",
         "reason" or "ask_human") with the robot's object where the human's started."""
         if name == "ask_human":
-            return self.at_initial("reason") != CONFIDENT
+            return asks(self.at_initial("reason"))
         table = {"action": self.plan_action, "p_success": self.plan_p_success,
                  "reason": self.plan_reason}[name]
         return self._gather(table, at_initial=True)
-
-
-def goal_likelihoods(gm: GoalModel) -> np.ndarray:
-    """``(K, S_initial, S_final, G)``: ``Σ_a P(a | x_i, G) P(x_f | x_i, a)``, batched matmul."""
-    return np.matmul(gm.probs_t_, gm.action_given_goal_t_)
-
-
-def decide_all(gm: GoalModel, *, tau: float = 0.5) -> BatchDecision:
-    """Every (kind, initial, final, current) decision of ``gm`` at threshold ``tau``."""
-    tau = check_tau(tau)
-    lik = goal_likelihoods(gm)
-    goal, total = map_goal(lik, gm.fallback_goal_)
-    return BatchDecision(
-        goals=gm, tau=tau, goal_likelihood=lik, goal_total=total, goal=goal,
-        plan_action=gm.plan_action_padded_, plan_p_success=gm.plan_p_success_padded_,
-        plan_reason=gm.reason_codes(tau, padded=True), action_posterior=gm.action_given_goal_)

@@ -5,7 +5,8 @@ from __future__ import annotations
 from dataclasses import asdict, dataclass
 from typing import TYPE_CHECKING, Any
 
-from likeme.core.inference import REASONS, check_tau, goal_from_likelihood_1, reason_code_1
+from likeme.core.act_or_ask import IMPOSSIBLE, REASONS, act_or_ask, asks
+from likeme.core.inference import check_tau, goal_from_likelihood_1
 
 if TYPE_CHECKING:
     from likeme.core.model import Model
@@ -65,12 +66,12 @@ def decide(model: Model, *, kind: str, initial: str, final: str, tau: float = 0.
     zero_actions = dict.fromkeys(d.actions, 0.0)
     if g < 0 or not gm.reachable_[k, c, g]:
         return Decision(kind, initial, final, current, None if g < 0 else d.goal_names[g],
-                        goal_posterior, None, zero_actions, 0.0, True, "impossible", tau)
+                        goal_posterior, None, zero_actions, 0.0, True, REASONS[IMPOSSIBLE], tau)
     p = float(gm.plan_p_success_[k, c, g])
-    code = reason_code_1(True, bool(gm.plan_explored_[k, c, g]), p, tau)
+    code = act_or_ask(p, tau=tau, explored=bool(gm.plan_explored_[k, c, g]))
     row = gm.action_given_goal_[k, c, g]
     return Decision(
         kind, initial, final, current, d.goal_names[g], goal_posterior,
         d.actions[int(gm.plan_action_[k, c, g])],
         dict(zip(d.actions, row.tolist(), strict=True)),
-        p, code != 0, REASONS[code], tau)
+        p, asks(code), REASONS[code], tau)

@@ -18,16 +18,10 @@ from __future__ import annotations
 
 import numpy as np
 
-from likeme.core.batch import BatchDecision, decide_all
+from likeme.core.act_or_ask import act_or_ask
+from likeme.core.batch import BatchDecision
 from likeme.core.errors import DataError
-from likeme.core.inference import (
-    CONFIDENT,
-    IMPOSSIBLE,
-    UNEXPLORED,
-    argmax_first,
-    goal_from_likelihood_1,
-    reason_codes,
-)
+from likeme.core.inference import argmax_first, check_tau, goal_from_likelihood_1, map_goal
 from likeme.core.transitions import TransitionModel
 
 __all__ = ["GoalModel"]
@@ -86,11 +80,8 @@ class GoalModel:
                                & (fb[:, None] >= 0)).astype(float)
         self.plan_action_padded_ = _pad(self.plan_action_, -1)
         self.plan_p_success_padded_ = _pad(self.plan_p_success_, 0.0)
-        reach_pad, explored_pad = _pad(self.reachable_, False), _pad(self.plan_explored_, False)
-        # Reason at any tau = fixed code (impossible / unexplored, else 0) + free * (p < tau).
-        self._fixed_code = np.where(~reach_pad, IMPOSSIBLE,
-                                    np.where(~explored_pad, UNEXPLORED, CONFIDENT)).astype(np.int8)
-        self._free = (reach_pad & explored_pad).astype(np.int8)
+        self.reachable_padded_ = _pad(self.reachable_, False)
+        self.plan_explored_padded_ = _pad(self.plan_explored_, False)
         n_kinds, n_states, width = self.plan_action_padded_.shape
         kk = np.arange(n_kinds)[:, None, None]
         self.flat_base_initial_ = (kk * n_states + np.arange(n_states)[None, :, None]) * width
@@ -116,12 +107,27 @@ class GoalModel:
         """``(n_kinds, n_states, n_goals)`` int8 index into REASONS of each plan at ``tau``
         (``padded``: with the "no goal" column, always impossible)."""
         if padded:
-            return self._fixed_code + (self.plan_p_success_padded_ < tau) * self._free
-        return reason_codes(self.reachable_, self.plan_explored_, self.plan_p_success_, tau)
+            tables = (self.plan_p_success_padded_, self.reachable_padded_,
+                      self.plan_explored_padded_)
+        else:
+            tables = (self.plan_p_success_, self.reachable_, self.plan_explored_)
+        p, reachable, explored = tables
+        return act_or_ask(p, tau=tau, reachable=reachable, explored=explored).astype(np.int8)
+
+    def goal_likelihoods(self) -> np.ndarray:
+        """``(K, S_initial, S_final, G)``: ``Σ_a P(a | x_i, G) P(x_f | x_i, a)``, batched."""
+        return np.matmul(self.probs_t_, self.action_given_goal_t_)
 
     def decide_all(self, tau: float = 0.5) -> BatchDecision:
         """Every decision (kind, initial, final, current) at once, see :class:`BatchDecision`."""
-        return decide_all(self, tau=tau)
+        tau = check_tau(tau)
+        lik = self.goal_likelihoods()
+        goal, total = map_goal(lik, self.fallback_goal_)
+        return BatchDecision(
+            goals=self, tau=tau, goal_likelihood=lik, goal_total=total, goal=goal,
+            plan_action=self.plan_action_padded_, plan_p_success=self.plan_p_success_padded_,
+            plan_reason=self.reason_codes(tau, padded=True),
+            action_posterior=self.action_given_goal_)
 
     def __repr__(self) -> str:
         d = self.domain

@@ -7,12 +7,10 @@ import numpy as np
 from likeme.core.errors import DataError
 
 __all__ = [
-    "REASONS", "check_tau", "argmax_first", "map_goal", "goal_posterior", "reason_codes",
-    "first_max", "goal_from_likelihood_1", "reason_code_1",
+    "check_tau", "argmax_first", "map_goal", "goal_posterior", "first_max",
+    "goal_from_likelihood_1",
 ]
 
-REASONS = ("confident", "uncertain", "impossible", "unexplored")
-CONFIDENT, UNCERTAIN, IMPOSSIBLE, UNEXPLORED = range(4)
 _TIE_RTOL = 1e-12  # values this close count as a tie (guards against rounding order)
 
 
@@ -61,15 +59,6 @@ def goal_posterior(lik: np.ndarray, total: np.ndarray, fallback_post: np.ndarray
     return post
 
 
-def reason_codes(reachable: np.ndarray, explored: np.ndarray, p_success: np.ndarray,
-                 tau: float) -> np.ndarray:
-    """int8 index into REASONS (same shape as the inputs): impossible beats unexplored beats
-    confident (p >= tau) / uncertain."""
-    code = np.where(p_success >= tau, CONFIDENT, UNCERTAIN)
-    code = np.where(explored, code, UNEXPLORED)
-    return np.where(reachable, code, IMPOSSIBLE).astype(np.int8)
-
-
 # Scalar twins of the above for one decision (plain floats: no per-call numpy overhead).
 def first_max(values: list[float]) -> int:
     """:func:`argmax_first` of a list."""
@@ -86,12 +75,3 @@ def goal_from_likelihood_1(lik: list[float], final: int,
         return post, first_max(post)
     g = int(fallback[final])
     return [float(j == g) for j in range(len(lik))], g
-
-
-def reason_code_1(reachable: bool, explored: bool, p_success: float, tau: float) -> int:
-    """:func:`reason_codes` of one decision."""
-    if not reachable:
-        return IMPOSSIBLE
-    if not explored:
-        return UNEXPLORED
-    return CONFIDENT if p_success >= tau else UNCERTAIN

@@ -96,7 +96,7 @@ def fig6(model: Model, path: str | Path, *, tau: float = 0.5,
     ax_c = sub_c.subplots(1, len(kinds), squeeze=False, sharey=True)[0]
     goals, actions = list(dom.goals), list(dom.actions)
     for r, kind in enumerate(kinds):
-        p_success = []
+        p_success, acts = [], []
         for c, (initial, final) in enumerate(demos):
             d = decide(model, kind=kind, initial=initial, final=final, tau=tau)
             _bars(ax_a[r][c], goals, [d.goal_posterior[g] for g in goals],
@@ -109,8 +109,9 @@ def fig6(model: Model, path: str | Path, *, tau: float = 0.5,
                 if c == 0:
                     ax.set_ylabel(f"{kind}\nP({what} | ...)", fontsize=8)
             p_success.append(d.p_success)
+            acts.append(not d.ask_human)
         ax = ax_c[r]
-        colours = ["#2ca02c" if p >= tau else "#999999" for p in p_success]
+        colours = ["#2ca02c" if act else "#999999" for act in acts]  # green: it acts
         ax.bar(np.arange(len(demos)), p_success, color=colours, width=0.6)
         ax.axhline(tau, color="red", lw=1.5)
         ax.set_xticks(np.arange(len(demos)), [f"{i[0].upper()}->{f[0].upper()}"

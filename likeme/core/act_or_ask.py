@@ -1,0 +1,59 @@
+"""Act or ask: the one place where the robot's decision rule lives.
+
+The paper's rule (Algorithm 2, last lines): the robot acts with its own body when the
+chosen action's predicted probability of reaching the goal is at least ``tau``, and asks
+the human otherwise. Two cases come before it: no action of the robot's can reach the
+goal (``impossible``), and the chosen action was never tried from where the object is
+(``unexplored``: its probability is the prior's, not the robot's experience).
+
+    code = act_or_ask(p_success, tau=0.5, reachable=True, explored=True)
+    REASONS[code]      # "confident" (act), "uncertain", "impossible", "unexplored" (ask)
+    asks(code)         # True unless confident
+
+Every caller goes through :func:`act_or_ask`: the single decision (``likeme.decide``),
+the batched one (``GoalModel.decide_all``), Table I and the figures. It works elementwise
+on plain Python scalars (no numpy overhead for one decision) and on numpy arrays alike.
+
+This is the seam for other decision policies: a credible lower bound on the success
+probability (model uncertainty) is passed as ``p_success``; a finite-horizon planner whose
+one-step case is this rule must agree with it there.
+"""
+
+from __future__ import annotations
+
+from typing import TypeVar
+
+import numpy as np
+
+__all__ = ["REASONS", "CONFIDENT", "UNCERTAIN", "IMPOSSIBLE", "UNEXPLORED", "act_or_ask",
+           "asks"]
+
+#: Names of the reason codes, indexed by code.
+REASONS = ("confident", "uncertain", "impossible", "unexplored")
+CONFIDENT, UNCERTAIN, IMPOSSIBLE, UNEXPLORED = range(4)
+
+T = TypeVar("T", int, np.ndarray)
+
+
+def act_or_ask(p_success: float | np.ndarray, *, tau: float,
+               reachable: bool | np.ndarray = True,
+               explored: bool | np.ndarray = True) -> int | np.ndarray:
+    """The reason code (index into :data:`REASONS`) of acting on ``p_success``.
+
+    p_success: predicted probability that the chosen action reaches the goal's target
+        state, in [0, 1] (a scalar, or an array of any shape).
+    tau: the threshold in [0, 1] (validate it first with ``likeme.core.check_tau``).
+    reachable: some action of the robot's can reach the target (same shape, or scalar).
+    explored: the chosen action was tried from the object's current state.
+
+    Returns ``impossible`` where not reachable, else ``unexplored`` where not explored,
+    else ``confident`` (p_success >= tau: act) or ``uncertain`` (ask). Scalars give an
+    int; arrays an integer array of the broadcast shape.
+    """
+    r, e = reachable, explored
+    return (1 - r) * IMPOSSIBLE + r * ((1 - e) * UNEXPLORED + e * (p_success < tau) * UNCERTAIN)
+
+
+def asks(code: T) -> T:
+    """Whether the robot asks the human (every reason but ``confident``), elementwise."""
+    return code != CONFIDENT
