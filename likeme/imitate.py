@@ -1,141 +1,195 @@
-"""Goal-based imitation in the loop (Algorithm 2 on a robot): the human demonstrates,
-the robot watches through its camera, infers the goal, decides, and then either acts
-(and checks the result with its own eyes) or asks the human, who then does it.
+"""Goal-based imitation in the loop (Algorithm 2 on a robot), the one loop that ``likeme
+imitate``, the executed Table I and the demo all run: the human demonstrates (or a
+recording is watched), the robot perceives what happened, looks at its own object,
+infers the goal, decides, and then acts or asks the human, who then does it.
 
     from likeme.imitate import imitate
-    episode = imitate(model, Tabletop(), kind="pear", initial="left", final="right",
-                      motion="place", tau=0.5, seed=0)
+    left, right = model.domain.start_states[:2]
+    episode = imitate(model, robot, kind="pear", initial=left, final=right, tau=0.5, seed=0)
     episode.decision.action, episode.performer, episode.success
+
+How a run is scored, once for every caller:
+
+- the robot's own object's state is *perceived* (the camera, as a real robot would);
+- asked for help, the human moves the object the way it demonstrated (a lifting motion
+  when the object lies where it cannot slide it: off the table);
+- success: the object ends in the demonstrated final state (the human's intent), judged
+  by the robot's ground truth when it offers one (``robot.state``), else by its camera.
+  Both are recorded (``result``: what the camera saw, ``result_true``: the truth).
+
+``approach`` selects Table I's column: ``interactive`` is Algorithm 2 (act when
+confident, else ask); ``goal_based`` always runs the decided action (nothing when none can
+reach the goal); ``trajectory`` repeats the motion it saw toward the final state it saw.
 """
 
 from __future__ import annotations
 
 from dataclasses import asdict, dataclass
-from typing import Any
+from typing import Any, NamedTuple
 
 from likeme.core import Decision, Model, decide
 from likeme.explore import OBJECT, perceive_state, start_scene, trial_seed
-from likeme.perception import watch
-from likeme.robot import Outcome
+from likeme.robot import check_model_domain, true_state
+from likeme.seen import Seen, watch_demonstration, watch_recording
 
-__all__ = ["Seen", "Episode", "watch_demonstration", "human_helps", "true_state", "imitate"]
+__all__ = ["APPROACHES", "Seen", "Deed", "Done", "Episode", "watch_demonstration",
+           "watch_recording", "choose", "look", "perform", "imitate", "score"]
+
+#: Table I's columns, in its order.
+APPROACHES = ("trajectory", "goal_based", "interactive")
+
+
+class Deed(NamedTuple):
+    """What happens to the robot's object: ``act`` (the robot runs ``action``), ``ask``
+    (the human moves it to ``target`` by ``motion``) or ``nothing``."""
+
+    what: str
+    action: str | None = None
+    target: str | None = None
+    motion: str | None = None
 
 
 @dataclass(frozen=True)
-class Seen:
-    """What the robot saw in a demonstration: the moved object's initial and final
-    states and motion (``place`` lifted, ``push`` slid, ``none`` nothing moved), and how
-    many frames perception used / skipped as unusable."""
+class Done:
+    """A deed done on a fresh scene: the state perceived before (``current``) and after
+    (``result``), the ground truth after (None if the robot has none), the robot's
+    action outcome as a dict (None unless it acted)."""
 
-    initial: str
-    final: str
-    motion: str
-    frames_used: int
-    frames_skipped: int
+    current: str
+    result: str
+    result_true: str | None
+    outcome: dict[str, Any] | None
 
-
-def watch_demonstration(robot: Any, *, kind: str, initial: str, final: str, motion: str,
-                        seed: int) -> Seen:
-    """Set up one object of ``kind`` in ``initial``; the human moves it to ``final`` by
-    ``motion``; the robot watches the frames. ``robot`` is a Robot and a Demonstrator.
-
-    The final state is what the robot sees when it looks at the table after the human
-    has gone (as it does after its own actions): an object that fell out of view during
-    the demonstration, which the frames alone leave where it was last seen, is then
-    ``off_table``."""
-    background = start_scene(robot, kind, initial, seed=seed)
-    frames = robot.demonstrate(OBJECT, motion=motion, target=final)
-    seen = watch(frames, camera=robot.camera, background=background)
-    after = perceive_state(robot, background)
-    tracks = sorted(seen.objects, key=lambda t: t.motion == "none")  # moved objects first
-    if not tracks:
-        return Seen("off_table", after, "none", seen.frames_used, seen.frames_skipped)
-    track = tracks[0]
-    return Seen(track.initial, after, track.motion, seen.frames_used, seen.frames_skipped)
+    @property
+    def end(self) -> str:
+        """Where the object ended, as scored: the ground truth, else the camera."""
+        return self.result if self.result_true is None else self.result_true
 
 
-def true_state(robot: Any, name: str = OBJECT) -> str | None:
-    """The robot's ground truth for an object, when it offers one (``robot.state(name)``,
-    as the simulator does); None otherwise."""
-    state = getattr(robot, "state", None)
-    return state(name) if callable(state) else None
+def _help_motion(spec: Any, current: str, motion: str) -> str:
+    lifted = spec.motion(lifted=True)
+    if motion not in spec.motions or not spec.regions[current].on_table:
+        return lifted or motion
+    return motion
 
 
-def human_helps(robot: Any, *, kind: str, start: str, target: str, motion: str,
-                seed: int) -> tuple[str, str | None]:
-    """Asked for help, the human moves the object from ``start`` to ``target``; the
-    state the robot then sees, and the ground truth (None if the robot has none)."""
+def choose(model: Model, spec: Any, *, kind: str, seen: Seen, current: str, tau: float,
+           approach: str = "interactive", motion: str | None = None) -> tuple[Decision, Deed]:
+    """Algorithm 2's decision for the robot's object in ``current`` after watching
+    ``seen``, and what ``approach`` then does (see the module doc). ``motion``: how the
+    human moved the object (default: the motion seen), used when it is asked to help."""
+    if approach not in APPROACHES:
+        from likeme.core.errors import UnknownNameError
+
+        raise UnknownNameError("approach", approach, APPROACHES)
+    dom = model.domain
+    decision = decide(model, kind=kind, initial=seen.initial, final=seen.final, tau=tau,
+                      current=current)
+    if approach == "trajectory":
+        if seen.motion not in dom.motions:
+            return decision, Deed("nothing")
+        return decision, Deed("act", dom.mimic(motion=seen.motion, final=seen.final))
+    if decision.action is not None and (approach == "goal_based" or not decision.ask_human):
+        return decision, Deed("act", decision.action)
+    if approach == "goal_based" or decision.goal is None:
+        return decision, Deed("nothing")
+    target = dom.goals[decision.goal]
+    help_motion = _help_motion(spec, current, seen.motion if motion is None else motion)
+    return decision, Deed("ask", target=target, motion=help_motion)
+
+
+def look(robot: Any, *, kind: str, start: str, seed: int) -> str:
+    """The state the robot perceives its object in, on a fresh scene from ``seed``."""
+    return perceive_state(robot, start_scene(robot, kind, start, seed=seed))
+
+
+def perform(robot: Any, *, kind: str, start: str, deed: Deed, seed: int) -> Done:
+    """Do ``deed`` on a fresh scene from ``seed`` (the scene :func:`look` saw)."""
     background = start_scene(robot, kind, start, seed=seed)
-    if target != start:  # already there: nothing for the human to do
-        robot.demonstrate(OBJECT, motion="place" if start == "off_table" else motion,
-                          target=target)
-    return perceive_state(robot, background), true_state(robot)
+    current = perceive_state(robot, background)
+    outcome = None
+    if deed.what == "act":
+        outcome = asdict(robot.act(OBJECT, deed.action))
+    elif deed.what == "ask" and deed.target != current:  # there already: nothing to do
+        robot.demonstrate(OBJECT, motion=deed.motion, target=deed.target)
+    result = perceive_state(robot, background)
+    truth = outcome["final_state"] if outcome is not None else true_state(robot, OBJECT)
+    return Done(current, result, truth, outcome)
+
+
+def score(done: Done, intended: str) -> bool:
+    """Success: the object ended in the ``intended`` state (see the module doc)."""
+    return done.end == intended
 
 
 @dataclass(frozen=True)
 class Episode:
     """One demonstration imitated.
 
-    demonstrated: what the human was told to do (initial, final, motion); seen: what the
-    robot perceived; current / decision: the robot's object's perceived start state and
-    Algorithm 2's decision; performer: ``robot`` (it acted) or ``human`` (it asked);
-    outcome: the robot's action outcome (None when the human did it); result: the final
-    state the robot saw (result_true: the ground truth, None if unknown); target: the
-    inferred goal's target state; success: result == target
-    (the goal the robot inferred) and target == the demonstrated final state.
+    demonstrated: what the human was told to do (initial, final, motion; None for a
+    recording); seen: what the robot perceived; current / decision: the robot's object's
+    perceived start state and Algorithm 2's decision; approach; performer: ``robot`` (it
+    acted), ``human`` (it asked) or ``nobody``; outcome: the robot's action outcome (None
+    unless it acted); result / result_true: the final state the camera saw / the ground
+    truth (None if unknown); target: the inferred goal's target state (None if no goal);
+    success: the object ended in the intended state (demonstrated final, else the seen one).
     """
 
     kind: str
-    demonstrated: dict[str, str]
+    demonstrated: dict[str, str] | None
     seen: Seen
     current: str
     decision: Decision
+    approach: str
     performer: str
-    outcome: Outcome | None
+    outcome: dict[str, Any] | None
     result: str
     result_true: str | None
-    target: str
+    target: str | None
     success: bool
 
     def to_dict(self) -> dict[str, Any]:
-        return {"kind": self.kind, "demonstrated": dict(self.demonstrated),
-                "seen": asdict(self.seen), "current": self.current,
-                "decision": self.decision.to_dict(), "performer": self.performer,
-                "outcome": None if self.outcome is None else asdict(self.outcome),
-                "result": self.result, "result_true": self.result_true,
-                "target": self.target, "success": self.success}
+        d = asdict(self)
+        d["decision"] = self.decision.to_dict()
+        return d
 
 
-def imitate(model: Model, robot: Any, *, kind: str, initial: str, final: str,
-            motion: str = "place", robot_from: str | None = None, tau: float = 0.5,
-            seed: int = 0) -> Episode:
-    """Watch a demonstration (``initial`` -> ``final`` by ``motion``), then imitate it on
-    an object starting in ``robot_from`` (default: ``initial``)."""
-    domain = model.domain
-    for what, name in (("kind", kind), ("state", initial), ("state", final)):
-        domain.index(what, name)
-    start = initial if robot_from is None else robot_from
-    domain.index("state", start)
-    seen = watch_demonstration(robot, kind=kind, initial=initial, final=final, motion=motion,
-                               seed=trial_seed(seed, "demonstrate", kind, initial, final, motion))
-    background = start_scene(robot, kind, start, seed=trial_seed(seed, "imitate", kind, start))
-    current = perceive_state(robot, background)
-    decision = decide(model, kind=kind, initial=seen.initial, final=seen.final, tau=tau,
-                      current=current)
-    target = domain.goals[decision.goal]
-    outcome = None
-    if decision.ask_human:
-        # the human helps the way it demonstrated, but lifts what lies off the table
-        helps = motion if motion in domain.motions and current != "off_table" else "place"
-        if target != current:  # already there: nothing for the human to do
-            robot.demonstrate(OBJECT, motion=helps, target=target)
-        performer = "human"
+_PERFORMER = {"act": "robot", "ask": "human", "nothing": "nobody"}
+
+
+def imitate(model: Model, robot: Any, *, kind: str, initial: str | None = None,
+            final: str | None = None, motion: str | None = None, seen: Seen | None = None,
+            robot_from: str | None = None, tau: float = 0.5, seed: int = 0, run: int = 0,
+            approach: str = "interactive") -> Episode:
+    """Watch a demonstration, then imitate it on an object starting in ``robot_from``
+    (default: where the human's started).
+
+    Either script the human (``initial`` -> ``final`` by ``motion``; ``robot`` must also be
+    a Demonstrator) or give what was ``seen`` (e.g. :func:`watch_recording` of a recorded,
+    unscripted demonstration). ``run``: which repetition (a fresh scene per run)."""
+    check_model_domain(model.domain, robot.domain)
+    dom = model.domain
+    dom.index("kind", kind)
+    if seen is None:
+        for name in (initial, final):
+            dom.index("state", name)
+        motion = motion or robot.domain.motion(lifted=True)
+        seen = watch_demonstration(robot, kind=kind, initial=initial, final=final,
+                                   motion=motion, seed=trial_seed(seed, "demonstrate", kind,
+                                                                  initial, final, motion))
+        demonstrated = {"initial": initial, "final": final, "motion": motion}
     else:
-        outcome = robot.act(OBJECT, decision.action)
-        performer = "robot"
-    result = perceive_state(robot, background)
-    truth = outcome.final_state if outcome is not None else true_state(robot)
-    return Episode(kind=kind, demonstrated={"initial": initial, "final": final, "motion": motion},
-                   seen=seen, current=current, decision=decision, performer=performer,
-                   outcome=outcome, result=result, result_true=truth, target=target,
-                   success=result == target and target == final)
+        demonstrated = None
+    start = robot_from or (initial if demonstrated else seen.initial)
+    dom.index("state", start)
+    scene = trial_seed(seed, "imitate", kind, start, run)
+    current = look(robot, kind=kind, start=start, seed=scene)
+    decision, deed = choose(model, robot.domain, kind=kind, seen=seen, current=current,
+                            tau=tau, approach=approach, motion=motion)
+    done = perform(robot, kind=kind, start=start, deed=deed, seed=scene)
+    intended = final if demonstrated else seen.final
+    target = None if decision.goal is None else dom.goals[decision.goal]
+    return Episode(kind=kind, demonstrated=demonstrated, seen=seen, current=current,
+                   decision=decision, approach=approach, performer=_PERFORMER[deed.what],
+                   outcome=done.outcome, result=done.result, result_true=done.result_true,
+                   target=target, success=score(done, intended))

@@ -1,20 +1,34 @@
 """What any robot, simulated or real, must offer likeme.
 
-``likeme.world.Tabletop`` is one implementation (a MuJoCo simulation). To run the
-loops on your own arm and camera, write a class with these methods; nothing needs
-to inherit from anything (the protocols are structural). Object states and actions
-are the names of your ``likeme.core.Domain``.
+``likeme.world.Tabletop`` is one implementation (a MuJoCo simulation) and
+``likeme.testing.ScriptedRobot`` another (no physics: a transition table and ray-cast
+frames). To run the loops on your own arm and camera, write a class with these methods;
+nothing needs to inherit from anything (the protocols are structural), and
+``likeme.testing.check_robot(robot)`` tells you the first thing that does not conform.
+
+A robot speaks one domain (``robot.domain``, a ``likeme.spec.DomainSpec``): object states,
+actions and kinds are that domain's names, and a model given to a command must have been
+learned in it (:func:`check_model_domain`). A robot that knows the truth about an object
+(a simulator's pose; on a real robot, a motion-capture system) also offers the optional
+ground-truth hook ``state(name)`` (:class:`GroundTruth`): the loops then record it beside
+what the camera saw, so a mis-calibrated camera shows up as disagreements.
 """
 
 from __future__ import annotations
 
 from collections.abc import Mapping
 from dataclasses import dataclass
-from typing import Literal, Protocol, runtime_checkable
+from typing import TYPE_CHECKING, Any, Literal, Protocol, runtime_checkable
 
+from likeme.core import Domain
+from likeme.core.errors import DomainError
 from likeme.perception.frames import Camera, Frame
 
-__all__ = ["Outcome", "Robot", "Demonstrator", "REASONS"]
+if TYPE_CHECKING:
+    from likeme.spec import DomainSpec
+
+__all__ = ["Outcome", "Robot", "Demonstrator", "GroundTruth", "REASONS", "true_state",
+           "check_model_domain", "first_difference"]
 
 #: Why an action did not complete. ``None`` on an Outcome means it completed.
 REASONS = ("ik_failed", "not_lifted", "dropped", "timeout", "unstable")
@@ -44,6 +58,11 @@ class Robot(Protocol):
     """An arm that acts on objects on a table, and a camera that looks at them."""
 
     @property
+    def domain(self) -> DomainSpec:
+        """The domain the robot speaks: its states (regions), actions (skills), kinds."""
+        ...
+
+    @property
     def camera(self) -> Camera:
         """The calibrated RGB-D camera (intrinsics and its pose in the table frame)."""
         ...
@@ -67,11 +86,49 @@ class Robot(Protocol):
 
 
 @runtime_checkable
+class GroundTruth(Protocol):
+    """Optional: a robot that knows where an object truly is."""
+
+    def state(self, name: str) -> str:
+        """The true state of object ``name`` now (a state of ``robot.domain``)."""
+        ...
+
+
+@runtime_checkable
 class Demonstrator(Protocol):
     """A human (or a stand-in) that shows the robot what to do, and helps when asked."""
 
-    def demonstrate(self, name: str, *, motion: Literal["place", "push"],
-                    target: str) -> list[Frame]:
-        """Move object ``name`` to state ``target`` by lifting it (``place``) or sliding it
-        (``push``); return the camera frames seen meanwhile, hand included."""
+    def demonstrate(self, name: str, *, motion: str, target: str) -> list[Frame]:
+        """Move object ``name`` to state ``target`` by ``motion`` (one of the domain's
+        demonstration motions, e.g. lifting or sliding it); return the camera frames seen
+        meanwhile, hand included."""
         ...
+
+
+def true_state(robot: Any, name: str) -> str | None:
+    """The robot's ground truth for object ``name`` when it offers the hook; else None."""
+    state = getattr(robot, "state", None)
+    return state(name) if callable(state) else None
+
+
+def first_difference(a: Domain, b: Domain) -> str | None:
+    """The first name that differs between two domains (kinds, states, actions, goals, in
+    that order and in domain order), told in words; None when they agree."""
+    for axis in ("kind", "state", "action", "goal"):
+        mine, theirs = a.names(axis), b.names(axis)
+        for j in range(max(len(mine), len(theirs))):
+            x = mine[j] if j < len(mine) else None
+            y = theirs[j] if j < len(theirs) else None
+            if x != y:
+                return f"{axis} {j + 1} is {x!r} in the model but {y!r} on the robot"
+    return None
+
+
+def check_model_domain(model_domain: Domain, spec: DomainSpec) -> None:
+    """DomainError unless the model was learned in ``spec``, the domain a robot speaks
+    (``robot.domain``); the message names the first name that differs and the file."""
+    diff = first_difference(model_domain, spec.domain)
+    if diff is not None:
+        raise DomainError(f"the model was learned in another domain than the robot's "
+                          f"({spec.source}): {diff}; learn the model in the robot's domain "
+                          "or give the robot that domain (--domain FILE)")

@@ -30,7 +30,7 @@ def _canonical(path) -> list[str]:
     rows = []
     for line in path.read_text().splitlines():
         record = json.loads(line)
-        assert record.pop("wall_seconds") >= 0
+        assert record.pop("wall_seconds", 0) >= 0  # the header line has none
         rows.append(json.dumps(record, sort_keys=True))
     return sorted(rows)
 
@@ -60,7 +60,9 @@ def uninterrupted(tmp_path_factory):
 
 def test_uninterrupted_log_is_complete_and_learnable(uninterrupted):
     log, stdout = uninterrupted
-    records = [json.loads(line) for line in log.read_text().splitlines()]
+    header, *records = [json.loads(line) for line in log.read_text().splitlines()]
+    assert header["format"] == "likeme-exploration-log" and header["source"] == "paper"
+    assert header["domain"]["states"] == ["left", "right", "off_table"]
     assert len(records) == N
     assert {(r["action"], r["trial"]) for r in records} == {
         (a, t) for a in ("push_right", "place_right") for t in range(6)}
@@ -91,8 +93,8 @@ def test_killed_then_resumed_equals_uninterrupted(uninterrupted, tmp_path):
     assert len(workers) >= 2, "two worker processes should be running"
     proc.send_signal(signal.SIGKILL)
     proc.wait(timeout=30)
-    lines = log.read_bytes().count(b"\n")
-    assert 3 <= lines < N, "the run should have been killed in the middle"
+    lines = log.read_bytes().count(b"\n") - 1  # trials: the first line is the header
+    assert 2 <= lines < N, "the run should have been killed in the middle"
     deadline = time.monotonic() + 20  # its workers leave with it
     while time.monotonic() < deadline and any(os.path.exists(f"/proc/{p}") for p in workers):
         time.sleep(0.1)
@@ -102,7 +104,7 @@ def test_killed_then_resumed_equals_uninterrupted(uninterrupted, tmp_path):
     resumed = _cli("explore", *ARGS, "--workers", "2", "--quiet", "--log", str(log))
     assert resumed.returncode == 0, resumed.stderr
     assert f"{N - lines} run now, {lines} reused" in resumed.stdout
-    assert f"line {lines + 1} of the log was torn" in resumed.stdout
+    assert f"line {lines + 2} of the log was torn" in resumed.stdout
     assert _canonical(log) == _canonical(full)
     again = _cli("explore", *ARGS, "--quiet", "--log", str(log))
     assert f"0 run now, {N} reused" in again.stdout and _canonical(log) == _canonical(full)

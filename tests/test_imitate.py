@@ -39,7 +39,7 @@ def test_interactive_never_acts_below_tau(table, gambit):
     assert asked.decision.p_success < 0.5 and asked.performer == "human"
     assert asked.result == "left" and asked.result_true == "left" and asked.success
     assert acted.performer == "robot" and acted.decision.action == asked.decision.action
-    assert acted.result_true == acted.outcome.final_state
+    assert acted.result_true == acted.outcome["final_state"]
 
 
 def test_robot_object_elsewhere_uses_its_own_start(table, gambit):

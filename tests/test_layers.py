@@ -21,6 +21,7 @@ LAYERS = {
     "likeme.world": 3,
     "likeme.explore": 4,
     "likeme.imitate": 4,
+    "likeme.seen": 4,
     "likeme.testing": 4,  # conformance checker and scripted robot: run the loops' parts
     "likeme.experiments": 5,
     "likeme.commands": 6,

@@ -10,18 +10,33 @@ from pathlib import Path
 from typing import Any
 
 from likeme.commands.explore import default_workers
+from likeme.commands.robot_options import add_robot_options, robot_factory
 from likeme.commands.show import model_tables
 
 HELP = "the whole story on the simulator: explore, learn, watch, imitate, reproduce"
 
-#: The demonstrations shown one by one: (kind, motion, from, to, robot's object from).
-EPISODES = (
-    ("pear", "place", "left", "right", None),
-    ("lemon", "push", "right", "off_table", None),
-    ("chicken", "place", "right", "left", None),
-    ("pear", "push", "left", "off_table", "right"),
-    ("lemon", "place", "left", "right", "off_table"),
-)
+#: How many demonstrations are shown one by one.
+N_EPISODES = 5
+#: From this one on, the robot's own object starts elsewhere than the human's.
+ELSEWHERE_FROM = 3
+
+
+def episodes(domain: Any, n: int = N_EPISODES) -> list[tuple]:
+    """The demonstrations shown one by one: (kind, motion, from, to, robot's object from),
+    taking the domain's kinds, motions and interesting demonstrations in turn."""
+    from likeme.core import demonstrations
+
+    demos, kinds, motions = demonstrations(domain), domain.kinds, domain.motions
+    out = []
+    for j in range(n):
+        initial, final = demos[j % len(demos)]
+        robot_from = None
+        if j >= ELSEWHERE_FROM:
+            others = [s for s in domain.states if s not in (initial, final)] or [initial]
+            robot_from = others[j % len(others)]
+        out.append((kinds[j % len(kinds)], motions[j % len(motions)], initial, final,
+                    robot_from))
+    return out
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
@@ -35,6 +50,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--seed", type=int, default=0, help="base seed (default 0)")
     parser.add_argument("--workers", type=int, default=default_workers(),
                         help="parallel worker processes (default: up to 2)")
+    add_robot_options(parser)
 
 
 def _imitate_task(robot: Any, model: Any, episode: tuple, tau: float, seed: int) -> Any:
@@ -60,35 +76,40 @@ def _run(args: argparse.Namespace) -> int:
     from likeme.commands.reproduce import check
     from likeme.core import learn
     from likeme.experiments import reproduce
-    from likeme.explore import RobotPool, explore, simulated_robot
+    from likeme.explore import RobotPool, explore
 
     tau = check(args)
+    factory = robot_factory(args)
+    spec = factory.spec()
+    shown = episodes(spec.domain)
     start = time.perf_counter()
     out = Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
     log = out / "explore.jsonl"
     print(f"likeme demo: goal-based imitation on the simulated tabletop; everything goes "
           f"into {out}/", flush=True)
-    with RobotPool(simulated_robot, workers=args.workers) as pool:
+    with RobotPool(factory, workers=args.workers) as pool:
         print(f"\n[1/4] self-discovery: the robot tries each action {args.trials} times per "
               f"kind and table state, and watches what happens -> {log}", flush=True)
-        explored = explore(log=log, trials=args.trials, seed=args.seed, progress=True, pool=pool)
+        explored = explore(factory, log=log, domain=spec, trials=args.trials, seed=args.seed,
+                           progress=True, pool=pool)
         print("\n".join(explore_summary(explored)))
         model = learn(log)
         model.save(out / "model.json")
         print(f"\n[2/4] learned model P(X_f | X_i, A) -> {out / 'model.json'}")
         print("\n\n".join(model_tables(model, explored_starts_only=True)), flush=True)
-        print(f"\n[3/4] watching the human and imitating ({len(EPISODES)} demonstrations)",
+        print(f"\n[3/4] watching the human and imitating ({len(shown)} demonstrations)",
               flush=True)
-        jobs = [(model, ep, tau, args.seed) for ep in EPISODES]
-        episodes = dict(pool.run(_imitate_task, jobs))
-        for i in range(len(EPISODES)):
+        jobs = [(model, ep, tau, args.seed) for ep in shown]
+        done = dict(pool.run(_imitate_task, jobs))
+        for i in range(len(shown)):
             print(f"  demonstration {i + 1}:")
-            print("\n".join("    " + line for line in story(episodes[i])))
+            print("\n".join("    " + line for line in story(done[i])))
         print(f"\n[4/4] reproducing the paper: Fig. 5, Fig. 6, Table I predicted and executed "
               f"({args.executions} runs per demonstration and approach)", flush=True)
-        result = reproduce(out=out, trials=args.trials, executions=args.executions, tau=tau,
-                           seed=args.seed, progress=True, pool=pool)  # reuses the log
+        result = reproduce(out=out, robot=factory, domain=spec, trials=args.trials,
+                           executions=args.executions, tau=tau, seed=args.seed, progress=True,
+                           pool=pool)  # reuses the log
     print((out / "table1.md").read_text().rstrip())
     print(f"\ndone in {time.perf_counter() - start:.0f} s. Open {out / 'report.html'} "
           f"(figures {out / 'fig5.png'}, {out / 'fig6.png'}; table {out / 'table1.md'}; "

@@ -1,5 +1,5 @@
-"""``likeme explore``: self-discovery (Algorithm 1) on the simulated tabletop, logged and
-resumable."""
+"""``likeme explore``: self-discovery (Algorithm 1) on the simulated tabletop (or any robot,
+``--robot``), logged and resumable."""
 
 from __future__ import annotations
 
@@ -7,6 +7,8 @@ import argparse
 import os
 import sys
 from typing import TYPE_CHECKING
+
+from likeme.commands.robot_options import add_robot_options, robot_factory
 
 if TYPE_CHECKING:
     from likeme.explore import ExploreResult
@@ -23,7 +25,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--states", nargs="+", metavar="STATE",
                         help="start states (default: the table states)")
     parser.add_argument("--actions", nargs="+", metavar="ACTION",
-                        help="actions (default: all six)")
+                        help="actions (default: all the domain's)")
     parser.add_argument("--trials", type=int, default=10,
                         help="trials per kind, state and action (default 10, as the paper)")
     parser.add_argument("--seed", type=int, default=0, help="base seed (default 0)")
@@ -31,6 +33,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
                         help="parallel worker processes (default: up to 2)")
     parser.add_argument("--log", required=True, help="JSON Lines log to append to / resume")
     parser.add_argument("--quiet", action="store_true", help="no progress bar")
+    add_robot_options(parser)
 
 
 def summary(result: ExploreResult) -> list[str]:
@@ -55,7 +58,7 @@ def run(args: argparse.Namespace) -> int:
     if args.workers < 1:
         raise DataError(f"--workers must be >= 1, got {args.workers}")
     try:
-        result = explore(log=args.log, kinds=args.kinds, states=args.states,
+        result = explore(robot_factory(args), log=args.log, kinds=args.kinds, states=args.states,
                          actions=args.actions, trials=args.trials, seed=args.seed,
                          workers=args.workers, progress=not args.quiet)
     except KeyboardInterrupt:

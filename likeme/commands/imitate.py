@@ -1,46 +1,54 @@
-"""``likeme imitate``: the human demonstrates, the robot watches, infers the goal, and acts
-or asks (Algorithm 2 in the loop, on the simulated tabletop)."""
+"""``likeme imitate``: the human demonstrates (or a recorded demonstration is watched), the
+robot watches, infers the goal, and acts or asks (Algorithm 2 in the loop, on the
+simulated tabletop or any robot)."""
 
 from __future__ import annotations
 
 import argparse
 import json
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, Any
+
+from likeme.commands.robot_options import add_robot_options, robot_factory
 
 if TYPE_CHECKING:
     from likeme.imitate import Episode
 
-HELP = "watch a simulated human, infer the goal, then imitate it or ask for help"
+HELP = "watch a (simulated or recorded) human, infer the goal, then imitate it or ask for help"
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("model", help="model file (likeme learn ... -o MODEL), or a log / "
                                       "counts file / 'gambit' to learn from")
-    parser.add_argument("--kind", default="pear", help="object kind (default pear)")
-    parser.add_argument("--from", dest="initial", default="left",
-                        help="where the human's object starts (default left)")
-    parser.add_argument("--to", dest="final", default="right",
-                        help="where the human puts it (default right)")
-    parser.add_argument("--motion", default="place", choices=("place", "push"),
-                        help="how the human moves it: place (lift) or push (slide)")
+    parser.add_argument("--kind", default=None, help="object kind (default: the domain's first)")
+    parser.add_argument("--from", dest="initial", default=None,
+                        help="where the human's object starts (default: the first start state)")
+    parser.add_argument("--to", dest="final", default=None,
+                        help="where the human puts it (default: the next start state)")
+    parser.add_argument("--motion", default=None,
+                        help="how the human moves it: a motion of the domain (default: the "
+                             "first that lifts the object)")
+    parser.add_argument("--recording", metavar="FOLDER", default=None,
+                        help="watch this recorded, unscripted demonstration (a frame folder, "
+                             "see `likeme watch`) instead of scripting the human")
     parser.add_argument("--robot-from", dest="robot_from", default=None,
                         help="where the robot's object starts (default: as the human's)")
     parser.add_argument("--tau", type=float, default=0.5,
                         help="act when P(success) >= tau, else ask (default 0.5)")
     parser.add_argument("--seed", type=int, default=0, help="seed (default 0)")
     parser.add_argument("--json", action="store_true", help="print the episode as JSON")
+    add_robot_options(parser)
 
 
 def story(ep: Episode) -> list[str]:
     """The episode told in a few lines."""
     d, s, demo = ep.decision, ep.seen, ep.demonstrated
     posterior = ", ".join(f"{g} {p:.2f}" for g, p in d.goal_posterior.items())
-    lines = [f"human: moves the {ep.kind} {demo['initial']} -> {demo['final']} by "
-             f"{demo['motion']}",
-             f"robot saw: {s.initial} -> {s.final}, {s.motion} ({s.frames_used} frames"
-             + (f", {s.frames_skipped} unusable" if s.frames_skipped else "") + ")",
-             f"goal posterior: {posterior}  => goal {d.goal}",
-             f"its own object is {ep.current}"]
+    lines = [] if demo is None else [
+        f"human: moves the {ep.kind} {demo['initial']} -> {demo['final']} by {demo['motion']}"]
+    lines += [f"robot saw: {s.initial} -> {s.final}, {s.motion} ({s.frames_used} frames"
+              + (f", {s.frames_skipped} unusable" if s.frames_skipped else "") + ")",
+              f"goal posterior: {posterior}  => goal {d.goal}",
+              f"its own object is {ep.current}"]
     if d.action is None:
         lines.append(f"no action of mine can reach {ep.target} from {ep.current} ({d.reason})")
     else:
@@ -48,37 +56,66 @@ def story(ep: Episode) -> list[str]:
                      f"(tau {d.tau}): {d.reason}")
     if ep.performer == "human":
         lines.append(f"robot: asks the human to put the {ep.kind} {ep.target}; the human does")
-    else:
-        o = ep.outcome
-        how = "" if o is None else "motion completed" if o.completed else f"failed ({o.reason})"
+    elif ep.performer == "robot":
+        o = ep.outcome or {}
+        how = "motion completed" if o.get("completed") else f"failed ({o.get('reason')})"
         lines.append(f"robot: {d.action} ... {how}")
+    else:
+        lines.append("robot: does nothing")
     truth = "" if ep.result_true in (None, ep.result) else f" (really {ep.result_true})"
     lines.append(f"robot sees the {ep.kind} {ep.result}{truth}: "
                  + ("success" if ep.success else "not the goal"))
     return lines
 
 
+def _scripted(args: argparse.Namespace, spec: Any) -> dict[str, Any]:
+    """The scripted human's demonstration, defaults from the domain."""
+    from likeme.core.errors import UnknownNameError
+
+    dom = spec.domain
+    initial = args.initial or dom.start_states[0]
+    others = [s for s in (*dom.start_states, *dom.states) if s != initial]
+    final = args.final or others[0]
+    motion = args.motion or spec.motion(lifted=True) or next(iter(spec.motions))
+    for flag, state in (("--from", initial), ("--to", final)):
+        dom.index("state", state, where=flag)
+    if motion not in spec.motions:
+        raise UnknownNameError("motion", motion, list(spec.motions), where="--motion")
+    return {"initial": initial, "final": final, "motion": motion}
+
+
 def run(args: argparse.Namespace) -> int:
     from likeme.core import check_tau
+    from likeme.core.errors import DataError
     from likeme.experiments import model_from
-    from likeme.imitate import imitate
-    from likeme.world import Tabletop
+    from likeme.imitate import imitate, watch_recording
+    from likeme.robot import check_model_domain
 
     tau = check_tau(args.tau)
-    model = model_from(args.model)
+    factory = robot_factory(args)
+    spec = factory.spec()
+    model = model_from(args.model, spec.domain)
+    check_model_domain(model.domain, spec)
     dom = model.domain
-    dom.index("kind", args.kind, where="--kind")
-    for flag, state in (("--from", args.initial), ("--to", args.final),
-                        ("--robot-from", args.robot_from)):
-        if state is not None:
-            dom.index("state", state, where=flag)
-    table = Tabletop()
+    kind = args.kind or dom.kinds[0]
+    dom.index("kind", kind, where="--kind")
+    if args.robot_from is not None:
+        dom.index("state", args.robot_from, where="--robot-from")
+    if args.recording is not None:
+        given = [f for f, v in (("--from", args.initial), ("--to", args.final),
+                                ("--motion", args.motion)) if v is not None]
+        if given:
+            raise DataError(f"{given[0]} scripts the human; with --recording the robot "
+                            "watches what the human did")
+        how: dict[str, Any] = {"seen": watch_recording(args.recording, domain=spec)}
+    else:
+        how = _scripted(args, spec)
+    robot = factory()
     try:
-        episode = imitate(model, table, kind=args.kind, initial=args.initial, final=args.final,
-                          motion=args.motion, robot_from=args.robot_from, tau=tau,
-                          seed=args.seed)
+        episode = imitate(model, robot, kind=kind, robot_from=args.robot_from, tau=tau,
+                          seed=args.seed, **how)
     finally:
-        close = getattr(table, "close", None)
+        close = getattr(robot, "close", None)
         if callable(close):
             close()
     if args.json:

@@ -7,6 +7,7 @@ import argparse
 from typing import TYPE_CHECKING
 
 from likeme.commands.explore import default_workers
+from likeme.commands.robot_options import add_robot_options, robot_factory
 
 if TYPE_CHECKING:
     from likeme.experiments import ReproduceResult
@@ -30,6 +31,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
                         help="parallel worker processes (default: up to 2)")
     parser.add_argument("--out", required=True, help="folder for the figures, tables, report")
     parser.add_argument("--quiet", action="store_true", help="no progress bars")
+    add_robot_options(parser)
 
 
 def check(args: argparse.Namespace) -> float:
@@ -63,8 +65,8 @@ def run(args: argparse.Namespace) -> int:
     from likeme.experiments import reproduce
 
     tau = check(args)
-    result = reproduce(out=args.out, model=args.model, trials=args.trials,
-                       executions=args.executions, tau=tau, seed=args.seed,
+    result = reproduce(out=args.out, model=args.model, robot=robot_factory(args),
+                       trials=args.trials, executions=args.executions, tau=tau, seed=args.seed,
                        workers=args.workers, kinds=args.kinds, progress=not args.quiet)
     for line in summary(result):
         print(line)

@@ -19,9 +19,13 @@ from likeme.core.domain import Domain
 from likeme.core.errors import DataError
 
 __all__ = ["Experience", "read_experiences", "read_counts", "count_experiences", "FIELDS",
-           "parse_record"]
+           "parse_record", "LOG_FORMAT", "read_log_header", "is_header"]
 
 FIELDS = ("kind", "state", "action", "next_state")
+#: ``format`` of a log's header line: ``{"format", "domain": <Domain dict>, "source",
+#: "spec": <the robot's full domain file as a dict>}``, the domain it was explored in.
+LOG_FORMAT = "likeme-exploration-log"
+MAX_HEADER_BYTES = 4 << 20  # [bytes] a header (a domain file) longer than this is refused
 
 
 class Experience(NamedTuple):
@@ -63,6 +67,31 @@ def parse_record(line: str | bytes, where: str, required: Sequence[str] = FIELDS
     return obj
 
 
+def is_header(record: dict[str, Any]) -> bool:
+    """Whether a parsed log line is the log's header (see :data:`LOG_FORMAT`)."""
+    return record.get("format") == LOG_FORMAT
+
+
+def read_log_header(path: str | Path) -> dict[str, Any] | None:
+    """The header of a JSON Lines log (its first line), or None if it has none."""
+    path = Path(path)
+    try:
+        with open(path, "rb") as f:
+            line = f.readline(MAX_HEADER_BYTES + 1)
+    except OSError as exc:
+        raise DataError(f"{path}: cannot read ({exc.strerror})") from None
+    if len(line) > MAX_HEADER_BYTES:
+        raise DataError(f"{path}:1: first line longer than {MAX_HEADER_BYTES} bytes")
+    if b'"format"' not in line:
+        return None
+    record = parse_record(line, f"{path}:1", ())
+    if not is_header(record):
+        return None
+    if not isinstance(record.get("domain"), dict):
+        raise DataError(f"{path}:1: the log header has no 'domain' table")
+    return record
+
+
 def _index(domain: Domain, where: str, values: Iterable[tuple[str, object]]) -> tuple[int, ...]:
     axes = {"kind": "kind", "state": "state", "action": "action", "next_state": "state"}
     out = []
@@ -80,6 +109,9 @@ def read_experiences(path: str | Path, domain: Domain) -> list[Experience]:
         if not line.strip():
             continue
         where = f"{path}:{n}"
+        obj = parse_record(line, where, ())
+        if is_header(obj):
+            continue
         obj = parse_record(line, where)
         _index(domain, where, ((k, obj[k]) for k in FIELDS))
         out.append(Experience(*(obj[k] for k in FIELDS)))

@@ -11,8 +11,8 @@ import numpy as np
 
 from likeme.core.datasets import DATASETS, dataset_text
 from likeme.core.domain import Domain
-from likeme.core.errors import DataError, LikemeError, ModelFileError
-from likeme.core.experience import read_counts, read_experiences
+from likeme.core.errors import DataError, LikemeError, ModelFileError, UnknownNameError
+from likeme.core.experience import read_counts, read_experiences, read_log_header
 from likeme.core.files import write_atomic
 from likeme.core.goals import GoalModel
 from likeme.core.transitions import TransitionModel, check_prior
@@ -118,7 +118,11 @@ def learn(source: str | Path, domain: Domain | str | Path | None = None,
           prior: float = 0.0) -> Model:
     """Learn a model from a JSON Lines log (``.jsonl``), a counts table (``.csv``) or a
     built-in dataset name (``"gambit"``). ``domain``: a Domain, a TOML path or None (the
-    paper's). ``prior``: Dirichlet pseudo-count (0 = maximum likelihood)."""
+    log's own domain when its header records one, else the paper's). ``prior``:
+    Dirichlet pseudo-count (0 = maximum likelihood)."""
+    path = Path(source)
+    if domain is None and path.suffix.lower() == ".jsonl" and path.is_file():
+        return _learn_log(path, prior)
     dom = _domain(domain)
     prior = check_prior(prior)
     path = Path(source)
@@ -135,4 +139,22 @@ def learn(source: str | Path, domain: Domain | str | Path | None = None,
         tm = TransitionModel(domain=dom, prior=prior).fit(read_experiences(path, dom))
         return Model(tm)
     return Model.from_counts(read_counts(path, dom), dom, prior)
+
+
+def _learn_log(path: Path, prior: float) -> Model:
+    """A log in the domain its header records (else the paper's); a name that domain
+    lacks says which domain was used."""
+    header = read_log_header(path)
+    if header is None:
+        dom, used = Domain.default(), "the paper's default domain (the log records none)"
+    else:
+        dom = Domain.from_dict(header["domain"], where=f"{path}:1: domain")
+        used = f"the domain the log records ({header.get('source', 'unnamed')})"
+    try:
+        experiences = read_experiences(path, dom)
+    except UnknownNameError as exc:
+        exc.args = (f"{exc} (in {used}; give the domain it was explored in with "
+                    "--domain FILE)",)
+        raise exc from None
+    return Model(TransitionModel(domain=dom, prior=check_prior(prior)).fit(experiences))
 

@@ -1,20 +1,19 @@
-"""Table I *executed*: every approach actually run on the robot, M times per demonstration.
+"""Table I *executed*: every approach actually run on the robot, M times per demonstration,
+through the one Algorithm 2 loop (``likeme.imitate``: :func:`~likeme.imitate.look`,
+:func:`~likeme.imitate.choose`, :func:`~likeme.imitate.perform`, :func:`~likeme.imitate.score`).
 
-For each kind, demonstration type (place / push) and interesting demonstration, the
-human demonstrates once and the robot watches it through perception. Then, from the
-demonstration's start state:
+For each kind, demonstration motion and interesting demonstration, the human
+demonstrates once and the robot watches it through perception. Then, M times from the
+demonstration's start state, on a fresh scene per run m: the robot perceives its object,
+decides, and each approach does its deed (trajectory: the motion it saw; goal-based: the
+decided action; interactive: that action when confident, else the human helps). A run is
+scored as ``likeme.imitate`` scores every episode: the object ends in the demonstrated
+final state, by the robot's ground truth (else its camera).
 
-- trajectory: the robot repeats the motion it saw toward the final state it saw
-  (``domain.mimic``), M times;
-- goal-based: it runs the action Algorithm 2 decides, M times (none when impossible);
-- interactive: as goal-based, except that when the decision is to ask, the human is
-  asked and does it (placing the object in the goal's target state), M times.
-
-A run succeeds when the object ends in the demonstrated final state (the robot's
-ground truth; what its camera sees when a robot offers no ground truth). Each run's
-seed comes from (seed, kind, start, action, m), so identical runs — the same action from
-the same start, asked for by two approaches or two demonstrations — are run once and
-shared, which is exactly what running them again would give.
+Run m's scene comes from (seed, kind, start, m) whatever the approach, so identical
+deeds (the same action from the same start, chosen by two approaches or two
+demonstrations) are run once and shared, which is exactly what running them again
+would give.
 """
 
 from __future__ import annotations
@@ -25,33 +24,42 @@ from typing import Any
 
 import numpy as np
 
-from likeme.core import Model, decide, demonstrations
+from likeme.core import Decision, Model, demonstrations
 from likeme.experiments.cache import RunCache
-from likeme.explore import RobotPool, TrialSpec, progress_bar, run_trial, trial_seed
-from likeme.imitate import Seen, human_helps, watch_demonstration
+from likeme.explore import RobotPool, domain_of, progress_bar, trial_seed
+from likeme.imitate import APPROACHES, Deed, Done, Seen, choose, look, perform, score
+from likeme.robot import check_model_domain
+from likeme.seen import watch_demonstration
 
 __all__ = ["DemoRun", "ExecutedTable", "executed_table"]
 
 
 @dataclass(frozen=True)
 class DemoRun:
-    """One demonstration and what each approach achieved on it (success rates over M)."""
+    """One demonstration and what each approach achieved on it (success rates over M);
+    decisions: Algorithm 2's decision in each run (from the state the robot perceived its
+    object in); deeds: approach -> the deed of each run."""
 
     kind: str
     motion: str
     initial: str
     final: str
     seen: Seen
-    trajectory_action: str | None
-    decision: Any
+    decisions: list[Decision]
+    deeds: dict[str, list[Deed]]
     rates: dict[str, float]
+
+    @property
+    def decision(self) -> Decision:
+        """The first run's decision (runs differ only where perception did)."""
+        return self.decisions[0]
 
 
 @dataclass(frozen=True)
 class ExecutedTable:
-    """rates: {kind: {motion: {approach: rate}}}; demos: every DemoRun; runs: robot and
-    human runs made now; reused: runs taken from the cache; disagreements: robot runs
-    where perception and ground truth disagreed on the final state."""
+    """rates: {kind: {motion: {approach: rate}}}; demos: every DemoRun; runs: scenes
+    looked at and deeds done now; reused: those taken from the cache; disagreements: robot
+    runs where perception and ground truth disagreed on the final state."""
 
     rates: dict[str, dict[str, dict[str, float]]]
     demos: list[DemoRun]
@@ -62,47 +70,50 @@ class ExecutedTable:
 
 def _watch_task(robot: Any, kind: str, initial: str, final: str, motion: str,
                 seed: int) -> dict[str, Any]:
-    seen = watch_demonstration(robot, kind=kind, initial=initial, final=final, motion=motion,
-                               seed=seed)
-    return seen.__dict__.copy()
+    return watch_demonstration(robot, kind=kind, initial=initial, final=final, motion=motion,
+                               seed=seed).__dict__.copy()
 
 
-def _help_task(robot: Any, kind: str, start: str, target: str, seed: int) -> dict[str, Any]:
-    seen, truth = human_helps(robot, kind=kind, start=start, target=target, motion="place",
-                              seed=seed)
-    return {"next_state": seen, "true_state": truth}
+def _look_task(robot: Any, kind: str, start: str, seed: int) -> str:
+    return look(robot, kind=kind, start=start, seed=seed)
+
+
+def _do_task(robot: Any, kind: str, start: str, deed: list, seed: int) -> dict[str, Any]:
+    return perform(robot, kind=kind, start=start, deed=Deed(*deed), seed=seed).__dict__.copy()
 
 
 def _run_all(pool: RobotPool, cache: RunCache, jobs: dict[tuple, tuple[Callable, tuple]],
-             bar: Any) -> int:
+             desc: str, progress: bool) -> int:
     todo = [(key, job) for key, job in jobs.items() if key not in cache]
-    bar.update(len(jobs) - len(todo))
-    by_task: dict[Callable, list[tuple[tuple, tuple]]] = {}
-    for key, (task, args) in todo:
-        by_task.setdefault(task, []).append((key, args))
-    for task, items in by_task.items():
-        for index, value in pool.run(task, [args for _, args in items]):
-            cache.put(items[index][0], value)
-            bar.update(1)
+    bar = progress_bar(len(jobs), desc=desc, enabled=progress, initial=len(jobs) - len(todo))
+    try:
+        by_task: dict[Callable, list[tuple[tuple, tuple]]] = {}
+        for key, (task, args) in todo:
+            by_task.setdefault(task, []).append((key, args))
+        for task, items in by_task.items():
+            for index, value in pool.run(task, [args for _, args in items]):
+                cache.put(items[index][0], value)
+                bar.update(1)
+    finally:
+        bar.close()
     return len(todo)
 
 
-def _robot_key(kind: str, start: str, action: str, m: int, seed: int) -> tuple:
-    return ("robot", kind, start, action, m, trial_seed(seed, "execute", kind, start, action, m))
+def _scene(seed: int, kind: str, start: str, m: int) -> int:
+    return trial_seed(seed, "imitate", kind, start, m)
 
 
-def _help_key(kind: str, start: str, target: str, m: int, seed: int) -> tuple:
-    return ("human", kind, start, target, m, trial_seed(seed, "help", kind, start, target, m))
-
-
-def executed_table(model: Model, robot: Callable[[], Any], *, executions: int = 10,
-                   tau: float = 0.5, seed: int = 0, workers: int = 1, progress: bool = False,
-                   kinds: Sequence[str] | None = None, cache: RunCache | None = None,
-                   pool: RobotPool | None = None) -> ExecutedTable:
+def executed_table(model: Model, robot: Callable[[], Any], *, spec: Any = None,
+                   executions: int = 10, tau: float = 0.5, seed: int = 0, workers: int = 1,
+                   progress: bool = False, kinds: Sequence[str] | None = None,
+                   cache: RunCache | None = None, pool: RobotPool | None = None) -> ExecutedTable:
     """Run every approach on every demonstration ``executions`` times (see module doc),
-    for ``kinds`` (default: all the domain's kinds)."""
+    for ``kinds`` (default: all the domain's kinds). ``spec``: the robots' DomainSpec
+    (default: see ``likeme.explore.domain_of``)."""
     if executions < 1:
         raise ValueError(f"executions must be >= 1, got {executions}")
+    spec = domain_of(robot, spec)
+    check_model_domain(model.domain, spec)
     domain = model.domain
     cache = RunCache(None) if cache is None else cache
     own_pool = pool is None
@@ -110,63 +121,51 @@ def executed_table(model: Model, robot: Callable[[], Any], *, executions: int = 
     kinds = tuple(domain.kinds if kinds is None else kinds)
     cases = [(k, mo, i, f) for k in kinds for mo in domain.motions
              for i, f in demonstrations(domain)]
-    watch_jobs = {("watch", k, i, f, mo, trial_seed(seed, "demonstrate", k, i, f, mo)):
-                  (_watch_task, (k, i, f, mo, trial_seed(seed, "demonstrate", k, i, f, mo)))
-                  for k, mo, i, f in cases}
-    bar = progress_bar(len(watch_jobs), desc="demonstrate", enabled=progress)
+    watch_keys = {c: ("watch", c[0], c[2], c[3], c[1],
+                      trial_seed(seed, "demonstrate", c[0], c[2], c[3], c[1])) for c in cases}
+    look_keys = {(k, i, m): ("look", k, i, m, _scene(seed, k, i, m))
+                 for k, _, i, _ in cases for m in range(executions)}
     try:
-        ran = _run_all(pool, cache, watch_jobs, bar)
-        bar.close()
-        plans = []
-        run_jobs: dict[tuple, tuple[Callable, tuple]] = {}
-        for (k, mo, i, f), key in zip(cases, watch_jobs, strict=True):
-            seen = Seen(**cache.get(key))
-            traj = (domain.mimic(motion=seen.motion, final=seen.final)
-                    if seen.motion in domain.motions else None)
-            decision = decide(model, kind=k, initial=seen.initial, final=seen.final, tau=tau,
-                              current=i)
-            target = domain.goals[decision.goal]
+        ran = _run_all(pool, cache, {key: (_watch_task, key[1:]) for key in watch_keys.values()},
+                       "demonstrate", progress)
+        ran += _run_all(pool, cache, {key: (_look_task, (key[1], key[2], key[4]))
+                                      for key in look_keys.values()}, "look", progress)
+        plans, do_jobs = [], {}
+        for case in cases:
+            k, mo, i, f = case
+            seen = Seen(**cache.get(watch_keys[case]))
+            deeds: dict[str, list[Deed]] = {a: [] for a in APPROACHES}
+            decisions = []
             for m in range(executions):
-                for action in {traj, decision.action} - {None}:
-                    rk = _robot_key(k, i, action, m, seed)
-                    run_jobs[rk] = (run_trial, (TrialSpec(k, i, action, m), rk[-1]))
-                if decision.ask_human:
-                    hk = _help_key(k, i, target, m, seed)
-                    run_jobs[hk] = (_help_task, (k, i, target, hk[-1]))
-            plans.append((k, mo, i, f, seen, traj, decision, target))
-        bar = progress_bar(len(run_jobs), desc="execute", enabled=progress)
-        ran += _run_all(pool, cache, run_jobs, bar)
+                current = cache.get(look_keys[(k, i, m)])
+                for approach in APPROACHES:
+                    decision, deed = choose(model, spec, kind=k, seen=seen, current=current,
+                                            tau=tau, approach=approach, motion=mo)
+                    deeds[approach].append(deed)
+                    key = ("do", k, i, m, *deed, _scene(seed, k, i, m))
+                    do_jobs[key] = (_do_task, (k, i, list(deed), key[-1]))
+                decisions.append(decision)
+            plans.append((case, seen, decisions, deeds))
+        ran += _run_all(pool, cache, do_jobs, "execute", progress)
     finally:
-        bar.close()
         if own_pool:
             pool.close()
-    demos = [_score(plan, cache, executions, seed) for plan in plans]
-    robot_runs = [cache.get(key) for key in run_jobs if key[0] == "robot"]
-    wrong = sum(r["next_state"] != r["true_state"] for r in robot_runs)
-    total = len(watch_jobs) + len(run_jobs)
+    demos = [_score(plan, cache, seed) for plan in plans]
+    acted = [Done(**cache.get(key)) for key in do_jobs if key[4] == "act"]
+    wrong = sum(d.result_true is not None and d.result != d.result_true for d in acted)
+    total = len(watch_keys) + len(look_keys) + len(do_jobs)
     return ExecutedTable(rates=_average(demos, kinds, domain.motions), demos=demos, runs=ran,
                          reused=total - ran, disagreements=wrong)
 
 
-def _score(plan: tuple, cache: RunCache, executions: int, seed: int) -> DemoRun:
-    k, mo, i, f, seen, traj, decision, target = plan
-
-    def robot_rate(action: str | None) -> float:
-        if action is None:
-            return 0.0
-        runs = [cache.get(_robot_key(k, i, action, m, seed)) for m in range(executions)]
-        return float(np.mean([r["true_state"] == f for r in runs]))
-
-    goal_based = robot_rate(decision.action)
-    if decision.ask_human:
-        helped = [cache.get(_help_key(k, i, target, m, seed)) for m in range(executions)]
-        interactive = float(np.mean([(h["true_state"] or h["next_state"]) == f
-                                     for h in helped]))
-    else:
-        interactive = goal_based
-    rates = {"trajectory": robot_rate(traj), "goal_based": goal_based,
-             "interactive": interactive}
-    return DemoRun(k, mo, i, f, seen, traj, decision, rates)
+def _score(plan: tuple, cache: RunCache, seed: int) -> DemoRun:
+    (k, mo, i, f), seen, decisions, deeds = plan
+    rates = {}
+    for approach, runs in deeds.items():
+        done = [Done(**cache.get(("do", k, i, m, *deed, _scene(seed, k, i, m))))
+                for m, deed in enumerate(runs)]
+        rates[approach] = float(np.mean([score(d, f) for d in done]))
+    return DemoRun(k, mo, i, f, seen, decisions, deeds, rates)
 
 
 def _average(demos: list[DemoRun], kinds: Sequence[str],
@@ -176,6 +175,5 @@ def _average(demos: list[DemoRun], kinds: Sequence[str],
         out[kind] = {}
         for motion in motions:
             rows = [d.rates for d in demos if d.kind == kind and d.motion == motion]
-            out[kind][motion] = {a: float(np.mean([r[a] for r in rows]))
-                                 for a in ("trajectory", "goal_based", "interactive")}
+            out[kind][motion] = {a: float(np.mean([r[a] for r in rows])) for a in APPROACHES}
     return out

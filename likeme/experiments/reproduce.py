@@ -8,13 +8,14 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
-from likeme.core import Model, learn, load_model
+from likeme.core import Domain, Model, learn, load_model
 from likeme.experiments.cache import RunCache
 from likeme.experiments.executed import ExecutedTable, executed_table
 from likeme.experiments.figures import fig5, fig6
 from likeme.experiments.report import write_report
 from likeme.experiments.table1 import exploration_trials, predicted_table, write_table1
-from likeme.explore import ExploreResult, RobotPool, explore, simulated_robot
+from likeme.explore import ExploreResult, RobotPool, domain_of, explore, simulated_robot
+from likeme.robot import check_model_domain
 
 __all__ = ["ReproduceResult", "reproduce", "model_from"]
 
@@ -32,18 +33,20 @@ class ReproduceResult:
     files: dict[str, Path]
 
 
-def model_from(source: Model | str | Path) -> Model:
-    """A Model, a model file (``.json``), or anything ``learn`` reads (a ``.jsonl`` log, a
-    counts ``.csv``, the built-in ``gambit``)."""
+def model_from(source: Model | str | Path, domain: Domain | None = None) -> Model:
+    """A Model, a model file (``.json``), or anything ``learn`` reads (a ``.jsonl`` log in
+    the domain its header records, a counts ``.csv`` or the built-in ``gambit`` in
+    ``domain``, default the paper's)."""
     if isinstance(source, Model):
         return source
-    if Path(source).suffix == ".json":
+    suffix = Path(source).suffix
+    if suffix == ".json":
         return load_model(source)
-    return learn(source)
+    return learn(source) if suffix == ".jsonl" else learn(source, domain=domain)
 
 
 def reproduce(*, out: str | Path, model: Model | str | Path | None = None,
-              robot: Callable[[], Any] = simulated_robot, trials: int = 10,
+              robot: Callable[[], Any] = simulated_robot, domain: Any = None, trials: int = 10,
               executions: int = 10, tau: float = 0.5, seed: int = 0, workers: int = 1,
               kinds: Sequence[str] | None = None, progress: bool = False,
               pool: RobotPool | None = None) -> ReproduceResult:
@@ -53,8 +56,10 @@ def reproduce(*, out: str | Path, model: Model | str | Path | None = None,
     model: what to reproduce from; None explores first (``trials`` per state and action,
     resumable: the log in ``out`` is reused). executions: runs per demonstration and
     approach for the executed table (0: predicted only); finished runs are kept in
-    ``out/runs.jsonl`` and reused on the next call.
+    ``out/runs.jsonl`` and reused on the next call. robot / domain: the robot factory and
+    the DomainSpec (or file) it speaks (default: the simulator, the paper's domain).
     """
+    spec = domain_of(robot, domain)
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
     own_pool = pool is None
@@ -63,22 +68,23 @@ def reproduce(*, out: str | Path, model: Model | str | Path | None = None,
     try:
         if model is None:
             log = out / "explore.jsonl"
-            explored = explore(robot, log=log, kinds=kinds, trials=trials, seed=seed,
-                               progress=progress, pool=pool)
+            explored = explore(robot, log=log, domain=spec, kinds=kinds, trials=trials,
+                               seed=seed, progress=progress, pool=pool)
             model = learn(log)
             source = f"learned from {log.name} ({len(explored.records)} trials)"
             model.save(out / "model.json")
         else:
             source = str(model) if not isinstance(model, Model) else "the given model"
-            model = model_from(model)
+            model = model_from(model, spec.domain)
+        check_model_domain(model.domain, spec)
         kinds = tuple(model.domain.kinds if kinds is None else kinds)
         for kind in kinds:
             model.domain.index("kind", kind)
         executed = None
         if executions > 0:
             with RunCache(out / "runs.jsonl") as cache:
-                executed = executed_table(model, robot, executions=executions, tau=tau,
-                                          seed=seed, kinds=kinds, progress=progress,
+                executed = executed_table(model, robot, spec=spec, executions=executions,
+                                          tau=tau, seed=seed, kinds=kinds, progress=progress,
                                           cache=cache, pool=pool)
     finally:
         if own_pool:

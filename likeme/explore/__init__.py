@@ -23,6 +23,8 @@ from typing import Any
 
 from likeme.core import Domain
 from likeme.core.errors import DataError
+from likeme.core.experience import LOG_FORMAT
+from likeme.explore.factory import RobotFactory, load_factory
 from likeme.explore.log import LogWriter, read_log, trial_key
 from likeme.explore.pool import RobotPool
 from likeme.explore.progress import progress_bar
@@ -33,7 +35,7 @@ from likeme.robot import Robot
 __all__ = [
     "explore", "plan_trials", "ExploreResult", "TrialSpec", "RobotPool", "simulated_robot",
     "trial_seed", "read_log", "run_trial", "perceive_state", "start_scene", "progress_bar",
-    "OBJECT",
+    "OBJECT", "RobotFactory", "load_factory", "log_header", "domain_of",
 ]
 
 
@@ -42,6 +44,31 @@ def simulated_robot() -> Robot:
     from likeme.world import Tabletop
 
     return Tabletop()
+
+
+def domain_of(robot: Callable[[], Robot], domain: Any = None) -> Any:
+    """The DomainSpec the robots of factory ``robot`` speak: ``domain`` (a DomainSpec or a
+    file) when given, else the factory's (a RobotFactory), else the paper's."""
+    from likeme.spec import DomainSpec, load_domain
+
+    if isinstance(domain, DomainSpec):
+        return domain
+    if domain is None and isinstance(robot, RobotFactory):
+        return robot.spec()
+    return load_domain(domain)
+
+
+def log_header(spec: Any) -> dict[str, Any]:
+    """The header line of a log explored in ``spec`` (see likeme.explore.log)."""
+    return {"format": LOG_FORMAT, "source": spec.source, "digest": spec.digest,
+            "domain": spec.domain.to_dict(), "spec": spec.to_dict()}
+
+
+def _check_header(log: Path, header: dict[str, Any] | None, spec: Any) -> None:
+    if header is not None and header.get("digest") != spec.digest:
+        raise DataError(f"{log}: explored in another domain ({header.get('source')}) than "
+                        f"this run's ({spec.source}); give another --log, or --domain "
+                        f"{header.get('source')}")
 
 
 @dataclass(frozen=True)
@@ -115,23 +142,26 @@ def _maybe_pool(pool: RobotPool | None, robot: Callable[[], Robot],
 
 
 def explore(robot: Callable[[], Robot] = simulated_robot, *, log: str | Path,
-            domain: Domain | None = None, kinds: Sequence[str] | None = None,
+            domain: Any = None, kinds: Sequence[str] | None = None,
             states: Sequence[str] | None = None, actions: Sequence[str] | None = None,
             trials: int = 10, seed: int = 0, workers: int = 1, progress: bool = False,
             pool: RobotPool | None = None) -> ExploreResult:
     """Run the missing trials of an exploration on robots built by ``robot`` (a picklable
     factory, one robot per worker process) and append them to ``log``. ``pool``: an open
-    RobotPool to use instead (its factory and workers win)."""
-    domain = Domain.default() if domain is None else domain
+    RobotPool to use instead (its factory and workers win). ``domain``: the DomainSpec
+    (or file) the robots speak, recorded in the log's header (see :func:`domain_of`)."""
+    spec = domain_of(robot, domain)
     log = Path(log)
-    plan = plan_trials(domain, kinds=kinds, states=states, actions=actions, trials=trials)
+    plan = plan_trials(spec.domain, kinds=kinds, states=states, actions=actions,
+                       trials=trials)
     contents, done = _existing(log, plan, seed)
+    _check_header(log, contents.header, spec)
     todo = [spec for spec in plan if tuple(spec) not in done]
     jobs = [(spec, trial_seed(seed, "explore", *spec)) for spec in todo]
     bar = progress_bar(len(plan), desc="explore", enabled=progress, initial=len(done))
     wrong = sum(r["next_state"] != r.get("true_state", r["next_state"]) for r in done.values())
     try:
-        with LogWriter(log, good_bytes=contents.good_bytes) as writer, \
+        with LogWriter(log, good_bytes=contents.good_bytes, header=log_header(spec)) as writer, \
                 _maybe_pool(pool, robot, workers) as active:
             for index, record in active.run(run_trial, jobs):
                 writer.write(record)

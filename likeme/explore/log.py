@@ -4,6 +4,9 @@ Each line is DESIGN's experience (``kind``, ``state``, ``action``, ``next_state`
 final state *as perception saw it*) plus ``true_state`` (the robot's ground truth),
 ``completed``, ``reason``, ``seed``, ``trial``, ``sim_seconds`` and ``wall_seconds``.
 
+The first line is a header naming the domain the log was explored in
+(``core.experience.LOG_FORMAT``), so ``learn`` needs no ``--domain`` for it.
+
 Reading for a resume is strict: a torn last line (no newline, or not JSON: what a
 killed writer leaves) is reported so it can be cut off and redone; a bad line anywhere
 else is a DataError naming its line number.
@@ -18,7 +21,7 @@ from pathlib import Path
 from typing import Any, BinaryIO
 
 from likeme.core.errors import DataError
-from likeme.core.experience import parse_record
+from likeme.core.experience import is_header, parse_record
 
 __all__ = ["FIELDS", "LogContents", "read_log", "LogWriter", "trial_key"]
 
@@ -36,6 +39,7 @@ class LogContents:
     records: list[dict[str, Any]]
     good_bytes: int
     torn_line: int
+    header: dict[str, Any] | None = None
 
 
 def trial_key(record: dict[str, Any]) -> tuple[str, str, str, int]:
@@ -59,37 +63,49 @@ def read_log(path: str | Path) -> LogContents:
         return LogContents([], 0, 0)
     *complete, tail = data.split(b"\n")  # tail: bytes after the final newline
     records: list[dict[str, Any]] = []
+    header = None
     offset = 0
     for number, line in enumerate(complete, start=1):
         if line.strip():
             try:
-                records.append(_parse(line, f"{path}:{number}"))
+                first = number == 1 and is_header(parse_record(line, f"{path}:1", ()))
+                if first:
+                    header = parse_record(line, f"{path}:1", ())
+                else:
+                    records.append(_parse(line, f"{path}:{number}"))
             except DataError:
                 if number == len(complete) and not tail:
-                    return LogContents(records, offset, number)  # a torn final line
+                    return LogContents(records, offset, number, header)  # a torn final line
                 raise
         offset += len(line) + 1
     if tail:  # no newline at the end: the writer died in the middle of the line
-        return LogContents(records, offset, len(complete) + 1)
-    return LogContents(records, offset, 0)
+        return LogContents(records, offset, len(complete) + 1, header)
+    return LogContents(records, offset, 0, header)
 
 
 class LogWriter:
     """Append records to a log, one line each, flushed and synced to disk at once.
 
-    Opening truncates the file to ``good_bytes`` first (cutting off a torn line)."""
+    Opening truncates the file to ``good_bytes`` first (cutting off a torn line); a new
+    (empty) log starts with ``header`` when one is given."""
 
-    def __init__(self, path: str | Path, *, good_bytes: int | None = None) -> None:
+    def __init__(self, path: str | Path, *, good_bytes: int | None = None,
+                 header: dict[str, Any] | None = None) -> None:
         self.path = Path(path)
         self.path.parent.mkdir(parents=True, exist_ok=True)
         if good_bytes is not None and self.path.exists():
             os.truncate(self.path, good_bytes)
         self._file: BinaryIO = open(self.path, "ab")  # noqa: SIM115 - closed in close()
+        if header is not None and self._file.tell() == 0:
+            self._append(header)
 
     def write(self, record: dict[str, Any]) -> None:
         ordered = {k: record[k] for k in FIELDS if k in record}
         ordered.update({k: v for k, v in record.items() if k not in ordered})
-        self._file.write((json.dumps(ordered) + "\n").encode("utf-8"))
+        self._append(ordered)
+
+    def _append(self, record: dict[str, Any]) -> None:
+        self._file.write((json.dumps(record) + "\n").encode("utf-8"))
         self._file.flush()
         os.fsync(self._file.fileno())
 

@@ -14,7 +14,7 @@ __all__ = ["trial_seed"]
 
 def trial_seed(seed: int, *parts: object) -> int:
     """A 63-bit seed derived from ``seed`` and the trial's identifying ``parts``
-    (e.g. ``"explore", "pear", "left", "push_right", 3``).
+    (e.g. ``"explore"``, a kind, a state, an action, a trial number).
 
     Stable across processes, platforms and Python versions; distinct for distinct
     parts (up to a 2**-63 collision chance). Non-negative, usable by

@@ -10,6 +10,7 @@ from __future__ import annotations
 import time
 from typing import Any, NamedTuple
 
+from likeme.core.errors import WorldError
 from likeme.perception import Background, detect
 from likeme.robot import Robot
 
@@ -36,12 +37,16 @@ def start_scene(robot: Robot, kind: str, state: str, *, seed: int) -> Background
 
 
 def perceive_state(robot: Robot, background: Background) -> str:
-    """The state of the (largest) object the camera sees now; ``off_table`` when it
-    sees none (an object that left the work area and the view)."""
+    """The state of the (largest) object the camera sees now; the domain's state outside
+    the table when it sees none (an object that left the work area and the view)."""
     detections = detect(robot.observe(), camera=robot.camera, background=background)
-    if not detections:
-        return "off_table"
-    return max(detections, key=lambda d: d.area_px).state
+    if detections:
+        return max(detections, key=lambda d: d.area_px).state
+    outside = robot.domain.outside_state
+    if outside is None:
+        raise WorldError("the camera sees no object, and the domain has no state outside "
+                         "the table to put it in")
+    return outside
 
 
 def run_trial(robot: Robot, spec: TrialSpec, seed: int) -> dict[str, Any]:

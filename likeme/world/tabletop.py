@@ -13,6 +13,7 @@ from __future__ import annotations
 
 import time
 from collections.abc import Mapping
+from pathlib import Path
 
 import mujoco
 import numpy as np
@@ -20,6 +21,7 @@ import numpy as np
 from likeme.core.errors import UnknownNameError, WorldError
 from likeme.perception.frames import Camera, Frame
 from likeme.robot import Outcome
+from likeme.spec import DomainSpec, load_domain
 from likeme.world import arm, layout, objects, scene, skills
 from likeme.world.motion import Driver, Unstable
 
@@ -36,10 +38,13 @@ _X_RANGE, _Y_RANGE, _R_MAX = (-0.35, 0.35), (0.08, 0.45), 0.5
 class Tabletop:
     """The simulated Gambit arm, Kinect and human on a round table.
 
+    domain: the domain it speaks (a DomainSpec, a domain file, or None: the paper's).
     width, height: camera image size [px].  noise: depth and colour noise on frames.
     """
 
-    def __init__(self, *, width: int = 640, height: int = 480, noise: bool = True) -> None:
+    def __init__(self, *, domain: DomainSpec | str | Path | None = None, width: int = 640,
+                 height: int = 480, noise: bool = True) -> None:
+        self._spec = domain if isinstance(domain, DomainSpec) else load_domain(domain)
         self._size = (width, height)
         self._noise = noise
         self._cache: dict[tuple, tuple[mujoco.MjModel, mujoco.MjModel]] = {}
@@ -53,6 +58,11 @@ class Tabletop:
         self.ik_seconds = 0.0
 
     # ---- Robot -------------------------------------------------------------------------
+    @property
+    def domain(self) -> DomainSpec:
+        """The domain the simulator speaks."""
+        return self._spec
+
     def reset(self, objects_: Mapping[str, tuple[str, str]], *, seed: int | None = None) -> None:
         """Put the named objects on the scene: name -> (kind, state)."""
         items = []

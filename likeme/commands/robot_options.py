@@ -1,0 +1,37 @@
+"""The options that choose a robot and a domain, shared by the loop commands:
+``--robot MODULE:FACTORY`` (default: the simulator) and ``--domain FILE`` (default: the
+robot's own; the simulator's is the paper's)."""
+
+from __future__ import annotations
+
+import argparse
+from typing import Any
+
+__all__ = ["add_robot_options", "add_domain_option", "robot_factory", "domain_spec"]
+
+
+def add_domain_option(parser: argparse.ArgumentParser) -> None:
+    parser.add_argument("--domain", metavar="FILE", default=None,
+                        help="domain TOML file: states and regions, actions, kinds, motions "
+                             "(default: the robot's; the simulator's is the paper's)")
+
+
+def add_robot_options(parser: argparse.ArgumentParser) -> None:
+    parser.add_argument("--robot", metavar="MODULE:FACTORY", default=None,
+                        help="run on the robot FACTORY() of MODULE (FACTORY(domain=FILE) "
+                             "with --domain) instead of the simulator, e.g. mylab.robot:make")
+    add_domain_option(parser)
+
+
+def robot_factory(args: argparse.Namespace) -> Any:
+    """The RobotFactory the options name (``args.robot``, ``args.domain``)."""
+    from likeme.explore import RobotFactory
+
+    return RobotFactory(getattr(args, "robot", None), domain=args.domain)
+
+
+def domain_spec(args: argparse.Namespace) -> Any:
+    """The DomainSpec of ``--domain`` (the paper's without it)."""
+    from likeme.spec import load_domain
+
+    return load_domain(args.domain)

@@ -1,0 +1,12 @@
+"""Robot factories for the CLI tests (``--robot tests.robots:make``)."""
+
+from __future__ import annotations
+
+from likeme.testing import ScriptedRobot
+
+
+def make(domain: str | None = None) -> ScriptedRobot:
+    return ScriptedRobot(domain=domain)
+
+
+NOT_CALLABLE = 3
