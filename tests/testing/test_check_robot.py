@@ -78,7 +78,7 @@ class MirroredCamera(ScriptedRobot):
 @pytest.mark.parametrize("robot, words", [
     (NoBackground, "no 'observe_background'"),
     (NamesOnly, "robot.domain must be a likeme.spec.DomainSpec"),
-    (SmallFrames, "robot.observe(): image is 320x238 but the camera says 320x240"),
+    (SmallFrames, "robot.observe(): image is 160x118 but the camera says 160x120"),
     (WrongOutcome, "final_state 'ceiling' is not a state of the domain"),
     (FailsWithoutReason, "reason None with completed=False"),
     (LyingTruth, "robot.state('object') says"),
