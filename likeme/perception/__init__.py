@@ -14,7 +14,7 @@ from likeme.perception.overlay import Overlay, overlay
 from likeme.perception.recording import Recording, load_recording, read_frame, save_recording
 from likeme.perception.segment import Segmentation, UnusableFrameError, segment
 from likeme.perception.skin import SkinModel
-from likeme.perception.state import STATES, Detection, detect, region_of
+from likeme.perception.state import Detection, detect
 from likeme.perception.track import Tracker
 from likeme.perception.watch import LIFT_THRESHOLD, MOVE_THRESHOLD, ObjectTrack, Watch, watch
 
@@ -23,7 +23,7 @@ __all__ = [
     "Recording", "load_recording", "save_recording", "read_frame",
     "Background", "SkinModel",
     "Segmentation", "UnusableFrameError", "segment",
-    "STATES", "Detection", "detect", "region_of",
+    "Detection", "detect",
     "Tracker", "ObjectTrack", "Watch", "watch", "LIFT_THRESHOLD", "MOVE_THRESHOLD",
     "overlay", "Overlay",
 ]

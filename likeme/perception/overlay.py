@@ -1,6 +1,7 @@
 """The picture a person wants when tuning thresholds: one frame with the background
-dimmed, foreground kept, the hand tinted magenta, the table edge and the region line,
-and each object's rotated box (drawn at its top height) with its state."""
+dimmed, foreground kept, the hand tinted magenta, the domain's table edge and region
+boundaries, and each object's rotated box (drawn at its top height) with its state
+(coloured by the state's position in the domain)."""
 
 from __future__ import annotations
 
@@ -15,6 +16,8 @@ from likeme.perception.frames import Camera, Frame
 from likeme.perception.segment import MIN_AREA_FRAC, Segmentation, segment
 from likeme.perception.skin import SkinModel
 from likeme.perception.state import Detection, describe_blob
+from likeme.spec import DomainSpec, load_domain
+from likeme.spec.boundaries import boundary_segments
 
 __all__ = ["overlay", "Overlay"]
 
@@ -27,17 +30,21 @@ class Overlay(NamedTuple):
     detections: list[Detection]
     segmentation: Segmentation
 
-_COLORS = {"left": (60, 200, 255), "right": (255, 170, 40), "off_table": (255, 60, 60)}
+# RGB colour of the i-th state's boxes (cycled for domains with more states)
+_PALETTE = ((60, 200, 255), (255, 170, 40), (255, 60, 60), (120, 255, 120), (230, 120, 255),
+            (255, 255, 120))
 
 
 def overlay(frame: Frame, *, camera: Camera, background: Background,
             skin: SkinModel | None = None, step: int = 2,
-            min_area_frac: float = MIN_AREA_FRAC) -> Overlay:
-    """The picture of one frame, its detections and segmentation."""
+            min_area_frac: float = MIN_AREA_FRAC, domain: DomainSpec | None = None) -> Overlay:
+    """The picture of one frame, its detections and segmentation (states of ``domain``;
+    None: the paper's)."""
     skin = SkinModel.for_camera(camera.extra) if skin is None else skin
+    domain = load_domain(None) if domain is None else domain
     seg = segment(frame, camera=camera, background=background, skin=skin, step=step,
-                  min_area_frac=min_area_frac)
-    dets = [describe_blob(b, table_radius=camera.table_radius, step=step) for b in seg.blobs]
+                  min_area_frac=min_area_frac, table=domain.table)
+    dets = [describe_blob(b, domain=domain, step=step) for b in seg.blobs]
     h, w = frame.depth.shape
     grow = (w, h)
     fg = cv2.resize(seg.foreground.astype(np.uint8), grow, interpolation=cv2.INTER_NEAREST)
@@ -46,9 +53,11 @@ def overlay(frame: Frame, *, camera: Camera, background: Background,
     img[fg == 0] *= 0.3
     img[hand > 0] = 0.5 * img[hand > 0] + 0.5 * np.array([255, 0, 255], np.float32)
     out = np.ascontiguousarray(img.astype(np.uint8))
-    _draw_table(out, camera)
+    _draw_table(out, camera, domain)
+    states = domain.domain.states
     for i, det in enumerate(dets):
-        _draw_detection(out, camera, det, i < camera.max_objects)
+        color = _PALETTE[states.index(det.state) % len(_PALETTE)]
+        _draw_detection(out, camera, det, color if i < camera.max_objects else (128, 128, 128))
     return Overlay(out, dets, seg)
 
 
@@ -59,24 +68,24 @@ def _poly(camera: Camera, pts: np.ndarray) -> np.ndarray | None:
     return np.round(uv).astype(np.int32).reshape(-1, 1, 2)
 
 
-def _draw_table(img: np.ndarray, camera: Camera) -> None:
-    r = camera.table_radius
-    a = np.linspace(0, 2 * np.pi, 121)
-    edge = _poly(camera, np.stack([r * np.cos(a), r * np.sin(a), 0 * a], 1))
+def _draw_table(img: np.ndarray, camera: Camera, domain: DomainSpec) -> None:
+    pts = domain.table.outline_points()
+    edge = _poly(camera, np.column_stack([pts, np.zeros(len(pts))]))
     if edge is not None:
         cv2.polylines(img, [edge], True, (255, 255, 255), 1, cv2.LINE_AA)
-    line = _poly(camera, np.array([[-r, 0, 0], [r, 0, 0]]))
-    if line is not None:
-        cv2.polylines(img, [line], False, (80, 80, 255), 1, cv2.LINE_AA)
+    for a, b in boundary_segments(domain):
+        line = _poly(camera, np.array([[*a, 0.0], [*b, 0.0]]))
+        if line is not None:
+            cv2.polylines(img, [line], False, (80, 80, 255), 1, cv2.LINE_AA)
 
 
-def _draw_detection(img: np.ndarray, camera: Camera, det: Detection, kept: bool) -> None:
+def _draw_detection(img: np.ndarray, camera: Camera, det: Detection,
+                    color: tuple[int, int, int]) -> None:
     (x, y), (length, width), c = det.centroid, det.size, math.cos(det.angle)
     s = math.sin(det.angle)
     ax, ay = np.array([c, s]) * length / 2, np.array([-s, c]) * width / 2
     corners = [(x, y) + sx * ax + sy * ay for sx, sy in ((1, 1), (-1, 1), (-1, -1), (1, -1))]
     pts = np.array([[px, py, det.height] for px, py in corners])
-    color = _COLORS.get(det.state, (255, 255, 255)) if kept else (128, 128, 128)
     box = _poly(camera, pts)
     if box is not None:
         cv2.polylines(img, [box], True, color, 2, cv2.LINE_AA)

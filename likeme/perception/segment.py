@@ -28,6 +28,7 @@ from likeme.core.errors import FrameError
 from likeme.perception.background import Background
 from likeme.perception.frames import Camera, Frame, validate_frame
 from likeme.perception.skin import SkinModel
+from likeme.spec import Disc, Table
 
 __all__ = ["Blob", "Segmentation", "UnusableFrameError", "segment", "table_geometry",
            "MIN_AREA_FRAC"]
@@ -89,19 +90,21 @@ _GEOMETRY: dict[tuple, TableGeometry] = {}
 _CLOSE = cv2.getStructuringElement(cv2.MORPH_ELLIPSE, (5, 5))
 
 
-def table_geometry(camera: Camera, step: int = 2) -> TableGeometry:
-    """The (cached) TableGeometry of a camera."""
+def table_geometry(camera: Camera, step: int = 2, table: Table | None = None) -> TableGeometry:
+    """The (cached) TableGeometry of a camera; ``table``: the outline to mask (None: the
+    disc of ``camera.table_radius``)."""
     pose = np.asarray(camera.camera_to_table, dtype=float)
     key = (camera.width, camera.height, camera.fx, camera.fy, camera.cx, camera.cy,
-           pose.tobytes(), camera.table_radius, step)
+           pose.tobytes(), camera.table_radius, step, table)
     if key not in _GEOMETRY:
         if len(_GEOMETRY) > 32:
             _GEOMETRY.clear()
-        _GEOMETRY[key] = _build_geometry(camera, pose, step)
+        _GEOMETRY[key] = _build_geometry(camera, pose, step, table)
     return _GEOMETRY[key]
 
 
-def _build_geometry(camera: Camera, pose: np.ndarray, step: int) -> TableGeometry:
+def _build_geometry(camera: Camera, pose: np.ndarray, step: int,
+                    outline: Table | None) -> TableGeometry:
     h, w = -(-camera.height // step), -(-camera.width // step)
     vs, us = np.mgrid[0:camera.height:step, 0:camera.width:step].astype(np.float64)
     cam = np.stack([(us - camera.cx) / camera.fx, (vs - camera.cy) / camera.fy,
@@ -111,7 +114,12 @@ def _build_geometry(camera: Camera, pose: np.ndarray, step: int) -> TableGeometr
     with np.errstate(divide="ignore", invalid="ignore"):
         s = -pose[2, 3] / rays[..., 2]
         hit = pose[:3, 3] + s[..., None] * rays
-    table = (s > 0) & (np.hypot(hit[..., 0], hit[..., 1]) <= camera.table_radius)
+    if outline is None or outline.outline == Disc((0.0, 0.0), camera.table_radius):
+        table = (s > 0) & (np.hypot(hit[..., 0], hit[..., 1]) <= camera.table_radius)
+    else:
+        with np.errstate(invalid="ignore"):
+            edge = np.nan_to_num(outline.edge_distance(hit[..., :2]), nan=-1.0)
+        table = (s > 0) & (edge >= 0)
     inner = cv2.erode(table.astype(np.uint8), np.ones((3, 3), np.uint8), borderValue=0)
     outside = (1 - inner).astype(np.uint8)
     outside[[0, -1], :] = 1
@@ -127,14 +135,15 @@ def _build_geometry(camera: Camera, pose: np.ndarray, step: int) -> TableGeometr
 
 def segment(frame: Frame, *, camera: Camera, background: Background, skin: SkinModel,
             step: int = 2, min_area_frac: float = MIN_AREA_FRAC,
-            where: str = "frame") -> Segmentation:
+            where: str = "frame", table: Table | None = None) -> Segmentation:
     """Segment one frame. FrameError for a malformed frame, UnusableFrameError for one
-    with too few depth readings on the table."""
+    with too few depth readings on the table. table: the outline (None: the disc of
+    ``camera.table_radius``)."""
     validate_frame(frame, camera, where)
     if background.shape != frame.depth.shape:
         raise FrameError(f"{where}: frame is {frame.depth.shape[::-1]} but the background is "
                          f"{background.shape[::-1]}")
-    geo = table_geometry(camera, step)
+    geo = table_geometry(camera, step, table)
     depth = frame.depth[::step, ::step]
     reading = depth >= MIN_DEPTH_MM
     valid = np.count_nonzero(reading & geo.table) / geo.table_grid_px

@@ -1,5 +1,8 @@
 """Blob -> Detection: centroid, rotated box and discrete state (paper III-C).
 
+The state is the domain's (``likeme.spec.DomainSpec.state_of`` of the centroid; default
+the paper's domain): the same classifier the simulator's ground truth uses.
+
 Every blob pixel is back-projected with its depth to the table frame. The object's upper
 half (points above the middle of its visible height range) is its top: its mean (x, y) is
 the centroid -- the sides a tilted camera also sees would pull it towards the camera.
@@ -25,10 +28,9 @@ from likeme.perception.frames import Camera, Frame
 from likeme.perception.merge import split_merged
 from likeme.perception.segment import MIN_AREA_FRAC, Blob, segment
 from likeme.perception.skin import SkinModel
+from likeme.spec import DomainSpec, load_domain
 
-__all__ = ["Detection", "detect", "region_of", "describe_blob", "rotated_box"]
-
-STATES = ("left", "right", "off_table")
+__all__ = ["Detection", "detect", "describe_blob", "rotated_box"]
 
 
 @dataclass(frozen=True)
@@ -38,7 +40,7 @@ class Detection:
     centroid: (x, y) in the table frame [m].  angle: major axis in the table frame [rad],
     in [-pi/2, pi/2).  size: (length, width) of the top's rotated box [m].  height: top of
     the object above the table plane [m] (90th percentile).  area_px: full-res pixels.
-    pixel_centroid: (u, v) [px].  state: "left", "right" or "off_table".
+    pixel_centroid: (u, v) [px].  state: the domain's state of the centroid.
     """
 
     centroid: tuple[float, float]
@@ -50,15 +52,8 @@ class Detection:
     state: str
 
 
-def region_of(x: float, y: float, table_radius: float) -> str:
-    """The default domain's regions: beyond the radius off_table; y > 0 left; else right."""
-    if math.hypot(x, y) > table_radius:
-        return "off_table"
-    return "left" if y > 0 else "right"
-
-
-def describe_blob(blob: Blob, *, table_radius: float, step: int = 2) -> Detection:
-    """Centroid, box, height and state of one blob."""
+def describe_blob(blob: Blob, *, domain: DomainSpec, step: int = 2) -> Detection:
+    """Centroid, box, height and state (in ``domain``) of one blob."""
     z = blob.points[:, 2]
     n = len(z)
     k10, k90 = int(0.1 * (n - 1)), int(0.9 * (n - 1))
@@ -72,7 +67,7 @@ def describe_blob(blob: Blob, *, table_radius: float, step: int = 2) -> Detectio
     return Detection(centroid=(x, y), angle=angle, size=size, height=float(z90),
                      area_px=int(len(blob.u)) * step * step,
                      pixel_centroid=(float(blob.u.mean()), float(blob.v.mean())),
-                     state=region_of(x, y, table_radius))
+                     state=domain.state_of((x, y)))
 
 
 def _box(xy: np.ndarray) -> tuple[float, tuple[float, float]]:
@@ -102,17 +97,21 @@ def rotated_box(xy: np.ndarray) -> tuple[tuple[float, float], tuple[float, float
 def detect(frame: Frame, *, camera: Camera, background: Background,
            skin: SkinModel | None = None, step: int = 2,
            min_area_frac: float = MIN_AREA_FRAC,
-           priors: Sequence[tuple[float, float]] = (), where: str = "frame") -> list[Detection]:
+           priors: Sequence[tuple[float, float]] = (), where: str = "frame",
+           domain: DomainSpec | None = None) -> list[Detection]:
     """The objects in one frame, largest first, at most ``camera.max_objects``.
 
+    domain: whose table outline masks the image and whose regions name the states (None:
+    the paper's domain).
     skin: None uses camera.extra["skin"] if present, else SkinModel.default().
     priors: the objects' centroids (x, y) [m] in the previous frame, if known: a blob
     holding two of them is split (touching objects; see ``merge``).
     Raises FrameError (malformed frame) or UnusableFrameError (too few depth readings).
     """
     skin = SkinModel.for_camera(camera.extra) if skin is None else skin
+    domain = load_domain(None) if domain is None else domain
     seg = segment(frame, camera=camera, background=background, skin=skin, step=step,
-                  min_area_frac=min_area_frac, where=where)
+                  min_area_frac=min_area_frac, where=where, table=domain.table)
     blobs = split_merged(seg.blobs, priors) if len(priors) >= 2 else seg.blobs
-    return [describe_blob(b, table_radius=camera.table_radius, step=step)
+    return [describe_blob(b, domain=domain, step=step)
             for b in blobs[:camera.max_objects]]

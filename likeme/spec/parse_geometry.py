@@ -101,7 +101,7 @@ def _spawn(where: v.Where, key: str, raw: Any, region: Region) -> Spawn:
     d = v.table(where, key, raw)
     v.keys(where, key, d, ("x", "y", "max_radius", "margin"), ("x", "y"))
     radius = d.get("max_radius")
-    return Spawn(x=v.interval(where, f"{key}.x", d["x"]), y=v.interval(where, f"{key}.y", d["y"]),
+    return Spawn(x=v.span(where, f"{key}.x", d["x"]), y=v.span(where, f"{key}.y", d["y"]),
                  max_radius=None if radius is None else v.number(where, f"{key}.max_radius",
                                                                  radius, positive=True),
                  margin=v.number(where, f"{key}.margin", d.get("margin", 0.0), minimum=0.0))

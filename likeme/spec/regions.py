@@ -9,7 +9,9 @@ so every point of the plane has exactly one state.
   outside region's centre is its landing spot, e.g. a shelf beside the table).
 - ``reachable``: whether the robot can act on an object in the region.
 - ``spawn``: where ``sample`` draws starting poses, an axis-aligned box ``x``, ``y``
-  [m] and optionally ``max_radius`` from the origin [m]; default: the region's bounding
+  [m] (each ``[from, to]``, drawn as ``from + (to - from) * u`` -- so a mirrored region
+  given mirrored ranges gets mirrored seeded poses) and optionally ``max_radius`` from
+  the origin [m] and ``margin`` [m] inside the region; default: the region's bounding
   box on the table with points at least ``SPAWN_MARGIN`` inside the region and the table
   (outside regions: the box of half-width ``OUTSIDE_SPAWN`` around the centre).
 """
@@ -33,7 +35,7 @@ MAX_SAMPLE_TRIES = 10_000  # rejection-sampling tries before a spawn area counts
 
 @dataclass(frozen=True)
 class Spawn:
-    """x, y: ranges [m]; max_radius: from the table-frame origin [m] (None: no limit);
+    """x, y: [from, to] ranges [m]; max_radius: from the table-frame origin [m] (None: no limit);
     margin: required depth inside the region and the table [m]."""
 
     x: tuple[float, float]
@@ -77,7 +79,7 @@ class Region:
         """A starting point (2,) [m] uniform over the spawn area within the region."""
         s = self.spawn
         for _ in range(MAX_SAMPLE_TRIES):
-            xy = np.array([rng.uniform(*s.x), rng.uniform(*s.y)])
+            xy = np.array([_draw(rng, s.x), _draw(rng, s.y)])
             if s.max_radius is not None and np.hypot(*xy) > s.max_radius:
                 continue
             if self.depth(xy) >= s.margin:
@@ -113,6 +115,11 @@ class Region:
         d = self.shape.to_dict() if self.shape is not None else {"shape": "outside"}
         d.update(centre=list(self.centre), reachable=self.reachable, spawn=self.spawn.to_dict())
         return d
+
+
+def _draw(rng: np.random.Generator, span: tuple[float, float]) -> float:
+    """from + (to - from) * u: ``rng.uniform(from, to)`` bit for bit, in either order."""
+    return span[0] + (span[1] - span[0]) * rng.random()
 
 
 def _unit(v) -> np.ndarray:

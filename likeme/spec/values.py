@@ -8,7 +8,7 @@ from typing import Any
 
 from likeme.core.errors import DomainError
 
-__all__ = ["Where", "table", "keys", "number", "vector", "interval", "flag", "name", "text"]
+__all__ = ["Where", "table", "keys", "number", "vector", "interval", "span", "flag", "name", "text"]
 
 
 class Where:
@@ -65,6 +65,14 @@ def interval(where: Where, key: str, value: Any) -> tuple[float, float]:
     if not lo < hi:
         raise where.error(key, f"must be [low, high] with low < high, got {value!r}")
     return lo, hi
+
+
+def span(where: Where, key: str, value: Any) -> tuple[float, float]:
+    """[from, to] with from != to, in either order (drawn as from + (to - from) * u)."""
+    a, b = vector(where, key, value, 2)
+    if a == b:
+        raise where.error(key, f"must be [from, to] with from != to, got {value!r}")
+    return a, b
 
 
 def flag(where: Where, key: str, value: Any) -> bool:

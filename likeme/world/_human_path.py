@@ -34,7 +34,8 @@ class Segment(NamedTuple):
 
 
 def plan_place(model: mujoco.MjModel, data: mujoco.MjData, bid: int, goal: np.ndarray, *,
-               lift: float, off_table: bool) -> list[Segment]:
+               lift: float, off_table: bool,
+               table_radius: float = layout.TABLE_RADIUS) -> list[Segment]:
     """Grasp from the human's side, lift ``lift`` clear, carry to ``goal`` (x, y), put down."""
     del off_table  # the landing surface is found by a ray, wherever the goal is
     heading = _HUMAN_HEADING
@@ -49,17 +50,18 @@ def plan_place(model: mujoco.MjModel, data: mujoco.MjData, bid: int, goal: np.nd
     surface = _surface_z(model, data, goal)
     down = _point(drop_xy, surface + (contact[2] - bottom) + 0.003)
     above = _point(drop_xy, contact[2] + up[2])
-    segments = _enter(contact, heading, yaw)
+    segments = _enter(contact, heading, yaw, table_radius)
     segments += [Segment(0.15, contact, contact, yaw, hold=True),
                  Segment(0.4, contact, contact + up, yaw, hold=True),
                  _move(contact + up, above, yaw, _CARRY_SPEED, hold=True),
                  _move(above, down, yaw, 0.5 * _CARRY_SPEED, hold=True, least=0.3),
                  Segment(0.1, down, down, yaw)]
-    return segments + _leave(down, heading, yaw)
+    return segments + _leave(down, heading, yaw, table_radius)
 
 
 def plan_push(model: mujoco.MjModel, data: mujoco.MjData, bid: int, goal: np.ndarray, *,
-              lift: float, off_table: bool) -> list[Segment]:
+              lift: float, off_table: bool,
+              table_radius: float = layout.TABLE_RADIUS) -> list[Segment]:
     """Put the palm behind the object on the line to ``goal`` and slide it there (or, for
     ``off_table``, until it is wholly beyond the edge and falls)."""
     del lift
@@ -72,14 +74,14 @@ def plan_push(model: mujoco.MjModel, data: mujoco.MjData, bid: int, goal: np.nda
     contact = _point(com[:2] - (_support(corners, com, -heading) + _GAP) * heading, push_z)
     if off_table:
         reach = np.max(np.linalg.norm(corners[:, :2] - com[:2], axis=1))
-        travel = to_circle(com[:2], heading, layout.TABLE_RADIUS + reach + 0.02)
+        travel = to_circle(com[:2], heading, table_radius + reach + 0.02)
     else:
         travel = float(np.linalg.norm(line))
     end = contact + np.append(travel * heading, 0.0)
-    segments = _enter(contact, heading, yaw)
+    segments = _enter(contact, heading, yaw, table_radius)
     segments += [_move(contact, end, yaw, _PUSH_SPEED, hold=True, least=0.4),
                  Segment(0.15, end, end, yaw)]
-    return segments + _leave(end, heading, yaw)
+    return segments + _leave(end, heading, yaw, table_radius)
 
 
 def play(model: mujoco.MjModel, data: mujoco.MjData, segments: list[Segment], *, bid: int,
@@ -125,19 +127,21 @@ def play(model: mujoco.MjModel, data: mujoco.MjData, segments: list[Segment], *,
     return frames
 
 
-def _enter(contact: np.ndarray, heading: np.ndarray, yaw: float) -> list[Segment]:
+def _enter(contact: np.ndarray, heading: np.ndarray, yaw: float,
+           table_radius: float) -> list[Segment]:
     """Appear beyond the table edge behind the contact point, come in, touch."""
-    back = to_circle(contact[:2], -heading, layout.TABLE_RADIUS + _ENTRY)
+    back = to_circle(contact[:2], -heading, table_radius + _ENTRY)
     entry = _point(contact[:2] - back * heading, contact[2] + 0.15)
     near = _point(contact[:2] - 0.06 * heading, contact[2])
     return [_move(entry, near, yaw, _HAND_SPEED, least=0.3), Segment(0.2, near, contact, yaw)]
 
 
-def _leave(pos: np.ndarray, heading: np.ndarray, yaw: float) -> list[Segment]:
+def _leave(pos: np.ndarray, heading: np.ndarray, yaw: float,
+           table_radius: float) -> list[Segment]:
     """Back off, rise, go radially out beyond the edge, park; let the scene settle."""
     off = _point(pos[:2] - 0.06 * heading, max(pos[2], 0.0) + 0.06)
     radius = np.hypot(*off[:2])
-    out_xy = off[:2] * max(1.0, (layout.TABLE_RADIUS + _ENTRY) / max(radius, 1e-6))
+    out_xy = off[:2] * max(1.0, (table_radius + _ENTRY) / max(radius, 1e-6))
     out = _point(out_xy, off[2] + 0.15)
     return [Segment(0.2, pos, off, yaw), _move(off, out, yaw, _HAND_SPEED, least=0.25),
             Segment(0.35, out, out, yaw, park=True)]

@@ -64,7 +64,7 @@ class Kinect:
     """
 
     def __init__(self, model: mujoco.MjModel, *, width: int = 640, height: int = 480,
-                 noise: bool = True) -> None:
+                 noise: bool = True, table_radius: float = layout.TABLE_RADIUS) -> None:
         cam_id = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_CAMERA, layout.CAMERA_NAME)
         if cam_id < 0:
             names = [model.camera(i).name for i in range(model.ncam)]
@@ -78,7 +78,7 @@ class Kinect:
         self._width, self._height = int(width), int(height)
         self._noise = bool(noise)
         self._renderer: mujoco.Renderer | None = None
-        self.camera = _calibrate(model, cam_id, self._width, self._height)
+        self.camera = _calibrate(model, cam_id, self._width, self._height, table_radius)
 
     def render(self, data: mujoco.MjData, *, rng: np.random.Generator, time: float = 0.0,
                hide_groups: Iterable[int] = ()) -> Frame:
@@ -126,7 +126,8 @@ class Kinect:
         return self._renderer
 
 
-def _calibrate(model: mujoco.MjModel, cam_id: int, width: int, height: int) -> Camera:
+def _calibrate(model: mujoco.MjModel, cam_id: int, width: int, height: int,
+               table_radius: float) -> Camera:
     """Intrinsics from fovy (square pixels) and the OpenCV-axes pose in the table frame."""
     data = mujoco.MjData(model)
     mujoco.mj_kinematics(model, data)
@@ -138,7 +139,7 @@ def _calibrate(model: mujoco.MjModel, cam_id: int, width: int, height: int) -> C
     focal = 0.5 * height / np.tan(np.radians(model.cam_fovy[cam_id]) / 2.0)
     return Camera(width=width, height=height, fx=float(focal), fy=float(focal),
                   cx=(width - 1) / 2.0, cy=(height - 1) / 2.0, camera_to_table=pose,
-                  table_radius=layout.TABLE_RADIUS, max_objects=3,
+                  table_radius=table_radius, max_objects=3,
                   extra={"source": "likeme simulator", "fovy_deg": float(model.cam_fovy[cam_id])})
 
 

@@ -12,10 +12,11 @@ reaching in does (perception removes skin blobs that touch the edge). ``place`` 
 the object from the human's side (+x, opposite the robot) so it stays visible from
 above, lifts it ``LIFT`` clear of the table, carries it and puts it down; ``push`` slides
 it along the table to the target (over the edge for ``off_table``) without lifting it.
-Targets: ``layout.REGION_CENTRES`` plus up to ``TARGET_JITTER`` from ``rng``; off the
-table towards ``layout.OFF_TABLE_CENTRE`` (radially outwards if that lies on the table);
-if that path passes within ``CLEARANCE`` of another object, other seeded points of the
-target area are tried, so the human does not knock the other objects about.
+Targets come from the domain (``likeme.spec``, default the paper's): the target region's
+centre plus up to ``TARGET_JITTER`` from ``rng``; for the region outside the table,
+towards its centre (the shelf; radially outwards if that lies on the table); if that path
+passes within ``CLEARANCE`` of another object, other seeded points of the target region
+are tried, so the human does not knock the other objects about.
 """
 
 from __future__ import annotations
@@ -25,12 +26,13 @@ import numpy as np
 
 from likeme.core.errors import UnknownNameError, WorldError
 from likeme.perception.frames import Frame
+from likeme.spec import Disc, DomainSpec, Table, load_domain
 from likeme.world import layout
 from likeme.world._human_path import Segment, plan_place, plan_push, play, to_circle
 from likeme.world.camera import Kinect
 
 __all__ = ["hand_mjcf", "demonstrate", "SKIN_RGBA", "LIFT", "TARGET_JITTER", "CLEARANCE",
-           "ARM_CLEARANCE", "MOTIONS"]
+           "ARM_CLEARANCE", "MOTIONS", "LIFTED", "SLID"]
 
 SKIN_RGBA = (0.74, 0.42, 0.30, 1.0)  # rendered: OpenCV hue 8-10, S > 100, V > 60: skin by default
 LIFT = 0.12             # [m] how far a place lifts the object's bottom above the table
@@ -38,7 +40,8 @@ TARGET_JITTER = 0.04    # [m] uniform jitter of the put-down point around the re
 CLEARANCE = 0.14        # [m] the object's path keeps this far from other objects' centres
 ARM_CLEARANCE = 0.3     # [m] ... and this far from the arm's base (layout.ARM_BASE)
 _N_CANDIDATES = 24      # seeded candidate end points tried in turn
-MOTIONS = ("place", "push")
+MOTIONS = ("place", "push")  # the human's two ways of moving a thing: lifted, slid
+LIFTED, SLID = MOTIONS
 _FOREARM_LENGTH = 1.45  # [m] wrist to elbow-and-beyond: long, so it always leaves the table
 _FOREARM_RISE = np.radians(20.0)
 _MAX_SECONDS = 3.8      # [s] a demonstration is squeezed to at most this much simulated time
@@ -67,20 +70,21 @@ def hand_mjcf() -> str:
 
 def demonstrate(model: mujoco.MjModel, data: mujoco.MjData, *, body: str | int, motion: str,
                 target: str, kinect: Kinect, rng: np.random.Generator, fps: float = 15.0,
-                trace: list | None = None) -> list[Frame]:
+                trace: list | None = None, domain: DomainSpec | None = None) -> list[Frame]:
     """Move object ``body`` to state ``target`` by ``motion`` and return the frames seen.
 
     kinect: a ``likeme.world.camera.Kinect`` on ``model``; frames at ``fps`` of simulated
     time, the first before the hand enters, the last after it left (<= 3.8 s, <= 58
-    frames). ``target``: a key of ``layout.REGION_CENTRES`` or ``"off_table"``.
+    frames). ``motion``: ``LIFTED`` or ``SLID``; ``target``: a state of ``domain`` (None:
+    the paper's).
     trace: if given, gets one ``(time [s], (x, y, z) [m] of the object's bottom centre)``
     per frame, for checking lift height. Advances ``data`` (physics) as it goes.
     """
     if motion not in MOTIONS:
         raise UnknownNameError("motion", motion, MOTIONS, where="demonstrate")
-    valid = (*layout.REGION_CENTRES, "off_table")
-    if target not in valid:
-        raise UnknownNameError("target", target, valid, where="demonstrate")
+    domain = load_domain(None) if domain is None else domain
+    if target not in domain.regions:
+        raise UnknownNameError("target", target, tuple(domain.regions), where="demonstrate")
     if not fps > 0:
         raise WorldError(f"demonstrate: fps must be > 0, got {fps!r}")
     bid = _body_id(model, body)
@@ -88,20 +92,21 @@ def demonstrate(model: mujoco.MjModel, data: mujoco.MjData, *, body: str | int, 
     joint = _free_joint(model, bid)
     mujoco.mj_forward(model, data)
     xyz = data.xpos[bid]
-    if motion == "push" and (xyz[2] < -0.05 or np.hypot(*xyz[:2]) > layout.TABLE_RADIUS):
+    if motion == SLID and (xyz[2] < -0.05 or not domain.table.contains(xyz[:2])):
         raise WorldError(f"demonstrate: {model.body(bid).name!r} is off the table; a push "
                          "cannot slide it back up onto the table (use motion='place')")
-    goal = _goal_xy(model, data, bid, target, motion, rng)
-    plan = plan_place if motion == "place" else plan_push
+    goal = _goal_xy(model, data, bid, target, motion, rng, domain)
+    plan = plan_place if motion == LIFTED else plan_push
     segments: list[Segment] = plan(model, data, bid, goal, lift=LIFT,
-                                   off_table=target == "off_table")
+                                   off_table=not domain.regions[target].on_table,
+                                   table_radius=domain.table.radius)
     segments = _squeeze(segments, _MAX_SECONDS)
     return play(model, data, segments, bid=bid, joint=joint, mocap=hand_mocap,
                 kinect=kinect, rng=rng, fps=fps, trace=trace)
 
 
 def _goal_xy(model: mujoco.MjModel, data: mujoco.MjData, bid: int, target: str,
-             motion: str, rng: np.random.Generator) -> np.ndarray:
+             motion: str, rng: np.random.Generator, domain: DomainSpec) -> np.ndarray:
     """Where the object's centre should end (x, y) [m]: the first of a few seeded candidate
     points in the target area whose path keeps ``CLEARANCE`` from every other object and
     ``ARM_CLEARANCE`` from the arm's base (as a person puts a thing down in a free spot),
@@ -111,11 +116,12 @@ def _goal_xy(model: mujoco.MjModel, data: mujoco.MjData, bid: int, target: str,
     if hasattr(layout, "ARM_BASE"):
         obstacles.append((np.asarray(layout.ARM_BASE, dtype=float), ARM_CLEARANCE))
     best, room = None, -np.inf
-    for goal in _candidates(start, target, motion, rng):
+    outside = not domain.regions[target].on_table
+    for goal in _candidates(start, target, motion, rng, domain):
         path_end = goal
-        if target == "off_table" and motion == "push":   # the object falls at the edge
+        if outside and motion == SLID:   # the object falls at the edge
             line = (goal - start) / max(np.linalg.norm(goal - start), 1e-9)
-            path_end = start + line * (to_circle(start, line, layout.TABLE_RADIUS) + 0.05)
+            path_end = start + line * (_to_edge(domain.table, start, line) + 0.05)
         gap = min((_distance_to_segment(p, start, path_end) - need for p, need in obstacles),
                   default=np.inf)
         if gap >= 0.0:
@@ -125,27 +131,38 @@ def _goal_xy(model: mujoco.MjModel, data: mujoco.MjData, bid: int, target: str,
     return best
 
 
-def _candidates(start: np.ndarray, target: str, motion: str, rng: np.random.Generator):
-    """Candidate end points: the nominal one (jittered by TARGET_JITTER), then wider; a
-    push off the table tries directions around the nearest edge's."""
-    shelf = np.asarray(layout.OFF_TABLE_CENTRE, dtype=float)
-    has_shelf = np.hypot(*shelf) > layout.TABLE_RADIUS + 0.05
+def _to_edge(table: Table, xy: np.ndarray, direction: np.ndarray) -> float:
+    """Distance [m] from ``xy`` along unit ``direction`` to the table's edge."""
+    outline = table.outline
+    if isinstance(outline, Disc) and outline.centre == (0.0, 0.0):
+        return to_circle(xy, direction, outline.radius)
+    ts = np.arange(0.0, 2 * table.radius + 1.0, 0.002)
+    off = ~np.asarray(table.contains(xy + ts[:, None] * direction))
+    return float(ts[np.argmax(off)]) if off.any() else float(ts[-1])
+
+
+def _candidates(start: np.ndarray, target: str, motion: str, rng: np.random.Generator,
+                domain: DomainSpec):
+    """Candidate end points: the nominal one (jittered by TARGET_JITTER), then wider
+    points of the target region; a push off the table tries directions around the
+    nearest edge's."""
+    region, table = domain.regions[target], domain.table
+    centre = np.asarray(region.centre, dtype=float)
+    has_shelf = table.edge_distance(centre) < -0.05
     radial = np.arctan2(start[1], start[0]) if np.hypot(*start) > 1e-3 else np.pi / 2
-    if target == "off_table" and (motion == "push" or not has_shelf):
-        first = shelf if has_shelf else start + np.array([np.cos(radial), np.sin(radial)])
+    if not region.on_table and (motion == SLID or not has_shelf):
+        first = centre if has_shelf else start + np.array([np.cos(radial), np.sin(radial)])
         yield first + rng.uniform(-TARGET_JITTER, TARGET_JITTER, size=2)
         for _ in range(_N_CANDIDATES - 1):
             angle = radial + rng.uniform(-1.2, 1.2)
             yield start + np.array([np.cos(angle), np.sin(angle)])
         return
-    if target == "off_table":
-        centre, spread = shelf, np.array([0.08, 0.07])
-    else:
-        centre, spread = np.asarray(layout.REGION_CENTRES[target], dtype=float), (0.15, 0.1)
+    spread = np.array([0.08, 0.07]) if not region.on_table else (0.15, 0.1)
     yield centre + rng.uniform(-TARGET_JITTER, TARGET_JITTER, size=2)
     for _ in range(_N_CANDIDATES - 1):
         goal = centre + rng.uniform(-1.0, 1.0, size=2) * spread
-        if target == "off_table" or np.hypot(*goal) < layout.TABLE_RADIUS - 0.12:
+        if not region.on_table or (table.edge_distance(goal) > 0.12
+                                   and domain.state_of(goal) == target):
             yield goal
 
 

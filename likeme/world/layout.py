@@ -1,14 +1,15 @@
 """Where things are in the simulated world: the numbers every world module agrees on.
 
-The MuJoCo world frame *is* the table frame of DESIGN.md: origin at the centre of the
-table top, z up, the line between the regions is the x axis, ``left`` is y > 0,
-``right`` is y < 0, and beyond ``TABLE_RADIUS`` is ``off_table``. All lengths [m].
+The MuJoCo world frame *is* the table frame: origin at the centre of the table top, z up,
+the arm's base on the -x side. The table's outline, the states' regions and where objects
+go in each come from the domain file (``likeme.spec``); ``TABLE_RADIUS`` is the paper's
+table, the default of cameras built without a domain. All lengths [m].
 """
 
 from __future__ import annotations
 
 __all__ = [
-    "TABLE_RADIUS", "TABLE_HEIGHT", "FLOOR_Z", "REGION_CENTRES", "OFF_TABLE_CENTRE",
+    "TABLE_RADIUS", "TABLE_HEIGHT", "FLOOR_Z",
     "GROUP_STATIC", "GROUP_ARM", "GROUP_OBJECTS", "GROUP_HAND", "HAND_PARK",
     "CAMERA_NAME", "HAND_BODY", "OFF_TABLE_SHELF_Z", "ARM_BASE",
 ]
@@ -17,10 +18,8 @@ TABLE_RADIUS = 0.6          # [m] radius of the round table top (the work area)
 TABLE_HEIGHT = 0.75         # [m] table top above the floor
 FLOOR_Z = -TABLE_HEIGHT     # [m] the floor in the table frame
 
-# Where a place action, the human, or reset() aims for in each state: (x, y) [m].
-REGION_CENTRES = {"left": (0.05, 0.28), "right": (0.05, -0.28)}
-OFF_TABLE_CENTRE = (-0.25, 0.82)  # [m] the off-table landing area: a low shelf left of the arm
-OFF_TABLE_SHELF_Z = -0.30  # [m] top of the off-table shelf (objects pushed off land on the floor)
+OFF_TABLE_SHELF_Z = -0.30  # [m] top of the shelf at the outside region's centre (objects
+                           # pushed off the table land on the floor)
 ARM_BASE = (-0.70, 0.0)    # [m] the arm's base yaw axis, just outside the table edge
 
 # Geom groups (MuJoCo visual groups); the camera can hide groups when it renders.

@@ -1,4 +1,8 @@
-"""The six actions of paper III-D: ``place_<region>`` and ``push_<region>``.
+"""The robot's skills of paper III-D, ``place`` and ``push``, aimed at a domain's states.
+
+Every action of the domain file is a skill (``SKILLS``) with a target state and
+parameters (``likeme.spec.ActionSpec``); where a skill aims, whether the object can be
+reached and what state it ends in all come from the domain's regions (``likeme.spec``).
 
 Skills see the object as perception would: its centroid and rotated-box major axis with
 seeded Gaussian noise (``SIGMA_XY``, ``SIGMA_YAW``), and its top from depth
@@ -8,26 +12,30 @@ state from the simulation (``state_of``).
 
 - place: above the centroid, gripper closing across the major axis, descend to
   ``GRASP_DEPTH`` below the top, close, lift. Not up → ``not_lifted``; lost on the way →
-  ``dropped``; else carry to the target (a region centre, or over the off-table shelf)
-  and release.
+  ``dropped``; else carry to the target region's centre (for a region outside the
+  table: over its landing spot, the off-table shelf) and release.
 - push: gripper closed, started behind the object on the line from it to the target
-  (straight across the region line, or to the region's centre if already there; straight
-  out over the nearest edge for ``off_table``), pushed until the state changes
-  (+ ``PUSH_EXTRA``), or the target is reached, or IK fails (``ik_failed``: beyond reach
-  or joint limits). For left/right the front finger's rounded knuckle pushes; for
-  ``off_table`` the gripper is turned parallel to the table's line (paper III-D) and
-  pushes with the fingers' narrow side.
-- Objects off the table are outside the arm's workspace: ``ik_failed`` (paper footnote 1).
+  (straight across a half-plane's or band's boundary, ``Region.aim``; to the region's
+  centre if already there; straight out over the edge along the object's region's
+  outward direction for an outside target), pushed until the state changes (params
+  ``stop_on_change``, default true, + ``overshoot`` [m], default ``PUSH_EXTRA``), or the
+  target is reached, or IK fails (``ik_failed``: beyond reach or joint limits). Into an
+  on-table region the front finger's rounded knuckle pushes; off the table the gripper
+  is turned parallel to the boundary (paper III-D) and pushes with the fingers' side.
+- Objects in a region that is not ``reachable`` (the paper's off-table) are outside the
+  arm's workspace: ``ik_failed`` (paper footnote 1).
 """
 
 from __future__ import annotations
 
 import numpy as np
 
+from likeme.spec import ActionSpec, DomainSpec
 from likeme.world import arm, layout
 from likeme.world.motion import Driver, IKFailed
 
-__all__ = ["SKILLS", "state_of", "SIGMA_XY", "SIGMA_YAW", "SIGMA_TOP", "perceive"]
+__all__ = ["SKILLS", "state_of", "SIGMA_XY", "SIGMA_YAW", "SIGMA_TOP", "perceive",
+           "PUSH_PARAMS"]
 
 SIGMA_XY = 0.010    # [m] perceived centroid noise, per axis
 SIGMA_YAW = 0.10    # [rad] perceived major-axis noise
@@ -40,14 +48,19 @@ PUSH_GAP = 0.025    # [m] start this far behind the object's back
 PUSH_EXTRA = 0.03   # [m] keep pushing this far after the state changed
 SPEED = 0.25        # [m/s] Cartesian speed (descend, lift, push)
 CARRY_SPEED = 0.45  # [m/s]
+BELOW_TABLE = -0.02  # [m] a centre of mass lower than this has fallen off the table
+LATERAL_LIMIT = 0.35  # [m] a push across a boundary stays within this of the table's axis
+OFF_EDGE = 0.12     # [m] a push off the table aims this far beyond the edge
+PUSH_PARAMS = ("stop_on_change", "overshoot")
 
 
-def state_of(data, body: int) -> str:
-    """The discrete state of ``body`` from its true pose: left, right or off_table."""
+def state_of(data, body: int, domain: DomainSpec) -> str:
+    """The discrete state of ``body`` from its true pose: the domain's classifier of its
+    centre of mass, or the outside state once it fell below the table top."""
     x, y, z = data.xipos[body]
-    if z < -0.02 or np.hypot(x, y) > layout.TABLE_RADIUS:
-        return "off_table"
-    return "left" if y > 0 else "right"
+    if z < BELOW_TABLE:
+        return domain.outside_state
+    return domain.state_of((x, y))
 
 
 def _corners(model, data, body: int) -> np.ndarray:
@@ -78,18 +91,20 @@ def _wrist_yaw(yaw: float, point: np.ndarray) -> float:
     return float(facing + (yaw - facing + np.pi / 2) % np.pi - np.pi / 2)
 
 
-def _on_table(centre: np.ndarray) -> bool:
-    return bool(np.hypot(*centre) <= layout.TABLE_RADIUS)
+def _reachable(domain: DomainSpec, centre: np.ndarray) -> bool:
+    return domain.regions[domain.state_of(centre)].reachable
 
 
 def _home(drv: Driver) -> None:
     drv.move_joints(arm.HOME, 1.0)
 
 
-def place(drv: Driver, body: int, target: str, rng: np.random.Generator) -> str | None:
+def place(drv: Driver, body: int, action: ActionSpec, domain: DomainSpec,
+          rng: np.random.Generator) -> str | None:
     model, data = drv.model, drv.data
+    region = domain.regions[action.target]
     centre, major, top = perceive(model, data, body, rng)
-    if not _on_table(centre):
+    if not _reachable(domain, centre):
         return "ik_failed"
     yaw = _wrist_yaw(major + np.pi / 2, centre)
     grasp_z = max(top - GRASP_DEPTH, 0.012)
@@ -107,12 +122,12 @@ def place(drv: Driver, body: int, target: str, rng: np.random.Generator) -> str 
             drv.gripper(arm.MAX_OPENING)
             drv.wait(0.2)
             return _retreat(drv, "not_lifted")
-        goal = _goal(target)
+        goal = np.asarray(region.centre, dtype=float)
         lost = drv.move_line(np.array([*goal, CARRY_Z]), yaw, CARRY_SPEED,
                              stop=lambda: not _held(drv, body))
         if lost:
             return _retreat(drv, "dropped")
-        if target != "off_table":
+        if region.on_table:
             bottom = _corners(model, data, body)[:, 2].min()
             grip_z = drv.grip_position()[2]
             drv.move_line(np.array([*goal, max(grip_z - bottom + 0.01, PUSH_Z)]), yaw, SPEED)
@@ -125,12 +140,6 @@ def place(drv: Driver, body: int, target: str, rng: np.random.Generator) -> str 
 
 def _held(drv: Driver, body: int) -> bool:
     return bool(np.linalg.norm(drv.data.xipos[body] - drv.grip_position()) < 0.08)
-
-
-def _goal(target: str) -> np.ndarray:
-    if target == "off_table":
-        return np.array(layout.OFF_TABLE_CENTRE)
-    return np.array(layout.REGION_CENTRES[target])
 
 
 def _retreat(drv: Driver, reason: str | None) -> str | None:
@@ -150,19 +159,21 @@ def _current_yaw(drv: Driver) -> float:
     return float(np.arctan2(xmat[3], xmat[0]))
 
 
-def push(drv: Driver, body: int, target: str, rng: np.random.Generator) -> str | None:
+def push(drv: Driver, body: int, action: ActionSpec, domain: DomainSpec,
+         rng: np.random.Generator) -> str | None:
     model, data = drv.model, drv.data
+    region = domain.regions[action.target]
     centre, _, _ = perceive(model, data, body, rng)
-    if not _on_table(centre):
+    if not _reachable(domain, centre):
         return "ik_failed"
-    start_state = state_of(data, body)
-    if target == "off_table":
-        side = 1.0 if centre[1] >= 0 else -1.0
-        goal = np.array([centre[0], side * (layout.TABLE_RADIUS + 0.12)])
-    elif target == start_state:
-        goal = _goal(target)
-    else:  # across the line, perpendicular to it (paper III-D)
-        goal = np.array([np.clip(centre[0], -0.35, 0.35), _goal(target)[1]])
+    start_state = state_of(data, body, domain)
+    if not region.on_table:  # straight out over the edge
+        d = domain.regions[domain.state_of(centre)].outward(centre)
+        goal = centre - (centre @ d) * d + d * (domain.table.support(d) + OFF_EDGE)
+    elif action.target == start_state:
+        goal = np.asarray(region.centre, dtype=float)
+    else:  # across the boundary, perpendicular to it (paper III-D)
+        goal = region.aim(centre, lateral_limit=LATERAL_LIMIT)
     delta = goal - centre
     if np.linalg.norm(delta) < 0.03:
         return None
@@ -171,26 +182,28 @@ def push(drv: Driver, body: int, target: str, rng: np.random.Generator) -> str |
     reach_back = float(np.max((corners - centre) @ -d))
     # how far the pusher's front is ahead of the grip site [m]: pad half-width when turned,
     # else pad thickness plus the rounded knuckle
-    front = 0.03 if target == "off_table" else 0.01 + arm.KNUCKLE
+    front = 0.01 + arm.KNUCKLE if region.on_table else 0.03
     start = centre - d * (reach_back + front + PUSH_GAP)
     end = goal - d * 0.01
-    # Pads face the push for left/right; turned parallel to the table's line for off_table
-    # (paper III-D), which pushes with the fingers' narrow side.
-    turn = np.pi / 2 if target == "off_table" else 0.0
+    # Pads face the push into an on-table region; turned parallel to the boundary for off
+    # the table (paper III-D), which pushes with the fingers' narrow side.
+    turn = 0.0 if region.on_table else np.pi / 2
+    stop = action.target != start_state and bool(action.param("stop_on_change", True))
+    extra = float(action.param("overshoot", PUSH_EXTRA))
     yaw = _wrist_yaw(float(np.arctan2(d[1], d[0])) + turn, start)
 
     def changed() -> bool:
-        return state_of(data, body) != start_state
+        return state_of(data, body, domain) != start_state
 
     try:
         drv.gripper(0.0)
         drv.move_joints(drv.solve(np.array([*start, 0.12]), yaw), 1.2)
         drv.move_line(np.array([*start, PUSH_Z]), yaw, SPEED)
         if drv.move_line(np.array([*end, PUSH_Z]), yaw, SPEED,
-                         stop=changed if start_state != target else None):
+                         stop=changed if stop else None):
             here = drv.ik.grip_position(drv.q_ref)
             try:
-                drv.move_line(np.array([*(here[:2] + d * PUSH_EXTRA), PUSH_Z]), yaw, SPEED)
+                drv.move_line(np.array([*(here[:2] + d * extra), PUSH_Z]), yaw, SPEED)
             except IKFailed:
                 pass
         return _retreat(drv, None)
@@ -198,8 +211,4 @@ def push(drv: Driver, body: int, target: str, rng: np.random.Generator) -> str |
         return _retreat(drv, "ik_failed")
 
 
-SKILLS = {
-    "place_left": (place, "left"), "place_right": (place, "right"),
-    "place_off_table": (place, "off_table"), "push_left": (push, "left"),
-    "push_right": (push, "right"), "push_off_table": (push, "off_table"),
-}
+SKILLS = {"place": place, "push": push}

@@ -1,45 +1,78 @@
 """Tabletop: the MuJoCo world as a ``likeme.robot.Robot`` and ``Demonstrator``.
 
-Compiled models are cached per object set (names and kinds); ``reset`` restores the
-nominal materials, randomises them and the poses from ``numpy.random.default_rng(seed)``
-and lets the objects settle with the arm at home. ``act`` never renders.
+Everything domain-specific comes from one ``likeme.spec.DomainSpec`` (default: the
+paper's, ``likeme/data/domains/paper.toml``): the table, the states' regions, the
+actions (skill + target + params), the object kinds. Compiled models are cached per
+object set (names and kinds); ``reset`` restores the nominal materials, randomises them
+and the poses from ``numpy.random.default_rng(seed)`` and lets the objects settle with
+the arm at home. ``act`` never renders.
 
-Pose ranges (uniform): ``left`` x in [-0.35, 0.35], y in [0.08, 0.45] (``right``: y
-mirrored), within 0.5 m of the centre, at least ``MIN_SEPARATION`` apart; ``off_table``
-within 0.06 m of ``layout.OFF_TABLE_CENTRE`` on the shelf. Yaw uniform in [0, 2 pi).
+Poses: uniform over the state's spawn area (``Region.sample``), at least
+``MIN_SEPARATION`` apart; objects in a region outside the table rest on the shelf.
+Yaw uniform in [0, 2 pi).
 """
 
 from __future__ import annotations
 
 import time
 from collections.abc import Mapping
+from pathlib import Path
 
 import mujoco
 import numpy as np
 
-from likeme.core.errors import UnknownNameError, WorldError
+from likeme.core.errors import DomainError, UnknownNameError, WorldError
 from likeme.perception.frames import Camera, Frame
 from likeme.robot import Outcome
+from likeme.spec import DomainSpec, load_domain
 from likeme.world import arm, layout, objects, scene, skills
 from likeme.world.motion import Driver, Unstable
 
-__all__ = ["Tabletop", "STATES", "ACTIONS", "SETTLE_SECONDS"]
+__all__ = ["Tabletop", "SETTLE_SECONDS", "check_domain"]
 
-STATES = ("left", "right", "off_table")
-ACTIONS = tuple(skills.SKILLS)
 SETTLE_SECONDS = 0.3   # [s] objects settle after reset and after each action
 MAX_SIM_SECONDS = 30.0  # [s] an action that takes longer has timed out
 MIN_SEPARATION = 0.15  # [m] between objects at reset
-_X_RANGE, _Y_RANGE, _R_MAX = (-0.35, 0.35), (0.08, 0.45), 0.5
+_PLACE_TRIES = 200     # seeded tries for a pose MIN_SEPARATION from the others
+
+
+def check_domain(domain: DomainSpec) -> dict[str, float]:
+    """Refuse a domain the simulator cannot build (no regions, a kind without a
+    definition or that MuJoCo cannot compile, a skill it lacks, bad skill parameters);
+    the resting height [m] of each kind."""
+    src = domain.source
+    if not domain.has_geometry:
+        raise DomainError(f"{src}: the simulator needs [table] and [regions.STATE] for "
+                          "every state")
+    for name, action in domain.actions.items():
+        if action.skill not in skills.SKILLS:
+            raise DomainError(f"{src}: actions.{name}.skill: the simulator has no skill "
+                              f"{action.skill!r}; valid: {', '.join(skills.SKILLS)}")
+        for p in action.params:
+            if p not in skills.PUSH_PARAMS or action.skill != "push":
+                valid = ", ".join(skills.PUSH_PARAMS) if action.skill == "push" else "(none)"
+                raise DomainError(f"{src}: actions.{name}.params.{p}: unknown parameter of "
+                                  f"skill {action.skill!r}; valid: {valid}")
+    heights = {}
+    for kind in domain.domain.kinds:
+        if kind not in domain.kinds:
+            raise DomainError(f"{src}: kinds.{kind}: not a built-in kind; define it in "
+                              "a [kinds.NAME] table (builtin, geoms, mjcf or mesh)")
+        heights[kind] = objects.probe(kind, domain.kinds[kind], where=src)
+    return heights
 
 
 class Tabletop:
-    """The simulated Gambit arm, Kinect and human on a round table.
+    """The simulated Gambit arm, Kinect and human on the domain's table.
 
+    domain: the domain it speaks (a DomainSpec, a domain file, or None: the paper's).
     width, height: camera image size [px].  noise: depth and colour noise on frames.
     """
 
-    def __init__(self, *, width: int = 640, height: int = 480, noise: bool = True) -> None:
+    def __init__(self, *, domain: DomainSpec | str | Path | None = None, width: int = 640,
+                 height: int = 480, noise: bool = True) -> None:
+        self._spec = domain if isinstance(domain, DomainSpec) else load_domain(domain)
+        self._rest = check_domain(self._spec)
         self._size = (width, height)
         self._noise = noise
         self._cache: dict[tuple, tuple[mujoco.MjModel, mujoco.MjModel]] = {}
@@ -53,19 +86,25 @@ class Tabletop:
         self.ik_seconds = 0.0
 
     # ---- Robot -------------------------------------------------------------------------
+    @property
+    def domain(self) -> DomainSpec:
+        """The domain the simulator speaks."""
+        return self._spec
+
     def reset(self, objects_: Mapping[str, tuple[str, str]], *, seed: int | None = None) -> None:
         """Put the named objects on the scene: name -> (kind, state)."""
         items = []
+        names = self.domain.domain
         for name, (kind, state) in objects_.items():
-            if kind not in objects.KINDS:
-                raise UnknownNameError("object kind", kind, list(objects.KINDS), where=name)
-            if state not in STATES:
-                raise UnknownNameError("state", state, list(STATES), where=name)
+            if kind not in self.domain.kinds:
+                raise UnknownNameError("object kind", kind, names.kinds, where=name)
+            if state not in names.states:
+                raise UnknownNameError("state", state, names.states, where=name)
             items.append((name, kind))
         key = tuple(items)
         if key not in self._cache:
-            model = scene.build_model(items)
-            self._cache[key] = (model, scene.build_model(items))
+            model = scene.build_model(items, self.domain)
+            self._cache[key] = (model, scene.build_model(items, self.domain))
         self.model, nominal = self._cache[key]
         self.data = mujoco.MjData(self.model)
         self._kinds = dict(items)
@@ -74,8 +113,8 @@ class Tabletop:
         self._rng = np.random.default_rng(seeds[1])
         self._render_rng = np.random.default_rng(seeds[2])
         placed: list[np.ndarray] = []
-        for name, (_kind, state) in objects_.items():
-            objects.randomise(self.model, nominal, name, rng)
+        for name, (kind, state) in objects_.items():
+            objects.randomise(self.model, nominal, name, self.domain.kinds[kind], rng)
             self._place(name, state, rng, placed)
         self._driver().q_ref = arm.HOME.copy()
         self.data.qpos[self._driver().qadr] = arm.HOME
@@ -93,22 +132,24 @@ class Tabletop:
             raise WorldError("act: call reset() first")
         if name not in self._kinds:
             raise UnknownNameError("object", name, list(self._kinds), where="act")
-        if action not in skills.SKILLS:
-            raise UnknownNameError("action", action, list(skills.SKILLS), where="act")
-        skill, target = skills.SKILLS[action]
+        if action not in self.domain.actions:
+            raise UnknownNameError("action", action, self.domain.domain.actions, where="act")
+        spec = self.domain.actions[action]
+        skill = skills.SKILLS[spec.skill]
         body = self.model.body(name).id
         drv = self._driver()
         t0, wall0, ik0 = self.data.time, time.perf_counter(), drv.ik_seconds
         try:
-            reason = skill(drv, body, target, self._rng)
+            reason = skill(drv, body, spec, self.domain, self._rng)
             drv.wait(SETTLE_SECONDS)
             if self.data.time - t0 > MAX_SIM_SECONDS:
                 reason = "timeout"
         except Unstable:
             reason = "unstable"
         self.ik_seconds += drv.ik_seconds - ik0
-        return Outcome(final_state=skills.state_of(self.data, body), completed=reason is None,
-                       reason=reason, sim_seconds=float(self.data.time - t0),
+        return Outcome(final_state=skills.state_of(self.data, body, self.domain),
+                       completed=reason is None, reason=reason,
+                       sim_seconds=float(self.data.time - t0),
                        wall_seconds=time.perf_counter() - wall0)
 
     @property
@@ -126,21 +167,26 @@ class Tabletop:
 
     # ---- Demonstrator ------------------------------------------------------------------
     def demonstrate(self, name: str, *, motion: str, target: str) -> list[Frame]:
-        """The human moves ``name`` to ``target`` by ``motion`` (place or push)."""
+        """The human moves ``name`` to state ``target`` by ``motion`` (one of the domain's
+        demonstration motions: lifted or slid)."""
         from likeme.world import human
 
         if name not in self._kinds:
             raise UnknownNameError("object", name, list(self._kinds), where="demonstrate")
-        if target not in STATES:
-            raise UnknownNameError("state", target, list(STATES), where="demonstrate")
-        if motion not in ("place", "push"):
-            raise UnknownNameError("motion", motion, ["place", "push"], where="demonstrate")
-        return human.demonstrate(self.model, self.data, body=name, motion=motion,
-                                 target=target, kinect=self._camera(), rng=self._render_rng)
+        if target not in self.domain.domain.states:
+            raise UnknownNameError("state", target, self.domain.domain.states,
+                                   where="demonstrate")
+        if motion not in self.domain.motions:
+            raise UnknownNameError("motion", motion, list(self.domain.motions),
+                                   where="demonstrate")
+        how = human.LIFTED if self.domain.motions[motion].lifted else human.SLID
+        return human.demonstrate(self.model, self.data, body=name, motion=how,
+                                 target=target, kinect=self._camera(), rng=self._render_rng,
+                                 domain=self.domain)
 
     def state(self, name: str) -> str:
         """The true state of object ``name``."""
-        return skills.state_of(self.data, self.model.body(name).id)
+        return skills.state_of(self.data, self.model.body(name).id, self.domain)
 
     def close(self) -> None:
         if self._kinect is not None:
@@ -162,25 +208,21 @@ class Tabletop:
             if self._kinect is not None:
                 self._kinect.close()
             w, h = self._size
-            self._kinect = Kinect(self.model, width=w, height=h, noise=self._noise)
+            self._kinect = Kinect(self.model, width=w, height=h, noise=self._noise,
+                                  table_radius=self.domain.table.radius)
             self._kinect_model = self.model
         return self._kinect
 
     def _place(self, name: str, state: str, rng: np.random.Generator,
                placed: list[np.ndarray]) -> None:
-        for _ in range(200):
-            if state == "off_table":
-                xy = np.array(layout.OFF_TABLE_CENTRE) + rng.uniform(-0.06, 0.06, 2)
-            else:
-                xy = np.array([rng.uniform(*_X_RANGE), rng.uniform(*_Y_RANGE)])
-                xy[1] *= 1.0 if state == "left" else -1.0
-                if np.hypot(*xy) > _R_MAX:
-                    continue
+        region = self.domain.regions[state]
+        for _ in range(_PLACE_TRIES):
+            xy = region.sample(rng)
             if all(np.linalg.norm(xy - p) >= MIN_SEPARATION for p in placed):
                 break
         placed.append(xy)
-        z = layout.OFF_TABLE_SHELF_Z if state == "off_table" else 0.0
-        z += objects.rest_height(self._kinds[name])
+        z = 0.0 if region.on_table else layout.OFF_TABLE_SHELF_Z
+        z += self._rest[self._kinds[name]]
         yaw = rng.uniform(0.0, 2 * np.pi)
         adr = self.model.joint(name).qposadr[0]
         self.data.qpos[adr:adr + 7] = [*xy, z + 0.001, np.cos(yaw / 2), 0.0, 0.0, np.sin(yaw / 2)]

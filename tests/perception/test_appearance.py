@@ -13,6 +13,7 @@ from likeme.perception.segment import segment
 from likeme.perception.skin import SkinModel
 from likeme.perception.state import describe_blob
 from likeme.perception.synthetic import render
+from likeme.spec import load_domain
 from tests.perception.perception_scenes import CHICKEN, LEMON, PEAR
 
 KINDS = {"k_pear": PEAR, "k_lemon": LEMON, "k_chicken": CHICKEN}
@@ -25,7 +26,7 @@ def _features(camera, background, shape, rng) -> np.ndarray:
     frame = render(camera, [moved], rng=rng, noise_mm=2.0, dropout=0.01)
     seg = segment(frame, camera=camera, background=background, skin=SkinModel.default())
     assert len(seg.blobs) == 1
-    det = describe_blob(seg.blobs[0], table_radius=camera.table_radius)
+    det = describe_blob(seg.blobs[0], domain=load_domain(None))
     return appearance_features(seg.blobs[0], det, frame)
 
 

@@ -12,9 +12,11 @@ from hypothesis import strategies as st
 from perception_scenes import OBJECTS
 
 from likeme.core.errors import FrameError
-from likeme.perception import STATES, Frame, detect, watch
+from likeme.perception import Frame, detect, watch
 from likeme.perception.synthetic import arm_towards, render
+from likeme.spec import load_domain
 
+STATES = load_domain(None).domain.states
 SETTINGS = settings(max_examples=40, deadline=None,
                     suppress_health_check=[HealthCheck.function_scoped_fixture])
 

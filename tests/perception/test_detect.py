@@ -10,7 +10,7 @@ from perception_scenes import CHICKEN, LEMON, OBJECTS, PEAR
 
 from likeme.core.errors import FrameError
 from likeme.perception import Background, Frame, SkinModel, UnusableFrameError, detect
-from likeme.perception.state import region_of, rotated_box
+from likeme.perception.state import rotated_box
 from likeme.perception.synthetic import SKIN_RGB, Ellipsoid, arm_towards, render
 
 
@@ -62,9 +62,6 @@ def test_depth_holes_and_region_rule(camera, background):
     depth[v - 3:v + 3, :] = 0  # a stripe of no readings across the lemon
     d2 = detect(Frame(frame.color, depth), camera=camera, background=background)[0]
     assert math.dist(d2.centroid, LEMON.centre[:2]) < 0.01
-    assert region_of(0.0, 0.61, 0.6) == "off_table"
-    assert region_of(0.1, 0.01, 0.6) == "left"
-    assert region_of(0.1, -0.01, 0.6) == "right"
 
 
 def test_object_on_the_floor_is_off_table(camera, background):

@@ -11,11 +11,13 @@ import numpy as np
 import pytest
 
 from likeme.core.errors import UnknownNameError, WorldError
+from likeme.spec import load_domain
 from likeme.world import layout
 from likeme.world.camera import Kinect, kinect_mjcf
 from likeme.world.human import demonstrate, hand_mjcf
 
 R = layout.TABLE_RADIUS
+PAPER = load_domain(None)
 
 
 def _world(start=(0.10, -0.25), others=()):
@@ -85,7 +87,7 @@ def test_the_object_ends_in_the_target_state(demo):
     if target == "off_table":
         assert final[2] < -0.3                                   # it fell off the table
     else:
-        assert np.linalg.norm(final[:2] - layout.REGION_CENTRES[target]) < 0.07
+        assert np.linalg.norm(final[:2] - PAPER.regions[target].centre) < 0.07
         assert abs(trace[-1][1][2]) < 0.005                      # put down, resting
 
 
@@ -154,7 +156,7 @@ def test_the_hand_renders_as_skin():
 
 @pytest.mark.parametrize("motion", ["place", "push"])
 def test_the_human_leaves_other_objects_alone(motion):
-    model, data = _world(others=[layout.REGION_CENTRES["left"]])
+    model, data = _world(others=[PAPER.regions["left"].centre])
     kinect = Kinect(model)
     other = model.body("other0").id
     before = data.xpos[other].copy()

@@ -5,13 +5,16 @@ import mujoco
 import numpy as np
 import pytest
 
-from likeme.world import arm, layout, objects, scene
+from likeme.spec import BUILTIN_KINDS, load_domain
+from likeme.world import arm, layout, scene
+
+PAPER = load_domain(None)
 
 
 @pytest.mark.parametrize("items", [[], [("p", "pear")],
                                    [("a", "pear"), ("b", "lemon"), ("c", "chicken")]])
 def test_scene_compiles_with_named_free_bodies(items):
-    model = scene.build_model(items)
+    model = scene.build_model(items, PAPER)
     assert model.opt.timestep == scene.TIMESTEP
     for name, _ in items:
         body = model.body(name).id
@@ -25,7 +28,7 @@ def test_scene_compiles_with_named_free_bodies(items):
 
 
 def test_groups_of_arm_and_static_geoms():
-    model = scene.build_model([])
+    model = scene.build_model([], PAPER)
     arm_bodies = {model.body(b).id for b in ("arm_turret", "upper_arm", "hand", "finger_l")}
     for g in range(model.ngeom):
         if model.geom_bodyid[g] in arm_bodies:
@@ -35,13 +38,14 @@ def test_groups_of_arm_and_static_geoms():
 
 
 def test_off_table_area_is_off_the_table():
-    assert np.hypot(*layout.OFF_TABLE_CENTRE) > layout.TABLE_RADIUS + 0.15
+    shelf = PAPER.regions[PAPER.outside_state].centre
+    assert -PAPER.table.edge_distance(shelf) > 0.15
     assert layout.OFF_TABLE_SHELF_Z < 0.0
 
 
-@pytest.mark.parametrize("kind", sorted(objects.KINDS))
+@pytest.mark.parametrize("kind", sorted(BUILTIN_KINDS))
 def test_object_colours_are_not_skin(kind):
-    rgba = np.array([float(v) for v in objects.KINDS[kind].rgba.split()[:3]])
+    rgba = np.array(BUILTIN_KINDS[kind].rgba[:3])
     for shade in (0.5, 0.8, 1.0):  # lit and shaded
         pixel = np.clip(rgba * shade * 255, 0, 255).astype(np.uint8).reshape(1, 1, 3)
         h, s, v = cv2.cvtColor(pixel, cv2.COLOR_RGB2HSV)[0, 0].astype(int)
@@ -49,6 +53,6 @@ def test_object_colours_are_not_skin(kind):
 
 
 def test_nominal_masses():
-    model = scene.build_model([(k, k) for k in objects.KINDS])
-    for kind, spec in objects.KINDS.items():
+    model = scene.build_model([(k, k) for k in BUILTIN_KINDS], PAPER)
+    for kind, spec in BUILTIN_KINDS.items():
         assert model.body_mass[model.body(kind).id] == pytest.approx(spec.mass, rel=1e-3)

@@ -56,4 +56,4 @@ def test_perceived_pose_is_noisy_around_the_truth():
     err = centres - table.data.xpos[body][:2]
     assert np.all(np.abs(err.mean(axis=0)) < 0.003)
     assert np.all(np.abs(err.std(axis=0) - SIGMA_XY) < 0.002)
-    assert state_of(table.data, body) == "left"
+    assert state_of(table.data, body, table.domain) == "left"

@@ -10,8 +10,11 @@ import pytest
 
 from likeme.core.errors import UnknownNameError, WorldError
 from likeme.robot import REASONS, Demonstrator, Robot
+from likeme.spec import load_domain
 from likeme.world import Tabletop
-from likeme.world.tabletop import ACTIONS, STATES
+
+PAPER = load_domain(None)
+STATES, ACTIONS = PAPER.domain.states, PAPER.domain.actions
 
 
 @pytest.fixture(scope="module")
