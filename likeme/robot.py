@@ -120,7 +120,8 @@ def first_difference(a: Domain, b: Domain) -> str | None:
             x = mine[j] if j < len(mine) else None
             y = theirs[j] if j < len(theirs) else None
             if x != y:
-                return f"{axis} {j + 1} is {x!r} in the model but {y!r} on the robot"
+                mine_, theirs_ = (repr(n) if n is not None else "missing" for n in (x, y))
+                return f"{axis} {j + 1} is {mine_} in the model but {theirs_} on the robot"
     return None
 
 

@@ -54,7 +54,7 @@ def watch_demonstration(robot: Any, *, kind: str, initial: str, final: str, moti
     the domain's state outside the table."""
     background = start_scene(robot, kind, initial, seed=seed)
     frames = robot.demonstrate(OBJECT, motion=motion, target=final)
-    seen = watch(frames, camera=robot.camera, background=background)
+    seen = watch(frames, camera=robot.camera, background=background, domain=robot.domain)
     after = perceive_state(robot, background)
     return _moved(seen, outside=robot.domain.outside_state, after=after)
 
@@ -67,5 +67,5 @@ def watch_recording(recording: str | Path | Recording, *, domain: Any = None) ->
 
     spec = domain if isinstance(domain, DomainSpec) else load_domain(domain)
     rec = recording if isinstance(recording, Recording) else load_recording(recording)
-    seen = watch(rec, background=Background.from_frames([rec.background]))
+    seen = watch(rec, background=Background.from_frames([rec.background]), domain=spec)
     return _moved(seen, outside=spec.outside_state, after=None)

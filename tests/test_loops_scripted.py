@@ -120,3 +120,26 @@ def test_a_log_from_another_domain_is_refused(explored, tmp_path):
                 "--kinds", "pear", "--workers", "1", "--quiet", "--log", str(explored.log))
     assert done.returncode == 2
     assert "explored in another domain (paper)" in done.stderr, done.stderr
+
+
+def test_another_domain_from_file_to_robot(tmp_path):
+    four = ROOT / "examples/domains/four-regions.toml"
+    log = tmp_path / "four.jsonl"
+    result = explore(RobotFactory(ROBOT, domain=four), log=log, kinds=["mug"],
+                     states=["centre"], trials=2, seed=0)
+    assert result.ran == 16 and result.n_disagreements == 0
+    model = learn(log)  # no domain given: the log's header has it
+    assert model.domain.states == ("left", "centre", "right", "off_table")
+    assert model.transitions.proba("mug", "centre", "push_left")["left"] == 1.0
+    human = ScriptedRobot(domain=four)
+    human.reset({"object": ("mug", "left")}, seed=2)
+    background = human.observe_background()
+    frames = human.demonstrate("object", motion="push", target="centre")
+    folder = save_recording(tmp_path / "rec", human.camera, background, frames)
+    done = _cli("watch", str(folder), "--domain", str(four), "--json")
+    assert done.returncode == 0, done.stderr
+    moved = [o for o in json.loads(done.stdout)["objects"] if o["motion"] != "none"]
+    assert [(o["initial"], o["final"], o["motion"]) for o in moved] == [
+        ("left", "centre", "push")]
+    with pytest.raises(Exception, match="kind 4 is 'mug' in the model but missing on the robot"):
+        imitate(model, ScriptedRobot(), kind="mug", seen=watch_recording(folder, domain=four))

@@ -7,6 +7,7 @@ from pathlib import Path
 
 import cv2
 
+from likeme.commands.robot_options import add_domain_option, domain_spec
 from likeme.core.errors import DataError
 from likeme.core.files import write_atomic
 from likeme.perception import Background, load_recording, overlay
@@ -22,6 +23,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--out", help="PNG to write (default look-NNNNNN.png here)")
     parser.add_argument("--tolerance-mm", type=float, default=15.0,
                         help="foreground tolerance [mm] (default 15)")
+    add_domain_option(parser, default="the paper's")
 
 
 def run(args: argparse.Namespace) -> int:
@@ -39,7 +41,7 @@ def run(args: argparse.Namespace) -> int:
         index = numbers.index(args.frame)
         frame, name = rec[index], names[index]
     bg = Background.from_frames([rec.background], tolerance_mm=args.tolerance_mm)
-    image, dets, seg = overlay(frame, camera=rec.camera, background=bg)
+    image, dets, seg = overlay(frame, camera=rec.camera, background=bg, domain=domain_spec(args))
     out = Path(args.out or f"look-{name}.png")
     if out.suffix.lower() != ".png":
         raise DataError(f"--out {out}: must end in .png")

@@ -10,10 +10,11 @@ from typing import Any
 __all__ = ["add_robot_options", "add_domain_option", "robot_factory", "domain_spec"]
 
 
-def add_domain_option(parser: argparse.ArgumentParser) -> None:
+def add_domain_option(parser: argparse.ArgumentParser, *,
+                      default: str = "the robot's; the simulator's is the paper's") -> None:
     parser.add_argument("--domain", metavar="FILE", default=None,
                         help="domain TOML file: states and regions, actions, kinds, motions "
-                             "(default: the robot's; the simulator's is the paper's)")
+                             f"(default: {default})")
 
 
 def add_robot_options(parser: argparse.ArgumentParser) -> None:

@@ -6,6 +6,7 @@ import argparse
 import json
 import sys
 
+from likeme.commands.robot_options import add_domain_option, domain_spec
 from likeme.core.errors import DataError
 from likeme.perception import Background, load_recording, watch
 
@@ -23,6 +24,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
                         help="rise [m] above rest that makes a motion a place (default 0.03)")
     parser.add_argument("--track", action="store_true",
                         help="also print every object's centroid per frame")
+    add_domain_option(parser, default="the paper's")
 
 
 def run(args: argparse.Namespace) -> int:
@@ -31,7 +33,7 @@ def run(args: argparse.Namespace) -> int:
                         f"{args.tolerance_mm} and {args.lift}")
     rec = load_recording(args.folder)
     bg = Background.from_frames([rec.background], tolerance_mm=args.tolerance_mm)
-    result = watch(rec, background=bg, lift_threshold=args.lift)
+    result = watch(rec, background=bg, lift_threshold=args.lift, domain=domain_spec(args))
     for index, reason in result.skipped:
         print(f"likeme watch: warning: frame {rec.name(index)} skipped: {reason}",
               file=sys.stderr)

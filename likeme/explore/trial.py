@@ -39,7 +39,8 @@ def start_scene(robot: Robot, kind: str, state: str, *, seed: int) -> Background
 def perceive_state(robot: Robot, background: Background) -> str:
     """The state of the (largest) object the camera sees now; the domain's state outside
     the table when it sees none (an object that left the work area and the view)."""
-    detections = detect(robot.observe(), camera=robot.camera, background=background)
+    detections = detect(robot.observe(), camera=robot.camera, background=background,
+                        domain=robot.domain)
     if detections:
         return max(detections, key=lambda d: d.area_px).state
     outside = robot.domain.outside_state

@@ -119,7 +119,8 @@ def _check_reset(robot: Any, spec: DomainSpec, camera: Camera, kind: str, state:
     truth = true_state(robot, OBJECT)
     if truth is not None and truth != state:
         _fail(f"after reset to {state!r}, robot.state({OBJECT!r}) says {truth!r}")
-    seen = detect(frame, camera=camera, background=Background.from_frames([background]))
+    seen = detect(frame, camera=camera, background=Background.from_frames([background]),
+                  domain=spec)
     if not seen:
         _fail(f"after reset of a {kind} to {state!r}, perception sees no object in "
               "robot.observe() (is the object in view, and the background empty?)")
