@@ -18,9 +18,9 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
+from likeme.core.act_or_ask import CONFIDENT, IMPOSSIBLE, REASONS, UNCERTAIN, UNEXPLORED
 from likeme.core.costs import Costs
 from likeme.core.dp import Kernel, Tables, alive, solve
-from likeme.core.inference import CONFIDENT, IMPOSSIBLE, REASONS, UNCERTAIN, UNEXPLORED
 
 if TYPE_CHECKING:
     from likeme.core.model import Model

@@ -12,7 +12,6 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from likeme.core import Domain, Model, learn
-from likeme.core.batch import goal_likelihoods
 from likeme.core.pursuit import pursuit_likelihood
 
 FAST = settings(max_examples=40, deadline=None, derandomize=True)
@@ -56,7 +55,7 @@ def _brute(p: np.ndarray, t: int, horizon: int, i: int) -> np.ndarray:
 def test_one_step_is_the_papers_likelihood(model):
     probs = model.transitions.probs_
     got = pursuit_likelihood(probs, np.array(model.domain.targets()), 1)
-    np.testing.assert_allclose(got, goal_likelihoods(model.goals), rtol=1e-12, atol=1e-15)
+    np.testing.assert_allclose(got, model.goals.goal_likelihoods(), rtol=1e-12, atol=1e-15)
 
 
 @FAST
@@ -74,7 +73,7 @@ def test_several_steps_equal_enumeration(model, horizon):
 def test_paper_data_one_step_exact_goal_posterior():
     model = learn("gambit")
     lik = pursuit_likelihood(model.transitions.probs_, np.array(model.domain.targets()), 1)
-    np.testing.assert_allclose(lik, goal_likelihoods(model.goals), rtol=1e-12)
+    np.testing.assert_allclose(lik, model.goals.goal_likelihoods(), rtol=1e-12)
 
 
 def test_two_region_demonstration_is_explained_with_two_steps():
