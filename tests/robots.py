@@ -9,4 +9,8 @@ def make(domain: str | None = None) -> ScriptedRobot:
     return ScriptedRobot(domain=domain)
 
 
+def make_paper() -> ScriptedRobot:
+    return ScriptedRobot()
+
+
 NOT_CALLABLE = 3

@@ -105,6 +105,13 @@ def test_a_bad_robot_is_named(robot, words):
         RobotFactory(robot).spec()
 
 
+def test_a_factory_without_domain_keyword_is_told_so():
+    four = ROOT / "examples/domains/four-regions.toml"
+    with pytest.raises(DataError, match="takes no domain= keyword"):
+        RobotFactory("tests.robots:make_paper", domain=four)()
+    assert RobotFactory("tests.robots:make_paper").spec().source == "paper"
+
+
 def test_a_bad_robot_is_one_line_and_exit_2():
     done = _cli("imitate", "gambit", "--robot", "tests.nothere:make")
     assert done.returncode == 2, done.stderr

@@ -10,6 +10,7 @@ speaking whatever its ``domain`` says.
 from __future__ import annotations
 
 import importlib
+import inspect
 from pathlib import Path
 from typing import Any
 
@@ -58,7 +59,16 @@ class RobotFactory:
 
     def _build(self) -> Robot:
         make = self._callable()
-        return make() if self.domain is None else make(domain=self.domain)
+        if self.domain is None:
+            return make()
+        try:
+            inspect.signature(make).bind(domain=self.domain)
+        except TypeError:
+            raise DataError(f"--robot {self.robot}: the factory takes no domain= keyword, and "
+                            f"--domain {self.domain} needs one (FACTORY(domain=FILE))") from None
+        except ValueError:  # a builtin without a signature: just call it
+            pass
+        return make(domain=self.domain)
 
     def __call__(self) -> Robot:
         robot = self._build()
