@@ -29,6 +29,9 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--seed", type=int, default=0, help="base seed (default 0)")
     parser.add_argument("--workers", type=int, default=default_workers(),
                         help="parallel worker processes (default: up to 2)")
+    parser.add_argument("--tidy", type=int, default=0, metavar="N",
+                        help="also run the tidy-up experiment on N seeded scenes (rules from "
+                             "the domain file's [rules], else one per goal; default 0)")
     parser.add_argument("--out", required=True, help="folder for the figures, tables, report")
     parser.add_argument("--quiet", action="store_true", help="no progress bars")
     add_robot_options(parser)
@@ -41,8 +44,9 @@ def check(args: argparse.Namespace) -> float:
     for name in ("trials", "workers"):
         if getattr(args, name) < 1:
             raise DataError(f"--{name} must be >= 1, got {getattr(args, name)}")
-    if args.executions < 0:
-        raise DataError(f"--executions must be >= 0, got {args.executions}")
+    for name in ("executions", "tidy"):
+        if getattr(args, name) < 0:
+            raise DataError(f"--{name} must be >= 0, got {getattr(args, name)}")
     return check_tau(args.tau)
 
 
@@ -57,6 +61,11 @@ def summary(result: ReproduceResult) -> list[str]:
         lines.append(f"executions: {ex.runs} run now, {ex.reused} reused; perception "
                      f"disagreed with ground truth on {ex.disagreements} robot runs")
     lines.append((result.out / "table1.md").read_text().rstrip())
+    if result.tidy is not None:
+        t = result.tidy
+        lines.append("tidy-up: completed " + ", ".join(
+            f"{a} {v:.2f}" for a, v in t.completion.items())
+            + f"; likeme predicted {t.predicted:.2f}, executed {t.executed:.2f}")
     lines.append("wrote " + ", ".join(str(p) for p in result.files.values()))
     return lines
 
@@ -67,7 +76,8 @@ def run(args: argparse.Namespace) -> int:
     tau = check(args)
     result = reproduce(out=args.out, model=args.model, robot=robot_factory(args),
                        trials=args.trials, executions=args.executions, tau=tau, seed=args.seed,
-                       workers=args.workers, kinds=args.kinds, progress=not args.quiet)
+                       workers=args.workers, kinds=args.kinds, progress=not args.quiet,
+                       tidy=args.tidy)
     for line in summary(result):
         print(line)
     print(f"open {result.files['report.html']}")

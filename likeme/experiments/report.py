@@ -168,7 +168,8 @@ def write_report(out: str | Path, *, model: Model, tau: float, predicted: Mappin
                  executed: ExecutedTable | None, executions: int, source: str,
                  trials: float = 10, kinds: Sequence[str] | None = None,
                  notes: Sequence[str] = (), disagreements: Mapping[tuple, int] | None = None,
-                 explored_trials: Mapping[str, int] | None = None) -> Path:
+                 explored_trials: Mapping[str, int] | None = None,
+                 sections: Sequence[str] = ()) -> Path:
     """Write ``out/report.html`` (figures expected beside it as fig5.png, fig6.png).
 
     disagreements: exploration's (kind, true state, seen state) -> count where perception
@@ -219,4 +220,5 @@ def write_report(out: str | Path, *, model: Model, tau: float, predicted: Mappin
                      f"state: {executed.disagreements}.</p><h2>The demonstrations</h2>"
                      "<p class=note>Rates per approach over the executions. Red: perception "
                      "saw something other than what the human did.</p>" + _demos(executed))
+    parts.extend(sections)
     return write_atomic(out / "report.html", "\n".join(parts) + "\n")

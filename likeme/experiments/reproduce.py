@@ -8,12 +8,14 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
-from likeme.core import Domain, Model, learn, load_model
+from likeme.core import Costs, Domain, Model, learn, load_model
+from likeme.core.rules import RuleSet
 from likeme.experiments.cache import RunCache
 from likeme.experiments.executed import ExecutedTable, executed_table
 from likeme.experiments.figures import fig5, fig6
 from likeme.experiments.report import write_report
 from likeme.experiments.table1 import exploration_trials, predicted_table, write_table1
+from likeme.experiments.tidy_report import TidySummary, tidy_experiment, tidy_html, write_tidy
 from likeme.explore import ExploreResult, RobotPool, domain_of, explore, simulated_robot
 from likeme.robot import check_model_domain
 
@@ -31,6 +33,7 @@ class ReproduceResult:
     predicted: dict[str, Any]
     executed: ExecutedTable | None
     files: dict[str, Path]
+    tidy: TidySummary | None = None
 
 
 def model_from(source: Model | str | Path, domain: Domain | None = None) -> Model:
@@ -49,7 +52,7 @@ def reproduce(*, out: str | Path, model: Model | str | Path | None = None,
               robot: Callable[[], Any] = simulated_robot, domain: Any = None, trials: int = 10,
               executions: int = 10, tau: float = 0.5, seed: int = 0, workers: int = 1,
               kinds: Sequence[str] | None = None, progress: bool = False,
-              pool: RobotPool | None = None) -> ReproduceResult:
+              pool: RobotPool | None = None, tidy: int = 0) -> ReproduceResult:
     """Write ``fig5.png``, ``fig6.png``, ``table1.json``, ``table1.md``, ``report.html``
     (and, when exploring, ``explore.jsonl`` and ``model.json``) into ``out``.
 
@@ -58,6 +61,9 @@ def reproduce(*, out: str | Path, model: Model | str | Path | None = None,
     approach for the executed table (0: predicted only); finished runs are kept in
     ``out/runs.jsonl`` and reused on the next call. robot / domain: the robot factory and
     the DomainSpec (or file) it speaks (default: the simulator, the paper's domain).
+    tidy: seeded scenes of the tidy-up experiment (0: none; rules from the domain file's
+    ``[rules]``, costs and horizon from its ``[costs]``), written as tidy.json, tidy.png
+    and a section of the report.
     """
     spec = domain_of(robot, domain)
     out = Path(out)
@@ -89,6 +95,12 @@ def reproduce(*, out: str | Path, model: Model | str | Path | None = None,
     finally:
         if own_pool:
             pool.close()
+    tidied = None
+    if tidy > 0:
+        rules = RuleSet.from_dict(model.domain, spec.rules, where=spec.source)
+        costs = Costs.from_mapping({**spec.costs, "horizon": spec.horizon or 1},
+                                   actions=model.domain.actions)
+        tidied = tidy_experiment(model, robot, rules, cases=tidy, seed=seed, costs=costs)
     predicted = predicted_table(model, tau=tau, kinds=kinds)
     files = {"fig5": fig5(model, out / "fig5.png", kinds=kinds),
              "fig6": fig6(model, out / "fig6.png", tau=tau, kinds=kinds)}
@@ -109,6 +121,10 @@ def reproduce(*, out: str | Path, model: Model | str | Path | None = None,
                                         kinds=kinds, notes=notes,
                                         disagreements=None if explored is None
                                         else explored.disagreements,
-                                        explored_trials=per_kind)
+                                        explored_trials=per_kind,
+                                        sections=() if tidied is None
+                                        else (tidy_html(tidied),))
+    if tidied is not None:
+        files.update(write_tidy(out, tidied))
     return ReproduceResult(out=out, model=model, source=source, explored=explored,
-                           predicted=predicted, executed=executed, files=files)
+                           predicted=predicted, executed=executed, files=files, tidy=tidied)

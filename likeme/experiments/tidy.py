@@ -154,14 +154,23 @@ def _finish(robot: Any, tidy: TidyPlanner, kinds: Mapping[str, str],
             targets: Mapping[str, str], costs: Costs, motion: str) -> tuple[int, int]:
     """The closed loop: from the states true now, plan every open object with the steps it
     has left, do the next step of the task of highest expected utility (act, or ask the
-    person, who then moves it), and again, until nothing is open. (helps, actions)."""
+    person, who then moves it), and again, until nothing is open. As in the planner's
+    model, an object the robot's own action left where none of its actions can bring it
+    to the target has failed (it is not handed to the person afterwards); one that was
+    there from the start is asked for. Returns (helps, actions)."""
     used = dict.fromkeys(targets, 0)
     helps = actions = 0
+    d = tidy.planner_.domain
     while True:
         now = _truth(robot, list(targets))
         best = None
         for name in targets:
             if now[name] == targets[name] or used[name] >= costs.horizon:
+                continue
+            alive = tidy.planner_.alive_[d.index("kind", kinds[name]),
+                                         d.index("state", now[name]),
+                                         d.index("goal", targets[name])]
+            if used[name] and not alive:
                 continue
             left = replace(costs, horizon=costs.horizon - used[name])
             plan = tidy.planner_.plan(kind=kinds[name], current=now[name], goal=targets[name],

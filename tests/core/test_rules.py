@@ -239,3 +239,43 @@ def test_unexplained_scene_takes_the_most_satisfied_rule() -> None:
     post = rule_posterior(rules, scene, outcome=outcome_given_target(model.transitions))
     assert not post.explained and post.rule == "S1" and post.p == 1.0
     assert satisfied(rules, scene.kinds, scene.final).tolist() == [[False], [True]]
+
+
+def test_two_moves_one_rule_explains_give_that_rule() -> None:
+    """Every scene of two demonstrated moves (and 0-2 untouched objects) that exactly one
+    rule explains -- both moved objects covered and put where it wants them, the untouched
+    ones not against it -- gets that rule as the MAP rule in at least 90 % of them."""
+    import itertools
+
+    model = _paper()
+    d = model.domain
+    a, b, _ = d.states
+    pear, lemon, chicken = d.kinds
+    rules = _rules(d, {"all_a": {"target": a}, "all_b": {"target": b},
+                       "fruit_a": {"target": a, "kinds": [pear, lemon]},
+                       "fruit_b": {"target": b, "kinds": [pear, lemon]},
+                       "sort": {"map": {pear: a, lemon: b, chicken: a}}})
+    outcome = outcome_given_target(model.transitions)
+    hits = total = 0
+    starts = d.start_states
+    for r, name in enumerate(rules.names):
+        covered = [k for k in d.kinds if rules.target_of(name, k) is not None]
+        for k1, k2 in itertools.combinations_with_replacement(covered, 2):
+            moved = []
+            for j, k in enumerate((k1, k2)):
+                t = rules.target_of(name, k)
+                moved.append({"name": f"m{j}", "kind": k, "initial": next(
+                    s for s in starts if s != t), "final": t})
+            for extra in itertools.product(d.kinds, starts, repeat=1):
+                scene = Scene.from_objects(d, [*moved, {"name": "u", "kind": extra[0],
+                                                        "initial": extra[1]}])
+                sat = satisfied(rules, scene.kinds, scene.final)
+                moved_ok = [all(rules.targets[q, scene.kinds[j]] == scene.final[j]
+                                for j in (0, 1)) and sat[q, 2] for q in range(len(rules))]
+                if sum(moved_ok) != 1 or not moved_ok[r]:
+                    continue
+                total += 1
+                hits += rule_posterior(rules, scene, outcome=outcome).rule == name
+    assert total >= 10, total
+    assert hits / total >= 0.9, (hits, total)
+    print(f"two-move scenes one rule explains: {hits}/{total} MAP correct")
