@@ -67,8 +67,9 @@ class TidyCase:
 class TidyRun:
     """One approach on one case: the rule it went by (``None`` for the baselines), whether
     it was the hidden one, ``complete``, ``helps`` (requests: "did you mean", and objects
-    handed to the person), the robot's own ``actions``, and the ``predicted`` P(complete)
-    from the plan at the start (rules only)."""
+    handed to the person), the robot's own ``actions``, the ``predicted`` P(complete)
+    from the plan at the start, and ``explaining``: how many rules put every object the
+    person moved where it was seen to end (rules only)."""
 
     approach: str
     case: TidyCase
@@ -79,6 +80,7 @@ class TidyRun:
     actions: int
     predicted: float | None
     final: Mapping[str, str] = field(default_factory=dict)
+    explaining: int | None = None
 
 
 def _out_of_place(rules: RuleSet, r: int, objects: Mapping[str, tuple[str, str]]) -> list[str]:
@@ -190,6 +192,12 @@ def _finish(robot: Any, tidy: TidyPlanner, kinds: Mapping[str, str],
             used[name] += 1
 
 
+def _explaining(rules: RuleSet, scene: Scene) -> int:
+    moved = scene.final != scene.initial
+    aimed = rules.targets[:, scene.kinds] == scene.final[None, :]
+    return int((aimed | ~moved[None, :]).all(axis=1).sum())
+
+
 def _rule_targets(rules: RuleSet, rule: str, kinds: Mapping[str, str]) -> dict[str, str]:
     return {n: t for n, k in kinds.items() if (t := rules.target_of(rule, k)) is not None}
 
@@ -236,7 +244,7 @@ def run_case(model: Model, robot: Any, rules: RuleSet, case: TidyCase, *,
     scene, motions = _demonstrate(robot, rules, case, motion)
     kinds = {n: k for n, (k, _) in case.objects.items()}
     tidy = TidyPlanner(model, costs=costs)
-    rule, correct, helps, predicted, actions = None, None, 0, None, 0
+    rule, correct, helps, predicted, actions, explaining = None, None, 0, None, 0, None
     if approach == "repeat":
         actions = _repeat(robot, model, scene, motions)
     else:
@@ -246,6 +254,7 @@ def run_case(model: Model, robot: Any, rules: RuleSet, case: TidyCase, *,
             rule = post.rule if post.decisive else case.rule  # asked: the person says
             helps += not post.decisive
             correct = post.rule == case.rule
+            explaining = _explaining(rules, scene)
             targets = _rule_targets(rules, rule, kinds)
             now = _truth(robot, list(kinds))
             predicted = tidy.plan(rules, rule, {n: (kinds[n], now[n]) for n in kinds}).p_complete
@@ -257,4 +266,4 @@ def run_case(model: Model, robot: Any, rules: RuleSet, case: TidyCase, *,
     want = _rule_targets(rules, case.rule, kinds)
     return TidyRun(approach=approach, case=case, rule=rule, rule_correct=correct,
                    complete=all(final[n] == t for n, t in want.items()), helps=helps,
-                   actions=actions, predicted=predicted, final=final)
+                   actions=actions, predicted=predicted, final=final, explaining=explaining)

@@ -34,15 +34,17 @@ _LABELS = {"rules": "rules (likeme)", "repeat": "repeat the moves",
 @dataclass(frozen=True)
 class TidySummary:
     """``runs`` every run; ``completion``/``helps``/``actions``: approach -> mean per case;
-    ``rule_accuracy``: moves demonstrated -> (correct MAP rules, cases); ``predicted``:
-    mean predicted completion of the rules approach, ``executed`` its rate, ``se`` the
-    standard error of the executed rate (binomial at the predicted rate)."""
+    ``rule_accuracy``: moves demonstrated -> (correct MAP rules, cases); ``unambiguous``:
+    (correct, cases) over the cases of two or more moves that one rule alone explains;
+    ``predicted``: mean predicted completion of the rules approach, ``executed`` its rate,
+    ``se`` the standard error of the executed rate (binomial at the predicted rate)."""
 
     runs: tuple[TidyRun, ...]
     completion: dict[str, float]
     helps: dict[str, float]
     actions: dict[str, float]
     rule_accuracy: dict[int, tuple[int, int]]
+    unambiguous: tuple[int, int]
     predicted: float
     executed: float
     se: float
@@ -52,6 +54,7 @@ class TidySummary:
                 "helps": self.helps, "actions": self.actions,
                 "rule_accuracy": {str(m): {"correct": c, "cases": n}
                                   for m, (c, n) in self.rule_accuracy.items()},
+                "unambiguous": {"correct": self.unambiguous[0], "cases": self.unambiguous[1]},
                 "predicted": self.predicted, "executed": self.executed, "se": self.se}
 
 
@@ -66,6 +69,7 @@ def summarise(runs: Sequence[TidyRun]) -> TidySummary:
         m = len(r.case.demonstrated)
         c, n = acc.get(m, (0, 0))
         acc[m] = (c + bool(r.rule_correct), n + 1)
+    clear = [r for r in by["rules"] if len(r.case.demonstrated) >= 2 and r.explaining == 1]
     pred = _mean([r.predicted for r in by["rules"] if r.predicted is not None])
     n = len(by["rules"])
     return TidySummary(
@@ -73,7 +77,8 @@ def summarise(runs: Sequence[TidyRun]) -> TidySummary:
         completion={a: _mean([float(r.complete) for r in rs]) for a, rs in by.items()},
         helps={a: _mean([r.helps for r in rs]) for a, rs in by.items()},
         actions={a: _mean([r.actions for r in rs]) for a, rs in by.items()},
-        rule_accuracy=dict(sorted(acc.items())), predicted=pred,
+        rule_accuracy=dict(sorted(acc.items())),
+        unambiguous=(sum(bool(r.rule_correct) for r in clear), len(clear)), predicted=pred,
         executed=_mean([float(r.complete) for r in by["rules"]]),
         se=math.sqrt(pred * (1 - pred) / n) if n and not math.isnan(pred) else math.nan)
 
@@ -129,7 +134,9 @@ def tidy_html(s: TidySummary) -> str:
             "rule; the person moves 1 to n-1 of the n objects out of place; the robot must "
             f"finish. {cases} cases.</p><img src=tidy.png><table><tr><th>approach</th>"
             "<th>completed</th><th>help requests / case</th><th>own actions / case</th>"
-            f"</tr>{rows}</table><p>Rule accuracy by moves demonstrated: {acc}. "
+            f"</tr>{rows}</table><p>Rule accuracy by moves demonstrated: {acc}; on the "
+            f"cases of two or more moves that one rule alone explains: "
+            f"{s.unambiguous[0]}/{s.unambiguous[1]}. "
             f"Completion predicted by the plan {s.predicted:.2f}, executed {s.executed:.2f} "
             f"(± {s.se:.2f} one standard error).</p>")
 
