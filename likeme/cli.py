@@ -20,16 +20,18 @@ COMMANDS: tuple[str, ...] = (
     "learn", "infer", "evaluate", "show",
     "watch", "look",
     "explore", "imitate", "reproduce", "demo",
+    "export", "export-lerobot", "import-bag",
 )
 
 
 def _available(names: Sequence[str] = COMMANDS) -> dict[str, object]:
     mods = {}
     for name in names:
+        module = f"likeme.commands.{name.replace('-', '_')}"
         try:
-            mods[name] = importlib.import_module(f"likeme.commands.{name}")
+            mods[name] = importlib.import_module(module)
         except ModuleNotFoundError as exc:
-            if exc.name != f"likeme.commands.{name}":
+            if exc.name != module:
                 raise
     return mods
 

@@ -21,6 +21,8 @@ LAYERS = {
     "likeme.explore": 4,
     "likeme.imitate": 4,
     "likeme.experiments": 5,
+    "likeme.io": 5,  # other tools' formats: BIF out, ROS 2 bags in, LeRobot out
+    "likeme.envs": 5,  # Gymnasium environments over a Robot
     "likeme.commands": 6,
     "likeme.cli": 6,
     "likeme": 7,  # the package __init__
@@ -76,6 +78,17 @@ def test_low_layers_import_only_what_they_may(part: str) -> None:
         for lineno, name in _imports(path):
             top = name.split(".")[0]
             assert top in allowed, f"{path}:{lineno}: {part} may not import {name}"
+
+
+def test_optional_dependencies_load_only_when_used() -> None:
+    """likeme.io and likeme.envs import their extras (rosbags, pyarrow, av, gymnasium) only
+    inside the functions that need them, except envs, whose point is gymnasium."""
+    import subprocess
+
+    code = ("import sys, likeme.io, likeme.cli; bad = sorted(m for m in ('rosbags', 'pyarrow', "
+            "'av', 'gymnasium', 'pgmpy') if m in sys.modules); print(','.join(bad))")
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
+    assert out.stdout.strip() == ""
 
 
 def test_core_is_importable_without_heavy_dependencies() -> None:
