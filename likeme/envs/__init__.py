@@ -1,0 +1,18 @@
+"""Gymnasium environments over any likeme Robot. Importing this package registers
+``likeme/Tabletop-v0``::
+
+    import gymnasium as gym
+    import likeme.envs
+    env = gym.make("likeme/Tabletop-v0")               # the MuJoCo simulator
+    obs, info = env.reset(seed=0, options={"kind": "pear", "start": "left", "goal": "right"})
+"""
+
+from likeme.core.extras import require
+
+require("gymnasium", extra="gym", what="likeme.envs")
+
+from likeme.envs.tabletop import ENV_ID, TabletopEnv, register  # noqa: E402
+
+register()
+
+__all__ = ["ENV_ID", "TabletopEnv", "register"]

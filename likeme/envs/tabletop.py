@@ -1,0 +1,205 @@
+"""``likeme/Tabletop-v0``: one object on the table, a goal state to bring it to, the
+domain's actions to do it with (and optionally "ask" the human), over any Robot.
+
+Goal-conditioned, as SB3's HER and gymnasium-robotics expect: a Dict observation with
+
+- ``observation``   (n_kinds + n_states,) float32: one-hot kind, one-hot perceived state
+- ``achieved_goal`` (n_states,) float32: one-hot perceived state (what perception sees)
+- ``desired_goal``  (n_states,) float32: one-hot target state of the episode's goal
+- ``color`` (H, W, 3) uint8 / ``depth`` (H, W) uint16 [mm]: the RGB-D frame, with ``frames=True``
+
+Actions: ``Discrete(n_actions [+ 1])`` in domain order, the last one "ask" when
+``ask_cost`` is given: the human (the robot's Demonstrator) moves the object to the
+target and the step's reward is lowered by ``ask_cost``. Reward: 1 when the achieved
+goal equals the desired one, else 0 (minus ``ask_cost`` for an ask). An episode
+terminates on success and is truncated after ``max_steps`` steps (default 1: one attempt
+per demonstration, as in the paper's Table I).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable, Mapping
+from typing import Any
+
+import gymnasium as gym
+import numpy as np
+from gymnasium import spaces
+
+from likeme.core import Domain
+from likeme.core.errors import DataError
+from likeme.explore import OBJECT, perceive_state, simulated_robot, start_scene
+from likeme.imitate import true_state
+
+__all__ = ["ENV_ID", "TabletopEnv", "register"]
+
+ENV_ID = "likeme/Tabletop-v0"
+SEED_SPAN = 2**31  # robot reset seeds are drawn from [0, SEED_SPAN) by the env's generator
+
+
+def register() -> None:
+    """Register ``likeme/Tabletop-v0`` with Gymnasium (once)."""
+    if ENV_ID not in gym.registry:
+        gym.register(id=ENV_ID, entry_point="likeme.envs.tabletop:TabletopEnv")
+
+
+def _domain(robot: Any, domain: Domain | None) -> Domain:
+    if domain is not None:
+        return domain
+    spec = getattr(robot, "domain", None)  # Robot.domain -> DomainSpec (likeme.spec)
+    return getattr(spec, "domain", spec) if spec is not None else Domain.default()
+
+
+def _asked(info: Any, n: int) -> np.ndarray:
+    """``info["asked"]`` of one info dict or of a batch (array/list of dicts) as bools."""
+    if isinstance(info, Mapping):
+        return np.full(n, bool(info.get("asked", False))) if n else np.array(
+            bool(info.get("asked", False)))
+    return np.array([bool(i.get("asked", False)) for i in info])
+
+
+class TabletopEnv(gym.Env):
+    """See the module docstring. ``robot``: a Robot (and Demonstrator, for asking) or a
+    factory of one (``gym.make`` deep-copies its keyword arguments, so give it a factory,
+    e.g. a class); default the MuJoCo simulator. A robot the env made is closed with it.
+    ``domain``: the robot's (``robot.domain``) or the paper's."""
+
+    metadata = {"render_modes": ["rgb_array"], "render_fps": 15}
+
+    def __init__(self, robot: Any = None, *, domain: Domain | None = None,
+                 ask_cost: float | None = None, max_steps: int = 1, frames: bool = False,
+                 render_mode: str | None = None) -> None:
+        if render_mode not in (None, *self.metadata["render_modes"]):
+            raise DataError(f"unknown render_mode {render_mode!r}; valid: rgb_array, None")
+        if max_steps < 1:
+            raise DataError(f"max_steps must be >= 1, got {max_steps!r}")
+        factory: Callable[[], Any] = robot if callable(robot) else (lambda: robot)
+        self._own_robot = robot is None or callable(robot)
+        self.robot = simulated_robot() if robot is None else factory()
+        self.domain = _domain(self.robot, domain)
+        if ask_cost is not None and not self.domain.motions:
+            raise DataError("ask_cost given but the domain has no demonstration motions for "
+                            "the human to help with")
+        self.ask_cost = ask_cost
+        self.max_steps = int(max_steps)
+        self.frames = bool(frames)
+        self.render_mode = render_mode
+        d = self.domain
+        n_s, n_k = len(d.states), len(d.kinds)
+        self.action_names = d.actions + (("ask",) if ask_cost is not None else ())
+        self.action_space = spaces.Discrete(len(self.action_names))
+        onehot = spaces.Box(0.0, 1.0, (n_s,), np.float32)
+        obs = {"observation": spaces.Box(0.0, 1.0, (n_k + n_s,), np.float32),
+               "achieved_goal": onehot, "desired_goal": onehot}
+        if self.frames:
+            cam = self.robot.camera
+            obs["color"] = spaces.Box(0, 255, (cam.height, cam.width, 3), np.uint8)
+            obs["depth"] = spaces.Box(0, 65535, (cam.height, cam.width), np.uint16)
+        self.observation_space = spaces.Dict(obs)
+        self._episode: dict[str, Any] = {}
+
+    # ------------------------------------------------------------------ goal-env API
+    def compute_reward(self, achieved_goal: np.ndarray, desired_goal: np.ndarray,
+                       info: Any) -> Any:
+        """1 where achieved equals desired, else 0; minus ``ask_cost`` where the step asked.
+        Works on one pair or a batch (leading axes), as HER relabelling needs."""
+        a, g = np.asarray(achieved_goal), np.asarray(desired_goal)
+        reward = np.all(a == g, axis=-1).astype(np.float64)
+        if self.ask_cost is not None:
+            reward = reward - self.ask_cost * _asked(info, reward.size if reward.ndim else 0)
+        return float(reward) if reward.ndim == 0 else reward
+
+    def compute_terminated(self, achieved_goal: np.ndarray, desired_goal: np.ndarray,
+                           info: Any) -> Any:
+        """Success: the achieved goal is the desired one."""
+        done = np.all(np.asarray(achieved_goal) == np.asarray(desired_goal), axis=-1)
+        return bool(done) if done.ndim == 0 else done
+
+    def compute_truncated(self, achieved_goal: np.ndarray, desired_goal: np.ndarray,
+                          info: Any) -> Any:
+        """Out of steps: ``info["steps"] >= max_steps``."""
+        if isinstance(info, Mapping):
+            return bool(info.get("steps", 0) >= self.max_steps)
+        return np.array([i.get("steps", 0) >= self.max_steps for i in info])
+
+    # ------------------------------------------------------------------ gymnasium API
+    def _option(self, options: Mapping[str, Any], key: str, axis: str,
+                choices: tuple[str, ...]) -> str:
+        if key in options and options[key] is not None:
+            name = options[key]
+            self.domain.index(axis, name, where=f"reset options[{key!r}]")
+            return str(name)
+        return choices[int(self.np_random.integers(len(choices)))]
+
+    def reset(self, *, seed: int | None = None,
+              options: dict[str, Any] | None = None) -> tuple[dict[str, np.ndarray], dict]:
+        """A new scene: ``options`` may give ``kind``, ``start`` (a state) and ``goal`` (a
+        goal name); the rest is drawn from the env's generator (``seed``)."""
+        super().reset(seed=seed)
+        options = dict(options or {})
+        unknown = sorted(set(options) - {"kind", "start", "goal"})
+        if unknown:
+            raise DataError(f"unknown reset option {unknown[0]!r}; valid: kind, start, goal")
+        d = self.domain
+        kind = self._option(options, "kind", "kind", d.kinds)
+        start = self._option(options, "start", "state", d.start_states)
+        goal = self._option(options, "goal", "goal", d.goal_names)
+        scene_seed = int(self.np_random.integers(SEED_SPAN))
+        background = start_scene(self.robot, kind, start, seed=scene_seed)
+        self._episode = {"kind": kind, "start": start, "goal": goal, "target": d.goals[goal],
+                         "background": background, "steps": 0, "seed": scene_seed}
+        return self._observe(asked=False, outcome=None)
+
+    def step(self, action: Any) -> tuple[dict[str, np.ndarray], float, bool, bool, dict]:
+        if not self._episode:
+            raise DataError("call reset() before step()")
+        if not self.action_space.contains(action):
+            raise DataError(f"action {action!r} is not in {self.action_space}; valid: "
+                            f"0..{self.action_space.n - 1} = {', '.join(self.action_names)}")
+        name = self.action_names[int(action)]
+        ep = self._episode
+        ep["steps"] += 1
+        asked = self.ask_cost is not None and int(action) == len(self.domain.actions)
+        if asked:
+            self.robot.demonstrate(OBJECT, motion=self.domain.motions[0], target=ep["target"])
+            outcome = None
+        else:
+            outcome = self.robot.act(OBJECT, name)
+        obs, info = self._observe(asked=asked, outcome=outcome)
+        info["action"] = name
+        reward = self.compute_reward(obs["achieved_goal"], obs["desired_goal"], info)
+        terminated = self.compute_terminated(obs["achieved_goal"], obs["desired_goal"], info)
+        truncated = not terminated and self.compute_truncated(
+            obs["achieved_goal"], obs["desired_goal"], info)
+        return obs, reward, terminated, truncated, info
+
+    def _observe(self, *, asked: bool, outcome: Any) -> tuple[dict[str, np.ndarray], dict]:
+        d, ep = self.domain, self._episode
+        if self.frames:
+            frame = self.robot.observe()
+        state = perceive_state(self.robot, ep["background"])
+        eye_s, eye_k = np.eye(len(d.states), dtype=np.float32), np.eye(len(d.kinds),
+                                                                        dtype=np.float32)
+        achieved = eye_s[d.index("state", state)]
+        obs = {"observation": np.concatenate([eye_k[d.index("kind", ep["kind"])], achieved]),
+               "achieved_goal": achieved.copy(),
+               "desired_goal": eye_s[d.index("state", ep["target"])]}
+        if self.frames:
+            obs["color"], obs["depth"] = frame.color, frame.depth
+        info = {"kind": ep["kind"], "start": ep["start"], "goal": ep["goal"], "state": state,
+                "true_state": true_state(self.robot), "steps": ep["steps"], "asked": asked,
+                "completed": None if outcome is None else bool(outcome.completed),
+                "reason": None if outcome is None else outcome.reason,
+                "is_success": state == ep["target"]}
+        return obs, info
+
+    def render(self) -> np.ndarray | None:
+        """The camera's current colour image (H, W, 3) uint8 with ``render_mode="rgb_array"``."""
+        if self.render_mode != "rgb_array":
+            return None
+        return self.robot.observe().color
+
+    def close(self) -> None:
+        close = getattr(self.robot, "close", None)
+        if self._own_robot and callable(close):
+            close()
+        super().close()

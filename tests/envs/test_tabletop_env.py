@@ -1,0 +1,112 @@
+"""likeme/Tabletop-v0: registered on import, passes Gymnasium's env checker, goal-conditioned
+(HER-style batched compute_reward), deterministic under a seed, over the simulator."""
+
+from __future__ import annotations
+
+import subprocess
+import sys
+import warnings
+
+import gymnasium as gym
+import numpy as np
+import pytest
+from gymnasium.utils.env_checker import check_env
+
+import likeme.envs
+from likeme.core import DataError, UnknownNameError
+from likeme.envs import ENV_ID, TabletopEnv
+
+ASK_COST = 0.3
+
+
+@pytest.fixture(scope="module")
+def env(table):
+    return TabletopEnv(table, ask_cost=ASK_COST, render_mode="rgb_array")
+
+
+def test_registered_on_import(table):
+    assert ENV_ID in gym.registry and likeme.envs.TabletopEnv is TabletopEnv
+    # gym.make deep-copies its kwargs: give it a robot factory (here: the shared table)
+    made = gym.make(ENV_ID, robot=lambda: table, render_mode="rgb_array")
+    assert isinstance(made.unwrapped, TabletopEnv) and made.unwrapped.robot is table
+    assert made.spec.id == ENV_ID
+
+
+def test_passes_check_env(env, table):
+    d = env.domain
+    assert env.action_space.n == len(d.actions) + 1 and env.action_names[-1] == "ask"
+    assert set(env.observation_space) == {"observation", "achieved_goal", "desired_goal"}
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        check_env(env)
+    assert not [w for w in caught if "likeme" in str(w.filename)], caught
+    frame = env.render()
+    assert frame.dtype == np.uint8 and frame.shape == (table.camera.height, table.camera.width, 3)
+
+
+def _episode(env, seed, action):
+    obs, info = env.reset(seed=seed)
+    out = env.step(action)
+    return obs, info, out
+
+
+def test_same_seed_same_episode(env):
+    a = _episode(env, 11, 1)
+    b = _episode(env, 11, 1)
+    for x, y in ((a[0], b[0]), (a[2][0], b[2][0])):
+        assert all(np.array_equal(x[k], y[k]) for k in x)
+    assert a[1] == b[1] and a[2][1:] == b[2][1:]
+    kinds = {env.reset(seed=s)[1]["kind"] for s in range(6)}
+    assert len(kinds) > 1  # options not given are drawn from the seed
+
+
+def test_options_fix_kind_start_goal_and_a_step_reaches_the_goal(env):
+    d = env.domain
+    obs, info = env.reset(seed=0, options={"kind": d.kinds[0], "start": d.start_states[0],
+                                           "goal": d.goal_names[1]})
+    assert (info["kind"], info["start"], info["goal"]) == (d.kinds[0], d.start_states[0],
+                                                          d.goal_names[1])
+    target = d.goals[d.goal_names[1]]
+    assert obs["desired_goal"].argmax() == d.states.index(target)
+    assert obs["achieved_goal"].argmax() == d.states.index(info["state"])
+    ask = env.action_space.n - 1
+    obs, reward, terminated, truncated, info = env.step(ask)
+    assert info["asked"] and info["action"] == "ask"
+    assert info["state"] == target and terminated and not truncated
+    assert reward == pytest.approx(1 - ASK_COST)
+    with pytest.raises(UnknownNameError, match="unknown kind 'teapot'; valid: "):
+        env.reset(options={"kind": "teapot"})
+    with pytest.raises(DataError, match="unknown reset option 'colour'; valid: kind, start"):
+        env.reset(options={"colour": "red"})
+
+
+def test_compute_reward_is_batched_as_her_needs(env):
+    eye = np.eye(len(env.domain.states), dtype=np.float32)
+    achieved = eye[[0, 1, 2, 0]]
+    desired = eye[[0, 2, 2, 1]]
+    infos = np.array([{"asked": False}, {"asked": True}, {"asked": True}, {"asked": False}])
+    np.testing.assert_allclose(env.compute_reward(achieved, desired, infos),
+                               [1, -ASK_COST, 1 - ASK_COST, 0])
+    for i in range(4):
+        assert env.compute_reward(achieved[i], desired[i], infos[i]) == \
+            env.compute_reward(achieved, desired, infos)[i]
+    assert env.compute_terminated(achieved, desired, infos).tolist() == [True, False, True,
+                                                                          False]
+    assert env.compute_truncated(achieved, desired, [{"steps": 1}, {"steps": 0}] * 2).tolist() \
+        == [True, False, True, False]
+
+
+def test_frames_in_the_observation(table):
+    env = TabletopEnv(table, frames=True, max_steps=2)
+    obs, _ = env.reset(seed=2)
+    assert obs["color"].shape == (table.camera.height, table.camera.width, 3)
+    assert env.observation_space.contains(obs)
+    _, _, terminated, truncated, info = env.step(0)
+    assert truncated == (not terminated and info["steps"] >= 2)
+
+
+def test_missing_gymnasium_names_the_extra():
+    code = "import sys; sys.modules['gymnasium'] = None; import likeme.envs"
+    proc = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True)
+    assert proc.returncode != 0
+    assert "install the 'gym' extra: pip install 'likeme[gym]'" in proc.stderr
