@@ -12,9 +12,6 @@ from __future__ import annotations
 
 import bisect
 import json
-import os
-import secrets
-import shutil
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
@@ -23,6 +20,7 @@ import numpy as np
 
 from likeme.core.errors import CameraError
 from likeme.core.files import write_atomic
+from likeme.io.folders import atomic_folder
 from likeme.io.rosbag import (
     IMAGE,
     BagError,
@@ -193,22 +191,9 @@ def import_bag(bag: str | Path, out: str | Path, *, color: str, depth: str, info
     and topic), CameraError or FrameError; on any failure nothing is left at ``out``."""
     if (pose is None) == (tf is None):
         raise BagError("give exactly one of --pose FILE and --tf TABLE_FRAME")
-    out = Path(out)
-    if out.exists() and (not out.is_dir() or any(out.iterdir())):
-        raise BagError(f"{out}: already exists; give a new folder for the import")
-    tmp = out.with_name(f".{out.name}.{os.getpid()}.{secrets.token_hex(4)}.tmp")
-    try:
-        tmp.mkdir(parents=True)
-        with open_bag(bag) as reader:
-            result = _import(reader, tmp, color=color, depth=depth, info=info, pose=pose,
-                             tf=tf, background_at=background_at, table_radius=table_radius,
-                             max_objects=max_objects, max_skew=max_skew)
-        os.replace(tmp, out)
-    except OSError as exc:
-        shutil.rmtree(tmp, ignore_errors=True)
-        raise BagError(f"{out}: cannot write the import ({exc.strerror or exc})") from None
-    except BaseException:
-        shutil.rmtree(tmp, ignore_errors=True)
-        raise
+    with atomic_folder(out, error=BagError, what="import") as tmp, open_bag(bag) as reader:
+        result = _import(reader, tmp, color=color, depth=depth, info=info, pose=pose, tf=tf,
+                         background_at=background_at, table_radius=table_radius,
+                         max_objects=max_objects, max_skew=max_skew)
     return BagImport(**{**result.__dict__, "folder": out})
 
