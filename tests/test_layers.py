@@ -1,5 +1,6 @@
 """The layer rule of DESIGN.md: a lower layer never imports a higher one, and
-likeme.core imports nothing but numpy and the standard library."""
+likeme.core imports nothing but numpy and the standard library (likeme.spec, the domain
+file, adds only likeme.core)."""
 
 from __future__ import annotations
 
@@ -15,20 +16,22 @@ PACKAGE = Path(__file__).resolve().parents[1] / "likeme"
 # modules of its own layer or lower only.
 LAYERS = {
     "likeme.core": 0,
-    "likeme.perception": 1,
-    "likeme.robot": 2,
-    "likeme.world": 3,
-    "likeme.explore": 4,
-    "likeme.imitate": 4,
-    "likeme.experiments": 5,
-    "likeme.io": 5,  # other tools' formats: BIF out, ROS 2 bags in, LeRobot out
-    "likeme.envs": 5,  # Gymnasium environments over a Robot
-    "likeme.commands": 6,
-    "likeme.cli": 6,
-    "likeme": 7,  # the package __init__
+    "likeme.spec": 1,
+    "likeme.perception": 2,
+    "likeme.robot": 3,
+    "likeme.world": 4,
+    "likeme.explore": 5,
+    "likeme.imitate": 5,
+    "likeme.experiments": 6,
+    "likeme.io": 6,  # other tools' formats: BIF out, ROS 2 bags in, LeRobot out
+    "likeme.envs": 6,  # Gymnasium environments over a Robot
+    "likeme.commands": 7,
+    "likeme.cli": 7,
+    "likeme": 8,  # the package __init__
 }
 THIRD_PARTY = {
     "likeme.core": {"numpy"},
+    "likeme.spec": {"numpy"},
     "likeme.perception": {"numpy", "cv2"},
 }
 
@@ -91,10 +94,11 @@ def test_optional_dependencies_load_only_when_used() -> None:
     assert out.stdout.strip() == ""
 
 
-def test_core_is_importable_without_heavy_dependencies() -> None:
+@pytest.mark.parametrize("part", ["likeme.core", "likeme.spec"])
+def test_low_layers_are_importable_without_heavy_dependencies(part: str) -> None:
     import subprocess
 
-    code = ("import sys, likeme.core; bad = sorted(m for m in ('mujoco', 'mink', 'cv2', "
+    code = (f"import sys, {part}; bad = sorted(m for m in ('mujoco', 'mink', 'cv2', "
             "'matplotlib', 'pgmpy') if m in sys.modules); print(','.join(bad))")
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
     assert out.stdout.strip() == ""
