@@ -6,9 +6,11 @@ VENV   := .venv
 PY     := $(VENV)/bin/python
 STAMP_RUN  := $(VENV)/.installed-run
 STAMP_TEST := $(VENV)/.installed-test
+INTEROP := .venv-interop
+LEROBOT ?= lerobot==0.4.4
 export MUJOCO_GL ?= egl
 
-.PHONY: demo test lint bench clean
+.PHONY: demo test lint bench clean interop
 
 $(PY):
 	$(PYTHON) -m venv $(VENV)
@@ -35,5 +37,16 @@ bench: $(STAMP_TEST)
 	$(PY) benchmarks/world.py
 	$(PY) benchmarks/calibration.py
 
+# LeRobot reads likeme's LeRobot exports: lerobot (with torch) in its own environment.
+interop: $(STAMP_TEST)
+	test -x $(INTEROP)/bin/python || $(PYTHON) -m venv $(INTEROP)
+	$(INTEROP)/bin/pip install --quiet '$(LEROBOT)'
+	rm -rf interop-out
+	$(PY) examples/interop/lerobot_sources.py interop-out
+	$(VENV)/bin/likeme export-lerobot interop-out/demo-push interop-out/demo-place -o interop-out/lerobot-demos
+	$(VENV)/bin/likeme export-lerobot interop-out/demo-push --images -o interop-out/lerobot-images
+	$(VENV)/bin/likeme export-lerobot interop-out/explore.jsonl -o interop-out/lerobot-trials
+	HF_HUB_OFFLINE=1 $(INTEROP)/bin/python examples/interop/lerobot_load.py interop-out/lerobot-demos interop-out/lerobot-images interop-out/lerobot-trials
+
 clean:
-	rm -rf $(VENV) likeme-report .pytest_cache .hypothesis
+	rm -rf $(VENV) $(INTEROP) interop-out likeme-report .pytest_cache .hypothesis
