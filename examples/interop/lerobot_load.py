@@ -13,7 +13,8 @@ from lerobot.datasets.lerobot_dataset import LeRobotDataset
 
 
 def check(root: Path) -> None:
-    ds = LeRobotDataset(repo_id=f"likeme/{root.name}", root=root)
+    # pyav: LeRobot's own PyAV decoder (torchcodec, its default, needs a system FFmpeg)
+    ds = LeRobotDataset(repo_id=f"likeme/{root.name}", root=root, video_backend="pyav")
     shapes = {k: tuple(getattr(v, "shape", ())) for k, v in ds[0].items()}
     for i in range(len(ds)):  # decodes every video frame at its timestamp
         item = ds[i]
