@@ -25,6 +25,8 @@ LAYERS = {
     "likeme.seen": 5,
     "likeme.testing": 5,  # conformance checker and scripted robot: run the loops' parts
     "likeme.experiments": 6,
+    "likeme.io": 6,  # other tools' formats: BIF out, ROS 2 bags in, LeRobot out
+    "likeme.envs": 6,  # Gymnasium environments over a Robot
     "likeme.commands": 7,
     "likeme.cli": 7,
     "likeme": 8,  # the package __init__
@@ -81,6 +83,17 @@ def test_low_layers_import_only_what_they_may(part: str) -> None:
         for lineno, name in _imports(path):
             top = name.split(".")[0]
             assert top in allowed, f"{path}:{lineno}: {part} may not import {name}"
+
+
+def test_optional_dependencies_load_only_when_used() -> None:
+    """likeme.io and likeme.envs import their extras (rosbags, pyarrow, av, gymnasium) only
+    inside the functions that need them, except envs, whose point is gymnasium."""
+    import subprocess
+
+    code = ("import sys, likeme.io, likeme.cli; bad = sorted(m for m in ('rosbags', 'pyarrow', "
+            "'av', 'gymnasium', 'pgmpy') if m in sys.modules); print(','.join(bad))")
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
+    assert out.stdout.strip() == ""
 
 
 @pytest.mark.parametrize("part", ["likeme.core", "likeme.spec"])
