@@ -28,7 +28,7 @@ from gymnasium import spaces
 from likeme.core import Domain
 from likeme.core.errors import DataError
 from likeme.explore import OBJECT, perceive_state, simulated_robot, start_scene
-from likeme.imitate import true_state
+from likeme.robot import true_state
 
 __all__ = ["ENV_ID", "TabletopEnv", "register"]
 
@@ -186,7 +186,7 @@ class TabletopEnv(gym.Env):
         if self.frames:
             obs["color"], obs["depth"] = frame.color, frame.depth
         info = {"kind": ep["kind"], "start": ep["start"], "goal": ep["goal"], "state": state,
-                "true_state": true_state(self.robot), "steps": ep["steps"], "asked": asked,
+                "true_state": true_state(self.robot, OBJECT), "steps": ep["steps"], "asked": asked,
                 "completed": None if outcome is None else bool(outcome.completed),
                 "reason": None if outcome is None else outcome.reason,
                 "is_success": state == ep["target"]}
