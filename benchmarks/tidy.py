@@ -1,5 +1,5 @@
 """Tidy-up timings: the exact rule posterior (numpy enumeration) against pgmpy's variable
-elimination on the same network, and a full tidy plan, same process.
+elimination on the same network, and a full tidy plan, same process (CPU time).
 
 The issue's sizes: 50 rules x 10 objects for the posterior (target < 1 ms), a tidy plan for
 10 objects (target < 10 ms). pgmpy is timed at a smaller size (it builds a network of
@@ -79,13 +79,15 @@ def pgmpy_posterior(model: Model, rules: RuleSet, scene: Scene) -> np.ndarray:
 
 
 def best_of(fn, *, repeat: int, number: int) -> float:
-    """Best mean seconds per call over ``repeat`` windows of ``number`` calls."""
+    """Best mean CPU seconds per call over ``repeat`` windows of ``number`` calls (CPU
+    time of this process: on a shared, loaded machine wall time mostly measures the
+    others' work)."""
     best = float("inf")
     for _ in range(repeat):
-        t0 = time.perf_counter()
+        t0 = time.process_time()
         for _ in range(number):
             fn()
-        best = min(best, (time.perf_counter() - t0) / number)
+        best = min(best, (time.process_time() - t0) / number)
     return best
 
 
