@@ -44,8 +44,8 @@ def check(args: argparse.Namespace) -> float:
     for name in ("trials", "workers"):
         if getattr(args, name) < 1:
             raise DataError(f"--{name} must be >= 1, got {getattr(args, name)}")
-    for name in ("executions", "tidy"):
-        if getattr(args, name) < 0:
+    for name in ("executions", "tidy"):  # demo shares this check and has no --tidy
+        if getattr(args, name, 0) < 0:
             raise DataError(f"--{name} must be >= 0, got {getattr(args, name)}")
     return check_tau(args.tau)
 
