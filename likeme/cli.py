@@ -1,8 +1,10 @@
 """The ``likeme`` command: a thin dispatcher over ``likeme.commands.<name>``.
 
 Each command module offers ``HELP`` (one line), ``add_arguments(parser)`` and
-``run(args) -> int``. Errors that likeme raises on purpose (LikemeError) become one
-line on stderr and exit status 2, never a traceback.
+``run(args) -> int``. Errors that likeme raises on purpose (LikemeError), bad arguments
+and every OS error (permission denied, a folder where a file should be, a symlink loop,
+a full disk, a read-only folder, ...) become one line on stderr naming the path and the
+cause, and exit status 2, never a traceback; Ctrl-C is exit status 130.
 """
 
 from __future__ import annotations
@@ -11,8 +13,9 @@ import argparse
 import importlib
 import sys
 from collections.abc import Sequence
+from typing import NoReturn
 
-from likeme.core.errors import LikemeError
+from likeme.core.errors import LikemeError, os_error_text
 
 __all__ = ["main", "COMMANDS"]
 
@@ -34,15 +37,24 @@ def _available(names: Sequence[str] = COMMANDS) -> dict[str, object]:
     return mods
 
 
+class _Parser(argparse.ArgumentParser):
+    """argparse with a one-line error: ``likeme CMD: error: ...; see likeme CMD --help``
+    (argparse's own prints the whole usage first), exit status 2."""
+
+    def error(self, message: str) -> NoReturn:
+        self.exit(2, f"{self.prog}: error: {message}; see {self.prog} --help\n")
+
+
 def build_parser(only: str | None = None) -> argparse.ArgumentParser:
     """The argument parser; with ``only``, just that command's (so that running one
     command does not import the others' dependencies)."""
-    parser = argparse.ArgumentParser(
-        prog="likeme",
+    parser = _Parser(
+        prog="likeme", allow_abbrev=False,
         description="Goal-based imitation learning: explore, learn, watch, imitate or ask.")
     sub = parser.add_subparsers(dest="command", metavar="COMMAND", required=True)
     for name, mod in _available((only,) if only else COMMANDS).items():
-        p = sub.add_parser(name, help=mod.HELP, description=mod.HELP)  # type: ignore[attr-defined]
+        info = mod.HELP  # type: ignore[attr-defined]
+        p = sub.add_parser(name, help=info, description=info, allow_abbrev=False)
         mod.add_arguments(p)  # type: ignore[attr-defined]
         p.set_defaults(_run=mod.run)  # type: ignore[attr-defined]
     return parser
@@ -56,13 +68,22 @@ def main(argv: Sequence[str] | None = None) -> int:
     try:
         return int(args._run(args) or 0)
     except LikemeError as exc:
-        print(f"likeme {args.command}: error: {exc}", file=sys.stderr)
-        return 2
+        return _fail(args.command, str(exc))
+    except OSError as exc:  # the OS error family
+        if isinstance(exc, BrokenPipeError):
+            return 0
+        return _fail(args.command, os_error_text(exc))
+    except RecursionError:
+        return _fail(args.command, "input nested too deeply to read")
     except KeyboardInterrupt:
         print(f"likeme {args.command}: interrupted", file=sys.stderr)
         return 130
-    except BrokenPipeError:
-        return 0
+
+
+def _fail(command: str, message: str) -> int:
+    first = " ".join(message.split()) or "failed"
+    print(f"likeme {command}: error: {first}", file=sys.stderr)
+    return 2
 
 
 if __name__ == "__main__":

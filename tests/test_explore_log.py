@@ -36,8 +36,8 @@ def test_round_trip(tmp_path):
         "kind", "state", "action", "next_state"]
 
 
-@pytest.mark.parametrize("tail", [b'{"kind": "pe', b'{"kind": "pear"}', b"garbage\n"])
-def test_torn_last_line_is_cut_and_redone(tmp_path, tail):
+@pytest.mark.parametrize("tail", [b'{"kind": "pe', b'{"kind": "pear"}', b"{"])
+def test_unterminated_last_line_is_torn_cut_and_redone(tmp_path, tail):
     log = tmp_path / "log.jsonl"
     _write(log, 2)
     good = log.stat().st_size
@@ -46,9 +46,24 @@ def test_torn_last_line_is_cut_and_redone(tmp_path, tail):
     contents = read_log(log)
     assert len(contents.records) == 2 and contents.good_bytes == good
     assert contents.torn_line == 3
-    with LogWriter(log, good_bytes=contents.good_bytes) as w:
+    with LogWriter(log) as w:
+        assert w.contents.torn_line == 3 and log.stat().st_size == good
         w.write(_record(2))
     assert [r["trial"] for r in read_log(log).records] == [0, 1, 2]
+
+
+@pytest.mark.parametrize("tail", [b"garbage\n", b'{"kind": "pear"}\n', b"[1, 2]\n"])
+def test_complete_invalid_last_line_is_an_error_not_torn(tmp_path, tail):
+    log = tmp_path / "log.jsonl"
+    _write(log, 2)
+    with open(log, "ab") as f:
+        f.write(tail)
+    before = log.read_bytes()
+    with pytest.raises(DataError, match=r"log\.jsonl:3:"):
+        read_log(log)
+    with pytest.raises(DataError, match=r"log\.jsonl:3:"):
+        LogWriter(log)
+    assert log.read_bytes() == before  # nothing deleted
 
 
 def test_bad_line_in_the_middle_names_its_line(tmp_path):
@@ -56,8 +71,7 @@ def test_bad_line_in_the_middle_names_its_line(tmp_path):
     _write(log, 1)
     with open(log, "ab") as f:
         f.write(b"not json\n")
-    with LogWriter(log) as w:
-        w.write(_record(1))
+        f.write((json.dumps(_record(1)) + "\n").encode())
     with pytest.raises(DataError, match=r"log\.jsonl:2:"):
         read_log(log)
 
@@ -86,3 +100,38 @@ def test_trial_seed_is_stable_across_processes():
     others = {trial_seed(3, "explore", "pear", "left", "push_right", t) for t in range(100)}
     assert len(others) == 100 and here in others
     assert trial_seed(4, "explore", "pear", "left", "push_right", 4) != here
+
+
+def _explore_record(seed: int, kind: str, state: str, action: str, trial: int) -> dict:
+    rec = _record(trial)
+    rec.update(kind=kind, state=state, action=action,
+               seed=trial_seed(seed, "explore", kind, state, action, trial))
+    return rec
+
+
+@pytest.mark.parametrize("where", [0, 1, 2])
+def test_a_log_is_one_experiment_wherever_the_other_seed_is(tmp_path, where):
+    from likeme.explore import explore
+
+    log = tmp_path / "log.jsonl"
+    keys = [("pear", "left", "push_right", t) for t in range(3)]
+    lines = [_explore_record(5 if i == where else 0, *k) for i, k in enumerate(keys)]
+    log.write_text("".join(json.dumps(r) + "\n" for r in lines))
+    before = log.read_bytes()
+    with pytest.raises(DataError, match=rf"log\.jsonl:{where + 1}: trial pear/left/push_right/"
+                                        rf"{where} was recorded with another --seed"):
+        explore(lambda: None, log=log, kinds=["pear"], states=["left"], actions=["push_left"],
+                trials=1, seed=0)
+    assert log.read_bytes() == before
+
+
+def test_a_trial_twice_in_a_log_is_refused(tmp_path):
+    from likeme.explore import explore
+
+    log = tmp_path / "log.jsonl"
+    rec = _explore_record(0, "pear", "left", "push_right", 0)
+    log.write_text(json.dumps(rec) + "\n" + json.dumps(_explore_record(0, "pear", "left",
+                   "push_left", 0)) + "\n" + json.dumps(rec) + "\n")
+    with pytest.raises(DataError, match=r"log\.jsonl:3: trial pear/left/push_right/0 is "
+                                        r"already on line 1"):
+        explore(lambda: None, log=log, trials=1, seed=0)

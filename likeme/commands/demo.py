@@ -59,13 +59,13 @@ def _run(args: argparse.Namespace) -> int:
     from likeme.commands.imitate import story
     from likeme.commands.reproduce import check
     from likeme.core import learn
+    from likeme.core.files import make_folder
     from likeme.experiments import reproduce
     from likeme.explore import RobotPool, explore, simulated_robot
 
     tau = check(args)
     start = time.perf_counter()
-    out = Path(args.out)
-    out.mkdir(parents=True, exist_ok=True)
+    out = make_folder(Path(args.out))
     log = out / "explore.jsonl"
     print(f"likeme demo: goal-based imitation on the simulated tabletop; everything goes "
           f"into {out}/", flush=True)

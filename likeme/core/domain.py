@@ -14,8 +14,12 @@ from pathlib import Path
 from typing import Any
 
 from likeme.core.errors import DomainError, UnknownNameError
+from likeme.core.files import read_bounded
 
-__all__ = ["Domain"]
+__all__ = ["Domain", "MAX_DOMAIN_BYTES"]
+
+#: Largest domain file read [bytes], checked before reading; a real one is ~1 KB.
+MAX_DOMAIN_BYTES = 1 << 20
 
 _AXES = ("state", "action", "kind", "goal")
 
@@ -131,14 +135,15 @@ class Domain:
     def from_toml(cls, path: str | Path) -> Domain:
         """Read a domain TOML file (see :meth:`from_dict` for the keys)."""
         path = Path(path)
+        raw = read_bounded(path, limit=MAX_DOMAIN_BYTES, error=DomainError, what="domain file")
         try:
-            text = path.read_text(encoding="utf-8")
-        except OSError as exc:
-            raise DomainError(f"{path}: cannot read domain file ({exc.strerror})") from None
-        try:
-            data = tomllib.loads(text)
+            data = tomllib.loads(raw.decode("utf-8"))
+        except UnicodeDecodeError:
+            raise DomainError(f"{path}: not a UTF-8 text file") from None
         except tomllib.TOMLDecodeError as exc:
             raise DomainError(f"{path}: not valid TOML ({exc})") from None
+        except RecursionError:
+            raise DomainError(f"{path}: TOML nested too deeply") from None
         return cls.from_dict(data, where=str(path))
 
     def to_dict(self) -> dict[str, Any]:

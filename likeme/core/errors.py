@@ -17,6 +17,8 @@ __all__ = [
     "FrameError",
     "CameraError",
     "WorldError",
+    "LockedError",
+    "os_error_text",
 ]
 
 
@@ -61,3 +63,17 @@ class CameraError(LikemeError, ValueError):
 
 class WorldError(LikemeError, RuntimeError):
     """The simulated world was asked something it cannot do (unknown object, bad scene)."""
+
+
+class LockedError(LikemeError, RuntimeError):
+    """An append-only file (exploration log, run cache) that another process is writing."""
+
+
+def os_error_text(exc: OSError, path: object = None) -> str:
+    """One line for an OSError: ``path: cause`` (the cause as the OS words it, e.g.
+    "Permission denied", "No space left on device", "Too many levels of symbolic links")."""
+    where = exc.filename if exc.filename is not None else path
+    cause = exc.strerror or str(exc) or type(exc).__name__
+    if isinstance(exc, IsADirectoryError) and "directory" not in cause.lower():
+        cause = f"{cause} (a directory)"
+    return f"{where}: {cause}" if where is not None else cause

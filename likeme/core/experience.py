@@ -1,27 +1,42 @@
 """Experience data: the robot's trials as JSON Lines logs or as a counts CSV table.
 
 A log line is ``{"kind", "state", "action", "next_state"}`` (extra keys allowed). A counts
-table has the header ``kind,state,action,next_state,count`` (extra columns allowed).
-Every problem raises one line naming the file and line number.
+table has the header ``kind,state,action,next_state,count`` (extra columns allowed; a
+UTF-8 byte-order mark is allowed). Both are read as a stream: memory is bounded by the
+number of distinct (kind, state, action, next state) rows, not by the file's length.
+Every count and every sum of counts is at most MAX_COUNT, so sums are exact. Every
+problem raises one line naming the file and line number.
 """
 
 from __future__ import annotations
 
 import csv
-import json
-from collections.abc import Iterable, Sequence
+import re
+from collections import Counter
+from collections.abc import Iterable, Iterator, Sequence
 from pathlib import Path
 from typing import Any, NamedTuple
 
 import numpy as np
 
 from likeme.core.domain import Domain
-from likeme.core.errors import DataError
+from likeme.core.errors import DataError, os_error_text
+from likeme.core.files import load_json, open_regular
 
-__all__ = ["Experience", "read_experiences", "read_counts", "count_experiences", "FIELDS",
-           "parse_record"]
+__all__ = ["Experience", "read_experiences", "iter_experiences", "read_counts",
+           "count_experiences", "count_log", "check_count", "FIELDS", "parse_record",
+           "MAX_COUNT", "MAX_LINE_BYTES"]
 
 FIELDS = ("kind", "state", "action", "next_state")
+
+#: Largest count of one cell, and of all cells together [trials]: 2**53, so that every
+#: count, row total and grand total is exact in int64 and in float64 alike.
+MAX_COUNT = 2**53
+
+#: Longest line of a log or counts table [bytes]; a real one is ~300 bytes.
+MAX_LINE_BYTES = 1 << 20
+
+_INTEGER = re.compile(r"[+-]?[0-9]+")
 
 
 class Experience(NamedTuple):
@@ -33,26 +48,27 @@ class Experience(NamedTuple):
     next_state: str
 
 
-def _open(path: Path) -> list[str]:
-    try:
-        return path.read_text(encoding="utf-8").splitlines()
-    except FileNotFoundError:
-        raise DataError(f"{path}: no such file") from None
-    except UnicodeDecodeError:
-        raise DataError(f"{path}: not a UTF-8 text file") from None
-    except OSError as exc:
-        raise DataError(f"{path}: cannot read ({exc.strerror})") from None
+def _lines(path: Path) -> Iterator[tuple[int, bytes]]:
+    """(line number, line) of a text file, read as a stream; lines over MAX_LINE_BYTES
+    and OS failures are DataErrors naming the file (and line)."""
+    with open_regular(path, what="file") as fh:
+        number = 0
+        try:
+            while line := fh.readline(MAX_LINE_BYTES + 1):
+                number += 1
+                if len(line) > MAX_LINE_BYTES:
+                    raise DataError(f"{path}:{number}: line longer than {MAX_LINE_BYTES} "
+                                    "bytes")
+                yield number, line
+        except OSError as exc:
+            raise DataError(f"cannot read: {os_error_text(exc, path)}") from None
 
 
 def parse_record(line: str | bytes, where: str, required: Sequence[str] = FIELDS,
                  what: str = "a line") -> dict[str, Any]:
     """One JSON Lines line -> its object, which must hold the ``required`` keys.
     DataError naming ``where`` (``path:line``) otherwise."""
-    try:
-        obj = json.loads(line)
-    except (json.JSONDecodeError, UnicodeDecodeError) as exc:
-        detail = exc.msg if isinstance(exc, json.JSONDecodeError) else "not UTF-8"
-        raise DataError(f"{where}: not valid JSON ({detail})") from None
+    obj = load_json(line, where=where)
     if not isinstance(obj, dict):
         raise DataError(f"{where}: expected a JSON object, got {type(obj).__name__}")
     missing = [k for k in required if k not in obj]
@@ -71,46 +87,104 @@ def _index(domain: Domain, where: str, values: Iterable[tuple[str, object]]) -> 
     return tuple(out)
 
 
-def read_experiences(path: str | Path, domain: Domain) -> list[Experience]:
-    """Read a JSON Lines log; blank lines are skipped. DataError/UnknownNameError name
-    ``path:line``."""
+def iter_experiences(path: str | Path, domain: Domain) -> Iterator[Experience]:
+    """The trials of a JSON Lines log, one at a time; blank lines are skipped.
+    DataError/UnknownNameError name ``path:line``."""
     path = Path(path)
-    out = []
-    for n, line in enumerate(_open(path), start=1):
+    for n, line in _lines(path):
+        if n == 1:
+            line = line.removeprefix(b"\xef\xbb\xbf")
         if not line.strip():
             continue
         where = f"{path}:{n}"
         obj = parse_record(line, where)
         _index(domain, where, ((k, obj[k]) for k in FIELDS))
-        out.append(Experience(*(obj[k] for k in FIELDS)))
-    return out
+        yield Experience(*(obj[k] for k in FIELDS))
+
+
+def read_experiences(path: str | Path, domain: Domain) -> list[Experience]:
+    """Every trial of a JSON Lines log (see iter_experiences)."""
+    return list(iter_experiences(path, domain))
+
+
+def count_log(path: str | Path, domain: Domain) -> np.ndarray:
+    """Counts ``(n_kinds, n_states, n_actions, n_states)`` int64 of a JSON Lines log,
+    aggregated while reading (memory: one entry per distinct row)."""
+    path = Path(path)
+    rows: Counter[tuple[int, ...]] = Counter()
+    for n, line in _lines(path):
+        if n == 1:
+            line = line.removeprefix(b"\xef\xbb\xbf")
+        if line.strip():
+            where = f"{path}:{n}"
+            obj = parse_record(line, where)
+            rows[_index(domain, where, ((k, obj[k]) for k in FIELDS))] += 1
+    return _to_array(rows, domain)
+
+
+def _to_array(rows: Counter, domain: Domain) -> np.ndarray:
+    counts = np.zeros(domain.shape, dtype=np.int64)
+    for idx, c in rows.items():
+        counts[idx] = c
+    return counts
 
 
 def count_experiences(experiences: Iterable[Experience], domain: Domain) -> np.ndarray:
     """Counts array ``(n_kinds, n_states, n_actions, n_states)`` int64 of the trials."""
-    counts = np.zeros(domain.shape, dtype=np.int64)
+    rows: Counter[tuple[int, ...]] = Counter()
     for i, e in enumerate(experiences):
-        idx = _index(domain, f"experience {i}", zip(FIELDS, e, strict=True))
-        counts[idx] += 1
-    return counts
+        rows[_index(domain, f"experience {i}", zip(FIELDS, e, strict=True))] += 1
+    return _to_array(rows, domain)
+
+
+def check_count(value: object, where: str) -> int:
+    """``value`` as an int in [0, MAX_COUNT], or DataError naming ``where`` and the value."""
+    if isinstance(value, bool) or not isinstance(value, (int, np.integer)) or value < 0:
+        raise DataError(f"{where}: count must be a non-negative integer, got {_short(value)}")
+    if value > MAX_COUNT:
+        raise DataError(f"{where}: count {_short(value)} is more than the maximum "
+                        f"{MAX_COUNT} (2**53)")
+    return int(value)
+
+
+def _short(value: object) -> str:
+    text = repr(value)
+    return text if len(text) <= 40 else f"{text[:20]}...({len(text)} characters)"
 
 
 def _parse_count(text: str | None, where: str) -> int:
-    try:
-        value = int((text or "").strip())
-    except ValueError:
-        raise DataError(f"{where}: count must be a non-negative integer, got {text!r}") from None
-    if value < 0:
-        raise DataError(f"{where}: count must be a non-negative integer, got {value}")
-    return value
+    raw = (text or "").strip()
+    if not _INTEGER.fullmatch(raw):
+        raise DataError(f"{where}: count must be a non-negative integer, got {_short(text)}")
+    if len(raw.lstrip("+-").lstrip("0")) > len(str(MAX_COUNT)):  # int() of it would be slow
+        sign = "negative " if raw.startswith("-") else ""
+        raise DataError(f"{where}: {sign}count {_short(raw)} is out of range [0, {MAX_COUNT}]")
+    return check_count(int(raw), where)
+
+
+def _csv_lines(path: Path, text: str | None) -> Iterator[str]:
+    if text is not None:
+        yield from text.removeprefix("\ufeff").splitlines(keepends=True)
+        return
+    for n, line in _lines(path):
+        try:
+            yield line.decode("utf-8-sig" if n == 1 else "utf-8")
+        except UnicodeDecodeError:
+            raise DataError(f"{path}:{n}: not UTF-8 text") from None
 
 
 def read_counts(path: str | Path, domain: Domain, *, text: str | None = None) -> np.ndarray:
     """Read a counts CSV (rows for the same cell add up) into ``(n_kinds, n_states,
     n_actions, n_states)`` int64. ``text`` gives the content directly (``path`` names it)."""
     path = Path(path)
-    lines = _open(path) if text is None else text.splitlines()
-    reader = csv.DictReader(lines)
+    reader = csv.DictReader(_csv_lines(path, text))
+    try:
+        return _read_rows(reader, path, domain)
+    except csv.Error as exc:
+        raise DataError(f"{path}:{reader.line_num}: not a valid CSV line ({exc})") from None
+
+
+def _read_rows(reader: csv.DictReader, path: Path, domain: Domain) -> np.ndarray:
     header = reader.fieldnames or []
     if not header:
         raise DataError(f"{path}: empty file; expected header {','.join((*FIELDS, 'count'))}")
@@ -120,12 +194,17 @@ def read_counts(path: str | Path, domain: Domain, *, text: str | None = None) ->
         if col not in header:
             raise DataError(f"{path}:1: missing column {col!r}; header must have "
                             + ",".join((*FIELDS, "count")))
-    counts = np.zeros(domain.shape, dtype=np.int64)
+    rows: Counter[tuple[int, ...]] = Counter()
+    total = 0
     for row in reader:
         where = f"{path}:{reader.line_num}"
         if None in row:
             raise DataError(f"{where}: more fields than the header has")
-        values = [(k, (row[k] or "").strip()) for k in FIELDS]
-        idx = _index(domain, where, values)
-        counts[idx] += _parse_count(row["count"], where)
-    return counts
+        idx = _index(domain, where, [(k, (row[k] or "").strip()) for k in FIELDS])
+        value = _parse_count(row["count"], where)
+        rows[idx] += value
+        total += value
+        if rows[idx] > MAX_COUNT or total > MAX_COUNT:
+            raise DataError(f"{where}: counts add up to more than the maximum {MAX_COUNT} "
+                            "(2**53)")
+    return _to_array(rows, domain)

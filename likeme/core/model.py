@@ -12,15 +12,19 @@ import numpy as np
 from likeme.core.datasets import DATASETS, dataset_text
 from likeme.core.domain import Domain
 from likeme.core.errors import DataError, LikemeError, ModelFileError
-from likeme.core.experience import read_counts, read_experiences
-from likeme.core.files import write_atomic
+from likeme.core.experience import MAX_COUNT, check_count, count_log, read_counts
+from likeme.core.files import load_json, read_bounded, write_atomic
 from likeme.core.goals import GoalModel
 from likeme.core.transitions import TransitionModel, check_prior
 
-__all__ = ["Model", "learn", "load_model", "FORMAT", "VERSION"]
+__all__ = ["Model", "learn", "load_model", "FORMAT", "VERSION", "MAX_MODEL_BYTES"]
 
 FORMAT = "likeme-model"
 VERSION = 1
+
+#: Largest model file read [bytes], checked before reading: 64 MiB holds the counts of a
+#: domain with ~4 million (kind, state, action, next state) cells.
+MAX_MODEL_BYTES = 64 << 20
 
 
 class Model:
@@ -63,31 +67,45 @@ class Model:
 
 
 def _valid_counts(raw: Any, domain: Domain, where: str) -> np.ndarray:
-    arr = np.asarray(raw, dtype=object) if isinstance(raw, list) else None
-    if arr is None or arr.shape != domain.shape:
-        shape = None if arr is None else arr.shape
+    shape = _shape(raw)
+    if shape != domain.shape:
         raise ModelFileError(f"{where}: counts have shape {shape}, the domain needs "
                              f"(n_kinds, n_states, n_actions, n_states) = {domain.shape}")
-    for x in arr.flat:
-        if type(x) is not int or x < 0:
-            raise ModelFileError(f"{where}: counts must be non-negative integers, got {x!r}")
-    return arr.astype(np.int64)
+    flat = [x for a in raw for b in a for c in b for x in c]
+    total = 0
+    try:
+        for x in flat:
+            total += check_count(x, f"{where}: counts")
+    except DataError as exc:
+        raise ModelFileError(str(exc)) from None
+    if total > MAX_COUNT:
+        raise ModelFileError(f"{where}: counts add up to {total}, more than the maximum "
+                             f"{MAX_COUNT} (2**53)")
+    return np.array(flat, dtype=np.int64).reshape(domain.shape)
+
+
+def _shape(raw: Any) -> tuple[int, ...] | None:
+    """The shape of a nested list of 4 levels, or None if it is not one (ragged too)."""
+    shape: list[int] = []
+    level = [raw]
+    for _ in range(4):
+        if not all(isinstance(x, list) for x in level):
+            return None
+        sizes = {len(x) for x in level}
+        if len(sizes) != 1:
+            return None
+        shape.append(sizes.pop())
+        level = [y for x in level for y in x]
+    return tuple(shape)
 
 
 def load_model(path: str | Path) -> Model:
-    """Read and validate a model file (never pickle). Raises ModelFileError."""
+    """Read and validate a model file (never pickle; at most MAX_MODEL_BYTES, checked
+    before reading). Raises ModelFileError."""
     path = Path(path)
-    try:
-        text = path.read_text(encoding="utf-8")
-    except FileNotFoundError:
-        raise ModelFileError(f"{path}: no such model file") from None
-    except (OSError, UnicodeDecodeError) as exc:
-        raise ModelFileError(f"{path}: cannot read model file ({exc})") from None
-    try:
-        data = json.loads(text)
-    except json.JSONDecodeError as exc:
-        raise ModelFileError(f"{path}: not a likeme model (invalid JSON, truncated? {exc.msg} "
-                             f"at line {exc.lineno})") from None
+    text = read_bounded(path, limit=MAX_MODEL_BYTES, error=ModelFileError, what="model file")
+    data = load_json(text, where=str(path),
+                     error=ModelFileError)
     if not isinstance(data, dict) or data.get("format") != FORMAT:
         raise ModelFileError(f"{path}: not a likeme model file (no \"format\": \"{FORMAT}\")")
     if data.get("version") != VERSION:
@@ -129,10 +147,7 @@ def learn(source: str | Path, domain: Domain | str | Path | None = None,
     if suffix not in (".jsonl", ".csv"):
         raise DataError(f"{path}: unknown input type {path.suffix or '(none)'!r}; valid: a .jsonl "
                         f"log, a .csv counts table, or a dataset: {', '.join(DATASETS)}")
-    if not path.exists():
-        raise DataError(f"{path}: no such file")
     if suffix == ".jsonl":
-        tm = TransitionModel(domain=dom, prior=prior).fit(read_experiences(path, dom))
-        return Model(tm)
+        return Model.from_counts(count_log(path, dom), dom, prior)
     return Model.from_counts(read_counts(path, dom), dom, prior)
 

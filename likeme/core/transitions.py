@@ -9,16 +9,16 @@ import numpy as np
 
 from likeme.core.domain import Domain
 from likeme.core.errors import DataError
-from likeme.core.experience import Experience, count_experiences
+from likeme.core.experience import MAX_COUNT, Experience, count_experiences
 
-__all__ = ["TransitionModel", "check_prior"]
+__all__ = ["TransitionModel", "check_prior", "check_counts", "total_count"]
 
 
 def check_prior(prior: object) -> float:
     """The Dirichlet pseudo-count as a float >= 0, or DataError."""
     try:
         p = float(prior)  # type: ignore[arg-type]
-    except (TypeError, ValueError):
+    except (TypeError, ValueError, OverflowError):
         raise DataError(f"prior must be a number >= 0, got {prior!r}") from None
     if not np.isfinite(p) or p < 0:
         raise DataError(f"prior must be a finite number >= 0, got {prior!r}")
@@ -37,7 +37,24 @@ def check_counts(counts: object, domain: Domain, *, where: str = "counts") -> np
     if arr.size and (not np.all(np.isfinite(arr)) or np.any(arr < 0)
                      or np.any(arr != np.floor(arr))):
         raise DataError(f"{where}: counts must be non-negative integers")
-    return arr.astype(np.int64)
+    if arr.size and np.max(arr) > MAX_COUNT:
+        raise DataError(f"{where}: a count of {np.max(arr)!r} is more than the maximum "
+                        f"{MAX_COUNT} (2**53)")
+    out = arr.astype(np.int64)
+    if total_count(out) > MAX_COUNT:
+        raise DataError(f"{where}: counts add up to {total_count(out)}, more than the maximum "
+                        f"{MAX_COUNT} (2**53)")
+    return out
+
+
+def total_count(counts: np.ndarray) -> int:
+    """The exact sum of an int64 array of counts each <= MAX_COUNT (no int64 overflow:
+    summed as Python integers when int64 could overflow)."""
+    if counts.size == 0:
+        return 0
+    if int(np.max(counts)) * counts.size < 2**63:
+        return int(counts.sum())
+    return sum(int(x) for x in counts.flat)
 
 
 class TransitionModel:

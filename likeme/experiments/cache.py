@@ -1,15 +1,18 @@
 """A resumable JSON Lines cache of finished robot runs: ``{"key": [...], "value": {...}}``
-a line, appended and flushed one by one. A torn last line is cut off; a bad line
-elsewhere is a DataError with its line number."""
+a line, appended and synced one by one. One process writes it at a time: the cache is
+locked while open (a second one is refused at once, naming the holder's pid) and read
+under the lock. Only an unterminated last line is torn and is cut off; any bad complete
+line is a DataError with its line number."""
 
 from __future__ import annotations
 
 import json
-import os
 from pathlib import Path
 from typing import Any
 
+from likeme.core.appendlog import AppendLog
 from likeme.core.errors import DataError
+from likeme.core.files import load_json
 
 __all__ = ["RunCache"]
 
@@ -20,36 +23,28 @@ class RunCache:
     def __init__(self, path: str | Path | None) -> None:
         self.path = None if path is None else Path(path)
         self._values: dict[tuple, Any] = {}
-        self._file = None
+        self._log: AppendLog | None = None
         if self.path is None:
             return
-        good = self._load()
-        self.path.parent.mkdir(parents=True, exist_ok=True)
-        if self.path.exists():
-            os.truncate(self.path, good)
-        self._file = open(self.path, "ab")  # noqa: SIM115 - closed in close()
-
-    def _load(self) -> int:
-        assert self.path is not None
+        self._log = AppendLog(self.path, what="run cache")
         try:
-            data = self.path.read_bytes()
-        except FileNotFoundError:
-            return 0
-        *lines, tail = data.split(b"\n")
-        offset = 0
+            self._load(self._log.split()[0])
+            self._log.cut_torn()
+        except BaseException:
+            self.close()
+            raise
+
+    def _load(self, lines: list[bytes]) -> None:
         for number, line in enumerate(lines, start=1):
+            where = f"{self.path}:{number}"
+            entry = load_json(line, where=where)
             try:
-                entry = json.loads(line)
                 key, value = tuple(_freeze(entry["key"])), entry["value"]
-            except (json.JSONDecodeError, UnicodeDecodeError, KeyError, TypeError):
-                if number == len(lines) and not tail:
-                    return offset
-                raise DataError(f"{self.path}:{number}: not a cache line "
-                                "({\"key\": [...], \"value\": ...}); delete the file to "
-                                "start afresh") from None
+                hash(key)
+            except (KeyError, TypeError):
+                raise DataError(f"{where}: not a cache line ({{\"key\": [...], \"value\": "
+                                "...}); delete the file to start afresh") from None
             self._values[key] = value
-            offset += len(line) + 1
-        return offset
 
     def __contains__(self, key: tuple) -> bool:
         return tuple(key) in self._values
@@ -62,15 +57,13 @@ class RunCache:
 
     def put(self, key: tuple, value: Any) -> None:
         self._values[tuple(key)] = value
-        if self._file is not None:
-            self._file.write((json.dumps({"key": list(key), "value": value}) + "\n").encode())
-            self._file.flush()
-            os.fsync(self._file.fileno())
+        if self._log is not None:
+            self._log.append(json.dumps({"key": list(key), "value": value}).encode())
 
     def close(self) -> None:
-        if self._file is not None:
-            self._file.close()
-            self._file = None
+        if self._log is not None:
+            self._log.close()
+            self._log = None
 
     def __enter__(self) -> RunCache:
         return self
@@ -82,4 +75,6 @@ class RunCache:
 def _freeze(value: Any) -> Any:
     if isinstance(value, list):
         return tuple(_freeze(v) for v in value)
+    if isinstance(value, dict):
+        raise TypeError("a key holds an object")
     return value

@@ -9,6 +9,7 @@ from pathlib import Path
 from typing import Any
 
 from likeme.core import Model, learn, load_model
+from likeme.core.files import make_folder
 from likeme.experiments.cache import RunCache
 from likeme.experiments.executed import ExecutedTable, executed_table
 from likeme.experiments.figures import fig5, fig6
@@ -56,7 +57,7 @@ def reproduce(*, out: str | Path, model: Model | str | Path | None = None,
     ``out/runs.jsonl`` and reused on the next call.
     """
     out = Path(out)
-    out.mkdir(parents=True, exist_ok=True)
+    make_folder(out)
     own_pool = pool is None
     pool = RobotPool(robot, workers=workers) if pool is None else pool
     explored = None

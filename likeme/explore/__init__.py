@@ -23,7 +23,7 @@ from typing import Any
 
 from likeme.core import Domain
 from likeme.core.errors import DataError
-from likeme.explore.log import LogWriter, read_log, trial_key
+from likeme.explore.log import LogContents, LogWriter, read_log, trial_key
 from likeme.explore.pool import RobotPool
 from likeme.explore.progress import progress_bar
 from likeme.explore.seeds import trial_seed
@@ -88,20 +88,28 @@ def plan_trials(domain: Domain, *, kinds: Sequence[str] | None = None,
             for t in range(trials)]
 
 
-def _existing(log: Path, plan: list[TrialSpec], seed: int):
-    contents = read_log(log)
-    wanted = {tuple(spec): spec for spec in plan}
+def _existing(log: Path, contents: LogContents, plan: list[TrialSpec],
+              seed: int) -> dict[tuple, dict[str, Any]]:
+    """The log's records of planned trials. A log is one experiment: every record,
+    wherever it is, must carry the trial seed this ``seed`` gives it, and no trial may
+    appear twice; otherwise DataError naming the line."""
+    wanted = {tuple(spec) for spec in plan}
+    seen: dict[tuple, int] = {}
     done: dict[tuple, dict[str, Any]] = {}
-    for record in contents.records:
+    for record, line in zip(contents.records, contents.lines, strict=True):
         key = trial_key(record)
-        if key in wanted and key not in done:
-            expected = trial_seed(seed, "explore", *key)
-            if record["seed"] != expected:
-                raise DataError(f"{log}: trial {'/'.join(map(str, key))} was recorded with "
-                                f"another --seed (its trial seed is {record['seed']}); rerun "
-                                "with that run's --seed or give a new --log")
+        where = f"{log}:{line}: trial {'/'.join(map(str, key))}"
+        if key in seen:
+            raise DataError(f"{where} is already on line {seen[key]} (two runs in one log?); "
+                            "give each run its own --log")
+        seen[key] = line
+        if record["seed"] != trial_seed(seed, "explore", *key):
+            raise DataError(f"{where} was recorded with another --seed (its trial seed is "
+                            f"{record['seed']!r}); rerun with that run's --seed or give a "
+                            "new --log")
+        if key in wanted:
             done[key] = record
-    return contents, done
+    return done
 
 
 @contextmanager
@@ -112,6 +120,24 @@ def _maybe_pool(pool: RobotPool | None, robot: Callable[[], Robot],
         return
     with RobotPool(robot, workers=workers) as own:
         yield own
+
+
+def _run(writer: LogWriter, todo: list[TrialSpec], done: dict[tuple, dict[str, Any]], *,
+         seed: int, pool: RobotPool | None, robot: Callable[[], Robot], workers: int,
+         bar: Any) -> None:
+    jobs = [(spec, trial_seed(seed, "explore", *spec)) for spec in todo]
+    wrong = sum(r["next_state"] != r.get("true_state", r["next_state"]) for r in done.values())
+    try:
+        with _maybe_pool(pool, robot, workers) as active:
+            for index, record in active.run(run_trial, jobs):
+                writer.write(record)
+                done[tuple(todo[index])] = record
+                wrong += record["next_state"] != record["true_state"]
+                bar.update(1)
+                if wrong:
+                    bar.set_postfix_str(f"perception disagrees {wrong}")
+    finally:
+        bar.close()
 
 
 def explore(robot: Callable[[], Robot] = simulated_robot, *, log: str | Path,
@@ -125,23 +151,12 @@ def explore(robot: Callable[[], Robot] = simulated_robot, *, log: str | Path,
     domain = Domain.default() if domain is None else domain
     log = Path(log)
     plan = plan_trials(domain, kinds=kinds, states=states, actions=actions, trials=trials)
-    contents, done = _existing(log, plan, seed)
-    todo = [spec for spec in plan if tuple(spec) not in done]
-    jobs = [(spec, trial_seed(seed, "explore", *spec)) for spec in todo]
-    bar = progress_bar(len(plan), desc="explore", enabled=progress, initial=len(done))
-    wrong = sum(r["next_state"] != r.get("true_state", r["next_state"]) for r in done.values())
-    try:
-        with LogWriter(log, good_bytes=contents.good_bytes) as writer, \
-                _maybe_pool(pool, robot, workers) as active:
-            for index, record in active.run(run_trial, jobs):
-                writer.write(record)
-                done[tuple(todo[index])] = record
-                wrong += record["next_state"] != record["true_state"]
-                bar.update(1)
-                if wrong:
-                    bar.set_postfix_str(f"perception disagrees {wrong}")
-    finally:
-        bar.close()
+    with LogWriter(log) as writer:
+        contents = writer.contents
+        done = _existing(log, contents, plan, seed)
+        todo = [spec for spec in plan if tuple(spec) not in done]
+        _run(writer, todo, done, seed=seed, pool=pool, robot=robot, workers=workers,
+             bar=progress_bar(len(plan), desc="explore", enabled=progress, initial=len(done)))
     records = [done[tuple(spec)] for spec in plan]
     disagreements = Counter((r["kind"], r.get("true_state"), r["next_state"]) for r in records
                             if "true_state" in r and r["true_state"] != r["next_state"])

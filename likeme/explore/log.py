@@ -4,21 +4,24 @@ Each line is DESIGN's experience (``kind``, ``state``, ``action``, ``next_state`
 final state *as perception saw it*) plus ``true_state`` (the robot's ground truth),
 ``completed``, ``reason``, ``seed``, ``trial``, ``sim_seconds`` and ``wall_seconds``.
 
-Reading for a resume is strict: a torn last line (no newline, or not JSON: what a
-killed writer leaves) is reported so it can be cut off and redone; a bad line anywhere
-else is a DataError naming its line number.
+One process writes a log at a time: ``LogWriter`` holds an exclusive lock on it for the
+whole run (a second writer is refused at once, naming the holder's pid) and reads the
+log under that lock. Reading is strict: only an unterminated last line is torn (what a
+killed writer leaves) and is cut off to be redone; any bad complete line, the last one
+included, is a DataError naming its line number.
 """
 
 from __future__ import annotations
 
 import json
-import os
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any, BinaryIO
+from typing import Any
 
+from likeme.core.appendlog import MAX_LOG_BYTES, AppendLog, split_lines
 from likeme.core.errors import DataError
 from likeme.core.experience import parse_record
+from likeme.core.files import read_bounded
 
 __all__ = ["FIELDS", "LogContents", "read_log", "LogWriter", "trial_key"]
 
@@ -30,12 +33,14 @@ _REQUIRED = ("kind", "state", "action", "next_state", "trial", "seed")
 
 @dataclass(frozen=True)
 class LogContents:
-    """What a log holds: its complete records, the byte length they occupy, and
-    whether a torn last line followed them (``torn_line``, 1-based, or 0)."""
+    """What a log holds: its complete records (``lines``: the 1-based line number of
+    each), the byte length they occupy, and whether a torn (unterminated) last line
+    followed them (``torn_line``, 1-based, or 0)."""
 
     records: list[dict[str, Any]]
     good_bytes: int
     torn_line: int
+    lines: list[int] = field(default_factory=list)
 
 
 def trial_key(record: dict[str, Any]) -> tuple[str, str, str, int]:
@@ -47,54 +52,52 @@ def _parse(line: bytes, where: str) -> dict[str, Any]:
     record = parse_record(line, where, _REQUIRED, what="an exploration log line")
     if isinstance(record["trial"], bool) or not isinstance(record["trial"], int):
         raise DataError(f"{where}: 'trial' must be an integer, got {record['trial']!r}")
+    for key in ("kind", "state", "action", "next_state"):
+        if not isinstance(record[key], str):
+            raise DataError(f"{where}: {key!r} must be a name (a string), got {record[key]!r}")
     return record
 
 
-def read_log(path: str | Path) -> LogContents:
-    """Read an exploration log; a missing file is an empty log."""
-    path = Path(path)
-    try:
-        data = path.read_bytes()
-    except FileNotFoundError:
-        return LogContents([], 0, 0)
-    *complete, tail = data.split(b"\n")  # tail: bytes after the final newline
-    records: list[dict[str, Any]] = []
-    offset = 0
+def _contents(data: bytes, path: Path) -> LogContents:
+    complete, tail = split_lines(data)
+    records, lines = [], []
     for number, line in enumerate(complete, start=1):
         if line.strip():
-            try:
-                records.append(_parse(line, f"{path}:{number}"))
-            except DataError:
-                if number == len(complete) and not tail:
-                    return LogContents(records, offset, number)  # a torn final line
-                raise
-        offset += len(line) + 1
-    if tail:  # no newline at the end: the writer died in the middle of the line
-        return LogContents(records, offset, len(complete) + 1)
-    return LogContents(records, offset, 0)
+            records.append(_parse(line, f"{path}:{number}"))
+            lines.append(number)
+    torn = len(complete) + 1 if tail else 0
+    return LogContents(records, len(data) - len(tail), torn, lines)
+
+
+def read_log(path: str | Path) -> LogContents:
+    """Read an exploration log (without locking it); a missing file is an empty log."""
+    path = Path(path)
+    if not path.exists() and not path.is_symlink():
+        return LogContents([], 0, 0)
+    return _contents(read_bounded(path, limit=MAX_LOG_BYTES, what="exploration log"), path)
 
 
 class LogWriter:
-    """Append records to a log, one line each, flushed and synced to disk at once.
+    """Hold a log for appending: locked until ``close()``, read under the lock
+    (``contents``), a torn last line cut off; each record is one line, synced to disk."""
 
-    Opening truncates the file to ``good_bytes`` first (cutting off a torn line)."""
-
-    def __init__(self, path: str | Path, *, good_bytes: int | None = None) -> None:
+    def __init__(self, path: str | Path) -> None:
         self.path = Path(path)
-        self.path.parent.mkdir(parents=True, exist_ok=True)
-        if good_bytes is not None and self.path.exists():
-            os.truncate(self.path, good_bytes)
-        self._file: BinaryIO = open(self.path, "ab")  # noqa: SIM115 - closed in close()
+        self._log = AppendLog(self.path, what="exploration log")
+        try:
+            self.contents = _contents(self._log.data, self.path)
+            self._log.cut_torn()
+        except BaseException:
+            self._log.close()
+            raise
 
     def write(self, record: dict[str, Any]) -> None:
         ordered = {k: record[k] for k in FIELDS if k in record}
         ordered.update({k: v for k, v in record.items() if k not in ordered})
-        self._file.write((json.dumps(ordered) + "\n").encode("utf-8"))
-        self._file.flush()
-        os.fsync(self._file.fileno())
+        self._log.append(json.dumps(ordered).encode("utf-8"))
 
     def close(self) -> None:
-        self._file.close()
+        self._log.close()
 
     def __enter__(self) -> LogWriter:
         return self

@@ -112,11 +112,11 @@ def test_learn_missing_file_and_bad_domain(tmp_path):
 def test_bad_model_files(tmp_path, model):
     text = model.read_text()
     cases = {
-        "truncated.json": (text[: len(text) // 2], "invalid JSON, truncated"),
+        "truncated.json": (text[: len(text) // 2], "not valid JSON"),
         "foreign.json": ('{"format": "something-else"}', "not a likeme model file"),
         "future.json": (text.replace('"version":1', '"version":7'),
                         "unsupported model version 7"),
-        "negative.json": (text.replace("[10,0,0]", "[-10,0,0]", 1), "non-negative integers"),
+        "negative.json": (text.replace("[10,0,0]", "[-10,0,0]", 1), "integer, got -10"),
     }
     for name, (body, match) in cases.items():
         (tmp_path / name).write_text(body)

@@ -82,5 +82,5 @@ def test_bad_toml_is_one_line_naming_the_file(tmp_path, text, match):
 
 
 def test_missing_toml_file(tmp_path):
-    with pytest.raises(DomainError, match="cannot read domain file"):
+    with pytest.raises(DomainError, match="nope.toml: no such domain file"):
         Domain.from_toml(tmp_path / "nope.toml")

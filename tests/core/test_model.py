@@ -72,15 +72,15 @@ def _good():
 
 
 @pytest.mark.parametrize("mutate, match", [
-    (lambda d: json.dumps(d)[: len(json.dumps(d)) // 2], "invalid JSON, truncated"),
+    (lambda d: json.dumps(d)[: len(json.dumps(d)) // 2], "not valid JSON"),
     (lambda d: {"hello": "world"}, "not a likeme model file"),
     (lambda d: [1, 2], "not a likeme model file"),
     (lambda d: {**d, "version": 2}, "unsupported model version 2; this likeme reads version 1"),
     (lambda d: {k: v for k, v in d.items() if k != "counts"}, "model file has no 'counts'"),
     (lambda d: {**d, "counts": d["counts"][:2]}, r"counts have shape \(2, 3, 6, 3\)"),
-    (lambda d: {**d, "counts": [[[[-1] * 3] * 6] * 3] * 3}, "non-negative integers, got -1"),
-    (lambda d: {**d, "counts": [[[[1.5] * 3] * 6] * 3] * 3}, "non-negative integers, got 1.5"),
-    (lambda d: {**d, "counts": [[[[True] * 3] * 6] * 3] * 3}, "non-negative integers, got True"),
+    (lambda d: {**d, "counts": [[[[-1] * 3] * 6] * 3] * 3}, "non-negative integer, got -1"),
+    (lambda d: {**d, "counts": [[[[1.5] * 3] * 6] * 3] * 3}, "non-negative integer, got 1.5"),
+    (lambda d: {**d, "counts": [[[[True] * 3] * 6] * 3] * 3}, "non-negative integer, got True"),
     (lambda d: {**d, "prior": -2}, "prior must be a finite number"),
     (lambda d: {**d, "domain": {**d["domain"], "goals": {"left": "up"}}}, "unknown state 'up'"),
 ])
