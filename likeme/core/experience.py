@@ -36,6 +36,7 @@ MAX_COUNT = 2**53
 #: Longest line of a log or counts table [bytes]; a real one is ~300 bytes.
 MAX_LINE_BYTES = 1 << 20
 
+_BOM = b"\xef\xbb\xbf"  # a UTF-8 byte-order mark, which some spreadsheets write
 _INTEGER = re.compile(r"[+-]?[0-9]+")
 
 
@@ -93,7 +94,7 @@ def iter_experiences(path: str | Path, domain: Domain) -> Iterator[Experience]:
     path = Path(path)
     for n, line in _lines(path):
         if n == 1:
-            line = line.removeprefix(b"\xef\xbb\xbf")
+            line = line.removeprefix(_BOM)
         if not line.strip():
             continue
         where = f"{path}:{n}"
@@ -114,7 +115,7 @@ def count_log(path: str | Path, domain: Domain) -> np.ndarray:
     rows: Counter[tuple[int, ...]] = Counter()
     for n, line in _lines(path):
         if n == 1:
-            line = line.removeprefix(b"\xef\xbb\xbf")
+            line = line.removeprefix(_BOM)
         if line.strip():
             where = f"{path}:{n}"
             obj = parse_record(line, where)
@@ -168,7 +169,7 @@ def _csv_lines(path: Path, text: str | None) -> Iterator[str]:
         return
     for n, line in _lines(path):
         try:
-            yield line.decode("utf-8-sig" if n == 1 else "utf-8")
+            yield (line.removeprefix(_BOM) if n == 1 else line).decode("utf-8")
         except UnicodeDecodeError:
             raise DataError(f"{path}:{n}: not UTF-8 text") from None
 
