@@ -9,7 +9,8 @@ import cv2
 
 from likeme.core.errors import DataError
 from likeme.core.files import write_atomic
-from likeme.perception import Background, load_recording, overlay
+from likeme.perception import load_recording, overlay
+from likeme.perception.watch import recording_background
 
 HELP = "an overlay picture of one recorded frame: foreground, hand, object boxes, states"
 
@@ -38,7 +39,7 @@ def run(args: argparse.Namespace) -> int:
             raise DataError(f"{rec.folder}: no frame {args.frame}; frames: {span}")
         index = numbers.index(args.frame)
         frame, name = rec[index], names[index]
-    bg = Background.from_frames([rec.background], tolerance_mm=args.tolerance_mm)
+    bg = recording_background(rec, tolerance_mm=args.tolerance_mm)
     image, dets, seg = overlay(frame, camera=rec.camera, background=bg)
     out = Path(args.out or f"look-{name}.png")
     if out.suffix.lower() != ".png":

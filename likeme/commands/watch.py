@@ -7,7 +7,8 @@ import json
 import sys
 
 from likeme.core.errors import DataError
-from likeme.perception import Background, load_recording, watch
+from likeme.perception import load_recording, watch
+from likeme.perception.watch import recording_background
 
 HELP = "what happened in a recorded demonstration: per object its states and motion"
 
@@ -30,7 +31,7 @@ def run(args: argparse.Namespace) -> int:
         raise DataError(f"--tolerance-mm must be in [0, 1000) and --lift in (0, 1) m, got "
                         f"{args.tolerance_mm} and {args.lift}")
     rec = load_recording(args.folder)
-    bg = Background.from_frames([rec.background], tolerance_mm=args.tolerance_mm)
+    bg = recording_background(rec, tolerance_mm=args.tolerance_mm)
     result = watch(rec, background=bg, lift_threshold=args.lift)
     for index, reason in result.skipped:
         print(f"likeme watch: warning: frame {rec.name(index)} skipped: {reason}",

@@ -142,6 +142,8 @@ class Domain:
             raise DomainError(f"{path}: not a UTF-8 text file") from None
         except tomllib.TOMLDecodeError as exc:
             raise DomainError(f"{path}: not valid TOML ({exc})") from None
+        except ValueError as exc:  # an integer of more than sys.get_int_max_str_digits() digits
+            raise DomainError(f"{path}: not valid TOML ({str(exc).split(';')[0]})") from None
         except RecursionError:
             raise DomainError(f"{path}: TOML nested too deeply") from None
         return cls.from_dict(data, where=str(path))

@@ -29,6 +29,7 @@ __all__ = ["write_atomic", "make_folder", "read_bounded", "open_regular", "load_
 #: limit is never reached.
 MAX_JSON_DEPTH = 64
 _STRING = re.compile(rb'"(?:[^"\\]|\\.)*"', re.DOTALL)
+_CHUNK = 1 << 20  # [bytes] read at a time
 _OPEN = np.frombuffer(b"[{", dtype=np.uint8)
 _CLOSE = np.frombuffer(b"]}", dtype=np.uint8)
 
@@ -127,7 +128,11 @@ def read_bounded(path: str | Path, *, limit: int, error: type[LikemeError] = Dat
             if size > limit:
                 raise error(f"{path}: {what} is {size} bytes, more than the limit of {limit} "
                             "bytes")
-            data = fh.read(limit + 1)
+            chunks, got = [], 0
+            while got <= limit and (chunk := fh.read(min(_CHUNK, limit + 1 - got))):
+                chunks.append(chunk)  # read(n) would allocate n bytes up front
+                got += len(chunk)
+            data = b"".join(chunks)
         except OSError as exc:
             raise error(f"cannot read {what}: {os_error_text(exc, path)}") from None
     if len(data) > limit:
@@ -157,5 +162,7 @@ def load_json(text: str | bytes, *, where: str, error: type[LikemeError] = DataE
                     f"{exc.colno})") from None
     except UnicodeDecodeError:
         raise error(f"{where}: not valid JSON (not UTF-8)") from None
+    except ValueError as exc:  # an integer of more than sys.get_int_max_str_digits() digits
+        raise error(f"{where}: not valid JSON ({str(exc).split(';')[0]})") from None
     except RecursionError:  # pragma: no cover - the depth check comes first
         raise error(f"{where}: JSON nested too deeply") from None

@@ -21,11 +21,17 @@ from typing import Any
 import numpy as np
 
 from likeme.core.errors import CameraError, FrameError
-from likeme.core.files import write_atomic
+from likeme.core.files import load_json, read_bounded, write_atomic
 
-__all__ = ["Camera", "Frame", "validate_frame", "look_at"]
+__all__ = ["Camera", "Frame", "validate_frame", "look_at", "MAX_PIXELS", "MAX_SIDE",
+           "MAX_CAMERA_BYTES"]
 
 MAX_SIDE = 16384  # [px] largest accepted image side
+#: Largest accepted image [pixels], checked in camera.json and in every PNG header before
+#: decoding: 4096 x 4096 (a 4K camera fits; decoded colour + depth are at most 80 MB).
+MAX_PIXELS = 4096 * 4096
+#: Largest camera.json read [bytes], checked before reading; a real one is ~1 KB.
+MAX_CAMERA_BYTES = 1 << 20
 
 _REQUIRED = ("width", "height", "fx", "fy", "cx", "cy", "camera_to_table", "table_radius",
              "max_objects")
@@ -113,6 +119,9 @@ class Camera:
         for key, top in (("width", MAX_SIDE), ("height", MAX_SIDE), ("max_objects", 64)):
             if vals[key] > top:
                 raise CameraError(f"{where}: {key} must be at most {top}, got {vals[key]}")
+        if vals["width"] * vals["height"] > MAX_PIXELS:
+            raise CameraError(f"{where}: a {vals['width']}x{vals['height']} image is more than "
+                              f"the maximum of {MAX_PIXELS} pixels")
         for key in ("fx", "fy", "cx", "cy", "table_radius"):
             vals[key] = _finite_float(data[key], key, where)
         for key in ("fx", "fy", "table_radius"):
@@ -128,13 +137,10 @@ class Camera:
 
     @classmethod
     def load(cls, path: str | Path) -> Camera:
+        """Read camera.json (at most MAX_CAMERA_BYTES, checked before reading)."""
         path = Path(path)
-        try:
-            data = json.loads(path.read_text())
-        except FileNotFoundError:
-            raise CameraError(f"{path}: no such file") from None
-        except (json.JSONDecodeError, UnicodeDecodeError) as exc:
-            raise CameraError(f"{path}: not valid JSON ({exc})") from None
+        raw = read_bounded(path, limit=MAX_CAMERA_BYTES, error=CameraError, what="camera file")
+        data = load_json(raw, where=str(path), error=CameraError)
         return cls.from_json(data, where=str(path))
 
 

@@ -13,6 +13,7 @@ each checked when read, and every problem is a FrameError or CameraError naming 
 
 from __future__ import annotations
 
+import math
 import re
 import zlib
 from collections.abc import Iterable, Iterator, Sequence
@@ -22,13 +23,20 @@ import cv2
 import numpy as np
 
 from likeme.core.errors import FrameError
-from likeme.core.files import write_atomic
-from likeme.perception.frames import Camera, Frame, validate_frame
+from likeme.core.files import read_bounded, write_atomic
+from likeme.perception.frames import MAX_PIXELS, MAX_SIDE, Camera, Frame, validate_frame
 
-__all__ = ["Recording", "load_recording", "save_recording", "read_frame", "write_frame"]
+__all__ = ["Recording", "load_recording", "save_recording", "read_frame", "write_frame",
+           "MAX_PNG_BYTES", "MAX_TIMES_BYTES"]
 
 _NAME = re.compile(r"^(\d+)\.(color|depth)\.png$")
 DEFAULT_FPS = 30.0
+MAX_FPS = 1e6  # [frames/s] above this a camera.json "fps" is not believed; index / 1 s used
+#: Largest PNG file read [bytes], checked before reading: an uncompressed 16-bit RGBA
+#: image of MAX_PIXELS is 128 MiB; no real PNG is bigger.
+MAX_PNG_BYTES = MAX_PIXELS * 8 + (1 << 20)
+#: Largest times.txt read [bytes]: ~30 bytes a line, a day of 30 fps frames fits.
+MAX_TIMES_BYTES = 1 << 27
 
 
 class Recording(Sequence[Frame]):
@@ -144,30 +152,43 @@ def save_recording(folder: str | Path, camera: Camera, background: Frame,
 def _times(folder: Path, n: int, camera: Camera) -> list[float]:
     path = folder / "times.txt"
     fps = camera.extra.get("fps", DEFAULT_FPS)
-    default = [i / float(fps) for i in range(n)] if isinstance(fps, (int, float)) and fps > 0 \
-        else [float(i) for i in range(n)]
-    if not path.exists():
+    ok = isinstance(fps, (int, float)) and not isinstance(fps, bool) and 0 < fps < MAX_FPS
+    default = [i / float(fps) if ok else float(i) for i in range(n)]
+    if not path.exists() and not path.is_symlink():
         return default
-    try:
-        times = [float(line) for line in path.read_text().split()]
-    except ValueError:
-        raise FrameError(f"{path}: expected one number (seconds) a line") from None
-    if len(times) != n or not all(np.isfinite(times)):
-        raise FrameError(f"{path}: has {len(times)} finite times for {n} frames")
+    text = read_bounded(path, limit=MAX_TIMES_BYTES, error=FrameError, what="times file")
+    times = []
+    for number, line in enumerate(text.splitlines(), start=1):
+        if not line.strip():
+            continue
+        word = line.strip().decode("ascii", "replace")
+        try:
+            value = float(word)
+        except ValueError:
+            raise FrameError(f"{path}:{number}: expected one number (seconds) a line, got "
+                             f"{word[:40]!r}") from None
+        if not math.isfinite(value):
+            raise FrameError(f"{path}:{number}: {word[:40]!r} is not a finite time [s]")
+        times.append(value)
+    if len(times) != n:
+        raise FrameError(f"{path}: has {len(times)} times for {n} frames; one time [s] a "
+                         "frame is needed")
     return times
 
 
 def _read_png(path: Path, camera: Camera | None = None) -> np.ndarray:
-    """Decode a PNG. Its structure is checked first -- signature, size against the camera
-    (a huge image is refused before it is decoded), every chunk's CRC, the end chunk -- so
-    a truncated or corrupted file is one clear FrameError, not a libpng message."""
-    if not path.is_file():
-        raise FrameError(f"{path}: missing")
-    data = path.read_bytes()
+    """Decode a PNG. Its structure is checked first -- file size, signature, size against
+    MAX_PIXELS and the camera (a huge image is refused before it is decoded), every
+    chunk's CRC, the end chunk -- so a truncated, corrupted or hostile file is one clear
+    FrameError, not a libpng message; the decoded image must have the header's size."""
+    data = read_bounded(path, limit=MAX_PNG_BYTES, error=FrameError, what="PNG image")
     head = data[:24]
     if len(head) < 24 or head[:8] != b"\x89PNG\r\n\x1a\n" or head[12:16] != b"IHDR":
         raise FrameError(f"{path}: not a readable PNG image")
     width, height = int.from_bytes(head[16:20], "big"), int.from_bytes(head[20:24], "big")
+    if width * height > MAX_PIXELS or max(width, height) > MAX_SIDE:
+        raise FrameError(f"{path}: a {width}x{height} image is more than the maximum of "
+                         f"{MAX_PIXELS} pixels ({MAX_SIDE} a side)")
     if camera is not None and (width, height) != (camera.width, camera.height):
         raise FrameError(f"{path}: image is {width}x{height} but camera.json says "
                          f"{camera.width}x{camera.height}")
@@ -177,6 +198,9 @@ def _read_png(path: Path, camera: Camera | None = None) -> np.ndarray:
     img = cv2.imdecode(np.frombuffer(data, np.uint8), cv2.IMREAD_UNCHANGED)
     if img is None:
         raise FrameError(f"{path}: not a readable PNG image")
+    if img.shape[:2] != (height, width):
+        raise FrameError(f"{path}: decoded to {img.shape[1]}x{img.shape[0]} but its header "
+                         f"says {width}x{height}")
     return img
 
 

@@ -29,7 +29,8 @@ from likeme.perception.skin import SkinModel
 from likeme.perception.state import Detection, detect
 from likeme.perception.track import Track, Tracker
 
-__all__ = ["ObjectTrack", "Watch", "watch", "LIFT_THRESHOLD", "MOVE_THRESHOLD"]
+__all__ = ["ObjectTrack", "Watch", "watch", "recording_background", "LIFT_THRESHOLD",
+           "MOVE_THRESHOLD"]
 
 LIFT_THRESHOLD = 0.03  # [m]
 MOVE_THRESHOLD = 0.05  # [m]
@@ -88,7 +89,7 @@ def watch(frames: Iterable[Frame] | Recording, *, camera: Camera | None = None,
     """Watch a demonstration. With a Recording, camera and background default to its own."""
     if isinstance(frames, Recording):
         camera = camera or frames.camera
-        background = background or Background.from_frames([frames.background])
+        background = background or recording_background(frames)
     if camera is None or background is None:
         raise FrameError("watch: camera and background are required for plain frame lists")
     skin = SkinModel.for_camera(camera.extra) if skin is None else skin
@@ -106,6 +107,9 @@ def watch(frames: Iterable[Frame] | Recording, *, camera: Camera | None = None,
             continue
         tracker.update(index, dets)
     if not tracker.frames:
+        if isinstance(frames, Recording) and not len(frames):
+            raise FrameError(f"{frames.folder}: no frames (a recording needs 000000.color.png "
+                             "+ 000000.depth.png and onwards)")
         first = skipped[0][1] if skipped else "no frames"
         raise FrameError(f"watch: no usable frame ({len(skipped)} skipped; first: {first})")
     objects = tuple(_summarise(t, tracker.frames, camera.table_radius, lift_threshold,
@@ -113,6 +117,15 @@ def watch(frames: Iterable[Frame] | Recording, *, camera: Camera | None = None,
                     for t in tracker.objects)
     return Watch(objects=objects, frames_used=len(tracker.frames),
                  frames_skipped=len(skipped), skipped=tuple(skipped))
+
+
+def recording_background(recording: Recording, *, tolerance_mm: float = 15.0) -> Background:
+    """The recording's background (its empty table), its problems named by its file."""
+    try:
+        return Background.from_frames([recording.background], tolerance_mm=tolerance_mm)
+    except FrameError as exc:
+        where = recording.folder / "background.depth.png"
+        raise FrameError(f"{where}: {str(exc).removeprefix('background: ')}") from None
 
 
 def _frames(frames: Iterable[Frame] | Recording):

@@ -17,16 +17,22 @@ from likeme.spec.regions import Region
 from likeme.spec.table import Table
 from likeme.spec.values import Where
 
-__all__ = ["check_regions", "GRID_STEP", "GRID_MARGIN", "OVERLAP_TOLERANCE"]
+__all__ = ["check_regions", "GRID_STEP", "GRID_MARGIN", "OVERLAP_TOLERANCE", "MAX_GRID_POINTS"]
 
 GRID_STEP = 0.005          # [m] spacing of the check grid
 GRID_MARGIN = 0.3          # [m] the grid reaches this far beyond the table's bounding box
 OVERLAP_TOLERANCE = 0.002  # [m] depth inside two regions that counts as an overlap
 _SPAWN_SEED = 0            # the fixed seed of the spawn check (the check is deterministic)
+MAX_GRID_POINTS = 1_000_000  # the check grid's size limit: a table ~4 m across; bounds memory
 
 
-def _grid(table: Table) -> np.ndarray:
+def _grid(table: Table, where: Where) -> np.ndarray:
     x0, x1, y0, y1 = table.bounds()
+    cells = ((x1 - x0 + 2 * GRID_MARGIN) / GRID_STEP + 1) * ((y1 - y0 + 2 * GRID_MARGIN)
+                                                             / GRID_STEP + 1)
+    if not np.isfinite(cells) or cells > MAX_GRID_POINTS:
+        raise where.error("table", f"is too large to check ({x1 - x0:.3g} x {y1 - y0:.3g} m; "
+                          f"at most {MAX_GRID_POINTS} grid points of {GRID_STEP} m)")
     xs = np.arange(x0 - GRID_MARGIN, x1 + GRID_MARGIN + GRID_STEP / 2, GRID_STEP)
     ys = np.arange(y0 - GRID_MARGIN, y1 + GRID_MARGIN + GRID_STEP / 2, GRID_STEP)
     return np.stack(np.meshgrid(xs, ys), -1).reshape(-1, 2)
@@ -35,7 +41,7 @@ def _grid(table: Table) -> np.ndarray:
 def check_regions(where: Where, states: Sequence[str], regions: Sequence[Region],
                   table: Table) -> None:
     """Raise a DomainError naming the first region problem found."""
-    grid = _grid(table)
+    grid = _grid(table, where)
     depth = np.stack([r.depth(grid) for r in regions])
     inside = depth >= 0.0
     none = ~inside.any(axis=0)

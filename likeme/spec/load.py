@@ -72,6 +72,10 @@ def _parse_text(text: str, source: str, folder: Path | None) -> DomainSpec:
         data = tomllib.loads(text)
     except tomllib.TOMLDecodeError as exc:
         raise DomainError(f"{source}: not valid TOML ({exc})") from None
+    except ValueError as exc:  # an integer of more than sys.get_int_max_str_digits() digits
+        raise DomainError(f"{source}: not valid TOML ({str(exc).split(';')[0]})") from None
+    except RecursionError:
+        raise DomainError(f"{source}: TOML nested too deeply") from None
     return parse_domain(data, where=source, folder=folder)
 
 
