@@ -74,3 +74,22 @@ def test_bad_counts_table(tmp_path, body, match):
     path.write_text(body)
     with pytest.raises((DataError, UnknownNameError), match=match):
         read_counts(path, DOM)
+
+
+def test_counts_csv_and_log_with_a_byte_order_mark(tmp_path):
+    d = Domain.default()
+    table = tmp_path / "c.csv"
+    table.write_bytes(b"\xef\xbb\xbfkind,state,action,next_state,count\n"
+                      b"pear,left,push_left,left,4\n")
+    assert read_counts(table, d).sum() == 4
+    log = tmp_path / "l.jsonl"
+    log.write_bytes(b'\xef\xbb\xbf{"kind": "pear", "state": "left", "action": "push_left", '
+                    b'"next_state": "left"}\n')
+    assert len(read_experiences(log, d)) == 1
+
+
+def test_a_huge_line_is_refused_without_reading_it_whole(tmp_path):
+    log = tmp_path / "l.jsonl"
+    log.write_bytes(b'{"kind": "' + b"p" * (2 << 20) + b'"}\n')
+    with pytest.raises(DataError, match=r"l\.jsonl:1: line longer than 1048576 bytes"):
+        read_experiences(log, Domain.default())
