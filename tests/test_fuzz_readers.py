@@ -149,23 +149,24 @@ def test_experience_log_stream(work, ops):
     contract(learn, path)
 
 
+def _open_and_close(cls, path: Path) -> None:
+    opened = contract(cls, path)
+    if isinstance(opened, cls):
+        opened.close()
+
+
 @FUZZ
 @given(ops=mutations)
 def test_exploration_log_readers_and_writer(work, ops):
     path = _write(work, "explore.jsonl", mutate(LOG, ops))
     contract(read_log, path)
-    writer = contract(LogWriter, path)
-    if isinstance(writer, LogWriter):
-        writer.close()
+    _open_and_close(LogWriter, path)
 
 
 @FUZZ
 @given(ops=mutations)
 def test_run_cache(work, ops):
-    path = _write(work, "runs.jsonl", mutate(CACHE, ops))
-    cache = contract(RunCache, path)
-    if isinstance(cache, RunCache):
-        cache.close()
+    _open_and_close(RunCache, _write(work, "runs.jsonl", mutate(CACHE, ops)))
 
 
 @FUZZ

@@ -25,8 +25,9 @@ from importlib import resources
 from pathlib import Path
 from typing import Any
 
-from likeme.core.domain import Domain
+from likeme.core.domain import MAX_DOMAIN_BYTES, Domain
 from likeme.core.errors import DomainError
+from likeme.core.files import read_bounded
 from likeme.spec import values as v
 from likeme.spec.actions import LIFTING_SKILLS, ActionSpec, MotionSpec
 from likeme.spec.builtin import BUILTIN_KINDS
@@ -38,7 +39,6 @@ from likeme.spec.parse_kinds import parse_kind
 __all__ = ["load_domain", "parse_domain", "PAPER", "MAX_DOMAIN_BYTES"]
 
 PAPER = "paper"                  # the source name of the shipped default domain
-MAX_DOMAIN_BYTES = 1024 * 1024   # [bytes] the largest domain file read
 _KEYS = ("description", "states", "actions", "kinds", "goals", "start_states", "mimic",
          "table", "regions", "motions", "costs", "horizon", "rules")
 
@@ -48,14 +48,9 @@ def load_domain(path: str | Path | None) -> DomainSpec:
     if path is None:
         return _paper()
     path = Path(path)
+    raw = read_bounded(path, limit=MAX_DOMAIN_BYTES, error=DomainError, what="domain file")
     try:
-        size = path.stat().st_size
-        if size > MAX_DOMAIN_BYTES:
-            raise DomainError(f"{path}: domain file is {size} bytes; the limit is "
-                              f"{MAX_DOMAIN_BYTES}")
-        text = path.read_text(encoding="utf-8")
-    except OSError as exc:
-        raise DomainError(f"{path}: cannot read domain file ({exc.strerror or exc})") from None
+        text = raw.decode("utf-8")
     except UnicodeDecodeError:
         raise DomainError(f"{path}: domain file is not UTF-8 text") from None
     return _parse_text(text, str(path), path.parent)

@@ -141,11 +141,11 @@ def test_a_bad_file_is_one_line_naming_file_and_key(tmp_path, text, key, match):
 
 
 def test_unreadable_and_oversized_files(tmp_path):
-    with pytest.raises(DomainError, match="cannot read domain file"):
+    with pytest.raises(DomainError, match="nope.toml: no such domain file"):
         load_domain(tmp_path / "nope.toml")
     big = tmp_path / "big.toml"
     big.write_text("# " + "x" * (1024 * 1024 + 10))
-    with pytest.raises(DomainError, match="the limit is"):
+    with pytest.raises(DomainError, match="more than the limit of"):
         load_domain(big)
 
 
