@@ -1,5 +1,5 @@
 """Streaming learn: peak resident memory of ``likeme learn`` on generated exploration logs of
-growing length, each run in its own process (``resource`` RUSAGE_CHILDREN max RSS).
+growing length, each run in its own process (its peak resident set, VmHWM).
 
 The counts are aggregated while the log is read, so memory is bounded by the number of
 distinct (kind, state, action, next state) rows -- 162 in the paper's domain -- and the
@@ -23,11 +23,13 @@ from pathlib import Path
 
 from likeme.core import Domain
 
-_LEARN = ("import sys, resource; from likeme.cli import main; rc = main(sys.argv[1:]); "
-          "print(resource.getrusage(resource.RUSAGE_SELF).ru_maxrss); sys.exit(rc)")
-_WHOLE = ("import sys, json, resource; from pathlib import Path; "
+# Peak RSS of the child itself (VmHWM: per address space, reset by exec).
+_PEAK = "print([l.split()[1] for l in open('/proc/self/status') if l.startswith('VmHWM')][0])"
+_LEARN = ("import sys; from likeme.cli import main; rc = main(sys.argv[1:]); " + _PEAK
+          + "; sys.exit(rc)")
+_WHOLE = ("import sys, json; from pathlib import Path; "
           "records = [json.loads(line) for line in Path(sys.argv[1]).read_text().splitlines()]; "
-          "print(resource.getrusage(resource.RUSAGE_SELF).ru_maxrss)")
+          + _PEAK)
 
 
 def write_log(path: Path, lines: int) -> None:

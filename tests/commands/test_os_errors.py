@@ -155,9 +155,11 @@ def test_outputs_that_cannot_be_made_leave_nothing(tmp_path):
     assert sorted(p.name for p in tmp_path.iterdir()) == ["afile"]  # no temporary left
 
 
-def test_a_device_is_never_replaced():
-    _one_line_error(_cli("learn", "gambit", "-o", "/dev/full"), "/dev/full", "regular file")
-    assert Path("/dev/full").is_char_device()
+def test_a_special_file_is_never_replaced(tmp_path):
+    fifo = tmp_path / "pipe.json"
+    os.mkfifo(fifo)
+    _one_line_error(_cli("learn", "gambit", "-o", str(fifo)), str(fifo), "regular file")
+    assert fifo.is_fifo()
 
 
 @pytest.fixture()

@@ -13,8 +13,11 @@ import numpy as np
 from likeme.core import Domain, count_experiences, read_experiences
 from likeme.core.experience import count_log
 
-_LEARN = ("import sys, resource; from likeme.cli import main; rc = main(sys.argv[1:]); "
-          "print(resource.getrusage(resource.RUSAGE_SELF).ru_maxrss); sys.exit(rc)")
+# The child's own peak: VmHWM is per address space, so unlike ru_maxrss it does not start
+# from the size of the (large) pytest process the child was forked from.
+_LEARN = ("import sys; from likeme.cli import main; rc = main(sys.argv[1:]); "
+          "print([l.split()[1] for l in open('/proc/self/status') if l.startswith('VmHWM')][0]);"
+          " sys.exit(rc)")
 
 
 def _write_log(path, lines: int) -> None:

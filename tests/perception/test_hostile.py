@@ -63,13 +63,13 @@ def test_a_bomb_png_is_refused_before_decoding(tmp_path):
     color, depth = tmp_path / "x.color.png", tmp_path / "x.depth.png"
     color.write_bytes(_bomb_png(16000, 16000, depth=False))
     depth.write_bytes(_bomb_png(16000, 16000, depth=True))
-    code = ("import resource, sys, time; from pathlib import Path;"
+    code = ("import sys, time; from pathlib import Path;"
             "from likeme.perception.recording import read_frame;"
             "from likeme.core.errors import FrameError;\nstart = time.perf_counter()\n"
             "try:\n    read_frame(Path(sys.argv[1]), Path(sys.argv[2]))\n"
             "except FrameError as exc:\n    print(exc)\n"
-            "print(time.perf_counter() - start, "
-            "resource.getrusage(resource.RUSAGE_SELF).ru_maxrss)")
+            "print(time.perf_counter() - start, [line.split()[1] for line in "
+            "open('/proc/self/status') if line.startswith('VmHWM')][0])")
     done = subprocess.run([sys.executable, "-c", code, str(color), str(depth)],
                           capture_output=True, text=True, timeout=60, check=True)
     message, figures = done.stdout.splitlines()

@@ -64,7 +64,7 @@ def test_camera_json_missing_keys(folder):
     with pytest.raises(CameraError, match="width must be at most"):
         load_recording(folder)
     (folder / "camera.json").unlink()
-    with pytest.raises(CameraError, match="no such file"):
+    with pytest.raises(CameraError, match="no such camera file"):
         load_recording(folder)
 
 
