@@ -25,16 +25,21 @@ from likeme.core.files import load_json, open_regular
 
 __all__ = ["Experience", "read_experiences", "iter_experiences", "read_counts",
            "count_experiences", "count_log", "check_count", "FIELDS", "parse_record",
-           "MAX_COUNT", "MAX_LINE_BYTES"]
+           "MAX_COUNT", "MAX_LINE_BYTES", "LOG_FORMAT", "read_log_header", "is_header"]
 
 FIELDS = ("kind", "state", "action", "next_state")
+#: ``format`` of a log's header line: ``{"format", "domain": <Domain dict>, "source",
+#: "spec": <the robot's full domain file as a dict>}``, the domain it was explored in.
+LOG_FORMAT = "likeme-exploration-log"
 
 #: Largest count of one cell, and of all cells together [trials]: 2**53, so that every
 #: count, row total and grand total is exact in int64 and in float64 alike.
 MAX_COUNT = 2**53
 
-#: Longest line of a log or counts table [bytes]; a real one is ~300 bytes.
-MAX_LINE_BYTES = 1 << 20
+#: Longest line of a log or counts table [bytes]: a trial is ~300 bytes, a log's header
+#: (a whole domain file) can be a few MiB.
+MAX_LINE_BYTES = 4 << 20
+MAX_HEADER_BYTES = MAX_LINE_BYTES
 
 _BOM = b"\xef\xbb\xbf"  # a UTF-8 byte-order mark, which some spreadsheets write
 _INTEGER = re.compile(r"[+-]?[0-9]+")
@@ -72,12 +77,38 @@ def parse_record(line: str | bytes, where: str, required: Sequence[str] = FIELDS
     obj = load_json(line, where=where)
     if not isinstance(obj, dict):
         raise DataError(f"{where}: expected a JSON object, got {type(obj).__name__}")
+    return require(obj, where, required, what)
+
+
+def require(obj: dict[str, Any], where: str, required: Sequence[str] = FIELDS,
+            what: str = "a line") -> dict[str, Any]:
+    """``obj`` if it holds the ``required`` keys, else DataError naming ``where``."""
     missing = [k for k in required if k not in obj]
     if missing:
         keys = "key" if len(missing) == 1 else "keys"
         raise DataError(f"{where}: missing {keys} {', '.join(map(repr, missing))}; "
                         f"{what} needs {', '.join(required)}")
     return obj
+
+
+def is_header(record: dict[str, Any]) -> bool:
+    """Whether a parsed log line is the log's header (see :data:`LOG_FORMAT`)."""
+    return record.get("format") == LOG_FORMAT
+
+
+def read_log_header(path: str | Path) -> dict[str, Any] | None:
+    """The header of a JSON Lines log (its first line), or None if it has none."""
+    path = Path(path)
+    for _, line in _lines(path):
+        if b'"format"' not in line:
+            return None
+        record = parse_record(line.removeprefix(_BOM), f"{path}:1", ())
+        if not is_header(record):
+            return None
+        if not isinstance(record.get("domain"), dict):
+            raise DataError(f"{path}:1: the log header has no 'domain' table")
+        return record
+    return None
 
 
 def _index(domain: Domain, where: str, values: Iterable[tuple[str, object]]) -> tuple[int, ...]:
@@ -88,18 +119,26 @@ def _index(domain: Domain, where: str, values: Iterable[tuple[str, object]]) -> 
     return tuple(out)
 
 
-def iter_experiences(path: str | Path, domain: Domain) -> Iterator[Experience]:
-    """The trials of a JSON Lines log, one at a time; blank lines are skipped.
-    DataError/UnknownNameError name ``path:line``."""
-    path = Path(path)
+def _trials(path: Path, domain: Domain) -> Iterator[tuple[dict[str, Any], tuple[int, ...]]]:
+    """(record, its (kind, state, action, next state) indices) per trial of a log; blank
+    lines and the header are skipped."""
     for n, line in _lines(path):
         if n == 1:
             line = line.removeprefix(_BOM)
         if not line.strip():
             continue
         where = f"{path}:{n}"
-        obj = parse_record(line, where)
-        _index(domain, where, ((k, obj[k]) for k in FIELDS))
+        obj = parse_record(line, where, ())
+        if n == 1 and is_header(obj):
+            continue
+        require(obj, where)
+        yield obj, _index(domain, where, ((k, obj[k]) for k in FIELDS))
+
+
+def iter_experiences(path: str | Path, domain: Domain) -> Iterator[Experience]:
+    """The trials of a JSON Lines log, one at a time; blank lines and the header are
+    skipped. DataError/UnknownNameError name ``path:line``."""
+    for obj, _ in _trials(Path(path), domain):
         yield Experience(*(obj[k] for k in FIELDS))
 
 
@@ -111,15 +150,9 @@ def read_experiences(path: str | Path, domain: Domain) -> list[Experience]:
 def count_log(path: str | Path, domain: Domain) -> np.ndarray:
     """Counts ``(n_kinds, n_states, n_actions, n_states)`` int64 of a JSON Lines log,
     aggregated while reading (memory: one entry per distinct row)."""
-    path = Path(path)
     rows: Counter[tuple[int, ...]] = Counter()
-    for n, line in _lines(path):
-        if n == 1:
-            line = line.removeprefix(_BOM)
-        if line.strip():
-            where = f"{path}:{n}"
-            obj = parse_record(line, where)
-            rows[_index(domain, where, ((k, obj[k]) for k in FIELDS))] += 1
+    for _, idx in _trials(Path(path), domain):
+        rows[idx] += 1
     return _to_array(rows, domain)
 
 

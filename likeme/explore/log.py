@@ -4,6 +4,9 @@ Each line is DESIGN's experience (``kind``, ``state``, ``action``, ``next_state`
 final state *as perception saw it*) plus ``true_state`` (the robot's ground truth),
 ``completed``, ``reason``, ``seed``, ``trial``, ``sim_seconds`` and ``wall_seconds``.
 
+The first line is a header naming the domain the log was explored in
+(``core.experience.LOG_FORMAT``), so ``learn`` needs no ``--domain`` for it.
+
 One process writes a log at a time: ``LogWriter`` holds an exclusive lock on it for the
 whole run (a second writer is refused at once, naming the holder's pid) and reads the
 log under that lock. Reading is strict: only an unterminated last line is torn (what a
@@ -20,7 +23,7 @@ from typing import Any
 
 from likeme.core.appendlog import MAX_LOG_BYTES, AppendLog, split_lines
 from likeme.core.errors import DataError
-from likeme.core.experience import parse_record
+from likeme.core.experience import is_header, parse_record
 from likeme.core.files import read_bounded
 
 __all__ = ["FIELDS", "LogContents", "read_log", "LogWriter", "trial_key"]
@@ -34,13 +37,14 @@ _REQUIRED = ("kind", "state", "action", "next_state", "trial", "seed")
 @dataclass(frozen=True)
 class LogContents:
     """What a log holds: its complete records (``lines``: the 1-based line number of
-    each), the byte length they occupy, and whether a torn (unterminated) last line
-    followed them (``torn_line``, 1-based, or 0)."""
+    each), the byte length they occupy, whether a torn (unterminated) last line
+    followed them (``torn_line``, 1-based, or 0), and its header line (or None)."""
 
     records: list[dict[str, Any]]
     good_bytes: int
     torn_line: int
     lines: list[int] = field(default_factory=list)
+    header: dict[str, Any] | None = None
 
 
 def trial_key(record: dict[str, Any]) -> tuple[str, str, str, int]:
@@ -60,13 +64,18 @@ def _parse(line: bytes, where: str) -> dict[str, Any]:
 
 def _contents(data: bytes, path: Path) -> LogContents:
     complete, tail = split_lines(data)
-    records, lines = [], []
+    records, lines, header = [], [], None
     for number, line in enumerate(complete, start=1):
-        if line.strip():
-            records.append(_parse(line, f"{path}:{number}"))
-            lines.append(number)
+        if not line.strip():
+            continue
+        where = f"{path}:{number}"
+        if number == 1 and is_header(first := parse_record(line, where, ())):
+            header = first
+            continue
+        records.append(_parse(line, where))
+        lines.append(number)
     torn = len(complete) + 1 if tail else 0
-    return LogContents(records, len(data) - len(tail), torn, lines)
+    return LogContents(records, len(data) - len(tail), torn, lines, header)
 
 
 def read_log(path: str | Path) -> LogContents:
@@ -79,14 +88,17 @@ def read_log(path: str | Path) -> LogContents:
 
 class LogWriter:
     """Hold a log for appending: locked until ``close()``, read under the lock
-    (``contents``), a torn last line cut off; each record is one line, synced to disk."""
+    (``contents``), a torn last line cut off; each record is one line, synced to disk.
+    A new (empty) log starts with ``header`` when one is given."""
 
-    def __init__(self, path: str | Path) -> None:
+    def __init__(self, path: str | Path, *, header: dict[str, Any] | None = None) -> None:
         self.path = Path(path)
         self._log = AppendLog(self.path, what="exploration log")
         try:
             self.contents = _contents(self._log.data, self.path)
             self._log.cut_torn()
+            if header is not None and not self._log.data:
+                self._log.append(json.dumps(header).encode("utf-8"))
         except BaseException:
             self._log.close()
             raise
