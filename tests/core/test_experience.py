@@ -89,7 +89,9 @@ def test_counts_csv_and_log_with_a_byte_order_mark(tmp_path):
 
 
 def test_a_huge_line_is_refused_without_reading_it_whole(tmp_path):
+    from likeme.core.experience import MAX_LINE_BYTES
+
     log = tmp_path / "l.jsonl"
-    log.write_bytes(b'{"kind": "' + b"p" * (2 << 20) + b'"}\n')
-    with pytest.raises(DataError, match=r"l\.jsonl:1: line longer than 1048576 bytes"):
+    log.write_bytes(b'{"kind": "' + b"p" * MAX_LINE_BYTES + b'"}\n')
+    with pytest.raises(DataError, match=rf"l\.jsonl:1: line longer than {MAX_LINE_BYTES} bytes"):
         read_experiences(log, Domain.default())
