@@ -11,6 +11,8 @@ from __future__ import annotations
 
 import importlib
 import inspect
+import os
+import sys
 from pathlib import Path
 from typing import Any
 
@@ -21,11 +23,15 @@ __all__ = ["RobotFactory", "load_factory"]
 
 
 def load_factory(text: str) -> Any:
-    """The callable named by ``MODULE:FACTORY`` (e.g. ``mylab.robot:make``); DataError
-    naming the problem otherwise."""
+    """The callable named by ``MODULE:FACTORY`` (e.g. ``mylab.robot:make``), importable
+    from the current folder too (as ``python -m`` would); DataError naming the problem
+    otherwise."""
     module, sep, name = text.partition(":")
     if not sep or not module or not name:
         raise DataError(f"--robot {text!r}: expected MODULE:FACTORY, e.g. mylab.robot:make")
+    here = os.getcwd()
+    if here not in sys.path and "" not in sys.path:
+        sys.path.insert(0, here)  # spawned workers inherit it
     try:
         mod = importlib.import_module(module)
     except ImportError as exc:
