@@ -36,6 +36,7 @@ bench: $(STAMP_TEST)
 	$(PY) benchmarks/perception.py
 	$(PY) benchmarks/world.py
 	$(PY) benchmarks/calibration.py
+	$(PY) benchmarks/learn_memory.py --quick
 
 # LeRobot reads likeme's LeRobot exports: lerobot (with torch) in its own environment.
 interop: $(STAMP_TEST)
