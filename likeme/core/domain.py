@@ -7,14 +7,13 @@ array axes and breaks ties (the earlier name wins). A goal is a name with a targ
 
 from __future__ import annotations
 
-import tomllib
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
 from likeme.core.errors import DomainError, UnknownNameError
-from likeme.core.files import read_bounded
+from likeme.core.files import load_toml, read_bounded
 
 __all__ = ["Domain", "MAX_DOMAIN_BYTES"]
 
@@ -137,15 +136,10 @@ class Domain:
         path = Path(path)
         raw = read_bounded(path, limit=MAX_DOMAIN_BYTES, error=DomainError, what="domain file")
         try:
-            data = tomllib.loads(raw.decode("utf-8"))
+            text = raw.decode("utf-8")
         except UnicodeDecodeError:
             raise DomainError(f"{path}: not a UTF-8 text file") from None
-        except tomllib.TOMLDecodeError as exc:
-            raise DomainError(f"{path}: not valid TOML ({exc})") from None
-        except ValueError as exc:  # an integer of more than sys.get_int_max_str_digits() digits
-            raise DomainError(f"{path}: not valid TOML ({str(exc).split(';')[0]})") from None
-        except RecursionError:
-            raise DomainError(f"{path}: TOML nested too deeply") from None
+        data = load_toml(text, where=str(path), error=DomainError)
         return cls.from_dict(data, where=str(path))
 
     def to_dict(self) -> dict[str, Any]:

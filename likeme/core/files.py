@@ -14,6 +14,7 @@ import os
 import re
 import secrets
 import stat
+import tomllib
 from pathlib import Path
 from typing import Any, BinaryIO
 
@@ -22,7 +23,7 @@ import numpy as np
 from likeme.core.errors import DataError, LikemeError, os_error_text
 
 __all__ = ["write_atomic", "make_folder", "read_bounded", "open_regular", "load_json",
-           "MAX_JSON_DEPTH"]
+           "load_toml", "MAX_JSON_DEPTH"]
 
 #: Deepest nesting of arrays/objects a likeme JSON file may have; the deepest real one
 #: (a model's counts) has 5 levels. Checked before parsing, so the parser's recursion
@@ -166,3 +167,16 @@ def load_json(text: str | bytes, *, where: str, error: type[LikemeError] = DataE
         raise error(f"{where}: not valid JSON ({str(exc).split(';')[0]})") from None
     except RecursionError:  # pragma: no cover - the depth check comes first
         raise error(f"{where}: JSON nested too deeply") from None
+
+
+def load_toml(text: str, *, where: str, error: type[LikemeError] = DataError) -> Any:
+    """Parse TOML; ``error`` naming ``where`` for bad syntax, an integer too long to
+    convert, or nesting past the parser's recursion limit."""
+    try:
+        return tomllib.loads(text)
+    except tomllib.TOMLDecodeError as exc:
+        raise error(f"{where}: not valid TOML ({exc})") from None
+    except ValueError as exc:  # an integer of more than sys.get_int_max_str_digits() digits
+        raise error(f"{where}: not valid TOML ({str(exc).split(';')[0]})") from None
+    except RecursionError:
+        raise error(f"{where}: TOML nested too deeply") from None

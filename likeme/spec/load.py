@@ -18,7 +18,6 @@ Top-level keys: ``states``, ``actions``, ``kinds``, ``goals``, ``start_states``,
 
 from __future__ import annotations
 
-import tomllib
 from collections.abc import Mapping
 from functools import lru_cache
 from importlib import resources
@@ -27,7 +26,7 @@ from typing import Any
 
 from likeme.core.domain import MAX_DOMAIN_BYTES, Domain
 from likeme.core.errors import DomainError
-from likeme.core.files import read_bounded
+from likeme.core.files import load_toml, read_bounded
 from likeme.core.rules import RuleSet
 from likeme.spec import values as v
 from likeme.spec.actions import LIFTING_SKILLS, ActionSpec, MotionSpec
@@ -64,14 +63,7 @@ def _paper() -> DomainSpec:
 
 
 def _parse_text(text: str, source: str, folder: Path | None) -> DomainSpec:
-    try:
-        data = tomllib.loads(text)
-    except tomllib.TOMLDecodeError as exc:
-        raise DomainError(f"{source}: not valid TOML ({exc})") from None
-    except ValueError as exc:  # an integer of more than sys.get_int_max_str_digits() digits
-        raise DomainError(f"{source}: not valid TOML ({str(exc).split(';')[0]})") from None
-    except RecursionError:
-        raise DomainError(f"{source}: TOML nested too deeply") from None
+    data = load_toml(text, where=source, error=DomainError)
     return parse_domain(data, where=source, folder=folder)
 
 
