@@ -72,7 +72,7 @@ class Costs:
     act_default: float = 0.0
     act: Mapping[str, float] = field(default_factory=dict)
     horizon: int = 1
-    tau: float = field(default=math.nan, compare=False)
+    tau: float = math.nan
 
     def __post_init__(self) -> None:
         for key in ("reward", "ask", "fail", "act_default"):
@@ -86,7 +86,7 @@ class Costs:
 
     def __hash__(self) -> int:
         return hash((self.reward, self.ask, self.fail, self.act_default,
-                     tuple(sorted(self.act.items())), self.horizon))
+                     tuple(sorted(self.act.items())), self.horizon, self.tau))
 
     # ------------------------------------------------------------------ construction
     @classmethod
