@@ -22,6 +22,7 @@ LAYERS = {
     "likeme.world": 4,
     "likeme.explore": 5,
     "likeme.imitate": 5,
+    "likeme.pursue": 5,
     "likeme.experiments": 6,
     "likeme.commands": 7,
     "likeme.cli": 7,
