@@ -23,6 +23,8 @@ LAYERS = {
     "likeme.explore": 5,
     "likeme.imitate": 5,
     "likeme.pursue": 5,
+    "likeme.seen": 5,
+    "likeme.testing": 5,  # conformance checker and scripted robot: run the loops' parts
     "likeme.experiments": 6,
     "likeme.io": 6,  # other tools' formats: BIF out, ROS 2 bags in, LeRobot out
     "likeme.envs": 6,  # Gymnasium environments over a Robot
@@ -103,3 +105,22 @@ def test_low_layers_are_importable_without_heavy_dependencies(part: str) -> None
             "'matplotlib', 'pgmpy') if m in sys.modules); print(','.join(bad))")
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
     assert out.stdout.strip() == ""
+
+
+def test_core_has_no_import_cycle() -> None:
+    """Every import counts, TYPE_CHECKING ones included: core's modules form a DAG."""
+    folder = PACKAGE / "core"
+    graph = {_module_name(p): {n for _, n in _imports(p) if n.startswith("likeme.core.")}
+             for p in sorted(folder.glob("*.py")) if p.name != "__init__.py"}
+    done: set[str] = set()
+
+    def visit(node: str, path: tuple[str, ...]) -> None:
+        assert node not in path, "import cycle: " + " -> ".join((*path, node))
+        if node in done:
+            return
+        for nxt in sorted(graph.get(node, ())):
+            visit(nxt, (*path, node))
+        done.add(node)
+
+    for module in graph:
+        visit(module, ())
