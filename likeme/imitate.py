@@ -27,8 +27,10 @@ from __future__ import annotations
 from dataclasses import asdict, dataclass
 from typing import Any, NamedTuple
 
-from likeme.core import Decision, Model, decide
+from likeme.core import Costs, Decision, Model, Planner, decide
+from likeme.core.pursuit import infer_goal
 from likeme.explore import OBJECT, perceive_state, start_scene, trial_seed
+from likeme.pursue import pursue
 from likeme.robot import check_model_domain, true_state
 from likeme.seen import Seen, watch_demonstration, watch_recording
 
@@ -147,6 +149,9 @@ class Episode:
     result_true: str | None
     target: str | None
     success: bool
+    steps: tuple[dict[str, Any], ...] = ()
+    ended: str | None = None
+    plan: dict[str, Any] | None = None
 
     def to_dict(self) -> dict[str, Any]:
         d = asdict(self)
@@ -160,13 +165,17 @@ _PERFORMER = {"act": "robot", "ask": "human", "nothing": "nobody"}
 def imitate(model: Model, robot: Any, *, kind: str, initial: str | None = None,
             final: str | None = None, motion: str | None = None, seen: Seen | None = None,
             robot_from: str | None = None, tau: float = 0.5, seed: int = 0, run: int = 0,
-            approach: str = "interactive") -> Episode:
+            approach: str = "interactive", costs: Costs | None = None) -> Episode:
     """Watch a demonstration, then imitate it on an object starting in ``robot_from``
     (default: where the human's started).
 
     Either script the human (``initial`` -> ``final`` by ``motion``; ``robot`` must also be
     a Demonstrator) or give what was ``seen`` (e.g. :func:`watch_recording` of a recorded,
-    unscripted demonstration). ``run``: which repetition (a fresh scene per run)."""
+    unscripted demonstration). ``run``: which repetition (a fresh scene per run).
+
+    ``interactive`` runs the closed loop (:func:`likeme.pursue.pursue`): the planner's
+    policy with ``costs`` (default: the paper's ``tau``, one step), executed step by step
+    from what the robot perceives; ``steps`` lists every step and ``ended`` how it ended."""
     check_model_domain(model.domain, robot.domain)
     dom = model.domain
     dom.index("kind", kind)
@@ -184,12 +193,53 @@ def imitate(model: Model, robot: Any, *, kind: str, initial: str | None = None,
     dom.index("state", start)
     scene = trial_seed(seed, "imitate", kind, start, run)
     current = look(robot, kind=kind, start=start, seed=scene)
+    intended = final if demonstrated else seen.final
+    if approach == "interactive":
+        return _closed_loop(model, robot, kind=kind, seen=seen, demonstrated=demonstrated,
+                            start=start, scene=scene, current=current, motion=motion,
+                            costs=Costs.from_tau(tau) if costs is None else costs,
+                            intended=intended)
     decision, deed = choose(model, robot.domain, kind=kind, seen=seen, current=current,
                             tau=tau, approach=approach, motion=motion)
     done = perform(robot, kind=kind, start=start, deed=deed, seed=scene)
-    intended = final if demonstrated else seen.final
     target = None if decision.goal is None else dom.goals[decision.goal]
     return Episode(kind=kind, demonstrated=demonstrated, seen=seen, current=current,
                    decision=decision, approach=approach, performer=_PERFORMER[deed.what],
                    outcome=done.outcome, result=done.result, result_true=done.result_true,
                    target=target, success=score(done, intended))
+
+
+def _closed_loop(model: Model, robot: Any, *, kind: str, seen: Seen,
+                 demonstrated: dict[str, str] | None, start: str, scene: int, current: str,
+                 motion: str | None, costs: Costs, intended: str) -> Episode:
+    """Interactive imitation with the planner, step by step on the scene :func:`look` saw
+    (set up again from its seed, as :func:`perform` does)."""
+    decision = decide(model, kind=kind, initial=seen.initial, final=seen.final,
+                      tau=costs.tau, current=current)
+    goal = decision.goal if costs.horizon == 1 else infer_goal(
+        model, kind=kind, initial=seen.initial, final=seen.final, horizon=costs.horizon)[1]
+    background = start_scene(robot, kind, start, seed=scene)
+    now = perceive_state(robot, background)
+    if goal is None:  # no goal aims where the demonstration ended: nothing to pursue
+        done = Done(now, now, true_state(robot, OBJECT), None)
+        return Episode(kind=kind, demonstrated=demonstrated, seen=seen, current=current,
+                       decision=decision, approach="interactive", performer="nobody",
+                       outcome=None, result=now, result_true=done.result_true, target=None,
+                       success=score(done, intended), ended="failed")
+    how = seen.motion if motion is None else motion
+
+    def human(state: str, target: str) -> None:
+        robot.demonstrate(OBJECT, motion=_help_motion(robot.domain, state, how), target=target)
+
+    p = pursue(robot, Planner(model), kind=kind, goal=goal, costs=costs, background=background,
+               current=now, human=human, truth=lambda: true_state(robot, OBJECT))
+    last = p.moves[-1] if p.moves else None
+    done = Done(now, now if last is None else last.seen,
+                true_state(robot, OBJECT) if last is None else last.truth,
+                None if last is None else last.outcome)
+    steps = p.to_dict()["moves"]
+    return Episode(kind=kind, demonstrated=demonstrated, seen=seen, current=current,
+                   decision=decision, approach="interactive", performer=p.performer,
+                   outcome=done.outcome, result=done.result, result_true=done.result_true,
+                   target=model.domain.goals[goal], success=score(done, intended),
+                   steps=tuple(steps), ended=p.ended, plan=p.plan.to_dict())

@@ -45,7 +45,8 @@ class Move:
 @dataclass(frozen=True)
 class Pursuit:
     """A whole pursuit: the ``plan`` made at the start, every ``moves``, how it ``ended``
-    (one of ENDINGS) and who finished (``performer``: robot, human or nobody)."""
+    (one of ENDINGS) and who did the last move (``performer``: robot, human, or nobody
+    when nothing was done)."""
 
     plan: Plan
     moves: tuple[Move, ...]
@@ -89,5 +90,5 @@ def pursue(robot: Any, planner: Planner, *, kind: str, goal: str, costs: Costs,
         if state == plan.target:
             return Pursuit(first, tuple(moves), "done", "robot")
         if not planner.alive_[k, d.index("state", state), g]:
-            return Pursuit(first, tuple(moves), "failed", "nobody")
-    return Pursuit(first, tuple(moves), "horizon", "nobody")
+            return Pursuit(first, tuple(moves), "failed", "robot")
+    return Pursuit(first, tuple(moves), "horizon", "robot" if moves else "nobody")

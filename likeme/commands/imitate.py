@@ -8,6 +8,7 @@ import argparse
 import json
 from typing import TYPE_CHECKING, Any
 
+from likeme.commands.costflags import add_cost_arguments, costs_from_args
 from likeme.commands.robot_options import add_robot_options, robot_factory
 
 if TYPE_CHECKING:
@@ -32,10 +33,9 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
                              "see `likeme watch`) instead of scripting the human")
     parser.add_argument("--robot-from", dest="robot_from", default=None,
                         help="where the robot's object starts (default: as the human's)")
-    parser.add_argument("--tau", type=float, default=0.5,
-                        help="act when P(success) >= tau, else ask (default 0.5)")
     parser.add_argument("--seed", type=int, default=0, help="seed (default 0)")
     parser.add_argument("--json", action="store_true", help="print the episode as JSON")
+    add_cost_arguments(parser)
     add_robot_options(parser)
 
 
@@ -54,7 +54,15 @@ def story(ep: Episode) -> list[str]:
     else:
         lines.append(f"best action: {d.action}, P(success) = {d.p_success:.2f} "
                      f"(tau {d.tau}): {d.reason}")
-    if ep.performer == "human":
+    if len(ep.steps) > 1:
+        for st in ep.steps:
+            what = ("asks the human" if st["do"] == "ask" else st["action"])
+            truth = "" if st["truth"] in (None, st["seen"]) else f" (really {st['truth']})"
+            lines.append(f"step {ep.plan['costs']['horizon'] - st['steps_left'] + 1}: in "
+                         f"{st['state']}, {what} (P = {st['p_self']:.2f} by itself from "
+                         f"here) -> sees {st['seen']}{truth}")
+        lines.append(f"ended: {ep.ended}; the last move by the {ep.performer}")
+    elif ep.performer == "human":
         lines.append(f"robot: asks the human to put the {ep.kind} {ep.target}; the human does")
     elif ep.performer == "robot":
         o = ep.outcome or {}
@@ -85,17 +93,17 @@ def _scripted(args: argparse.Namespace, spec: Any) -> dict[str, Any]:
 
 
 def run(args: argparse.Namespace) -> int:
-    from likeme.core import check_tau
     from likeme.core.errors import DataError
     from likeme.experiments import model_from
     from likeme.imitate import imitate, watch_recording
     from likeme.robot import check_model_domain
 
-    tau = check_tau(args.tau)
     factory = robot_factory(args)
     spec = factory.spec()
     model = model_from(args.model, spec.domain)
     check_model_domain(model.domain, spec)
+    costs = costs_from_args(args, actions=model.domain.actions, file_costs=spec.costs,
+                            file_horizon=spec.horizon)
     dom = model.domain
     kind = args.kind or dom.kinds[0]
     dom.index("kind", kind, where="--kind")
@@ -112,8 +120,8 @@ def run(args: argparse.Namespace) -> int:
         how = _scripted(args, spec)
     robot = factory()
     try:
-        episode = imitate(model, robot, kind=kind, robot_from=args.robot_from, tau=tau,
-                          seed=args.seed, **how)
+        episode = imitate(model, robot, kind=kind, robot_from=args.robot_from,
+                          tau=costs.tau, costs=costs, seed=args.seed, **how)
     finally:
         close = getattr(robot, "close", None)
         if callable(close):

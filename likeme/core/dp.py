@@ -14,8 +14,10 @@ and an action costs ``kappa = act / (reward + fail)``. With ``h`` steps left, in
 with this very step (so free actions never wait with a no-op before the move that gets
 there), then the earliest in domain order; the robot acts
 iff ``Q_h(s, b) >= tau`` and ``b`` can reach the target by itself (else asking is at least
-as good). At H = 1 with free actions ``Q_1(s, a) = P(target | s, a)`` exactly, so the rule
-is the paper's ``p >= tau`` bit for bit. Along with the value the same backup carries, for
+as good): the one act-or-ask rule (:func:`likeme.core.act_or_ask`) with the normalised
+utility of acting in the place of the paper's success probability. At H = 1 with free
+actions ``Q_1(s, a) = P(target | s, a)`` exactly, so the rule is the paper's ``p >= tau``
+bit for bit. Along with the value the same backup carries, for
 the chosen policy, the probability of reaching the target by itself, of ending by asking,
 and the expected number of actions.
 
@@ -28,6 +30,8 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
+
+from likeme.core.act_or_ask import CONFIDENT, act_or_ask
 
 __all__ = ["Kernel", "Tables", "solve", "first_max", "alive"]
 
@@ -148,7 +152,7 @@ def solve(kernel: Kernel, probs: np.ndarray, step: np.ndarray, targets: np.ndarr
         pick = np.matmul(rows, extra.transpose(0, 3, 1, 2)).transpose(0, 2, 3, 1)  # (K, S, 3, G)
         p_self = pick[:, :, _SELF - 1]
         reach = np.matmul(step, extra[:, :, _SELF - 1] > 0) > 0  # some action, P(self) > 0
-        acts = (p_self > 0) & (val >= tau)
+        acts = act_or_ask(val, tau=tau, reachable=p_self > 0) == CONFIDENT
         nv = np.where(acts, val, tau)
         nx = np.stack([np.where(acts, p_self, 0.0), np.where(acts, pick[:, :, _ASK - 1], 1.0),
                        np.where(acts, 1.0 + pick[:, :, _N - 1], 0.0)], axis=2)

@@ -18,7 +18,14 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
-from likeme.core.act_or_ask import CONFIDENT, IMPOSSIBLE, REASONS, UNCERTAIN, UNEXPLORED
+from likeme.core.act_or_ask import (
+    CONFIDENT,
+    IMPOSSIBLE,
+    REASONS,
+    UNCERTAIN,
+    UNEXPLORED,
+    act_or_ask,
+)
 from likeme.core.costs import Costs
 from likeme.core.dp import Kernel, Tables, alive, solve
 
@@ -244,8 +251,10 @@ def _reasons(t: Tables, explored: np.ndarray, targets: np.ndarray) -> np.ndarray
     kk = np.arange(explored.shape[0])[None, :, None, None]
     ss = np.arange(explored.shape[1])[None, None, :, None]
     tried = explored[kk, ss, t.action]
-    code = np.where(t.acts, CONFIDENT, UNCERTAIN)
-    code = np.where(t.reach, np.where(tried, code, UNEXPLORED), IMPOSSIBLE).astype(np.int8)
+    # The one act-or-ask rule, on the planner's terms: ``t.acts`` is "acting is worth at
+    # least asking" (at H = 1 with free actions: P(success) >= tau).
+    code = act_or_ask(t.acts.astype(np.float64), tau=1.0, reachable=t.reach,
+                      explored=tried).astype(np.int8)
     code[:, :, targets, np.arange(len(targets))] = _DONE
     return code
 
