@@ -49,7 +49,13 @@ def story(ep: Episode) -> list[str]:
               + (f", {s.frames_skipped} unusable" if s.frames_skipped else "") + ")",
               f"goal posterior: {posterior}  => goal {d.goal}",
               f"its own object is {ep.current}"]
-    if d.action is None:
+    plan = ep.plan or {}
+    if plan and plan["costs"]["horizon"] > 1:
+        lines.append(f"plan over {plan['costs']['horizon']} steps: {plan['now']} now "
+                     f"({plan['reason']}); P = {plan['p_self']:.2f} by itself, "
+                     f"{plan['p_ask']:.2f} by asking; {plan['expected_actions']:.1f} actions "
+                     "expected")
+    elif d.action is None:
         lines.append(f"no action of mine can reach {ep.target} from {ep.current} ({d.reason})")
     else:
         lines.append(f"best action: {d.action}, P(success) = {d.p_success:.2f} "
