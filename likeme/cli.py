@@ -21,7 +21,7 @@ __all__ = ["main", "COMMANDS"]
 
 COMMANDS: tuple[str, ...] = (
     "learn", "infer", "evaluate", "show",
-    "watch", "look",
+    "watch", "look", "fit-appearance",
     "explore", "imitate", "reproduce", "demo",
     "export", "export-lerobot", "import-bag",
 )

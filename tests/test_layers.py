@@ -23,6 +23,7 @@ LAYERS = {
     "likeme.explore": 5,
     "likeme.imitate": 5,
     "likeme.pursue": 5,
+    "likeme.tidy_loop": 5,
     "likeme.seen": 5,
     "likeme.testing": 5,  # conformance checker and scripted robot: run the loops' parts
     "likeme.experiments": 6,

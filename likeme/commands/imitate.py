@@ -31,6 +31,12 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--recording", metavar="FOLDER", default=None,
                         help="watch this recorded, unscripted demonstration (a frame folder, "
                              "see `likeme watch`) instead of scripting the human")
+    parser.add_argument("--scene", metavar="SCENE.json", default=None,
+                        help="a tidy-up demonstration of several objects (likeme watch "
+                             "--json): infer the rule and finish the job")
+    parser.add_argument("--rule", default=None,
+                        help="with --scene: the person's answer when the robot asks "
+                             "'did you mean ...?' (default: its most probable rule)")
     parser.add_argument("--robot-from", dest="robot_from", default=None,
                         help="where the robot's object starts (default: as the human's)")
     parser.add_argument("--seed", type=int, default=0, help="seed (default 0)")
@@ -110,6 +116,10 @@ def run(args: argparse.Namespace) -> int:
     check_model_domain(model.domain, spec)
     costs = costs_from_args(args, actions=model.domain.actions, file_costs=spec.costs,
                             file_horizon=spec.horizon)
+    if args.scene is not None:
+        return _run_scene(args, factory, model, costs, spec)
+    if args.rule is not None:
+        raise DataError("--rule answers the robot's question about a --scene; give --scene")
     dom = model.domain
     kind = args.kind or dom.kinds[0]
     dom.index("kind", kind, where="--kind")
@@ -137,4 +147,26 @@ def run(args: argparse.Namespace) -> int:
     else:
         for line in story(episode):
             print(line)
+    return 0
+
+
+def _run_scene(args: argparse.Namespace, factory: Any, model: Any, costs: Any,
+               spec: Any) -> int:
+    from likeme.commands.scene_imitate import imitate_scene, print_episode
+    from likeme.core.errors import DataError
+
+    given = [f for f, v in (("--kind", args.kind), ("--from", args.initial),
+                            ("--to", args.final), ("--recording", args.recording),
+                            ("--robot-from", args.robot_from)) if v is not None]
+    if given:
+        raise DataError(f"--scene replaces {given[0]}: the scene names every object")
+    robot = factory()
+    try:
+        episode = imitate_scene(model, robot, args.scene, raw_rules=spec.rules, costs=costs,
+                                seed=args.seed, rule=args.rule)
+    finally:
+        close = getattr(robot, "close", None)
+        if callable(close):
+            close()
+    print_episode(episode, as_json=args.json)
     return 0

@@ -8,7 +8,9 @@ import sys
 
 from likeme.commands.robot_options import add_domain_option, domain_spec
 from likeme.core.errors import DataError
-from likeme.perception import load_recording, watch
+from likeme.perception import load_recording
+from likeme.perception.appearance import read_appearance
+from likeme.perception.scene_watch import SeenObject, watch_scene
 from likeme.perception.watch import recording_background
 
 HELP = "what happened in a recorded demonstration: per object its states and motion"
@@ -25,6 +27,9 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
                         help="rise [m] above rest that makes a motion a place (default 0.03)")
     parser.add_argument("--track", action="store_true",
                         help="also print every object's centroid per frame")
+    parser.add_argument("--appearance", metavar="FILE", default=None,
+                        help="appearance model (likeme fit-appearance): report each "
+                             "object's kind and its probability (default: kinds unknown)")
     add_domain_option(parser, default="the paper's")
 
 
@@ -34,12 +39,15 @@ def run(args: argparse.Namespace) -> int:
                         f"{args.tolerance_mm} and {args.lift}")
     rec = load_recording(args.folder)
     bg = recording_background(rec, tolerance_mm=args.tolerance_mm)
-    result = watch(rec, background=bg, lift_threshold=args.lift, domain=domain_spec(args))
+    looks = None if args.appearance is None else read_appearance(args.appearance)
+    scene = watch_scene(rec, appearance=looks, background=bg, lift_threshold=args.lift,
+                        domain=domain_spec(args))
+    result = scene.watch
     for index, reason in result.skipped:
         print(f"likeme watch: warning: frame {rec.name(index)} skipped: {reason}",
               file=sys.stderr)
     if args.json:
-        out = result.to_json()
+        out = scene.to_scene()
         if args.track:
             for obj, o in zip(out["objects"], result.objects, strict=True):
                 obj["track"] = [[i, None if c is None else list(c)] for i, c in o.track]
@@ -47,9 +55,13 @@ def run(args: argparse.Namespace) -> int:
         return 0
     print(f"{rec.folder}: {result.frames_used} frames used, {result.frames_skipped} skipped, "
           f"{len(result.objects)} object(s)")
-    for o in result.objects:
+    for n, m in enumerate(scene.moves, start=1):
+        print(f"  move {n} (from frame {rec.name(m.moved_at)}): {m.name} "
+              f"{_kind(m)} {m.track.initial} -> {m.end} ({m.motion})")
+    for s, o in zip(scene.objects, result.objects, strict=True):
         hidden = "" if o.seen_at_end else "  (not seen at the end)"
-        print(f"  object {o.id}: {o.initial:>9} -> {o.final:<9}  {o.motion:<5}  "
+        print(f"  object {o.id} ({s.name}, {_kind(s)}): {o.initial:>9} -> {s.end:<9}  "
+              f"{s.motion:<5}  "
               f"({o.centroid_start[0]:+.3f}, {o.centroid_start[1]:+.3f}) -> "
               f"({o.centroid_end[0]:+.3f}, {o.centroid_end[1]:+.3f}) m  "
               f"max lift {o.max_lift:.3f} m{hidden}")
@@ -58,3 +70,10 @@ def run(args: argparse.Namespace) -> int:
                 where = "not seen" if c is None else f"({c[0]:+.3f}, {c[1]:+.3f})"
                 print(f"    {rec.name(i)}  {where}")
     return 0
+
+
+def _kind(seen: SeenObject) -> str:
+    g = seen.guess
+    if g is None:
+        return "kind ?"
+    return f"{g.kind} p={g.p:.2f}" + (" AMBIGUOUS: will ask" if g.ambiguous else "")

@@ -31,6 +31,10 @@ MAX_SCENE_BYTES = 1 << 20
 #: At most this many objects in one scene (far beyond a table's; bounds the work).
 MAX_SCENE_OBJECTS = 1000
 _OBJECT_KEYS = ("name", "kind", "initial", "final")
+#: What ``likeme watch --json`` adds to a scene: read, never used by inference.
+_WATCH_OBJECT_KEYS = ("id", "motion", "kind_p", "ambiguous", "moved_at", "centroid_start",
+                      "centroid_end", "max_lift", "seen_at_end", "track")
+_WATCH_SCENE_KEYS = ("moves", "frames_used", "frames_skipped")
 
 
 @dataclass(frozen=True)
@@ -57,9 +61,12 @@ def _text(obj: Mapping[str, Any], key: str, where: str) -> str:
 def _object(obj: Any, domain: Domain, where: str) -> SceneObject:
     if not isinstance(obj, Mapping):
         raise DataError(f"{where}: an object must be a JSON object, got {type(obj).__name__}")
-    unknown = sorted(set(obj) - set(_OBJECT_KEYS))
+    unknown = sorted(set(obj) - set(_OBJECT_KEYS) - set(_WATCH_OBJECT_KEYS))
     if unknown:
-        raise DataError(f"{where}: unknown key {unknown[0]!r}; valid: {', '.join(_OBJECT_KEYS)}")
+        raise DataError(f"{where}: unknown key {unknown[0]!r}; valid: "
+                        f"{', '.join(_OBJECT_KEYS + _WATCH_OBJECT_KEYS)}")
+    if "kind" in obj and obj["kind"] is None:
+        raise DataError(f"{where}: kind unknown (watched without --appearance); give it")
     name, kind, initial = (_text(obj, k, where) for k in ("name", "kind", "initial"))
     final = _text(obj, "final", where) if obj.get("final") is not None else initial
     domain.index("kind", kind, where=f"{where} ({name})")
@@ -99,9 +106,10 @@ class Scene:
     def from_dict(cls, domain: Domain, data: Any, *, where: str = "scene") -> Scene:
         if not isinstance(data, Mapping) or "objects" not in data:
             raise DataError(f"{where}: a scene is a JSON object with an 'objects' list")
-        extra = sorted(set(data) - {"objects"})
+        extra = sorted(set(data) - {"objects", *_WATCH_SCENE_KEYS})
         if extra:
-            raise DataError(f"{where}: unknown key {extra[0]!r}; valid: objects")
+            raise DataError(f"{where}: unknown key {extra[0]!r}; valid: objects, "
+                            f"{', '.join(_WATCH_SCENE_KEYS)}")
         return cls.from_objects(domain, data["objects"], where=where)
 
     @classmethod

@@ -21,12 +21,14 @@ A case is *complete* when every object ends where the hidden rule wants it. Obje
 in the loop come from the robot's ground-truth hook (``robot.state``): its camera reads
 each demonstration, but telling several objects apart after each of its own actions is
 left to the appearance model (``likeme.perception.appearance``), not yet in this loop.
+The closed loop itself is :func:`likeme.tidy_loop.finish`, the one ``likeme imitate
+--scene`` runs.
 """
 
 from __future__ import annotations
 
 from collections.abc import Mapping, Sequence
-from dataclasses import dataclass, field, replace
+from dataclasses import dataclass, field
 from typing import Any
 
 import numpy as np
@@ -40,6 +42,7 @@ from likeme.core.scene import Scene, SceneObject
 from likeme.core.tidy import TidyPlanner
 from likeme.perception import Background, watch
 from likeme.robot import true_state
+from likeme.tidy_loop import finish, rule_targets
 
 STILL = "none"  # the motion perception reports for an object that did not move
 
@@ -152,54 +155,10 @@ def _truth(robot: Any, names: Sequence[str]) -> dict[str, str]:
     return out
 
 
-def _finish(robot: Any, tidy: TidyPlanner, kinds: Mapping[str, str],
-            targets: Mapping[str, str], costs: Costs, motion: str) -> tuple[int, int]:
-    """The closed loop: from the states true now, plan every open object with the steps it
-    has left, do the next step of the task of highest expected utility (act, or ask the
-    person, who then moves it), and again, until nothing is open. As in the planner's
-    model, an object the robot's own action left where none of its actions can bring it
-    to the target has failed (it is not handed to the person afterwards); one that was
-    there from the start is asked for. Returns (helps, actions)."""
-    used = dict.fromkeys(targets, 0)
-    helps = actions = 0
-    d = tidy.planner_.domain
-    while True:
-        now = _truth(robot, list(targets))
-        best = None
-        for name in targets:
-            if now[name] == targets[name] or used[name] >= costs.horizon:
-                continue
-            alive = tidy.planner_.alive_[d.index("kind", kinds[name]),
-                                         d.index("state", now[name]),
-                                         d.index("goal", targets[name])]
-            if used[name] and not alive:
-                continue
-            left = replace(costs, horizon=costs.horizon - used[name])
-            plan = tidy.planner_.plan(kind=kinds[name], current=now[name], goal=targets[name],
-                                      costs=left)
-            if best is None or plan.expected_utility > best[1].expected_utility:
-                best = (name, plan)
-        if best is None:
-            return helps, actions
-        name, plan = best
-        if plan.ask:
-            robot.demonstrate(name, motion=motion, target=targets[name])
-            helps += 1
-            used[name] = costs.horizon
-        else:
-            robot.act(name, plan.action)
-            actions += 1
-            used[name] += 1
-
-
 def _explaining(rules: RuleSet, scene: Scene) -> int:
     moved = scene.final != scene.initial
     aimed = rules.targets[:, scene.kinds] == scene.final[None, :]
     return int((aimed | ~moved[None, :]).all(axis=1).sum())
-
-
-def _rule_targets(rules: RuleSet, rule: str, kinds: Mapping[str, str]) -> dict[str, str]:
-    return {n: t for n, k in kinds.items() if (t := rules.target_of(rule, k)) is not None}
 
 
 def _goal_targets(model: Model, scene: Scene, costs: Costs) -> dict[str, str]:
@@ -255,15 +214,17 @@ def run_case(model: Model, robot: Any, rules: RuleSet, case: TidyCase, *,
             helps += not post.decisive
             correct = post.rule == case.rule
             explaining = _explaining(rules, scene)
-            targets = _rule_targets(rules, rule, kinds)
+            targets = rule_targets(rules, rule, kinds)
             now = _truth(robot, list(kinds))
             predicted = tidy.plan(rules, rule, {n: (kinds[n], now[n]) for n in kinds}).p_complete
         else:
             targets = _goal_targets(model, scene, costs)
-        more_helps, actions = _finish(robot, tidy, kinds, targets, costs, motion)
-        helps += more_helps
+        steps = finish(robot, tidy, kinds, targets, costs=costs, motion=motion,
+                       current=_truth(robot, list(kinds)))
+        helps += sum(st.what == "ask" for st in steps)
+        actions = sum(st.what == "act" for st in steps)
     final = _truth(robot, list(kinds))
-    want = _rule_targets(rules, case.rule, kinds)
+    want = rule_targets(rules, case.rule, kinds)
     return TidyRun(approach=approach, case=case, rule=rule, rule_correct=correct,
                    complete=all(final[n] == t for n, t in want.items()), helps=helps,
                    actions=actions, predicted=predicted, final=final, explaining=explaining)

@@ -16,17 +16,20 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 from dataclasses import dataclass
+from pathlib import Path
 from typing import Any
 
 import cv2
 import numpy as np
 
 from likeme.core.errors import DataError, UnknownNameError
+from likeme.core.files import load_json, read_bounded
 from likeme.perception.frames import Frame
 from likeme.perception.segment import Blob
 from likeme.perception.state import Detection
 
-__all__ = ["FEATURES", "KindGuess", "AppearanceModel", "appearance_features"]
+__all__ = ["FEATURES", "KindGuess", "AppearanceModel", "appearance_features",
+           "read_appearance", "MAX_APPEARANCE_BYTES"]
 
 FEATURES = ("L", "a", "b", "height_m", "length_m", "width_m")
 #: Smallest standard deviation of each feature: L*a*b* units for colour (about the
@@ -137,3 +140,14 @@ def _kind(kinds: tuple[str, ...], name: str) -> int:
         return kinds.index(name)
     except ValueError:
         raise UnknownNameError("kind", name, kinds, where="appearance") from None
+
+
+#: An appearance file larger than this is refused before it is read [bytes] (a model is
+#: two small tables per kind: a few kB even for hundreds of kinds).
+MAX_APPEARANCE_BYTES = 1 << 20
+
+
+def read_appearance(path: str | Path) -> AppearanceModel:
+    """An appearance model file (``likeme fit-appearance --out``); DataError naming it."""
+    text = read_bounded(path, limit=MAX_APPEARANCE_BYTES, what="appearance model")
+    return AppearanceModel.from_dict(load_json(text, where=str(path)), where=str(path))

@@ -43,6 +43,10 @@ _COLOURS = ((70, 170, 60), (230, 210, 40), (60, 90, 200), (150, 60, 170), (40, 1
 _FLOOR_Z = -0.75      # [m] the floor below the table plane, as the ray-caster draws it
 _NOISE_MM = 2.0       # [mm] depth noise, a Kinect's order of magnitude at 1.5 m
 _LIFT = 0.1           # [m] how high the scripted human lifts an object
+#: Centres closer than this would make two objects overlap (twice the long semi-axis) [m].
+_SPACING = 2 * OBJECT_AXES[0]
+#: Draws of a point before accepting one that overlaps (a crowded region) [count].
+_PLACE_TRIES = 20
 _IMAGE = (160, 120)   # [px] frames large enough for perception, small enough to be quick
 _FOCAL = 131.25       # [px] a Kinect's 525 px focal length at a quarter of its resolution
 
@@ -111,8 +115,9 @@ class ScriptedRobot:
             dom.index("kind", kind, where=name)
             dom.index("state", state, where=name)
         self._rngs = self._streams(seed)
-        self._objects = {name: [kind, state, self._point(state)]
-                         for name, (kind, state) in objects.items()}
+        self._objects = {}
+        for name, (kind, state) in objects.items():
+            self._objects[name] = [kind, state, self._point(state)]
 
     def act(self, name: str, action: str) -> Outcome:
         """Sample the object's next state from the table; it lands in that region."""
@@ -124,7 +129,7 @@ class ScriptedRobot:
             return Outcome(state, False, "ik_failed", 0.0, time.perf_counter() - start)
         row = self.probs[dom.index("kind", kind), dom.index("state", state), a]
         new = dom.states[int(self._rngs["act"].choice(len(row), p=row))]
-        self._objects[name][1:] = [new, self._point(new)]
+        self._objects[name][1:] = [new, self._point(new, moving=name)]
         return Outcome(new, True, None, 0.0, time.perf_counter() - start)
 
     def observe(self) -> Frame:
@@ -149,7 +154,7 @@ class ScriptedRobot:
         if motion not in motions:
             raise UnknownNameError("motion", motion, list(motions), where="demonstrate")
         names = list(self._objects)
-        goal = self._point(target)
+        goal = self._point(target, moving=name)
         frames = demonstration(self._camera, self._shapes(), mover=names.index(name),
                                target=(float(goal[0]), float(goal[1])),
                                motion="place" if motions[motion].lifted else "push",
@@ -164,8 +169,15 @@ class ScriptedRobot:
             raise UnknownNameError("object", name, list(self._objects), where=where)
         return self._objects[name]
 
-    def _point(self, state: str) -> np.ndarray:
-        return np.asarray(self._spec.regions[state].sample(self._rngs["pose"]), dtype=float)
+    def _point(self, state: str, *, moving: str | None = None) -> np.ndarray:
+        """A point of the state's region clear of the other objects (``moving`` excepted)
+        when one is found in ``_PLACE_TRIES`` draws."""
+        others = [xy for n, (_, _, xy) in self._objects.items() if n != moving]
+        for _ in range(_PLACE_TRIES):
+            p = np.asarray(self._spec.regions[state].sample(self._rngs["pose"]), dtype=float)
+            if all(np.hypot(*(p - q)) >= _SPACING for q in others):
+                break
+        return p
 
     def _shapes(self) -> list[Ellipsoid]:
         shapes = []

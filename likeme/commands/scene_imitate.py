@@ -1,0 +1,54 @@
+"""``likeme imitate MODEL --scene SCENE.json``: set the table as the person left it, infer
+the rule, ask "did you mean ...?" when not decisive, and finish the job in the closed
+tidy loop (the multi-object half of ``likeme imitate``)."""
+
+from __future__ import annotations
+
+import json
+from typing import Any
+
+from likeme.core import Costs, Model
+from likeme.core.rules import RuleSet
+from likeme.core.scene import Scene
+from likeme.tidy_loop import TidyEpisode, tidy_scene
+
+__all__ = ["imitate_scene", "episode_lines", "print_episode"]
+
+
+def imitate_scene(model: Model, robot: Any, scene_path: str, *, raw_rules: Any,
+                  costs: Costs, seed: int, rule: str | None) -> TidyEpisode:
+    """The tidy episode on ``robot``; ``rule``: the person's answer when asked (None: the
+    MAP rule stands)."""
+    scene = Scene.read(scene_path, model.domain)
+    rules = RuleSet.from_dict(model.domain, raw_rules, where="--domain")
+    if rule is not None:
+        rules.index(rule)
+    answer = None if rule is None else (lambda _q, _p: rule)
+    return tidy_scene(model, robot, rules, scene, costs=costs, seed=seed, answer=answer)
+
+
+def episode_lines(ep: TidyEpisode) -> list[str]:
+    """The episode for people: the posterior, the question, every step, the end."""
+    post = ", ".join(f"{r} {p:.2f}" for r, p in ep.posterior.as_dict().items())
+    lines = [f"rule posterior: {post}"]
+    if ep.question:
+        lines.append(f"robot asks: {ep.question} -> {ep.rule}")
+    if ep.rule is None:
+        return [*lines, "no rule to apply: nothing done"]
+    lines.append(f"rule {ep.rule!r}: P(the table ends tidy) = {ep.predicted:.2f} planned")
+    for n, s in enumerate(ep.steps, start=1):
+        what = "asks the person" if s.what == "ask" else s.action
+        truth = "" if s.truth in (None, s.seen) else f" (really {s.truth})"
+        lines.append(f"step {n}: {s.name} ({s.kind}) -> {s.target}: {what}; "
+                     f"sees {s.seen}{truth}")
+    lines.append(("complete" if ep.complete else "not complete")
+                 + f": {ep.helps} request(s) for help; "
+                 + ", ".join(f"{n} {s}" for n, s in ep.final.items()))
+    return lines
+
+
+def print_episode(ep: TidyEpisode, *, as_json: bool) -> None:
+    if as_json:
+        print(json.dumps(ep.to_dict()))
+    else:
+        print("\n".join(episode_lines(ep)))
