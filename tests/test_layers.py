@@ -4,6 +4,7 @@ likeme.core imports nothing but numpy and the standard library."""
 from __future__ import annotations
 
 import ast
+import os
 import sys
 from pathlib import Path
 
@@ -29,6 +30,8 @@ THIRD_PARTY = {
     "likeme.core": {"numpy"},
     "likeme.perception": {"numpy", "cv2"},
 }
+# The one module that may import Ray (an extra): the ray executor.
+RAY_MODULES = {"likeme.explore.ray_pool"}
 
 
 def _layer(module: str) -> int:
@@ -82,6 +85,24 @@ def test_core_is_importable_without_heavy_dependencies() -> None:
     import subprocess
 
     code = ("import sys, likeme.core; bad = sorted(m for m in ('mujoco', 'mink', 'cv2', "
-            "'matplotlib', 'pgmpy') if m in sys.modules); print(','.join(bad))")
+            "'matplotlib', 'pgmpy', 'ray') if m in sys.modules); print(','.join(bad))")
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
     assert out.stdout.strip() == ""
+
+
+@pytest.mark.parametrize("path", MODULES, ids=lambda p: _module_name(p))
+def test_only_the_ray_executor_imports_ray(path: Path) -> None:
+    if _module_name(path) in RAY_MODULES:
+        return
+    for lineno, name in _imports(path):
+        assert name.split(".")[0] != "ray", f"{path.name}:{lineno}: imports {name}"
+
+
+def test_the_whole_package_loads_without_ray() -> None:
+    import subprocess
+
+    code = ("import sys; import likeme, likeme.explore, likeme.experiments, likeme.cli; "
+            "print('ray' in sys.modules)")
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True,
+                         env={**os.environ, "MUJOCO_GL": "egl"})
+    assert out.stdout.strip() == "False"

@@ -9,7 +9,7 @@ import time
 from pathlib import Path
 from typing import Any
 
-from likeme.commands.explore import default_workers
+from likeme.commands.explore import add_executor_arguments
 from likeme.commands.show import model_tables
 
 HELP = "the whole story on the simulator: explore, learn, watch, imitate, reproduce"
@@ -33,8 +33,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
                         help="executions per demonstration and approach (default 10)")
     parser.add_argument("--tau", type=float, default=0.5, help="act-or-ask threshold")
     parser.add_argument("--seed", type=int, default=0, help="base seed (default 0)")
-    parser.add_argument("--workers", type=int, default=default_workers(),
-                        help="parallel worker processes (default: up to 2)")
+    add_executor_arguments(parser)
 
 
 def _imitate_task(robot: Any, model: Any, episode: tuple, tau: float, seed: int) -> Any:
@@ -60,7 +59,7 @@ def _run(args: argparse.Namespace) -> int:
     from likeme.commands.reproduce import check
     from likeme.core import learn
     from likeme.experiments import reproduce
-    from likeme.explore import RobotPool, explore, simulated_robot
+    from likeme.explore import explore, make_executor, simulated_robot
 
     tau = check(args)
     start = time.perf_counter()
@@ -69,7 +68,8 @@ def _run(args: argparse.Namespace) -> int:
     log = out / "explore.jsonl"
     print(f"likeme demo: goal-based imitation on the simulated tabletop; everything goes "
           f"into {out}/", flush=True)
-    with RobotPool(simulated_robot, workers=args.workers) as pool:
+    with make_executor(simulated_robot, executor=args.executor, workers=args.workers,
+                       address=args.address) as pool:
         print(f"\n[1/4] self-discovery: the robot tries each action {args.trials} times per "
               f"kind and table state, and watches what happens -> {log}", flush=True)
         explored = explore(log=log, trials=args.trials, seed=args.seed, progress=True, pool=pool)

@@ -18,6 +18,20 @@ def default_workers() -> int:
     return max(1, min(2, os.cpu_count() or 1))
 
 
+def add_executor_arguments(parser: argparse.ArgumentParser) -> None:
+    """``--workers``, ``--executor`` and ``--address``: how many robots, and where."""
+    parser.add_argument("--workers", type=int, default=default_workers(),
+                        help="robots working in parallel: worker processes, or Ray actors "
+                             "(default: up to 2)")
+    parser.add_argument("--executor", default="local", metavar="{local,ray}",
+                        help="where the robots run: local processes (default) or Ray "
+                             "actors (pip install 'likeme[ray]')")
+    parser.add_argument("--address", default=None, metavar="ADDRESS",
+                        help="with --executor ray: the cluster's head HOST:PORT (as 'ray "
+                             "start --head' prints it), ray://HOST:PORT or auto; default "
+                             "$RAY_ADDRESS, else a private Ray instance on this machine")
+
+
 def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--kinds", nargs="+", metavar="KIND", help="object kinds (default: all)")
     parser.add_argument("--states", nargs="+", metavar="STATE",
@@ -27,8 +41,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--trials", type=int, default=10,
                         help="trials per kind, state and action (default 10, as the paper)")
     parser.add_argument("--seed", type=int, default=0, help="base seed (default 0)")
-    parser.add_argument("--workers", type=int, default=default_workers(),
-                        help="parallel worker processes (default: up to 2)")
+    add_executor_arguments(parser)
     parser.add_argument("--log", required=True, help="JSON Lines log to append to / resume")
     parser.add_argument("--quiet", action="store_true", help="no progress bar")
 
@@ -57,7 +70,8 @@ def run(args: argparse.Namespace) -> int:
     try:
         result = explore(log=args.log, kinds=args.kinds, states=args.states,
                          actions=args.actions, trials=args.trials, seed=args.seed,
-                         workers=args.workers, progress=not args.quiet)
+                         workers=args.workers, executor=args.executor,
+                         address=args.address, progress=not args.quiet)
     except KeyboardInterrupt:
         print(f"likeme explore: interrupted; {args.log} keeps every finished trial: run the "
               "same command again to resume", file=sys.stderr)

@@ -6,7 +6,7 @@ from __future__ import annotations
 import argparse
 from typing import TYPE_CHECKING
 
-from likeme.commands.explore import default_workers
+from likeme.commands.explore import add_executor_arguments
 
 if TYPE_CHECKING:
     from likeme.experiments import ReproduceResult
@@ -26,8 +26,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--kinds", nargs="+", metavar="KIND", help="object kinds (default all)")
     parser.add_argument("--tau", type=float, default=0.5, help="act-or-ask threshold")
     parser.add_argument("--seed", type=int, default=0, help="base seed (default 0)")
-    parser.add_argument("--workers", type=int, default=default_workers(),
-                        help="parallel worker processes (default: up to 2)")
+    add_executor_arguments(parser)
     parser.add_argument("--out", required=True, help="folder for the figures, tables, report")
     parser.add_argument("--quiet", action="store_true", help="no progress bars")
 
@@ -65,7 +64,8 @@ def run(args: argparse.Namespace) -> int:
     tau = check(args)
     result = reproduce(out=args.out, model=args.model, trials=args.trials,
                        executions=args.executions, tau=tau, seed=args.seed,
-                       workers=args.workers, kinds=args.kinds, progress=not args.quiet)
+                       workers=args.workers, executor=args.executor, address=args.address,
+                       kinds=args.kinds, progress=not args.quiet)
     for line in summary(result):
         print(line)
     print(f"open {result.files['report.html']}")

@@ -17,6 +17,7 @@ __all__ = [
     "FrameError",
     "CameraError",
     "WorldError",
+    "ExecutorError",
 ]
 
 
@@ -61,3 +62,8 @@ class CameraError(LikemeError, ValueError):
 
 class WorldError(LikemeError, RuntimeError):
     """The simulated world was asked something it cannot do (unknown object, bad scene)."""
+
+
+class ExecutorError(LikemeError, RuntimeError):
+    """Workers that cannot be had: a missing extra, an unreachable cluster, cluster nodes
+    that cannot import what the robots need."""

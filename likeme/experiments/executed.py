@@ -27,7 +27,7 @@ import numpy as np
 
 from likeme.core import Model, decide, demonstrations
 from likeme.experiments.cache import RunCache
-from likeme.explore import RobotPool, TrialSpec, progress_bar, run_trial, trial_seed
+from likeme.explore import Executor, TrialSpec, make_executor, progress_bar, run_trial, trial_seed
 from likeme.imitate import Seen, human_helps, watch_demonstration
 
 __all__ = ["DemoRun", "ExecutedTable", "executed_table"]
@@ -73,7 +73,7 @@ def _help_task(robot: Any, kind: str, start: str, target: str, seed: int) -> dic
     return {"next_state": seen, "true_state": truth}
 
 
-def _run_all(pool: RobotPool, cache: RunCache, jobs: dict[tuple, tuple[Callable, tuple]],
+def _run_all(pool: Executor, cache: RunCache, jobs: dict[tuple, tuple[Callable, tuple]],
              bar: Any) -> int:
     todo = [(key, job) for key, job in jobs.items() if key not in cache]
     bar.update(len(jobs) - len(todo))
@@ -98,15 +98,19 @@ def _help_key(kind: str, start: str, target: str, m: int, seed: int) -> tuple:
 def executed_table(model: Model, robot: Callable[[], Any], *, executions: int = 10,
                    tau: float = 0.5, seed: int = 0, workers: int = 1, progress: bool = False,
                    kinds: Sequence[str] | None = None, cache: RunCache | None = None,
-                   pool: RobotPool | None = None) -> ExecutedTable:
+                   executor: str = "local", address: str | None = None,
+                   pool: Executor | None = None) -> ExecutedTable:
     """Run every approach on every demonstration ``executions`` times (see module doc),
-    for ``kinds`` (default: all the domain's kinds)."""
+    for ``kinds`` (default: all the domain's kinds), on ``workers`` robots built by the
+    factory ``robot`` in an ``executor`` (see ``likeme.explore.make_executor``), or on an
+    open ``pool``."""
     if executions < 1:
         raise ValueError(f"executions must be >= 1, got {executions}")
     domain = model.domain
     cache = RunCache(None) if cache is None else cache
     own_pool = pool is None
-    pool = RobotPool(robot, workers=workers) if pool is None else pool
+    pool = (make_executor(robot, executor=executor, workers=workers, address=address)
+            if pool is None else pool)
     kinds = tuple(domain.kinds if kinds is None else kinds)
     cases = [(k, mo, i, f) for k in kinds for mo in domain.motions
              for i, f in demonstrations(domain)]

@@ -14,7 +14,7 @@ from likeme.experiments.executed import ExecutedTable, executed_table
 from likeme.experiments.figures import fig5, fig6
 from likeme.experiments.report import write_report
 from likeme.experiments.table1 import exploration_trials, predicted_table, write_table1
-from likeme.explore import ExploreResult, RobotPool, explore, simulated_robot
+from likeme.explore import Executor, ExploreResult, explore, make_executor, simulated_robot
 
 __all__ = ["ReproduceResult", "reproduce", "model_from"]
 
@@ -46,19 +46,23 @@ def reproduce(*, out: str | Path, model: Model | str | Path | None = None,
               robot: Callable[[], Any] = simulated_robot, trials: int = 10,
               executions: int = 10, tau: float = 0.5, seed: int = 0, workers: int = 1,
               kinds: Sequence[str] | None = None, progress: bool = False,
-              pool: RobotPool | None = None) -> ReproduceResult:
+              executor: str = "local", address: str | None = None,
+              pool: Executor | None = None) -> ReproduceResult:
     """Write ``fig5.png``, ``fig6.png``, ``table1.json``, ``table1.md``, ``report.html``
     (and, when exploring, ``explore.jsonl`` and ``model.json``) into ``out``.
 
     model: what to reproduce from; None explores first (``trials`` per state and action,
     resumable: the log in ``out`` is reused). executions: runs per demonstration and
     approach for the executed table (0: predicted only); finished runs are kept in
-    ``out/runs.jsonl`` and reused on the next call.
+    ``out/runs.jsonl`` and reused on the next call. Robots: ``workers`` of them built by
+    ``robot`` in an ``executor`` (``local`` or ``ray`` at ``address``; see
+    ``likeme.explore.make_executor``) or an open ``pool``, shared by both stages.
     """
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
     own_pool = pool is None
-    pool = RobotPool(robot, workers=workers) if pool is None else pool
+    pool = (make_executor(robot, executor=executor, workers=workers, address=address)
+            if pool is None else pool)
     explored = None
     try:
         if model is None:

@@ -3,13 +3,15 @@
 
     from likeme.explore import explore
     result = explore(log="explore.jsonl", trials=10, seed=0, workers=2)
+    result = explore(log="explore.jsonl", workers=64, executor="ray", address="auto")
     model = likeme.learn("explore.jsonl")
 
 The log is appended and flushed trial by trial; running the same call again runs
 only the trials that are missing (a torn last line is cut off and redone), so the
 finished log equals one uninterrupted run, line for line once sorted, apart from
 ``wall_seconds``. Each trial's seed comes from (seed, kind, state, action, trial), so
-results depend neither on the order nor on the number of workers.
+results depend neither on the order nor on the number of workers, nor on where they
+ran: local worker processes or Ray actors (``likeme.explore.executor``).
 """
 
 from __future__ import annotations
@@ -23,6 +25,7 @@ from typing import Any
 
 from likeme.core import Domain
 from likeme.core.errors import DataError
+from likeme.explore.executor import EXECUTORS, IN_FLIGHT_PER_WORKER, Executor, make_executor
 from likeme.explore.log import LogWriter, read_log, trial_key
 from likeme.explore.pool import RobotPool
 from likeme.explore.progress import progress_bar
@@ -32,6 +35,7 @@ from likeme.robot import Robot
 
 __all__ = [
     "explore", "plan_trials", "ExploreResult", "TrialSpec", "RobotPool", "simulated_robot",
+    "Executor", "EXECUTORS", "IN_FLIGHT_PER_WORKER", "make_executor",
     "trial_seed", "read_log", "run_trial", "perceive_state", "start_scene", "progress_bar",
     "OBJECT",
 ]
@@ -105,12 +109,12 @@ def _existing(log: Path, plan: list[TrialSpec], seed: int):
 
 
 @contextmanager
-def _maybe_pool(pool: RobotPool | None, robot: Callable[[], Robot],
-                workers: int) -> Iterator[RobotPool]:
-    if pool is not None:
+def _maybe_pool(pool: Executor | None, robot: Callable[[], Robot], workers: int,
+                executor: str, address: str | None, needed: bool) -> Iterator[Executor | None]:
+    if pool is not None or not needed:  # no workers to start when every trial is done
         yield pool
         return
-    with RobotPool(robot, workers=workers) as own:
+    with make_executor(robot, executor=executor, workers=workers, address=address) as own:
         yield own
 
 
@@ -118,30 +122,29 @@ def explore(robot: Callable[[], Robot] = simulated_robot, *, log: str | Path,
             domain: Domain | None = None, kinds: Sequence[str] | None = None,
             states: Sequence[str] | None = None, actions: Sequence[str] | None = None,
             trials: int = 10, seed: int = 0, workers: int = 1, progress: bool = False,
-            pool: RobotPool | None = None) -> ExploreResult:
+            executor: str = "local", address: str | None = None,
+            pool: Executor | None = None) -> ExploreResult:
     """Run the missing trials of an exploration on robots built by ``robot`` (a picklable
-    factory, one robot per worker process) and append them to ``log``. ``pool``: an open
-    RobotPool to use instead (its factory and workers win)."""
+    factory, one robot per worker) and append them to ``log``. ``executor``: where the
+    workers run, one of EXECUTORS (``address``: the Ray cluster; see ``make_executor``).
+    ``pool``: an open Executor to use instead (its factory and workers win)."""
     domain = Domain.default() if domain is None else domain
     log = Path(log)
     plan = plan_trials(domain, kinds=kinds, states=states, actions=actions, trials=trials)
     contents, done = _existing(log, plan, seed)
     todo = [spec for spec in plan if tuple(spec) not in done]
     jobs = [(spec, trial_seed(seed, "explore", *spec)) for spec in todo]
-    bar = progress_bar(len(plan), desc="explore", enabled=progress, initial=len(done))
     wrong = sum(r["next_state"] != r.get("true_state", r["next_state"]) for r in done.values())
-    try:
-        with LogWriter(log, good_bytes=contents.good_bytes) as writer, \
-                _maybe_pool(pool, robot, workers) as active:
-            for index, record in active.run(run_trial, jobs):
-                writer.write(record)
-                done[tuple(todo[index])] = record
-                wrong += record["next_state"] != record["true_state"]
-                bar.update(1)
-                if wrong:
-                    bar.set_postfix_str(f"perception disagrees {wrong}")
-    finally:
-        bar.close()
+    with _maybe_pool(pool, robot, workers, executor, address, bool(jobs)) as active, \
+            LogWriter(log, good_bytes=contents.good_bytes) as writer, \
+            progress_bar(len(plan), desc="explore", enabled=progress, initial=len(done)) as bar:
+        for index, record in active.run(run_trial, jobs) if jobs else ():
+            writer.write(record)
+            done[tuple(todo[index])] = record
+            wrong += record["next_state"] != record["true_state"]
+            bar.update(1)
+            if wrong:
+                bar.set_postfix_str(f"perception disagrees {wrong}")
     records = [done[tuple(spec)] for spec in plan]
     disagreements = Counter((r["kind"], r.get("true_state"), r["next_state"]) for r in records
                             if "true_state" in r and r["true_state"] != r["next_state"])

@@ -6,7 +6,8 @@ their work under ``if __name__ == "__main__":``). Each worker builds one robot f
 factory and keeps it for all the tasks it is given. With ``workers=1`` tasks run in this
 process, on one robot. Results come back as they finish, tagged with the task's index;
 determinism comes from the per-task seeds, not from the order. A worker that dies (or
-whose robot cannot be built) stops the run with a WorldError, never a hang.
+whose robot cannot be built) stops the run with a WorldError naming the jobs that were in
+flight, never a hang. This is the ``local`` Executor (see ``likeme.explore.executor``).
 """
 
 from __future__ import annotations
@@ -22,6 +23,7 @@ from concurrent.futures.process import BrokenProcessPool
 from typing import Any
 
 from likeme.core.errors import WorldError
+from likeme.explore.executor import IN_FLIGHT_PER_WORKER, job_name
 
 __all__ = ["RobotPool"]
 
@@ -52,7 +54,8 @@ class RobotPool:
 
     factory: a picklable callable returning a robot (e.g. ``likeme.world.Tabletop``).
     task: a module-level function ``task(robot, *args)``; jobs: a sequence of args tuples.
-    At most ``2 * workers`` tasks are queued at a time, so an interrupted run stops soon.
+    At most ``IN_FLIGHT_PER_WORKER * workers`` tasks are queued at a time, so an
+    interrupted run stops soon.
     """
 
     def __init__(self, factory: Callable[[], Any], *, workers: int = 1) -> None:
@@ -78,27 +81,33 @@ class RobotPool:
             self._executor = ProcessPoolExecutor(
                 self.workers, mp_context=multiprocessing.get_context("spawn"),
                 initializer=_init_worker, initargs=(self.factory,))
-        try:
-            yield from self._stream(task, jobs)
-        except BrokenProcessPool as exc:
-            self.close()
-            raise WorldError(f"a worker process died while building its robot or running a "
-                             f"task ({exc}); run with --workers 1 to see why (a script that "
-                             "starts workers keeps its work under "
-                             "if __name__ == '__main__')") from None
+        yield from self._stream(task, jobs)
 
     def _stream(self, task: Callable[..., Any],
                 jobs: Sequence[tuple[Any, ...]]) -> Iterator[tuple[int, Any]]:
         assert self._executor is not None
-        pending: set[Future] = set()
+        pending: dict[Future, int] = {}
         queued = 0
         while queued < len(jobs) or pending:
-            while queued < len(jobs) and len(pending) < 2 * self.workers:
-                pending.add(self._executor.submit(_call, queued, task, tuple(jobs[queued])))
+            while queued < len(jobs) and len(pending) < IN_FLIGHT_PER_WORKER * self.workers:
+                future = self._executor.submit(_call, queued, task, tuple(jobs[queued]))
+                pending[future] = queued
                 queued += 1
-            done, pending = wait(pending, return_when=FIRST_COMPLETED)
+            done, _ = wait(pending, return_when=FIRST_COMPLETED)
             for future in done:
-                yield future.result()
+                try:
+                    yield future.result()
+                except BrokenProcessPool as exc:
+                    self._broken(exc, [jobs[i] for i in sorted(pending.values())])
+                del pending[future]
+
+    def _broken(self, exc: BrokenProcessPool, in_flight: list[tuple[Any, ...]]) -> None:
+        self.close()
+        names = "; ".join(job_name(tuple(args)) for args in in_flight)
+        raise WorldError(f"a worker process died while building its robot or running one of "
+                         f"{names} ({exc}); run with --workers 1 to see why "
+                         "(a script that starts workers keeps its work under "
+                         "if __name__ == '__main__')") from None
 
     def close(self) -> None:
         if self._executor is not None:

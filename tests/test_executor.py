@@ -1,0 +1,182 @@
+"""The executors: local worker processes and Ray actors keep the same guarantees.
+
+Ray runs as a local instance started once for this module (``ray.init(num_cpus=2)`` in a
+temporary directory, on loopback); its start-up costs seconds, so the Ray tests are few.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import shutil
+import signal
+import socket
+import subprocess
+import sys
+import tempfile
+import time
+
+import executor_tasks
+import pytest
+from executor_tasks import DOOMED, JOBS
+
+from likeme.core.errors import DataError, ExecutorError, UnknownNameError, WorldError
+from likeme.explore import IN_FLIGHT_PER_WORKER, explore, make_executor
+
+PLAN = {"kinds": ["pear"], "states": ["left"], "actions": ["push_right", "place_left"],
+        "seed": 3}
+TRIALS = 3
+N = 2 * TRIALS
+
+
+def _env() -> dict[str, str]:
+    return dict(os.environ, MUJOCO_GL=os.environ.get("MUJOCO_GL", "egl"),
+                RAY_USAGE_STATS_ENABLED="0")
+
+
+def _cli(*args: str) -> subprocess.CompletedProcess:
+    return subprocess.run([sys.executable, "-m", "likeme.cli", *args], capture_output=True,
+                          text=True, env=_env(), timeout=300)
+
+
+def _plan_args(trials: int) -> list[str]:
+    return ["--kinds", *PLAN["kinds"], "--states", *PLAN["states"], "--actions",
+            *PLAN["actions"], "--seed", str(PLAN["seed"]), "--trials", str(trials)]
+
+
+def _canonical(path) -> list[str]:
+    rows = []
+    for line in path.read_text().splitlines():
+        record = json.loads(line)
+        assert record.pop("wall_seconds") >= 0
+        rows.append(json.dumps(record, sort_keys=True))
+    return sorted(rows)
+
+
+@pytest.fixture(scope="module")
+def ray_address():
+    """A local Ray instance for this module; the GCS address a driver joins."""
+    import ray
+    from ray import cloudpickle
+
+    cloudpickle.register_pickle_by_value(executor_tasks)  # Ray workers lack tests/
+    os.environ.setdefault("RAY_USAGE_STATS_ENABLED", "0")
+    temp = tempfile.mkdtemp(prefix="likeme-ray-")  # short: Ray's socket paths must fit
+    ray.init(num_cpus=2, _temp_dir=temp, include_dashboard=False, log_to_driver=False,
+             _node_ip_address="127.0.0.1", configure_logging=False)
+    try:
+        yield ray.get_runtime_context().gcs_address
+    finally:
+        ray.shutdown()
+        cloudpickle.unregister_pickle_by_value(executor_tasks)
+        shutil.rmtree(temp, ignore_errors=True)
+
+
+@pytest.fixture(params=["local", "ray"])
+def executor(request) -> str:
+    if request.param == "ray":
+        request.getfixturevalue("ray_address")
+    return request.param
+
+
+@pytest.fixture(scope="module")
+def reference(tmp_path_factory):
+    """The uninterrupted local run the Ray runs must equal."""
+    log = tmp_path_factory.mktemp("local") / "log.jsonl"
+    explore(log=log, trials=TRIALS, workers=1, **PLAN)
+    return log
+
+
+def test_a_dying_worker_is_an_error_naming_its_trial(executor):
+    seen = []
+    with make_executor(dict, executor=executor, workers=2) as pool, \
+            pytest.raises(WorldError) as info:
+        for index, _ in pool.run(executor_tasks.die_at, JOBS):
+            seen.append(index)
+    message = str(info.value)
+    assert f"pear/left/push_right/{DOOMED}" in message and "\n" not in message
+    assert DOOMED not in seen and len(seen) == len(set(seen))
+
+
+def test_back_pressure_bounds_the_jobs_in_flight_and_errors_pass_through(executor,
+                                                                        tmp_path):
+    started = tmp_path / "started"
+    jobs = [(str(started), i, 0.01) for i in range(40)]
+    with make_executor(dict, executor=executor, workers=2) as pool:
+        results = pool.run(executor_tasks.record_start, jobs)
+        first = [next(results)]
+        time.sleep(0.5)  # a slow driver: without a bound, every job would start now
+        waiting = started.read_text().count("\n")
+        rest = list(results)
+        with pytest.raises(DataError, match=f"trial {DOOMED} is bad on purpose"):
+            list(pool.run(executor_tasks.fail_at, JOBS))  # a task's error, as it was raised
+    assert waiting <= IN_FLIGHT_PER_WORKER * 2
+    assert sorted(i for i, _ in first + rest) == list(range(40))  # none lost or repeated
+
+
+def test_killed_ray_driver_resumes_from_its_log_on_any_number_of_actors(
+        ray_address, reference, tmp_path):
+    log = tmp_path / "log.jsonl"
+    args = ["explore", *_plan_args(TRIALS), "--quiet", "--log", str(log), "--executor", "ray",
+            "--address", ray_address, "--workers", "2"]
+    proc = subprocess.Popen([sys.executable, "-m", "likeme.cli", *args], env=_env(),
+                            stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    deadline = time.monotonic() + 120
+    while time.monotonic() < deadline and proc.poll() is None:
+        if log.exists() and log.read_bytes().count(b"\n") >= 1:
+            break
+        time.sleep(0.02)
+    proc.send_signal(signal.SIGKILL)
+    proc.wait(timeout=30)
+    lines = log.read_bytes().count(b"\n")
+    assert 1 <= lines < N, "the driver should have been killed in the middle"
+    resumed = explore(log=log, trials=TRIALS, workers=1, executor="ray", **PLAN)
+    assert (resumed.ran, resumed.reused) == (N - lines, lines)
+    assert _canonical(log) == _canonical(reference)  # 2 actors, then 1, equal 1 process
+
+
+def test_nodes_that_cannot_import_the_factory_are_one_error(ray_address, tmp_path,
+                                                             monkeypatch):
+    (tmp_path / "mylab_robot.py").write_text("def make():\n    return {}\n")
+    monkeypatch.syspath_prepend(str(tmp_path))  # importable here, not on the Ray nodes
+    import mylab_robot
+
+    try:
+        with pytest.raises(ExecutorError, match="cannot import 'mylab_robot'.*every node"):
+            make_executor(mylab_robot.make, executor="ray", workers=1)
+    finally:
+        sys.modules.pop("mylab_robot", None)
+
+
+def test_choosing_an_executor_checks_its_arguments():
+    with pytest.raises(UnknownNameError, match="local, ray"):
+        make_executor(dict, executor="slurm")
+    with pytest.raises(DataError, match="ray executor only"):
+        make_executor(dict, address="127.0.0.1:6379")
+    with pytest.raises(DataError, match="workers"):
+        make_executor(dict, workers=0)
+
+
+def _closed_port() -> int:
+    with socket.socket() as s:
+        s.bind(("127.0.0.1", 0))
+        return s.getsockname()[1]
+
+
+def test_unreachable_address_is_one_line_and_exit_2(tmp_path):
+    done = _cli("explore", *_plan_args(1), "--log", str(tmp_path / "x.jsonl"),
+                "--executor", "ray", "--address", f"127.0.0.1:{_closed_port()}")
+    assert done.returncode == 2
+    assert "cannot reach a Ray cluster at 127.0.0.1:" in done.stderr
+    assert len(done.stderr.strip().splitlines()) == 1 and "Traceback" not in done.stderr
+
+
+def test_without_ray_the_error_names_the_extra(tmp_path):
+    code = ("import sys; sys.modules['ray'] = None; from likeme.cli import main; "
+            "sys.exit(main(sys.argv[1:]))")
+    done = subprocess.run([sys.executable, "-c", code, "explore", *_plan_args(1), "--log",
+                           str(tmp_path / "x.jsonl"), "--executor", "ray"],
+                          capture_output=True, text=True, env=_env(), timeout=300)
+    assert done.returncode == 2
+    assert "pip install 'likeme[ray]'" in done.stderr
+    assert len(done.stderr.strip().splitlines()) == 1
