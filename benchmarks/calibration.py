@@ -6,6 +6,7 @@ states with the robot's row (``likeme/data/gambit.csv``, 10 trials each) by tota
 variation distance. Prints the rows and, per kind, the mean distance (target <= 0.2).
 
     .venv/bin/python benchmarks/calibration.py --trials 30 --workers 2
+    python benchmarks/calibration.py --trials 100 --workers 64 --executor ray --address auto
 """
 
 from __future__ import annotations
@@ -14,17 +15,19 @@ import argparse
 import csv
 import time
 from collections import Counter
-from multiprocessing import Pool
 from pathlib import Path
+from typing import Any
 
 import numpy as np
+
+from likeme.explore import make_executor
+from likeme.world import Tabletop
 
 STATES = ("left", "right", "off_table")
 ACTIONS = ("place_left", "place_right", "place_off_table", "push_left", "push_right",
            "push_off_table")
 KINDS = ("pear", "lemon", "chicken")
 GAMBIT = Path(__file__).resolve().parents[1] / "likeme" / "data" / "gambit.csv"
-_TABLE = None
 
 
 def robot_rows() -> dict[tuple[str, str, str], np.ndarray]:
@@ -36,22 +39,19 @@ def robot_rows() -> dict[tuple[str, str, str], np.ndarray]:
     return rows
 
 
-def _trial(job: tuple[str, str, str, int]) -> tuple[str, str, str, str, str | None]:
-    global _TABLE
-    from likeme.world import Tabletop
-
-    if _TABLE is None:
-        _TABLE = Tabletop()
-    kind, state, action, seed = job
-    _TABLE.reset({"obj": (kind, state)}, seed=seed)
-    out = _TABLE.act("obj", action)
+def _trial(table: Any, kind: str, state: str, action: str,
+           seed: int) -> tuple[str, str, str, str, str | None]:
+    table.reset({"obj": (kind, state)}, seed=seed)
+    out = table.act("obj", action)
     return kind, state, action, out.final_state, out.reason
 
 
 def main() -> int:
-    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0], allow_abbrev=False)
     ap.add_argument("--trials", type=int, default=30)
     ap.add_argument("--workers", type=int, default=2)
+    ap.add_argument("--executor", default="local", help="local (default) or ray")
+    ap.add_argument("--address", default=None, help="a Ray cluster to join (ray only)")
     ap.add_argument("--kinds", nargs="+", default=list(KINDS))
     ap.add_argument("--seed", type=int, default=0, help="offset of the trial seeds")
     args = ap.parse_args()
@@ -60,8 +60,9 @@ def main() -> int:
                                           for s in ("left", "right") for a in ACTIONS)
             for t in range(args.trials)]
     t0 = time.perf_counter()
-    with Pool(args.workers) as pool:
-        results = pool.map(_trial, jobs, chunksize=4)
+    with make_executor(Tabletop, executor=args.executor, workers=args.workers,
+                       address=args.address) as pool:
+        results = [r for _, r in pool.run(_trial, jobs)]
     wall = time.perf_counter() - t0
     sims: dict[tuple[str, str, str], Counter] = {}
     reasons: dict[tuple[str, str, str], Counter] = {}
@@ -90,7 +91,8 @@ def main() -> int:
     print(f"{'kind':8} mean TV (12 table-start pairs, {args.trials} trials each; target <= 0.2)")
     for kind, tv in summary:
         print(f"{kind:8} {tv:.3f} {'ok' if tv <= 0.2 else 'ABOVE TARGET'}")
-    print(f"\n{len(jobs)} trials in {wall:.1f} s wall on {args.workers} workers")
+    print(f"\n{len(jobs)} trials in {wall:.1f} s wall on {args.workers} {args.executor} "
+          "workers")
     return 0
 
 

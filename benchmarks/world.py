@@ -7,40 +7,35 @@ the worker, which other load on the machine does not change), the share of the
 skills' wall time spent in inverse kinematics (target < 25 %), and the round's wall
 time (target <= 180 s); then raw physics steps per second.
 
-    .venv/bin/python benchmarks/world.py --trials 10 --workers 2
+    .venv/bin/python benchmarks/world.py --trials 10 --workers 2 [--executor ray]
 """
 
 from __future__ import annotations
 
 import argparse
 import time
-from multiprocessing import Pool
+from typing import Any
+
+from likeme.explore import make_executor
+from likeme.world import Tabletop
 
 ACTIONS = ("place_left", "place_right", "place_off_table", "push_left", "push_right",
            "push_off_table")
-_TABLE = None
 
 
-def _trial(job: tuple[str, str, str, int]) -> tuple[str, float, float, float, float, float]:
-    global _TABLE
-    from likeme.world import Tabletop
-
-    if _TABLE is None:
-        _TABLE = Tabletop()
-    kind, state, action, seed = job
+def _trial(table: Any, kind: str, state: str, action: str,
+           seed: int) -> tuple[str, float, float, float, float, float]:
     t0 = time.perf_counter()
-    _TABLE.reset({"obj": (kind, state)}, seed=seed)
+    table.reset({"obj": (kind, state)}, seed=seed)
     reset_wall = time.perf_counter() - t0
-    ik0, cpu0 = _TABLE.ik_seconds, time.process_time()
-    out = _TABLE.act("obj", action)
+    ik0, cpu0 = table.ik_seconds, time.process_time()
+    out = table.act("obj", action)
     cpu = time.process_time() - cpu0
-    return action, out.sim_seconds, out.wall_seconds, _TABLE.ik_seconds - ik0, reset_wall, cpu
+    return action, out.sim_seconds, out.wall_seconds, table.ik_seconds - ik0, reset_wall, cpu
 
 
 def physics_steps_per_second(steps: int = 20000) -> float:
     import mujoco
-
-    from likeme.world import Tabletop
 
     table = Tabletop()
     table.reset({"obj": ("chicken", "left")}, seed=0)
@@ -51,16 +46,19 @@ def physics_steps_per_second(steps: int = 20000) -> float:
 
 
 def main() -> int:
-    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0], allow_abbrev=False)
     ap.add_argument("--trials", type=int, default=10)
     ap.add_argument("--workers", type=int, default=2)
+    ap.add_argument("--executor", default="local", help="local (default) or ray")
+    ap.add_argument("--address", default=None, help="a Ray cluster to join (ray only)")
     args = ap.parse_args()
     jobs = [(k, s, a, 7919 * i + t) for i, (k, s, a) in enumerate(
         (k, s, a) for k in ("pear", "lemon", "chicken") for s in ("left", "right")
         for a in ACTIONS) for t in range(args.trials)]
     t0 = time.perf_counter()
-    with Pool(args.workers) as pool:
-        results = pool.map(_trial, jobs, chunksize=3)
+    with make_executor(Tabletop, executor=args.executor, workers=args.workers,
+                       address=args.address) as pool:
+        results = [r for _, r in sorted(pool.run(_trial, jobs))]
     round_wall = time.perf_counter() - t0
     print(f"{'skill':16} {'trials':>6} {'sim s':>8} {'wall s':>8} {'x real time':>11} "
           f"{'(per CPU s)':>11} {'IK share':>8}")
@@ -75,7 +73,8 @@ def main() -> int:
     resets = sum(r[4] for r in results)
     print(f"\nIK share of all skill wall time: {total_ik / total_wall:.1%}  (target < 25 %)")
     print(f"reset wall time: {resets / len(results) * 1e3:.1f} ms per trial")
-    print(f"one round ({len(jobs)} trials) on {args.workers} workers: {round_wall:.1f} s wall "
+    print(f"one round ({len(jobs)} trials) on {args.workers} {args.executor} workers: "
+          f"{round_wall:.1f} s wall "
           "(target <= 180 s)")
     print(f"physics: {physics_steps_per_second():,.0f} steps/s (one core, arm + one object)")
     return 0
