@@ -34,6 +34,7 @@ bench: $(STAMP_TEST)
 	$(PY) benchmarks/perception.py
 	$(PY) benchmarks/world.py
 	$(PY) benchmarks/calibration.py
+	$(PY) benchmarks/executors.py
 
 clean:
 	rm -rf $(VENV) likeme-report .pytest_cache .hypothesis

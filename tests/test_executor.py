@@ -6,7 +6,6 @@ temporary directory, on loopback); its start-up costs seconds, so the Ray tests 
 
 from __future__ import annotations
 
-import json
 import os
 import shutil
 import signal
@@ -19,6 +18,7 @@ import time
 import executor_tasks
 import pytest
 from executor_tasks import DOOMED, JOBS
+from test_explore import _canonical  # the log as a sorted set, apart from wall_seconds
 
 from likeme.core.errors import DataError, ExecutorError, UnknownNameError, WorldError
 from likeme.explore import IN_FLIGHT_PER_WORKER, explore, make_executor
@@ -42,15 +42,6 @@ def _cli(*args: str) -> subprocess.CompletedProcess:
 def _plan_args(trials: int) -> list[str]:
     return ["--kinds", *PLAN["kinds"], "--states", *PLAN["states"], "--actions",
             *PLAN["actions"], "--seed", str(PLAN["seed"]), "--trials", str(trials)]
-
-
-def _canonical(path) -> list[str]:
-    rows = []
-    for line in path.read_text().splitlines():
-        record = json.loads(line)
-        assert record.pop("wall_seconds") >= 0
-        rows.append(json.dumps(record, sort_keys=True))
-    return sorted(rows)
 
 
 @pytest.fixture(scope="module")
