@@ -85,7 +85,7 @@ def test_a_dying_worker_is_an_error_naming_its_trial(executor):
         for index, _ in pool.run(executor_tasks.die_at, JOBS):
             seen.append(index)
     message = str(info.value)
-    assert f"pear/left/push_right/{DOOMED}" in message and "\n" not in message
+    assert f"pear/left/push_right/{DOOMED}" in message and "\n" not in message, message
     assert DOOMED not in seen and len(seen) == len(set(seen))
 
 
@@ -124,6 +124,19 @@ def test_killed_ray_driver_resumes_from_its_log_on_any_number_of_actors(
     resumed = explore(log=log, trials=TRIALS, workers=1, executor="ray", **PLAN)
     assert (resumed.ran, resumed.reused) == (N - lines, lines)
     assert _canonical(log) == _canonical(reference)  # 2 actors, then 1, equal 1 process
+
+
+def test_executed_table_on_ray_equals_the_local_one(ray_address):
+    from likeme.core import learn
+    from likeme.experiments.executed import executed_table
+    from likeme.explore import simulated_robot
+
+    model, same = learn("gambit"), {"executions": 1, "kinds": ["chicken"], "seed": 4}
+    local = executed_table(model, simulated_robot, workers=1, **same)
+    on_ray = executed_table(model, simulated_robot, workers=2, executor="ray", **same)
+    assert on_ray.runs == local.runs > 0 and on_ray.rates == local.rates
+    assert [d.rates for d in on_ray.demos] == [d.rates for d in local.demos]
+    assert [d.seen for d in on_ray.demos] == [d.seen for d in local.demos]
 
 
 def test_nodes_that_cannot_import_the_factory_are_one_error(ray_address, tmp_path,

@@ -12,8 +12,8 @@ not matter, since every job carries its own seed.
 
 Both keep at most ``IN_FLIGHT_PER_WORKER * workers`` jobs in flight (back-pressure: an
 interrupted run stops soon, and memory is bounded by the workers, not by the jobs), and
-both turn a worker that dies into an error naming the job it was running, never a
-silent respawn and never a lost job.
+both turn a worker that dies into an error naming the jobs in flight on it (the one it
+was running among them), never a silent respawn and never a lost job.
 """
 
 from __future__ import annotations

@@ -4,9 +4,9 @@ One robot per actor, built once from the factory when the actor starts; each job
 call of an actor's method (a Ray task), and its result comes back to the driver, which
 alone writes it. At most ``IN_FLIGHT_PER_WORKER`` calls wait on each actor. Actors are
 never restarted and calls never retried (``max_restarts=0``, ``max_task_retries=0``): an
-actor that dies is a WorldError naming the job it was running, and every job that
-finished before it is already with the caller (an exploration's log keeps it), so running
-the same command again resumes.
+actor that dies is a WorldError naming the jobs it held (at most IN_FLIGHT_PER_WORKER, the
+one it was running among them), and every job that finished before it is already with
+the caller (an exploration's log keeps it), so running the same command again resumes.
 
 Where it runs: ``address=None`` joins the cluster named by ``RAY_ADDRESS`` if that is set,
 else starts a private Ray instance on this machine with ``workers`` CPUs (stopped on
@@ -207,12 +207,13 @@ class RayPool:
     @staticmethod
     def _died(exc: BaseException, jobs: Sequence[tuple[Any, ...]],
               on_actor: list[int]) -> WorldError:
-        """An actor runs its calls in order: the oldest one it held was running."""
-        running, *queued = sorted(on_actor)
-        lost = f"; {len(queued)} job(s) queued behind it did not run" if queued else ""
-        return WorldError(f"the Ray actor running {job_name(tuple(jobs[running]))} died "
-                          f"({_error_line(exc)}){lost}; the jobs that finished are kept: "
-                          "running the same command again resumes")
+        """The jobs the dead actor held: the one it was running is among them (a job that
+        had just finished may not have got its result out before the process went)."""
+        names = [job_name(tuple(jobs[i])) for i in sorted(on_actor)]
+        held = names[0] if len(names) == 1 else "one of " + ", ".join(names)
+        return WorldError(f"the Ray actor running {held} died ({_error_line(exc)}); none "
+                          "of these was recorded, the jobs that finished are kept: running "
+                          "the same command again resumes")
 
     def close(self) -> None:
         for actor in self._actors:
