@@ -7,6 +7,7 @@ import argparse
 from typing import TYPE_CHECKING
 
 from likeme.commands.explore import add_executor_arguments
+from likeme.commands.robot_options import add_robot_options, robot_factory
 
 if TYPE_CHECKING:
     from likeme.experiments import ReproduceResult
@@ -29,6 +30,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     add_executor_arguments(parser)
     parser.add_argument("--out", required=True, help="folder for the figures, tables, report")
     parser.add_argument("--quiet", action="store_true", help="no progress bars")
+    add_robot_options(parser)
 
 
 def check(args: argparse.Namespace) -> float:
@@ -62,8 +64,8 @@ def run(args: argparse.Namespace) -> int:
     from likeme.experiments import reproduce
 
     tau = check(args)
-    result = reproduce(out=args.out, model=args.model, trials=args.trials,
-                       executions=args.executions, tau=tau, seed=args.seed,
+    result = reproduce(out=args.out, model=args.model, robot=robot_factory(args),
+                       trials=args.trials, executions=args.executions, tau=tau, seed=args.seed,
                        workers=args.workers, executor=args.executor, address=args.address,
                        kinds=args.kinds, progress=not args.quiet)
     for line in summary(result):
