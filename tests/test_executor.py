@@ -114,12 +114,12 @@ def test_killed_ray_driver_resumes_from_its_log_on_any_number_of_actors(
                             stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
     deadline = time.monotonic() + 120
     while time.monotonic() < deadline and proc.poll() is None:
-        if log.exists() and log.read_bytes().count(b"\n") >= 1:
+        if log.exists() and log.read_bytes().count(b"\n") >= 2:  # the header and a trial
             break
         time.sleep(0.02)
     proc.send_signal(signal.SIGKILL)
     proc.wait(timeout=30)
-    lines = log.read_bytes().count(b"\n")
+    lines = log.read_bytes().count(b"\n") - 1  # trials: the first line is the header
     assert 1 <= lines < N, "the driver should have been killed in the middle"
     resumed = explore(log=log, trials=TRIALS, workers=1, executor="ray", **PLAN)
     assert (resumed.ran, resumed.reused) == (N - lines, lines)
