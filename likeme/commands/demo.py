@@ -74,6 +74,7 @@ def _run(args: argparse.Namespace) -> int:
     from likeme.commands.imitate import story
     from likeme.commands.reproduce import check
     from likeme.core import learn
+    from likeme.core.files import make_folder
     from likeme.experiments import reproduce
     from likeme.explore import explore, make_executor
 
@@ -82,8 +83,7 @@ def _run(args: argparse.Namespace) -> int:
     spec = factory.spec()
     shown = episodes(spec.domain)
     start = time.perf_counter()
-    out = Path(args.out)
-    out.mkdir(parents=True, exist_ok=True)
+    out = make_folder(Path(args.out))
     log = out / "explore.jsonl"
     print(f"likeme demo: goal-based imitation on the simulated tabletop; everything goes "
           f"into {out}/", flush=True)

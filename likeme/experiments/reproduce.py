@@ -9,6 +9,7 @@ from pathlib import Path
 from typing import Any
 
 from likeme.core import Domain, Model, learn, load_model
+from likeme.core.files import make_folder
 from likeme.experiments.cache import RunCache
 from likeme.experiments.executed import ExecutedTable, executed_table
 from likeme.experiments.figures import fig5, fig6
@@ -71,7 +72,7 @@ def reproduce(*, out: str | Path, model: Model | str | Path | None = None,
     """
     spec = domain_of(robot, domain)
     out = Path(out)
-    out.mkdir(parents=True, exist_ok=True)
+    make_folder(out)
     own_pool = pool is None
     pool = (make_executor(robot, executor=executor, workers=workers, address=address)
             if pool is None else pool)
