@@ -49,20 +49,36 @@ def info_dict(*, fps: int, features: Mapping[str, dict[str, Any]], episodes: int
             "splits": {"train": f"0:{episodes}"}}
 
 
+STATS_FRAMES = 100   # images: statistics from at most this many frames an episode, and
+STATS_SIDE = 150     # [px] strided to about this size, as LeRobot samples them
+
+
+def _sample(images: np.ndarray) -> np.ndarray:
+    """Evenly spaced frames and a pixel stride: (n, H, W, ...) -> a small sample."""
+    n, h, w = images.shape[:3]
+    step = max(1, -(-max(h, w) // STATS_SIDE))
+    keep = np.unique(np.linspace(0, n - 1, min(n, STATS_FRAMES)).round().astype(int))
+    return images[keep, ::step, ::step]
+
+
 class Stats:
     """Running min / max / mean / std / count per feature, as ``meta/stats.json`` holds
-    them: per element for vectors, per channel (shape (3, 1, 1), in [0, 1]) for images."""
+    them: per element for vectors, per channel (shape (3, 1, 1), in [0, 1]) for images
+    and over every pixel for depth maps (both from a sample: ``_sample``)."""
 
     def __init__(self) -> None:
         self._acc: dict[str, list[Any]] = {}
 
     def add(self, key: str, values: np.ndarray, *, image: bool = False) -> None:
         """``values``: (n, ...) samples; for an image, (n, H, W, 3) uint8."""
-        x = np.asarray(values, dtype=np.float64)
+        values = np.asarray(values)
         if image:
-            x = np.moveaxis(x / 255.0, -1, 1).reshape(x.shape[0], 3, -1)  # (n, 3, H*W)
-            x = np.moveaxis(x, 2, 1).reshape(-1, 3)  # (n*H*W, 3)
-        x = x.reshape(x.shape[0], -1) if x.ndim > 1 else x.reshape(-1, 1)
+            x = _sample(values).reshape(-1, 3).astype(np.float64) / 255.0  # (pixels, 3)
+        elif values.ndim == 3:  # (n, H, W) depth maps: one statistic over the pixels
+            x = _sample(values).reshape(-1, 1).astype(np.float64)
+        else:
+            x = values.astype(np.float64)
+            x = x.reshape(x.shape[0], -1) if x.ndim > 1 else x.reshape(-1, 1)
         acc = self._acc.get(key)
         part = [x.min(0), x.max(0), x.sum(0), (x * x).sum(0), x.shape[0], image,
                 values.shape[0] if image else x.shape[0]]

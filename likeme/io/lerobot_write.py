@@ -128,8 +128,8 @@ class DatasetWriter:
         ft = self.feats[key] if self.feats and key in self.feats else {"dtype": "image"}
         if ft["dtype"] in ("image", "video"):
             self.stats.add(key, np.stack(values), image=True)
-        elif len(ft["shape"]) == 2:  # depth maps: statistics over every pixel
-            self.stats.add(key, np.concatenate([np.ravel(v) for v in values]))
+        elif len(ft["shape"]) == 2:  # depth maps: statistics over the pixels
+            self.stats.add(key, np.stack(values))
         else:
             self.stats.add(key, np.asarray(values, dtype=np.float64))
 
