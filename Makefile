@@ -36,6 +36,7 @@ bench: $(STAMP_TEST)
 	$(PY) benchmarks/perception.py
 	$(PY) benchmarks/world.py
 	$(PY) benchmarks/calibration.py
+	$(PY) benchmarks/formats.py
 
 # LeRobot reads likeme's LeRobot exports: lerobot (with torch) in its own environment.
 interop: $(STAMP_TEST)
