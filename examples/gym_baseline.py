@@ -12,6 +12,7 @@ x 10 trials = 360 on the paper's domain).
 Both are then evaluated on the same seeded episodes (``--eval`` per context).
 
     .venv/bin/python examples/gym_baseline.py                 # the simulator, full size
+    .venv/bin/python examples/gym_baseline.py --robot scripted     # ScriptedRobot (Gambit's counts)
     .venv/bin/python examples/gym_baseline.py --trials 2 --eval 2   # a quick look
 """
 
@@ -87,8 +88,16 @@ def main() -> None:
                    help="exploration trials per (kind, start, action); the budget (default 10)")
     p.add_argument("--eval", type=int, default=10, help="evaluation episodes per context")
     p.add_argument("--seed", type=int, default=0)
+    p.add_argument("--robot", choices=("simulator", "scripted"), default="simulator",
+                   help="the MuJoCo simulator, or likeme.testing.ScriptedRobot (moves objects "
+                        "by the Gambit robot's own counts; MuJoCo-free, fast)")
     args = p.parse_args()
-    env = TabletopEnv()
+    if args.robot == "scripted":
+        from likeme.testing import ScriptedRobot
+
+        env = TabletopEnv(ScriptedRobot)
+    else:
+        env = TabletopEnv()
     d = env.domain
     budget = len(d.kinds) * len(d.start_states) * len(d.actions) * args.trials
     t0 = time.perf_counter()

@@ -15,13 +15,21 @@ from gymnasium.utils.env_checker import check_env
 import likeme.envs
 from likeme.core import DataError, UnknownNameError
 from likeme.envs import ENV_ID, TabletopEnv
+from likeme.testing import ScriptedRobot
 
 ASK_COST = 0.3
 
 
 @pytest.fixture(scope="module")
-def env(table):
-    return TabletopEnv(table, ask_cost=ASK_COST, render_mode="rgb_array")
+def scripted():
+    return ScriptedRobot()
+
+
+@pytest.fixture(scope="module")
+def env(scripted):
+    """The quick tests run over the MuJoCo-free ScriptedRobot (its frames still go through
+    the real perception); check_env also runs over the simulator."""
+    return TabletopEnv(scripted, ask_cost=ASK_COST, render_mode="rgb_array")
 
 
 def test_registered_on_import(table):
@@ -32,8 +40,12 @@ def test_registered_on_import(table):
     assert made.spec.id == ENV_ID
 
 
-def test_passes_check_env(env, table):
+@pytest.mark.parametrize("robot", ["scripted", "simulator"])
+def test_passes_check_env(robot, scripted, table):
+    env = TabletopEnv(scripted if robot == "scripted" else table, ask_cost=ASK_COST,
+                      render_mode="rgb_array")
     d = env.domain
+    assert d == env.robot.domain.domain
     assert env.action_space.n == len(d.actions) + 1 and env.action_names[-1] == "ask"
     assert set(env.observation_space) == {"observation", "achieved_goal", "desired_goal"}
     with warnings.catch_warnings(record=True) as caught:
@@ -41,7 +53,8 @@ def test_passes_check_env(env, table):
         check_env(env)
     assert not [w for w in caught if "likeme" in str(w.filename)], caught
     frame = env.render()
-    assert frame.dtype == np.uint8 and frame.shape == (table.camera.height, table.camera.width, 3)
+    cam = env.robot.camera
+    assert frame.dtype == np.uint8 and frame.shape == (cam.height, cam.width, 3)
 
 
 def _episode(env, seed, action):
@@ -96,10 +109,10 @@ def test_compute_reward_is_batched_as_her_needs(env):
         == [True, False, True, False]
 
 
-def test_frames_in_the_observation(table):
-    env = TabletopEnv(table, frames=True, max_steps=2)
+def test_frames_in_the_observation(scripted):
+    env = TabletopEnv(scripted, frames=True, max_steps=2)
     obs, _ = env.reset(seed=2)
-    assert obs["color"].shape == (table.camera.height, table.camera.width, 3)
+    assert obs["color"].shape == (scripted.camera.height, scripted.camera.width, 3)
     assert env.observation_space.contains(obs)
     _, _, terminated, truncated, info = env.step(0)
     assert truncated == (not terminated and info["steps"] >= 2)
