@@ -37,6 +37,7 @@ bench: $(STAMP_TEST)
 	$(PY) benchmarks/world.py
 	$(PY) benchmarks/calibration.py
 	$(PY) benchmarks/formats.py
+	$(PY) benchmarks/learn_memory.py --quick
 
 # LeRobot reads likeme's LeRobot exports: lerobot (with torch) in its own environment.
 interop: $(STAMP_TEST)

@@ -22,6 +22,7 @@ LAYERS = {
     "likeme.world": 4,
     "likeme.explore": 5,
     "likeme.imitate": 5,
+    "likeme.pursue": 5,
     "likeme.seen": 5,
     "likeme.testing": 5,  # conformance checker and scripted robot: run the loops' parts
     "likeme.experiments": 6,
