@@ -7,8 +7,14 @@ the pipeline fast; blob pixels carry their full-resolution (u, v) and depth.
   tolerance; points higher than MAX_HEIGHT above the table are never objects;
 - the foreground is median-filtered (3x3: fills sensor dropouts, drops speckle);
 - skin: foreground pixels inside the HSV skin band; skin components that reach the table
-  edge (leave the projected table disc) or the image border are hands, and are removed
-  together with a thin fringe around them;
+  edge (leave the projected table disc) or the image border are hands, and so are skin
+  components whose foreground component reaches there (a hand at the end of a sleeve of
+  any colour); hands are removed together with a thin fringe around them. ``keep``
+  regions (objects known to look like skin, from the frames before the hand arrived: a
+  disc in the table plane and the object's top height) are carved out of the hand again,
+  so a skin-coloured object stays an object while it touches the hand;
+- an arm: with a hand in view, a blob reaching ARM_BEYOND past the table edge above the
+  table plane is the sleeve, not an object;
 - objects: the remaining foreground, closed (5x5: bridges stripes of missing readings
   across an object), split
   into connected components of at least ``min_area_frac`` of the table's image area
@@ -19,7 +25,8 @@ the pipeline fast; blob pixels carry their full-resolution (u, v) and depth.
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from collections.abc import Sequence
+from dataclasses import dataclass, field
 
 import cv2
 import numpy as np
@@ -29,7 +36,7 @@ from likeme.perception.background import Background
 from likeme.perception.frames import Camera, Frame, validate_frame
 from likeme.perception.skin import SkinModel
 
-__all__ = ["Blob", "Segmentation", "UnusableFrameError", "segment", "table_geometry",
+__all__ = ["Blob", "Keep", "Segmentation", "UnusableFrameError", "segment", "table_geometry",
            "MIN_AREA_FRAC"]
 
 MIN_VALID_FRACTION = 0.25  # a frame with fewer depth readings on the table is unusable
@@ -43,6 +50,9 @@ HAND_FRINGE = 2            # [grid px] removed around a hand (its shaded, non-sk
 # half of all lemons vanished (seen off_table); depth speckle and floor noise stay below
 # 0.03 %. 0.1 % leaves a factor of ~3 on both sides.
 MIN_AREA_FRAC = 0.001
+ARM_BEYOND = 0.1           # [m] no object hovers this far past the table edge: an arm does
+ARM_MIN_Z = -0.02          # [m] ... above the table plane (objects past the edge fall below)
+HAND_SAMPLE = 256          # hand points kept per frame (for the hand's height over an object)
 
 
 class UnusableFrameError(FrameError):
@@ -74,15 +84,27 @@ class Blob:
     points: np.ndarray
 
 
+@dataclass(frozen=True)
+class Keep:
+    """A skin-coloured object's region: table-plane disc (centre (x, y), radius) [m] and
+    its top height [m]; hand pixels inside the disc and not above ``top`` are the object."""
+
+    centre: tuple[float, float]
+    radius: float
+    top: float
+
+
 @dataclass(frozen=True, eq=False)
 class Segmentation:
-    """Grid masks (h, w) bool and the object blobs, largest first."""
+    """Grid masks (h, w) bool and the object blobs, largest first. hand_points: up to
+    HAND_SAMPLE table points (n, 3) [m] of the hand, evenly drawn (empty: no hand)."""
 
     step: int
     foreground: np.ndarray
     skin: np.ndarray
     hand: np.ndarray
     blobs: list[Blob]
+    hand_points: np.ndarray = field(default_factory=lambda: np.zeros((0, 3), np.float32))
 
 
 _GEOMETRY: dict[tuple, TableGeometry] = {}
@@ -127,9 +149,9 @@ def _build_geometry(camera: Camera, pose: np.ndarray, step: int) -> TableGeometr
 
 def segment(frame: Frame, *, camera: Camera, background: Background, skin: SkinModel,
             step: int = 2, min_area_frac: float = MIN_AREA_FRAC,
-            where: str = "frame") -> Segmentation:
+            keep: Sequence[Keep] = (), where: str = "frame") -> Segmentation:
     """Segment one frame. FrameError for a malformed frame, UnusableFrameError for one
-    with too few depth readings on the table."""
+    with too few depth readings on the table. ``keep``: see the module docstring."""
     validate_frame(frame, camera, where)
     if background.shape != frame.depth.shape:
         raise FrameError(f"{where}: frame is {frame.depth.shape[::-1]} but the background is "
@@ -149,32 +171,69 @@ def segment(frame: Frame, *, camera: Camera, background: Background, skin: SkinM
         vs, us = np.divmod(idx, fg.shape[1])
         colors = frame.color[vs * step, us * step]
         skin_mask.flat[idx[skin.classify(colors)]] = 1
-    hand = _hands(skin_mask, geo.outside)
+    hand = _hands(skin_mask, fg, geo.outside)
     objects = fg
+    hand_points = np.zeros((0, 3), np.float32)
+    if hand.any():
+        hidx = np.flatnonzero(hand)
+        hpts = _points(hidx, depth, geo)
+        if keep:
+            carve = _kept(hpts, keep)
+            if carve.any():
+                hand.flat[hidx[carve]] = False
+                hidx, hpts = hidx[~carve], hpts[~carve]
+        hand_points = hpts[::max(1, -(-len(hpts) // HAND_SAMPLE))]
     if hand.any():
         size = 2 * HAND_FRINGE + 1
         ring = cv2.dilate(hand.view(np.uint8), np.ones((size, size), np.uint8))
         objects = fg & (ring == 0)
     min_area = min_area_frac * geo.table_area_px / (step * step)
-    blobs = _blobs(objects, raw, depth, geo, min_area)
+    blobs = _blobs(objects, raw, depth, geo, min_area,
+                   arm_radius=camera.table_radius + ARM_BEYOND if hand.any() else None)
     return Segmentation(step=step, foreground=fg.astype(bool), skin=skin_mask.astype(bool),
-                        hand=hand, blobs=blobs)
+                        hand=hand, blobs=blobs, hand_points=hand_points)
 
 
-def _hands(skin: np.ndarray, outside: np.ndarray) -> np.ndarray:
+def _points(idx: np.ndarray, depth: np.ndarray, geo: TableGeometry) -> np.ndarray:
+    """Table points (n, 3) [m] of flat grid indices ``idx``."""
+    z = depth.ravel()[idx].astype(np.float32) / 1000.0
+    return geo.origin + z[:, None] * geo.rays.reshape(-1, 3)[idx]
+
+
+def _kept(points: np.ndarray, keep: Sequence[Keep]) -> np.ndarray:
+    inside = np.zeros(len(points), bool)
+    for k in keep:
+        d2 = (points[:, 0] - k.centre[0]) ** 2 + (points[:, 1] - k.centre[1]) ** 2
+        inside |= (d2 <= k.radius ** 2) & (points[:, 2] <= k.top)
+    return inside
+
+
+def _hands(skin: np.ndarray, fg: np.ndarray, outside: np.ndarray) -> np.ndarray:
     """Skin components with a pixel outside the table disc or on the image border (their
-    outlines cross there), filled. Contours, not labels: a few dozen microseconds."""
+    outlines cross there), or inside a foreground component that does (a sleeve), filled.
+    Contours, not labels: a few dozen microseconds (labels only when a skin component
+    stays inside the table)."""
     hand = np.zeros(skin.shape, np.uint8)
     contours, _ = cv2.findContours(skin, cv2.RETR_EXTERNAL, cv2.CHAIN_APPROX_NONE)
-    hands = [c for c in contours if outside[c[:, 0, 1], c[:, 0, 0]].any()]
+    reach = [bool(outside[c[:, 0, 1], c[:, 0, 0]].any()) for c in contours]
+    if not all(reach):
+        _, labels = cv2.connectedComponents(fg, connectivity=8)
+        arm = np.unique(labels[(outside > 0) & (fg > 0)])
+        arm = arm[arm > 0]
+        if arm.size:
+            for i, c in enumerate(contours):
+                if not reach[i]:
+                    reach[i] = bool(np.isin(labels[c[:, 0, 1], c[:, 0, 0]], arm).any())
+    hands = [c for c, r in zip(contours, reach, strict=True) if r]
     if hands:
         cv2.drawContours(hand, hands, -1, 1, thickness=cv2.FILLED)
     return hand.astype(bool)
 
 
 def _blobs(mask: np.ndarray, raw: np.ndarray, depth: np.ndarray, geo: TableGeometry,
-           min_area: float) -> list[Blob]:
-    """Components of ``mask`` (uint8); their points are the ``raw`` foreground pixels."""
+           min_area: float, arm_radius: float | None = None) -> list[Blob]:
+    """Components of ``mask`` (uint8); their points are the ``raw`` foreground pixels.
+    With ``arm_radius`` [m], a blob with points beyond it above ARM_MIN_Z is an arm."""
     m = cv2.morphologyEx(mask, cv2.MORPH_CLOSE, _CLOSE)  # bridges gaps of up to 4 grid px
     contours, _ = cv2.findContours(m, cv2.RETR_EXTERNAL, cv2.CHAIN_APPROX_SIMPLE)
     h, w = m.shape
@@ -198,5 +257,8 @@ def _blobs(mask: np.ndarray, raw: np.ndarray, depth: np.ndarray, geo: TableGeome
             continue
         if not keep.all():
             vs, us, pts = vs[keep], us[keep], pts[keep]
+        if arm_radius is not None and np.any(
+                (pts[:, 0] ** 2 + pts[:, 1] ** 2 > arm_radius ** 2) & (pts[:, 2] > ARM_MIN_Z)):
+            continue
         blobs.append(Blob(u=us * geo.step, v=vs * geo.step, points=pts))
     return blobs

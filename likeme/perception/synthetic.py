@@ -12,7 +12,8 @@ import numpy as np
 
 from likeme.perception.frames import Camera, Frame
 
-__all__ = ["Ellipsoid", "render", "arm_towards", "demonstration", "SKIN_RGB"]
+__all__ = ["Ellipsoid", "Demonstrator", "render", "arm_towards", "hand_shapes", "demonstration",
+           "SKIN_RGB", "GRASPS", "PUSHES"]
 
 SKIN_RGB = (222, 165, 135)    # hue ~ 10 (OpenCV scale), S ~ 100, V ~ 222: skin by default
 TABLE_RGB = (118, 128, 150)   # bluish grey: never skin
@@ -38,59 +39,133 @@ class Ellipsoid:
 
 
 def arm_towards(hand: Sequence[float], *, from_angle: float, length: float = 0.9,
-                radius: float = 0.045, color: tuple[int, int, int] = SKIN_RGB) -> Ellipsoid:
+                radius: float = 0.045, color: tuple[int, int, int] = SKIN_RGB,
+                rise: float = 0.0) -> Ellipsoid:
     """A forearm whose tip is at ``hand`` (x, y, z) [m] reaching in from the table edge at
-    polar angle ``from_angle`` [rad]; long enough to cross the edge of a 0.6 m table."""
+    polar angle ``from_angle`` [rad], rising by ``rise`` [rad] towards the elbow; long
+    enough to cross the edge of a 0.6 m table."""
     hx, hy, hz = hand
     d = np.array([np.cos(from_angle), np.sin(from_angle)])
-    centre = np.array([hx, hy]) + d * (length / 2)
-    return Ellipsoid(centre=(float(centre[0]), float(centre[1]), float(hz)),
-                     axes=(length / 2, radius, radius), color=color,
-                     yaw=float(from_angle))
+    half = length / 2
+    centre = np.array([hx, hy]) + d * (half * np.cos(rise))
+    return Ellipsoid(centre=(float(centre[0]), float(centre[1]), float(hz + half * np.sin(rise))),
+                     axes=(half, radius, radius), color=color,
+                     yaw=float(from_angle), pitch=-float(rise))
+
+
+@dataclass(frozen=True)
+class Demonstrator:
+    """How the scripted person moves: ``grasp`` "side" (hand beside the object), "top"
+    (palm over it, hiding it from above) or "pinch" (fingertips on its top); ``push``
+    "fingertips" or "flat" (the flat hand behind it); ``arm_from``: polar angle [rad] the
+    arm comes from (None: from behind the grasp or push); ``skin`` and ``sleeve`` RGB
+    (sleeve None: a bare forearm)."""
+
+    grasp: str = "side"
+    push: str = "fingertips"
+    arm_from: float | None = None
+    skin: tuple[int, int, int] = SKIN_RGB
+    sleeve: tuple[int, int, int] | None = None
+
+
+GRASPS = ("side", "top", "pinch")
+PUSHES = ("fingertips", "flat")
+_RISE = np.radians(15.0)   # [rad] the forearm rises towards the elbow
+_WRIST = 0.09              # [m] bare skin from the hand's tip before the sleeve starts
+
+
+def hand_shapes(tip: Sequence[float], *, towards: float, person: Demonstrator,
+                palm: str) -> list[Ellipsoid]:
+    """The hand at ``tip`` (x, y, z) [m] with the arm going out at polar angle ``towards``:
+    ``palm`` "side" (a vertical hand), "top" (a flat palm, centred on ``tip``, over what it
+    holds), "pinch" (fingertips), "flat" (a wide vertical palm)."""
+    tip = np.asarray(tip, float)
+    d = np.array([np.cos(towards), np.sin(towards), 0.0])
+    shapes = []
+    if palm == "top":
+        shapes.append(Ellipsoid(tuple(tip), (0.065, 0.05, 0.018), person.skin, yaw=towards))
+        wrist = tip + d * 0.06
+    elif palm == "flat":
+        shapes.append(Ellipsoid(tuple(tip + d * 0.012), (0.015, 0.06, 0.045), person.skin,
+                                yaw=towards))
+        wrist = tip + d * 0.03
+    elif palm == "pinch":
+        shapes.append(Ellipsoid(tuple(tip + d * 0.03), (0.04, 0.018, 0.015), person.skin,
+                                yaw=towards, pitch=-0.5))
+        wrist = tip + d * 0.06 + np.array([0, 0, 0.03])
+    else:
+        wrist = tip
+    if person.sleeve is None:
+        shapes.append(arm_towards(wrist, from_angle=towards, length=1.6, rise=_RISE,
+                                  color=person.skin))
+    else:
+        shapes.append(arm_towards(wrist, from_angle=towards, length=2 * _WRIST, rise=_RISE,
+                                  color=person.skin))
+        elbow = wrist + d * _WRIST * np.cos(_RISE) + np.array([0, 0, _WRIST * np.sin(_RISE)])
+        shapes.append(arm_towards(elbow, from_angle=towards, length=1.6, radius=0.055,
+                                  rise=_RISE, color=person.sleeve))
+    return shapes
 
 
 def demonstration(camera: Camera, objects: Sequence[Ellipsoid], *, mover: int,
                   target: tuple[float, float], motion: str, rng: np.random.Generator,
                   lift: float = 0.1, steps: int = 10, floor_z: float = -0.75,
-                  noise_mm: float = 2.0, dropout: float = 0.01) -> list[Frame]:
+                  noise_mm: float = 2.0, dropout: float = 0.01,
+                  person: Demonstrator = Demonstrator()) -> list[Frame]:
     """Frames of a scripted demonstration: ``objects[mover]`` goes to ``target`` (x, y) [m]
-    by ``motion`` "place" (held from the side, lifted by ``lift``) or "push" (slid, the hand
-    behind it); a skin-coloured forearm reaches in past the table edge and leaves again.
-    A target beyond the table radius ends on the floor. 2 empty frames, 3 approaching,
-    ``steps`` moving (+ 2 lifting and 2 lowering for place), 3 withdrawing, 2 empty."""
+    by ``motion`` "place" (held as ``person.grasp`` says, lifted by ``lift``) or "push"
+    (slid, the hand behind it); a forearm reaches in past the table edge and leaves again.
+    A target beyond the table radius ends on the floor; a mover that starts beyond it is
+    carried in from the floor. 2 empty frames, 3 approaching, ``steps`` moving (+ 2
+    lifting and 2 lowering for place), 3 withdrawing, 2 empty."""
     obj = objects[mover]
     start = np.array(obj.centre[:2], float)
     goal = np.array(target, float)
-    rest_z = obj.centre[2]
+    on_table = np.hypot(*start) <= camera.table_radius
+    rest_z = obj.centre[2] if on_table else obj.axes[2]   # resting on the table top
+    start_z = obj.centre[2]
     heading = (goal - start) / max(np.linalg.norm(goal - start), 1e-9)
+    reach = max(obj.axes[:2])
+    palm = person.push if motion == "push" else person.grasp
     if motion == "push":
-        offset = -heading * (max(obj.axes[:2]) + 0.05)
+        away = -heading
     else:
         side = np.array([-heading[1], heading[0]])
-        side = side if side @ start >= 0 else -side      # the side nearer the edge
-        offset = side * (max(obj.axes[:2]) + 0.06)
-    arm_angle = float(np.arctan2(offset[1], offset[0]))
+        away = side if side @ start >= 0 else -side      # the side nearer the edge
+    if person.arm_from is not None:
+        away = np.array([np.cos(person.arm_from), np.sin(person.arm_from)])
+        if motion == "push" and away @ heading > -0.3:   # a push comes from behind
+            away = -heading
+    towards = float(np.arctan2(away[1], away[0]))
+    if palm == "top":
+        offset, hand_dz = np.zeros(2), obj.axes[2] + 0.018
+    elif palm == "pinch":
+        offset, hand_dz = away * 0.01, obj.axes[2] + 0.005
+    elif palm == "flat":
+        offset, hand_dz = away * (reach + 0.016), 0.0
+    else:
+        offset, hand_dz = away * (reach + 0.05), 0.0
     poses: list[tuple[np.ndarray, float, np.ndarray | None]] = []   # object xy, z, hand xyz
-    far = start + offset * 6
+    far = start + away * 0.9
     for _ in range(2):
-        poses.append((start, rest_z, None))
+        poses.append((start, start_z, None))
     for a in np.linspace(0, 1, 4)[:3]:
         hand = far + (start + offset - far) * (a + 1 / 3)
-        poses.append((start, rest_z, np.array([*hand, rest_z])))
-    path: list[tuple[np.ndarray, float]] = []
+        poses.append((start, start_z, np.array([*hand, start_z + hand_dz + 0.1 * (1 - a)])))
     up = lift if motion == "place" else 0.0
+    path: list[tuple[np.ndarray, float]] = []
     if motion == "place":
-        path += [(start, rest_z + up * a) for a in (0.5, 1.0)]
+        path += [(start, start_z + (rest_z + up - start_z) * a) for a in (0.5, 1.0)]
     path += [(start + (goal - start) * a, rest_z + up) for a in np.linspace(0, 1, steps)]
     if motion == "place":
         path += [(goal, rest_z + up * a) for a in (0.5, 0.0)]
     for xy, z in path:
-        poses.append((xy, z, np.array([*(xy + offset), z])))
+        poses.append((xy, z, np.array([*(xy + offset), z + hand_dz])))
     end_z = rest_z if np.hypot(*goal) <= camera.table_radius else floor_z + obj.axes[2]
-    back = goal + offset * 6
+    back = goal + away * 0.9
     for a in (1 / 3, 2 / 3, 1.0):
         hand = goal + offset + (back - goal - offset) * a
-        poses.append((goal, end_z, np.array([*hand, rest_z + 0.02])))
+        poses.append((goal, end_z, np.array([*hand, rest_z + hand_dz + 0.02 + 0.1 * a])))
     for _ in range(2):
         poses.append((goal, end_z, None))
     frames = []
@@ -98,7 +173,7 @@ def demonstration(camera: Camera, objects: Sequence[Ellipsoid], *, mover: int,
         shapes = list(objects)
         shapes[mover] = replace(obj, centre=(float(xy[0]), float(xy[1]), float(z)))
         if hand is not None:
-            shapes.append(arm_towards(hand, from_angle=arm_angle, length=1.6))
+            shapes += hand_shapes(hand, towards=towards, person=person, palm=palm)
         frames.append(render(camera, shapes, floor_z=floor_z, rng=rng, noise_mm=noise_mm,
                              dropout=dropout, time=k / 15.0))
     return frames

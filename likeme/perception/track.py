@@ -27,13 +27,15 @@ __all__ = ["Tracker", "Track"]
 
 @dataclass
 class Track:
-    """id; confirmed; seen: frame index -> Detection for the frames it was matched in."""
+    """id; confirmed; seen: frame index -> Detection for the frames it was matched in;
+    tags: what the caller remembers about the object (e.g. that it looks like skin)."""
 
     id: int
     confirmed: bool
     last: Detection
     streak: int = 1
     seen: dict[int, Detection] = field(default_factory=dict)
+    tags: dict = field(default_factory=dict)
 
 
 class Tracker:

@@ -1,22 +1,31 @@
 """A demonstration's frames -> per object: initial state, final state, place or push.
 
 An object *moved* when its state changed or its centroid moved more than
-``move_threshold`` [m]; it was *placed* when it also rose more than ``lift_threshold`` [m]
-above its resting height (its height in the first frames it was seen) in at least
-``min_lift_frames`` frames, else *pushed*; ``none`` when it did not move.
+``move_threshold`` [m]; the kind of motion (place / push) comes from every cue the frames
+hold -- visible lift, a hidden carry under the hand, the path's continuity, arrival from
+off the table -- as ``likeme.perception.motion`` explains; ``none`` when it did not move.
 
 An object that is not seen at the end was last seen off the table or within ``edge_margin``
-[m] of the table edge -> ``off_table`` (it fell or was carried out of view); otherwise its
+[m] of the table edge -> off the table (it fell or was carried out of view); otherwise its
 last known state is kept and ``seen_at_end`` is False (hidden: not a confident answer).
-Frames that cannot be used (no depth readings, unreadable or malformed files) are skipped
-and counted; a folder with no usable frame at all is an error.
+Every object gets a ``confidence`` in [0, 1]; it is ``uncertain`` (ask the person rather
+than act on it) when the motion's confidence is below UNCERTAIN_BELOW, when it rests
+within LINE_MARGIN of a line between states at the start or the end, or when it was not
+seen at the end. A skin-coloured object (more than half of its pixels in the skin band
+before the hand arrived) is kept out of the hand while it touches it (segment ``keep``).
+
+Warnings (``Watch.warnings``): no hand was seen in any frame (nothing was demonstrated,
+or the skin model does not fit this camera), and colours that look channel-swapped (no
+skin, but the arm crossing the table edge is skin-coloured with red and blue swapped: an
+RGB image written as BGR). Frames that cannot be used (no depth readings, unreadable or
+malformed files) are skipped and counted; a folder with no usable frame is an error.
 """
 
 from __future__ import annotations
 
 import math
 from collections.abc import Iterable
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from typing import Any
 
 import numpy as np
@@ -24,9 +33,12 @@ import numpy as np
 from likeme.core.errors import FrameError
 from likeme.perception.background import Background
 from likeme.perception.frames import Camera, Frame
+from likeme.perception.merge import split_merged
+from likeme.perception.motion import NONE, read_motion
 from likeme.perception.recording import Recording
+from likeme.perception.segment import Keep, Segmentation, segment, table_geometry
 from likeme.perception.skin import SkinModel
-from likeme.perception.state import Detection, detect
+from likeme.perception.state import Detection, describe_blob, region_of
 from likeme.perception.track import Track, Tracker
 
 __all__ = ["ObjectTrack", "Watch", "watch", "LIFT_THRESHOLD", "MOVE_THRESHOLD"]
@@ -34,6 +46,13 @@ __all__ = ["ObjectTrack", "Watch", "watch", "LIFT_THRESHOLD", "MOVE_THRESHOLD"]
 LIFT_THRESHOLD = 0.03  # [m]
 MOVE_THRESHOLD = 0.05  # [m]
 EDGE_MARGIN = 0.08     # [m]
+UNCERTAIN_BELOW = 0.75  # a motion read with less confidence is flagged uncertain
+LINE_MARGIN = 0.012    # [m] an object this near a line between states may be on either side
+SKIN_OBJECT = 0.5      # share of an object's pixels in the skin band that make it skin-like
+KEEP_MARGIN = 0.012    # [m] a skin-like object's keep disc: half its length + this
+KEEP_ABOVE = 0.015     # [m] ... and up to this above its resting top
+SWAPPED_FRAMES = 2     # frames whose arm is skin only with red and blue swapped: a warning
+_ARM_PIXELS = 40       # [grid px] foreground past the table edge that can be an arm
 
 
 @dataclass(frozen=True)
@@ -42,7 +61,9 @@ class ObjectTrack:
     first and last seen centroids (x, y) [m], max_lift [m] above its resting height,
     track: (frame index, (x, y) [m] or None) for every usable frame from its first, and
     seen_at_end: False when it was hidden in the last usable frame (final is then its
-    last known state, or off_table if it was last seen at or beyond the table edge)."""
+    last known state, or off the table if it was last seen at or beyond the table edge).
+    confidence in [0, 1] and uncertain (see the module docstring); cues: the motion's
+    cues (``likeme.perception.motion``)."""
 
     id: int
     initial: str
@@ -53,31 +74,53 @@ class ObjectTrack:
     max_lift: float
     track: tuple[tuple[int, tuple[float, float] | None], ...]
     seen_at_end: bool = True
+    confidence: float = 1.0
+    uncertain: bool = False
+    cues: dict = field(default_factory=dict)
 
     def to_json(self) -> dict[str, Any]:
         return {"id": self.id, "initial": self.initial, "final": self.final,
                 "motion": self.motion, "centroid_start": [round(c, 4) for c in self.centroid_start],
                 "centroid_end": [round(c, 4) for c in self.centroid_end],
                 "max_lift": round(self.max_lift, 4),
-                "seen_at_end": self.seen_at_end}
+                "seen_at_end": self.seen_at_end, "confidence": round(self.confidence, 3),
+                "uncertain": self.uncertain, "cues": dict(self.cues)}
 
 
 @dataclass(frozen=True)
 class Watch:
-    """objects: the tracked objects, by id. skipped: (frame index, reason) per skipped frame."""
+    """objects: the tracked objects, by id. skipped: (frame index, reason) per skipped
+    frame. hand_frames: usable frames with a hand in view. warnings: one line each."""
 
     objects: tuple[ObjectTrack, ...]
     frames_used: int
     frames_skipped: int
     skipped: tuple[tuple[int, str], ...] = ()
+    hand_frames: int = 0
+    warnings: tuple[str, ...] = ()
 
     @property
     def moved(self) -> tuple[ObjectTrack, ...]:
-        return tuple(o for o in self.objects if o.motion != "none")
+        return tuple(o for o in self.objects if o.motion != NONE)
+
+    @property
+    def uncertain(self) -> bool:
+        """Some moved object's reading is uncertain (or nothing was seen to move)."""
+        return not self.moved or any(o.uncertain for o in self.moved)
 
     def to_json(self) -> dict[str, Any]:
         return {"objects": [o.to_json() for o in self.objects],
-                "frames_used": self.frames_used, "frames_skipped": self.frames_skipped}
+                "frames_used": self.frames_used, "frames_skipped": self.frames_skipped,
+                "hand_frames": self.hand_frames, "uncertain": self.uncertain,
+                "warnings": list(self.warnings)}
+
+
+@dataclass
+class _Eyes:
+    """Per-frame memory of a watch: the hand points of frames with a hand, and counts."""
+
+    hands: dict[int, np.ndarray] = field(default_factory=dict)
+    swapped: int = 0
 
 
 def watch(frames: Iterable[Frame] | Recording, *, camera: Camera | None = None,
@@ -93,26 +136,77 @@ def watch(frames: Iterable[Frame] | Recording, *, camera: Camera | None = None,
         raise FrameError("watch: camera and background are required for plain frame lists")
     skin = SkinModel.for_camera(camera.extra) if skin is None else skin
     tracker = Tracker(max_objects=camera.max_objects, gate=gate)
+    eyes = _Eyes()
     skipped: list[tuple[int, str]] = []
     for index, frame, problem in _frames(frames):
         if problem is None:
             try:
-                dets = detect(frame, camera=camera, background=background, skin=skin,
-                              step=step, priors=tracker.previous(), where=_where(frames, index))
+                _look(index, frame, camera, background, skin, step, tracker, eyes,
+                      _where(frames, index))
             except FrameError as exc:
                 problem = str(exc)
         if problem is not None:
             skipped.append((index, problem))
-            continue
-        tracker.update(index, dets)
     if not tracker.frames:
         first = skipped[0][1] if skipped else "no frames"
         raise FrameError(f"watch: no usable frame ({len(skipped)} skipped; first: {first})")
-    objects = tuple(_summarise(t, tracker.frames, camera.table_radius, lift_threshold,
+    objects = tuple(_summarise(t, tracker.frames, eyes, camera.table_radius, lift_threshold,
                                move_threshold, min_lift_frames, edge_margin)
                     for t in tracker.objects)
     return Watch(objects=objects, frames_used=len(tracker.frames),
-                 frames_skipped=len(skipped), skipped=tuple(skipped))
+                 frames_skipped=len(skipped), skipped=tuple(skipped),
+                 hand_frames=len(eyes.hands), warnings=_warnings(eyes, len(tracker.frames)))
+
+
+def _look(index: int, frame: Frame, camera: Camera, background: Background,
+          skin: SkinModel, step: int, tracker: Tracker, eyes: _Eyes, where: str) -> None:
+    """Segment one frame (keeping skin-like objects out of the hand), detect, track."""
+    keep = [Keep(t.last.centroid, max(t.last.size) / 2 + KEEP_MARGIN,
+                 t.tags["rest"] + KEEP_ABOVE)
+            for t in tracker.objects if t.tags.get("skin")]
+    seg = segment(frame, camera=camera, background=background, skin=skin, step=step,
+                  keep=keep, where=where)
+    priors = tracker.previous()
+    blobs = split_merged(seg.blobs, priors) if len(priors) >= 2 else seg.blobs
+    blobs = blobs[:camera.max_objects]
+    dets = [describe_blob(b, table_radius=camera.table_radius, step=step) for b in blobs]
+    tracker.update(index, dets)
+    hand = bool(seg.hand.any())
+    if hand:
+        eyes.hands[index] = seg.hand_points.astype(np.float32)
+    elif _looks_swapped(seg, frame, camera, skin, step):
+        eyes.swapped += 1
+    for t in tracker.tracks:
+        if "skin" not in t.tags and index in t.seen:
+            k = next(k for k, d in enumerate(dets) if d is t.seen[index])
+            b = blobs[k]
+            share = float(seg.skin[b.v // step, b.u // step].mean())
+            t.tags["skin"] = share > SKIN_OBJECT and not hand
+            t.tags["rest"] = t.seen[index].height
+
+
+def _looks_swapped(seg: Segmentation, frame: Frame, camera: Camera, skin: SkinModel,
+                   step: int) -> bool:
+    """No hand, but foreground crossing the table edge that is skin once red and blue
+    are swapped (an arm in a BGR image)."""
+    outside = table_geometry(camera, step).outside.astype(bool)
+    vs, us = np.nonzero(seg.foreground & outside)
+    if len(vs) < _ARM_PIXELS:
+        return False
+    colors = frame.color[vs * step, us * step]
+    return bool(skin.classify(colors[:, ::-1]).mean() > 0.5 > skin.classify(colors).mean())
+
+
+def _warnings(eyes: _Eyes, used: int) -> tuple[str, ...]:
+    out = []
+    if not eyes.hands:
+        out.append(f"no hand was seen in any of the {used} usable frames (was anything "
+                   "demonstrated? does the skin model fit this camera?)")
+    if eyes.swapped >= SWAPPED_FRAMES:
+        out.append(f"colours look channel-swapped in {eyes.swapped} frames (no skin, but the "
+                   "arm is skin-coloured with red and blue swapped: an RGB image written "
+                   "as BGR?)")
+    return tuple(out)
 
 
 def _frames(frames: Iterable[Frame] | Recording):
@@ -133,26 +227,48 @@ def _where(frames: Any, index: int) -> str:
     return f"frame {index}"
 
 
-def _summarise(t: Track, used: list[int], radius: float, lift_threshold: float,
+def _summarise(t: Track, used: list[int], eyes: _Eyes, radius: float, lift_threshold: float,
                move_threshold: float, min_lift_frames: int, edge_margin: float) -> ObjectTrack:
-    seen = [t.seen[i] for i in sorted(t.seen)]
+    order = sorted(t.seen)
+    seen = [t.seen[i] for i in order]
     first, last = seen[0], seen[-1]
     seen_at_end = used[-1] in t.seen
+    outside = off_table_state(radius)
     final = last.state
-    if not seen_at_end and (last.state == "off_table"
-                            or math.hypot(*last.centroid) > radius - edge_margin):
-        final = "off_table"
+    at_edge = last.state == outside or math.hypot(*last.centroid) > radius - edge_margin
+    if not seen_at_end and at_edge:
+        final = outside
+    arrived = order[0] != used[0]
+    initial = outside if arrived else first.state
     rest = float(np.median([d.height for d in seen[:3]]))
     lifts = np.array([d.height - rest for d in seen])
-    lifted = int(np.count_nonzero(lifts > lift_threshold)) >= min_lift_frames
-    moved = final != first.state or _dist(first, last) > move_threshold
-    motion = ("place" if lifted else "push") if moved else "none"
+    moved = arrived or final != first.state or _dist(first, last) > move_threshold
+    read = read_motion(t.seen, used, eyes.hands, moved=moved, arrived=arrived,
+                       at_edge=at_edge, lift_threshold=lift_threshold,
+                       move_threshold=move_threshold, min_lift_frames=min_lift_frames)
+    on_line = (not arrived and _near_line(first.centroid, radius)) or \
+        (seen_at_end and _near_line(last.centroid, radius))
+    uncertain = read.confidence < UNCERTAIN_BELOW or on_line or not seen_at_end
+    confidence = read.confidence * (0.5 if on_line or not seen_at_end else 1.0)
     track = tuple((i, t.seen[i].centroid if i in t.seen else None)
-                  for i in used if i >= min(t.seen))
-    return ObjectTrack(id=t.id, initial=first.state, final=final, motion=motion,
+                  for i in used if i >= order[0])
+    return ObjectTrack(id=t.id, initial=initial, final=final, motion=read.motion,
                        centroid_start=first.centroid, centroid_end=last.centroid,
                        max_lift=float(max(lifts.max(), 0.0)), seen_at_end=seen_at_end,
-                       track=track)
+                       track=track, confidence=confidence, uncertain=uncertain,
+                       cues=dict(read.cues))
+
+
+def off_table_state(radius: float) -> str:
+    """The state of a point beyond the table edge (by the one state classifier)."""
+    return region_of(2.0 * radius + 1.0, 0.0, radius)
+
+
+def _near_line(xy: tuple[float, float], radius: float) -> bool:
+    """Some point within LINE_MARGIN of ``xy`` is in another state."""
+    here = region_of(xy[0], xy[1], radius)
+    return any(region_of(xy[0] + LINE_MARGIN * math.cos(a), xy[1] + LINE_MARGIN * math.sin(a),
+                         radius) != here for a in np.linspace(0, 2 * math.pi, 8, endpoint=False))
 
 
 def _dist(a: Detection, b: Detection) -> float:
