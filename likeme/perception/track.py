@@ -3,11 +3,16 @@ most one object appears or disappears per frame).
 
 Each frame, detections are matched to tracks in three rounds:
 
-1. centroid within ``gate`` [m] of a track's last known position (the most pairs, then the
-   least total distance: closest pairs first swaps identities on near ties);
-2. a detection left over goes to a confirmed track that was not matched, the most recently
-   seen first, then the nearest (an object hidden by the hand, or carried far while
-   hidden, keeps its identity): objects do not appear from nowhere while one is missing;
+1. centroid within ``gate`` [m] of the last position of a track seen in the previous
+   frame, or within ``reappear`` [m] of a hidden track's (it comes back where it
+   vanished); the most pairs, then the least total distance (closest pairs first swaps
+   identities on near ties);
+2. a detection left over goes to a confirmed track that was not matched: first those
+   whose last position is now vacated (``occupied(xy)`` False: nothing stands there, so
+   the object was carried away -- one hidden in place under the arm keeps its place),
+   the most recently seen first, then the nearest (an object carried far while hidden
+   keeps its identity; one carried over another does not take the other's): objects do
+   not appear from nowhere while one is missing;
 3. otherwise, if fewer than ``max_objects`` are known, the largest leftover detection
    starts a tentative track, confirmed after ``confirm_frames`` frames in a row (a hand
    fragment that flickers for a frame or two never becomes an object).
@@ -18,6 +23,7 @@ The objects of the first frame are confirmed at once (the scene before the hand 
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
 from dataclasses import dataclass, field
 
 from likeme.perception.state import Detection
@@ -41,10 +47,11 @@ class Track:
 class Tracker:
     """Feed ``update(index, detections)`` frame by frame; read ``objects`` at the end."""
 
-    def __init__(self, *, max_objects: int = 3, gate: float = 0.2,
+    def __init__(self, *, max_objects: int = 3, gate: float = 0.2, reappear: float = 0.05,
                  confirm_frames: int = 3) -> None:
         self.max_objects = max_objects
         self.gate = gate
+        self.reappear = reappear
         self.confirm_frames = confirm_frames
         self.tracks: list[Track] = []
         self.frames: list[int] = []
@@ -62,8 +69,12 @@ class Tracker:
         last = self.frames[-1]
         return [t.seen[last].centroid for t in self.objects if last in t.seen]
 
-    def update(self, index: int, detections: list[Detection]) -> None:
+    def update(self, index: int, detections: list[Detection],
+               occupied: Callable[[tuple[float, float]], bool] | None = None) -> None:
+        """Match one frame's detections. occupied(xy): something stands at table point xy
+        now (None: assume so)."""
         first = not self.frames
+        prev = self.frames[-1] if self.frames else None
         self.frames.append(index)
         if first:
             for det in detections[:self.max_objects]:
@@ -72,15 +83,23 @@ class Tracker:
         free = list(range(len(detections)))
         matched: set[int] = set()
         for group in (self.objects, [t for t in self.tracks if not t.confirmed]):
-            for ti, di in _greedy(group, detections, free, self.gate):
+            gates = [self.gate if prev in t.seen else self.reappear for t in group]
+            for ti, di in _greedy(group, detections, free, gates):
                 self._hit(group[ti], index, detections[di])
                 matched.add(id(group[ti]))
                 free.remove(di)
         missing = [t for t in self.objects if id(t) not in matched]
-        for ti, di in _greedy(missing, detections, free, math.inf, recent_first=True):
-            self._hit(missing[ti], index, detections[di])
-            matched.add(id(missing[ti]))
-            free.remove(di)
+        if occupied is not None:
+            vacated = [t for t in missing if not occupied(t.last.centroid)]
+            groups = [vacated, [t for t in missing if t not in vacated]]
+        else:
+            groups = [missing]
+        for group in groups:
+            for ti, di in _greedy(group, detections, free, [math.inf] * len(group),
+                                  recent_first=True):
+                self._hit(group[ti], index, detections[di])
+                matched.add(id(group[ti]))
+                free.remove(di)
         self.tracks = [t for t in self.tracks if t.confirmed or id(t) in matched]
         for t in self.tracks:
             if id(t) not in matched:
@@ -109,9 +128,9 @@ class Tracker:
         self._next_id += 1
 
 
-def _greedy(tracks: list[Track], dets: list[Detection], free: list[int], gate: float,
+def _greedy(tracks: list[Track], dets: list[Detection], free: list[int], gates: list[float],
             recent_first: bool = False) -> list[tuple[int, int]]:
-    """Track-detection pairs within ``gate``: the most pairs, then the least total distance
+    """Track-detection pairs within each track's gate: the most pairs, then the least total distance
     (not closest pairs first: that swaps identities when two distances nearly tie). With
     ``recent_first``, tracks seen most recently are matched first (one that just vanished
     was carried off; one missing for long is hidden where it was)."""
@@ -121,15 +140,16 @@ def _greedy(tracks: list[Track], dets: list[Detection], free: list[int], gate: f
     out: list[tuple[int, int]] = []
     left = list(free)
     for group in groups:
-        pairs = _best(group, left, lambda ti, d: _dist(tracks[ti].last, dets[d]), gate)
+        pairs = _best(group, left, lambda ti, d: _dist(tracks[ti].last, dets[d]), gates)
         out.extend(pairs)
         left = [d for d in left if d not in {d for _, d in pairs}]
     return out
 
 
-def _best(rows: list[int], cols: list[int], cost, gate: float) -> list[tuple[int, int]]:
-    """The assignment of rows to cols (cost <= gate) with the most pairs, then the least total
-    cost; exhaustive, as there are only a few objects (at most max_objects + 1 tracks)."""
+def _best(rows: list[int], cols: list[int], cost, gates: list[float]) -> list[tuple[int, int]]:
+    """The assignment of rows to cols (cost <= the row's gate) with the most pairs, then
+    the least total cost; exhaustive, as there are only a few objects (at most
+    max_objects + 1 tracks)."""
     c = {(r, k): cost(r, k) for r in rows for k in cols}
     best: list = [0, 0.0, []]
 
@@ -140,7 +160,7 @@ def _best(rows: list[int], cols: list[int], cost, gate: float) -> list[tuple[int
             return
         search(i + 1, used, pairs, total)  # row i unmatched
         for k in cols:
-            if k not in used and c[rows[i], k] <= gate:
+            if k not in used and c[rows[i], k] <= gates[rows[i]]:
                 pairs.append((rows[i], k))
                 search(i + 1, used | {k}, pairs, total + c[rows[i], k])
                 pairs.pop()

@@ -52,6 +52,8 @@ SKIN_OBJECT = 0.5      # share of an object's pixels in the skin band that make 
 KEEP_MARGIN = 0.012    # [m] a skin-like object's keep disc: half its length + this
 KEEP_ABOVE = 0.015     # [m] ... and up to this above its resting top
 SWAPPED_FRAMES = 2     # frames whose arm is skin only with red and blue swapped: a warning
+OCCUPIED_PX = 2        # [grid px] half-window looked at for "something stands there"
+OCCUPIED_Z = 0.03      # [m] height of the point looked at (an object's middle)
 _ARM_PIXELS = 40       # [grid px] foreground past the table edge that can be an arm
 
 
@@ -170,7 +172,7 @@ def _look(index: int, frame: Frame, camera: Camera, background: Background,
     blobs = split_merged(seg.blobs, priors) if len(priors) >= 2 else seg.blobs
     blobs = blobs[:camera.max_objects]
     dets = [describe_blob(b, table_radius=camera.table_radius, step=step) for b in blobs]
-    tracker.update(index, dets)
+    tracker.update(index, dets, occupied=_occupancy(seg, camera, step))
     hand = bool(seg.hand.any())
     if hand:
         eyes.hands[index] = seg.hand_points.astype(np.float32)
@@ -183,6 +185,20 @@ def _look(index: int, frame: Frame, camera: Camera, background: Background,
             share = float(seg.skin[b.v // step, b.u // step].mean())
             t.tags["skin"] = share > SKIN_OBJECT and not hand
             t.tags["rest"] = t.seen[index].height
+
+
+def _occupancy(seg: Segmentation, camera: Camera, step: int):
+    """occupied(xy): foreground within OCCUPIED_PX grid pixels of table point xy's image."""
+    def occupied(xy: tuple[float, float]) -> bool:
+        uv = camera.table_to_pixels(np.array([[xy[0], xy[1], OCCUPIED_Z]]))[0]
+        if not np.all(np.isfinite(uv)):
+            return False
+        c, r = int(uv[0]) // step, int(uv[1]) // step
+        h, w = seg.foreground.shape
+        r0, r1 = max(r - OCCUPIED_PX, 0), min(r + OCCUPIED_PX + 1, h)
+        c0, c1 = max(c - OCCUPIED_PX, 0), min(c + OCCUPIED_PX + 1, w)
+        return bool(r1 > r0 and c1 > c0 and seg.foreground[r0:r1, c0:c1].mean() > 0.5)
+    return occupied
 
 
 def _looks_swapped(seg: Segmentation, frame: Frame, camera: Camera, skin: SkinModel,

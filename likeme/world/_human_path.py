@@ -18,9 +18,10 @@ from likeme.world.camera import Kinect
 
 __all__ = ["Segment", "plan_place", "plan_push", "play", "to_circle"]
 
-_HUMAN_HEADING = np.array([-1.0, 0.0])  # the human stands at +x and reaches towards -x
 _GAP = 0.008            # [m] palm to object surface (the fingertips touch it)
 _ENTRY = 0.12           # [m] the hand enters this far beyond the table edge
+_PINCH_DEPTH = 0.015    # [m] a pinch holds the object this far below its top
+_FINGERTIP_Z = 0.012    # [m] fingertips push this high above the object's bottom
 _HAND_SPEED, _CARRY_SPEED, _PUSH_SPEED = 0.9, 0.6, 0.45  # [m/s] average speeds
 
 
@@ -34,15 +35,21 @@ class Segment(NamedTuple):
 
 
 def plan_place(model: mujoco.MjModel, data: mujoco.MjData, bid: int, goal: np.ndarray, *,
-               lift: float, off_table: bool) -> list[Segment]:
-    """Grasp from the human's side, lift ``lift`` clear, carry to ``goal`` (x, y), put down."""
-    del off_table  # the landing surface is found by a ray, wherever the goal is
-    heading = _HUMAN_HEADING
+               lift: float, grasp: str = "side", side: float = 0.0) -> list[Segment]:
+    """Reach in from the table side at polar angle ``side`` [rad], grasp (``grasp``: "side"
+    the palm against the object's near side, "pinch" the fingertips at its top, "top" the
+    palm flat on its top), lift ``lift`` clear, carry to ``goal`` (x, y), put down."""
+    heading = -np.array([np.cos(side), np.sin(side)])
     yaw = float(np.arctan2(heading[1], heading[0]))
     com, corners = data.xpos[bid].copy(), _corners(model, data, bid)
     bottom, top = corners[:, 2].min(), corners[:, 2].max()
-    grasp_z = bottom + np.clip(0.5 * (top - bottom), 0.025, 0.06)
-    contact = _point(com[:2] - (_support(corners, com, -heading) + _GAP) * heading, grasp_z)
+    if grasp == "top":
+        contact = _point(com[:2], top + 0.002)
+    else:
+        grasp_z = bottom + np.clip(0.5 * (top - bottom), 0.025, 0.06)
+        if grasp == "pinch":
+            grasp_z = max(grasp_z, top - _PINCH_DEPTH)
+        contact = _point(com[:2] - (_support(corners, com, -heading) + _GAP) * heading, grasp_z)
     offset = com - contact
     up = np.array([0.0, 0.0, lift + 0.01 - bottom])
     drop_xy = goal - offset[:2]
@@ -59,16 +66,18 @@ def plan_place(model: mujoco.MjModel, data: mujoco.MjData, bid: int, goal: np.nd
 
 
 def plan_push(model: mujoco.MjModel, data: mujoco.MjData, bid: int, goal: np.ndarray, *,
-              lift: float, off_table: bool) -> list[Segment]:
+              off_table: bool, low: bool = False) -> list[Segment]:
     """Put the palm behind the object on the line to ``goal`` and slide it there (or, for
-    ``off_table``, until it is wholly beyond the edge and falls)."""
-    del lift
+    ``off_table``, until it is wholly beyond the edge and falls); ``low``: with the
+    fingertips, just above the table."""
     com, corners = data.xpos[bid].copy(), _corners(model, data, bid)
     line = goal - com[:2]
     heading = line / max(np.linalg.norm(line), 1e-9)
     yaw = float(np.arctan2(heading[1], heading[0]))
     bottom, top = corners[:, 2].min(), corners[:, 2].max()
     push_z = bottom + np.clip(0.35 * (top - bottom), 0.02, 0.04)  # palm below the top
+    if low:
+        push_z = bottom + _FINGERTIP_Z
     contact = _point(com[:2] - (_support(corners, com, -heading) + _GAP) * heading, push_z)
     if off_table:
         reach = np.max(np.linalg.norm(corners[:, :2] - com[:2], axis=1))

@@ -20,6 +20,8 @@ target area are tried, so the human does not knock the other objects about.
 
 from __future__ import annotations
 
+from dataclasses import dataclass
+
 import mujoco
 import numpy as np
 
@@ -29,7 +31,8 @@ from likeme.world import layout
 from likeme.world._human_path import Segment, plan_place, plan_push, play, to_circle
 from likeme.world.camera import Kinect
 
-__all__ = ["hand_mjcf", "demonstrate", "SKIN_RGBA", "LIFT", "TARGET_JITTER", "CLEARANCE",
+__all__ = ["hand_mjcf", "demonstrate", "Person", "random_person", "dress", "GRASPS", "PUSHES",
+           "SKIN_RGBA", "LIFT", "TARGET_JITTER", "CLEARANCE",
            "ARM_CLEARANCE", "MOTIONS"]
 
 SKIN_RGBA = (0.74, 0.42, 0.30, 1.0)  # rendered: OpenCV hue 8-10, S > 100, V > 60: skin by default
@@ -42,40 +45,123 @@ MOTIONS = ("place", "push")
 _FOREARM_LENGTH = 1.45  # [m] wrist to elbow-and-beyond: long, so it always leaves the table
 _FOREARM_RISE = np.radians(20.0)
 _MAX_SECONDS = 3.8      # [s] a demonstration is squeezed to at most this much simulated time
+_WRIST = 0.12           # [m] bare skin from the wrist before a sleeve starts
+GRASPS = ("side", "top", "pinch")
+PUSHES = ("flat", "fingertips")
+# A realistic range of skin tones (rendered RGB in [0, 1]), dark to light: all inside the
+# default skin band (OpenCV hue 5-15, S > 80, V > 90 under the scene's lights).
+SKIN_DARK = (0.45, 0.25, 0.16)
+SKIN_LIGHT = (0.86, 0.60, 0.48)
+
+
+# The hand's geoms in the hand frame, per grasp style: name -> (type, size, fromto or pos).
+# "side" is the hand of a side grasp and of every push (palm facing +x, the fingers at +y);
+# "top" lays the palm flat over the object (the origin is the object's top centre) with
+# the fingers hanging at its far side; the forearm always runs back (-x) rising.
+def _layout(style: str) -> dict[str, tuple[str, tuple[float, ...], tuple[float, ...]]]:
+    c, s = np.cos(_FOREARM_RISE), np.sin(_FOREARM_RISE)
+    if style == "top":
+        wrist = (-0.05, 0.0, 0.025)
+        geoms = {"palm": ("box", (0.045, 0.042, 0.012), (0.0, 0.0, 0.014)),
+                 "thumb": ("capsule", (0.011,), (-0.01, -0.045, 0.012, 0.02, -0.05, -0.01)),
+                 "fingers": ("box", (0.012, 0.035, 0.022), (0.05, 0.0, -0.004))}
+    else:
+        wrist = (-0.04, 0.0, 0.0)
+        geoms = {"palm": ("box", (0.014, 0.045, 0.03), (-0.014, 0.0, 0.0)),
+                 "thumb": ("capsule", (0.011,), (-0.024, -0.03, 0.02, -0.006, -0.052, 0.002)),
+                 "fingers": ("box", (0.013, 0.012, 0.022), (-0.013, 0.05, 0.004))}
+    elbow = (wrist[0] - _WRIST * c, 0.0, wrist[2] + _WRIST * s)
+    end = (wrist[0] - _FOREARM_LENGTH * c, 0.0, wrist[2] + _FOREARM_LENGTH * s)
+    geoms["wrist"] = ("capsule", (0.034,), (*wrist, *elbow))
+    geoms["forearm"] = ("capsule", (0.036,), (*elbow, *end))
+    return geoms
 
 
 def hand_mjcf() -> str:
     """The mocap body ``layout.HAND_BODY`` (for ``<worldbody>``), parked at HAND_PARK."""
     rgba = " ".join(f"{c:g}" for c in SKIN_RGBA)
     common = f'group="{layout.GROUP_HAND}" contype="0" conaffinity="0" rgba="{rgba}" mass="0.01"'
-    end = (-_FOREARM_LENGTH * np.cos(_FOREARM_RISE), 0.0, _FOREARM_LENGTH * np.sin(_FOREARM_RISE))
     park = " ".join(f"{v:g}" for v in layout.HAND_PARK)
     name = layout.HAND_BODY
-    return "\n".join([
-        f'<body name="{name}" mocap="true" pos="{park}">',
-        f'  <geom name="{name}_palm" type="box" size="0.014 0.045 0.03" pos="-0.014 0 0" '
-        f'{common}/>',
-        f'  <geom name="{name}_thumb" type="capsule" size="0.011" '
-        f'fromto="-0.024 -0.03 0.02 -0.006 -0.052 0.002" {common}/>',
-        f'  <geom name="{name}_fingers" type="box" size="0.013 0.012 0.022" '
-        f'pos="-0.013 0.05 0.004" {common}/>',
-        f'  <geom name="{name}_forearm" type="capsule" size="0.036" '
-        f'fromto="-0.04 0 0 {end[0]:.4f} 0 {end[2]:.4f}" {common}/>',
-        "</body>",
-    ])
+    lines = [f'<body name="{name}" mocap="true" pos="{park}">']
+    for part, (kind, size, where) in _layout("side").items():
+        size_s = " ".join(f"{v:g}" for v in size)
+        place = ("fromto" if len(where) == 6 else "pos") + '="' + \
+            " ".join(f"{v:.4f}" for v in where) + '"'
+        lines.append(f'  <geom name="{name}_{part}" type="{kind}" size="{size_s}" {place} '
+                     f'{common}/>')
+    return "\n".join([*lines, "</body>"])
+
+
+@dataclass(frozen=True)
+class Person:
+    """How the simulated person demonstrates: ``grasp`` (GRASPS: "side" from beside,
+    "top" with the palm over the object, "pinch" with the fingertips at its top),
+    ``push`` (PUSHES: "flat" the flat hand behind it, "fingertips" low and narrow),
+    ``side``: polar angle [rad] of the table side the arm enters from (a place comes from
+    there; a push from behind the object, whatever the side), ``skin`` RGB in [0, 1], and
+    ``sleeve`` RGB (None: a bare forearm)."""
+
+    grasp: str = "side"
+    push: str = "flat"
+    side: float = 0.0
+    skin: tuple[float, float, float] = SKIN_RGBA[:3]
+    sleeve: tuple[float, float, float] | None = None
+
+    def __post_init__(self) -> None:
+        if self.grasp not in GRASPS:
+            raise UnknownNameError("grasp", self.grasp, GRASPS, where="Person")
+        if self.push not in PUSHES:
+            raise UnknownNameError("push", self.push, PUSHES, where="Person")
+
+
+def random_person(rng: np.random.Generator) -> Person:
+    """A person drawn from ``rng``: grasp, push style, side, skin tone and sleeve."""
+    tone = rng.uniform()
+    skin = tuple(float(a + (b - a) * tone) for a, b in zip(SKIN_DARK, SKIN_LIGHT, strict=True))
+    sleeve = None if rng.uniform() < 0.4 else tuple(float(v) for v in rng.uniform(0, 1, 3))
+    return Person(grasp=GRASPS[rng.integers(len(GRASPS))],
+                  push=PUSHES[rng.integers(len(PUSHES))],
+                  side=float(rng.uniform(-np.pi, np.pi)), skin=skin, sleeve=sleeve)
+
+
+def dress(model: mujoco.MjModel, person: Person, *, style: str) -> None:
+    """Lay the hand's geoms out for ``style`` ("side" or "top") and colour them."""
+    name = layout.HAND_BODY
+    for part, (_kind, size, where) in _layout(style).items():
+        g = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_GEOM, f"{name}_{part}")
+        if g < 0:
+            continue
+        if len(where) == 6:
+            a, b = np.asarray(where[:3]), np.asarray(where[3:])
+            axis = b - a
+            model.geom_pos[g] = 0.5 * (a + b)
+            quat = np.zeros(4)
+            mujoco.mju_quatZ2Vec(quat, axis / np.linalg.norm(axis))
+            model.geom_quat[g] = quat
+            model.geom_size[g, :2] = (size[0], 0.5 * np.linalg.norm(axis))
+        else:
+            model.geom_pos[g] = where
+            model.geom_quat[g] = (1.0, 0.0, 0.0, 0.0)
+            model.geom_size[g] = size
+        rgb = person.sleeve if part == "forearm" and person.sleeve is not None else person.skin
+        model.geom_rgba[g] = (*rgb, 1.0)
 
 
 def demonstrate(model: mujoco.MjModel, data: mujoco.MjData, *, body: str | int, motion: str,
                 target: str, kinect: Kinect, rng: np.random.Generator, fps: float = 15.0,
-                trace: list | None = None) -> list[Frame]:
+                trace: list | None = None, person: Person | None = None) -> list[Frame]:
     """Move object ``body`` to state ``target`` by ``motion`` and return the frames seen.
 
     kinect: a ``likeme.world.camera.Kinect`` on ``model``; frames at ``fps`` of simulated
     time, the first before the hand enters, the last after it left (<= 3.8 s, <= 58
     frames). ``target``: a key of ``layout.REGION_CENTRES`` or ``"off_table"``.
     trace: if given, gets one ``(time [s], (x, y, z) [m] of the object's bottom centre)``
-    per frame, for checking lift height. Advances ``data`` (physics) as it goes.
+    per frame, for checking lift height. person: how the person moves and looks
+    (default ``Person()``: a bare-armed side grasp from the human's side, +x). Advances
+    ``data`` (physics) as it goes.
     """
+    person = Person() if person is None else person
     if motion not in MOTIONS:
         raise UnknownNameError("motion", motion, MOTIONS, where="demonstrate")
     valid = (*layout.REGION_CENTRES, "off_table")
@@ -92,9 +178,14 @@ def demonstrate(model: mujoco.MjModel, data: mujoco.MjData, *, body: str | int, 
         raise WorldError(f"demonstrate: {model.body(bid).name!r} is off the table; a push "
                          "cannot slide it back up onto the table (use motion='place')")
     goal = _goal_xy(model, data, bid, target, motion, rng)
-    plan = plan_place if motion == "place" else plan_push
-    segments: list[Segment] = plan(model, data, bid, goal, lift=LIFT,
-                                   off_table=target == "off_table")
+    style = person.grasp if motion == "place" else person.push
+    dress(model, person, style="top" if style == "top" else "side")
+    if motion == "place":
+        segments = plan_place(model, data, bid, goal, lift=LIFT, grasp=person.grasp,
+                              side=person.side)
+    else:
+        segments = plan_push(model, data, bid, goal, off_table=target == "off_table",
+                             low=person.push == "fingertips")
     segments = _squeeze(segments, _MAX_SECONDS)
     return play(model, data, segments, bid=bid, joint=joint, mocap=hand_mocap,
                 kinect=kinect, rng=rng, fps=fps, trace=trace)
