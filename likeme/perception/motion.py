@@ -8,13 +8,15 @@ object, over the usable frames of a demonstration (all heights above the table [
    its resting top (its height in the first frames it was seen);
 2. *hidden carry*: a gap -- a run of frames in which the object is not seen while a hand
    is in view -- after which the object is seen again more than ``move_threshold`` from
-   where it vanished, or never again (unless it was last seen at the table edge: it
-   went over it, as a push off the table does). In the gap frames the hand's lowest
-   visible part near the path from the vanishing point to the reappearance point (its
-   10th-percentile height within HAND_REACH of that segment) is the height of what it
-   holds: more than ``lift_threshold + HAND_THICKNESS`` above the resting top is a
-   lifted frame (the palm's own thickness is not a lift), within ``lift_threshold`` of
-   it a hand at table level (a hidden push);
+   where it vanished (with the hand lifted over the path, or farther than GAP_SLACK x its
+   fastest frame-to-frame step while seen times the frames missed: a pushed object half
+   hidden for a frame or two keeps a continuous path), or never again (unless it was last
+   seen at the table edge: it went over it, as a push off the table does). In the gap
+   frames the hand's lowest visible part near the path from the vanishing point to the
+   reappearance point (its 10th-percentile height within HAND_REACH of that segment) is
+   the height of what it holds: more than ``lift_threshold + HAND_THICKNESS`` above the
+   resting top is a lifted frame (the palm's own thickness is not a lift), within
+   ``lift_threshold`` of it a hand at table level (a hidden push);
 3. *continuity*: a pushed object stays on the table in contact with the hand and is seen
    along its way; the share of frames it was seen between leaving its start and reaching
    its end is the path's continuity;
@@ -46,6 +48,7 @@ __all__ = ["MotionRead", "read_motion", "PLACE", "PUSH", "NONE", "HAND_REACH",
 PLACE, PUSH, NONE = "place", "push", "none"   # the demonstration motions perception reads
 HAND_REACH = 0.08      # [m] hand points this near the object's path are over it
 HAND_THICKNESS = 0.03  # [m] a palm over an object shows its top this much above the object
+GAP_SLACK = 1.5        # a gap is a jump beyond this x its fastest seen frame-to-frame step
 _MIN_NEAR = 5          # hand points near the path for a height reading in a frame
 CONF_VISIBLE, CONF_HIDDEN, CONF_HIDDEN_PUSH, CONF_NO_CUE = 1.0, 0.9, 0.7, 0.5
 
@@ -96,6 +99,9 @@ def _hidden(seen, order, used, hands, rest, lift_threshold, move_threshold, at_e
     lifted = low = 0
     jump = 0.0
     pos = {i: k for k, i in enumerate(used)}
+    speed = max((float(np.linalg.norm(np.subtract(seen[b].centroid, seen[a].centroid)))
+                 for a, b in zip(order[:-1], order[1:], strict=True)
+                 if pos[b] == pos[a] + 1), default=0.0)
     for a, b in zip(order, [*order[1:], None], strict=True):
         stop = pos[b] if b is not None else len(used)
         gap = used[pos[a] + 1:stop]
@@ -107,13 +113,13 @@ def _hidden(seen, order, used, hands, rest, lift_threshold, move_threshold, at_e
         d = math.inf if b is None else float(np.linalg.norm(p1 - p0))
         if d <= move_threshold:
             continue
-        jump = max(jump, d)
-        for i in with_hand:
-            floor = _hand_floor(hands[i], p0, p1)
-            if floor is None:
-                continue
-            lifted += floor - rest > lift_threshold + HAND_THICKNESS
-            low += abs(floor - rest) <= lift_threshold
+        floors = [f for f in (_hand_floor(hands[i], p0, p1) for i in with_hand)
+                  if f is not None]
+        up = sum(f - rest > lift_threshold + HAND_THICKNESS for f in floors)
+        lifted += up
+        if up or d > GAP_SLACK * speed * (len(gap) + 1):   # else a continuous path
+            jump = max(jump, d)
+            low += sum(abs(f - rest) <= lift_threshold for f in floors)
     return lifted, low, jump
 
 
