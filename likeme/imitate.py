@@ -25,13 +25,15 @@ __all__ = ["Seen", "Episode", "watch_demonstration", "human_helps", "true_state"
 class Seen:
     """What the robot saw in a demonstration: the moved object's initial and final
     states and motion (``place`` lifted, ``push`` slid, ``none`` nothing moved), and how
-    many frames perception used / skipped as unusable."""
+    many frames perception used / skipped as unusable; uncertain: perception was not sure
+    of what it saw (the loop then asks the person rather than acting on it)."""
 
     initial: str
     final: str
     motion: str
     frames_used: int
     frames_skipped: int
+    uncertain: bool = False
 
 
 def watch_demonstration(robot: Any, *, kind: str, initial: str, final: str, motion: str,
@@ -49,9 +51,11 @@ def watch_demonstration(robot: Any, *, kind: str, initial: str, final: str, moti
     after = perceive_state(robot, background)
     tracks = sorted(seen.objects, key=lambda t: t.motion == "none")  # moved objects first
     if not tracks:
-        return Seen("off_table", after, "none", seen.frames_used, seen.frames_skipped)
+        return Seen("off_table", after, "none", seen.frames_used, seen.frames_skipped,
+                    uncertain=True)
     track = tracks[0]
-    return Seen(track.initial, after, track.motion, seen.frames_used, seen.frames_skipped)
+    return Seen(track.initial, after, track.motion, seen.frames_used, seen.frames_skipped,
+                uncertain=seen.uncertain)
 
 
 def true_state(robot: Any, name: str = OBJECT) -> str | None:
@@ -124,7 +128,7 @@ def imitate(model: Model, robot: Any, *, kind: str, initial: str, final: str,
                       current=current)
     target = domain.goals[decision.goal]
     outcome = None
-    if decision.ask_human:
+    if decision.ask_human or seen.uncertain:   # unsure what was shown: ask the person
         # the human helps the way it demonstrated, but lifts what lies off the table
         helps = motion if motion in domain.motions and current != "off_table" else "place"
         if target != current:  # already there: nothing for the human to do
