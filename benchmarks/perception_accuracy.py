@@ -51,6 +51,7 @@ KINDS = {  # semi-axes [m], RGB
 }
 SKIN_DARK, SKIN_LIGHT = (115, 64, 41), (225, 165, 130)
 MATCH = 0.06  # [m] a read object is the true object that started this near
+VERBOSE = False
 
 
 def _pose(rng: np.random.Generator) -> tuple[np.ndarray, np.ndarray, str]:
@@ -214,6 +215,11 @@ def run(cases, label: str) -> dict:
         result = watch(frames, camera=camera, background=Background.from_frames([background]))
         frames_total += len(frames)
         m, f = score(result, truth)
+        if not (m and f) and VERBOSE:
+            print(f"  wrong: {category} motion {'ok' if m else 'WRONG'} final "
+                  f"{'ok' if f else 'WRONG'}: " + "; ".join(
+                      f"{o.initial}->{o.final} {o.motion} {o.confidence:.2f}"
+                      for o in result.objects), flush=True)
         for key in ("all", *[f"{k}: {v}" for k, v in category.items()]):
             row = per[key]
             row[0] += 1
@@ -234,7 +240,10 @@ def main() -> None:
     parser.add_argument("--n", type=int, default=240, help="ray-cast demonstrations")
     parser.add_argument("--sim", type=int, default=0, help="simulator demonstrations")
     parser.add_argument("--seed", type=int, default=0)
+    parser.add_argument("--verbose", action="store_true", help="print every wrong reading")
     args = parser.parse_args()
+    global VERBOSE
+    VERBOSE = args.verbose
     run((synthetic_case(args.seed * 100003 + i) for i in range(args.n)), "ray-caster")
     if args.sim:
         run(sim_cases(args.sim, args.seed), "MuJoCo simulator")

@@ -1,13 +1,18 @@
-"""``likeme watch FOLDER [--json]``: what happened in a recorded demonstration."""
+"""``likeme watch FOLDER [--json] [--overlay DIR]``: what happened in a recorded demonstration."""
 
 from __future__ import annotations
 
 import argparse
 import json
 import sys
+from pathlib import Path
 
-from likeme.core.errors import DataError
-from likeme.perception import Background, load_recording, watch
+import cv2
+
+from likeme.core.errors import DataError, FrameError
+from likeme.core.files import write_atomic
+from likeme.perception import Background, load_recording, overlay, watch
+from likeme.perception.overlay import strip, strip_frames
 
 HELP = "what happened in a recorded demonstration: per object its states and motion"
 
@@ -23,6 +28,9 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
                         help="rise [m] above rest that makes a motion a place (default 0.03)")
     parser.add_argument("--track", action="store_true",
                         help="also print every object's centroid per frame")
+    parser.add_argument("--overlay", metavar="DIR",
+                        help="write DIR/strip.png (a few overlay frames under what was read: "
+                             "hand, objects, states, motion) and DIR/NNNNNN.overlay.png")
 
 
 def run(args: argparse.Namespace) -> int:
@@ -35,6 +43,10 @@ def run(args: argparse.Namespace) -> int:
     for index, reason in result.skipped:
         print(f"likeme watch: warning: frame {rec.name(index)} skipped: {reason}",
               file=sys.stderr)
+    for warning in result.warnings:
+        print(f"likeme watch: warning: {warning}", file=sys.stderr)
+    if args.overlay:
+        _write_overlays(Path(args.overlay), rec, bg, result)
     if args.json:
         out = result.to_json()
         if args.track:
@@ -45,7 +57,8 @@ def run(args: argparse.Namespace) -> int:
     print(f"{rec.folder}: {result.frames_used} frames used, {result.frames_skipped} skipped, "
           f"{len(result.objects)} object(s)")
     for o in result.objects:
-        hidden = "" if o.seen_at_end else "  (not seen at the end)"
+        hidden = ("" if o.seen_at_end else "  (not seen at the end)") + \
+            (f"  confidence {o.confidence:.2f}" + ("  UNCERTAIN: ask" if o.uncertain else ""))
         print(f"  object {o.id}: {o.initial:>9} -> {o.final:<9}  {o.motion:<5}  "
               f"({o.centroid_start[0]:+.3f}, {o.centroid_start[1]:+.3f}) -> "
               f"({o.centroid_end[0]:+.3f}, {o.centroid_end[1]:+.3f}) m  "
@@ -55,3 +68,26 @@ def run(args: argparse.Namespace) -> int:
                 where = "not seen" if c is None else f"({c[0]:+.3f}, {c[1]:+.3f})"
                 print(f"    {rec.name(i)}  {where}")
     return 0
+
+
+def _write_overlays(folder: Path, rec, bg: Background, result) -> None:
+    """The strip and the overlay frames it shows, as PNGs in ``folder`` (created)."""
+    try:
+        folder.mkdir(parents=True, exist_ok=True)
+    except OSError as exc:
+        raise DataError(f"{folder}: cannot create the overlay folder ({exc.strerror})") from None
+    _png(folder / "strip.png", strip(rec, result, camera=rec.camera, background=bg))
+    for i in strip_frames(len(rec)):
+        try:
+            pic = overlay(rec[i], camera=rec.camera, background=bg).image
+        except FrameError:
+            continue
+        _png(folder / f"{rec.name(i)}.overlay.png", pic)
+    print(f"likeme watch: overlays written to {folder}", file=sys.stderr)
+
+
+def _png(path: Path, image) -> None:
+    ok, buf = cv2.imencode(".png", cv2.cvtColor(image, cv2.COLOR_RGB2BGR))
+    if not ok:
+        raise DataError(f"{path}: could not encode the picture")
+    write_atomic(path, buf.tobytes())

@@ -7,19 +7,29 @@ object seems to have vanished), a blob whose points lie within ``reach`` of two 
 priors that are nearer to it than to any other blob is split between them: each point
 goes to the nearest centre, and the centres are re-estimated a few times (k-means in the
 table plane, seeded at the priors). A split leaving a part under ``min_points`` is not made.
+
+Objects touching from the first frame have no priors: ``split_touching`` tells them apart
+by the dip of the height profile where they meet, or by colour (before the hand arrives the tracker
+fixes their count, and from then on the priors keep them apart).
 """
 
 from __future__ import annotations
 
 from collections.abc import Sequence
 
+import cv2
 import numpy as np
 
 from likeme.perception.segment import Blob
 
-__all__ = ["split_merged"]
+__all__ = ["split_merged", "split_touching"]
 
 REACH = 0.03  # [m] a prior within this of a blob's points is inside the blob
+TOUCH_CELL = 0.006    # [m] height-map cell of split_touching
+TOUCH_VALLEY = 0.012  # [m] touching objects' surfaces dip this much where they meet
+TOUCH_CHROMA = 0.05   # chromaticity distance of two colours (lemon-pear 0.10, lemon-chicken 0.15)
+TOUCH_COHERENT = 0.85  # share of a colour cluster's points nearer its own centre
+TOUCH_MIN_CELLS = 12  # cells a peak needs (12 x 0.36 cm2: about 4 cm2, a fingertip)
 
 
 def split_merged(blobs: Sequence[Blob], priors: Sequence[tuple[float, float]], *,
@@ -54,3 +64,78 @@ def _kmeans(xy: np.ndarray, centres: np.ndarray, iterations: int) -> np.ndarray:
             if np.any(labels == k):
                 centres[k] = xy[labels == k].mean(axis=0)
     return labels
+
+
+def split_touching(blob: Blob, colors: np.ndarray | None = None, *, cell: float = TOUCH_CELL,
+                   valley: float = TOUCH_VALLEY, min_points: int = 20,
+                   iterations: int = 4) -> list[Blob]:
+    """One blob -> the objects it holds (for objects touching before any are tracked),
+    told apart by depth, else by colour. Depth: the blob's top view as a height map of
+    ``cell`` [m] cells (highest point per cell); lowering a threshold from the highest
+    cell down, two or more components above it that each rise ``valley`` [m] above it
+    are two objects touching (the surfaces dip where rounded objects meet). Colour
+    (``colors``: (N, 3) uint8 RGB of the blob's pixels): two clusters of chromaticity
+    (r, g) / (r + g + b) -- blind to shading -- more than TOUCH_CHROMA apart, each
+    spatially coherent (TOUCH_COHERENT of its points nearer its own centre), split by
+    colour. The depth peaks seed a k-means split of the points in the table plane."""
+    xy, z = blob.points[:, :2].astype(np.float64), blob.points[:, 2].astype(np.float64)
+    if len(z) < 2 * min_points:
+        return [blob]
+    lo = xy.min(axis=0)
+    ij = np.floor((xy - lo) / cell).astype(np.intp)
+    h, w = ij.max(axis=0) + 1
+    top = np.full((h, w), -np.inf)
+    np.maximum.at(top, (ij[:, 0], ij[:, 1]), z)
+    seeds = _peaks(top, valley, lo, cell)
+    if len(seeds) >= 2:
+        parts = _kmeans(xy, seeds, iterations)
+    elif colors is not None:
+        parts = _colour_parts(xy, colors, min_points)
+        if parts is None:
+            return [blob]
+    else:
+        return [blob]
+    counts = np.bincount(parts)
+    if counts.min() < min_points:
+        return [blob]
+    return [Blob(u=blob.u[parts == k], v=blob.v[parts == k], points=blob.points[parts == k])
+            for k in range(len(counts))]
+
+
+def _peaks(top: np.ndarray, valley: float, lo: np.ndarray, cell: float) -> np.ndarray:
+    """Centres (k, 2) [m] of the parts of a height map that stand ``valley`` above a
+    common threshold, at the highest threshold that separates two or more."""
+    known = np.isfinite(top)
+    zmax, zmin = float(top[known].max()), float(top[known].min())
+    top = cv2.medianBlur(np.where(known, top, zmin).astype(np.float32), 3)  # depth noise
+    level = zmax - valley
+    while level > zmin + 0.5 * valley:
+        n, labels = cv2.connectedComponents((top > level).astype(np.uint8), connectivity=8)
+        tall = [k for k in range(1, n)
+                if np.count_nonzero(labels == k) >= TOUCH_MIN_CELLS
+                and top[labels == k].max() >= level + valley]
+        if len(tall) >= 2:
+            return np.array([(np.argwhere(labels == k).mean(axis=0) + 0.5) * cell + lo
+                             for k in tall])
+        level -= 0.25 * valley
+    return np.zeros((0, 2))
+
+
+def _colour_parts(xy: np.ndarray, colors: np.ndarray, min_points: int) -> np.ndarray | None:
+    """Labels (N,) of two well-separated, spatially coherent colour clusters, or None."""
+    rgb = colors.astype(np.float64) + 1.0
+    chroma = rgb[:, :2] / rgb.sum(axis=1, keepdims=True)
+    a = chroma[np.argmax(np.linalg.norm(chroma - chroma.mean(axis=0), axis=1))]
+    b = chroma[np.argmax(np.linalg.norm(chroma - a, axis=1))]
+    centres = np.array([a, b])
+    for _ in range(5):
+        labels = np.argmin(np.linalg.norm(chroma[:, None] - centres[None], axis=2), axis=1)
+        if min(np.bincount(labels, minlength=2)) < min_points:
+            return None
+        centres = np.array([chroma[labels == k].mean(axis=0) for k in (0, 1)])
+    if np.linalg.norm(centres[0] - centres[1]) < TOUCH_CHROMA:
+        return None
+    places = np.array([xy[labels == k].mean(axis=0) for k in (0, 1)])
+    nearer = np.argmin(np.linalg.norm(xy[:, None] - places[None], axis=2), axis=1)
+    coherent = min(np.mean(nearer[labels == k] == k) for k in (0, 1))
+    return labels if coherent >= TOUCH_COHERENT else None

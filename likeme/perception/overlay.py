@@ -1,22 +1,29 @@
 """The picture a person wants when tuning thresholds: one frame with the background
 dimmed, foreground kept, the hand tinted magenta, the table edge and the region line,
-and each object's rotated box (drawn at its top height) with its state."""
+and each object's rotated box (drawn at its top height) with its state. ``strip`` puts a
+few such frames of a demonstration side by side under what ``watch`` read (each object's
+states, motion and confidence), so a reader sees at a glance why it was read so."""
 
 from __future__ import annotations
 
 import math
-from typing import NamedTuple
+from collections.abc import Sequence
+from typing import Any, NamedTuple
 
 import cv2
 import numpy as np
 
+from likeme.core.errors import FrameError
 from likeme.perception.background import Background
 from likeme.perception.frames import Camera, Frame
 from likeme.perception.segment import MIN_AREA_FRAC, Segmentation, segment
 from likeme.perception.skin import SkinModel
 from likeme.perception.state import Detection, describe_blob
 
-__all__ = ["overlay", "Overlay"]
+__all__ = ["overlay", "Overlay", "strip", "strip_frames", "STRIP_FRAMES"]
+
+STRIP_FRAMES = 6     # overlay frames in a strip
+STRIP_SCALE = 0.5    # each at half size
 
 
 class Overlay(NamedTuple):
@@ -84,3 +91,39 @@ def _draw_detection(img: np.ndarray, camera: Camera, det: Detection, kept: bool)
     cv2.circle(img, (u, v), 3, color, -1)
     label = f"{det.state} ({x:+.2f},{y:+.2f}) h={det.height:.2f}"
     cv2.putText(img, label, (u + 6, v - 6), cv2.FONT_HERSHEY_SIMPLEX, 0.4, color, 1, cv2.LINE_AA)
+
+
+def strip(frames: Sequence[Frame], seen: Any, *, camera: Camera, background: Background,
+          skin: SkinModel | None = None, count: int = STRIP_FRAMES,
+          scale: float = STRIP_SCALE) -> np.ndarray:
+    """A strip of ``count`` overlay frames side by side (evenly spaced from the first to the
+    last; unusable ones left out), each ``scale`` of full size, under a banner line per
+    object of ``seen`` (a ``Watch``): id, initial -> final, motion, confidence, and its
+    warnings. (H, W, 3) uint8 RGB."""
+    tiles = []
+    for i in strip_frames(len(frames), count):
+        try:
+            img = overlay(frames[i], camera=camera, background=background, skin=skin).image
+        except FrameError:
+            continue
+        cv2.putText(img, f"frame {i}", (8, 20), cv2.FONT_HERSHEY_SIMPLEX, 0.6,
+                    (255, 255, 255), 1, cv2.LINE_AA)
+        tiles.append(cv2.resize(img, None, fx=scale, fy=scale, interpolation=cv2.INTER_AREA))
+    if not tiles:
+        raise FrameError("strip: none of the chosen frames is usable")
+    row = np.concatenate(tiles, axis=1)
+    lines = [f"object {o.id}: {o.initial} -> {o.final}  {o.motion}  confidence "
+             f"{o.confidence:.2f}{'  UNCERTAIN' if o.uncertain else ''}" for o in seen.objects]
+    lines += [f"warning: {w}" for w in seen.warnings]
+    banner = np.zeros((18 * len(lines) + 8, row.shape[1], 3), np.uint8)
+    for k, line in enumerate(lines):
+        cv2.putText(banner, line[:160], (8, 18 * k + 18), cv2.FONT_HERSHEY_SIMPLEX, 0.45,
+                    (255, 255, 255), 1, cv2.LINE_AA)
+    return np.ascontiguousarray(np.concatenate([banner, row], axis=0))
+
+
+def strip_frames(n: int, count: int = STRIP_FRAMES) -> list[int]:
+    """The frame indices a strip shows: ``count`` evenly spaced over 0 .. n-1."""
+    if n <= 0:
+        return []
+    return sorted({int(round(x)) for x in np.linspace(0, n - 1, min(count, n))})

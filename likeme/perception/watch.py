@@ -11,8 +11,11 @@ last known state is kept and ``seen_at_end`` is False (hidden: not a confident a
 Every object gets a ``confidence`` in [0, 1]; it is ``uncertain`` (ask the person rather
 than act on it) when the motion's confidence is below UNCERTAIN_BELOW, when it rests
 within LINE_MARGIN of a line between states at the start or the end, or when it was not
-seen at the end. A skin-coloured object (more than half of its pixels in the skin band
-before the hand arrived) is kept out of the hand while it touches it (segment ``keep``).
+seen at the end. Before the hand arrives, a blob whose height profile dips between two
+peaks, or that holds two coherent colours, is two touching objects
+(``merge.split_touching``); once tracked, their priors keep them apart. A skin-coloured
+object (more than half of its pixels in the skin band before the hand arrived) is kept out
+of the hand while it touches it (segment ``keep``).
 
 Warnings (``Watch.warnings``): no hand was seen in any frame (nothing was demonstrated,
 or the skin model does not fit this camera), and colours that look channel-swapped (no
@@ -33,7 +36,7 @@ import numpy as np
 from likeme.core.errors import FrameError
 from likeme.perception.background import Background
 from likeme.perception.frames import Camera, Frame
-from likeme.perception.merge import split_merged
+from likeme.perception.merge import split_merged, split_touching
 from likeme.perception.motion import NONE, read_motion
 from likeme.perception.recording import Recording
 from likeme.perception.segment import Keep, Segmentation, segment, table_geometry
@@ -170,6 +173,9 @@ def _look(index: int, frame: Frame, camera: Camera, background: Background,
                   keep=keep, where=where)
     priors = tracker.previous()
     blobs = split_merged(seg.blobs, priors) if len(priors) >= 2 else seg.blobs
+    if not eyes.hands and not seg.hand.any() and len(blobs) < camera.max_objects:
+        blobs = sorted((p for b in blobs for p in split_touching(b, frame.color[b.v, b.u])),
+                       key=lambda b: -len(b.u))
     blobs = blobs[:camera.max_objects]
     dets = [describe_blob(b, table_radius=camera.table_radius, step=step) for b in blobs]
     tracker.update(index, dets, occupied=_occupancy(seg, camera, step))

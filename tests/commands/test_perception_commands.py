@@ -110,3 +110,16 @@ def test_unusable_frames_warn_and_are_skipped(folder, tmp_path):
     assert len(lines) == 3
     assert all(line.startswith("likeme watch: warning: frame") for line in lines)
     assert "unusable" in lines[0] and "truncated" in lines[1] and "CRC" in lines[2]
+
+
+def test_watch_overlay_strip_and_confidence(folder, tmp_path):
+    out_dir = tmp_path / "seen"
+    proc = likeme("watch", str(folder), "--json", "--overlay", str(out_dir))
+    assert proc.returncode == 0, proc.stderr
+    out = json.loads(proc.stdout)
+    moved = [o for o in out["objects"] if o["motion"] != "none"]
+    assert out["uncertain"] is False and out["warnings"] == [] and out["hand_frames"] > 5
+    assert moved[0]["confidence"] == 1.0 and moved[0]["uncertain"] is False
+    strip = cv2.imread(str(out_dir / "strip.png"))
+    assert strip is not None and strip.shape[1] == 6 * 320 and strip.shape[0] > 240
+    assert len(list(out_dir.glob("*.overlay.png"))) == 6
