@@ -13,7 +13,7 @@ import pytest
 from perception_scenes import CHICKEN, LEMON, OBJECTS, PEAR
 
 from likeme.perception import watch
-from likeme.perception.synthetic import Demonstrator, demonstration, render
+from likeme.perception.synthetic import Demonstrator, Ellipsoid, demonstration, render
 
 SKINNY = replace(CHICKEN, color=(205, 140, 105))   # hue inside the skin band
 
@@ -120,3 +120,17 @@ def test_simulated_top_grasp_and_skin_toned_chicken_are_read(table):
     assert table.state("lemon") == "left" and len(w.objects) == 3
     lemon = [o for o in w.objects if o.motion != "none"]
     assert [(o.initial, o.final, o.motion) for o in lemon] == [("right", "left", "place")]
+
+
+@pytest.mark.parametrize("other, cue", [
+    (Ellipsoid((-0.116, -0.25, 0.03), (0.045, 0.035, 0.03), (235, 220, 40)), "depth"),
+    (Ellipsoid((-0.2, -0.178, 0.06), (0.048, 0.046, 0.06), (150, 190, 60)), "colour"),
+])
+def test_objects_touching_from_the_first_frame_are_two(camera, background, other, cue):
+    lemon = Ellipsoid((-0.2, -0.25, 0.03), (0.043, 0.03, 0.03), (235, 220, 40), yaw=0.3)
+    _, w = _read(camera, background, (PEAR, other, lemon), 0, (0.05, -0.1), "place",
+                 Demonstrator(grasp="top"))
+    assert len(w.objects) == 3, cue
+    for truth in (other, lemon):
+        obj = _mover(w, truth.centre[:2])
+        assert math.dist(obj.centroid_start, truth.centre[:2]) < 0.01 and obj.motion == "none"
