@@ -175,11 +175,14 @@ def sim_cases(n: int, seed: int):
         chicken = np.flatnonzero(model.geom_bodyid == model.body("chicken").id)
         tone = rng.uniform()
         rgb = [a + (b - a) * tone for a, b in zip(SIM_DARK, SIM_LIGHT, strict=True)]
-        model.geom_rgba[chicken] = (*rgb, 1.0) if skin_kind else (0.93, 0.88, 0.78, 1.0)
+        nominal = model.geom_rgba[chicken].copy()
+        if skin_kind:
+            model.geom_rgba[chicken] = (*rgb, 1.0)
         eye, target, pose = _pose(rng)
         cam = look_at(eye, target, up=(1, 0, 0) if np.hypot(*eye[:2]) < 1e-3 else
                       (-eye[0], -eye[1], 0.0))
         cid = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_CAMERA, layout.CAMERA_NAME)
+        home = model.cam_pos[cid].copy(), model.cam_quat[cid].copy()
         quat = np.zeros(4)
         mujoco.mju_mat2Quat(quat, (cam.camera_to_table[:3, :3] @ np.diag([1, -1, -1])).ravel())
         model.cam_pos[cid], model.cam_quat[cid] = eye, quat
@@ -203,8 +206,8 @@ def sim_cases(n: int, seed: int):
                     "others": "2 others", "touching": "apart"}
         yield kinect.camera, background, frames, truth, category
         kinect.close()
-        model.cam_pos[cid], model.cam_quat[cid] = table._camera().camera_to_table[:3, 3], \
-            model.cam_quat[cid]
+        model.cam_pos[cid], model.cam_quat[cid] = home
+        model.geom_rgba[chicken] = nominal
     table.close()
 
 
