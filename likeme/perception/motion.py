@@ -42,10 +42,8 @@ import numpy as np
 
 from likeme.perception.state import Detection
 
-__all__ = ["MotionRead", "read_motion", "PLACE", "PUSH", "NONE", "HAND_REACH",
-           "HAND_THICKNESS"]
+__all__ = ["MotionRead", "read_motion", "HAND_REACH", "HAND_THICKNESS"]
 
-PLACE, PUSH, NONE = "place", "push", "none"   # the demonstration motions perception reads
 HAND_REACH = 0.08      # [m] hand points this near the object's path are over it
 HAND_THICKNESS = 0.03  # [m] a palm over an object shows its top this much above the object
 GAP_SLACK = 1.5        # a gap is a jump beyond this x its fastest seen frame-to-frame step
@@ -55,9 +53,10 @@ CONF_VISIBLE, CONF_HIDDEN, CONF_HIDDEN_PUSH, CONF_NO_CUE = 1.0, 0.9, 0.7, 0.5
 
 @dataclass(frozen=True)
 class MotionRead:
-    """motion (PLACE, PUSH or NONE), confidence in [0, 1] and the cues behind it."""
+    """lifted: True (a place: the domain's lifted motion), False (a push: its slid one) or
+    None (it did not move); confidence in [0, 1] and the cues behind it."""
 
-    motion: str
+    lifted: bool | None
     confidence: float
     cues: Mapping[str, float] = field(default_factory=dict)
 
@@ -71,9 +70,9 @@ def read_motion(seen: Mapping[int, Detection], used: Sequence[int],
     hand); moved: it moved (state change or displacement); arrived: first seen late;
     at_edge: last seen at (or past) the table edge."""
     if arrived:
-        return MotionRead(PLACE, CONF_HIDDEN, {"arrived": 1.0})
+        return MotionRead(True, CONF_HIDDEN, {"arrived": 1.0})
     if not moved:
-        return MotionRead(NONE, 1.0, {})
+        return MotionRead(None, 1.0, {})
     order = sorted(seen)
     rest = float(np.median([seen[i].height for i in order[:3]]))
     lifted = sum(seen[i].height - rest > lift_threshold for i in order)
@@ -83,14 +82,14 @@ def read_motion(seen: Mapping[int, Detection], used: Sequence[int],
             "hidden_low_frames": float(hidden_low), "hidden_jump": round(jump, 4),
             "continuity": round(_continuity(seen, order, used, move_threshold), 3)}
     if lifted >= min_lift_frames:
-        return MotionRead(PLACE, CONF_VISIBLE, cues)
+        return MotionRead(True, CONF_VISIBLE, cues)
     if jump > move_threshold and lifted + hidden_lift >= min_lift_frames:
-        return MotionRead(PLACE, CONF_HIDDEN, cues)
+        return MotionRead(True, CONF_HIDDEN, cues)
     if jump > move_threshold and hidden_low >= min_lift_frames:
-        return MotionRead(PUSH, CONF_HIDDEN_PUSH, cues)
+        return MotionRead(False, CONF_HIDDEN_PUSH, cues)
     if jump > move_threshold:
-        return MotionRead(PLACE, CONF_NO_CUE, cues)
-    return MotionRead(PUSH, 0.6 + 0.4 * cues["continuity"], cues)
+        return MotionRead(True, CONF_NO_CUE, cues)
+    return MotionRead(False, 0.6 + 0.4 * cues["continuity"], cues)
 
 
 def _hidden(seen, order, used, hands, rest, lift_threshold, move_threshold, at_edge):

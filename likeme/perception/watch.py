@@ -5,14 +5,16 @@ An object *moved* when its state changed or its centroid moved more than
 hold -- visible lift, a hidden carry under the hand, the path's continuity, arrival from
 off the table -- as ``likeme.perception.motion`` explains; ``none`` when it did not move.
 
-An object that is not seen at the end was last seen off the table or within ``edge_margin``
-[m] of the table edge -> off the table (it fell or was carried out of view); otherwise its
-last known state is kept and ``seen_at_end`` is False (hidden: not a confident answer).
-Every object gets a ``confidence`` in [0, 1]; it is ``uncertain`` (ask the person rather
-than act on it) when the motion's confidence is below UNCERTAIN_BELOW, when it rests
-within LINE_MARGIN of a line between states at the start or the end, or when it was not
-seen at the end. Before the hand arrives, a blob whose height profile dips between two
-peaks, or that holds two coherent colours, is two touching objects
+The states and motions are the domain's (``likeme.spec``; default the paper's): the motion
+is the domain's first lifted motion when lifted, else its first slid one. An object that
+is not seen at the end was last seen outside the table or within ``edge_margin`` [m] of
+the table edge -> the domain's outside state (it fell or was carried out of view);
+otherwise its last known state is kept and ``seen_at_end`` is False (hidden: not a
+confident answer). Every object gets a ``confidence`` in [0, 1]; it is ``uncertain`` (ask
+the person rather than act on it) when the motion's confidence is below UNCERTAIN_BELOW,
+when it rests within LINE_MARGIN of a line between states at the start or the end, or when
+it was not seen at the end. Before the hand arrives, a blob whose height profile dips
+between two peaks, or that holds two coherent colours, is two touching objects
 (``merge.split_touching``); once tracked, their priors keep them apart. A skin-coloured
 object (more than half of its pixels in the skin band before the hand arrived) is kept out
 of the hand while it touches it (segment ``keep``).
@@ -37,12 +39,13 @@ from likeme.core.errors import FrameError
 from likeme.perception.background import Background
 from likeme.perception.frames import Camera, Frame
 from likeme.perception.merge import split_merged, split_touching
-from likeme.perception.motion import NONE, read_motion
+from likeme.perception.motion import read_motion
 from likeme.perception.recording import Recording
 from likeme.perception.segment import Keep, Segmentation, segment, table_geometry
 from likeme.perception.skin import SkinModel
-from likeme.perception.state import Detection, describe_blob, region_of
+from likeme.perception.state import Detection, describe_blob
 from likeme.perception.track import Track, Tracker
+from likeme.spec import DomainSpec, load_domain
 
 __all__ = ["ObjectTrack", "Watch", "watch", "LIFT_THRESHOLD", "MOVE_THRESHOLD"]
 
@@ -54,6 +57,7 @@ LINE_MARGIN = 0.012    # [m] an object this near a line between states may be on
 SKIN_OBJECT = 0.5      # share of an object's pixels in the skin band that make it skin-like
 KEEP_MARGIN = 0.012    # [m] a skin-like object's keep disc: half its length + this
 KEEP_ABOVE = 0.015     # [m] ... and up to this above its resting top
+NONE = "none"          # the motion of an object that did not move
 SWAPPED_FRAMES = 2     # frames whose arm is skin only with red and blue swapped: a warning
 OCCUPIED_PX = 2        # [grid px] half-window looked at for "something stands there"
 OCCUPIED_Z = 0.03      # [m] height of the point looked at (an object's middle)
@@ -62,7 +66,7 @@ _ARM_PIXELS = 40       # [grid px] foreground past the table edge that can be an
 
 @dataclass(frozen=True)
 class ObjectTrack:
-    """One object through a demonstration: states, motion ("place", "push" or "none"),
+    """One object through a demonstration: states, motion (the domain's or NONE),
     first and last seen centroids (x, y) [m], max_lift [m] above its resting height,
     track: (frame index, (x, y) [m] or None) for every usable frame from its first, and
     seen_at_end: False when it was hidden in the last usable frame (final is then its
@@ -132,14 +136,16 @@ def watch(frames: Iterable[Frame] | Recording, *, camera: Camera | None = None,
           background: Background | None = None, skin: SkinModel | None = None,
           lift_threshold: float = LIFT_THRESHOLD, move_threshold: float = MOVE_THRESHOLD,
           min_lift_frames: int = 2, edge_margin: float = EDGE_MARGIN, gate: float = 0.2,
-          step: int = 2) -> Watch:
-    """Watch a demonstration. With a Recording, camera and background default to its own."""
+          step: int = 2, domain: DomainSpec | None = None) -> Watch:
+    """Watch a demonstration. With a Recording, camera and background default to its own.
+    domain: whose states and motions to report (None: the paper's)."""
     if isinstance(frames, Recording):
         camera = camera or frames.camera
         background = background or Background.from_frames([frames.background])
     if camera is None or background is None:
         raise FrameError("watch: camera and background are required for plain frame lists")
     skin = SkinModel.for_camera(camera.extra) if skin is None else skin
+    domain = load_domain(None) if domain is None else domain
     tracker = Tracker(max_objects=camera.max_objects, gate=gate)
     eyes = _Eyes()
     skipped: list[tuple[int, str]] = []
@@ -147,7 +153,7 @@ def watch(frames: Iterable[Frame] | Recording, *, camera: Camera | None = None,
         if problem is None:
             try:
                 _look(index, frame, camera, background, skin, step, tracker, eyes,
-                      _where(frames, index))
+                      _where(frames, index), domain)
             except FrameError as exc:
                 problem = str(exc)
         if problem is not None:
@@ -155,7 +161,7 @@ def watch(frames: Iterable[Frame] | Recording, *, camera: Camera | None = None,
     if not tracker.frames:
         first = skipped[0][1] if skipped else "no frames"
         raise FrameError(f"watch: no usable frame ({len(skipped)} skipped; first: {first})")
-    objects = tuple(_summarise(t, tracker.frames, eyes, camera.table_radius, lift_threshold,
+    objects = tuple(_summarise(t, tracker.frames, eyes, domain, lift_threshold,
                                move_threshold, min_lift_frames, edge_margin)
                     for t in tracker.objects)
     return Watch(objects=objects, frames_used=len(tracker.frames),
@@ -164,20 +170,21 @@ def watch(frames: Iterable[Frame] | Recording, *, camera: Camera | None = None,
 
 
 def _look(index: int, frame: Frame, camera: Camera, background: Background,
-          skin: SkinModel, step: int, tracker: Tracker, eyes: _Eyes, where: str) -> None:
+          skin: SkinModel, step: int, tracker: Tracker, eyes: _Eyes, where: str,
+          domain: DomainSpec) -> None:
     """Segment one frame (keeping skin-like objects out of the hand), detect, track."""
     keep = [Keep(t.last.centroid, max(t.last.size) / 2 + KEEP_MARGIN,
                  t.tags["rest"] + KEEP_ABOVE)
             for t in tracker.objects if t.tags.get("skin")]
     seg = segment(frame, camera=camera, background=background, skin=skin, step=step,
-                  keep=keep, where=where)
+                  keep=keep, where=where, table=domain.table)
     priors = tracker.previous()
     blobs = split_merged(seg.blobs, priors) if len(priors) >= 2 else seg.blobs
     if not eyes.hands and not seg.hand.any() and len(blobs) < camera.max_objects:
         blobs = sorted((p for b in blobs for p in split_touching(b, frame.color[b.v, b.u])),
                        key=lambda b: -len(b.u))
     blobs = blobs[:camera.max_objects]
-    dets = [describe_blob(b, table_radius=camera.table_radius, step=step) for b in blobs]
+    dets = [describe_blob(b, domain=domain, step=step) for b in blobs]
     tracker.update(index, dets, occupied=_occupancy(seg, camera, step))
     hand = bool(seg.hand.any())
     if hand:
@@ -249,15 +256,15 @@ def _where(frames: Any, index: int) -> str:
     return f"frame {index}"
 
 
-def _summarise(t: Track, used: list[int], eyes: _Eyes, radius: float, lift_threshold: float,
+def _summarise(t: Track, used: list[int], eyes: _Eyes, domain: DomainSpec, lift_threshold: float,
                move_threshold: float, min_lift_frames: int, edge_margin: float) -> ObjectTrack:
     order = sorted(t.seen)
     seen = [t.seen[i] for i in order]
     first, last = seen[0], seen[-1]
     seen_at_end = used[-1] in t.seen
-    outside = off_table_state(radius)
+    outside = domain.outside_state
     final = last.state
-    at_edge = last.state == outside or math.hypot(*last.centroid) > radius - edge_margin
+    at_edge = last.state == outside or domain.table.edge_distance(last.centroid) < edge_margin
     if not seen_at_end and at_edge:
         final = outside
     arrived = order[0] != used[0]
@@ -268,29 +275,31 @@ def _summarise(t: Track, used: list[int], eyes: _Eyes, radius: float, lift_thres
     read = read_motion(t.seen, used, eyes.hands, moved=moved, arrived=arrived,
                        at_edge=at_edge, lift_threshold=lift_threshold,
                        move_threshold=move_threshold, min_lift_frames=min_lift_frames)
-    on_line = (not arrived and _near_line(first.centroid, radius)) or \
-        (seen_at_end and _near_line(last.centroid, radius))
+    on_line = (not arrived and _near_line(first.centroid, domain)) or \
+        (seen_at_end and _near_line(last.centroid, domain))
     uncertain = read.confidence < UNCERTAIN_BELOW or on_line or not seen_at_end
     confidence = read.confidence * (0.5 if on_line or not seen_at_end else 1.0)
     track = tuple((i, t.seen[i].centroid if i in t.seen else None)
                   for i in used if i >= order[0])
-    return ObjectTrack(id=t.id, initial=initial, final=final, motion=read.motion,
+    motion = NONE if read.lifted is None else _motion(domain, read.lifted)
+    return ObjectTrack(id=t.id, initial=initial, final=final, motion=motion,
                        centroid_start=first.centroid, centroid_end=last.centroid,
                        max_lift=float(max(lifts.max(), 0.0)), seen_at_end=seen_at_end,
                        track=track, confidence=confidence, uncertain=uncertain,
                        cues=dict(read.cues))
 
 
-def off_table_state(radius: float) -> str:
-    """The state of a point beyond the table edge (by the one state classifier)."""
-    return region_of(2.0 * radius + 1.0, 0.0, radius)
+def _motion(domain: DomainSpec, lifted: bool) -> str:
+    """The domain's motion for a lifted (or slid) object; without one, the other."""
+    return domain.motion(lifted=lifted) or domain.motion(lifted=not lifted) or NONE
 
 
-def _near_line(xy: tuple[float, float], radius: float) -> bool:
+def _near_line(xy: tuple[float, float], domain: DomainSpec) -> bool:
     """Some point within LINE_MARGIN of ``xy`` is in another state."""
-    here = region_of(xy[0], xy[1], radius)
-    return any(region_of(xy[0] + LINE_MARGIN * math.cos(a), xy[1] + LINE_MARGIN * math.sin(a),
-                         radius) != here for a in np.linspace(0, 2 * math.pi, 8, endpoint=False))
+    here = domain.state_of(xy)
+    return any(domain.state_of((xy[0] + LINE_MARGIN * math.cos(a),
+                                xy[1] + LINE_MARGIN * math.sin(a))) != here
+               for a in np.linspace(0, 2 * math.pi, 8, endpoint=False))
 
 
 def _dist(a: Detection, b: Detection) -> float:
