@@ -79,8 +79,9 @@ def _free_spot(rng, placed, radius, r_max=0.42):
     raise RuntimeError("no free spot")
 
 
-def synthetic_case(seed: int):
-    """One seeded ray-cast demonstration: (camera, background, frames, truth, category)."""
+def synthetic_case(seed: int, *, frames: bool = True):
+    """One seeded ray-cast demonstration: (camera, background, frames, truth, category);
+    ``frames=False``: the category alone (nothing rendered)."""
     rng = np.random.default_rng(seed)
     camera, pose = _camera(rng)
     kinds = list(KINDS)
@@ -122,6 +123,11 @@ def synthetic_case(seed: int):
                           push=style if motion == "push" else "fingertips",
                           arm_from=float(rng.uniform(-math.pi, math.pi)), skin=skin,
                           sleeve=sleeve)
+    category = {"style": f"{motion}/{style}", "kind": kind, "camera": pose,
+                "others": f"{n_other} other" + ("s" if n_other > 1 else ""),
+                "touching": "touching" if touching else "apart"}
+    if not frames:
+        return category
     frames = demonstration(camera, shapes, mover=0, target=tuple(goal), motion=motion, rng=rng,
                            person=person)
     background = render(camera, rng=rng, noise_mm=2.0, dropout=0.01)
@@ -130,9 +136,6 @@ def synthetic_case(seed: int):
         end = goal if i == 0 else np.asarray(sh.centre[:2])
         truth.append((np.asarray(sh.centre[:2]), region_of(*sh.centre[:2], camera.table_radius),
                       region_of(*end, camera.table_radius), motion if i == 0 else "none"))
-    category = {"style": f"{motion}/{style}", "kind": kind, "camera": pose,
-                "others": f"{n_other} other" + ("s" if n_other > 1 else ""),
-                "touching": "touching" if touching else "apart"}
     return camera, background, frames, truth, category
 
 
@@ -229,6 +232,10 @@ def run(cases, label: str) -> dict:
             row[1] += m
             row[2] += f
             row[3] += result.uncertain
+        n, m, f, _ = per["all"]
+        if n % 24 == 0:
+            print(f"  ... {n} done: motion {100 * m / n:.1f} %, final {100 * f / n:.1f} %",
+                  flush=True)
     print(f"\n{label}: {per['all'][0]} demonstrations, {frames_total} frames "
           f"(perception + rendering {time.process_time() - t0:.0f} s CPU)")
     print(f"  {'category':<34}{'n':>5}{'motion':>9}{'final':>9}{'uncertain':>11}")

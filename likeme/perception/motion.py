@@ -79,7 +79,8 @@ def read_motion(seen: Mapping[int, Detection], used: Sequence[int],
     hidden_lift, hidden_low, jump = _hidden(seen, order, used, hands, rest, lift_threshold,
                                             move_threshold, at_edge)
     cues = {"visible_lift_frames": float(lifted), "hidden_lift_frames": float(hidden_lift),
-            "hidden_low_frames": float(hidden_low), "hidden_jump": round(jump, 4),
+            "hidden_low_frames": float(hidden_low),
+            "hidden_jump": round(jump, 4) if math.isfinite(jump) else -1.0,  # -1: never back
             "continuity": round(_continuity(seen, order, used, move_threshold), 3)}
     if lifted >= min_lift_frames:
         return MotionRead(True, CONF_VISIBLE, cues)

@@ -3,6 +3,9 @@ most one object appears or disappears per frame).
 
 Each frame, detections are matched to tracks in three rounds:
 
+Distances are in the table plane plus the change of top height (HEIGHT_WEIGHT), so an
+object carried over another keeps its identity while the two overlap.
+
 1. centroid within ``gate`` [m] of the last position of a track seen in the previous
    frame, or within ``reappear`` [m] of a hidden track's (it comes back where it
    vanished); the most pairs, then the least total distance (closest pairs first swaps
@@ -29,6 +32,8 @@ from dataclasses import dataclass, field
 from likeme.perception.state import Detection
 
 __all__ = ["Tracker", "Track"]
+
+HEIGHT_WEIGHT = 1.0  # [m per m] a change of top height costs as much as a move
 
 
 @dataclass
@@ -170,4 +175,7 @@ def _best(rows: list[int], cols: list[int], cost, gates: list[float]) -> list[tu
 
 
 def _dist(a: Detection, b: Detection) -> float:
-    return math.hypot(a.centroid[0] - b.centroid[0], a.centroid[1] - b.centroid[1])
+    """Distance in the table plane plus the change of top height [m]: an object carried
+    over another stays the lifted one."""
+    return math.hypot(a.centroid[0] - b.centroid[0], a.centroid[1] - b.centroid[1]) \
+        + HEIGHT_WEIGHT * abs(a.height - b.height)

@@ -8,16 +8,17 @@ off the table -- as ``likeme.perception.motion`` explains; ``none`` when it did 
 The states and motions are the domain's (``likeme.spec``; default the paper's): the motion
 is the domain's first lifted motion when lifted, else its first slid one. An object that
 is not seen at the end was last seen outside the table or within ``edge_margin`` [m] of
-the table edge -> the domain's outside state (it fell or was carried out of view);
-otherwise its last known state is kept and ``seen_at_end`` is False (hidden: not a
-confident answer). Every object gets a ``confidence`` in [0, 1]; it is ``uncertain`` (ask
-the person rather than act on it) when the motion's confidence is below UNCERTAIN_BELOW,
-when it rests within LINE_MARGIN of a line between states at the start or the end, or when
-it was not seen at the end. Before the hand arrives, a blob whose height profile dips
-between two peaks, or that holds two coherent colours, is two touching objects
-(``merge.split_touching``); once tracked, their priors keep them apart. A skin-coloured
-object (more than half of its pixels in the skin band before the hand arrived) is kept out
-of the hand while it touches it (segment ``keep``).
+the table edge, or vanished while a hand was in view and its place is empty at the end ->
+the domain's outside state (it fell or was carried out of view); otherwise its last known
+state is kept and ``seen_at_end`` is False (hidden: not a confident answer). Every object
+gets a ``confidence`` in [0, 1]; it is ``uncertain`` (ask the person rather than act on
+it) when the motion's confidence is below UNCERTAIN_BELOW, when it rests within
+LINE_MARGIN of a line between states at the start or the end, or when it was not seen at
+the end. Before the hand arrives, a blob whose height profile dips between two peaks, or
+that holds two coherent colours, is two touching objects (``merge.split_touching``); once
+tracked, their priors keep them apart. A skin-coloured object (more than half of its
+pixels in the skin band before the hand arrived) is kept out of the hand while it touches
+it (segment ``keep``).
 
 Warnings (``Watch.warnings``): no hand was seen in any frame (nothing was demonstrated,
 or the skin model does not fit this camera), and colours that look channel-swapped (no
@@ -130,6 +131,7 @@ class _Eyes:
 
     hands: dict[int, np.ndarray] = field(default_factory=dict)
     swapped: int = 0
+    occupied: Any = None   # occupied(xy) of the last usable frame
 
 
 def watch(frames: Iterable[Frame] | Recording, *, camera: Camera | None = None,
@@ -185,7 +187,8 @@ def _look(index: int, frame: Frame, camera: Camera, background: Background,
                        key=lambda b: -len(b.u))
     blobs = blobs[:camera.max_objects]
     dets = [describe_blob(b, domain=domain, step=step) for b in blobs]
-    tracker.update(index, dets, occupied=_occupancy(seg, camera, step))
+    eyes.occupied = _occupancy(seg, camera, step)
+    tracker.update(index, dets, occupied=eyes.occupied)
     hand = bool(seg.hand.any())
     if hand:
         eyes.hands[index] = seg.hand_points.astype(np.float32)
@@ -265,7 +268,9 @@ def _summarise(t: Track, used: list[int], eyes: _Eyes, domain: DomainSpec, lift_
     outside = domain.outside_state
     final = last.state
     at_edge = last.state == outside or domain.table.edge_distance(last.centroid) < edge_margin
-    if not seen_at_end and at_edge:
+    hand_after = any(i in eyes.hands for i in used if i > order[-1])
+    carried_off = not seen_at_end and hand_after and not eyes.occupied(last.centroid)
+    if not seen_at_end and (at_edge or carried_off):
         final = outside
     arrived = order[0] != used[0]
     initial = outside if arrived else first.state

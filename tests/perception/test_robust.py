@@ -134,3 +134,19 @@ def test_objects_touching_from_the_first_frame_are_two(camera, background, other
     for truth in (other, lemon):
         obj = _mover(w, truth.centre[:2])
         assert math.dist(obj.centroid_start, truth.centre[:2]) < 0.01 and obj.motion == "none"
+
+
+def test_tracker_keeps_the_lifted_object_lifted_when_it_passes_over_another():
+    from likeme.perception import Tracker
+    from likeme.perception.state import Detection
+
+    def det(x, y, h):
+        return Detection(centroid=(x, y), angle=0.0, size=(0.08, 0.06), height=h,
+                         area_px=400, pixel_centroid=(0.0, 0.0), state="left")
+
+    t = Tracker(max_objects=3)
+    t.update(0, [det(0.0, 0.0, 0.06), det(0.3, 0.0, 0.06)])
+    t.update(1, [det(0.0, 0.0, 0.06), det(0.1, 0.0, 0.16)])    # object 1 lifted, coming over
+    t.update(2, [det(-0.03, 0.0, 0.16), det(0.01, 0.0, 0.07)])  # nearer in x-y alone: a swap
+    still, carried = t.objects
+    assert still.last.centroid == (0.01, 0.0) and carried.last.centroid == (-0.03, 0.0)
