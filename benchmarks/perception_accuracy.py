@@ -33,7 +33,6 @@ from collections import defaultdict
 import numpy as np
 
 from likeme.perception import Background, look_at, watch
-from likeme.perception.state import region_of
 from likeme.perception.synthetic import (
     GRASPS,
     PUSHES,
@@ -42,6 +41,7 @@ from likeme.perception.synthetic import (
     demonstration,
     render,
 )
+from likeme.spec import load_domain
 
 KINDS = {  # semi-axes [m], RGB
     "lemon": ((0.043, 0.03, 0.03), (235, 220, 40)),
@@ -50,6 +50,7 @@ KINDS = {  # semi-axes [m], RGB
     "skin-coloured": ((0.045, 0.035, 0.032), (205, 140, 105)),
 }
 SKIN_DARK, SKIN_LIGHT = (115, 64, 41), (225, 165, 130)
+DOMAIN = load_domain(None)   # the paper's states: the classifier perception and truth share
 MATCH = 0.06  # [m] a read object is the true object that started this near
 VERBOSE = False
 
@@ -106,13 +107,13 @@ def synthetic_case(seed: int, *, frames: bool = True):
         shapes.append(Ellipsoid((float(xy[0]), float(xy[1]), axes[2]), axes, rgb,
                                 yaw=float(rng.uniform(0, math.pi))))
     start = placed[0][0]
-    here = region_of(*start, camera.table_radius)
+    here = DOMAIN.state_of(start)
     if rng.uniform() < 0.2:
         goal = start / np.linalg.norm(start) * 0.9   # off the table
     else:
         goal = _free_spot(rng, placed, placed[0][1] + 0.03)
         tries = 0
-        while region_of(*goal, camera.table_radius) == here and tries < 50:
+        while DOMAIN.state_of(goal) == here and tries < 50:
             goal = _free_spot(rng, placed, placed[0][1] + 0.03)
             tries += 1
     tone = rng.uniform()
@@ -134,8 +135,8 @@ def synthetic_case(seed: int, *, frames: bool = True):
     truth = []
     for i, sh in enumerate(shapes):
         end = goal if i == 0 else np.asarray(sh.centre[:2])
-        truth.append((np.asarray(sh.centre[:2]), region_of(*sh.centre[:2], camera.table_radius),
-                      region_of(*end, camera.table_radius), motion if i == 0 else "none"))
+        truth.append((np.asarray(sh.centre[:2]), DOMAIN.state_of(sh.centre[:2]),
+                      DOMAIN.state_of(end), motion if i == 0 else "none"))
     return camera, background, frames, truth, category
 
 

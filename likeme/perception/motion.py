@@ -20,8 +20,9 @@ object, over the usable frames of a demonstration (all heights above the table [
 3. *continuity*: a pushed object stays on the table in contact with the hand and is seen
    along its way; the share of frames it was seen between leaving its start and reaching
    its end is the path's continuity;
-4. *arrival*: an object first seen after the first frame (carried in from off the table,
-   where it could not be pushed from) is placed.
+4. *arrival*: an object first seen after the first frame in which any object was seen,
+   with a hand in view by then (carried in from off the table, where it could not be
+   pushed from), is placed.
 
 Rule, in order: an arrival is ``place``; ``min_lift_frames`` lifted frames (visible or
 hidden, cues 1 and 2) make ``place`` (confidence 1.0 if visible lift alone suffices, else

@@ -163,7 +163,7 @@ def watch(frames: Iterable[Frame] | Recording, *, camera: Camera | None = None,
     if not tracker.frames:
         first = skipped[0][1] if skipped else "no frames"
         raise FrameError(f"watch: no usable frame ({len(skipped)} skipped; first: {first})")
-    objects = tuple(_summarise(t, tracker.frames, eyes, domain, lift_threshold,
+    objects = tuple(_summarise(t, tracker.objects, tracker.frames, eyes, domain, lift_threshold,
                                move_threshold, min_lift_frames, edge_margin)
                     for t in tracker.objects)
     return Watch(objects=objects, frames_used=len(tracker.frames),
@@ -259,7 +259,8 @@ def _where(frames: Any, index: int) -> str:
     return f"frame {index}"
 
 
-def _summarise(t: Track, used: list[int], eyes: _Eyes, domain: DomainSpec, lift_threshold: float,
+def _summarise(t: Track, tracks: list[Track], used: list[int], eyes: _Eyes,
+               domain: DomainSpec, lift_threshold: float,
                move_threshold: float, min_lift_frames: int, edge_margin: float) -> ObjectTrack:
     order = sorted(t.seen)
     seen = [t.seen[i] for i in order]
@@ -272,7 +273,8 @@ def _summarise(t: Track, used: list[int], eyes: _Eyes, domain: DomainSpec, lift_
     carried_off = not seen_at_end and hand_after and not eyes.occupied(last.centroid)
     if not seen_at_end and (at_edge or carried_off):
         final = outside
-    arrived = order[0] != used[0]
+    populated = min(min(o.seen) for o in tracks)   # the first frame any object was seen
+    arrived = order[0] > populated and any(i in eyes.hands for i in used if i <= order[0])
     initial = outside if arrived else first.state
     rest = float(np.median([d.height for d in seen[:3]]))
     lifts = np.array([d.height - rest for d in seen])
