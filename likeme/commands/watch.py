@@ -9,10 +9,12 @@ from pathlib import Path
 
 import cv2
 
+from likeme.commands.robot_options import add_domain_option, domain_spec
 from likeme.core.errors import DataError, FrameError
 from likeme.core.files import write_atomic
 from likeme.perception import Background, load_recording, overlay, watch
 from likeme.perception.overlay import strip, strip_frames
+from likeme.perception.watch import recording_background
 
 HELP = "what happened in a recorded demonstration: per object its states and motion"
 
@@ -31,6 +33,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--overlay", metavar="DIR",
                         help="write DIR/strip.png (a few overlay frames under what was read: "
                              "hand, objects, states, motion) and DIR/NNNNNN.overlay.png")
+    add_domain_option(parser, default="the paper's")
 
 
 def run(args: argparse.Namespace) -> int:
@@ -38,8 +41,8 @@ def run(args: argparse.Namespace) -> int:
         raise DataError(f"--tolerance-mm must be in [0, 1000) and --lift in (0, 1) m, got "
                         f"{args.tolerance_mm} and {args.lift}")
     rec = load_recording(args.folder)
-    bg = Background.from_frames([rec.background], tolerance_mm=args.tolerance_mm)
-    result = watch(rec, background=bg, lift_threshold=args.lift)
+    bg = recording_background(rec, tolerance_mm=args.tolerance_mm)
+    result = watch(rec, background=bg, lift_threshold=args.lift, domain=domain_spec(args))
     for index, reason in result.skipped:
         print(f"likeme watch: warning: frame {rec.name(index)} skipped: {reason}",
               file=sys.stderr)

@@ -23,7 +23,9 @@ from typing import Any
 
 from likeme.core import Domain
 from likeme.core.errors import DataError
-from likeme.explore.log import LogWriter, read_log, trial_key
+from likeme.core.experience import LOG_FORMAT
+from likeme.explore.factory import RobotFactory, load_factory
+from likeme.explore.log import LogContents, LogWriter, read_log, trial_key
 from likeme.explore.pool import RobotPool
 from likeme.explore.progress import progress_bar
 from likeme.explore.seeds import trial_seed
@@ -33,7 +35,7 @@ from likeme.robot import Robot
 __all__ = [
     "explore", "plan_trials", "ExploreResult", "TrialSpec", "RobotPool", "simulated_robot",
     "trial_seed", "read_log", "run_trial", "perceive_state", "start_scene", "progress_bar",
-    "OBJECT",
+    "OBJECT", "RobotFactory", "load_factory", "log_header", "domain_of",
 ]
 
 
@@ -42,6 +44,31 @@ def simulated_robot() -> Robot:
     from likeme.world import Tabletop
 
     return Tabletop()
+
+
+def domain_of(robot: Callable[[], Robot], domain: Any = None) -> Any:
+    """The DomainSpec the robots of factory ``robot`` speak: ``domain`` (a DomainSpec or a
+    file) when given, else the factory's (a RobotFactory), else the paper's."""
+    from likeme.spec import DomainSpec, load_domain
+
+    if isinstance(domain, DomainSpec):
+        return domain
+    if domain is None and isinstance(robot, RobotFactory):
+        return robot.spec()
+    return load_domain(domain)
+
+
+def log_header(spec: Any) -> dict[str, Any]:
+    """The header line of a log explored in ``spec`` (see likeme.explore.log)."""
+    return {"format": LOG_FORMAT, "source": spec.source, "digest": spec.digest,
+            "domain": spec.domain.to_dict(), "spec": spec.to_dict()}
+
+
+def _check_header(log: Path, header: dict[str, Any] | None, spec: Any) -> None:
+    if header is not None and header.get("digest") != spec.digest:
+        raise DataError(f"{log}: explored in another domain ({header.get('source')}) than "
+                        f"this run's ({spec.source}); give another --log, or --domain "
+                        f"{header.get('source')}")
 
 
 @dataclass(frozen=True)
@@ -88,20 +115,28 @@ def plan_trials(domain: Domain, *, kinds: Sequence[str] | None = None,
             for t in range(trials)]
 
 
-def _existing(log: Path, plan: list[TrialSpec], seed: int):
-    contents = read_log(log)
-    wanted = {tuple(spec): spec for spec in plan}
+def _existing(log: Path, contents: LogContents, plan: list[TrialSpec],
+              seed: int) -> dict[tuple, dict[str, Any]]:
+    """The log's records of planned trials. A log is one experiment: every record,
+    wherever it is, must carry the trial seed this ``seed`` gives it, and no trial may
+    appear twice; otherwise DataError naming the line."""
+    wanted = {tuple(spec) for spec in plan}
+    seen: dict[tuple, int] = {}
     done: dict[tuple, dict[str, Any]] = {}
-    for record in contents.records:
+    for record, line in zip(contents.records, contents.lines, strict=True):
         key = trial_key(record)
-        if key in wanted and key not in done:
-            expected = trial_seed(seed, "explore", *key)
-            if record["seed"] != expected:
-                raise DataError(f"{log}: trial {'/'.join(map(str, key))} was recorded with "
-                                f"another --seed (its trial seed is {record['seed']}); rerun "
-                                "with that run's --seed or give a new --log")
+        where = f"{log}:{line}: trial {'/'.join(map(str, key))}"
+        if key in seen:
+            raise DataError(f"{where} is already on line {seen[key]} (two runs in one log?); "
+                            "give each run its own --log")
+        seen[key] = line
+        if record["seed"] != trial_seed(seed, "explore", *key):
+            raise DataError(f"{where} was recorded with another --seed (its trial seed is "
+                            f"{record['seed']!r}); rerun with that run's --seed or give a "
+                            "new --log")
+        if key in wanted:
             done[key] = record
-    return contents, done
+    return done
 
 
 @contextmanager
@@ -114,25 +149,13 @@ def _maybe_pool(pool: RobotPool | None, robot: Callable[[], Robot],
         yield own
 
 
-def explore(robot: Callable[[], Robot] = simulated_robot, *, log: str | Path,
-            domain: Domain | None = None, kinds: Sequence[str] | None = None,
-            states: Sequence[str] | None = None, actions: Sequence[str] | None = None,
-            trials: int = 10, seed: int = 0, workers: int = 1, progress: bool = False,
-            pool: RobotPool | None = None) -> ExploreResult:
-    """Run the missing trials of an exploration on robots built by ``robot`` (a picklable
-    factory, one robot per worker process) and append them to ``log``. ``pool``: an open
-    RobotPool to use instead (its factory and workers win)."""
-    domain = Domain.default() if domain is None else domain
-    log = Path(log)
-    plan = plan_trials(domain, kinds=kinds, states=states, actions=actions, trials=trials)
-    contents, done = _existing(log, plan, seed)
-    todo = [spec for spec in plan if tuple(spec) not in done]
+def _run(writer: LogWriter, todo: list[TrialSpec], done: dict[tuple, dict[str, Any]], *,
+         seed: int, pool: RobotPool | None, robot: Callable[[], Robot], workers: int,
+         bar: Any) -> None:
     jobs = [(spec, trial_seed(seed, "explore", *spec)) for spec in todo]
-    bar = progress_bar(len(plan), desc="explore", enabled=progress, initial=len(done))
     wrong = sum(r["next_state"] != r.get("true_state", r["next_state"]) for r in done.values())
     try:
-        with LogWriter(log, good_bytes=contents.good_bytes) as writer, \
-                _maybe_pool(pool, robot, workers) as active:
+        with _maybe_pool(pool, robot, workers) as active:
             for index, record in active.run(run_trial, jobs):
                 writer.write(record)
                 done[tuple(todo[index])] = record
@@ -142,6 +165,28 @@ def explore(robot: Callable[[], Robot] = simulated_robot, *, log: str | Path,
                     bar.set_postfix_str(f"perception disagrees {wrong}")
     finally:
         bar.close()
+
+
+def explore(robot: Callable[[], Robot] = simulated_robot, *, log: str | Path,
+            domain: Any = None, kinds: Sequence[str] | None = None,
+            states: Sequence[str] | None = None, actions: Sequence[str] | None = None,
+            trials: int = 10, seed: int = 0, workers: int = 1, progress: bool = False,
+            pool: RobotPool | None = None) -> ExploreResult:
+    """Run the missing trials of an exploration on robots built by ``robot`` (a picklable
+    factory, one robot per worker process) and append them to ``log``. ``pool``: an open
+    RobotPool to use instead (its factory and workers win). ``domain``: the DomainSpec
+    (or file) the robots speak, recorded in the log's header (see :func:`domain_of`)."""
+    spec = domain_of(robot, domain)
+    log = Path(log)
+    plan = plan_trials(spec.domain, kinds=kinds, states=states, actions=actions,
+                       trials=trials)
+    with LogWriter(log, header=log_header(spec)) as writer:
+        contents = writer.contents
+        _check_header(log, contents.header, spec)
+        done = _existing(log, contents, plan, seed)
+        todo = [t for t in plan if tuple(t) not in done]
+        _run(writer, todo, done, seed=seed, pool=pool, robot=robot, workers=workers,
+             bar=progress_bar(len(plan), desc="explore", enabled=progress, initial=len(done)))
     records = [done[tuple(spec)] for spec in plan]
     disagreements = Counter((r["kind"], r.get("true_state"), r["next_state"]) for r in records
                             if "true_state" in r and r["true_state"] != r["next_state"])
