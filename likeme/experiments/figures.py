@@ -7,13 +7,11 @@ import io
 from collections.abc import Sequence
 from pathlib import Path
 
-import matplotlib
+import numpy as np
+from matplotlib.axes import Axes
+from matplotlib.figure import Figure
 
-matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402
-import numpy as np  # noqa: E402
-
-from likeme.core import Model, decide, demonstrations  # noqa: E402
+from likeme.core import Model, decide, demonstrations
 from likeme.core.files import write_atomic
 
 __all__ = ["fig5", "fig6", "short_action"]
@@ -30,14 +28,11 @@ def short_action(action: str, states: Sequence[str]) -> str:
     return action
 
 
-def _save(fig: plt.Figure, path: Path) -> Path:
+def _save(fig: Figure, path: Path) -> Path:
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
     buf = io.BytesIO()
-    try:
-        fig.savefig(buf, format="png", dpi=90)
-    finally:
-        plt.close(fig)
+    fig.savefig(buf, format="png", dpi=90)  # a bare Figure: no pyplot, no global state
     return write_atomic(path, buf.getvalue())
 
 
@@ -50,8 +45,8 @@ def fig5(model: Model, path: str | Path, *, kinds: Sequence[str] | None = None) 
     states = [s for s in dom.states
               if tm.explored_[[dom.index("kind", k) for k in kinds], dom.index("state", s)].any()]
     states = states or list(dom.start_states)
-    fig, axes = plt.subplots(len(kinds), len(states), squeeze=False, sharey=True,
-                             figsize=(3.2 * len(states) + 1.5, 2.2 * len(kinds) + 0.6))
+    fig = Figure(figsize=(3.2 * len(states) + 1.5, 2.2 * len(kinds) + 0.6))
+    axes = fig.subplots(len(kinds), len(states), squeeze=False, sharey=True)
     for r, kind in enumerate(kinds):
         ki = dom.index("kind", kind)
         for c, state in enumerate(states):
@@ -89,7 +84,7 @@ def fig6(model: Model, path: str | Path, *, tau: float = 0.5,
     kinds = tuple(dom.kinds if kinds is None else kinds)
     demos = demonstrations(dom)
     goal_of = {target: goal for goal, target in dom.goals.items()}
-    fig = plt.figure(figsize=(2.4 * len(demos) + 1, 2.0 * (2 * len(kinds) + 1) + 1))
+    fig = Figure(figsize=(2.4 * len(demos) + 1, 2.0 * (2 * len(kinds) + 1) + 1))
     sub_a, sub_b, sub_c = fig.subfigures(3, 1, height_ratios=[len(kinds), len(kinds), 1.2])
     ax_a = sub_a.subplots(len(kinds), len(demos), squeeze=False, sharey=True)
     ax_b = sub_b.subplots(len(kinds), len(demos), squeeze=False, sharey=True)
@@ -126,7 +121,7 @@ def fig6(model: Model, path: str | Path, *, tau: float = 0.5,
     return _save(fig, Path(path))
 
 
-def _bars(ax: plt.Axes, names: list[str], values: list[float], *, star: str | None,
+def _bars(ax: Axes, names: list[str], values: list[float], *, star: str | None,
           labels: list[str]) -> None:
     x = np.arange(len(names))
     ax.bar(x, values, color="#1f77b4", width=0.7)
