@@ -1,15 +1,20 @@
-"""``likeme watch FOLDER [--json]``: what happened in a recorded demonstration."""
+"""``likeme watch FOLDER [--json] [--overlay DIR]``: what happened in a recorded demonstration."""
 
 from __future__ import annotations
 
 import argparse
 import json
 import sys
+from pathlib import Path
+
+import cv2
 
 from likeme.commands.robot_options import add_domain_option, domain_spec
-from likeme.core.errors import DataError
-from likeme.perception import load_recording
+from likeme.core.errors import DataError, FrameError
+from likeme.core.files import write_atomic
+from likeme.perception import Background, load_recording, overlay
 from likeme.perception.appearance import read_appearance
+from likeme.perception.overlay import strip, strip_frames
 from likeme.perception.scene_watch import SeenObject, watch_scene
 from likeme.perception.watch import recording_background
 
@@ -30,6 +35,9 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--appearance", metavar="FILE", default=None,
                         help="appearance model (likeme fit-appearance): report each "
                              "object's kind and its probability (default: kinds unknown)")
+    parser.add_argument("--overlay", metavar="DIR",
+                        help="write DIR/strip.png (a few overlay frames under what was read: "
+                             "hand, objects, states, motion) and DIR/NNNNNN.overlay.png")
     add_domain_option(parser, default="the paper's")
 
 
@@ -46,6 +54,10 @@ def run(args: argparse.Namespace) -> int:
     for index, reason in result.skipped:
         print(f"likeme watch: warning: frame {rec.name(index)} skipped: {reason}",
               file=sys.stderr)
+    for warning in result.warnings:
+        print(f"likeme watch: warning: {warning}", file=sys.stderr)
+    if args.overlay:
+        _write_overlays(Path(args.overlay), rec, bg, result)
     if args.json:
         out = scene.to_scene()
         if args.track:
@@ -59,7 +71,8 @@ def run(args: argparse.Namespace) -> int:
         print(f"  move {n} (from frame {rec.name(m.moved_at)}): {m.name} "
               f"{_kind(m)} {m.track.initial} -> {m.end} ({m.motion})")
     for s, o in zip(scene.objects, result.objects, strict=True):
-        hidden = "" if o.seen_at_end else "  (not seen at the end)"
+        hidden = ("" if o.seen_at_end else "  (not seen at the end)") + \
+            (f"  confidence {o.confidence:.2f}" + ("  UNCERTAIN: ask" if o.uncertain else ""))
         print(f"  object {o.id} ({s.name}, {_kind(s)}): {o.initial:>9} -> {s.end:<9}  "
               f"{s.motion:<5}  "
               f"({o.centroid_start[0]:+.3f}, {o.centroid_start[1]:+.3f}) -> "
@@ -70,6 +83,29 @@ def run(args: argparse.Namespace) -> int:
                 where = "not seen" if c is None else f"({c[0]:+.3f}, {c[1]:+.3f})"
                 print(f"    {rec.name(i)}  {where}")
     return 0
+
+
+def _write_overlays(folder: Path, rec, bg: Background, result) -> None:
+    """The strip and the overlay frames it shows, as PNGs in ``folder`` (created)."""
+    try:
+        folder.mkdir(parents=True, exist_ok=True)
+    except OSError as exc:
+        raise DataError(f"{folder}: cannot create the overlay folder ({exc.strerror})") from None
+    _png(folder / "strip.png", strip(rec, result, camera=rec.camera, background=bg))
+    for i in strip_frames(len(rec)):
+        try:
+            pic = overlay(rec[i], camera=rec.camera, background=bg).image
+        except FrameError:
+            continue
+        _png(folder / f"{rec.name(i)}.overlay.png", pic)
+    print(f"likeme watch: overlays written to {folder}", file=sys.stderr)
+
+
+def _png(path: Path, image) -> None:
+    ok, buf = cv2.imencode(".png", cv2.cvtColor(image, cv2.COLOR_RGB2BGR))
+    if not ok:
+        raise DataError(f"{path}: could not encode the picture")
+    write_atomic(path, buf.tobytes())
 
 
 def _kind(seen: SeenObject) -> str:

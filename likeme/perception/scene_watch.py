@@ -95,10 +95,9 @@ class SceneWatch:
     def to_scene(self) -> dict[str, Any]:
         """The scene file's form (plus what watch saw: motion, kind_p, ambiguous, moved_at,
         and the moves' order)."""
-        return {"objects": [o.track.to_json() | o.to_json() for o in self.objects],
-                "moves": [o.name for o in self.moves],
-                "frames_used": self.watch.frames_used,
-                "frames_skipped": self.watch.frames_skipped}
+        return self.watch.to_json() | {
+            "objects": [o.track.to_json() | o.to_json() for o in self.objects],
+            "moves": [o.name for o in self.moves]}
 
 
 def watch_scene(recording: Recording, *, appearance: AppearanceModel | None = None,
