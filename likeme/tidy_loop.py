@@ -20,7 +20,7 @@ has one (``robot.state``), else from what its actions report (``Outcome.final_st
 
 from __future__ import annotations
 
-from collections.abc import Callable, Mapping
+from collections.abc import Callable, Collection, Mapping
 from dataclasses import dataclass, replace
 from typing import Any
 
@@ -135,9 +135,12 @@ def finish(robot: Any, tidy: TidyPlanner, kinds: Mapping[str, str],
 
 def tidy_scene(model: Model, robot: Any, rules: RuleSet, scene: Scene, *,
                costs: Costs | None = None, motion: str | None = None, seed: int = 0,
-               answer: Callable[[str, RulePosterior], str] | None = None) -> TidyEpisode:
+               answer: Callable[[str, RulePosterior], str] | None = None,
+               unsure: Collection[str] = ()) -> TidyEpisode:
     """Set the robot up with the scene's objects where they ended, infer the rule, ask when
-    not decisive, finish the job (see the module)."""
+    not decisive, finish the job (see the module). ``unsure``: objects whose kind the
+    camera could not tell apart (``ambiguous``): the robot asks the person to put each
+    where the rule wants its most probable kind, before its own work."""
     costs = costs or Costs()
     motion = motion or robot.domain.motion(lifted=True) or model.domain.motions[0]
     robot.reset({o.name: (o.kind, o.final) for o in scene.objects}, seed=seed)
@@ -155,7 +158,17 @@ def tidy_scene(model: Model, robot: Any, rules: RuleSet, scene: Scene, *,
     tidy = TidyPlanner(model, costs=costs)
     targets = rule_targets(rules, rule, kinds)
     predicted = tidy.plan(rules, rule, {n: (kinds[n], current[n]) for n in kinds}).p_complete
-    steps = finish(robot, tidy, kinds, targets, costs=costs, motion=motion, current=current)
+    asked_for = [n for n in scene.names if n in set(unsure) and n in targets
+                 and current[n] != targets[n]]
+    steps: tuple[TidyStep, ...] = ()
+    for name in asked_for:
+        robot.demonstrate(name, motion=motion, target=targets[name])
+        current[name] = targets[name]
+        steps += (TidyStep(name=name, kind=kinds[name], what="ask", action=None,
+                           target=targets[name], seen=targets[name],
+                           truth=true_state(robot, name)),)
+    rest = {n: t for n, t in targets.items() if n not in asked_for}
+    steps += finish(robot, tidy, kinds, rest, costs=costs, motion=motion, current=current)
     final = _states(robot, {**current, **{s.name: s.seen for s in steps}})
     return TidyEpisode(post, asked, rule, predicted, steps, final,
                        all(final[n] == t for n, t in targets.items()))

@@ -42,3 +42,16 @@ def test_two_fruits_moved_left_finish_the_table() -> None:
             (o.kind for o in scene.objects), strict=True)}
     assert ep.complete == all(ep.final[n] == t for n, t in want.items() if t is not None)
     assert ep.helps == bool(asked) + sum(s.what == "ask" for s in ep.steps)
+
+
+def test_an_object_of_unsure_kind_is_asked_for() -> None:
+    robot, model, rules = _setup()
+    scene = Scene.from_objects(rules.domain, [
+        {"name": "p", "kind": "pear", "initial": "right", "final": "left"},
+        {"name": "l", "kind": "lemon", "initial": "right", "final": "left"},
+        {"name": "q", "kind": "pear", "initial": "right"}])
+    ep = tidy_scene(model, robot, rules, scene, seed=1, unsure={"q"},
+                    answer=lambda q, post: "fruit_left")
+    assert ep.steps[0].name == "q" and ep.steps[0].what == "ask"
+    assert ep.final["q"] == "left" == robot.state("q")
+    assert ep.complete

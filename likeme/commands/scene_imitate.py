@@ -8,8 +8,9 @@ import json
 from typing import Any
 
 from likeme.core import Costs, Model
+from likeme.core.files import load_json, read_bounded
 from likeme.core.rules import RuleSet
-from likeme.core.scene import Scene
+from likeme.core.scene import MAX_SCENE_BYTES, Scene
 from likeme.tidy_loop import TidyEpisode, tidy_scene
 
 __all__ = ["imitate_scene", "episode_lines", "print_episode"]
@@ -24,7 +25,16 @@ def imitate_scene(model: Model, robot: Any, scene_path: str, *, raw_rules: Any,
     if rule is not None:
         rules.index(rule)
     answer = None if rule is None else (lambda _q, _p: rule)
-    return tidy_scene(model, robot, rules, scene, costs=costs, seed=seed, answer=answer)
+    return tidy_scene(model, robot, rules, scene, costs=costs, seed=seed, answer=answer,
+                      unsure=_ambiguous(scene_path))
+
+
+def _ambiguous(scene_path: str) -> set[str]:
+    """Names of the objects ``likeme watch`` marked ``ambiguous`` (the file was already
+    validated by Scene.read)."""
+    data = load_json(read_bounded(scene_path, limit=MAX_SCENE_BYTES, what="scene"),
+                     where=scene_path)
+    return {o["name"] for o in data["objects"] if o.get("ambiguous") is True}
 
 
 def episode_lines(ep: TidyEpisode) -> list[str]:
