@@ -8,10 +8,11 @@ from typing import Any
 
 from likeme.commands.show import table
 from likeme.core import Costs, Model
-from likeme.core.rule_inference import RulePosterior, outcome_given_target, rule_posterior
+from likeme.core.rule_inference import outcome_given_target, rule_posterior
 from likeme.core.rules import RuleSet
 from likeme.core.scene import Scene
 from likeme.core.tidy import TidyPlanner
+from likeme.tidy_loop import question
 
 __all__ = ["infer_scene", "describe_scene", "print_scene"]
 
@@ -26,23 +27,13 @@ def infer_scene(model: Model, scene_path: str, *, raw_rules: Any,
     post = rule_posterior(rules, scene, outcome=outcome)
     result: dict[str, Any] = {"rules": post.as_dict(), "rule": post.rule, "p": post.p,
                               "decisive": post.decisive, "explained": post.explained,
-                              "threshold": rules.threshold, "ask": _question(post)}
+                              "threshold": rules.threshold, "ask": question(post)}
     job = None
     if post.rule is not None:
         current = {o.name: (o.kind, o.final) for o in scene.objects}
         job = TidyPlanner(model, costs=costs).plan(rules, post.rule, current)
     result["plan"] = None if job is None else job.to_dict()
     return result
-
-
-def _question(post: RulePosterior) -> str | None:
-    """"did you mean ...?" when the MAP rule is not decisive, else None."""
-    if post.rule is None:
-        return "what should I do? (no rule explains this demonstration)"
-    if post.decisive:
-        return None
-    other = post.runner_up()
-    return f"did you mean {post.rule!r}" + (f" or {other!r}?" if other else "?")
 
 
 def describe_scene(result: dict[str, Any]) -> str:
