@@ -93,7 +93,11 @@ class Domain:
     # ------------------------------------------------------------------ construction
     @classmethod
     def default(cls) -> Domain:
-        """The paper's domain: three regions, six actions, three toy objects."""
+        """The paper's domain: three regions, six actions, three toy objects.
+
+        The built-in definition of the names the shipped ``likeme/data/domains/paper.toml``
+        declares (core reads no files and cannot import ``likeme.spec``);
+        ``tests/spec/test_load.py`` pins the two equal. No code tests these names."""
         return cls(
             states=("left", "right", "off_table"),
             actions=("place_left", "place_right", "place_off_table",

@@ -1,9 +1,10 @@
 """Scene: the objects on the table, where each started and where the person left it.
 
-A scene file is JSON::
+A scene file is JSON; kinds and states are names of the model's domain (here ``S1`` and
+``S2`` stand for two of its states, e.g. the paper's left and right)::
 
-    {"objects": [{"name": "a", "kind": "pear", "initial": "left", "final": "right"},
-                 {"name": "b", "kind": "lemon", "initial": "right"}]}
+    {"objects": [{"name": "a", "kind": "pear", "initial": "S1", "final": "S2"},
+                 {"name": "b", "kind": "lemon", "initial": "S2"}]}
 
 ``final`` omitted (or equal to ``initial``) is an object the person did not move.
 ``likeme watch --json`` on a multi-move recording prints one that ``likeme infer --scene``

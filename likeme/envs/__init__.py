@@ -3,8 +3,10 @@
 
     import gymnasium as gym
     import likeme.envs
+    from likeme.spec import load_domain
     env = gym.make("likeme/Tabletop-v0")               # the MuJoCo simulator
-    obs, info = env.reset(seed=0, options={"kind": "pear", "start": "left", "goal": "right"})
+    start, goal = load_domain(None).domain.start_states[:2]   # names from the domain
+    obs, info = env.reset(seed=0, options={"kind": "pear", "start": start, "goal": goal})
 """
 
 from likeme.core.extras import require
