@@ -25,10 +25,23 @@ padding:2px 8px;text-align:right}th{background:#eee}.row{display:flex;flex-wrap:
 .bad{background:#fdd}.note{color:#555;font-size:90%}img{max-width:100%}"""
 
 
+def _gambit_like(model: Model) -> Any:
+    """The Gambit robot's transitions when ``model`` speaks its states and actions (in its
+    order); else None: rows of another domain have nothing to compare with."""
+    gambit = learn("gambit").transitions
+    dom = model.domain
+    if (dom.states, dom.actions) != (gambit.domain.states, gambit.domain.actions):
+        return None
+    return gambit
+
+
 def gambit_distance(model: Model) -> dict[str, float]:
     """Per kind, the mean total-variation distance between this model's transition rows and
-    the Gambit robot's (the paper's data), over the (state, action) pairs both explored."""
-    gambit = learn("gambit").transitions
+    the Gambit robot's (the paper's data), over the (state, action) pairs both explored;
+    empty for a model of another domain."""
+    gambit = _gambit_like(model)
+    if gambit is None:
+        return {}
     tm, dom = model.transitions, model.domain
     out = {}
     for kind in dom.kinds:
@@ -94,7 +107,9 @@ def _differences(predicted: Mapping[str, Any], executed: ExecutedTable | None,
 
 def _largest_rows(model: Model, limit: int = 4) -> str:
     """The transition rows where this robot and the Gambit differ most, as a list."""
-    gambit = learn("gambit").transitions
+    gambit = _gambit_like(model)
+    if gambit is None:
+        return ""
     tm, dom = model.transitions, model.domain
     rows = []
     for kind in dom.kinds:
