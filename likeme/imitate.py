@@ -108,9 +108,10 @@ class Episode:
 
 def imitate(model: Model, robot: Any, *, kind: str, initial: str, final: str,
             motion: str = "place", robot_from: str | None = None, tau: float = 0.5,
-            seed: int = 0) -> Episode:
+            confidence: float | None = None, seed: int = 0) -> Episode:
     """Watch a demonstration (``initial`` -> ``final`` by ``motion``), then imitate it on
-    an object starting in ``robot_from`` (default: ``initial``)."""
+    an object starting in ``robot_from`` (default: ``initial``). ``confidence``: act only
+    if the lower credible bound of the success also clears ``tau`` (see ``decide``)."""
     domain = model.domain
     for what, name in (("kind", kind), ("state", initial), ("state", final)):
         domain.index(what, name)
@@ -121,7 +122,7 @@ def imitate(model: Model, robot: Any, *, kind: str, initial: str, final: str,
     background = start_scene(robot, kind, start, seed=trial_seed(seed, "imitate", kind, start))
     current = perceive_state(robot, background)
     decision = decide(model, kind=kind, initial=seen.initial, final=seen.final, tau=tau,
-                      current=current)
+                      current=current, confidence=confidence)
     target = domain.goals[decision.goal]
     outcome = None
     if decision.ask_human:

@@ -1,5 +1,6 @@
-"""The layer rule of DESIGN.md: a lower layer never imports a higher one, and
-likeme.core imports nothing but numpy and the standard library."""
+"""The layer rule: a lower layer never imports a higher one, and likeme.core imports
+nothing but numpy, scipy.special (the Beta quantiles of the uncertainty module) and the
+standard library."""
 
 from __future__ import annotations
 
@@ -25,10 +26,16 @@ LAYERS = {
     "likeme.cli": 6,
     "likeme": 7,  # the package __init__
 }
+# What each low layer may import besides the standard library: a top-level package, or
+# one dotted submodule (and its children) only, e.g. scipy.special but not scipy.stats.
 THIRD_PARTY = {
-    "likeme.core": {"numpy"},
+    "likeme.core": {"numpy", "scipy.special"},
     "likeme.perception": {"numpy", "cv2"},
 }
+
+
+def _allowed(name: str, allowed: set[str]) -> bool:
+    return any(name == a or name.startswith(a + ".") for a in allowed)
 
 
 def _layer(module: str) -> int:
@@ -74,8 +81,16 @@ def test_low_layers_import_only_what_they_may(part: str) -> None:
     folder = PACKAGE / part.split(".", 1)[1]
     for path in sorted(folder.rglob("*.py")):
         for lineno, name in _imports(path):
-            top = name.split(".")[0]
-            assert top in allowed, f"{path}:{lineno}: {part} may not import {name}"
+            assert _allowed(name, allowed), f"{path}:{lineno}: {part} may not import {name}"
+
+
+def test_the_allowance_is_one_submodule() -> None:
+    allowed = THIRD_PARTY["likeme.core"]
+    assert _allowed("scipy.special", allowed)
+    assert _allowed("scipy.special._ufuncs", allowed)
+    assert not _allowed("scipy", allowed)
+    assert not _allowed("scipy.stats", allowed)
+    assert not _allowed("scipyx", allowed)
 
 
 def test_core_is_importable_without_heavy_dependencies() -> None:

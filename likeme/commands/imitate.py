@@ -7,6 +7,8 @@ import argparse
 import json
 from typing import TYPE_CHECKING
 
+from likeme.commands import belief
+
 if TYPE_CHECKING:
     from likeme.imitate import Episode
 
@@ -27,6 +29,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
                         help="where the robot's object starts (default: as the human's)")
     parser.add_argument("--tau", type=float, default=0.5,
                         help="act when P(success) >= tau, else ask (default 0.5)")
+    belief.add_arguments(parser)
     parser.add_argument("--seed", type=int, default=0, help="seed (default 0)")
     parser.add_argument("--json", action="store_true", help="print the episode as JSON")
 
@@ -44,7 +47,8 @@ def story(ep: Episode) -> list[str]:
     if d.action is None:
         lines.append(f"no action of mine can reach {ep.target} from {ep.current} ({d.reason})")
     else:
-        lines.append(f"best action: {d.action}, P(success) = {d.p_success:.2f} "
+        bound = "" if d.p_lower is None else f", {d.confidence:g} lower bound {d.p_lower:.2f}"
+        lines.append(f"best action: {d.action}, P(success) = {d.p_success:.2f}{bound} "
                      f"(tau {d.tau}): {d.reason}")
     if ep.performer == "human":
         lines.append(f"robot: asks the human to put the {ep.kind} {ep.target}; the human does")
@@ -65,7 +69,8 @@ def run(args: argparse.Namespace) -> int:
     from likeme.world import Tabletop
 
     tau = check_tau(args.tau)
-    model = model_from(args.model)
+    prior, confidence = belief.check(args)
+    model = belief.with_prior(model_from(args.model), prior)
     dom = model.domain
     dom.index("kind", args.kind, where="--kind")
     for flag, state in (("--from", args.initial), ("--to", args.final),
@@ -76,7 +81,7 @@ def run(args: argparse.Namespace) -> int:
     try:
         episode = imitate(model, table, kind=args.kind, initial=args.initial, final=args.final,
                           motion=args.motion, robot_from=args.robot_from, tau=tau,
-                          seed=args.seed)
+                          confidence=confidence, seed=args.seed)
     finally:
         close = getattr(table, "close", None)
         if callable(close):

@@ -6,6 +6,7 @@ from __future__ import annotations
 import argparse
 import json
 
+from likeme.commands import belief
 from likeme.commands.show import table
 from likeme.core import Decision, check_tau, decide, load_model
 
@@ -25,6 +26,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
                         help="state of the robot's object (default: the --from state)")
     parser.add_argument("--tau", default="0.5", metavar="T",
                         help="act only if P(success) >= T, else ask the human (default 0.5)")
+    belief.add_arguments(parser)
     parser.add_argument("--json", action="store_true", help="print the decision as JSON")
 
 
@@ -46,20 +48,27 @@ def describe(d: Decision) -> str:
     elif d.reason == "unexplored":
         lines.append(f"decision: ask the human (unexplored: {d.action} was never tried from "
                      f"{d.current}; P(success) = {d.p_success:.4f} is the prior's)")
-    elif d.ask_human:
+    elif d.reason == "uncertain":
         lines.append(f"decision: ask the human (uncertain: P(success) = {d.p_success:.4f} "
-                     f"< tau = {d.tau:g})")
+                     f"< tau = {d.tau:g}: a risky outcome)")
+    elif d.reason == "unsure":
+        lines.append(f"decision: ask the human (unsure: P(success) = {d.p_success:.4f} >= tau "
+                     f"= {d.tau:g}, but its {d.confidence:g} lower bound {d.p_lower:.4f} is "
+                     f"not: more trials of {d.action} from {d.current} would settle it)")
     else:
-        lines.append(f"decision: {d.action} (confident: P(success) = {d.p_success:.4f} "
-                     f">= tau = {d.tau:g})")
+        bound = ("" if d.p_lower is None else
+                 f", {d.confidence:g} lower bound {d.p_lower:.4f}")
+        lines.append(f"decision: {d.action} (confident: P(success) = {d.p_success:.4f}"
+                     f"{bound} >= tau = {d.tau:g})")
     return "\n".join(lines)
 
 
 def run(args: argparse.Namespace) -> int:
     tau = check_tau(args.tau)
-    model = load_model(args.model)
+    prior, confidence = belief.check(args)
+    model = belief.with_prior(load_model(args.model), prior)
     d = decide(model, kind=args.kind, initial=args.initial, final=args.final, tau=tau,
-               current=args.current)
+               current=args.current, confidence=confidence)
     if args.json:
         print(json.dumps(d.to_dict()))
     else:

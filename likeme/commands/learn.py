@@ -25,7 +25,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
-    prior = check_prior(args.prior)
+    prior = check_prior(args.prior, flag="--prior")
     domain = Domain.from_toml(args.domain) if args.domain else None
     model = learn(args.input, domain=domain, prior=prior)
     model.save(args.output)

@@ -6,6 +6,7 @@ from __future__ import annotations
 import argparse
 from typing import TYPE_CHECKING
 
+from likeme.commands import belief
 from likeme.commands.explore import default_workers
 
 if TYPE_CHECKING:
@@ -25,6 +26,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
                              "predicted table only)")
     parser.add_argument("--kinds", nargs="+", metavar="KIND", help="object kinds (default all)")
     parser.add_argument("--tau", type=float, default=0.5, help="act-or-ask threshold")
+    belief.add_arguments(parser)
     parser.add_argument("--seed", type=int, default=0, help="base seed (default 0)")
     parser.add_argument("--workers", type=int, default=default_workers(),
                         help="parallel worker processes (default: up to 2)")
@@ -33,6 +35,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 
 
 def check(args: argparse.Namespace) -> float:
+    """tau, after checking the counts flags (a DataError naming the flag)."""
     from likeme.core import check_tau
     from likeme.core.errors import DataError
 
@@ -63,8 +66,10 @@ def run(args: argparse.Namespace) -> int:
     from likeme.experiments import reproduce
 
     tau = check(args)
+    prior, confidence = belief.check(args)
     result = reproduce(out=args.out, model=args.model, trials=args.trials,
                        executions=args.executions, tau=tau, seed=args.seed,
+                       prior=prior, confidence=confidence,
                        workers=args.workers, kinds=args.kinds, progress=not args.quiet)
     for line in summary(result):
         print(line)

@@ -24,6 +24,7 @@ from likeme.core.experience import Experience, count_experiences, read_counts, r
 from likeme.core.goals import GoalModel
 from likeme.core.inference import REASONS, check_tau
 from likeme.core.model import Model, learn, load_model
+from likeme.core.posterior import check_confidence
 from likeme.core.transitions import TransitionModel, check_prior
 
 __all__ = [
@@ -45,6 +46,7 @@ __all__ = [
     "TransitionModel",
     "UnknownNameError",
     "WorldError",
+    "check_confidence",
     "check_prior",
     "check_tau",
     "count_experiences",

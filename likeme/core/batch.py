@@ -10,6 +10,7 @@ from typing import TYPE_CHECKING
 import numpy as np
 
 from likeme.core.inference import CONFIDENT, REASONS, check_tau, goal_posterior, map_goal
+from likeme.core.posterior import check_confidence
 
 if TYPE_CHECKING:
     from likeme.core.domain import Domain
@@ -30,10 +31,12 @@ class BatchDecision:
         plan_p_success  (K, S_current, G + 1) predicted success of that action
         plan_reason     (K, S_current, G + 1) int8 index into ``REASONS``
         action_posterior (K, S_current, G, A) ``P(A | X_i=current, G=g)``
+        plan_p_lower    (K, S_current, G + 1) lower credible bound of plan_p_success at
+                        level ``confidence`` (None without a confidence)
     On first access:
         goal_posterior  (K, S_initial, S_final, G)  ``P(G | x_i, x_f)``
     and per decision (kind, initial, final, current):
-        action, p_success, reason, ask_human  (K, S_initial, S_final, S_current)
+        action, p_success, p_lower, reason, ask_human  (K, S_initial, S_final, S_current)
     and with current = initial (the paper's case): :meth:`at_initial`.
     """
 
@@ -46,6 +49,8 @@ class BatchDecision:
     plan_p_success: np.ndarray
     plan_reason: np.ndarray
     action_posterior: np.ndarray
+    confidence: float | None = None
+    plan_p_lower: np.ndarray | None = field(default=None, repr=False)
 
     @property
     def reasons(self) -> tuple[str, ...]:
@@ -86,6 +91,13 @@ class BatchDecision:
         return self._gather(self.plan_p_success, at_initial=False)
 
     @cached_property
+    def p_lower(self) -> np.ndarray | None:
+        """(K, S_initial, S_final, S_current) lower credible bound, None without confidence."""
+        if self.plan_p_lower is None:
+            return None
+        return self._gather(self.plan_p_lower, at_initial=False)
+
+    @cached_property
     def reason(self) -> np.ndarray:
         """(K, S_initial, S_final, S_current) int8 index into REASONS."""
         return self._gather(self.plan_reason, at_initial=False)
@@ -97,12 +109,13 @@ class BatchDecision:
 
     def at_initial(self, name: str) -> np.ndarray:
         """``(K, S_initial, S_final)`` decision field ``name`` ("action", "p_success",
-        "reason" or "ask_human") with the robot's object where the human's started."""
+        "p_lower", "reason" or "ask_human") with the robot's object where the human's
+        started ("p_lower" is None without a confidence)."""
         if name == "ask_human":
             return self.at_initial("reason") != CONFIDENT
         table = {"action": self.plan_action, "p_success": self.plan_p_success,
-                 "reason": self.plan_reason}[name]
-        return self._gather(table, at_initial=True)
+                 "p_lower": self.plan_p_lower, "reason": self.plan_reason}[name]
+        return None if table is None else self._gather(table, at_initial=True)
 
 
 def goal_likelihoods(gm: GoalModel) -> np.ndarray:
@@ -110,12 +123,20 @@ def goal_likelihoods(gm: GoalModel) -> np.ndarray:
     return np.matmul(gm.probs_t_, gm.action_given_goal_t_)
 
 
-def decide_all(gm: GoalModel, *, tau: float = 0.5) -> BatchDecision:
-    """Every (kind, initial, final, current) decision of ``gm`` at threshold ``tau``."""
+def decide_all(gm: GoalModel, *, tau: float = 0.5,
+               confidence: float | None = None) -> BatchDecision:
+    """Every (kind, initial, final, current) decision of ``gm`` at threshold ``tau``; with
+    ``confidence`` in (0, 1), acting also needs the lower credible bound to clear ``tau``."""
     tau = check_tau(tau)
+    confidence = check_confidence(confidence)
     lik = goal_likelihoods(gm)
     goal, total = map_goal(lik, gm.fallback_goal_)
+    lower = None
+    if confidence is not None:
+        lower = np.concatenate([gm.plan_p_lower(confidence),
+                                np.zeros((*gm.plan_action_.shape[:2], 1))], axis=-1)
     return BatchDecision(
         goals=gm, tau=tau, goal_likelihood=lik, goal_total=total, goal=goal,
         plan_action=gm.plan_action_padded_, plan_p_success=gm.plan_p_success_padded_,
-        plan_reason=gm.reason_codes(tau, padded=True), action_posterior=gm.action_given_goal_)
+        plan_reason=gm.reason_codes(tau, padded=True, confidence=confidence),
+        action_posterior=gm.action_given_goal_, confidence=confidence, plan_p_lower=lower)

@@ -6,6 +6,7 @@ from dataclasses import asdict, dataclass
 from typing import TYPE_CHECKING, Any
 
 from likeme.core.inference import REASONS, check_tau, goal_from_likelihood_1, reason_code_1
+from likeme.core.posterior import check_confidence
 
 if TYPE_CHECKING:
     from likeme.core.model import Model
@@ -22,9 +23,13 @@ class Decision:
     if no goal of a custom domain aims there). ``action`` is ``a_MAP`` of ``action_posterior`` =
     ``P(A | X_i=current, G=goal)``, or None when no action can reach the goal (then the
     posterior is all 0, ``p_success`` 0, reason ``impossible``). ``p_success`` is
-    ``P(X_f=target(goal) | current, action)``. ``reason``: ``confident`` (p >= tau),
-    ``uncertain`` (p < tau), ``impossible``, ``unexplored`` (the action was never tried
-    from ``current``; its probability is the prior's). ``ask_human`` is reason != confident.
+    ``P(X_f=target(goal) | current, action)``, the mean of its exact Beta posterior;
+    ``p_lower`` its lower credible bound at level ``confidence`` (both None when no
+    confidence is given). ``reason``: ``confident`` (p >= tau, and p_lower >= tau with a
+    confidence), ``uncertain`` (p < tau: a risky outcome), ``unsure`` (p >= tau > p_lower:
+    more trials would settle it), ``impossible``, ``unexplored`` (the action was never
+    tried from ``current``; its probability is the prior's). ``ask_human`` is
+    reason != confident.
     """
 
     kind: str
@@ -39,6 +44,8 @@ class Decision:
     ask_human: bool
     reason: str
     tau: float
+    p_lower: float | None = None
+    confidence: float | None = None
 
     def to_dict(self) -> dict[str, Any]:
         """JSON-able dict of every field (None -> null)."""
@@ -46,13 +53,16 @@ class Decision:
 
 
 def decide(model: Model, *, kind: str, initial: str, final: str, tau: float = 0.5,
-           current: str | None = None) -> Decision:
+           current: str | None = None, confidence: float | None = None) -> Decision:
     """Algorithm 2 for one demonstration ``initial -> final`` of object ``kind``.
 
     ``current`` is the robot's object's state (default: ``initial``); the robot may face the
     object somewhere else than the human did, the goal still says where it should end.
+    ``confidence`` in (0, 1): act only if the lower credible bound of the success also
+    clears ``tau`` (None: the paper's rule on the mean).
     """
     tau = check_tau(tau)
+    confidence = check_confidence(confidence)
     gm = model.goals
     d = gm.domain
     k = d.index("kind", kind)
@@ -65,12 +75,14 @@ def decide(model: Model, *, kind: str, initial: str, final: str, tau: float = 0.
     zero_actions = dict.fromkeys(d.actions, 0.0)
     if g < 0 or not gm.reachable_[k, c, g]:
         return Decision(kind, initial, final, current, None if g < 0 else d.goal_names[g],
-                        goal_posterior, None, zero_actions, 0.0, True, "impossible", tau)
+                        goal_posterior, None, zero_actions, 0.0, True, "impossible", tau,
+                        None if confidence is None else 0.0, confidence)
     p = float(gm.plan_p_success_[k, c, g])
-    code = reason_code_1(True, bool(gm.plan_explored_[k, c, g]), p, tau)
+    lower = None if confidence is None else float(gm.plan_p_lower(confidence)[k, c, g])
+    code = reason_code_1(True, bool(gm.plan_explored_[k, c, g]), p, tau, lower)
     row = gm.action_given_goal_[k, c, g]
     return Decision(
         kind, initial, final, current, d.goal_names[g], goal_posterior,
         d.actions[int(gm.plan_action_[k, c, g])],
         dict(zip(d.actions, row.tolist(), strict=True)),
-        p, code != 0, REASONS[code], tau)
+        p, code != 0, REASONS[code], tau, lower, confidence)

@@ -50,11 +50,13 @@ def _mimic_index(domain: Domain, motion: str, final: str) -> int:
         return -1
 
 
-def evaluate(model: Model, *, tau: float = 0.5) -> dict[str, dict[str, dict[str, float]]]:
+def evaluate(model: Model, *, tau: float = 0.5,
+             confidence: float | None = None) -> dict[str, dict[str, dict[str, float]]]:
     """``{kind: {motion: {"trajectory", "goal_based", "interactive"}}}`` at threshold ``tau``
-    (the paper's "hypothetical success rate"); empty per kind if there is no demonstration."""
+    (the paper's "hypothetical success rate"); empty per kind if there is no demonstration.
+    ``confidence``: interactive also asks when the lower credible bound is below ``tau``."""
     d = model.domain
-    batch = model.goals.decide_all(tau=tau)
+    batch = model.goals.decide_all(tau=tau, confidence=confidence)
     demos = demonstrations(d)
     probs = model.transitions.probs_
     p_goal = batch.at_initial("p_success")  # (K, S_i, S_f)

@@ -28,6 +28,7 @@ from likeme.core.inference import (
     goal_from_likelihood_1,
     reason_codes,
 )
+from likeme.core.posterior import beta_lower, check_confidence
 from likeme.core.transitions import TransitionModel
 
 __all__ = ["GoalModel"]
@@ -51,6 +52,9 @@ class GoalModel:
         plan_p_success_     (n_kinds, n_states, n_goals) ``P(X_f=target | current, a_MAP)``; 0 if
                             unreachable
         plan_explored_      (n_kinds, n_states, n_goals) bool, ``a_MAP`` was tried there
+        plan_beta_          two (n_kinds, n_states, n_goals) float arrays ``(a, b)``: the exact
+                            Beta posterior of ``plan_p_success_`` (its mean); 0, 0 if
+                            unreachable (see likeme.core.posterior)
         fallback_goal_      (n_states,) int, first goal aiming at each state, -1 if none
         fallback_post_      (n_states, n_goals) one-hot of ``fallback_goal_`` (0 row if none)
     The ``*_padded_`` plan tables have one more goal column meaning "no goal"; the
@@ -73,6 +77,8 @@ class GoalModel:
         self.plan_p_success_ = np.where(
             self.reachable_, np.take_along_axis(reach, a[..., None], axis=-1)[..., 0], 0.0)
         explored = transitions.explored_  # (K, S, A)
+        self.plan_beta_ = self._plan_beta(transitions, np.maximum(a, 0))
+        self._lower: dict[float, np.ndarray] = {}  # confidence -> plan_p_lower
         self.plan_explored_ = np.take_along_axis(explored[:, :, None, :], a[..., None], -1)[..., 0]
         # Contiguous transposes for the batched goal likelihoods (K, S_i, S_f, G).
         self.probs_t_ = np.ascontiguousarray(np.swapaxes(probs, -1, -2))  # (K, S_i, S_f, A)
@@ -99,6 +105,31 @@ class GoalModel:
                     self.plan_action_padded_, self.plan_p_success_padded_):
             arr.setflags(write=False)
 
+    def _plan_beta(self, tm: TransitionModel, action: np.ndarray) -> tuple[np.ndarray,
+                                                                           np.ndarray]:
+        n_k, n_s, _ = action.shape
+        rows = tm.counts_[np.arange(n_k)[:, None, None], np.arange(n_s)[None, :, None], action]
+        counts = rows.astype(np.float64) + tm.prior  # (K, S, G, S_f): the plan action's row
+        a = np.take_along_axis(counts, self.targets_[None, None, :, None], axis=-1)[..., 0]
+        b = counts.sum(axis=-1) - a
+        zero = ~self.reachable_
+        a[zero], b[zero] = 0.0, 0.0
+        a.setflags(write=False)
+        b.setflags(write=False)
+        return a, b
+
+    def plan_p_lower(self, confidence: float) -> np.ndarray:
+        """``(n_kinds, n_states, n_goals)`` lower credible bound of ``plan_p_success_`` at
+        level ``confidence`` in (0, 1) (0 where unreachable)."""
+        c = check_confidence(confidence)
+        if c is None:
+            raise DataError("plan_p_lower needs a confidence in (0, 1), got None")
+        if c not in self._lower:
+            lower = beta_lower(*self.plan_beta_, c)
+            lower.setflags(write=False)
+            self._lower[c] = lower
+        return self._lower[c]
+
     # ------------------------------------------------------------------ single queries
     def goal_likelihood(self, k: int, i: int, f: int) -> np.ndarray:
         """``Σ_a P(a | x_i, G) P(x_f | x_i, a)`` for every goal, ``(n_goals,)``."""
@@ -112,18 +143,26 @@ class GoalModel:
         post, _ = goal_from_likelihood_1(lik, f, self.fallback_goal_)
         return dict(zip(d.goal_names, post, strict=True))
 
-    def reason_codes(self, tau: float, *, padded: bool = False) -> np.ndarray:
+    def reason_codes(self, tau: float, *, padded: bool = False,
+                     confidence: float | None = None) -> np.ndarray:
         """``(n_kinds, n_states, n_goals)`` int8 index into REASONS of each plan at ``tau``
-        (``padded``: with the "no goal" column, always impossible)."""
+        (``padded``: with the "no goal" column, always impossible); with ``confidence``
+        a plan whose mean clears ``tau`` but whose lower bound does not is ``unsure``."""
+        lower = None if confidence is None else self.plan_p_lower(confidence)
         if padded:
+            if lower is not None:
+                return _pad(reason_codes(self.reachable_, self.plan_explored_,
+                                         self.plan_p_success_, tau, lower=lower), IMPOSSIBLE)
             return self._fixed_code + (self.plan_p_success_padded_ < tau) * self._free
-        return reason_codes(self.reachable_, self.plan_explored_, self.plan_p_success_, tau)
+        return reason_codes(self.reachable_, self.plan_explored_, self.plan_p_success_, tau,
+                            lower=lower)
 
-    def decide_all(self, tau: float = 0.5) -> BatchDecision:
+    def decide_all(self, tau: float = 0.5, *, confidence: float | None = None) -> BatchDecision:
         """Every decision (kind, initial, final, current) at once, see :class:`BatchDecision`."""
-        return decide_all(self, tau=tau)
+        return decide_all(self, tau=tau, confidence=confidence)
 
     def __repr__(self) -> str:
         d = self.domain
         return (f"GoalModel(kinds={len(d.kinds)}, states={len(d.states)}, "
                 f"actions={len(d.actions)}, goals={len(d.goals)})")
+

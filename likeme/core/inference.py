@@ -8,11 +8,15 @@ from likeme.core.errors import DataError
 
 __all__ = [
     "REASONS", "check_tau", "argmax_first", "map_goal", "goal_posterior", "reason_codes",
-    "first_max", "goal_from_likelihood_1", "reason_code_1",
+    "first_max", "goal_from_likelihood_1", "reason_code_1", "UNSURE",
 ]
 
-REASONS = ("confident", "uncertain", "impossible", "unexplored")
-CONFIDENT, UNCERTAIN, IMPOSSIBLE, UNEXPLORED = range(4)
+#: Why a decision acts or asks: ``confident`` acts; ``uncertain``: even the mean success is
+#: below tau (a risky outcome); ``impossible``: no action reaches the goal; ``unexplored``:
+#: the action was never tried; ``unsure``: the mean clears tau, the lower credible bound
+#: does not (more trials would settle it; only with a confidence level).
+REASONS = ("confident", "uncertain", "impossible", "unexplored", "unsure")
+CONFIDENT, UNCERTAIN, IMPOSSIBLE, UNEXPLORED, UNSURE = range(5)
 _TIE_RTOL = 1e-12  # values this close count as a tie (guards against rounding order)
 
 
@@ -62,10 +66,13 @@ def goal_posterior(lik: np.ndarray, total: np.ndarray, fallback_post: np.ndarray
 
 
 def reason_codes(reachable: np.ndarray, explored: np.ndarray, p_success: np.ndarray,
-                 tau: float) -> np.ndarray:
+                 tau: float, *, lower: np.ndarray | None = None) -> np.ndarray:
     """int8 index into REASONS (same shape as the inputs): impossible beats unexplored beats
-    confident (p >= tau) / uncertain."""
+    confident (p >= tau) / uncertain; with ``lower`` (credible bounds), confident needs
+    ``lower >= tau`` too, else unsure."""
     code = np.where(p_success >= tau, CONFIDENT, UNCERTAIN)
+    if lower is not None:
+        code = np.where((code == CONFIDENT) & (lower < tau), UNSURE, code)
     code = np.where(explored, code, UNEXPLORED)
     return np.where(reachable, code, IMPOSSIBLE).astype(np.int8)
 
@@ -88,10 +95,13 @@ def goal_from_likelihood_1(lik: list[float], final: int,
     return [float(j == g) for j in range(len(lik))], g
 
 
-def reason_code_1(reachable: bool, explored: bool, p_success: float, tau: float) -> int:
+def reason_code_1(reachable: bool, explored: bool, p_success: float, tau: float,
+                  lower: float | None = None) -> int:
     """:func:`reason_codes` of one decision."""
     if not reachable:
         return IMPOSSIBLE
     if not explored:
         return UNEXPLORED
-    return CONFIDENT if p_success >= tau else UNCERTAIN
+    if p_success < tau:
+        return UNCERTAIN
+    return UNSURE if lower is not None and lower < tau else CONFIDENT

@@ -14,14 +14,14 @@ from likeme.core.experience import Experience, count_experiences
 __all__ = ["TransitionModel", "check_prior"]
 
 
-def check_prior(prior: object) -> float:
-    """The Dirichlet pseudo-count as a float >= 0, or DataError."""
+def check_prior(prior: object, *, flag: str = "prior") -> float:
+    """The Dirichlet pseudo-count as a float >= 0, or DataError naming ``flag``."""
     try:
         p = float(prior)  # type: ignore[arg-type]
     except (TypeError, ValueError):
-        raise DataError(f"prior must be a number >= 0, got {prior!r}") from None
+        raise DataError(f"{flag} must be a number >= 0, got {prior!r}") from None
     if not np.isfinite(p) or p < 0:
-        raise DataError(f"prior must be a finite number >= 0, got {prior!r}")
+        raise DataError(f"{flag} must be a finite number >= 0, got {prior!r}")
     return p
 
 

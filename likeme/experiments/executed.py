@@ -98,9 +98,10 @@ def _help_key(kind: str, start: str, target: str, m: int, seed: int) -> tuple:
 def executed_table(model: Model, robot: Callable[[], Any], *, executions: int = 10,
                    tau: float = 0.5, seed: int = 0, workers: int = 1, progress: bool = False,
                    kinds: Sequence[str] | None = None, cache: RunCache | None = None,
-                   pool: RobotPool | None = None) -> ExecutedTable:
+                   pool: RobotPool | None = None,
+                   confidence: float | None = None) -> ExecutedTable:
     """Run every approach on every demonstration ``executions`` times (see module doc),
-    for ``kinds`` (default: all the domain's kinds)."""
+    for ``kinds`` (default: all the domain's kinds); ``confidence`` as in ``decide``."""
     if executions < 1:
         raise ValueError(f"executions must be >= 1, got {executions}")
     domain = model.domain
@@ -124,7 +125,7 @@ def executed_table(model: Model, robot: Callable[[], Any], *, executions: int = 
             traj = (domain.mimic(motion=seen.motion, final=seen.final)
                     if seen.motion in domain.motions else None)
             decision = decide(model, kind=k, initial=seen.initial, final=seen.final, tau=tau,
-                              current=i)
+                              current=i, confidence=confidence)
             target = domain.goals[decision.goal]
             for m in range(executions):
                 for action in {traj, decision.action} - {None}:

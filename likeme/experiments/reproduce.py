@@ -46,14 +46,17 @@ def reproduce(*, out: str | Path, model: Model | str | Path | None = None,
               robot: Callable[[], Any] = simulated_robot, trials: int = 10,
               executions: int = 10, tau: float = 0.5, seed: int = 0, workers: int = 1,
               kinds: Sequence[str] | None = None, progress: bool = False,
-              pool: RobotPool | None = None) -> ReproduceResult:
+              pool: RobotPool | None = None, prior: float | None = None,
+              confidence: float | None = None) -> ReproduceResult:
     """Write ``fig5.png``, ``fig6.png``, ``table1.json``, ``table1.md``, ``report.html``
     (and, when exploring, ``explore.jsonl`` and ``model.json``) into ``out``.
 
     model: what to reproduce from; None explores first (``trials`` per state and action,
     resumable: the log in ``out`` is reused). executions: runs per demonstration and
     approach for the executed table (0: predicted only); finished runs are kept in
-    ``out/runs.jsonl`` and reused on the next call.
+    ``out/runs.jsonl`` and reused on the next call. prior: the Dirichlet pseudo-count
+    (None: the model's own, 0 when exploring); confidence: decisions also need the lower
+    credible bound to clear tau (see ``likeme.core.decide``).
     """
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
@@ -65,12 +68,14 @@ def reproduce(*, out: str | Path, model: Model | str | Path | None = None,
             log = out / "explore.jsonl"
             explored = explore(robot, log=log, kinds=kinds, trials=trials, seed=seed,
                                progress=progress, pool=pool)
-            model = learn(log)
+            model = learn(log, prior=0.0 if prior is None else prior)
             source = f"learned from {log.name} ({len(explored.records)} trials)"
             model.save(out / "model.json")
         else:
             source = str(model) if not isinstance(model, Model) else "the given model"
             model = model_from(model)
+            if prior is not None and prior != model.prior:
+                model = Model.from_counts(model.counts, model.domain, prior)
         kinds = tuple(model.domain.kinds if kinds is None else kinds)
         for kind in kinds:
             model.domain.index("kind", kind)
@@ -79,11 +84,11 @@ def reproduce(*, out: str | Path, model: Model | str | Path | None = None,
             with RunCache(out / "runs.jsonl") as cache:
                 executed = executed_table(model, robot, executions=executions, tau=tau,
                                           seed=seed, kinds=kinds, progress=progress,
-                                          cache=cache, pool=pool)
+                                          cache=cache, pool=pool, confidence=confidence)
     finally:
         if own_pool:
             pool.close()
-    predicted = predicted_table(model, tau=tau, kinds=kinds)
+    predicted = predicted_table(model, tau=tau, kinds=kinds, confidence=confidence)
     files = {"fig5": fig5(model, out / "fig5.png", kinds=kinds),
              "fig6": fig6(model, out / "fig6.png", tau=tau, kinds=kinds)}
     files["table1.json"], files["table1.md"] = write_table1(

@@ -29,10 +29,10 @@ _MOTION_TITLES = {"place": "Pick & Place Demonstration", "push": "Push Demonstra
 Table = Mapping[str, Mapping[str, Mapping[str, float]]]
 
 
-def predicted_table(model: Model, *, tau: float = 0.5,
-                    kinds: Sequence[str] | None = None) -> dict[str, Any]:
+def predicted_table(model: Model, *, tau: float = 0.5, kinds: Sequence[str] | None = None,
+                    confidence: float | None = None) -> dict[str, Any]:
     """``likeme.evaluate`` restricted to ``kinds`` (default all)."""
-    rates = evaluate(model, tau=tau)
+    rates = evaluate(model, tau=tau, confidence=confidence)
     kinds = tuple(model.domain.kinds if kinds is None else kinds)
     return {k: rates[k] for k in kinds}
 

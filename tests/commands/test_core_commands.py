@@ -49,7 +49,9 @@ def test_infer_human_and_json(model):
     assert js["goal"] == "left" and js["goal_posterior"]["left"] == pytest.approx(0.8824, abs=1e-4)
     assert js["current"] == "off_table" and js["tau"] == 0.5
     assert set(js) == {"kind", "initial", "final", "current", "goal", "goal_posterior", "action",
-                       "action_posterior", "p_success", "ask_human", "reason", "tau"}
+                       "action_posterior", "p_success", "ask_human", "reason", "tau",
+                       "p_lower", "confidence"}
+    assert js["p_lower"] is None and js["confidence"] is None  # no --confidence: today's
 
 
 def test_show_lists_every_kind(model):

@@ -1,0 +1,37 @@
+"""The flags of the model's own uncertainty, shared by infer, evaluate, imitate and
+reproduce: ``--confidence C`` (act only if the lower credible bound of the success clears
+tau) and ``--prior P`` (the Dirichlet pseudo-count, default: the model's own). Not a
+command itself."""
+
+from __future__ import annotations
+
+import argparse
+
+from likeme.core import Model, check_prior
+from likeme.core.posterior import check_confidence
+
+__all__ = ["add_arguments", "check", "with_prior"]
+
+
+def add_arguments(parser: argparse.ArgumentParser) -> None:
+    parser.add_argument("--confidence", default=None, metavar="C",
+                        help="act only if the lower credible bound of P(success) at level C "
+                             "in (0, 1) also clears tau, else ask (reason 'unsure'); "
+                             "default: the paper's rule on the mean")
+    parser.add_argument("--prior", default=None, metavar="P",
+                        help="Dirichlet pseudo-count per next state (>= 0; default: the "
+                             "model's own, 0 for logs and counts); use e.g. 1 with "
+                             "--confidence, since prior 0 makes 10/10 a certainty")
+
+
+def check(args: argparse.Namespace) -> tuple[float | None, float | None]:
+    """``(prior or None, confidence or None)`` from the flags, or a DataError naming one."""
+    prior = None if args.prior is None else check_prior(args.prior, flag="--prior")
+    return prior, check_confidence(args.confidence, flag="--confidence")
+
+
+def with_prior(model: Model, prior: float | None) -> Model:
+    """``model`` re-fitted with pseudo-count ``prior`` (itself for None or the same prior)."""
+    if prior is None or prior == model.prior:
+        return model
+    return Model.from_counts(model.counts, model.domain, prior)
