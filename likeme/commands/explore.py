@@ -6,7 +6,7 @@ from __future__ import annotations
 import argparse
 import os
 import sys
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, Any
 
 if TYPE_CHECKING:
     from likeme.explore import ExploreResult
@@ -24,8 +24,23 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
                         help="start states (default: the table states)")
     parser.add_argument("--actions", nargs="+", metavar="ACTION",
                         help="actions (default: all six)")
-    parser.add_argument("--trials", type=int, default=10,
-                        help="trials per kind, state and action (default 10, as the paper)")
+    how = parser.add_mutually_exclusive_group()
+    how.add_argument("--trials", type=int, default=None,
+                     help="trials per kind, state and action (default 10, as the paper)")
+    how.add_argument("--budget", type=int, default=None, metavar="N",
+                     help="directed exploration: N trials in all, each next batch chosen by "
+                          "its expected value for the robot's decisions (replaces --trials)")
+    parser.add_argument("--decision", nargs=3, metavar=("KIND", "STATE", "GOAL"), default=None,
+                        help="with --budget: demonstration-directed, spend the budget on the "
+                             "decision for a KIND object in STATE toward GOAL (e.g. after an "
+                             "'unsure' decision)")
+    parser.add_argument("--batch", type=int, default=None,
+                        help="with --budget: trials chosen per round (default 4)")
+    parser.add_argument("--prior", default=None, metavar="P",
+                        help="with --budget: Dirichlet pseudo-count of the belief the choices "
+                             "are made with (default 1)")
+    parser.add_argument("--tau", default="0.5", metavar="T",
+                        help="with --budget: the act-or-ask threshold the decisions use")
     parser.add_argument("--seed", type=int, default=0, help="base seed (default 0)")
     parser.add_argument("--workers", type=int, default=default_workers(),
                         help="parallel worker processes (default: up to 2)")
@@ -37,6 +52,9 @@ def summary(result: ExploreResult) -> list[str]:
     """The lines a user reads after an exploration."""
     lines = [f"explored {len(result.records)} trials: {result.ran} run now, {result.reused} "
              f"reused from {result.log}"]
+    plan = getattr(result, "plan", None)
+    if plan is not None:
+        lines[0] += f" (directed, {plan}, budget {result.budget}, {result.rounds} rounds)"
     if result.torn_line:
         lines.append(f"  line {result.torn_line} of the log was torn (an interrupted run): "
                      "cut off and redone")
@@ -48,16 +66,32 @@ def summary(result: ExploreResult) -> list[str]:
     return lines
 
 
-def run(args: argparse.Namespace) -> int:
+def _explore(args: argparse.Namespace) -> Any:
     from likeme.core.errors import DataError
     from likeme.explore import explore
+    from likeme.explore.directed import DEFAULT_BATCH, DEFAULT_PRIOR, explore_directed
 
     if args.workers < 1:
         raise DataError(f"--workers must be >= 1, got {args.workers}")
+    if args.budget is None:
+        for flag in ("decision", "batch", "prior"):
+            if getattr(args, flag) is not None:
+                raise DataError(f"--{flag} needs --budget (directed exploration)")
+        return explore(log=args.log, kinds=args.kinds, states=args.states,
+                       actions=args.actions, trials=10 if args.trials is None else args.trials,
+                       seed=args.seed, workers=args.workers, progress=not args.quiet)
+    return explore_directed(
+        log=args.log, budget=args.budget, kinds=args.kinds, states=args.states,
+        actions=args.actions, focus=None if args.decision is None else tuple(args.decision),
+        seed=args.seed, workers=args.workers,
+        batch=DEFAULT_BATCH if args.batch is None else args.batch,
+        prior=DEFAULT_PRIOR if args.prior is None else args.prior, tau=args.tau,
+        progress=not args.quiet)
+
+
+def run(args: argparse.Namespace) -> int:
     try:
-        result = explore(log=args.log, kinds=args.kinds, states=args.states,
-                         actions=args.actions, trials=args.trials, seed=args.seed,
-                         workers=args.workers, progress=not args.quiet)
+        result = _explore(args)
     except KeyboardInterrupt:
         print(f"likeme explore: interrupted; {args.log} keeps every finished trial: run the "
               "same command again to resume", file=sys.stderr)

@@ -1,0 +1,110 @@
+"""Value of information of more trials: which (kind, state, action) row to try next so that
+the decisions the robot will have to make improve most (directed exploration).
+
+A decision ``(kind, state, goal)`` picks, under the posterior, the action with the highest
+mean success ``μ_a`` for the goal's target, or asks the human (worth ``tau``: the act-or-ask
+rule acts iff ``max_a μ_a >= tau``). Its value is ``V = max(tau, max_a μ_a)``. ``m`` more
+trials of row ``a`` reach the target ``x`` times, ``x ~ BetaBinomial(m, α, β)`` (the exact
+predictive of the row's Beta marginal, see likeme.core.posterior), after which the mean is
+``(α + x) / (α + β + m)``; the expected value of that sample information is
+
+    EVSI_m = E_x[max(best_other, (α + x) / (α + β + m))] - max(best_other, μ_a) >= 0,
+
+``best_other = max(tau, max_{a' != a} μ_a')``. A row serves every goal of its (kind,
+state): its value is the weighted sum over goals, which is exact (expectation is linear and
+each goal's term depends only on that goal's marginal). One trial alone rarely changes a
+decision (myopic value 0), so a row is scored by its best value per trial over the
+look-aheads ``LOOKAHEADS`` (the KG(*) rule of Frazier and Powell) and wants that many trials.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from scipy.special import betaln, gammaln
+
+from likeme.core.posterior import beta_mean
+
+__all__ = ["LOOKAHEADS", "row_values", "choose_trials", "SCORE_DECIMALS"]
+
+#: Look-ahead trial counts ``m`` tried for each row (KG*); 16 ~ the paper's 10 trials plus
+#: room: a row that needs more gets them over several rounds.
+LOOKAHEADS = (1, 2, 4, 8, 16)
+#: Scores are rounded to this many decimals before ranking, so rounding noise of the float
+#: sums never decides between two rows (ties go to the fewest trials, then domain order).
+SCORE_DECIMALS = 12
+
+
+def _betabinom_pmf(m: int, a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """``(..., m + 1)`` pmf of BetaBinomial(m, a, b) for proper ``a, b > 0``."""
+    x = np.arange(m + 1, dtype=np.float64)
+    a, b = a[..., None], b[..., None]
+    log_choose = gammaln(m + 1.0) - gammaln(x + 1.0) - gammaln(m - x + 1.0)
+    pmf = np.exp(log_choose + betaln(a + x, b + m - x) - betaln(a, b))
+    return pmf / pmf.sum(axis=-1, keepdims=True)  # exact up to the logs' rounding
+
+
+def _best_other(mean: np.ndarray, tau: float) -> np.ndarray:
+    """``(..., A)``: for each action the best value of the alternatives (other actions, ask)."""
+    order = np.argsort(-mean, axis=-1, kind="stable")
+    top = np.take_along_axis(mean, order[..., :1], axis=-1)
+    second = (np.take_along_axis(mean, order[..., 1:2], axis=-1) if mean.shape[-1] > 1
+              else np.full_like(top, -np.inf))
+    is_top = np.arange(mean.shape[-1]) == order[..., :1]
+    return np.maximum(np.where(is_top, second, top), tau)
+
+
+def row_values(counts: np.ndarray, *, prior: float, targets: np.ndarray, tau: float,
+               weights: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """KG* score of every row and the look-ahead it wants.
+
+    counts: ``(K, S, A, S)`` trials; prior: Dirichlet pseudo-count (> 0 gives every tried
+    row a proper posterior; with 0 a row that always or never reached a target is certain);
+    targets: ``(G,)`` target state of each goal; weights: ``(K, S, G)`` >= 0, how much each
+    decision matters. Returns ``(score, m)``: ``(K, S, A)`` best EVSI per trial and the
+    look-ahead attaining it (rows without a proper posterior score 0, m = 1).
+    """
+    c = np.asarray(counts, dtype=np.float64)
+    alpha = np.moveaxis(c[..., targets], -1, -2) + prior  # (K, S, G, A)
+    beta = (c.sum(axis=-1) + prior * c.shape[-1])[:, :, None, :] - alpha
+    mean = beta_mean(alpha, beta)
+    other = _best_other(mean, tau)
+    now = np.maximum(mean - other, 0.0)  # E[max(o, μ')] - max(o, μ) = E[(μ'-o)+] - (μ-o)+
+    proper = (alpha > 0) & (beta > 0)
+    a, b = np.where(proper, alpha, 1.0), np.where(proper, beta, 1.0)
+    w = np.asarray(weights, dtype=np.float64)[..., None]  # (K, S, G, 1)
+    best = np.zeros(c.shape[:3])
+    want = np.ones(c.shape[:3], dtype=np.int64)
+    for m in LOOKAHEADS:
+        pmf = _betabinom_pmf(m, a, b)
+        after = (a[..., None] + np.arange(m + 1)) / (a + b + m)[..., None]
+        gain = (pmf * np.maximum(after - other[..., None], 0.0)).sum(axis=-1) - now
+        gain = np.where(proper, np.maximum(gain, 0.0), 0.0)
+        per_trial = np.round((w * gain).sum(axis=2) / m, SCORE_DECIMALS)  # (K, S, A)
+        better = per_trial > best
+        best = np.where(better, per_trial, best)
+        want = np.where(better, m, want)
+    return best, want
+
+
+def choose_trials(counts: np.ndarray, *, rows: np.ndarray, prior: float, targets: np.ndarray,
+                  tau: float, weights: np.ndarray, batch: int) -> list[tuple[int, int, int]]:
+    """The next ``batch`` trials as row indices ``(k, s, a)`` (a row may repeat).
+
+    rows: ``(K, S, A)`` bool, the rows that may be tried. Rows never tried come first, in
+    domain order; then rows by KG* score (ties: fewer trials, then domain order), each
+    given the look-ahead it wants until the batch is full.
+    """
+    n = np.asarray(counts).sum(axis=-1)
+    fresh = [tuple(int(v) for v in idx) for idx in np.argwhere(rows & (n == 0))]
+    if fresh:
+        return fresh[:batch]
+    score, want = row_values(counts, prior=prior, targets=targets, tau=tau, weights=weights)
+    flat = np.flatnonzero(rows.reshape(-1))
+    order = sorted(flat, key=lambda i: (-score.flat[i], n.flat[i], i))
+    chosen: list[tuple[int, int, int]] = []
+    for i in order:
+        if len(chosen) >= batch:
+            break
+        k, s, a = (int(v) for v in np.unravel_index(i, rows.shape))
+        chosen += [(k, s, a)] * min(int(want.flat[i]), batch - len(chosen))
+    return chosen

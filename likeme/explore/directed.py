@@ -1,0 +1,275 @@
+"""Directed exploration: choose each next batch of trials by what it is expected to change in
+the decisions the robot will have to make (likeme.core.value), instead of the same number of
+trials for every (kind, state, action).
+
+    from likeme.explore.directed import explore_directed
+    result = explore_directed(log="explore.jsonl", budget=180, seed=0, workers=2)
+
+Two modes: *self-discovery* (every decision of the domain: each kind, start state and goal
+aiming elsewhere) and *demonstration-directed* (``focus=(kind, current, goal)``: only the
+decision a watched demonstration asks for; the rows tried are that kind and state's).
+
+Trials are planned in rounds of ``batch`` (independent of the number of workers). Round
+``r``'s choice depends only on the log lines before its first line, so a killed run resumes
+to exactly the log an uninterrupted one writes: its last, partial round is recomputed from
+the same lines, and its missing trials run and are written in the round's order. Each line
+carries ``plan`` (the mode) and ``round``; the trial seeds are the uniform exploration's
+(seed, kind, state, action, trial), so the same trial gives the same outcome either way.
+"""
+
+from __future__ import annotations
+
+from collections import Counter
+from collections.abc import Callable, Iterator, Sequence
+from contextlib import contextmanager
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from likeme.core import Domain, check_prior
+from likeme.core.errors import DataError
+from likeme.core.inference import check_tau
+from likeme.core.value import choose_trials
+from likeme.explore.log import LogWriter, read_log, trial_key
+from likeme.explore.pool import RobotPool
+from likeme.explore.progress import progress_bar
+from likeme.explore.seeds import trial_seed
+from likeme.explore.trial import TrialSpec, run_trial
+from likeme.robot import Robot
+
+__all__ = ["DEFAULT_BATCH", "DEFAULT_PRIOR", "plan_name", "explore_directed", "Planner",
+           "DirectedResult"]
+
+#: Trials chosen per round: small, so each choice sees nearly all the evidence; enough to
+#: keep two workers busy (rounds are fixed by this, never by the number of workers).
+DEFAULT_BATCH = 4
+#: Pseudo-count of the exploration's own belief (uniform Dirichlet): with 0, one success
+#: would make a row certain and it would never be tried again.
+DEFAULT_PRIOR = 1.0
+SELF_DISCOVERY = "self-discovery"
+
+
+def plan_name(domain: Domain, focus: tuple[str, str, str] | None) -> str:
+    """The ``plan`` tag of a directed exploration's log lines."""
+    if focus is None:
+        return SELF_DISCOVERY
+    kind, current, goal = focus
+    domain.index("kind", kind, where="focus kind")
+    domain.index("state", current, where="focus state")
+    if goal not in domain.goals:
+        raise DataError(f"unknown goal {goal!r}; valid: {', '.join(domain.goals)}")
+    return f"demonstration {kind} {current} {goal}"
+
+
+class Planner:
+    """What to try next, from the lines of a log (any plans) and the exploration's setup."""
+
+    def __init__(self, domain: Domain, *, kinds: Sequence[str], states: Sequence[str],
+                 actions: Sequence[str], focus: tuple[str, str, str] | None, prior: float,
+                 tau: float, batch: int) -> None:
+        self.domain, self.prior, self.tau, self.batch = domain, prior, tau, batch
+        d = domain
+        self.targets = np.asarray(d.targets(), dtype=np.int64)
+        k_idx = [d.index("kind", k) for k in kinds]
+        s_idx = [d.index("state", s) for s in states]
+        a_idx = [d.index("action", a) for a in actions]
+        self.rows = np.zeros(d.shape[:3], dtype=bool)
+        self.weights = np.zeros((*d.shape[:2], len(self.targets)))
+        if focus is None:
+            self.rows[np.ix_(k_idx, s_idx, a_idx)] = True
+            for s in s_idx:
+                self.weights[np.ix_(k_idx, [s])] = (self.targets != s).astype(float)
+        else:
+            k, s = d.index("kind", focus[0]), d.index("state", focus[1])
+            g = list(d.goals).index(focus[2])
+            self.rows[k, s, a_idx] = True
+            self.weights[k, s, g] = 1.0
+
+    def counts(self, records: Sequence[dict[str, Any]]) -> np.ndarray:
+        d = self.domain
+        c = np.zeros(d.shape, dtype=np.int64)
+        for r in records:
+            c[d.index("kind", r["kind"]), d.index("state", r["state"]),
+              d.index("action", r["action"]), d.index("state", r["next_state"])] += 1
+        return c
+
+    def first_trials_needed(self, records: Sequence[dict[str, Any]]) -> int:
+        """Rows of this exploration with no trial in ``records``."""
+        return int((self.rows & (self.counts(records).sum(axis=-1) == 0)).sum())
+
+    def choose(self, records: Sequence[dict[str, Any]], size: int) -> list[TrialSpec]:
+        """The next ``size`` (<= batch) trials after ``records``, numbered after each row's
+        last trial."""
+        d = self.domain
+        picks = choose_trials(self.counts(records), rows=self.rows, prior=self.prior,
+                              targets=self.targets, tau=self.tau, weights=self.weights,
+                              batch=size)
+        last: dict[tuple[str, str, str], int] = {}
+        for r in records:
+            key = (r["kind"], r["state"], r["action"])
+            last[key] = max(last.get(key, -1), int(r["trial"]))
+        specs = []
+        for k, s, a in picks:
+            key = (d.kinds[k], d.states[s], d.actions[a])
+            last[key] = last.get(key, -1) + 1
+            specs.append(TrialSpec(*key, last[key]))
+        return specs
+
+
+def _check(budget: object, batch: object) -> tuple[int, int]:
+    for flag, value in (("--budget", budget), ("--batch", batch)):
+        if isinstance(value, bool) or not isinstance(value, int) or value < 1:
+            raise DataError(f"{flag} must be a positive integer, got {value!r}")
+    return int(budget), int(batch)  # type: ignore[arg-type]
+
+
+def _rounds(records: list[dict[str, Any]], plan: str) -> tuple[list[dict[str, Any]], int, int]:
+    """(lines before the last round of ``plan``, that round's number, its lines so far);
+    (all lines, next round, 0) when the plan has no line yet."""
+    mine = [i for i, r in enumerate(records) if r.get("plan") == plan]
+    if not mine:
+        return records, 0, 0
+    last_round = records[mine[-1]]["round"]
+    first = next(i for i in mine if records[i]["round"] == last_round)
+    return records[:first], int(last_round), sum(
+        1 for i in mine if records[i]["round"] == last_round)
+
+
+@dataclass(frozen=True)
+class DirectedResult:
+    """What a directed exploration did (the fields of ExploreResult, plus its plan).
+
+    records: this plan's log records in log order; ran / reused: trials run now / found in
+    the log; rounds: rounds planned so far; counts: (K, S, A, S) trials of every plan in the
+    log (the evidence the next choice would see)."""
+
+    log: Path
+    plan: str
+    budget: int
+    records: list[dict[str, Any]]
+    ran: int
+    reused: int
+    torn_line: int
+    rounds: int
+    counts: np.ndarray
+    disagreements: Counter
+
+    @property
+    def n_disagreements(self) -> int:
+        return sum(self.disagreements.values())
+
+
+def _names(domain: Domain, what: str, given: Sequence[str] | None,
+           default: Sequence[str]) -> tuple[str, ...]:
+    names = tuple(default if given is None else given)
+    for name in names:
+        domain.index(what, name)
+    return names
+
+
+def _run_round(specs: list[TrialSpec], done: int, *, pool: RobotPool, writer: LogWriter,
+               seed: int, tags: dict[str, Any], bar: Any) -> list[dict[str, Any]]:
+    """Run ``specs[done:]`` and write them in ``specs`` order (a kill leaves a prefix)."""
+    todo = specs[done:]
+    jobs = [(spec, trial_seed(seed, "explore", *spec)) for spec in todo]
+    ready: dict[int, dict[str, Any]] = {}
+    written: list[dict[str, Any]] = []
+    for index, record in pool.run(run_trial, jobs):
+        ready[index] = {**record, **tags}
+        while len(written) in ready:
+            writer.write(ready[len(written)])
+            written.append(ready.pop(len(written)))
+            bar.update(1)
+    return written
+
+
+@contextmanager
+def _maybe_pool(pool: RobotPool | None, robot: Callable[[], Robot],
+                workers: int) -> Iterator[RobotPool]:
+    if pool is not None:
+        yield pool
+        return
+    with RobotPool(robot, workers=workers) as own:
+        yield own
+
+
+def _check_seeds(log: Path, mine: list[dict[str, Any]], seed: int) -> None:
+    for record in mine:
+        key = trial_key(record)
+        if record["seed"] != trial_seed(seed, "explore", *key):
+            raise DataError(f"{log}: trial {'/'.join(map(str, key))} was recorded with another "
+                            f"--seed (its trial seed is {record['seed']}); rerun with that "
+                            "run's --seed or give a new --log")
+
+
+def explore_directed(robot: Callable[[], Robot] | None = None, *, log: str | Path,
+                     budget: int, domain: Domain | None = None,
+                     kinds: Sequence[str] | None = None, states: Sequence[str] | None = None,
+                     actions: Sequence[str] | None = None,
+                     focus: tuple[str, str, str] | None = None, seed: int = 0,
+                     workers: int = 1, batch: int = DEFAULT_BATCH,
+                     prior: float = DEFAULT_PRIOR, tau: float = 0.5, progress: bool = False,
+                     pool: RobotPool | None = None) -> DirectedResult:
+    """Spend ``budget`` trials of plan ``focus`` (None: self-discovery) on ``log``, resuming
+    what is there. ``prior`` and ``tau``: the belief and threshold the choices are made for.
+    A budget below the rows that need a first trial is a DataError naming ``--budget``."""
+    if robot is None:
+        from likeme.explore import simulated_robot as robot  # the default factory
+    domain = Domain.default() if domain is None else domain
+    budget, batch = _check(budget, batch)
+    prior, tau = check_prior(prior, flag="--prior"), check_tau(tau)
+    plan = plan_name(domain, focus)
+    default_states = domain.start_states if focus is None else (focus[1],)
+    planner = Planner(domain, kinds=_names(domain, "kind", kinds, domain.kinds),
+                      states=_names(domain, "state", states, default_states),
+                      actions=_names(domain, "action", actions, domain.actions),
+                      focus=focus, prior=prior, tau=tau, batch=batch)
+    log = Path(log)
+    contents = read_log(log)
+    records = list(contents.records)
+    mine = [r for r in records if r.get("plan") == plan]
+    _check_seeds(log, mine, seed)
+    if not mine:
+        needed = planner.first_trials_needed(records)
+        if budget < needed:
+            raise DataError(f"--budget {budget} is below the {needed} (kind, state, action) "
+                            f"rows that need a first trial; give --budget >= {needed}")
+    before, rnd, have = _rounds(records, plan)
+    used_before = len(mine) - have
+    bar = progress_bar(budget, desc="explore (directed)", enabled=progress,
+                       initial=min(len(mine), budget))
+    ran = 0
+    try:
+        with LogWriter(log, good_bytes=contents.good_bytes) as writer, \
+                _maybe_pool(pool, robot, workers) as active:
+            if have:
+                specs = planner.choose(before, max(have, min(batch, budget - used_before)))
+                logged = [trial_key(r) for r in records[len(before):] if r.get("plan") == plan]
+                if [tuple(s) for s in specs[:have]] != logged:
+                    raise DataError(f"{log}: round {rnd} of {plan!r} is not what this "
+                                    "--budget/--batch/--prior/--tau would choose; rerun with "
+                                    "the settings that wrote it or give a new --log")
+                new = _run_round(specs, have, pool=active, writer=writer, seed=seed,
+                                 tags={"plan": plan, "round": rnd}, bar=bar)
+                records += new
+                ran += len(new)
+                rnd += 1
+            used = sum(1 for r in records if r.get("plan") == plan)
+            while used < budget:
+                specs = planner.choose(records, min(batch, budget - used))
+                new = _run_round(specs, 0, pool=active, writer=writer, seed=seed,
+                                 tags={"plan": plan, "round": rnd}, bar=bar)
+                records += new
+                used += len(new)
+                ran += len(new)
+                rnd += 1
+    finally:
+        bar.close()
+    mine = [r for r in records if r.get("plan") == plan]
+    disagreements = Counter((r["kind"], r.get("true_state"), r["next_state"]) for r in mine
+                            if "true_state" in r and r["true_state"] != r["next_state"])
+    return DirectedResult(log=log, plan=plan, budget=budget, records=mine, ran=ran,
+                          reused=len(mine) - ran, torn_line=contents.torn_line, rounds=rnd,
+                          counts=planner.counts(records), disagreements=disagreements)

@@ -1,0 +1,110 @@
+"""Directed exploration on the real simulator: a run killed after any line (and a torn
+line) resumes to exactly the uninterrupted log (minus wall_seconds); choices depend only
+on the log; the budget rule; and the value of information it ranks rows by."""
+
+from __future__ import annotations
+
+import json
+
+import numpy as np
+import pytest
+
+from likeme.core import DataError, Domain, learn
+from likeme.core.value import choose_trials, row_values
+from likeme.explore.directed import Planner, explore_directed
+
+ARGS = dict(kinds=["chicken"], states=["left"], actions=["push_right", "place_right"],
+            seed=11, batch=2)
+BUDGET = 6
+
+
+def _canonical(path) -> list[str]:
+    """Log lines in order, without the wall-clock field."""
+    rows = []
+    for line in path.read_text().splitlines():
+        record = json.loads(line)
+        assert record.pop("wall_seconds") >= 0
+        rows.append(json.dumps(record, sort_keys=True))
+    return rows
+
+
+@pytest.fixture(scope="module")
+def uninterrupted(tmp_path_factory, table):
+    log = tmp_path_factory.mktemp("full") / "log.jsonl"
+    result = explore_directed(lambda: table, log=log, budget=BUDGET, **ARGS)
+    assert result.ran == BUDGET and result.reused == 0 and result.rounds == BUDGET // 2
+    return log
+
+
+def test_log_is_tagged_and_learnable(uninterrupted):
+    records = [json.loads(line) for line in uninterrupted.read_text().splitlines()]
+    assert [r["round"] for r in records] == [0, 0, 1, 1, 2, 2]
+    assert {r["plan"] for r in records} == {"self-discovery"}
+    assert {(r["action"], r["trial"]) for r in records[:2]} == {("push_right", 0),
+                                                              ("place_right", 0)}
+    for action in ("push_right", "place_right"):  # each row numbered 0, 1, ... in order
+        trials = [r["trial"] for r in records if r["action"] == action]
+        assert trials == list(range(len(trials)))
+    assert learn(uninterrupted).counts.sum() == BUDGET
+
+
+@pytest.mark.parametrize("kept", [1, 3])  # killed mid-round, after a torn line
+def test_killed_after_any_line_resumes_to_the_same_log(uninterrupted, tmp_path, table, kept):
+    log = tmp_path / "log.jsonl"
+    lines = uninterrupted.read_bytes().split(b"\n")
+    log.write_bytes(b"\n".join(lines[:kept]) + b"\n" + lines[kept][:25])  # torn line
+    result = explore_directed(lambda: table, log=log, budget=BUDGET, **ARGS)
+    assert result.ran == BUDGET - kept and result.reused == kept
+    assert result.torn_line == kept + 1
+    assert _canonical(log) == _canonical(uninterrupted)
+    again = explore_directed(lambda: table, log=log, budget=BUDGET, **ARGS)
+    assert again.ran == 0 and _canonical(log) == _canonical(uninterrupted)
+
+
+def test_budget_below_first_trials_and_other_settings_are_refused(uninterrupted, tmp_path,
+                                                                 table):
+    with pytest.raises(DataError, match=r"--budget 1 is below the 2 .* need a first trial"):
+        explore_directed(lambda: table, log=tmp_path / "x.jsonl", budget=1, **ARGS)
+    assert not (tmp_path / "x.jsonl").exists() or (tmp_path / "x.jsonl").read_text() == ""
+    log = tmp_path / "log.jsonl"
+    lines = uninterrupted.read_text().splitlines()
+    log.write_text("\n".join(lines[:3]) + "\n")  # a partial round 1
+    with pytest.raises(DataError, match="another --seed"):
+        explore_directed(lambda: table, log=log, budget=BUDGET, **{**ARGS, "seed": 12})
+
+
+def test_choices_depend_only_on_the_counts():
+    dom = Domain.default()
+    planner = Planner(dom, kinds=dom.kinds, states=dom.start_states, actions=dom.actions,
+                      focus=None, prior=1.0, tau=0.5, batch=4)
+    rng = np.random.default_rng(5)
+    records = [{"kind": k, "state": s, "action": a, "trial": t,
+                "next_state": dom.states[int(rng.integers(len(dom.states)))]}
+               for k in dom.kinds for s in dom.start_states for a in dom.actions
+               for t in range(3)]
+    first = planner.choose(records, 4)
+    assert planner.choose(list(reversed(records)), 4) == first  # order of lines is irrelevant
+    assert all(spec.trial == 3 for spec in first[:1])
+
+
+def test_value_of_information_targets_the_close_call():
+    # one decision (goal "right" from "left", tau 0.5): row a reached it 5 of 10 times (on
+    # the act-or-ask line), b 1 of 10, c 0 of 40 (it cannot change the decision)
+    dom = Domain(states=["left", "right"], actions=["a", "b", "c"], kinds=["k"],
+                 goals={"right": "right"})
+    counts = np.zeros(dom.shape, dtype=np.int64)
+    counts[0, 0, 0] = [5, 5]
+    counts[0, 0, 1] = [9, 1]
+    counts[0, 0, 2] = [40, 0]
+    weights = np.zeros((1, 2, 1))
+    weights[0, 0] = 1
+    score, want = row_values(counts, prior=1.0, targets=np.array([1]), tau=0.5,
+                             weights=weights)
+    assert score[0, 0, 0] > 100 * score[0, 0, 1] > 0
+    assert score[0, 0, 2] == 0  # even 16 successes in a row leave it below 0.5
+    assert np.all(score[0, 1] == 0)  # a state no decision starts from
+    assert np.all(want >= 1)
+    rows = np.zeros(dom.shape[:3], dtype=bool)
+    rows[0, 0] = True
+    assert choose_trials(counts, rows=rows, prior=1.0, targets=np.array([1]), tau=0.5,
+                         weights=weights, batch=1) == [(0, 0, 0)]
