@@ -1,6 +1,6 @@
 """The layer rule: a lower layer never imports a higher one, and likeme.core imports
 nothing but numpy, scipy.special (the Beta quantiles of the uncertainty module) and the
-standard library."""
+standard library (likeme.spec, the domain file, adds only likeme.core)."""
 
 from __future__ import annotations
 
@@ -16,20 +16,22 @@ PACKAGE = Path(__file__).resolve().parents[1] / "likeme"
 # modules of its own layer or lower only.
 LAYERS = {
     "likeme.core": 0,
-    "likeme.perception": 1,
-    "likeme.robot": 2,
-    "likeme.world": 3,
-    "likeme.explore": 4,
-    "likeme.imitate": 4,
-    "likeme.experiments": 5,
-    "likeme.commands": 6,
-    "likeme.cli": 6,
-    "likeme": 7,  # the package __init__
+    "likeme.spec": 1,
+    "likeme.perception": 2,
+    "likeme.robot": 3,
+    "likeme.world": 4,
+    "likeme.explore": 5,
+    "likeme.imitate": 5,
+    "likeme.experiments": 6,
+    "likeme.commands": 7,
+    "likeme.cli": 7,
+    "likeme": 8,  # the package __init__
 }
 # What each low layer may import besides the standard library: a top-level package, or
 # one dotted submodule (and its children) only, e.g. scipy.special but not scipy.stats.
 THIRD_PARTY = {
     "likeme.core": {"numpy", "scipy.special"},
+    "likeme.spec": {"numpy"},
     "likeme.perception": {"numpy", "cv2"},
 }
 
@@ -93,10 +95,11 @@ def test_the_allowance_is_one_submodule() -> None:
     assert not _allowed("scipyx", allowed)
 
 
-def test_core_is_importable_without_heavy_dependencies() -> None:
+@pytest.mark.parametrize("part", ["likeme.core", "likeme.spec"])
+def test_low_layers_are_importable_without_heavy_dependencies(part: str) -> None:
     import subprocess
 
-    code = ("import sys, likeme.core; bad = sorted(m for m in ('mujoco', 'mink', 'cv2', "
+    code = (f"import sys, {part}; bad = sorted(m for m in ('mujoco', 'mink', 'cv2', "
             "'matplotlib', 'pgmpy') if m in sys.modules); print(','.join(bad))")
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
     assert out.stdout.strip() == ""
