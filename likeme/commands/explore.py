@@ -38,7 +38,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
                         help="with --budget: trials chosen per round (default 4)")
     parser.add_argument("--prior", default=None, metavar="P",
                         help="with --budget: Dirichlet pseudo-count of the belief the choices "
-                             "are made with (default 1)")
+                             "are made with (default 0.5)")
     parser.add_argument("--tau", default="0.5", metavar="T",
                         help="with --budget: the act-or-ask threshold the decisions use")
     parser.add_argument("--seed", type=int, default=0, help="base seed (default 0)")

@@ -16,7 +16,7 @@ import numpy as np  # noqa: E402
 from likeme.core import Model, decide, demonstrations  # noqa: E402
 from likeme.core.files import write_atomic
 
-__all__ = ["fig5", "fig6", "short_action"]
+__all__ = ["fig5", "fig6", "short_action", "save_figure"]
 
 _COLOURS = ["#1f77b4", "#ff7f0e", "#2ca02c", "#d62728", "#9467bd", "#8c564b"]
 _MOTION_LETTER = {"place": "P", "push": "U"}
@@ -30,7 +30,8 @@ def short_action(action: str, states: Sequence[str]) -> str:
     return action
 
 
-def _save(fig: plt.Figure, path: Path) -> Path:
+def save_figure(fig: plt.Figure, path: Path) -> Path:
+    """Write ``fig`` as a PNG through the one atomic writer, and close it."""
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
     buf = io.BytesIO()
@@ -77,7 +78,7 @@ def fig5(model: Model, path: str | Path, *, kinds: Sequence[str] | None = None) 
                loc="upper right", fontsize=8)
     fig.suptitle("Fig. 5: learned transition model", fontsize=11)
     fig.tight_layout(rect=(0, 0, 0.88, 0.95))
-    return _save(fig, Path(path))
+    return save_figure(fig, Path(path))
 
 
 def fig6(model: Model, path: str | Path, *, tau: float = 0.5,
@@ -122,7 +123,7 @@ def fig6(model: Model, path: str | Path, *, tau: float = 0.5,
     sub_b.suptitle("(b) action inference: P(A | x_i, G = g_MAP), MAP action *", fontsize=10)
     sub_c.suptitle(f"(c) final state prediction, red line: tau = {tau}", fontsize=10)
     sub_c.subplots_adjust(bottom=0.3, top=0.78)
-    return _save(fig, Path(path))
+    return save_figure(fig, Path(path))
 
 
 def _bars(ax: plt.Axes, names: list[str], values: list[float], *, star: str | None,

@@ -168,11 +168,14 @@ def write_report(out: str | Path, *, model: Model, tau: float, predicted: Mappin
                  executed: ExecutedTable | None, executions: int, source: str,
                  trials: float = 10, kinds: Sequence[str] | None = None,
                  notes: Sequence[str] = (), disagreements: Mapping[tuple, int] | None = None,
-                 explored_trials: Mapping[str, int] | None = None) -> Path:
+                 explored_trials: Mapping[str, int] | None = None,
+                 calibration: tuple[Any, Any] | None = None,
+                 extra: Sequence[str] = ()) -> Path:
     """Write ``out/report.html`` (figures expected beside it as fig5.png, fig6.png).
 
     disagreements: exploration's (kind, true state, seen state) -> count where perception
-    and ground truth differed; explored_trials: exploration trials per kind."""
+    and ground truth differed; explored_trials: exploration trials per kind; calibration:
+    (Reliability, Sweep) drawn in calibration.png; extra: more HTML sections at the end."""
     out = Path(out)
     kinds = tuple(predicted if kinds is None else kinds)
     distance = gambit_distance(model)
@@ -219,4 +222,24 @@ def write_report(out: str | Path, *, model: Model, tau: float, predicted: Mappin
                      f"state: {executed.disagreements}.</p><h2>The demonstrations</h2>"
                      "<p class=note>Rates per approach over the executions. Red: perception "
                      "saw something other than what the human did.</p>" + _demos(executed))
+    if calibration is not None:
+        parts.append(_calibration(*calibration, tau=tau))
+    parts.extend(extra)
     return write_atomic(out / "report.html", "\n".join(parts) + "\n")
+
+
+def _calibration(rel: Any, sweep: Any, *, tau: float) -> str:
+    asks, success = sweep.at(0.5)
+    rows = "".join(f"<tr><td>{i / len(rel.runs):.1f}–{(i + 1) / len(rel.runs):.1f}</td>"
+                   f"<td>{int(n)}</td><td>{p:.3f}</td><td>{f:.3f}</td></tr>"
+                   for i, (n, p, f) in enumerate(zip(rel.runs, rel.predicted, rel.executed,
+                                                     strict=True)) if n)
+    return ("<h2>Calibration</h2><img src=calibration.png><p>Left: every distinct executed "
+            "robot run (goal-based and trajectory) binned by the model's predicted success; "
+            f"expected calibration error ECE = {rel.ece:.3f} over {rel.total} runs. Right: "
+            "the threshold tau swept from 0 to 1, the share of demonstrations asking for help "
+            "against the executed success of interactive imitation; at the paper's tau = 0.5 "
+            f"the robot asks in {asks:.0%} of the demonstrations and succeeds in "
+            f"{success:.0%} (the human's help succeeded in {sweep.human_success:.0%} of "
+            f"its runs; this run's tau = {tau:g}).</p><table><tr><th>predicted</th>"
+            f"<th>runs</th><th>mean predicted</th><th>executed</th></tr>{rows}</table>")

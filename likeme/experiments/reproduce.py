@@ -10,6 +10,7 @@ from typing import Any
 
 from likeme.core import Model, learn, load_model
 from likeme.experiments.cache import RunCache
+from likeme.experiments.calibration import calibration_figure, reliability, threshold_sweep
 from likeme.experiments.executed import ExecutedTable, executed_table
 from likeme.experiments.figures import fig5, fig6
 from likeme.experiments.report import write_report
@@ -91,6 +92,12 @@ def reproduce(*, out: str | Path, model: Model | str | Path | None = None,
     predicted = predicted_table(model, tau=tau, kinds=kinds, confidence=confidence)
     files = {"fig5": fig5(model, out / "fig5.png", kinds=kinds),
              "fig6": fig6(model, out / "fig6.png", tau=tau, kinds=kinds)}
+    calibration = None
+    if executed is not None:
+        calibration = (reliability(model, executed, executions=executions),
+                       threshold_sweep(executed, confidence_lower=confidence is not None))
+        files["calibration"] = calibration_figure(*calibration, out / "calibration.png",
+                                                  tau=tau)
     files["table1.json"], files["table1.md"] = write_table1(
         out, tau=tau, trials=exploration_trials(model), executions=executions,
         predicted=predicted, executed=None if executed is None else executed.rates)
@@ -108,6 +115,6 @@ def reproduce(*, out: str | Path, model: Model | str | Path | None = None,
                                         kinds=kinds, notes=notes,
                                         disagreements=None if explored is None
                                         else explored.disagreements,
-                                        explored_trials=per_kind)
+                                        explored_trials=per_kind, calibration=calibration)
     return ReproduceResult(out=out, model=model, source=source, explored=explored,
                            predicted=predicted, executed=executed, files=files)

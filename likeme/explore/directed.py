@@ -45,9 +45,9 @@ __all__ = ["DEFAULT_BATCH", "DEFAULT_PRIOR", "plan_name", "explore_directed", "P
 #: Trials chosen per round: small, so each choice sees nearly all the evidence; enough to
 #: keep two workers busy (rounds are fixed by this, never by the number of workers).
 DEFAULT_BATCH = 4
-#: Pseudo-count of the exploration's own belief (uniform Dirichlet): with 0, one success
-#: would make a row certain and it would never be tried again.
-DEFAULT_PRIOR = 1.0
+#: Pseudo-count of the exploration's own belief (Jeffreys: 1/2 per next state): with 0,
+#: one success would make a row certain and it would never be tried again.
+DEFAULT_PRIOR = 0.5
 SELF_DISCOVERY = "self-discovery"
 
 

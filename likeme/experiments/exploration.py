@@ -1,0 +1,217 @@
+"""The exploration study: decision accuracy and goal-based success against the number of
+trials, uniform (the paper's N per row) vs directed (likeme.core.value), averaged over seeds.
+
+Both strategies replay one *bank* of simulator trials: a large uniform exploration (e.g.
+100 trials per row, cached in a log). The reference model is learned from the whole bank;
+each seed draws every row's trials from the bank in its own seeded order, without
+replacement, so the strategies differ only in which rows they spend trials on. Replaying
+costs no simulation: a study of 20 seeds takes seconds once the bank exists.
+
+- decision accuracy: over every kind and demonstration (start state -> another state, the
+  robot's object where the human's started), the share of decisions that agree with the
+  reference's: an action the reference rates within ``REFERENCE_TIE`` of its best, and the
+  same act-or-ask choice (either, when the reference's best is within ``REFERENCE_TIE`` of
+  tau);
+- success: the reference's probability that the chosen action reaches the goal (0 when
+  the robot asks or no action reaches it), i.e. goal-based success on the bank's world.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from likeme.core import Domain, Model, demonstrations
+from likeme.core.value import choose_trials
+from likeme.explore.directed import DEFAULT_BATCH, DEFAULT_PRIOR, Planner
+
+__all__ = ["REFERENCE_TIE", "Bank", "StudyResult", "bank_from_records", "study",
+           "study_figure", "study_table"]
+
+#: Two successes closer than this count as equally good for the reference [probability]:
+#: one standard error of a 100-trial estimate at p = 0.5.
+REFERENCE_TIE = 0.05
+
+
+@dataclass(frozen=True)
+class Bank:
+    """outcomes[(k, s, a)]: next-state indices of a row's trials, in trial order;
+    counts: (K, S, A, S) of the whole bank; rows: (K, S, A) bool, rows with trials."""
+
+    domain: Domain
+    outcomes: dict[tuple[int, int, int], np.ndarray]
+    counts: np.ndarray
+    rows: np.ndarray
+
+    @property
+    def per_row(self) -> int:
+        return min(len(v) for v in self.outcomes.values())
+
+
+def bank_from_records(records: Sequence[dict[str, Any]], domain: Domain) -> Bank:
+    """A bank from exploration log records (their perceived ``next_state``)."""
+    d = domain
+    lists: dict[tuple[int, int, int], list[tuple[int, int]]] = {}
+    for r in records:
+        key = (d.index("kind", r["kind"]), d.index("state", r["state"]),
+               d.index("action", r["action"]))
+        lists.setdefault(key, []).append((int(r["trial"]), d.index("state", r["next_state"])))
+    outcomes = {k: np.array([s for _, s in sorted(v)], dtype=np.int64)
+                for k, v in lists.items()}
+    counts = np.zeros(d.shape, dtype=np.int64)
+    rows = np.zeros(d.shape[:3], dtype=bool)
+    for (k, s, a), out in outcomes.items():
+        counts[k, s, a] = np.bincount(out, minlength=len(d.states))
+        rows[k, s, a] = True
+    return Bank(domain=d, outcomes=outcomes, counts=counts, rows=rows)
+
+
+@dataclass(frozen=True)
+class StudyResult:
+    """budgets: (B,) total trials; accuracy / success: {strategy: (n_seeds, B)};
+    strategies: "uniform" (decisions with the study's prior), "uniform, prior 0" (the
+    paper's maximum likelihood) and "directed"; reference_per_row: bank trials per row."""
+
+    budgets: np.ndarray
+    accuracy: dict[str, np.ndarray]
+    success: dict[str, np.ndarray]
+    seeds: tuple[int, ...]
+    prior: float
+    tau: float
+    reference_per_row: int
+
+    def mean(self, what: str, strategy: str) -> np.ndarray:
+        return getattr(self, what)[strategy].mean(axis=0)
+
+    def sem(self, what: str, strategy: str) -> np.ndarray:
+        x = getattr(self, what)[strategy]
+        return x.std(axis=0, ddof=1) / np.sqrt(len(x)) if len(x) > 1 else np.zeros(x.shape[1])
+
+
+class _Judge:
+    """Scores a model's decisions against the reference (bank) model."""
+
+    def __init__(self, bank: Bank, tau: float) -> None:
+        d = bank.domain
+        self.tau = tau
+        self.ref = Model.from_counts(bank.counts, d, 0.0).transitions.probs_
+        demos = demonstrations(d)
+        self.ii = np.array([d.index("state", i) for i, _ in demos])
+        self.ff = np.array([d.index("state", f) for _, f in demos])
+        best = self.ref[:, self.ii, :, self.ff]  # (n_demos, K, A)
+        self.best = np.moveaxis(best, 0, 1).max(axis=-1)  # (K, n_demos)
+
+    def score(self, counts: np.ndarray, prior: float, domain: Domain) -> tuple[float, float]:
+        batch = Model.from_counts(counts, domain, prior).goals.decide_all(tau=self.tau)
+        action = batch.at_initial("action")[:, self.ii, self.ff]  # (K, n_demos)
+        ask = batch.at_initial("ask_human")[:, self.ii, self.ff]
+        kk = np.arange(action.shape[0])[:, None]
+        p = np.where(action >= 0, self.ref[kk, self.ii, np.maximum(action, 0), self.ff], 0.0)
+        good_action = (p >= self.best - REFERENCE_TIE) | ask & (self.best < self.tau)
+        good_ask = (ask == (self.best < self.tau)) | (np.abs(self.best - self.tau) < REFERENCE_TIE)
+        success = np.where(ask, 0.0, p)
+        return float(np.mean(good_action & good_ask)), float(success.mean())
+
+
+def _order(bank: Bank, seed: int) -> dict[tuple[int, int, int], np.ndarray]:
+    rng = np.random.default_rng(seed)
+    return {key: out[rng.permutation(len(out))] for key, out in sorted(bank.outcomes.items())}
+
+
+def _uniform(bank: Bank, order: dict, n: int) -> np.ndarray:
+    counts = np.zeros_like(bank.counts)
+    for (k, s, a), out in order.items():
+        counts[k, s, a] = np.bincount(out[:n], minlength=counts.shape[-1])
+    return counts
+
+
+def _directed(bank: Bank, order: dict, budgets: np.ndarray, planner: Planner) -> list:
+    counts = np.zeros_like(bank.counts)
+    used = np.zeros(bank.rows.shape, dtype=np.int64)
+    snapshots, total = [], 0
+    for budget in budgets:
+        while total < budget:
+            rows = planner.rows & (used < bank.per_row)  # the bank's trials run out
+            for k, s, a in choose_trials(counts, rows=rows, prior=planner.prior,
+                                         targets=planner.targets, tau=planner.tau,
+                                         weights=planner.weights,
+                                         batch=int(min(planner.batch, budget - total))):
+                counts[k, s, a, order[k, s, a][used[k, s, a]]] += 1
+                used[k, s, a] += 1
+                total += 1
+        snapshots.append(counts.copy())
+    return snapshots
+
+
+def study(bank: Bank, *, per_row: Sequence[int] = (1, 2, 3, 4, 5, 6, 8, 10),
+          seeds: Sequence[int] = tuple(range(10)), prior: float = DEFAULT_PRIOR,
+          tau: float = 0.5, batch: int = DEFAULT_BATCH) -> StudyResult:
+    """Uniform (``n`` trials per row for ``n`` in ``per_row``) vs directed exploration at
+    the same total budgets, over ``seeds``; see the module docstring."""
+    d = bank.domain
+    kinds = [d.kinds[k] for k in sorted({k for k, _, _ in bank.outcomes})]
+    states = [d.states[s] for s in sorted({s for _, s, _ in bank.outcomes})]
+    planner = Planner(d, kinds=kinds, states=states, actions=d.actions, focus=None,
+                      prior=prior, tau=tau, batch=batch)
+    planner.rows &= bank.rows  # only what the bank has trials of
+    n_rows = int(planner.rows.sum())
+    budgets = np.array([n * n_rows for n in per_row])
+    judge = _Judge(bank, tau)
+    names = ("uniform", "uniform, prior 0", "directed")
+    acc = {s: np.zeros((len(seeds), len(budgets))) for s in names}
+    suc = {s: np.zeros((len(seeds), len(budgets))) for s in names}
+    for i, seed in enumerate(seeds):
+        order = _order(bank, seed)
+        directed = _directed(bank, order, budgets, planner)
+        for j, n in enumerate(per_row):
+            uniform = _uniform(bank, order, n)
+            for name, counts, p in (("uniform", uniform, prior),
+                                    ("uniform, prior 0", uniform, 0.0),
+                                    ("directed", directed[j], prior)):
+                acc[name][i, j], suc[name][i, j] = judge.score(counts, p, d)
+    return StudyResult(budgets=budgets, accuracy=acc, success=suc, seeds=tuple(seeds),
+                       prior=prior, tau=tau, reference_per_row=bank.per_row)
+
+
+_STYLE = {"uniform": ("#1f77b4", "o-"), "uniform, prior 0": ("#7f7f7f", "s--"),
+          "directed": ("#d62728", "^-")}
+
+
+def study_figure(result: StudyResult, path: str | Path) -> Path:
+    """Decision accuracy and goal-based success against trials, mean ± s.e. over seeds."""
+    from likeme.experiments.figures import plt, save_figure
+
+    fig, axes = plt.subplots(1, 2, figsize=(10, 4))
+    for ax, what, label in ((axes[0], "accuracy", "decision accuracy vs reference"),
+                            (axes[1], "success", "goal-based success (reference world)")):
+        for name in result.accuracy:
+            colour, style = _STYLE.get(name, ("black", "-"))
+            m, e = result.mean(what, name), result.sem(what, name)
+            label_name = name if name != "uniform" else f"uniform, prior {result.prior:g}"
+            ax.plot(result.budgets, m, style, color=colour, label=label_name, ms=4)
+            ax.fill_between(result.budgets, m - e, m + e, color=colour, alpha=0.15)
+        ax.set(xlabel="exploration trials in all", ylabel=label)
+        ax.grid(alpha=0.3)
+    axes[0].legend(fontsize=8, loc="lower right")
+    fig.suptitle(f"uniform vs directed exploration: {len(result.seeds)} seeds, reference "
+                 f"{result.reference_per_row} trials per row, tau = {result.tau:g}",
+                 fontsize=10)
+    fig.tight_layout()
+    return save_figure(fig, Path(path))
+
+
+def study_table(result: StudyResult) -> str:
+    """The study as a Markdown table: mean ± s.e. per strategy and budget."""
+    names = list(result.accuracy)
+    lines = ["| trials | " + " | ".join(f"accuracy {n}" for n in names) + " | "
+             + " | ".join(f"success {n}" for n in names) + " |",
+             "|---:|" + "---:|" * (2 * len(names))]
+    for j, b in enumerate(result.budgets):
+        cells = [f"{result.mean(w, n)[j]:.3f} ± {result.sem(w, n)[j]:.3f}"
+                 for w in ("accuracy", "success") for n in names]
+        lines.append(f"| {int(b)} | " + " | ".join(cells) + " |")
+    return "\n".join(lines) + "\n"
