@@ -25,7 +25,7 @@ from likeme.core import Model
 if TYPE_CHECKING:
     from likeme.experiments.executed import ExecutedTable
 
-__all__ = ["N_BINS", "Reliability", "Sweep", "reliability", "threshold_sweep",
+__all__ = ["N_BINS", "Reliability", "Sweep", "binned", "reliability", "threshold_sweep",
            "calibration_figure"]
 
 #: Equal-width bins of predicted success for the reliability diagram (10: the usual choice,
@@ -79,19 +79,26 @@ def _runs(model: Model, executed: ExecutedTable) -> dict[tuple, tuple[float, flo
     return out
 
 
+def binned(pred: np.ndarray, freq: np.ndarray, runs: np.ndarray) -> Reliability:
+    """The reliability diagram of groups of runs: predicted success ``pred``, executed
+    success frequency ``freq`` and number of runs ``runs`` per group (same shapes)."""
+    pred, freq = np.asarray(pred, float), np.asarray(freq, float)
+    runs = np.asarray(runs, float)
+    b = np.minimum((pred * N_BINS).astype(int), N_BINS - 1)
+    n = np.bincount(b, runs, N_BINS)
+    with np.errstate(invalid="ignore", divide="ignore"):
+        mean_pred = np.bincount(b, pred * runs, N_BINS) / n
+        mean_freq = np.bincount(b, freq * runs, N_BINS) / n
+    total = n.sum()
+    ece = float(np.nansum(n * np.abs(mean_freq - mean_pred)) / total) if total else 0.0
+    return Reliability(mean_pred, mean_freq, n.astype(np.int64), ece)
+
+
 def reliability(model: Model, executed: ExecutedTable, *, executions: int) -> Reliability:
     """The reliability diagram of every distinct executed robot run (``executions`` each)."""
     runs = list(_runs(model, executed).values())
-    pred = np.array([p for p, _ in runs])
-    freq = np.array([r for _, r in runs])
-    b = np.minimum((pred * N_BINS).astype(int), N_BINS - 1)
-    n = np.bincount(b, minlength=N_BINS) * executions
-    with np.errstate(invalid="ignore"):
-        mean_pred = np.bincount(b, pred, N_BINS) * executions / n
-        mean_freq = np.bincount(b, freq, N_BINS) * executions / n
-    total = n.sum()
-    ece = float(np.nansum(n * np.abs(mean_freq - mean_pred)) / total) if total else 0.0
-    return Reliability(mean_pred, mean_freq, n, ece)
+    return binned(np.array([p for p, _ in runs]), np.array([r for _, r in runs]),
+                  np.full(len(runs), executions))
 
 
 def threshold_sweep(executed: ExecutedTable, *, confidence_lower: bool = False) -> Sweep:

@@ -30,7 +30,7 @@ from likeme.core.value import choose_trials
 from likeme.explore.directed import DEFAULT_BATCH, DEFAULT_PRIOR, Planner
 
 __all__ = ["REFERENCE_TIE", "Bank", "StudyResult", "bank_from_records", "study",
-           "study_figure", "study_table"]
+           "study_figure", "study_table", "replay_order", "uniform_counts", "directed_counts"]
 
 #: Two successes closer than this count as equally good for the reference [probability]:
 #: one standard error of a 100-trial estimate at p = 0.5.
@@ -117,19 +117,22 @@ class _Judge:
         return float(np.mean(good_action & good_ask)), float(success.mean())
 
 
-def _order(bank: Bank, seed: int) -> dict[tuple[int, int, int], np.ndarray]:
+def replay_order(bank: Bank, seed: int) -> dict[tuple[int, int, int], np.ndarray]:
+    """Each row's bank outcomes in the seeded order a replayed exploration draws them."""
     rng = np.random.default_rng(seed)
     return {key: out[rng.permutation(len(out))] for key, out in sorted(bank.outcomes.items())}
 
 
-def _uniform(bank: Bank, order: dict, n: int) -> np.ndarray:
+def uniform_counts(bank: Bank, order: dict, n: int) -> np.ndarray:
+    """Counts of the first ``n`` replayed trials of every row."""
     counts = np.zeros_like(bank.counts)
     for (k, s, a), out in order.items():
         counts[k, s, a] = np.bincount(out[:n], minlength=counts.shape[-1])
     return counts
 
 
-def _directed(bank: Bank, order: dict, budgets: np.ndarray, planner: Planner) -> list:
+def directed_counts(bank: Bank, order: dict, budgets: np.ndarray, planner: Planner) -> list:
+    """Counts of a replayed directed exploration after each of ``budgets`` (ascending)."""
     counts = np.zeros_like(bank.counts)
     used = np.zeros(bank.rows.shape, dtype=np.int64)
     snapshots, total = [], 0
@@ -165,10 +168,10 @@ def study(bank: Bank, *, per_row: Sequence[int] = (1, 2, 3, 4, 5, 6, 8, 10),
     acc = {s: np.zeros((len(seeds), len(budgets))) for s in names}
     suc = {s: np.zeros((len(seeds), len(budgets))) for s in names}
     for i, seed in enumerate(seeds):
-        order = _order(bank, seed)
-        directed = _directed(bank, order, budgets, planner)
+        order = replay_order(bank, seed)
+        directed = directed_counts(bank, order, budgets, planner)
         for j, n in enumerate(per_row):
-            uniform = _uniform(bank, order, n)
+            uniform = uniform_counts(bank, order, n)
             for name, counts, p in (("uniform", uniform, prior),
                                     ("uniform, prior 0", uniform, 0.0),
                                     ("directed", directed[j], prior)):
@@ -215,3 +218,4 @@ def study_table(result: StudyResult) -> str:
                  for w in ("accuracy", "success") for n in names]
         lines.append(f"| {int(b)} | " + " | ".join(cells) + " |")
     return "\n".join(lines) + "\n"
+
