@@ -108,3 +108,24 @@ def test_value_of_information_targets_the_close_call():
     rows[0, 0] = True
     assert choose_trials(counts, rows=rows, prior=1.0, targets=np.array([1]), tau=0.5,
                          weights=weights, batch=1) == [(0, 0, 0)]
+
+
+def test_demonstration_directed_tries_only_the_rows_that_decide_it():
+    dom = Domain.default()
+    focus = ("lemon", "left", "off_table")
+    planner = Planner(dom, kinds=dom.kinds, states=["left"], actions=dom.actions, focus=focus,
+                      prior=0.5, tau=0.5, batch=8)
+    k, s = dom.index("kind", "lemon"), dom.index("state", "left")
+    assert planner.rows.sum() == len(dom.actions) and planner.rows[k, s].all()
+    assert planner.weights.sum() == 1 and planner.weights[k, s, 2] == 1
+    # every lemon row from left tried 4 times: all outcomes stay left except two close calls
+    records = [{"kind": "lemon", "state": "left", "action": a, "trial": t,
+                "next_state": "left"} for a in dom.actions for t in range(4)]
+    for r in records:
+        if r["action"] in ("push_off_table", "place_off_table") and r["trial"] < 2:
+            r["next_state"] = "off_table"
+    picks = planner.choose(records, 8)
+    assert {p.action for p in picks} <= {"push_off_table", "place_off_table"}
+    assert all(p.kind == "lemon" and p.state == "left" and p.trial >= 4 for p in picks)
+    with pytest.raises(DataError, match="unknown goal"):
+        explore_directed(log="unused.jsonl", budget=6, focus=("lemon", "left", "moon"))

@@ -5,9 +5,10 @@ from __future__ import annotations
 
 import argparse
 import json
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, Any
 
 from likeme.commands import belief
+from likeme.core.errors import DataError
 
 if TYPE_CHECKING:
     from likeme.imitate import Episode
@@ -30,6 +31,11 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--tau", type=float, default=0.5,
                         help="act when P(success) >= tau, else ask (default 0.5)")
     belief.add_arguments(parser)
+    parser.add_argument("--budget", type=int, default=None, metavar="N",
+                        help="demonstration-directed exploration: when the decision is "
+                             "'unsure', first try up to N trials of the rows that decide it "
+                             "(appended to MODEL, which must then be a .jsonl log), then "
+                             "decide again and act")
     parser.add_argument("--seed", type=int, default=0, help="seed (default 0)")
     parser.add_argument("--json", action="store_true", help="print the episode as JSON")
 
@@ -77,18 +83,46 @@ def run(args: argparse.Namespace) -> int:
                         ("--robot-from", args.robot_from)):
         if state is not None:
             dom.index("state", state, where=flag)
-    table = Tabletop()
-    try:
-        episode = imitate(model, table, kind=args.kind, initial=args.initial, final=args.final,
-                          motion=args.motion, robot_from=args.robot_from, tau=tau,
-                          confidence=confidence, seed=args.seed)
-    finally:
-        close = getattr(table, "close", None)
-        if callable(close):
-            close()
+    if args.budget is not None and not str(args.model).endswith(".jsonl"):
+        raise DataError(f"--budget appends trials to an exploration log: give a .jsonl log as "
+                        f"MODEL, not {args.model}")
+
+    def episode_now(model: Any) -> Episode:
+        table = Tabletop()
+        try:
+            return imitate(model, table, kind=args.kind, initial=args.initial,
+                           final=args.final, motion=args.motion, robot_from=args.robot_from,
+                           tau=tau, confidence=confidence, seed=args.seed)
+        finally:
+            close = getattr(table, "close", None)
+            if callable(close):
+                close()
+
+    episode, lines = episode_now(model), []
+    if args.budget is not None and episode.decision.reason == "unsure":
+        lines, model = _settle(args, episode, tau, prior)
+        lines = story(episode) + lines
+        episode = episode_now(model)
     if args.json:
         print(json.dumps(episode.to_dict()))
     else:
-        for line in story(episode):
+        for line in lines + story(episode):
             print(line)
     return 0
+
+
+def _settle(args: argparse.Namespace, episode: Episode, tau: float,
+            prior: float | None) -> tuple[list[str], Any]:
+    """Directed trials for an unsure decision; the lines told and the relearned model."""
+    from likeme.core import learn
+    from likeme.explore.directed import DEFAULT_PRIOR, explore_directed
+
+    d = episode.decision
+    result = explore_directed(log=args.model, budget=args.budget,
+                              focus=(episode.kind, d.current, d.goal), seed=args.seed,
+                              prior=DEFAULT_PRIOR if prior is None else prior, tau=tau)
+    tried = sorted({r["action"] for r in result.records})
+    lines = [f"unsure: the robot tries the rows that decide it first ({result.ran} trials now, "
+             f"{len(result.records)} in all, of {', '.join(tried)} from {d.current}; "
+             f"appended to {args.model})", "then it watches again and decides:"]
+    return lines, belief.with_prior(learn(args.model), prior)

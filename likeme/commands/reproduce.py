@@ -27,6 +27,11 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--kinds", nargs="+", metavar="KIND", help="object kinds (default all)")
     parser.add_argument("--tau", type=float, default=0.5, help="act-or-ask threshold")
     belief.add_arguments(parser)
+    parser.add_argument("--study-trials", type=int, default=0, metavar="N",
+                        help="also run the exploration study (uniform vs directed) on a bank "
+                             "of N simulator trials per row, e.g. 100 (default 0: off)")
+    parser.add_argument("--study-seeds", type=int, default=10, metavar="S",
+                        help="seeds the study averages over (default 10)")
     parser.add_argument("--seed", type=int, default=0, help="base seed (default 0)")
     parser.add_argument("--workers", type=int, default=default_workers(),
                         help="parallel worker processes (default: up to 2)")
@@ -44,6 +49,11 @@ def check(args: argparse.Namespace) -> float:
             raise DataError(f"--{name} must be >= 1, got {getattr(args, name)}")
     if args.executions < 0:
         raise DataError(f"--executions must be >= 0, got {args.executions}")
+    for name in ("study_trials", "study_seeds"):
+        if getattr(args, name, 0) < 0 or (name == "study_seeds" and getattr(args, name, 1) < 1):
+            flag = "--" + name.replace("_", "-")
+            raise DataError(f"{flag} must be >= {int(name == 'study_seeds')}, got "
+                            f"{getattr(args, name)}")
     return check_tau(args.tau)
 
 
@@ -69,7 +79,8 @@ def run(args: argparse.Namespace) -> int:
     prior, confidence = belief.check(args)
     result = reproduce(out=args.out, model=args.model, trials=args.trials,
                        executions=args.executions, tau=tau, seed=args.seed,
-                       prior=prior, confidence=confidence,
+                       prior=prior, confidence=confidence, study_trials=args.study_trials,
+                       study_seeds=args.study_seeds,
                        workers=args.workers, kinds=args.kinds, progress=not args.quiet)
     for line in summary(result):
         print(line)

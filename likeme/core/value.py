@@ -91,20 +91,27 @@ def choose_trials(counts: np.ndarray, *, rows: np.ndarray, prior: float, targets
     """The next ``batch`` trials as row indices ``(k, s, a)`` (a row may repeat).
 
     rows: ``(K, S, A)`` bool, the rows that may be tried. Rows never tried come first, in
-    domain order; then rows by KG* score (ties: fewer trials, then domain order), each
-    given the look-ahead it wants until the batch is full.
+    domain order. Then, one trial at a time, the row with the highest KG* score (ties:
+    fewer trials, then domain order); within a batch each chosen trial is believed to
+    come out as its predictive mean (its row gains the expected fractional counts), so
+    the next choice sees the row a little better known (the "believer" rule for batches).
     """
     n = np.asarray(counts).sum(axis=-1)
     fresh = [tuple(int(v) for v in idx) for idx in np.argwhere(rows & (n == 0))]
     if fresh:
         return fresh[:batch]
-    score, want = row_values(counts, prior=prior, targets=targets, tau=tau, weights=weights)
     flat = np.flatnonzero(rows.reshape(-1))
-    order = sorted(flat, key=lambda i: (-score.flat[i], n.flat[i], i))
+    if not flat.size:
+        return []
+    believed = np.asarray(counts, dtype=np.float64).copy()
     chosen: list[tuple[int, int, int]] = []
-    for i in order:
-        if len(chosen) >= batch:
-            break
-        k, s, a = (int(v) for v in np.unravel_index(i, rows.shape))
-        chosen += [(k, s, a)] * min(int(want.flat[i]), batch - len(chosen))
+    for _ in range(batch):
+        score, _ = row_values(believed, prior=prior, targets=targets, tau=tau,
+                              weights=weights)
+        tried = believed.sum(axis=-1)
+        best = min(flat, key=lambda i: (-score.flat[i], round(float(tried.flat[i]), 9), i))
+        k, s, a = (int(v) for v in np.unravel_index(best, rows.shape))
+        chosen.append((k, s, a))
+        alpha = believed[k, s, a] + prior
+        believed[k, s, a] += alpha / alpha.sum() if alpha.sum() > 0 else 0.0
     return chosen

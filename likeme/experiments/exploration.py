@@ -30,11 +30,14 @@ from likeme.core.value import choose_trials
 from likeme.explore.directed import DEFAULT_BATCH, DEFAULT_PRIOR, Planner
 
 __all__ = ["REFERENCE_TIE", "Bank", "StudyResult", "bank_from_records", "study",
-           "study_figure", "study_table", "replay_order", "uniform_counts", "directed_counts"]
+           "study_figure", "study_table", "replay_order", "uniform_counts", "directed_counts",
+           "exploration_study"]
 
 #: Two successes closer than this count as equally good for the reference [probability]:
 #: one standard error of a 100-trial estimate at p = 0.5.
 REFERENCE_TIE = 0.05
+#: Uniform trials per row compared (10: the paper's); directed gets the same totals.
+STUDY_PER_ROW = (1, 2, 3, 4, 5, 6, 8, 10)
 
 
 @dataclass(frozen=True)
@@ -139,6 +142,8 @@ def directed_counts(bank: Bank, order: dict, budgets: np.ndarray, planner: Plann
     for budget in budgets:
         while total < budget:
             rows = planner.rows & (used < bank.per_row)  # the bank's trials run out
+            if not rows.any():
+                break
             for k, s, a in choose_trials(counts, rows=rows, prior=planner.prior,
                                          targets=planner.targets, tau=planner.tau,
                                          weights=planner.weights,
@@ -150,7 +155,7 @@ def directed_counts(bank: Bank, order: dict, budgets: np.ndarray, planner: Plann
     return snapshots
 
 
-def study(bank: Bank, *, per_row: Sequence[int] = (1, 2, 3, 4, 5, 6, 8, 10),
+def study(bank: Bank, *, per_row: Sequence[int] = STUDY_PER_ROW,
           seeds: Sequence[int] = tuple(range(10)), prior: float = DEFAULT_PRIOR,
           tau: float = 0.5, batch: int = DEFAULT_BATCH) -> StudyResult:
     """Uniform (``n`` trials per row for ``n`` in ``per_row``) vs directed exploration at
@@ -219,3 +224,27 @@ def study_table(result: StudyResult) -> str:
         lines.append(f"| {int(b)} | " + " | ".join(cells) + " |")
     return "\n".join(lines) + "\n"
 
+
+
+def exploration_study(out: Path, records: Sequence[dict[str, Any]], domain: Domain, *,
+                      seeds: int, tau: float) -> tuple[Path, Path, str]:
+    """Run the study on a bank's records; write ``exploration.png`` and ``exploration.md``
+    into ``out``; return their paths and the report's HTML section."""
+    import html
+
+    from likeme.core.files import write_atomic
+
+    bank = bank_from_records(records, domain)
+    per_row = [n for n in STUDY_PER_ROW if n <= bank.per_row] or [bank.per_row]
+    result = study(bank, per_row=per_row, seeds=tuple(range(seeds)), tau=tau)
+    figure = study_figure(result, Path(out) / "exploration.png")
+    table = study_table(result)
+    md = write_atomic(Path(out) / "exploration.md",
+                      f"# Exploration study ({seeds} seeds, bank of {bank.per_row} trials per "
+                      f"row)\n\n{table}")
+    section = ("<h2>Exploration study: uniform vs directed</h2><img src=exploration.png>"
+               f"<p>Both strategies replay a bank of {bank.per_row} simulator trials per row "
+               f"({seeds} seeds, each drawing the rows' trials in its own order); accuracy "
+               "is agreement with the decisions of the model learned from the whole bank."
+               f"</p><pre>{html.escape(table)}</pre>")
+    return figure, md, section

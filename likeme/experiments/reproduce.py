@@ -12,6 +12,7 @@ from likeme.core import Model, learn, load_model
 from likeme.experiments.cache import RunCache
 from likeme.experiments.calibration import calibration_figure, reliability, threshold_sweep
 from likeme.experiments.executed import ExecutedTable, executed_table
+from likeme.experiments.exploration import exploration_study
 from likeme.experiments.figures import fig5, fig6
 from likeme.experiments.report import write_report
 from likeme.experiments.table1 import exploration_trials, predicted_table, write_table1
@@ -48,7 +49,8 @@ def reproduce(*, out: str | Path, model: Model | str | Path | None = None,
               executions: int = 10, tau: float = 0.5, seed: int = 0, workers: int = 1,
               kinds: Sequence[str] | None = None, progress: bool = False,
               pool: RobotPool | None = None, prior: float | None = None,
-              confidence: float | None = None) -> ReproduceResult:
+              confidence: float | None = None, study_trials: int = 0,
+              study_seeds: int = 10) -> ReproduceResult:
     """Write ``fig5.png``, ``fig6.png``, ``table1.json``, ``table1.md``, ``report.html``
     (and, when exploring, ``explore.jsonl`` and ``model.json``) into ``out``.
 
@@ -57,7 +59,9 @@ def reproduce(*, out: str | Path, model: Model | str | Path | None = None,
     approach for the executed table (0: predicted only); finished runs are kept in
     ``out/runs.jsonl`` and reused on the next call. prior: the Dirichlet pseudo-count
     (None: the model's own, 0 when exploring); confidence: decisions also need the lower
-    credible bound to clear tau (see ``likeme.core.decide``).
+    credible bound to clear tau (see ``likeme.core.decide``). study_trials: with > 0, the
+    exploration study (uniform vs directed, ``study_seeds`` seeds) on a bank of that many
+    trials per row, explored into ``out/study-bank.jsonl`` (seed + 1) and resumable.
     """
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
@@ -80,6 +84,10 @@ def reproduce(*, out: str | Path, model: Model | str | Path | None = None,
         kinds = tuple(model.domain.kinds if kinds is None else kinds)
         for kind in kinds:
             model.domain.index("kind", kind)
+        bank = None
+        if study_trials > 0:
+            bank = explore(robot, log=out / "study-bank.jsonl", kinds=kinds, trials=study_trials,
+                           seed=seed + 1, progress=progress, pool=pool)
         executed = None
         if executions > 0:
             with RunCache(out / "runs.jsonl") as cache:
@@ -101,6 +109,11 @@ def reproduce(*, out: str | Path, model: Model | str | Path | None = None,
     files["table1.json"], files["table1.md"] = write_table1(
         out, tau=tau, trials=exploration_trials(model), executions=executions,
         predicted=predicted, executed=None if executed is None else executed.rates)
+    extra = []
+    if bank is not None:
+        files["exploration"], files["exploration.md"], section = exploration_study(
+            out, bank.records, model.domain, seeds=study_seeds, tau=tau)
+        extra.append(section)
     notes, per_kind = [], None
     if explored is not None:
         per_kind = {}
@@ -115,6 +128,7 @@ def reproduce(*, out: str | Path, model: Model | str | Path | None = None,
                                         kinds=kinds, notes=notes,
                                         disagreements=None if explored is None
                                         else explored.disagreements,
-                                        explored_trials=per_kind, calibration=calibration)
+                                        explored_trials=per_kind, calibration=calibration,
+                                        extra=extra)
     return ReproduceResult(out=out, model=model, source=source, explored=explored,
                            predicted=predicted, executed=executed, files=files)

@@ -20,8 +20,7 @@ carries ``plan`` (the mode) and ``round``; the trial seeds are the uniform explo
 from __future__ import annotations
 
 from collections import Counter
-from collections.abc import Callable, Iterator, Sequence
-from contextlib import contextmanager
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
@@ -32,6 +31,7 @@ from likeme.core import Domain, check_prior
 from likeme.core.errors import DataError
 from likeme.core.inference import check_tau
 from likeme.core.value import choose_trials
+from likeme.explore import _maybe_pool, _names, simulated_robot
 from likeme.explore.log import LogWriter, read_log, trial_key
 from likeme.explore.pool import RobotPool
 from likeme.explore.progress import progress_bar
@@ -161,14 +161,6 @@ class DirectedResult:
         return sum(self.disagreements.values())
 
 
-def _names(domain: Domain, what: str, given: Sequence[str] | None,
-           default: Sequence[str]) -> tuple[str, ...]:
-    names = tuple(default if given is None else given)
-    for name in names:
-        domain.index(what, name)
-    return names
-
-
 def _run_round(specs: list[TrialSpec], done: int, *, pool: RobotPool, writer: LogWriter,
                seed: int, tags: dict[str, Any], bar: Any) -> list[dict[str, Any]]:
     """Run ``specs[done:]`` and write them in ``specs`` order (a kill leaves a prefix)."""
@@ -183,16 +175,6 @@ def _run_round(specs: list[TrialSpec], done: int, *, pool: RobotPool, writer: Lo
             written.append(ready.pop(len(written)))
             bar.update(1)
     return written
-
-
-@contextmanager
-def _maybe_pool(pool: RobotPool | None, robot: Callable[[], Robot],
-                workers: int) -> Iterator[RobotPool]:
-    if pool is not None:
-        yield pool
-        return
-    with RobotPool(robot, workers=workers) as own:
-        yield own
 
 
 def _check_seeds(log: Path, mine: list[dict[str, Any]], seed: int) -> None:
@@ -215,8 +197,7 @@ def explore_directed(robot: Callable[[], Robot] | None = None, *, log: str | Pat
     """Spend ``budget`` trials of plan ``focus`` (None: self-discovery) on ``log``, resuming
     what is there. ``prior`` and ``tau``: the belief and threshold the choices are made for.
     A budget below the rows that need a first trial is a DataError naming ``--budget``."""
-    if robot is None:
-        from likeme.explore import simulated_robot as robot  # the default factory
+    robot = simulated_robot if robot is None else robot
     domain = Domain.default() if domain is None else domain
     budget, batch = _check(budget, batch)
     prior, tau = check_prior(prior, flag="--prior"), check_tau(tau)

@@ -18,7 +18,8 @@ APPROACHES = ("trajectory", "goal_based", "interactive")
 @pytest.fixture(scope="module")
 def small(tmp_path_factory):
     out = tmp_path_factory.mktemp("reproduce")
-    return out, reproduce(out=out, kinds=["chicken"], trials=2, executions=1, seed=4)
+    return out, reproduce(out=out, kinds=["chicken"], trials=2, executions=1, seed=4,
+                          study_trials=2, study_seeds=2)
 
 
 def _non_trivial(path):
@@ -37,7 +38,13 @@ def test_files_exist_and_figures_are_real_pictures(small):
         assert (out / name).stat().st_size > 0, name
     _non_trivial(out / "fig5.png")
     _non_trivial(out / "fig6.png")
+    _non_trivial(out / "calibration.png")
+    _non_trivial(out / "exploration.png")
     html = (out / "report.html").read_text()
+    assert "<img src=calibration.png>" in html and "ECE = " in html
+    assert "<img src=exploration.png>" in html and "| 24 |" in (out / "exploration.md").read_text()
+    bank = [json.loads(line) for line in (out / "study-bank.jsonl").read_text().splitlines()]
+    assert len(bank) == 24 and {r["kind"] for r in bank} == {"chicken"}
     assert "<img src=fig5.png>" in html and "<img src=fig6.png>" in html
     assert "Paper" in html and f"{TABLE_I['chicken']['place']['goal_based']:.3f}" in html
     assert "Where and why they differ" in html

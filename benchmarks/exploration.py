@@ -1,0 +1,106 @@
+"""Exploration study: uniform (the paper's N trials per row) vs directed exploration, and
+calibration on held-out simulator trials.
+
+1. A bank: a large uniform exploration on the simulator (default 100 trials per kind,
+   table state and action, 3600 trials), cached in a resumable log (run it once; `nice`).
+2. The study replays the bank (likeme.experiments.exploration): every seed draws each
+   row's trials in its own order; decision accuracy against the reference model (the whole
+   bank) and goal-based success on the bank's world, against the total number of trials.
+3. Calibration on held-out trials (likeme.experiments.holdout): models learned from 10
+   trials per row predict the bank's other trials of the same rows.
+
+Full size (what the README reports):
+
+    nice -n 10 .venv/bin/python benchmarks/exploration.py --bank-trials 100 --seeds 20
+
+Prints the tables and the targets (directed with at most half the paper's budget reaches the
+accuracy uniform reaches with the paper's 10 per row; ECE <= 0.05 at 10 per row) as
+measured, and writes the figure (--figure).
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import time
+from pathlib import Path
+
+import numpy as np
+
+from likeme.core import Domain
+from likeme.core.files import write_atomic
+from likeme.experiments.exploration import bank_from_records, study, study_figure, study_table
+from likeme.experiments.holdout import holdout
+from likeme.explore import explore
+
+HERE = Path(__file__).resolve().parent
+PAPER_PER_ROW = 10  # the paper's trials per (kind, state, action)
+
+
+def _bank(args: argparse.Namespace):
+    start = time.perf_counter()
+    result = explore(log=args.bank, trials=args.bank_trials, seed=args.bank_seed,
+                     kinds=args.kinds, workers=args.workers, progress=not args.quiet)
+    print(f"bank: {len(result.records)} simulator trials ({result.ran} run now in "
+          f"{time.perf_counter() - start:.0f} s, {result.reused} reused) in {args.bank}")
+    return bank_from_records(result.records, Domain.default())
+
+
+def main() -> None:
+    p = argparse.ArgumentParser(description=__doc__.split("\n")[0], allow_abbrev=False)
+    p.add_argument("--bank", type=Path, default=HERE / "cache" / "exploration-bank.jsonl")
+    p.add_argument("--bank-trials", type=int, default=100)
+    p.add_argument("--bank-seed", type=int, default=1000)
+    p.add_argument("--kinds", nargs="+", default=None)
+    p.add_argument("--seeds", type=int, default=20)
+    p.add_argument("--workers", type=int, default=1)
+    p.add_argument("--figure", type=Path, default=HERE / "out" / "exploration.png")
+    p.add_argument("--quiet", action="store_true")
+    args = p.parse_args()
+    bank = _bank(args)
+    seeds = tuple(range(args.seeds))
+    start = time.perf_counter()
+    result = study(bank, seeds=seeds)
+    n_rows = int(bank.rows.sum())
+    print(f"\nstudy: {len(seeds)} seeds over {n_rows} rows, {time.perf_counter() - start:.1f} "
+          f"s; decision prior {result.prior:g} (uniform, prior 0: the paper's estimates)\n")
+    print(study_table(result))
+    budgets = result.budgets.tolist()
+    paper = PAPER_PER_ROW * n_rows
+    if paper in budgets:
+        j = budgets.index(paper)
+        reference = max(result.mean("accuracy", "uniform")[j],
+                        result.mean("accuracy", "uniform, prior 0")[j])
+        directed = result.mean("accuracy", "directed")
+        reach = [b for b, a in zip(budgets, directed, strict=True) if a >= reference]
+        first = reach[0] if reach else None
+        print(f"target: uniform reaches accuracy {reference:.3f} with {paper} trials; directed "
+              f"first reaches it with {first} trials"
+              + ("" if first is None else f" ({first / paper:.0%} of the budget)")
+              + f": {'MET' if first is not None and first <= paper // 2 else 'NOT MET'} "
+                f"(target <= {paper // 2})")
+    study_figure(result, args.figure)
+    print(f"wrote {args.figure}")
+    print("\ncalibration on held-out bank trials, 10 trials per row:")
+    rows = {}
+    for label, kw in (("uniform, prior 0 (paper)", {}), ("uniform, prior 0.5", {"prior": 0.5}),
+                      ("directed, prior 0.5", {"prior": 0.5, "directed_prior": 0.5})):
+        h = holdout(bank, per_row=PAPER_PER_ROW, seeds=seeds, **kw)
+        cells = {}
+        for c in h.cells:
+            cells.setdefault(c["kind"], []).append(c["executed"] - c["predicted"])
+        gaps = ", ".join(f"{k} {np.mean(v):+.3f}" for k, v in cells.items())
+        print(f"  {label}: ECE {h.reliability.ece:.3f} over {h.reliability.total} held-out "
+              f"runs; goal-based cells within 2 s.e. {h.within_2se:.0%}; mean executed - "
+              f"predicted per kind: {gaps}")
+        rows[label] = {"ece": h.reliability.ece, "within_2se": h.within_2se}
+    out = args.figure.with_suffix(".json")
+    write_atomic(out, json.dumps({"budgets": budgets, "accuracy": {
+        k: v.mean(axis=0).tolist() for k, v in result.accuracy.items()}, "success": {
+        k: v.mean(axis=0).tolist() for k, v in result.success.items()}, "holdout": rows},
+        indent=1) + "\n")
+    print(f"wrote {out}")
+
+
+if __name__ == "__main__":
+    main()
