@@ -77,7 +77,8 @@ def bank_from_records(records: Sequence[dict[str, Any]], domain: Domain) -> Bank
 class StudyResult:
     """budgets: (B,) total trials; accuracy / success: {strategy: (n_seeds, B)};
     strategies: "uniform" (decisions with the study's prior), "uniform, prior 0" (the
-    paper's maximum likelihood) and "directed"; reference_per_row: bank trials per row."""
+    paper's maximum likelihood), "directed" and "directed, prior 0" (the same directed
+    trials, decided on with maximum likelihood); reference_per_row: bank trials per row."""
 
     budgets: np.ndarray
     accuracy: dict[str, np.ndarray]
@@ -169,7 +170,7 @@ def study(bank: Bank, *, per_row: Sequence[int] = STUDY_PER_ROW,
     n_rows = int(planner.rows.sum())
     budgets = np.array([n * n_rows for n in per_row])
     judge = _Judge(bank, tau)
-    names = ("uniform", "uniform, prior 0", "directed")
+    names = ("uniform", "uniform, prior 0", "directed", "directed, prior 0")
     acc = {s: np.zeros((len(seeds), len(budgets))) for s in names}
     suc = {s: np.zeros((len(seeds), len(budgets))) for s in names}
     for i, seed in enumerate(seeds):
@@ -179,14 +180,15 @@ def study(bank: Bank, *, per_row: Sequence[int] = STUDY_PER_ROW,
             uniform = uniform_counts(bank, order, n)
             for name, counts, p in (("uniform", uniform, prior),
                                     ("uniform, prior 0", uniform, 0.0),
-                                    ("directed", directed[j], prior)):
+                                    ("directed", directed[j], prior),
+                                    ("directed, prior 0", directed[j], 0.0)):
                 acc[name][i, j], suc[name][i, j] = judge.score(counts, p, d)
     return StudyResult(budgets=budgets, accuracy=acc, success=suc, seeds=tuple(seeds),
                        prior=prior, tau=tau, reference_per_row=bank.per_row)
 
 
 _STYLE = {"uniform": ("#1f77b4", "o-"), "uniform, prior 0": ("#7f7f7f", "s--"),
-          "directed": ("#d62728", "^-")}
+          "directed": ("#d62728", "^-"), "directed, prior 0": ("#ff9896", "v--")}
 
 
 def study_figure(result: StudyResult, path: str | Path) -> Path:
