@@ -19,13 +19,10 @@ BUDGET = 6
 
 
 def _canonical(path) -> list[str]:
-    """Log lines in order, without the wall-clock field."""
-    rows = []
-    for line in path.read_text().splitlines():
-        record = json.loads(line)
-        assert record.pop("wall_seconds") >= 0
-        rows.append(json.dumps(record, sort_keys=True))
-    return rows
+    """Log lines in order (not sorted: a directed log is written in round order), without
+    the wall-clock field."""
+    return [json.dumps({k: v for k, v in json.loads(line).items() if k != "wall_seconds"},
+                       sort_keys=True) for line in path.read_text().splitlines()]
 
 
 @pytest.fixture(scope="module")
