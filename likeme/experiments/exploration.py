@@ -149,6 +149,8 @@ def directed_counts(bank: Bank, order: dict, budgets: np.ndarray, planner: Plann
                                          targets=planner.targets, tau=planner.tau,
                                          weights=planner.weights,
                                          batch=int(min(planner.batch, budget - total))):
+                if used[k, s, a] >= bank.per_row:  # chosen twice in a batch, none left
+                    continue
                 counts[k, s, a, order[k, s, a][used[k, s, a]]] += 1
                 used[k, s, a] += 1
                 total += 1
