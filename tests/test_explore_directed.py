@@ -34,7 +34,8 @@ def uninterrupted(tmp_path_factory, table):
 
 
 def test_log_is_tagged_and_learnable(uninterrupted):
-    records = [json.loads(line) for line in uninterrupted.read_text().splitlines()]
+    records = [json.loads(line) for line in uninterrupted.read_text().splitlines()][1:]
+    assert "round" not in json.loads(uninterrupted.read_text().splitlines()[0])  # header
     assert [r["round"] for r in records] == [0, 0, 1, 1, 2, 2]
     assert {r["plan"] for r in records} == {"self-discovery"}
     assert {(r["action"], r["trial"]) for r in records[:2]} == {("push_right", 0),
@@ -48,11 +49,11 @@ def test_log_is_tagged_and_learnable(uninterrupted):
 @pytest.mark.parametrize("kept", [1, 3])  # killed mid-round, after a torn line
 def test_killed_after_any_line_resumes_to_the_same_log(uninterrupted, tmp_path, table, kept):
     log = tmp_path / "log.jsonl"
-    lines = uninterrupted.read_bytes().split(b"\n")
-    log.write_bytes(b"\n".join(lines[:kept]) + b"\n" + lines[kept][:25])  # torn line
+    lines = uninterrupted.read_bytes().split(b"\n")  # a header, then the trials
+    log.write_bytes(b"\n".join(lines[:kept + 1]) + b"\n" + lines[kept + 1][:25])  # torn
     result = explore_directed(lambda: table, log=log, budget=BUDGET, **ARGS)
     assert result.ran == BUDGET - kept and result.reused == kept
-    assert result.torn_line == kept + 1
+    assert result.torn_line == kept + 2
     assert _canonical(log) == _canonical(uninterrupted)
     again = explore_directed(lambda: table, log=log, budget=BUDGET, **ARGS)
     assert again.ran == 0 and _canonical(log) == _canonical(uninterrupted)
@@ -65,7 +66,7 @@ def test_budget_below_first_trials_and_other_settings_are_refused(uninterrupted,
     assert not (tmp_path / "x.jsonl").exists() or (tmp_path / "x.jsonl").read_text() == ""
     log = tmp_path / "log.jsonl"
     lines = uninterrupted.read_text().splitlines()
-    log.write_text("\n".join(lines[:3]) + "\n")  # a partial round 1
+    log.write_text("\n".join(lines[:4]) + "\n")  # the header, a partial round 1
     with pytest.raises(DataError, match="another --seed"):
         explore_directed(lambda: table, log=log, budget=BUDGET, **{**ARGS, "seed": 12})
 

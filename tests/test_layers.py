@@ -22,7 +22,11 @@ LAYERS = {
     "likeme.world": 4,
     "likeme.explore": 5,
     "likeme.imitate": 5,
+    "likeme.seen": 5,
+    "likeme.testing": 5,  # conformance checker and scripted robot: run the loops' parts
     "likeme.experiments": 6,
+    "likeme.io": 6,  # other tools' formats: BIF out, ROS 2 bags in, LeRobot out
+    "likeme.envs": 6,  # Gymnasium environments over a Robot
     "likeme.commands": 7,
     "likeme.cli": 7,
     "likeme": 8,  # the package __init__
@@ -95,6 +99,17 @@ def test_the_allowance_is_one_submodule() -> None:
     assert not _allowed("scipyx", allowed)
 
 
+def test_optional_dependencies_load_only_when_used() -> None:
+    """likeme.io and likeme.envs import their extras (rosbags, pyarrow, av, gymnasium) only
+    inside the functions that need them, except envs, whose point is gymnasium."""
+    import subprocess
+
+    code = ("import sys, likeme.io, likeme.cli; bad = sorted(m for m in ('rosbags', 'pyarrow', "
+            "'av', 'gymnasium', 'pgmpy') if m in sys.modules); print(','.join(bad))")
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
+    assert out.stdout.strip() == ""
+
+
 @pytest.mark.parametrize("part", ["likeme.core", "likeme.spec"])
 def test_low_layers_are_importable_without_heavy_dependencies(part: str) -> None:
     import subprocess
@@ -103,3 +118,22 @@ def test_low_layers_are_importable_without_heavy_dependencies(part: str) -> None
             "'matplotlib', 'pgmpy') if m in sys.modules); print(','.join(bad))")
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
     assert out.stdout.strip() == ""
+
+
+def test_core_has_no_import_cycle() -> None:
+    """Every import counts, TYPE_CHECKING ones included: core's modules form a DAG."""
+    folder = PACKAGE / "core"
+    graph = {_module_name(p): {n for _, n in _imports(p) if n.startswith("likeme.core.")}
+             for p in sorted(folder.glob("*.py")) if p.name != "__init__.py"}
+    done: set[str] = set()
+
+    def visit(node: str, path: tuple[str, ...]) -> None:
+        assert node not in path, "import cycle: " + " -> ".join((*path, node))
+        if node in done:
+            return
+        for nxt in sorted(graph.get(node, ())):
+            visit(nxt, (*path, node))
+        done.add(node)
+
+    for module in graph:
+        visit(module, ())

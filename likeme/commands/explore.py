@@ -1,5 +1,5 @@
-"""``likeme explore``: self-discovery (Algorithm 1) on the simulated tabletop, logged and
-resumable."""
+"""``likeme explore``: self-discovery (Algorithm 1) on the simulated tabletop (or any robot,
+``--robot``), logged and resumable."""
 
 from __future__ import annotations
 
@@ -7,6 +7,8 @@ import argparse
 import os
 import sys
 from typing import TYPE_CHECKING, Any
+
+from likeme.commands.robot_options import add_robot_options, robot_factory
 
 if TYPE_CHECKING:
     from likeme.explore import ExploreResult
@@ -23,7 +25,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--states", nargs="+", metavar="STATE",
                         help="start states (default: the table states)")
     parser.add_argument("--actions", nargs="+", metavar="ACTION",
-                        help="actions (default: all six)")
+                        help="actions (default: all the domain's)")
     how = parser.add_mutually_exclusive_group()
     how.add_argument("--trials", type=int, default=None,
                      help="trials per kind, state and action (default 10, as the paper)")
@@ -46,6 +48,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
                         help="parallel worker processes (default: up to 2)")
     parser.add_argument("--log", required=True, help="JSON Lines log to append to / resume")
     parser.add_argument("--quiet", action="store_true", help="no progress bar")
+    add_robot_options(parser)
 
 
 def summary(result: ExploreResult) -> list[str]:
@@ -77,11 +80,11 @@ def _explore(args: argparse.Namespace) -> Any:
         for flag in ("decision", "batch", "prior"):
             if getattr(args, flag) is not None:
                 raise DataError(f"--{flag} needs --budget (directed exploration)")
-        return explore(log=args.log, kinds=args.kinds, states=args.states,
+        return explore(robot_factory(args), log=args.log, kinds=args.kinds, states=args.states,
                        actions=args.actions, trials=10 if args.trials is None else args.trials,
                        seed=args.seed, workers=args.workers, progress=not args.quiet)
     return explore_directed(
-        log=args.log, budget=args.budget, kinds=args.kinds, states=args.states,
+        robot_factory(args), log=args.log, budget=args.budget, kinds=args.kinds, states=args.states,
         actions=args.actions, focus=None if args.decision is None else tuple(args.decision),
         seed=args.seed, workers=args.workers,
         batch=DEFAULT_BATCH if args.batch is None else args.batch,

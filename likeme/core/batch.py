@@ -5,18 +5,26 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 from functools import cached_property
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, Protocol
 
 import numpy as np
 
-from likeme.core.inference import CONFIDENT, REASONS, check_tau, goal_posterior, map_goal
-from likeme.core.posterior import check_confidence
+from likeme.core.act_or_ask import REASONS, asks
+from likeme.core.inference import goal_posterior
 
 if TYPE_CHECKING:
     from likeme.core.domain import Domain
-    from likeme.core.goals import GoalModel
 
-__all__ = ["BatchDecision", "decide_all", "goal_likelihoods"]
+__all__ = ["BatchDecision", "PlanTables"]
+
+
+class PlanTables(Protocol):
+    """What a BatchDecision reads of the goal model that made it (``GoalModel``)."""
+
+    domain: Domain
+    fallback_post_: np.ndarray
+    flat_base_initial_: np.ndarray
+    flat_base_full_: np.ndarray
 
 
 @dataclass(frozen=True)
@@ -40,7 +48,7 @@ class BatchDecision:
     and with current = initial (the paper's case): :meth:`at_initial`.
     """
 
-    goals: GoalModel = field(repr=False)
+    goals: PlanTables = field(repr=False)
     tau: float
     goal_likelihood: np.ndarray
     goal_total: np.ndarray = field(repr=False)
@@ -105,38 +113,14 @@ class BatchDecision:
     @property
     def ask_human(self) -> np.ndarray:
         """(K, S_initial, S_final, S_current) bool: anything but ``confident`` asks."""
-        return self.reason != CONFIDENT
+        return asks(self.reason)
 
     def at_initial(self, name: str) -> np.ndarray:
         """``(K, S_initial, S_final)`` decision field ``name`` ("action", "p_success",
         "p_lower", "reason" or "ask_human") with the robot's object where the human's
         started ("p_lower" is None without a confidence)."""
         if name == "ask_human":
-            return self.at_initial("reason") != CONFIDENT
+            return asks(self.at_initial("reason"))
         table = {"action": self.plan_action, "p_success": self.plan_p_success,
                  "p_lower": self.plan_p_lower, "reason": self.plan_reason}[name]
         return None if table is None else self._gather(table, at_initial=True)
-
-
-def goal_likelihoods(gm: GoalModel) -> np.ndarray:
-    """``(K, S_initial, S_final, G)``: ``Σ_a P(a | x_i, G) P(x_f | x_i, a)``, batched matmul."""
-    return np.matmul(gm.probs_t_, gm.action_given_goal_t_)
-
-
-def decide_all(gm: GoalModel, *, tau: float = 0.5,
-               confidence: float | None = None) -> BatchDecision:
-    """Every (kind, initial, final, current) decision of ``gm`` at threshold ``tau``; with
-    ``confidence`` in (0, 1), acting also needs the lower credible bound to clear ``tau``."""
-    tau = check_tau(tau)
-    confidence = check_confidence(confidence)
-    lik = goal_likelihoods(gm)
-    goal, total = map_goal(lik, gm.fallback_goal_)
-    lower = None
-    if confidence is not None:
-        lower = np.concatenate([gm.plan_p_lower(confidence),
-                                np.zeros((*gm.plan_action_.shape[:2], 1))], axis=-1)
-    return BatchDecision(
-        goals=gm, tau=tau, goal_likelihood=lik, goal_total=total, goal=goal,
-        plan_action=gm.plan_action_padded_, plan_p_success=gm.plan_p_success_padded_,
-        plan_reason=gm.reason_codes(tau, padded=True, confidence=confidence),
-        action_posterior=gm.action_given_goal_, confidence=confidence, plan_p_lower=lower)

@@ -8,7 +8,7 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
-from likeme.core import Model, learn, load_model
+from likeme.core import Domain, Model, learn, load_model
 from likeme.experiments.cache import RunCache
 from likeme.experiments.calibration import calibration_figure, reliability, threshold_sweep
 from likeme.experiments.executed import ExecutedTable, executed_table
@@ -16,7 +16,8 @@ from likeme.experiments.exploration import exploration_study
 from likeme.experiments.figures import fig5, fig6
 from likeme.experiments.report import write_report
 from likeme.experiments.table1 import exploration_trials, predicted_table, write_table1
-from likeme.explore import ExploreResult, RobotPool, explore, simulated_robot
+from likeme.explore import ExploreResult, RobotPool, domain_of, explore, simulated_robot
+from likeme.robot import check_model_domain
 
 __all__ = ["ReproduceResult", "reproduce", "model_from"]
 
@@ -34,18 +35,20 @@ class ReproduceResult:
     files: dict[str, Path]
 
 
-def model_from(source: Model | str | Path) -> Model:
-    """A Model, a model file (``.json``), or anything ``learn`` reads (a ``.jsonl`` log, a
-    counts ``.csv``, the built-in ``gambit``)."""
+def model_from(source: Model | str | Path, domain: Domain | None = None) -> Model:
+    """A Model, a model file (``.json``), or anything ``learn`` reads (a ``.jsonl`` log in
+    the domain its header records, a counts ``.csv`` or the built-in ``gambit`` in
+    ``domain``, default the paper's)."""
     if isinstance(source, Model):
         return source
-    if Path(source).suffix == ".json":
+    suffix = Path(source).suffix
+    if suffix == ".json":
         return load_model(source)
-    return learn(source)
+    return learn(source) if suffix == ".jsonl" else learn(source, domain=domain)
 
 
 def reproduce(*, out: str | Path, model: Model | str | Path | None = None,
-              robot: Callable[[], Any] = simulated_robot, trials: int = 10,
+              robot: Callable[[], Any] = simulated_robot, domain: Any = None, trials: int = 10,
               executions: int = 10, tau: float = 0.5, seed: int = 0, workers: int = 1,
               kinds: Sequence[str] | None = None, progress: bool = False,
               pool: RobotPool | None = None, prior: float | None = None,
@@ -57,12 +60,15 @@ def reproduce(*, out: str | Path, model: Model | str | Path | None = None,
     model: what to reproduce from; None explores first (``trials`` per state and action,
     resumable: the log in ``out`` is reused). executions: runs per demonstration and
     approach for the executed table (0: predicted only); finished runs are kept in
-    ``out/runs.jsonl`` and reused on the next call. prior: the Dirichlet pseudo-count
-    (None: the model's own, 0 when exploring); confidence: decisions also need the lower
-    credible bound to clear tau (see ``likeme.core.decide``). study_trials: with > 0, the
-    exploration study (uniform vs directed, ``study_seeds`` seeds) on a bank of that many
-    trials per row, explored into ``out/study-bank.jsonl`` (seed + 1) and resumable.
+    ``out/runs.jsonl`` and reused on the next call. robot / domain: the robot factory and
+    the DomainSpec (or file) it speaks (default: the simulator, the paper's domain). prior:
+    the Dirichlet pseudo-count (None: the model's own, 0 when exploring); confidence:
+    decisions also need the lower credible bound to clear tau (see ``likeme.core.decide``).
+    study_trials: with > 0, the exploration study (uniform vs directed, ``study_seeds``
+    seeds) on a bank of that many trials per row, explored into ``out/study-bank.jsonl``
+    (seed + 1) and resumable.
     """
+    spec = domain_of(robot, domain)
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
     own_pool = pool is None
@@ -71,16 +77,17 @@ def reproduce(*, out: str | Path, model: Model | str | Path | None = None,
     try:
         if model is None:
             log = out / "explore.jsonl"
-            explored = explore(robot, log=log, kinds=kinds, trials=trials, seed=seed,
-                               progress=progress, pool=pool)
+            explored = explore(robot, log=log, domain=spec, kinds=kinds, trials=trials,
+                               seed=seed, progress=progress, pool=pool)
             model = learn(log, prior=0.0 if prior is None else prior)
             source = f"learned from {log.name} ({len(explored.records)} trials)"
             model.save(out / "model.json")
         else:
             source = str(model) if not isinstance(model, Model) else "the given model"
-            model = model_from(model)
+            model = model_from(model, spec.domain)
             if prior is not None and prior != model.prior:
                 model = Model.from_counts(model.counts, model.domain, prior)
+        check_model_domain(model.domain, spec)
         kinds = tuple(model.domain.kinds if kinds is None else kinds)
         for kind in kinds:
             model.domain.index("kind", kind)
@@ -91,8 +98,8 @@ def reproduce(*, out: str | Path, model: Model | str | Path | None = None,
         executed = None
         if executions > 0:
             with RunCache(out / "runs.jsonl") as cache:
-                executed = executed_table(model, robot, executions=executions, tau=tau,
-                                          seed=seed, kinds=kinds, progress=progress,
+                executed = executed_table(model, robot, spec=spec, executions=executions,
+                                          tau=tau, seed=seed, kinds=kinds, progress=progress,
                                           cache=cache, pool=pool, confidence=confidence)
     finally:
         if own_pool:

@@ -31,7 +31,14 @@ from likeme.core import Domain, check_prior
 from likeme.core.errors import DataError
 from likeme.core.inference import check_tau
 from likeme.core.value import choose_trials
-from likeme.explore import _maybe_pool, _names, simulated_robot
+from likeme.explore import (
+    _check_header,
+    _maybe_pool,
+    _names,
+    domain_of,
+    log_header,
+    simulated_robot,
+)
 from likeme.explore.log import LogWriter, read_log, trial_key
 from likeme.explore.pool import RobotPool
 from likeme.explore.progress import progress_bar
@@ -187,7 +194,7 @@ def _check_seeds(log: Path, mine: list[dict[str, Any]], seed: int) -> None:
 
 
 def explore_directed(robot: Callable[[], Robot] | None = None, *, log: str | Path,
-                     budget: int, domain: Domain | None = None,
+                     budget: int, domain: Any = None,
                      kinds: Sequence[str] | None = None, states: Sequence[str] | None = None,
                      actions: Sequence[str] | None = None,
                      focus: tuple[str, str, str] | None = None, seed: int = 0,
@@ -198,7 +205,8 @@ def explore_directed(robot: Callable[[], Robot] | None = None, *, log: str | Pat
     what is there. ``prior`` and ``tau``: the belief and threshold the choices are made for.
     A budget below the rows that need a first trial is a DataError naming ``--budget``."""
     robot = simulated_robot if robot is None else robot
-    domain = Domain.default() if domain is None else domain
+    spec = domain_of(robot, domain)  # the DomainSpec the robots speak (see explore)
+    domain = spec.domain
     budget, batch = _check(budget, batch)
     prior, tau = check_prior(prior, flag="--prior"), check_tau(tau)
     plan = plan_name(domain, focus)
@@ -209,6 +217,7 @@ def explore_directed(robot: Callable[[], Robot] | None = None, *, log: str | Pat
                       focus=focus, prior=prior, tau=tau, batch=batch)
     log = Path(log)
     contents = read_log(log)
+    _check_header(log, contents.header, spec)
     records = list(contents.records)
     mine = [r for r in records if r.get("plan") == plan]
     _check_seeds(log, mine, seed)
@@ -223,7 +232,7 @@ def explore_directed(robot: Callable[[], Robot] | None = None, *, log: str | Pat
                        initial=min(len(mine), budget))
     ran = 0
     try:
-        with LogWriter(log, good_bytes=contents.good_bytes) as writer, \
+        with LogWriter(log, good_bytes=contents.good_bytes, header=log_header(spec)) as writer, \
                 _maybe_pool(pool, robot, workers) as active:
             if have:
                 specs = planner.choose(before, max(have, min(batch, budget - used_before)))
