@@ -127,3 +127,16 @@ def test_single_and_batched_decisions_agree_with_confidence(model, tau, confiden
                 if d.reason in ("confident", "unsure"):
                     assert d.p_success >= tau
                     assert (d.reason == "unsure") == (d.p_lower < tau)
+
+
+@given(st.floats(0, 1), st.floats(0, 1), st.floats(0, 1), st.booleans(), st.booleans())
+def test_the_act_or_ask_seam_takes_the_bound(p, lower, tau, reachable, explored):
+    from likeme.core import REASONS, act_or_ask
+
+    code = act_or_ask(p, tau=tau, reachable=reachable, explored=explored, lower=lower)
+    plain = act_or_ask(p, tau=tau, reachable=reachable, explored=explored)
+    expected = "unsure" if REASONS[plain] == "confident" and lower < tau else REASONS[plain]
+    assert isinstance(code, int) and REASONS[code] == expected
+    arr = act_or_ask(np.array([p, p]), tau=tau, reachable=np.array([reachable] * 2),
+                     explored=np.array([explored] * 2), lower=np.array([lower, 1.0]))
+    assert REASONS[int(arr[0])] == expected and REASONS[int(arr[1])] == REASONS[plain]
