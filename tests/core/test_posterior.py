@@ -52,8 +52,10 @@ def test_point_masses_and_missing_posteriors_are_exact():
 
 
 @settings(max_examples=40, deadline=None)
-@given(models(), st.sampled_from([0.6, 0.9, 0.99]))
+@given(models(), st.sampled_from([0.9, 0.99]))
 def test_plan_beta_mean_is_the_models_success_and_bounds_sit_below(model, confidence):
+    # at a low level the bound (a high quantile) may pass the mean of a skewed Beta, e.g.
+    # Beta(6, 1) at 0.6; at 0.9 it stays below for the priors the models use (0, 0.5, 2)
     gm = model.goals
     a, b = gm.plan_beta_
     assert np.array_equal(beta_mean(a, b), gm.plan_p_success_) or np.allclose(
