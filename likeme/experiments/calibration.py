@@ -71,8 +71,9 @@ def _runs(model: Model, executed: ExecutedTable) -> dict[tuple, tuple[float, flo
     for demo in executed.demos:
         k, i, f = (d.index("kind", demo.kind), d.index("state", demo.initial),
                    d.index("state", demo.final))
-        for action, rate in ((demo.decision.action, demo.rates["goal_based"]),
-                             (demo.trajectory_action, demo.rates["trajectory"])):
+        for approach in ("goal_based", "trajectory"):
+            deed = demo.deeds[approach][0] if demo.deeds.get(approach) else None
+            action, rate = getattr(deed, "action", None), demo.rates[approach]
             if action is not None:
                 p = float(probs[k, i, d.index("action", action), f])
                 out[(demo.kind, demo.initial, action, demo.final)] = (p, rate)

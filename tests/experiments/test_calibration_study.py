@@ -10,7 +10,7 @@ from likeme.core import decide, demonstrations, learn
 from likeme.experiments.calibration import N_BINS, reliability, threshold_sweep
 from likeme.experiments.executed import DemoRun, ExecutedTable
 from likeme.experiments.exploration import bank_from_records, study
-from likeme.imitate import Seen
+from likeme.imitate import Deed, Seen
 
 
 def _executed(model, rate_of):
@@ -26,7 +26,10 @@ def _executed(model, rate_of):
                 p_traj = probs[k, ii, d.index("action", traj), ff]
                 rates = {"trajectory": rate_of(p_traj), "goal_based": rate_of(dec.p_success),
                          "interactive": 1.0 if dec.ask_human else rate_of(dec.p_success)}
-                demos.append(DemoRun(kind, motion, i, f, Seen(i, f, motion, 1, 0), traj, dec,
+                act = Deed("act", dec.action) if dec.action else Deed("nothing")
+                deeds = {"trajectory": [Deed("act", traj)], "goal_based": [act],
+                         "interactive": [Deed("ask", target=f) if dec.ask_human else act]}
+                demos.append(DemoRun(kind, motion, i, f, Seen(i, f, motion, 1, 0), [dec], deeds,
                                      rates))
     return ExecutedTable(rates={}, demos=demos, runs=0, reused=0, disagreements=0)
 
@@ -41,7 +44,7 @@ def test_perfect_predictions_have_zero_ece_and_a_bias_shows_exactly():
     runs = {}
     d = model.domain
     for demo in _executed(model, lambda p: p).demos:
-        for a in {demo.decision.action, demo.trajectory_action} - {None}:
+        for a in {demo.decision.action, demo.deeds["trajectory"][0].action} - {None}:
             p = model.transitions.proba(demo.kind, demo.initial, a)[demo.final]
             runs[(demo.kind, demo.initial, a, demo.final)] = p
     pred = np.array(list(runs.values()))
