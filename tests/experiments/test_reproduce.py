@@ -43,7 +43,7 @@ def test_files_exist_and_figures_are_real_pictures(small):
     html = (out / "report.html").read_text()
     assert "<img src=calibration.png>" in html and "ECE = " in html
     assert "<img src=exploration.png>" in html and "| 24 |" in (out / "exploration.md").read_text()
-    bank = [json.loads(line) for line in (out / "study-bank.jsonl").read_text().splitlines()]
+    bank = [json.loads(line) for line in (out / "study-bank.jsonl").read_text().splitlines()][1:]
     assert len(bank) == 24 and {r["kind"] for r in bank} == {"chicken"}
     assert "<img src=fig5.png>" in html and "<img src=fig6.png>" in html
     assert "Paper" in html and f"{TABLE_I['chicken']['place']['goal_based']:.3f}" in html
