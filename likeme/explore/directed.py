@@ -193,6 +193,20 @@ def _check_seeds(log: Path, mine: list[dict[str, Any]], seed: int) -> None:
                             "run's --seed or give a new --log")
 
 
+def _check_start(log: Path, contents: Any, spec: Any, planner: Planner, plan: str, seed: int,
+                 budget: int) -> list[dict[str, Any]]:
+    """This plan's records in ``contents``, after the checks a start needs."""
+    _check_header(log, contents.header, spec)
+    mine = [r for r in contents.records if r.get("plan") == plan]
+    _check_seeds(log, mine, seed)
+    if not mine:
+        needed = planner.first_trials_needed(contents.records)
+        if budget < needed:
+            raise DataError(f"--budget {budget} is below the {needed} (kind, state, action) "
+                            f"rows that need a first trial; give --budget >= {needed}")
+    return mine
+
+
 def explore_directed(robot: Callable[[], Robot] | None = None, *, log: str | Path,
                      budget: int, domain: Any = None,
                      kinds: Sequence[str] | None = None, states: Sequence[str] | None = None,
@@ -216,24 +230,18 @@ def explore_directed(robot: Callable[[], Robot] | None = None, *, log: str | Pat
                       actions=_names(domain, "action", actions, domain.actions),
                       focus=focus, prior=prior, tau=tau, batch=batch)
     log = Path(log)
-    contents = read_log(log)
-    _check_header(log, contents.header, spec)
-    records = list(contents.records)
-    mine = [r for r in records if r.get("plan") == plan]
-    _check_seeds(log, mine, seed)
-    if not mine:
-        needed = planner.first_trials_needed(records)
-        if budget < needed:
-            raise DataError(f"--budget {budget} is below the {needed} (kind, state, action) "
-                            f"rows that need a first trial; give --budget >= {needed}")
-    before, rnd, have = _rounds(records, plan)
-    used_before = len(mine) - have
-    bar = progress_bar(budget, desc="explore (directed)", enabled=progress,
-                       initial=min(len(mine), budget))
+    _check_start(log, read_log(log), spec, planner, plan, seed, budget)  # before any write
     ran = 0
+    bar = progress_bar(budget, desc="explore (directed)", enabled=progress)
     try:
-        with LogWriter(log, good_bytes=contents.good_bytes, header=log_header(spec)) as writer, \
+        with LogWriter(log, header=log_header(spec)) as writer, \
                 _maybe_pool(pool, robot, workers) as active:
+            contents = writer.contents  # read under the log's lock
+            records = list(contents.records)
+            mine = _check_start(log, contents, spec, planner, plan, seed, budget)
+            bar.update(min(len(mine), budget))
+            before, rnd, have = _rounds(records, plan)
+            used_before = len(mine) - have
             if have:
                 specs = planner.choose(before, max(have, min(batch, budget - used_before)))
                 logged = [trial_key(r) for r in records[len(before):] if r.get("plan") == plan]
