@@ -170,7 +170,7 @@ def write_report(out: str | Path, *, model: Model, tau: float, predicted: Mappin
                  notes: Sequence[str] = (), disagreements: Mapping[tuple, int] | None = None,
                  explored_trials: Mapping[str, int] | None = None,
                  calibration: tuple[Any, Any] | None = None,
-                 extra: Sequence[str] = ()) -> Path:
+                 sections: Sequence[str] = ()) -> Path:
     """Write ``out/report.html`` (figures expected beside it as fig5.png, fig6.png).
 
     disagreements: exploration's (kind, true state, seen state) -> count where perception
@@ -224,7 +224,7 @@ def write_report(out: str | Path, *, model: Model, tau: float, predicted: Mappin
                      "saw something other than what the human did.</p>" + _demos(executed))
     if calibration is not None:
         parts.append(_calibration(*calibration, tau=tau))
-    parts.extend(extra)
+    parts.extend(sections)
     return write_atomic(out / "report.html", "\n".join(parts) + "\n")
 
 
