@@ -122,9 +122,12 @@ def threshold_sweep(executed: ExecutedTable, *, confidence_lower: bool = False) 
 def calibration_figure(rel: Reliability, sweep: Sweep, path: str | Path, *,
                        tau: float = 0.5) -> Path:
     """Two panels: the reliability diagram (with runs per bin) and the threshold sweep."""
-    from likeme.experiments.figures import plt, save_figure
+    from matplotlib.figure import Figure
 
-    fig, (ax1, ax2) = plt.subplots(1, 2, figsize=(10, 4.2))
+    from likeme.experiments.figures import save_figure
+
+    fig = Figure(figsize=(10, 4.2))
+    ax1, ax2 = fig.subplots(1, 2)
     edges = np.linspace(0, 1, N_BINS + 1)
     full = rel.runs > 0
     ax1.plot([0, 1], [0, 1], color="#999", lw=1, ls="--", label="perfectly calibrated")
