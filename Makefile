@@ -38,6 +38,7 @@ bench: $(STAMP_TEST)
 	$(PY) benchmarks/calibration.py
 	$(PY) benchmarks/formats.py
 	$(PY) benchmarks/learn_memory.py --quick
+	$(PY) benchmarks/executors.py
 
 # LeRobot reads likeme's LeRobot exports: lerobot (with torch) in its own environment.
 interop: $(STAMP_TEST)

@@ -7,7 +7,7 @@ import argparse
 from typing import TYPE_CHECKING
 
 from likeme.commands import belief
-from likeme.commands.explore import default_workers
+from likeme.commands.explore import add_executor_arguments
 from likeme.commands.robot_options import add_robot_options, robot_factory
 
 if TYPE_CHECKING:
@@ -34,8 +34,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--study-seeds", type=int, default=10, metavar="S",
                         help="seeds the study averages over (default 10)")
     parser.add_argument("--seed", type=int, default=0, help="base seed (default 0)")
-    parser.add_argument("--workers", type=int, default=default_workers(),
-                        help="parallel worker processes (default: up to 2)")
+    add_executor_arguments(parser)
     parser.add_argument("--tidy", type=int, default=0, metavar="N",
                         help="also run the tidy-up experiment on N seeded scenes (rules from "
                              "the domain file's [rules], else one per goal; default 0)")
@@ -92,8 +91,8 @@ def run(args: argparse.Namespace) -> int:
                        trials=args.trials, executions=args.executions, tau=tau, seed=args.seed,
                        prior=prior, confidence=confidence, study_trials=args.study_trials,
                        study_seeds=args.study_seeds,
-                       workers=args.workers, kinds=args.kinds, progress=not args.quiet,
-                       tidy=args.tidy)
+                       workers=args.workers, executor=args.executor, address=args.address,
+                       kinds=args.kinds, progress=not args.quiet, tidy=args.tidy)
     for line in summary(result):
         print(line)
     print(f"open {result.files['report.html']}")

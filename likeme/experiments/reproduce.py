@@ -19,7 +19,14 @@ from likeme.experiments.figures import fig5, fig6
 from likeme.experiments.report import write_report
 from likeme.experiments.table1 import exploration_trials, predicted_table, write_table1
 from likeme.experiments.tidy_report import TidySummary, tidy_experiment, tidy_html, write_tidy
-from likeme.explore import ExploreResult, RobotPool, domain_of, explore, simulated_robot
+from likeme.explore import (
+    Executor,
+    ExploreResult,
+    domain_of,
+    explore,
+    make_executor,
+    simulated_robot,
+)
 from likeme.robot import check_model_domain
 
 __all__ = ["ReproduceResult", "reproduce", "model_from"]
@@ -55,7 +62,8 @@ def reproduce(*, out: str | Path, model: Model | str | Path | None = None,
               robot: Callable[[], Any] = simulated_robot, domain: Any = None, trials: int = 10,
               executions: int = 10, tau: float = 0.5, seed: int = 0, workers: int = 1,
               kinds: Sequence[str] | None = None, progress: bool = False,
-              pool: RobotPool | None = None, prior: float | None = None,
+              executor: str = "local", address: str | None = None,
+              pool: Executor | None = None, prior: float | None = None,
               confidence: float | None = None, study_trials: int = 0,
               study_seeds: int = 10, tidy: int = 0) -> ReproduceResult:
     """Write ``fig5.png``, ``fig6.png``, ``table1.json``, ``table1.md``, ``report.html``
@@ -65,12 +73,13 @@ def reproduce(*, out: str | Path, model: Model | str | Path | None = None,
     resumable: the log in ``out`` is reused). executions: runs per demonstration and
     approach for the executed table (0: predicted only); finished runs are kept in
     ``out/runs.jsonl`` and reused on the next call. robot / domain: the robot factory and
-    the DomainSpec (or file) it speaks (default: the simulator, the paper's domain). prior:
-    the Dirichlet pseudo-count (None: the model's own, 0 when exploring); confidence:
-    decisions also need the lower credible bound to clear tau (see ``likeme.core.decide``).
-    study_trials: with > 0, the exploration study (uniform vs directed, ``study_seeds``
-    seeds) on a bank of that many trials per row, explored into ``out/study-bank.jsonl``
-    (seed + 1) and resumable.
+    the DomainSpec (or file) it speaks (default: the simulator, the paper's domain).
+    Robots: ``workers`` in an ``executor`` (``local`` or ``ray`` at ``address``; see
+    ``likeme.explore.make_executor``) or an open ``pool``, shared by both stages.
+    prior: the Dirichlet pseudo-count (None: the model's own, 0 when exploring);
+    confidence: decisions also need the lower credible bound to clear tau. study_trials:
+    with > 0, the exploration study (uniform vs directed, ``study_seeds`` seeds) on a bank
+    of that many trials per row, explored into ``out/study-bank.jsonl`` (seed + 1).
     tidy: seeded scenes of the tidy-up experiment (0: none; rules from the domain file's
     ``[rules]``, costs and horizon from its ``[costs]``), written as tidy.json, tidy.png
     and a section of the report.
@@ -79,7 +88,8 @@ def reproduce(*, out: str | Path, model: Model | str | Path | None = None,
     out = Path(out)
     make_folder(out)
     own_pool = pool is None
-    pool = RobotPool(robot, workers=workers) if pool is None else pool
+    pool = (make_executor(robot, executor=executor, workers=workers, address=address)
+            if pool is None else pool)
     explored = None
     try:
         if model is None:
