@@ -235,7 +235,7 @@ def explore_directed(robot: Callable[[], Robot] | None = None, *, log: str | Pat
     bar = progress_bar(budget, desc="explore (directed)", enabled=progress)
     try:
         with LogWriter(log, header=log_header(spec)) as writer, \
-                _maybe_pool(pool, robot, workers) as active:
+                _maybe_pool(pool, robot, workers, "local", None, True) as active:
             contents = writer.contents  # read under the log's lock
             records = list(contents.records)
             mine = _check_start(log, contents, spec, planner, plan, seed, budget)
