@@ -6,6 +6,7 @@ from __future__ import annotations
 import argparse
 from typing import TYPE_CHECKING
 
+from likeme.commands import belief
 from likeme.commands.explore import add_executor_arguments
 from likeme.commands.robot_options import add_robot_options, robot_factory
 
@@ -26,6 +27,12 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
                              "predicted table only)")
     parser.add_argument("--kinds", nargs="+", metavar="KIND", help="object kinds (default all)")
     parser.add_argument("--tau", type=float, default=0.5, help="act-or-ask threshold")
+    belief.add_arguments(parser)
+    parser.add_argument("--study-trials", type=int, default=0, metavar="N",
+                        help="also run the exploration study (uniform vs directed) on a bank "
+                             "of N simulator trials per row, e.g. 100 (default 0: off)")
+    parser.add_argument("--study-seeds", type=int, default=10, metavar="S",
+                        help="seeds the study averages over (default 10)")
     parser.add_argument("--seed", type=int, default=0, help="base seed (default 0)")
     add_executor_arguments(parser)
     parser.add_argument("--tidy", type=int, default=0, metavar="N",
@@ -37,6 +44,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 
 
 def check(args: argparse.Namespace) -> float:
+    """tau, after checking the counts flags (a DataError naming the flag)."""
     from likeme.core import check_tau
     from likeme.core.errors import DataError
 
@@ -46,6 +54,11 @@ def check(args: argparse.Namespace) -> float:
     for name in ("executions", "tidy"):  # demo shares this check and has no --tidy
         if getattr(args, name, 0) < 0:
             raise DataError(f"--{name} must be >= 0, got {getattr(args, name)}")
+    for name in ("study_trials", "study_seeds"):
+        if getattr(args, name, 0) < 0 or (name == "study_seeds" and getattr(args, name, 1) < 1):
+            flag = "--" + name.replace("_", "-")
+            raise DataError(f"{flag} must be >= {int(name == 'study_seeds')}, got "
+                            f"{getattr(args, name)}")
     return check_tau(args.tau)
 
 
@@ -73,8 +86,11 @@ def run(args: argparse.Namespace) -> int:
     from likeme.experiments import reproduce
 
     tau = check(args)
+    prior, confidence = belief.check(args)
     result = reproduce(out=args.out, model=args.model, robot=robot_factory(args),
                        trials=args.trials, executions=args.executions, tau=tau, seed=args.seed,
+                       prior=prior, confidence=confidence, study_trials=args.study_trials,
+                       study_seeds=args.study_seeds,
                        workers=args.workers, executor=args.executor, address=args.address,
                        kinds=args.kinds, progress=not args.quiet, tidy=args.tidy)
     for line in summary(result):

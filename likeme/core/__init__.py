@@ -27,6 +27,7 @@ from likeme.core.goals import GoalModel
 from likeme.core.inference import check_tau
 from likeme.core.model import Model, learn, load_model
 from likeme.core.plan import PLAN_REASONS, Plan, Planner, Step, plan
+from likeme.core.posterior import check_confidence
 from likeme.core.pursuit import pursuit_likelihood
 from likeme.core.transitions import TransitionModel, check_prior
 
@@ -54,6 +55,7 @@ __all__ = [
     "TransitionModel",
     "UnknownNameError",
     "WorldError",
+    "check_confidence",
     "act_or_ask",
     "asks",
     "check_prior",

@@ -8,14 +8,17 @@ goal (``impossible``), and the chosen action was never tried from where the obje
 
     code = act_or_ask(p_success, tau=0.5, reachable=True, explored=True)
     REASONS[code]      # "confident" (act), "uncertain", "impossible", "unexplored" (ask)
+    act_or_ask(p_mean, tau=0.5, lower=p_lower)   # "unsure" when p_mean clears tau, p_lower not
     asks(code)         # True unless confident
 
 Every caller goes through :func:`act_or_ask`: the single decision (``likeme.decide``),
 the batched one (``GoalModel.decide_all``), Table I and the figures. It works elementwise
 on plain Python scalars (no numpy overhead for one decision) and on numpy arrays alike.
 
-This is the seam for other decision policies: a credible lower bound on the success
-probability (model uncertainty) is passed as ``p_success``; a finite-horizon planner whose
+This is the seam for other decision policies. Model uncertainty (likeme.core.posterior)
+passes the credible lower bound of the success as ``lower``: a decision whose mean clears
+tau but whose bound does not is ``unsure`` (more trials would settle it), one whose mean
+is below tau stays ``uncertain`` (a risky outcome). A finite-horizon planner whose
 one-step case is this rule must agree with it there.
 """
 
@@ -25,19 +28,20 @@ from typing import TypeVar
 
 import numpy as np
 
-__all__ = ["REASONS", "CONFIDENT", "UNCERTAIN", "IMPOSSIBLE", "UNEXPLORED", "act_or_ask",
-           "asks"]
+__all__ = ["REASONS", "CONFIDENT", "UNCERTAIN", "IMPOSSIBLE", "UNEXPLORED", "UNSURE",
+           "act_or_ask", "asks"]
 
 #: Names of the reason codes, indexed by code.
-REASONS = ("confident", "uncertain", "impossible", "unexplored")
-CONFIDENT, UNCERTAIN, IMPOSSIBLE, UNEXPLORED = range(4)
+REASONS = ("confident", "uncertain", "impossible", "unexplored", "unsure")
+CONFIDENT, UNCERTAIN, IMPOSSIBLE, UNEXPLORED, UNSURE = range(5)
 
 T = TypeVar("T", int, np.ndarray)
 
 
 def act_or_ask(p_success: float | np.ndarray, *, tau: float,
                reachable: bool | np.ndarray = True,
-               explored: bool | np.ndarray = True) -> int | np.ndarray:
+               explored: bool | np.ndarray = True,
+               lower: float | np.ndarray | None = None) -> int | np.ndarray:
     """The reason code (index into :data:`REASONS`) of acting on ``p_success``.
 
     p_success: predicted probability that the chosen action reaches the goal's target
@@ -45,13 +49,18 @@ def act_or_ask(p_success: float | np.ndarray, *, tau: float,
     tau: the threshold in [0, 1] (validate it first with ``likeme.core.check_tau``).
     reachable: some action of the robot's can reach the target (same shape, or scalar).
     explored: the chosen action was tried from the object's current state.
+    lower: the success's lower credible bound (None: the paper's rule on ``p_success``).
 
     Returns ``impossible`` where not reachable, else ``unexplored`` where not explored,
-    else ``confident`` (p_success >= tau: act) or ``uncertain`` (ask). Scalars give an
-    int; arrays an integer array of the broadcast shape.
+    else ``confident`` (p_success >= tau: act) or ``uncertain`` (ask); with ``lower``,
+    confident also needs lower >= tau, else ``unsure``. Scalars give an int; arrays an
+    integer array of the broadcast shape.
     """
     r, e = reachable, explored
-    return (1 - r) * IMPOSSIBLE + r * ((1 - e) * UNEXPLORED + e * (p_success < tau) * UNCERTAIN)
+    code = (1 - r) * IMPOSSIBLE + r * ((1 - e) * UNEXPLORED + e * (p_success < tau) * UNCERTAIN)
+    if lower is None:
+        return code
+    return code + (code == CONFIDENT) * (lower < tau) * UNSURE
 
 
 def asks(code: T) -> T:

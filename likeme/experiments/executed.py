@@ -107,11 +107,13 @@ def executed_table(model: Model, robot: Callable[[], Any], *, spec: Any = None,
                    executions: int = 10, tau: float = 0.5, seed: int = 0, workers: int = 1,
                    progress: bool = False, kinds: Sequence[str] | None = None,
                    cache: RunCache | None = None, executor: str = "local",
-                   address: str | None = None, pool: Executor | None = None) -> ExecutedTable:
+                   address: str | None = None, pool: Executor | None = None,
+                   confidence: float | None = None) -> ExecutedTable:
     """Run every approach on every demonstration ``executions`` times (see module doc),
     for ``kinds`` (default: all the domain's kinds). ``spec``: the robots' DomainSpec
     (default: see ``likeme.explore.domain_of``). Robots: ``workers`` built by ``robot`` in
-    an ``executor`` (see ``likeme.explore.make_executor``), or an open ``pool``."""
+    an ``executor`` (see ``likeme.explore.make_executor``), or an open ``pool``.
+    ``confidence`` as in ``decide``."""
     if executions < 1:
         raise ValueError(f"executions must be >= 1, got {executions}")
     spec = domain_of(robot, spec)
@@ -143,7 +145,8 @@ def executed_table(model: Model, robot: Callable[[], Any], *, spec: Any = None,
                 current = cache.get(look_keys[(k, i, m)])
                 for approach in APPROACHES:
                     decision, deed = choose(model, spec, kind=k, seen=seen, current=current,
-                                            tau=tau, approach=approach, motion=mo)
+                                            tau=tau, approach=approach, motion=mo,
+                                            confidence=confidence)
                     deeds[approach].append(deed)
                     key = ("do", k, i, m, *deed, _scene(seed, k, i, m))
                     do_jobs[key] = (_do_task, (k, i, list(deed), key[-1]))
