@@ -1,6 +1,6 @@
-"""The layer rule of DESIGN.md: a lower layer never imports a higher one, and
-likeme.core imports nothing but numpy and the standard library (likeme.spec, the domain
-file, adds only likeme.core)."""
+"""The layer rule: a lower layer never imports a higher one, and likeme.core imports
+nothing but numpy, scipy.special (the Beta quantiles of the uncertainty module) and the
+standard library (likeme.spec, the domain file, adds only likeme.core)."""
 
 from __future__ import annotations
 
@@ -34,13 +34,19 @@ LAYERS = {
     "likeme.cli": 7,
     "likeme": 8,  # the package __init__
 }
+# What each low layer may import besides the standard library: a top-level package, or
+# one dotted submodule (and its children) only, e.g. scipy.special but not scipy.stats.
 THIRD_PARTY = {
-    "likeme.core": {"numpy"},
+    "likeme.core": {"numpy", "scipy.special"},
     "likeme.spec": {"numpy"},
     "likeme.perception": {"numpy", "cv2"},
 }
 # The one module that may import Ray (an extra): the ray executor.
 RAY_MODULES = {"likeme.explore.ray_pool"}
+
+
+def _allowed(name: str, allowed: set[str]) -> bool:
+    return any(name == a or name.startswith(a + ".") for a in allowed)
 
 
 def _layer(module: str) -> int:
@@ -86,8 +92,16 @@ def test_low_layers_import_only_what_they_may(part: str) -> None:
     folder = PACKAGE / part.split(".", 1)[1]
     for path in sorted(folder.rglob("*.py")):
         for lineno, name in _imports(path):
-            top = name.split(".")[0]
-            assert top in allowed, f"{path}:{lineno}: {part} may not import {name}"
+            assert _allowed(name, allowed), f"{path}:{lineno}: {part} may not import {name}"
+
+
+def test_the_allowance_is_one_submodule() -> None:
+    allowed = THIRD_PARTY["likeme.core"]
+    assert _allowed("scipy.special", allowed)
+    assert _allowed("scipy.special._ufuncs", allowed)
+    assert not _allowed("scipy", allowed)
+    assert not _allowed("scipy.stats", allowed)
+    assert not _allowed("scipyx", allowed)
 
 
 def test_optional_dependencies_load_only_when_used() -> None:

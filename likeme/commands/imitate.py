@@ -8,6 +8,7 @@ import argparse
 import json
 from typing import TYPE_CHECKING, Any
 
+from likeme.commands import belief
 from likeme.commands.costflags import add_cost_arguments, costs_from_args
 from likeme.commands.robot_options import add_robot_options, robot_factory
 
@@ -39,6 +40,12 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
                              "'did you mean ...?' (default: its most probable rule)")
     parser.add_argument("--robot-from", dest="robot_from", default=None,
                         help="where the robot's object starts (default: as the human's)")
+    belief.add_arguments(parser)
+    parser.add_argument("--budget", type=int, default=None, metavar="N",
+                        help="demonstration-directed exploration: when the decision is "
+                             "'unsure', first try up to N trials of the rows that decide it "
+                             "(appended to MODEL, which must then be a .jsonl log), then "
+                             "decide again and act")
     parser.add_argument("--seed", type=int, default=0, help="seed (default 0)")
     parser.add_argument("--json", action="store_true", help="print the episode as JSON")
     add_cost_arguments(parser)
@@ -64,7 +71,8 @@ def story(ep: Episode) -> list[str]:
     elif d.action is None:
         lines.append(f"no action of mine can reach {ep.target} from {ep.current} ({d.reason})")
     else:
-        lines.append(f"best action: {d.action}, P(success) = {d.p_success:.2f} "
+        bound = "" if d.p_lower is None else f", {d.confidence:g} lower bound {d.p_lower:.2f}"
+        lines.append(f"best action: {d.action}, P(success) = {d.p_success:.2f}{bound} "
                      f"(tau {d.tau}): {d.reason}")
     if len(ep.steps) > 1:
         for st in ep.steps:
@@ -110,9 +118,10 @@ def run(args: argparse.Namespace) -> int:
     from likeme.imitate import imitate, watch_recording
     from likeme.robot import check_model_domain
 
+    prior, confidence = belief.check(args)
     factory = robot_factory(args)
     spec = factory.spec()
-    model = model_from(args.model, spec.domain)
+    model = belief.with_prior(model_from(args.model, spec.domain), prior)
     check_model_domain(model.domain, spec)
     costs = costs_from_args(args, actions=model.domain.actions, file_costs=spec.costs,
                             file_horizon=spec.horizon)
@@ -125,6 +134,9 @@ def run(args: argparse.Namespace) -> int:
     dom.index("kind", kind, where="--kind")
     if args.robot_from is not None:
         dom.index("state", args.robot_from, where="--robot-from")
+    if args.budget is not None and not str(args.model).endswith(".jsonl"):
+        raise DataError(f"--budget appends trials to an exploration log: give a .jsonl log as "
+                        f"MODEL, not {args.model}")
     if args.recording is not None:
         given = [f for f, v in (("--from", args.initial), ("--to", args.final),
                                 ("--motion", args.motion)) if v is not None]
@@ -134,18 +146,27 @@ def run(args: argparse.Namespace) -> int:
         how: dict[str, Any] = {"seen": watch_recording(args.recording, domain=spec)}
     else:
         how = _scripted(args, spec)
-    robot = factory()
-    try:
-        episode = imitate(model, robot, kind=kind, robot_from=args.robot_from,
-                          tau=costs.tau, costs=costs, seed=args.seed, **how)
-    finally:
-        close = getattr(robot, "close", None)
-        if callable(close):
-            close()
+
+    def episode_now(model: Any) -> Episode:
+        robot = factory()
+        try:
+            return imitate(model, robot, kind=kind, robot_from=args.robot_from,
+                           tau=costs.tau, costs=costs, confidence=confidence, seed=args.seed,
+                           **how)
+        finally:
+            close = getattr(robot, "close", None)
+            if callable(close):
+                close()
+
+    episode, lines = episode_now(model), []
+    if args.budget is not None and episode.decision.reason == "unsure":
+        lines, model = _settle(args, episode, costs.tau, prior, factory)
+        lines = story(episode) + lines
+        episode = episode_now(belief.with_prior(model_from(args.model, spec.domain), prior))
     if args.json:
         print(json.dumps(episode.to_dict()))
     else:
-        for line in story(episode):
+        for line in lines + story(episode):
             print(line)
     return 0
 
@@ -157,7 +178,8 @@ def _run_scene(args: argparse.Namespace, factory: Any, model: Any, costs: Any,
 
     given = [f for f, v in (("--kind", args.kind), ("--from", args.initial),
                             ("--to", args.final), ("--recording", args.recording),
-                            ("--robot-from", args.robot_from)) if v is not None]
+                            ("--robot-from", args.robot_from), ("--budget", args.budget))
+             if v is not None]
     if given:
         raise DataError(f"--scene replaces {given[0]}: the scene names every object")
     robot = factory()
@@ -170,3 +192,20 @@ def _run_scene(args: argparse.Namespace, factory: Any, model: Any, costs: Any,
             close()
     print_episode(episode, as_json=args.json)
     return 0
+
+
+def _settle(args: argparse.Namespace, episode: Episode, tau: float, prior: float | None,
+            factory: Any) -> tuple[list[str], Any]:
+    """Directed trials for an unsure decision; the lines told and the relearned model."""
+    from likeme.core import learn
+    from likeme.explore.directed import DEFAULT_PRIOR, explore_directed
+
+    d = episode.decision
+    result = explore_directed(factory, log=args.model, budget=args.budget,
+                              focus=(episode.kind, d.current, d.goal), seed=args.seed,
+                              prior=DEFAULT_PRIOR if prior is None else prior, tau=tau)
+    tried = sorted({r["action"] for r in result.records})
+    lines = [f"unsure: the robot tries the rows that decide it first ({result.ran} trials now, "
+             f"{len(result.records)} in all, of {', '.join(tried)} from {d.current}; "
+             f"appended to {args.model})", "then it watches again and decides:"]
+    return lines, belief.with_prior(learn(args.model, domain=factory.spec().domain), prior)
