@@ -139,3 +139,31 @@ def test_unknown_names_and_bad_sizes_exit_2(tmp_path):
         assert done.returncode == 2, (args, done.stderr)
         assert word in done.stderr and "Traceback" not in done.stderr
     assert not (tmp_path / "x.jsonl").exists()
+
+
+def test_ctrl_c_exits_130_with_how_to_resume_and_resume_finishes(uninterrupted, tmp_path):
+    """SIGINT to the whole process group (what Ctrl-C in a terminal does), workers too."""
+    full, _ = uninterrupted
+    log = tmp_path / "log.jsonl"
+    env = dict(os.environ, MUJOCO_GL=os.environ.get("MUJOCO_GL", "egl"))
+    proc = subprocess.Popen([sys.executable, "-m", "likeme.cli", "explore", *ARGS,
+                             "--workers", "2", "--quiet", "--log", str(log)],
+                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, env=env,
+                            start_new_session=True)
+    deadline = time.monotonic() + 120
+    while time.monotonic() < deadline and proc.poll() is None:
+        if log.exists() and log.read_bytes().count(b"\n") >= 3:
+            break
+        time.sleep(0.02)
+    os.killpg(proc.pid, signal.SIGINT)
+    _, err = proc.communicate(timeout=60)
+    assert proc.returncode == 130, err
+    lines = err.strip().splitlines()
+    assert len(lines) == 1 and "resume" in lines[0] and str(log) in lines[0], err
+    data = log.read_bytes()
+    complete = data[:data.rfind(b"\n") + 1].decode().splitlines()
+    assert 3 <= len(complete) <= N  # header + at least two trials, all whole JSON lines
+    assert all(isinstance(json.loads(line), dict) for line in complete)
+    resumed = _cli("explore", *ARGS, "--workers", "2", "--quiet", "--log", str(log))
+    assert resumed.returncode == 0, resumed.stderr
+    assert _canonical(log) == _canonical(full)

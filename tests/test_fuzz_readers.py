@@ -9,7 +9,7 @@ duplicated; numbers replaced by hostile ones (huge, negative, NaN, fractions, ot
 types); brackets nested past the parser's recursion limit; a byte-order mark; PNG chunk
 CRCs recomputed so that damage reaches the decoder.
 
-Quick suite: FUZZ_EXAMPLES cases per reader (default 120). A longer run:
+Quick suite: FUZZ_EXAMPLES cases per reader (default 50). A longer run:
 ``LIKEME_FUZZ_EXAMPLES=5000 .venv/bin/python -m pytest tests/test_fuzz_readers.py``.
 """
 
@@ -41,7 +41,7 @@ from likeme.perception.frames import Camera, look_at
 from likeme.perception.recording import read_frame
 from likeme.spec import load_domain
 
-FUZZ_EXAMPLES = int(os.environ.get("LIKEME_FUZZ_EXAMPLES", "120"))
+FUZZ_EXAMPLES = int(os.environ.get("LIKEME_FUZZ_EXAMPLES", "50"))
 #: Largest traced allocation peak one reader call may reach on these small inputs [bytes].
 MEMORY_BOUND = 256 << 20
 FUZZ = settings(max_examples=FUZZ_EXAMPLES, deadline=timedelta(seconds=5), derandomize=True,

@@ -22,15 +22,21 @@ import numpy as np
 from likeme.core.domain import Domain
 from likeme.core.errors import DataError, os_error_text
 from likeme.core.files import load_json, open_regular
+from likeme.core.seeds import trial_seed
 
 __all__ = ["Experience", "read_experiences", "iter_experiences", "read_counts",
            "count_experiences", "count_log", "check_count", "FIELDS", "parse_record",
-           "MAX_COUNT", "MAX_LINE_BYTES", "LOG_FORMAT", "read_log_header", "is_header"]
+           "MAX_COUNT", "MAX_LINE_BYTES", "LOG_FORMAT", "read_log_header", "is_header",
+           "TRIAL_SEED_TAG", "check_trial_seed"]
 
 FIELDS = ("kind", "state", "action", "next_state")
 #: ``format`` of a log's header line: ``{"format", "domain": <Domain dict>, "source",
 #: "spec": <the robot's full domain file as a dict>}``, the domain it was explored in.
 LOG_FORMAT = "likeme-exploration-log"
+
+#: What a header's ``seed`` (the run's base --seed) fixes: each record's ``seed`` must be
+#: ``trial_seed(seed, TRIAL_SEED_TAG, kind, state, action, trial)``.
+TRIAL_SEED_TAG = "explore"
 
 #: Largest count of one cell, and of all cells together [trials]: 2**53, so that every
 #: count, row total and grand total is exact in int64 and in float64 alike.
@@ -119,9 +125,34 @@ def _index(domain: Domain, where: str, values: Iterable[tuple[str, object]]) -> 
     return tuple(out)
 
 
+def check_trial_seed(record: dict[str, Any], base: int, where: str) -> None:
+    """DataError naming ``where`` unless ``record`` carries the trial seed the run's base
+    seed ``base`` gives its (kind, state, action, trial): a log is one experiment."""
+    trial, seed = record.get("trial"), record.get("seed")
+    if isinstance(trial, bool) or not isinstance(trial, int):
+        raise DataError(f"{where}: 'trial' must be an integer, got {_short(trial)}")
+    key = (record["kind"], record["state"], record["action"], trial)
+    if seed != trial_seed(base, TRIAL_SEED_TAG, *key):
+        raise DataError(f"{where}: trial {'/'.join(map(str, key))} has seed {_short(seed)}, "
+                        f"not the one the log's header seed {base} gives it (records of "
+                        "another run?); give each run its own log")
+
+
+def _header_seed(header: dict[str, Any], where: str) -> int | None:
+    base = header.get("seed")
+    if base is None:
+        return None
+    if isinstance(base, bool) or not isinstance(base, int):
+        raise DataError(f"{where}: the log header's 'seed' must be an integer, got "
+                        f"{_short(base)}")
+    return base
+
+
 def _trials(path: Path, domain: Domain) -> Iterator[tuple[dict[str, Any], tuple[int, ...]]]:
     """(record, its (kind, state, action, next state) indices) per trial of a log; blank
-    lines and the header are skipped."""
+    lines and the header are skipped. When the header records the run's base ``seed``,
+    every record must carry its trial seed (see check_trial_seed); O(1) memory a line."""
+    base = None
     for n, line in _lines(path):
         if n == 1:
             line = line.removeprefix(_BOM)
@@ -130,9 +161,13 @@ def _trials(path: Path, domain: Domain) -> Iterator[tuple[dict[str, Any], tuple[
         where = f"{path}:{n}"
         obj = parse_record(line, where, ())
         if n == 1 and is_header(obj):
+            base = _header_seed(obj, where)
             continue
         require(obj, where)
-        yield obj, _index(domain, where, ((k, obj[k]) for k in FIELDS))
+        index = _index(domain, where, ((k, obj[k]) for k in FIELDS))
+        if base is not None:
+            check_trial_seed(obj, base, where)
+        yield obj, index
 
 
 def iter_experiences(path: str | Path, domain: Domain) -> Iterator[Experience]:

@@ -23,7 +23,7 @@ from typing import Any
 
 from likeme.core import Domain
 from likeme.core.errors import DataError
-from likeme.core.experience import LOG_FORMAT
+from likeme.core.experience import LOG_FORMAT, TRIAL_SEED_TAG
 from likeme.explore.factory import RobotFactory, load_factory
 from likeme.explore.log import LogContents, LogWriter, read_log, trial_key
 from likeme.explore.pool import RobotPool
@@ -58,17 +58,24 @@ def domain_of(robot: Callable[[], Robot], domain: Any = None) -> Any:
     return load_domain(domain)
 
 
-def log_header(spec: Any) -> dict[str, Any]:
-    """The header line of a log explored in ``spec`` (see likeme.explore.log)."""
+def log_header(spec: Any, *, seed: int) -> dict[str, Any]:
+    """The header line of a log explored in ``spec`` with base ``seed`` (which fixes every
+    trial's seed, checked by ``learn``; see likeme.explore.log)."""
     return {"format": LOG_FORMAT, "source": spec.source, "digest": spec.digest,
-            "domain": spec.domain.to_dict(), "spec": spec.to_dict()}
+            "seed": int(seed), "domain": spec.domain.to_dict(), "spec": spec.to_dict()}
 
 
-def _check_header(log: Path, header: dict[str, Any] | None, spec: Any) -> None:
-    if header is not None and header.get("digest") != spec.digest:
+def _check_header(log: Path, header: dict[str, Any] | None, spec: Any, seed: int) -> None:
+    if header is None:
+        return
+    if header.get("digest") != spec.digest:
         raise DataError(f"{log}: explored in another domain ({header.get('source')}) than "
                         f"this run's ({spec.source}); give another --log, or --domain "
                         f"{header.get('source')}")
+    if "seed" in header and header["seed"] != seed:
+        raise DataError(f"{log}:1: explored with another --seed ({header['seed']!r}, "
+                        f"not {seed}); "
+                        f"rerun with --seed {header['seed']!r} or give a new --log")
 
 
 @dataclass(frozen=True)
@@ -130,7 +137,7 @@ def _existing(log: Path, contents: LogContents, plan: list[TrialSpec],
             raise DataError(f"{where} is already on line {seen[key]} (two runs in one log?); "
                             "give each run its own --log")
         seen[key] = line
-        if record["seed"] != trial_seed(seed, "explore", *key):
+        if record["seed"] != trial_seed(seed, TRIAL_SEED_TAG, *key):
             raise DataError(f"{where} was recorded with another --seed (its trial seed is "
                             f"{record['seed']!r}); rerun with that run's --seed or give a "
                             "new --log")
@@ -152,7 +159,7 @@ def _maybe_pool(pool: RobotPool | None, robot: Callable[[], Robot],
 def _run(writer: LogWriter, todo: list[TrialSpec], done: dict[tuple, dict[str, Any]], *,
          seed: int, pool: RobotPool | None, robot: Callable[[], Robot], workers: int,
          bar: Any) -> None:
-    jobs = [(spec, trial_seed(seed, "explore", *spec)) for spec in todo]
+    jobs = [(spec, trial_seed(seed, TRIAL_SEED_TAG, *spec)) for spec in todo]
     wrong = sum(r["next_state"] != r.get("true_state", r["next_state"]) for r in done.values())
     try:
         with _maybe_pool(pool, robot, workers) as active:
@@ -180,9 +187,9 @@ def explore(robot: Callable[[], Robot] = simulated_robot, *, log: str | Path,
     log = Path(log)
     plan = plan_trials(spec.domain, kinds=kinds, states=states, actions=actions,
                        trials=trials)
-    with LogWriter(log, header=log_header(spec)) as writer:
+    with LogWriter(log, header=log_header(spec, seed=seed)) as writer:
         contents = writer.contents
-        _check_header(log, contents.header, spec)
+        _check_header(log, contents.header, spec, seed)
         done = _existing(log, contents, plan, seed)
         todo = [t for t in plan if tuple(t) not in done]
         _run(writer, todo, done, seed=seed, pool=pool, robot=robot, workers=workers,

@@ -5,7 +5,9 @@ final state *as perception saw it*) plus ``true_state`` (the robot's ground trut
 ``completed``, ``reason``, ``seed``, ``trial``, ``sim_seconds`` and ``wall_seconds``.
 
 The first line is a header naming the domain the log was explored in
-(``core.experience.LOG_FORMAT``), so ``learn`` needs no ``--domain`` for it.
+(``core.experience.LOG_FORMAT``), so ``learn`` needs no ``--domain`` for it, and the run's
+base ``seed``, which fixes every record's trial seed: ``learn`` and ``explore`` refuse a
+record whose seed disagrees (a log is one experiment).
 
 One process writes a log at a time: ``LogWriter`` holds an exclusive lock on it for the
 whole run (a second writer is refused at once, naming the holder's pid) and reads the

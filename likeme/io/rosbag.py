@@ -19,6 +19,7 @@ import numpy as np
 
 from likeme.core.errors import LikemeError
 from likeme.core.extras import require
+from likeme.io.ros1_check import check_ros1_lengths
 from likeme.perception.frames import MAX_SIDE
 
 __all__ = ["BagError", "open_bag", "topic_connections", "stamp_ns", "decode_color",
@@ -64,14 +65,26 @@ def open_bag(path: str | Path) -> Iterator[BagReader]:
         raise BagError(f"{path}: no such bag (a rosbag2 folder or a ROS 1 .bag file)")
     store = Stores.ROS1_NOETIC if path.suffix == ".bag" else Stores.ROS2_HUMBLE
     try:
+        problem = check_ros1_lengths(path) if path.is_file() else None
+    except OSError as exc:
+        raise BagError(f"{path}: cannot read the bag ({exc.strerror or exc})") from None
+    if problem:
+        raise BagError(f"{path}: damaged bag ({problem})")
+    try:
         reader = AnyReader([path], default_typestore=get_typestore(store))
         reader.open()
     except (AnyReaderError, OSError, ValueError, KeyError) as exc:
-        raise BagError(f"{path}: cannot read the bag ({exc})") from None
+        raise BagError(f"{path}: cannot read the bag ({_one_line(exc)})") from None
+    except Exception as exc:  # noqa: BLE001 -- a damaged bag's metadata (YAML, SQL, MCAP)
+        raise BagError(f"{path}: damaged bag ({type(exc).__name__}: {_one_line(exc)})") from None
     try:
         yield BagReader(reader, path)
     finally:
         reader.close()
+
+
+def _one_line(exc: BaseException) -> str:
+    return " ".join(str(exc).split())[:300]
 
 
 def topic_connections(bag: BagReader, topic: str, msgtype: str, role: str) -> list[Any]:

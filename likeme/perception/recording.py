@@ -14,7 +14,10 @@ each checked when read, and every problem is a FrameError or CameraError naming 
 from __future__ import annotations
 
 import math
+import os
 import re
+import secrets
+import shutil
 import zlib
 from collections.abc import Iterable, Iterator, Sequence
 from pathlib import Path
@@ -22,8 +25,8 @@ from pathlib import Path
 import cv2
 import numpy as np
 
-from likeme.core.errors import FrameError
-from likeme.core.files import read_bounded, write_atomic
+from likeme.core.errors import FrameError, os_error_text
+from likeme.core.files import make_folder, read_bounded, write_atomic
 from likeme.perception.frames import MAX_PIXELS, MAX_SIDE, Camera, Frame, validate_frame
 
 __all__ = ["Recording", "load_recording", "save_recording", "read_frame", "write_frame",
@@ -126,17 +129,30 @@ def load_recording(folder: str | Path) -> Recording:
 
 def save_recording(folder: str | Path, camera: Camera, background: Frame,
                    frames: Iterable[Frame], *, overwrite: bool = False) -> Path:
-    """Write a frame folder (creates it); refuses a folder holding a recording unless
-    ``overwrite``, which first removes its old frames. Returns the folder."""
+    """Write a frame folder; refuses a folder holding a recording unless ``overwrite``.
+    Atomic: the frames are written to a temporary sibling folder that is renamed into
+    place only when complete, so a failure midway (a bad frame, a full disk, Ctrl-C)
+    leaves the folder as it was and no partial frames. Other files of an existing folder
+    are kept. Returns the folder."""
     folder = Path(folder)
-    if (folder / "camera.json").exists():
-        if not overwrite:
-            raise FrameError(f"{folder}: already holds a recording (camera.json); "
-                             "pass overwrite=True to replace it")
-        for path in folder.iterdir():
-            if _NAME.match(path.name) or path.name == "times.txt":
-                path.unlink()
-    folder.mkdir(parents=True, exist_ok=True)
+    if (folder / "camera.json").exists() and not overwrite:
+        raise FrameError(f"{folder}: already holds a recording (camera.json); "
+                         "pass overwrite=True to replace it")
+    make_folder(folder.parent, error=FrameError, what="recording's parent folder")
+    tmp = folder.with_name(f".{folder.name}.{os.getpid()}.{secrets.token_hex(4)}.tmp")
+    try:
+        make_folder(tmp, error=FrameError, what="temporary recording folder")
+        _write_frames(tmp, camera, background, frames)
+        _swap_in(tmp, folder)
+    except OSError as exc:
+        raise FrameError(f"cannot write the recording: {os_error_text(exc, folder)}") from None
+    finally:
+        shutil.rmtree(tmp, ignore_errors=True)
+    return folder
+
+
+def _write_frames(folder: Path, camera: Camera, background: Frame,
+                  frames: Iterable[Frame]) -> None:
     validate_frame(background, camera, "background")
     write_frame(folder, "background", background)
     times = []
@@ -146,7 +162,27 @@ def save_recording(folder: str | Path, camera: Camera, background: Frame,
         times.append(float(frame.time))
     write_atomic(folder / "times.txt", "".join(f"{t:.6f}\n" for t in times), error=FrameError)
     camera.save(folder / "camera.json")
-    return folder
+
+
+def _is_recording_file(name: str) -> bool:
+    return bool(_NAME.match(name)) or name in ("times.txt", "camera.json",
+                                               "background.color.png", "background.depth.png")
+
+
+def _swap_in(new: Path, folder: Path) -> None:
+    """Rename the complete folder ``new`` to ``folder``. An existing folder is renamed
+    aside first; its files that are not part of a recording then move into the new one
+    (on a failure they stay in the aside folder, never deleted)."""
+    if not folder.is_dir():
+        os.rename(new, folder)
+        return
+    old = folder.with_name(f"{new.name}.old")
+    os.rename(folder, old)
+    os.rename(new, folder)
+    for path in old.iterdir():
+        if not _is_recording_file(path.name):
+            os.rename(path, folder / path.name)
+    shutil.rmtree(old, ignore_errors=True)
 
 
 def _times(folder: Path, n: int, camera: Camera) -> list[float]:

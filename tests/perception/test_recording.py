@@ -100,3 +100,34 @@ def test_camera_json_accepts_extra_keys_and_a_skin_model(tmp_path, camera, backg
     with pytest.raises(CameraError, match="unknown skin key"):
         watch([render(bad, OBJECTS)], camera=bad,
               background=Background.from_frames([background_frame]))
+
+
+def _failing(frames, after: int):
+    """The frames, then an exception midway, as a crash while recording would."""
+    for i, frame in enumerate(frames):
+        if i == after:
+            raise KeyboardInterrupt
+        yield frame
+
+
+def test_a_save_that_fails_midway_leaves_no_partial_folder(tmp_path, camera,
+                                                           background_frame, demo):
+    target = tmp_path / "new"
+    with pytest.raises(KeyboardInterrupt):
+        save_recording(target, camera, background_frame, _failing(demo, 3))
+    assert not target.exists() and list(tmp_path.iterdir()) == []
+
+
+def test_a_failed_overwrite_keeps_the_old_recording_and_other_files(
+        folder, camera, background_frame, demo):
+    (folder / "notes.txt").write_text("mine")
+    before = {p.name: p.read_bytes() for p in folder.iterdir()}
+    bad = [*demo[:2], demo[2].__class__(color=demo[2].color[:5], depth=demo[2].depth,
+                                        time=demo[2].time)]
+    with pytest.raises(FrameError):
+        save_recording(folder, camera, background_frame, bad, overwrite=True)
+    assert {p.name: p.read_bytes() for p in folder.iterdir()} == before
+    assert [p.name for p in folder.parent.iterdir()] == [folder.name]
+    save_recording(folder, camera, background_frame, demo[:2], overwrite=True)
+    assert len(load_recording(folder)) == 2 and (folder / "notes.txt").read_text() == "mine"
+    assert [p.name for p in folder.parent.iterdir()] == [folder.name]
