@@ -36,7 +36,9 @@ bench: $(STAMP_TEST)
 	$(PY) benchmarks/perception.py
 	$(PY) benchmarks/world.py
 	$(PY) benchmarks/calibration.py
+	$(PY) benchmarks/formats.py
 	$(PY) benchmarks/learn_memory.py --quick
+	$(PY) benchmarks/executors.py
 
 # LeRobot reads likeme's LeRobot exports: lerobot (with torch) in its own environment.
 interop: $(STAMP_TEST)

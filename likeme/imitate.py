@@ -76,17 +76,19 @@ def _help_motion(spec: Any, current: str, motion: str) -> str:
 
 
 def choose(model: Model, spec: Any, *, kind: str, seen: Seen, current: str, tau: float,
-           approach: str = "interactive", motion: str | None = None) -> tuple[Decision, Deed]:
+           approach: str = "interactive", motion: str | None = None,
+           confidence: float | None = None) -> tuple[Decision, Deed]:
     """Algorithm 2's decision for the robot's object in ``current`` after watching
     ``seen``, and what ``approach`` then does (see the module doc). ``motion``: how the
-    human moved the object (default: the motion seen), used when it is asked to help."""
+    human moved the object (default: the motion seen), used when it is asked to help.
+    ``confidence``: acting also needs the success's lower credible bound to clear tau."""
     if approach not in APPROACHES:
         from likeme.core.errors import UnknownNameError
 
         raise UnknownNameError("approach", approach, APPROACHES)
     dom = model.domain
     decision = decide(model, kind=kind, initial=seen.initial, final=seen.final, tau=tau,
-                      current=current)
+                      current=current, confidence=confidence)
     if approach == "trajectory":
         if seen.motion not in dom.motions:
             return decision, Deed("nothing")
@@ -165,7 +167,8 @@ _PERFORMER = {"act": "robot", "ask": "human", "nothing": "nobody"}
 def imitate(model: Model, robot: Any, *, kind: str, initial: str | None = None,
             final: str | None = None, motion: str | None = None, seen: Seen | None = None,
             robot_from: str | None = None, tau: float = 0.5, seed: int = 0, run: int = 0,
-            approach: str = "interactive", costs: Costs | None = None) -> Episode:
+            approach: str = "interactive", costs: Costs | None = None,
+            confidence: float | None = None) -> Episode:
     """Watch a demonstration, then imitate it on an object starting in ``robot_from``
     (default: where the human's started).
 
@@ -175,7 +178,9 @@ def imitate(model: Model, robot: Any, *, kind: str, initial: str | None = None,
 
     ``interactive`` runs the closed loop (:func:`likeme.pursue.pursue`): the planner's
     policy with ``costs`` (default: the paper's ``tau``, one step), executed step by step
-    from what the robot perceives; ``steps`` lists every step and ``ended`` how it ended."""
+    from what the robot perceives; ``steps`` lists every step and ``ended`` how it ended.
+    ``confidence``: act only if the success's lower credible bound also clears ``tau``
+    (the one-step rule of ``choose``, also for ``interactive``: the bound is one action's)."""
     check_model_domain(model.domain, robot.domain)
     dom = model.domain
     dom.index("kind", kind)
@@ -194,13 +199,14 @@ def imitate(model: Model, robot: Any, *, kind: str, initial: str | None = None,
     scene = trial_seed(seed, "imitate", kind, start, run)
     current = look(robot, kind=kind, start=start, seed=scene)
     intended = final if demonstrated else seen.final
-    if approach == "interactive":
+    if approach == "interactive" and confidence is None:
         return _closed_loop(model, robot, kind=kind, seen=seen, demonstrated=demonstrated,
                             start=start, scene=scene, current=current, motion=motion,
                             costs=Costs.from_tau(tau) if costs is None else costs,
                             intended=intended)
     decision, deed = choose(model, robot.domain, kind=kind, seen=seen, current=current,
-                            tau=tau, approach=approach, motion=motion)
+                            tau=tau, approach=approach, motion=motion,
+                            confidence=confidence)
     done = perform(robot, kind=kind, start=start, deed=deed, seed=scene)
     target = None if decision.goal is None else dom.goals[decision.goal]
     return Episode(kind=kind, demonstrated=demonstrated, seen=seen, current=current,

@@ -7,6 +7,7 @@ import argparse
 import json
 from typing import Any
 
+from likeme.commands import belief
 from likeme.commands.costflags import add_cost_arguments, costs_from_args
 from likeme.commands.show import table
 from likeme.core import Costs, DataError, DomainError, Model, Plan, Planner, decide, load_model
@@ -33,6 +34,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--domain", default=None, metavar="FILE",
                         help="domain file whose [costs] and horizon are the defaults")
     add_cost_arguments(parser)
+    belief.add_arguments(parser)
     parser.add_argument("--json", action="store_true", help="print the decision as JSON")
 
 
@@ -84,7 +86,15 @@ def describe(result: dict[str, Any], p: Plan | None) -> str:
                             [[a, x, "*" if a == r["action"] else ""]
                              for a, x in r["action_posterior"].items()])]
     lines.append("")
-    lines.append("decision: " + _verdict(r["final"], p))
+    if r.get("reason") == "unsure":
+        lines.append(f"decision: ask the human (unsure: P(success) = {r['p_success']:.4f} >= "
+                     f"tau = {r['tau']:g}, but its {r['confidence']:g} lower bound "
+                     f"{r['p_lower']:.4f} is not: more trials of {r['action']} from "
+                     f"{r['current']} would settle it)")
+        return "\n".join(lines)
+    lines.append("decision: " + _verdict(r["final"], p)
+                 + ("" if r.get("p_lower") is None or r["ask_human"] else
+                    f"; its {r['confidence']:g} lower bound {r['p_lower']:.4f} clears tau too"))
     if p is not None and not p.done and not p.ask:
         lines.append(f"plan: {plan_words(p)}")
     return "\n".join(lines)
@@ -105,12 +115,14 @@ def _verdict(final: str, p: Plan | None) -> str:
     return f"{'ask the human' if p.ask else p.action} ({p.reason}: {how})"
 
 
-def _decision(model: Model, args: argparse.Namespace, costs: Costs) -> tuple[dict, Plan | None]:
+def _decision(model: Model, args: argparse.Namespace, costs: Costs,
+              confidence: float | None = None) -> tuple[dict, Plan | None]:
     d = model.domain
     current = args.current or args.initial
+    x = None
     if costs.horizon == 1:  # the paper's goal inference and action posterior
         x = decide(model, kind=args.kind, initial=args.initial, final=args.final,
-                   tau=costs.tau, current=current)
+                   tau=costs.tau, current=current, confidence=confidence)
         posterior, goal, action_post = x.goal_posterior, x.goal, x.action_posterior
     else:
         d.index("kind", args.kind, where="--kind")
@@ -126,12 +138,17 @@ def _decision(model: Model, args: argparse.Namespace, costs: Costs) -> tuple[dic
               "p_success": 0.0 if p is None else p.p_act,
               "ask_human": True if p is None else p.ask,
               "reason": "impossible" if p is None else p.reason, "tau": costs.tau,
-              "horizon": costs.horizon}
+              "horizon": costs.horizon, "p_lower": None, "confidence": confidence}
+    if x is not None and confidence is not None:  # the credible bound (likeme.core.posterior)
+        result["p_lower"] = x.p_lower
+        if x.reason == "unsure" and not result["ask_human"]:
+            result["ask_human"], result["reason"] = True, "unsure"
     return result, p
 
 
 def run(args: argparse.Namespace) -> int:
-    model = load_model(args.model)
+    prior, confidence = belief.check(args)
+    model = belief.with_prior(load_model(args.model), prior)
     file_costs, file_horizon, file_rules = {}, None, None
     if args.domain is not None:
         from likeme.spec import load_domain  # noqa: PLC0415 (only with --domain)
@@ -143,6 +160,8 @@ def run(args: argparse.Namespace) -> int:
         file_costs, file_horizon, file_rules = spec.costs, spec.horizon, spec.rules
     costs = costs_from_args(args, actions=model.domain.actions, file_costs=file_costs,
                             file_horizon=file_horizon)
+    if confidence is not None and costs.horizon != 1:
+        raise DataError("--confidence bounds one action's success: use it with --horizon 1")
     if args.scene is not None:
         if any(x is not None for x in (args.kind, args.initial, args.final, args.current)):
             raise DataError("--scene replaces --kind, --from, --to and --current: give one or "
@@ -156,7 +175,7 @@ def run(args: argparse.Namespace) -> int:
                               ("--to", args.final)) if v is None]
     if missing:
         raise DataError(f"give {', '.join(missing)} (or --scene SCENE.json)")
-    result, p = _decision(model, args, costs)
+    result, p = _decision(model, args, costs, confidence)
     if args.json:
         result["plan"] = None if p is None else p.to_dict()
         if result["action_posterior"] is None:

@@ -39,10 +39,12 @@ class BatchDecision:
         plan_p_success  (K, S_current, G + 1) predicted success of that action
         plan_reason     (K, S_current, G + 1) int8 index into ``REASONS``
         action_posterior (K, S_current, G, A) ``P(A | X_i=current, G=g)``
+        plan_p_lower    (K, S_current, G + 1) lower credible bound of plan_p_success at
+                        level ``confidence`` (None without a confidence)
     On first access:
         goal_posterior  (K, S_initial, S_final, G)  ``P(G | x_i, x_f)``
     and per decision (kind, initial, final, current):
-        action, p_success, reason, ask_human  (K, S_initial, S_final, S_current)
+        action, p_success, p_lower, reason, ask_human  (K, S_initial, S_final, S_current)
     and with current = initial (the paper's case): :meth:`at_initial`.
     """
 
@@ -55,6 +57,8 @@ class BatchDecision:
     plan_p_success: np.ndarray
     plan_reason: np.ndarray
     action_posterior: np.ndarray
+    confidence: float | None = None
+    plan_p_lower: np.ndarray | None = field(default=None, repr=False)
 
     @property
     def reasons(self) -> tuple[str, ...]:
@@ -95,6 +99,13 @@ class BatchDecision:
         return self._gather(self.plan_p_success, at_initial=False)
 
     @cached_property
+    def p_lower(self) -> np.ndarray | None:
+        """(K, S_initial, S_final, S_current) lower credible bound, None without confidence."""
+        if self.plan_p_lower is None:
+            return None
+        return self._gather(self.plan_p_lower, at_initial=False)
+
+    @cached_property
     def reason(self) -> np.ndarray:
         """(K, S_initial, S_final, S_current) int8 index into REASONS."""
         return self._gather(self.plan_reason, at_initial=False)
@@ -106,9 +117,10 @@ class BatchDecision:
 
     def at_initial(self, name: str) -> np.ndarray:
         """``(K, S_initial, S_final)`` decision field ``name`` ("action", "p_success",
-        "reason" or "ask_human") with the robot's object where the human's started."""
+        "p_lower", "reason" or "ask_human") with the robot's object where the human's
+        started ("p_lower" is None without a confidence)."""
         if name == "ask_human":
             return asks(self.at_initial("reason"))
         table = {"action": self.plan_action, "p_success": self.plan_p_success,
-                 "reason": self.plan_reason}[name]
-        return self._gather(table, at_initial=True)
+                 "p_lower": self.plan_p_lower, "reason": self.plan_reason}[name]
+        return None if table is None else self._gather(table, at_initial=True)

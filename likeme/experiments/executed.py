@@ -26,7 +26,7 @@ import numpy as np
 
 from likeme.core import Decision, Model, demonstrations
 from likeme.experiments.cache import RunCache
-from likeme.explore import RobotPool, domain_of, progress_bar, trial_seed
+from likeme.explore import Executor, domain_of, make_executor, progress_bar, trial_seed
 from likeme.imitate import APPROACHES, Deed, Done, Seen, choose, look, perform, score
 from likeme.robot import check_model_domain
 from likeme.seen import watch_demonstration
@@ -82,7 +82,7 @@ def _do_task(robot: Any, kind: str, start: str, deed: list, seed: int) -> dict[s
     return perform(robot, kind=kind, start=start, deed=Deed(*deed), seed=seed).__dict__.copy()
 
 
-def _run_all(pool: RobotPool, cache: RunCache, jobs: dict[tuple, tuple[Callable, tuple]],
+def _run_all(pool: Executor, cache: RunCache, jobs: dict[tuple, tuple[Callable, tuple]],
              desc: str, progress: bool) -> int:
     todo = [(key, job) for key, job in jobs.items() if key not in cache]
     bar = progress_bar(len(jobs), desc=desc, enabled=progress, initial=len(jobs) - len(todo))
@@ -106,10 +106,14 @@ def _scene(seed: int, kind: str, start: str, m: int) -> int:
 def executed_table(model: Model, robot: Callable[[], Any], *, spec: Any = None,
                    executions: int = 10, tau: float = 0.5, seed: int = 0, workers: int = 1,
                    progress: bool = False, kinds: Sequence[str] | None = None,
-                   cache: RunCache | None = None, pool: RobotPool | None = None) -> ExecutedTable:
+                   cache: RunCache | None = None, executor: str = "local",
+                   address: str | None = None, pool: Executor | None = None,
+                   confidence: float | None = None) -> ExecutedTable:
     """Run every approach on every demonstration ``executions`` times (see module doc),
     for ``kinds`` (default: all the domain's kinds). ``spec``: the robots' DomainSpec
-    (default: see ``likeme.explore.domain_of``)."""
+    (default: see ``likeme.explore.domain_of``). Robots: ``workers`` built by ``robot`` in
+    an ``executor`` (see ``likeme.explore.make_executor``), or an open ``pool``.
+    ``confidence`` as in ``decide``."""
     if executions < 1:
         raise ValueError(f"executions must be >= 1, got {executions}")
     spec = domain_of(robot, spec)
@@ -117,7 +121,8 @@ def executed_table(model: Model, robot: Callable[[], Any], *, spec: Any = None,
     domain = model.domain
     cache = RunCache(None) if cache is None else cache
     own_pool = pool is None
-    pool = RobotPool(robot, workers=workers) if pool is None else pool
+    pool = (make_executor(robot, executor=executor, workers=workers, address=address)
+            if pool is None else pool)
     kinds = tuple(domain.kinds if kinds is None else kinds)
     cases = [(k, mo, i, f) for k in kinds for mo in domain.motions
              for i, f in demonstrations(domain)]
@@ -140,7 +145,8 @@ def executed_table(model: Model, robot: Callable[[], Any], *, spec: Any = None,
                 current = cache.get(look_keys[(k, i, m)])
                 for approach in APPROACHES:
                     decision, deed = choose(model, spec, kind=k, seen=seen, current=current,
-                                            tau=tau, approach=approach, motion=mo)
+                                            tau=tau, approach=approach, motion=mo,
+                                            confidence=confidence)
                     deeds[approach].append(deed)
                     key = ("do", k, i, m, *deed, _scene(seed, k, i, m))
                     do_jobs[key] = (_do_task, (k, i, list(deed), key[-1]))

@@ -12,12 +12,21 @@ from likeme.core import Costs, Domain, Model, learn, load_model
 from likeme.core.files import make_folder
 from likeme.core.rules import RuleSet
 from likeme.experiments.cache import RunCache
+from likeme.experiments.calibration import calibration_figure, reliability, threshold_sweep
 from likeme.experiments.executed import ExecutedTable, executed_table
+from likeme.experiments.exploration import exploration_study
 from likeme.experiments.figures import fig5, fig6
 from likeme.experiments.report import write_report
 from likeme.experiments.table1 import exploration_trials, predicted_table, write_table1
 from likeme.experiments.tidy_report import TidySummary, tidy_experiment, tidy_html, write_tidy
-from likeme.explore import ExploreResult, RobotPool, domain_of, explore, simulated_robot
+from likeme.explore import (
+    Executor,
+    ExploreResult,
+    domain_of,
+    explore,
+    make_executor,
+    simulated_robot,
+)
 from likeme.robot import check_model_domain
 
 __all__ = ["ReproduceResult", "reproduce", "model_from"]
@@ -53,7 +62,10 @@ def reproduce(*, out: str | Path, model: Model | str | Path | None = None,
               robot: Callable[[], Any] = simulated_robot, domain: Any = None, trials: int = 10,
               executions: int = 10, tau: float = 0.5, seed: int = 0, workers: int = 1,
               kinds: Sequence[str] | None = None, progress: bool = False,
-              pool: RobotPool | None = None, tidy: int = 0) -> ReproduceResult:
+              executor: str = "local", address: str | None = None,
+              pool: Executor | None = None, prior: float | None = None,
+              confidence: float | None = None, study_trials: int = 0,
+              study_seeds: int = 10, tidy: int = 0) -> ReproduceResult:
     """Write ``fig5.png``, ``fig6.png``, ``table1.json``, ``table1.md``, ``report.html``
     (and, when exploring, ``explore.jsonl`` and ``model.json``) into ``out``.
 
@@ -62,6 +74,12 @@ def reproduce(*, out: str | Path, model: Model | str | Path | None = None,
     approach for the executed table (0: predicted only); finished runs are kept in
     ``out/runs.jsonl`` and reused on the next call. robot / domain: the robot factory and
     the DomainSpec (or file) it speaks (default: the simulator, the paper's domain).
+    Robots: ``workers`` in an ``executor`` (``local`` or ``ray`` at ``address``; see
+    ``likeme.explore.make_executor``) or an open ``pool``, shared by both stages.
+    prior: the Dirichlet pseudo-count (None: the model's own, 0 when exploring);
+    confidence: decisions also need the lower credible bound to clear tau. study_trials:
+    with > 0, the exploration study (uniform vs directed, ``study_seeds`` seeds) on a bank
+    of that many trials per row, explored into ``out/study-bank.jsonl`` (seed + 1).
     tidy: seeded scenes of the tidy-up experiment (0: none; rules from the domain file's
     ``[rules]``, costs and horizon from its ``[costs]``), written as tidy.json, tidy.png
     and a section of the report.
@@ -70,29 +88,36 @@ def reproduce(*, out: str | Path, model: Model | str | Path | None = None,
     out = Path(out)
     make_folder(out)
     own_pool = pool is None
-    pool = RobotPool(robot, workers=workers) if pool is None else pool
+    pool = (make_executor(robot, executor=executor, workers=workers, address=address)
+            if pool is None else pool)
     explored = None
     try:
         if model is None:
             log = out / "explore.jsonl"
             explored = explore(robot, log=log, domain=spec, kinds=kinds, trials=trials,
                                seed=seed, progress=progress, pool=pool)
-            model = learn(log)
+            model = learn(log, prior=0.0 if prior is None else prior)
             source = f"learned from {log.name} ({len(explored.records)} trials)"
             model.save(out / "model.json")
         else:
             source = str(model) if not isinstance(model, Model) else "the given model"
             model = model_from(model, spec.domain)
+            if prior is not None and prior != model.prior:
+                model = Model.from_counts(model.counts, model.domain, prior)
         check_model_domain(model.domain, spec)
         kinds = tuple(model.domain.kinds if kinds is None else kinds)
         for kind in kinds:
             model.domain.index("kind", kind)
+        bank = None
+        if study_trials > 0:
+            bank = explore(robot, log=out / "study-bank.jsonl", kinds=kinds, trials=study_trials,
+                           seed=seed + 1, progress=progress, pool=pool)
         executed = None
         if executions > 0:
             with RunCache(out / "runs.jsonl") as cache:
                 executed = executed_table(model, robot, spec=spec, executions=executions,
                                           tau=tau, seed=seed, kinds=kinds, progress=progress,
-                                          cache=cache, pool=pool)
+                                          cache=cache, pool=pool, confidence=confidence)
     finally:
         if own_pool:
             pool.close()
@@ -102,12 +127,23 @@ def reproduce(*, out: str | Path, model: Model | str | Path | None = None,
         costs = Costs.from_mapping({**spec.costs, "horizon": spec.horizon or 1},
                                    actions=model.domain.actions)
         tidied = tidy_experiment(model, robot, rules, cases=tidy, seed=seed, costs=costs)
-    predicted = predicted_table(model, tau=tau, kinds=kinds)
+    predicted = predicted_table(model, tau=tau, kinds=kinds, confidence=confidence)
     files = {"fig5": fig5(model, out / "fig5.png", kinds=kinds),
              "fig6": fig6(model, out / "fig6.png", tau=tau, kinds=kinds)}
+    calibration = None
+    if executed is not None:
+        calibration = (reliability(model, executed, executions=executions),
+                       threshold_sweep(executed, confidence_lower=confidence is not None))
+        files["calibration"] = calibration_figure(*calibration, out / "calibration.png",
+                                                  tau=tau)
     files["table1.json"], files["table1.md"] = write_table1(
         out, tau=tau, trials=exploration_trials(model), executions=executions,
         predicted=predicted, executed=None if executed is None else executed.rates)
+    extra = []
+    if bank is not None:
+        files["exploration"], files["exploration.md"], section = exploration_study(
+            out, bank.records, model.domain, seeds=study_seeds, tau=tau)
+        extra.append(section)
     notes, per_kind = [], None
     if explored is not None:
         per_kind = {}
@@ -122,9 +158,9 @@ def reproduce(*, out: str | Path, model: Model | str | Path | None = None,
                                         kinds=kinds, notes=notes,
                                         disagreements=None if explored is None
                                         else explored.disagreements,
-                                        explored_trials=per_kind,
-                                        sections=() if tidied is None
-                                        else (tidy_html(tidied),))
+                                        explored_trials=per_kind, calibration=calibration,
+                                        sections=(*extra, *(() if tidied is None
+                                                            else (tidy_html(tidied),))))
     if tidied is not None:
         files.update(write_tidy(out, tidied))
     return ReproduceResult(out=out, model=model, source=source, explored=explored,

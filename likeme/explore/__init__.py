@@ -3,13 +3,15 @@
 
     from likeme.explore import explore
     result = explore(log="explore.jsonl", trials=10, seed=0, workers=2)
+    result = explore(log="explore.jsonl", workers=64, executor="ray", address="auto")
     model = likeme.learn("explore.jsonl")
 
 The log is appended and flushed trial by trial; running the same call again runs
 only the trials that are missing (a torn last line is cut off and redone), so the
 finished log equals one uninterrupted run, line for line once sorted, apart from
 ``wall_seconds``. Each trial's seed comes from (seed, kind, state, action, trial), so
-results depend neither on the order nor on the number of workers.
+results depend neither on the order nor on the number of workers, nor on where they
+ran: local worker processes or Ray actors (``likeme.explore.executor``).
 """
 
 from __future__ import annotations
@@ -18,12 +20,14 @@ from collections import Counter
 from collections.abc import Callable, Iterator, Sequence
 from contextlib import contextmanager
 from dataclasses import dataclass
+from functools import partial
 from pathlib import Path
 from typing import Any
 
 from likeme.core import Domain
 from likeme.core.errors import DataError
 from likeme.core.experience import LOG_FORMAT, TRIAL_SEED_TAG
+from likeme.explore.executor import EXECUTORS, IN_FLIGHT_PER_WORKER, Executor, make_executor
 from likeme.explore.factory import RobotFactory, load_factory
 from likeme.explore.log import LogContents, LogWriter, read_log, trial_key
 from likeme.explore.pool import RobotPool
@@ -34,6 +38,7 @@ from likeme.robot import Robot
 
 __all__ = [
     "explore", "plan_trials", "ExploreResult", "TrialSpec", "RobotPool", "simulated_robot",
+    "Executor", "EXECUTORS", "IN_FLIGHT_PER_WORKER", "make_executor",
     "trial_seed", "read_log", "run_trial", "perceive_state", "start_scene", "progress_bar",
     "OBJECT", "RobotFactory", "load_factory", "log_header", "domain_of",
 ]
@@ -147,42 +152,45 @@ def _existing(log: Path, contents: LogContents, plan: list[TrialSpec],
 
 
 @contextmanager
-def _maybe_pool(pool: RobotPool | None, robot: Callable[[], Robot],
-                workers: int) -> Iterator[RobotPool]:
-    if pool is not None:
+def _maybe_pool(pool: Executor | None, robot: Callable[[], Robot], workers: int,
+                executor: str, address: str | None, needed: bool) -> Iterator[Executor | None]:
+    if pool is not None or not needed:  # no workers to start when every trial is done
         yield pool
         return
-    with RobotPool(robot, workers=workers) as own:
+    with make_executor(robot, executor=executor, workers=workers, address=address) as own:
         yield own
 
 
 def _run(writer: LogWriter, todo: list[TrialSpec], done: dict[tuple, dict[str, Any]], *,
-         seed: int, pool: RobotPool | None, robot: Callable[[], Robot], workers: int,
-         bar: Any) -> None:
+         seed: int, pool: Executor | None, robot: Callable[[], Robot], workers: int,
+         executor: str, address: str | None, bar: Callable[[], Any]) -> None:
+    """Run ``todo`` and log each trial; the bar appears once the workers have started
+    (so that an executor's error is the only line on the screen)."""
     jobs = [(spec, trial_seed(seed, TRIAL_SEED_TAG, *spec)) for spec in todo]
     wrong = sum(r["next_state"] != r.get("true_state", r["next_state"]) for r in done.values())
-    try:
-        with _maybe_pool(pool, robot, workers) as active:
-            for index, record in active.run(run_trial, jobs):
-                writer.write(record)
-                done[tuple(todo[index])] = record
-                wrong += record["next_state"] != record["true_state"]
-                bar.update(1)
-                if wrong:
-                    bar.set_postfix_str(f"perception disagrees {wrong}")
-    finally:
-        bar.close()
+    with _maybe_pool(pool, robot, workers, executor, address, bool(jobs)) as active, \
+            bar() as shown:
+        for index, record in active.run(run_trial, jobs) if jobs else ():
+            writer.write(record)
+            done[tuple(todo[index])] = record
+            wrong += record["next_state"] != record["true_state"]
+            shown.update(1)
+            if wrong:
+                shown.set_postfix_str(f"perception disagrees {wrong}")
 
 
 def explore(robot: Callable[[], Robot] = simulated_robot, *, log: str | Path,
             domain: Any = None, kinds: Sequence[str] | None = None,
             states: Sequence[str] | None = None, actions: Sequence[str] | None = None,
             trials: int = 10, seed: int = 0, workers: int = 1, progress: bool = False,
-            pool: RobotPool | None = None) -> ExploreResult:
+            executor: str = "local", address: str | None = None,
+            pool: Executor | None = None) -> ExploreResult:
     """Run the missing trials of an exploration on robots built by ``robot`` (a picklable
-    factory, one robot per worker process) and append them to ``log``. ``pool``: an open
-    RobotPool to use instead (its factory and workers win). ``domain``: the DomainSpec
-    (or file) the robots speak, recorded in the log's header (see :func:`domain_of`)."""
+    factory, one robot per worker) and append them to ``log``. ``executor``: where the
+    workers run, one of EXECUTORS (``address``: the Ray cluster; see ``make_executor``).
+    ``pool``: an open Executor to use instead (its factory and workers win). ``domain``:
+    the DomainSpec (or file) the robots speak, recorded in the log's header (see
+    :func:`domain_of`)."""
     spec = domain_of(robot, domain)
     log = Path(log)
     plan = plan_trials(spec.domain, kinds=kinds, states=states, actions=actions,
@@ -193,7 +201,9 @@ def explore(robot: Callable[[], Robot] = simulated_robot, *, log: str | Path,
         done = _existing(log, contents, plan, seed)
         todo = [t for t in plan if tuple(t) not in done]
         _run(writer, todo, done, seed=seed, pool=pool, robot=robot, workers=workers,
-             bar=progress_bar(len(plan), desc="explore", enabled=progress, initial=len(done)))
+             executor=executor, address=address,
+             bar=partial(progress_bar, len(plan), desc="explore", enabled=progress,
+                         initial=len(done)))
     records = [done[tuple(spec)] for spec in plan]
     disagreements = Counter((r["kind"], r.get("true_state"), r["next_state"]) for r in records
                             if "true_state" in r and r["true_state"] != r["next_state"])

@@ -50,7 +50,8 @@ def test_infer_human_and_json(model):
     assert js["current"] == "off_table" and js["tau"] == 0.5
     assert set(js) == {"kind", "initial", "final", "current", "goal", "goal_posterior", "action",
                        "action_posterior", "p_success", "ask_human", "reason", "tau", "horizon",
-                       "plan"}
+                       "plan", "p_lower", "confidence"}
+    assert js["p_lower"] is None and js["confidence"] is None  # no --confidence: today's
 
 
 def test_show_lists_every_kind(model):
