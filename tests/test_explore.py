@@ -50,6 +50,19 @@ def _children(pid: int) -> list[int]:
     return found
 
 
+def _explore_until_two_trials(log, **popen) -> subprocess.Popen:
+    """Start ``likeme explore`` (2 workers) on ``log``; return once it logged 2 trials."""
+    env = dict(os.environ, MUJOCO_GL=os.environ.get("MUJOCO_GL", "egl"))
+    proc = subprocess.Popen([sys.executable, "-m", "likeme.cli", "explore", *ARGS,
+                             "--workers", "2", "--quiet", "--log", str(log)], env=env, **popen)
+    deadline = time.monotonic() + 120
+    while time.monotonic() < deadline and proc.poll() is None:
+        if log.exists() and log.read_bytes().count(b"\n") >= 3:
+            break
+        time.sleep(0.02)
+    return proc
+
+
 @pytest.fixture(scope="module")
 def uninterrupted(tmp_path_factory):
     log = tmp_path_factory.mktemp("full") / "log.jsonl"
@@ -80,15 +93,8 @@ def test_uninterrupted_log_is_complete_and_learnable(uninterrupted):
 def test_killed_then_resumed_equals_uninterrupted(uninterrupted, tmp_path):
     full, _ = uninterrupted
     log = tmp_path / "log.jsonl"
-    env = dict(os.environ, MUJOCO_GL=os.environ.get("MUJOCO_GL", "egl"))
-    proc = subprocess.Popen([sys.executable, "-m", "likeme.cli", "explore", *ARGS,
-                             "--workers", "2", "--quiet", "--log", str(log)],
-                            stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, env=env)
-    deadline = time.monotonic() + 120
-    while time.monotonic() < deadline and proc.poll() is None:
-        if log.exists() and log.read_bytes().count(b"\n") >= 3:
-            break
-        time.sleep(0.02)
+    proc = _explore_until_two_trials(log, stdout=subprocess.DEVNULL,
+                                     stderr=subprocess.DEVNULL)
     workers = _children(proc.pid)
     assert len(workers) >= 2, "two worker processes should be running"
     proc.send_signal(signal.SIGKILL)
@@ -145,16 +151,8 @@ def test_ctrl_c_exits_130_with_how_to_resume_and_resume_finishes(uninterrupted, 
     """SIGINT to the whole process group (what Ctrl-C in a terminal does), workers too."""
     full, _ = uninterrupted
     log = tmp_path / "log.jsonl"
-    env = dict(os.environ, MUJOCO_GL=os.environ.get("MUJOCO_GL", "egl"))
-    proc = subprocess.Popen([sys.executable, "-m", "likeme.cli", "explore", *ARGS,
-                             "--workers", "2", "--quiet", "--log", str(log)],
-                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, env=env,
-                            start_new_session=True)
-    deadline = time.monotonic() + 120
-    while time.monotonic() < deadline and proc.poll() is None:
-        if log.exists() and log.read_bytes().count(b"\n") >= 3:
-            break
-        time.sleep(0.02)
+    proc = _explore_until_two_trials(log, stdout=subprocess.PIPE, stderr=subprocess.PIPE,
+                                     text=True, start_new_session=True)
     os.killpg(proc.pid, signal.SIGINT)
     _, err = proc.communicate(timeout=60)
     assert proc.returncode == 130, err
