@@ -196,7 +196,7 @@ def _check_seeds(log: Path, mine: list[dict[str, Any]], seed: int) -> None:
 def _check_start(log: Path, contents: Any, spec: Any, planner: Planner, plan: str, seed: int,
                  budget: int) -> list[dict[str, Any]]:
     """This plan's records in ``contents``, after the checks a start needs."""
-    _check_header(log, contents.header, spec)
+    _check_header(log, contents.header, spec, seed)
     mine = [r for r in contents.records if r.get("plan") == plan]
     _check_seeds(log, mine, seed)
     if not mine:
