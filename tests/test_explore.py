@@ -50,6 +50,19 @@ def _children(pid: int) -> list[int]:
     return found
 
 
+def _explore_until_two_trials(log, **popen) -> subprocess.Popen:
+    """Start ``likeme explore`` (2 workers) on ``log``; return once it logged 2 trials."""
+    env = dict(os.environ, MUJOCO_GL=os.environ.get("MUJOCO_GL", "egl"))
+    proc = subprocess.Popen([sys.executable, "-m", "likeme.cli", "explore", *ARGS,
+                             "--workers", "2", "--quiet", "--log", str(log)], env=env, **popen)
+    deadline = time.monotonic() + 120
+    while time.monotonic() < deadline and proc.poll() is None:
+        if log.exists() and log.read_bytes().count(b"\n") >= 3:
+            break
+        time.sleep(0.02)
+    return proc
+
+
 @pytest.fixture(scope="module")
 def uninterrupted(tmp_path_factory):
     log = tmp_path_factory.mktemp("full") / "log.jsonl"
@@ -80,15 +93,8 @@ def test_uninterrupted_log_is_complete_and_learnable(uninterrupted):
 def test_killed_then_resumed_equals_uninterrupted(uninterrupted, tmp_path):
     full, _ = uninterrupted
     log = tmp_path / "log.jsonl"
-    env = dict(os.environ, MUJOCO_GL=os.environ.get("MUJOCO_GL", "egl"))
-    proc = subprocess.Popen([sys.executable, "-m", "likeme.cli", "explore", *ARGS,
-                             "--workers", "2", "--quiet", "--log", str(log)],
-                            stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, env=env)
-    deadline = time.monotonic() + 120
-    while time.monotonic() < deadline and proc.poll() is None:
-        if log.exists() and log.read_bytes().count(b"\n") >= 3:
-            break
-        time.sleep(0.02)
+    proc = _explore_until_two_trials(log, stdout=subprocess.DEVNULL,
+                                     stderr=subprocess.DEVNULL)
     workers = _children(proc.pid)
     assert len(workers) >= 2, "two worker processes should be running"
     proc.send_signal(signal.SIGKILL)
@@ -139,3 +145,23 @@ def test_unknown_names_and_bad_sizes_exit_2(tmp_path):
         assert done.returncode == 2, (args, done.stderr)
         assert word in done.stderr and "Traceback" not in done.stderr
     assert not (tmp_path / "x.jsonl").exists()
+
+
+def test_ctrl_c_exits_130_with_how_to_resume_and_resume_finishes(uninterrupted, tmp_path):
+    """SIGINT to the whole process group (what Ctrl-C in a terminal does), workers too."""
+    full, _ = uninterrupted
+    log = tmp_path / "log.jsonl"
+    proc = _explore_until_two_trials(log, stdout=subprocess.PIPE, stderr=subprocess.PIPE,
+                                     text=True, start_new_session=True)
+    os.killpg(proc.pid, signal.SIGINT)
+    _, err = proc.communicate(timeout=60)
+    assert proc.returncode == 130, err
+    lines = err.strip().splitlines()
+    assert len(lines) == 1 and "resume" in lines[0] and str(log) in lines[0], err
+    data = log.read_bytes()
+    complete = data[:data.rfind(b"\n") + 1].decode().splitlines()
+    assert 3 <= len(complete) <= N  # header + at least two trials, all whole JSON lines
+    assert all(isinstance(json.loads(line), dict) for line in complete)
+    resumed = _cli("explore", *ARGS, "--workers", "2", "--quiet", "--log", str(log))
+    assert resumed.returncode == 0, resumed.stderr
+    assert _canonical(log) == _canonical(full)

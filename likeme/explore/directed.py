@@ -196,7 +196,7 @@ def _check_seeds(log: Path, mine: list[dict[str, Any]], seed: int) -> None:
 def _check_start(log: Path, contents: Any, spec: Any, planner: Planner, plan: str, seed: int,
                  budget: int) -> list[dict[str, Any]]:
     """This plan's records in ``contents``, after the checks a start needs."""
-    _check_header(log, contents.header, spec)
+    _check_header(log, contents.header, spec, seed)
     mine = [r for r in contents.records if r.get("plan") == plan]
     _check_seeds(log, mine, seed)
     if not mine:
@@ -234,7 +234,7 @@ def explore_directed(robot: Callable[[], Robot] | None = None, *, log: str | Pat
     ran = 0
     bar = progress_bar(budget, desc="explore (directed)", enabled=progress)
     try:
-        with LogWriter(log, header=log_header(spec)) as writer, \
+        with LogWriter(log, header=log_header(spec, seed=seed)) as writer, \
                 _maybe_pool(pool, robot, workers, "local", None, True) as active:
             contents = writer.contents  # read under the log's lock
             records = list(contents.records)
