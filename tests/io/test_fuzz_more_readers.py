@@ -147,3 +147,24 @@ def test_lerobot_export_of_a_log(work, ops):
     result = contract(export_lerobot, [log], out, domain=DOMAIN, video=False)
     assert out.exists() != isinstance(result, LikemeError)
     shutil.rmtree(out, ignore_errors=True)
+
+
+@pytest.mark.parametrize("field", ["header", "data"])
+def test_a_ros1_record_longer_than_the_file_is_refused_before_reading(work, bags, field):
+    """What the fuzz suite found: a damaged length made rosbags allocate ~900 MB."""
+    from likeme.io.bag_import import import_bag
+    from likeme.io.ros1_check import MAGIC
+    from likeme.io.rosbag import BagError
+
+    data = bytearray(bags["ros1"])
+    at = len(MAGIC) + (0 if field == "header" else 4 + int.from_bytes(
+        data[len(MAGIC):len(MAGIC) + 4], "little"))
+    data[at:at + 4] = (0xFFFFFFF0).to_bytes(4, "little")
+    bag = _write(work, f"long-{field}.bag", bytes(data))
+    out = work / f"out-long-{field}"
+    error = contract(import_bag, bag, out, color=COLOR, depth=DEPTH, info=INFO,
+                     pose=bags["pose"])  # within MEMORY_BOUND
+    assert isinstance(error, BagError)
+    assert f"long-{field}.bag: damaged bag (the record at byte {len(MAGIC)} declares" \
+        in str(error), error
+    assert not out.exists()
