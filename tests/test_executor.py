@@ -44,8 +44,23 @@ def _plan_args(trials: int) -> list[str]:
             *PLAN["actions"], "--seed", str(PLAN["seed"]), "--trials", str(trials)]
 
 
+@pytest.fixture(scope="module", autouse=True)
+def loopback_only():
+    """Every Ray process these tests start, in this process or a child, on loopback only
+    (set before Ray is first imported; see likeme.explore.ray_pool.LOOPBACK_ENV)."""
+    from likeme.explore.ray_pool import LOOPBACK_ENV
+
+    old = os.environ.get(LOOPBACK_ENV)
+    os.environ[LOOPBACK_ENV] = "0"
+    yield
+    if old is None:
+        os.environ.pop(LOOPBACK_ENV, None)
+    else:
+        os.environ[LOOPBACK_ENV] = old
+
+
 @pytest.fixture(scope="module")
-def ray_address():
+def ray_address(loopback_only):
     """A local Ray instance for this module; the GCS address a driver joins."""
     import ray
     from ray import cloudpickle

@@ -43,7 +43,17 @@ _MISSING_MODULE = re.compile(r"No module named '([^']+)'")
 _ERROR_LINE = re.compile(r"^\s*(\w+(?:Error|Exception)\b.*)$", re.MULTILINE)
 
 
-def _import_ray() -> Any:
+#: Ray's switch between a node address reachable from other machines (1, Ray's default on
+#: Linux) and loopback only (0). A private instance -- no address given, none in
+#: RAY_ADDRESS -- sets it to 0 before Ray is imported, so that every Ray process of the run
+#: listens and talks on 127.0.0.1 only (Ray otherwise resolves 127.0.0.1 to the machine's
+#: network address, even when told ``_node_ip_address="127.0.0.1"``).
+LOOPBACK_ENV = "RAY_ENABLE_WINDOWS_OR_OSX_CLUSTER"
+
+
+def _import_ray(*, private: bool = False) -> Any:
+    if private:
+        os.environ.setdefault(LOOPBACK_ENV, "0")
     try:
         import ray
     except ImportError:
@@ -132,7 +142,8 @@ class RayPool:
         self.factory = factory
         self.workers = workers
         self.address = address
-        self._ray: Any = _import_ray()
+        private = address is None and not os.environ.get("RAY_ADDRESS")
+        self._ray: Any = _import_ray(private=private)
         self._owned = False
         self._actors: list[Any] = []
         try:
