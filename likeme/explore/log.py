@@ -1,6 +1,6 @@
 """The exploration log: JSON Lines, one trial a line, appended and flushed trial by trial.
 
-Each line is DESIGN's experience (``kind``, ``state``, ``action``, ``next_state`` = the
+Each line is an experience record (``kind``, ``state``, ``action``, ``next_state`` = the
 final state *as perception saw it*) plus ``true_state`` (the robot's ground truth),
 ``completed``, ``reason``, ``seed``, ``trial``, ``sim_seconds`` and ``wall_seconds``.
 

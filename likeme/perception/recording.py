@@ -1,4 +1,5 @@
-"""Read and write a recorded-frames folder (the format of DESIGN.md).
+"""Read and write a recorded-frames folder (the format in the README: camera.json, the
+empty table as background PNGs, numbered colour + depth PNGs).
 
 ::
 
