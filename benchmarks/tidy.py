@@ -12,23 +12,20 @@ from __future__ import annotations
 
 import argparse
 import os
+import sys
 import time
-import warnings
+from pathlib import Path
 
 import numpy as np
 
-with warnings.catch_warnings():
-    warnings.simplefilter("ignore")
-    from pgmpy.factors.discrete import TabularCPD
-    from pgmpy.inference import VariableElimination
-    from pgmpy.models import DiscreteBayesianNetwork
-
+sys.path.insert(0, str(Path(__file__).resolve().parents[1]))  # the tests' pgmpy oracle
 from likeme.core import Domain, Model
 from likeme.core.costs import Costs
 from likeme.core.rule_inference import outcome_given_target, rule_posterior
-from likeme.core.rules import UNCOVERED, RuleSet
+from likeme.core.rules import RuleSet
 from likeme.core.scene import Scene
 from likeme.core.tidy import TidyPlanner
+from tests.core.core_pgmpy import rule_posterior_pgmpy  # noqa: E402
 
 
 def random_case(n_rules: int, n_objects: int, *, n_states: int = 4, n_actions: int = 8,
@@ -48,34 +45,6 @@ def random_case(n_rules: int, n_objects: int, *, n_states: int = 4, n_actions: i
              "initial": str(rng.choice(d.states)), "final": str(rng.choice(d.states))}
             for j in range(n_objects)]
     return model, rules, Scene.from_objects(d, objs)
-
-
-def pgmpy_posterior(model: Model, rules: RuleSet, scene: Scene) -> np.ndarray:
-    """The same human model as a network R -> Act_n -> F_n, queried for P(R | F)."""
-    d, probs = model.domain, model.transitions.probs_
-    n_r, n_a, n_s = len(rules), len(d.actions), len(d.states)
-    bn = DiscreteBayesianNetwork()
-    bn.add_node("R")
-    cpds = [TabularCPD("R", n_r, rules.prior.reshape(n_r, 1))]
-    for n, (k, i) in enumerate(zip(scene.kinds, scene.initial, strict=True)):
-        act = np.zeros((n_a + 2, n_r))
-        for r in range(n_r):
-            t = rules.targets[r, k]
-            if t == UNCOVERED:
-                act[0, r], act[-1, r] = 1 - rules.p_stray, rules.p_stray
-            else:
-                reach = probs[k, i, :, t]
-                act[0, r], act[1:-1, r] = 1 - rules.p_act, rules.p_act * reach / reach.sum()
-        out = np.zeros((n_s, n_a + 2))
-        out[i, 0], out[:, 1:-1], out[:, -1] = 1.0, probs[k, i].T, 1.0 / n_s
-        bn.add_edges_from([("R", f"A{n}"), (f"A{n}", f"F{n}")])
-        cpds += [TabularCPD(f"A{n}", n_a + 2, act, evidence=["R"], evidence_card=[n_r]),
-                 TabularCPD(f"F{n}", n_s, out, evidence=[f"A{n}"], evidence_card=[n_a + 2])]
-    bn.add_cpds(*cpds)
-    ev = {f"F{n}": int(f) for n, f in enumerate(scene.final)}
-    with warnings.catch_warnings():
-        warnings.simplefilter("ignore")
-        return VariableElimination(bn).query(["R"], evidence=ev, show_progress=False).values
 
 
 def best_of(fn, *, repeat: int, number: int) -> float:
@@ -118,11 +87,11 @@ def main() -> None:
     small = random_case(10, 4, seed=1)
     out_small = outcome_given_target(small[0].transitions)
     ours = rule_posterior(small[1], small[2], outcome=out_small)
-    theirs = pgmpy_posterior(*small)
+    theirs = rule_posterior_pgmpy(*small)
     assert np.allclose(ours.probs, theirs, atol=1e-9), "likeme and pgmpy disagree"
     t_ours = best_of(lambda: rule_posterior(small[1], small[2], outcome=out_small),
                      repeat=repeat, number=number)
-    t_pgmpy = best_of(lambda: pgmpy_posterior(*small), repeat=max(2, repeat // 5), number=3)
+    t_pgmpy = best_of(lambda: rule_posterior_pgmpy(*small), repeat=max(2, repeat // 5), number=3)
     print(f"10 rules x 4 objects: likeme {t_ours * 1e6:.1f} us, pgmpy VariableElimination "
           f"(build + query) {t_pgmpy * 1e3:.1f} ms: {t_pgmpy / t_ours:.0f}x")
 

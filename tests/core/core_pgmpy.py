@@ -18,6 +18,8 @@ with warnings.catch_warnings():
     from pgmpy.models import DiscreteBayesianNetwork
 
 from likeme.core import Model
+from likeme.core.rules import UNCOVERED, RuleSet
+from likeme.core.scene import Scene
 
 
 def network(model: Model, k: int) -> DiscreteBayesianNetwork:
@@ -48,3 +50,38 @@ def engines(model: Model, k: int) -> dict[str, object]:
 
 def query(engine, var: str, evidence: dict[str, int]) -> np.ndarray:
     return np.asarray(engine.query([var], evidence=evidence, show_progress=False).values)
+
+
+def rule_posterior_pgmpy(model: Model, rules: RuleSet, scene: Scene) -> np.ndarray:
+    """P(rule | scene) from the tidy-up human model as a pgmpy network R -> Act_n -> F_n
+    (start states as given; Act_n is "stay", an action, or "stray"), by variable
+    elimination: the oracle of likeme.core.rule_inference (tests and benchmarks/tidy.py)."""
+    d = model.domain
+    probs = model.transitions.probs_
+    n_r, n_a, n_s = len(rules), len(d.actions), len(d.states)
+    bn = DiscreteBayesianNetwork()
+    bn.add_node("R")
+    cpds = [TabularCPD("R", n_r, rules.prior.reshape(n_r, 1))]
+    for n, (k, i) in enumerate(zip(scene.kinds, scene.initial, strict=True)):
+        act = np.zeros((n_a + 2, n_r))
+        for r in range(n_r):
+            t = rules.targets[r, k]
+            if t == UNCOVERED:
+                act[0, r], act[-1, r] = 1 - rules.p_stray, rules.p_stray
+            else:
+                reach = probs[k, i, :, t]
+                act[0, r] = 1 - rules.p_act
+                act[1:-1, r] = rules.p_act * reach / reach.sum()
+        out = np.zeros((n_s, n_a + 2))
+        out[i, 0] = 1.0
+        out[:, 1:-1] = probs[k, i].T
+        out[:, -1] = 1.0 / n_s
+        bn.add_edges_from([("R", f"A{n}"), (f"A{n}", f"F{n}")])
+        cpds += [TabularCPD(f"A{n}", n_a + 2, act, evidence=["R"], evidence_card=[n_r]),
+                 TabularCPD(f"F{n}", n_s, out, evidence=[f"A{n}"], evidence_card=[n_a + 2])]
+    bn.add_cpds(*cpds)
+    evidence = {f"F{n}": int(f) for n, f in enumerate(scene.final)}
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        q = VariableElimination(bn).query(["R"], evidence=evidence, show_progress=False)
+    return np.asarray(q.values)

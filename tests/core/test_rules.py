@@ -4,7 +4,6 @@ inference and against pgmpy on random domains."""
 from __future__ import annotations
 
 import json
-import warnings
 
 import numpy as np
 import pytest
@@ -16,13 +15,8 @@ from likeme.core.model import learn
 from likeme.core.rule_inference import outcome_given_target, rule_posterior, satisfied
 from likeme.core.rules import UNCOVERED, RuleSet
 from likeme.core.scene import Scene
+from tests.core.core_pgmpy import rule_posterior_pgmpy
 from tests.core.core_strategies import models
-
-with warnings.catch_warnings():
-    warnings.simplefilter("ignore")
-    from pgmpy.factors.discrete import TabularCPD
-    from pgmpy.inference import VariableElimination
-    from pgmpy.models import DiscreteBayesianNetwork
 
 
 def _paper() -> Model:
@@ -139,40 +133,6 @@ def test_one_moved_object_random_domains(model: Model, data: st.DataObject) -> N
     assert post.as_dict() == pytest.approx(ref, abs=1e-12)
 
 
-def _pgmpy_posterior(model: Model, rules: RuleSet, scene: Scene) -> np.ndarray:
-    """The human model as a Bayesian network: R -> Act_n -> F_n (start states as given).
-    Act_n takes "stay", an action, or "stray"."""
-    d = model.domain
-    probs = model.transitions.probs_
-    n_r, n_a, n_s = len(rules), len(d.actions), len(d.states)
-    bn = DiscreteBayesianNetwork()
-    bn.add_node("R")
-    cpds = [TabularCPD("R", n_r, rules.prior.reshape(n_r, 1))]
-    for n, (k, i) in enumerate(zip(scene.kinds, scene.initial, strict=True)):
-        act = np.zeros((n_a + 2, n_r))
-        for r in range(n_r):
-            t = rules.targets[r, k]
-            if t == UNCOVERED:
-                act[0, r], act[-1, r] = 1 - rules.p_stray, rules.p_stray
-            else:
-                reach = probs[k, i, :, t]
-                act[0, r] = 1 - rules.p_act
-                act[1:-1, r] = rules.p_act * reach / reach.sum()
-        out = np.zeros((n_s, n_a + 2))
-        out[i, 0] = 1.0
-        out[:, 1:-1] = probs[k, i].T
-        out[:, -1] = 1.0 / n_s
-        bn.add_edges_from([("R", f"A{n}"), (f"A{n}", f"F{n}")])
-        cpds += [TabularCPD(f"A{n}", n_a + 2, act, evidence=["R"], evidence_card=[n_r]),
-                 TabularCPD(f"F{n}", n_s, out, evidence=[f"A{n}"], evidence_card=[n_a + 2])]
-    bn.add_cpds(*cpds)
-    evidence = {f"F{n}": int(f) for n, f in enumerate(scene.final)}
-    with warnings.catch_warnings():
-        warnings.simplefilter("ignore")
-        q = VariableElimination(bn).query(["R"], evidence=evidence, show_progress=False)
-    return np.asarray(q.values)
-
-
 @st.composite
 def tidy_cases(draw):
     model = draw(models(positive=True, max_states=3, max_actions=3))
@@ -205,7 +165,7 @@ def test_rule_posterior_equals_pgmpy(case) -> None:
     model, rules, scene = case
     post = rule_posterior(rules, scene, outcome=outcome_given_target(model.transitions))
     assert post.explained
-    assert post.probs == pytest.approx(_pgmpy_posterior(model, rules, scene), abs=1e-9)
+    assert post.probs == pytest.approx(rule_posterior_pgmpy(model, rules, scene), abs=1e-9)
 
 
 # ---------------------------------------------------------------- behaviour
