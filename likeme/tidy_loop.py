@@ -14,8 +14,16 @@ steps it has left, do the next step of the task of highest expected utility (act
 the person, who then moves it), and again, until nothing is open. As in the planner's
 model, an object the robot's own action left where none of its actions can bring it to
 the target has failed (it is not handed to the person afterwards); one that was there
-from the start is asked for. The states come from the robot's ground-truth hook when it
-has one (``robot.state``), else from what its actions report (``Outcome.final_state``).
+from the start is asked for.
+
+The states the loop decides from are what the robot sees: on a robot with a camera
+(``observe``), after each action or hand-over it looks at the table again
+(:class:`likeme.table_view.TableView`: segmentation, each object's state by the domain's
+regions, its kind by the appearance model when one is given, identities kept from look
+to look); on a robot without one, what its action reported (``Outcome.final_state``) or,
+after asking, the state the person was asked for. Each step records its ``source``
+("camera", "reported" or "person"); the robot's ground truth (``robot.state``, when it
+offers the hook) is recorded beside it as ``truth`` and never drives a decision.
 """
 
 from __future__ import annotations
@@ -29,16 +37,25 @@ from likeme.core.rule_inference import RulePosterior, outcome_given_target, rule
 from likeme.core.rules import RuleSet
 from likeme.core.scene import Scene
 from likeme.core.tidy import TidyPlanner
+from likeme.perception.appearance import AppearanceModel
 from likeme.robot import true_state
+from likeme.table_view import Look, TableView, has_camera
 
-__all__ = ["TidyStep", "TidyEpisode", "finish", "tidy_scene", "question"]
+__all__ = ["TidyStep", "TidyEpisode", "finish", "tidy_scene", "question", "rule_targets",
+           "SOURCES"]
+
+#: Where a step's ``seen`` state came from: the camera, the action's report, or the
+#: state the person was asked to put the object in (a robot without a camera).
+SOURCES = ("camera", "reported", "person")
 
 
 @dataclass(frozen=True)
 class TidyStep:
     """One step: object ``name`` (``kind``), ``what`` ("act" or "ask"), the ``action``
-    (None when asking), the ``target``, the state ``seen`` afterwards and the ground
-    ``truth`` (None without the robot's hook)."""
+    (None when asking), the ``target``, the state ``seen`` afterwards, its ``source``
+    (one of SOURCES), the ground ``truth`` (None without the robot's hook), and with the
+    camera the kind the appearance model saw (``seen_kind``, ``kind_p``; None without a
+    model) and every object's state seen (``states``)."""
 
     name: str
     kind: str
@@ -47,19 +64,26 @@ class TidyStep:
     target: str
     seen: str
     truth: str | None
+    source: str = "reported"
+    seen_kind: str | None = None
+    kind_p: float | None = None
+    states: Mapping[str, str] | None = None
 
     def to_dict(self) -> dict[str, Any]:
         return {"name": self.name, "kind": self.kind, "what": self.what,
                 "action": self.action, "target": self.target, "seen": self.seen,
-                "truth": self.truth}
+                "source": self.source, "truth": self.truth, "seen_kind": self.seen_kind,
+                "kind_p": self.kind_p,
+                "states": None if self.states is None else dict(self.states)}
 
 
 @dataclass(frozen=True)
 class TidyEpisode:
     """The job: the ``posterior`` over rules, the ``question`` asked (None when decisive),
     the ``rule`` applied, ``predicted`` P(complete) of the plan at the start, the
-    ``steps``, each object's ``final`` state and whether every covered object ends where
-    the rule wants it (``complete``)."""
+    ``steps``, each object's ``final`` state as seen and whether every covered object is
+    seen where the rule wants it (``complete``); ``truth``: the final states by the
+    robot's ground truth (None without the hook), for scoring."""
 
     posterior: RulePosterior
     question: str | None
@@ -68,6 +92,7 @@ class TidyEpisode:
     steps: tuple[TidyStep, ...]
     final: Mapping[str, str]
     complete: bool
+    truth: Mapping[str, str] | None = None
 
     @property
     def helps(self) -> int:
@@ -77,7 +102,8 @@ class TidyEpisode:
         return {"rules": self.posterior.as_dict(), "question": self.question,
                 "rule": self.rule, "predicted": self.predicted,
                 "steps": [s.to_dict() for s in self.steps], "final": dict(self.final),
-                "complete": self.complete, "helps": self.helps}
+                "complete": self.complete, "helps": self.helps,
+                "truth": None if self.truth is None else dict(self.truth)}
 
 
 def question(post: RulePosterior) -> str | None:
@@ -90,57 +116,97 @@ def question(post: RulePosterior) -> str | None:
     return f"did you mean {post.rule!r}" + (f" or {other!r}?" if other else "?")
 
 
-def _states(robot: Any, known: Mapping[str, str]) -> dict[str, str]:
-    return {n: true_state(robot, n) or s for n, s in known.items()}
+def _truth(robot: Any, names: Collection[str]) -> dict[str, str] | None:
+    """The ground truth of ``names`` (for the record), None without the robot's hook."""
+    out = {n: true_state(robot, n) for n in names}
+    return None if any(v is None for v in out.values()) else out  # type: ignore[misc]
+
+
+def _next(tidy: TidyPlanner, kinds: Mapping[str, str], targets: Mapping[str, str],
+          now: Mapping[str, str], used: Mapping[str, int], costs: Costs) -> Any:
+    """(name, plan) of the open task of highest expected utility, None when none is."""
+    d = tidy.planner_.domain
+    best = None
+    for name in targets:
+        if now[name] == targets[name] or used[name] >= costs.horizon:
+            continue
+        alive = tidy.planner_.alive_[d.index("kind", kinds[name]), d.index("state", now[name]),
+                                     d.index("goal", targets[name])]
+        if used[name] and not alive:
+            continue
+        left = replace(costs, horizon=costs.horizon - used[name])
+        plan = tidy.planner_.plan(kind=kinds[name], current=now[name], goal=targets[name],
+                                  costs=left)
+        if best is None or plan.expected_utility > best[1].expected_utility:
+            best = (name, plan)
+    return best
+
+
+def _seen(look: Look | None, name: str, fallback: str, fallback_source: str,
+          now: dict[str, str]) -> tuple[str, str]:
+    """The acted-on object's state and source; ``now`` updated from the look."""
+    if look is None:
+        now[name] = fallback
+        return fallback, fallback_source
+    for n, sighting in look.objects.items():
+        if sighting.state is not None:
+            now[n] = sighting.state
+    state = look.objects[name].state
+    if state is None:  # unseen in a domain with no state outside the table
+        now[name] = fallback
+        return fallback, fallback_source
+    return state, "camera"
 
 
 def finish(robot: Any, tidy: TidyPlanner, kinds: Mapping[str, str],
            targets: Mapping[str, str], *, costs: Costs, motion: str,
-           current: Mapping[str, str]) -> tuple[TidyStep, ...]:
-    """The closed loop (see the module) from ``current`` states; returns its steps."""
+           current: Mapping[str, str], view: TableView | None = None) -> tuple[TidyStep, ...]:
+    """The closed loop (see the module) from ``current`` states; returns its steps.
+    ``view``: the robot's camera on the table (None: the actions' reports)."""
     used = dict.fromkeys(targets, 0)
-    seen = {n: current[n] for n in targets}
+    now = dict(current)
     steps: list[TidyStep] = []
-    d = tidy.planner_.domain
-    while True:
-        now = _states(robot, seen)
-        best = None
-        for name in targets:
-            if now[name] == targets[name] or used[name] >= costs.horizon:
-                continue
-            alive = tidy.planner_.alive_[d.index("kind", kinds[name]),
-                                         d.index("state", now[name]),
-                                         d.index("goal", targets[name])]
-            if used[name] and not alive:
-                continue
-            left = replace(costs, horizon=costs.horizon - used[name])
-            plan = tidy.planner_.plan(kind=kinds[name], current=now[name], goal=targets[name],
-                                      costs=left)
-            if best is None or plan.expected_utility > best[1].expected_utility:
-                best = (name, plan)
-        if best is None:
-            return tuple(steps)
+    while (best := _next(tidy, kinds, targets, now, used, costs)) is not None:
         name, plan = best
         if plan.ask:
             robot.demonstrate(name, motion=motion, target=targets[name])
-            seen[name], used[name], action = targets[name], costs.horizon, None
+            used[name], action, reported, how = costs.horizon, None, targets[name], "person"
         else:
-            seen[name] = robot.act(name, plan.action).final_state
+            reported = robot.act(name, plan.action).final_state
             used[name] += 1
-            action = plan.action
+            action, how = plan.action, "reported"
+        look = None if view is None else view.look(moved={name})
+        seen, source = _seen(look, name, reported, how, now)
+        sighting = None if look is None else look.objects[name]
         steps.append(TidyStep(name=name, kind=kinds[name], what="act" if action else "ask",
-                              action=action, target=targets[name], seen=seen[name],
-                              truth=true_state(robot, name)))
+                              action=action, target=targets[name], seen=seen,
+                              truth=true_state(robot, name), source=source,
+                              seen_kind=None if sighting is None else sighting.kind,
+                              kind_p=None if sighting is None else sighting.kind_p,
+                              states=None if look is None else dict(now)))
+    return tuple(steps)
+
+
+def first_look(view: TableView | None, current: Mapping[str, str]) -> dict[str, str]:
+    """The states believed at the start: the camera's first look, hinted by ``current``
+    (where the person left each object); ``current`` itself without a camera."""
+    if view is None:
+        return dict(current)
+    look = view.look(hints=current)
+    return {n: s.state if s.state is not None else current[n] for n, s in look.objects.items()}
 
 
 def tidy_scene(model: Model, robot: Any, rules: RuleSet, scene: Scene, *,
                costs: Costs | None = None, motion: str | None = None, seed: int = 0,
                answer: Callable[[str, RulePosterior], str] | None = None,
-               unsure: Collection[str] = ()) -> TidyEpisode:
+               unsure: Collection[str] = (), appearance: AppearanceModel | None = None,
+               camera: bool = True) -> TidyEpisode:
     """Set the robot up with the scene's objects where they ended, infer the rule, ask when
     not decisive, finish the job (see the module). ``unsure``: objects whose kind the
     camera could not tell apart (``ambiguous``): the robot asks the person to put each
-    where the rule wants its most probable kind, before its own work."""
+    where the rule wants its most probable kind, before its own work. ``appearance``:
+    the kinds' looks, for telling objects apart in the loop's looks; ``camera``: False
+    to go by the actions' reports even on a robot with a camera."""
     costs = costs or Costs()
     motion = motion or robot.domain.motion(lifted=True) or model.domain.motions[0]
     robot.reset({o.name: (o.kind, o.final) for o in scene.objects}, seed=seed)
@@ -152,9 +218,13 @@ def tidy_scene(model: Model, robot: Any, rules: RuleSet, scene: Scene, *,
         rule = answer(asked, post)
         rules.index(rule)  # an unknown name: the error lists the rules
     kinds = {o.name: o.kind for o in scene.objects}
-    current = {o.name: o.final for o in scene.objects}
     if rule is None:
-        return TidyEpisode(post, asked, None, None, (), current, False)
+        current = {o.name: o.final for o in scene.objects}
+        return TidyEpisode(post, asked, None, None, (), current, False,
+                           _truth(robot, kinds))
+    view = (TableView(robot, kinds=kinds, appearance=appearance)
+            if camera and has_camera(robot) else None)
+    current = first_look(view, {o.name: o.final for o in scene.objects})
     tidy = TidyPlanner(model, costs=costs)
     targets = rule_targets(rules, rule, kinds)
     predicted = tidy.plan(rules, rule, {n: (kinds[n], current[n]) for n in kinds}).p_complete
@@ -163,15 +233,19 @@ def tidy_scene(model: Model, robot: Any, rules: RuleSet, scene: Scene, *,
     steps: tuple[TidyStep, ...] = ()
     for name in asked_for:
         robot.demonstrate(name, motion=motion, target=targets[name])
-        current[name] = targets[name]
+        look = None if view is None else view.look(moved={name})
+        seen, source = _seen(look, name, targets[name], "person", current)
         steps += (TidyStep(name=name, kind=kinds[name], what="ask", action=None,
-                           target=targets[name], seen=targets[name],
-                           truth=true_state(robot, name)),)
+                           target=targets[name], seen=seen, truth=true_state(robot, name),
+                           source=source),)
     rest = {n: t for n, t in targets.items() if n not in asked_for}
-    steps += finish(robot, tidy, kinds, rest, costs=costs, motion=motion, current=current)
-    final = _states(robot, {**current, **{s.name: s.seen for s in steps}})
+    steps += finish(robot, tidy, kinds, rest, costs=costs, motion=motion, current=current,
+                    view=view)
+    final = dict(current)
+    for st in steps:
+        final.update(st.states or {st.name: st.seen})
     return TidyEpisode(post, asked, rule, predicted, steps, final,
-                       all(final[n] == t for n, t in targets.items()))
+                       all(final[n] == t for n, t in targets.items()), _truth(robot, kinds))
 
 
 def rule_targets(rules: RuleSet, rule: str, kinds: Mapping[str, str]) -> dict[str, str]:

@@ -21,6 +21,7 @@ LAYERS = {
     "likeme.perception": 2,
     "likeme.robot": 3,
     "likeme.world": 4,
+    "likeme.table_view": 4,  # re-perceiving named objects through the robot's camera
     "likeme.explore": 5,
     "likeme.imitate": 5,
     "likeme.pursue": 5,

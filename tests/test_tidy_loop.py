@@ -55,3 +55,75 @@ def test_an_object_of_unsure_kind_is_asked_for() -> None:
     assert ep.steps[0].name == "q" and ep.steps[0].what == "ask"
     assert ep.final["q"] == "left" == robot.state("q")
     assert ep.complete
+
+
+SCENE = [{"name": "p", "kind": "pear", "initial": "right", "final": "left"},
+         {"name": "l", "kind": "lemon", "initial": "right", "final": "left"},
+         {"name": "p2", "kind": "pear", "initial": "right"},
+         {"name": "l2", "kind": "lemon", "initial": "right"},
+         {"name": "c", "kind": "chicken", "initial": "left"}]
+
+
+class _LyingTruth(ScriptedRobot):
+    """Ground truth that always says "right": it must change nothing the loop decides."""
+
+    def state(self, name: str) -> str:
+        return "right"
+
+
+class _Blind:
+    """A robot without a camera: only the arm, the person and the truth."""
+
+    def __init__(self) -> None:
+        self._inner = ScriptedRobot(domain=TIDY)
+        self.domain = self._inner.domain
+
+    def reset(self, objects, *, seed=None):
+        self._inner.reset(objects, seed=seed)
+
+    def act(self, name, action):
+        return self._inner.act(name, action)
+
+    def demonstrate(self, name, *, motion, target):
+        return self._inner.demonstrate(name, motion=motion, target=target)
+
+    def state(self, name):
+        return self._inner.state(name)
+
+
+def _looks():
+    from likeme.explore.appearance_trials import fit_appearance
+
+    return fit_appearance(ScriptedRobot(domain=TIDY), trials=2, seed=4)
+
+
+def test_the_loop_sees_through_the_camera_and_never_by_ground_truth() -> None:
+    robot, model, rules = _setup()
+    scene = Scene.from_objects(rules.domain, SCENE)
+    looks = _looks()
+    ep = tidy_scene(model, robot, rules, scene, seed=2, appearance=looks,
+                    answer=lambda q, post: "fruit_left")
+    assert ep.steps and all(s.source == "camera" for s in ep.steps)
+    assert all(s.seen == s.truth for s in ep.steps)  # the ray-caster's camera reads right
+    for s in ep.steps:  # the appearance model names the object acted on
+        assert s.seen_kind == s.kind and s.kind_p > 0.9
+        assert set(s.states) == set(scene.names)
+    assert ep.truth == {n: robot.state(n) for n in scene.names} == dict(ep.final)
+    liar = _LyingTruth(domain=TIDY)
+    again = tidy_scene(model, liar, rules, scene, seed=2, appearance=looks,
+                       answer=lambda q, post: "fruit_left")
+    strip = [(s.name, s.what, s.action, s.seen, s.source) for s in ep.steps]
+    assert [(s.name, s.what, s.action, s.seen, s.source) for s in again.steps] == strip
+    assert dict(again.final) == dict(ep.final) and again.truth != ep.truth
+
+
+def test_without_a_camera_the_loop_goes_by_what_actions_report() -> None:
+    _, model, rules = _setup()
+    scene = Scene.from_objects(rules.domain, SCENE)
+    blind = _Blind()
+    ep = tidy_scene(model, blind, rules, scene, seed=2, answer=lambda q, post: "fruit_left")
+    assert ep.steps
+    assert {s.source for s in ep.steps} <= {"reported", "person"}
+    assert all((s.source == "person") == (s.what == "ask") for s in ep.steps)
+    assert all(s.states is None and s.seen_kind is None for s in ep.steps)
+    assert all(s.seen == s.truth for s in ep.steps)  # the scripted arm reports the truth

@@ -17,18 +17,25 @@ wants them, one after the other; the robot watches each move through its camera
 - ``goals``: per-object goals without rules: each demonstrated object's goal is inferred
   as in the paper, and untouched objects of the same kind are planned toward it.
 
-A case is *complete* when every object ends where the hidden rule wants it. Object states
-in the loop come from the robot's ground-truth hook (``robot.state``): its camera reads
-each demonstration, but telling several objects apart after each of its own actions is
-left to the appearance model (``likeme.perception.appearance``), not yet in this loop.
-The closed loop itself is :func:`likeme.tidy_loop.finish`, the one ``likeme imitate
---scene`` runs.
+A case is *complete* when every object ends where the hidden rule wants it, by the
+robot's ground truth (``robot.state``: the scorer's, never the robot's). What the robot
+decides from is what its camera sees: the person's moves are one recording, watched by
+:func:`likeme.perception.scene_watch.watch_scene` (every move, each object's initial and
+final state and, with an appearance model, its kind), and after each of its own actions
+the loop looks at the table again (:class:`likeme.table_view.TableView`). The closed
+loop itself is :func:`likeme.tidy_loop.finish`, the one ``likeme imitate --scene`` runs.
+
+The robot acts on objects by name (the ``Robot`` protocol), so what was watched is
+matched to the names: the i-th move seen is the i-th object the person was asked to
+move, and an object seen untouched is matched to an untouched one of the kind and state
+seen (same-kind, same-state objects are interchangeable for the rule and the plan).
 """
 
 from __future__ import annotations
 
+from collections import Counter
 from collections.abc import Mapping, Sequence
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from typing import Any
 
 import numpy as np
@@ -40,11 +47,12 @@ from likeme.core.rule_inference import outcome_given_target, rule_posterior
 from likeme.core.rules import UNCOVERED, RuleSet
 from likeme.core.scene import Scene, SceneObject
 from likeme.core.tidy import TidyPlanner
-from likeme.perception import Background, watch
+from likeme.experiments.frame_list import FrameList
+from likeme.perception.appearance import AppearanceModel
+from likeme.perception.scene_watch import SceneWatch, join_demonstrations, watch_scene
 from likeme.robot import true_state
-from likeme.tidy_loop import finish, rule_targets
-
-STILL = "none"  # the motion perception reports for an object that did not move
+from likeme.table_view import TableView, has_camera
+from likeme.tidy_loop import finish, first_look, rule_targets
 
 __all__ = ["TidyCase", "TidyRun", "TIDY_APPROACHES", "tidy_cases", "run_case"]
 
@@ -72,7 +80,9 @@ class TidyRun:
     it was the hidden one, ``complete``, ``helps`` (requests: "did you mean", and objects
     handed to the person), the robot's own ``actions``, the ``predicted`` P(complete)
     from the plan at the start, and ``explaining``: how many rules put every object the
-    person moved where it was seen to end (rules only)."""
+    person moved where it was seen to end (rules only); ``sources``: how many steps'
+    states came from each source (``likeme.tidy_loop.SOURCES``); ``disagreements``: steps
+    whose state seen differs from the ground truth (recorded, never used)."""
 
     approach: str
     case: TidyCase
@@ -84,6 +94,8 @@ class TidyRun:
     predicted: float | None
     final: Mapping[str, str] = field(default_factory=dict)
     explaining: int | None = None
+    sources: Mapping[str, int] = field(default_factory=dict)
+    disagreements: int = 0
 
 
 def _out_of_place(rules: RuleSet, r: int, objects: Mapping[str, tuple[str, str]]) -> list[str]:
@@ -122,26 +134,52 @@ def tidy_cases(rules: RuleSet, *, n_cases: int, seed: int,
     return cases
 
 
-def _demonstrate(robot: Any, rules: RuleSet, case: TidyCase,
-                 motion: str) -> tuple[Scene, dict[str, str]]:
-    """The person moves each demonstrated object where the hidden rule wants it; the robot
-    watches each move. Returns what it saw as a scene (untouched objects unmoved) and the
-    motion it saw for each moved object."""
+def _demonstrate(robot: Any, rules: RuleSet, case: TidyCase, motion: str,
+                 appearance: AppearanceModel | None) -> tuple[Scene, dict[str, str]]:
+    """The person moves each demonstrated object where the hidden rule wants it, one
+    after the other, in one recording; the robot watches it. Returns what it saw as a
+    scene (named as in the module) and the motion it saw for each moved object."""
     robot.reset(dict(case.objects), seed=case.seed)
-    background = Background.from_frames([robot.observe_background()])
-    seen: dict[str, tuple[str, str]] = {}
-    motions: dict[str, str] = {}
+    empty = robot.observe_background()
+    parts = []
     for name in case.demonstrated:
         target = rules.target_of(case.rule, case.objects[name][0])
-        frames = robot.demonstrate(name, motion=motion, target=target)
-        w = watch(frames, camera=robot.camera, background=background, domain=robot.domain)
-        moved = [t for t in w.objects if t.motion != STILL]
-        if moved:  # one object moves per demonstration: the largest move is the person's
-            seen[name] = (moved[0].initial, moved[0].final)
-            motions[name] = moved[0].motion
-    objs = [SceneObject(name=n, kind=k, initial=seen.get(n, (s, s))[0],
-                        final=seen.get(n, (s, s))[1]) for n, (k, s) in case.objects.items()]
-    return Scene.from_objects(rules.domain, objs), motions
+        parts.append(robot.demonstrate(name, motion=motion, target=target))
+    camera = replace(robot.camera, max_objects=max(robot.camera.max_objects,
+                                                   len(case.objects)))
+    seen = watch_scene(FrameList(camera, empty, join_demonstrations(parts)),
+                       appearance=appearance, domain=robot.domain)
+    named = _names(seen, case, appearance is not None)
+    objs = [SceneObject(name=n, kind=k, initial=i, final=f)
+            for n, (k, i, f, _) in named.items()]
+    return Scene.from_objects(rules.domain, objs), {n: m for n, (*_, m) in named.items()}
+
+
+def _names(seen: SceneWatch, case: TidyCase,
+           looks: bool) -> dict[str, tuple[str, str, str, str]]:
+    """name -> (kind seen, initial, final, motion) of the objects watched (see the
+    module); without an appearance model the kind is the case's."""
+    out: dict[str, tuple[str, str, str, str]] = {}
+    moved = list(seen.moves)
+    for obj, name in zip(moved, case.demonstrated, strict=False):
+        out[name] = _row(obj, case.objects[name][0], looks)
+    taken = {id(o) for o in moved[:len(out)]}
+    rest = [o for o in seen.objects if id(o) not in taken]
+    free = [n for n in case.objects if n not in out]
+    for obj in rest:
+        row = _row(obj, None, looks)
+        fits = [n for n in free if (not looks or case.objects[n][0] == row[0])
+                and case.objects[n][1] == row[1]] or free
+        if fits:
+            name = fits[0]
+            free.remove(name)
+            out[name] = _row(obj, case.objects[name][0], looks)
+    return {n: out[n] for n in case.objects if n in out}
+
+
+def _row(obj: Any, kind: str | None, looks: bool) -> tuple[str, str, str, str]:
+    k = obj.guess.kind if looks and obj.guess is not None else kind
+    return (k or "", obj.track.initial, obj.end, obj.motion)
 
 
 def _truth(robot: Any, names: Sequence[str]) -> dict[str, str]:
@@ -192,21 +230,27 @@ def _repeat(robot: Any, model: Model, scene: Scene, motions: Mapping[str, str]) 
 
 def run_case(model: Model, robot: Any, rules: RuleSet, case: TidyCase, *,
              approach: str = "rules", costs: Costs | None = None,
-             motion: str | None = None) -> TidyRun:
+             motion: str | None = None, appearance: AppearanceModel | None = None) -> TidyRun:
     """Run ``approach`` (one of TIDY_APPROACHES) on ``case`` with ``robot`` (a Robot,
     Demonstrator and GroundTruth on the model's domain). ``motion``: how the person moves
-    objects (default the domain's lifting motion)."""
+    objects (default the domain's lifting motion); ``appearance``: the kinds' looks (None:
+    the robot is told each object's kind)."""
     if approach not in TIDY_APPROACHES:
         raise UnknownNameError("approach", approach, TIDY_APPROACHES)
     costs = costs or Costs()
     motion = motion or robot.domain.motion(lifted=True) or model.domain.motions[0]
-    scene, motions = _demonstrate(robot, rules, case, motion)
-    kinds = {n: k for n, (k, _) in case.objects.items()}
+    scene, motions = _demonstrate(robot, rules, case, motion, appearance)
+    kinds = {o.name: o.kind for o in scene.objects}
     tidy = TidyPlanner(model, costs=costs)
     rule, correct, helps, predicted, actions, explaining = None, None, 0, None, 0, None
+    sources: dict[str, int] = {}
+    wrong = 0
     if approach == "repeat":
         actions = _repeat(robot, model, scene, motions)
     else:
+        view = (TableView(robot, kinds=kinds, appearance=appearance)
+                if has_camera(robot) else None)
+        now = first_look(view, {o.name: o.final for o in scene.objects})
         if approach == "rules":
             post = rule_posterior(rules, scene, outcome=outcome_given_target(
                 model.transitions, horizon=costs.horizon))
@@ -215,16 +259,18 @@ def run_case(model: Model, robot: Any, rules: RuleSet, case: TidyCase, *,
             correct = post.rule == case.rule
             explaining = _explaining(rules, scene)
             targets = rule_targets(rules, rule, kinds)
-            now = _truth(robot, list(kinds))
             predicted = tidy.plan(rules, rule, {n: (kinds[n], now[n]) for n in kinds}).p_complete
         else:
             targets = _goal_targets(model, scene, costs)
         steps = finish(robot, tidy, kinds, targets, costs=costs, motion=motion,
-                       current=_truth(robot, list(kinds)))
+                       current=now, view=view)
         helps += sum(st.what == "ask" for st in steps)
         actions = sum(st.what == "act" for st in steps)
-    final = _truth(robot, list(kinds))
-    want = rule_targets(rules, case.rule, kinds)
+        sources = dict(Counter(st.source for st in steps))
+        wrong = sum(st.truth is not None and st.truth != st.seen for st in steps)
+    final = _truth(robot, list(case.objects))
+    want = rule_targets(rules, case.rule, {n: k for n, (k, _) in case.objects.items()})
     return TidyRun(approach=approach, case=case, rule=rule, rule_correct=correct,
                    complete=all(final[n] == t for n, t in want.items()), helps=helps,
-                   actions=actions, predicted=predicted, final=final, explaining=explaining)
+                   actions=actions, predicted=predicted, final=final, explaining=explaining,
+                   sources=sources, disagreements=wrong)

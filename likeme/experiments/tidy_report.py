@@ -13,8 +13,9 @@ import html
 import io
 import json
 import math
+from collections import Counter
 from collections.abc import Callable, Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
@@ -24,8 +25,14 @@ from likeme.core import Costs, Model
 from likeme.core.files import write_atomic
 from likeme.core.rules import RuleSet
 from likeme.experiments.tidy import TIDY_APPROACHES, TidyRun, run_case, tidy_cases
+from likeme.explore.appearance_trials import fit_appearance
+from likeme.perception.appearance import AppearanceModel
 
 __all__ = ["TidySummary", "tidy_experiment", "write_tidy"]
+
+#: Frames per kind and start state for the appearance model fitted before the cases: a
+#: diagonal Gaussian over six features is well placed by a handful.
+APPEARANCE_TRIALS = 5
 
 _LABELS = {"rules": "rules (likeme)", "repeat": "repeat the moves",
            "goals": "per-object goals"}
@@ -37,7 +44,10 @@ class TidySummary:
     ``rule_accuracy``: moves demonstrated -> (correct MAP rules, cases); ``unambiguous``:
     (correct, cases) over the cases of two or more moves that one rule alone explains;
     ``predicted``: mean predicted completion of the rules approach, ``executed`` its rate,
-    ``se`` the standard error of the executed rate (binomial at the predicted rate)."""
+    ``se`` the standard error of the executed rate (binomial at the predicted rate);
+    ``sources``: the loop's steps by where their states came from (camera, reported,
+    person) over every approach, ``disagreements``: steps whose state seen differed from
+    the ground truth."""
 
     runs: tuple[TidyRun, ...]
     completion: dict[str, float]
@@ -48,6 +58,8 @@ class TidySummary:
     predicted: float
     executed: float
     se: float
+    sources: dict[str, int] = field(default_factory=dict)
+    disagreements: int = 0
 
     def to_dict(self) -> dict[str, Any]:
         return {"cases": len({r.case.seed for r in self.runs}), "completion": self.completion,
@@ -55,7 +67,8 @@ class TidySummary:
                 "rule_accuracy": {str(m): {"correct": c, "cases": n}
                                   for m, (c, n) in self.rule_accuracy.items()},
                 "unambiguous": {"correct": self.unambiguous[0], "cases": self.unambiguous[1]},
-                "predicted": self.predicted, "executed": self.executed, "se": self.se}
+                "predicted": self.predicted, "executed": self.executed, "se": self.se,
+                "sources": self.sources, "disagreements": self.disagreements}
 
 
 def _mean(xs: Sequence[float]) -> float:
@@ -80,19 +93,28 @@ def summarise(runs: Sequence[TidyRun]) -> TidySummary:
         rule_accuracy=dict(sorted(acc.items())),
         unambiguous=(sum(bool(r.rule_correct) for r in clear), len(clear)), predicted=pred,
         executed=_mean([float(r.complete) for r in by["rules"]]),
-        se=math.sqrt(pred * (1 - pred) / n) if n and not math.isnan(pred) else math.nan)
+        se=math.sqrt(pred * (1 - pred) / n) if n and not math.isnan(pred) else math.nan,
+        sources=dict(sum((Counter(r.sources) for r in runs), Counter())),
+        disagreements=sum(r.disagreements for r in runs))
 
 
 def tidy_experiment(model: Model, robot: Callable[[], Any], rules: RuleSet, *, cases: int,
                     seed: int = 0, costs: Costs | None = None,
+                    appearance: AppearanceModel | None = None,
+                    appearance_trials: int = APPEARANCE_TRIALS,
                     progress: Callable[[int, int], None] | None = None) -> TidySummary:
-    """Every approach on ``cases`` seeded cases, on one robot built from ``robot``."""
+    """Every approach on ``cases`` seeded cases, on one robot built from ``robot``.
+    ``appearance``: the kinds' looks; None: fitted first from the robot's own frames
+    (``appearance_trials`` per kind and start state; 0: the robot is told the kinds)."""
     bot = robot()
+    if appearance is None and appearance_trials > 0:
+        appearance = fit_appearance(bot, trials=appearance_trials, seed=seed)
     runs = []
     todo = tidy_cases(rules, n_cases=cases, seed=seed)
     for j, case in enumerate(todo):
         for approach in TIDY_APPROACHES:
-            runs.append(run_case(model, bot, rules, case, approach=approach, costs=costs))
+            runs.append(run_case(model, bot, rules, case, approach=approach, costs=costs,
+                                 appearance=appearance))
         if progress is not None:
             progress(j + 1, len(todo))
     return summarise(runs)
@@ -105,6 +127,9 @@ def _figure(s: TidySummary, path: Path) -> Path:
     ax1.bar([_LABELS[a] for a in names], [s.completion[a] for a in names],
             color=["#2ca02c", "#7f7f7f", "#1f77b4"])
     ax1.axhline(s.predicted, color="k", ls="--", lw=1, label="likeme predicted")
+    if not math.isnan(s.se):
+        ax1.axhspan(s.predicted - 2 * s.se, s.predicted + 2 * s.se, color="k", alpha=0.1,
+                    label="± 2 standard errors")
     ax1.set_ylim(0, 1)
     ax1.set_ylabel("tables completed")
     ax1.legend(loc="upper right", fontsize=8)
@@ -138,7 +163,9 @@ def tidy_html(s: TidySummary) -> str:
             f"cases of two or more moves that one rule alone explains: "
             f"{s.unambiguous[0]}/{s.unambiguous[1]}. "
             f"Completion predicted by the plan {s.predicted:.2f}, executed {s.executed:.2f} "
-            f"(± {s.se:.2f} one standard error).</p>")
+            f"(± {s.se:.2f} one standard error). The loop's states came from "
+            + ", ".join(f"{k} {v}" for k, v in sorted(s.sources.items()))
+            + f" steps; the camera disagreed with the ground truth on {s.disagreements}.</p>")
 
 
 def write_tidy(out: str | Path, s: TidySummary) -> dict[str, Path]:

@@ -46,7 +46,7 @@ def test_rules_finish_what_the_baselines_do_not(setting, tmp_path) -> None:
     costs = Costs.from_tau(0.5, horizon=2)
     s = tidy_experiment(model, ScriptedRobot, rules, cases=6, seed=0, costs=costs)
     assert s.completion["rules"] >= max(s.completion["repeat"], s.completion["goals"]) + 0.3
-    assert s.helps["repeat"] == s.helps["goals"] == 0  # the baselines never ask
+    assert s.helps["repeat"] == 0  # repeating the moves never asks
     again = tidy_experiment(model, ScriptedRobot, rules, cases=6, seed=0, costs=costs)
     assert again.to_dict() == s.to_dict()  # deterministic under the seed
     files = write_tidy(tmp_path, s)
