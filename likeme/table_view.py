@@ -20,15 +20,18 @@ colour and size. Blobs are then assigned to objects by the cheapest assignment (
   under the kind's Gaussian (with an appearance model);
 - for an object that should not have moved (not in ``moved``) and was seen before, how
   far the blob is from where it was, in ``MATCH_RADIUS`` units, squared;
-- for an object not seen before, ``STATE_MISMATCH`` when the blob is not in its hinted
-  state.
+- for an object whose position is not known (not seen before, or hidden at the last
+  look), ``STATE_MISMATCH`` when the blob is not in the state hinted or last believed.
 
 Blobs are split first where touching objects merged: at the objects' last positions
-(``merge.split_merged``), and, while fewer blobs than objects are seen, by the height dip
-or the two colours where they meet (``merge.split_touching``).
+(``merge.split_merged``), and, at the first look, when fewer blobs are seen than objects
+are hinted on the table, by the height dip or the two colours where they meet
+(``merge.split_touching``).
 
-An object may also be left unseen at ``UNSEEN_COST``. One that may have moved is then in
-the domain's state outside the table (the camera masks everything beyond the table's
+An object may also be left unseen at ``UNSEEN_COST``. One that may have moved and is
+left unseen while a blob is matched to no object is that blob, however unlike its kind
+it looks (two objects that came to rest touching merge into one blob of mixed colour);
+with no blob left over, it is in the domain's state outside the table (the camera masks everything beyond the table's
 edge), or, in a domain without one, unknown (``None``: the caller falls back to what the
 action reported); one that should not have moved keeps the state it was last believed
 in (hidden or merged with another, not gone).
@@ -45,13 +48,14 @@ from scipy.optimize import linear_sum_assignment
 
 from likeme.perception.appearance import AppearanceModel, KindGuess, appearance_features
 from likeme.perception.background import Background
+from likeme.perception.frames import Frame
 from likeme.perception.merge import split_merged, split_touching
 from likeme.perception.segment import segment
 from likeme.perception.skin import SkinModel
 from likeme.perception.state import Detection, describe_blob
 
 __all__ = ["TableView", "Look", "Sighting", "has_camera", "MATCH_RADIUS", "UNSEEN_COST",
-           "UNSEEN_MOVED_COST", "STATE_MISMATCH"]
+           "MOVED_UNSEEN_COST", "STATE_MISMATCH"]
 
 #: A blob this far from where an unmoved object was costs 1 (as much as a kind's mean
 #: squared z-score of 1) [m]: half the objects' spacing on the paper's table.
@@ -59,13 +63,13 @@ MATCH_RADIUS = 0.08
 #: The cost of leaving an object unseen: an unmoved object more than two match radii
 #: away, or a blob two standard deviations off the kind's looks on every feature.
 UNSEEN_COST = 4.0
-#: The cost of leaving an object that may have moved unseen: so high that a blob no other
-#: object explains is taken to be it (however unlike its kind it looks: two objects that
-#: came to rest touching merge into one blob of mixed colour), and it is only "gone" (off
-#: the table) when no blob is left.
-UNSEEN_MOVED_COST = 1e4
-#: The cost of a first sighting outside the state the object is believed to be in.
-STATE_MISMATCH = 4.0
+#: The cost of leaving an object that may have moved unseen: less than an unmoved one's,
+#: so that it never takes a blob from an object that stayed where it was (its own costs
+#: nothing for position); a blob left over is given to it afterwards (see the module).
+MOVED_UNSEEN_COST = UNSEEN_COST / 2
+#: The cost of sighting an object whose position is not known (never seen, or hidden at
+#: the last look) outside the state it is believed to be in: more than leaving it unseen.
+STATE_MISMATCH = 9.0
 _FORBIDDEN = 1e9  # an assignment that must not happen (another object's "unseen" slot)
 
 
@@ -116,25 +120,27 @@ class TableView:
         self.where_: dict[str, tuple[float, float]] = {}
         self.believed_: dict[str, str | None] = {}
 
-    def look(self, *, moved: Collection[str] = (),
-             hints: Mapping[str, str] | None = None) -> Look:
+    def look(self, *, moved: Collection[str] = (), hints: Mapping[str, str] | None = None,
+             frame: Frame | None = None) -> Look:
         """Where every object is now. ``moved``: the objects that may have moved since
         the last look (the one acted on); ``hints``: states believed for objects not seen
-        before."""
+        before; ``frame``: the robot's frame to read (default: a new one)."""
         spec = self.robot.domain
-        frame = self.robot.observe()
+        frame = self.robot.observe() if frame is None else frame
         camera = self.robot.camera
         seg = segment(frame, camera=camera, background=self.background,
                       skin=SkinModel.for_camera(camera.extra), table=spec.table)
         priors = list(self.where_.values())
         blobs = split_merged(seg.blobs, priors) if len(priors) >= 2 else list(seg.blobs)
-        if len(blobs) < len(self.kinds):
+        if not self.where_ and len(blobs) < self._on_table(hints or {}):
             blobs = [p for b in blobs for p in split_touching(b, frame.color[b.v, b.u])]
         dets = [describe_blob(b, domain=spec) for b in blobs]
         feats = [appearance_features(b, d, frame) for b, d in zip(blobs, dets, strict=True)]
         names = list(self.kinds)
-        cost = self._costs(names, dets, feats, set(moved), dict(hints or {}))
+        believed = {n: s for n, s in self.believed_.items() if s is not None and n not in moved}
+        cost = self._costs(names, dets, feats, set(moved), {**believed, **(hints or {})})
         rows, cols = linear_sum_assignment(cost)
+        cols = _leftovers(cols, cost, [n in moved for n in names], len(dets))
         out: dict[str, Sighting] = {}
         used = 0
         for i, j in zip(rows, cols, strict=True):
@@ -148,6 +154,10 @@ class TableView:
                 self.where_.pop(name, None)
             self.believed_[name] = out[name].state
         return Look(objects={n: out[n] for n in names}, extra=len(dets) - used)
+
+    def _on_table(self, hints: Mapping[str, str]) -> int:
+        regions = self.robot.domain.regions
+        return sum(s in regions and regions[s].on_table for s in hints.values())
 
     def _unseen(self, name: str, moved: Collection[str],
                 hints: Mapping[str, str] | None) -> str | None:
@@ -170,7 +180,7 @@ class TableView:
         """(n_objects, n_blobs + n_objects): blob costs, then each object's unseen slot."""
         n, m = len(names), len(dets)
         cost = np.full((n, m + n), _FORBIDDEN)
-        cost[np.arange(n), m + np.arange(n)] = [UNSEEN_MOVED_COST if x in moved else UNSEEN_COST
+        cost[np.arange(n), m + np.arange(n)] = [MOVED_UNSEEN_COST if x in moved else UNSEEN_COST
                                                 for x in names]
         if not m:
             return cost
@@ -195,3 +205,15 @@ class TableView:
         k = np.array([kinds.index(self.kinds[n]) for n in names])
         z = (x[None, :, :] - model.means_[k][:, None, :]) / model.stds_[k][:, None, :]
         return (z * z).mean(axis=-1)
+
+
+def _leftovers(cols: np.ndarray, cost: np.ndarray, moved: list[bool], m: int) -> np.ndarray:
+    """Give each unseen moved object the cheapest blob matched to no object, if any."""
+    cols = cols.copy()
+    free = set(range(m)) - {int(j) for j in cols if j < m}
+    for i in np.argsort([cost[i, cols[i]] for i in range(len(cols))]):
+        if moved[i] and cols[i] >= m and free:
+            j = min(free, key=lambda b: cost[i, b])
+            cols[i] = j
+            free.discard(j)
+    return cols

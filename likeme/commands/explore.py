@@ -57,6 +57,12 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
                              "are made with (default 0.5)")
     parser.add_argument("--tau", default="0.5", metavar="T",
                         help="with --budget: the act-or-ask threshold the decisions use")
+    parser.add_argument("--distractors", type=int, default=0, metavar="K",
+                        help="K other objects of the domain's kinds on the table in every "
+                             "trial, seeded, away from the object tried (default 0)")
+    parser.add_argument("--appearance", action="store_true",
+                        help="record appearance samples (colour, size) of the objects the "
+                             "robot laid out, for likeme fit-appearance --log")
     parser.add_argument("--seed", type=int, default=0, help="base seed (default 0)")
     add_executor_arguments(parser)
     parser.add_argument("--log", required=True, help="JSON Lines log to append to / resume")
@@ -96,7 +102,11 @@ def _explore(args: argparse.Namespace) -> Any:
         return explore(robot_factory(args), log=args.log, kinds=args.kinds, states=args.states,
                        actions=args.actions, trials=10 if args.trials is None else args.trials,
                        seed=args.seed, workers=args.workers, executor=args.executor,
-                       address=args.address, progress=not args.quiet)
+                       address=args.address, progress=not args.quiet,
+                       distractors=args.distractors, appearance=args.appearance)
+    if args.distractors or args.appearance:
+        raise DataError("--distractors and --appearance are for uniform exploration "
+                        "(--trials), not yet for --budget")
     return explore_directed(
         robot_factory(args), log=args.log, budget=args.budget, kinds=args.kinds, states=args.states,
         actions=args.actions, focus=None if args.decision is None else tuple(args.decision),

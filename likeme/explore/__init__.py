@@ -33,6 +33,7 @@ from likeme.explore.log import LogContents, LogWriter, read_log, trial_key
 from likeme.explore.pool import RobotPool
 from likeme.explore.progress import progress_bar
 from likeme.explore.seeds import trial_seed
+from likeme.explore.crowded import check_distractors, crowded_task
 from likeme.explore.trial import OBJECT, TrialSpec, perceive_state, run_trial, start_scene
 from likeme.robot import Robot
 
@@ -163,14 +164,15 @@ def _maybe_pool(pool: Executor | None, robot: Callable[[], Robot], workers: int,
 
 def _run(writer: LogWriter, todo: list[TrialSpec], done: dict[tuple, dict[str, Any]], *,
          seed: int, pool: Executor | None, robot: Callable[[], Robot], workers: int,
-         executor: str, address: str | None, bar: Callable[[], Any]) -> None:
+         executor: str, address: str | None, bar: Callable[[], Any],
+         task: Callable[..., dict[str, Any]] = run_trial) -> None:
     """Run ``todo`` and log each trial; the bar appears once the workers have started
     (so that an executor's error is the only line on the screen)."""
     jobs = [(spec, trial_seed(seed, TRIAL_SEED_TAG, *spec)) for spec in todo]
     wrong = sum(r["next_state"] != r.get("true_state", r["next_state"]) for r in done.values())
     with _maybe_pool(pool, robot, workers, executor, address, bool(jobs)) as active, \
             bar() as shown:
-        for index, record in active.run(run_trial, jobs) if jobs else ():
+        for index, record in active.run(task, jobs) if jobs else ():
             writer.write(record)
             done[tuple(todo[index])] = record
             wrong += record["next_state"] != record["true_state"]
@@ -184,24 +186,29 @@ def explore(robot: Callable[[], Robot] = simulated_robot, *, log: str | Path,
             states: Sequence[str] | None = None, actions: Sequence[str] | None = None,
             trials: int = 10, seed: int = 0, workers: int = 1, progress: bool = False,
             executor: str = "local", address: str | None = None,
-            pool: Executor | None = None) -> ExploreResult:
+            pool: Executor | None = None, distractors: int = 0,
+            appearance: bool = False) -> ExploreResult:
     """Run the missing trials of an exploration on robots built by ``robot`` (a picklable
     factory, one robot per worker) and append them to ``log``. ``executor``: where the
     workers run, one of EXECUTORS (``address``: the Ray cluster; see ``make_executor``).
     ``pool``: an open Executor to use instead (its factory and workers win). ``domain``:
     the DomainSpec (or file) the robots speak, recorded in the log's header (see
-    :func:`domain_of`)."""
+    :func:`domain_of`). ``distractors``: other objects on the table in every trial, and
+    ``appearance``: record appearance samples (see ``likeme.explore.crowded``)."""
     spec = domain_of(robot, domain)
     log = Path(log)
     plan = plan_trials(spec.domain, kinds=kinds, states=states, actions=actions,
                        trials=trials)
-    with LogWriter(log, header=log_header(spec, seed=seed)) as writer:
+    task = crowded_task(distractors=distractors, appearance=appearance)
+    header = log_header(spec, seed=seed) | ({"distractors": distractors} if distractors else {})
+    with LogWriter(log, header=header) as writer:
         contents = writer.contents
         _check_header(log, contents.header, spec, seed)
+        check_distractors(log, contents.header, distractors)
         done = _existing(log, contents, plan, seed)
         todo = [t for t in plan if tuple(t) not in done]
         _run(writer, todo, done, seed=seed, pool=pool, robot=robot, workers=workers,
-             executor=executor, address=address,
+             executor=executor, address=address, task=task,
              bar=partial(progress_bar, len(plan), desc="explore", enabled=progress,
                          initial=len(done)))
     records = [done[tuple(spec)] for spec in plan]

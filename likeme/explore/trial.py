@@ -12,9 +12,9 @@ from typing import Any, NamedTuple
 
 from likeme.core.errors import WorldError
 from likeme.perception import Background, detect
-from likeme.robot import Robot
+from likeme.robot import Outcome, Robot
 
-__all__ = ["TrialSpec", "OBJECT", "start_scene", "perceive_state", "run_trial"]
+__all__ = ["TrialSpec", "OBJECT", "start_scene", "perceive_state", "run_trial", "trial_record"]
 
 #: The name of the one object on the table during exploration.
 OBJECT = "object"
@@ -56,6 +56,12 @@ def run_trial(robot: Robot, spec: TrialSpec, seed: int) -> dict[str, Any]:
     background = start_scene(robot, spec.kind, spec.state, seed=seed)
     outcome = robot.act(OBJECT, spec.action)
     perceived = perceive_state(robot, background)
+    return trial_record(spec, seed, perceived, outcome, start)
+
+
+def trial_record(spec: TrialSpec, seed: int, perceived: str, outcome: Outcome,
+                 start: float) -> dict[str, Any]:
+    """The log record of a trial begun at ``start`` (``time.perf_counter()``)."""
     return {
         "kind": spec.kind, "state": spec.state, "action": spec.action,
         "next_state": perceived, "true_state": outcome.final_state,
