@@ -31,10 +31,10 @@ are hinted on the table, by the height dip or the two colours where they meet
 An object may also be left unseen at ``UNSEEN_COST``. One that may have moved and is
 left unseen while a blob is matched to no object is that blob, however unlike its kind
 it looks (two objects that came to rest touching merge into one blob of mixed colour);
-with no blob left over, it is in the domain's state outside the table (the camera masks everything beyond the table's
-edge), or, in a domain without one, unknown (``None``: the caller falls back to what the
-action reported); one that should not have moved keeps the state it was last believed
-in (hidden or merged with another, not gone).
+with no blob left over, it is in the domain's state outside the table (the camera masks
+everything beyond the table's edge), or, in a domain without one, unknown (``None``: the
+caller falls back to what the action reported). One that should not have moved keeps
+the state it was last believed in (hidden or merged with another, not gone).
 """
 
 from __future__ import annotations

@@ -27,13 +27,13 @@ from typing import Any
 from likeme.core import Domain
 from likeme.core.errors import DataError
 from likeme.core.experience import LOG_FORMAT, TRIAL_SEED_TAG
+from likeme.explore.crowded import check_distractors, crowded_task
 from likeme.explore.executor import EXECUTORS, IN_FLIGHT_PER_WORKER, Executor, make_executor
 from likeme.explore.factory import RobotFactory, load_factory
 from likeme.explore.log import LogContents, LogWriter, read_log, trial_key
 from likeme.explore.pool import RobotPool
 from likeme.explore.progress import progress_bar
 from likeme.explore.seeds import trial_seed
-from likeme.explore.crowded import check_distractors, crowded_task
 from likeme.explore.trial import OBJECT, TrialSpec, perceive_state, run_trial, start_scene
 from likeme.robot import Robot
 
