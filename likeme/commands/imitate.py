@@ -38,6 +38,9 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--rule", default=None,
                         help="with --scene: the person's answer when the robot asks "
                              "'did you mean ...?' (default: its most probable rule)")
+    parser.add_argument("--appearance", metavar="FILE", default=None,
+                        help="with --scene: the kinds' looks (likeme fit-appearance), to "
+                             "tell the objects apart each time the robot looks again")
     parser.add_argument("--robot-from", dest="robot_from", default=None,
                         help="where the robot's object starts (default: as the human's)")
     belief.add_arguments(parser)
@@ -127,6 +130,8 @@ def run(args: argparse.Namespace) -> int:
                             file_horizon=spec.horizon)
     if args.scene is not None:
         return _run_scene(args, factory, model, costs, spec)
+    if args.appearance is not None:
+        raise DataError("--appearance tells the objects of a --scene apart; give --scene")
     if args.rule is not None:
         raise DataError("--rule answers the robot's question about a --scene; give --scene")
     dom = model.domain
@@ -185,7 +190,7 @@ def _run_scene(args: argparse.Namespace, factory: Any, model: Any, costs: Any,
     robot = factory()
     try:
         episode = imitate_scene(model, robot, args.scene, raw_rules=spec.rules, costs=costs,
-                                seed=args.seed, rule=args.rule)
+                                seed=args.seed, rule=args.rule, appearance=args.appearance)
     finally:
         close = getattr(robot, "close", None)
         if callable(close):

@@ -8,6 +8,7 @@ import json
 from typing import Any
 
 from likeme.core import Costs, Model
+from likeme.core.errors import DataError
 from likeme.core.files import load_json, read_bounded
 from likeme.core.rules import RuleSet
 from likeme.core.scene import MAX_SCENE_BYTES, Scene
@@ -17,16 +18,24 @@ __all__ = ["imitate_scene", "episode_lines", "print_episode"]
 
 
 def imitate_scene(model: Model, robot: Any, scene_path: str, *, raw_rules: Any,
-                  costs: Costs, seed: int, rule: str | None) -> TidyEpisode:
+                  costs: Costs, seed: int, rule: str | None,
+                  appearance: str | None = None) -> TidyEpisode:
     """The tidy episode on ``robot``; ``rule``: the person's answer when asked (None: the
-    MAP rule stands)."""
+    MAP rule stands); ``appearance``: an appearance model file (the loop's looks)."""
+    from likeme.perception.appearance import read_appearance  # noqa: PLC0415
+
     scene = Scene.read(scene_path, model.domain)
+    looks = None if appearance is None else read_appearance(appearance)
+    missing = [o.kind for o in scene.objects if looks is not None and o.kind not in looks.kinds]
+    if missing:
+        raise DataError(f"{appearance}: no appearance of kind {missing[0]!r} (the file has "
+                        f"{', '.join(looks.kinds)}); fit it in the robot's domain")
     rules = RuleSet.from_dict(model.domain, raw_rules, where="--domain")
     if rule is not None:
         rules.index(rule)
     answer = None if rule is None else (lambda _q, _p: rule)
     return tidy_scene(model, robot, rules, scene, costs=costs, seed=seed, answer=answer,
-                      unsure=_ambiguous(scene_path))
+                      unsure=_ambiguous(scene_path), appearance=looks)
 
 
 def _ambiguous(scene_path: str) -> set[str]:
@@ -50,7 +59,7 @@ def episode_lines(ep: TidyEpisode) -> list[str]:
         what = "asks the person" if s.what == "ask" else s.action
         truth = "" if s.truth in (None, s.seen) else f" (really {s.truth})"
         lines.append(f"step {n}: {s.name} ({s.kind}) -> {s.target}: {what}; "
-                     f"sees {s.seen}{truth}")
+                     f"sees {s.seen} ({s.source}){truth}")
     lines.append(("complete" if ep.complete else "not complete")
                  + f": {ep.helps} request(s) for help; "
                  + ", ".join(f"{n} {s}" for n, s in ep.final.items()))

@@ -8,7 +8,7 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
-from likeme.core import Costs, Domain, Model, learn, load_model
+from likeme.core import Costs, DataError, Domain, Model, learn, load_model
 from likeme.core.files import make_folder
 from likeme.core.rules import RuleSet
 from likeme.experiments.cache import RunCache
@@ -25,8 +25,10 @@ from likeme.explore import (
     domain_of,
     explore,
     make_executor,
+    progress_bar,
     simulated_robot,
 )
+from likeme.explore.appearance_trials import samples_from_log
 from likeme.robot import check_model_domain
 
 __all__ = ["ReproduceResult", "reproduce", "model_from"]
@@ -82,7 +84,9 @@ def reproduce(*, out: str | Path, model: Model | str | Path | None = None,
     of that many trials per row, explored into ``out/study-bank.jsonl`` (seed + 1).
     tidy: seeded scenes of the tidy-up experiment (0: none; rules from the domain file's
     ``[rules]``, costs and horizon from its ``[costs]``), written as tidy.json, tidy.png
-    and a section of the report.
+    and a section of the report; the appearance model it needs comes from the
+    exploration's own frames (explored with appearance samples), else from a pass of
+    its own.
     """
     spec = domain_of(robot, domain)
     out = Path(out)
@@ -95,7 +99,7 @@ def reproduce(*, out: str | Path, model: Model | str | Path | None = None,
         if model is None:
             log = out / "explore.jsonl"
             explored = explore(robot, log=log, domain=spec, kinds=kinds, trials=trials,
-                               seed=seed, progress=progress, pool=pool)
+                               seed=seed, progress=progress, pool=pool, appearance=tidy > 0)
             model = learn(log, prior=0.0 if prior is None else prior)
             source = f"learned from {log.name} ({len(explored.records)} trials)"
             model.save(out / "model.json")
@@ -126,7 +130,15 @@ def reproduce(*, out: str | Path, model: Model | str | Path | None = None,
         rules = RuleSet.from_dict(model.domain, spec.rules, where=spec.source)
         costs = Costs.from_mapping({**spec.costs, "horizon": spec.horizon or 1},
                                    actions=model.domain.actions)
-        tidied = tidy_experiment(model, robot, rules, cases=tidy, seed=seed, costs=costs)
+        looks = None  # the exploration's own appearance samples when it recorded them
+        if explored is not None and kinds == tuple(model.domain.kinds):
+            try:
+                looks = samples_from_log(explored.log, kinds).fit(kinds)
+            except DataError:  # a log explored without them: a pass of its own instead
+                looks = None
+        with progress_bar(tidy, desc="tidy-up", enabled=progress) as bar:
+            tidied = tidy_experiment(model, robot, rules, cases=tidy, seed=seed, costs=costs,
+                                     appearance=looks, progress=lambda done, _n: bar.update(1))
     predicted = predicted_table(model, tau=tau, kinds=kinds, confidence=confidence)
     files = {"fig5": fig5(model, out / "fig5.png", kinds=kinds),
              "fig6": fig6(model, out / "fig6.png", tau=tau, kinds=kinds)}

@@ -61,6 +61,12 @@ class TidySummary:
     sources: dict[str, int] = field(default_factory=dict)
     disagreements: int = 0
 
+    @property
+    def within_noise(self) -> bool:
+        """Whether the executed completion is within two standard errors of the predicted
+        one (the issue's "within sampling noise")."""
+        return bool(abs(self.executed - self.predicted) <= 2 * self.se)
+
     def to_dict(self) -> dict[str, Any]:
         return {"cases": len({r.case.seed for r in self.runs}), "completion": self.completion,
                 "helps": self.helps, "actions": self.actions,
@@ -68,7 +74,8 @@ class TidySummary:
                                   for m, (c, n) in self.rule_accuracy.items()},
                 "unambiguous": {"correct": self.unambiguous[0], "cases": self.unambiguous[1]},
                 "predicted": self.predicted, "executed": self.executed, "se": self.se,
-                "sources": self.sources, "disagreements": self.disagreements}
+                "sources": self.sources, "disagreements": self.disagreements,
+                "within_noise": self.within_noise}
 
 
 def _mean(xs: Sequence[float]) -> float:
@@ -163,7 +170,8 @@ def tidy_html(s: TidySummary) -> str:
             f"cases of two or more moves that one rule alone explains: "
             f"{s.unambiguous[0]}/{s.unambiguous[1]}. "
             f"Completion predicted by the plan {s.predicted:.2f}, executed {s.executed:.2f} "
-            f"(± {s.se:.2f} one standard error). The loop's states came from "
+            f"(± {s.se:.2f} one standard error; within two: "
+            f"{'yes' if s.within_noise else 'no'}). The loop's states came from "
             + ", ".join(f"{k} {v}" for k, v in sorted(s.sources.items()))
             + f" steps; the camera disagreed with the ground truth on {s.disagreements}.</p>")
 

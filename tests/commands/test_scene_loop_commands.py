@@ -61,9 +61,11 @@ def test_watch_infer_imitate_on_a_multi_move_recording(files) -> None:
     assert infer.returncode == 0, infer.stderr
     post = json.loads(infer.stdout)["rules"]
     assert max(post, key=post.get) in ("fruit_left", "all_left")
-    run = likeme("imitate", model, "--scene", path, *ROBOT, "--json")
+    run = likeme("imitate", model, "--scene", path, *ROBOT, "--appearance", looks, "--json")
     assert run.returncode == 0, run.stderr
     ep = json.loads(run.stdout)
+    assert all(s["source"] == "camera" for s in ep["steps"])  # it looked again each time
+    assert all(s["seen_kind"] == s["kind"] for s in ep["steps"] if s["what"] == "act")
     assert ep["rule"] in ("fruit_left", "all_left")
     if ep["rule"] == "all_left":  # the untouched chicken is the robot's job (or asked for)
         assert [s["name"] for s in ep["steps"]][:1] == [o["name"] for o in scene["objects"]
@@ -72,6 +74,7 @@ def test_watch_infer_imitate_on_a_multi_move_recording(files) -> None:
     told = likeme("imitate", model, "--scene", path, *ROBOT, "--rule", "all_left")
     assert told.returncode == 0, told.stderr
     assert "step 1:" in told.stdout and "request(s) for help" in told.stdout
+    assert "(camera)" in told.stdout
 
 
 def test_bad_inputs_are_one_line(files) -> None:

@@ -69,12 +69,17 @@ def test_a_case_run_by_hand(setting) -> None:
 def test_reproduce_tidy_through_the_cli(tmp_path) -> None:
     out = tmp_path / "r"
     proc = subprocess.run(
-        [sys.executable, "-m", "likeme.cli", "reproduce", "--model", "gambit",
+        [sys.executable, "-m", "likeme.cli", "reproduce", "--trials", "1", "--workers", "1",
          "--executions", "0", "--tidy", "2", "--robot", "likeme.testing:ScriptedRobot",
          "--out", str(out), "--quiet"], capture_output=True, text=True, timeout=300)
     assert proc.returncode == 0, proc.stderr
     assert "tidy-up: completed" in proc.stdout
     assert (out / "tidy.png").exists() and "Tidying a table" in (out / "report.html").read_text()
+    # the exploration recorded the appearance samples the tidy-up's looks were fitted on
+    records = [json.loads(x) for x in (out / "explore.jsonl").read_text().splitlines()[1:]]
+    assert all("appearance" in r for r in records)
+    tidy = json.loads((out / "tidy.json").read_text())
+    assert tidy["sources"].get("camera", 0) > 0 and set(tidy["sources"]) <= {"camera"}
     bad = subprocess.run([sys.executable, "-m", "likeme.cli", "reproduce", "--model", "gambit",
                           "--tidy", "-1", "--out", str(out)], capture_output=True, text=True,
                          timeout=60)
