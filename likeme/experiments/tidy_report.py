@@ -160,20 +160,22 @@ def tidy_html(s: TidySummary) -> str:
     rows = "".join(f"<tr><td>{html.escape(_LABELS[a])}</td><td>{s.completion[a]:.2f}</td>"
                    f"<td>{s.helps[a]:.2f}</td><td>{s.actions[a]:.2f}</td></tr>"
                    for a in TIDY_APPROACHES)
-    acc = ", ".join(f"{m} move(s): {c}/{n}" for m, (c, n) in s.rule_accuracy.items())
+    acc = "".join(f"<tr><td>{m}</td><td>{c}/{n}</td><td>{c / n:.2f}</td></tr>"
+                  for m, (c, n) in s.rule_accuracy.items())
     cases = len({r.case.seed for r in s.runs})
+    sources = ", ".join(f"{k} {v}" for k, v in sorted(s.sources.items())) or "none"
     return ("<h2>Tidying a table</h2><p class=note>Seeded scenes of 3-5 objects; a hidden "
-            "rule; the person moves 1 to n-1 of the n objects out of place; the robot must "
-            f"finish. {cases} cases.</p><img src=tidy.png><table><tr><th>approach</th>"
+            "rule; the person moves 1 to n-1 of the n objects out of place, in one "
+            "recording the robot watches; the robot must finish, looking again after each "
+            f"action. {cases} cases.</p><img src=tidy.png><table><tr><th>approach</th>"
             "<th>completed</th><th>help requests / case</th><th>own actions / case</th>"
-            f"</tr>{rows}</table><p>Rule accuracy by moves demonstrated: {acc}; on the "
-            f"cases of two or more moves that one rule alone explains: "
-            f"{s.unambiguous[0]}/{s.unambiguous[1]}. "
-            f"Completion predicted by the plan {s.predicted:.2f}, executed {s.executed:.2f} "
-            f"(± {s.se:.2f} one standard error; within two: "
-            f"{'yes' if s.within_noise else 'no'}). The loop's states came from "
-            + ", ".join(f"{k} {v}" for k, v in sorted(s.sources.items()))
-            + f" steps; the camera disagreed with the ground truth on {s.disagreements}.</p>")
+            f"</tr>{rows}</table><table><tr><th>moves demonstrated</th><th>MAP rule = "
+            f"hidden rule</th><th>accuracy</th></tr>{acc}</table><p>On the cases of two or "
+            f"more moves that one rule alone explains: {s.unambiguous[0]}/"
+            f"{s.unambiguous[1]}. Completion predicted by the plan {s.predicted:.2f}, "
+            f"executed {s.executed:.2f} (± {s.se:.2f} one standard error; within two: "
+            f"{'yes' if s.within_noise else 'no'}). The loop's states came from {sources} "
+            f"steps; the camera disagreed with the ground truth on {s.disagreements}.</p>")
 
 
 def write_tidy(out: str | Path, s: TidySummary) -> dict[str, Path]:
