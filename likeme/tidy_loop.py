@@ -33,6 +33,7 @@ from dataclasses import dataclass, replace
 from typing import Any
 
 from likeme.core import Costs, Model
+from likeme.core.errors import FrameError
 from likeme.core.rule_inference import RulePosterior, outcome_given_target, rule_posterior
 from likeme.core.rules import RuleSet
 from likeme.core.scene import Scene
@@ -41,8 +42,8 @@ from likeme.perception.appearance import AppearanceModel
 from likeme.robot import true_state
 from likeme.table_view import Look, TableView, has_camera
 
-__all__ = ["TidyStep", "TidyEpisode", "finish", "tidy_scene", "question", "rule_targets",
-           "SOURCES"]
+__all__ = ["TidyStep", "TidyEpisode", "finish", "first_look", "tidy_scene", "question",
+           "rule_targets", "SOURCES"]
 
 #: Where a step's ``seen`` state came from: the camera, the action's report, or the
 #: state the person was asked to put the object in (a robot without a camera).
@@ -142,6 +143,17 @@ def _next(tidy: TidyPlanner, kinds: Mapping[str, str], targets: Mapping[str, str
     return best
 
 
+def _look(view: TableView | None, **how: Any) -> Look | None:
+    """A look at the table, None without a camera or when the frame is unusable (then
+    the step goes by what was reported)."""
+    if view is None:
+        return None
+    try:
+        return view.look(**how)
+    except FrameError:
+        return None
+
+
 def _seen(look: Look | None, name: str, fallback: str, fallback_source: str,
           now: dict[str, str]) -> tuple[str, str]:
     """The acted-on object's state and source; ``now`` updated from the look."""
@@ -175,7 +187,7 @@ def finish(robot: Any, tidy: TidyPlanner, kinds: Mapping[str, str],
             reported = robot.act(name, plan.action).final_state
             used[name] += 1
             action, how = plan.action, "reported"
-        look = None if view is None else view.look(moved={name})
+        look = _look(view, moved={name})
         seen, source = _seen(look, name, reported, how, now)
         sighting = None if look is None else look.objects[name]
         steps.append(TidyStep(name=name, kind=kinds[name], what="act" if action else "ask",
@@ -190,9 +202,9 @@ def finish(robot: Any, tidy: TidyPlanner, kinds: Mapping[str, str],
 def first_look(view: TableView | None, current: Mapping[str, str]) -> dict[str, str]:
     """The states believed at the start: the camera's first look, hinted by ``current``
     (where the person left each object); ``current`` itself without a camera."""
-    if view is None:
+    look = _look(view, hints=current)
+    if look is None:
         return dict(current)
-    look = view.look(hints=current)
     return {n: s.state if s.state is not None else current[n] for n, s in look.objects.items()}
 
 
@@ -233,7 +245,7 @@ def tidy_scene(model: Model, robot: Any, rules: RuleSet, scene: Scene, *,
     steps: tuple[TidyStep, ...] = ()
     for name in asked_for:
         robot.demonstrate(name, motion=motion, target=targets[name])
-        look = None if view is None else view.look(moved={name})
+        look = _look(view, moved={name})
         seen, source = _seen(look, name, targets[name], "person", current)
         steps += (TidyStep(name=name, kind=kinds[name], what="ask", action=None,
                            target=targets[name], seen=seen, truth=true_state(robot, name),

@@ -127,3 +127,26 @@ def test_without_a_camera_the_loop_goes_by_what_actions_report() -> None:
     assert all((s.source == "person") == (s.what == "ask") for s in ep.steps)
     assert all(s.states is None and s.seen_kind is None for s in ep.steps)
     assert all(s.seen == s.truth for s in ep.steps)  # the scripted arm reports the truth
+
+
+class _BadFrames(ScriptedRobot):
+    """A camera whose frames after the first are unusable (a real camera's glitch)."""
+
+    looks = 0
+
+    def observe(self):
+        _BadFrames.looks += 1
+        frame = super().observe()
+        if _BadFrames.looks == 1:
+            return frame
+        from dataclasses import replace
+
+        return replace(frame, depth=frame.depth[:, :10])  # not the camera's size
+
+
+def test_an_unusable_frame_falls_back_to_what_was_reported() -> None:
+    _, model, rules = _setup()
+    scene = Scene.from_objects(rules.domain, SCENE)
+    ep = tidy_scene(model, _BadFrames(domain=TIDY), rules, scene, seed=2,
+                    answer=lambda q, post: "fruit_left")
+    assert ep.steps and {s.source for s in ep.steps} <= {"reported", "person"}
