@@ -17,8 +17,7 @@ ran: local worker processes or Ray actors (``likeme.explore.executor``).
 from __future__ import annotations
 
 from collections import Counter
-from collections.abc import Callable, Iterator, Sequence
-from contextlib import contextmanager
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 from functools import partial
 from pathlib import Path
@@ -26,13 +25,20 @@ from typing import Any
 
 from likeme.core import Domain
 from likeme.core.errors import DataError
-from likeme.core.experience import LOG_FORMAT, TRIAL_SEED_TAG
-from likeme.explore.executor import EXECUTORS, IN_FLIGHT_PER_WORKER, Executor, make_executor
+from likeme.core.experience import TRIAL_SEED_TAG
+from likeme.explore.executor import (
+    EXECUTORS,
+    IN_FLIGHT_PER_WORKER,
+    Executor,
+    make_executor,
+    open_executor,
+)
 from likeme.explore.factory import RobotFactory, load_factory
 from likeme.explore.log import LogContents, LogWriter, read_log, trial_key
 from likeme.explore.pool import RobotPool
 from likeme.explore.progress import progress_bar
 from likeme.explore.seeds import trial_seed
+from likeme.explore.setting import check_header, check_names, domain_of, log_header, simulated_robot
 from likeme.explore.trial import OBJECT, TrialSpec, perceive_state, run_trial, start_scene
 from likeme.robot import Robot
 
@@ -40,47 +46,9 @@ __all__ = [
     "explore", "plan_trials", "ExploreResult", "TrialSpec", "RobotPool", "simulated_robot",
     "Executor", "EXECUTORS", "IN_FLIGHT_PER_WORKER", "make_executor",
     "trial_seed", "read_log", "run_trial", "perceive_state", "start_scene", "progress_bar",
-    "OBJECT", "RobotFactory", "load_factory", "log_header", "domain_of",
+    "OBJECT", "RobotFactory", "load_factory", "log_header", "domain_of", "check_header",
+    "check_names", "open_executor",
 ]
-
-
-def simulated_robot() -> Robot:
-    """The default robot factory: the embedded MuJoCo tabletop."""
-    from likeme.world import Tabletop
-
-    return Tabletop()
-
-
-def domain_of(robot: Callable[[], Robot], domain: Any = None) -> Any:
-    """The DomainSpec the robots of factory ``robot`` speak: ``domain`` (a DomainSpec or a
-    file) when given, else the factory's (a RobotFactory), else the paper's."""
-    from likeme.spec import DomainSpec, load_domain
-
-    if isinstance(domain, DomainSpec):
-        return domain
-    if domain is None and isinstance(robot, RobotFactory):
-        return robot.spec()
-    return load_domain(domain)
-
-
-def log_header(spec: Any, *, seed: int) -> dict[str, Any]:
-    """The header line of a log explored in ``spec`` with base ``seed`` (which fixes every
-    trial's seed, checked by ``learn``; see likeme.explore.log)."""
-    return {"format": LOG_FORMAT, "source": spec.source, "digest": spec.digest,
-            "seed": int(seed), "domain": spec.domain.to_dict(), "spec": spec.to_dict()}
-
-
-def _check_header(log: Path, header: dict[str, Any] | None, spec: Any, seed: int) -> None:
-    if header is None:
-        return
-    if header.get("digest") != spec.digest:
-        raise DataError(f"{log}: explored in another domain ({header.get('source')}) than "
-                        f"this run's ({spec.source}); give another --log, or --domain "
-                        f"{header.get('source')}")
-    if "seed" in header and header["seed"] != seed:
-        raise DataError(f"{log}:1: explored with another --seed ({header['seed']!r}, "
-                        f"not {seed}); "
-                        f"rerun with --seed {header['seed']!r} or give a new --log")
 
 
 @dataclass(frozen=True)
@@ -105,14 +73,6 @@ class ExploreResult:
         return sum(self.disagreements.values())
 
 
-def _names(domain: Domain, what: str, given: Sequence[str] | None,
-           default: Sequence[str]) -> tuple[str, ...]:
-    names = tuple(default if given is None else given)
-    for name in names:
-        domain.index(what, name)  # raises UnknownNameError listing the valid names
-    return names
-
-
 def plan_trials(domain: Domain, *, kinds: Sequence[str] | None = None,
                 states: Sequence[str] | None = None, actions: Sequence[str] | None = None,
                 trials: int = 10) -> list[TrialSpec]:
@@ -120,9 +80,9 @@ def plan_trials(domain: Domain, *, kinds: Sequence[str] | None = None,
     the paper's: all kinds, the start (table) states, all actions, 10 trials."""
     if isinstance(trials, bool) or not isinstance(trials, int) or trials < 1:
         raise DataError(f"trials must be a positive integer, got {trials!r}")
-    kinds = _names(domain, "kind", kinds, domain.kinds)
-    states = _names(domain, "state", states, domain.start_states)
-    actions = _names(domain, "action", actions, domain.actions)
+    kinds = check_names(domain, "kind", kinds, domain.kinds)
+    states = check_names(domain, "state", states, domain.start_states)
+    actions = check_names(domain, "action", actions, domain.actions)
     return [TrialSpec(k, s, a, t) for k in kinds for s in states for a in actions
             for t in range(trials)]
 
@@ -151,16 +111,6 @@ def _existing(log: Path, contents: LogContents, plan: list[TrialSpec],
     return done
 
 
-@contextmanager
-def _maybe_pool(pool: Executor | None, robot: Callable[[], Robot], workers: int,
-                executor: str, address: str | None, needed: bool) -> Iterator[Executor | None]:
-    if pool is not None or not needed:  # no workers to start when every trial is done
-        yield pool
-        return
-    with make_executor(robot, executor=executor, workers=workers, address=address) as own:
-        yield own
-
-
 def _run(writer: LogWriter, todo: list[TrialSpec], done: dict[tuple, dict[str, Any]], *,
          seed: int, pool: Executor | None, robot: Callable[[], Robot], workers: int,
          executor: str, address: str | None, bar: Callable[[], Any]) -> None:
@@ -168,7 +118,8 @@ def _run(writer: LogWriter, todo: list[TrialSpec], done: dict[tuple, dict[str, A
     (so that an executor's error is the only line on the screen)."""
     jobs = [(spec, trial_seed(seed, TRIAL_SEED_TAG, *spec)) for spec in todo]
     wrong = sum(r["next_state"] != r.get("true_state", r["next_state"]) for r in done.values())
-    with _maybe_pool(pool, robot, workers, executor, address, bool(jobs)) as active, \
+    with open_executor(pool, robot, workers=workers, executor=executor,
+                          address=address, needed=bool(jobs)) as active, \
             bar() as shown:
         for index, record in active.run(run_trial, jobs) if jobs else ():
             writer.write(record)
@@ -197,7 +148,7 @@ def explore(robot: Callable[[], Robot] = simulated_robot, *, log: str | Path,
                        trials=trials)
     with LogWriter(log, header=log_header(spec, seed=seed)) as writer:
         contents = writer.contents
-        _check_header(log, contents.header, spec, seed)
+        check_header(log, contents.header, spec, seed)
         done = _existing(log, contents, plan, seed)
         todo = [t for t in plan if tuple(t) not in done]
         _run(writer, todo, done, seed=seed, pool=pool, robot=robot, workers=workers,

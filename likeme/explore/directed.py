@@ -31,18 +31,18 @@ from likeme.core import Domain, check_prior
 from likeme.core.errors import DataError
 from likeme.core.inference import check_tau
 from likeme.core.value import choose_trials
-from likeme.explore import (
-    _check_header,
-    _maybe_pool,
-    _names,
-    domain_of,
-    log_header,
-    simulated_robot,
-)
+from likeme.explore.executor import open_executor
 from likeme.explore.log import LogWriter, read_log, trial_key
 from likeme.explore.pool import RobotPool
 from likeme.explore.progress import progress_bar
 from likeme.explore.seeds import trial_seed
+from likeme.explore.setting import (
+    check_header,
+    check_names,
+    domain_of,
+    log_header,
+    simulated_robot,
+)
 from likeme.explore.trial import TrialSpec, run_trial
 from likeme.robot import Robot
 
@@ -196,7 +196,7 @@ def _check_seeds(log: Path, mine: list[dict[str, Any]], seed: int) -> None:
 def _check_start(log: Path, contents: Any, spec: Any, planner: Planner, plan: str, seed: int,
                  budget: int) -> list[dict[str, Any]]:
     """This plan's records in ``contents``, after the checks a start needs."""
-    _check_header(log, contents.header, spec, seed)
+    check_header(log, contents.header, spec, seed)
     mine = [r for r in contents.records if r.get("plan") == plan]
     _check_seeds(log, mine, seed)
     if not mine:
@@ -225,9 +225,9 @@ def explore_directed(robot: Callable[[], Robot] | None = None, *, log: str | Pat
     prior, tau = check_prior(prior, flag="--prior"), check_tau(tau)
     plan = plan_name(domain, focus)
     default_states = domain.start_states if focus is None else (focus[1],)
-    planner = Planner(domain, kinds=_names(domain, "kind", kinds, domain.kinds),
-                      states=_names(domain, "state", states, default_states),
-                      actions=_names(domain, "action", actions, domain.actions),
+    planner = Planner(domain, kinds=check_names(domain, "kind", kinds, domain.kinds),
+                      states=check_names(domain, "state", states, default_states),
+                      actions=check_names(domain, "action", actions, domain.actions),
                       focus=focus, prior=prior, tau=tau, batch=batch)
     log = Path(log)
     _check_start(log, read_log(log), spec, planner, plan, seed, budget)  # before any write
@@ -235,7 +235,7 @@ def explore_directed(robot: Callable[[], Robot] | None = None, *, log: str | Pat
     bar = progress_bar(budget, desc="explore (directed)", enabled=progress)
     try:
         with LogWriter(log, header=log_header(spec, seed=seed)) as writer, \
-                _maybe_pool(pool, robot, workers, "local", None, True) as active:
+                open_executor(pool, robot, workers=workers) as active:
             contents = writer.contents  # read under the log's lock
             records = list(contents.records)
             mine = _check_start(log, contents, spec, planner, plan, seed, budget)

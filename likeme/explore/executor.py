@@ -19,11 +19,13 @@ was running among them), never a silent respawn and never a lost job.
 from __future__ import annotations
 
 from collections.abc import Callable, Iterator, Sequence
+from contextlib import contextmanager
 from typing import Any, Protocol, runtime_checkable
 
 from likeme.core.errors import DataError, UnknownNameError
 
-__all__ = ["Executor", "EXECUTORS", "IN_FLIGHT_PER_WORKER", "make_executor", "job_name"]
+__all__ = ["Executor", "EXECUTORS", "IN_FLIGHT_PER_WORKER", "make_executor", "open_executor",
+           "job_name"]
 
 #: The executors ``make_executor`` knows, the default first.
 EXECUTORS = ("local", "ray")
@@ -83,3 +85,17 @@ def make_executor(factory: Callable[[], Any], *, executor: str = "local", worker
 
         return RayPool(factory, workers=workers, address=address)
     raise UnknownNameError("executor", executor, EXECUTORS)
+
+
+@contextmanager
+def open_executor(pool: Executor | None, factory: Callable[[], Any], *, workers: int,
+                  executor: str = "local", address: str | None = None,
+                  needed: bool = True) -> Iterator[Executor | None]:
+    """``pool`` itself when given (the caller closes it), None when no job is ``needed``
+    (no workers started for nothing), else a new executor (see :func:`make_executor`)
+    closed on exit."""
+    if pool is not None or not needed:
+        yield pool
+        return
+    with make_executor(factory, executor=executor, workers=workers, address=address) as own:
+        yield own
