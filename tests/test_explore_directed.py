@@ -10,7 +10,8 @@ import numpy as np
 import pytest
 
 from likeme.core import DataError, Domain, learn
-from likeme.core.value import choose_trials, row_values
+from likeme.core.choose import choose_trials
+from likeme.core.value import row_values
 from likeme.explore.directed import Planner, explore_directed
 
 ARGS = dict(kinds=["chicken"], states=["left"], actions=["push_right", "place_right"],

@@ -55,6 +55,10 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--prior", default=None, metavar="P",
                         help="with --budget: Dirichlet pseudo-count of the belief the choices "
                              "are made with (default 0.5)")
+    parser.add_argument("--objective", default=None, metavar="OBJ",
+                        help="with --budget: what the trials serve: 'correct' (default; the "
+                             "chance each decision is right, up to a tie of 0.05) or "
+                             "'success' (the decisions' expected success)")
     parser.add_argument("--tau", default="0.5", metavar="T",
                         help="with --budget: the act-or-ask threshold the decisions use")
     parser.add_argument("--seed", type=int, default=0, help="base seed (default 0)")
@@ -83,6 +87,7 @@ def summary(result: ExploreResult) -> list[str]:
 
 
 def _explore(args: argparse.Namespace) -> Any:
+    from likeme.core.choose import DEFAULT_OBJECTIVE
     from likeme.core.errors import DataError
     from likeme.explore import explore
     from likeme.explore.directed import DEFAULT_BATCH, DEFAULT_PRIOR, explore_directed
@@ -90,7 +95,7 @@ def _explore(args: argparse.Namespace) -> Any:
     if args.workers < 1:
         raise DataError(f"--workers must be >= 1, got {args.workers}")
     if args.budget is None:
-        for flag in ("decision", "batch", "prior"):
+        for flag in ("decision", "batch", "prior", "objective"):
             if getattr(args, flag) is not None:
                 raise DataError(f"--{flag} needs --budget (directed exploration)")
         return explore(robot_factory(args), log=args.log, kinds=args.kinds, states=args.states,
@@ -103,6 +108,7 @@ def _explore(args: argparse.Namespace) -> Any:
         seed=args.seed, workers=args.workers,
         batch=DEFAULT_BATCH if args.batch is None else args.batch,
         prior=DEFAULT_PRIOR if args.prior is None else args.prior, tau=args.tau,
+        objective=DEFAULT_OBJECTIVE if args.objective is None else args.objective,
         progress=not args.quiet)
 
 

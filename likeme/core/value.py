@@ -24,7 +24,7 @@ from scipy.special import betaln, gammaln
 
 from likeme.core.posterior import beta_mean
 
-__all__ = ["LOOKAHEADS", "row_values", "choose_trials", "SCORE_DECIMALS"]
+__all__ = ["LOOKAHEADS", "beta_fields", "row_values", "SCORE_DECIMALS", "betabinom_pmf"]
 
 #: Look-ahead trial counts ``m`` tried for each row (KG*); 16 ~ the paper's 10 trials plus
 #: room: a row that needs more gets them over several rounds.
@@ -34,7 +34,7 @@ LOOKAHEADS = (1, 2, 4, 8, 16)
 SCORE_DECIMALS = 12
 
 
-def _betabinom_pmf(m: int, a: np.ndarray, b: np.ndarray) -> np.ndarray:
+def betabinom_pmf(m: int, a: np.ndarray, b: np.ndarray) -> np.ndarray:
     """``(..., m + 1)`` pmf of BetaBinomial(m, a, b) for proper ``a, b > 0``."""
     x = np.arange(m + 1, dtype=np.float64)
     a, b = a[..., None], b[..., None]
@@ -53,6 +53,16 @@ def _best_other(mean: np.ndarray, tau: float) -> np.ndarray:
     return np.maximum(np.where(is_top, second, top), tau)
 
 
+def beta_fields(counts: np.ndarray, *, prior: float, targets: np.ndarray
+                ) -> tuple[np.ndarray, np.ndarray]:
+    """Beta ``(α, β)`` of reaching each goal's target, ``(K, S, G, A)`` each, from counts
+    ``(K, S, A, S)`` with pseudo-count ``prior`` (likeme.core.posterior)."""
+    c = np.asarray(counts, dtype=np.float64)
+    alpha = np.moveaxis(c[..., np.asarray(targets)], -1, -2) + prior
+    beta = (c.sum(axis=-1) + prior * c.shape[-1])[:, :, None, :] - alpha
+    return alpha, beta
+
+
 def row_values(counts: np.ndarray, *, prior: float, targets: np.ndarray, tau: float,
                weights: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """KG* score of every row and the look-ahead it wants.
@@ -64,8 +74,7 @@ def row_values(counts: np.ndarray, *, prior: float, targets: np.ndarray, tau: fl
     look-ahead attaining it (rows without a proper posterior score 0, m = 1).
     """
     c = np.asarray(counts, dtype=np.float64)
-    alpha = np.moveaxis(c[..., targets], -1, -2) + prior  # (K, S, G, A)
-    beta = (c.sum(axis=-1) + prior * c.shape[-1])[:, :, None, :] - alpha
+    alpha, beta = beta_fields(c, prior=prior, targets=targets)
     mean = beta_mean(alpha, beta)
     other = _best_other(mean, tau)
     now = np.maximum(mean - other, 0.0)  # E[max(o, μ')] - max(o, μ) = E[(μ'-o)+] - (μ-o)+
@@ -75,7 +84,7 @@ def row_values(counts: np.ndarray, *, prior: float, targets: np.ndarray, tau: fl
     best = np.zeros(c.shape[:3])
     want = np.ones(c.shape[:3], dtype=np.int64)
     for m in LOOKAHEADS:
-        pmf = _betabinom_pmf(m, a, b)
+        pmf = betabinom_pmf(m, a, b)
         after = (a[..., None] + np.arange(m + 1)) / (a + b + m)[..., None]
         gain = (pmf * np.maximum(after - other[..., None], 0.0)).sum(axis=-1) - now
         gain = np.where(proper, np.maximum(gain, 0.0), 0.0)
@@ -84,34 +93,3 @@ def row_values(counts: np.ndarray, *, prior: float, targets: np.ndarray, tau: fl
         best = np.where(better, per_trial, best)
         want = np.where(better, m, want)
     return best, want
-
-
-def choose_trials(counts: np.ndarray, *, rows: np.ndarray, prior: float, targets: np.ndarray,
-                  tau: float, weights: np.ndarray, batch: int) -> list[tuple[int, int, int]]:
-    """The next ``batch`` trials as row indices ``(k, s, a)`` (a row may repeat).
-
-    rows: ``(K, S, A)`` bool, the rows that may be tried. Rows never tried come first, in
-    domain order. Then, one trial at a time, the row with the highest KG* score (ties:
-    fewer trials, then domain order); within a batch each chosen trial is believed to
-    come out as its predictive mean (its row gains the expected fractional counts), so
-    the next choice sees the row a little better known (the "believer" rule for batches).
-    """
-    n = np.asarray(counts).sum(axis=-1)
-    fresh = [tuple(int(v) for v in idx) for idx in np.argwhere(rows & (n == 0))]
-    if fresh:
-        return fresh[:batch]
-    flat = np.flatnonzero(rows.reshape(-1))
-    if not flat.size:
-        return []
-    believed = np.asarray(counts, dtype=np.float64).copy()
-    chosen: list[tuple[int, int, int]] = []
-    for _ in range(batch):
-        score, _ = row_values(believed, prior=prior, targets=targets, tau=tau,
-                              weights=weights)
-        tried = believed.sum(axis=-1)
-        best = min(flat, key=lambda i: (-score.flat[i], round(float(tried.flat[i]), 9), i))
-        k, s, a = (int(v) for v in np.unravel_index(best, rows.shape))
-        chosen.append((k, s, a))
-        alpha = believed[k, s, a] + prior
-        believed[k, s, a] += alpha / alpha.sum() if alpha.sum() > 0 else 0.0
-    return chosen

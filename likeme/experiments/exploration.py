@@ -7,11 +7,14 @@ each seed draws every row's trials from the bank in its own seeded order, withou
 replacement, so the strategies differ only in which rows they spend trials on. Replaying
 costs no simulation: a study of 20 seeds takes seconds once the bank exists.
 
-- decision accuracy: over every kind and demonstration (start state -> another state, the
-  robot's object where the human's started), the share of decisions that agree with the
-  reference's: an action the reference rates within ``REFERENCE_TIE`` of its best, and the
-  same act-or-ask choice (either, when the reference's best is within ``REFERENCE_TIE`` of
-  tau);
+- decision accuracy: over every decision the robot makes (each kind and demonstration:
+  start state -> another state, the robot's object where the human's started), the share
+  that agree with the reference's up to ties. The reference values asking at tau (the
+  act-or-ask rule's worth of help) and acting with ``a`` at its success ``p_a``; a choice
+  agrees iff its value is within ``REFERENCE_TIE`` of the reference's best value
+  ``max(tau, max_a p_a)``: an action within the tie of the best, or asking when no action
+  beats tau by more than the tie (which action a robot that asks would have taken does
+  not count: it is not executed);
 - success: the reference's probability that the chosen action reaches the goal (0 when
   the robot asks or no action reaches it), i.e. goal-based success on the bank's world.
 """
@@ -26,7 +29,7 @@ from typing import Any
 import numpy as np
 
 from likeme.core import Domain, Model, demonstrations
-from likeme.core.value import choose_trials
+from likeme.core.choose import DEFAULT_OBJECTIVE, choose_trials
 from likeme.explore.directed import DEFAULT_BATCH, DEFAULT_PRIOR, Planner
 
 __all__ = ["REFERENCE_TIE", "Bank", "StudyResult", "bank_from_records", "study",
@@ -115,10 +118,10 @@ class _Judge:
         ask = batch.at_initial("ask_human")[:, self.ii, self.ff]
         kk = np.arange(action.shape[0])[:, None]
         p = np.where(action >= 0, self.ref[kk, self.ii, np.maximum(action, 0), self.ff], 0.0)
-        good_action = (p >= self.best - REFERENCE_TIE) | ask & (self.best < self.tau)
-        good_ask = (ask == (self.best < self.tau)) | (np.abs(self.best - self.tau) < REFERENCE_TIE)
+        value = np.where(ask, self.tau, p)  # what the choice is worth to the reference
+        good = value >= np.maximum(self.best, self.tau) - REFERENCE_TIE
         success = np.where(ask, 0.0, p)
-        return float(np.mean(good_action & good_ask)), float(success.mean())
+        return float(np.mean(good)), float(success.mean())
 
 
 def replay_order(bank: Bank, seed: int) -> dict[tuple[int, int, int], np.ndarray]:
@@ -148,6 +151,7 @@ def directed_counts(bank: Bank, order: dict, budgets: np.ndarray, planner: Plann
             for k, s, a in choose_trials(counts, rows=rows, prior=planner.prior,
                                          targets=planner.targets, tau=planner.tau,
                                          weights=planner.weights,
+                                         objective=planner.objective,
                                          batch=int(min(planner.batch, budget - total))):
                 if used[k, s, a] >= bank.per_row:  # chosen twice in a batch, none left
                     continue
@@ -160,14 +164,16 @@ def directed_counts(bank: Bank, order: dict, budgets: np.ndarray, planner: Plann
 
 def study(bank: Bank, *, per_row: Sequence[int] = STUDY_PER_ROW,
           seeds: Sequence[int] = tuple(range(10)), prior: float = DEFAULT_PRIOR,
-          tau: float = 0.5, batch: int = DEFAULT_BATCH) -> StudyResult:
-    """Uniform (``n`` trials per row for ``n`` in ``per_row``) vs directed exploration at
-    the same total budgets, over ``seeds``; see the module docstring."""
+          tau: float = 0.5, batch: int = DEFAULT_BATCH,
+          objective: str = DEFAULT_OBJECTIVE) -> StudyResult:
+    """Uniform (``n`` trials per row for ``n`` in ``per_row``) vs directed exploration
+    (for ``objective``, see likeme.core.choose) at the same total budgets, over ``seeds``;
+    see the module docstring."""
     d = bank.domain
     kinds = [d.kinds[k] for k in sorted({k for k, _, _ in bank.outcomes})]
     states = [d.states[s] for s in sorted({s for _, s, _ in bank.outcomes})]
     planner = Planner(d, kinds=kinds, states=states, actions=d.actions, focus=None,
-                      prior=prior, tau=tau, batch=batch)
+                      prior=prior, tau=tau, batch=batch, objective=objective)
     planner.rows &= bank.rows  # only what the bank has trials of
     n_rows = int(planner.rows.sum())
     budgets = np.array([n * n_rows for n in per_row])

@@ -28,9 +28,9 @@ from typing import Any
 import numpy as np
 
 from likeme.core import Domain, check_prior
+from likeme.core.choose import DEFAULT_OBJECTIVE, check_objective, choose_trials
 from likeme.core.errors import DataError
 from likeme.core.inference import check_tau
-from likeme.core.value import choose_trials
 from likeme.explore.executor import open_executor
 from likeme.explore.log import LogWriter, read_log, trial_key
 from likeme.explore.pool import RobotPool
@@ -75,8 +75,9 @@ class Planner:
 
     def __init__(self, domain: Domain, *, kinds: Sequence[str], states: Sequence[str],
                  actions: Sequence[str], focus: tuple[str, str, str] | None, prior: float,
-                 tau: float, batch: int) -> None:
+                 tau: float, batch: int, objective: str = DEFAULT_OBJECTIVE) -> None:
         self.domain, self.prior, self.tau, self.batch = domain, prior, tau, batch
+        self.objective = check_objective(objective)
         d = domain
         self.targets = np.asarray(d.targets(), dtype=np.int64)
         k_idx = [d.index("kind", k) for k in kinds]
@@ -112,7 +113,7 @@ class Planner:
         d = self.domain
         picks = choose_trials(self.counts(records), rows=self.rows, prior=self.prior,
                               targets=self.targets, tau=self.tau, weights=self.weights,
-                              batch=size)
+                              batch=size, objective=self.objective)
         last: dict[tuple[str, str, str], int] = {}
         for r in records:
             key = (r["kind"], r["state"], r["action"])
@@ -213,10 +214,12 @@ def explore_directed(robot: Callable[[], Robot] | None = None, *, log: str | Pat
                      actions: Sequence[str] | None = None,
                      focus: tuple[str, str, str] | None = None, seed: int = 0,
                      workers: int = 1, batch: int = DEFAULT_BATCH,
-                     prior: float = DEFAULT_PRIOR, tau: float = 0.5, progress: bool = False,
+                     prior: float = DEFAULT_PRIOR, tau: float = 0.5,
+                     objective: str = DEFAULT_OBJECTIVE, progress: bool = False,
                      pool: RobotPool | None = None) -> DirectedResult:
     """Spend ``budget`` trials of plan ``focus`` (None: self-discovery) on ``log``, resuming
-    what is there. ``prior`` and ``tau``: the belief and threshold the choices are made for.
+    what is there. ``prior`` and ``tau``: the belief and threshold the choices are made for;
+    ``objective``: what they serve (likeme.core.choose.OBJECTIVES).
     A budget below the rows that need a first trial is a DataError naming ``--budget``."""
     robot = simulated_robot if robot is None else robot
     spec = domain_of(robot, domain)  # the DomainSpec the robots speak (see explore)
@@ -228,7 +231,7 @@ def explore_directed(robot: Callable[[], Robot] | None = None, *, log: str | Pat
     planner = Planner(domain, kinds=check_names(domain, "kind", kinds, domain.kinds),
                       states=check_names(domain, "state", states, default_states),
                       actions=check_names(domain, "action", actions, domain.actions),
-                      focus=focus, prior=prior, tau=tau, batch=batch)
+                      focus=focus, prior=prior, tau=tau, batch=batch, objective=objective)
     log = Path(log)
     _check_start(log, read_log(log), spec, planner, plan, seed, budget)  # before any write
     ran = 0
@@ -247,8 +250,9 @@ def explore_directed(robot: Callable[[], Robot] | None = None, *, log: str | Pat
                 logged = [trial_key(r) for r in records[len(before):] if r.get("plan") == plan]
                 if [tuple(s) for s in specs[:have]] != logged:
                     raise DataError(f"{log}: round {rnd} of {plan!r} is not what this "
-                                    "--budget/--batch/--prior/--tau would choose; rerun with "
-                                    "the settings that wrote it or give a new --log")
+                                    "--budget/--batch/--prior/--tau/--objective would "
+                                    "choose; rerun with the settings that wrote it or give "
+                                    "a new --log")
                 new = _run_round(specs, have, pool=active, writer=writer, seed=seed,
                                  tags={"plan": plan, "round": rnd}, bar=bar)
                 records += new

@@ -85,8 +85,8 @@ def test_study_replays_a_bank_and_more_trials_help():
     gambit = learn("gambit")
     bank = bank_from_records(_world_records(gambit, 60, seed=4), gambit.domain)
     assert bank.per_row == 60 and bank.rows.sum() == 36
-    result = study(bank, per_row=(1, 3, 8), seeds=range(3))
-    assert result.budgets.tolist() == [36, 108, 288]
+    result = study(bank, per_row=(1, 3, 6), seeds=range(3), batch=12)
+    assert result.budgets.tolist() == [36, 108, 216]
     for name in ("uniform", "uniform, prior 0", "directed"):
         acc = result.mean("accuracy", name)
         assert acc.shape == (3,) and np.all((0 <= acc) & (acc <= 1))
@@ -94,6 +94,6 @@ def test_study_replays_a_bank_and_more_trials_help():
     assert np.array_equal(result.accuracy["directed"][:, 0], result.accuracy["uniform"][:, 0])
     assert result.mean("accuracy", "uniform")[2] > result.mean("accuracy", "uniform")[0]
     assert result.mean("accuracy", "directed")[2] > result.mean("accuracy", "directed")[0]
-    again = study(bank, per_row=(1, 3), seeds=[2])  # seeded: the same numbers again
+    again = study(bank, per_row=(1, 3), seeds=[2], batch=12)  # seeded: the same again
     assert all(np.array_equal(again.accuracy[n][0], result.accuracy[n][2, :2])
                for n in result.accuracy)

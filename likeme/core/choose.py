@@ -1,0 +1,77 @@
+"""Which trials to run next in a directed exploration: the rows with the highest value of
+information for the decisions, by one of two objectives.
+
+- ``"correct"`` (the default): the probability that each decision is right up to a tie
+  (likeme.core.correct): trials go where a decision is close, e.g. two actions within a
+  few points of each other or a success near tau, and none where it is settled.
+- ``"success"``: the decisions' expected success (likeme.core.value).
+
+Rows never tried come first, in domain order (every row gets its first trial: the budget
+floor). Then a batch takes the ``batch`` highest-scoring rows, one trial each (ties: fewer
+trials, then domain order), so that a batch never piles onto one row on the strength of
+one score; only when fewer rows than ``batch`` are worth at least ``WORTH_SHARE`` of the
+best one does it go round those again (and when no row has any value, round the rows
+with the fewest trials). Each round sees the outcomes
+of the one before.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from likeme.core.correct import DEFAULT_TIE, correct_values
+from likeme.core.errors import DataError
+from likeme.core.value import row_values
+
+__all__ = ["OBJECTIVES", "DEFAULT_OBJECTIVE", "WORTH_SHARE", "check_objective", "row_scores",
+           "choose_trials"]
+
+#: The objectives a directed exploration can serve, the default first.
+OBJECTIVES = ("correct", "success")
+DEFAULT_OBJECTIVE = OBJECTIVES[0]
+#: A row worth less than this share of the best row's value per trial waits for a later
+#: round rather than fill a batch (1%: it would take a hundred of its trials to match one).
+WORTH_SHARE = 0.01
+
+
+def check_objective(objective: object, *, flag: str = "--objective") -> str:
+    """``objective`` if it is one of OBJECTIVES, else a DataError naming ``flag``."""
+    if objective not in OBJECTIVES:
+        raise DataError(f"{flag} must be one of {', '.join(OBJECTIVES)}, got {objective!r}")
+    return str(objective)
+
+
+def row_scores(counts: np.ndarray, *, prior: float, targets: np.ndarray, tau: float,
+               weights: np.ndarray, objective: str = DEFAULT_OBJECTIVE,
+               tie: float = DEFAULT_TIE) -> np.ndarray:
+    """``(K, S, A)`` value per trial of every row for ``objective`` (see the module)."""
+    if check_objective(objective, flag="objective") == "correct":
+        return correct_values(counts, prior=prior, targets=targets, tau=tau,
+                              weights=weights, tie=tie)[0]
+    return row_values(counts, prior=prior, targets=targets, tau=tau, weights=weights)[0]
+
+
+def choose_trials(counts: np.ndarray, *, rows: np.ndarray, prior: float, targets: np.ndarray,
+                  tau: float, weights: np.ndarray, batch: int,
+                  objective: str = DEFAULT_OBJECTIVE,
+                  tie: float = DEFAULT_TIE) -> list[tuple[int, int, int]]:
+    """The next ``batch`` trials as row indices ``(k, s, a)`` (see the module).
+
+    counts: ``(K, S, A, S)`` trials so far; rows: ``(K, S, A)`` bool, the rows that may be
+    tried; the rest as in likeme.core.value.row_values. Fewer than ``batch`` only when
+    rows never tried are fewer (they are returned alone) or no row may be tried.
+    """
+    n = np.asarray(counts).sum(axis=-1)
+    fresh = [tuple(int(v) for v in idx) for idx in np.argwhere(rows & (n == 0))]
+    if fresh:
+        return fresh[:batch]
+    flat = np.flatnonzero(np.asarray(rows).reshape(-1))
+    if not flat.size:
+        return []
+    score = row_scores(counts, prior=prior, targets=targets, tau=tau, weights=weights,
+                       objective=objective, tie=tie)
+    order = sorted(flat, key=lambda i: (-score.flat[i], int(n.flat[i]), int(i)))
+    top = score.flat[order[0]]
+    worth = [i for i in order if top > 0 and score.flat[i] >= WORTH_SHARE * top] or order
+    picks = [worth[j % len(worth)] for j in range(batch)]  # round robin over the worthy
+    return [tuple(int(v) for v in np.unravel_index(i, rows.shape)) for i in picks]

@@ -1,0 +1,76 @@
+"""Empirical Bayes: the Dirichlet pseudo-count the exploration's own counts support best.
+
+Every tried row ``c`` (one count per next state, ``n = Σ c_s``) of a symmetric
+``Dirichlet(α, ..., α)`` prior has the exact marginal likelihood (Dirichlet-multinomial)
+
+    p(c | α) = Γ(Sα) / Γ(n + Sα) · Π_s Γ(c_s + α) / Γ(α)   (times the multinomial
+    coefficient, which does not depend on α),
+
+and rows are independent given α, so ``log p(counts | α)`` is the sum over rows
+(``scipy.special.gammaln``). :func:`fit_prior` maximises it over ``α`` in
+``PRIOR_RANGE``: a golden-section search on ``log α`` after a grid (the function of one
+variable is evaluated exactly; the maximiser is found to ``TOLERANCE`` in ``log α``). The
+fitted ``α`` is the pseudo-count ``--prior eb`` uses: rows that all behave nearly
+deterministically give a small one (the estimates are trusted), rows that vary give a
+larger one (10/10 is then not a certainty). One ``α`` is shared by every row (the model has
+one pseudo-count).
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from scipy.special import gammaln
+
+from likeme.core.errors import DataError
+
+__all__ = ["PRIOR_RANGE", "TOLERANCE", "log_evidence", "fit_prior"]
+
+#: The pseudo-counts searched (per next state): below 1e-3 a prior is no prior, above 100
+#: it outweighs a hundred trials per row.
+PRIOR_RANGE = (1e-3, 100.0)
+#: Precision of the maximiser in log α (relative 1e-6).
+TOLERANCE = 1e-6
+_GRID = 61  # grid points over log PRIOR_RANGE before the refinement (10 per decade)
+
+
+def _rows(counts: np.ndarray) -> np.ndarray:
+    c = np.asarray(counts, dtype=np.float64)
+    flat = c.reshape(-1, c.shape[-1])
+    return flat[flat.sum(axis=-1) > 0]
+
+
+def log_evidence(counts: np.ndarray, prior: float | np.ndarray) -> np.ndarray:
+    """``log p(counts | α)`` of every tried row of ``counts`` (``(..., S)``), summed, for
+    each ``α`` in ``prior`` (a scalar or an array; returns the same shape), without the
+    multinomial coefficients (constant in α)."""
+    rows = _rows(counts)
+    alpha = np.asarray(prior, dtype=np.float64)
+    a = alpha[..., None, None]
+    s = rows.shape[-1]
+    n = rows.sum(axis=-1)[:, None]
+    per_row = (gammaln(s * a[..., 0]) - gammaln(n[:, 0] + s * a[..., 0])
+               + (gammaln(rows + a) - gammaln(a)).sum(axis=-1))
+    return per_row.sum(axis=-1)
+
+
+def fit_prior(counts: np.ndarray) -> float:
+    """The symmetric pseudo-count in PRIOR_RANGE of highest marginal likelihood of
+    ``counts`` ``(..., n_states)``; DataError when no row has a trial."""
+    if not _rows(counts).size:
+        raise DataError("--prior eb needs trials to fit the prior to; the counts have none")
+    lo, hi = (math.log(v) for v in PRIOR_RANGE)
+    grid = np.linspace(lo, hi, _GRID)
+    values = log_evidence(counts, np.exp(grid))
+    i = int(np.argmax(values))
+    a, b = grid[max(i - 1, 0)], grid[min(i + 1, _GRID - 1)]
+    ratio = (math.sqrt(5.0) - 1.0) / 2.0
+    while b - a > TOLERANCE:
+        x1, x2 = b - ratio * (b - a), a + ratio * (b - a)
+        f1, f2 = log_evidence(counts, math.exp(x1)), log_evidence(counts, math.exp(x2))
+        if f1 >= f2:
+            b = x2
+        else:
+            a = x1
+    return float(math.exp(0.5 * (a + b)))
