@@ -12,6 +12,7 @@ calibration on held-out simulator trials.
 Full size (what the README reports):
 
     nice -n 10 .venv/bin/python benchmarks/exploration.py --bank-trials 100 --seeds 20
+    nice -n 10 .venv/bin/python benchmarks/exploration.py --seeds 20 --objective success
 
 Prints the tables and the targets (directed with at most half the paper's budget reaches the
 accuracy uniform reaches with the paper's 10 per row; ECE <= 0.05 at 10 per row) as
@@ -28,6 +29,7 @@ from pathlib import Path
 import numpy as np
 
 from likeme.core import Domain
+from likeme.core.choose import DEFAULT_OBJECTIVE
 from likeme.core.files import write_atomic
 from likeme.experiments.exploration import bank_from_records, study, study_figure, study_table
 from likeme.experiments.holdout import holdout
@@ -55,23 +57,28 @@ def main() -> None:
     p.add_argument("--seeds", type=int, default=20)
     p.add_argument("--workers", type=int, default=1)
     p.add_argument("--figure", type=Path, default=HERE / "out" / "exploration.png")
+    p.add_argument("--objective", default=DEFAULT_OBJECTIVE, help="directed: correct|success")
+    p.add_argument("--no-holdout", action="store_true", help="skip the held-out calibration")
     p.add_argument("--quiet", action="store_true")
     args = p.parse_args()
     bank = _bank(args)
     seeds = tuple(range(args.seeds))
     start = time.perf_counter()
-    result = study(bank, seeds=seeds)
+    result = study(bank, seeds=seeds, objective=args.objective)
     n_rows = int(bank.rows.sum())
     print(f"\nstudy: {len(seeds)} seeds over {n_rows} rows, {time.perf_counter() - start:.1f} "
-          f"s; decision prior {result.prior:g} (uniform, prior 0: the paper's estimates)\n")
+          f"s; directed for {args.objective!r}; decision prior {result.prior:g} (prior 0: "
+          "the paper's estimates)\n")
     print(study_table(result))
     budgets = result.budgets.tolist()
     paper = PAPER_PER_ROW * n_rows
     if paper in budgets:
         j = budgets.index(paper)
+        # uniform: the better of its two decision priors; directed: decided as the paper
+        # does (prior 0), fixed in advance
         reference = max(result.mean("accuracy", "uniform")[j],
                         result.mean("accuracy", "uniform, prior 0")[j])
-        directed = result.mean("accuracy", "directed")
+        directed = result.mean("accuracy", "directed, prior 0")
         reach = [b for b, a in zip(budgets, directed, strict=True) if a >= reference]
         first = reach[0] if reach else None
         print(f"target: uniform reaches accuracy {reference:.3f} with {paper} trials; directed "
@@ -81,6 +88,8 @@ def main() -> None:
                 f"(target <= {paper // 2})")
     study_figure(result, args.figure)
     print(f"wrote {args.figure}")
+    if args.no_holdout:
+        return
     print("\ncalibration on held-out bank trials, 10 trials per row:")
     rows = {}
     for label, kw in (("uniform, prior 0 (paper)", {}), ("uniform, prior 0.5", {"prior": 0.5}),

@@ -8,6 +8,8 @@ from __future__ import annotations
 import argparse
 
 from likeme.core import Model, check_prior
+from likeme.core.empirical_bayes import EB, resolve_prior
+from likeme.core.errors import DataError
 from likeme.core.posterior import check_confidence
 
 __all__ = ["add_arguments", "check", "with_prior"]
@@ -19,19 +21,30 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
                              "in (0, 1) also clears tau, else ask (reason 'unsure'); "
                              "default: the paper's rule on the mean")
     parser.add_argument("--prior", default=None, metavar="P",
-                        help="Dirichlet pseudo-count per next state (>= 0; default: the "
-                             "model's own, 0 for logs and counts); use e.g. 1 with "
-                             "--confidence, since prior 0 makes 10/10 a certainty")
+                        help="Dirichlet pseudo-count per next state (>= 0, or 'eb': the one "
+                             "of highest marginal likelihood of the model's own counts; "
+                             "default: the model's own, 0 for logs and counts); use e.g. "
+                             "eb or 1 with --confidence, since prior 0 makes 10/10 a "
+                             "certainty")
 
 
-def check(args: argparse.Namespace) -> tuple[float | None, float | None]:
-    """``(prior or None, confidence or None)`` from the flags, or a DataError naming one."""
-    prior = None if args.prior is None else check_prior(args.prior, flag="--prior")
+def check(args: argparse.Namespace) -> tuple[float | str | None, float | None]:
+    """``(prior: a number, 'eb' or None; confidence or None)`` from the flags, or a
+    DataError naming one."""
+    prior = args.prior
+    if prior not in (None, EB):
+        try:
+            prior = check_prior(prior, flag="--prior")
+        except DataError:
+            raise DataError(f"--prior must be a finite number >= 0 or {EB}, got "
+                            f"{args.prior!r}") from None
     return prior, check_confidence(args.confidence, flag="--confidence")
 
 
-def with_prior(model: Model, prior: float | None) -> Model:
-    """``model`` re-fitted with pseudo-count ``prior`` (itself for None or the same prior)."""
+def with_prior(model: Model, prior: float | str | None) -> Model:
+    """``model`` re-fitted with pseudo-count ``prior`` (``'eb'``: fitted to its counts;
+    itself for None or the same prior)."""
+    prior = resolve_prior(prior, model.counts)
     if prior is None or prior == model.prior:
         return model
     return Model.from_counts(model.counts, model.domain, prior)

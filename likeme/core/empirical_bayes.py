@@ -25,13 +25,15 @@ from scipy.special import gammaln
 
 from likeme.core.errors import DataError
 
-__all__ = ["PRIOR_RANGE", "TOLERANCE", "log_evidence", "fit_prior"]
+__all__ = ["PRIOR_RANGE", "TOLERANCE", "EB", "log_evidence", "fit_prior", "resolve_prior"]
 
 #: The pseudo-counts searched (per next state): below 1e-3 a prior is no prior, above 100
 #: it outweighs a hundred trials per row.
 PRIOR_RANGE = (1e-3, 100.0)
 #: Precision of the maximiser in log α (relative 1e-6).
 TOLERANCE = 1e-6
+#: The ``--prior`` value that asks for the fitted pseudo-count.
+EB = "eb"
 _GRID = 61  # grid points over log PRIOR_RANGE before the refinement (10 per decade)
 
 
@@ -74,3 +76,8 @@ def fit_prior(counts: np.ndarray) -> float:
         else:
             a = x1
     return float(math.exp(0.5 * (a + b)))
+
+
+def resolve_prior(prior: float | str | None, counts: np.ndarray) -> float | None:
+    """``prior`` itself, or for ``EB`` the pseudo-count fitted to ``counts``."""
+    return fit_prior(counts) if prior == EB else prior  # type: ignore[return-value]

@@ -9,6 +9,7 @@ from pathlib import Path
 from typing import Any
 
 from likeme.core import Costs, Domain, Model, learn, load_model
+from likeme.core.empirical_bayes import resolve_prior
 from likeme.core.files import make_folder
 from likeme.core.rules import RuleSet
 from likeme.experiments.cache import RunCache
@@ -63,7 +64,7 @@ def reproduce(*, out: str | Path, model: Model | str | Path | None = None,
               executions: int = 10, tau: float = 0.5, seed: int = 0, workers: int = 1,
               kinds: Sequence[str] | None = None, progress: bool = False,
               executor: str = "local", address: str | None = None,
-              pool: Executor | None = None, prior: float | None = None,
+              pool: Executor | None = None, prior: float | str | None = None,
               confidence: float | None = None, study_trials: int = 0,
               study_seeds: int = 10, tidy: int = 0) -> ReproduceResult:
     """Write ``fig5.png``, ``fig6.png``, ``table1.json``, ``table1.md``, ``report.html``
@@ -76,7 +77,8 @@ def reproduce(*, out: str | Path, model: Model | str | Path | None = None,
     the DomainSpec (or file) it speaks (default: the simulator, the paper's domain).
     Robots: ``workers`` in an ``executor`` (``local`` or ``ray`` at ``address``; see
     ``likeme.explore.make_executor``) or an open ``pool``, shared by both stages.
-    prior: the Dirichlet pseudo-count (None: the model's own, 0 when exploring);
+    prior: the Dirichlet pseudo-count (None: the model's own, 0 when exploring; ``"eb"``:
+    fitted to the model's counts, likeme.core.empirical_bayes);
     confidence: decisions also need the lower credible bound to clear tau. study_trials:
     with > 0, the exploration study (uniform vs directed, ``study_seeds`` seeds) on a bank
     of that many trials per row, explored into ``out/study-bank.jsonl`` (seed + 1).
@@ -96,12 +98,16 @@ def reproduce(*, out: str | Path, model: Model | str | Path | None = None,
             log = out / "explore.jsonl"
             explored = explore(robot, log=log, domain=spec, kinds=kinds, trials=trials,
                                seed=seed, progress=progress, pool=pool)
-            model = learn(log, prior=0.0 if prior is None else prior)
+            model = learn(log, prior=0.0)
+            prior = resolve_prior(prior, model.counts)
+            if prior is not None and prior != model.prior:
+                model = Model.from_counts(model.counts, model.domain, prior)
             source = f"learned from {log.name} ({len(explored.records)} trials)"
             model.save(out / "model.json")
         else:
             source = str(model) if not isinstance(model, Model) else "the given model"
             model = model_from(model, spec.domain)
+            prior = resolve_prior(prior, model.counts)
             if prior is not None and prior != model.prior:
                 model = Model.from_counts(model.counts, model.domain, prior)
         check_model_domain(model.domain, spec)

@@ -70,3 +70,12 @@ def test_bad_flag_is_one_line_naming_it(unsure_model, command, flag, value, matc
     assert proc.returncode == 2 and proc.stdout == ""
     lines = proc.stderr.strip().splitlines()
     assert len(lines) == 1 and match in lines[0], proc.stderr
+
+
+def test_prior_eb_is_the_fitted_pseudo_count(unsure_model):
+    from likeme.core import load_model
+    from likeme.core.empirical_bayes import fit_prior
+
+    js = json.loads(likeme("evaluate", unsure_model, "--json", "--prior", "eb").stdout)
+    assert js["prior"] == pytest.approx(fit_prior(load_model(unsure_model).counts))
+    assert 0 < js["prior"] < 100
