@@ -8,6 +8,7 @@ import json
 
 import numpy as np
 import pytest
+from one_decision import one_decision
 
 from likeme.core import DataError, Domain, learn
 from likeme.core.choose import choose_trials
@@ -89,14 +90,7 @@ def test_choices_depend_only_on_the_counts():
 def test_value_of_information_targets_the_close_call():
     # one decision (goal "right" from "left", tau 0.5): row a reached it 5 of 10 times (on
     # the act-or-ask line), b 1 of 10, c 0 of 40 (it cannot change the decision)
-    dom = Domain(states=["left", "right"], actions=["a", "b", "c"], kinds=["k"],
-                 goals={"right": "right"})
-    counts = np.zeros(dom.shape, dtype=np.int64)
-    counts[0, 0, 0] = [5, 5]
-    counts[0, 0, 1] = [9, 1]
-    counts[0, 0, 2] = [40, 0]
-    weights = np.zeros((1, 2, 1))
-    weights[0, 0] = 1
+    dom, counts, weights = one_decision([[5, 5], [9, 1], [40, 0]])
     score, want = row_values(counts, prior=1.0, targets=np.array([1]), tau=0.5,
                              weights=weights)
     assert score[0, 0, 0] > 100 * score[0, 0, 1] > 0

@@ -6,8 +6,9 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
+from one_decision import one_decision
 
-from likeme.core import DataError, Domain
+from likeme.core import DataError
 from likeme.core.choose import check_objective, choose_trials, row_scores
 from likeme.core.correct import GRID, p_right
 
@@ -31,14 +32,7 @@ def test_p_right_matches_monte_carlo(seed):
 
 def test_value_targets_the_close_call_and_batches_spread():
     # goal "right" from "left", tau 0.5: rows a and b both near the line, c certain to fail
-    dom = Domain(states=["left", "right"], actions=["a", "b", "c"], kinds=["k"],
-                 goals={"right": "right"})
-    counts = np.zeros(dom.shape, dtype=np.int64)
-    counts[0, 0, 0] = [5, 5]
-    counts[0, 0, 1] = [6, 4]
-    counts[0, 0, 2] = [40, 0]
-    weights = np.zeros((1, 2, 1))
-    weights[0, 0] = 1
+    dom, counts, weights = one_decision([[5, 5], [6, 4], [40, 0]])
     kw = dict(prior=0.5, targets=np.array([1]), tau=0.5, weights=weights)
     score = row_scores(counts, objective="correct", **kw)
     assert score[0, 0, 0] > score[0, 0, 2] >= 0 and score[0, 0, 1] > score[0, 0, 2]

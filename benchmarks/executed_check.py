@@ -1,0 +1,112 @@
+"""The executed Table I check of the calibration target: at the paper's budget (360 trials),
+is every goal-based cell's executed success within two standard errors of its prediction,
+and what is the reliability diagram's ECE over all executed runs?
+
+Models, all from the exploration bank of benchmarks/exploration.py (seed 1000):
+- uniform: the bank's trials 0..9 of every row (exactly ``likeme explore --trials 10
+  --seed 1000``, whose trial seeds they are);
+- directed: the bank replayed in trial order by the directed planner (exactly ``likeme
+  explore --budget 360 --seed 1000``: the same choices see the same outcomes);
+each decided with prior 0 (the paper) and ``--prior eb`` (likeme.core.empirical_bayes).
+Executions: 40 per demonstration on the simulator, cached in ``--runs`` and shared by all
+models (runs depend on the deed and its scene seed only); the first call runs about 1300.
+
+    nice -n 10 .venv/bin/python benchmarks/executed_check.py --workers 2
+
+A cell's standard error: sqrt(sum_d p_d (1 - p_d) / 40) / n_demos over its demonstrations'
+executed rates p_d.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+from pathlib import Path
+
+import numpy as np
+
+from likeme.core import Domain, Model, evaluate
+from likeme.core.choose import DEFAULT_OBJECTIVE
+from likeme.core.empirical_bayes import fit_prior
+from likeme.experiments.cache import RunCache
+from likeme.experiments.calibration import reliability
+from likeme.experiments.executed import executed_table
+from likeme.experiments.exploration import Bank, bank_from_records, directed_counts
+from likeme.explore import simulated_robot
+from likeme.explore.directed import DEFAULT_BATCH, DEFAULT_PRIOR, Planner
+
+HERE = Path(__file__).resolve().parent
+BUDGET = 360  # the paper's: 10 trials per (kind, state, action)
+EXECUTIONS = 40  # per demonstration (the target's minimum)
+
+
+def _uniform(bank: Bank, per_row: int) -> np.ndarray:
+    counts = np.zeros_like(bank.counts)
+    for (k, s, a), out in bank.outcomes.items():
+        counts[k, s, a] = np.bincount(out[:per_row], minlength=counts.shape[-1])
+    return counts
+
+
+def _directed(bank: Bank, objective: str) -> np.ndarray:
+    d = bank.domain
+    planner = Planner(d, kinds=d.kinds, states=d.start_states, actions=d.actions, focus=None,
+                      prior=DEFAULT_PRIOR, tau=0.5, batch=DEFAULT_BATCH, objective=objective)
+    return directed_counts(bank, bank.outcomes, np.array([BUDGET]), planner)[0]
+
+
+def check(model: Model, cache: RunCache, workers: int, label: str) -> dict:
+    table = executed_table(model, simulated_robot, executions=EXECUTIONS, cache=cache,
+                           workers=workers)
+    rel = reliability(model, table, executions=EXECUTIONS)
+    predicted = evaluate(model, tau=0.5)
+    cells = []
+    for kind in model.domain.kinds:
+        for motion in model.domain.motions:
+            rates = np.array([x.rates["goal_based"] for x in table.demos
+                              if x.kind == kind and x.motion == motion])
+            se = float(np.sqrt(np.sum(rates * (1 - rates) / EXECUTIONS)) / len(rates))
+            p = predicted[kind][motion]["goal_based"]
+            cells.append({"kind": kind, "motion": motion, "predicted": p,
+                          "executed": float(rates.mean()), "se": se,
+                          "within_2se": bool(abs(rates.mean() - p) <= 2 * se)})
+    print(f"\n{label}: prior {model.prior:.3g}, ECE {rel.ece:.3f} over {rel.total} runs "
+          f"({table.runs} run now); goal-based cells within 2 s.e.: "
+          f"{sum(c['within_2se'] for c in cells)}/{len(cells)}")
+    for c in cells:
+        print(f"  {c['kind']:8s} {c['motion']:6s} predicted {c['predicted']:.3f} executed "
+              f"{c['executed']:.3f} s.e. {c['se']:.3f} "
+              f"{'within' if c['within_2se'] else 'OUTSIDE'}")
+    return {"prior": model.prior, "ece": rel.ece, "runs": rel.total, "cells": cells}
+
+
+def main() -> None:
+    p = argparse.ArgumentParser(description=__doc__.split("\n")[0], allow_abbrev=False)
+    p.add_argument("--bank", type=Path, default=HERE / "cache" / "exploration-bank.jsonl")
+    p.add_argument("--runs", type=Path, default=HERE / "cache" / "executed40" / "runs.jsonl")
+    p.add_argument("--workers", type=int, default=1)
+    p.add_argument("--objective", default=DEFAULT_OBJECTIVE)
+    p.add_argument("--out", type=Path, default=HERE / "out" / "executed_check.json")
+    args = p.parse_args()
+    domain = Domain.default()
+    with open(args.bank) as fh:
+        bank = bank_from_records([json.loads(line) for line in fh if line.strip()], domain)
+    results = {}
+    args.runs.parent.mkdir(parents=True, exist_ok=True)
+    with RunCache(args.runs) as cache:
+        per_row = BUDGET // int(bank.rows.sum())
+        for name, counts in ((f"uniform {per_row} per row", _uniform(bank, per_row)),
+                             (f"directed ({args.objective}) {BUDGET}",
+                              _directed(bank, args.objective))):
+            for prior in (0.0, fit_prior(counts)):
+                label = f"{name}, prior {'0' if prior == 0 else 'eb'}"
+                results[label] = check(Model.from_counts(counts, domain, prior), cache,
+                                       args.workers, label)
+    from likeme.core.files import write_atomic
+
+    args.out.parent.mkdir(parents=True, exist_ok=True)
+    write_atomic(args.out, json.dumps(results, indent=1) + "\n")
+    print(f"wrote {args.out}")
+
+
+if __name__ == "__main__":
+    main()
