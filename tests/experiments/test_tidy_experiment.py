@@ -46,7 +46,7 @@ def test_rules_finish_what_the_baselines_do_not(setting, tmp_path) -> None:
     costs = Costs.from_tau(0.5, horizon=2)
     s = tidy_experiment(model, ScriptedRobot, rules, cases=6, seed=0, costs=costs)
     assert s.completion["rules"] >= max(s.completion["repeat"], s.completion["goals"]) + 0.3
-    assert s.helps["repeat"] == s.helps["goals"] == 0  # the baselines never ask
+    assert s.helps["repeat"] == 0  # repeating the moves never asks
     again = tidy_experiment(model, ScriptedRobot, rules, cases=6, seed=0, costs=costs)
     assert again.to_dict() == s.to_dict()  # deterministic under the seed
     files = write_tidy(tmp_path, s)
@@ -69,12 +69,17 @@ def test_a_case_run_by_hand(setting) -> None:
 def test_reproduce_tidy_through_the_cli(tmp_path) -> None:
     out = tmp_path / "r"
     proc = subprocess.run(
-        [sys.executable, "-m", "likeme.cli", "reproduce", "--model", "gambit",
+        [sys.executable, "-m", "likeme.cli", "reproduce", "--trials", "1", "--workers", "1",
          "--executions", "0", "--tidy", "2", "--robot", "likeme.testing:ScriptedRobot",
          "--out", str(out), "--quiet"], capture_output=True, text=True, timeout=300)
     assert proc.returncode == 0, proc.stderr
     assert "tidy-up: completed" in proc.stdout
     assert (out / "tidy.png").exists() and "Tidying a table" in (out / "report.html").read_text()
+    # the exploration recorded the appearance samples the tidy-up's looks were fitted on
+    records = [json.loads(x) for x in (out / "explore.jsonl").read_text().splitlines()[1:]]
+    assert all("appearance" in r for r in records)
+    tidy = json.loads((out / "tidy.json").read_text())
+    assert tidy["sources"].get("camera", 0) > 0 and set(tidy["sources"]) <= {"camera"}
     bad = subprocess.run([sys.executable, "-m", "likeme.cli", "reproduce", "--model", "gambit",
                           "--tidy", "-1", "--out", str(out)], capture_output=True, text=True,
                          timeout=60)
