@@ -2,7 +2,7 @@
 
 Two renderers make the corpus, each demonstration drawn from its own seed:
 
-- the procedural ray-caster (``likeme.perception.synthetic``, cheap): grasp style (side,
+- the procedural ray-caster (``likeme.perception.corpus``, cheap): grasp style (side,
   top with the palm over the object, fingertip pinch; pushes with the flat hand or the
   fingertips) x kind (lemon, pear, chicken and a skin-coloured kind) x a camera pose drawn
   around the table (height 1.35-1.8 m, 0-0.45 m off centre, tilted to look at it) x one to
@@ -16,8 +16,12 @@ Two renderers make the corpus, each demonstration drawn from its own seed:
 A demonstration's *motion* is right when the moved object is read with the demonstrated
 motion and every other object as not moved; its *final state* is right when every object's
 final state is the true one (objects matched by their start positions, within 6 cm; a
-wrong number of objects is wrong on both counts). ``uncertain`` counts the demonstrations
-perception flagged (they would be asked about, not acted on).
+wrong number of objects is wrong on both counts). Columns: ``motion`` and ``final`` (every
+reading counted, whether flagged or not), ``uncertain`` (how many demonstrations perception
+flagged ``uncertain``: the imitation loop asks the person about them rather than acting),
+``right|sure`` (motion and final state right, among the readings not flagged) and
+``strict`` (motion and final right *and* not flagged, over all demonstrations: a flagged
+reading counts as wrong).
 
     nice .venv/bin/python benchmarks/perception_accuracy.py [--n 240] [--sim 48] [--seed 0]
 """
@@ -25,7 +29,6 @@ perception flagged (they would be asked about, not acted on).
 from __future__ import annotations
 
 import argparse
-import math
 import os
 import time
 from collections import defaultdict
@@ -33,127 +36,9 @@ from collections import defaultdict
 import numpy as np
 
 from likeme.perception import Background, look_at, watch
-from likeme.perception.synthetic import (
-    GRASPS,
-    PUSHES,
-    Demonstrator,
-    Ellipsoid,
-    demonstration,
-    render,
-)
-from likeme.spec import load_domain
+from likeme.perception.corpus import camera_pose, score, synthetic_case
 
-KINDS = {  # semi-axes [m], RGB
-    "lemon": ((0.043, 0.03, 0.03), (235, 220, 40)),
-    "pear": ((0.048, 0.046, 0.06), (150, 190, 60)),
-    "chicken": ((0.05, 0.03, 0.028), (237, 224, 199)),
-    "skin-coloured": ((0.045, 0.035, 0.032), (205, 140, 105)),
-}
-SKIN_DARK, SKIN_LIGHT = (115, 64, 41), (225, 165, 130)
-DOMAIN = load_domain(None)   # the paper's states: the classifier perception and truth share
-MATCH = 0.06  # [m] a read object is the true object that started this near
 VERBOSE = False
-
-
-def _pose(rng: np.random.Generator) -> tuple[np.ndarray, np.ndarray, str]:
-    height = rng.uniform(1.35, 1.8)
-    off = rng.uniform(0.0, 0.45)
-    az = rng.uniform(-math.pi, math.pi)
-    eye = np.array([off * math.cos(az), off * math.sin(az), height])
-    target = np.array([*rng.uniform(-0.05, 0.05, 2), 0.0])
-    return eye, target, "overhead" if off < 0.2 else "tilted"
-
-
-def _camera(rng):
-    eye, target, pose = _pose(rng)
-    az = math.atan2(eye[1], eye[0]) if np.hypot(*eye[:2]) > 1e-3 else 0.0
-    up = (-math.cos(az), -math.sin(az), 0.0)   # image up points away from the camera's side
-    return look_at(eye, target, up=up, fx=480.0, fy=480.0, max_objects=4), pose
-
-
-def _free_spot(rng, placed, radius, r_max=0.42):
-    for _ in range(200):
-        xy = rng.uniform(-r_max, r_max, 2)
-        if np.hypot(*xy) < r_max and abs(xy[1]) > 0.06 and \
-                all(np.hypot(*(xy - p)) > radius + q + 0.05 for p, q in placed):
-            return xy
-    raise RuntimeError("no free spot")
-
-
-def synthetic_case(seed: int, *, frames: bool = True):
-    """One seeded ray-cast demonstration: (camera, background, frames, truth, category);
-    ``frames=False``: the category alone (nothing rendered)."""
-    rng = np.random.default_rng(seed)
-    camera, pose = _camera(rng)
-    kinds = list(KINDS)
-    kind = kinds[seed % len(kinds)]
-    motion = ("place", "push")[(seed // len(kinds)) % 2]
-    n_other = 1 + (seed // 8) % 3
-    touching = n_other >= 2 and rng.uniform() < 0.5
-    placed, shapes = [], []
-    for i, k in enumerate([kind] + [kinds[j] for j in rng.integers(0, 3, n_other)]):
-        axes, rgb = KINDS[k]
-        if i == 2 and touching:   # against the previous one, along a random direction
-            a = rng.uniform(0, 2 * math.pi)
-            prev = placed[-1]
-            xy = prev[0] + (prev[1] + max(axes[:2]) - 0.004) * np.array([math.cos(a), math.sin(a)])
-            if np.hypot(*xy) > 0.45 or abs(xy[1]) < 0.05 or any(
-                    np.hypot(*(xy - p)) < q + max(axes[:2]) for p, q in placed[:-1]):
-                xy = _free_spot(rng, placed, max(axes[:2]))
-                touching = False
-        else:
-            xy = _free_spot(rng, placed, max(axes[:2]) + (0.06 if i == 0 else 0.0))
-        placed.append((xy, max(axes[:2])))
-        shapes.append(Ellipsoid((float(xy[0]), float(xy[1]), axes[2]), axes, rgb,
-                                yaw=float(rng.uniform(0, math.pi))))
-    start = placed[0][0]
-    here = DOMAIN.state_of(start)
-    if rng.uniform() < 0.2:
-        goal = start / np.linalg.norm(start) * 0.9   # off the table
-    else:
-        goal = _free_spot(rng, placed, placed[0][1] + 0.03)
-        tries = 0
-        while DOMAIN.state_of(goal) == here and tries < 50:
-            goal = _free_spot(rng, placed, placed[0][1] + 0.03)
-            tries += 1
-    tone = rng.uniform()
-    skin = tuple(int(a + (b - a) * tone) for a, b in zip(SKIN_DARK, SKIN_LIGHT, strict=True))
-    sleeve = None if rng.uniform() < 0.4 else tuple(int(v) for v in rng.integers(0, 256, 3))
-    style = GRASPS[seed % 3] if motion == "place" else PUSHES[seed % 2]
-    person = Demonstrator(grasp=style if motion == "place" else "side",
-                          push=style if motion == "push" else "fingertips",
-                          arm_from=float(rng.uniform(-math.pi, math.pi)), skin=skin,
-                          sleeve=sleeve)
-    category = {"style": f"{motion}/{style}", "kind": kind, "camera": pose,
-                "others": f"{n_other} other" + ("s" if n_other > 1 else ""),
-                "touching": "touching" if touching else "apart"}
-    if not frames:
-        return category
-    frames = demonstration(camera, shapes, mover=0, target=tuple(goal), motion=motion, rng=rng,
-                           person=person)
-    background = render(camera, rng=rng, noise_mm=2.0, dropout=0.01)
-    truth = []
-    for i, sh in enumerate(shapes):
-        end = goal if i == 0 else np.asarray(sh.centre[:2])
-        truth.append((np.asarray(sh.centre[:2]), DOMAIN.state_of(sh.centre[:2]),
-                      DOMAIN.state_of(end), motion if i == 0 else "none"))
-    return camera, background, frames, truth, category
-
-
-def score(result, truth) -> tuple[bool, bool]:
-    """(motion right, final states right) of one watched demonstration."""
-    if len(result.objects) != len(truth):
-        return False, False
-    motion_ok = final_ok = True
-    used = set()
-    for xy, _initial, final, motion in truth:
-        obj = min(result.objects, key=lambda o: math.dist(o.centroid_start, xy))
-        if math.dist(obj.centroid_start, xy) > MATCH or obj.id in used:
-            return False, False
-        used.add(obj.id)
-        motion_ok &= obj.motion == motion
-        final_ok &= obj.final == final
-    return motion_ok, final_ok
 
 
 def sim_cases(n: int, seed: int):
@@ -182,7 +67,7 @@ def sim_cases(n: int, seed: int):
         nominal = model.geom_rgba[chicken].copy()
         if skin_kind:
             model.geom_rgba[chicken] = (*rgb, 1.0)
-        eye, target, pose = _pose(rng)
+        eye, target, pose = camera_pose(rng)
         cam = look_at(eye, target, up=(1, 0, 0) if np.hypot(*eye[:2]) < 1e-3 else
                       (-eye[0], -eye[1], 0.0))
         cid = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_CAMERA, layout.CAMERA_NAME)
@@ -216,33 +101,33 @@ def sim_cases(n: int, seed: int):
 
 
 def run(cases, label: str) -> dict:
-    per: dict = defaultdict(lambda: [0, 0, 0, 0])   # n, motion ok, final ok, uncertain
+    """Watch every case; print the per-category table (see the module docstring)."""
+    per: dict = defaultdict(lambda: np.zeros(6, int))   # see COLUMNS
     frames_total, t0 = 0, time.process_time()
-    for camera, background, frames, truth, category in cases:
+    for k, (camera, background, frames, truth, category) in enumerate(cases):
         result = watch(frames, camera=camera, background=Background.from_frames([background]))
         frames_total += len(frames)
         m, f = score(result, truth)
+        unsure = result.uncertain
         if not (m and f) and VERBOSE:
-            print(f"  wrong: {category} motion {'ok' if m else 'WRONG'} final "
+            print(f"  wrong #{k}: {category} motion {'ok' if m else 'WRONG'} final "
                   f"{'ok' if f else 'WRONG'}: " + "; ".join(
                       f"{o.initial}->{o.final} {o.motion} {o.confidence:.2f}"
                       for o in result.objects), flush=True)
         for key in ("all", *[f"{k}: {v}" for k, v in category.items()]):
-            row = per[key]
-            row[0] += 1
-            row[1] += m
-            row[2] += f
-            row[3] += result.uncertain
-        n, m, f, _ = per["all"]
+            per[key] += (1, m, f, unsure, (m and f) and not unsure, not unsure)
+        n, m, f = per["all"][:3]
         if n % 24 == 0:
             print(f"  ... {n} done: motion {100 * m / n:.1f} %, final {100 * f / n:.1f} %",
                   flush=True)
     print(f"\n{label}: {per['all'][0]} demonstrations, {frames_total} frames "
           f"(perception + rendering {time.process_time() - t0:.0f} s CPU)")
-    print(f"  {'category':<34}{'n':>5}{'motion':>9}{'final':>9}{'uncertain':>11}")
+    print(f"  {'category':<32}{'n':>5}{'motion':>9}{'final':>9}{'uncertain':>11}"
+          f"{'right|sure':>12}{'strict':>9}")
     for key in sorted(per, key=lambda k: (k != "all", k)):
-        n, m, f, u = per[key]
-        print(f"  {key:<34}{n:5d}{100 * m / n:8.1f}%{100 * f / n:8.1f}%{u:11d}")
+        n, m, f, u, ok_sure, sure = per[key]
+        print(f"  {key:<32}{n:5d}{100 * m / n:8.1f}%{100 * f / n:8.1f}%{u:11d}"
+              f"{100 * ok_sure / max(sure, 1):11.1f}%{100 * ok_sure / n:8.1f}%")
     return per
 
 

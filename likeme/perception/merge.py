@@ -2,9 +2,11 @@
 
 When a pushed object comes to rest against another, their blobs merge and the tracker
 would see one object where there were two. Given the objects' centroids in the previous
-frame (``priors``, table (x, y) [m]), and only when there are fewer blobs than priors (one
-object seems to have vanished), a blob whose points lie within ``reach`` of two or more
-priors that are nearer to it than to any other blob is split between them: each point
+frame (``priors``, table (x, y) [m]), and only when fewer blobs lie within ``reach`` of
+some prior than there are priors (one object seems to have vanished; blobs far from every
+prior -- a hand fragment, something new -- do not count), a blob whose points lie within
+``reach`` of two or more priors that are nearer to it than to any other blob is split
+between them: each point
 goes to the nearest centre, and the centres are re-estimated a few times (k-means in the
 table plane, seeded at the priors). A split leaving a part under ``min_points`` is not made.
 
@@ -35,12 +37,14 @@ TOUCH_MIN_CELLS = 12  # cells a peak needs (12 x 0.36 cm2: about 4 cm2, a finger
 def split_merged(blobs: Sequence[Blob], priors: Sequence[tuple[float, float]], *,
                  min_points: int = 20, reach: float = REACH, iterations: int = 4) -> list[Blob]:
     """The blobs, with every merged blob split into one blob per object it holds."""
-    if len(priors) < 2 or len(blobs) >= len(priors) or not blobs:
+    if len(priors) < 2 or not blobs:
         return list(blobs)
     seeds = np.asarray(priors, dtype=np.float64).reshape(-1, 2)
     xys = [b.points[:, :2].astype(np.float64) for b in blobs]
     near = np.array([np.linalg.norm(xy[:, None, :] - seeds[None], axis=2).min(axis=0)
                      for xy in xys])                                  # (n_blobs, n_priors)
+    if np.count_nonzero(near.min(axis=1) < reach) >= len(seeds):
+        return list(blobs)
     owner = np.argmin(near, axis=0)  # each prior belongs to its nearest blob only
     out: list[Blob] = []
     for i, (blob, xy) in enumerate(zip(blobs, xys, strict=True)):

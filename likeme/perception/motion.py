@@ -25,9 +25,11 @@ object, over the usable frames of a demonstration (all heights above the table [
    pushed from), is placed.
 
 Rule, in order: an arrival is ``place``; ``min_lift_frames`` lifted frames (visible or
-hidden, cues 1 and 2) make ``place`` (confidence 1.0 if visible lift alone suffices, else
-0.9); a hidden jump with a hand at table level in ``min_lift_frames`` frames is a hidden
-``push`` (0.7); a hidden jump with no height cue is ``place`` with confidence 0.5 (a carry
+hidden, cues 1 and 2), and no fewer than the hidden frames with the hand at table level,
+make ``place`` (confidence 1.0 if visible lift alone suffices, else 0.9: a carry keeps the
+hand up for most of the gap, a push keeps it down, and both lift it while withdrawing); a
+hidden jump with a hand at table level in ``min_lift_frames`` frames is a hidden ``push``
+(0.7); a hidden jump with no height cue is ``place`` with confidence 0.5 (a carry
 hidden in every frame: uncertain); otherwise ``push`` with confidence 0.6 + 0.4 x
 continuity. Measured on the seeded corpus of ``benchmarks/perception_accuracy.py``
 (README table).
@@ -65,11 +67,13 @@ class MotionRead:
 def read_motion(seen: Mapping[int, Detection], used: Sequence[int],
                 hands: Mapping[int, np.ndarray], *, moved: bool, arrived: bool,
                 at_edge: bool, lift_threshold: float, move_threshold: float,
-                min_lift_frames: int) -> MotionRead:
+                min_lift_frames: int,
+                tips: Mapping[int, tuple[float, float] | None] | None = None) -> MotionRead:
     """The motion of one object. seen: frame index -> its Detection; used: the usable frame
     indices in order; hands: frame index -> hand table points (n, 3) [m] (frames with a
     hand); moved: it moved (state change or displacement); arrived: first seen late;
-    at_edge: last seen at (or past) the table edge."""
+    at_edge: last seen at (or past) the table edge; tips: frame index -> the hand's tip
+    (x, y) [m] (None or missing: not known)."""
     if arrived:
         return MotionRead(True, CONF_HIDDEN, {"arrived": 1.0})
     if not moved:
@@ -78,14 +82,15 @@ def read_motion(seen: Mapping[int, Detection], used: Sequence[int],
     rest = float(np.median([seen[i].height for i in order[:3]]))
     lifted = sum(seen[i].height - rest > lift_threshold for i in order)
     hidden_lift, hidden_low, jump = _hidden(seen, order, used, hands, rest, lift_threshold,
-                                            move_threshold, at_edge)
+                                            move_threshold, at_edge, tips or {})
     cues = {"visible_lift_frames": float(lifted), "hidden_lift_frames": float(hidden_lift),
             "hidden_low_frames": float(hidden_low),
             "hidden_jump": round(jump, 4) if math.isfinite(jump) else -1.0,  # -1: never back
             "continuity": round(_continuity(seen, order, used, move_threshold), 3)}
     if lifted >= min_lift_frames:
         return MotionRead(True, CONF_VISIBLE, cues)
-    if jump > move_threshold and lifted + hidden_lift >= min_lift_frames:
+    if jump > move_threshold and lifted + hidden_lift >= min_lift_frames \
+            and lifted + hidden_lift >= hidden_low:
         return MotionRead(True, CONF_HIDDEN, cues)
     if jump > move_threshold and hidden_low >= min_lift_frames:
         return MotionRead(False, CONF_HIDDEN_PUSH, cues)
@@ -94,7 +99,7 @@ def read_motion(seen: Mapping[int, Detection], used: Sequence[int],
     return MotionRead(False, 0.6 + 0.4 * cues["continuity"], cues)
 
 
-def _hidden(seen, order, used, hands, rest, lift_threshold, move_threshold, at_edge):
+def _hidden(seen, order, used, hands, rest, lift_threshold, move_threshold, at_edge, tips):
     """Over the gaps with a hand in view: lifted and table-level hand frames of the gaps
     across which the object jumped, and the largest jump [m] (inf: never seen again)."""
     lifted = low = 0
@@ -114,8 +119,10 @@ def _hidden(seen, order, used, hands, rest, lift_threshold, move_threshold, at_e
         d = math.inf if b is None else float(np.linalg.norm(p1 - p0))
         if d <= move_threshold:
             continue
-        floors = [f for f in (_hand_floor(hands[i], p0, p1) for i in with_hand)
-                  if f is not None]
+        near = [(p0, p1) if b is not None or tips.get(i) is None
+                else (np.asarray(tips[i]), np.asarray(tips[i])) for i in with_hand]
+        floors = [f for f in (_hand_floor(hands[i], *ab) for i, ab in
+                              zip(with_hand, near, strict=True)) if f is not None]
         up = sum(f - rest > lift_threshold + HAND_THICKNESS for f in floors)
         lifted += up
         if up or d > GAP_SLACK * speed * (len(gap) + 1):   # else a continuous path

@@ -6,13 +6,9 @@ the pipeline fast; blob pixels carry their full-resolution (u, v) and depth.
 - foreground: a reading (>= MIN_DEPTH_MM) nearer than the background by more than its
   tolerance; points higher than MAX_HEIGHT above the table are never objects;
 - the foreground is median-filtered (3x3: fills sensor dropouts, drops speckle);
-- skin: foreground pixels inside the HSV skin band; skin components that reach the table
-  edge (leave the projected table disc) or the image border are hands, and so are skin
-  components whose foreground component reaches there (a hand at the end of a sleeve of
-  any colour); hands are removed together with a thin fringe around them. ``keep``
-  regions (objects known to look like skin, from the frames before the hand arrived: a
-  disc in the table plane and the object's top height) are carved out of the hand again,
-  so a skin-coloured object stays an object while it touches the hand;
+- skin: foreground pixels inside the HSV skin band; hands, their tip and the ``keep``
+  regions carved out of them (skin-coloured objects) are ``likeme.perception.hand``'s;
+  hands are removed together with a thin fringe around them;
 - an arm: with a hand in view, a blob reaching ARM_BEYOND past the table edge above the
   table plane is the sleeve, not an object;
 - objects: the remaining foreground, closed (5x5: bridges stripes of missing readings
@@ -34,6 +30,7 @@ import numpy as np
 from likeme.core.errors import FrameError
 from likeme.perception.background import Background
 from likeme.perception.frames import Camera, Frame, validate_frame
+from likeme.perception.hand import Keep, find_hands, hand_tip, kept
 from likeme.perception.skin import SkinModel
 from likeme.spec import Disc, Table
 
@@ -53,6 +50,7 @@ HAND_FRINGE = 2            # [grid px] removed around a hand (its shaded, non-sk
 MIN_AREA_FRAC = 0.001
 ARM_BEYOND = 0.1           # [m] no object hovers this far past the table edge: an arm does
 ARM_MIN_Z = -0.02          # [m] ... above the table plane (objects past the edge fall below)
+ENTRY_SAMPLE = 64          # arm points kept for where the arm comes in (the hand's tip)
 HAND_SAMPLE = 256          # hand points kept per frame (for the hand's height over an object)
 
 
@@ -85,20 +83,11 @@ class Blob:
     points: np.ndarray
 
 
-@dataclass(frozen=True)
-class Keep:
-    """A skin-coloured object's region: table-plane disc (centre (x, y), radius) [m] and
-    its top height [m]; hand pixels inside the disc and not above ``top`` are the object."""
-
-    centre: tuple[float, float]
-    radius: float
-    top: float
-
-
 @dataclass(frozen=True, eq=False)
 class Segmentation:
     """Grid masks (h, w) bool and the object blobs, largest first. hand_points: up to
-    HAND_SAMPLE table points (n, 3) [m] of the hand, evenly drawn (empty: no hand)."""
+    HAND_SAMPLE table points (n, 3) [m] of the hand, evenly drawn (empty: no hand); tip:
+    the hand's tip (x, y) [m] (``likeme.perception.hand.hand_tip``; None: no hand)."""
 
     step: int
     foreground: np.ndarray
@@ -106,6 +95,7 @@ class Segmentation:
     hand: np.ndarray
     blobs: list[Blob]
     hand_points: np.ndarray = field(default_factory=lambda: np.zeros((0, 3), np.float32))
+    tip: tuple[float, float] | None = None
 
 
 _GEOMETRY: dict[tuple, TableGeometry] = {}
@@ -176,19 +166,28 @@ def segment(frame: Frame, *, camera: Camera, background: Background, skin: SkinM
     raw = ((depth < background.threshold(step)) & reading).view(np.uint8)
     fg = cv2.medianBlur(raw, 3)  # fills salt holes (dropouts) and drops speckle
     skin_mask = np.zeros(fg.shape, np.uint8)
-    idx = np.flatnonzero(fg)
+    idx = np.flatnonzero(fg.view(bool))   # (a bool view: ~10x faster than on uint8)
     if idx.size:
         vs, us = np.divmod(idx, fg.shape[1])
         colors = frame.color[vs * step, us * step]
         skin_mask.flat[idx[skin.classify(colors)]] = 1
-    hand = _hands(skin_mask, fg, geo.outside)
+    hand, entry = find_hands(skin_mask, fg, geo.outside)
     objects = fg
     hand_points = np.zeros((0, 3), np.float32)
+    tip = None
     if hand.any():
         hidx = np.flatnonzero(hand)
-        hpts = _points(hidx, depth, geo)
+        hidx = hidx[depth.ravel()[hidx] >= MIN_DEPTH_MM]   # (a pixel without a reading
+        hpts = _points(hidx, depth, geo)                   # would sit at the camera)
+        out = geo.outside.ravel()[hidx] > 0
+        if out.any():
+            entry_pts = hpts[out]
+        else:
+            entry = entry[depth.ravel()[entry] >= MIN_DEPTH_MM]
+            entry_pts = _points(entry[::max(1, len(entry) // ENTRY_SAMPLE)], depth, geo)
+        tip = hand_tip(hpts, entry_pts)
         if keep:
-            carve = _kept(hpts, keep)
+            carve = kept(hpts, keep, tip)
             if carve.any():
                 hand.flat[hidx[carve]] = False
                 hidx, hpts = hidx[~carve], hpts[~carve]
@@ -201,44 +200,14 @@ def segment(frame: Frame, *, camera: Camera, background: Background, skin: SkinM
     blobs = _blobs(objects, raw, depth, geo, min_area,
                    arm_radius=(camera.table_radius if table is None else table.radius)
                    + ARM_BEYOND if hand.any() else None)
-    return Segmentation(step=step, foreground=fg.astype(bool), skin=skin_mask.astype(bool),
-                        hand=hand, blobs=blobs, hand_points=hand_points)
+    return Segmentation(step=step, foreground=fg.view(bool), skin=skin_mask.view(bool),
+                        hand=hand, blobs=blobs, hand_points=hand_points, tip=tip)
 
 
 def _points(idx: np.ndarray, depth: np.ndarray, geo: TableGeometry) -> np.ndarray:
     """Table points (n, 3) [m] of flat grid indices ``idx``."""
     z = depth.ravel()[idx].astype(np.float32) / 1000.0
     return geo.origin + z[:, None] * geo.rays.reshape(-1, 3)[idx]
-
-
-def _kept(points: np.ndarray, keep: Sequence[Keep]) -> np.ndarray:
-    inside = np.zeros(len(points), bool)
-    for k in keep:
-        d2 = (points[:, 0] - k.centre[0]) ** 2 + (points[:, 1] - k.centre[1]) ** 2
-        inside |= (d2 <= k.radius ** 2) & (points[:, 2] <= k.top)
-    return inside
-
-
-def _hands(skin: np.ndarray, fg: np.ndarray, outside: np.ndarray) -> np.ndarray:
-    """Skin components with a pixel outside the table disc or on the image border (their
-    outlines cross there), or inside a foreground component that does (a sleeve), filled.
-    Contours, not labels: a few dozen microseconds (labels only when a skin component
-    stays inside the table)."""
-    hand = np.zeros(skin.shape, np.uint8)
-    contours, _ = cv2.findContours(skin, cv2.RETR_EXTERNAL, cv2.CHAIN_APPROX_NONE)
-    reach = [bool(outside[c[:, 0, 1], c[:, 0, 0]].any()) for c in contours]
-    if not all(reach):
-        _, labels = cv2.connectedComponents(fg, connectivity=8)
-        arm = np.unique(labels[(outside > 0) & (fg > 0)])
-        arm = arm[arm > 0]
-        if arm.size:
-            for i, c in enumerate(contours):
-                if not reach[i]:
-                    reach[i] = bool(np.isin(labels[c[:, 0, 1], c[:, 0, 0]], arm).any())
-    hands = [c for c, r in zip(contours, reach, strict=True) if r]
-    if hands:
-        cv2.drawContours(hand, hands, -1, 1, thickness=cv2.FILLED)
-    return hand.astype(bool)
 
 
 def _blobs(mask: np.ndarray, raw: np.ndarray, depth: np.ndarray, geo: TableGeometry,
@@ -256,7 +225,7 @@ def _blobs(mask: np.ndarray, raw: np.ndarray, depth: np.ndarray, geo: TableGeome
         sub = np.zeros((bh, bw), np.uint8)
         cv2.drawContours(sub, [c], -1, 1, thickness=cv2.FILLED, offset=(-x, -y))
         sub &= raw[y:y + bh, x:x + bw]
-        vs, us = np.nonzero(sub)
+        vs, us = np.divmod(np.flatnonzero(sub.view(bool)), bw)
         if len(vs) >= min_area:
             found.append((len(vs), x, y, vs + y, us + x))
     blobs = []

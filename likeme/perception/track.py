@@ -10,12 +10,17 @@ object carried over another keeps its identity while the two overlap.
    frame, or within ``reappear`` [m] of a hidden track's (it comes back where it
    vanished); the most pairs, then the least total distance (closest pairs first swaps
    identities on near ties);
-2. a detection left over goes to a confirmed track that was not matched: first those
-   whose last position is now vacated (``occupied(xy)`` False: nothing stands there, so
-   the object was carried away -- one hidden in place under the arm keeps its place),
-   the most recently seen first, then the nearest (an object carried far while hidden
-   keeps its identity; one carried over another does not take the other's): objects do
-   not appear from nowhere while one is missing;
+2. a detection left over goes to a confirmed track that was not matched and that can
+   have gone elsewhere: its last position is now vacated (``occupied(xy)`` False: nothing
+   stands there) or the hand reached it since it was last seen (``hand`` points within
+   TOUCH_REACH of its rim in the table plane, at any height: a top grasp hides the object
+   and lifts it in the same frame; without hand points every object counts as reached).
+   An object the hand never came near whose place is still covered (under the arm or a
+   sleeve) is hidden in place and cannot take a detection elsewhere. First the vacated
+   ones (the object was carried away -- one hidden in place keeps its place), the most
+   recently seen first, then the nearest (an object carried far while hidden keeps its
+   identity; one carried over another does not take the other's): objects do not appear
+   from nowhere while one is missing;
 3. otherwise, if fewer than ``max_objects`` are known, the largest leftover detection
    starts a tentative track, confirmed after ``confirm_frames`` frames in a row (a hand
    fragment that flickers for a frame or two never becomes an object).
@@ -29,17 +34,21 @@ import math
 from collections.abc import Callable
 from dataclasses import dataclass, field
 
+import numpy as np
+
 from likeme.perception.state import Detection
 
 __all__ = ["Tracker", "Track"]
 
 HEIGHT_WEIGHT = 1.0  # [m per m] a change of top height costs as much as a move
+TOUCH_REACH = 0.1    # [m] hand points this near an object's rim (table plane) reach it
 
 
 @dataclass
 class Track:
     """id; confirmed; seen: frame index -> Detection for the frames it was matched in;
-    tags: what the caller remembers about the object (e.g. that it looks like skin)."""
+    tags: what the caller remembers about the object (e.g. that it looks like skin);
+    reached: the hand reached it since it was last seen (see the module docstring)."""
 
     id: int
     confirmed: bool
@@ -47,6 +56,7 @@ class Track:
     streak: int = 1
     seen: dict[int, Detection] = field(default_factory=dict)
     tags: dict = field(default_factory=dict)
+    reached: bool = True
 
 
 class Tracker:
@@ -75,15 +85,19 @@ class Tracker:
         return [t.seen[last].centroid for t in self.objects if last in t.seen]
 
     def update(self, index: int, detections: list[Detection],
-               occupied: Callable[[tuple[float, float]], bool] | None = None) -> None:
+               occupied: Callable[[tuple[float, float]], bool] | None = None,
+               hand: np.ndarray | None = None) -> None:
         """Match one frame's detections. occupied(xy): something stands at table point xy
-        now (None: assume so)."""
+        now (None: assume so). hand: the hand's table points (n, 3) [m] in this frame
+        (empty: no hand; None: not known, every object counts as reached)."""
         first = not self.frames
         prev = self.frames[-1] if self.frames else None
         self.frames.append(index)
         if first:
             for det in detections[:self.max_objects]:
                 self._new(index, det, confirmed=True)
+                if hand is not None:
+                    self.tracks[-1].reached = _touches(hand, det)
             return
         free = list(range(len(detections)))
         matched: set[int] = set()
@@ -93,12 +107,16 @@ class Tracker:
                 self._hit(group[ti], index, detections[di])
                 matched.add(id(group[ti]))
                 free.remove(di)
+        for t in self.objects:
+            if hand is not None:
+                near = _touches(hand, t.last)
+                t.reached = near if id(t) in matched else (t.reached or near)
         missing = [t for t in self.objects if id(t) not in matched]
         if occupied is not None:
             vacated = [t for t in missing if not occupied(t.last.centroid)]
-            groups = [vacated, [t for t in missing if t not in vacated]]
+            groups = [vacated, [t for t in missing if t not in vacated and t.reached]]
         else:
-            groups = [missing]
+            groups = [[t for t in missing if t.reached]]
         for group in groups:
             for ti, di in _greedy(group, detections, free, [math.inf] * len(group),
                                   recent_first=True):
@@ -179,3 +197,12 @@ def _dist(a: Detection, b: Detection) -> float:
     over another stays the lifted one."""
     return math.hypot(a.centroid[0] - b.centroid[0], a.centroid[1] - b.centroid[1]) \
         + HEIGHT_WEIGHT * abs(a.height - b.height)
+
+
+def _touches(hand: np.ndarray, det: Detection) -> bool:
+    """Some hand point (n, 3) [m] within TOUCH_REACH of the object's rim (table plane)."""
+    if not len(hand):
+        return False
+    reach = max(det.size) / 2 + TOUCH_REACH
+    d2 = (hand[:, 0] - det.centroid[0]) ** 2 + (hand[:, 1] - det.centroid[1]) ** 2
+    return bool(np.any(d2 <= reach * reach))

@@ -3,12 +3,8 @@
 The human always succeeds (paper IV), so its motion is scripted and kinematic: while the
 hand holds (``place``) or pushes (``push``) the object, the object's free joint follows the
 hand (qpos and qvel set every physics step); after release physics takes over and lets
-it settle (or fall, when it went over the edge). The hand's geoms do not collide.
-
-Hand frame: the origin is the palm's contact point, +x the heading (into the object),
-z up. The forearm runs back from the wrist, rising at ``_FOREARM_RISE``, and is long
-enough that in the image the skin always crosses the table's edge, as a person's arm
-reaching in does (perception removes skin blobs that touch the edge). ``place`` grasps
+it settle (or fall, when it went over the edge). The hand's geoms do not collide; how the
+person looks and holds its hand is ``likeme.world.person``'s. ``place`` grasps
 the object from the human's side (+x, opposite the robot) so it stays visible from
 above, lifts it ``LIFT`` clear of the table, carries it and puts it down; ``push`` slides
 it along the table to the target (over the edge for ``off_table``) without lifting it.
@@ -21,8 +17,6 @@ are tried, so the human does not knock the other objects about.
 
 from __future__ import annotations
 
-from dataclasses import dataclass
-
 import mujoco
 import numpy as np
 
@@ -32,12 +26,22 @@ from likeme.spec import Disc, DomainSpec, Table, load_domain
 from likeme.world import layout
 from likeme.world._human_path import Segment, plan_place, plan_push, play, to_circle
 from likeme.world.camera import Kinect
+from likeme.world.person import (
+    GRASPS,
+    PUSHES,
+    SKIN_DARK,
+    SKIN_LIGHT,
+    SKIN_RGBA,
+    Person,
+    dress,
+    hand_mjcf,
+    random_person,
+)
 
 __all__ = ["hand_mjcf", "demonstrate", "Person", "random_person", "dress", "GRASPS", "PUSHES",
-           "SKIN_RGBA", "LIFT", "TARGET_JITTER", "CLEARANCE",
+           "SKIN_RGBA", "SKIN_DARK", "SKIN_LIGHT", "LIFT", "TARGET_JITTER", "CLEARANCE",
            "ARM_CLEARANCE", "MOTIONS", "LIFTED", "SLID"]
 
-SKIN_RGBA = (0.74, 0.42, 0.30, 1.0)  # rendered: OpenCV hue 8-10, S > 100, V > 60: skin by default
 LIFT = 0.12             # [m] how far a place lifts the object's bottom above the table
 TARGET_JITTER = 0.04    # [m] uniform jitter of the put-down point around the region centre
 CLEARANCE = 0.14        # [m] the object's path keeps this far from other objects' centres
@@ -45,112 +49,7 @@ ARM_CLEARANCE = 0.3     # [m] ... and this far from the arm's base (layout.ARM_B
 _N_CANDIDATES = 24      # seeded candidate end points tried in turn
 MOTIONS = ("place", "push")  # the human's two ways of moving a thing: lifted, slid
 LIFTED, SLID = MOTIONS
-_FOREARM_LENGTH = 1.45  # [m] wrist to elbow-and-beyond: long, so it always leaves the table
-_FOREARM_RISE = np.radians(20.0)
 _MAX_SECONDS = 3.8      # [s] a demonstration is squeezed to at most this much simulated time
-_WRIST = 0.12           # [m] bare skin from the wrist before a sleeve starts
-GRASPS = ("side", "top", "pinch")
-PUSHES = ("flat", "fingertips")
-# A realistic range of skin tones (rendered RGB in [0, 1]), dark to light: all inside the
-# default skin band (OpenCV hue 5-15, S > 80, V > 90 under the scene's lights).
-SKIN_DARK = (0.45, 0.25, 0.16)
-SKIN_LIGHT = (0.86, 0.60, 0.48)
-
-
-# The hand's geoms in the hand frame, per grasp style: name -> (type, size, fromto or pos).
-# "side" is the hand of a side grasp and of every push (palm facing +x, the fingers at +y);
-# "top" lays the palm flat over the object (the origin is the object's top centre) with
-# the fingers hanging at its far side; the forearm always runs back (-x) rising.
-def _layout(style: str) -> dict[str, tuple[str, tuple[float, ...], tuple[float, ...]]]:
-    c, s = np.cos(_FOREARM_RISE), np.sin(_FOREARM_RISE)
-    if style == "top":
-        wrist = (-0.05, 0.0, 0.025)
-        geoms = {"palm": ("box", (0.045, 0.042, 0.012), (0.0, 0.0, 0.014)),
-                 "thumb": ("capsule", (0.011,), (-0.01, -0.045, 0.012, 0.02, -0.05, -0.01)),
-                 "fingers": ("box", (0.012, 0.035, 0.022), (0.05, 0.0, -0.004))}
-    else:
-        wrist = (-0.04, 0.0, 0.0)
-        geoms = {"palm": ("box", (0.014, 0.045, 0.03), (-0.014, 0.0, 0.0)),
-                 "thumb": ("capsule", (0.011,), (-0.024, -0.03, 0.02, -0.006, -0.052, 0.002)),
-                 "fingers": ("box", (0.013, 0.012, 0.022), (-0.013, 0.05, 0.004))}
-    elbow = (wrist[0] - _WRIST * c, 0.0, wrist[2] + _WRIST * s)
-    end = (wrist[0] - _FOREARM_LENGTH * c, 0.0, wrist[2] + _FOREARM_LENGTH * s)
-    geoms["wrist"] = ("capsule", (0.034,), (*wrist, *elbow))
-    geoms["forearm"] = ("capsule", (0.036,), (*elbow, *end))
-    return geoms
-
-
-def hand_mjcf() -> str:
-    """The mocap body ``layout.HAND_BODY`` (for ``<worldbody>``), parked at HAND_PARK."""
-    rgba = " ".join(f"{c:g}" for c in SKIN_RGBA)
-    common = f'group="{layout.GROUP_HAND}" contype="0" conaffinity="0" rgba="{rgba}" mass="0.01"'
-    park = " ".join(f"{v:g}" for v in layout.HAND_PARK)
-    name = layout.HAND_BODY
-    lines = [f'<body name="{name}" mocap="true" pos="{park}">']
-    for part, (kind, size, where) in _layout("side").items():
-        size_s = " ".join(f"{v:g}" for v in size)
-        place = ("fromto" if len(where) == 6 else "pos") + '="' + \
-            " ".join(f"{v:.4f}" for v in where) + '"'
-        lines.append(f'  <geom name="{name}_{part}" type="{kind}" size="{size_s}" {place} '
-                     f'{common}/>')
-    return "\n".join([*lines, "</body>"])
-
-
-@dataclass(frozen=True)
-class Person:
-    """How the simulated person demonstrates: ``grasp`` (GRASPS: "side" from beside,
-    "top" with the palm over the object, "pinch" with the fingertips at its top),
-    ``push`` (PUSHES: "flat" the flat hand behind it, "fingertips" low and narrow),
-    ``side``: polar angle [rad] of the table side the arm enters from (a place comes from
-    there; a push from behind the object, whatever the side), ``skin`` RGB in [0, 1], and
-    ``sleeve`` RGB (None: a bare forearm)."""
-
-    grasp: str = "side"
-    push: str = "flat"
-    side: float = 0.0
-    skin: tuple[float, float, float] = SKIN_RGBA[:3]
-    sleeve: tuple[float, float, float] | None = None
-
-    def __post_init__(self) -> None:
-        if self.grasp not in GRASPS:
-            raise UnknownNameError("grasp", self.grasp, GRASPS, where="Person")
-        if self.push not in PUSHES:
-            raise UnknownNameError("push", self.push, PUSHES, where="Person")
-
-
-def random_person(rng: np.random.Generator) -> Person:
-    """A person drawn from ``rng``: grasp, push style, side, skin tone and sleeve."""
-    tone = rng.uniform()
-    skin = tuple(float(a + (b - a) * tone) for a, b in zip(SKIN_DARK, SKIN_LIGHT, strict=True))
-    sleeve = None if rng.uniform() < 0.4 else tuple(float(v) for v in rng.uniform(0, 1, 3))
-    return Person(grasp=GRASPS[rng.integers(len(GRASPS))],
-                  push=PUSHES[rng.integers(len(PUSHES))],
-                  side=float(rng.uniform(-np.pi, np.pi)), skin=skin, sleeve=sleeve)
-
-
-def dress(model: mujoco.MjModel, person: Person, *, style: str) -> None:
-    """Lay the hand's geoms out for ``style`` ("side" or "top") and colour them."""
-    name = layout.HAND_BODY
-    for part, (_kind, size, where) in _layout(style).items():
-        g = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_GEOM, f"{name}_{part}")
-        if g < 0:
-            continue
-        if len(where) == 6:
-            a, b = np.asarray(where[:3]), np.asarray(where[3:])
-            axis = b - a
-            model.geom_pos[g] = 0.5 * (a + b)
-            quat = np.zeros(4)
-            mujoco.mju_quatZ2Vec(quat, axis / np.linalg.norm(axis))
-            model.geom_quat[g] = quat
-            model.geom_size[g, :2] = (size[0], 0.5 * np.linalg.norm(axis))
-        else:
-            model.geom_pos[g] = where
-            model.geom_quat[g] = (1.0, 0.0, 0.0, 0.0)
-            model.geom_size[g] = size
-        rgb = person.sleeve if part == "forearm" and person.sleeve is not None else person.skin
-        model.geom_rgba[g] = (*rgb, 1.0)
-
-
 def demonstrate(model: mujoco.MjModel, data: mujoco.MjData, *, body: str | int, motion: str,
                 target: str, kinect: Kinect, rng: np.random.Generator, fps: float = 15.0,
                 trace: list | None = None, domain: DomainSpec | None = None,
