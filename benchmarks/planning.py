@@ -13,6 +13,7 @@ from __future__ import annotations
 
 import argparse
 import os
+import time
 import warnings
 
 import numpy as np
@@ -29,6 +30,28 @@ from likeme.core.costs import Costs
 from likeme.core.plan import Planner
 
 TRIALS = 10  # per (state, action), as the paper's exploration
+CPU_WINDOW = 0.02  # [s] of CPU time per timed window: process_time ticks are ~1 us
+
+
+def cpu_per_call(fn, *, repeat: int) -> tuple[float, float]:
+    """(min, median) CPU time of one call [s] (``time.process_time``) over ``repeat``
+    windows of calls: CPU time, not wall, so other processes on a shared machine count
+    only through the caches they share."""
+    n = 1
+    while True:
+        t = time.process_time()
+        for _ in range(n):
+            fn()
+        if time.process_time() - t >= CPU_WINDOW or n >= 1 << 16:
+            break
+        n *= 2
+    times = []
+    for _ in range(repeat):
+        t = time.process_time()
+        for _ in range(n):
+            fn()
+        times.append((time.process_time() - t) / n)
+    return min(times), float(np.median(times))
 
 
 def toolbox_problem(probs: np.ndarray, target: int, alive: np.ndarray, costs: Costs,
@@ -70,6 +93,8 @@ def large(repeat: int, *, n_states: int = 100, n_actions: int = 60, horizon: int
     planner = Planner(model)
     g = 7
     t_full = per_call(lambda: planner.tables(costs, kind=0, goal=g), repeat=repeat)
+    cpu_min, cpu_med = cpu_per_call(lambda: planner.tables(costs, kind=0, goal=g),
+                                    repeat=10 * repeat)
     t_plan = per_call(lambda: planner.plan(kind="k0", current="s3", goal="s7", costs=costs),
                       repeat=repeat)
     t_build = per_call(lambda: Planner(model), repeat=max(2, repeat // 3))
@@ -93,7 +118,9 @@ def large(repeat: int, *, n_states: int = 100, n_actions: int = 60, horizon: int
     print(f"\n{n_states} states x {n_actions} actions x H = {horizon}, one kind, {TRIALS} "
           f"trials per (state, action): {nnz} nonzero transitions "
           f"({nnz / (n_states * n_actions):.1f} per row)")
-    print(f"  full plan, one goal (policy for every state x step): {fmt(t_full)}")
+    print(f"  full plan, one goal (policy for every state x step): {fmt(t_full)} wall; "
+          f"CPU {fmt(cpu_min).strip()} min, {fmt(cpu_med).strip()} median of {10 * repeat} "
+          f"(target < 1 ms)")
     print(f"  Planner.plan (that + the result object):             {fmt(t_plan)}")
     print(f"  MDP Toolbox FiniteHorizon, same problem:             {fmt(t_tool)}  "
           f"(likeme {t_tool / t_full:.0f}x faster; values equal)")

@@ -22,12 +22,19 @@ the chosen policy, the probability of reaching the target by itself, of ending b
 and the expected number of actions.
 
 A learned model has few successors per (state, action): the backup gathers over the
-nonzero entries only.
+nonzero entries only (a padded table of them, built once per model), one goal at a time
+so a goal's numbers are the same bits whether it is solved alone or with every goal.
+Each step is then a fixed, small number of whole-array numpy calls, none per state or
+action: the backup, the best action (``argmax``, with the tie rule only where some state
+has a tie), a gather over the chosen actions' entries for what the policy carries, and
+the act-or-ask rule; ``reach`` is one product after the loop. ``benchmarks/planning.py``
+times it.
 """
 
 from __future__ import annotations
 
 from dataclasses import dataclass
+from functools import cached_property
 
 import numpy as np
 
@@ -35,7 +42,6 @@ from likeme.core.act_or_ask import CONFIDENT, act_or_ask
 
 __all__ = ["Kernel", "Tables", "solve", "first_max", "alive"]
 
-_CHUNK = 1 << 21  # gathered entries per backup chunk (16 MiB of float64): bounds memory
 _TIE_RTOL = 1e-12  # as likeme.core.inference: values this close are a tie
 _V, _SELF, _ASK, _N = range(4)  # value, then what the policy's backup carries
 
@@ -68,19 +74,35 @@ class Kernel:
         return cls(k, s, a, np.ascontiguousarray(data.T),
                    np.ascontiguousarray(cols.T.astype(np.intp)))
 
-    def backup(self, w: np.ndarray) -> np.ndarray:
+    def backup(self, w: np.ndarray, *, out: np.ndarray | None = None) -> np.ndarray:
         """``sum_s' P(s' | s, a) w[kind, s', g]`` for every row: ``w`` (K, S, G) ->
-        (K, S, A, G): a gather over the nonzero entries only, a few goals at a time (the
-        same summation order for one goal or many: the same bits)."""
+        (K, S, A, G): a gather over the nonzero entries only, one goal at a time (the
+        same summation for one goal or many: the same bits). ``out``: (G, K * S * A)."""
         k, s, a = self.n_kinds, self.n_states, self.n_actions
         n_g = w.shape[-1]
         wf = w.reshape(k * s, n_g)
-        out = np.empty((k * s * a, n_g))
-        step = max(1, _CHUNK // self.data.size)
-        for g0 in range(0, n_g, step):
-            part = np.take(wf[:, g0:g0 + step], self.cols, axis=0)  # (width, rows, goals)
-            np.sum(self.data[:, :, None] * part, axis=0, out=out[:, g0:g0 + step])
-        return out.reshape(k, s, a, n_g)
+        if out is None:
+            out = np.empty((n_g, k * s * a))
+        part = np.empty(self.cols.shape)
+        for j in range(n_g):  # (cols are in range: no bounds check)
+            np.take(np.ascontiguousarray(wf[:, j]), self.cols, out=part, mode="wrap")
+            np.einsum("wr,wr->r", self.data, part, out=out[j])
+        return out.T.reshape(k, s, a, n_g)
+
+    def rows(self, index: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """The nonzero entries of rows ``index`` (n,): probabilities and columns, each
+        (n, width)."""
+        return np.take(self.data_t, index, axis=0), np.take(self.cols_t, index, axis=0)
+
+    @cached_property
+    def data_t(self) -> np.ndarray:
+        """``data`` row-major: (K * S * A, width)."""
+        return np.ascontiguousarray(self.data.T)
+
+    @cached_property
+    def cols_t(self) -> np.ndarray:
+        """``cols`` row-major: (K * S * A, width)."""
+        return np.ascontiguousarray(self.cols.T)
 
 
 def first_max(x: np.ndarray, axis: int) -> np.ndarray:
@@ -92,11 +114,15 @@ def first_max(x: np.ndarray, axis: int) -> np.ndarray:
 
 
 def _best(qv: np.ndarray, now: np.ndarray) -> np.ndarray:
-    """The action of largest ``qv`` along axis 2; ties (as :func:`first_max`) go to the
-    largest ``now``, then to the earliest."""
-    m = qv.max(axis=2, keepdims=True)
+    """The action of largest ``qv`` along axis 1; ties (as :func:`first_max`) go to the
+    largest ``now`` (>= 0, so its cut is ``m * (1 - 1e-12)``), then to the earliest.
+    Where no (state, goal) has a tie, that is ``argmax``."""
+    m = qv.max(axis=1, keepdims=True)
     tie = qv >= np.where(m >= 0, m * (1.0 - _TIE_RTOL), m * (1.0 + _TIE_RTOL))
-    return first_max(np.where(tie, now, -1.0), axis=2)
+    if np.count_nonzero(tie) == m.size:
+        return qv.argmax(axis=1)
+    x = np.where(tie, now, -1.0)
+    return (x >= x.max(axis=1, keepdims=True) * (1.0 - _TIE_RTOL)).argmax(axis=1)
 
 
 def alive(probs: np.ndarray, targets: np.ndarray) -> np.ndarray:
@@ -134,38 +160,60 @@ def solve(kernel: Kernel, probs: np.ndarray, step: np.ndarray, targets: np.ndarr
     """Backward induction for ``horizon`` steps. ``probs`` (K, S, A, S) the same
     transitions dense, ``step`` (K, S, S) one-step reachability as 0/1 floats, ``targets``
     (G,) target state of each goal, ``dead`` (K, S, G) bool, ``kappa`` (A,) normalised
-    action costs, ``tau`` the normalised ask utility."""
-    k, s, g = kernel.n_kinds, kernel.n_states, len(targets)
-    at_target = np.zeros((k, s, g), dtype=bool)
-    at_target[:, targets, np.arange(g)] = True
-    v = at_target.astype(np.float64)  # W_0: the value, then (self, ask, n) of the policy
-    extra = np.zeros((k, s, 3, g))
-    extra[:, :, _SELF - 1][at_target] = 1.0
-    out: dict[str, list[np.ndarray]] = {f: [] for f in Tables.__dataclass_fields__}
-    kk, ss = np.arange(k)[:, None, None], np.arange(s)[None, :, None]
-    now = probs[..., targets]  # (K, S, A, G): P(target | s, a) in one step, the tie-break
-    for _ in range(horizon):
-        qv = kernel.backup(v) - kappa[None, None, :, None]  # (K, S, A, G)
-        best = _best(qv, now)  # (K, S, G)
-        val = np.take_along_axis(qv, best[:, :, None], axis=2)[:, :, 0]
-        rows = probs[kk, ss, best].transpose(0, 2, 1, 3)  # (K, G, S, S') chosen actions' rows
-        pick = np.matmul(rows, extra.transpose(0, 3, 1, 2)).transpose(0, 2, 3, 1)  # (K, S, 3, G)
-        p_self = pick[:, :, _SELF - 1]
-        reach = np.matmul(step, extra[:, :, _SELF - 1] > 0) > 0  # some action, P(self) > 0
-        acts = act_or_ask(val, tau=tau, reachable=p_self > 0) == CONFIDENT
-        nv = np.where(acts, val, tau)
-        nx = np.stack([np.where(acts, p_self, 0.0), np.where(acts, pick[:, :, _ASK - 1], 1.0),
-                       np.where(acts, 1.0 + pick[:, :, _N - 1], 0.0)], axis=2)
-        nv[at_target] = 1.0
-        nx[:, :, :, :][np.broadcast_to(at_target[:, :, None], nx.shape)] = 0.0
-        nx[:, :, _SELF - 1][at_target] = 1.0
-        for f, x in (("action", best), ("acts", acts & ~at_target), ("value", nv),
-                     ("p_self", nx[:, :, 0]), ("p_ask", nx[:, :, 1]),
-                     ("n_actions", nx[:, :, 2]), ("p_act", p_self), ("reach", reach)):
-            out[f].append(x)
-        v = np.where(dead, 0.0, nv)  # entering a dead state fails
-        extra = np.where(dead[:, :, None], 0.0, nx)
-    tables = {f: np.stack(x) for f, x in out.items()}
+    action costs, ``tau`` the normalised ask utility.
+
+    Each step is one sparse backup of every (state, action) (:meth:`Kernel.backup`), the
+    best action, and a gather over the chosen rows' nonzero entries alone for what the
+    policy carries (reach by itself, ask, actions); (state, goal) pairs are flat, the
+    tables are written in place, and ``reach`` is one product after the loop."""
+    k, s, a, g = kernel.n_kinds, kernel.n_states, kernel.n_actions, len(targets)
+    ks, n = k * s, k * s * g
+    goal = np.tile(np.arange(g), ks)  # the goal of each flat (state, goal) pair
+    tgt = np.zeros((ks, g), dtype=bool)
+    tgt.reshape(k, s, g)[:, targets, np.arange(g)] = True
+    tgt, dead = tgt.reshape(n), dead.reshape(n)
+    action = np.empty((horizon, n), dtype=np.intp)
+    acts_t = np.empty((horizon, n), dtype=bool)
+    value, p_act = np.empty((horizon, n)), np.empty((horizon, n))
+    carried = np.empty((horizon, 3, n))  # P(self), P(ask), E[actions] of the policy
+    # Where the policy does not act: the target is done (value 1: reached), elsewhere it
+    # asks (tau); entering a dead state fails (0). No policy acts in a dead state.
+    rest_v = np.where(tgt, 1.0, tau)
+    rest_x = np.where(tgt, [[1.0], [0.0], [0.0]], [[0.0], [1.0], [0.0]])
+    v = tgt.astype(np.float64)  # W_0, then W_h
+    ext = rest_x * tgt  # at the target only: reached by itself
+    rest_v_in, rest_x_in = np.where(dead, 0.0, rest_v), np.where(dead, 0.0, rest_x)
+    acting = np.array([[0.0], [0.0], [1.0]])  # acting adds one action to the expected count
+    now = probs[..., targets].reshape(ks, a, g)  # P(target | s, a) in one step, the tie-break
+    cost = np.asarray(kappa, dtype=np.float64)[None, :, None]
+    row0 = np.repeat(np.arange(ks) * a, g)
+    other = ~tgt
+    buf = np.empty((g, ks * a))
+    for h in range(horizon):
+        qv = kernel.backup(v.reshape(k, s, g), out=buf).reshape(ks, a, g)
+        qv -= cost
+        best = _best(qv, now).reshape(n)
+        rows = row0 + best
+        val = np.take(qv, rows * g + goal)
+        p, c = kernel.rows(rows)  # (n, width): the chosen rows' nonzero entries
+        pick = np.einsum("cnw,nw->cn", np.take(ext, c * g + goal[:, None], axis=1), p)
+        acts = act_or_ask(val, tau=tau, reachable=pick[_SELF - 1] > 0) == CONFIDENT
+        acts &= other
+        acted = pick + acting
+        action[h], acts_t[h], p_act[h] = best, acts, pick[_SELF - 1]
+        value[h], carried[h] = np.where(acts, val, rest_v), np.where(acts, acted, rest_x)
+        v, ext = np.where(acts, val, rest_v_in), np.where(acts, acted, rest_x_in)
+    # reach: some action leads, in one step, to where P(self) > 0 with a step less
+    positive = np.empty((horizon, n))
+    positive[0] = tgt
+    positive[1:] = (carried[:-1, _SELF - 1] > 0) & ~dead
+    pos = positive.reshape(horizon, k, s, g).transpose(1, 2, 0, 3).reshape(k, s, horizon * g)
+    reach = (np.matmul(step, pos) > 0).reshape(k, s, horizon, g).transpose(2, 0, 1, 3)
+    full = (horizon, k, s, g)
+    tables = {"action": action.reshape(full), "acts": acts_t.reshape(full),
+              "value": value.reshape(full), "p_self": carried[:, 0].reshape(full),
+              "p_ask": carried[:, 1].reshape(full), "n_actions": carried[:, 2].reshape(full),
+              "p_act": p_act.reshape(full), "reach": np.ascontiguousarray(reach)}
     for arr in tables.values():
         arr.setflags(write=False)
     return Tables(**tables)
