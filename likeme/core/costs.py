@@ -24,6 +24,7 @@ from types import MappingProxyType
 from typing import Any
 
 from likeme.core.errors import DataError, UnknownNameError
+from likeme.core.transitions import check_nonnegative
 
 __all__ = ["Costs", "COST_KEYS", "MAX_HORIZON"]
 
@@ -31,19 +32,6 @@ COST_KEYS = ("reward", "act", "ask", "fail", "horizon")
 MAX_HORIZON = 1000  # steps; the policy table is (H, kinds, states, goals): bounds its memory
 _FLAGS = {"reward": "--reward", "act": "--cost-act", "ask": "--cost-ask",
           "fail": "--cost-fail", "horizon": "--horizon"}
-
-
-def _number(value: object, name: str) -> float:
-    """A finite number >= 0, or DataError naming ``name``."""
-    if isinstance(value, bool):
-        raise DataError(f"{name} must be a number >= 0, got {value!r}")
-    try:
-        x = float(value)  # type: ignore[arg-type]
-    except (TypeError, ValueError):
-        raise DataError(f"{name} must be a number >= 0, got {value!r}") from None
-    if not math.isfinite(x) or x < 0:
-        raise DataError(f"{name} must be a finite number >= 0, got {value!r}")
-    return x
 
 
 def _horizon(value: object, name: str) -> int:
@@ -76,8 +64,10 @@ class Costs:
 
     def __post_init__(self) -> None:
         for key in ("reward", "ask", "fail", "act_default"):
-            object.__setattr__(self, key, _number(getattr(self, key), _label(key, "costs")))
-        acts = {str(a): _number(c, f"costs.act.{a}") for a, c in dict(self.act).items()}
+            object.__setattr__(self, key, check_nonnegative(getattr(self, key),
+                                                            name=_label(key, "costs")))
+        acts = {str(a): check_nonnegative(c, name=f"costs.act.{a}")
+                for a, c in dict(self.act).items()}
         object.__setattr__(self, "act", MappingProxyType(acts))
         object.__setattr__(self, "horizon", _horizon(self.horizon, "costs.horizon"))
         _check_scale(self.reward, self.ask, self.fail, lambda k: f"costs.{k}")
@@ -111,7 +101,7 @@ class Costs:
         if unknown:
             raise DataError(f"{where}: unknown key {unknown[0]!r}; valid: {', '.join(COST_KEYS)}")
         name = (lambda k: _FLAGS[k]) if flags else (lambda k: f"{where}.{k}")
-        kw: dict[str, Any] = {k: _number(values[k], name(k))
+        kw: dict[str, Any] = {k: check_nonnegative(values[k], name=name(k))
                               for k in ("reward", "ask", "fail") if k in values}
         if "horizon" in values:
             kw["horizon"] = _horizon(values["horizon"], name("horizon"))
@@ -158,14 +148,14 @@ def _act(value: object, name: str,
          actions: Sequence[str] | None) -> tuple[float, dict[str, float]]:
     """``act`` as (default, per-action overrides)."""
     if not isinstance(value, Mapping):
-        return _number(value, name), {}
+        return check_nonnegative(value, name=name), {}
     default = 0.0
     per: dict[str, float] = {}
     for a, c in value.items():
         if a == "default" and (actions is None or a not in actions):
-            default = _number(c, f"{name}.default")
+            default = check_nonnegative(c, name=f"{name}.default")
             continue
         if actions is not None and a not in actions:
             raise UnknownNameError("action", a, actions, where=name)
-        per[str(a)] = _number(c, f"{name}.{a}")
+        per[str(a)] = check_nonnegative(c, name=f"{name}.{a}")
     return default, per

@@ -11,18 +11,27 @@ from likeme.core.domain import Domain
 from likeme.core.errors import DataError
 from likeme.core.experience import MAX_COUNT, Experience, count_experiences
 
-__all__ = ["TransitionModel", "check_prior", "check_counts", "total_count"]
+__all__ = ["TransitionModel", "check_prior", "check_nonnegative", "check_counts",
+           "total_count"]
+
+
+def check_nonnegative(value: object, *, name: str) -> float:
+    """``value`` as a finite float >= 0, or DataError naming ``name`` (a flag or a key): the
+    one check of pseudo-counts and costs. A bool is not a number here."""
+    if isinstance(value, bool):
+        raise DataError(f"{name} must be a number >= 0, got {value!r}")
+    try:
+        x = float(value)  # type: ignore[arg-type]
+    except (TypeError, ValueError, OverflowError):
+        raise DataError(f"{name} must be a number >= 0, got {value!r}") from None
+    if not np.isfinite(x) or x < 0:
+        raise DataError(f"{name} must be a finite number >= 0, got {value!r}")
+    return x
 
 
 def check_prior(prior: object, *, flag: str = "prior") -> float:
     """The Dirichlet pseudo-count as a float >= 0, or DataError naming ``flag``."""
-    try:
-        p = float(prior)  # type: ignore[arg-type]
-    except (TypeError, ValueError, OverflowError):
-        raise DataError(f"{flag} must be a number >= 0, got {prior!r}") from None
-    if not np.isfinite(p) or p < 0:
-        raise DataError(f"{flag} must be a finite number >= 0, got {prior!r}")
-    return p
+    return check_nonnegative(prior, name=flag)
 
 
 def check_counts(counts: object, domain: Domain, *, where: str = "counts") -> np.ndarray:
