@@ -28,9 +28,10 @@ from dataclasses import asdict, dataclass
 from typing import Any, NamedTuple
 
 from likeme.core import Costs, Decision, Model, Planner, decide
+from likeme.core.act_or_ask import PERCEPTION_UNCERTAIN, REASONS
 from likeme.core.pursuit import infer_goal
 from likeme.explore import OBJECT, perceive_state, start_scene, trial_seed
-from likeme.pursue import pursue
+from likeme.pursue import Move, pursue
 from likeme.robot import check_model_domain, true_state
 from likeme.seen import Seen, watch_demonstration, watch_recording
 
@@ -77,27 +78,33 @@ def _help_motion(spec: Any, current: str, motion: str) -> str:
 
 def choose(model: Model, spec: Any, *, kind: str, seen: Seen, current: str, tau: float,
            approach: str = "interactive", motion: str | None = None,
-           confidence: float | None = None) -> tuple[Decision, Deed]:
+           confidence: float | None = None, intended: str | None = None) -> tuple[Decision, Deed]:
     """Algorithm 2's decision for the robot's object in ``current`` after watching
     ``seen``, and what ``approach`` then does (see the module doc). ``motion``: how the
     human moved the object (default: the motion seen), used when it is asked to help.
-    ``confidence``: acting also needs the success's lower credible bound to clear tau."""
+    ``confidence``: acting also needs the success's lower credible bound to clear tau.
+    When ``seen`` is uncertain the interactive robot asks the person (reason
+    ``perception-uncertain``), who then does what they meant: ``intended`` (default: the
+    inferred goal's target, else the final state seen)."""
     if approach not in APPROACHES:
         from likeme.core.errors import UnknownNameError
 
         raise UnknownNameError("approach", approach, APPROACHES)
     dom = model.domain
     decision = decide(model, kind=kind, initial=seen.initial, final=seen.final, tau=tau,
-                      current=current, confidence=confidence)
+                      current=current, confidence=confidence, seen_sure=not seen.uncertain)
     if approach == "trajectory":
         if seen.motion not in dom.motions:
             return decision, Deed("nothing")
         return decision, Deed("act", dom.mimic(motion=seen.motion, final=seen.final))
     if decision.action is not None and (approach == "goal_based" or not decision.ask_human):
         return decision, Deed("act", decision.action)
-    if approach == "goal_based" or decision.goal is None:
+    unsure_eyes = decision.reason == REASONS[PERCEPTION_UNCERTAIN]
+    if approach == "goal_based" or (decision.goal is None and not unsure_eyes):
         return decision, Deed("nothing")
-    target = dom.goals[decision.goal]
+    target = dom.goals[decision.goal] if decision.goal is not None else seen.final
+    if unsure_eyes and intended is not None:
+        target = intended
     help_motion = _help_motion(spec, current, seen.motion if motion is None else motion)
     return decision, Deed("ask", target=target, motion=help_motion)
 
@@ -158,6 +165,7 @@ class Episode:
     def to_dict(self) -> dict[str, Any]:
         d = asdict(self)
         d["decision"] = self.decision.to_dict()
+        d["seen"]["uncertain"] = self.seen.uncertain
         return d
 
 
@@ -206,7 +214,7 @@ def imitate(model: Model, robot: Any, *, kind: str, initial: str | None = None,
                             intended=intended)
     decision, deed = choose(model, robot.domain, kind=kind, seen=seen, current=current,
                             tau=tau, approach=approach, motion=motion,
-                            confidence=confidence)
+                            confidence=confidence, intended=intended)
     done = perform(robot, kind=kind, start=start, deed=deed, seed=scene)
     target = None if decision.goal is None else dom.goals[decision.goal]
     return Episode(kind=kind, demonstrated=demonstrated, seen=seen, current=current,
@@ -219,20 +227,32 @@ def _closed_loop(model: Model, robot: Any, *, kind: str, seen: Seen,
                  demonstrated: dict[str, str] | None, start: str, scene: int, current: str,
                  motion: str | None, costs: Costs, intended: str) -> Episode:
     """Interactive imitation with the planner, step by step on the scene :func:`look` saw
-    (set up again from its seed, as :func:`perform` does)."""
+    (set up again from its seed, as :func:`perform` does). A demonstration perception
+    doubts is asked for at once (``perception-uncertain``): the person does what they meant."""
     decision = decide(model, kind=kind, initial=seen.initial, final=seen.final,
-                      tau=costs.tau, current=current)
+                      tau=costs.tau, current=current, seen_sure=not seen.uncertain)
     goal = decision.goal if costs.horizon == 1 else infer_goal(
         model, kind=kind, initial=seen.initial, final=seen.final, horizon=costs.horizon)[1]
     background = start_scene(robot, kind, start, seed=scene)
     now = perceive_state(robot, background)
+    how = seen.motion if motion is None else motion
+    episode = {"kind": kind, "demonstrated": demonstrated, "seen": seen, "current": current,
+               "decision": decision, "approach": "interactive"}
+    if decision.reason == REASONS[PERCEPTION_UNCERTAIN]:
+        if intended != now:
+            robot.demonstrate(OBJECT, motion=_help_motion(robot.domain, now, how),
+                              target=intended)
+        after, truth = perceive_state(robot, background), true_state(robot, OBJECT)
+        move = Move(costs.horizon, now, "ask", None, decision.reason, 0.0, after, truth, None)
+        done = Done(now, after, truth, None)
+        return Episode(**episode, performer="human", outcome=None, result=after,
+                       result_true=truth, target=intended, success=score(done, intended),
+                       steps=(asdict(move),), ended="asked")
     if goal is None:  # no goal aims where the demonstration ended: nothing to pursue
         done = Done(now, now, true_state(robot, OBJECT), None)
-        return Episode(kind=kind, demonstrated=demonstrated, seen=seen, current=current,
-                       decision=decision, approach="interactive", performer="nobody",
-                       outcome=None, result=now, result_true=done.result_true, target=None,
+        return Episode(**episode, performer="nobody", outcome=None, result=now,
+                       result_true=done.result_true, target=None,
                        success=score(done, intended), ended="failed")
-    how = seen.motion if motion is None else motion
 
     def human(state: str, target: str) -> None:
         robot.demonstrate(OBJECT, motion=_help_motion(robot.domain, state, how), target=target)
@@ -244,8 +264,7 @@ def _closed_loop(model: Model, robot: Any, *, kind: str, seen: Seen,
                 true_state(robot, OBJECT) if last is None else last.truth,
                 None if last is None else last.outcome)
     steps = p.to_dict()["moves"]
-    return Episode(kind=kind, demonstrated=demonstrated, seen=seen, current=current,
-                   decision=decision, approach="interactive", performer=p.performer,
-                   outcome=done.outcome, result=done.result, result_true=done.result_true,
-                   target=model.domain.goals[goal], success=score(done, intended),
-                   steps=tuple(steps), ended=p.ended, plan=p.plan.to_dict())
+    return Episode(**episode, performer=p.performer, outcome=done.outcome, result=done.result,
+                   result_true=done.result_true, target=model.domain.goals[goal],
+                   success=score(done, intended), steps=tuple(steps), ended=p.ended,
+                   plan=p.plan.to_dict())

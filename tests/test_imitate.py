@@ -1,27 +1,22 @@
-"""Goal-based imitation in the loop, on the real simulator and perception."""
+"""Goal-based imitation in the loop, on the real simulator and perception (and on the
+scripted robot, where a reading perception doubts is asked for in every loop). That the
+simulator's every interesting demonstration is read right and its goal inferred is
+asserted on the demonstrations of ``tests/experiments/test_reproduce.py``."""
 
 from __future__ import annotations
 
+from dataclasses import replace
+
 import pytest
 
-from likeme.core import decide, demonstrations, learn
-from likeme.imitate import imitate, watch_demonstration
+from likeme.core import Costs, decide, learn
+from likeme.imitate import APPROACHES, Seen, choose, imitate
+from likeme.testing import ScriptedRobot
 
 
 @pytest.fixture(scope="module")
 def gambit():
     return learn("gambit")  # the paper's model: its Fig. 6(a) infers every goal right
-
-
-@pytest.mark.parametrize("motion", ["place", "push"])
-def test_goal_inference_is_right_for_every_interesting_demonstration(table, gambit, motion):
-    for initial, final in demonstrations(gambit.domain):
-        seen = watch_demonstration(table, kind="chicken", initial=initial, final=final,
-                                   motion=motion, seed=5)
-        assert (seen.initial, seen.final) == (initial, final), (initial, final, motion, seen)
-        d = decide(gambit, kind="chicken", initial=seen.initial, final=seen.final)
-        assert gambit.domain.goals[d.goal] == final
-        assert seen.motion == motion
 
 
 def test_interactive_never_acts_below_tau(table, gambit):
@@ -54,3 +49,40 @@ def test_robot_object_elsewhere_uses_its_own_start(table, gambit):
     assert ep.performer == ("human" if expected.ask_human else "robot")
     d = ep.to_dict()
     assert d["decision"]["goal"] == ep.decision.goal and d["current"] == "left"
+
+
+#: pear left -> right: the paper's model is confident (push_right, P = 1.0), so only the
+#: doubt of perception makes the robot ask.
+DOUBTED = Seen("left", "right", "push", 24, 0, 0.45, ("rests near a line between states",))
+
+
+def test_an_uncertain_reading_is_asked_for_by_the_interactive_robot_only(gambit):
+    spec = ScriptedRobot().domain
+    for approach in APPROACHES:
+        sure = choose(gambit, spec, kind="pear", seen=replace(DOUBTED, doubts=()),
+                      current="left", tau=0.5, approach=approach, intended="right")
+        doubt = choose(gambit, spec, kind="pear", seen=DOUBTED, current="left", tau=0.5,
+                       approach=approach, intended="right")
+        assert sure[0].reason == "confident" and doubt[0].reason == "perception-uncertain"
+        if approach == "interactive":
+            assert sure[1].what == "act" and doubt[1].what == "ask"
+            assert doubt[1].target == "right"  # the person does what they meant
+        else:  # the baselines never ask: they do as before
+            assert doubt[1] == sure[1]
+
+
+@pytest.mark.parametrize("horizon, confidence", [(1, None), (2, None), (1, 0.9)])
+def test_every_loop_asks_the_person_about_an_uncertain_reading(gambit, horizon, confidence):
+    ep = imitate(gambit, ScriptedRobot(), kind="pear", seen=DOUBTED, seed=4,
+                 costs=Costs.from_tau(0.5, horizon=horizon), confidence=confidence)
+    assert ep.decision.reason == "perception-uncertain" and ep.performer == "human"
+    assert ep.outcome is None and ep.result_true == "right" and ep.success
+    if confidence is None:  # the closed loop records the step and why
+        assert [(m["do"], m["reason"]) for m in ep.steps] == [("ask", "perception-uncertain")]
+        assert ep.ended == "asked"
+    d = ep.to_dict()
+    assert d["seen"]["uncertain"] and tuple(d["seen"]["doubts"]) == DOUBTED.doubts
+    trusted = imitate(gambit, ScriptedRobot(), kind="pear", seen=replace(DOUBTED, doubts=()),
+                      seed=4, costs=Costs.from_tau(0.5, horizon=horizon),
+                      confidence=confidence)
+    assert trusted.performer == "robot" and trusted.decision.reason == "confident"

@@ -10,14 +10,17 @@ import subprocess
 import sys
 from pathlib import Path
 
+import numpy as np
 import pytest
 
+from likeme.commands.imitate import story
 from likeme.core import evaluate, learn
 from likeme.core.errors import DataError
 from likeme.experiments import reproduce
 from likeme.explore import RobotFactory, explore
 from likeme.imitate import imitate, watch_recording
-from likeme.perception import save_recording
+from likeme.perception import look_at, save_recording
+from likeme.perception.synthetic import Demonstrator, Ellipsoid, demonstration, render
 from likeme.testing import ScriptedRobot
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -77,6 +80,34 @@ def test_imitate_a_recorded_demonstration(tmp_path):
     out = json.loads(done.stdout)
     assert out["seen"]["initial"] == "right" and out["seen"]["final"] == "left"
     assert out["demonstrated"] is None and out["target"] == "left"
+    assert not out["seen"]["uncertain"] and out["decision"]["reason"] != "perception-uncertain"
+
+
+def test_imitate_asks_about_an_object_left_on_the_region_line(tmp_path):
+    """A seeded ray-cast recording: the lemon pushed from right to rest on the line between
+    right and left. ``likeme imitate`` asks the person (the paper's model alone would have
+    the robot push it, P = 0.6), and the episode says why."""
+    camera = look_at((-0.5, 0.0, 1.5), (0.0, 0.0, 0.0), up=(1, 0, 0))
+    pear = Ellipsoid((0.05, 0.28, 0.03), (0.05, 0.03, 0.03), (120, 180, 60), yaw=0.5)
+    lemon = Ellipsoid((-0.2, -0.25, 0.04), (0.04, 0.04, 0.04), (230, 210, 40))
+    rng = np.random.default_rng(3)
+    frames = demonstration(camera, (pear, lemon), mover=1, target=(-0.2, 0.002),
+                           motion="push", rng=rng, person=Demonstrator(push="fingertips"))
+    folder = save_recording(tmp_path / "rec", camera, render(camera, rng=rng, noise_mm=2.0),
+                            frames)
+    done = _cli("imitate", "gambit", "--kind", "lemon", "--recording", str(folder),
+                "--robot", ROBOT, "--json")
+    assert done.returncode == 0, done.stderr
+    out = json.loads(done.stdout)
+    assert out["seen"]["uncertain"] and out["seen"]["confidence"] < 0.75
+    assert out["seen"]["doubts"] == ["rests near a line between states"]
+    assert out["decision"]["reason"] == "perception-uncertain" and out["performer"] == "human"
+    assert out["decision"]["action"] == "push_left" and out["decision"]["p_success"] >= 0.5
+    assert [(m["do"], m["reason"]) for m in out["steps"]] == [("ask", "perception-uncertain")]
+    text = story(imitate(learn("gambit"), ScriptedRobot(), kind="lemon",
+                         seen=watch_recording(folder), seed=0))
+    assert "uncertain (confidence 0.50: rests near a line between states)" in text[0]
+    assert "asks the person rather than act (perception-uncertain)" in text[3]
 
 
 def test_cli_on_a_robot_from_a_module(tmp_path):

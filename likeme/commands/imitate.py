@@ -11,6 +11,7 @@ from typing import TYPE_CHECKING, Any
 from likeme.commands import belief
 from likeme.commands.costflags import add_cost_arguments, costs_from_args
 from likeme.commands.robot_options import add_robot_options, robot_factory
+from likeme.core.act_or_ask import PERCEPTION_UNCERTAIN, REASONS
 
 if TYPE_CHECKING:
     from likeme.imitate import Episode
@@ -58,12 +59,17 @@ def story(ep: Episode) -> list[str]:
     posterior = ", ".join(f"{g} {p:.2f}" for g, p in d.goal_posterior.items())
     lines = [] if demo is None else [
         f"human: moves the {ep.kind} {demo['initial']} -> {demo['final']} by {demo['motion']}"]
+    doubt = (f"; uncertain (confidence {s.confidence:.2f}: {', '.join(s.doubts)})"
+             if s.uncertain else "")
     lines += [f"robot saw: {s.initial} -> {s.final}, {s.motion} ({s.frames_used} frames"
-              + (f", {s.frames_skipped} unusable" if s.frames_skipped else "") + ")",
+              + (f", {s.frames_skipped} unusable" if s.frames_skipped else "") + ")" + doubt,
               f"goal posterior: {posterior}  => goal {d.goal}",
               f"its own object is {ep.current}"]
     plan = ep.plan or {}
-    if plan and plan["costs"]["horizon"] > 1:
+    if d.reason == REASONS[PERCEPTION_UNCERTAIN]:
+        lines.append("it is not sure of what it saw: it asks the person rather than act "
+                     "(perception-uncertain)")
+    elif plan and plan["costs"]["horizon"] > 1:
         lines.append(f"plan over {plan['costs']['horizon']} steps: {plan['now']} now "
                      f"({plan['reason']}); P = {plan['p_self']:.2f} by itself, "
                      f"{plan['p_ask']:.2f} by asking; {plan['expected_actions']:.1f} actions "

@@ -9,6 +9,7 @@ goal (``impossible``), and the chosen action was never tried from where the obje
     code = act_or_ask(p_success, tau=0.5, reachable=True, explored=True)
     REASONS[code]      # "confident" (act), "uncertain", "impossible", "unexplored" (ask)
     act_or_ask(p_mean, tau=0.5, lower=p_lower)   # "unsure" when p_mean clears tau, p_lower not
+    act_or_ask(p, tau=0.5, seen_sure=False)      # "perception-uncertain": ask, whatever p
     asks(code)         # True unless confident
 
 Every caller goes through :func:`act_or_ask`: the single decision (``likeme.decide``),
@@ -20,6 +21,12 @@ passes the credible lower bound of the success as ``lower``: a decision whose me
 tau but whose bound does not is ``unsure`` (more trials would settle it), one whose mean
 is below tau stays ``uncertain`` (a risky outcome). A finite-horizon planner whose
 one-step case is this rule must agree with it there.
+
+Perception's uncertainty comes first: when what the robot saw of the demonstration is
+flagged uncertain (``seen_sure=False``: an object resting on a line between states, a carry
+hidden in every frame; see ``likeme watch``), the goal it would infer rests on a reading
+it does not trust, so it asks the person (``perception-uncertain``) before anything else,
+rather than act confidently on what may be a wrong reading.
 """
 
 from __future__ import annotations
@@ -29,11 +36,12 @@ from typing import TypeVar
 import numpy as np
 
 __all__ = ["REASONS", "CONFIDENT", "UNCERTAIN", "IMPOSSIBLE", "UNEXPLORED", "UNSURE",
-           "act_or_ask", "asks"]
+           "PERCEPTION_UNCERTAIN", "act_or_ask", "asks"]
 
 #: Names of the reason codes, indexed by code.
-REASONS = ("confident", "uncertain", "impossible", "unexplored", "unsure")
-CONFIDENT, UNCERTAIN, IMPOSSIBLE, UNEXPLORED, UNSURE = range(5)
+REASONS = ("confident", "uncertain", "impossible", "unexplored", "unsure",
+           "perception-uncertain")
+CONFIDENT, UNCERTAIN, IMPOSSIBLE, UNEXPLORED, UNSURE, PERCEPTION_UNCERTAIN = range(6)
 
 T = TypeVar("T", int, np.ndarray)
 
@@ -41,7 +49,8 @@ T = TypeVar("T", int, np.ndarray)
 def act_or_ask(p_success: float | np.ndarray, *, tau: float,
                reachable: bool | np.ndarray = True,
                explored: bool | np.ndarray = True,
-               lower: float | np.ndarray | None = None) -> int | np.ndarray:
+               lower: float | np.ndarray | None = None,
+               seen_sure: bool | np.ndarray = True) -> int | np.ndarray:
     """The reason code (index into :data:`REASONS`) of acting on ``p_success``.
 
     p_success: predicted probability that the chosen action reaches the goal's target
@@ -50,17 +59,23 @@ def act_or_ask(p_success: float | np.ndarray, *, tau: float,
     reachable: some action of the robot's can reach the target (same shape, or scalar).
     explored: the chosen action was tried from the object's current state.
     lower: the success's lower credible bound (None: the paper's rule on ``p_success``).
+    seen_sure: perception trusts what it saw of the demonstration (False: flagged
+        uncertain).
 
     Returns ``impossible`` where not reachable, else ``unexplored`` where not explored,
     else ``confident`` (p_success >= tau: act) or ``uncertain`` (ask); with ``lower``,
     confident also needs lower >= tau, else ``unsure``. Scalars give an int; arrays an
-    integer array of the broadcast shape.
+    integer array of the broadcast shape. Where not ``seen_sure``: ``perception-uncertain``,
+    before every other reason.
     """
     r, e = reachable, explored
     code = (1 - r) * IMPOSSIBLE + r * ((1 - e) * UNEXPLORED + e * (p_success < tau) * UNCERTAIN)
-    if lower is None:
+    if lower is not None:
+        code = code + (code == CONFIDENT) * (lower < tau) * UNSURE
+    if seen_sure is True:
         return code
-    return code + (code == CONFIDENT) * (lower < tau) * UNSURE
+    out = np.where(seen_sure, code, PERCEPTION_UNCERTAIN)
+    return int(out) if out.ndim == 0 else out
 
 
 def asks(code: T) -> T:

@@ -5,7 +5,7 @@ from __future__ import annotations
 from dataclasses import asdict, dataclass
 from typing import TYPE_CHECKING, Any
 
-from likeme.core.act_or_ask import IMPOSSIBLE, REASONS, act_or_ask, asks
+from likeme.core.act_or_ask import REASONS, act_or_ask, asks
 from likeme.core.inference import check_tau, goal_from_likelihood_1
 from likeme.core.posterior import check_confidence
 
@@ -29,8 +29,9 @@ class Decision:
     confidence is given). ``reason``: ``confident`` (p >= tau, and p_lower >= tau with a
     confidence), ``uncertain`` (p < tau: a risky outcome), ``unsure`` (p >= tau > p_lower:
     more trials would settle it), ``impossible``, ``unexplored`` (the action was never
-    tried from ``current``; its probability is the prior's). ``ask_human`` is
-    reason != confident.
+    tried from ``current``; its probability is the prior's), ``perception-uncertain`` (what
+    the robot saw of the demonstration is flagged uncertain: it asks whatever the model
+    says). ``ask_human`` is reason != confident.
     """
 
     kind: str
@@ -54,13 +55,15 @@ class Decision:
 
 
 def decide(model: Model, *, kind: str, initial: str, final: str, tau: float = 0.5,
-           current: str | None = None, confidence: float | None = None) -> Decision:
+           current: str | None = None, confidence: float | None = None,
+           seen_sure: bool = True) -> Decision:
     """Algorithm 2 for one demonstration ``initial -> final`` of object ``kind``.
 
     ``current`` is the robot's object's state (default: ``initial``); the robot may face the
     object somewhere else than the human did, the goal still says where it should end.
     ``confidence`` in (0, 1): act only if the lower credible bound of the success also
-    clears ``tau`` (None: the paper's rule on the mean).
+    clears ``tau`` (None: the paper's rule on the mean). ``seen_sure=False``: perception
+    flagged the demonstration uncertain, so the robot asks (``perception-uncertain``).
     """
     tau = check_tau(tau)
     confidence = check_confidence(confidence)
@@ -75,12 +78,14 @@ def decide(model: Model, *, kind: str, initial: str, final: str, tau: float = 0.
     goal_posterior = dict(zip(d.goal_names, post, strict=True))
     zero_actions = dict.fromkeys(d.actions, 0.0)
     if g < 0 or not gm.reachable_[k, c, g]:
+        code = act_or_ask(0.0, tau=tau, reachable=False, seen_sure=seen_sure)
         return Decision(kind, initial, final, current, None if g < 0 else d.goal_names[g],
-                        goal_posterior, None, zero_actions, 0.0, True, REASONS[IMPOSSIBLE], tau,
+                        goal_posterior, None, zero_actions, 0.0, True, REASONS[code], tau,
                         None if confidence is None else 0.0, confidence)
     p = float(gm.plan_p_success_[k, c, g])
     lower = None if confidence is None else float(gm.plan_p_lower(confidence)[k, c, g])
-    code = act_or_ask(p, tau=tau, explored=bool(gm.plan_explored_[k, c, g]), lower=lower)
+    code = act_or_ask(p, tau=tau, explored=bool(gm.plan_explored_[k, c, g]), lower=lower,
+                      seen_sure=seen_sure)
     row = gm.action_given_goal_[k, c, g]
     return Decision(
         kind, initial, final, current, d.goal_names[g], goal_posterior,

@@ -35,7 +35,7 @@ _OBJECT_KEYS = ("name", "kind", "initial", "final")
 #: What ``likeme watch --json`` adds to a scene: read, never used by inference.
 _WATCH_OBJECT_KEYS = ("id", "motion", "kind_p", "ambiguous", "moved_at", "centroid_start",
                       "centroid_end", "max_lift", "seen_at_end", "track", "confidence",
-                      "uncertain", "cues")
+                      "uncertain", "doubts", "cues")
 _WATCH_SCENE_KEYS = ("moves", "frames_used", "frames_skipped", "hand_frames", "uncertain",
                      "warnings")
 

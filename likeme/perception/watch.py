@@ -49,7 +49,7 @@ from likeme.perception.track import Track, Tracker
 from likeme.spec import DomainSpec, load_domain
 
 __all__ = ["ObjectTrack", "Watch", "watch", "recording_background", "LIFT_THRESHOLD",
-           "MOVE_THRESHOLD"]
+           "MOVE_THRESHOLD", "DOUBT_MOTION", "DOUBT_ON_LINE", "DOUBT_HIDDEN"]
 
 LIFT_THRESHOLD = 0.03  # [m]
 MOVE_THRESHOLD = 0.05  # [m]
@@ -64,6 +64,11 @@ SWAPPED_FRAMES = 2     # frames whose arm is skin only with red and blue swapped
 OCCUPIED_PX = 2        # [grid px] half-window looked at for "something stands there"
 OCCUPIED_Z = 0.03      # [m] height of the point looked at (an object's middle)
 _ARM_PIXELS = 40       # [grid px] foreground past the table edge that can be an arm
+#: Why a reading is uncertain: the motion was read with low confidence, the object rests
+#: near a line between states (at the start or the end), it was not seen at the end.
+DOUBT_MOTION, DOUBT_ON_LINE, DOUBT_HIDDEN = ("motion read with low confidence",
+                                             "rests near a line between states",
+                                             "not seen at the end")
 
 
 @dataclass(frozen=True)
@@ -73,8 +78,9 @@ class ObjectTrack:
     track: (frame index, (x, y) [m] or None) for every usable frame from its first, and
     seen_at_end: False when it was hidden in the last usable frame (final is then its
     last known state, or off the table if it was last seen at or beyond the table edge).
-    confidence in [0, 1] and uncertain (see the module docstring); cues: the motion's
-    cues (``likeme.perception.motion``)."""
+    confidence in [0, 1] and uncertain (see the module docstring), with its ``doubts``
+    (DOUBTS' lines: why it is uncertain); cues: the motion's cues
+    (``likeme.perception.motion``)."""
 
     id: int
     initial: str
@@ -88,6 +94,7 @@ class ObjectTrack:
     confidence: float = 1.0
     uncertain: bool = False
     cues: dict = field(default_factory=dict)
+    doubts: tuple[str, ...] = ()
 
     def to_json(self) -> dict[str, Any]:
         return {"id": self.id, "initial": self.initial, "final": self.final,
@@ -95,7 +102,8 @@ class ObjectTrack:
                 "centroid_end": [round(c, 4) for c in self.centroid_end],
                 "max_lift": round(self.max_lift, 4),
                 "seen_at_end": self.seen_at_end, "confidence": round(self.confidence, 3),
-                "uncertain": self.uncertain, "cues": dict(self.cues)}
+                "uncertain": self.uncertain, "doubts": list(self.doubts),
+                "cues": dict(self.cues)}
 
 
 @dataclass(frozen=True)
@@ -297,7 +305,10 @@ def _summarise(t: Track, tracks: list[Track], used: list[int], eyes: _Eyes,
                        move_threshold=move_threshold, min_lift_frames=min_lift_frames)
     on_line = (not arrived and _near_line(first.centroid, domain)) or \
         (seen_at_end and _near_line(last.centroid, domain))
-    uncertain = read.confidence < UNCERTAIN_BELOW or on_line or not seen_at_end
+    doubts = tuple(why for why, doubt in ((DOUBT_MOTION, read.confidence < UNCERTAIN_BELOW),
+                                          (DOUBT_ON_LINE, on_line),
+                                          (DOUBT_HIDDEN, not seen_at_end)) if doubt)
+    uncertain = bool(doubts)
     confidence = read.confidence * (0.5 if on_line or not seen_at_end else 1.0)
     track = tuple((i, t.seen[i].centroid if i in t.seen else None)
                   for i in used if i >= order[0])
@@ -306,7 +317,7 @@ def _summarise(t: Track, tracks: list[Track], used: list[int], eyes: _Eyes,
                        centroid_start=first.centroid, centroid_end=last.centroid,
                        max_lift=float(max(lifts.max(), 0.0)), seen_at_end=seen_at_end,
                        track=track, confidence=confidence, uncertain=uncertain,
-                       cues=dict(read.cues))
+                       cues=dict(read.cues), doubts=doubts)
 
 
 def _motion(domain: DomainSpec, lifted: bool) -> str:

@@ -47,3 +47,28 @@ def test_single_and_batched_decisions_use_the_same_rule():
                 assert REASONS[int(batch.at_initial("reason")[k, i, f])] == one.reason
                 assert one.reason == _by_hand(one.p_success, tau, one.action is not None,
                                               one.reason != "unexplored")
+
+
+@given(st.floats(0, 1), st.floats(0, 1), st.booleans(), st.booleans(), st.booleans(),
+       st.one_of(st.none(), st.floats(0, 1)))
+def test_an_uncertain_reading_asks_before_every_other_reason(p, tau, reachable, explored,
+                                                             sure, lower):
+    code = act_or_ask(p, tau=tau, reachable=reachable, explored=explored, lower=lower,
+                      seen_sure=sure)
+    trusted = act_or_ask(p, tau=tau, reachable=reachable, explored=explored, lower=lower)
+    assert isinstance(code, int)
+    assert REASONS[code] == (REASONS[trusted] if sure else "perception-uncertain")
+    arr = act_or_ask(np.array([p, p]), tau=tau, reachable=reachable, explored=explored,
+                     lower=lower, seen_sure=np.array([sure, True]))
+    assert arr.tolist() == [code, trusted] and asks(arr[0]) == (not sure or asks(trusted))
+
+
+def test_decide_asks_when_the_demonstration_was_not_seen_surely():
+    model = learn("gambit")
+    for initial, final in demonstrations(model.domain):
+        for kind in model.domain.kinds:
+            sure = decide(model, kind=kind, initial=initial, final=final)
+            doubt = decide(model, kind=kind, initial=initial, final=final, seen_sure=False)
+            assert doubt.ask_human and doubt.reason == "perception-uncertain"
+            assert (doubt.goal, doubt.action, doubt.p_success) == \
+                (sure.goal, sure.action, sure.p_success)
