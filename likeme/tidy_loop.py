@@ -136,11 +136,13 @@ def finish(robot: Any, tidy: TidyPlanner, kinds: Mapping[str, str],
 def tidy_scene(model: Model, robot: Any, rules: RuleSet, scene: Scene, *,
                costs: Costs | None = None, motion: str | None = None, seed: int = 0,
                answer: Callable[[str, RulePosterior], str] | None = None,
-               unsure: Collection[str] = ()) -> TidyEpisode:
+               unsure: Collection[str] = (), doubted: Collection[str] = ()) -> TidyEpisode:
     """Set the robot up with the scene's objects where they ended, infer the rule, ask when
     not decisive, finish the job (see the module). ``unsure``: objects whose kind the
     camera could not tell apart (``ambiguous``): the robot asks the person to put each
-    where the rule wants its most probable kind, before its own work."""
+    where the rule wants its most probable kind, before its own work. ``doubted``: objects
+    whose reading perception flagged ``uncertain`` (e.g. resting on a line between
+    states): asked about likewise, even when they seem to be where the rule wants them."""
     costs = costs or Costs()
     motion = motion or robot.domain.motion(lifted=True) or model.domain.motions[0]
     robot.reset({o.name: (o.kind, o.final) for o in scene.objects}, seed=seed)
@@ -158,8 +160,8 @@ def tidy_scene(model: Model, robot: Any, rules: RuleSet, scene: Scene, *,
     tidy = TidyPlanner(model, costs=costs)
     targets = rule_targets(rules, rule, kinds)
     predicted = tidy.plan(rules, rule, {n: (kinds[n], current[n]) for n in kinds}).p_complete
-    asked_for = [n for n in scene.names if n in set(unsure) and n in targets
-                 and current[n] != targets[n]]
+    asked_for = [n for n in scene.names if n in targets and (
+        n in set(doubted) or (n in set(unsure) and current[n] != targets[n]))]
     steps: tuple[TidyStep, ...] = ()
     for name in asked_for:
         robot.demonstrate(name, motion=motion, target=targets[name])

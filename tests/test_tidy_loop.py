@@ -55,3 +55,17 @@ def test_an_object_of_unsure_kind_is_asked_for() -> None:
     assert ep.steps[0].name == "q" and ep.steps[0].what == "ask"
     assert ep.final["q"] == "left" == robot.state("q")
     assert ep.complete
+
+
+def test_an_object_whose_reading_is_uncertain_is_asked_about_even_in_place() -> None:
+    robot, model, rules = _setup()
+    scene = Scene.from_objects(rules.domain, [
+        {"name": "p", "kind": "pear", "initial": "right", "final": "left"},
+        {"name": "l", "kind": "lemon", "initial": "right", "final": "left"},
+        {"name": "q", "kind": "pear", "initial": "left"}])  # seems in place already
+    trusted = tidy_scene(model, robot, rules, scene, seed=1, answer=lambda q, post: "fruit_left")
+    assert "q" not in {s.name for s in trusted.steps}
+    ep = tidy_scene(model, robot, rules, scene, seed=1, doubted={"q"},
+                    answer=lambda q, post: "fruit_left")
+    assert (ep.steps[0].name, ep.steps[0].what) == ("q", "ask")
+    assert ep.final["q"] == "left" == robot.state("q") and ep.complete

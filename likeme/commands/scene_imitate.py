@@ -25,16 +25,17 @@ def imitate_scene(model: Model, robot: Any, scene_path: str, *, raw_rules: Any,
     if rule is not None:
         rules.index(rule)
     answer = None if rule is None else (lambda _q, _p: rule)
+    ambiguous, uncertain = _marked(scene_path, "ambiguous"), _marked(scene_path, "uncertain")
     return tidy_scene(model, robot, rules, scene, costs=costs, seed=seed, answer=answer,
-                      unsure=_ambiguous(scene_path))
+                      unsure=ambiguous, doubted=uncertain)
 
 
-def _ambiguous(scene_path: str) -> set[str]:
-    """Names of the objects ``likeme watch`` marked ``ambiguous`` (the file was already
-    validated by Scene.read)."""
+def _marked(scene_path: str, mark: str) -> set[str]:
+    """Names of the objects ``likeme watch`` marked ``mark`` (``ambiguous``: their kind,
+    ``uncertain``: their reading; the file was already validated by Scene.read)."""
     data = load_json(read_bounded(scene_path, limit=MAX_SCENE_BYTES, what="scene"),
                      where=scene_path)
-    return {o["name"] for o in data["objects"] if o.get("ambiguous") is True}
+    return {o["name"] for o in data["objects"] if o.get(mark) is True}
 
 
 def episode_lines(ep: TidyEpisode) -> list[str]:

@@ -5,8 +5,6 @@ output, and imitate --scene finishing the job; bad inputs are one line, exit 2."
 from __future__ import annotations
 
 import json
-import subprocess
-import sys
 from pathlib import Path
 
 import pytest
@@ -14,21 +12,16 @@ import pytest
 from likeme.perception import save_recording
 from likeme.perception.scene_watch import join_demonstrations
 from likeme.testing import ScriptedRobot
+from tests.commands.cli_run import likeme
 
 TIDY = Path(__file__).resolve().parents[2] / "examples" / "domains" / "tidy.toml"
 ROBOT = ("--robot", "likeme.testing:ScriptedRobot", "--domain", str(TIDY))
 
 
-def likeme(*args):
-    return subprocess.run([sys.executable, "-m", "likeme.cli", *map(str, args)],
-                          capture_output=True, text=True, timeout=120)
-
-
 @pytest.fixture(scope="module")
-def files(tmp_path_factory):
+def files(tmp_path_factory, gambit_model):
     d = tmp_path_factory.mktemp("loop")
-    model, looks = d / "model.json", d / "looks.json"
-    assert likeme("learn", "gambit", "-o", model).returncode == 0
+    model, looks = gambit_model, d / "looks.json"
     fit = likeme("fit-appearance", "--out", looks, "--trials", "2", *ROBOT)
     assert fit.returncode == 0, fit.stderr
     human = ScriptedRobot(domain=TIDY)
@@ -72,6 +65,14 @@ def test_watch_infer_imitate_on_a_multi_move_recording(files) -> None:
     told = likeme("imitate", model, "--scene", path, *ROBOT, "--rule", "all_left")
     assert told.returncode == 0, told.stderr
     assert "step 1:" in told.stdout and "request(s) for help" in told.stdout
+    pear = next(o for o in moves if o["kind"] == "pear")
+    pear["uncertain"] = True  # as watch marks an object resting on a region line
+    doubted = d / "doubted.json"
+    doubted.write_text(json.dumps(scene))
+    asks = likeme("imitate", model, "--scene", doubted, *ROBOT, "--rule", "fruit_left", "--json")
+    assert asks.returncode == 0, asks.stderr
+    first = json.loads(asks.stdout)["steps"][0]  # asked about, though it seems in place
+    assert (first["name"], first["what"], first["target"]) == (pear["name"], "ask", "left")
 
 
 def test_bad_inputs_are_one_line(files) -> None:
