@@ -5,12 +5,10 @@ from __future__ import annotations
 import argparse
 from pathlib import Path
 
-import cv2
-
 from likeme.commands.robot_options import add_domain_option, domain_spec
 from likeme.core.errors import DataError
-from likeme.core.files import write_atomic
 from likeme.perception import load_recording, overlay
+from likeme.perception.overlay import write_png
 from likeme.perception.watch import recording_background
 
 HELP = "an overlay picture of one recorded frame: foreground, hand, object boxes, states"
@@ -46,10 +44,7 @@ def run(args: argparse.Namespace) -> int:
     out = Path(args.out or f"look-{name}.png")
     if out.suffix.lower() != ".png":
         raise DataError(f"--out {out}: must end in .png")
-    ok, buf = cv2.imencode(".png", cv2.cvtColor(image, cv2.COLOR_RGB2BGR))
-    if not ok:
-        raise DataError(f"{out}: could not encode the picture")
-    write_atomic(out, buf.tobytes())
+    write_png(out, image)
     px = seg.step * seg.step
     print(f"{out}: frame {name}, {len(dets)} object(s); foreground "
           f"{int(seg.foreground.sum()) * px} px, skin {int(seg.skin.sum()) * px} px, hand "

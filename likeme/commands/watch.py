@@ -7,14 +7,11 @@ import json
 import sys
 from pathlib import Path
 
-import cv2
-
 from likeme.commands.robot_options import add_domain_option, domain_spec
 from likeme.core.errors import DataError, FrameError
-from likeme.core.files import write_atomic
 from likeme.perception import Background, load_recording, overlay
 from likeme.perception.appearance import read_appearance
-from likeme.perception.overlay import strip, strip_frames
+from likeme.perception.overlay import strip, strip_frames, write_png
 from likeme.perception.scene_watch import SeenObject, watch_scene
 from likeme.perception.watch import recording_background
 
@@ -57,7 +54,7 @@ def run(args: argparse.Namespace) -> int:
     for warning in result.warnings:
         print(f"likeme watch: warning: {warning}", file=sys.stderr)
     if args.overlay:
-        _write_overlays(Path(args.overlay), rec, bg, result)
+        _write_overlays(Path(args.overlay), rec, bg, result, domain_spec(args))
     if args.json:
         out = scene.to_scene()
         if args.track:
@@ -72,7 +69,8 @@ def run(args: argparse.Namespace) -> int:
               f"{_kind(m)} {m.track.initial} -> {m.end} ({m.motion})")
     for s, o in zip(scene.objects, result.objects, strict=True):
         hidden = ("" if o.seen_at_end else "  (not seen at the end)") + \
-            (f"  confidence {o.confidence:.2f}" + ("  UNCERTAIN: ask" if o.uncertain else ""))
+            (f"  confidence {o.confidence:.2f}"
+             + (f"  UNCERTAIN ({', '.join(o.doubts)}): ask" if o.uncertain else ""))
         print(f"  object {o.id} ({s.name}, {_kind(s)}): {o.initial:>9} -> {s.end:<9}  "
               f"{s.motion:<5}  "
               f"({o.centroid_start[0]:+.3f}, {o.centroid_start[1]:+.3f}) -> "
@@ -85,27 +83,21 @@ def run(args: argparse.Namespace) -> int:
     return 0
 
 
-def _write_overlays(folder: Path, rec, bg: Background, result) -> None:
+def _write_overlays(folder: Path, rec, bg: Background, result, domain) -> None:
     """The strip and the overlay frames it shows, as PNGs in ``folder`` (created)."""
     try:
         folder.mkdir(parents=True, exist_ok=True)
     except OSError as exc:
         raise DataError(f"{folder}: cannot create the overlay folder ({exc.strerror})") from None
-    _png(folder / "strip.png", strip(rec, result, camera=rec.camera, background=bg))
+    write_png(folder / "strip.png", strip(rec, result, camera=rec.camera, background=bg,
+                                          domain=domain))
     for i in strip_frames(len(rec)):
         try:
-            pic = overlay(rec[i], camera=rec.camera, background=bg).image
+            pic = overlay(rec[i], camera=rec.camera, background=bg, domain=domain).image
         except FrameError:
             continue
-        _png(folder / f"{rec.name(i)}.overlay.png", pic)
+        write_png(folder / f"{rec.name(i)}.overlay.png", pic)
     print(f"likeme watch: overlays written to {folder}", file=sys.stderr)
-
-
-def _png(path: Path, image) -> None:
-    ok, buf = cv2.imencode(".png", cv2.cvtColor(image, cv2.COLOR_RGB2BGR))
-    if not ok:
-        raise DataError(f"{path}: could not encode the picture")
-    write_atomic(path, buf.tobytes())
 
 
 def _kind(seen: SeenObject) -> str:

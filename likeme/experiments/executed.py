@@ -14,17 +14,24 @@ Run m's scene comes from (seed, kind, start, m) whatever the approach, so identi
 deeds (the same action from the same start, chosen by two approaches or two
 demonstrations) are run once and shared, which is exactly what running them again
 would give.
+
+A demonstration perception flags uncertain is asked for by the interactive approach
+(``perception-uncertain``); the person then does what they demonstrated. With ``strips``,
+each demonstration's watch also writes what the robot saw there (``demoNN.png``, the strip
+of ``likeme watch --overlay``), for the report.
 """
 
 from __future__ import annotations
 
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
+from pathlib import Path
 from typing import Any
 
 import numpy as np
 
 from likeme.core import Decision, Model, demonstrations
+from likeme.core.files import make_folder
 from likeme.experiments.cache import RunCache
 from likeme.explore import Executor, domain_of, make_executor, progress_bar, trial_seed
 from likeme.imitate import APPROACHES, Deed, Done, Seen, choose, look, perform, score
@@ -48,6 +55,7 @@ class DemoRun:
     decisions: list[Decision]
     deeds: dict[str, list[Deed]]
     rates: dict[str, float]
+    strip: Path | None = None
 
     @property
     def decision(self) -> Decision:
@@ -69,9 +77,9 @@ class ExecutedTable:
 
 
 def _watch_task(robot: Any, kind: str, initial: str, final: str, motion: str,
-                seed: int) -> dict[str, Any]:
+                seed: int, strip: str | None = None) -> dict[str, Any]:
     return watch_demonstration(robot, kind=kind, initial=initial, final=final, motion=motion,
-                               seed=seed).__dict__.copy()
+                               seed=seed, strip=strip).__dict__.copy()
 
 
 def _look_task(robot: Any, kind: str, start: str, seed: int) -> str:
@@ -83,8 +91,9 @@ def _do_task(robot: Any, kind: str, start: str, deed: list, seed: int) -> dict[s
 
 
 def _run_all(pool: Executor, cache: RunCache, jobs: dict[tuple, tuple[Callable, tuple]],
-             desc: str, progress: bool) -> int:
-    todo = [(key, job) for key, job in jobs.items() if key not in cache]
+             desc: str, progress: bool, redo: Callable[[tuple], bool] = lambda _: False) -> int:
+    """Run the jobs not in the cache (or to ``redo`` anyway), caching each value."""
+    todo = [(key, job) for key, job in jobs.items() if key not in cache or redo(key)]
     bar = progress_bar(len(jobs), desc=desc, enabled=progress, initial=len(jobs) - len(todo))
     try:
         by_task: dict[Callable, list[tuple[tuple, tuple]]] = {}
@@ -108,12 +117,15 @@ def executed_table(model: Model, robot: Callable[[], Any], *, spec: Any = None,
                    progress: bool = False, kinds: Sequence[str] | None = None,
                    cache: RunCache | None = None, executor: str = "local",
                    address: str | None = None, pool: Executor | None = None,
-                   confidence: float | None = None) -> ExecutedTable:
+                   confidence: float | None = None,
+                   strips: str | Path | None = None) -> ExecutedTable:
     """Run every approach on every demonstration ``executions`` times (see module doc),
     for ``kinds`` (default: all the domain's kinds). ``spec``: the robots' DomainSpec
     (default: see ``likeme.explore.domain_of``). Robots: ``workers`` built by ``robot`` in
     an ``executor`` (see ``likeme.explore.make_executor``), or an open ``pool``.
-    ``confidence`` as in ``decide``."""
+    ``confidence`` as in ``decide``. ``strips``: a folder (created) for each
+    demonstration's picture of what the robot saw (a cached watch without its picture
+    is watched again)."""
     if executions < 1:
         raise ValueError(f"executions must be >= 1, got {executions}")
     spec = domain_of(robot, spec)
@@ -130,9 +142,11 @@ def executed_table(model: Model, robot: Callable[[], Any], *, spec: Any = None,
                       trial_seed(seed, "demonstrate", c[0], c[2], c[3], c[1])) for c in cases}
     look_keys = {(k, i, m): ("look", k, i, m, _scene(seed, k, i, m))
                  for k, _, i, _ in cases for m in range(executions)}
+    pictures = _strip_paths(strips, cases, watch_keys)
     try:
-        ran = _run_all(pool, cache, {key: (_watch_task, key[1:]) for key in watch_keys.values()},
-                       "demonstrate", progress)
+        ran = _run_all(pool, cache, {key: (_watch_task, (*key[1:], pictures.get(key)))
+                                     for key in watch_keys.values()}, "demonstrate", progress,
+                       redo=lambda key: key in pictures and not Path(pictures[key]).exists())
         ran += _run_all(pool, cache, {key: (_look_task, (key[1], key[2], key[4]))
                                       for key in look_keys.values()}, "look", progress)
         plans, do_jobs = [], {}
@@ -146,7 +160,7 @@ def executed_table(model: Model, robot: Callable[[], Any], *, spec: Any = None,
                 for approach in APPROACHES:
                     decision, deed = choose(model, spec, kind=k, seen=seen, current=current,
                                             tau=tau, approach=approach, motion=mo,
-                                            confidence=confidence)
+                                            confidence=confidence, intended=f)
                     deeds[approach].append(deed)
                     key = ("do", k, i, m, *deed, _scene(seed, k, i, m))
                     do_jobs[key] = (_do_task, (k, i, list(deed), key[-1]))
@@ -156,7 +170,7 @@ def executed_table(model: Model, robot: Callable[[], Any], *, spec: Any = None,
     finally:
         if own_pool:
             pool.close()
-    demos = [_score(plan, cache, seed) for plan in plans]
+    demos = [_score(plan, cache, seed, pictures.get(watch_keys[plan[0]])) for plan in plans]
     acted = [Done(**cache.get(key)) for key in do_jobs if key[4] == "act"]
     wrong = sum(d.result_true is not None and d.result != d.result_true for d in acted)
     total = len(watch_keys) + len(look_keys) + len(do_jobs)
@@ -164,14 +178,25 @@ def executed_table(model: Model, robot: Callable[[], Any], *, spec: Any = None,
                          reused=total - ran, disagreements=wrong)
 
 
-def _score(plan: tuple, cache: RunCache, seed: int) -> DemoRun:
+def _strip_paths(folder: str | Path | None, cases: list[tuple],
+                 watch_keys: dict[tuple, tuple]) -> dict[tuple, str]:
+    """Watch key -> where its strip goes (``folder/demoNN.png``, NN the case's number)."""
+    if folder is None:
+        return {}
+    folder = Path(folder)
+    make_folder(folder)
+    return {watch_keys[c]: str(folder / f"demo{n:02d}.png") for n, c in enumerate(cases)}
+
+
+def _score(plan: tuple, cache: RunCache, seed: int, strip: str | None) -> DemoRun:
     (k, mo, i, f), seen, decisions, deeds = plan
     rates = {}
     for approach, runs in deeds.items():
         done = [Done(**cache.get(("do", k, i, m, *deed, _scene(seed, k, i, m))))
                 for m, deed in enumerate(runs)]
         rates[approach] = float(np.mean([score(d, f) for d in done]))
-    return DemoRun(k, mo, i, f, seen, decisions, deeds, rates)
+    return DemoRun(k, mo, i, f, seen, decisions, deeds, rates,
+                   None if strip is None else Path(strip))
 
 
 def _average(demos: list[DemoRun], kinds: Sequence[str],

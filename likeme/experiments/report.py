@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import html
 import math
+import os
 from collections.abc import Mapping, Sequence
 from pathlib import Path
 from typing import Any
@@ -179,6 +180,27 @@ def _demos(executed: ExecutedTable | None) -> str:
     return "".join(rows) + "</table>"
 
 
+def _strips(executed: ExecutedTable | None, out: Path) -> str:
+    """Per watched demonstration, its strip: a few overlay frames under what was read."""
+    demos = [] if executed is None else [d for d in executed.demos if d.strip is not None]
+    if not demos:
+        return ""
+    items = []
+    for d in demos:
+        s = d.seen
+        doubt = (f"; uncertain ({html.escape(', '.join(s.doubts))}): the robot asks"
+                 if s.uncertain else "")
+        src = html.escape(Path(os.path.relpath(d.strip, out)).as_posix())
+        items.append(f"<figure><img src='{src}' loading=lazy alt='what the robot saw'>"
+                     f"<figcaption>{d.kind}: shown {d.initial}→{d.final} ({d.motion}); seen "
+                     f"{s.initial}→{s.final} ({s.motion}), confidence {s.confidence:.2f}"
+                     f"{doubt}</figcaption></figure>")
+    return ("<h2>What the robot saw</h2><p class=note>Per demonstration, a few frames as "
+            "perception read them (background dimmed, the hand magenta, each object's box in "
+            "its state's colour, the regions' lines) under what it read: states, motion, "
+            "confidence.</p>" + "".join(items))
+
+
 def write_report(out: str | Path, *, model: Model, tau: float, predicted: Mapping[str, Any],
                  executed: ExecutedTable | None, executions: int, source: str,
                  trials: float = 10, kinds: Sequence[str] | None = None,
@@ -236,7 +258,8 @@ def write_report(out: str | Path, *, model: Model, tau: float, predicted: Mappin
         parts.append(f"<p>Robot runs where perception and ground truth disagreed on the final "
                      f"state: {executed.disagreements}.</p><h2>The demonstrations</h2>"
                      "<p class=note>Rates per approach over the executions. Red: perception "
-                     "saw something other than what the human did.</p>" + _demos(executed))
+                     "saw something other than what the human did.</p>" + _demos(executed)
+                     + _strips(executed, out))
     if calibration is not None:
         parts.append(_calibration(*calibration, tau=tau))
     parts.extend(sections)

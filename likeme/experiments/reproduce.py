@@ -58,6 +58,10 @@ def model_from(source: Model | str | Path, domain: Domain | None = None) -> Mode
     return learn(source) if suffix == ".jsonl" else learn(source, domain=domain)
 
 
+#: The folder in ``out`` of each watched demonstration's strip (what the robot saw).
+STRIPS = "strips"
+
+
 def reproduce(*, out: str | Path, model: Model | str | Path | None = None,
               robot: Callable[[], Any] = simulated_robot, domain: Any = None, trials: int = 10,
               executions: int = 10, tau: float = 0.5, seed: int = 0, workers: int = 1,
@@ -67,7 +71,8 @@ def reproduce(*, out: str | Path, model: Model | str | Path | None = None,
               confidence: float | None = None, study_trials: int = 0,
               study_seeds: int = 10, tidy: int = 0) -> ReproduceResult:
     """Write ``fig5.png``, ``fig6.png``, ``table1.json``, ``table1.md``, ``report.html``
-    (and, when exploring, ``explore.jsonl`` and ``model.json``) into ``out``.
+    (and, when exploring, ``explore.jsonl`` and ``model.json``; when executing,
+    ``strips/demoNN.png``: what the robot saw of each demonstration) into ``out``.
 
     model: what to reproduce from; None explores first (``trials`` per state and action,
     resumable: the log in ``out`` is reused). executions: runs per demonstration and
@@ -117,7 +122,8 @@ def reproduce(*, out: str | Path, model: Model | str | Path | None = None,
             with RunCache(out / "runs.jsonl") as cache:
                 executed = executed_table(model, robot, spec=spec, executions=executions,
                                           tau=tau, seed=seed, kinds=kinds, progress=progress,
-                                          cache=cache, pool=pool, confidence=confidence)
+                                          cache=cache, pool=pool, confidence=confidence,
+                                          strips=out / STRIPS)
     finally:
         if own_pool:
             pool.close()

@@ -8,7 +8,6 @@ import json
 from pathlib import Path
 from typing import Any
 
-import cv2
 import numpy as np
 import pyarrow as pa
 import pyarrow.parquet as pq
@@ -25,6 +24,7 @@ from likeme.io.lerobot_meta import (
     Stats,
     info_dict,
 )
+from likeme.perception.overlay import png_bytes
 
 __all__ = ["DatasetWriter"]
 
@@ -39,7 +39,7 @@ def _column(values: list[Any], ft: dict[str, Any]) -> pa.Array:
     features read: scalars, fixed-size lists (1-D), nested lists (2-D), image structs."""
     dtype, shape = ft["dtype"], ft["shape"]
     if dtype == "image":
-        return pa.array([{"bytes": _png(v), "path": None} for v in values], type=_IMAGE)
+        return pa.array([{"bytes": png_bytes(v), "path": None} for v in values], type=_IMAGE)
     t = _SCALAR[dtype]
     if shape == [1]:
         return pa.array(np.asarray(values).reshape(-1), type=t)
@@ -51,13 +51,6 @@ def _column(values: list[Any], ft: dict[str, Any]) -> pa.Array:
                                     flat)
     return pa.ListArray.from_arrays(
         pa.array(np.arange(0, len(values) * h + 1, h, dtype=np.int32)), rows)
-
-
-def _png(rgb: np.ndarray) -> bytes:
-    ok, buf = cv2.imencode(".png", cv2.cvtColor(rgb, cv2.COLOR_RGB2BGR))
-    if not ok:
-        raise DataError("OpenCV could not encode a PNG frame")
-    return buf.tobytes()
 
 
 class DatasetWriter:

@@ -9,12 +9,14 @@ from __future__ import annotations
 
 import math
 from collections.abc import Sequence
+from pathlib import Path
 from typing import Any, NamedTuple
 
 import cv2
 import numpy as np
 
 from likeme.core.errors import FrameError
+from likeme.core.files import write_atomic
 from likeme.perception.background import Background
 from likeme.perception.frames import Camera, Frame
 from likeme.perception.segment import MIN_AREA_FRAC, Segmentation, segment
@@ -23,7 +25,8 @@ from likeme.perception.state import Detection, describe_blob
 from likeme.spec import DomainSpec, load_domain
 from likeme.spec.boundaries import boundary_segments
 
-__all__ = ["overlay", "Overlay", "strip", "strip_frames", "STRIP_FRAMES"]
+__all__ = ["overlay", "Overlay", "strip", "strip_frames", "STRIP_FRAMES", "png_bytes",
+           "write_png"]
 
 STRIP_FRAMES = 6     # overlay frames in a strip
 STRIP_SCALE = 0.5    # each at half size
@@ -137,3 +140,18 @@ def strip_frames(n: int, count: int = STRIP_FRAMES) -> list[int]:
     if n <= 0:
         return []
     return sorted({int(round(x)) for x in np.linspace(0, n - 1, min(count, n))})
+
+
+def png_bytes(image: np.ndarray, *, compression: int = 3) -> bytes:
+    """An (H, W, 3) uint8 RGB picture as PNG bytes (``compression`` 0-9: zlib's level)."""
+    ok, buf = cv2.imencode(".png", cv2.cvtColor(image, cv2.COLOR_RGB2BGR),
+                           [cv2.IMWRITE_PNG_COMPRESSION, compression])
+    if not ok:
+        raise FrameError("OpenCV could not encode a PNG picture")
+    return buf.tobytes()
+
+
+def write_png(path: str | Path, image: np.ndarray, *, compression: int = 3) -> Path:
+    """Write an (H, W, 3) uint8 RGB picture (an overlay, a strip) to ``path`` as a PNG,
+    atomically; returns the path."""
+    return write_atomic(Path(path), png_bytes(image, compression=compression))

@@ -5,8 +5,6 @@ from __future__ import annotations
 
 import json
 import subprocess
-import sys
-from pathlib import Path
 
 import cv2
 import numpy as np
@@ -14,14 +12,10 @@ import pytest
 
 from likeme.perception import look_at, save_recording
 from likeme.perception.synthetic import Ellipsoid, demonstration, render
+from tests.commands.cli_run import likeme
 
 PEAR = Ellipsoid((0.05, 0.28, 0.03), (0.05, 0.03, 0.03), (120, 180, 60), yaw=0.5)
 LEMON = Ellipsoid((-0.2, -0.25, 0.04), (0.04, 0.04, 0.04), (230, 210, 40))
-
-
-def likeme(*args: str, cwd: Path | None = None) -> subprocess.CompletedProcess:
-    return subprocess.run([sys.executable, "-m", "likeme.cli", *args], capture_output=True,
-                          text=True, timeout=120, cwd=cwd)
 
 
 @pytest.fixture(scope="module")
@@ -120,6 +114,7 @@ def test_watch_overlay_strip_and_confidence(folder, tmp_path):
     moved = [o for o in out["objects"] if o["motion"] != "none"]
     assert out["uncertain"] is False and out["warnings"] == [] and out["hand_frames"] > 5
     assert moved[0]["confidence"] == 1.0 and moved[0]["uncertain"] is False
+    assert all(o["doubts"] == [] for o in out["objects"])
     strip = cv2.imread(str(out_dir / "strip.png"))
     assert strip is not None and strip.shape[1] == 6 * 320 and strip.shape[0] > 240
     assert len(list(out_dir.glob("*.overlay.png"))) == 6

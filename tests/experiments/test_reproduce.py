@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 from matplotlib.image import imread
 
-from likeme.core import evaluate, learn
+from likeme.core import decide, demonstrations, evaluate, learn
 from likeme.experiments import TABLE_I, reproduce
 
 APPROACHES = ("trajectory", "goal_based", "interactive")
@@ -48,6 +48,14 @@ def test_files_exist_and_figures_are_real_pictures(small):
     assert "<img src=fig5.png>" in html and "<img src=fig6.png>" in html
     assert "Paper" in html and f"{TABLE_I['chicken']['place']['goal_based']:.3f}" in html
     assert "Where and why they differ" in html
+    strips = sorted((out / "strips").glob("*.png"))
+    assert [p.name for p in strips] == [f"demo{n:02d}.png" for n in range(8)]
+    assert "<h2>What the robot saw</h2>" in html
+    for path in strips:  # one strip a demonstration: the report shows each, a sane size
+        assert f"<img src='strips/{path.name}'" in html
+        assert 10_000 < path.stat().st_size < 200_000
+        img = imread(path)
+        assert img.shape[1] > 3 * img.shape[0] and img[..., :3].std() > 0.05
 
 
 def test_table_has_every_cell_predicted_and_executed(small):
@@ -73,8 +81,17 @@ def test_executions_follow_the_decisions(small):
     _, result = small
     ex = result.executed
     assert len(ex.demos) == 8 and ex.runs > 8
+    gambit = learn("gambit")  # the paper's model: its Fig. 6(a) infers every goal right
+    assert {(d.initial, d.final, d.motion) for d in ex.demos} == {
+        (i, f, m) for i, f in demonstrations(gambit.domain) for m in gambit.domain.motions}
     for d in ex.demos:
-        dec = d.decision
+        dec, s = d.decision, d.seen
+        # the simulator's every demonstration is read right, surely (a lost object settled
+        # by the robot's look afterwards), and the paper's model infers its goal
+        assert (s.initial, s.final, s.motion) == (d.initial, d.final, d.motion), d
+        assert not s.uncertain, s
+        assert gambit.domain.goals[decide(gambit, kind=d.kind, initial=s.initial,
+                                          final=s.final).goal] == d.final
         assert dec.ask_human == (dec.action is None or dec.p_success < dec.tau)
         if not dec.ask_human:  # interactive runs exactly what goal-based runs
             assert d.rates["interactive"] == d.rates["goal_based"]
