@@ -13,7 +13,7 @@ from pathlib import Path
 from typing import Any
 
 from likeme.core.errors import DomainError, UnknownNameError
-from likeme.core.files import load_toml, read_bounded
+from likeme.core.files import read_toml
 
 __all__ = ["Domain", "MAX_DOMAIN_BYTES"]
 
@@ -137,13 +137,7 @@ class Domain:
     @classmethod
     def from_toml(cls, path: str | Path) -> Domain:
         """Read a domain TOML file (see :meth:`from_dict` for the keys)."""
-        path = Path(path)
-        raw = read_bounded(path, limit=MAX_DOMAIN_BYTES, error=DomainError, what="domain file")
-        try:
-            text = raw.decode("utf-8")
-        except UnicodeDecodeError:
-            raise DomainError(f"{path}: not a UTF-8 text file") from None
-        data = load_toml(text, where=str(path), error=DomainError)
+        data = read_toml(path, limit=MAX_DOMAIN_BYTES, error=DomainError, what="domain file")
         return cls.from_dict(data, where=str(path))
 
     def to_dict(self) -> dict[str, Any]:

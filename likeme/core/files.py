@@ -23,7 +23,7 @@ import numpy as np
 from likeme.core.errors import DataError, LikemeError, os_error_text
 
 __all__ = ["write_atomic", "make_folder", "read_bounded", "open_regular", "load_json",
-           "load_toml", "MAX_JSON_DEPTH"]
+           "load_toml", "read_toml", "MAX_JSON_DEPTH"]
 
 #: Deepest nesting of arrays/objects a likeme JSON file may have; the deepest real one
 #: (a model's counts) has 5 levels. Checked before parsing, so the parser's recursion
@@ -180,3 +180,15 @@ def load_toml(text: str, *, where: str, error: type[LikemeError] = DataError) ->
         raise error(f"{where}: not valid TOML ({str(exc).split(';')[0]})") from None
     except RecursionError:
         raise error(f"{where}: TOML nested too deeply") from None
+
+
+def read_toml(path: str | Path, *, limit: int, error: type[LikemeError] = DataError,
+              what: str = "TOML file") -> Any:
+    """The TOML file at ``path`` parsed: read within ``limit`` bytes (:func:`read_bounded`),
+    UTF-8, then :func:`load_toml`; every failure is ``error`` naming the path."""
+    raw = read_bounded(path, limit=limit, error=error, what=what)
+    try:
+        text = raw.decode("utf-8")
+    except UnicodeDecodeError:
+        raise error(f"{path}: {what} is not UTF-8 text") from None
+    return load_toml(text, where=str(path), error=error)

@@ -26,7 +26,7 @@ from typing import Any
 
 from likeme.core.domain import MAX_DOMAIN_BYTES, Domain
 from likeme.core.errors import DomainError
-from likeme.core.files import load_toml, read_bounded
+from likeme.core.files import load_toml, read_toml
 from likeme.core.rules import RuleSet
 from likeme.spec import values as v
 from likeme.spec.actions import LIFTING_SKILLS, ActionSpec, MotionSpec
@@ -48,23 +48,14 @@ def load_domain(path: str | Path | None) -> DomainSpec:
     if path is None:
         return _paper()
     path = Path(path)
-    raw = read_bounded(path, limit=MAX_DOMAIN_BYTES, error=DomainError, what="domain file")
-    try:
-        text = raw.decode("utf-8")
-    except UnicodeDecodeError:
-        raise DomainError(f"{path}: domain file is not UTF-8 text") from None
-    return _parse_text(text, str(path), path.parent)
+    data = read_toml(path, limit=MAX_DOMAIN_BYTES, error=DomainError, what="domain file")
+    return parse_domain(data, where=str(path), folder=path.parent)
 
 
 @lru_cache(maxsize=1)
 def _paper() -> DomainSpec:
     text = resources.files("likeme").joinpath("data/domains/paper.toml").read_text("utf-8")
-    return _parse_text(text, PAPER, None)
-
-
-def _parse_text(text: str, source: str, folder: Path | None) -> DomainSpec:
-    data = load_toml(text, where=source, error=DomainError)
-    return parse_domain(data, where=source, folder=folder)
+    return parse_domain(load_toml(text, where=PAPER, error=DomainError), where=PAPER)
 
 
 def parse_domain(data: Any, *, where: str = "domain", folder: Path | None = None) -> DomainSpec:

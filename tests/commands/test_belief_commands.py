@@ -5,17 +5,11 @@ naming the flag, exit 2."""
 from __future__ import annotations
 
 import json
-import subprocess
-import sys
 
 import pytest
 
 from likeme.core import Model, learn
-
-
-def likeme(*args):
-    return subprocess.run([sys.executable, "-m", "likeme.cli", *map(str, args)],
-                          capture_output=True, text=True, timeout=120)
+from tests.commands.cli_run import likeme
 
 
 @pytest.fixture(scope="module")

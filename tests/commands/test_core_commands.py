@@ -4,17 +4,12 @@ bad input the issue lists (one stderr line, exit 2, no traceback)."""
 from __future__ import annotations
 
 import json
-import subprocess
-import sys
 
 import pytest
 
+from tests.commands.cli_run import likeme
+
 LINE = '{"kind": "pear", "state": "left", "action": "push_right", "next_state": "right"}'
-
-
-def likeme(*args, cwd=None):
-    return subprocess.run([sys.executable, "-m", "likeme.cli", *map(str, args)],
-                          capture_output=True, text=True, cwd=cwd, timeout=120)
 
 
 @pytest.fixture(scope="module")

@@ -4,22 +4,16 @@ all of it in --json, costs from the domain file, and one-line errors naming the 
 from __future__ import annotations
 
 import json
-import subprocess
-import sys
 
 import numpy as np
 import pytest
 
 from likeme.core import Domain, Model
+from tests.commands.cli_run import likeme
 
 FOUR = Domain(states=["left", "centre", "right", "off_table"],
               actions=["push_left", "push_right", "push_off_table"], kinds=["box"],
               start_states=["left", "centre", "right"])
-
-
-def likeme(*args):
-    return subprocess.run([sys.executable, "-m", "likeme.cli", *map(str, args)],
-                          capture_output=True, text=True, timeout=120)
 
 
 @pytest.fixture(scope="module")

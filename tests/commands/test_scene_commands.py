@@ -4,28 +4,21 @@ rules from a domain file, and the bad inputs (one stderr line, exit 2)."""
 from __future__ import annotations
 
 import json
-import subprocess
-import sys
 
 import pytest
 
 from likeme.core import Domain
+from tests.commands.cli_run import likeme
 
 PAPER = Domain.default()
 PEAR, LEMON, CHICKEN = PAPER.kinds
 A, B, OUT = PAPER.states
 
 
-def likeme(*args):
-    return subprocess.run([sys.executable, "-m", "likeme.cli", *map(str, args)],
-                          capture_output=True, text=True, timeout=120)
-
-
 @pytest.fixture(scope="module")
-def files(tmp_path_factory):
+def files(tmp_path_factory, gambit_model):
     d = tmp_path_factory.mktemp("scene")
-    model = d / "model.json"
-    assert likeme("learn", "gambit", "-o", model).returncode == 0
+    model = gambit_model
     scene = d / "scene.json"
     scene.write_text(json.dumps({"objects": [
         {"name": "p1", "kind": PEAR, "initial": B, "final": A},

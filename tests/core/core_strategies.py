@@ -12,9 +12,11 @@ from likeme.core import Domain, Model
 
 
 @st.composite
-def models(draw, *, positive: bool = False, max_states: int = 4, max_actions: int = 4) -> Model:
+def models(draw, *, positive: bool = False, max_states: int = 4, max_actions: int = 4,
+           max_count: int = 6, priors: tuple[float, ...] = (0.0, 0.0, 0.5, 2.0)) -> Model:
     """A random model: 2..max_states states, 1..max_actions actions, 1-2 kinds, default or
-    random goals, counts 0..6 (1..6 if ``positive``), prior 0 or > 0."""
+    random goals, counts 0..max_count (1..max_count if ``positive``), a prior of ``priors``
+    (0 if ``positive``)."""
     n_s = draw(st.integers(2, max_states))
     n_a = draw(st.integers(1, max_actions))
     n_k = draw(st.integers(1, 2))
@@ -25,8 +27,9 @@ def models(draw, *, positive: bool = False, max_states: int = 4, max_actions: in
         goals = {f"g{j}": states[t] for j, t in enumerate(targets)}
     dom = Domain(states=states, actions=[f"a{i}" for i in range(n_a)],
                  kinds=[f"k{i}" for i in range(n_k)], goals=goals)
-    counts = draw(arrays(np.int64, dom.shape, elements=st.integers(1 if positive else 0, 6)))
-    prior = 0.0 if positive else draw(st.sampled_from([0.0, 0.0, 0.5, 2.0]))
+    counts = draw(arrays(np.int64, dom.shape,
+                         elements=st.integers(1 if positive else 0, max_count)))
+    prior = 0.0 if positive else draw(st.sampled_from(priors))
     return Model.from_counts(counts, dom, prior)
 
 

@@ -11,11 +11,11 @@ import numpy as np
 import pytest
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
-from hypothesis.extra.numpy import arrays
 
 from likeme.core import DataError, Domain, Model, learn
 from likeme.io.bif import export_network, network_text
 from likeme.io.network import NO_ACTION, UNEXPLORED
+from tests.core.core_strategies import models as random_models
 
 with warnings.catch_warnings():
     warnings.simplefilter("ignore")
@@ -83,20 +83,10 @@ def test_paper_model_posteriors_equal_pgmpy(fmt):
     assert _agree(model, bn) >= 90  # every explored row, reachable goal, explained demo
 
 
-@st.composite
-def models(draw) -> Model:
+def models():
     """Random domains (1-2 kinds, 2-3 states, 1-3 actions, default or random goals) with
     counts 0..3: unexplored pairs and unreachable goals happen often."""
-    n_s, n_a, n_k = draw(st.integers(2, 3)), draw(st.integers(1, 3)), draw(st.integers(1, 2))
-    states = [f"s{i}" for i in range(n_s)]
-    goals = {}
-    if draw(st.booleans()):
-        targets = draw(st.lists(st.integers(0, n_s - 1), min_size=1, max_size=n_s + 1))
-        goals = {f"g{j}": states[t] for j, t in enumerate(targets)}
-    dom = Domain(states=states, actions=[f"a{i}" for i in range(n_a)],
-                 kinds=[f"k{i}" for i in range(n_k)], goals=goals)
-    counts = draw(arrays(np.int64, dom.shape, elements=st.integers(0, 3)))
-    return Model.from_counts(counts, dom, draw(st.sampled_from([0.0, 0.0, 0.5])))
+    return random_models(max_states=3, max_actions=3, max_count=3, priors=(0.0, 0.0, 0.5))
 
 
 @settings(max_examples=8, deadline=None, derandomize=True,
