@@ -39,12 +39,14 @@ def test_imitate_json_tells_the_episode(model_file):
 
 
 def test_imitate_story(model_file):
+    # the story is the same whatever the robot: the scripted one spares a second simulator
     done = _cli("imitate", str(model_file), "--kind", "pear", "--from", "right", "--to",
-                "left", "--motion", "place", "--seed", "2")
+                "left", "--motion", "place", "--seed", "2", "--robot",
+                "likeme.testing:ScriptedRobot")
     assert done.returncode == 0, done.stderr
     out = done.stdout
     assert "robot saw: right -> left, place" in out and "goal posterior" in out
-    assert "asks the human" in out  # 0.4 < tau in the paper's model
+    assert "asks the human" in out and "tau 0.5): uncertain" in out  # 0.4 < tau here
 
 
 def test_reproduce_from_a_model_predicted_only(tmp_path):
