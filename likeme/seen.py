@@ -21,7 +21,7 @@ from likeme.explore import OBJECT, perceive_state, start_scene
 from likeme.perception import Background, Recording, load_recording, watch
 from likeme.perception.overlay import strip as overlay_strip
 from likeme.perception.overlay import write_png
-from likeme.perception.watch import DOUBT_HIDDEN, ObjectTrack, Watch
+from likeme.perception.reading import DOUBT_HIDDEN, ObjectTrack, Watch
 
 __all__ = ["Seen", "watch_demonstration", "watch_recording", "NOTHING_MOVED", "NOTHING_SEEN"]
 
