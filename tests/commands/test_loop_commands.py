@@ -9,7 +9,7 @@ import sys
 
 import pytest
 
-from likeme.core import learn
+from likeme.core import evaluate, learn
 
 
 def _cli(*args: str) -> subprocess.CompletedProcess:
@@ -56,6 +56,12 @@ def test_reproduce_from_a_model_predicted_only(tmp_path):
     assert "Table I" in done.stdout and "report.html" in done.stdout
     table = json.loads((tmp_path / "table1.json").read_text())
     assert table["predicted"]["pear"]["place"]["trajectory"] == 0.225
+    assert table["executed"] == {} and table["trials"] == 10
+    expected = evaluate(learn("gambit"))  # any model: here the paper's, predicted only
+    for kind, motions in expected.items():
+        for motion, cells in motions.items():
+            assert table["predicted"][kind][motion] == pytest.approx(cells, abs=1e-4)
+    assert (tmp_path / "report.html").exists() and (tmp_path / "fig6.png").exists()
 
 
 @pytest.mark.parametrize("args, word", [

@@ -104,11 +104,3 @@ def test_second_run_reuses_everything(small):
     assert again.explored.ran == 0 and again.executed.runs == 0
     assert again.executed.rates == first.executed.rates
     assert again.predicted == first.predicted
-
-
-def test_from_any_model_predicted_only(tmp_path):
-    result = reproduce(out=tmp_path, model="gambit", executions=0)
-    table = json.loads((tmp_path / "table1.json").read_text())
-    assert table["executed"] == {} and table["trials"] == 10
-    assert result.predicted == evaluate(learn("gambit"))
-    assert (tmp_path / "report.html").exists() and (tmp_path / "fig6.png").exists()
