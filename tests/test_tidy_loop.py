@@ -150,3 +150,17 @@ def test_an_unusable_frame_falls_back_to_what_was_reported() -> None:
     ep = tidy_scene(model, _BadFrames(domain=TIDY), rules, scene, seed=2,
                     answer=lambda q, post: "fruit_left")
     assert ep.steps and {s.source for s in ep.steps} <= {"reported", "person"}
+
+
+def test_an_object_whose_reading_is_uncertain_is_asked_about_even_in_place() -> None:
+    robot, model, rules = _setup()
+    scene = Scene.from_objects(rules.domain, [
+        {"name": "p", "kind": "pear", "initial": "right", "final": "left"},
+        {"name": "l", "kind": "lemon", "initial": "right", "final": "left"},
+        {"name": "q", "kind": "pear", "initial": "left"}])  # seems in place already
+    trusted = tidy_scene(model, robot, rules, scene, seed=1, answer=lambda q, post: "fruit_left")
+    assert "q" not in {s.name for s in trusted.steps}
+    ep = tidy_scene(model, robot, rules, scene, seed=1, doubted={"q"},
+                    answer=lambda q, post: "fruit_left")
+    assert (ep.steps[0].name, ep.steps[0].what) == ("q", "ask")
+    assert ep.final["q"] == "left" == robot.state("q") and ep.complete
