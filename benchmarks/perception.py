@@ -5,8 +5,9 @@ classification, hand removal, connected components, back-projection, boxes, stat
 tracking. Frames are made first (not timed): a scripted ray-cast demonstration (three
 objects and a forearm reaching in) and, when ``likeme.world`` runs, a simulated human's
 demonstration. Each set is watched ``--repeat`` times; the best run counts. ``--step 1``
-is the full-resolution grid, the default ``2`` the 320x240 grid the library uses. Times
-are process CPU time by default (``--wall`` for wall-clock on an idle machine).
+is the full-resolution grid, the default ``2`` the 320x240 grid the library uses. Both
+process CPU time and wall-clock time are printed (on a shared machine CPU time is the
+fairer figure; on an idle one they agree).
 
     .venv/bin/python benchmarks/perception.py [--repeat 5] [--no-sim]
 """
@@ -48,23 +49,18 @@ def simulator_set():
     return "simulator push demo", camera, background, frames
 
 
-def best_of(fn, repeat: int) -> float:
-    """Best of ``repeat`` runs, in process CPU seconds (or wall seconds with --wall)."""
-    clock = time.perf_counter if WALL else time.process_time
-    best = float("inf")
+def best_of(fn, repeat: int) -> tuple[float, float]:
+    """(process CPU seconds, wall seconds) of the best of ``repeat`` runs (best by CPU)."""
+    best = (float("inf"), float("inf"))
     for _ in range(repeat):
-        t0 = clock()
+        c0, w0 = time.process_time(), time.perf_counter()
         fn()
-        best = min(best, clock() - t0)
+        best = min(best, (time.process_time() - c0, time.perf_counter() - w0))
     return best
 
 
-WALL = False
-
-
-def stages(camera, bg, frames, step: int, repeat: int) -> list[tuple[str, float]]:
+def stages(camera, bg, frames, step: int, repeat: int) -> list[tuple[str, tuple[float, float]]]:
     skin = SkinModel.default()
-    n = len(frames)
     t_fg = best_of(lambda: [bg.foreground(f.depth, step=step) for f in frames], repeat)
     t_seg = best_of(lambda: [segment(f, camera=camera, background=bg, skin=skin, step=step)
                              for f in frames], repeat)
@@ -80,23 +76,18 @@ def stages(camera, bg, frames, step: int, repeat: int) -> list[tuple[str, float]
     t_track = best_of(track, repeat)
     t_watch = best_of(lambda: watch(frames, camera=camera, background=bg, skin=skin,
                                     step=step), repeat)
-    return [("foreground (depth vs background)", t_fg / n),
-            ("segment (+ skin, hands, components)", t_seg / n),
-            ("detect (+ back-projection, boxes, states)", t_det / n),
-            ("tracking only", t_track / n),
-            ("watch: whole per-frame pipeline", t_watch / n)]
+    return [("foreground (depth vs background)", t_fg),
+            ("segment (+ skin, hands, components)", t_seg),
+            ("detect (+ back-projection, boxes, states)", t_det),
+            ("tracking only", t_track),
+            ("watch: whole per-frame pipeline", t_watch)]
 
 
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0], allow_abbrev=False)
     parser.add_argument("--repeat", type=int, default=5)
     parser.add_argument("--no-sim", action="store_true", help="skip the simulator's frames")
-    parser.add_argument("--wall", action="store_true",
-                        help="time in wall-clock seconds (default: process CPU time, which "
-                             "other load on a shared machine does not inflate)")
     args = parser.parse_args()
-    global WALL
-    WALL = args.wall
     cv2.setNumThreads(1)
     sets = [synthetic_set()]
     if not args.no_sim:
@@ -104,16 +95,17 @@ def main() -> None:
             sets.append(simulator_set())
         except Exception as exc:  # noqa: BLE001 - the benchmark still runs without a GPU/EGL
             print(f"(simulator frames skipped: {type(exc).__name__}: {exc})")
-    clock = "wall-clock" if WALL else "process CPU"
-    print(f"perception per frame, 640x480, one core (cv2.setNumThreads(1)), {clock} time, "
-          f"best of {args.repeat}; target >= 300 frames/s")
+    print(f"perception per frame, 640x480, one core (cv2.setNumThreads(1)), best of "
+          f"{args.repeat}; process CPU time (what other load on a shared machine inflates "
+          f"least) and wall-clock time; targets >= 700 frames/s at grid step 2, >= 300 at 1")
     for name, camera, background, frames in sets:
         bg = Background.from_frames([background])
         for step in (2, 1):
             print(f"\n{name}: {len(frames)} frames, grid step {step}")
-            print(f"  {'stage':<44}{'ms/frame':>9}{'frames/s':>10}")
-            for stage, sec in stages(camera, bg, frames, step, args.repeat):
-                print(f"  {stage:<44}{sec * 1e3:9.2f}{1 / sec:10.0f}")
+            print(f"  {'stage':<44}{'CPU ms':>8}{'CPU fps':>9}{'wall fps':>10}")
+            for stage, (cpu, wall) in stages(camera, bg, frames, step, args.repeat):
+                n = len(frames)
+                print(f"  {stage:<44}{cpu / n * 1e3:8.2f}{n / cpu:9.0f}{n / wall:10.0f}")
 
 
 if __name__ == "__main__":

@@ -23,7 +23,8 @@ flagged ``uncertain``: the imitation loop asks the person about them rather than
 ``strict`` (motion and final right *and* not flagged, over all demonstrations: a flagged
 reading counts as wrong).
 
-    nice .venv/bin/python benchmarks/perception_accuracy.py [--n 240] [--sim 48] [--seed 0]
+    nice .venv/bin/python benchmarks/perception_accuracy.py [--n 240] [--sim 48] [--table-i 3]
+        [--seed 0] [--verbose]
 """
 
 from __future__ import annotations
@@ -75,6 +76,7 @@ def sim_cases(n: int, seed: int):
         quat = np.zeros(4)
         mujoco.mju_mat2Quat(quat, (cam.camera_to_table[:3, :3] @ np.diag([1, -1, -1])).ravel())
         model.cam_pos[cid], model.cam_quat[cid] = eye, quat
+        mujoco.mj_forward(model, data)   # the camera's pose in data follows the model's
         kinect = Kinect(model)
         background = kinect.render(data, rng=rng, hide_groups=(layout.GROUP_OBJECTS,
                                                                layout.GROUP_HAND))
@@ -131,18 +133,55 @@ def run(cases, label: str) -> dict:
     return per
 
 
+def table_i(rounds: int, seed: int) -> None:
+    """The project's own simulated demonstrations, as Table I watches them
+    (``likeme.seen.watch_demonstration`` on the simulator: one object, the default human
+    and Kinect): every kind x motion x interesting demonstration, ``rounds`` seeds each."""
+    os.environ.setdefault("MUJOCO_GL", "egl")
+    from likeme.core import demonstrations
+    from likeme.seen import watch_demonstration
+    from likeme.world import Tabletop
+
+    robot = Tabletop()
+    domain = robot.domain.domain
+    right = total = 0
+    t0 = time.process_time()
+    for r in range(rounds):
+        for kind in domain.kinds:
+            for motion in robot.domain.motions:
+                for initial, final in demonstrations(domain):
+                    case_seed = int(np.random.default_rng([seed, r, total]).integers(2**31))
+                    seen = watch_demonstration(robot, kind=kind, initial=initial, final=final,
+                                               motion=motion, seed=case_seed)
+                    ok = (seen.initial, seen.final, seen.motion) == (initial, final, motion)
+                    right += ok
+                    total += 1
+                    if not ok and VERBOSE:
+                        print(f"  wrong: {kind} {motion} {initial}->{final} read {seen}",
+                              flush=True)
+    robot.close()
+    print(f"\nTable I demonstrations (simulator, default human): {right} of {total} read "
+          f"right ({time.process_time() - t0:.0f} s CPU)")
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0], allow_abbrev=False)
     parser.add_argument("--n", type=int, default=240, help="ray-cast demonstrations")
     parser.add_argument("--sim", type=int, default=0, help="simulator demonstrations")
     parser.add_argument("--seed", type=int, default=0)
+    parser.add_argument("--table-i", type=int, default=0, metavar="ROUNDS",
+                        help="also watch the Table I demonstrations on the simulator, ROUNDS "
+                             "seeds each (3: the 72 of the README)")
     parser.add_argument("--verbose", action="store_true", help="print every wrong reading")
     args = parser.parse_args()
     global VERBOSE
     VERBOSE = args.verbose
-    run((synthetic_case(args.seed * 100003 + i) for i in range(args.n)), "ray-caster")
+    if args.n:
+        run((synthetic_case(args.seed * 100003 + i) for i in range(args.n)), "ray-caster")
     if args.sim:
         run(sim_cases(args.sim, args.seed), "MuJoCo simulator")
+    if args.table_i:
+        table_i(args.table_i, args.seed)
 
 
 if __name__ == "__main__":

@@ -62,8 +62,8 @@ class UnusableFrameError(FrameError):
 class TableGeometry:
     """Per-camera constants on the grid of ``step``: the table disc mask (h, w) bool, the
     hand-seed region (outside the disc or on the image border) (h, w) uint8, table area
-    [full-res px], and the table-frame ray of every grid pixel (h, w, 3) (point = origin +
-    depth_m * ray)."""
+    [full-res px], the table-frame ray of every grid pixel (h, w, 3) (point = origin +
+    depth_m * ray) and the table's radius [m] (farthest edge point from the origin)."""
 
     step: int
     table: np.ndarray
@@ -72,6 +72,7 @@ class TableGeometry:
     table_grid_px: int
     rays: np.ndarray
     origin: np.ndarray
+    radius: float = 0.0
 
 
 @dataclass(frozen=True, eq=False)
@@ -142,7 +143,8 @@ def _build_geometry(camera: Camera, pose: np.ndarray, step: int,
                          "(check camera_to_table and table_radius)")
     return TableGeometry(step=step, table=table, outside=outside, table_area_px=area,
                          table_grid_px=int(table.sum()),
-                         rays=rays.reshape(h, w, 3), origin=pose[:3, 3].astype(np.float32))
+                         rays=rays.reshape(h, w, 3), origin=pose[:3, 3].astype(np.float32),
+                         radius=camera.table_radius if outline is None else outline.radius)
 
 
 def segment(frame: Frame, *, camera: Camera, background: Background, skin: SkinModel,
@@ -170,36 +172,40 @@ def segment(frame: Frame, *, camera: Camera, background: Background, skin: SkinM
     if idx.size:
         vs, us = np.divmod(idx, fg.shape[1])
         colors = frame.color[vs * step, us * step]
-        skin_mask.flat[idx[skin.classify(colors)]] = 1
+        skin_mask.ravel()[idx[skin.classify(colors)]] = 1
     hand, entry = find_hands(skin_mask, fg, geo.outside)
     objects = fg
     hand_points = np.zeros((0, 3), np.float32)
     tip = None
-    if hand.any():
+    has_hand = bool(hand.any())
+    if has_hand:
         hidx = np.flatnonzero(hand)
         hidx = hidx[depth.ravel()[hidx] >= MIN_DEPTH_MM]   # (a pixel without a reading
-        hpts = _points(hidx, depth, geo)                   # would sit at the camera)
-        out = geo.outside.ravel()[hidx] > 0
+        sample = hidx[::max(1, -(-len(hidx) // HAND_SAMPLE))]  # would sit at the camera)
+        hpts = _points(sample, depth, geo)
+        out = geo.outside.ravel()[sample] > 0
         if out.any():
             entry_pts = hpts[out]
         else:
             entry = entry[depth.ravel()[entry] >= MIN_DEPTH_MM]
             entry_pts = _points(entry[::max(1, len(entry) // ENTRY_SAMPLE)], depth, geo)
         tip = hand_tip(hpts, entry_pts)
-        if keep:
-            carve = kept(hpts, keep, tip)
+        if keep:   # every hand pixel's point, to carve the kept ones out
+            carve = kept(_points(hidx, depth, geo), keep, tip)
             if carve.any():
-                hand.flat[hidx[carve]] = False
-                hidx, hpts = hidx[~carve], hpts[~carve]
-        hand_points = hpts[::max(1, -(-len(hpts) // HAND_SAMPLE))]
-    if hand.any():
+                hand.ravel()[hidx[carve]] = False
+                hidx = hidx[~carve]
+                sample = hidx[::max(1, -(-len(hidx) // HAND_SAMPLE))]
+                hpts = _points(sample, depth, geo)
+                has_hand = bool(len(hidx)) or bool(hand.any())
+        hand_points = hpts
+    if has_hand:
         size = 2 * HAND_FRINGE + 1
         ring = cv2.dilate(hand.view(np.uint8), np.ones((size, size), np.uint8))
         objects = fg & (ring == 0)
     min_area = min_area_frac * geo.table_area_px / (step * step)
     blobs = _blobs(objects, raw, depth, geo, min_area,
-                   arm_radius=(camera.table_radius if table is None else table.radius)
-                   + ARM_BEYOND if hand.any() else None)
+                   arm_radius=geo.radius + ARM_BEYOND if has_hand else None)
     return Segmentation(step=step, foreground=fg.view(bool), skin=skin_mask.view(bool),
                         hand=hand, blobs=blobs, hand_points=hand_points, tip=tip)
 
@@ -215,19 +221,21 @@ def _blobs(mask: np.ndarray, raw: np.ndarray, depth: np.ndarray, geo: TableGeome
     """Components of ``mask`` (uint8); their points are the ``raw`` foreground pixels.
     With ``arm_radius`` [m], a blob with points beyond it above ARM_MIN_Z is an arm."""
     m = cv2.morphologyEx(mask, cv2.MORPH_CLOSE, _CLOSE)  # bridges gaps of up to 4 grid px
-    contours, _ = cv2.findContours(m, cv2.RETR_EXTERNAL, cv2.CHAIN_APPROX_SIMPLE)
+    _, labels, stats, _ = cv2.connectedComponentsWithStats(m, connectivity=8)
     h, w = m.shape
+    x, y, bw, bh = stats[:, 0], stats[:, 1], stats[:, 2], stats[:, 3]
+    big = (x > 0) & (y > 0) & (x + bw < w) & (y + bh < h) & (bw * bh >= min_area)
+    big[0] = False   # the background label
     found = []
-    for c in contours:
-        x, y, bw, bh = cv2.boundingRect(c)
-        if x == 0 or y == 0 or x + bw >= w or y + bh >= h or bw * bh < min_area:
-            continue
-        sub = np.zeros((bh, bw), np.uint8)
-        cv2.drawContours(sub, [c], -1, 1, thickness=cv2.FILLED, offset=(-x, -y))
-        sub &= raw[y:y + bh, x:x + bw]
-        vs, us = np.divmod(np.flatnonzero(sub.view(bool)), bw)
+    for k in np.flatnonzero(big):   # (speckle never reaches Python: a sim floor has 100s)
+        x0, y0, cw, ch = (int(v) for v in stats[k, :4])
+        sub = (labels[y0:y0 + ch, x0:x0 + cw] == k).view(np.uint8)
+        outline, _ = cv2.findContours(sub, cv2.RETR_EXTERNAL, cv2.CHAIN_APPROX_SIMPLE)
+        cv2.drawContours(sub, outline, -1, 1, thickness=cv2.FILLED)   # holes filled
+        sub &= raw[y0:y0 + ch, x0:x0 + cw]
+        vs, us = np.divmod(np.flatnonzero(sub.view(bool)), cw)
         if len(vs) >= min_area:
-            found.append((len(vs), x, y, vs + y, us + x))
+            found.append((len(vs), x0, y0, vs + y0, us + x0))
     blobs = []
     for _, _, _, vs, us in sorted(found, key=lambda f: (-f[0], f[1], f[2])):
         z = depth[vs, us].astype(np.float32) / 1000.0
