@@ -9,6 +9,7 @@ from pathlib import Path
 from typing import Any
 
 from likeme.core import Costs, DataError, Domain, Model, learn, load_model
+from likeme.core.empirical_bayes import resolve_prior
 from likeme.core.files import make_folder
 from likeme.core.rules import RuleSet
 from likeme.experiments.cache import RunCache
@@ -60,16 +61,21 @@ def model_from(source: Model | str | Path, domain: Domain | None = None) -> Mode
     return learn(source) if suffix == ".jsonl" else learn(source, domain=domain)
 
 
+#: The folder in ``out`` of each watched demonstration's strip (what the robot saw).
+STRIPS = "strips"
+
+
 def reproduce(*, out: str | Path, model: Model | str | Path | None = None,
               robot: Callable[[], Any] = simulated_robot, domain: Any = None, trials: int = 10,
               executions: int = 10, tau: float = 0.5, seed: int = 0, workers: int = 1,
               kinds: Sequence[str] | None = None, progress: bool = False,
               executor: str = "local", address: str | None = None,
-              pool: Executor | None = None, prior: float | None = None,
+              pool: Executor | None = None, prior: float | str | None = None,
               confidence: float | None = None, study_trials: int = 0,
               study_seeds: int = 10, tidy: int = 0) -> ReproduceResult:
     """Write ``fig5.png``, ``fig6.png``, ``table1.json``, ``table1.md``, ``report.html``
-    (and, when exploring, ``explore.jsonl`` and ``model.json``) into ``out``.
+    (and, when exploring, ``explore.jsonl`` and ``model.json``; when executing,
+    ``strips/demoNN.png``: what the robot saw of each demonstration) into ``out``.
 
     model: what to reproduce from; None explores first (``trials`` per state and action,
     resumable: the log in ``out`` is reused). executions: runs per demonstration and
@@ -78,7 +84,8 @@ def reproduce(*, out: str | Path, model: Model | str | Path | None = None,
     the DomainSpec (or file) it speaks (default: the simulator, the paper's domain).
     Robots: ``workers`` in an ``executor`` (``local`` or ``ray`` at ``address``; see
     ``likeme.explore.make_executor``) or an open ``pool``, shared by both stages.
-    prior: the Dirichlet pseudo-count (None: the model's own, 0 when exploring);
+    prior: the Dirichlet pseudo-count (None: the model's own, 0 when exploring; ``"eb"``:
+    fitted to the model's counts, likeme.core.empirical_bayes);
     confidence: decisions also need the lower credible bound to clear tau. study_trials:
     with > 0, the exploration study (uniform vs directed, ``study_seeds`` seeds) on a bank
     of that many trials per row, explored into ``out/study-bank.jsonl`` (seed + 1).
@@ -100,12 +107,16 @@ def reproduce(*, out: str | Path, model: Model | str | Path | None = None,
             log = out / "explore.jsonl"
             explored = explore(robot, log=log, domain=spec, kinds=kinds, trials=trials,
                                seed=seed, progress=progress, pool=pool, appearance=tidy > 0)
-            model = learn(log, prior=0.0 if prior is None else prior)
+            model = learn(log, prior=0.0)
+            prior = resolve_prior(prior, model.counts)
+            if prior is not None and prior != model.prior:
+                model = Model.from_counts(model.counts, model.domain, prior)
             source = f"learned from {log.name} ({len(explored.records)} trials)"
             model.save(out / "model.json")
         else:
             source = str(model) if not isinstance(model, Model) else "the given model"
             model = model_from(model, spec.domain)
+            prior = resolve_prior(prior, model.counts)
             if prior is not None and prior != model.prior:
                 model = Model.from_counts(model.counts, model.domain, prior)
         check_model_domain(model.domain, spec)
@@ -121,7 +132,8 @@ def reproduce(*, out: str | Path, model: Model | str | Path | None = None,
             with RunCache(out / "runs.jsonl") as cache:
                 executed = executed_table(model, robot, spec=spec, executions=executions,
                                           tau=tau, seed=seed, kinds=kinds, progress=progress,
-                                          cache=cache, pool=pool, confidence=confidence)
+                                          cache=cache, pool=pool, confidence=confidence,
+                                          strips=out / STRIPS)
     finally:
         if own_pool:
             pool.close()
