@@ -7,8 +7,16 @@ times, on a fresh seeded scene, the robot perceives its object, plans (``--horiz
 steps, tau from the costs), and executes step by step, re-planning from what it sees.
 Predicted: the first plan's P(reaches the goal by itself), P(asks), P(fails), on the model
 the robot learned. Executed: the fractions of runs ending so (by the simulator's ground
-truth). "Within noise": |executed - predicted| <= 2 binomial standard errors of the runs
-(the model's own estimation error, from 10 trials per row, comes on top).
+truth). Two noises: the runs' (binomial standard error) and the model's own (its
+probabilities come from ``--trials`` trials per row: the standard deviation of the
+prediction over ``MODEL_DRAWS`` parametric bootstrap models, each row's counts redrawn
+multinomially from the learned row with its number of trials). "Within noise":
+|executed - predicted| <= 2 sqrt(SE_runs^2 + SE_model^2); the report also shows the
+verdict on the runs' noise alone.
+
+The four-region domain lays each object with the robot's own pushes (``[scene]
+lay_with``), so exploration and every step of a plan start where its pushes leave
+objects (see likeme.world.tabletop).
 
     nice -n 10 .venv/bin/python benchmarks/plan_imitation.py --out plan-report \\
         [--kinds pear] [--trials 10] [--runs 40] [--horizon 2] [--motion push]
@@ -24,7 +32,9 @@ import math
 import time
 from pathlib import Path
 
-from likeme.core import Costs, Planner, demonstrations, learn
+import numpy as np
+
+from likeme.core import Costs, Model, Planner, demonstrations, learn, load_model
 from likeme.core.files import write_atomic
 from likeme.core.pursuit import infer_goal
 from likeme.explore import explore, trial_seed
@@ -34,6 +44,8 @@ from likeme.spec import load_domain
 from likeme.world import Tabletop
 
 DOMAIN = Path(__file__).resolve().parents[1] / "examples" / "domains" / "four-regions.toml"
+MODEL_DRAWS = 400  # bootstrap models for the prediction's own standard error
+OUTCOMES = ("self", "ask", "fail")
 
 
 class FourRegions:
@@ -46,8 +58,40 @@ class FourRegions:
         return Tabletop(domain=self.path)
 
 
-def _noise(p: float, n: int) -> float:
-    return 2.0 * math.sqrt(max(p * (1.0 - p), 1.0 / n) / n)
+def _se_runs(p: float, n: int) -> float:
+    """Binomial standard error of a fraction of ``n`` runs with probability ``p`` (p(1-p)
+    floored at 1/n, so a prediction of 0 or 1 still allows a surprise)."""
+    return math.sqrt(max(p * (1.0 - p), 1.0 / n) / n)
+
+
+def model_se(model, cases: list[dict], costs: Costs, *, seed: int) -> None:
+    """Add ``model_se`` (outcome -> standard deviation of the first plan's prediction over
+    MODEL_DRAWS bootstrap models) to every case, in place."""
+    rng = np.random.default_rng(seed)
+    counts = model.counts
+    n = counts.sum(axis=-1, keepdims=True)
+    p = np.divide(counts, n, out=np.zeros(counts.shape), where=n > 0)
+    draws: list[list[tuple[float, float, float]]] = [[] for _ in cases]
+    for _ in range(MODEL_DRAWS):
+        redrawn = rng.multinomial(n[..., 0], p)
+        planner = Planner(Model.from_counts(redrawn, model.domain, model.prior))
+        for c, out in zip(cases, draws, strict=True):
+            if c["goal"] is None:
+                out.append((0.0, 0.0, 0.0))
+                continue
+            pl = planner.plan(kind=c["kind"], current=c["initial"], goal=c["goal"], costs=costs)
+            out.append((pl.p_self, pl.p_ask, pl.p_fail))
+    for c, out in zip(cases, draws, strict=True):
+        c["model_se"] = dict(zip(OUTCOMES, np.std(np.array(out), axis=0).tolist(),
+                                 strict=True))
+
+
+def within(case: dict, *, model: bool) -> bool:
+    """Executed within 2 standard errors of predicted, for every outcome."""
+    p, e, n = case["predicted"], case["executed"], case["runs"]
+    se_m = case.get("model_se", {}) if model else {}
+    return all(abs(e[x] - p[x]) <= 2.0 * math.hypot(_se_runs(p[x], n), se_m.get(x, 0.0))
+               for x in OUTCOMES)
 
 
 def run_case(model, robot, spec, *, kind, initial, final, motion, costs, runs, seed):
@@ -103,19 +147,24 @@ def step_table(model, cases: list[dict]) -> list[str]:
 def report(model, cases: list[dict], minutes: float, args) -> str:
     lines = [f"# Plans on the simulator ({DOMAIN.name}, H = {args.horizon}, "
              f"{args.trials} trials per row, {args.runs} runs per case, {minutes:.1f} min)", "",
-             "| kind | demo | plan now | E[actions] | by itself: predicted / executed | "
-             "asks: pred / exec | fails: pred / exec | within noise |",
-             "|---|---|---|---|---|---|---|---|"]
+             "| kind | demo | runs | plan now | E[actions] | by itself: predicted ± model SE / "
+             "executed ± runs SE | asks: pred / exec | fails: pred / exec | within noise "
+             "(runs + model) | (runs alone) |",
+             "|---|---|---|---|---|---|---|---|---|---|"]
     for c in cases:
         p, e, n = c["predicted"], c["executed"], c["runs"]
-        ok = all(abs(e[x] - p[x]) <= _noise(p[x], n) for x in ("self", "ask", "fail"))
+        sm = c.get("model_se", {}).get("self", 0.0)
         two = "**" if sum(st["do"] == "act" for st in c["plan"] or ()) >= 2 else ""
-        lines.append(f"| {c['kind']} | {c['initial']}→{c['final']} | {two}{c['now']}{two} | "
-                     f"{c['expected_actions'] or 0:.2f} | {p['self']:.3f} / {e['self']:.3f} | "
+        lines.append(f"| {c['kind']} | {c['initial']}→{c['final']} | {n} | {two}{c['now']}{two} | "
+                     f"{c['expected_actions'] or 0:.2f} | {p['self']:.3f} ± {sm:.3f} / "
+                     f"{e['self']:.3f} ± {_se_runs(p['self'], n):.3f} | "
                      f"{p['ask']:.3f} / {e['ask']:.3f} | {p['fail']:.3f} / {e['fail']:.3f} | "
-                     f"{'yes' if ok else 'NO'} |")
+                     f"{'yes' if within(c, model=True) else 'NO'} | "
+                     f"{'yes' if within(c, model=False) else 'NO'} |")
     lines += ["", "Bold: goals that need two actions (the plan's likely course has two). "
-              "Noise: 2 binomial standard errors over the runs.", "",
+              "Within noise: |executed - predicted| <= 2 sqrt(SE_runs^2 + SE_model^2) for "
+              "by itself, asks and fails; SE_model from "
+              f"{MODEL_DRAWS} bootstrap models of the exploration's counts.", "",
               "Each executed (state, action), by step of the episode:", "",
               *step_table(model, cases)]
     return "\n".join(lines) + "\n"
@@ -133,8 +182,20 @@ def main() -> None:
     ap.add_argument("--motion", default="push")
     ap.add_argument("--seed", type=int, default=0)
     ap.add_argument("--workers", type=int, default=1)
+    ap.add_argument("--report-only", action="store_true",
+                    help="rewrite the report from the folder's model.json and cases.json")
     args = ap.parse_args()
     out = Path(args.out)
+    if args.report_only:
+        model, cases = load_model(out / "model.json"), json.loads((out / "cases.json").read_text())
+        spec = load_domain(DOMAIN)
+        costs = Costs.from_mapping({**spec.costs, "horizon": args.horizon},
+                                   actions=model.domain.actions)
+        model_se(model, cases, costs, seed=args.seed)
+        write_atomic(out / "cases.json", json.dumps(cases, indent=1) + "\n")
+        write_atomic(out / "report.md", report(model, cases, 0.0, args))
+        print(report(model, cases, 0.0, args))
+        return
     out.mkdir(parents=True, exist_ok=True)
     start = time.perf_counter()
     factory = FourRegions(str(DOMAIN))
@@ -165,6 +226,7 @@ def main() -> None:
                   f"(E[actions] {case['expected_actions'] or 0:.2f}); by itself predicted "
                   f"{case['predicted']['self']:.3f}, executed {case['executed']['self']:.3f} "
                   f"({case['seconds']} s)", flush=True)
+    model_se(model, cases, costs, seed=args.seed)
     minutes = (time.perf_counter() - start) / 60
     write_atomic(out / "cases.json", json.dumps(cases, indent=1) + "\n")
     text = report(model, cases, minutes, args)

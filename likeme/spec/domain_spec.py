@@ -34,6 +34,8 @@ class DomainSpec:
     actions: action -> ActionSpec.  kinds: kind -> KindSpec (kinds a names-only file
     does not define are absent).  motions: demonstration motion -> MotionSpec.  costs,
     rules: raw tables (validated by the planner and rule code).  horizon: steps or None.
+    lay_with: actions the simulator lays a fresh scene's objects with (``[scene]``; empty:
+    spawned where each region's ``spawn`` says).
     source: the file path, or "paper" for the shipped default.
     """
 
@@ -46,6 +48,7 @@ class DomainSpec:
     costs: Mapping[str, Any] = field(default_factory=dict)
     rules: Mapping[str, Any] = field(default_factory=dict)
     horizon: int | None = None
+    lay_with: tuple[str, ...] = ()
     description: str = ""
     source: str = "domain"
 
@@ -105,6 +108,8 @@ class DomainSpec:
                 d[key] = json.loads(json.dumps(getattr(self, key)))
         if self.horizon is not None:
             d["horizon"] = self.horizon
+        if self.lay_with:
+            d["scene"] = {"lay_with": list(self.lay_with)}
         if self.description:
             d["description"] = self.description
         return d

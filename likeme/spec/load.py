@@ -3,7 +3,8 @@
 Top-level keys: ``states``, ``actions``, ``kinds``, ``goals``, ``start_states``, ``mimic``
 (today's names-only format), ``description``, ``[table]``, ``[regions.STATE]``,
 ``[actions.NAME]``, ``[kinds.NAME]``, ``[motions.NAME]``, ``[costs]``, ``horizon``,
-``[rules.NAME]``. Rules for files that leave things out (documented in the README):
+``[rules.NAME]``, ``[scene]`` (``lay_with``: the actions the simulator lays objects with,
+see ``likeme.world.tabletop``). Rules for files that leave things out (documented in the README):
 
 - no ``[table]``: the paper's round table (``load_domain(None)``'s);
 - no ``[regions]``: a file with as many states as the paper's gets the paper's regions
@@ -40,7 +41,7 @@ __all__ = ["load_domain", "parse_domain", "PAPER", "MAX_DOMAIN_BYTES"]
 
 PAPER = "paper"                  # the source name of the shipped default domain
 _KEYS = ("description", "states", "actions", "kinds", "goals", "start_states", "mimic",
-         "table", "regions", "motions", "costs", "horizon", "rules")
+         "table", "regions", "motions", "costs", "horizon", "rules", "scene")
 
 
 def load_domain(path: str | Path | None) -> DomainSpec:
@@ -89,6 +90,7 @@ def parse_domain(data: Any, *, where: str = "domain", folder: Path | None = None
                       costs=dict(v.table(w, "costs", d.get("costs", {}))),
                       rules=_rules(w, domain, d.get("rules", {})),
                       horizon=_horizon(w, d.get("horizon")),
+                      lay_with=_lay_with(w, d.get("scene", {}), actions),
                       description=str(d.get("description", "")), source=where)
 
 
@@ -231,3 +233,14 @@ def _horizon(w: v.Where, raw: Any) -> int | None:
     if isinstance(raw, bool) or not isinstance(raw, int) or raw < 1:
         raise w.error("horizon", f"must be a whole number >= 1, got {raw!r}")
     return raw
+
+
+def _lay_with(w: v.Where, raw: Any, actions: Mapping[str, ActionSpec]) -> tuple[str, ...]:
+    """``[scene] lay_with``: names of actions with a skill and a target (default none)."""
+    scene = v.table(w, "scene", raw)
+    v.keys(w, "scene", scene, ("lay_with",))
+    names = scene.get("lay_with", [])
+    if not isinstance(names, list):
+        raise w.error("scene.lay_with", f"must be a list of action names, got {names!r}")
+    aimed = [a for a, spec in actions.items() if spec.skill is not None]
+    return tuple(v.name(w, "scene.lay_with", a, aimed, "action with a skill") for a in names)

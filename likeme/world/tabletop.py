@@ -10,6 +10,15 @@ the arm at home. ``act`` never renders.
 Poses: uniform over the state's spawn area (``Region.sample``), at least
 ``MIN_SEPARATION`` apart; objects in a region outside the table rest on the shelf.
 Yaw uniform in [0, 2 pi).
+
+Laid by the robot (``[scene] lay_with`` in the domain file): an object whose state is the
+target of one of those actions is put there by the robot's own hand, as a real robot's
+next trial starts where its last one left the object: spawned in another start state
+and moved by one of those actions (seeded choices), again until it ends in its state
+(at most ``LAY_TRIES``, then spawned there). Objects then lie where the robot's actions
+leave them, fallen over or short of a region's middle, both when it explores and when a
+plan's second step starts: the region is the same place for the model either way (the
+state is Markov in the region). Without the key, every object is spawned.
 """
 
 from __future__ import annotations
@@ -34,6 +43,7 @@ SETTLE_SECONDS = 0.3   # [s] objects settle after reset and after each action
 MAX_SIM_SECONDS = 30.0  # [s] an action that takes longer has timed out
 MIN_SEPARATION = 0.15  # [m] between objects at reset
 _PLACE_TRIES = 200     # seeded tries for a pose MIN_SEPARATION from the others
+LAY_TRIES = 8          # laid-by-the-robot attempts before an object is spawned instead
 
 
 def check_domain(domain: DomainSpec) -> dict[str, float]:
@@ -123,6 +133,8 @@ class Tabletop:
         mujoco.mj_forward(self.model, self.data)
         try:
             self._driver().wait(SETTLE_SECONDS)
+            for i, (name, (_, state)) in enumerate(objects_.items()):
+                self._lay(name, state, rng, placed[:i] + placed[i + 1:])
         except Unstable as exc:
             raise WorldError(f"reset: the scene diverged while settling ({exc})") from exc
 
@@ -212,6 +224,37 @@ class Tabletop:
                                   table_radius=self.domain.table.radius)
             self._kinect_model = self.model
         return self._kinect
+
+    def _lay(self, name: str, state: str, rng: np.random.Generator,
+             others: list[np.ndarray]) -> None:
+        """Put ``name`` in ``state`` with one of the domain's ``lay_with`` actions aimed
+        there, from another reachable start state (no such action: leave it spawned)."""
+        spec = self.domain
+        ways = [a for a in spec.lay_with if spec.actions[a].target == state]
+        froms = [s for s in spec.domain.start_states if s != state and spec.regions[s].reachable]
+        if not ways or not froms:
+            return
+        body, drv = self.model.body(name).id, self._driver()
+        for _ in range(LAY_TRIES):
+            start, action = froms[rng.integers(len(froms))], ways[rng.integers(len(ways))]
+            self._respawn(name, start, rng, others)
+            skills.SKILLS[spec.actions[action].skill](drv, body, spec.actions[action], spec, rng)
+            drv.wait(SETTLE_SECONDS)
+            if skills.state_of(self.data, body, spec) == state:
+                return
+        self._respawn(name, state, rng, others)
+
+    def _respawn(self, name: str, state: str, rng: np.random.Generator,
+                 others: list[np.ndarray]) -> None:
+        """Spawn ``name`` anew in ``state`` at rest, the arm at home, and let it settle."""
+        self._place(name, state, rng, list(others))
+        self.data.qvel[:] = 0.0
+        drv = self._driver()
+        drv.q_ref = arm.HOME.copy()
+        self.data.qpos[drv.qadr] = arm.HOME
+        self.data.ctrl[drv.act] = arm.HOME
+        mujoco.mj_forward(self.model, self.data)
+        drv.wait(SETTLE_SECONDS)
 
     def _place(self, name: str, state: str, rng: np.random.Generator,
                placed: list[np.ndarray]) -> None:

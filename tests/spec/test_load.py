@@ -128,6 +128,12 @@ _OUT = '[regions.out]\nshape = "outside"\ncentre = [0, 0.9]\n'
      "must be > 0"),
     (_HEAD + _A + _B + _OUT.replace('centre = [0, 0.9]\n', ''), "regions.out",
      "an outside region needs centre"),
+    (_HEAD + _A + _B + _OUT + '[scene]\nlay_with = ["pull_a"]\n', "scene.lay_with",
+     "unknown action with a skill 'pull_a'; valid: push_a, push_b, push_out"),
+    (_HEAD + _A + _B + _OUT + '[scene]\nlay_with = "push_a"\n', "scene.lay_with",
+     "must be a list of action names"),
+    (_HEAD + _A + _B + _OUT + '[scene]\nlay = ["push_a"]\n', "scene.lay",
+     "unknown key; valid: lay_with"),
 ])
 def test_a_bad_file_is_one_line_naming_file_and_key(tmp_path, text, key, match):
     path = tmp_path / "bad.toml"

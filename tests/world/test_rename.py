@@ -35,6 +35,7 @@ def _renamed() -> dict:
     d["actions"] = {ACTIONS[a]: {**spec, "target": STATES[spec["target"]]}
                     for a, spec in d["actions"].items()}
     d["kinds"] = {KINDS[k]: spec for k, spec in d["kinds"].items()}
+    d["scene"] = {"lay_with": [ACTIONS[a] for a in d["scene"]["lay_with"]]}
     return d
 
 
