@@ -8,7 +8,8 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
-from likeme.core import Costs, Domain, Model, learn, load_model
+from likeme.core import Costs, DataError, Domain, Model, learn, load_model
+from likeme.core.empirical_bayes import resolve_prior
 from likeme.core.files import make_folder
 from likeme.core.rules import RuleSet
 from likeme.experiments.cache import RunCache
@@ -25,8 +26,10 @@ from likeme.explore import (
     domain_of,
     explore,
     make_executor,
+    progress_bar,
     simulated_robot,
 )
+from likeme.explore.appearance_trials import samples_from_log
 from likeme.robot import check_model_domain
 
 __all__ = ["ReproduceResult", "reproduce", "model_from"]
@@ -63,7 +66,7 @@ def reproduce(*, out: str | Path, model: Model | str | Path | None = None,
               executions: int = 10, tau: float = 0.5, seed: int = 0, workers: int = 1,
               kinds: Sequence[str] | None = None, progress: bool = False,
               executor: str = "local", address: str | None = None,
-              pool: Executor | None = None, prior: float | None = None,
+              pool: Executor | None = None, prior: float | str | None = None,
               confidence: float | None = None, study_trials: int = 0,
               study_seeds: int = 10, tidy: int = 0) -> ReproduceResult:
     """Write ``fig5.png``, ``fig6.png``, ``table1.json``, ``table1.md``, ``report.html``
@@ -76,13 +79,16 @@ def reproduce(*, out: str | Path, model: Model | str | Path | None = None,
     the DomainSpec (or file) it speaks (default: the simulator, the paper's domain).
     Robots: ``workers`` in an ``executor`` (``local`` or ``ray`` at ``address``; see
     ``likeme.explore.make_executor``) or an open ``pool``, shared by both stages.
-    prior: the Dirichlet pseudo-count (None: the model's own, 0 when exploring);
+    prior: the Dirichlet pseudo-count (None: the model's own, 0 when exploring; ``"eb"``:
+    fitted to the model's counts, likeme.core.empirical_bayes);
     confidence: decisions also need the lower credible bound to clear tau. study_trials:
     with > 0, the exploration study (uniform vs directed, ``study_seeds`` seeds) on a bank
     of that many trials per row, explored into ``out/study-bank.jsonl`` (seed + 1).
     tidy: seeded scenes of the tidy-up experiment (0: none; rules from the domain file's
     ``[rules]``, costs and horizon from its ``[costs]``), written as tidy.json, tidy.png
-    and a section of the report.
+    and a section of the report; the appearance model it needs comes from the
+    exploration's own frames (explored with appearance samples), else from a pass of
+    its own.
     """
     spec = domain_of(robot, domain)
     out = Path(out)
@@ -95,13 +101,17 @@ def reproduce(*, out: str | Path, model: Model | str | Path | None = None,
         if model is None:
             log = out / "explore.jsonl"
             explored = explore(robot, log=log, domain=spec, kinds=kinds, trials=trials,
-                               seed=seed, progress=progress, pool=pool)
-            model = learn(log, prior=0.0 if prior is None else prior)
+                               seed=seed, progress=progress, pool=pool, appearance=tidy > 0)
+            model = learn(log, prior=0.0)
+            prior = resolve_prior(prior, model.counts)
+            if prior is not None and prior != model.prior:
+                model = Model.from_counts(model.counts, model.domain, prior)
             source = f"learned from {log.name} ({len(explored.records)} trials)"
             model.save(out / "model.json")
         else:
             source = str(model) if not isinstance(model, Model) else "the given model"
             model = model_from(model, spec.domain)
+            prior = resolve_prior(prior, model.counts)
             if prior is not None and prior != model.prior:
                 model = Model.from_counts(model.counts, model.domain, prior)
         check_model_domain(model.domain, spec)
@@ -126,7 +136,15 @@ def reproduce(*, out: str | Path, model: Model | str | Path | None = None,
         rules = RuleSet.from_dict(model.domain, spec.rules, where=spec.source)
         costs = Costs.from_mapping({**spec.costs, "horizon": spec.horizon or 1},
                                    actions=model.domain.actions)
-        tidied = tidy_experiment(model, robot, rules, cases=tidy, seed=seed, costs=costs)
+        looks = None  # the exploration's own appearance samples when it recorded them
+        if explored is not None and kinds == tuple(model.domain.kinds):
+            try:
+                looks = samples_from_log(explored.log, kinds).fit(kinds)
+            except DataError:  # a log explored without them: a pass of its own instead
+                looks = None
+        with progress_bar(tidy, desc="tidy-up", enabled=progress) as bar:
+            tidied = tidy_experiment(model, robot, rules, cases=tidy, seed=seed, costs=costs,
+                                     appearance=looks, progress=lambda done, _n: bar.update(1))
     predicted = predicted_table(model, tau=tau, kinds=kinds, confidence=confidence)
     files = {"fig5": fig5(model, out / "fig5.png", kinds=kinds),
              "fig6": fig6(model, out / "fig6.png", tau=tau, kinds=kinds)}
