@@ -31,11 +31,16 @@ from likeme.perception.track import Track
 from likeme.spec import DomainSpec
 
 __all__ = ["ObjectTrack", "Watch", "Eyes", "summarise", "NONE", "UNCERTAIN_BELOW",
-           "LINE_MARGIN"]
+           "LINE_MARGIN", "DOUBT_MOTION", "DOUBT_ON_LINE", "DOUBT_HIDDEN"]
 
 UNCERTAIN_BELOW = 0.75  # a motion read with less confidence is flagged uncertain
 LINE_MARGIN = 0.012    # [m] an object this near a line between states may be on either side
 NONE = "none"          # the motion of an object that did not move
+#: Why a reading is uncertain: the motion was read with low confidence, the object rests
+#: near a line between states (at the start or the end), it was not seen at the end.
+DOUBT_MOTION, DOUBT_ON_LINE, DOUBT_HIDDEN = ("motion read with low confidence",
+                                             "rests near a line between states",
+                                             "not seen at the end")
 
 
 @dataclass(frozen=True)
@@ -45,8 +50,9 @@ class ObjectTrack:
     track: (frame index, (x, y) [m] or None) for every usable frame from its first, and
     seen_at_end: False when it was hidden in the last usable frame (final is then its
     last known state, or off the table if it was last seen at or beyond the table edge).
-    confidence in [0, 1] and uncertain (see the module docstring); cues: the motion's
-    cues (``likeme.perception.motion``)."""
+    confidence in [0, 1] and uncertain (see the module docstring), with its ``doubts``
+    (the DOUBT_* lines: why it is uncertain); cues: the motion's cues
+    (``likeme.perception.motion``)."""
 
     id: int
     initial: str
@@ -60,6 +66,7 @@ class ObjectTrack:
     confidence: float = 1.0
     uncertain: bool = False
     cues: dict = field(default_factory=dict)
+    doubts: tuple[str, ...] = ()
 
     def to_json(self) -> dict[str, Any]:
         return {"id": self.id, "initial": self.initial, "final": self.final,
@@ -67,7 +74,8 @@ class ObjectTrack:
                 "centroid_end": [round(c, 4) for c in self.centroid_end],
                 "max_lift": round(self.max_lift, 4),
                 "seen_at_end": self.seen_at_end, "confidence": round(self.confidence, 3),
-                "uncertain": self.uncertain, "cues": dict(self.cues)}
+                "uncertain": self.uncertain, "doubts": list(self.doubts),
+                "cues": dict(self.cues)}
 
 
 @dataclass(frozen=True)
@@ -137,7 +145,10 @@ def summarise(t: Track, tracks: list[Track], used: list[int], eyes: Eyes,
                        tips=eyes.tips)
     on_line = (not arrived and _near_line(first.centroid, domain)) or \
         (seen_at_end and _near_line(last.centroid, domain))
-    uncertain = read.confidence < UNCERTAIN_BELOW or on_line or not seen_at_end
+    doubts = tuple(why for why, doubt in ((DOUBT_MOTION, read.confidence < UNCERTAIN_BELOW),
+                                          (DOUBT_ON_LINE, on_line),
+                                          (DOUBT_HIDDEN, not seen_at_end)) if doubt)
+    uncertain = bool(doubts)
     confidence = read.confidence * (0.5 if on_line or not seen_at_end else 1.0)
     track = tuple((i, t.seen[i].centroid if i in t.seen else None)
                   for i in used if i >= order[0])
@@ -146,7 +157,7 @@ def summarise(t: Track, tracks: list[Track], used: list[int], eyes: Eyes,
                        centroid_start=first.centroid, centroid_end=last.centroid,
                        max_lift=float(max(lifts.max(), 0.0)), seen_at_end=seen_at_end,
                        track=track, confidence=confidence, uncertain=uncertain,
-                       cues=dict(read.cues))
+                       cues=dict(read.cues), doubts=doubts)
 
 
 def _motion(domain: DomainSpec, lifted: bool) -> str:
