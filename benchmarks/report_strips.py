@@ -3,7 +3,7 @@
 For each of the paper's watched demonstrations (``make demo``'s executed Table I: every
 kind, motion and interesting demonstration, seed 0), the simulated human demonstrates,
 perception watches the frames, and the strip of ``likeme watch --overlay`` is drawn and
-written as the report writes it (``likeme.seen.STRIP_*``). Prints the CPU time [s] of each
+written as the report writes it (``likeme.seen.write_strip``). Prints the CPU time [s] of each
 stage summed over the demonstrations, the strip's share of the watch + demonstration, and
 the strips' total size. CPU time is the process's (all threads); ``make demo`` spreads the
 demonstrations over its two workers.
@@ -21,8 +21,7 @@ from pathlib import Path
 from likeme.core import demonstrations
 from likeme.explore import OBJECT, start_scene, trial_seed
 from likeme.perception import watch
-from likeme.perception.overlay import strip, write_png
-from likeme.seen import STRIP_COMPRESSION, STRIP_FRAMES, STRIP_SCALE
+from likeme.seen import write_strip
 
 
 def main() -> None:
@@ -47,10 +46,9 @@ def main() -> None:
                     seen = watch(frames, camera=robot.camera, background=background,
                                  domain=robot.domain)
                     t2 = time.process_time()
-                    path = write_png(Path(folder) / f"demo{n:02d}.png", strip(
-                        frames, seen, camera=robot.camera, background=background,
-                        domain=robot.domain, count=STRIP_FRAMES, scale=STRIP_SCALE),
-                        compression=STRIP_COMPRESSION)
+                    path = write_strip(Path(folder) / f"demo{n:02d}.png", frames, seen,
+                                       camera=robot.camera, background=background,
+                                       domain=robot.domain)
                     t3 = time.process_time()
                     for stage, took in zip(cpu, (t1 - t0, t2 - t1, t3 - t2), strict=True):
                         cpu[stage] += took

@@ -12,6 +12,7 @@ ended: "not seen at the end" is then no longer a doubt."""
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
@@ -19,21 +20,23 @@ from typing import Any
 from likeme.core.errors import FrameError
 from likeme.explore import OBJECT, perceive_state, start_scene
 from likeme.perception import Background, Recording, load_recording, watch
+from likeme.perception.frames import Camera, Frame
 from likeme.perception.overlay import strip as overlay_strip
 from likeme.perception.overlay import write_png
 from likeme.perception.reading import DOUBT_HIDDEN, ObjectTrack, Watch
 
-__all__ = ["Seen", "watch_demonstration", "watch_recording", "NOTHING_MOVED", "NOTHING_SEEN"]
+__all__ = ["Seen", "watch_demonstration", "watch_recording", "write_strip", "NOTHING_MOVED",
+           "NOTHING_SEEN"]
 
 #: The motion of a track perception saw stay put.
 STILL = "none"
 #: Doubts of a demonstration as a whole: no object was seen at all, or none seen to move.
 NOTHING_SEEN, NOTHING_MOVED = "no object seen", "nothing seen to move"
-#: A demonstration's strip in a report: this many frames at this share of full size, at
-#: zlib level 6 (about 75 kB and 0.2 s of CPU a strip from the 640x480 simulator, so a
-#: report of 24 demonstrations gains ~1.8 MB; level 9 saves 5 % of the bytes for 20x
-#: the encoding time).
-STRIP_FRAMES, STRIP_SCALE, STRIP_COMPRESSION = 4, 0.3, 6
+#: A demonstration's strip in a report: this many frames, each at most this wide [px]
+#: (0.3 of the 640x480 simulator's; a smaller camera's frames are kept at full size), at
+#: zlib level 6 (about 75 kB and 0.1 s of CPU a strip from the simulator, so a report of
+#: 24 demonstrations gains ~1.9 MB; level 9 saves 5 % of the bytes for 20x the encoding).
+STRIP_FRAMES, STRIP_TILE_WIDTH, STRIP_COMPRESSION = 4, 192, 6
 
 
 @dataclass(frozen=True)
@@ -84,8 +87,7 @@ def watch_demonstration(robot: Any, *, kind: str, initial: str, final: str, moti
                         seed: int, strip: str | Path | None = None) -> Seen:
     """Set up one object of ``kind`` in ``initial``; the human moves it to ``final`` by
     ``motion``; the robot watches the frames. ``robot`` is a Robot and a Demonstrator.
-    ``strip``: also write there, as a PNG, what the robot saw (``likeme watch --overlay``'s
-    strip, at STRIP_FRAMES frames of STRIP_SCALE size).
+    ``strip``: also write there what the robot saw (:func:`write_strip`).
 
     The final state is what the robot sees when it looks at the table after the human
     has gone (as it does after its own actions): an object that fell out of view during
@@ -95,9 +97,8 @@ def watch_demonstration(robot: Any, *, kind: str, initial: str, final: str, moti
     frames = robot.demonstrate(OBJECT, motion=motion, target=final)
     seen = watch(frames, camera=robot.camera, background=background, domain=robot.domain)
     if strip is not None:
-        write_png(strip, overlay_strip(frames, seen, camera=robot.camera, background=background,
-                                       domain=robot.domain, count=STRIP_FRAMES,
-                                       scale=STRIP_SCALE), compression=STRIP_COMPRESSION)
+        write_strip(strip, frames, seen, camera=robot.camera, background=background,
+                    domain=robot.domain)
     after = perceive_state(robot, background)
     return _moved(seen, outside=robot.domain.outside_state, after=after)
 
@@ -112,3 +113,14 @@ def watch_recording(recording: str | Path | Recording, *, domain: Any = None) ->
     rec = recording if isinstance(recording, Recording) else load_recording(recording)
     seen = watch(rec, background=Background.from_frames([rec.background]), domain=spec)
     return _moved(seen, outside=spec.outside_state, after=None)
+
+
+def write_strip(path: str | Path, frames: Sequence[Frame], seen: Watch, *, camera: Camera,
+                background: Background, domain: Any) -> Path:
+    """Write what the robot saw of a demonstration as a PNG at ``path``: the strip of
+    ``likeme watch --overlay`` (STRIP_FRAMES overlay frames under what ``seen`` read), each
+    frame at most STRIP_TILE_WIDTH wide."""
+    scale = min(1.0, STRIP_TILE_WIDTH / frames[0].color.shape[1])
+    return write_png(path, overlay_strip(frames, seen, camera=camera, background=background,
+                                         domain=domain, count=STRIP_FRAMES, scale=scale),
+                     compression=STRIP_COMPRESSION)

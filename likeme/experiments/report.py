@@ -197,8 +197,10 @@ def _strips(executed: ExecutedTable | None, out: Path) -> str:
                      f"{doubt}</figcaption></figure>")
     return ("<h2>What the robot saw</h2><p class=note>Per demonstration, a few frames as "
             "perception read them (background dimmed, the hand magenta, each object's box in "
-            "its state's colour, the regions' lines) under what it read: states, motion, "
-            "confidence.</p>" + "".join(items))
+            "its state's colour, the regions' lines) under what the frames alone read: states, "
+            "motion, confidence. An object lost from view at the end is flagged there; the "
+            "robot's own look at the table after the demonstration settles where it ended "
+            "(the caption says what the robot then went by).</p>" + "".join(items))
 
 
 def write_report(out: str | Path, *, model: Model, tau: float, predicted: Mapping[str, Any],
