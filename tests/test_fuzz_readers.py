@@ -44,7 +44,10 @@ from likeme.spec import load_domain
 FUZZ_EXAMPLES = int(os.environ.get("LIKEME_FUZZ_EXAMPLES", "50"))
 #: Largest traced allocation peak one reader call may reach on these small inputs [bytes].
 MEMORY_BOUND = 256 << 20
-FUZZ = settings(max_examples=FUZZ_EXAMPLES, deadline=timedelta(seconds=5), derandomize=True,
+#: Longest one reader call may take on these small inputs: a hang, not a slow machine (one
+#: call takes about 1 s alone; a shared 2-core machine under load made 5 s flicker) [s].
+HANG_BOUND = timedelta(seconds=30)
+FUZZ = settings(max_examples=FUZZ_EXAMPLES, deadline=HANG_BOUND, derandomize=True,
                 suppress_health_check=[HealthCheck.too_slow, HealthCheck.data_too_large])
 
 HOSTILE = [b"1e999", b"-1", b"-0", b"1.5", b"NaN", b"Infinity", b"9" * 40, b"9" * 5000,
