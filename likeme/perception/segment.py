@@ -52,6 +52,10 @@ ARM_BEYOND = 0.1           # [m] no object hovers this far past the table edge: 
 ARM_MIN_Z = -0.02          # [m] ... above the table plane (objects past the edge fall below)
 ENTRY_SAMPLE = 64          # arm points kept for where the arm comes in (the hand's tip)
 HAND_SAMPLE = 256          # hand points kept per frame (for the hand's height over an object)
+#: Connected-component labelling: Grana's block-based algorithm finds the same components
+#: as OpenCV's default (Spaghetti) and ran 3x faster on these sparse masks (0.47 vs 1.5 ms
+#: at 640x480, benchmarks/perception.py frames); blobs are ordered by size, not label.
+CCL_ALGORITHM = cv2.CCL_GRANA
 
 
 class UnusableFrameError(FrameError):
@@ -221,7 +225,8 @@ def _blobs(mask: np.ndarray, raw: np.ndarray, depth: np.ndarray, geo: TableGeome
     """Components of ``mask`` (uint8); their points are the ``raw`` foreground pixels.
     With ``arm_radius`` [m], a blob with points beyond it above ARM_MIN_Z is an arm."""
     m = cv2.morphologyEx(mask, cv2.MORPH_CLOSE, _CLOSE)  # bridges gaps of up to 4 grid px
-    _, labels, stats, _ = cv2.connectedComponentsWithStats(m, connectivity=8)
+    _, labels, stats, _ = cv2.connectedComponentsWithStatsWithAlgorithm(
+        m, 8, cv2.CV_32S, CCL_ALGORITHM)
     h, w = m.shape
     x, y, bw, bh = stats[:, 0], stats[:, 1], stats[:, 2], stats[:, 3]
     big = (x > 0) & (y > 0) & (x + bw < w) & (y + bh < h) & (bw * bh >= min_area)
