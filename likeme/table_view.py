@@ -203,8 +203,7 @@ class TableView:
         assert model is not None
         kinds = tuple(model.kinds)
         k = np.array([kinds.index(self.kinds[n]) for n in names])
-        z = (x[None, :, :] - model.means_[k][:, None, :]) / model.stds_[k][:, None, :]
-        return (z * z).mean(axis=-1)
+        return model.squared_z(x)[:, k].mean(axis=-1).T  # (n_blobs, n_objects), transposed
 
 
 def _leftovers(cols: np.ndarray, cost: np.ndarray, moved: list[bool], m: int) -> np.ndarray:

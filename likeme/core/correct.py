@@ -26,7 +26,7 @@ from __future__ import annotations
 import numpy as np
 from scipy.special import betainc
 
-from likeme.core.value import LOOKAHEADS, SCORE_DECIMALS, beta_fields, betabinom_pmf
+from likeme.core.value import best_lookahead, beta_fields, betabinom_pmf
 
 __all__ = ["GRID", "DEFAULT_TIE", "p_right", "correct_values"]
 
@@ -121,17 +121,15 @@ def correct_values(counts: np.ndarray, *, prior: float, targets: np.ndarray, tau
     alpha, beta = beta_fields(counts, prior=prior, targets=targets)  # (K, S, G, A)
     w = np.asarray(weights, dtype=np.float64)
     live = np.argwhere(w > 0)  # only the decisions that matter are computed
-    best = np.zeros(alpha.shape[:2] + alpha.shape[3:])
-    want = np.ones(best.shape, dtype=np.int64)
+    shape = alpha.shape[:2] + alpha.shape[3:]  # (K, S, A)
     if not live.size:
-        return best, want
+        return np.zeros(shape), np.ones(shape, dtype=np.int64)
     k, s, g = live.T
-    for m in LOOKAHEADS:
+
+    def per_trial(m: int) -> np.ndarray:
         gain = _gain(alpha[k, s, g], beta[k, s, g], m, tau=tau, tie=tie)  # (D, A)
-        total = np.zeros_like(best)
+        total = np.zeros(shape)
         np.add.at(total, (k, s), w[k, s, g][:, None] * gain)
-        per_trial = np.round(total / m, SCORE_DECIMALS)
-        better = per_trial > best
-        best = np.where(better, per_trial, best)
-        want = np.where(better, m, want)
-    return best, want
+        return total / m
+
+    return best_lookahead(per_trial, shape)

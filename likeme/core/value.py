@@ -19,12 +19,15 @@ look-aheads ``LOOKAHEADS`` (the KG(*) rule of Frazier and Powell) and wants that
 
 from __future__ import annotations
 
+from collections.abc import Callable
+
 import numpy as np
 from scipy.special import betaln, gammaln
 
 from likeme.core.posterior import beta_mean
 
-__all__ = ["LOOKAHEADS", "beta_fields", "row_values", "SCORE_DECIMALS", "betabinom_pmf"]
+__all__ = ["LOOKAHEADS", "beta_fields", "row_values", "SCORE_DECIMALS", "betabinom_pmf",
+           "best_lookahead"]
 
 #: Look-ahead trial counts ``m`` tried for each row (KG*); 16 ~ the paper's 10 trials plus
 #: room: a row that needs more gets them over several rounds.
@@ -81,15 +84,27 @@ def row_values(counts: np.ndarray, *, prior: float, targets: np.ndarray, tau: fl
     proper = (alpha > 0) & (beta > 0)
     a, b = np.where(proper, alpha, 1.0), np.where(proper, beta, 1.0)
     w = np.asarray(weights, dtype=np.float64)[..., None]  # (K, S, G, 1)
-    best = np.zeros(c.shape[:3])
-    want = np.ones(c.shape[:3], dtype=np.int64)
-    for m in LOOKAHEADS:
+
+    def per_trial(m: int) -> np.ndarray:  # (K, S, A)
         pmf = betabinom_pmf(m, a, b)
         after = (a[..., None] + np.arange(m + 1)) / (a + b + m)[..., None]
         gain = (pmf * np.maximum(after - other[..., None], 0.0)).sum(axis=-1) - now
         gain = np.where(proper, np.maximum(gain, 0.0), 0.0)
-        per_trial = np.round((w * gain).sum(axis=2) / m, SCORE_DECIMALS)  # (K, S, A)
-        better = per_trial > best
-        best = np.where(better, per_trial, best)
+        return (w * gain).sum(axis=2) / m
+
+    return best_lookahead(per_trial, c.shape[:3])
+
+
+def best_lookahead(per_trial: Callable[[int], np.ndarray], shape: tuple[int, ...]
+                   ) -> tuple[np.ndarray, np.ndarray]:
+    """KG*: each row's best value per trial over ``LOOKAHEADS`` (``per_trial(m)``, of
+    ``shape``, rounded to SCORE_DECIMALS) and the look-ahead attaining it (first best;
+    1 where no look-ahead has any value)."""
+    best = np.zeros(shape)
+    want = np.ones(shape, dtype=np.int64)
+    for m in LOOKAHEADS:
+        score = np.round(per_trial(m), SCORE_DECIMALS)
+        better = score > best
+        best = np.where(better, score, best)
         want = np.where(better, m, want)
     return best, want

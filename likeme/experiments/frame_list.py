@@ -22,6 +22,4 @@ class FrameList(Recording):
         self._frames = list(frames)
 
     def __getitem__(self, i):  # type: ignore[override]
-        if isinstance(i, slice):
-            return self._frames[i]
-        return self._frames[i]
+        return self._frames[i]  # an index or a slice

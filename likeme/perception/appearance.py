@@ -92,10 +92,14 @@ class AppearanceModel:
         self.counts_ = counts
         return self
 
+    def squared_z(self, features: np.ndarray) -> np.ndarray:
+        """``(..., n_kinds, 6)`` squared z-score of features ``(..., 6)`` under each kind."""
+        z = (np.asarray(features, dtype=float)[..., None, :] - self.means_) / self.stds_
+        return z * z
+
     def predict_proba(self, features: np.ndarray) -> np.ndarray:
         """``(..., n_kinds)`` ``P(kind | features)`` for features ``(..., 6)``."""
-        z = (np.asarray(features, dtype=float)[..., None, :] - self.means_) / self.stds_
-        logp = -0.5 * (z * z).sum(axis=-1) - np.log(self.stds_).sum(axis=-1)
+        logp = -0.5 * self.squared_z(features).sum(axis=-1) - np.log(self.stds_).sum(axis=-1)
         logp -= logp.max(axis=-1, keepdims=True)
         p = np.exp(logp)
         return p / p.sum(axis=-1, keepdims=True)

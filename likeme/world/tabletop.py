@@ -126,11 +126,8 @@ class Tabletop:
         for name, (kind, state) in objects_.items():
             objects.randomise(self.model, nominal, name, self.domain.kinds[kind], rng)
             self._place(name, state, rng, placed)
-        self._driver().q_ref = arm.HOME.copy()
-        self.data.qpos[self._driver().qadr] = arm.HOME
         self.data.ctrl[:] = 0.0
-        self.data.ctrl[self._driver().act] = arm.HOME
-        mujoco.mj_forward(self.model, self.data)
+        self._arm_home()
         try:
             self._driver().wait(SETTLE_SECONDS)
             for i, (name, (_, state)) in enumerate(objects_.items()):
@@ -249,12 +246,16 @@ class Tabletop:
         """Spawn ``name`` anew in ``state`` at rest, the arm at home, and let it settle."""
         self._place(name, state, rng, list(others))
         self.data.qvel[:] = 0.0
+        self._arm_home()
+        self._driver().wait(SETTLE_SECONDS)
+
+    def _arm_home(self) -> None:
+        """The arm at home, at rest and commanded to stay there."""
         drv = self._driver()
         drv.q_ref = arm.HOME.copy()
         self.data.qpos[drv.qadr] = arm.HOME
         self.data.ctrl[drv.act] = arm.HOME
         mujoco.mj_forward(self.model, self.data)
-        drv.wait(SETTLE_SECONDS)
 
     def _place(self, name: str, state: str, rng: np.random.Generator,
                placed: list[np.ndarray]) -> None:
