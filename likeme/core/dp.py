@@ -108,21 +108,23 @@ class Kernel:
 def first_max(x: np.ndarray, axis: int) -> np.ndarray:
     """Index of the maximum along ``axis``; values within a relative 1e-12 of it are ties
     and go to the earliest index (the same cut as the paper-rule code for x >= 0)."""
+    return _ties(x, axis).argmax(axis=axis)
+
+
+def _ties(x: np.ndarray, axis: int) -> np.ndarray:
+    """Where ``x`` is within a relative 1e-12 of its maximum along ``axis`` (any sign)."""
     m = x.max(axis=axis, keepdims=True)
-    cut = np.where(m >= 0, m * (1.0 - _TIE_RTOL), m * (1.0 + _TIE_RTOL))
-    return (x >= cut).argmax(axis=axis)
+    return x >= np.where(m >= 0, m * (1.0 - _TIE_RTOL), m * (1.0 + _TIE_RTOL))
 
 
 def _best(qv: np.ndarray, now: np.ndarray) -> np.ndarray:
     """The action of largest ``qv`` along axis 1; ties (as :func:`first_max`) go to the
     largest ``now`` (>= 0, so its cut is ``m * (1 - 1e-12)``), then to the earliest.
     Where no (state, goal) has a tie, that is ``argmax``."""
-    m = qv.max(axis=1, keepdims=True)
-    tie = qv >= np.where(m >= 0, m * (1.0 - _TIE_RTOL), m * (1.0 + _TIE_RTOL))
-    if np.count_nonzero(tie) == m.size:
+    tie = _ties(qv, 1)
+    if np.count_nonzero(tie) == qv.size // qv.shape[1]:
         return qv.argmax(axis=1)
-    x = np.where(tie, now, -1.0)
-    return (x >= x.max(axis=1, keepdims=True) * (1.0 - _TIE_RTOL)).argmax(axis=1)
+    return first_max(np.where(tie, now, -1.0), 1)
 
 
 def alive(probs: np.ndarray, targets: np.ndarray) -> np.ndarray:

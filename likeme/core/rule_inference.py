@@ -33,6 +33,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from likeme.core.inference import argmax_first
 from likeme.core.pursuit import pursuit_likelihood
 from likeme.core.rules import UNCOVERED, RuleSet
 from likeme.core.scene import Scene
@@ -101,10 +102,6 @@ def _factors(rules: RuleSet, outcome: np.ndarray, scene: Scene) -> np.ndarray:
     return np.where(t == UNCOVERED, stray, covered)
 
 
-def _first_max(x: np.ndarray) -> int:
-    return int(np.flatnonzero(x >= x.max() * (1.0 - 1e-12))[0])
-
-
 def rule_posterior(rules: RuleSet, scene: Scene, *, outcome: np.ndarray) -> RulePosterior:
     """``P(rule | scene)`` (see the module docstring). ``outcome`` is
     :func:`outcome_given_target` of the robot's model (or an H-step policy's outcome
@@ -122,8 +119,8 @@ def rule_posterior(rules: RuleSet, scene: Scene, *, outcome: np.ndarray) -> Rule
         score = (aimed & moved[None, :]).sum(axis=1).astype(float)
         probs = np.zeros(len(rules))
         if score.max() > 0:
-            probs[_first_max(score)] = 1.0
-    best = _first_max(probs) if probs.any() else None
+            probs[int(argmax_first(score))] = 1.0
+    best = int(argmax_first(probs)) if probs.any() else None
     p = float(probs[best]) if best is not None else 0.0
     probs.setflags(write=False)
     return RulePosterior(names=rules.names, probs=probs,
