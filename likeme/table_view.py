@@ -5,7 +5,7 @@ know, after each action, where every object is -- through the robot's camera, no
 ground truth. :class:`TableView` keeps the identity of the named objects across frames:
 
     view = TableView(robot, kinds={"a": "pear", "b": "lemon"}, appearance=looks)
-    first = view.look(hints={"a": "left", "b": "right"})   # the states believed now
+    first = view.look(hints=believed)   # believed: name -> state, e.g. the scene's initial
     robot.act("a", "push_right")
     after = view.look(moved={"a"})
     after.states["a"], after.objects["a"].kind, after.objects["a"].kind_p
