@@ -10,6 +10,17 @@ between them: each point
 goes to the nearest centre, and the centres are re-estimated a few times (k-means in the
 table plane, seeded at the priors). A split leaving a part under ``min_points`` is not made.
 
+What a prior also knows (``Prior``) makes the split see more:
+
+- its colour at rest: when the colours of all the objects in a blob are known, a point
+  goes to the centre nearest in the table plane *plus* SPLIT_CHROMA x its chroma distance
+  from the object's colour (an object carried over another of another colour, or a lemon
+  against a pear half under an arm, splits along the colour edge, not down the middle);
+- hidden objects: an object not seen in the previous frame (under an arm, say) is a prior
+  too, but only for a blob with room for it: the blob's area is at least ROOM x the sum of
+  the areas at rest of the objects it would hold (two touching objects that come out from
+  under an arm as one blob are two; one object beside a hidden one's last place is one).
+
 Objects touching from the first frame have no priors: ``split_touching`` tells them apart
 by the dip of the height profile where they meet, or by colour (before the hand arrives the tracker
 fixes their count, and from then on the priors keep them apart).
@@ -17,16 +28,21 @@ fixes their count, and from then on the priors keep them apart).
 
 from __future__ import annotations
 
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass
 
 import cv2
 import numpy as np
 
 from likeme.perception.segment import Blob
 
-__all__ = ["split_merged", "split_touching"]
+__all__ = ["Prior", "split_merged", "split_touching", "pixel_chroma"]
 
 REACH = 0.03  # [m] a prior within this of a blob's points is inside the blob
+#: A blob has room for a hidden object when its area is at least this share of the areas
+#: at rest of all the objects it would hold (one object's blob is about half of two's).
+ROOM = 0.8
+SPLIT_CHROMA = 0.5    # [m per chroma unit] colour in a split: lemon-pear's 0.10 = 5 cm
 TOUCH_CELL = 0.006    # [m] height-map cell of split_touching
 TOUCH_VALLEY = 0.012  # [m] touching objects' surfaces dip this much where they meet
 TOUCH_CHROMA = 0.05   # chromaticity distance of two colours (lemon-pear 0.10, lemon-chicken 0.15)
@@ -34,22 +50,46 @@ TOUCH_COHERENT = 0.85  # share of a colour cluster's points nearer its own centr
 TOUCH_MIN_CELLS = 12  # cells a peak needs (12 x 0.36 cm2: about 4 cm2, a fingertip)
 
 
-def split_merged(blobs: Sequence[Blob], priors: Sequence[tuple[float, float]], *,
-                 min_points: int = 20, reach: float = REACH, iterations: int = 4) -> list[Blob]:
-    """The blobs, with every merged blob split into one blob per object it holds."""
-    if len(priors) < 2 or not blobs:
+@dataclass(frozen=True)
+class Prior:
+    """An object known before this frame: ``xy`` where it was last seen [m]; ``chroma``
+    its colour at rest (None: unknown); ``area_px`` its blob's area at rest [full-res
+    px]; ``seen``: it was seen in the previous frame (else it is hidden)."""
+
+    xy: tuple[float, float]
+    chroma: tuple[float, float] | None = None
+    area_px: int = 0
+    seen: bool = True
+
+
+def split_merged(blobs: Sequence[Blob], priors: Sequence[tuple[float, float] | Prior], *,
+                 min_points: int = 20, reach: float = REACH, iterations: int = 4,
+                 colors: Callable[[Blob], np.ndarray] | None = None,
+                 step: int = 2) -> list[Blob]:
+    """The blobs, with every merged blob split into one blob per object it holds (module
+    docstring). colors(blob): the (N, 3) uint8 RGB of its pixels (for priors whose colour
+    is known); step: the grid step of the blobs (for areas)."""
+    known = [p if isinstance(p, Prior) else Prior(xy=tuple(p)) for p in priors]
+    if len(known) < 2 or not blobs:
         return list(blobs)
-    seeds = np.asarray(priors, dtype=np.float64).reshape(-1, 2)
+    seeds = np.array([p.xy for p in known], dtype=np.float64).reshape(-1, 2)
     xys = [b.points[:, :2].astype(np.float64) for b in blobs]
     near = np.array([np.linalg.norm(xy[:, None, :] - seeds[None], axis=2).min(axis=0)
                      for xy in xys])                                  # (n_blobs, n_priors)
-    if np.count_nonzero(near.min(axis=1) < reach) >= len(seeds):
+    seen = np.array([p.seen for p in known])
+    vanished = np.count_nonzero(near[:, seen].min(axis=1, initial=np.inf) < reach) \
+        < np.count_nonzero(seen)
+    if not vanished and seen.all():
         return list(blobs)
     owner = np.argmin(near, axis=0)  # each prior belongs to its nearest blob only
     out: list[Blob] = []
     for i, (blob, xy) in enumerate(zip(blobs, xys, strict=True)):
-        inside = np.flatnonzero((owner == i) & (near[i] < reach))
-        parts = _kmeans(xy, seeds[inside], iterations) if len(inside) >= 2 else None
+        inside = list(np.flatnonzero((owner == i) & (near[i] < reach)))
+        room = len(blob.u) * step * step >= ROOM * sum(known[k].area_px for k in inside)
+        if not room or all(seen[k] for k in inside):   # no hidden one, or no room for it
+            inside = [k for k in inside if seen[k]] if vanished else []
+        parts = _split(xy, blob, [known[k] for k in inside], colors, iterations) \
+            if len(inside) >= 2 else None
         if parts is None or min(np.bincount(parts, minlength=len(inside))) < min_points:
             out.append(blob)
             continue
@@ -57,6 +97,26 @@ def split_merged(blobs: Sequence[Blob], priors: Sequence[tuple[float, float]], *
             sel = parts == k
             out.append(Blob(u=blob.u[sel], v=blob.v[sel], points=blob.points[sel]))
     return sorted(out, key=lambda b: -len(b.u))
+
+
+def _split(xy: np.ndarray, blob: Blob, priors: list[Prior],
+           colors: Callable[[Blob], np.ndarray] | None, iterations: int) -> np.ndarray:
+    """Labels (N,): k-means in the table plane seeded at the priors, with each point's
+    chroma distance from each prior's colour (x SPLIT_CHROMA [m]) added when all are known."""
+    centres = np.array([p.xy for p in priors], dtype=np.float64)
+    if colors is None or any(p.chroma is None for p in priors):
+        return _kmeans(xy, centres, iterations)
+    chroma = pixel_chroma(colors(blob))
+    ref = np.array([p.chroma for p in priors], dtype=np.float64)
+    colour2 = (SPLIT_CHROMA * np.linalg.norm(chroma[:, None] - ref[None], axis=2)) ** 2
+    labels = np.zeros(len(xy), np.intp)
+    for _ in range(iterations):
+        d2 = ((xy[:, None, :] - centres[None]) ** 2).sum(axis=2) + colour2
+        labels = np.argmin(d2, axis=1)
+        for k in range(len(centres)):
+            if np.any(labels == k):
+                centres[k] = xy[labels == k].mean(axis=0)
+    return labels
 
 
 def _kmeans(xy: np.ndarray, centres: np.ndarray, iterations: int) -> np.ndarray:
@@ -125,10 +185,16 @@ def _peaks(top: np.ndarray, valley: float, lo: np.ndarray, cell: float) -> np.nd
     return np.zeros((0, 2))
 
 
+def pixel_chroma(colors: np.ndarray) -> np.ndarray:
+    """Chromaticity (N, 2) (r, g) / (r + g + b) of (N, 3) uint8 RGB colours (+1 each: no
+    0/0): the colour without its brightness, so the same across a shaded surface."""
+    rgb = colors.reshape(-1, 3).astype(np.float64) + 1.0
+    return rgb[:, :2] / rgb.sum(axis=1, keepdims=True)
+
+
 def _colour_parts(xy: np.ndarray, colors: np.ndarray, min_points: int) -> np.ndarray | None:
     """Labels (N,) of two well-separated, spatially coherent colour clusters, or None."""
-    rgb = colors.astype(np.float64) + 1.0
-    chroma = rgb[:, :2] / rgb.sum(axis=1, keepdims=True)
+    chroma = pixel_chroma(colors)
     a = chroma[np.argmax(np.linalg.norm(chroma - chroma.mean(axis=0), axis=1))]
     b = chroma[np.argmax(np.linalg.norm(chroma - a, axis=1))]
     centres = np.array([a, b])

@@ -25,12 +25,12 @@ import numpy as np
 
 from likeme.perception.background import Background
 from likeme.perception.frames import Camera, Frame
-from likeme.perception.merge import split_merged
+from likeme.perception.merge import pixel_chroma, split_merged
 from likeme.perception.segment import MIN_AREA_FRAC, Blob, segment
 from likeme.perception.skin import SkinModel
 from likeme.spec import DomainSpec, load_domain
 
-__all__ = ["Detection", "detect", "describe_blob", "rotated_box"]
+__all__ = ["Detection", "detect", "describe_blob", "rotated_box", "chroma"]
 
 
 @dataclass(frozen=True)
@@ -41,6 +41,8 @@ class Detection:
     in [-pi/2, pi/2).  size: (length, width) of the top's rotated box [m].  height: top of
     the object above the table plane [m] (90th percentile).  area_px: full-res pixels.
     pixel_centroid: (u, v) [px].  state: the domain's state of the centroid.
+    chroma: mean chromaticity (r, g) / (r + g + b) of its pixels (blind to shading; None:
+    colours not given).
     """
 
     centroid: tuple[float, float]
@@ -50,10 +52,13 @@ class Detection:
     area_px: int
     pixel_centroid: tuple[float, float]
     state: str
+    chroma: tuple[float, float] | None = None
 
 
-def describe_blob(blob: Blob, *, domain: DomainSpec, step: int = 2) -> Detection:
-    """Centroid, box, height and state (in ``domain``) of one blob."""
+def describe_blob(blob: Blob, *, domain: DomainSpec, step: int = 2,
+                  colors: np.ndarray | None = None) -> Detection:
+    """Centroid, box, height and state (in ``domain``) of one blob; with ``colors`` (N, 3)
+    uint8 RGB of (some of) its pixels, its chroma too."""
     z = blob.points[:, 2]
     n = len(z)
     k10, k90 = int(0.1 * (n - 1)), int(0.9 * (n - 1))
@@ -67,7 +72,14 @@ def describe_blob(blob: Blob, *, domain: DomainSpec, step: int = 2) -> Detection
     return Detection(centroid=(x, y), angle=angle, size=size, height=float(z90),
                      area_px=int(len(blob.u)) * step * step,
                      pixel_centroid=(float(blob.u.mean()), float(blob.v.mean())),
-                     state=domain.state_of((x, y)))
+                     state=domain.state_of((x, y)),
+                     chroma=None if colors is None else chroma(colors))
+
+
+def chroma(colors: np.ndarray) -> tuple[float, float]:
+    """Mean chromaticity (r, g) / (r + g + b) of (N, 3) uint8 RGB colours (+1 each: no 0/0)."""
+    r, g = pixel_chroma(colors).mean(axis=0)
+    return float(r), float(g)
 
 
 def _box(xy: np.ndarray) -> tuple[float, tuple[float, float]]:

@@ -1,20 +1,34 @@
 """Object identity across frames (paper III-B: the maximum number of objects is known and at
 most one object appears or disappears per frame).
 
-Each frame, detections are matched to tracks in three rounds:
+Each track keeps its *appearance at rest* (``Track.ref``): its last detection in a frame
+where the hand was known and did not reach it -- before the hand arrived, or after it
+left. A carried object keeps its colour, and comes back to the same resting height, so
+the colour (``Detection.chroma``) of that clean view identifies the object when views
+in the hand or merged with others are doubtful.
 
 Distances are in the table plane plus the change of top height (HEIGHT_WEIGHT), so an
-object carried over another keeps its identity while the two overlap.
+object carried over another keeps its identity while the two overlap. A track seen in
+the previous frame is as near as the nearer of its last position and where its last
+step would take it (``Track.ahead``: a hand carries at a steady pace, so a carried
+object leaves a merged blob ahead, not beside, its last place), plus CHROMA_WEIGHT
+x the chroma distance from the track's appearance at rest (two objects of different
+colours do not swap where they cross). Each frame, detections are matched to tracks in
+three rounds:
 
 1. centroid within ``gate`` [m] of the last position of a track seen in the previous
-   frame, or within ``reappear`` [m] of a hidden track's (it comes back where it
-   vanished); the most pairs, then the least total distance (closest pairs first swaps
-   identities on near ties);
+   frame, or within ``reappear`` [m] of a hidden track's last position or of its place
+   at rest (it comes back where it vanished, or where it stood: the last glimpse of an
+   object disappearing under an arm is partial, its centroid off); the most pairs, then
+   the least total distance (closest pairs first swaps identities on near ties);
 2. a detection left over goes to a confirmed track that was not matched and that can
    have gone elsewhere: its last position is now vacated (``occupied(xy)`` False: nothing
    stands there) or the hand reached it since it was last seen (``hand`` points within
    TOUCH_REACH of its rim in the table plane, at any height: a top grasp hides the object
-   and lifts it in the same frame; without hand points every object counts as reached).
+   and lifts it in the same frame; without hand points every object counts as reached),
+   and whose colour at rest is within CHROMA_GATE of the detection's (an object
+   re-identified elsewhere has the colour it had; its colour is the one cue a merge or
+   an occlusion does not move).
    An object the hand never came near whose place is still covered (under the arm or a
    sleeve) is hidden in place and cannot take a detection elsewhere. First the vacated
    ones (the object was carried away -- one hidden in place keeps its place), the most
@@ -25,7 +39,9 @@ object carried over another keeps its identity while the two overlap.
    starts a tentative track, confirmed after ``confirm_frames`` frames in a row (a hand
    fragment that flickers for a frame or two never becomes an object).
 
-The objects of the first frame are confirmed at once (the scene before the hand enters).
+The objects of the first frame are confirmed at once (the scene before the hand enters);
+``restart`` begins again from a later frame of that scene that shows more of them (two
+touching objects seen as one in the first frame, apart in the next).
 """
 
 from __future__ import annotations
@@ -36,19 +52,27 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from likeme.perception.merge import Prior
 from likeme.perception.state import Detection
 
 __all__ = ["Tracker", "Track"]
 
 HEIGHT_WEIGHT = 1.0  # [m per m] a change of top height costs as much as a move
 TOUCH_REACH = 0.1    # [m] hand points this near an object's rim (table plane) reach it
+#: [m per chroma unit] a chroma difference costs this much: lemon and pear differ by 0.10
+#: (10 cm), one object's views by under 0.01 (a few mm; ray-cast and simulator frames).
+CHROMA_WEIGHT = 1.0
+#: Largest chroma distance of a re-identified object from its colour at rest: half of
+#: lemon-pear's 0.10; a blob that merges two objects sits about halfway between them.
+CHROMA_GATE = 0.04
 
 
 @dataclass
 class Track:
     """id; confirmed; seen: frame index -> Detection for the frames it was matched in;
     tags: what the caller remembers about the object (e.g. that it looks like skin);
-    reached: the hand reached it since it was last seen (see the module docstring)."""
+    reached: the hand reached it since it was last seen; ref: its appearance at rest (see
+    the module docstring)."""
 
     id: int
     confirmed: bool
@@ -57,6 +81,17 @@ class Track:
     seen: dict[int, Detection] = field(default_factory=dict)
     tags: dict = field(default_factory=dict)
     reached: bool = True
+    ref: Detection | None = None
+    step: tuple[float, float] = (0.0, 0.0)
+
+    @property
+    def ahead(self) -> tuple[float, float]:
+        """Where it would be now if it went on as it went (its last step again) [m]."""
+        return (self.last.centroid[0] + self.step[0], self.last.centroid[1] + self.step[1])
+
+    def __post_init__(self) -> None:
+        if self.ref is None:
+            self.ref = self.last
 
 
 class Tracker:
@@ -84,6 +119,23 @@ class Tracker:
         last = self.frames[-1]
         return [t.seen[last].centroid for t in self.objects if last in t.seen]
 
+    def priors(self) -> list[Prior]:
+        """Every confirmed object as a ``likeme.perception.merge.Prior``: where it was last
+        seen (where its last step takes it, if it was seen in the last frame), its colour
+        and area at rest, whether it was seen in the last frame."""
+        last = self.frames[-1] if self.frames else None
+        return [Prior(xy=t.ahead if last in t.seen else t.last.centroid, chroma=t.ref.chroma,
+                      area_px=t.ref.area_px, seen=last in t.seen) for t in self.objects]
+
+    def restart(self, index: int, detections: list[Detection]) -> None:
+        """Begin again at frame ``index`` from these detections, all confirmed (a frame of
+        the scene before the hand that shows more objects than the first; the frames
+        before stay counted as used, their detections are forgotten)."""
+        self.tracks, self._next_id = [], 0
+        self.frames.append(index)
+        for det in detections[:self.max_objects]:
+            self._new(index, det, confirmed=True)
+
     def update(self, index: int, detections: list[Detection],
                occupied: Callable[[tuple[float, float]], bool] | None = None,
                hand: np.ndarray | None = None) -> None:
@@ -103,7 +155,7 @@ class Tracker:
         matched: set[int] = set()
         for group in (self.objects, [t for t in self.tracks if not t.confirmed]):
             gates = [self.gate if prev in t.seen else self.reappear for t in group]
-            for ti, di in _greedy(group, detections, free, gates):
+            for ti, di in _greedy(group, detections, free, gates, prev=prev):
                 self._hit(group[ti], index, detections[di])
                 matched.add(id(group[ti]))
                 free.remove(di)
@@ -111,6 +163,8 @@ class Tracker:
             if hand is not None:
                 near = _touches(hand, t.last)
                 t.reached = near if id(t) in matched else (t.reached or near)
+                if id(t) in matched and not near:
+                    t.ref = t.last
         missing = [t for t in self.objects if id(t) not in matched]
         if occupied is not None:
             vacated = [t for t in missing if not occupied(t.last.centroid)]
@@ -119,7 +173,7 @@ class Tracker:
             groups = [[t for t in missing if t.reached]]
         for group in groups:
             for ti, di in _greedy(group, detections, free, [math.inf] * len(group),
-                                  recent_first=True):
+                                  recent_first=True, same_colour=True, prev=prev):
                 self._hit(group[ti], index, detections[di])
                 matched.add(id(group[ti]))
                 free.remove(di)
@@ -138,6 +192,10 @@ class Tracker:
             self._confirm(self.tracks[-1])
 
     def _hit(self, track: Track, index: int, det: Detection) -> None:
+        prev = self.frames[-2] if len(self.frames) >= 2 else None
+        track.step = (det.centroid[0] - track.last.centroid[0],
+                      det.centroid[1] - track.last.centroid[1]) if prev in track.seen \
+            else (0.0, 0.0)
         track.last = det
         track.seen[index] = det
         track.streak += 1
@@ -152,18 +210,23 @@ class Tracker:
 
 
 def _greedy(tracks: list[Track], dets: list[Detection], free: list[int], gates: list[float],
-            recent_first: bool = False) -> list[tuple[int, int]]:
+            recent_first: bool = False, same_colour: bool = False,
+            prev: int | None = None) -> list[tuple[int, int]]:
     """Track-detection pairs within each track's gate: the most pairs, then the least total distance
     (not closest pairs first: that swaps identities when two distances nearly tie). With
     ``recent_first``, tracks seen most recently are matched first (one that just vanished
-    was carried off; one missing for long is hidden where it was)."""
+    was carried off; one missing for long is hidden where it was); with ``same_colour``
+    only pairs within CHROMA_GATE of the track's colour at rest. A track not seen in
+    frame ``prev`` is hidden."""
+    hidden = [prev not in t.seen for t in tracks]
     groups = ([[ti for ti, t in enumerate(tracks) if max(t.seen) == last]
                for last in sorted({max(t.seen) for t in tracks}, reverse=True)]
               if recent_first else [list(range(len(tracks)))])
     out: list[tuple[int, int]] = []
     left = list(free)
     for group in groups:
-        pairs = _best(group, left, lambda ti, d: _dist(tracks[ti].last, dets[d]), gates)
+        pairs = _best(group, left, lambda ti, d: _cost(tracks[ti], dets[d], hidden[ti],
+                                                       same_colour), gates)
         out.extend(pairs)
         left = [d for d in left if d not in {d for _, d in pairs}]
     return out
@@ -183,7 +246,7 @@ def _best(rows: list[int], cols: list[int], cost, gates: list[float]) -> list[tu
             return
         search(i + 1, used, pairs, total)  # row i unmatched
         for k in cols:
-            if k not in used and c[rows[i], k] <= gates[rows[i]]:
+            if k not in used and c[rows[i], k] <= gates[rows[i]] and c[rows[i], k] < math.inf:
                 pairs.append((rows[i], k))
                 search(i + 1, used | {k}, pairs, total + c[rows[i], k])
                 pairs.pop()
@@ -192,10 +255,29 @@ def _best(rows: list[int], cols: list[int], cost, gates: list[float]) -> list[tu
     return best[2]
 
 
-def _dist(a: Detection, b: Detection) -> float:
-    """Distance in the table plane plus the change of top height [m]: an object carried
-    over another stays the lifted one."""
-    return math.hypot(a.centroid[0] - b.centroid[0], a.centroid[1] - b.centroid[1]) \
+def _cost(t: Track, det: Detection, hidden: bool, same_colour: bool) -> float:
+    """The distance of a detection from a track (module docstring): from its last
+    position, or, when ``hidden``, from its place at rest if nearer; inf when
+    ``same_colour`` and the colours differ by more than CHROMA_GATE."""
+    colour = _chroma_dist(t.ref, det)
+    if same_colour and colour > CHROMA_GATE:
+        return math.inf
+    move = min(_dist(t.last, det), _dist(t.ref, det)) if hidden else \
+        min(_dist(t.last, det), _dist(t.last, det, t.ahead))
+    return move + CHROMA_WEIGHT * colour
+
+
+def _chroma_dist(a: Detection, b: Detection) -> float:
+    if a.chroma is None or b.chroma is None:
+        return 0.0
+    return math.hypot(a.chroma[0] - b.chroma[0], a.chroma[1] - b.chroma[1])
+
+
+def _dist(a: Detection, b: Detection, at: tuple[float, float] | None = None) -> float:
+    """Distance in the table plane (from ``a``, or from ``at`` for it) plus the change of
+    top height [m]: an object carried over another stays the lifted one."""
+    x, y = a.centroid if at is None else at
+    return math.hypot(x - b.centroid[0], y - b.centroid[1]) \
         + HEIGHT_WEIGHT * abs(a.height - b.height)
 
 

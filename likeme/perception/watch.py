@@ -10,7 +10,9 @@ tracked, their priors keep them apart. A skin-coloured object (more than half of
 pixels in the skin band before the hand arrived) is kept out of the hand while it touches
 it (``likeme.perception.hand.Keep``: a disc of its size at rest around where it was last
 seen, moved with the hand's tip once the tip touches it -- within TIP_TOUCH of its rim --
-since what the hand pushes or holds moves with it). The tracker is told where the hand
+since what the hand pushes or holds moves with it; but no longer than KEEP_LOST frames
+after the object was last seen: one pushed over the edge does not go on with the hand,
+whose withdrawing fingers would be carved out as the object). The tracker is told where the hand
 is, so that only an object the hand reached (or whose place is empty) can be found
 elsewhere (``likeme.perception.track``).
 
@@ -35,7 +37,7 @@ from likeme.perception.frames import Camera, Frame
 from likeme.perception.merge import split_merged, split_touching
 from likeme.perception.reading import Eyes, ObjectTrack, Watch, summarise
 from likeme.perception.recording import Recording
-from likeme.perception.segment import Keep, Segmentation, segment, table_geometry
+from likeme.perception.segment import Blob, Keep, Segmentation, segment, table_geometry
 from likeme.perception.skin import SkinModel
 from likeme.perception.state import describe_blob
 from likeme.perception.track import Tracker
@@ -51,9 +53,11 @@ SKIN_OBJECT = 0.5      # share of an object's pixels in the skin band that make 
 KEEP_MARGIN = 0.012    # [m] a skin-like object's keep disc: half its length + this
 KEEP_ABOVE = 0.015     # [m] ... and up to this above its resting top
 TIP_TOUCH = 0.05       # [m] a hand tip this near an object's rim touches it (the disc follows)
+KEEP_LOST = 2          # [frames] a disc follows the tip no longer than this after the object
 SWAPPED_FRAMES = 2     # frames whose arm is skin only with red and blue swapped: a warning
 OCCUPIED_PX = 2        # [grid px] half-window looked at for "something stands there"
 OCCUPIED_Z = 0.03      # [m] height of the point looked at (an object's middle)
+COLOR_SAMPLE = 64     # pixels of a blob whose colours give its chroma (a mean: 64 suffice)
 _ARM_PIXELS = 40       # [grid px] foreground past the table edge that can be an arm
 
 
@@ -106,16 +110,21 @@ def _look(index: int, frame: Frame, camera: Camera, background: Background,
             for t in tracker.objects if t.tags.get("skin")]
     seg = segment(frame, camera=camera, background=background, skin=skin, step=step,
                   keep=keep, where=where, table=domain.table)
-    priors = tracker.previous()
-    blobs = split_merged(seg.blobs, priors) if len(priors) >= 2 else seg.blobs
+    priors = tracker.priors()
+    blobs = split_merged(seg.blobs, priors, colors=lambda b: frame.color[b.v, b.u],
+                         step=step) if len(priors) >= 2 else seg.blobs
     if not eyes.hands and not seg.hand.any() and len(blobs) < camera.max_objects:
         blobs = sorted((p for b in blobs for p in split_touching(b, frame.color[b.v, b.u])),
                        key=lambda b: -len(b.u))
     blobs = blobs[:camera.max_objects]
-    dets = [describe_blob(b, domain=domain, step=step) for b in blobs]
+    dets = [describe_blob(b, domain=domain, step=step, colors=_colors(frame, b))
+            for b in blobs]
     eyes.occupied = _occupancy(seg, camera, step)
-    tracker.update(index, dets, occupied=eyes.occupied, hand=seg.hand_points)
     hand = bool(seg.hand.any())
+    if not eyes.hands and not hand and tracker.frames and len(dets) > len(tracker.objects):
+        tracker.restart(index, dets)   # the scene before the hand, better separated
+    else:
+        tracker.update(index, dets, occupied=eyes.occupied, hand=seg.hand_points)
     if hand:
         eyes.hands[index] = seg.hand_points.astype(np.float32)
         eyes.tips[index] = seg.tip
@@ -126,6 +135,9 @@ def _look(index: int, frame: Frame, camera: Camera, background: Background,
             near = seg.tip is not None and math.dist(seg.tip, t.last.centroid) <= \
                 t.tags["size"] / 2 + TIP_TOUCH
             t.tags["tip"] = seg.tip if near else None
+        elif t.tags.get("skin") and len([i for i in tracker.frames if i > max(t.seen)]) \
+                > KEEP_LOST:
+            t.tags["tip"] = None    # lost for long: the disc stays where it was last seen
         if "skin" not in t.tags and index in t.seen:
             k = next(k for k, d in enumerate(dets) if d is t.seen[index])
             b = blobs[k]
@@ -133,6 +145,12 @@ def _look(index: int, frame: Frame, camera: Camera, background: Background,
             t.tags["skin"] = share > SKIN_OBJECT and not hand
             t.tags["rest"] = t.seen[index].height
             t.tags["size"] = max(t.seen[index].size)
+
+
+def _colors(frame: Frame, blob: Blob) -> np.ndarray:
+    """RGB (n, 3) of at most COLOR_SAMPLE of the blob's pixels, evenly drawn."""
+    k = max(1, -(-len(blob.u) // COLOR_SAMPLE))
+    return frame.color[blob.v[::k], blob.u[::k]]
 
 
 def _occupancy(seg: Segmentation, camera: Camera, step: int):

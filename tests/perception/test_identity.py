@@ -1,0 +1,98 @@
+"""Identity through crossings and occlusions, and touching objects: the ray-cast corpus seeds
+round 3 read wrong (one per failure mode), and each rule that fixed them on small inputs
+(``likeme.perception.track``: appearance at rest, re-identification by colour;
+``likeme.perception.merge``: colour and hidden objects in a split; the tracker's restart
+on the scene before the hand)."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from likeme.perception import Background, Tracker, watch
+from likeme.perception.corpus import score, synthetic_case
+from likeme.perception.merge import Prior, split_merged
+from likeme.perception.segment import Blob
+from likeme.perception.state import Detection
+
+LEMON, PEAR = (0.472, 0.444), (0.375, 0.474)   # chroma of the corpus's lemon and pear
+
+FAILED_IN_ROUND_3 = {
+    8: "a lemon pinched and carried over a pear touching another: split down the middle",
+    43: "a pear's last glimpse under the arm was partial: a far object took its place",
+    106: "a touching pair comes out from under the arm as one blob",
+    160: "a lemon beside a pear under the arm: the merged blob went to the hidden lemon",
+    235: "a touching pair seen as one in the first frame, apart in the second",
+}
+
+
+@pytest.mark.parametrize("seed", sorted(FAILED_IN_ROUND_3), ids=FAILED_IN_ROUND_3.get)
+def test_corpus_seed_is_read_right(seed):
+    camera, background, frames, truth, _ = synthetic_case(seed)
+    w = watch(frames, camera=camera, background=Background.from_frames([background]))
+    assert score(w, truth) == (True, True)
+
+
+def _det(x, y, h=0.06, chroma=LEMON, area=400):
+    return Detection(centroid=(x, y), angle=0.0, size=(0.08, 0.06), height=h, area_px=area,
+                     pixel_centroid=(0.0, 0.0), state="left", chroma=chroma)
+
+
+NO_HAND, HAND_FAR = np.zeros((0, 3)), np.array([[0.5, 0.5, 0.1]])
+
+
+def test_a_hidden_object_comes_back_where_it_stood_not_only_where_it_vanished():
+    t = Tracker(max_objects=2)
+    t.update(0, [_det(0.0, 0.2), _det(0.0, -0.2, chroma=PEAR)], hand=NO_HAND)
+    t.update(1, [_det(0.0, 0.2), _det(0.03, -0.19, chroma=PEAR)], hand=HAND_FAR)  # a glimpse
+    t.update(2, [_det(0.0, 0.2)], occupied=lambda xy: True, hand=HAND_FAR)
+    t.update(3, [_det(0.0, 0.2), _det(-0.005, -0.2, chroma=PEAR)], occupied=lambda xy: True,
+             hand=HAND_FAR)     # 3.5 cm from the glimpse, 0.5 cm from where it stood
+    assert 3 in t.objects[1].seen
+
+
+@pytest.mark.parametrize("chroma, takes", [(PEAR, True), (LEMON, False)])
+def test_an_object_re_identified_elsewhere_has_its_colour(chroma, takes):
+    t = Tracker(max_objects=2)
+    t.update(0, [_det(0.0, 0.2, chroma=PEAR), _det(0.0, -0.2)], hand=NO_HAND)
+    t.update(1, [_det(0.0, -0.2)], occupied=lambda xy: False, hand=HAND_FAR)   # 0 vacated
+    t.update(2, [_det(0.0, -0.2), _det(0.3, 0.3, chroma=chroma)], occupied=lambda xy: False,
+             hand=HAND_FAR)
+    assert (2 in t.objects[0].seen) == takes
+
+
+def test_the_scene_before_the_hand_restarts_with_more_objects():
+    t = Tracker(max_objects=3)
+    t.update(0, [_det(0.0, 0.0, area=800)], hand=NO_HAND)
+    t.restart(1, [_det(-0.04, 0.0), _det(0.04, 0.0)])
+    t.update(2, [_det(-0.04, 0.0), _det(0.04, 0.0)], hand=NO_HAND)
+    assert [sorted(o.seen) for o in t.objects] == [[1, 2], [1, 2]] and t.frames == [0, 1, 2]
+
+
+def _two_halves(length=0.04):
+    """A blob of a 4 cm lemon at x < 0 touching a pear of ``length`` [m] at x >= 0, on a
+    2 mm grid; returns the blob and its colours."""
+    xs, ys = np.meshgrid(np.arange(-0.04, length, 0.002), np.arange(-0.02, 0.02, 0.002))
+    pts = np.column_stack([xs.ravel(), ys.ravel(), np.full(xs.size, 0.05)])
+    colors = np.where((xs.ravel() < 0)[:, None], [[235, 220, 40]], [[150, 190, 60]])
+    n = len(pts)
+    return Blob(u=np.arange(n), v=np.zeros(n, int), points=pts), colors.astype(np.uint8)
+
+
+def test_a_split_follows_the_colour_edge_not_the_middle_between_the_priors():
+    blob, colors = _two_halves(0.08)   # k-means in x-y alone cuts it at x = 0.02
+    priors = [Prior((-0.02, 0.0), LEMON, 400), Prior((0.04, 0.0), PEAR, 800)]
+    parts = split_merged([blob], priors, colors=lambda b: colors[b.u], step=1)
+    assert len(parts) == 2
+    for p in parts:
+        assert len(np.unique(colors[p.u], axis=0)) == 1    # each part one colour
+    plain = split_merged([blob], [p.xy for p in priors])   # without colours: the middle
+    assert any(len(np.unique(colors[p.u], axis=0)) == 2 for p in plain)
+
+
+@pytest.mark.parametrize("area, parts", [(400, 2), (1000, 1)])
+def test_a_hidden_object_is_split_out_only_of_a_blob_with_room_for_it(area, parts):
+    blob, colors = _two_halves()   # 800 points
+    priors = [Prior((-0.02, 0.0), LEMON, area, seen=False), Prior((0.02, 0.0), PEAR, 400)]
+    out = split_merged([blob], priors, colors=lambda b: colors[b.u], step=1)
+    assert len(out) == parts
