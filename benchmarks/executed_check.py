@@ -13,6 +13,12 @@ models (runs depend on the deed and its scene seed only); the first call runs ab
 
     nice -n 10 .venv/bin/python benchmarks/executed_check.py --workers 2
 
+Each ECE is printed next to its noise floor (the ECE a perfectly calibrated predictor gets
+with these predictions and groups of 40; likeme.experiments.calibration_noise), and the
+debiased calibration error. ``--replay-seeds N`` (default 100) then replays the check on
+the bank (likeme.experiments.holdout.replayed_ece): the ECE's distribution over N models
+of 10, 20, 30 and 60 uniform trials per row, each "executed" by 40 held-out bank trials.
+
 A cell's standard error: sqrt(sum_d p_d (1 - p_d) / 40) / n_demos over its demonstrations'
 executed rates p_d.
 """
@@ -29,15 +35,18 @@ from likeme.core import Domain, Model, evaluate
 from likeme.core.choose import DEFAULT_OBJECTIVE
 from likeme.core.empirical_bayes import fit_prior
 from likeme.experiments.cache import RunCache
-from likeme.experiments.calibration import reliability
+from likeme.experiments.calibration import reliability, reliability_groups
+from likeme.experiments.calibration_noise import debiased_error, noise_floor
 from likeme.experiments.executed import executed_table
 from likeme.experiments.exploration import Bank, bank_from_records, directed_counts
+from likeme.experiments.holdout import replayed_ece
 from likeme.explore import simulated_robot
 from likeme.explore.directed import DEFAULT_BATCH, DEFAULT_PRIOR, Planner
 
 HERE = Path(__file__).resolve().parent
 BUDGET = 360  # the paper's: 10 trials per (kind, state, action)
 EXECUTIONS = 40  # per demonstration (the target's minimum)
+REPLAY_PER_ROW = (10, 20, 30, 60)  # uniform trials per row of the replayed check
 
 
 def _uniform(bank: Bank, per_row: int) -> np.ndarray:
@@ -58,6 +67,10 @@ def check(model: Model, cache: RunCache, workers: int, label: str) -> dict:
     table = executed_table(model, simulated_robot, executions=EXECUTIONS, cache=cache,
                            workers=workers)
     rel = reliability(model, table, executions=EXECUTIONS)
+    pred, freq = reliability_groups(model, table)
+    runs = np.full(len(pred), EXECUTIONS)
+    floor = noise_floor(pred, runs, measured=rel.ece)
+    debiased = debiased_error(pred, freq, runs)
     predicted = evaluate(model, tau=0.5)
     cells = []
     for kind in model.domain.kinds:
@@ -72,11 +85,34 @@ def check(model: Model, cache: RunCache, workers: int, label: str) -> dict:
     print(f"\n{label}: prior {model.prior:.3g}, ECE {rel.ece:.3f} over {rel.total} runs "
           f"({table.runs} run now); goal-based cells within 2 s.e.: "
           f"{sum(c['within_2se'] for c in cells)}/{len(cells)}")
+    print(f"  noise floor (ECE of a perfectly calibrated predictor, these {len(pred)} groups of "
+          f"{EXECUTIONS}): {floor.mean:.3f}, 95% {floor.upper:.3f}; P(floor >= measured) "
+          f"{floor.p_value:.3f}; debiased calibration error {debiased:.3f}")
     for c in cells:
         print(f"  {c['kind']:8s} {c['motion']:6s} predicted {c['predicted']:.3f} executed "
               f"{c['executed']:.3f} s.e. {c['se']:.3f} "
               f"{'within' if c['within_2se'] else 'OUTSIDE'}")
-    return {"prior": model.prior, "ece": rel.ece, "runs": rel.total, "cells": cells}
+    return {"prior": model.prior, "ece": rel.ece, "runs": rel.total, "cells": cells,
+            "noise_floor": floor.mean, "noise_floor_95": floor.upper,
+            "p_value": floor.p_value, "debiased_error": debiased}
+
+
+def _replayed(bank: Bank, n_seeds: int) -> dict:
+    """The ECE of the executed check replayed on the bank, by trials per row and prior."""
+    print(f"\nreplayed on the bank ({n_seeds} seeds, {EXECUTIONS} held-out executions per "
+          "group): ECE mean ± s.e. (noise floor), share of seeds <= 0.05")
+    out = {}
+    for per_row in REPLAY_PER_ROW:
+        for prior in (0.0, "eb"):
+            r = replayed_ece(bank, per_row=per_row, seeds=range(n_seeds),
+                             executions=EXECUTIONS, prior=prior)
+            se = r.ece.std(ddof=1) / np.sqrt(len(r.ece)) if len(r.ece) > 1 else 0.0
+            print(f"  {per_row:3d} per row, prior {prior!s:3s}: ECE {r.ece.mean():.3f} ± "
+                  f"{se:.3f} (floor {r.floor.mean():.3f}), {r.share_within:.0%} <= 0.05")
+            out[f"{per_row} per row, prior {prior}"] = {
+                "ece": float(r.ece.mean()), "se": float(se),
+                "floor": float(r.floor.mean()), "share_within": r.share_within}
+    return out
 
 
 def main() -> None:
@@ -86,6 +122,7 @@ def main() -> None:
     p.add_argument("--workers", type=int, default=1)
     p.add_argument("--objective", default=DEFAULT_OBJECTIVE)
     p.add_argument("--out", type=Path, default=HERE / "out" / "executed_check.json")
+    p.add_argument("--replay-seeds", type=int, default=100)
     args = p.parse_args()
     domain = Domain.default()
     with open(args.bank) as fh:
@@ -101,6 +138,7 @@ def main() -> None:
                 label = f"{name}, prior {'0' if prior == 0 else 'eb'}"
                 results[label] = check(Model.from_counts(counts, domain, prior), cache,
                                        args.workers, label)
+    results["replayed"] = _replayed(bank, args.replay_seeds)
     from likeme.core.files import write_atomic
 
     args.out.parent.mkdir(parents=True, exist_ok=True)

@@ -56,9 +56,9 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
                         help="with --budget: Dirichlet pseudo-count of the belief the choices "
                              "are made with (default 0.5)")
     parser.add_argument("--objective", default=None, metavar="OBJ",
-                        help="with --budget: what the trials serve: 'correct' (default; the "
-                             "chance each decision is right, up to a tie of 0.05) or "
-                             "'success' (the decisions' expected success)")
+                        help="with --budget: what the trials serve: 'success' (default; the "
+                             "decisions' expected success) or 'correct' (the chance each "
+                             "decision is right, up to a tie of 0.05)")
     parser.add_argument("--tau", default="0.5", metavar="T",
                         help="with --budget: the act-or-ask threshold the decisions use")
     parser.add_argument("--distractors", type=int, default=0, metavar="K",

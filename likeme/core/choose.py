@@ -1,10 +1,15 @@
 """Which trials to run next in a directed exploration: the rows with the highest value of
 information for the decisions, by one of two objectives.
 
-- ``"correct"`` (the default): the probability that each decision is right up to a tie
+- ``"success"`` (the default): the decisions' expected success (likeme.core.value);
+- ``"correct"``: the probability that each decision is right up to a tie
   (likeme.core.correct): trials go where a decision is close, e.g. two actions within a
   few points of each other or a success near tau, and none where it is settled.
-- ``"success"``: the decisions' expected success (likeme.core.value).
+
+On the exploration study's bank (benchmarks/exploration.py, 50 seeds) the two are equally
+accurate at every budget, and ``success`` scores the rows about 100x faster (a sum over
+the Beta-binomial predictive against ``correct``'s 200-cell integrals), so it is the
+default.
 
 Rows never tried come first, in domain order (every row gets its first trial: the budget
 floor). Then a batch takes the ``batch`` highest-scoring rows, one trial each (ties: fewer
@@ -27,7 +32,7 @@ __all__ = ["OBJECTIVES", "DEFAULT_OBJECTIVE", "WORTH_SHARE", "check_objective", 
            "choose_trials"]
 
 #: The objectives a directed exploration can serve, the default first.
-OBJECTIVES = ("correct", "success")
+OBJECTIVES = ("success", "correct")
 DEFAULT_OBJECTIVE = OBJECTIVES[0]
 #: A row worth less than this share of the best row's value per trial waits for a later
 #: round rather than fill a batch (1%: it would take a hundred of its trials to match one).

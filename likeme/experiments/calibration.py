@@ -25,8 +25,8 @@ from likeme.core import Model
 if TYPE_CHECKING:
     from likeme.experiments.executed import ExecutedTable
 
-__all__ = ["N_BINS", "Reliability", "Sweep", "binned", "reliability", "threshold_sweep",
-           "calibration_figure"]
+__all__ = ["N_BINS", "Reliability", "Sweep", "binned", "reliability", "reliability_groups",
+           "threshold_sweep", "calibration_figure"]
 
 #: Equal-width bins of predicted success for the reliability diagram (10: the usual choice,
 #: each 0.1 wide).
@@ -95,11 +95,16 @@ def binned(pred: np.ndarray, freq: np.ndarray, runs: np.ndarray) -> Reliability:
     return Reliability(mean_pred, mean_freq, n.astype(np.int64), ece)
 
 
+def reliability_groups(model: Model, executed: ExecutedTable) -> tuple[np.ndarray, np.ndarray]:
+    """``(predicted, executed)`` success of every distinct executed robot run (G,) each."""
+    runs = list(_runs(model, executed).values())
+    return np.array([p for p, _ in runs], float), np.array([r for _, r in runs], float)
+
+
 def reliability(model: Model, executed: ExecutedTable, *, executions: int) -> Reliability:
     """The reliability diagram of every distinct executed robot run (``executions`` each)."""
-    runs = list(_runs(model, executed).values())
-    return binned(np.array([p for p, _ in runs]), np.array([r for _, r in runs]),
-                  np.full(len(runs), executions))
+    pred, freq = reliability_groups(model, executed)
+    return binned(pred, freq, np.full(len(pred), executions))
 
 
 def threshold_sweep(executed: ExecutedTable, *, confidence_lower: bool = False) -> Sweep:

@@ -20,7 +20,7 @@ from likeme.experiments.calibration import binned
 from likeme.experiments.exploration import Bank, directed_counts, replay_order, uniform_counts
 from likeme.explore.directed import DEFAULT_BATCH, DEFAULT_PRIOR, Planner
 
-__all__ = ["Holdout", "holdout"]
+__all__ = ["Holdout", "holdout", "ReplayedECE", "replayed_ece"]
 
 
 @dataclass(frozen=True)
@@ -41,7 +41,7 @@ class Holdout:
 
 
 def _holdout_seed(bank: Bank, order: dict, counts: np.ndarray, tau: float, rows: list,
-                  cells: list, seed: int, prior: float) -> None:
+                  cells: list, seed: int, prior: float, executions: int | None = None) -> None:
     d = bank.domain
     model = Model.from_counts(counts, d, prior)
     probs, used = model.transitions.probs_, counts.sum(axis=-1)
@@ -58,6 +58,7 @@ def _holdout_seed(bank: Bank, order: dict, counts: np.ndarray, tau: float, rows:
                 for b, goal in ((a, True), (d.index("action", d.mimic(motion=motion,
                                                                       final=f_name)), False)):
                     held = order[k, i, b][used[k, i, b]:] if b >= 0 else np.array([])
+                    held = held[:executions]
                     freq = float(np.mean(held == f)) if len(held) else 0.0
                     if goal:
                         cell.append((probs[k, i, b, f] if b >= 0 else 0.0, freq, len(held)))
@@ -95,3 +96,45 @@ def holdout(bank: Bank, *, per_row: int = 10, seeds: Sequence[int] = tuple(range
         _holdout_seed(bank, order, counts, tau, rows, cells, seed, prior)
     p, x, m = (np.array(v, float) for v in zip(*rows, strict=True))
     return Holdout(reliability=binned(p, x, m), cells=cells)
+
+
+@dataclass(frozen=True)
+class ReplayedECE:
+    """Per seed (n_seeds,): the ECE of the executed check replayed on the bank (see
+    :func:`replayed_ece`) and its noise floor (a perfectly calibrated predictor's mean
+    ECE with the same predictions and group sizes, likeme.experiments.calibration_noise)."""
+
+    ece: np.ndarray
+    floor: np.ndarray
+
+    @property
+    def share_within(self) -> float:
+        """Share of seeds whose ECE is at most 0.05 (the issue's target)."""
+        return float(np.mean(self.ece <= ECE_TARGET))
+
+
+#: The calibration target's expected calibration error.
+ECE_TARGET = 0.05
+
+
+def replayed_ece(bank: Bank, *, per_row: int, seeds: Sequence[int], executions: int = 40,
+                 prior: float | str = 0.0, tau: float = 0.5) -> ReplayedECE:
+    """The executed check's ECE as a random quantity: for each seed, a model of
+    ``per_row`` uniform trials per row (prior ``prior``, or ``"eb"`` fitted to them), its
+    executed runs (goal-based decisions and trajectory actions, each distinct group once)
+    "executed" ``executions`` times by the row's next held-out bank trials (real
+    simulator outcomes the model never saw); the reliability diagram of that seed."""
+    from likeme.core.empirical_bayes import resolve_prior
+    from likeme.experiments.calibration_noise import noise_floor
+
+    eces, floors = [], []
+    for seed in seeds:
+        order = replay_order(bank, seed)
+        counts = uniform_counts(bank, order, per_row)
+        rows: list = []
+        _holdout_seed(bank, order, counts, tau, rows, [], seed,
+                      float(resolve_prior(prior, counts)), executions)
+        p, x, m = (np.array(v, float) for v in zip(*rows, strict=True))
+        eces.append(binned(p, x, m).ece)
+        floors.append(noise_floor(p, m.astype(np.int64), seed=seed, draws=200).mean)
+    return ReplayedECE(np.array(eces), np.array(floors))

@@ -49,5 +49,5 @@ def test_value_targets_the_close_call_and_batches_spread():
 
 def test_objective_is_checked():
     assert check_objective("success") == "success"
-    with pytest.raises(DataError, match="--objective must be one of correct, success"):
+    with pytest.raises(DataError, match="--objective must be one of success, correct"):
         check_objective("accuracy")

@@ -10,6 +10,7 @@ from likeme.core import decide, demonstrations, learn
 from likeme.experiments.calibration import N_BINS, reliability, threshold_sweep
 from likeme.experiments.executed import DemoRun, ExecutedTable
 from likeme.experiments.exploration import bank_from_records, study
+from likeme.experiments.holdout import replayed_ece
 from likeme.imitate import Deed, Seen
 
 
@@ -97,3 +98,17 @@ def test_study_replays_a_bank_and_more_trials_help():
     again = study(bank, per_row=(1, 3), seeds=[2], batch=12)  # seeded: the same again
     assert all(np.array_equal(again.accuracy[n][0], result.accuracy[n][2, :2])
                for n in result.accuracy)
+
+
+def test_replayed_ece_falls_with_trials_and_stays_above_its_noise_floor():
+    gambit = learn("gambit")
+    bank = bank_from_records(_world_records(gambit, 100, seed=5), gambit.domain)
+    few = replayed_ece(bank, per_row=5, seeds=range(6), executions=40)
+    many = replayed_ece(bank, per_row=60, seeds=range(6), executions=40)
+    assert few.ece.shape == few.floor.shape == (6,)
+    assert few.ece.mean() > many.ece.mean() + 0.01  # more trials, better calibrated
+    assert np.all(few.floor > 0) and few.ece.mean() > few.floor.mean()
+    assert 0.0 <= few.share_within <= many.share_within <= 1.0
+    eb = replayed_ece(bank, per_row=5, seeds=range(2), prior="eb")
+    again = replayed_ece(bank, per_row=5, seeds=range(2), prior="eb")
+    assert np.array_equal(eb.ece, again.ece) and np.array_equal(eb.floor, again.floor)
