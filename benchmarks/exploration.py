@@ -55,6 +55,8 @@ def main() -> None:
     p.add_argument("--bank-seed", type=int, default=1000)
     p.add_argument("--kinds", nargs="+", default=None)
     p.add_argument("--seeds", type=int, default=20)
+    p.add_argument("--first-seed", type=int, default=0,
+                   help="seeds FIRST .. FIRST + SEEDS - 1 (e.g. seeds no choice was tuned on)")
     p.add_argument("--workers", type=int, default=1)
     p.add_argument("--figure", type=Path, default=HERE / "out" / "exploration.png")
     p.add_argument("--objective", default=DEFAULT_OBJECTIVE, help="directed: correct|success")
@@ -62,11 +64,11 @@ def main() -> None:
     p.add_argument("--quiet", action="store_true")
     args = p.parse_args()
     bank = _bank(args)
-    seeds = tuple(range(args.seeds))
+    seeds = tuple(range(args.first_seed, args.first_seed + args.seeds))
     start = time.perf_counter()
     result = study(bank, seeds=seeds, objective=args.objective)
     n_rows = int(bank.rows.sum())
-    print(f"\nstudy: {len(seeds)} seeds over {n_rows} rows, {time.perf_counter() - start:.1f} "
+    print(f"\nstudy: {len(seeds)} seeds ({seeds[0]}..{seeds[-1]}) over {n_rows} rows, {time.perf_counter() - start:.1f} "
           f"s; directed for {args.objective!r}; decision prior {result.prior:g} (prior 0: "
           "the paper's estimates)\n")
     print(study_table(result))
