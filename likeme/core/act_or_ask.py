@@ -15,6 +15,8 @@ goal (``impossible``), and the chosen action was never tried from where the obje
 Every caller goes through :func:`act_or_ask`: the single decision (``likeme.decide``),
 the batched one (``GoalModel.decide_all``), Table I and the figures. It works elementwise
 on plain Python scalars (no numpy overhead for one decision) and on numpy arrays alike.
+:func:`confident` is its ``confident`` case alone as a mask, for the planner's inner loop
+(a test pins the two equal).
 
 This is the seam for other decision policies. Model uncertainty (likeme.core.posterior)
 passes the credible lower bound of the success as ``lower``: a decision whose mean clears
@@ -36,7 +38,7 @@ from typing import TypeVar
 import numpy as np
 
 __all__ = ["REASONS", "CONFIDENT", "UNCERTAIN", "IMPOSSIBLE", "UNEXPLORED", "UNSURE",
-           "PERCEPTION_UNCERTAIN", "act_or_ask", "asks"]
+           "PERCEPTION_UNCERTAIN", "act_or_ask", "asks", "confident"]
 
 #: Names of the reason codes, indexed by code.
 REASONS = ("confident", "uncertain", "impossible", "unexplored", "unsure",
@@ -76,6 +78,15 @@ def act_or_ask(p_success: float | np.ndarray, *, tau: float,
         return code
     out = np.where(seen_sure, code, PERCEPTION_UNCERTAIN)
     return int(out) if out.ndim == 0 else out
+
+
+def confident(p_success: np.ndarray, *, tau: float, reachable: np.ndarray) -> np.ndarray:
+    """Where :func:`act_or_ask` says ``confident`` (act) when the action was explored,
+    with no lower bound and a trusted reading, as a bool array: ``reachable`` and not
+    ``p_success < tau``. Three array operations instead of the reason code's dozen, for a
+    caller that needs only whether the robot acts, many times (the planner's backward
+    induction, every step)."""
+    return np.logical_and(reachable, np.logical_not(np.less(p_success, tau)))
 
 
 def asks(code: T) -> T:

@@ -116,6 +116,8 @@ class Costs:
     def action_costs(self, actions: Sequence[str]) -> list[float]:
         """The cost of each action in ``actions`` (domain order); an action named in
         ``act`` that the domain does not have is an UnknownNameError."""
+        if not self.act:
+            return [self.act_default] * len(actions)
         for a in self.act:
             if a not in actions:
                 raise UnknownNameError("action", a, actions, where="costs.act")

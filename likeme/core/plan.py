@@ -27,7 +27,8 @@ from likeme.core.act_or_ask import (
     act_or_ask,
 )
 from likeme.core.costs import Costs
-from likeme.core.dp import Kernel, Tables, alive, solve
+from likeme.core.dp import Tables, alive, solve
+from likeme.core.kernel import Kernel
 
 if TYPE_CHECKING:
     from likeme.core.model import Model
@@ -122,6 +123,7 @@ class Planner:
         self.alive_ = alive(probs, self.targets_)
         self.step_ = (probs > 0).any(axis=2).astype(np.float64)  # (K, S, S) one-step reach
         self.explored_ = model.transitions.explored_
+        self._probs_t = model.goals.probs_t_  # (K, S, S', A): P(s' | s, a) by successor
         self._solved: dict[Costs, tuple[Tables, np.ndarray]] = {}
 
     def solved(self, costs: Costs) -> tuple[Tables, np.ndarray]:
@@ -151,14 +153,22 @@ class Planner:
         kinds = range(len(self.domain.kinds)) if kind is None else [kind]
         goals = np.arange(len(self.targets_)) if goal is None else np.array([goal])
         kappa = np.asarray(costs.action_costs(self.domain.actions)) / (costs.reward + costs.fail)
-        probs = self.model.transitions.probs_
-        parts = [solve(self.kernels_[k], probs[k:k + 1], self.step_[k:k + 1], self.targets_[goals],
-                       ~self.alive_[k:k + 1][..., goals], kappa, costs.tau, costs.horizon)
+        targets = self.targets_[goals]
+        parts = [solve(self.kernels_[k], self._now(k, targets), self.step_[k:k + 1], targets,
+                       np.moveaxis(self.alive_[k:k + 1, :, goals], -1, 0), kappa, costs.tau,
+                       costs.horizon)
                  for k in kinds]
         if len(parts) == 1:
             return parts[0]
         return Tables(**{f: np.concatenate([getattr(p, f) for p in parts], axis=1)
                          for f in Tables.__dataclass_fields__})
+
+    def _now(self, k: int, targets: np.ndarray) -> np.ndarray:
+        """``P(target | s, a)`` of kind ``k`` for each of ``targets``: (G, 1, S, A)."""
+        rows = self._probs_t[k]  # (S, S', A)
+        if len(targets) == 1:
+            return np.ascontiguousarray(rows[:, targets[0]])[None, None]
+        return np.ascontiguousarray(rows[:, targets].transpose(1, 0, 2))[:, None]
 
     def plan(self, *, kind: str, current: str, goal: str, costs: Costs) -> Plan:
         """The plan for one object (names in domain order; unknown ones raise

@@ -7,6 +7,7 @@ from hypothesis import given
 from hypothesis import strategies as st
 
 from likeme.core import REASONS, act_or_ask, asks, decide, demonstrations, learn
+from likeme.core.act_or_ask import CONFIDENT, confident
 
 
 def _by_hand(p: float, tau: float, reachable: bool, explored: bool) -> str:
@@ -32,6 +33,14 @@ def test_arrays_agree_with_scalars_elementwise(rows, tau):
     codes = act_or_ask(p, tau=tau, reachable=r, explored=e)
     assert codes.shape == p.shape
     assert [REASONS[c] for c in codes] == [_by_hand(*row[:1], tau, *row[1:]) for row in rows]
+
+
+@given(st.lists(st.tuples(st.one_of(st.floats(0, 1), st.just(float("nan"))), st.booleans()),
+                min_size=1, max_size=20), st.floats(0, 1))
+def test_confident_mask_is_the_rules_confident_case(rows, tau):
+    p, r = (np.array(col) for col in zip(*rows, strict=True))
+    want = act_or_ask(p, tau=tau, reachable=r) == CONFIDENT
+    np.testing.assert_array_equal(confident(p, tau=tau, reachable=r), want)
 
 
 def test_single_and_batched_decisions_use_the_same_rule():
