@@ -76,19 +76,35 @@ def decide(model: Model, *, kind: str, initial: str, final: str, tau: float = 0.
     c = d.index("state", current)
     post, g = goal_from_likelihood_1(gm.goal_likelihood(k, i, f).tolist(), f, gm.fallback_goal_)
     goal_posterior = dict(zip(d.goal_names, post, strict=True))
-    zero_actions = dict.fromkeys(d.actions, 0.0)
     if g < 0 or not gm.reachable_[k, c, g]:
         code = act_or_ask(0.0, tau=tau, reachable=False, seen_sure=seen_sure)
-        return Decision(kind, initial, final, current, None if g < 0 else d.goal_names[g],
-                        goal_posterior, None, zero_actions, 0.0, True, REASONS[code], tau,
-                        None if confidence is None else 0.0, confidence)
+        return _decision(kind, initial, final, current, None if g < 0 else d.goal_names[g],
+                         goal_posterior, None, dict.fromkeys(d.actions, 0.0), 0.0, True,
+                         REASONS[code], tau, None if confidence is None else 0.0, confidence)
     p = float(gm.plan_p_success_[k, c, g])
     lower = None if confidence is None else float(gm.plan_p_lower(confidence)[k, c, g])
     code = act_or_ask(p, tau=tau, explored=bool(gm.plan_explored_[k, c, g]), lower=lower,
                       seen_sure=seen_sure)
     row = gm.action_given_goal_[k, c, g]
-    return Decision(
+    return _decision(
         kind, initial, final, current, d.goal_names[g], goal_posterior,
         d.actions[int(gm.plan_action_[k, c, g])],
         dict(zip(d.actions, row.tolist(), strict=True)),
         p, asks(code), REASONS[code], tau, lower, confidence)
+
+
+def _decision(kind: str, initial: str, final: str, current: str, goal: str | None,
+              goal_posterior: dict[str, float], action: str | None,
+              action_posterior: dict[str, float], p_success: float, ask_human: bool,
+              reason: str, tau: float, p_lower: float | None,
+              confidence: float | None) -> Decision:
+    """A :class:`Decision` of every field, without the frozen dataclass's ``__init__``
+    (one ``object.__setattr__`` per field: a fifth of one decision's time); it has no
+    checks to skip."""
+    out = object.__new__(Decision)
+    out.__dict__.update(
+        kind=kind, initial=initial, final=final, current=current, goal=goal,
+        goal_posterior=goal_posterior, action=action, action_posterior=action_posterior,
+        p_success=p_success, ask_human=ask_human, reason=reason, tau=tau, p_lower=p_lower,
+        confidence=confidence)
+    return out

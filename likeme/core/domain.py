@@ -70,6 +70,7 @@ class Domain:
             if s not in self.states:
                 raise UnknownNameError("state", s, self.states, where=f"{where}: goal {g!r}")
         object.__setattr__(self, "goals", goals)
+        object.__setattr__(self, "_goal_names", tuple(goals))
         lookup["goal"] = {g: j for j, g in enumerate(goals)}
         starts = _names(self.start_states, "start_states", where, required=False)
         for s in starts:
@@ -152,7 +153,7 @@ class Domain:
     # ------------------------------------------------------------------ queries
     @property
     def goal_names(self) -> tuple[str, ...]:
-        return tuple(self.goals)
+        return self._goal_names  # type: ignore[attr-defined]
 
     @property
     def motions(self) -> tuple[str, ...]:

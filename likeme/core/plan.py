@@ -125,16 +125,22 @@ class Planner:
         self.explored_ = model.transitions.explored_
         self._probs_t = model.goals.probs_t_  # (K, S, S', A): P(s' | s, a) by successor
         self._solved: dict[Costs, tuple[Tables, np.ndarray]] = {}
+        self._last: tuple[Costs, tuple[Tables, np.ndarray]] | None = None
 
     def solved(self, costs: Costs) -> tuple[Tables, np.ndarray]:
         """Every (kind, goal) solved at once and kept (the last few costs): the tables and
         their ``(H, K, S, G)`` reason codes (index into PLAN_REASONS)."""
-        if costs not in self._solved:
+        last = self._last
+        if last is not None and last[0] is costs:  # the costs asked last (no hashing)
+            return last[1]
+        hit = self._solved.get(costs)
+        if hit is None:
             if len(self._solved) >= _KEEP:
                 self._solved.pop(next(iter(self._solved)))
             t = self.tables(costs)
-            self._solved[costs] = (t, _reasons(t, self.explored_, self.targets_))
-        return self._solved[costs]
+            hit = self._solved[costs] = (t, _reasons(t, self.explored_, self.targets_))
+        self._last = (costs, hit)
+        return hit
 
     def choose(self, k: int, c: int, g: int, costs: Costs) -> tuple[int, bool, int, float]:
         """The act-or-ask choice now, by index: (best own action or -1, ask, reason code,
