@@ -53,11 +53,11 @@ def find_hands(skin: np.ndarray, fg: np.ndarray, outside: np.ndarray
     component its first outline point lies in)."""
     hand = np.zeros(skin.shape, np.uint8)
     contours, _ = cv2.findContours(skin, cv2.RETR_EXTERNAL, cv2.CHAIN_APPROX_NONE)
-    reach = [bool(outside[c[:, 0, 1], c[:, 0, 0]].any()) for c in contours]
+    reach = _crosses(contours, outside)
     arms: list[np.ndarray] = []
     if not all(reach):
         outer, _ = cv2.findContours(fg, cv2.RETR_EXTERNAL, cv2.CHAIN_APPROX_NONE)
-        arms = [c for c in outer if outside[c[:, 0, 1], c[:, 0, 0]].any()]
+        arms = [c for c, r in zip(outer, _crosses(outer, outside), strict=True) if r]
         for i, c in enumerate(contours):
             if not reach[i]:
                 point = (float(c[0, 0, 0]), float(c[0, 0, 1]))
@@ -72,6 +72,17 @@ def find_hands(skin: np.ndarray, fg: np.ndarray, outside: np.ndarray
         pts = pts[outside[pts[:, 1], pts[:, 0]] > 0]
         entry = pts[:, 1].astype(np.intp) * skin.shape[1] + pts[:, 0]
     return hand.view(bool), entry
+
+
+def _crosses(contours: Sequence[np.ndarray], outside: np.ndarray) -> list[bool]:
+    """Whether each contour ((n, 1, 2) x, y) has a point where ``outside`` is set (all
+    contours' points looked up at once)."""
+    if not contours:
+        return []
+    pts = np.concatenate(contours)[:, 0]
+    hit = outside[pts[:, 1], pts[:, 0]] > 0
+    starts = np.cumsum([0] + [len(c) for c in contours[:-1]])
+    return np.logical_or.reduceat(hit, starts).tolist()
 
 
 def hand_tip(points: np.ndarray, entry: np.ndarray) -> tuple[float, float] | None:

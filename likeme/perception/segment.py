@@ -67,7 +67,8 @@ class TableGeometry:
     """Per-camera constants on the grid of ``step``: the table disc mask (h, w) bool, the
     hand-seed region (outside the disc or on the image border) (h, w) uint8, table area
     [full-res px], the table-frame ray of every grid pixel (h, w, 3) (point = origin +
-    depth_m * ray) and the table's radius [m] (farthest edge point from the origin)."""
+    depth_m * ray), the table's radius [m] (farthest edge point from the origin) and the
+    full-res flat index of every grid pixel (h * w,) (its colour in a flat image)."""
 
     step: int
     table: np.ndarray
@@ -77,6 +78,7 @@ class TableGeometry:
     rays: np.ndarray
     origin: np.ndarray
     radius: float = 0.0
+    full_index: np.ndarray = field(default_factory=lambda: np.zeros(0, np.intp))
 
 
 @dataclass(frozen=True, eq=False)
@@ -148,7 +150,8 @@ def _build_geometry(camera: Camera, pose: np.ndarray, step: int,
     return TableGeometry(step=step, table=table, outside=outside, table_area_px=area,
                          table_grid_px=int(table.sum()),
                          rays=rays.reshape(h, w, 3), origin=pose[:3, 3].astype(np.float32),
-                         radius=camera.table_radius if outline is None else outline.radius)
+                         radius=camera.table_radius if outline is None else outline.radius,
+                         full_index=(vs * camera.width + us).astype(np.intp).ravel())
 
 
 def segment(frame: Frame, *, camera: Camera, background: Background, skin: SkinModel,
@@ -163,20 +166,17 @@ def segment(frame: Frame, *, camera: Camera, background: Background, skin: SkinM
         raise FrameError(f"{where}: frame is {frame.depth.shape[::-1]} but the background is "
                          f"{background.shape[::-1]}")
     geo = table_geometry(camera, step, table)
-    depth = frame.depth[::step, ::step]
+    depth = np.ascontiguousarray(frame.depth[::step, ::step])   # (flat indexing is free)
     reading = depth >= MIN_DEPTH_MM
     valid = np.count_nonzero(reading & geo.table) / geo.table_grid_px
     if valid < MIN_VALID_FRACTION:
         raise UnusableFrameError(f"{where}: unusable, only {valid:.0%} of the table has depth "
                                  f"readings (need {MIN_VALID_FRACTION:.0%})")
-    raw = ((depth < background.threshold(step)) & reading).view(np.uint8)
+    raw = np.less(depth, background.threshold(step))
+    raw &= reading
+    raw = raw.view(np.uint8)
     fg = cv2.medianBlur(raw, 3)  # fills salt holes (dropouts) and drops speckle
-    skin_mask = np.zeros(fg.shape, np.uint8)
-    idx = np.flatnonzero(fg.view(bool))   # (a bool view: ~10x faster than on uint8)
-    if idx.size:
-        vs, us = np.divmod(idx, fg.shape[1])
-        colors = frame.color[vs * step, us * step]
-        skin_mask.ravel()[idx[skin.classify(colors)]] = 1
+    skin_mask = _skin(frame.color, fg, skin, geo)
     hand, entry = find_hands(skin_mask, fg, geo.outside)
     objects = fg
     hand_points = np.zeros((0, 3), np.float32)
@@ -214,10 +214,44 @@ def segment(frame: Frame, *, camera: Camera, background: Background, skin: SkinM
                         hand=hand, blobs=blobs, hand_points=hand_points, tip=tip)
 
 
+def _skin(color: np.ndarray, fg: np.ndarray, skin: SkinModel, geo: TableGeometry
+          ) -> np.ndarray:
+    """(h, w) uint8 0/1: the foreground grid pixels whose full-res colour is skin."""
+    skin_mask = np.zeros(fg.shape, np.uint8)
+    idx = np.flatnonzero(fg.view(bool))   # (a bool view: ~10x faster than on uint8)
+    if idx.size:
+        colors = np.take(color.reshape(-1, 3), geo.full_index[idx], axis=0)
+        skin_mask.ravel()[idx[skin.classify(colors)]] = 1
+    return skin_mask
+
+
 def _points(idx: np.ndarray, depth: np.ndarray, geo: TableGeometry) -> np.ndarray:
     """Table points (n, 3) [m] of flat grid indices ``idx``."""
     z = depth.ravel()[idx].astype(np.float32) / 1000.0
     return geo.origin + z[:, None] * geo.rays.reshape(-1, 3)[idx]
+
+
+def components(mask: np.ndarray, min_area: float) -> list[tuple[np.ndarray, tuple]]:
+    """The 8-connected components of ``mask`` (uint8) whose bounding box (x, y, w, h)
+    [grid px] does not touch the image border and holds at least ``min_area`` pixels:
+    (outer outline (n, 1, 2), box) each, in raster order of their first pixel. Outlines,
+    not labels: the outer border of each component is its top-level contour (RETR_CCOMP;
+    a component inside another's hole is top-level too) and its box is the outline's
+    extent, so no label image is written and no per-pixel statistics are gathered
+    (``tests/perception/test_segment_fast.py`` pins the same boxes as
+    ``cv2.connectedComponentsWithStats``)."""
+    contours, hierarchy = cv2.findContours(mask, cv2.RETR_CCOMP, cv2.CHAIN_APPROX_SIMPLE)
+    if not contours:
+        return []
+    h, w = mask.shape
+    pts = np.concatenate(contours)[:, 0]
+    starts = np.cumsum([0] + [len(c) for c in contours[:-1]])
+    x0, y0 = np.minimum.reduceat(pts, starts).T
+    x1, y1 = np.maximum.reduceat(pts, starts).T + 1
+    big = (hierarchy[0, :, 3] < 0) & (x0 > 0) & (y0 > 0) & (x1 < w) & (y1 < h) & \
+        ((x1 - x0) * (y1 - y0) >= min_area)
+    return [(contours[k], (int(x0[k]), int(y0[k]), int(x1[k] - x0[k]), int(y1[k] - y0[k])))
+            for k in np.flatnonzero(big)]
 
 
 def _blobs(mask: np.ndarray, raw: np.ndarray, depth: np.ndarray, geo: TableGeometry,
@@ -225,19 +259,11 @@ def _blobs(mask: np.ndarray, raw: np.ndarray, depth: np.ndarray, geo: TableGeome
     """Components of ``mask`` (uint8); their points are the ``raw`` foreground pixels.
     With ``arm_radius`` [m], a blob with points beyond it above ARM_MIN_Z is an arm."""
     m = cv2.morphologyEx(mask, cv2.MORPH_CLOSE, _CLOSE)  # bridges gaps of up to 4 grid px
-    _, labels, stats, _ = cv2.connectedComponentsWithStatsWithAlgorithm(
-        m, 8, cv2.CV_32S, CCL_ALGORITHM)
-    h, w = m.shape
-    x, y, bw, bh = stats[:, 0], stats[:, 1], stats[:, 2], stats[:, 3]
-    big = (x > 0) & (y > 0) & (x + bw < w) & (y + bh < h) & (bw * bh >= min_area)
-    big[0] = False   # the background label
     found = []
-    for k in np.flatnonzero(big):   # (speckle never reaches Python: a sim floor has 100s)
-        x0, y0, cw, ch = (int(v) for v in stats[k, :4])
-        sub = (labels[y0:y0 + ch, x0:x0 + cw] == k).view(np.uint8)
-        outline, _ = cv2.findContours(sub, cv2.RETR_EXTERNAL, cv2.CHAIN_APPROX_SIMPLE)
-        cv2.drawContours(sub, outline, -1, 1, thickness=cv2.FILLED)   # holes filled
-        sub &= raw[y0:y0 + ch, x0:x0 + cw]
+    for outline, (x0, y0, cw, ch) in components(m, min_area):
+        sub = np.zeros((ch, cw), np.uint8)
+        cv2.drawContours(sub, [outline], -1, 1, thickness=cv2.FILLED, offset=(-x0, -y0))
+        sub &= raw[y0:y0 + ch, x0:x0 + cw]   # holes filled, then its foreground pixels
         vs, us = np.divmod(np.flatnonzero(sub.view(bool)), cw)
         if len(vs) >= min_area:
             found.append((len(vs), x0, y0, vs + y0, us + x0))

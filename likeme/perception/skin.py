@@ -18,6 +18,8 @@ from likeme.core.errors import CameraError, DataError
 
 __all__ = ["SkinModel"]
 
+HUE_LEVELS = 256  # values an 8-bit hue channel can hold (OpenCV's RGB2HSV gives 0-179)
+
 
 @dataclass(frozen=True)
 class SkinModel:
@@ -60,8 +62,14 @@ class SkinModel:
     def classify(self, rgb: np.ndarray) -> np.ndarray:
         """Boolean skin mask of the shape ``rgb.shape[:-1]``; rgb uint8 RGB (..., 3)."""
         px = np.asarray(rgb, dtype=np.uint8)
-        hsv = _hsv(px.reshape(-1, 3))
-        ok = _hue_distance(hsv[:, 0], self.hue_centre) <= self.hue_width
+        if px.size == 0:
+            return np.zeros(px.shape[:-1], bool)
+        hsv = cv2.cvtColor(np.ascontiguousarray(px).reshape(-1, 1, 3),
+                           cv2.COLOR_RGB2HSV).reshape(-1, 3)
+        # per 8-bit hue, whether it is in the band (the same test as on every pixel)
+        hue_ok = _hue_distance(np.arange(HUE_LEVELS, dtype=np.int16),
+                               self.hue_centre) <= self.hue_width
+        ok = hue_ok[hsv[:, 0]]
         ok &= hsv[:, 1] > self.s_min
         ok &= hsv[:, 2] > self.v_min
         return ok.reshape(px.shape[:-1])
