@@ -41,8 +41,8 @@ def split_merged(blobs: Sequence[Blob], priors: Sequence[tuple[float, float]], *
         return list(blobs)
     seeds = np.asarray(priors, dtype=np.float64).reshape(-1, 2)
     xys = [b.points[:, :2].astype(np.float64) for b in blobs]
-    near = np.array([np.linalg.norm(xy[:, None, :] - seeds[None], axis=2).min(axis=0)
-                     for xy in xys])                                  # (n_blobs, n_priors)
+    starts = np.cumsum([0] + [len(xy) for xy in xys[:-1]])
+    near = np.minimum.reduceat(_distances(np.concatenate(xys), seeds), starts, axis=0)
     if np.count_nonzero(near.min(axis=1) < reach) >= len(seeds):
         return list(blobs)
     owner = np.argmin(near, axis=0)  # each prior belongs to its nearest blob only
@@ -59,11 +59,22 @@ def split_merged(blobs: Sequence[Blob], priors: Sequence[tuple[float, float]], *
     return sorted(out, key=lambda b: -len(b.u))
 
 
+def _distances(xy: np.ndarray, centres: np.ndarray) -> np.ndarray:
+    """(n, k) distances [m] of points (n, 2) to centres (k, 2): the same floats as
+    ``np.linalg.norm(xy[:, None] - centres[None], axis=2)``, without its (n, k, 2) array."""
+    dx = xy[:, 0, None] - centres[None, :, 0]
+    dy = xy[:, 1, None] - centres[None, :, 1]
+    dx *= dx
+    dy *= dy
+    dx += dy
+    return np.sqrt(dx, out=dx)
+
+
 def _kmeans(xy: np.ndarray, centres: np.ndarray, iterations: int) -> np.ndarray:
     centres = centres.copy()
     labels = np.zeros(len(xy), np.intp)
     for _ in range(iterations):
-        labels = np.argmin(np.linalg.norm(xy[:, None, :] - centres[None], axis=2), axis=1)
+        labels = np.argmin(_distances(xy, centres), axis=1)
         for k in range(len(centres)):
             if np.any(labels == k):
                 centres[k] = xy[labels == k].mean(axis=0)

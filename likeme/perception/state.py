@@ -30,7 +30,7 @@ from likeme.perception.segment import MIN_AREA_FRAC, Blob, segment
 from likeme.perception.skin import SkinModel
 from likeme.spec import DomainSpec, load_domain
 
-__all__ = ["Detection", "detect", "describe_blob", "rotated_box"]
+__all__ = ["Detection", "detect", "describe_blob", "describe_blobs", "rotated_box"]
 
 
 @dataclass(frozen=True)
@@ -54,6 +54,22 @@ class Detection:
 
 def describe_blob(blob: Blob, *, domain: DomainSpec, step: int = 2) -> Detection:
     """Centroid, box, height and state (in ``domain``) of one blob."""
+    return describe_blobs([blob], domain=domain, step=step)[0]
+
+
+def describe_blobs(blobs: Sequence[Blob], *, domain: DomainSpec, step: int = 2
+                   ) -> list[Detection]:
+    """``describe_blob`` of each blob, their states classified in one call."""
+    if not blobs:
+        return []
+    parts = [_measure(b, step) for b in blobs]
+    states = domain.state_index(np.array([p["centroid"] for p in parts]))
+    return [Detection(**p, state=domain.domain.states[int(k)])
+            for p, k in zip(parts, states, strict=True)]
+
+
+def _measure(blob: Blob, step: int) -> dict:
+    """A Detection's fields of one blob, all but its state."""
     z = blob.points[:, 2]
     n = len(z)
     k10, k90 = int(0.1 * (n - 1)), int(0.9 * (n - 1))
@@ -64,10 +80,9 @@ def describe_blob(blob: Blob, *, domain: DomainSpec, step: int = 2) -> Detection
         top = blob.points
     x, y = (float(c) for c in top[:, :2].mean(axis=0))
     angle, size = _box(top[:, :2])
-    return Detection(centroid=(x, y), angle=angle, size=size, height=float(z90),
-                     area_px=int(len(blob.u)) * step * step,
-                     pixel_centroid=(float(blob.u.mean()), float(blob.v.mean())),
-                     state=domain.state_of((x, y)))
+    return dict(centroid=(x, y), angle=angle, size=size, height=float(z90),
+                area_px=int(len(blob.u)) * step * step,
+                pixel_centroid=(float(blob.u.mean()), float(blob.v.mean())))
 
 
 def _box(xy: np.ndarray) -> tuple[float, tuple[float, float]]:
@@ -113,5 +128,4 @@ def detect(frame: Frame, *, camera: Camera, background: Background,
     seg = segment(frame, camera=camera, background=background, skin=skin, step=step,
                   min_area_frac=min_area_frac, where=where, table=domain.table)
     blobs = split_merged(seg.blobs, priors) if len(priors) >= 2 else seg.blobs
-    return [describe_blob(b, domain=domain, step=step)
-            for b in blobs[:camera.max_objects]]
+    return describe_blobs(blobs[:camera.max_objects], domain=domain, step=step)

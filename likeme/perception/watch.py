@@ -37,7 +37,7 @@ from likeme.perception.reading import Eyes, ObjectTrack, Watch, summarise
 from likeme.perception.recording import Recording
 from likeme.perception.segment import Keep, Segmentation, segment, table_geometry
 from likeme.perception.skin import SkinModel
-from likeme.perception.state import describe_blob
+from likeme.perception.state import describe_blobs
 from likeme.perception.track import Tracker
 from likeme.spec import DomainSpec, load_domain
 
@@ -112,7 +112,7 @@ def _look(index: int, frame: Frame, camera: Camera, background: Background,
         blobs = sorted((p for b in blobs for p in split_touching(b, frame.color[b.v, b.u])),
                        key=lambda b: -len(b.u))
     blobs = blobs[:camera.max_objects]
-    dets = [describe_blob(b, domain=domain, step=step) for b in blobs]
+    dets = describe_blobs(blobs, domain=domain, step=step)
     eyes.occupied = _occupancy(seg, camera, step)
     tracker.update(index, dets, occupied=eyes.occupied, hand=seg.hand_points)
     hand = bool(seg.hand.any())
