@@ -266,11 +266,12 @@ def _blobs(mask: np.ndarray, raw: np.ndarray, depth: np.ndarray, geo: TableGeome
         sub &= raw[y0:y0 + ch, x0:x0 + cw]   # holes filled, then its foreground pixels
         vs, us = np.divmod(np.flatnonzero(sub.view(bool)), cw)
         if len(vs) >= min_area:
-            found.append((len(vs), x0, y0, vs + y0, us + x0))
+            vs += y0
+            us += x0
+            found.append((len(vs), x0, y0, vs, us))
     blobs = []
     for _, _, _, vs, us in sorted(found, key=lambda f: (-f[0], f[1], f[2])):
-        z = depth[vs, us].astype(np.float32) / 1000.0
-        pts = geo.origin + z[:, None] * geo.rays[vs, us]
+        pts = _points(vs * m.shape[1] + us, depth, geo)
         keep = pts[:, 2] <= MAX_HEIGHT
         if np.count_nonzero(keep) < min_area:
             continue

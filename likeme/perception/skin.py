@@ -33,6 +33,13 @@ class SkinModel:
     s_min: float = 50.0
     v_min: float = 50.0
 
+    def __post_init__(self) -> None:
+        # per 8-bit hue, whether it is in the band (the same test as on every pixel): a
+        # table of the model's own, not a field (so not in eq, repr or to_json)
+        hue_ok = _hue_distance(np.arange(HUE_LEVELS, dtype=np.int16),
+                               self.hue_centre) <= self.hue_width
+        object.__setattr__(self, "_hue_ok", hue_ok)
+
     @classmethod
     def default(cls) -> SkinModel:
         """The authors' thresholds: hue 0 +- 20, S > 50, V > 50."""
@@ -66,10 +73,7 @@ class SkinModel:
             return np.zeros(px.shape[:-1], bool)
         hsv = cv2.cvtColor(np.ascontiguousarray(px).reshape(-1, 1, 3),
                            cv2.COLOR_RGB2HSV).reshape(-1, 3)
-        # per 8-bit hue, whether it is in the band (the same test as on every pixel)
-        hue_ok = _hue_distance(np.arange(HUE_LEVELS, dtype=np.int16),
-                               self.hue_centre) <= self.hue_width
-        ok = hue_ok[hsv[:, 0]]
+        ok = self._hue_ok[hsv[:, 0]]
         ok &= hsv[:, 1] > self.s_min
         ok &= hsv[:, 2] > self.v_min
         return ok.reshape(px.shape[:-1])

@@ -78,16 +78,18 @@ def _measure(blob: Blob, step: int) -> dict:
     top = blob.points[z >= 0.5 * (z10 + z90)]
     if len(top) < 3:
         top = blob.points
-    x, y = (float(c) for c in top[:, :2].mean(axis=0))
-    angle, size = _box(top[:, :2])
+    mean = top[:, :2].mean(axis=0)
+    x, y = float(mean[0]), float(mean[1])
+    angle, size = _box(top[:, :2], mean)
     return dict(centroid=(x, y), angle=angle, size=size, height=float(z90),
                 area_px=int(len(blob.u)) * step * step,
                 pixel_centroid=(float(blob.u.mean()), float(blob.v.mean())))
 
 
-def _box(xy: np.ndarray) -> tuple[float, tuple[float, float]]:
-    """Major-axis angle (principal axis of the points) and extents along the axes [m]."""
-    d = xy - xy.mean(axis=0)
+def _box(xy: np.ndarray, mean: np.ndarray | None = None) -> tuple[float, tuple[float, float]]:
+    """Major-axis angle (principal axis of the points) and extents along the axes [m];
+    ``mean``: the points' mean, if known."""
+    d = xy - (xy.mean(axis=0) if mean is None else mean)
     sxx, syy, sxy = float(d[:, 0] @ d[:, 0]), float(d[:, 1] @ d[:, 1]), float(d[:, 0] @ d[:, 1])
     angle = 0.5 * math.atan2(2 * sxy, sxx - syy)  # the major eigenvector of the 2x2 scatter
     angle = (angle + math.pi / 2) % math.pi - math.pi / 2
