@@ -28,6 +28,7 @@ import numpy as np
 __all__ = ["Keep", "find_hands", "hand_tip", "kept"]
 
 FOLLOW_SLACK = 0.02  # [m] a following keep disc grows by this (the tip is a sampled point)
+FEW_CONTOURS = 6     # [contours] fewer are looked up one by one (cheaper than gathering them)
 
 
 @dataclass(frozen=True)
@@ -77,8 +78,8 @@ def find_hands(skin: np.ndarray, fg: np.ndarray, outside: np.ndarray
 def _crosses(contours: Sequence[np.ndarray], outside: np.ndarray) -> list[bool]:
     """Whether each contour ((n, 1, 2) x, y) has a point where ``outside`` is set (all
     contours' points looked up at once)."""
-    if not contours:
-        return []
+    if len(contours) < FEW_CONTOURS:
+        return [bool(outside[c[:, 0, 1], c[:, 0, 0]].any()) for c in contours]
     pts = np.concatenate(contours)[:, 0]
     hit = outside[pts[:, 1], pts[:, 0]] > 0
     starts = np.cumsum([0] + [len(c) for c in contours[:-1]])

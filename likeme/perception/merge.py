@@ -40,11 +40,13 @@ def split_merged(blobs: Sequence[Blob], priors: Sequence[tuple[float, float]], *
     if len(priors) < 2 or not blobs:
         return list(blobs)
     seeds = np.asarray(priors, dtype=np.float64).reshape(-1, 2)
-    xys = [b.points[:, :2].astype(np.float64) for b in blobs]
-    starts = np.cumsum([0] + [len(xy) for xy in xys[:-1]])
-    near = np.minimum.reduceat(_distances(np.concatenate(xys), seeds), starts, axis=0)
+    ends = np.cumsum([len(b.points) for b in blobs])
+    starts = np.concatenate(([0], ends[:-1]))
+    every = np.concatenate([b.points[:, :2] for b in blobs]).astype(np.float64)
+    near = np.minimum.reduceat(_distances(every, seeds), starts, axis=0)
     if np.count_nonzero(near.min(axis=1) < reach) >= len(seeds):
         return list(blobs)
+    xys = [every[a:b] for a, b in zip(starts, ends, strict=True)]
     owner = np.argmin(near, axis=0)  # each prior belongs to its nearest blob only
     out: list[Blob] = []
     for i, (blob, xy) in enumerate(zip(blobs, xys, strict=True)):
