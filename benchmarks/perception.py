@@ -4,12 +4,15 @@ The pipeline is everything ``watch`` does per frame: depth background subtractio
 classification, hand removal, connected components, back-projection, boxes, states and
 tracking. Frames are made first (not timed): a scripted ray-cast demonstration (three
 objects and a forearm reaching in) and, when ``likeme.world`` runs, a simulated human's
-demonstration. Each set is watched ``--repeat`` times; the best run counts. ``--step 1``
-is the full-resolution grid, the default ``2`` the 320x240 grid the library uses. Both
-process CPU time and wall-clock time are printed (on a shared machine CPU time is the
-fairer figure; on an idle one they agree).
+demonstration. The peer, in the same process, is the plain OpenCV way to blobs on the same
+grid (``opencv_labelling``: foreground, median, closing, ``cv2.connectedComponentsWithStats``);
+the ratio says what the whole pipeline costs on top of labelling alone. Each set is watched
+``--repeat`` times; the best run counts. ``--step 1`` is the full-resolution grid, the
+default ``2`` the 320x240 grid the library uses. Both process CPU time and wall-clock time
+are printed (on a shared machine CPU time is the fairer figure; on an idle one they agree).
 
-    .venv/bin/python benchmarks/perception.py [--repeat 5] [--no-sim]
+    OPENBLAS_NUM_THREADS=1 MUJOCO_GL=egl .venv/bin/python benchmarks/perception.py \
+        [--repeat 5] [--no-sim]
 """
 
 from __future__ import annotations
@@ -21,6 +24,7 @@ import cv2
 import numpy as np
 
 from likeme.perception import Background, SkinModel, Tracker, detect, look_at, segment, watch
+from likeme.perception.segment import MIN_DEPTH_MM
 from likeme.perception.synthetic import Ellipsoid, demonstration, render
 
 OBJECTS = (Ellipsoid((0.05, 0.28, 0.03), (0.05, 0.03, 0.03), (120, 180, 60), yaw=0.5),
@@ -59,6 +63,19 @@ def best_of(fn, repeat: int) -> tuple[float, float]:
     return best
 
 
+_CLOSE = cv2.getStructuringElement(cv2.MORPH_ELLIPSE, (5, 5))
+
+
+def opencv_labelling(frame, bg, step: int):
+    """The peer: the plain OpenCV way to blobs on the same grid -- the depth foreground,
+    its median, a 5x5 closing and ``cv2.connectedComponentsWithStats`` (no skin, hands,
+    points or states; what round 1 labelled its masks with)."""
+    depth = np.ascontiguousarray(frame.depth[::step, ::step])
+    raw = ((depth < bg.threshold(step)) & (depth >= MIN_DEPTH_MM)).view(np.uint8)
+    closed = cv2.morphologyEx(cv2.medianBlur(raw, 3), cv2.MORPH_CLOSE, _CLOSE)
+    return cv2.connectedComponentsWithStats(closed, connectivity=8)
+
+
 def stages(camera, bg, frames, step: int, repeat: int) -> list[tuple[str, tuple[float, float]]]:
     skin = SkinModel.default()
     t_fg = best_of(lambda: [bg.foreground(f.depth, step=step) for f in frames], repeat)
@@ -76,7 +93,9 @@ def stages(camera, bg, frames, step: int, repeat: int) -> list[tuple[str, tuple[
     t_track = best_of(track, repeat)
     t_watch = best_of(lambda: watch(frames, camera=camera, background=bg, skin=skin,
                                     step=step), repeat)
-    return [("foreground (depth vs background)", t_fg),
+    t_cv = best_of(lambda: [opencv_labelling(f, bg, step) for f in frames], repeat)
+    return [("peer: OpenCV labelling with statistics", t_cv),
+            ("foreground (depth vs background)", t_fg),
             ("segment (+ skin, hands, components)", t_seg),
             ("detect (+ back-projection, boxes, states)", t_det),
             ("tracking only", t_track),
@@ -103,9 +122,12 @@ def main() -> None:
         for step in (2, 1):
             print(f"\n{name}: {len(frames)} frames, grid step {step}")
             print(f"  {'stage':<44}{'CPU ms':>8}{'CPU fps':>9}{'wall fps':>10}")
-            for stage, (cpu, wall) in stages(camera, bg, frames, step, args.repeat):
-                n = len(frames)
+            rows = stages(camera, bg, frames, step, args.repeat)
+            n = len(frames)
+            for stage, (cpu, wall) in rows:
                 print(f"  {stage:<44}{cpu / n * 1e3:8.2f}{n / cpu:9.0f}{n / wall:10.0f}")
+            ratio = rows[-1][1][0] / rows[0][1][0]
+            print(f"  whole pipeline / the peer's labelling alone: {ratio:.2f}x the CPU time")
 
 
 if __name__ == "__main__":

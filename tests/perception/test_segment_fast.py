@@ -1,0 +1,124 @@
+"""The fast per-frame paths give what the direct ones give, bit for bit: components from
+outlines against OpenCV's labelling with statistics, blobs against the label-image path,
+the skin model's hue table against the per-pixel test, split_merged's distances against
+the norm, and one state call per frame against one per blob."""
+
+from __future__ import annotations
+
+import importlib
+
+import cv2
+import numpy as np
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+from likeme.perception import SkinModel
+from likeme.perception.merge import _distances
+from likeme.perception.skin import _hsv, _hue_distance
+from likeme.perception.state import describe_blob, describe_blobs
+from likeme.spec import load_domain
+
+seg = importlib.import_module("likeme.perception.segment")
+
+
+def _mask(rng: np.random.Generator, shape=(120, 160)) -> np.ndarray:
+    """Blobs, rings (holes, with a blob inside one), specks and shapes cut by the border."""
+    m = np.zeros(shape, np.uint8)
+    for _ in range(rng.integers(3, 9)):
+        c = (int(rng.integers(-10, shape[1] + 10)), int(rng.integers(-10, shape[0] + 10)))
+        r = int(rng.integers(3, 25))
+        if rng.uniform() < 0.3:   # a ring, sometimes with something in its hole
+            cv2.circle(m, c, r, 1, thickness=int(rng.integers(1, 4)))
+            if rng.uniform() < 0.5 and r > 6:
+                cv2.circle(m, c, r // 3, 1, thickness=-1)
+        else:
+            axes = (r, int(rng.integers(2, 25)))
+            cv2.ellipse(m, c, axes, float(rng.uniform(0, 180)), 0, 360, 1, thickness=-1)
+    m[rng.uniform(size=shape) < 0.01] = 1    # speckle
+    return m
+
+
+def _stats_components(mask, min_area):
+    """The direct path: OpenCV's labelling with statistics, filtered the same way."""
+    _, labels, stats, _ = cv2.connectedComponentsWithStats(mask, connectivity=8)
+    h, w = mask.shape
+    x, y, bw, bh = stats[:, 0], stats[:, 1], stats[:, 2], stats[:, 3]
+    big = (x > 0) & (y > 0) & (x + bw < w) & (y + bh < h) & (bw * bh >= min_area)
+    big[0] = False
+    return labels, [tuple(int(v) for v in stats[k, :4]) for k in np.flatnonzero(big)], \
+        np.flatnonzero(big)
+
+
+def _label_blobs(mask, raw, min_area):
+    """The label-image path: per big component, its outline filled, then & raw."""
+    labels, boxes, ks = _stats_components(mask, min_area)
+    out = []
+    for (x0, y0, cw, ch), k in zip(boxes, ks, strict=True):
+        sub = (labels[y0:y0 + ch, x0:x0 + cw] == k).view(np.uint8)
+        outline, _ = cv2.findContours(sub, cv2.RETR_EXTERNAL, cv2.CHAIN_APPROX_SIMPLE)
+        cv2.drawContours(sub, outline, -1, 1, thickness=cv2.FILLED)
+        sub &= raw[y0:y0 + ch, x0:x0 + cw]
+        vs, us = np.divmod(np.flatnonzero(sub.view(bool)), cw)
+        out.append(sorted((vs + y0) * mask.shape[1] + us + x0))
+    return sorted(out)
+
+
+def test_components_are_opencvs_labelled_components():
+    rng = np.random.default_rng(0)
+    for _ in range(60):
+        mask = _mask(rng)
+        min_area = float(rng.uniform(1, 60))
+        fast = sorted(box for _, box in seg.components(mask, min_area))
+        assert fast == sorted(_stats_components(mask, min_area)[1])
+
+
+def test_filled_outlines_hold_the_same_pixels_as_the_label_path():
+    rng = np.random.default_rng(1)
+    for _ in range(40):
+        mask = _mask(rng)
+        raw = mask & (rng.uniform(size=mask.shape) > 0.2).astype(np.uint8)
+        fast = []
+        for outline, (x0, y0, cw, ch) in seg.components(mask, 20.0):
+            sub = np.zeros((ch, cw), np.uint8)
+            cv2.drawContours(sub, [outline], -1, 1, thickness=cv2.FILLED, offset=(-x0, -y0))
+            sub &= raw[y0:y0 + ch, x0:x0 + cw]
+            vs, us = np.divmod(np.flatnonzero(sub.view(bool)), cw)
+            fast.append(sorted((vs + y0) * mask.shape[1] + us + x0))
+        assert sorted(fast) == _label_blobs(mask, raw, 20.0)
+
+
+@settings(max_examples=40, deadline=None)
+@given(centre=st.floats(0, 180), width=st.floats(0, 90), s_min=st.floats(0, 255),
+       v_min=st.floats(0, 255), seed=st.integers(0, 2**16))
+def test_skin_hue_table_is_the_per_pixel_test(centre, width, s_min, v_min, seed):
+    model = SkinModel(hue_centre=centre, hue_width=width, s_min=s_min, v_min=v_min)
+    rgb = np.random.default_rng(seed).integers(0, 256, (500, 3), dtype=np.uint8)
+    hsv = _hsv(rgb)
+    direct = (_hue_distance(hsv[:, 0], centre) <= width) & (hsv[:, 1] > s_min) & \
+        (hsv[:, 2] > v_min)
+    assert np.array_equal(model.classify(rgb), direct)
+    assert model == SkinModel.from_json(model.to_json())
+
+
+def test_distances_are_the_norms_bit_for_bit():
+    rng = np.random.default_rng(2)
+    for n, k in ((1, 1), (50, 2), (700, 4)):
+        xy = rng.normal(0, 0.3, (n, 2)).astype(np.float32).astype(np.float64)
+        centres = rng.normal(0, 0.3, (k, 2))
+        assert np.array_equal(_distances(xy, centres),
+                              np.linalg.norm(xy[:, None, :] - centres[None], axis=2))
+
+
+def test_one_state_call_per_frame_is_the_classifier_of_each_blob():
+    domain = load_domain(None)
+    rng = np.random.default_rng(3)
+    blobs = []
+    for _ in range(12):
+        n = int(rng.integers(10, 200))
+        pts = np.column_stack([rng.normal(rng.uniform(-0.7, 0.7, 2), 0.02, (n, 2)),
+                               rng.uniform(0, 0.08, n)]).astype(np.float32)
+        blobs.append(seg.Blob(u=rng.integers(0, 640, n), v=rng.integers(0, 480, n),
+                              points=pts))
+    many = describe_blobs(blobs, domain=domain)
+    assert many == [describe_blob(b, domain=domain) for b in blobs]
+    assert [d.state for d in many] == [domain.state_of(d.centroid) for d in many]
