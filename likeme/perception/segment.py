@@ -17,6 +17,11 @@ the pipeline fast; blob pixels carry their full-resolution (u, v) and depth.
   (MIN_AREA_FRAC, 0.1 %; see there why not the authors' 0.3 %) that do not touch the
   image border; a blob's points are its foreground pixels (never a pixel without a depth
   reading).
+
+Speed: every mask is a contiguous grid (one copy of the depth's grid pixels per frame, so
+flat indexing never copies), colours are looked up only at foreground pixels, and the
+components come from their outlines (``components``), not from a label image with
+per-pixel statistics: the same components, with no pass over the image per label.
 """
 
 from __future__ import annotations
@@ -52,10 +57,6 @@ ARM_BEYOND = 0.1           # [m] no object hovers this far past the table edge: 
 ARM_MIN_Z = -0.02          # [m] ... above the table plane (objects past the edge fall below)
 ENTRY_SAMPLE = 64          # arm points kept for where the arm comes in (the hand's tip)
 HAND_SAMPLE = 256          # hand points kept per frame (for the hand's height over an object)
-#: Connected-component labelling: Grana's block-based algorithm finds the same components
-#: as OpenCV's default (Spaghetti) and ran 3x faster on these sparse masks (0.47 vs 1.5 ms
-#: at 640x480, benchmarks/perception.py frames); blobs are ordered by size, not label.
-CCL_ALGORITHM = cv2.CCL_GRANA
 
 
 class UnusableFrameError(FrameError):
