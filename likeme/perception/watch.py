@@ -153,7 +153,7 @@ def _looks_swapped(seg: Segmentation, frame: Frame, camera: Camera, skin: SkinMo
                    step: int) -> bool:
     """No hand, but foreground crossing the table edge that is skin once red and blue
     are swapped (an arm in a BGR image)."""
-    outside = table_geometry(camera, step).outside.astype(bool)
+    outside = table_geometry(camera, step).outside.view(bool)   # (0/1 uint8: no copy)
     vs, us = np.divmod(np.flatnonzero(seg.foreground & outside), outside.shape[1])
     if len(vs) < _ARM_PIXELS:
         return False
