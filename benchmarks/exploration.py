@@ -68,9 +68,9 @@ def main() -> None:
     start = time.perf_counter()
     result = study(bank, seeds=seeds, objective=args.objective)
     n_rows = int(bank.rows.sum())
-    print(f"\nstudy: {len(seeds)} seeds ({seeds[0]}..{seeds[-1]}) over {n_rows} rows, {time.perf_counter() - start:.1f} "
-          f"s; directed for {args.objective!r}; decision prior {result.prior:g} (prior 0: "
-          "the paper's estimates)\n")
+    print(f"\nstudy: {len(seeds)} seeds ({seeds[0]}..{seeds[-1]}) over {n_rows} rows, "
+          f"{time.perf_counter() - start:.1f} s; directed for {args.objective!r}; decision "
+          f"prior {result.prior:g} (prior 0: the paper's estimates)\n")
     print(study_table(result))
     budgets = result.budgets.tolist()
     paper = PAPER_PER_ROW * n_rows
