@@ -30,7 +30,8 @@ from likeme.perception.segment import MIN_AREA_FRAC, Blob, segment
 from likeme.perception.skin import SkinModel
 from likeme.spec import DomainSpec, load_domain
 
-__all__ = ["Detection", "detect", "describe_blob", "rotated_box", "chroma"]
+__all__ = ["Detection", "detect", "describe_blob", "describe_blobs", "rotated_box",
+           "chroma"]
 
 
 @dataclass(frozen=True)
@@ -59,6 +60,25 @@ def describe_blob(blob: Blob, *, domain: DomainSpec, step: int = 2,
                   colors: np.ndarray | None = None) -> Detection:
     """Centroid, box, height and state (in ``domain``) of one blob; with ``colors`` (N, 3)
     uint8 RGB of (some of) its pixels, its chroma too."""
+    return describe_blobs([blob], domain=domain, step=step,
+                          colors=None if colors is None else [colors])[0]
+
+
+def describe_blobs(blobs: Sequence[Blob], *, domain: DomainSpec, step: int = 2,
+                   colors: Sequence[np.ndarray] | None = None) -> list[Detection]:
+    """``describe_blob`` of each blob, their states classified in one call; ``colors``:
+    per blob, its colours (or None)."""
+    if not blobs:
+        return []
+    parts = [_measure(b, step) for b in blobs]
+    states = domain.state_index(np.array([p["centroid"] for p in parts]))
+    tints = [None] * len(blobs) if colors is None else [chroma(c) for c in colors]
+    return [Detection(**p, state=domain.domain.states[int(k)], chroma=c)
+            for p, k, c in zip(parts, states, tints, strict=True)]
+
+
+def _measure(blob: Blob, step: int) -> dict:
+    """A Detection's fields of one blob, all but its state and chroma."""
     z = blob.points[:, 2]
     n = len(z)
     k10, k90 = int(0.1 * (n - 1)), int(0.9 * (n - 1))
@@ -67,13 +87,12 @@ def describe_blob(blob: Blob, *, domain: DomainSpec, step: int = 2,
     top = blob.points[z >= 0.5 * (z10 + z90)]
     if len(top) < 3:
         top = blob.points
-    x, y = (float(c) for c in top[:, :2].mean(axis=0))
-    angle, size = _box(top[:, :2])
-    return Detection(centroid=(x, y), angle=angle, size=size, height=float(z90),
-                     area_px=int(len(blob.u)) * step * step,
-                     pixel_centroid=(float(blob.u.mean()), float(blob.v.mean())),
-                     state=domain.state_of((x, y)),
-                     chroma=None if colors is None else chroma(colors))
+    mean = top[:, :2].mean(axis=0)
+    x, y = float(mean[0]), float(mean[1])
+    angle, size = _box(top[:, :2], mean)
+    return dict(centroid=(x, y), angle=angle, size=size, height=float(z90),
+                area_px=int(len(blob.u)) * step * step,
+                pixel_centroid=(float(blob.u.mean()), float(blob.v.mean())))
 
 
 def chroma(colors: np.ndarray) -> tuple[float, float]:
@@ -82,9 +101,10 @@ def chroma(colors: np.ndarray) -> tuple[float, float]:
     return float(r), float(g)
 
 
-def _box(xy: np.ndarray) -> tuple[float, tuple[float, float]]:
-    """Major-axis angle (principal axis of the points) and extents along the axes [m]."""
-    d = xy - xy.mean(axis=0)
+def _box(xy: np.ndarray, mean: np.ndarray | None = None) -> tuple[float, tuple[float, float]]:
+    """Major-axis angle (principal axis of the points) and extents along the axes [m];
+    ``mean``: the points' mean, if known."""
+    d = xy - (xy.mean(axis=0) if mean is None else mean)
     sxx, syy, sxy = float(d[:, 0] @ d[:, 0]), float(d[:, 1] @ d[:, 1]), float(d[:, 0] @ d[:, 1])
     angle = 0.5 * math.atan2(2 * sxy, sxx - syy)  # the major eigenvector of the 2x2 scatter
     angle = (angle + math.pi / 2) % math.pi - math.pi / 2
@@ -125,5 +145,4 @@ def detect(frame: Frame, *, camera: Camera, background: Background,
     seg = segment(frame, camera=camera, background=background, skin=skin, step=step,
                   min_area_frac=min_area_frac, where=where, table=domain.table)
     blobs = split_merged(seg.blobs, priors) if len(priors) >= 2 else seg.blobs
-    return [describe_blob(b, domain=domain, step=step)
-            for b in blobs[:camera.max_objects]]
+    return describe_blobs(blobs[:camera.max_objects], domain=domain, step=step)

@@ -39,7 +39,7 @@ from likeme.perception.reading import Eyes, ObjectTrack, Watch, summarise
 from likeme.perception.recording import Recording
 from likeme.perception.segment import Blob, Keep, Segmentation, segment, table_geometry
 from likeme.perception.skin import SkinModel
-from likeme.perception.state import describe_blob
+from likeme.perception.state import describe_blobs
 from likeme.perception.track import Tracker
 from likeme.spec import DomainSpec, load_domain
 
@@ -117,8 +117,8 @@ def _look(index: int, frame: Frame, camera: Camera, background: Background,
         blobs = sorted((p for b in blobs for p in split_touching(b, frame.color[b.v, b.u])),
                        key=lambda b: -len(b.u))
     blobs = blobs[:camera.max_objects]
-    dets = [describe_blob(b, domain=domain, step=step, colors=_colors(frame, b))
-            for b in blobs]
+    dets = describe_blobs(blobs, domain=domain, step=step,
+                          colors=[_colors(frame, b) for b in blobs])
     eyes.occupied = _occupancy(seg, camera, step)
     hand = bool(seg.hand.any())
     if not eyes.hands and not hand and tracker.frames and len(dets) > len(tracker.objects):
@@ -171,7 +171,7 @@ def _looks_swapped(seg: Segmentation, frame: Frame, camera: Camera, skin: SkinMo
                    step: int) -> bool:
     """No hand, but foreground crossing the table edge that is skin once red and blue
     are swapped (an arm in a BGR image)."""
-    outside = table_geometry(camera, step).outside.astype(bool)
+    outside = table_geometry(camera, step).outside.view(bool)   # (0/1 uint8: no copy)
     vs, us = np.divmod(np.flatnonzero(seg.foreground & outside), outside.shape[1])
     if len(vs) < _ARM_PIXELS:
         return False

@@ -20,6 +20,7 @@ LEMON, PEAR = (0.472, 0.444), (0.375, 0.474)   # chroma of the corpus's lemon an
 FAILED_IN_ROUND_3 = {
     8: "a lemon pinched and carried over a pear touching another: split down the middle",
     43: "a pear's last glimpse under the arm was partial: a far object took its place",
+    90: "a chicken carried over another chicken: the merged blob ahead went to the still one",
     106: "a touching pair comes out from under the arm as one blob",
     160: "a lemon beside a pear under the arm: the merged blob went to the hidden lemon",
     235: "a touching pair seen as one in the first frame, apart in the second",
