@@ -148,16 +148,22 @@ def paper_size(repeat: int) -> None:
         g, a, p = engine.decide(d.states.index(i), d.states.index(f), targets)
         assert (d.goal_names[g], d.actions[a]) == (x.goal, pl.action)
         assert abs(p - pl.p_act) < 1e-9
+    def bp():
+        return [engine.decide(d.states.index(i), d.states.index(f), targets) for i, f in demos]
+
     t_ours = per_call(ours, repeat=repeat) / len(demos)
-    t_bp = per_call(lambda: [engine.decide(d.states.index(i), d.states.index(f), targets)
-                             for i, f in demos], repeat=max(2, repeat // 2)) / len(demos)
+    t_bp = per_call(bp, repeat=max(2, repeat // 2)) / len(demos)
+    c_ours = cpu_per_call(ours, repeat=10 * repeat)[0] / len(demos)
+    c_bp = cpu_per_call(bp, repeat=repeat)[0] / len(demos)
     print("Paper's network (3 states, 6 actions, 3 goals), pear, one decision "
           "(goal inference + the H = 1 plan, solved once per model and costs)")
     t_plan = per_call(lambda: planner.plan(kind="pear", current="right", goal="left",
                                            costs=costs), repeat=repeat)
-    print(f"  likeme goal inference + Planner.choose: {fmt(t_ours)}")
-    print(f"  pgmpy BeliefPropagation (3 queries):   {fmt(t_bp)}  "
-          f"(likeme {t_bp / t_ours:.0f}x faster)")
+    print(f"  likeme goal inference + Planner.choose: {fmt(t_ours)} wall; "
+          f"CPU {fmt(c_ours).strip()} min")
+    print(f"  pgmpy BeliefPropagation (3 queries):   {fmt(t_bp)} wall; "
+          f"CPU {fmt(c_bp).strip()} min  (likeme {t_bp / t_ours:.0f}x faster wall, "
+          f"{c_bp / c_ours:.0f}x CPU; target >= 500x)")
     print(f"  (the full Plan result, policy and words: {fmt(t_plan)})")
 
 

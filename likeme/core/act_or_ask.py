@@ -80,13 +80,14 @@ def act_or_ask(p_success: float | np.ndarray, *, tau: float,
     return int(out) if out.ndim == 0 else out
 
 
-def confident(p_success: np.ndarray, *, tau: float, reachable: np.ndarray) -> np.ndarray:
+def confident(p_success: np.ndarray, *, tau: float, reachable: np.ndarray,
+              out: np.ndarray | None = None) -> np.ndarray:
     """Where :func:`act_or_ask` says ``confident`` (act) when the action was explored,
     with no lower bound and a trusted reading, as a bool array: ``reachable`` and not
     ``p_success < tau``. Three array operations instead of the reason code's dozen, for a
     caller that needs only whether the robot acts, many times (the planner's backward
-    induction, every step)."""
-    return np.logical_and(reachable, np.logical_not(np.less(p_success, tau)))
+    induction, every step). ``out``: a bool array to write into."""
+    return np.logical_and(reachable, np.logical_not(np.less(p_success, tau)), out=out)
 
 
 def asks(code: T) -> T:

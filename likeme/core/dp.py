@@ -64,16 +64,17 @@ def _cut(m: np.ndarray) -> np.ndarray:
 
 
 def _best(qv: np.ndarray, now: np.ndarray, best: np.ndarray, val: np.ndarray,
-          base: np.ndarray) -> None:
+          tie: np.ndarray) -> bool:
     """The action of largest ``qv`` (n, A) in each row; ties (as :func:`first_max`) go to
-    the largest ``now`` (>= 0), then to the earliest. ``best`` (n,) holds ``argmax``,
-    ``val`` (n,) the maximum, ``base`` (n,) each row's flat start in ``qv``; both are
-    rewritten where a tie changes the choice. One comparison tells whether any row has a
-    tie (without, ``argmax`` is the answer)."""
-    tie = qv >= _cut(val)[:, None]
-    if np.count_nonzero(tie) > len(best):
-        best[:] = first_max(np.where(tie, now, -1.0), base)
-        np.take(qv, best + base, out=val, mode="wrap")
+    the largest ``now`` (>= 0), then to the earliest. ``best`` (n,) holds ``argmax`` and
+    ``val`` (n,) the maximum; ``tie`` is an (n, A) bool buffer. One comparison tells
+    whether any row has a tie (without, ``argmax`` is the answer); if so, ``best`` is
+    rewritten and the result True."""
+    np.greater_equal(qv, _cut(val)[:, None], out=tie)
+    if np.count_nonzero(tie) == len(best):
+        return False
+    best[:] = first_max(np.where(tie, now, -1.0))
+    return True
 
 
 def alive(probs: np.ndarray, targets: np.ndarray) -> np.ndarray:
@@ -126,19 +127,21 @@ def solve(kernel: Kernel, now: np.ndarray, step: np.ndarray, targets: np.ndarray
     tgt = np.zeros((g, k, s), dtype=bool)
     tgt[np.arange(g), :, targets] = True
     tgt, live, now = tgt.reshape(n), live.reshape(n), now.reshape(n, a)
+    carried = np.empty((horizon, 4, n))  # value, P(self), P(ask), E[actions] of the policy
     # Where the policy does not act: the target is done (reached by itself), elsewhere it
     # asks (tau); entering a dead state fails (0): ``live`` zeroes what it passes on.
-    rest = np.where(tgt, _DONE, np.array([[tau], [0.0], [1.0], [0.0]]))
-    carried = np.empty((horizon, 4, n))  # value, P(self), P(ask), E[actions] of the policy
+    carried[:] = np.where(tgt, _DONE, np.array([[tau], [0.0], [1.0], [0.0]]))
     acted = np.empty((horizon, 4, n))  # the same had it acted now (P(self): p_act)
     action = np.empty((horizon, n), dtype=np.intp)
     acts = np.empty((horizon, n), dtype=bool)
-    ext = rest * tgt  # W_0 and its carried numbers: 1 at the target only
-    qv, scratch = np.empty((n, a)), kernel.scratch()
+    ext = carried[0] * tgt  # W_0 and its carried numbers: 1 at the target only
+    qv, scratch, tie = np.empty((n, a)), kernel.scratch(), np.empty((n, a), dtype=bool)
     base = np.arange(n) * a  # flat index of each pair's first action in qv
-    row0 = base if g == 1 else np.tile(np.arange(ks) * a, g)  # ... and kernel row
-    col0 = np.repeat(np.arange(g) * ks, ks)[:, None]  # where each pair's goal is in ext
-    other = ~tgt
+    idx, p, c = np.empty(n, dtype=np.intp), *kernel.buffers(n)
+    succ = np.empty((3, *c.shape))
+    # acting needs P(self) > 0, and never at the target (there the task is done)
+    floor = np.where(tgt, np.inf, 0.0)
+    dead = not live.all()
     for h in range(horizon):
         x, best = acted[h], action[h]
         if h:
@@ -147,18 +150,22 @@ def solve(kernel: Kernel, now: np.ndarray, step: np.ndarray, targets: np.ndarray
         else:
             np.subtract(now, kappa, out=qv)
         np.argmax(qv, axis=1, out=best)
-        np.take(qv, best + base, out=x[_V], mode="wrap")
-        _best(qv, now, best, x[_V], base)
-        rows = best + row0
-        p, c = kernel.rows(rows)  # (n, width): the chosen rows' entries
+        np.add(best, base, out=idx)
+        np.take(qv, idx, out=x[_V], mode="wrap")
+        if _best(qv, now, best, x[_V], tie):
+            np.add(best, base, out=idx)
+            np.take(qv, idx, out=x[_V], mode="wrap")
+        if g > 1:  # the kernel's row of each pair, and its goal's place in ext
+            np.add(best, np.tile(np.arange(ks) * a, g), out=idx)
+        kernel.rows(idx, out=(p, c))  # (n, width): the chosen rows' entries
         if g > 1:
-            c += col0
-        np.einsum("cnw,nw->cn", np.take(ext[_SELF:], c, axis=1), p, out=x[_SELF:])
+            c += np.repeat(np.arange(g) * ks, ks)[:, None]
+        np.take(ext[_SELF:], c, axis=1, out=succ, mode="wrap")
+        np.einsum("cnw,nw->cn", succ, p, out=x[_SELF:])
         x[_N] += 1.0  # acting adds one action to the expected count
-        np.logical_and(confident(x[_V], tau=tau, reachable=x[_SELF] > 0), other, out=acts[h])
-        np.copyto(carried[h], rest)
+        confident(x[_V], tau=tau, reachable=np.greater(x[_SELF], floor), out=acts[h])
         np.copyto(carried[h], x, where=acts[h])
-        np.multiply(carried[h], live, out=ext)
+        ext = np.multiply(carried[h], live, out=ext) if dead else carried[h]
     # reach: some action leads, in one step, to where P(self) > 0 with a step less
     positive = np.empty((horizon, n))
     positive[0] = tgt

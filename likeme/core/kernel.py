@@ -57,30 +57,39 @@ class Kernel:
         more successors, the sum of the rest. (Where ``w`` has one nonzero entry per row,
         e.g. the target's indicator, every order gives the same bits.) ``scratch``: from
         :meth:`scratch`, to reuse across calls."""
-        main, rows, data, cols = self._split
+        main_data, main_cols, rows, data, cols = self._split
         part, extra = self.scratch() if scratch is None else scratch
         for j in range(len(w)):  # (cols are in range: no bounds check)
-            np.take(w[j], self.cols[:main], out=part, mode="wrap")
-            np.einsum("wr,wr->r", self.data[:main], part, out=out[j])
+            np.take(w[j], main_cols, out=part, mode="wrap")
+            np.einsum("wr,wr->r", main_data, part, out=out[j])
             if len(rows):
                 np.take(w[j], cols, out=extra, mode="wrap")
                 out[j, rows] += np.einsum("wr,wr->r", data, extra)
         return out
 
-    def rows(self, index: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    def rows(self, index: np.ndarray, *,
+             out: tuple[np.ndarray, np.ndarray] | None = None) -> tuple[np.ndarray, np.ndarray]:
         """All nonzero entries of rows ``index`` (n,): probabilities and columns, each
-        (n, width)."""
-        return np.take(self.data_t, index, axis=0), np.take(self.cols_t, index, axis=0)
+        (n, width); ``out``: from :meth:`buffers`."""
+        p, c = self.buffers(len(index)) if out is None else out
+        np.take(self.data_t, index, axis=0, out=p, mode="wrap")
+        np.take(self.cols_t, index, axis=0, out=c, mode="wrap")
+        return p, c
+
+    def buffers(self, n: int) -> tuple[np.ndarray, np.ndarray]:
+        """Fresh buffers for :meth:`rows` of ``n`` rows."""
+        width = self.cols.shape[0]
+        return np.empty((n, width)), np.empty((n, width), dtype=np.intp)
 
     def scratch(self) -> tuple[np.ndarray, np.ndarray]:
         """Fresh buffers for the two gathers of :meth:`backup`."""
-        main, _, _, cols = self._split
-        return np.empty((main, self.cols.shape[1])), np.empty(cols.shape)
+        _, main_cols, _, _, cols = self._split
+        return np.empty(main_cols.shape), np.empty(cols.shape)
 
     @cached_property
-    def _split(self) -> tuple[int, np.ndarray, np.ndarray, np.ndarray]:
-        """(main width, the rows with more successors, their entries past ``main``: data
-        and cols)."""
+    def _split(self) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+        """The first ``main`` entries of every row (data, cols), the rows with more
+        successors, and their entries past ``main`` (data, cols)."""
         width, n_rows = self.cols.shape
         count = np.count_nonzero(self.data, axis=0)
         over = np.array([np.count_nonzero(count > m) for m in range(1, width + 1)])
@@ -90,7 +99,7 @@ class Kernel:
         rows = np.flatnonzero(count > main)
         data = np.ascontiguousarray(self.data[main:, rows])
         cols = np.ascontiguousarray(self.cols[main:, rows])
-        return main, rows, data, cols
+        return self.data[:main], self.cols[:main], rows, data, cols
 
     @cached_property
     def data_t(self) -> np.ndarray:

@@ -38,8 +38,8 @@ def test_backup_is_the_dense_product(seed, n_kinds, n_states, n_actions, n_goals
 def test_rows_wider_than_the_common_width_are_added_back():
     probs = _probs(0, 1, 12, 5)
     kernel = Kernel.from_probs(probs)
-    main, rows, _, _ = kernel._split
-    assert 0 < len(rows) < probs[..., 0].size and main < kernel.data.shape[0]
+    main, _, rows, _, _ = kernel._split
+    assert 0 < len(rows) < probs[..., 0].size and len(main) < kernel.data.shape[0]
     for t in range(12):  # the target's indicator: one nonzero term per row, exact
         w = (np.arange(12) == t).astype(float)[None]
         out = kernel.backup(w, out=np.empty((1, probs[..., 0].size)))
