@@ -138,6 +138,8 @@ def solve(kernel: Kernel, now: np.ndarray, step: np.ndarray, targets: np.ndarray
     qv, scratch, tie = np.empty((n, a)), kernel.scratch(), np.empty((n, a), dtype=bool)
     base = np.arange(n) * a  # flat index of each pair's first action in qv
     idx, p, c = np.empty(n, dtype=np.intp), *kernel.buffers(n)
+    if g > 1:  # the kernel's first row of each pair, and where its goal's pairs are in ext
+        row0, col0 = np.tile(np.arange(ks) * a, g), np.repeat(np.arange(g) * ks, ks)[:, None]
     succ = np.empty((3, *c.shape))
     # acting needs P(self) > 0, and never at the target (there the task is done)
     floor = np.where(tgt, np.inf, 0.0)
@@ -155,11 +157,11 @@ def solve(kernel: Kernel, now: np.ndarray, step: np.ndarray, targets: np.ndarray
         if _best(qv, now, best, x[_V], tie):
             np.add(best, base, out=idx)
             np.take(qv, idx, out=x[_V], mode="wrap")
-        if g > 1:  # the kernel's row of each pair, and its goal's place in ext
-            np.add(best, np.tile(np.arange(ks) * a, g), out=idx)
+        if g > 1:
+            np.add(best, row0, out=idx)
         kernel.rows(idx, out=(p, c))  # (n, width): the chosen rows' entries
         if g > 1:
-            c += np.repeat(np.arange(g) * ks, ks)[:, None]
+            c += col0
         np.take(ext[_SELF:], c, axis=1, out=succ, mode="wrap")
         np.einsum("cnw,nw->cn", succ, p, out=x[_SELF:])
         x[_N] += 1.0  # acting adds one action to the expected count
