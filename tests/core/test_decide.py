@@ -91,3 +91,16 @@ def test_unknown_names(gambit):
         decide(gambit, kind="pear", initial="middle", final="left")
     with pytest.raises(UnknownNameError, match="unknown kind 'apple'"):
         decide(gambit, kind="apple", initial="left", final="right")
+
+
+@pytest.mark.parametrize("final", ["left", "right", "off_table"])
+def test_a_decision_is_the_dataclass_its_constructor_builds(gambit, final):
+    """decide builds its result without the frozen ``__init__`` (for speed): it must be the
+    very object the constructor makes, with every field and no other attribute."""
+    from dataclasses import asdict, fields
+
+    from likeme.core.decide import Decision
+
+    d = decide(gambit, kind="lemon", initial="left", final=final, confidence=0.9)
+    assert set(vars(d)) == {f.name for f in fields(Decision)}
+    assert Decision(**asdict(d)) == d
