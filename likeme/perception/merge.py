@@ -16,6 +16,9 @@ What a prior also knows (``Prior``) makes the split see more:
   goes to the centre nearest in the table plane *plus* SPLIT_CHROMA x its chroma distance
   from the object's colour (an object carried over another of another colour, or a lemon
   against a pear half under an arm, splits along the colour edge, not down the middle);
+- its last top height: a point more than SPLIT_ABOVE above it belongs to another object
+  of the blob (what is carried over an object is higher than that object's top; same
+  colours do not tell them apart, heights do);
 - hidden objects: an object not seen in the previous frame (under an arm, say) is a prior
   too, but only for a blob with room for it: the blob's area is at least ROOM x the sum of
   the areas at rest of the objects it would hold (two touching objects that come out from
@@ -43,6 +46,9 @@ REACH = 0.03  # [m] a prior within this of a blob's points is inside the blob
 #: at rest of all the objects it would hold (one object's blob is about half of two's).
 ROOM = 0.8
 SPLIT_CHROMA = 0.5    # [m per chroma unit] colour in a split: lemon-pear's 0.10 = 5 cm
+#: [m] an object rises at most this much between frames unless carried (a carry lifts it
+#: 5 cm a frame at 15 fps): a point higher above its last top is the carried one's
+SPLIT_ABOVE = 0.04
 TOUCH_CELL = 0.006    # [m] height-map cell of split_touching
 TOUCH_VALLEY = 0.012  # [m] touching objects' surfaces dip this much where they meet
 TOUCH_CHROMA = 0.05   # chromaticity distance of two colours (lemon-pear 0.10, lemon-chicken 0.15)
@@ -54,12 +60,14 @@ TOUCH_MIN_CELLS = 12  # cells a peak needs (12 x 0.36 cm2: about 4 cm2, a finger
 class Prior:
     """An object known before this frame: ``xy`` where it was last seen [m]; ``chroma``
     its colour at rest (None: unknown); ``area_px`` its blob's area at rest [full-res
-    px]; ``seen``: it was seen in the previous frame (else it is hidden)."""
+    px]; ``seen``: it was seen in the previous frame (else it is hidden); ``top``: its
+    top height when last seen [m] (None: unknown)."""
 
     xy: tuple[float, float]
     chroma: tuple[float, float] | None = None
     area_px: int = 0
     seen: bool = True
+    top: float | None = None
 
 
 def split_merged(blobs: Sequence[Blob], priors: Sequence[tuple[float, float] | Prior], *,
@@ -104,16 +112,23 @@ def split_merged(blobs: Sequence[Blob], priors: Sequence[tuple[float, float] | P
 def _split(xy: np.ndarray, blob: Blob, priors: list[Prior],
            colors: Callable[[Blob], np.ndarray] | None, iterations: int) -> np.ndarray:
     """Labels (N,): k-means in the table plane seeded at the priors, with each point's
-    chroma distance from each prior's colour (x SPLIT_CHROMA [m]) added when all are known."""
+    chroma distance from each prior's colour (x SPLIT_CHROMA [m]) added when all are known,
+    and no point more than SPLIT_ABOVE above a prior's last top given to it."""
     centres = np.array([p.xy for p in priors], dtype=np.float64)
-    if colors is None or any(p.chroma is None for p in priors):
+    extra = np.zeros((len(xy), len(priors)))
+    if colors is not None and all(p.chroma is not None for p in priors):
+        chroma = pixel_chroma(colors(blob))
+        ref = np.array([p.chroma for p in priors], dtype=np.float64)
+        extra += (SPLIT_CHROMA * np.linalg.norm(chroma[:, None] - ref[None], axis=2)) ** 2
+    if all(p.top is not None for p in priors):
+        above = blob.points[:, 2, None] > np.array([p.top for p in priors]) + SPLIT_ABOVE
+        above[above.all(axis=1)] = False          # too high for all: no one's in particular
+        extra[above] = np.inf
+    if not extra.any():
         return _kmeans(xy, centres, iterations)
-    chroma = pixel_chroma(colors(blob))
-    ref = np.array([p.chroma for p in priors], dtype=np.float64)
-    colour2 = (SPLIT_CHROMA * np.linalg.norm(chroma[:, None] - ref[None], axis=2)) ** 2
     labels = np.zeros(len(xy), np.intp)
     for _ in range(iterations):
-        d2 = ((xy[:, None, :] - centres[None]) ** 2).sum(axis=2) + colour2
+        d2 = ((xy[:, None, :] - centres[None]) ** 2).sum(axis=2) + extra
         labels = np.argmin(d2, axis=1)
         for k in range(len(centres)):
             if np.any(labels == k):

@@ -10,8 +10,10 @@ in the hand or merged with others are doubtful.
 Distances are in the table plane plus the change of top height (HEIGHT_WEIGHT), so an
 object carried over another keeps its identity while the two overlap. A track seen in
 the previous frame is as near as the nearer of its last position and where its last
-step would take it (``Track.ahead``: a hand carries at a steady pace, so a carried
-object leaves a merged blob ahead, not beside, its last place), plus CHROMA_WEIGHT
+step would take it if its last two steps agree (``Track.ahead``: a hand carries at a
+steady pace, so a carried object leaves a merged blob ahead, not beside, its last place;
+an object at rest whose views jitter while something passes over it does not get
+dragged along), plus CHROMA_WEIGHT
 x the chroma distance from the track's appearance at rest (two objects of different
 colours do not swap where they cross). Each frame, detections are matched to tracks in
 three rounds:
@@ -28,7 +30,10 @@ three rounds:
    and lifts it in the same frame; without hand points every object counts as reached),
    and whose colour at rest is within CHROMA_GATE of the detection's (an object
    re-identified elsewhere has the colour it had; its colour is the one cue a merge or
-   an occlusion does not move).
+   an occlusion does not move). Such a find is a glimpse until the object is seen again
+   in the next frame; if it is not, the find is undone (a fragment of the hand that
+   shows for one frame -- a palm edge-on, too dark for the skin band -- is not the
+   object it happens to look like).
    An object the hand never came near whose place is still covered (under the arm or a
    sleeve) is hidden in place and cannot take a detection elsewhere. First the vacated
    ones (the object was carried away -- one hidden in place keeps its place), the most
@@ -65,6 +70,7 @@ CHROMA_WEIGHT = 1.0
 #: Largest chroma distance of a re-identified object from its colour at rest: half of
 #: lemon-pear's 0.10; a blob that merges two objects sits about halfway between them.
 CHROMA_GATE = 0.04
+STEADY = 0.5         # a step within this share of its length of the step before is steady
 
 
 @dataclass
@@ -84,9 +90,16 @@ class Track:
     ref: Detection | None = None
     step: tuple[float, float] = (0.0, 0.0)
 
+    before: tuple[float, float] = (0.0, 0.0)
+    glimpse: tuple | None = None   # (frame, last, step, before) of a find elsewhere
+
     @property
     def ahead(self) -> tuple[float, float]:
-        """Where it would be now if it went on as it went (its last step again) [m]."""
+        """Where it would be now if it went on as it went (its last step again, when that
+        step was steady: within STEADY of the step before) [m]."""
+        change = math.hypot(self.step[0] - self.before[0], self.step[1] - self.before[1])
+        if change > STEADY * math.hypot(*self.step):
+            return self.last.centroid
         return (self.last.centroid[0] + self.step[0], self.last.centroid[1] + self.step[1])
 
     def __post_init__(self) -> None:
@@ -122,10 +135,11 @@ class Tracker:
     def priors(self) -> list[Prior]:
         """Every confirmed object as a ``likeme.perception.merge.Prior``: where it was last
         seen (where its last step takes it, if it was seen in the last frame), its colour
-        and area at rest, whether it was seen in the last frame."""
+        and area at rest, whether it was seen in the last frame, its last top height."""
         last = self.frames[-1] if self.frames else None
         return [Prior(xy=t.ahead if last in t.seen else t.last.centroid, chroma=t.ref.chroma,
-                      area_px=t.ref.area_px, seen=last in t.seen) for t in self.objects]
+                      area_px=t.ref.area_px, seen=last in t.seen, top=t.last.height)
+                for t in self.objects]
 
     def restart(self, index: int, detections: list[Detection]) -> None:
         """Begin again at frame ``index`` from these detections, all confirmed (a frame of
@@ -171,12 +185,22 @@ class Tracker:
             groups = [vacated, [t for t in missing if t not in vacated and t.reached]]
         else:
             groups = [[t for t in missing if t.reached]]
+        for t in missing:
+            if t.glimpse is not None:   # found elsewhere a frame ago, not seen since
+                del t.seen[t.glimpse[0]]
+                t.last, t.step, t.before = t.glimpse[1:]
+            t.glimpse = None
         for group in groups:
             for ti, di in _greedy(group, detections, free, [math.inf] * len(group),
                                   recent_first=True, same_colour=True, prev=prev):
-                self._hit(group[ti], index, detections[di])
-                matched.add(id(group[ti]))
+                t = group[ti]
+                t.glimpse = (index, t.last, t.step, t.before)
+                self._hit(t, index, detections[di])
+                matched.add(id(t))
                 free.remove(di)
+        for t in self.objects:
+            if id(t) in matched and t.glimpse is not None and t.glimpse[0] != index:
+                t.glimpse = None        # seen again: found
         self.tracks = [t for t in self.tracks if t.confirmed or id(t) in matched]
         for t in self.tracks:
             if id(t) not in matched:
@@ -193,6 +217,7 @@ class Tracker:
 
     def _hit(self, track: Track, index: int, det: Detection) -> None:
         prev = self.frames[-2] if len(self.frames) >= 2 else None
+        track.before = track.step
         track.step = (det.centroid[0] - track.last.centroid[0],
                       det.centroid[1] - track.last.centroid[1]) if prev in track.seen \
             else (0.0, 0.0)

@@ -97,3 +97,40 @@ def test_a_hidden_object_is_split_out_only_of_a_blob_with_room_for_it(area, part
     priors = [Prior((-0.02, 0.0), LEMON, area, seen=False), Prior((0.02, 0.0), PEAR, 400)]
     out = split_merged([blob], priors, colors=lambda b: colors[b.u], step=1)
     assert len(out) == parts
+
+
+def test_a_find_elsewhere_not_seen_again_is_undone():
+    t = Tracker(max_objects=2)
+    t.update(0, [_det(0.0, 0.2), _det(0.0, -0.2, chroma=PEAR)], hand=NO_HAND)
+    t.update(1, [_det(0.0, -0.2, chroma=PEAR)], occupied=lambda xy: False, hand=HAND_FAR)
+    t.update(2, [_det(0.0, -0.2, chroma=PEAR), _det(0.3, 0.3)], occupied=lambda xy: False,
+             hand=HAND_FAR)                    # a one-frame look-alike (a hand fragment)
+    t.update(3, [_det(0.0, -0.2, chroma=PEAR)], occupied=lambda xy: False, hand=HAND_FAR)
+    lost = t.objects[0]
+    assert sorted(lost.seen) == [0] and lost.last.centroid == (0.0, 0.2)
+
+
+@pytest.mark.parametrize("steps, takes_ahead", [((0.06, 0.06), True), ((-0.02, 0.06), False)])
+def test_a_steady_mover_is_looked_for_ahead(steps, takes_ahead):
+    """Two detections, one beside the last place and one a steady step ahead: the carried
+    object takes the one ahead only if its last two steps agree."""
+    t = Tracker(max_objects=2)
+    a, b = steps
+    t.update(0, [_det(0.0, 0.0, h=0.16), _det(0.3, 0.3)], hand=NO_HAND)
+    t.update(1, [_det(a, 0.0, h=0.16), _det(0.3, 0.3)], hand=NO_HAND)
+    t.update(2, [_det(a + b, 0.0, h=0.16), _det(0.3, 0.3)], hand=NO_HAND)
+    x = a + b
+    t.update(3, [_det(x + 0.065, 0.0, h=0.16), _det(x - 0.06, 0.0, h=0.16)], hand=NO_HAND)
+    assert (t.objects[0].last.centroid[0] > x) == takes_ahead
+
+
+def test_no_point_far_above_an_objects_last_top_goes_to_it():
+    """A lemon carried over another lemon (same colour): the points above the low one's
+    top go to the carried one, wherever they are."""
+    xs, ys = np.meshgrid(np.arange(-0.04, 0.04, 0.002), np.arange(-0.02, 0.02, 0.002))
+    high = xs.ravel() > -0.025                            # the carried one, off-centre
+    pts = np.column_stack([xs.ravel(), ys.ravel(), np.where(high, 0.15, 0.05)])
+    blob = Blob(u=np.arange(len(pts)), v=np.zeros(len(pts), int), points=pts)
+    priors = [Prior((-0.02, 0.0), top=0.06), Prior((0.02, 0.0), top=0.16)]
+    low, up = sorted(split_merged([blob], priors, step=1), key=lambda b: b.points[:, 2].max())
+    assert low.points[:, 2].max() == pytest.approx(0.05) and np.all(up.points[:, 2] > 0.1)
