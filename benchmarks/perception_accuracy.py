@@ -11,7 +11,10 @@ Two renderers make the corpus, each demonstration drawn from its own seed:
 - the MuJoCo simulator (``likeme.world``, ``--sim N``): the simulated human
   (``likeme.world.human.Person``, random grasp, push, side, skin, sleeve) in the
   three-object scene, the Kinect moved to a pose drawn the same way, the chicken
-  recoloured to a skin tone in a third of the scenes.
+  recoloured to a skin tone in a third of the scenes. The physics is real: the person's
+  hand or arm sometimes shoves another object aside; an object that ends more than
+  MOVE_THRESHOLD (5 cm) from where it started was pushed, and that is its true motion
+  (``--verbose`` names such cases).
 
 A demonstration's *motion* is right when the moved object is read with the demonstrated
 motion and every other object as not moved; its *final state* is right when every object's
@@ -38,6 +41,7 @@ import numpy as np
 
 from likeme.perception import Background, look_at, watch
 from likeme.perception.corpus import camera_pose, score, synthetic_case
+from likeme.perception.watch import MOVE_THRESHOLD
 
 VERBOSE = False
 
@@ -89,8 +93,12 @@ def sim_cases(n: int, seed: int):
         before = {m: table.state(m) for m in scene}
         frames = demonstrate(model, data, body=name, motion=motion, target=target,
                              kinect=kinect, rng=rng, person=person)
-        truth = [(xy[m], before[m], table.state(m), motion if m == name else "none")
-                 for m in scene]
+        nudged = {m for m in scene if m != name and
+                  np.hypot(*(data.body(m).xpos[:2] - xy[m])) > MOVE_THRESHOLD}
+        truth = [(xy[m], before[m], table.state(m),
+                  motion if m == name else "push" if m in nudged else "none") for m in scene]
+        if nudged and VERBOSE:
+            print(f"  case #{k}: the person's hand or arm pushed {sorted(nudged)} too")
         style = person.grasp if motion == "place" else person.push
         kind = "skin-coloured" if skin_kind and name == "chicken" else name
         category = {"style": f"{motion}/{style}", "kind": kind, "camera": pose,

@@ -8,8 +8,11 @@ off the table -- as ``likeme.perception.motion`` explains; ``none`` when it did 
 The states and motions are the domain's (``likeme.spec``; default the paper's): the motion
 is the domain's first lifted motion when lifted, else its first slid one. An object that
 is not seen at the end was last seen outside the table or within ``edge_margin`` [m] of
-the table edge, or vanished while a hand was in view and its place is empty at the end ->
-the domain's outside state (it fell or was carried out of view); otherwise its last known
+the table edge, or was last seen sliding towards the edge at a steady pace that would
+take it over within EDGE_STEPS frames (a push off the table whose last moments the hand
+hides), or vanished while a hand was in view and its place is empty at the end -> the
+domain's outside state (it fell or was carried out of view; at the edge, it went over,
+so its gap is no hidden carry); otherwise its last known
 state is kept and ``seen_at_end`` is False (hidden: not a confident answer). Every object
 gets a ``confidence`` in [0, 1]; it is ``uncertain`` (ask the person rather than act on
 it) when the motion's confidence is below UNCERTAIN_BELOW, when it rests within
@@ -27,7 +30,7 @@ import numpy as np
 
 from likeme.perception.motion import read_motion
 from likeme.perception.state import Detection
-from likeme.perception.track import Track
+from likeme.perception.track import STEADY, Track
 from likeme.spec import DomainSpec
 
 __all__ = ["ObjectTrack", "Watch", "Eyes", "summarise", "NONE", "UNCERTAIN_BELOW",
@@ -36,6 +39,7 @@ __all__ = ["ObjectTrack", "Watch", "Eyes", "summarise", "NONE", "UNCERTAIN_BELOW
 UNCERTAIN_BELOW = 0.75  # a motion read with less confidence is flagged uncertain
 LINE_MARGIN = 0.012    # [m] an object this near a line between states may be on either side
 NONE = "none"          # the motion of an object that did not move
+EDGE_STEPS = 3         # [frames] a slide this many more steps past the edge went over it
 #: Why a reading is uncertain: the motion was read with low confidence, the object rests
 #: near a line between states (at the start or the end), it was not seen at the end.
 DOUBT_MOTION, DOUBT_ON_LINE, DOUBT_HIDDEN = ("motion read with low confidence",
@@ -128,7 +132,9 @@ def summarise(t: Track, tracks: list[Track], used: list[int], eyes: Eyes,
     seen_at_end = used[-1] in t.seen
     outside = domain.outside_state
     final = last.state
-    at_edge = last.state == outside or domain.table.edge_distance(last.centroid) < edge_margin
+    rest = float(np.median([d.height for d in seen[:3]]))
+    at_edge = last.state == outside or domain.table.edge_distance(last.centroid) < edge_margin \
+        or (not seen_at_end and _heading_over(t.seen, order, used, domain, rest, lift_threshold))
     hand_after = any(i in eyes.hands for i in used if i > order[-1])
     carried_off = not seen_at_end and hand_after and not eyes.occupied(last.centroid)
     if not seen_at_end and (at_edge or carried_off):
@@ -136,7 +142,6 @@ def summarise(t: Track, tracks: list[Track], used: list[int], eyes: Eyes,
     populated = min(min(o.seen) for o in tracks)   # the first frame any object was seen
     arrived = order[0] > populated and any(i in eyes.hands for i in used if i <= order[0])
     initial = outside if arrived else first.state
-    rest = float(np.median([d.height for d in seen[:3]]))
     lifts = np.array([d.height - rest for d in seen])
     moved = arrived or final != first.state or _dist(first, last) > move_threshold
     read = read_motion(t.seen, used, eyes.hands, moved=moved, arrived=arrived,
@@ -158,6 +163,21 @@ def summarise(t: Track, tracks: list[Track], used: list[int], eyes: Eyes,
                        max_lift=float(max(lifts.max(), 0.0)), seen_at_end=seen_at_end,
                        track=track, confidence=confidence, uncertain=uncertain,
                        cues=dict(read.cues), doubts=doubts)
+
+
+def _heading_over(seen: dict[int, Detection], order: list[int], used: list[int],
+                  domain: DomainSpec, rest: float, lift_threshold: float) -> bool:
+    """Last seen sliding (at table level) at a steady pace -- its last three sightings in
+    consecutive frames, the last step within STEADY of the one before -- that EDGE_STEPS
+    more such steps take past the table edge."""
+    if len(order) < 3 or used.index(order[-1]) - used.index(order[-3]) != 2:
+        return False
+    a, b, c = (np.asarray(seen[i].centroid) for i in order[-3:])
+    step, before = c - b, b - a
+    if seen[order[-1]].height - rest > lift_threshold or \
+            np.linalg.norm(step - before) > STEADY * np.linalg.norm(step):
+        return False
+    return bool(domain.table.edge_distance(tuple(c + EDGE_STEPS * step)) < 0)
 
 
 def _motion(domain: DomainSpec, lifted: bool) -> str:

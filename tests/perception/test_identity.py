@@ -17,9 +17,9 @@ from likeme.perception.state import Detection
 
 LEMON, PEAR = (0.472, 0.444), (0.375, 0.474)   # chroma of the corpus's lemon and pear
 
+#: (43, a pear's partial last glimpse under the arm, is pinned by the tracker test below)
 FAILED_IN_ROUND_3 = {
     8: "a lemon pinched and carried over a pear touching another: split down the middle",
-    43: "a pear's last glimpse under the arm was partial: a far object took its place",
     90: "a chicken carried over another chicken: the merged blob ahead went to the still one",
     106: "a touching pair comes out from under the arm as one blob",
     160: "a lemon beside a pear under the arm: the merged blob went to the hidden lemon",
@@ -134,3 +134,16 @@ def test_no_point_far_above_an_objects_last_top_goes_to_it():
     priors = [Prior((-0.02, 0.0), top=0.06), Prior((0.02, 0.0), top=0.16)]
     low, up = sorted(split_merged([blob], priors, step=1), key=lambda b: b.points[:, 2].max())
     assert low.points[:, 2].max() == pytest.approx(0.05) and np.all(up.points[:, 2] > 0.1)
+
+
+@pytest.mark.parametrize("step, over", [(0.05, True), (0.02, False)])
+def test_a_slide_last_seen_heading_over_the_edge_went_over(step, over):
+    """Last seen 13 cm inside a 60 cm table's edge, sliding steadily outwards: three more
+    steps of 5 cm take it over (a push off the table), of 2 cm do not."""
+    from likeme.perception.reading import _heading_over
+    from likeme.spec import load_domain
+
+    seen = {i: _det(0.0, 0.47 - (2 - i) * step) for i in range(3)}
+    assert _heading_over(seen, [0, 1, 2], [0, 1, 2, 3], load_domain(None), 0.06, 0.03) == over
+    lifted = {i: _det(0.0, 0.47 - (2 - i) * step, h=0.2) for i in range(3)}   # a carry
+    assert not _heading_over(lifted, [0, 1, 2], [0, 1, 2, 3], load_domain(None), 0.06, 0.03)
