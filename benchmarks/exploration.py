@@ -29,11 +29,13 @@ from pathlib import Path
 import numpy as np
 
 from likeme.core import Domain
+from likeme.core.aimed_prior import AIMED
 from likeme.core.choose import DEFAULT_OBJECTIVE
 from likeme.core.files import write_atomic
 from likeme.experiments.exploration import bank_from_records, study, study_figure, study_table
 from likeme.experiments.holdout import holdout
 from likeme.explore import explore
+from likeme.explore.directed import DEFAULT_BELIEF
 
 HERE = Path(__file__).resolve().parent
 PAPER_PER_ROW = 10  # the paper's trials per (kind, state, action)
@@ -59,17 +61,21 @@ def main() -> None:
                    help="seeds FIRST .. FIRST + SEEDS - 1 (e.g. seeds no choice was tuned on)")
     p.add_argument("--workers", type=int, default=1)
     p.add_argument("--figure", type=Path, default=HERE / "out" / "exploration.png")
-    p.add_argument("--objective", default=DEFAULT_OBJECTIVE, help="directed: correct|success")
+    p.add_argument("--objective", default=DEFAULT_OBJECTIVE, help="directed: success|correct")
+    p.add_argument("--belief", default=DEFAULT_BELIEF,
+                   help="directed: the choices' prior, a pseudo-count or 'aimed' (default)")
     p.add_argument("--no-holdout", action="store_true", help="skip the held-out calibration")
     p.add_argument("--quiet", action="store_true")
     args = p.parse_args()
     bank = _bank(args)
     seeds = tuple(range(args.first_seed, args.first_seed + args.seeds))
     start = time.perf_counter()
-    result = study(bank, seeds=seeds, objective=args.objective)
+    belief = args.belief if args.belief == AIMED else float(args.belief)
+    result = study(bank, seeds=seeds, objective=args.objective, belief=belief)
     n_rows = int(bank.rows.sum())
     print(f"\nstudy: {len(seeds)} seeds ({seeds[0]}..{seeds[-1]}) over {n_rows} rows, "
-          f"{time.perf_counter() - start:.1f} s; directed for {args.objective!r}; decision "
+          f"{time.perf_counter() - start:.1f} s; directed for {args.objective!r} with belief "
+          f"{belief}; decision "
           f"prior {result.prior:g} (prior 0: the paper's estimates)\n")
     print(study_table(result))
     budgets = result.budgets.tolist()

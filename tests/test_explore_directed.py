@@ -13,7 +13,7 @@ from one_decision import one_decision
 from likeme.core import DataError, Domain, learn
 from likeme.core.choose import choose_trials
 from likeme.core.value import row_values
-from likeme.explore.directed import Planner, explore_directed
+from likeme.explore.directed import Planner, check_belief, explore_directed
 
 ARGS = dict(kinds=["chicken"], states=["left"], actions=["push_right", "place_right"],
             seed=11, batch=2)
@@ -73,10 +73,11 @@ def test_budget_below_first_trials_and_other_settings_are_refused(uninterrupted,
         explore_directed(lambda: table, log=log, budget=BUDGET, **{**ARGS, "seed": 12})
 
 
-def test_choices_depend_only_on_the_counts():
+@pytest.mark.parametrize("prior", [1.0, "aimed"])
+def test_choices_depend_only_on_the_counts(prior):
     dom = Domain.default()
     planner = Planner(dom, kinds=dom.kinds, states=dom.start_states, actions=dom.actions,
-                      focus=None, prior=1.0, tau=0.5, batch=4)
+                      focus=None, prior=prior, tau=0.5, batch=4)
     rng = np.random.default_rng(5)
     records = [{"kind": k, "state": s, "action": a, "trial": t,
                 "next_state": dom.states[int(rng.integers(len(dom.states)))]}
@@ -85,6 +86,12 @@ def test_choices_depend_only_on_the_counts():
     first = planner.choose(records, 4)
     assert planner.choose(list(reversed(records)), 4) == first  # order of lines is irrelevant
     assert all(spec.trial == 3 for spec in first[:1])
+
+
+def test_a_belief_is_a_pseudo_count_or_aimed():
+    assert check_belief("aimed") == "aimed" and check_belief("0.5") == 0.5
+    with pytest.raises(DataError, match="--prior must be a number >= 0, got 'eb'"):
+        check_belief("eb")
 
 
 def test_value_of_information_targets_the_close_call():

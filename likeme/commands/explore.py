@@ -54,7 +54,8 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
                         help="with --budget: trials chosen per round (default 4)")
     parser.add_argument("--prior", default=None, metavar="P",
                         help="with --budget: Dirichlet pseudo-count of the belief the choices "
-                             "are made with (default 0.5)")
+                             "are made with, or 'aimed' (default: each action's aimed state "
+                             "as the prior mean, strength by empirical Bayes; 0.5 elsewhere)")
     parser.add_argument("--objective", default=None, metavar="OBJ",
                         help="with --budget: what the trials serve: 'success' (default; the "
                              "decisions' expected success) or 'correct' (the chance each "
@@ -96,7 +97,7 @@ def _explore(args: argparse.Namespace) -> Any:
     from likeme.core.choose import DEFAULT_OBJECTIVE
     from likeme.core.errors import DataError
     from likeme.explore import explore
-    from likeme.explore.directed import DEFAULT_BATCH, DEFAULT_PRIOR, explore_directed
+    from likeme.explore.directed import DEFAULT_BATCH, DEFAULT_BELIEF, explore_directed
 
     if args.workers < 1:
         raise DataError(f"--workers must be >= 1, got {args.workers}")
@@ -117,7 +118,7 @@ def _explore(args: argparse.Namespace) -> Any:
         actions=args.actions, focus=None if args.decision is None else tuple(args.decision),
         seed=args.seed, workers=args.workers,
         batch=DEFAULT_BATCH if args.batch is None else args.batch,
-        prior=DEFAULT_PRIOR if args.prior is None else args.prior, tau=args.tau,
+        prior=DEFAULT_BELIEF if args.prior is None else args.prior, tau=args.tau,
         objective=DEFAULT_OBJECTIVE if args.objective is None else args.objective,
         progress=not args.quiet)
 

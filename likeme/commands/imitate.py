@@ -209,12 +209,12 @@ def _settle(args: argparse.Namespace, episode: Episode, tau: float, prior: float
             factory: Any) -> tuple[list[str], Any]:
     """Directed trials for an unsure decision; the lines told and the relearned model."""
     from likeme.core import learn
-    from likeme.explore.directed import DEFAULT_PRIOR, explore_directed
+    from likeme.explore.directed import DEFAULT_BELIEF, explore_directed
 
     d = episode.decision
     result = explore_directed(factory, log=args.model, budget=args.budget,
                               focus=(episode.kind, d.current, d.goal), seed=args.seed,
-                              prior=DEFAULT_PRIOR if prior is None else prior, tau=tau)
+                              prior=DEFAULT_BELIEF if prior is None else prior, tau=tau)
     tried = sorted({r["action"] for r in result.records})
     lines = [f"unsure: the robot tries the rows that decide it first ({result.ran} trials now, "
              f"{len(result.records)} in all, of {', '.join(tried)} from {d.current}; "

@@ -7,7 +7,7 @@ information for the decisions, by one of two objectives.
   few points of each other or a success near tau, and none where it is settled.
 
 On the exploration study's bank (benchmarks/exploration.py, 50 seeds) the two are equally
-accurate at every budget, and ``success`` scores the rows about 100x faster (a sum over
+accurate at every budget, and ``success`` scores the rows tens of times faster (a sum over
 the Beta-binomial predictive against ``correct``'s 200-cell integrals), so it is the
 default.
 
@@ -46,7 +46,7 @@ def check_objective(objective: object, *, flag: str = "--objective") -> str:
     return str(objective)
 
 
-def row_scores(counts: np.ndarray, *, prior: float, targets: np.ndarray, tau: float,
+def row_scores(counts: np.ndarray, *, prior: float | np.ndarray, targets: np.ndarray, tau: float,
                weights: np.ndarray, objective: str = DEFAULT_OBJECTIVE,
                tie: float = DEFAULT_TIE) -> np.ndarray:
     """``(K, S, A)`` value per trial of every row for ``objective`` (see the module)."""
@@ -56,8 +56,8 @@ def row_scores(counts: np.ndarray, *, prior: float, targets: np.ndarray, tau: fl
     return row_values(counts, prior=prior, targets=targets, tau=tau, weights=weights)[0]
 
 
-def choose_trials(counts: np.ndarray, *, rows: np.ndarray, prior: float, targets: np.ndarray,
-                  tau: float, weights: np.ndarray, batch: int,
+def choose_trials(counts: np.ndarray, *, rows: np.ndarray, prior: float | np.ndarray,
+                  targets: np.ndarray, tau: float, weights: np.ndarray, batch: int,
                   objective: str = DEFAULT_OBJECTIVE,
                   tie: float = DEFAULT_TIE) -> list[tuple[int, int, int]]:
     """The next ``batch`` trials as row indices ``(k, s, a)`` (see the module).

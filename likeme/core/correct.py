@@ -112,8 +112,8 @@ def _gain(a: np.ndarray, b: np.ndarray, m: int, *, tau: float, tie: float) -> np
     return np.maximum((pmf * best).sum(axis=-1) - now[..., None], 0.0)
 
 
-def correct_values(counts: np.ndarray, *, prior: float, targets: np.ndarray, tau: float,
-                   weights: np.ndarray, tie: float = DEFAULT_TIE
+def correct_values(counts: np.ndarray, *, prior: float | np.ndarray, targets: np.ndarray,
+                   tau: float, weights: np.ndarray, tie: float = DEFAULT_TIE
                    ) -> tuple[np.ndarray, np.ndarray]:
     """KG* score of every row for right decisions and the look-ahead it wants: as
     likeme.core.value.row_values (same arguments and shapes) with the 0-1 loss of a

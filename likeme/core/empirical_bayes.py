@@ -19,13 +19,16 @@ one pseudo-count).
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
+from typing import Any
 
 import numpy as np
 from scipy.special import gammaln
 
 from likeme.core.errors import DataError
 
-__all__ = ["PRIOR_RANGE", "TOLERANCE", "EB", "log_evidence", "fit_prior", "resolve_prior"]
+__all__ = ["PRIOR_RANGE", "TOLERANCE", "EB", "log_evidence", "row_log_evidence", "fit_prior",
+           "maximise_log", "resolve_prior"]
 
 #: The pseudo-counts searched (per next state): below 1e-3 a prior is no prior, above 100
 #: it outweighs a hundred trials per row.
@@ -57,20 +60,38 @@ def log_evidence(counts: np.ndarray, prior: float | np.ndarray) -> np.ndarray:
     return per_row.sum(axis=-1)
 
 
+def row_log_evidence(counts: np.ndarray, alpha: np.ndarray) -> float:
+    """``log p(counts | alpha)`` summed over the tried rows of ``counts`` ``(..., S)``, each
+    row with its own Dirichlet pseudo-counts ``alpha`` (broadcast to ``counts``, > 0), without
+    the multinomial coefficients."""
+    c = np.asarray(counts, dtype=np.float64)
+    a = np.broadcast_to(np.asarray(alpha, dtype=np.float64), c.shape)
+    n = c.sum(axis=-1)
+    per_row = (gammaln(a.sum(axis=-1)) - gammaln(n + a.sum(axis=-1))
+               + (gammaln(c + a) - gammaln(a)).sum(axis=-1))
+    return float(per_row[n > 0].sum())
+
+
 def fit_prior(counts: np.ndarray) -> float:
     """The symmetric pseudo-count in PRIOR_RANGE of highest marginal likelihood of
     ``counts`` ``(..., n_states)``; DataError when no row has a trial."""
     if not _rows(counts).size:
         raise DataError("--prior eb needs trials to fit the prior to; the counts have none")
+    return maximise_log(lambda alpha: log_evidence(counts, alpha))
+
+
+def maximise_log(evidence: Callable[[Any], Any]) -> float:
+    """The ``x`` in PRIOR_RANGE maximising ``evidence(x)`` (vectorised over an array of
+    ``x``): a grid of _GRID points on log x, then golden section to TOLERANCE."""
     lo, hi = (math.log(v) for v in PRIOR_RANGE)
     grid = np.linspace(lo, hi, _GRID)
-    values = log_evidence(counts, np.exp(grid))
+    values = evidence(np.exp(grid))
     i = int(np.argmax(values))
     a, b = grid[max(i - 1, 0)], grid[min(i + 1, _GRID - 1)]
     ratio = (math.sqrt(5.0) - 1.0) / 2.0
     while b - a > TOLERANCE:
         x1, x2 = b - ratio * (b - a), a + ratio * (b - a)
-        f1, f2 = log_evidence(counts, math.exp(x1)), log_evidence(counts, math.exp(x2))
+        f1, f2 = evidence(math.exp(x1)), evidence(math.exp(x2))
         if f1 >= f2:
             b = x2
         else:

@@ -56,17 +56,24 @@ def _best_other(mean: np.ndarray, tau: float) -> np.ndarray:
     return np.maximum(np.where(is_top, second, top), tau)
 
 
-def beta_fields(counts: np.ndarray, *, prior: float, targets: np.ndarray
+def beta_fields(counts: np.ndarray, *, prior: float | np.ndarray, targets: np.ndarray
                 ) -> tuple[np.ndarray, np.ndarray]:
     """Beta ``(α, β)`` of reaching each goal's target, ``(K, S, G, A)`` each, from counts
-    ``(K, S, A, S)`` with pseudo-count ``prior`` (likeme.core.posterior)."""
+    ``(K, S, A, S)`` with pseudo-count ``prior`` (likeme.core.posterior): one number for
+    every next state, or ``(K, S, A, S)`` pseudo-counts of each row's own Dirichlet (e.g.
+    likeme.core.aimed_prior)."""
     c = np.asarray(counts, dtype=np.float64)
-    alpha = np.moveaxis(c[..., np.asarray(targets)], -1, -2) + prior
-    beta = (c.sum(axis=-1) + prior * c.shape[-1])[:, :, None, :] - alpha
+    if np.ndim(prior) == 0:
+        alpha = np.moveaxis(c[..., np.asarray(targets)], -1, -2) + prior
+        beta = (c.sum(axis=-1) + prior * c.shape[-1])[:, :, None, :] - alpha
+        return alpha, beta
+    p = np.broadcast_to(np.asarray(prior, dtype=np.float64), c.shape)
+    alpha = np.moveaxis((c + p)[..., np.asarray(targets)], -1, -2)
+    beta = (c.sum(axis=-1) + p.sum(axis=-1))[:, :, None, :] - alpha
     return alpha, beta
 
 
-def row_values(counts: np.ndarray, *, prior: float, targets: np.ndarray, tau: float,
+def row_values(counts: np.ndarray, *, prior: float | np.ndarray, targets: np.ndarray, tau: float,
                weights: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """KG* score of every row and the look-ahead it wants.
 

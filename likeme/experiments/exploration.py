@@ -30,7 +30,7 @@ import numpy as np
 
 from likeme.core import Domain, Model, demonstrations
 from likeme.core.choose import DEFAULT_OBJECTIVE, choose_trials
-from likeme.explore.directed import DEFAULT_BATCH, DEFAULT_PRIOR, Planner
+from likeme.explore.directed import DEFAULT_BATCH, DEFAULT_BELIEF, DEFAULT_PRIOR, Planner
 
 __all__ = ["REFERENCE_TIE", "Bank", "StudyResult", "bank_from_records", "study",
            "study_figure", "study_table", "replay_order", "uniform_counts", "directed_counts",
@@ -148,7 +148,7 @@ def directed_counts(bank: Bank, order: dict, budgets: np.ndarray, planner: Plann
             rows = planner.rows & (used < bank.per_row)  # the bank's trials run out
             if not rows.any():
                 break
-            for k, s, a in choose_trials(counts, rows=rows, prior=planner.prior,
+            for k, s, a in choose_trials(counts, rows=rows, prior=planner.belief(counts),
                                          targets=planner.targets, tau=planner.tau,
                                          weights=planner.weights,
                                          objective=planner.objective,
@@ -165,15 +165,18 @@ def directed_counts(bank: Bank, order: dict, budgets: np.ndarray, planner: Plann
 def study(bank: Bank, *, per_row: Sequence[int] = STUDY_PER_ROW,
           seeds: Sequence[int] = tuple(range(10)), prior: float = DEFAULT_PRIOR,
           tau: float = 0.5, batch: int = DEFAULT_BATCH,
-          objective: str = DEFAULT_OBJECTIVE) -> StudyResult:
+          objective: str = DEFAULT_OBJECTIVE, belief: float | str = DEFAULT_BELIEF
+          ) -> StudyResult:
     """Uniform (``n`` trials per row for ``n`` in ``per_row``) vs directed exploration
     (for ``objective``, see likeme.core.choose) at the same total budgets, over ``seeds``;
-    see the module docstring."""
+    see the module docstring. ``prior``: the decisions' pseudo-count; ``belief``: the
+    directed choices' (a pseudo-count or "aimed", likeme.explore.directed)."""
     d = bank.domain
     kinds = [d.kinds[k] for k in sorted({k for k, _, _ in bank.outcomes})]
     states = [d.states[s] for s in sorted({s for _, s, _ in bank.outcomes})]
     planner = Planner(d, kinds=kinds, states=states, actions=d.actions, focus=None,
-                      prior=prior, tau=tau, batch=batch, objective=objective)
+                      prior=belief, tau=tau, batch=batch,
+                      objective=objective)
     planner.rows &= bank.rows  # only what the bank has trials of
     n_rows = int(planner.rows.sum())
     budgets = np.array([n * n_rows for n in per_row])

@@ -28,6 +28,7 @@ from typing import Any
 import numpy as np
 
 from likeme.core import Domain, check_prior
+from likeme.core.aimed_prior import AIMED, aimed_pseudocounts, aims
 from likeme.core.choose import DEFAULT_OBJECTIVE, check_objective, choose_trials
 from likeme.core.errors import DataError
 from likeme.core.inference import check_tau
@@ -46,8 +47,8 @@ from likeme.explore.setting import (
 from likeme.explore.trial import TrialSpec, run_trial
 from likeme.robot import Robot
 
-__all__ = ["DEFAULT_BATCH", "DEFAULT_PRIOR", "plan_name", "explore_directed", "Planner",
-           "DirectedResult"]
+__all__ = ["DEFAULT_BATCH", "DEFAULT_PRIOR", "DEFAULT_BELIEF", "plan_name", "explore_directed",
+           "Planner", "DirectedResult", "check_belief"]
 
 #: Trials chosen per round: small, so each choice sees nearly all the evidence; enough to
 #: keep two workers busy (rounds are fixed by this, never by the number of workers).
@@ -55,6 +56,11 @@ DEFAULT_BATCH = 4
 #: Pseudo-count of the exploration's own belief (Jeffreys: 1/2 per next state): with 0,
 #: one success would make a row certain and it would never be tried again.
 DEFAULT_PRIOR = 0.5
+#: The belief a directed exploration chooses with unless told: the aimed prior
+#: (likeme.core.aimed_prior), DEFAULT_PRIOR for rows whose action aims nowhere else. On the
+#: exploration study's bank it decides more often right at 180 trials than DEFAULT_PRIOR
+#: alone, on seeds it was not developed on (README).
+DEFAULT_BELIEF = AIMED
 SELF_DISCOVERY = "self-discovery"
 
 
@@ -74,9 +80,12 @@ class Planner:
     """What to try next, from the lines of a log (any plans) and the exploration's setup."""
 
     def __init__(self, domain: Domain, *, kinds: Sequence[str], states: Sequence[str],
-                 actions: Sequence[str], focus: tuple[str, str, str] | None, prior: float,
-                 tau: float, batch: int, objective: str = DEFAULT_OBJECTIVE) -> None:
-        self.domain, self.prior, self.tau, self.batch = domain, prior, tau, batch
+                 actions: Sequence[str], focus: tuple[str, str, str] | None,
+                 prior: float | str, tau: float, batch: int,
+                 objective: str = DEFAULT_OBJECTIVE) -> None:
+        self.domain, self.tau, self.batch = domain, tau, batch
+        self.prior = check_belief(prior)
+        self.aims = aims(domain)
         self.objective = check_objective(objective)
         d = domain
         self.targets = np.asarray(d.targets(), dtype=np.int64)
@@ -95,6 +104,13 @@ class Planner:
             self.rows[k, s, a_idx] = True
             self.weights[k, s, g] = 1.0
 
+    def belief(self, counts: np.ndarray) -> float | np.ndarray:
+        """The pseudo-counts the choices after ``counts`` are made with: the fixed prior,
+        or the aimed prior fitted to ``counts`` (likeme.core.aimed_prior)."""
+        if self.prior == AIMED:
+            return aimed_pseudocounts(counts, self.aims, base=DEFAULT_PRIOR)
+        return self.prior
+
     def counts(self, records: Sequence[dict[str, Any]]) -> np.ndarray:
         d = self.domain
         c = np.zeros(d.shape, dtype=np.int64)
@@ -111,7 +127,8 @@ class Planner:
         """The next ``size`` (<= batch) trials after ``records``, numbered after each row's
         last trial."""
         d = self.domain
-        picks = choose_trials(self.counts(records), rows=self.rows, prior=self.prior,
+        counts = self.counts(records)
+        picks = choose_trials(counts, rows=self.rows, prior=self.belief(counts),
                               targets=self.targets, tau=self.tau, weights=self.weights,
                               batch=size, objective=self.objective)
         last: dict[tuple[str, str, str], int] = {}
@@ -124,6 +141,11 @@ class Planner:
             last[key] = last.get(key, -1) + 1
             specs.append(TrialSpec(*key, last[key]))
         return specs
+
+
+def check_belief(prior: object) -> float | str:
+    """A directed exploration's ``--prior``: AIMED, or a pseudo-count >= 0 (DataError)."""
+    return AIMED if prior == AIMED else check_prior(prior, flag="--prior")
 
 
 def _check(budget: object, batch: object) -> tuple[int, int]:
@@ -214,18 +236,19 @@ def explore_directed(robot: Callable[[], Robot] | None = None, *, log: str | Pat
                      actions: Sequence[str] | None = None,
                      focus: tuple[str, str, str] | None = None, seed: int = 0,
                      workers: int = 1, batch: int = DEFAULT_BATCH,
-                     prior: float = DEFAULT_PRIOR, tau: float = 0.5,
+                     prior: float | str = DEFAULT_BELIEF, tau: float = 0.5,
                      objective: str = DEFAULT_OBJECTIVE, progress: bool = False,
                      pool: RobotPool | None = None) -> DirectedResult:
     """Spend ``budget`` trials of plan ``focus`` (None: self-discovery) on ``log``, resuming
-    what is there. ``prior`` and ``tau``: the belief and threshold the choices are made for;
+    what is there. ``prior`` and ``tau``: the belief (a pseudo-count, or AIMED) and threshold
+    the choices are made for;
     ``objective``: what they serve (likeme.core.choose.OBJECTIVES).
     A budget below the rows that need a first trial is a DataError naming ``--budget``."""
     robot = simulated_robot if robot is None else robot
     spec = domain_of(robot, domain)  # the DomainSpec the robots speak (see explore)
     domain = spec.domain
     budget, batch = _check(budget, batch)
-    prior, tau = check_prior(prior, flag="--prior"), check_tau(tau)
+    prior, tau = check_belief(prior), check_tau(tau)
     plan = plan_name(domain, focus)
     default_states = domain.start_states if focus is None else (focus[1],)
     planner = Planner(domain, kinds=check_names(domain, "kind", kinds, domain.kinds),

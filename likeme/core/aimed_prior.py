@@ -1,0 +1,77 @@
+"""The aimed prior: a Dirichlet belief that an action tends to reach the state it aims at,
+as strongly as the exploration's own counts say (empirical Bayes).
+
+A symmetric pseudo-count treats every action alike: after one failed trial, an action is
+as likely to be one that never reaches the goal as one that mostly does, and a directed
+exploration stops trying it. But an action of the domain *aims* somewhere: the trajectory
+baseline's table (``Domain.mimic``: motion and final state -> action) names the final state
+each action moves the object toward. The aimed prior of a row ``(kind, state, action)``
+whose action aims at a state ``t`` other than ``state`` is
+
+    Dirichlet(λ μ at t, λ (1 - μ) / (S - 1) at every other next state),
+
+with ``μ`` the pooled rate at which such rows reached their aim (all kinds, states and
+actions: Laplace's ``(hits + 1) / (trials + 2)``, never 0 or 1, so the prior stays proper)
+and the strength ``λ`` the one of highest exact
+Dirichlet-multinomial evidence of those rows' counts (likeme.core.empirical_bayes, over
+PRIOR_RANGE). Rows without an aim elsewhere keep the symmetric ``base``. When no aimed row
+has a trial yet, every row keeps ``base``.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from likeme.core.domain import Domain
+from likeme.core.empirical_bayes import maximise_log, row_log_evidence
+from likeme.core.errors import DomainError
+
+__all__ = ["AIMED", "aims", "aimed_pseudocounts"]
+
+#: The ``--prior`` value of a directed exploration's belief that asks for the aimed prior.
+AIMED = "aimed"
+
+
+def aims(domain: Domain) -> np.ndarray:
+    """``(A,)``: the state index each action aims at (the domain's mimic table), -1 for an
+    action that mimics no motion toward any state."""
+    d = domain
+    out = np.full(len(d.actions), -1, dtype=np.int64)
+    for motion in d.motions:
+        for final in d.states:
+            try:
+                out[d.index("action", d.mimic(motion=motion, final=final))] = \
+                    d.index("state", final)
+            except DomainError:
+                continue  # no action mimics this motion toward this state
+    return out
+
+
+def aimed_pseudocounts(counts: np.ndarray, aim: np.ndarray, *, base: float
+                       ) -> np.ndarray:
+    """``(K, S, A, S)`` pseudo-counts of the aimed prior (see the module) for ``counts``
+    ``(K, S, A, S)`` and ``aim`` ``(A,)`` from :func:`aims`."""
+    c = np.asarray(counts, dtype=np.float64)
+    n_states = c.shape[-1]
+    target = np.zeros(c.shape, dtype=bool)
+    for a, t in enumerate(np.asarray(aim)):
+        if t >= 0:
+            target[:, :, a, t] = True
+    for s in range(n_states):
+        target[:, s, :, s] = False  # aiming at where it already is: no aim elsewhere
+    aimed = target.any(axis=-1)  # (K, S, A)
+    out = np.full(c.shape, float(base))
+    trials = c.sum(axis=-1)[aimed].sum()
+    if not trials:
+        return out
+    mu = float((c[target].sum() + 1.0) / (trials + 2.0))
+    shape = np.where(target, mu, (1.0 - mu) / (n_states - 1))[aimed]  # (R, S)
+    rows = c[aimed]
+
+    def evidence(strength: object) -> np.ndarray:
+        lam = np.atleast_1d(np.asarray(strength, dtype=np.float64))
+        values = np.array([row_log_evidence(rows, v * shape) for v in lam])
+        return values if np.ndim(strength) else values[0]
+
+    out[aimed] = maximise_log(evidence) * shape
+    return out
