@@ -53,7 +53,8 @@ __all__ = ["DEFAULT_BATCH", "DEFAULT_PRIOR", "DEFAULT_BELIEF", "plan_name", "exp
 #: Trials chosen per round: small, so each choice sees nearly all the evidence; enough to
 #: keep two workers busy (rounds are fixed by this, never by the number of workers).
 DEFAULT_BATCH = 4
-#: Pseudo-count of the exploration's own belief (Jeffreys: 1/2 per next state): with 0,
+#: Pseudo-count of the exploration's own belief where the aimed prior gives none, and the
+#: usual numeric ``--prior`` (Jeffreys: 1/2 per next state): with 0,
 #: one success would make a row certain and it would never be tried again.
 DEFAULT_PRIOR = 0.5
 #: The belief a directed exploration chooses with unless told: the aimed prior
