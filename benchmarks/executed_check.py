@@ -32,6 +32,7 @@ from pathlib import Path
 import numpy as np
 
 from likeme.core import Domain, Model, evaluate
+from likeme.core.aimed_prior import AIMED
 from likeme.core.choose import DEFAULT_OBJECTIVE
 from likeme.core.empirical_bayes import fit_prior
 from likeme.experiments.cache import RunCache
@@ -82,7 +83,8 @@ def check(model: Model, cache: RunCache, workers: int, label: str) -> dict:
             cells.append({"kind": kind, "motion": motion, "predicted": p,
                           "executed": float(rates.mean()), "se": se,
                           "within_2se": bool(abs(rates.mean() - p) <= 2 * se)})
-    print(f"\n{label}: prior {model.prior:.3g}, ECE {rel.ece:.3f} over {rel.total} runs "
+    prior = model.prior if isinstance(model.prior, str) else f"{model.prior:.3g}"
+    print(f"\n{label}: prior {prior}, ECE {rel.ece:.3f} over {rel.total} runs "
           f"({table.runs} run now); goal-based cells within 2 s.e.: "
           f"{sum(c['within_2se'] for c in cells)}/{len(cells)}")
     print(f"  noise floor (ECE of a perfectly calibrated predictor, these {len(pred)} groups of "
@@ -103,11 +105,11 @@ def _replayed(bank: Bank, n_seeds: int) -> dict:
           "group): ECE mean ± s.e. (noise floor), share of seeds <= 0.05")
     out = {}
     for per_row in REPLAY_PER_ROW:
-        for prior in (0.0, "eb"):
+        for prior in (0.0, "eb", AIMED):
             r = replayed_ece(bank, per_row=per_row, seeds=range(n_seeds),
                              executions=EXECUTIONS, prior=prior)
             se = r.ece.std(ddof=1) / np.sqrt(len(r.ece)) if len(r.ece) > 1 else 0.0
-            print(f"  {per_row:3d} per row, prior {prior!s:3s}: ECE {r.ece.mean():.3f} ± "
+            print(f"  {per_row:3d} per row, prior {prior!s:5s}: ECE {r.ece.mean():.3f} ± "
                   f"{se:.3f} (floor {r.floor.mean():.3f}), {r.share_within:.0%} <= 0.05")
             out[f"{per_row} per row, prior {prior}"] = {
                 "ece": float(r.ece.mean()), "se": float(se),
@@ -134,8 +136,8 @@ def main() -> None:
         for name, counts in ((f"uniform {per_row} per row", _uniform(bank, per_row)),
                              (f"directed ({args.objective}) {BUDGET}",
                               _directed(bank, args.objective))):
-            for prior in (0.0, fit_prior(counts)):
-                label = f"{name}, prior {'0' if prior == 0 else 'eb'}"
+            for prior in (0.0, fit_prior(counts), AIMED):
+                label = f"{name}, prior {'0' if prior == 0 else prior if prior == AIMED else 'eb'}"
                 results[label] = check(Model.from_counts(counts, domain, prior), cache,
                                        args.workers, label)
     results["replayed"] = _replayed(bank, args.replay_seeds)

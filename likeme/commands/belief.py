@@ -8,6 +8,7 @@ from __future__ import annotations
 import argparse
 
 from likeme.core import Model, check_prior
+from likeme.core.aimed_prior import AIMED
 from likeme.core.empirical_bayes import EB, resolve_prior
 from likeme.core.errors import DataError
 from likeme.core.posterior import check_confidence
@@ -23,20 +24,23 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--prior", default=None, metavar="P",
                         help="Dirichlet pseudo-count per next state (>= 0, or 'eb': the one "
                              "of highest marginal likelihood of the model's own counts; "
+                             "'aimed': each row whose action aims at another state shrunk "
+                             "toward the pooled rate of reaching the aim, strength by "
+                             "empirical Bayes; "
                              "default: the model's own, 0 for logs and counts); use e.g. "
                              "eb or 1 with --confidence, since prior 0 makes 10/10 a "
                              "certainty")
 
 
 def check(args: argparse.Namespace) -> tuple[float | str | None, float | None]:
-    """``(prior: a number, 'eb' or None; confidence or None)`` from the flags, or a
+    """``(prior: a number, 'eb', 'aimed' or None; confidence or None)`` from the flags, or a
     DataError naming one."""
     prior = args.prior
-    if prior not in (None, EB):
+    if prior not in (None, EB, AIMED):
         try:
             prior = check_prior(prior, flag="--prior")
         except DataError:
-            raise DataError(f"--prior must be a finite number >= 0 or {EB}, got "
+            raise DataError(f"--prior must be a finite number >= 0, {EB} or {AIMED}, got "
                             f"{args.prior!r}") from None
     return prior, check_confidence(args.confidence, flag="--confidence")
 

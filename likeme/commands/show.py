@@ -64,7 +64,8 @@ def model_tables(model: Any, *, explored_starts_only: bool = False) -> list[str]
 
 def run(args: argparse.Namespace) -> int:
     model = load_model(args.model)
-    print(f"{args.model}: {int(model.counts.sum())} trials, prior {model.prior:g}; "
+    prior = model.prior if isinstance(model.prior, str) else f"{model.prior:g}"
+    print(f"{args.model}: {int(model.counts.sum())} trials, prior {prior}; "
           "rows: P(final state | initial state, action)")
     for block in model_tables(model):
         print()

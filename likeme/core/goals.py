@@ -100,7 +100,11 @@ class GoalModel:
                                                                            np.ndarray]:
         n_k, n_s, _ = action.shape
         rows = tm.counts_[np.arange(n_k)[:, None, None], np.arange(n_s)[None, :, None], action]
-        counts = rows.astype(np.float64) + tm.prior  # (K, S, G, S_f): the plan action's row
+        if tm.pseudo_counts_ is None:
+            counts = rows.astype(np.float64) + tm.prior  # (K, S, G, S_f): the plan action's row
+        else:  # each row's own pseudo-counts (the aimed prior)
+            counts = rows + tm.pseudo_counts_[np.arange(n_k)[:, None, None],
+                                              np.arange(n_s)[None, :, None], action]
         a = np.take_along_axis(counts, self.targets_[None, None, :, None], axis=-1)[..., 0]
         b = counts.sum(axis=-1) - a
         zero = ~self.reachable_

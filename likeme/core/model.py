@@ -9,13 +9,14 @@ from typing import Any
 
 import numpy as np
 
+from likeme.core.aimed_prior import AIMED
 from likeme.core.datasets import DATASETS, dataset_text
 from likeme.core.domain import Domain
 from likeme.core.errors import DataError, LikemeError, ModelFileError, UnknownNameError
 from likeme.core.experience import MAX_COUNT, check_count, count_log, read_counts, read_log_header
 from likeme.core.files import load_json, read_bounded, write_atomic
 from likeme.core.goals import GoalModel
-from likeme.core.transitions import TransitionModel, check_prior
+from likeme.core.transitions import TransitionModel, check_model_prior, check_prior
 
 __all__ = ["Model", "learn", "load_model", "FORMAT", "VERSION", "MAX_MODEL_BYTES"]
 
@@ -35,11 +36,12 @@ class Model:
         self.transitions = transitions
         self.goals = GoalModel(transitions)
         self.domain: Domain = transitions.domain_
-        self.prior = float(transitions.prior)
+        self.prior: float | str = (transitions.prior if transitions.prior == AIMED
+                                   else float(transitions.prior))
 
     @classmethod
     def from_counts(cls, counts: np.ndarray, domain: Domain | None = None,
-                    prior: float = 0.0) -> Model:
+                    prior: float | str = 0.0) -> Model:
         """A model from a counts array ``(n_kinds, n_states, n_actions, n_states)``."""
         domain = domain or Domain.default()
         return cls(TransitionModel(domain=domain, prior=prior).fit_counts(counts))
@@ -116,7 +118,7 @@ def load_model(path: str | Path) -> Model:
             raise ModelFileError(f"{path}: model file has no {key!r}")
     try:
         domain = Domain.from_dict(data["domain"], where=f"{path}: domain")
-        prior = check_prior(data.get("prior", 0.0))
+        prior = check_model_prior(data.get("prior", 0.0))
     except LikemeError as exc:
         msg = str(exc)
         raise ModelFileError(msg if msg.startswith(str(path)) else f"{path}: {msg}") from None

@@ -7,12 +7,13 @@ from collections.abc import Iterable
 
 import numpy as np
 
+from likeme.core.aimed_prior import AIMED, aimed_pseudocounts, aims
 from likeme.core.domain import Domain
 from likeme.core.errors import DataError
 from likeme.core.experience import MAX_COUNT, Experience, count_experiences
 
-__all__ = ["TransitionModel", "check_prior", "check_nonnegative", "check_counts",
-           "total_count"]
+__all__ = ["TransitionModel", "check_prior", "check_model_prior", "check_nonnegative",
+           "check_counts", "total_count"]
 
 
 def check_nonnegative(value: object, *, name: str) -> float:
@@ -32,6 +33,18 @@ def check_nonnegative(value: object, *, name: str) -> float:
 def check_prior(prior: object, *, flag: str = "prior") -> float:
     """The Dirichlet pseudo-count as a float >= 0, or DataError naming ``flag``."""
     return check_nonnegative(prior, name=flag)
+
+
+def check_model_prior(prior: object, *, flag: str = "prior") -> float | str:
+    """A model's prior: a pseudo-count >= 0 (check_prior) or AIMED (likeme.core.aimed_prior),
+    or DataError naming ``flag`` and both choices."""
+    if prior == AIMED:
+        return AIMED
+    try:
+        return check_prior(prior, flag=flag)
+    except DataError:
+        raise DataError(f"{flag} must be a finite number >= 0 or {AIMED}, got "
+                        f"{prior!r}") from None
 
 
 def check_counts(counts: object, domain: Domain, *, where: str = "counts") -> np.ndarray:
@@ -72,14 +85,19 @@ class TransitionModel:
     ``prior=0`` is maximum likelihood (the paper); ``prior>0`` adds a symmetric Dirichlet
     pseudo-count to every next state (posterior mean). With ``prior=0`` an *unexplored*
     (state, action) -- no trials -- has an all-zero row, never a silent uniform one.
+    ``prior="aimed"`` gives every row whose action aims at another state its own
+    pseudo-counts, fitted to the counts by empirical Bayes (likeme.core.aimed_prior, base
+    0: the other rows keep the paper's estimates).
 
     Attributes after ``fit``:
         counts_   (n_kinds, n_states, n_actions, n_states) int64
         explored_ (n_kinds, n_states, n_actions) bool, any trial
         probs_    (n_kinds, n_states, n_actions, n_states) float64, rows sum to 1 or are 0
+        pseudo_counts_ (n_kinds, n_states, n_actions, n_states) float64 for "aimed", else
+                  None (the scalar ``prior`` for every cell)
     """
 
-    def __init__(self, *, domain: Domain | None = None, prior: float = 0.0) -> None:
+    def __init__(self, *, domain: Domain | None = None, prior: float | str = 0.0) -> None:
         self.domain = domain
         self.prior = prior
 
@@ -91,16 +109,25 @@ class TransitionModel:
     def fit_counts(self, counts: np.ndarray) -> TransitionModel:
         """Learn from a counts array ``(n_kinds, n_states, n_actions, n_states)``."""
         domain = self.domain or Domain.default()
-        prior = check_prior(self.prior)
+        prior = check_model_prior(self.prior)
         c = check_counts(counts, domain)
         self.domain_ = domain
         self.counts_ = c
         self.counts_.setflags(write=False)
         totals = c.sum(axis=-1, keepdims=True)
         self.explored_ = totals[..., 0] > 0
-        denom = totals + prior * c.shape[-1]
+        self.pseudo_counts_ = None
+        if prior == AIMED:  # each row's own pseudo-counts (None: the scalar for every cell)
+            pseudo = aimed_pseudocounts(c, aims(domain), base=0.0)
+            pseudo.setflags(write=False)
+            self.pseudo_counts_ = pseudo
+            denom = totals + pseudo.sum(axis=-1, keepdims=True)
+            numerator = c + pseudo
+        else:
+            denom = totals + prior * c.shape[-1]
+            numerator = c + prior
         with np.errstate(invalid="ignore", divide="ignore"):
-            probs = np.where(denom > 0, (c + prior) / np.where(denom > 0, denom, 1), 0.0)
+            probs = np.where(denom > 0, numerator / np.where(denom > 0, denom, 1), 0.0)
         self.probs_ = probs
         self.probs_.setflags(write=False)
         return self

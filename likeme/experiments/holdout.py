@@ -41,7 +41,8 @@ class Holdout:
 
 
 def _holdout_seed(bank: Bank, order: dict, counts: np.ndarray, tau: float, rows: list,
-                  cells: list, seed: int, prior: float, executions: int | None = None) -> None:
+                  cells: list, seed: int, prior: float | str,
+                  executions: int | None = None) -> None:
     d = bank.domain
     model = Model.from_counts(counts, d, prior)
     probs, used = model.transitions.probs_, counts.sum(axis=-1)
@@ -120,7 +121,8 @@ ECE_TARGET = 0.05
 def replayed_ece(bank: Bank, *, per_row: int, seeds: Sequence[int], executions: int = 40,
                  prior: float | str = 0.0, tau: float = 0.5) -> ReplayedECE:
     """The executed check's ECE as a random quantity: for each seed, a model of
-    ``per_row`` uniform trials per row (prior ``prior``, or ``"eb"`` fitted to them), its
+    ``per_row`` uniform trials per row (prior ``prior``: a number, ``"eb"`` fitted to them,
+    or ``"aimed"``, likeme.core.aimed_prior), its
     executed runs (goal-based decisions and trajectory actions, each distinct group once)
     "executed" ``executions`` times by the row's next held-out bank trials (real
     simulator outcomes the model never saw); the reliability diagram of that seed."""
@@ -133,7 +135,7 @@ def replayed_ece(bank: Bank, *, per_row: int, seeds: Sequence[int], executions: 
         counts = uniform_counts(bank, order, per_row)
         rows: list = []
         _holdout_seed(bank, order, counts, tau, rows, [], seed,
-                      float(resolve_prior(prior, counts)), executions)
+                      resolve_prior(prior, counts), executions)
         p, x, m = (np.array(v, float) for v in zip(*rows, strict=True))
         eces.append(binned(p, x, m).ece)
         floors.append(noise_floor(p, m.astype(np.int64), seed=seed, draws=200).mean)

@@ -73,3 +73,8 @@ def test_prior_eb_is_the_fitted_pseudo_count(unsure_model):
     js = json.loads(likeme("evaluate", unsure_model, "--json", "--prior", "eb").stdout)
     assert js["prior"] == pytest.approx(fit_prior(load_model(unsure_model).counts))
     assert 0 < js["prior"] < 100
+
+
+def test_prior_aimed_is_accepted_and_recorded(unsure_model):
+    js = json.loads(likeme("evaluate", unsure_model, "--json", "--prior", "aimed").stdout)
+    assert js["prior"] == "aimed"

@@ -78,3 +78,35 @@ def test_row_pseudo_counts_equal_to_a_scalar_give_the_scalar_numbers():
                    weights=weights)
     b = row_values(counts, prior=0.5, targets=targets, tau=0.5, weights=weights)
     assert np.array_equal(a[0], b[0]) and np.array_equal(a[1], b[1])
+
+
+def test_a_model_with_the_aimed_prior_is_the_posterior_mean_of_its_pseudo_counts(tmp_path):
+    from scipy.special import betaincinv
+
+    from likeme.core import Model
+    from likeme.core.model import load_model
+
+    d = Domain.default()
+    counts = _counts(3)
+    model = Model.from_counts(counts, d, "aimed")
+    pseudo = aimed_pseudocounts(counts, aims(d), base=0.0)
+    assert np.array_equal(model.transitions.pseudo_counts_, pseudo)
+    total = counts.sum(axis=-1, keepdims=True) + pseudo.sum(axis=-1, keepdims=True)
+    want = np.where(total > 0, (counts + pseudo) / np.where(total > 0, total, 1), 0.0)
+    assert np.allclose(model.transitions.probs_, want, rtol=0, atol=1e-15)
+    assert Model.from_counts(counts, d, 0.0).transitions.pseudo_counts_ is None
+    # the credible bound is the Beta quantile of the plan action's own row
+    goals, lower = model.goals, model.goals.plan_p_lower(0.9)
+    targets = goals.targets_
+    for k, s, g in [(0, 0, 1), (1, 1, 2), (2, 0, 2)]:
+        a = goals.plan_action_[k, s, g]
+        if a < 0 or not goals.reachable_[k, s, g]:
+            continue
+        row = counts[k, s, a] + pseudo[k, s, a]
+        t = targets[g]
+        assert lower[k, s, g] == pytest.approx(betaincinv(row[t], row.sum() - row[t], 0.1),
+                                               abs=1e-9)
+    model.save(tmp_path / "m.json")
+    again = load_model(tmp_path / "m.json")
+    assert again.prior == "aimed"
+    assert np.array_equal(again.transitions.probs_, model.transitions.probs_)
