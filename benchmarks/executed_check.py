@@ -6,7 +6,8 @@ Models, all from the exploration bank of benchmarks/exploration.py (seed 1000):
 - uniform: the bank's trials 0..9 of every row (exactly ``likeme explore --trials 10
   --seed 1000``, whose trial seeds they are);
 - directed: the bank replayed in trial order by the directed planner (exactly ``likeme
-  explore --budget 360 --seed 1000``: the same choices see the same outcomes);
+  explore --budget 360 --seed 1000``, with ``--belief`` its ``--prior``: the same choices
+  see the same outcomes);
 each decided with prior 0 (the paper) and ``--prior eb`` (likeme.core.empirical_bayes).
 Executions: 40 per demonstration on the simulator, cached in ``--runs`` and shared by all
 models (runs depend on the deed and its scene seed only); the first call runs about 1300.
@@ -42,7 +43,7 @@ from likeme.experiments.executed import executed_table
 from likeme.experiments.exploration import Bank, bank_from_records, directed_counts
 from likeme.experiments.holdout import replayed_ece
 from likeme.explore import simulated_robot
-from likeme.explore.directed import DEFAULT_BATCH, DEFAULT_PRIOR, Planner
+from likeme.explore.directed import DEFAULT_BATCH, DEFAULT_BELIEF, Planner
 
 HERE = Path(__file__).resolve().parent
 BUDGET = 360  # the paper's: 10 trials per (kind, state, action)
@@ -57,10 +58,10 @@ def _uniform(bank: Bank, per_row: int) -> np.ndarray:
     return counts
 
 
-def _directed(bank: Bank, objective: str) -> np.ndarray:
+def _directed(bank: Bank, objective: str, belief: float | str) -> np.ndarray:
     d = bank.domain
     planner = Planner(d, kinds=d.kinds, states=d.start_states, actions=d.actions, focus=None,
-                      prior=DEFAULT_PRIOR, tau=0.5, batch=DEFAULT_BATCH, objective=objective)
+                      prior=belief, tau=0.5, batch=DEFAULT_BATCH, objective=objective)
     return directed_counts(bank, bank.outcomes, np.array([BUDGET]), planner)[0]
 
 
@@ -125,8 +126,11 @@ def main() -> None:
     p.add_argument("--objective", default=DEFAULT_OBJECTIVE)
     p.add_argument("--out", type=Path, default=HERE / "out" / "executed_check.json")
     p.add_argument("--replay-seeds", type=int, default=100)
+    p.add_argument("--belief", default=DEFAULT_BELIEF,
+                   help="the directed planner's belief: 'aimed' (default) or a pseudo-count")
     args = p.parse_args()
     domain = Domain.default()
+    belief = args.belief if args.belief == AIMED else float(args.belief)
     with open(args.bank) as fh:
         bank = bank_from_records([json.loads(line) for line in fh if line.strip()], domain)
     results = {}
@@ -134,8 +138,8 @@ def main() -> None:
     with RunCache(args.runs) as cache:
         per_row = BUDGET // int(bank.rows.sum())
         for name, counts in ((f"uniform {per_row} per row", _uniform(bank, per_row)),
-                             (f"directed ({args.objective}) {BUDGET}",
-                              _directed(bank, args.objective))):
+                             (f"directed ({args.objective}, belief {args.belief}) {BUDGET}",
+                              _directed(bank, args.objective, belief))):
             for prior in (0.0, fit_prior(counts), AIMED):
                 label = f"{name}, prior {'0' if prior == 0 else prior if prior == AIMED else 'eb'}"
                 results[label] = check(Model.from_counts(counts, domain, prior), cache,
