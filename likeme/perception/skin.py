@@ -71,8 +71,7 @@ class SkinModel:
         px = np.asarray(rgb, dtype=np.uint8)
         if px.size == 0:
             return np.zeros(px.shape[:-1], bool)
-        hsv = cv2.cvtColor(np.ascontiguousarray(px).reshape(-1, 1, 3),
-                           cv2.COLOR_RGB2HSV).reshape(-1, 3)
+        hsv = _hsv8(px.reshape(-1, 3))
         ok = self._hue_ok[hsv[:, 0]]
         ok &= hsv[:, 1] > self.s_min
         ok &= hsv[:, 2] > self.v_min
@@ -104,12 +103,19 @@ class SkinModel:
             else cls.default()
 
 
+def _hsv8(px: np.ndarray) -> np.ndarray:
+    """(N, 3) uint8 RGB (N > 0) -> (N, 3) uint8 HSV (H 0-180). The pixels go to OpenCV as
+    one image row: as a column (one pixel a row) the conversion took 20x longer, with the
+    same result (checked on all 2^24 colours)."""
+    return cv2.cvtColor(np.ascontiguousarray(px).reshape(1, -1, 3),
+                        cv2.COLOR_RGB2HSV).reshape(-1, 3)
+
+
 def _hsv(px: np.ndarray) -> np.ndarray:
     """(N, 3) uint8 RGB -> (N, 3) int16 HSV (H 0-180)."""
     if len(px) == 0:
         return np.zeros((0, 3), np.int16)
-    return cv2.cvtColor(np.ascontiguousarray(px).reshape(-1, 1, 3),
-                        cv2.COLOR_RGB2HSV).reshape(-1, 3).astype(np.int16)
+    return _hsv8(px).astype(np.int16)
 
 
 def _hue_distance(hue: np.ndarray, centre: float) -> np.ndarray:
