@@ -78,24 +78,38 @@ def _measure(blob: Blob, step: int) -> dict:
     top = blob.points[z >= 0.5 * (z10 + z90)]
     if len(top) < 3:
         top = blob.points
-    mean = top[:, :2].mean(axis=0)
+    mean = _mean(top[:, :2])
     x, y = float(mean[0]), float(mean[1])
     angle, size = _box(top[:, :2], mean)
+    n_px = len(blob.u)
+    u = np.add.reduce(blob.u, dtype=np.float64) / np.intp(n_px)   # (= u.mean(), as below)
+    v = np.add.reduce(blob.v, dtype=np.float64) / np.intp(n_px)
     return dict(centroid=(x, y), angle=angle, size=size, height=float(z90),
-                area_px=int(len(blob.u)) * step * step,
-                pixel_centroid=(float(blob.u.mean()), float(blob.v.mean())))
+                area_px=int(n_px) * step * step, pixel_centroid=(float(u), float(v)))
+
+
+def _mean(a: np.ndarray) -> np.ndarray:
+    """``a.mean(axis=0)`` of a float array, the same floats without numpy's Python
+    wrapper: its own two steps, a sum along axis 0 divided in place by the count."""
+    total = np.add.reduce(a, axis=0)
+    return np.true_divide(total, np.intp(len(a)), out=total, casting="unsafe")
 
 
 def _box(xy: np.ndarray, mean: np.ndarray | None = None) -> tuple[float, tuple[float, float]]:
     """Major-axis angle (principal axis of the points) and extents along the axes [m];
     ``mean``: the points' mean, if known."""
-    d = xy - (xy.mean(axis=0) if mean is None else mean)
+    d = xy - (_mean(xy) if mean is None else mean)
     sxx, syy, sxy = float(d[:, 0] @ d[:, 0]), float(d[:, 1] @ d[:, 1]), float(d[:, 0] @ d[:, 1])
     angle = 0.5 * math.atan2(2 * sxy, sxx - syy)  # the major eigenvector of the 2x2 scatter
     angle = (angle + math.pi / 2) % math.pi - math.pi / 2
     c, s = math.cos(angle), math.sin(angle)
     along, across = d @ np.array([c, s]), d @ np.array([-s, c])
-    return angle, (float(np.ptp(along)), float(np.ptp(across)))
+    return angle, (float(_ptp(along)), float(_ptp(across)))
+
+
+def _ptp(a: np.ndarray) -> np.floating:
+    """``np.ptp(a)`` of a 1-D array: its maximum less its minimum."""
+    return np.maximum.reduce(a) - np.minimum.reduce(a)
 
 
 def rotated_box(xy: np.ndarray) -> tuple[tuple[float, float], tuple[float, float], float]:
