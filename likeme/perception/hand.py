@@ -82,7 +82,8 @@ def _crosses(contours: Sequence[np.ndarray], outside: np.ndarray) -> list[bool]:
         return [bool(outside[c[:, 0, 1], c[:, 0, 0]].any()) for c in contours]
     pts = np.concatenate(contours)[:, 0]
     hit = outside[pts[:, 1], pts[:, 0]] > 0
-    starts = np.cumsum([0] + [len(c) for c in contours[:-1]])
+    lengths = np.fromiter(map(len, contours), np.intp, len(contours))
+    starts = np.cumsum(lengths) - lengths
     return np.logical_or.reduceat(hit, starts).tolist()
 
 

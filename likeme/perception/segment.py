@@ -108,6 +108,7 @@ class Segmentation:
 
 _GEOMETRY: dict[tuple, TableGeometry] = {}
 _CLOSE = cv2.getStructuringElement(cv2.MORPH_ELLIPSE, (5, 5))
+_FRINGE = np.ones((2 * HAND_FRINGE + 1,) * 2, np.uint8)
 
 
 def table_geometry(camera: Camera, step: int = 2, table: Table | None = None) -> TableGeometry:
@@ -184,9 +185,8 @@ def segment(frame: Frame, *, camera: Camera, background: Background, skin: SkinM
     tip = None
     has_hand = bool(hand.any())
     if has_hand:
-        hidx = np.flatnonzero(hand)
-        hidx = hidx[depth.ravel()[hidx] >= MIN_DEPTH_MM]   # (a pixel without a reading
-        sample = hidx[::max(1, -(-len(hidx) // HAND_SAMPLE))]  # would sit at the camera)
+        hidx = np.flatnonzero(hand & reading)   # (a pixel without a reading would sit
+        sample = hidx[::max(1, -(-len(hidx) // HAND_SAMPLE))]   # at the camera)
         hpts = _points(sample, depth, geo)
         out = geo.outside.ravel()[sample] > 0
         if out.any():
@@ -205,8 +205,7 @@ def segment(frame: Frame, *, camera: Camera, background: Background, skin: SkinM
                 has_hand = bool(len(hidx)) or bool(hand.any())
         hand_points = hpts
     if has_hand:
-        size = 2 * HAND_FRINGE + 1
-        ring = cv2.dilate(hand.view(np.uint8), np.ones((size, size), np.uint8))
+        ring = cv2.dilate(hand.view(np.uint8), _FRINGE)
         objects = fg & (ring == 0)
     min_area = min_area_frac * geo.table_area_px / (step * step)
     blobs = _blobs(objects, raw, depth, geo, min_area,
@@ -246,7 +245,8 @@ def components(mask: np.ndarray, min_area: float) -> list[tuple[np.ndarray, tupl
         return []
     h, w = mask.shape
     pts = np.concatenate(contours)[:, 0]
-    starts = np.cumsum([0] + [len(c) for c in contours[:-1]])
+    lengths = np.fromiter(map(len, contours), np.intp, len(contours))
+    starts = np.cumsum(lengths) - lengths
     x0, y0 = np.minimum.reduceat(pts, starts).T
     x1, y1 = np.maximum.reduceat(pts, starts).T + 1
     big = (hierarchy[0, :, 3] < 0) & (x0 > 0) & (y0 > 0) & (x1 < w) & (y1 < h) & \
