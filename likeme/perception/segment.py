@@ -20,7 +20,7 @@ the pipeline fast; blob pixels carry their full-resolution (u, v) and depth.
 
 Speed: every mask is a contiguous grid (one copy of the depth's grid pixels per frame, so
 flat indexing never copies), colours are looked up only at foreground pixels, and the
-components come from their outlines (``components``), not from a label image with
+components come from their outlines (``likeme.perception.components``), not from a label image with
 per-pixel statistics: the same components, with no pass over the image per label.
 """
 
@@ -34,6 +34,7 @@ import numpy as np
 
 from likeme.core.errors import FrameError
 from likeme.perception.background import Background
+from likeme.perception.components import components
 from likeme.perception.frames import Camera, Frame, validate_frame
 from likeme.perception.hand import Keep, find_hands, hand_tip, kept
 from likeme.perception.skin import SkinModel
@@ -231,30 +232,6 @@ def _points(idx: np.ndarray, depth: np.ndarray, geo: TableGeometry) -> np.ndarra
     return geo.origin + z[:, None] * geo.rays.reshape(-1, 3)[idx]
 
 
-def components(mask: np.ndarray, min_area: float) -> list[tuple[np.ndarray, tuple]]:
-    """The 8-connected components of ``mask`` (uint8) whose bounding box (x, y, w, h)
-    [grid px] does not touch the image border and holds at least ``min_area`` pixels:
-    (outer outline (n, 1, 2), box) each, in raster order of their first pixel. Outlines,
-    not labels: the outer border of each component is its top-level contour (RETR_CCOMP;
-    a component inside another's hole is top-level too) and its box is the outline's
-    extent, so no label image is written and no per-pixel statistics are gathered
-    (``tests/perception/test_segment_fast.py`` pins the same boxes as
-    ``cv2.connectedComponentsWithStats``)."""
-    contours, hierarchy = cv2.findContours(mask, cv2.RETR_CCOMP, cv2.CHAIN_APPROX_SIMPLE)
-    if not contours:
-        return []
-    h, w = mask.shape
-    pts = np.concatenate(contours)[:, 0]
-    lengths = np.fromiter(map(len, contours), np.intp, len(contours))
-    starts = np.cumsum(lengths) - lengths
-    x0, y0 = np.minimum.reduceat(pts, starts).T
-    x1, y1 = np.maximum.reduceat(pts, starts).T + 1
-    big = (hierarchy[0, :, 3] < 0) & (x0 > 0) & (y0 > 0) & (x1 < w) & (y1 < h) & \
-        ((x1 - x0) * (y1 - y0) >= min_area)
-    return [(contours[k], (int(x0[k]), int(y0[k]), int(x1[k] - x0[k]), int(y1[k] - y0[k])))
-            for k in np.flatnonzero(big)]
-
-
 def _blobs(mask: np.ndarray, raw: np.ndarray, depth: np.ndarray, geo: TableGeometry,
            min_area: float, arm_radius: float | None = None) -> list[Blob]:
     """Components of ``mask`` (uint8); their points are the ``raw`` foreground pixels.
@@ -270,16 +247,26 @@ def _blobs(mask: np.ndarray, raw: np.ndarray, depth: np.ndarray, geo: TableGeome
             vs += y0
             us += x0
             found.append((len(vs), x0, y0, vs, us))
+    found = [f for f in sorted(found, key=lambda f: (-f[0], f[1], f[2])) if f[0]]
+    if not found:
+        return []
+    # every blob's points at once (the same floats as blob by blob), then cut per blob
+    counts = np.array([f[0] for f in found])
+    starts = np.cumsum(counts) - counts
+    vs, us = np.concatenate([f[3] for f in found]), np.concatenate([f[4] for f in found])
+    pts = _points(vs * m.shape[1] + us, depth, geo)
+    low = pts[:, 2] <= MAX_HEIGHT
+    n_low = np.add.reduceat(low, starts, dtype=np.intp)
+    arm = np.zeros(len(found), bool) if arm_radius is None else np.logical_or.reduceat(
+        low & (pts[:, 0] ** 2 + pts[:, 1] ** 2 > arm_radius ** 2) & (pts[:, 2] > ARM_MIN_Z),
+        starts)
+    u, v = us * geo.step, vs * geo.step
     blobs = []
-    for _, _, _, vs, us in sorted(found, key=lambda f: (-f[0], f[1], f[2])):
-        pts = _points(vs * m.shape[1] + us, depth, geo)
-        keep = pts[:, 2] <= MAX_HEIGHT
-        if np.count_nonzero(keep) < min_area:
-            continue
-        if not keep.all():
-            vs, us, pts = vs[keep], us[keep], pts[keep]
-        if arm_radius is not None and np.any(
-                (pts[:, 0] ** 2 + pts[:, 1] ** 2 > arm_radius ** 2) & (pts[:, 2] > ARM_MIN_Z)):
-            continue
-        blobs.append(Blob(u=us * geo.step, v=vs * geo.step, points=pts))
+    for k in np.flatnonzero((n_low >= min_area) & ~arm):
+        part = slice(starts[k], starts[k] + counts[k])
+        if n_low[k] == counts[k]:
+            blobs.append(Blob(u=u[part], v=v[part], points=pts[part]))
+        else:
+            sel = low[part]
+            blobs.append(Blob(u=u[part][sel], v=v[part][sel], points=pts[part][sel]))
     return blobs

@@ -19,6 +19,7 @@ from likeme.perception.state import describe_blob, describe_blobs
 from likeme.spec import load_domain
 
 seg = importlib.import_module("likeme.perception.segment")
+components = importlib.import_module("likeme.perception.components").components
 
 
 def _mask(rng: np.random.Generator, shape=(120, 160)) -> np.ndarray:
@@ -68,7 +69,7 @@ def test_components_are_opencvs_labelled_components():
     for _ in range(60):
         mask = _mask(rng)
         min_area = float(rng.uniform(1, 60))
-        fast = sorted(box for _, box in seg.components(mask, min_area))
+        fast = sorted(box for _, box in components(mask, min_area))
         assert fast == sorted(_stats_components(mask, min_area)[1])
 
 
@@ -78,7 +79,7 @@ def test_filled_outlines_hold_the_same_pixels_as_the_label_path():
         mask = _mask(rng)
         raw = mask & (rng.uniform(size=mask.shape) > 0.2).astype(np.uint8)
         fast = []
-        for outline, (x0, y0, cw, ch) in seg.components(mask, 20.0):
+        for outline, (x0, y0, cw, ch) in components(mask, 20.0):
             sub = np.zeros((ch, cw), np.uint8)
             cv2.drawContours(sub, [outline], -1, 1, thickness=cv2.FILLED, offset=(-x0, -y0))
             sub &= raw[y0:y0 + ch, x0:x0 + cw]
