@@ -221,7 +221,11 @@ def _skin(color: np.ndarray, fg: np.ndarray, skin: SkinModel, geo: TableGeometry
     skin_mask = np.zeros(fg.shape, np.uint8)
     idx = np.flatnonzero(fg.view(bool))   # (a bool view: ~10x faster than on uint8)
     if idx.size:
-        colors = np.take(color.reshape(-1, 3), geo.full_index[idx], axis=0)
+        if color.flags.c_contiguous:
+            colors = np.take(color.reshape(-1, 3), geo.full_index[idx], axis=0)
+        else:   # (a flat view would be a copy of the whole image)
+            vs, us = np.divmod(idx, fg.shape[1])
+            colors = color[vs * geo.step, us * geo.step]
         skin_mask.ravel()[idx[skin.classify(colors)]] = 1
     return skin_mask
 

@@ -123,3 +123,23 @@ def test_one_state_call_per_frame_is_the_classifier_of_each_blob():
     many = describe_blobs(blobs, domain=domain)
     assert many == [describe_blob(b, domain=domain) for b in blobs]
     assert [d.state for d in many] == [domain.state_of(d.centroid) for d in many]
+
+
+def test_skin_pixels_are_the_same_from_a_non_contiguous_image(camera):
+    geo = seg.table_geometry(camera, 2)
+    rng = np.random.default_rng(4)
+    color = rng.integers(0, 256, (camera.height, camera.width, 3), dtype=np.uint8)
+    fg = (rng.uniform(size=geo.table.shape) < 0.2).astype(np.uint8)
+    flat = seg._skin(color, fg, SkinModel(), geo)
+    assert flat.any()
+    assert np.array_equal(flat, seg._skin(np.asfortranarray(color), fg, SkinModel(), geo))
+
+
+def test_means_and_extents_are_numpys():
+    from likeme.perception.state import _mean, _ptp
+
+    rng = np.random.default_rng(5)
+    for n in (3, 17, 200, 5000):
+        a = rng.normal(0, 0.3, (n, 3)).astype(np.float32)[:, :2]
+        assert np.array_equal(_mean(a), a.mean(axis=0))
+        assert _ptp(a[:, 0].astype(np.float64)) == np.ptp(a[:, 0].astype(np.float64))
