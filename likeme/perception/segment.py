@@ -182,29 +182,7 @@ def segment(frame: Frame, *, camera: Camera, background: Background, skin: SkinM
     skin_mask = _skin(frame.color, fg, skin, geo)
     hand, entry = find_hands(skin_mask, fg, geo.outside)
     objects = fg
-    hand_points = np.zeros((0, 3), np.float32)
-    tip = None
-    has_hand = bool(hand.any())
-    if has_hand:
-        hidx = np.flatnonzero(hand & reading)   # (a pixel without a reading would sit
-        sample = hidx[::max(1, -(-len(hidx) // HAND_SAMPLE))]   # at the camera)
-        hpts = _points(sample, depth, geo)
-        out = geo.outside.ravel()[sample] > 0
-        if out.any():
-            entry_pts = hpts[out]
-        else:
-            entry = entry[depth.ravel()[entry] >= MIN_DEPTH_MM]
-            entry_pts = _points(entry[::max(1, len(entry) // ENTRY_SAMPLE)], depth, geo)
-        tip = hand_tip(hpts, entry_pts)
-        if keep:   # every hand pixel's point, to carve the kept ones out
-            carve = kept(_points(hidx, depth, geo), keep, tip)
-            if carve.any():
-                hand.ravel()[hidx[carve]] = False
-                hidx = hidx[~carve]
-                sample = hidx[::max(1, -(-len(hidx) // HAND_SAMPLE))]
-                hpts = _points(sample, depth, geo)
-                has_hand = bool(len(hidx)) or bool(hand.any())
-        hand_points = hpts
+    hand_points, tip, has_hand = _hand(hand, reading, depth, geo, entry, keep)
     if has_hand:
         ring = cv2.dilate(hand.view(np.uint8), _FRINGE)
         objects = fg & (ring == 0)
@@ -213,6 +191,33 @@ def segment(frame: Frame, *, camera: Camera, background: Background, skin: SkinM
                    arm_radius=geo.radius + ARM_BEYOND if has_hand else None)
     return Segmentation(step=step, foreground=fg.view(bool), skin=skin_mask.view(bool),
                         hand=hand, blobs=blobs, hand_points=hand_points, tip=tip)
+
+
+def _hand(hand: np.ndarray, reading: np.ndarray, depth: np.ndarray, geo: TableGeometry,
+          entry: np.ndarray, keep: Sequence[Keep]
+          ) -> tuple[np.ndarray, tuple[float, float] | None, bool]:
+    """The hand's sampled table points (n, 3) [m], its tip and whether a hand is left,
+    after carving the ``keep`` regions out of ``hand`` (h, w) bool (in place)."""
+    if not hand.any():
+        return np.zeros((0, 3), np.float32), None, False
+    hidx = np.flatnonzero(hand & reading)   # (a pixel without a reading would sit
+    sample = hidx[::max(1, -(-len(hidx) // HAND_SAMPLE))]   # at the camera)
+    hpts = _points(sample, depth, geo)
+    out = geo.outside.ravel()[sample] > 0
+    if out.any():
+        entry_pts = hpts[out]
+    else:
+        entry = entry[depth.ravel()[entry] >= MIN_DEPTH_MM]
+        entry_pts = _points(entry[::max(1, len(entry) // ENTRY_SAMPLE)], depth, geo)
+    tip = hand_tip(hpts, entry_pts)
+    if keep:   # every hand pixel's point, to carve the kept ones out
+        carve = kept(_points(hidx, depth, geo), keep, tip)
+        if carve.any():
+            hand.ravel()[hidx[carve]] = False
+            hidx = hidx[~carve]
+            sample = hidx[::max(1, -(-len(hidx) // HAND_SAMPLE))]
+            return _points(sample, depth, geo), tip, bool(len(hidx)) or bool(hand.any())
+    return hpts, tip, True
 
 
 def _skin(color: np.ndarray, fg: np.ndarray, skin: SkinModel, geo: TableGeometry
