@@ -19,9 +19,9 @@ the pipeline fast; blob pixels carry their full-resolution (u, v) and depth.
   reading).
 
 Speed: every mask is a contiguous grid (one copy of the depth's grid pixels per frame, so
-flat indexing never copies), colours are looked up only at foreground pixels, and the
-components come from their outlines (``likeme.perception.components``), not from a label image with
-per-pixel statistics: the same components, with no pass over the image per label.
+flat indexing never copies), colours are looked up only at foreground pixels, the
+components come from their outlines (``likeme.perception.components``), not from a label
+image with per-pixel statistics, and every blob's points are back-projected at once.
 """
 
 from __future__ import annotations
