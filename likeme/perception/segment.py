@@ -256,7 +256,8 @@ def _blobs(mask: np.ndarray, raw: np.ndarray, depth: np.ndarray, geo: TableGeome
             vs += y0
             us += x0
             found.append((len(vs), x0, y0, vs, us))
-    found = [f for f in sorted(found, key=lambda f: (-f[0], f[1], f[2])) if f[0]]
+    # largest first, then by box corner and first pixel (raster order): a fixed order
+    found = sorted((f for f in found if f[0]), key=lambda f: (-f[0], f[1], f[2], f[3][0], f[4][0]))
     if not found:
         return []
     # every blob's points at once (the same floats as blob by blob), then cut per blob
