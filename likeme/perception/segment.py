@@ -185,7 +185,7 @@ def segment(frame: Frame, *, camera: Camera, background: Background, skin: SkinM
     hand_points, tip, has_hand = _hand(hand, reading, depth, geo, entry, keep)
     if has_hand:
         ring = cv2.dilate(hand.view(np.uint8), _FRINGE)
-        objects = fg & (ring == 0)
+        objects = cv2.subtract(fg, ring)   # (0/1 masks: fg where no ring, saturated)
     min_area = min_area_frac * geo.table_area_px / (step * step)
     blobs = _blobs(objects, raw, depth, geo, min_area,
                    arm_radius=geo.radius + ARM_BEYOND if has_hand else None)
