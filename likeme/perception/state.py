@@ -25,12 +25,13 @@ import numpy as np
 
 from likeme.perception.background import Background
 from likeme.perception.frames import Camera, Frame
-from likeme.perception.merge import split_merged
+from likeme.perception.merge import pixel_chroma, split_merged
 from likeme.perception.segment import MIN_AREA_FRAC, Blob, segment
 from likeme.perception.skin import SkinModel
 from likeme.spec import DomainSpec, load_domain
 
-__all__ = ["Detection", "detect", "describe_blob", "describe_blobs", "rotated_box"]
+__all__ = ["Detection", "detect", "describe_blob", "describe_blobs", "rotated_box",
+           "chroma"]
 
 
 @dataclass(frozen=True)
@@ -41,6 +42,8 @@ class Detection:
     in [-pi/2, pi/2).  size: (length, width) of the top's rotated box [m].  height: top of
     the object above the table plane [m] (90th percentile).  area_px: full-res pixels.
     pixel_centroid: (u, v) [px].  state: the domain's state of the centroid.
+    chroma: mean chromaticity (r, g) / (r + g + b) of its pixels (blind to shading; None:
+    colours not given).
     """
 
     centroid: tuple[float, float]
@@ -50,26 +53,32 @@ class Detection:
     area_px: int
     pixel_centroid: tuple[float, float]
     state: str
+    chroma: tuple[float, float] | None = None
 
 
-def describe_blob(blob: Blob, *, domain: DomainSpec, step: int = 2) -> Detection:
-    """Centroid, box, height and state (in ``domain``) of one blob."""
-    return describe_blobs([blob], domain=domain, step=step)[0]
+def describe_blob(blob: Blob, *, domain: DomainSpec, step: int = 2,
+                  colors: np.ndarray | None = None) -> Detection:
+    """Centroid, box, height and state (in ``domain``) of one blob; with ``colors`` (N, 3)
+    uint8 RGB of (some of) its pixels, its chroma too."""
+    return describe_blobs([blob], domain=domain, step=step,
+                          colors=None if colors is None else [colors])[0]
 
 
-def describe_blobs(blobs: Sequence[Blob], *, domain: DomainSpec, step: int = 2
-                   ) -> list[Detection]:
-    """``describe_blob`` of each blob, their states classified in one call."""
+def describe_blobs(blobs: Sequence[Blob], *, domain: DomainSpec, step: int = 2,
+                   colors: Sequence[np.ndarray] | None = None) -> list[Detection]:
+    """``describe_blob`` of each blob, their states classified in one call; ``colors``:
+    per blob, its colours (or None)."""
     if not blobs:
         return []
     parts = [_measure(b, step) for b in blobs]
     states = domain.state_index(np.array([p["centroid"] for p in parts]))
-    return [Detection(**p, state=domain.domain.states[int(k)])
-            for p, k in zip(parts, states, strict=True)]
+    tints = [None] * len(blobs) if colors is None else [chroma(c) for c in colors]
+    return [Detection(**p, state=domain.domain.states[int(k)], chroma=c)
+            for p, k, c in zip(parts, states, tints, strict=True)]
 
 
 def _measure(blob: Blob, step: int) -> dict:
-    """A Detection's fields of one blob, all but its state."""
+    """A Detection's fields of one blob, all but its state and chroma."""
     z = blob.points[:, 2]
     n = len(z)
     k10, k90 = int(0.1 * (n - 1)), int(0.9 * (n - 1))
@@ -93,6 +102,12 @@ def _mean(a: np.ndarray) -> np.ndarray:
     wrapper: its own two steps, a sum along axis 0 divided in place by the count."""
     total = np.add.reduce(a, axis=0)
     return np.true_divide(total, np.intp(len(a)), out=total, casting="unsafe")
+
+
+def chroma(colors: np.ndarray) -> tuple[float, float]:
+    """Mean chromaticity (r, g) / (r + g + b) of (N, 3) uint8 RGB colours (+1 each: no 0/0)."""
+    r, g = pixel_chroma(colors).mean(axis=0)
+    return float(r), float(g)
 
 
 def _box(xy: np.ndarray, mean: np.ndarray | None = None) -> tuple[float, tuple[float, float]]:
