@@ -19,6 +19,7 @@ from likeme.perception.state import describe_blob, describe_blobs
 from likeme.spec import load_domain
 
 seg = importlib.import_module("likeme.perception.segment")
+components = importlib.import_module("likeme.perception.components").components
 
 
 def _mask(rng: np.random.Generator, shape=(120, 160)) -> np.ndarray:
@@ -68,7 +69,7 @@ def test_components_are_opencvs_labelled_components():
     for _ in range(60):
         mask = _mask(rng)
         min_area = float(rng.uniform(1, 60))
-        fast = sorted(box for _, box in seg.components(mask, min_area))
+        fast = sorted(box for _, box in components(mask, min_area))
         assert fast == sorted(_stats_components(mask, min_area)[1])
 
 
@@ -78,7 +79,7 @@ def test_filled_outlines_hold_the_same_pixels_as_the_label_path():
         mask = _mask(rng)
         raw = mask & (rng.uniform(size=mask.shape) > 0.2).astype(np.uint8)
         fast = []
-        for outline, (x0, y0, cw, ch) in seg.components(mask, 20.0):
+        for outline, (x0, y0, cw, ch) in components(mask, 20.0):
             sub = np.zeros((ch, cw), np.uint8)
             cv2.drawContours(sub, [outline], -1, 1, thickness=cv2.FILLED, offset=(-x0, -y0))
             sub &= raw[y0:y0 + ch, x0:x0 + cw]
@@ -122,3 +123,23 @@ def test_one_state_call_per_frame_is_the_classifier_of_each_blob():
     many = describe_blobs(blobs, domain=domain)
     assert many == [describe_blob(b, domain=domain) for b in blobs]
     assert [d.state for d in many] == [domain.state_of(d.centroid) for d in many]
+
+
+def test_skin_pixels_are_the_same_from_a_non_contiguous_image(camera):
+    geo = seg.table_geometry(camera, 2)
+    rng = np.random.default_rng(4)
+    color = rng.integers(0, 256, (camera.height, camera.width, 3), dtype=np.uint8)
+    fg = (rng.uniform(size=geo.table.shape) < 0.2).astype(np.uint8)
+    flat = seg._skin(color, fg, SkinModel(), geo)
+    assert flat.any()
+    assert np.array_equal(flat, seg._skin(np.asfortranarray(color), fg, SkinModel(), geo))
+
+
+def test_means_and_extents_are_numpys():
+    from likeme.perception.state import _mean, _ptp
+
+    rng = np.random.default_rng(5)
+    for n in (3, 17, 200, 5000):
+        a = rng.normal(0, 0.3, (n, 3)).astype(np.float32)[:, :2]
+        assert np.array_equal(_mean(a), a.mean(axis=0))
+        assert _ptp(a[:, 0].astype(np.float64)) == np.ptp(a[:, 0].astype(np.float64))
