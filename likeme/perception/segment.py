@@ -19,9 +19,9 @@ the pipeline fast; blob pixels carry their full-resolution (u, v) and depth.
   reading).
 
 Speed: every mask is a contiguous grid (one copy of the depth's grid pixels per frame, so
-flat indexing never copies), colours are looked up only at foreground pixels, and the
-components come from their outlines (``components``), not from a label image with
-per-pixel statistics: the same components, with no pass over the image per label.
+flat indexing never copies), colours are looked up only at foreground pixels, the
+components come from their outlines (``likeme.perception.components``), not from a label
+image with per-pixel statistics, and every blob's points are back-projected at once.
 """
 
 from __future__ import annotations
@@ -34,6 +34,7 @@ import numpy as np
 
 from likeme.core.errors import FrameError
 from likeme.perception.background import Background
+from likeme.perception.components import components
 from likeme.perception.frames import Camera, Frame, validate_frame
 from likeme.perception.hand import Keep, find_hands, hand_tip, kept
 from likeme.perception.skin import SkinModel
@@ -108,6 +109,7 @@ class Segmentation:
 
 _GEOMETRY: dict[tuple, TableGeometry] = {}
 _CLOSE = cv2.getStructuringElement(cv2.MORPH_ELLIPSE, (5, 5))
+_FRINGE = np.ones((2 * HAND_FRINGE + 1,) * 2, np.uint8)
 
 
 def table_geometry(camera: Camera, step: int = 2, table: Table | None = None) -> TableGeometry:
@@ -180,39 +182,42 @@ def segment(frame: Frame, *, camera: Camera, background: Background, skin: SkinM
     skin_mask = _skin(frame.color, fg, skin, geo)
     hand, entry = find_hands(skin_mask, fg, geo.outside)
     objects = fg
-    hand_points = np.zeros((0, 3), np.float32)
-    tip = None
-    has_hand = bool(hand.any())
+    hand_points, tip, has_hand = _hand(hand, reading, depth, geo, entry, keep)
     if has_hand:
-        hidx = np.flatnonzero(hand)
-        hidx = hidx[depth.ravel()[hidx] >= MIN_DEPTH_MM]   # (a pixel without a reading
-        sample = hidx[::max(1, -(-len(hidx) // HAND_SAMPLE))]  # would sit at the camera)
-        hpts = _points(sample, depth, geo)
-        out = geo.outside.ravel()[sample] > 0
-        if out.any():
-            entry_pts = hpts[out]
-        else:
-            entry = entry[depth.ravel()[entry] >= MIN_DEPTH_MM]
-            entry_pts = _points(entry[::max(1, len(entry) // ENTRY_SAMPLE)], depth, geo)
-        tip = hand_tip(hpts, entry_pts)
-        if keep:   # every hand pixel's point, to carve the kept ones out
-            carve = kept(_points(hidx, depth, geo), keep, tip)
-            if carve.any():
-                hand.ravel()[hidx[carve]] = False
-                hidx = hidx[~carve]
-                sample = hidx[::max(1, -(-len(hidx) // HAND_SAMPLE))]
-                hpts = _points(sample, depth, geo)
-                has_hand = bool(len(hidx)) or bool(hand.any())
-        hand_points = hpts
-    if has_hand:
-        size = 2 * HAND_FRINGE + 1
-        ring = cv2.dilate(hand.view(np.uint8), np.ones((size, size), np.uint8))
-        objects = fg & (ring == 0)
+        ring = cv2.dilate(hand.view(np.uint8), _FRINGE)
+        objects = cv2.subtract(fg, ring)   # (0/1 masks: fg where no ring, saturated)
     min_area = min_area_frac * geo.table_area_px / (step * step)
     blobs = _blobs(objects, raw, depth, geo, min_area,
                    arm_radius=geo.radius + ARM_BEYOND if has_hand else None)
     return Segmentation(step=step, foreground=fg.view(bool), skin=skin_mask.view(bool),
                         hand=hand, blobs=blobs, hand_points=hand_points, tip=tip)
+
+
+def _hand(hand: np.ndarray, reading: np.ndarray, depth: np.ndarray, geo: TableGeometry,
+          entry: np.ndarray, keep: Sequence[Keep]
+          ) -> tuple[np.ndarray, tuple[float, float] | None, bool]:
+    """The hand's sampled table points (n, 3) [m], its tip and whether a hand is left,
+    after carving the ``keep`` regions out of ``hand`` (h, w) bool (in place)."""
+    if not hand.any():
+        return np.zeros((0, 3), np.float32), None, False
+    hidx = np.flatnonzero(hand & reading)   # (a pixel without a reading would sit
+    sample = hidx[::max(1, -(-len(hidx) // HAND_SAMPLE))]   # at the camera)
+    hpts = _points(sample, depth, geo)
+    out = geo.outside.ravel()[sample] > 0
+    if out.any():
+        entry_pts = hpts[out]
+    else:
+        entry = entry[depth.ravel()[entry] >= MIN_DEPTH_MM]
+        entry_pts = _points(entry[::max(1, len(entry) // ENTRY_SAMPLE)], depth, geo)
+    tip = hand_tip(hpts, entry_pts)
+    if keep:   # every hand pixel's point, to carve the kept ones out
+        carve = kept(_points(hidx, depth, geo), keep, tip)
+        if carve.any():
+            hand.ravel()[hidx[carve]] = False
+            hidx = hidx[~carve]
+            sample = hidx[::max(1, -(-len(hidx) // HAND_SAMPLE))]
+            return _points(sample, depth, geo), tip, bool(len(hidx)) or bool(hand.any())
+    return hpts, tip, True
 
 
 def _skin(color: np.ndarray, fg: np.ndarray, skin: SkinModel, geo: TableGeometry
@@ -221,7 +226,11 @@ def _skin(color: np.ndarray, fg: np.ndarray, skin: SkinModel, geo: TableGeometry
     skin_mask = np.zeros(fg.shape, np.uint8)
     idx = np.flatnonzero(fg.view(bool))   # (a bool view: ~10x faster than on uint8)
     if idx.size:
-        colors = np.take(color.reshape(-1, 3), geo.full_index[idx], axis=0)
+        if color.flags.c_contiguous:
+            colors = np.take(color.reshape(-1, 3), geo.full_index[idx], axis=0)
+        else:   # (a flat view would be a copy of the whole image)
+            vs, us = np.divmod(idx, fg.shape[1])
+            colors = color[vs * geo.step, us * geo.step]
         skin_mask.ravel()[idx[skin.classify(colors)]] = 1
     return skin_mask
 
@@ -230,29 +239,6 @@ def _points(idx: np.ndarray, depth: np.ndarray, geo: TableGeometry) -> np.ndarra
     """Table points (n, 3) [m] of flat grid indices ``idx``."""
     z = depth.ravel()[idx].astype(np.float32) / 1000.0
     return geo.origin + z[:, None] * geo.rays.reshape(-1, 3)[idx]
-
-
-def components(mask: np.ndarray, min_area: float) -> list[tuple[np.ndarray, tuple]]:
-    """The 8-connected components of ``mask`` (uint8) whose bounding box (x, y, w, h)
-    [grid px] does not touch the image border and holds at least ``min_area`` pixels:
-    (outer outline (n, 1, 2), box) each, in raster order of their first pixel. Outlines,
-    not labels: the outer border of each component is its top-level contour (RETR_CCOMP;
-    a component inside another's hole is top-level too) and its box is the outline's
-    extent, so no label image is written and no per-pixel statistics are gathered
-    (``tests/perception/test_segment_fast.py`` pins the same boxes as
-    ``cv2.connectedComponentsWithStats``)."""
-    contours, hierarchy = cv2.findContours(mask, cv2.RETR_CCOMP, cv2.CHAIN_APPROX_SIMPLE)
-    if not contours:
-        return []
-    h, w = mask.shape
-    pts = np.concatenate(contours)[:, 0]
-    starts = np.cumsum([0] + [len(c) for c in contours[:-1]])
-    x0, y0 = np.minimum.reduceat(pts, starts).T
-    x1, y1 = np.maximum.reduceat(pts, starts).T + 1
-    big = (hierarchy[0, :, 3] < 0) & (x0 > 0) & (y0 > 0) & (x1 < w) & (y1 < h) & \
-        ((x1 - x0) * (y1 - y0) >= min_area)
-    return [(contours[k], (int(x0[k]), int(y0[k]), int(x1[k] - x0[k]), int(y1[k] - y0[k])))
-            for k in np.flatnonzero(big)]
 
 
 def _blobs(mask: np.ndarray, raw: np.ndarray, depth: np.ndarray, geo: TableGeometry,
@@ -270,16 +256,27 @@ def _blobs(mask: np.ndarray, raw: np.ndarray, depth: np.ndarray, geo: TableGeome
             vs += y0
             us += x0
             found.append((len(vs), x0, y0, vs, us))
+    # largest first, then by box corner and first pixel (raster order): a fixed order
+    found = sorted((f for f in found if f[0]), key=lambda f: (-f[0], f[1], f[2], f[3][0], f[4][0]))
+    if not found:
+        return []
+    # every blob's points at once (the same floats as blob by blob), then cut per blob
+    counts = np.array([f[0] for f in found])
+    starts = np.cumsum(counts) - counts
+    vs, us = np.concatenate([f[3] for f in found]), np.concatenate([f[4] for f in found])
+    pts = _points(vs * m.shape[1] + us, depth, geo)
+    low = pts[:, 2] <= MAX_HEIGHT
+    n_low = np.add.reduceat(low, starts, dtype=np.intp)
+    arm = np.zeros(len(found), bool) if arm_radius is None else np.logical_or.reduceat(
+        low & (pts[:, 0] ** 2 + pts[:, 1] ** 2 > arm_radius ** 2) & (pts[:, 2] > ARM_MIN_Z),
+        starts)
+    u, v = us * geo.step, vs * geo.step
     blobs = []
-    for _, _, _, vs, us in sorted(found, key=lambda f: (-f[0], f[1], f[2])):
-        pts = _points(vs * m.shape[1] + us, depth, geo)
-        keep = pts[:, 2] <= MAX_HEIGHT
-        if np.count_nonzero(keep) < min_area:
-            continue
-        if not keep.all():
-            vs, us, pts = vs[keep], us[keep], pts[keep]
-        if arm_radius is not None and np.any(
-                (pts[:, 0] ** 2 + pts[:, 1] ** 2 > arm_radius ** 2) & (pts[:, 2] > ARM_MIN_Z)):
-            continue
-        blobs.append(Blob(u=us * geo.step, v=vs * geo.step, points=pts))
+    for k in np.flatnonzero((n_low >= min_area) & ~arm):
+        part = slice(starts[k], starts[k] + counts[k])
+        if n_low[k] == counts[k]:
+            blobs.append(Blob(u=u[part], v=v[part], points=pts[part]))
+        else:
+            sel = low[part]
+            blobs.append(Blob(u=u[part][sel], v=v[part][sel], points=pts[part][sel]))
     return blobs
