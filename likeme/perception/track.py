@@ -57,6 +57,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from likeme.perception.assign import best_assignment
 from likeme.perception.merge import Prior
 from likeme.perception.state import Detection
 
@@ -250,34 +251,11 @@ def _greedy(tracks: list[Track], dets: list[Detection], free: list[int], gates: 
     out: list[tuple[int, int]] = []
     left = list(free)
     for group in groups:
-        pairs = _best(group, left, lambda ti, d: _cost(tracks[ti], dets[d], hidden[ti],
+        pairs = best_assignment(group, left, lambda ti, d: _cost(tracks[ti], dets[d], hidden[ti],
                                                        same_colour), gates)
         out.extend(pairs)
         left = [d for d in left if d not in {d for _, d in pairs}]
     return out
-
-
-def _best(rows: list[int], cols: list[int], cost, gates: list[float]) -> list[tuple[int, int]]:
-    """The assignment of rows to cols (cost <= the row's gate) with the most pairs, then
-    the least total cost; exhaustive, as there are only a few objects (at most
-    max_objects + 1 tracks)."""
-    c = {(r, k): cost(r, k) for r in rows for k in cols}
-    best: list = [0, 0.0, []]
-
-    def search(i: int, used: frozenset, pairs: list, total: float) -> None:
-        if i == len(rows):
-            if len(pairs) > best[0] or (len(pairs) == best[0] and total < best[1] - 1e-12):
-                best[:] = [len(pairs), total, list(pairs)]
-            return
-        search(i + 1, used, pairs, total)  # row i unmatched
-        for k in cols:
-            if k not in used and c[rows[i], k] <= gates[rows[i]] and c[rows[i], k] < math.inf:
-                pairs.append((rows[i], k))
-                search(i + 1, used | {k}, pairs, total + c[rows[i], k])
-                pairs.pop()
-
-    search(0, frozenset(), [], 0.0)
-    return best[2]
 
 
 def _cost(t: Track, det: Detection, hidden: bool, same_colour: bool) -> float:
