@@ -69,6 +69,13 @@ class Camera:
     table_radius: float = 0.6
     max_objects: int = 3
     extra: Mapping[str, Any] = field(default_factory=dict)
+    #: this camera's table geometry per (grid step, table outline), made on first use by
+    #: ``likeme.perception.segment.table_geometry``: owned by the camera, not the module
+    geometry_memo: dict = field(default_factory=dict, init=False, repr=False, compare=False)
+
+    def __getstate__(self) -> dict:
+        """A pickled camera (e.g. sent to a worker) leaves its memo behind."""
+        return {**self.__dict__, "geometry_memo": {}}
 
     @property
     def intrinsics(self) -> np.ndarray:

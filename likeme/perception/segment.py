@@ -107,22 +107,21 @@ class Segmentation:
     tip: tuple[float, float] | None = None
 
 
-_GEOMETRY: dict[tuple, TableGeometry] = {}
 _CLOSE = cv2.getStructuringElement(cv2.MORPH_ELLIPSE, (5, 5))
 _FRINGE = np.ones((2 * HAND_FRINGE + 1,) * 2, np.uint8)
 
 
 def table_geometry(camera: Camera, step: int = 2, table: Table | None = None) -> TableGeometry:
-    """The (cached) TableGeometry of a camera; ``table``: the outline to mask (None: the
-    disc of ``camera.table_radius``)."""
+    """The TableGeometry of a camera; ``table``: the outline to mask (None: the disc of
+    ``camera.table_radius``). Made once per camera, grid step and outline, and kept in the
+    camera's own ``geometry_memo`` (a frozen camera: its geometry cannot go stale; the
+    memo goes with the camera, nothing outlives it in this module)."""
     pose = np.asarray(camera.camera_to_table, dtype=float)
-    key = (camera.width, camera.height, camera.fx, camera.fy, camera.cx, camera.cy,
-           pose.tobytes(), camera.table_radius, step, table)
-    if key not in _GEOMETRY:
-        if len(_GEOMETRY) > 32:
-            _GEOMETRY.clear()
-        _GEOMETRY[key] = _build_geometry(camera, pose, step, table)
-    return _GEOMETRY[key]
+    key = (step, table, pose.tobytes())
+    memo = camera.geometry_memo
+    if key not in memo:
+        memo[key] = _build_geometry(camera, pose, step, table)
+    return memo[key]
 
 
 def _build_geometry(camera: Camera, pose: np.ndarray, step: int,

@@ -143,3 +143,18 @@ def test_means_and_extents_are_numpys():
         a = rng.normal(0, 0.3, (n, 3)).astype(np.float32)[:, :2]
         assert np.array_equal(_mean(a), a.mean(axis=0))
         assert _ptp(a[:, 0].astype(np.float64)) == np.ptp(a[:, 0].astype(np.float64))
+
+
+def test_table_geometry_is_made_once_per_camera_and_stays_with_it(camera):
+    import pickle
+    from dataclasses import replace
+
+    fresh = replace(camera)  # a new camera object: a memo of its own
+    geo = seg.table_geometry(fresh, 2)
+    assert seg.table_geometry(fresh, 2) is geo
+    assert seg.table_geometry(fresh, 1) is not geo and len(fresh.geometry_memo) == 2
+    moved = replace(fresh, camera_to_table=fresh.camera_to_table @ np.diag([1, 1, 1, 1.0]))
+    assert moved.geometry_memo == {}
+    sent = pickle.loads(pickle.dumps(fresh))  # e.g. to a worker: the memo stays behind
+    assert sent.geometry_memo == {}
+    assert np.array_equal(seg.table_geometry(sent, 2).table, geo.table)
