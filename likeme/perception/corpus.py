@@ -19,7 +19,6 @@ single seeds of it.
 from __future__ import annotations
 
 import math
-from functools import cache
 
 import numpy as np
 
@@ -46,9 +45,9 @@ SKIN_DARK, SKIN_LIGHT = (115, 64, 41), (225, 165, 130)
 MATCH = 0.06  # [m] a read object is the true object that started this near
 
 
-@cache
 def _domain():
-    """The paper's domain: the state classifier perception and the truth share."""
+    """The paper's domain: the state classifier perception and the truth share (the
+    shipped file, parsed once by ``load_domain``)."""
     return load_domain(None)
 
 

@@ -55,6 +55,9 @@ def load_domain(path: str | Path | None) -> DomainSpec:
 
 @lru_cache(maxsize=1)
 def _paper() -> DomainSpec:
+    """The shipped paper domain, parsed once: a packaged file that cannot change while the
+    process runs, read into a frozen DomainSpec (the one module-level memo of the package,
+    holding a constant; ``_paper.cache_clear()`` drops it)."""
     text = resources.files("likeme").joinpath("data/domains/paper.toml").read_text("utf-8")
     return parse_domain(load_toml(text, where=PAPER, error=DomainError), where=PAPER)
 
