@@ -18,6 +18,7 @@ from likeme.explore import explore
 ARGS = ["--kinds", "chicken", "--states", "left", "--actions", "push_right", "place_right",
         "--trials", "6", "--seed", "11"]
 N = 12
+ATTEMPTS = 3  # tries to catch an exploration in the middle (see _explore_in_the_middle)
 
 
 def _cli(*args: str, **kw) -> subprocess.CompletedProcess:
@@ -63,6 +64,20 @@ def _explore_until_two_trials(log, **popen) -> subprocess.Popen:
     return proc
 
 
+def _explore_in_the_middle(log, **popen) -> subprocess.Popen:
+    """:func:`_explore_until_two_trials`, still running with trials to go. On a loaded
+    machine this test's own process may wake too late and find the run over; then it starts
+    again on a fresh log (at most ``ATTEMPTS`` times), so an interruption is always tested
+    in the middle of a run."""
+    for _ in range(ATTEMPTS):
+        proc = _explore_until_two_trials(log, **popen)
+        if proc.poll() is None and log.read_bytes().count(b"\n") - 1 < N - 1:
+            return proc
+        proc.communicate(timeout=300)
+        log.unlink(missing_ok=True)
+    pytest.fail(f"the exploration ended before it could be interrupted, {ATTEMPTS} times")
+
+
 @pytest.fixture(scope="module")
 def uninterrupted(tmp_path_factory):
     log = tmp_path_factory.mktemp("full") / "log.jsonl"
@@ -93,7 +108,7 @@ def test_uninterrupted_log_is_complete_and_learnable(uninterrupted):
 def test_killed_then_resumed_equals_uninterrupted(uninterrupted, tmp_path):
     full, _ = uninterrupted
     log = tmp_path / "log.jsonl"
-    proc = _explore_until_two_trials(log, stdout=subprocess.DEVNULL,
+    proc = _explore_in_the_middle(log, stdout=subprocess.DEVNULL,
                                      stderr=subprocess.DEVNULL)
     workers = _children(proc.pid)
     assert len(workers) >= 2, "two worker processes should be running"
@@ -151,7 +166,7 @@ def test_ctrl_c_exits_130_with_how_to_resume_and_resume_finishes(uninterrupted, 
     """SIGINT to the whole process group (what Ctrl-C in a terminal does), workers too."""
     full, _ = uninterrupted
     log = tmp_path / "log.jsonl"
-    proc = _explore_until_two_trials(log, stdout=subprocess.PIPE, stderr=subprocess.PIPE,
+    proc = _explore_in_the_middle(log, stdout=subprocess.PIPE, stderr=subprocess.PIPE,
                                      text=True, start_new_session=True)
     os.killpg(proc.pid, signal.SIGINT)
     _, err = proc.communicate(timeout=60)
