@@ -61,7 +61,8 @@ def main() -> None:
                    help="seeds FIRST .. FIRST + SEEDS - 1 (e.g. seeds no choice was tuned on)")
     p.add_argument("--workers", type=int, default=1)
     p.add_argument("--figure", type=Path, default=HERE / "out" / "exploration.png")
-    p.add_argument("--objective", default=DEFAULT_OBJECTIVE, help="directed: success|correct")
+    p.add_argument("--objective", default=DEFAULT_OBJECTIVE,
+                   help="directed: success|correct|thompson")
     p.add_argument("--belief", default=DEFAULT_BELIEF,
                    help="directed: the choices' prior, a pseudo-count or 'aimed' (default)")
     p.add_argument("--no-holdout", action="store_true", help="skip the held-out calibration")

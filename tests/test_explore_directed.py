@@ -129,3 +129,14 @@ def test_demonstration_directed_tries_only_the_rows_that_decide_it():
     assert all(p.kind == "lemon" and p.state == "left" and p.trial >= 4 for p in picks)
     with pytest.raises(DataError, match="unknown goal"):
         explore_directed(log="unused.jsonl", budget=6, focus=("lemon", "left", "moon"))
+
+
+def test_thompson_run_killed_mid_round_resumes_to_the_same_log(tmp_path, table):
+    args = {**ARGS, "objective": "thompson"}
+    full = tmp_path / "full.jsonl"
+    explore_directed(lambda: table, log=full, budget=BUDGET, **args)
+    log = tmp_path / "log.jsonl"
+    lines = full.read_bytes().split(b"\n")
+    log.write_bytes(b"\n".join(lines[:4]) + b"\n")  # killed after round 1's first trial
+    result = explore_directed(lambda: table, log=log, budget=BUDGET, **args)
+    assert result.ran == BUDGET - 3 and _canonical(log) == _canonical(full)

@@ -1,10 +1,12 @@
 """Which trials to run next in a directed exploration: the rows with the highest value of
-information for the decisions, by one of two objectives.
+information for the decisions, by one of three objectives.
 
 - ``"success"`` (the default): the decisions' expected success (likeme.core.value);
 - ``"correct"``: the probability that each decision is right up to a tie
   (likeme.core.correct): trials go where a decision is close, e.g. two actions within a
-  few points of each other or a success near tau, and none where it is settled.
+  few points of each other or a success near tau, and none where it is settled;
+- ``"thompson"``: top-two Thompson sampling's exact shares (likeme.core.thompson): the
+  actions that may still be the best of a decision that may still be wrong.
 
 On the exploration study's bank (benchmarks/exploration.py, 50 seeds) the two are equally
 accurate at every budget, and ``success`` scores the rows tens of times faster (a sum over
@@ -26,13 +28,14 @@ import numpy as np
 
 from likeme.core.correct import DEFAULT_TIE, correct_values
 from likeme.core.errors import DataError
+from likeme.core.thompson import thompson_values
 from likeme.core.value import row_values
 
 __all__ = ["OBJECTIVES", "DEFAULT_OBJECTIVE", "WORTH_SHARE", "check_objective", "row_scores",
            "choose_trials"]
 
 #: The objectives a directed exploration can serve, the default first.
-OBJECTIVES = ("success", "correct")
+OBJECTIVES = ("success", "correct", "thompson")
 DEFAULT_OBJECTIVE = OBJECTIVES[0]
 #: A row worth less than this share of the best row's value per trial waits for a later
 #: round rather than fill a batch (1%: it would take a hundred of its trials to match one).
@@ -50,7 +53,11 @@ def row_scores(counts: np.ndarray, *, prior: float | np.ndarray, targets: np.nda
                weights: np.ndarray, objective: str = DEFAULT_OBJECTIVE,
                tie: float = DEFAULT_TIE) -> np.ndarray:
     """``(K, S, A)`` value per trial of every row for ``objective`` (see the module)."""
-    if check_objective(objective, flag="objective") == "correct":
+    objective = check_objective(objective, flag="objective")
+    if objective == "thompson":
+        return thompson_values(counts, prior=prior, targets=targets, tau=tau,
+                               weights=weights, tie=tie)
+    if objective == "correct":
         return correct_values(counts, prior=prior, targets=targets, tau=tau,
                               weights=weights, tie=tie)[0]
     return row_values(counts, prior=prior, targets=targets, tau=tau, weights=weights)[0]
