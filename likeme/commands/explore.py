@@ -59,7 +59,8 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--objective", default=None, metavar="OBJ",
                         help="with --budget: what the trials serve: 'success' (default; the "
                              "decisions' expected success) or 'correct' (the chance each "
-                             "decision is right, up to a tie of 0.05)")
+                             "decision is right, up to a tie of 0.05) or 'thompson' "
+                             "(top-two Thompson sampling's exact shares)")
     parser.add_argument("--tau", default="0.5", metavar="T",
                         help="with --budget: the act-or-ask threshold the decisions use")
     parser.add_argument("--distractors", type=int, default=0, metavar="K",
