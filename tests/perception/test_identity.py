@@ -17,9 +17,9 @@ from likeme.perception.state import Detection
 
 LEMON, PEAR = (0.472, 0.444), (0.375, 0.474)   # chroma of the corpus's lemon and pear
 
+#: (43, a pear's partial last glimpse under the arm, is pinned by the tracker test below)
 FAILED_IN_ROUND_3 = {
     8: "a lemon pinched and carried over a pear touching another: split down the middle",
-    43: "a pear's last glimpse under the arm was partial: a far object took its place",
     90: "a chicken carried over another chicken: the merged blob ahead went to the still one",
     106: "a touching pair comes out from under the arm as one blob",
     160: "a lemon beside a pear under the arm: the merged blob went to the hidden lemon",
@@ -97,3 +97,53 @@ def test_a_hidden_object_is_split_out_only_of_a_blob_with_room_for_it(area, part
     priors = [Prior((-0.02, 0.0), LEMON, area, seen=False), Prior((0.02, 0.0), PEAR, 400)]
     out = split_merged([blob], priors, colors=lambda b: colors[b.u], step=1)
     assert len(out) == parts
+
+
+def test_a_find_elsewhere_not_seen_again_is_undone():
+    t = Tracker(max_objects=2)
+    t.update(0, [_det(0.0, 0.2), _det(0.0, -0.2, chroma=PEAR)], hand=NO_HAND)
+    t.update(1, [_det(0.0, -0.2, chroma=PEAR)], occupied=lambda xy: False, hand=HAND_FAR)
+    t.update(2, [_det(0.0, -0.2, chroma=PEAR), _det(0.3, 0.3)], occupied=lambda xy: False,
+             hand=HAND_FAR)                    # a one-frame look-alike (a hand fragment)
+    t.update(3, [_det(0.0, -0.2, chroma=PEAR)], occupied=lambda xy: False, hand=HAND_FAR)
+    lost = t.objects[0]
+    assert sorted(lost.seen) == [0] and lost.last.centroid == (0.0, 0.2)
+
+
+@pytest.mark.parametrize("steps, takes_ahead", [((0.06, 0.06), True), ((-0.02, 0.06), False)])
+def test_a_steady_mover_is_looked_for_ahead(steps, takes_ahead):
+    """Two detections, one beside the last place and one a steady step ahead: the carried
+    object takes the one ahead only if its last two steps agree."""
+    t = Tracker(max_objects=2)
+    a, b = steps
+    t.update(0, [_det(0.0, 0.0, h=0.16), _det(0.3, 0.3)], hand=NO_HAND)
+    t.update(1, [_det(a, 0.0, h=0.16), _det(0.3, 0.3)], hand=NO_HAND)
+    t.update(2, [_det(a + b, 0.0, h=0.16), _det(0.3, 0.3)], hand=NO_HAND)
+    x = a + b
+    t.update(3, [_det(x + 0.065, 0.0, h=0.16), _det(x - 0.06, 0.0, h=0.16)], hand=NO_HAND)
+    assert (t.objects[0].last.centroid[0] > x) == takes_ahead
+
+
+def test_no_point_far_above_an_objects_last_top_goes_to_it():
+    """A lemon carried over another lemon (same colour): the points above the low one's
+    top go to the carried one, wherever they are."""
+    xs, ys = np.meshgrid(np.arange(-0.04, 0.04, 0.002), np.arange(-0.02, 0.02, 0.002))
+    high = xs.ravel() > -0.025                            # the carried one, off-centre
+    pts = np.column_stack([xs.ravel(), ys.ravel(), np.where(high, 0.15, 0.05)])
+    blob = Blob(u=np.arange(len(pts)), v=np.zeros(len(pts), int), points=pts)
+    priors = [Prior((-0.02, 0.0), top=0.06), Prior((0.02, 0.0), top=0.16)]
+    low, up = sorted(split_merged([blob], priors, step=1), key=lambda b: b.points[:, 2].max())
+    assert low.points[:, 2].max() == pytest.approx(0.05) and np.all(up.points[:, 2] > 0.1)
+
+
+@pytest.mark.parametrize("step, over", [(0.05, True), (0.02, False)])
+def test_a_slide_last_seen_heading_over_the_edge_went_over(step, over):
+    """Last seen 13 cm inside a 60 cm table's edge, sliding steadily outwards: three more
+    steps of 5 cm take it over (a push off the table), of 2 cm do not."""
+    from likeme.perception.reading import _heading_over
+    from likeme.spec import load_domain
+
+    seen = {i: _det(0.0, 0.47 - (2 - i) * step) for i in range(3)}
+    assert _heading_over(seen, [0, 1, 2], [0, 1, 2, 3], load_domain(None), 0.06, 0.03) == over
+    lifted = {i: _det(0.0, 0.47 - (2 - i) * step, h=0.2) for i in range(3)}   # a carry
+    assert not _heading_over(lifted, [0, 1, 2], [0, 1, 2, 3], load_domain(None), 0.06, 0.03)
