@@ -25,7 +25,18 @@ FAILED_IN_ROUND_2 = {
 }
 
 
-@pytest.mark.parametrize("seed", sorted(FAILED_IN_ROUND_2), ids=FAILED_IN_ROUND_2.get)
+#: (43, a pear's partial last glimpse under the arm, is pinned by the tracker test below)
+FAILED_IN_ROUND_3 = {
+    8: "a lemon pinched and carried over a pear touching another: split down the middle",
+    90: "a chicken carried over another chicken: the merged blob ahead went to the still one",
+    106: "a touching pair comes out from under the arm as one blob",
+    160: "a lemon beside a pear under the arm: the merged blob went to the hidden lemon",
+    235: "a touching pair seen as one in the first frame, apart in the second",
+}
+PINNED = {**FAILED_IN_ROUND_2, **FAILED_IN_ROUND_3}
+
+
+@pytest.mark.parametrize("seed", sorted(PINNED), ids=PINNED.get)
 def test_corpus_seed_is_read_right(seed):
     camera, background, frames, truth, _ = synthetic_case(seed)
     w = watch(frames, camera=camera, background=Background.from_frames([background]))

@@ -9,30 +9,12 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from likeme.perception import Background, Tracker, watch
-from likeme.perception.corpus import score, synthetic_case
+from likeme.perception import Tracker
 from likeme.perception.merge import Prior, split_merged
 from likeme.perception.segment import Blob
 from likeme.perception.state import Detection
 
 LEMON, PEAR = (0.472, 0.444), (0.375, 0.474)   # chroma of the corpus's lemon and pear
-
-#: (43, a pear's partial last glimpse under the arm, is pinned by the tracker test below)
-FAILED_IN_ROUND_3 = {
-    8: "a lemon pinched and carried over a pear touching another: split down the middle",
-    90: "a chicken carried over another chicken: the merged blob ahead went to the still one",
-    106: "a touching pair comes out from under the arm as one blob",
-    160: "a lemon beside a pear under the arm: the merged blob went to the hidden lemon",
-    235: "a touching pair seen as one in the first frame, apart in the second",
-}
-
-
-@pytest.mark.parametrize("seed", sorted(FAILED_IN_ROUND_3), ids=FAILED_IN_ROUND_3.get)
-def test_corpus_seed_is_read_right(seed):
-    camera, background, frames, truth, _ = synthetic_case(seed)
-    w = watch(frames, camera=camera, background=Background.from_frames([background]))
-    assert score(w, truth) == (True, True)
-
 
 def _det(x, y, h=0.06, chroma=LEMON, area=400):
     return Detection(centroid=(x, y), angle=0.0, size=(0.08, 0.06), height=h, area_px=area,
