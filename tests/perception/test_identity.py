@@ -1,5 +1,5 @@
-"""Identity through crossings and occlusions, and touching objects: the ray-cast corpus seeds
-round 3 read wrong (one per failure mode), and each rule that fixed them on small inputs
+"""Identity through crossings and occlusions, and touching objects: each rule that fixed the
+ray-cast corpus seeds round 3 read wrong (those seeds are pinned in test_corpus), on small inputs
 (``likeme.perception.track``: appearance at rest, re-identification by colour;
 ``likeme.perception.merge``: colour and hidden objects in a split; the tracker's restart
 on the scene before the hand)."""
