@@ -54,8 +54,8 @@ __all__ = ["DEFAULT_BATCH", "DEFAULT_PRIOR", "DEFAULT_BELIEF", "plan_name", "exp
 #: keep two workers busy (rounds are fixed by this, never by the number of workers).
 DEFAULT_BATCH = 4
 #: Pseudo-count of the exploration's own belief where the aimed prior gives none, and the
-#: usual numeric ``--prior`` (Jeffreys: 1/2 per next state): with 0,
-#: one success would make a row certain and it would never be tried again.
+#: usual numeric ``--prior`` (Jeffreys: 1/2 per next state): with 0, one success would make
+#: a row certain and it would never be tried again.
 DEFAULT_PRIOR = 0.5
 #: The belief a directed exploration chooses with unless told: the aimed prior
 #: (likeme.core.aimed_prior), DEFAULT_PRIOR for rows whose action aims nowhere else. On the
@@ -242,8 +242,7 @@ def explore_directed(robot: Callable[[], Robot] | None = None, *, log: str | Pat
                      pool: RobotPool | None = None) -> DirectedResult:
     """Spend ``budget`` trials of plan ``focus`` (None: self-discovery) on ``log``, resuming
     what is there. ``prior`` and ``tau``: the belief (a pseudo-count, or AIMED) and threshold
-    the choices are made for;
-    ``objective``: what they serve (likeme.core.choose.OBJECTIVES).
+    the choices are made for; ``objective``: what they serve (likeme.core.choose.OBJECTIVES).
     A budget below the rows that need a first trial is a DataError naming ``--budget``."""
     robot = simulated_robot if robot is None else robot
     spec = domain_of(robot, domain)  # the DomainSpec the robots speak (see explore)

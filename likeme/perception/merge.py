@@ -124,16 +124,7 @@ def _split(xy: np.ndarray, blob: Blob, priors: list[Prior],
         above = blob.points[:, 2, None] > np.array([p.top for p in priors]) + SPLIT_ABOVE
         above[above.all(axis=1)] = False          # too high for all: no one's in particular
         extra[above] = np.inf
-    if not extra.any():
-        return _kmeans(xy, centres, iterations)
-    labels = np.zeros(len(xy), np.intp)
-    for _ in range(iterations):
-        d2 = ((xy[:, None, :] - centres[None]) ** 2).sum(axis=2) + extra
-        labels = np.argmin(d2, axis=1)
-        for k in range(len(centres)):
-            if np.any(labels == k):
-                centres[k] = xy[labels == k].mean(axis=0)
-    return labels
+    return _kmeans(xy, centres, iterations, extra=extra if extra.any() else None)
 
 
 def _distances(xy: np.ndarray, centres: np.ndarray) -> np.ndarray:
@@ -147,11 +138,18 @@ def _distances(xy: np.ndarray, centres: np.ndarray) -> np.ndarray:
     return np.sqrt(dx, out=dx)
 
 
-def _kmeans(xy: np.ndarray, centres: np.ndarray, iterations: int) -> np.ndarray:
+def _kmeans(xy: np.ndarray, centres: np.ndarray, iterations: int,
+            extra: np.ndarray | None = None) -> np.ndarray:
+    """Labels (N,) of k-means in the table plane from ``centres`` (k, 2); ``extra`` (N, k):
+    a cost added to each point's squared distance from each centre (None: plain)."""
     centres = centres.copy()
     labels = np.zeros(len(xy), np.intp)
     for _ in range(iterations):
-        labels = np.argmin(_distances(xy, centres), axis=1)
+        if extra is None:
+            labels = np.argmin(_distances(xy, centres), axis=1)
+        else:
+            labels = np.argmin(((xy[:, None, :] - centres[None]) ** 2).sum(axis=2) + extra,
+                               axis=1)
         for k in range(len(centres)):
             if np.any(labels == k):
                 centres[k] = xy[labels == k].mean(axis=0)

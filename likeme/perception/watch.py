@@ -26,6 +26,7 @@ malformed files) are skipped and counted; a folder with no usable frame is an er
 from __future__ import annotations
 
 import math
+from bisect import bisect_right
 from collections.abc import Iterable
 from typing import Any
 
@@ -135,8 +136,8 @@ def _look(index: int, frame: Frame, camera: Camera, background: Background,
             near = seg.tip is not None and math.dist(seg.tip, t.last.centroid) <= \
                 t.tags["size"] / 2 + TIP_TOUCH
             t.tags["tip"] = seg.tip if near else None
-        elif t.tags.get("skin") and len([i for i in tracker.frames if i > max(t.seen)]) \
-                > KEEP_LOST:
+        elif t.tags.get("skin") and \
+                len(tracker.frames) - bisect_right(tracker.frames, max(t.seen)) > KEEP_LOST:
             t.tags["tip"] = None    # lost for long: the disc stays where it was last seen
         if "skin" not in t.tags and index in t.seen:
             k = next(k for k, d in enumerate(dets) if d is t.seen[index])
