@@ -186,11 +186,13 @@ def _motion(domain: DomainSpec, lifted: bool) -> str:
 
 
 def _near_line(xy: tuple[float, float], domain: DomainSpec) -> bool:
-    """Some point within LINE_MARGIN of ``xy`` is in another state."""
-    here = domain.state_of(xy)
-    return any(domain.state_of((xy[0] + LINE_MARGIN * math.cos(a),
-                                xy[1] + LINE_MARGIN * math.sin(a))) != here
-               for a in np.linspace(0, 2 * math.pi, 8, endpoint=False))
+    """Some point within LINE_MARGIN of ``xy`` is in another state (eight points around
+    it, classified in one call with ``xy`` itself, as a frame's detections are)."""
+    x, y = xy
+    ring = [(x, y)] + [(x + LINE_MARGIN * math.cos(a), y + LINE_MARGIN * math.sin(a))
+                       for a in np.linspace(0, 2 * math.pi, 8, endpoint=False).tolist()]
+    states = domain.state_index(np.array(ring))
+    return bool(np.any(states[1:] != states[0]))
 
 
 def _dist(a: Detection, b: Detection) -> float:

@@ -72,7 +72,7 @@ def describe_blobs(blobs: Sequence[Blob], *, domain: DomainSpec, step: int = 2,
         return []
     parts = [_measure(b, step) for b in blobs]
     states = domain.state_index(np.array([p["centroid"] for p in parts]))
-    tints = [None] * len(blobs) if colors is None else [chroma(c) for c in colors]
+    tints = [None] * len(blobs) if colors is None else _chromas(colors)
     return [Detection(**p, state=domain.domain.states[int(k)], chroma=c)
             for p, k, c in zip(parts, states, tints, strict=True)]
 
@@ -102,6 +102,22 @@ def _mean(a: np.ndarray) -> np.ndarray:
     wrapper: its own two steps, a sum along axis 0 divided in place by the count."""
     total = np.add.reduce(a, axis=0)
     return np.true_divide(total, np.intp(len(a)), out=total, casting="unsafe")
+
+
+def _chromas(colors: Sequence[np.ndarray]) -> list[tuple[float, float]]:
+    """``chroma`` of each set of colours: every pixel's chromaticity from one call over
+    all of them (per pixel, so the same floats), then each set's mean (``_mean``: the
+    same floats as ``mean(axis=0)``) of its own rows."""
+    flat = [np.asarray(c).reshape(-1, 3) for c in colors]
+    if any(not len(c) for c in flat):
+        return [chroma(c) for c in colors]
+    every = pixel_chroma(np.concatenate(flat))
+    out, start = [], 0
+    for c in flat:
+        r, g = _mean(every[start:start + len(c)])
+        out.append((float(r), float(g)))
+        start += len(c)
+    return out
 
 
 def chroma(colors: np.ndarray) -> tuple[float, float]:

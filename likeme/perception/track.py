@@ -174,9 +174,10 @@ class Tracker:
                 self._hit(group[ti], index, detections[di])
                 matched.add(id(group[ti]))
                 free.remove(di)
-        for t in self.objects:
-            if hand is not None:
-                near = _touches(hand, t.last)
+        if hand is not None:
+            objects = self.objects
+            for t, near in zip(objects, _touches_each(hand, [t.last for t in objects]),
+                               strict=True):
                 t.reached = near if id(t) in matched else (t.reached or near)
                 if id(t) in matched and not near:
                     t.ref = t.last
@@ -244,7 +245,10 @@ def _greedy(tracks: list[Track], dets: list[Detection], free: list[int], gates: 
     was carried off; one missing for long is hidden where it was); with ``same_colour``
     only pairs within CHROMA_GATE of the track's colour at rest. A track not seen in
     frame ``prev`` is hidden."""
+    if not tracks or not free:
+        return []
     hidden = [prev not in t.seen for t in tracks]
+    ahead = [None if h else t.ahead for t, h in zip(tracks, hidden, strict=True)]
     groups = ([[ti for ti, t in enumerate(tracks) if max(t.seen) == last]
                for last in sorted({max(t.seen) for t in tracks}, reverse=True)]
               if recent_first else [list(range(len(tracks)))])
@@ -252,21 +256,23 @@ def _greedy(tracks: list[Track], dets: list[Detection], free: list[int], gates: 
     left = list(free)
     for group in groups:
         pairs = best_assignment(group, left, lambda ti, d: _cost(tracks[ti], dets[d], hidden[ti],
-                                                       same_colour), gates)
+                                                       same_colour, ahead[ti]), gates)
         out.extend(pairs)
         left = [d for d in left if d not in {d for _, d in pairs}]
     return out
 
 
-def _cost(t: Track, det: Detection, hidden: bool, same_colour: bool) -> float:
+def _cost(t: Track, det: Detection, hidden: bool, same_colour: bool,
+          ahead: tuple[float, float] | None = None) -> float:
     """The distance of a detection from a track (module docstring): from its last
     position, or, when ``hidden``, from its place at rest if nearer; inf when
-    ``same_colour`` and the colours differ by more than CHROMA_GATE."""
+    ``same_colour`` and the colours differ by more than CHROMA_GATE. ahead: the track's
+    ``Track.ahead``, if known (the same for every detection of a frame)."""
     colour = _chroma_dist(t.ref, det)
     if same_colour and colour > CHROMA_GATE:
         return math.inf
     move = min(_dist(t.last, det), _dist(t.ref, det)) if hidden else \
-        min(_dist(t.last, det), _dist(t.last, det, t.ahead))
+        min(_dist(t.last, det), _dist(t.last, det, t.ahead if ahead is None else ahead))
     return move + CHROMA_WEIGHT * colour
 
 
@@ -282,6 +288,23 @@ def _dist(a: Detection, b: Detection, at: tuple[float, float] | None = None) -> 
     x, y = a.centroid if at is None else at
     return math.hypot(x - b.centroid[0], y - b.centroid[1]) \
         + HEIGHT_WEIGHT * abs(a.height - b.height)
+
+
+def _touches_each(hand: np.ndarray, dets: list[Detection]) -> list[bool]:
+    """``_touches`` of each detection, from one pass over the hand points: the same
+    float32 arithmetic (the centroids and reaches rounded to the points' float32, as
+    numpy does with a Python float against a float32 array), so the same answers."""
+    if not len(hand) or not dets or hand.dtype.kind != "f":
+        return [_touches(hand, d) for d in dets]
+    centre = np.array([d.centroid for d in dets], hand.dtype)
+    reach = np.array([r * r for r in (max(d.size) / 2 + TOUCH_REACH for d in dets)],
+                     hand.dtype)
+    dx = hand[:, 0, None] - centre[:, 0]
+    dy = hand[:, 1, None] - centre[:, 1]
+    dx **= 2
+    dy **= 2
+    dx += dy
+    return np.any(dx <= reach, axis=0).tolist()
 
 
 def _touches(hand: np.ndarray, det: Detection) -> bool:

@@ -67,8 +67,13 @@ class DomainSpec:
         boundary shared by two regions the earlier state wins."""
         self._need_geometry()
         p = np.asarray(xy, dtype=float)
-        inside = np.stack([r.depth(p) >= 0.0 for r in self.regions.values()])
-        return np.argmax(inside, axis=0)
+        edges: dict[int, np.ndarray] = {}   # each table's edge depth once (all regions
+        inside = []                         # share the domain's table)
+        for r in self.regions.values():
+            if id(r.table) not in edges:
+                edges[id(r.table)] = np.asarray(r.table.outline.depth(p))
+            inside.append(r.depth(p, edges[id(r.table)]) >= 0.0)
+        return np.argmax(np.stack(inside), axis=0)
 
     def state_of(self, xy) -> str:
         """THE classifier: the state of table-frame point ``xy`` (2,) [m]."""

@@ -64,9 +64,10 @@ class Region:
     def on_table(self) -> bool:
         return self.shape is not None
 
-    def depth(self, xy) -> np.ndarray:
-        """Signed depth inside the region [m] (the table's edge included), (..., 2) -> (...)."""
-        edge = np.asarray(self.table.outline.depth(xy))
+    def depth(self, xy, edge: np.ndarray | None = None) -> np.ndarray:
+        """Signed depth inside the region [m] (the table's edge included), (..., 2) -> (...);
+        ``edge``: the table outline's depth at ``xy``, if known."""
+        edge = np.asarray(self.table.outline.depth(xy) if edge is None else edge)
         if self.shape is None:
             return -edge
         return np.minimum(np.asarray(self.shape.depth(xy)), edge)

@@ -10,6 +10,7 @@ Shapes are frozen dataclasses of plain floats, so they compare, hash and round-t
 from __future__ import annotations
 
 from dataclasses import dataclass
+from functools import cached_property
 
 import numpy as np
 
@@ -32,8 +33,15 @@ class HalfPlane:
     normal: tuple[float, float]
     offset: float = 0.0
 
+    @cached_property
+    def unit(self) -> np.ndarray:
+        """unit(normal) (2,), made once (not a field: not in eq, hash or to_dict)."""
+        unit = _unit(self.normal)
+        unit.flags.writeable = False
+        return unit
+
     def depth(self, xy) -> np.ndarray:
-        return _xy(xy) @ _unit(self.normal) - self.offset
+        return _xy(xy) @ self.unit - self.offset
 
     def to_dict(self) -> dict:
         return {"shape": "half_plane", "normal": list(self.normal), "offset": self.offset}
@@ -47,8 +55,15 @@ class Band:
     low: float
     high: float
 
+    @cached_property
+    def unit(self) -> np.ndarray:
+        """unit(normal) (2,), made once (not a field: not in eq, hash or to_dict)."""
+        unit = _unit(self.normal)
+        unit.flags.writeable = False
+        return unit
+
     def depth(self, xy) -> np.ndarray:
-        t = _xy(xy) @ _unit(self.normal)
+        t = _xy(xy) @ self.unit
         return np.minimum(t - self.low, self.high - t)
 
     def to_dict(self) -> dict:

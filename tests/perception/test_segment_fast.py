@@ -158,3 +158,34 @@ def test_table_geometry_is_made_once_per_camera_and_stays_with_it(camera):
     sent = pickle.loads(pickle.dumps(fresh))  # e.g. to a worker: the memo stays behind
     assert sent.geometry_memo == {}
     assert np.array_equal(seg.table_geometry(sent, 2).table, geo.table)
+
+
+def test_colours_of_all_blobs_at_once_are_each_ones():
+    from likeme.perception.state import _chromas, chroma
+
+    rng = np.random.default_rng(6)
+    for _ in range(200):
+        sets = [rng.integers(0, 256, (int(rng.integers(1, 80)), 3), dtype=np.uint8)
+                for _ in range(int(rng.integers(1, 6)))]
+        assert _chromas(sets) == [chroma(c) for c in sets]
+
+
+def test_the_table_edge_once_per_call_is_each_regions_own():
+    domain = load_domain(None)
+    xy = np.random.default_rng(7).uniform(-0.8, 0.8, (500, 2))
+    xy[:3] = [(0.0, 0.0), (0.6, 0.0), (0.1, 0.0)]   # on the lines and the edge
+    direct = np.argmax(np.stack([r.depth(xy) >= 0.0 for r in domain.regions.values()]), axis=0)
+    assert np.array_equal(domain.state_index(xy), direct)
+
+
+def test_near_line_is_the_classifier_of_each_point_around():
+    from likeme.perception.reading import LINE_MARGIN, _near_line
+
+    domain = load_domain(None)
+    for xy in [(0.1, 0.0), (0.1, LINE_MARGIN), (0.1, LINE_MARGIN * 1.01), (0.3, -0.2),
+               (0.59, 0.1), (0.0, 0.6 - LINE_MARGIN / 2), (-0.2, 0.5)]:
+        here = domain.state_of(xy)
+        each = any(domain.state_of((xy[0] + LINE_MARGIN * np.cos(a),
+                                    xy[1] + LINE_MARGIN * np.sin(a))) != here
+                   for a in np.linspace(0, 2 * np.pi, 8, endpoint=False))
+        assert _near_line(xy, domain) == each
