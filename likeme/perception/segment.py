@@ -26,6 +26,7 @@ image with per-pixel statistics, and every blob's points are back-projected at o
 
 from __future__ import annotations
 
+import sys
 from collections.abc import Sequence
 from dataclasses import dataclass, field
 
@@ -108,6 +109,7 @@ class Segmentation:
 
 
 _CLOSE = cv2.getStructuringElement(cv2.MORPH_ELLIPSE, (5, 5))
+_LITTLE = sys.byteorder == "little"
 _FRINGE = np.ones((2 * HAND_FRINGE + 1,) * 2, np.uint8)
 
 
@@ -168,7 +170,7 @@ def segment(frame: Frame, *, camera: Camera, background: Background, skin: SkinM
         raise FrameError(f"{where}: frame is {frame.depth.shape[::-1]} but the background is "
                          f"{background.shape[::-1]}")
     geo = table_geometry(camera, step, table)
-    depth = np.ascontiguousarray(frame.depth[::step, ::step])   # (flat indexing is free)
+    depth = _grid(frame.depth, step)   # (contiguous: flat indexing is free)
     reading = depth >= MIN_DEPTH_MM
     valid = np.count_nonzero(reading & geo.table) / geo.table_grid_px
     if valid < MIN_VALID_FRACTION:
@@ -190,6 +192,17 @@ def segment(frame: Frame, *, camera: Camera, background: Background, skin: SkinM
                    arm_radius=geo.radius + ARM_BEYOND if has_hand else None)
     return Segmentation(step=step, foreground=fg.view(bool), skin=skin_mask.view(bool),
                         hand=hand, blobs=blobs, hand_points=hand_points, tip=tip)
+
+
+def _grid(depth: np.ndarray, step: int) -> np.ndarray:
+    """``depth[::step, ::step]``, contiguous. At step 2 a native uint16 image with
+    contiguous rows of even width is read as 32-bit words, two pixels each, whose low
+    half (little-endian) is the even pixel: one cast of every other row instead of
+    numpy's 2-byte strided copy, about 2.5x faster, the same values."""
+    if step == 2 and _LITTLE and depth.dtype == np.uint16 and depth.ndim == 2 \
+            and depth.strides[1] == 2 and depth.shape[1] % 2 == 0:
+        return depth.view(np.uint32)[::2].astype(np.uint16)
+    return np.ascontiguousarray(depth[::step, ::step])
 
 
 def _hand(hand: np.ndarray, reading: np.ndarray, depth: np.ndarray, geo: TableGeometry,

@@ -189,3 +189,14 @@ def test_near_line_is_the_classifier_of_each_point_around():
                                     xy[1] + LINE_MARGIN * np.sin(a))) != here
                    for a in np.linspace(0, 2 * np.pi, 8, endpoint=False))
         assert _near_line(xy, domain) == each
+
+
+def test_the_depth_grid_is_every_other_pixel():
+    rng = np.random.default_rng(8)
+    full = rng.integers(0, 65536, (61, 84), dtype=np.uint16)
+    for depth in (full, full[:, 1:81], full[:, :83], full[1::3], full.astype(">u2"),
+                  np.asfortranarray(full)):
+        for step in (1, 2, 3):
+            got = seg._grid(depth, step)
+            assert got.flags.c_contiguous and got.dtype == depth.dtype
+            assert np.array_equal(got, depth[::step, ::step])
