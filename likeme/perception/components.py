@@ -5,7 +5,8 @@ per pixel and gathers statistics per pixel; on the sparse masks of a tabletop (a
 objects, a hand, and a floor's hundreds of specks) that was most of the per-frame cost.
 The outer outline of every 8-connected component is a top-level contour of
 ``cv2.findContours(RETR_CCOMP)`` (a component inside another's hole is top-level too), and
-its bounding box is the outline's extent: the same components and boxes, from one scan.
+its bounding box is the outline's extent (``cv2.boundingRect`` of its points): the same
+components and boxes, from one scan.
 """
 
 from __future__ import annotations
@@ -14,6 +15,10 @@ import cv2
 import numpy as np
 
 __all__ = ["components"]
+
+#: [contours] from this many on, the boxes come from all outlines' points at once (one
+#: numpy pass); below, from ``cv2.boundingRect`` of each (measured: cheaper under ~100)
+MANY_CONTOURS = 100
 
 
 def components(mask: np.ndarray, min_area: float) -> list[tuple[np.ndarray, tuple]]:
@@ -24,13 +29,26 @@ def components(mask: np.ndarray, min_area: float) -> list[tuple[np.ndarray, tupl
     contours, hierarchy = cv2.findContours(mask, cv2.RETR_CCOMP, cv2.CHAIN_APPROX_SIMPLE)
     if not contours:
         return []
+    top = hierarchy[0, :, 3] < 0
+    boxes = _boxes_each if len(contours) < MANY_CONTOURS else _boxes_at_once
     h, w = mask.shape
+    return [(contours[k], box) for k, box in boxes(contours, top)
+            if box[0] > 0 and box[1] > 0 and box[0] + box[2] < w and box[1] + box[3] < h
+            and box[2] * box[3] >= min_area]
+
+
+def _boxes_each(contours, top: np.ndarray) -> list[tuple[int, tuple]]:
+    """(index, box) of each top-level contour, by ``cv2.boundingRect``."""
+    return [(k, cv2.boundingRect(contours[k])) for k in np.flatnonzero(top).tolist()]
+
+
+def _boxes_at_once(contours, top: np.ndarray) -> list[tuple[int, tuple]]:
+    """(index, box) of each top-level contour, from all contours' points at once."""
     pts = np.concatenate(contours)[:, 0]
     lengths = np.fromiter(map(len, contours), np.intp, len(contours))
     starts = np.cumsum(lengths) - lengths
     x0, y0 = np.minimum.reduceat(pts, starts).T
     x1, y1 = np.maximum.reduceat(pts, starts).T + 1
-    big = (hierarchy[0, :, 3] < 0) & (x0 > 0) & (y0 > 0) & (x1 < w) & (y1 < h) & \
-        ((x1 - x0) * (y1 - y0) >= min_area)
-    return [(contours[k], (int(x0[k]), int(y0[k]), int(x1[k] - x0[k]), int(y1[k] - y0[k])))
-            for k in np.flatnonzero(big)]
+    k = np.flatnonzero(top)
+    return list(zip(k.tolist(), zip(x0[k].tolist(), y0[k].tolist(), (x1 - x0)[k].tolist(),
+                                    (y1 - y0)[k].tolist(), strict=True), strict=True))

@@ -54,6 +54,7 @@ TOUCH_VALLEY = 0.012  # [m] touching objects' surfaces dip this much where they 
 TOUCH_CHROMA = 0.05   # chromaticity distance of two colours (lemon-pear 0.10, lemon-chicken 0.15)
 TOUCH_COHERENT = 0.85  # share of a colour cluster's points nearer its own centre
 TOUCH_MIN_CELLS = 12  # cells a peak needs (12 x 0.36 cm2: about 4 cm2, a fingertip)
+NEAR_SAMPLE = 32      # points per blob of the quick "every object is still there" test
 
 
 @dataclass(frozen=True)
@@ -81,6 +82,8 @@ def split_merged(blobs: Sequence[Blob], priors: Sequence[tuple[float, float] | P
     if len(known) < 2 or not blobs:
         return list(blobs)
     seeds = np.array([p.xy for p in known], dtype=np.float64).reshape(-1, 2)
+    if all(p.seen for p in known) and _enough_near(blobs, seeds, reach):
+        return list(blobs)
     ends = np.cumsum([len(b.points) for b in blobs])
     starts = np.concatenate(([0], ends[:-1]))
     every = np.concatenate([b.points[:, :2] for b in blobs]).astype(np.float64)
@@ -107,6 +110,20 @@ def split_merged(blobs: Sequence[Blob], priors: Sequence[tuple[float, float] | P
             sel = parts == k
             out.append(Blob(u=blob.u[sel], v=blob.v[sel], points=blob.points[sel]))
     return sorted(out, key=lambda b: -len(b.u))
+
+
+def _enough_near(blobs: Sequence[Blob], seeds: np.ndarray, reach: float) -> bool:
+    """Whether as many blobs as there are priors have one of every NEAR_SAMPLE-th point
+    within ``reach`` of a prior: the same distances as the full test on a subset, so when
+    it holds so does the full test's (no prior seems to have vanished), at a fraction of
+    its cost."""
+    if any(not len(b.points) for b in blobs):
+        return False
+    sample = [b.points[::max(1, len(b.points) // NEAR_SAMPLE), :2] for b in blobs]
+    starts = np.cumsum([0] + [len(s) for s in sample[:-1]])
+    every = np.concatenate(sample).astype(np.float64)
+    near = np.minimum.reduceat(_distances(every, seeds), starts, axis=0)
+    return np.count_nonzero(near.min(axis=1) < reach) >= len(seeds)
 
 
 def _split(xy: np.ndarray, blob: Blob, priors: list[Prior],

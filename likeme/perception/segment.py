@@ -97,7 +97,8 @@ class Blob:
 class Segmentation:
     """Grid masks (h, w) bool and the object blobs, largest first. hand_points: up to
     HAND_SAMPLE table points (n, 3) [m] of the hand, evenly drawn (empty: no hand); tip:
-    the hand's tip (x, y) [m] (``likeme.perception.hand.hand_tip``; None: no hand)."""
+    the hand's tip (x, y) [m] (``likeme.perception.hand.hand_tip``; None: no hand);
+    has_hand: whether ``hand`` has a pixel (known while segmenting: no pass over it)."""
 
     step: int
     foreground: np.ndarray
@@ -106,6 +107,7 @@ class Segmentation:
     blobs: list[Blob]
     hand_points: np.ndarray = field(default_factory=lambda: np.zeros((0, 3), np.float32))
     tip: tuple[float, float] | None = None
+    has_hand: bool = False
 
 
 _CLOSE = cv2.getStructuringElement(cv2.MORPH_ELLIPSE, (5, 5))
@@ -191,7 +193,8 @@ def segment(frame: Frame, *, camera: Camera, background: Background, skin: SkinM
     blobs = _blobs(objects, raw, depth, geo, min_area,
                    arm_radius=geo.radius + ARM_BEYOND if has_hand else None)
     return Segmentation(step=step, foreground=fg.view(bool), skin=skin_mask.view(bool),
-                        hand=hand, blobs=blobs, hand_points=hand_points, tip=tip)
+                        hand=hand, blobs=blobs, hand_points=hand_points, tip=tip,
+                        has_hand=has_hand)
 
 
 def _grid(depth: np.ndarray, step: int) -> np.ndarray:
@@ -263,19 +266,19 @@ def _blobs(mask: np.ndarray, raw: np.ndarray, depth: np.ndarray, geo: TableGeome
         sub = np.zeros((ch, cw), np.uint8)
         cv2.drawContours(sub, [outline], -1, 1, thickness=cv2.FILLED, offset=(-x0, -y0))
         sub &= raw[y0:y0 + ch, x0:x0 + cw]   # holes filled, then its foreground pixels
-        vs, us = np.divmod(np.flatnonzero(sub.view(bool)), cw)
-        if len(vs) >= min_area:
-            vs += y0
-            us += x0
-            found.append((len(vs), x0, y0, vs, us))
+        xy = cv2.findNonZero(sub)   # (x, y) in raster order, as np.nonzero's
+        if xy is not None and len(xy) >= min_area:
+            xy = xy.reshape(-1, 2).astype(np.intp)
+            vs, us = xy[:, 1] + y0, xy[:, 0] + x0
+            found.append((len(vs), x0, y0, int(vs[0]), int(us[0]), vs, us))
     # largest first, then by box corner and first pixel (raster order): a fixed order
-    found = sorted((f for f in found if f[0]), key=lambda f: (-f[0], f[1], f[2], f[3][0], f[4][0]))
+    found.sort(key=lambda f: (-f[0], f[1], f[2], f[3], f[4]))
     if not found:
         return []
     # every blob's points at once (the same floats as blob by blob), then cut per blob
     counts = np.array([f[0] for f in found])
     starts = np.cumsum(counts) - counts
-    vs, us = np.concatenate([f[3] for f in found]), np.concatenate([f[4] for f in found])
+    vs, us = np.concatenate([f[5] for f in found]), np.concatenate([f[6] for f in found])
     pts = _points(vs * m.shape[1] + us, depth, geo)
     low = pts[:, 2] <= MAX_HEIGHT
     n_low = np.add.reduceat(low, starts, dtype=np.intp)

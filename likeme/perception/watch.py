@@ -114,14 +114,14 @@ def _look(index: int, frame: Frame, camera: Camera, background: Background,
     priors = tracker.priors()
     blobs = split_merged(seg.blobs, priors, colors=lambda b: frame.color[b.v, b.u],
                          step=step) if len(priors) >= 2 else seg.blobs
-    if not eyes.hands and not seg.hand.any() and len(blobs) < camera.max_objects:
+    hand = seg.has_hand
+    if not eyes.hands and not hand and len(blobs) < camera.max_objects:
         blobs = sorted((p for b in blobs for p in split_touching(b, frame.color[b.v, b.u])),
                        key=lambda b: -len(b.u))
     blobs = blobs[:camera.max_objects]
     dets = describe_blobs(blobs, domain=domain, step=step,
                           colors=[_colors(frame, b) for b in blobs])
     eyes.occupied = _occupancy(seg, camera, step)
-    hand = bool(seg.hand.any())
     if not eyes.hands and not hand and tracker.frames and len(dets) > len(tracker.objects):
         tracker.restart(index, dets)   # the scene before the hand, better separated
     else:

@@ -64,13 +64,19 @@ def _label_blobs(mask, raw, min_area):
     return sorted(out)
 
 
-def test_components_are_opencvs_labelled_components():
+def test_components_are_opencvs_labelled_components(monkeypatch):
     rng = np.random.default_rng(0)
+    module = importlib.import_module("likeme.perception.components")
     for _ in range(60):
         mask = _mask(rng)
         min_area = float(rng.uniform(1, 60))
-        fast = sorted(box for _, box in components(mask, min_area))
-        assert fast == sorted(_stats_components(mask, min_area)[1])
+        fast = components(mask, min_area)
+        for many in (0, 10**9):   # boxes from all outlines at once, and one by one
+            monkeypatch.setattr(module, "MANY_CONTOURS", many)
+            assert [(c.tobytes(), b) for c, b in components(mask, min_area)] == \
+                [(c.tobytes(), b) for c, b in fast]
+        monkeypatch.undo()
+        assert sorted(box for _, box in fast) == sorted(_stats_components(mask, min_area)[1])
 
 
 def test_filled_outlines_hold_the_same_pixels_as_the_label_path():
@@ -200,3 +206,27 @@ def test_the_depth_grid_is_every_other_pixel():
             got = seg._grid(depth, step)
             assert got.flags.c_contiguous and got.dtype == depth.dtype
             assert np.array_equal(got, depth[::step, ::step])
+
+
+def test_the_quick_all_there_test_changes_no_split(monkeypatch):
+    merge = importlib.import_module("likeme.perception.merge")
+    rng = np.random.default_rng(9)
+    quick = 0
+    for _ in range(300):
+        blobs, priors = [], []
+        for _ in range(int(rng.integers(1, 4))):
+            centre = rng.uniform(-0.4, 0.4, 2)
+            n = int(rng.integers(30, 400))
+            pts = np.column_stack([rng.normal(centre, 0.02, (n, 2)), rng.uniform(0, 0.05, n)])
+            blobs.append(seg.Blob(u=rng.integers(0, 640, n), v=rng.integers(0, 480, n),
+                                  points=pts.astype(np.float32)))
+            for _ in range(int(rng.integers(1, 3))):
+                priors.append(merge.Prior(xy=tuple(centre + rng.normal(0, 0.03, 2))))
+        out = merge.split_merged(blobs, priors)
+        quick += merge._enough_near(blobs, np.array([p.xy for p in priors]), merge.REACH)
+        with monkeypatch.context() as m:
+            m.setattr(merge, "_enough_near", lambda *a: False)
+            full = merge.split_merged(blobs, priors)
+        assert [(b.u.tobytes(), b.points.tobytes()) for b in out] == \
+            [(b.u.tobytes(), b.points.tobytes()) for b in full]
+    assert 30 < quick < 270   # both ways taken
