@@ -93,8 +93,10 @@ def hand_tip(points: np.ndarray, entry: np.ndarray) -> tuple[float, float] | Non
     if not len(points) or not len(entry):
         return None
     xy = points[:, :2].astype(np.float64)
-    d = xy - entry[:, :2].astype(np.float64).mean(axis=0)
-    tip = xy[np.argmax(np.einsum("ij,ij->i", d, d))]
+    arm = entry[:, :2].astype(np.float64)
+    d = xy - np.add.reduce(arm, axis=0) / np.intp(len(arm))   # (arm.mean(axis=0))
+    d *= d   # the squared distances, as einsum("ij,ij->i", d, d) adds them
+    tip = xy[np.argmax(np.add(d[:, 0], d[:, 1]))]
     return float(tip[0]), float(tip[1])
 
 

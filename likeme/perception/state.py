@@ -134,6 +134,7 @@ def _box(xy: np.ndarray, mean: np.ndarray | None = None) -> tuple[float, tuple[f
     angle = 0.5 * math.atan2(2 * sxy, sxx - syy)  # the major eigenvector of the 2x2 scatter
     angle = (angle + math.pi / 2) % math.pi - math.pi / 2
     c, s = math.cos(angle), math.sin(angle)
+    d = d.astype(np.float64)   # (once: what each product would cast it to)
     along, across = d @ np.array([c, s]), d @ np.array([-s, c])
     return angle, (float(_ptp(along)), float(_ptp(across)))
 

@@ -173,11 +173,13 @@ def _looks_swapped(seg: Segmentation, frame: Frame, camera: Camera, skin: SkinMo
     """No hand, but foreground crossing the table edge that is skin once red and blue
     are swapped (an arm in a BGR image)."""
     outside = table_geometry(camera, step).outside.view(bool)   # (0/1 uint8: no copy)
-    vs, us = np.divmod(np.flatnonzero(seg.foreground & outside), outside.shape[1])
-    if len(vs) < _ARM_PIXELS:
-        return False
+    arm = seg.foreground & outside
+    idx = np.flatnonzero(arm)
+    if len(idx) < _ARM_PIXELS or not 0.5 > seg.skin[arm].mean():  # (seg.skin: these colours'
+        return False                                              # skin test, made already)
+    vs, us = np.divmod(idx, outside.shape[1])
     colors = frame.color[vs * step, us * step]
-    return bool(skin.classify(colors[:, ::-1]).mean() > 0.5 > skin.classify(colors).mean())
+    return bool(skin.classify(colors[:, ::-1]).mean() > 0.5)
 
 
 def _warnings(eyes: Eyes, used: int) -> tuple[str, ...]:
