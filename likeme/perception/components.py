@@ -31,24 +31,37 @@ def components(mask: np.ndarray, min_area: float) -> list[tuple[np.ndarray, tupl
         return []
     top = hierarchy[0, :, 3] < 0
     boxes = _boxes_each if len(contours) < MANY_CONTOURS else _boxes_at_once
-    h, w = mask.shape
-    return [(contours[k], box) for k, box in boxes(contours, top)
-            if box[0] > 0 and box[1] > 0 and box[0] + box[2] < w and box[1] + box[3] < h
-            and box[2] * box[3] >= min_area]
+    return [(contours[k], box) for k, box in boxes(contours, top, mask.shape, min_area)]
 
 
-def _boxes_each(contours, top: np.ndarray) -> list[tuple[int, tuple]]:
-    """(index, box) of each top-level contour, by ``cv2.boundingRect``."""
-    return [(k, cv2.boundingRect(contours[k])) for k in np.flatnonzero(top).tolist()]
+def _big(x0, y0, bw, bh, shape: tuple[int, int], min_area: float):
+    """Whether a box (x0, y0, w, h) stays off the border of an image of ``shape`` and
+    holds ``min_area`` (scalars or arrays)."""
+    h, w = shape
+    return (x0 > 0) & (y0 > 0) & (x0 + bw < w) & (y0 + bh < h) & (bw * bh >= min_area)
 
 
-def _boxes_at_once(contours, top: np.ndarray) -> list[tuple[int, tuple]]:
-    """(index, box) of each top-level contour, from all contours' points at once."""
+def _boxes_each(contours, top: np.ndarray, shape: tuple[int, int], min_area: float
+                ) -> list[tuple[int, tuple]]:
+    """(index, box) of each big top-level contour, by ``cv2.boundingRect`` (the test of
+    ``_big`` written out: one Python call per contour costs more than the test)."""
+    h, w = shape
+    out = []
+    for k in np.flatnonzero(top).tolist():
+        x, y, bw, bh = box = cv2.boundingRect(contours[k])
+        if x > 0 and y > 0 and x + bw < w and y + bh < h and bw * bh >= min_area:
+            out.append((k, box))
+    return out
+
+
+def _boxes_at_once(contours, top: np.ndarray, shape: tuple[int, int], min_area: float
+                   ) -> list[tuple[int, tuple]]:
+    """(index, box) of each big top-level contour, from all contours' points at once."""
     pts = np.concatenate(contours)[:, 0]
     lengths = np.fromiter(map(len, contours), np.intp, len(contours))
     starts = np.cumsum(lengths) - lengths
     x0, y0 = np.minimum.reduceat(pts, starts).T
     x1, y1 = np.maximum.reduceat(pts, starts).T + 1
-    k = np.flatnonzero(top)
+    k = np.flatnonzero(top & _big(x0, y0, x1 - x0, y1 - y0, shape, min_area))
     return list(zip(k.tolist(), zip(x0[k].tolist(), y0[k].tolist(), (x1 - x0)[k].tolist(),
                                     (y1 - y0)[k].tolist(), strict=True), strict=True))

@@ -44,11 +44,12 @@ class Keep:
 
 
 def find_hands(skin: np.ndarray, fg: np.ndarray, outside: np.ndarray
-               ) -> tuple[np.ndarray, np.ndarray]:
+               ) -> tuple[np.ndarray, np.ndarray, tuple[int, int, int, int] | None]:
     """Skin components with a pixel outside the table disc or on the image border (their
     outlines cross there), or inside a foreground component that does (a sleeve), filled;
-    and, when no hand pixel lies outside the table (a sleeve crosses the edge), the flat
-    grid indices of its arm's outline pixels outside (where it comes in).
+    when no hand pixel lies outside the table (a sleeve crosses the edge), the flat grid
+    indices of its arm's outline pixels outside (where it comes in); and the box (x0, y0,
+    x1, y1) [grid px, end exclusive] that holds every hand pixel (None: no hand).
     Contours, not labels: a few dozen microseconds (the foreground's outer contours only
     when a skin component stays inside the table; a component lies in the one foreground
     component its first outline point lies in)."""
@@ -65,14 +66,17 @@ def find_hands(skin: np.ndarray, fg: np.ndarray, outside: np.ndarray
                 reach[i] = any(cv2.pointPolygonTest(a, point, False) >= 0 for a in arms)
     hands = [c for c, r in zip(contours, reach, strict=True) if r]
     if not hands:
-        return hand.view(bool), np.zeros(0, np.intp)
+        return hand.view(bool), np.zeros(0, np.intp), None
     cv2.drawContours(hand, hands, -1, 1, thickness=cv2.FILLED)
+    boxes = [cv2.boundingRect(c) for c in hands]   # (a filled outline stays in its box)
+    box = (min(b[0] for b in boxes), min(b[1] for b in boxes),
+           max(b[0] + b[2] for b in boxes), max(b[1] + b[3] for b in boxes))
     entry = np.zeros(0, np.intp)   # the hand's own pixels outside are the caller's to find
     if arms and not any(outside[c[:, 0, 1], c[:, 0, 0]].any() for c in hands):
         pts = np.vstack([a[:, 0] for a in arms])
         pts = pts[outside[pts[:, 1], pts[:, 0]] > 0]
         entry = pts[:, 1].astype(np.intp) * skin.shape[1] + pts[:, 0]
-    return hand.view(bool), entry
+    return hand.view(bool), entry, box
 
 
 def _crosses(contours: Sequence[np.ndarray], outside: np.ndarray) -> list[bool]:

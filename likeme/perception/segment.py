@@ -183,12 +183,11 @@ def segment(frame: Frame, *, camera: Camera, background: Background, skin: SkinM
     raw = raw.view(np.uint8)
     fg = cv2.medianBlur(raw, 3)  # fills salt holes (dropouts) and drops speckle
     skin_mask = _skin(frame.color, fg, skin, geo)
-    hand, entry = find_hands(skin_mask, fg, geo.outside)
+    hand, entry, box = find_hands(skin_mask, fg, geo.outside)
     objects = fg
-    hand_points, tip, has_hand = _hand(hand, reading, depth, geo, entry, keep)
+    hand_points, tip, has_hand = _hand(hand, reading, depth, geo, entry, keep, box)
     if has_hand:
-        ring = cv2.dilate(hand.view(np.uint8), _FRINGE)
-        objects = cv2.subtract(fg, ring)   # (0/1 masks: fg where no ring, saturated)
+        objects = _without_hand(fg, hand, box)
     min_area = min_area_frac * geo.table_area_px / (step * step)
     blobs = _blobs(objects, raw, depth, geo, min_area,
                    arm_radius=geo.radius + ARM_BEYOND if has_hand else None)
@@ -208,15 +207,32 @@ def _grid(depth: np.ndarray, step: int) -> np.ndarray:
     return np.ascontiguousarray(depth[::step, ::step])
 
 
+def _without_hand(fg: np.ndarray, hand: np.ndarray, box: tuple[int, int, int, int]
+                  ) -> np.ndarray:
+    """fg (uint8 0/1) without the hand and a fringe of HAND_FRINGE around it, worked out
+    in the hand's ``box`` grown by the fringe only (outside it the fringe is empty)."""
+    h, w = fg.shape
+    x0, y0 = max(box[0] - HAND_FRINGE, 0), max(box[1] - HAND_FRINGE, 0)
+    x1, y1 = min(box[2] + HAND_FRINGE, w), min(box[3] + HAND_FRINGE, h)
+    ring = cv2.dilate(hand[y0:y1, x0:x1].view(np.uint8), _FRINGE)
+    objects = fg.copy()
+    objects[y0:y1, x0:x1] = cv2.subtract(fg[y0:y1, x0:x1], ring)   # (0/1: saturated)
+    return objects
+
+
 def _hand(hand: np.ndarray, reading: np.ndarray, depth: np.ndarray, geo: TableGeometry,
-          entry: np.ndarray, keep: Sequence[Keep]
+          entry: np.ndarray, keep: Sequence[Keep], box: tuple[int, int, int, int] | None
           ) -> tuple[np.ndarray, tuple[float, float] | None, bool]:
     """The hand's sampled table points (n, 3) [m], its tip and whether a hand is left,
-    after carving the ``keep`` regions out of ``hand`` (h, w) bool (in place)."""
-    if not hand.any():
+    after carving the ``keep`` regions out of ``hand`` (h, w) bool (in place); box: where
+    the hand's pixels are (``find_hands``; None: none)."""
+    if box is None:
         return np.zeros((0, 3), np.float32), None, False
-    hidx = np.flatnonzero(hand & reading)   # (a pixel without a reading would sit
-    sample = hidx[::max(1, -(-len(hidx) // HAND_SAMPLE))]   # at the camera)
+    x0, y0, x1, y1 = box   # its pixels with a reading (without, a point is at the camera)
+    xy = cv2.findNonZero((hand[y0:y1, x0:x1] & reading[y0:y1, x0:x1]).view(np.uint8))
+    xy = np.zeros((0, 2), np.intp) if xy is None else xy.reshape(-1, 2)
+    hidx = (xy[:, 1] + y0).astype(np.intp) * hand.shape[1] + (xy[:, 0] + x0)   # (raster
+    sample = hidx[::max(1, -(-len(hidx) // HAND_SAMPLE))]                     # order)
     hpts = _points(sample, depth, geo)
     out = geo.outside.ravel()[sample] > 0
     if out.any():
@@ -242,7 +258,8 @@ def _skin(color: np.ndarray, fg: np.ndarray, skin: SkinModel, geo: TableGeometry
     idx = np.flatnonzero(fg.view(bool))   # (a bool view: ~10x faster than on uint8)
     if idx.size:
         if color.flags.c_contiguous:
-            colors = np.take(color.reshape(-1, 3), geo.full_index[idx], axis=0)
+            full = idx if geo.step == 1 else geo.full_index[idx]   # (step 1: the same)
+            colors = np.take(color.reshape(-1, 3), full, axis=0)
         else:   # (a flat view would be a copy of the whole image)
             vs, us = np.divmod(idx, fg.shape[1])
             colors = color[vs * geo.step, us * geo.step]

@@ -3,10 +3,15 @@
 Hue on OpenCV's 0-180 scale, wrapping (hue 175 is 5 away from hue 0). The authors'
 released code used hue 0 +- 20, S > 50, V > 50: ``SkinModel.default()``.
 ``SkinModel.fit(pixels)`` learns the band from sample skin pixels of your own camera.
+
+Speed: the test is made once per model as a few boxes in 8-bit HSV (each run of band
+hues, with S and V above their minima) and each pixel is checked with ``cv2.inRange``;
+``tests/perception/test_segment_fast.py`` pins it against the per-channel test.
 """
 
 from __future__ import annotations
 
+import math
 from collections.abc import Mapping
 from dataclasses import asdict, dataclass
 from typing import Any
@@ -19,6 +24,7 @@ from likeme.core.errors import CameraError, DataError
 __all__ = ["SkinModel"]
 
 HUE_LEVELS = 256  # values an 8-bit hue channel can hold (OpenCV's RGB2HSV gives 0-179)
+MAX_BOXES = 3     # hue runs up to which the test is a few cv2.inRange boxes (a band: 1-2)
 
 
 @dataclass(frozen=True)
@@ -39,6 +45,7 @@ class SkinModel:
         hue_ok = _hue_distance(np.arange(HUE_LEVELS, dtype=np.int16),
                                self.hue_centre) <= self.hue_width
         object.__setattr__(self, "_hue_ok", hue_ok)
+        object.__setattr__(self, "_boxes", _hsv_boxes(hue_ok, self.s_min, self.v_min))
 
     @classmethod
     def default(cls) -> SkinModel:
@@ -72,6 +79,14 @@ class SkinModel:
         if px.size == 0:
             return np.zeros(px.shape[:-1], bool)
         hsv = _hsv8(px.reshape(-1, 3))
+        if self._boxes is not None:   # the same test as a few boxes in HSV (module doc)
+            if not self._boxes:
+                return np.zeros(px.shape[:-1], bool)
+            hsv = hsv.reshape(1, -1, 3)   # (one row of 3-channel pixels, as OpenCV's)
+            inside = cv2.inRange(hsv, *self._boxes[0])
+            for low, high in self._boxes[1:]:
+                inside |= cv2.inRange(hsv, low, high)
+            return (inside != 0).reshape(px.shape[:-1])
         ok = self._hue_ok[hsv[:, 0]]
         ok &= hsv[:, 1] > self.s_min
         ok &= hsv[:, 2] > self.v_min
@@ -101,6 +116,22 @@ class SkinModel:
         """The model stored in camera.json under "skin", else the default."""
         return cls.from_json(extra["skin"], "camera.json skin") if "skin" in extra \
             else cls.default()
+
+
+def _hsv_boxes(hue_ok: np.ndarray, s_min: float, v_min: float) -> list | None:
+    """The skin test as boxes ((h, s, v) low, high, inclusive) of 8-bit HSV: one per run
+    of hues in the band, S and V from the integer above their minima (S > 50.0 is
+    S >= 51); None when it is not a few boxes (the per-channel test then runs)."""
+    if not (np.isfinite(s_min) and np.isfinite(v_min)):
+        return None
+    s_low, v_low = max(math.floor(s_min) + 1, 0), max(math.floor(v_min) + 1, 0)
+    if s_low > 255 or v_low > 255:
+        return []
+    edges = np.flatnonzero(np.diff(np.concatenate(([0], hue_ok.view(np.int8), [0]))))
+    runs = edges.reshape(-1, 2) - [0, 1]   # (first, last) hue of each run
+    if len(runs) > MAX_BOXES:
+        return None
+    return [((int(a), s_low, v_low), (int(b), 255, 255)) for a, b in runs]
 
 
 def _hsv8(px: np.ndarray) -> np.ndarray:

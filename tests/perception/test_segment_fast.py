@@ -94,16 +94,21 @@ def test_filled_outlines_hold_the_same_pixels_as_the_label_path():
         assert sorted(fast) == _label_blobs(mask, raw, 20.0)
 
 
-@settings(max_examples=40, deadline=None)
-@given(centre=st.floats(0, 180), width=st.floats(0, 90), s_min=st.floats(0, 255),
-       v_min=st.floats(0, 255), seed=st.integers(0, 2**16))
-def test_skin_hue_table_is_the_per_pixel_test(centre, width, s_min, v_min, seed):
+@settings(max_examples=80, deadline=None)
+@given(centre=st.floats(0, 180), width=st.floats(0, 100), s_min=st.floats(-10, 300),
+       v_min=st.floats(-10, 300), seed=st.integers(0, 2**16))
+def test_skin_hsv_boxes_and_hue_table_are_the_per_pixel_test(centre, width, s_min, v_min,
+                                                             seed):
     model = SkinModel(hue_centre=centre, hue_width=width, s_min=s_min, v_min=v_min)
     rgb = np.random.default_rng(seed).integers(0, 256, (500, 3), dtype=np.uint8)
+    rgb[:4] = [(255, 0, 0), (255, 0, 1), (0, 0, 0), (255, 255, 255)]   # hue 0, 179, grey
     hsv = _hsv(rgb)
     direct = (_hue_distance(hsv[:, 0], centre) <= width) & (hsv[:, 1] > s_min) & \
         (hsv[:, 2] > v_min)
-    assert np.array_equal(model.classify(rgb), direct)
+    assert np.array_equal(model.classify(rgb), direct)            # the HSV boxes
+    table = SkinModel(hue_centre=centre, hue_width=width, s_min=s_min, v_min=v_min)
+    object.__setattr__(table, "_boxes", None)                     # the hue table
+    assert np.array_equal(table.classify(rgb), direct)
     assert model == SkinModel.from_json(model.to_json())
 
 
