@@ -95,6 +95,14 @@ def main() -> None:
               + ("" if first is None else f" ({first / paper:.0%} of the budget)")
               + f": {'MET' if first is not None and first <= paper // 2 else 'NOT MET'} "
                 f"(target <= {paper // 2})")
+        if paper // 2 in budgets and len(seeds) > 1:  # the same comparison, seed by seed
+            best = max(("uniform", "uniform, prior 0"),
+                       key=lambda n: result.mean("accuracy", n)[j])
+            diff = (result.accuracy["directed, prior 0"][:, budgets.index(paper // 2)]
+                    - result.accuracy[best][:, j])
+            print(f"paired, seed by seed: directed at {paper // 2} - {best} at {paper} = "
+                  f"{diff.mean():+.4f} +- {diff.std(ddof=1) / np.sqrt(len(diff)):.4f} "
+                  f"(mean +- s.e., {len(diff)} seeds)")
     study_figure(result, args.figure)
     print(f"wrote {args.figure}")
     if args.no_holdout:

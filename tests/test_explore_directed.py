@@ -140,3 +140,37 @@ def test_thompson_run_killed_mid_round_resumes_to_the_same_log(tmp_path, table):
     log.write_bytes(b"\n".join(lines[:4]) + b"\n")  # killed after round 1's first trial
     result = explore_directed(lambda: table, log=log, budget=BUDGET, **args)
     assert result.ran == BUDGET - 3 and _canonical(log) == _canonical(full)
+
+
+def test_the_aimed_belief_writes_off_rows_that_aim_where_the_object_already_is():
+    # after one trial of every row (an action aimed elsewhere reached its aim or stayed,
+    # one aimed at the object's own state stayed), the aimed belief's stay pool says such
+    # rows stay: they are worth no trial, where the elsewhere pool alone leaves them some
+    from likeme.core.aimed_prior import aimed_pseudocounts, aims
+    from likeme.core.choose import row_scores
+    from likeme.explore.directed import DEFAULT_PRIOR
+
+    dom = Domain.default()
+    planner = Planner(dom, kinds=dom.kinds, states=dom.start_states, actions=dom.actions,
+                      focus=None, prior="aimed", tau=0.5, batch=4)
+    aim = aims(dom)
+    rng = np.random.default_rng(3)
+    records = [{"kind": k, "state": s, "action": a, "trial": 0, "next_state":
+                dom.states[int(aim[dom.index("action", a)])] if rng.random() < 0.6 else s}
+               for k in dom.kinds for s in dom.start_states for a in dom.actions]
+    counts = planner.counts(records)
+    belief = planner.belief(counts)
+    assert np.array_equal(belief, aimed_pseudocounts(counts, aim, base=DEFAULT_PRIOR,
+                                                     stay=True))
+    own = np.zeros(dom.shape[:3], dtype=bool)
+    for a, t in enumerate(aim):
+        own[:, t, a] = t >= 0
+    own &= planner.rows
+    args = dict(targets=planner.targets, tau=0.5, weights=planner.weights)
+    assert np.all(row_scores(counts, prior=belief, **args)[own] == 0)
+    assert row_scores(counts, prior=belief, **args)[planner.rows & ~own].max() > 0
+    without = aimed_pseudocounts(counts, aim, base=DEFAULT_PRIOR)
+    assert row_scores(counts, prior=without, **args)[own].max() > 0
+    picks = planner.choose(records, 4)
+    assert not any(own[dom.index("kind", p.kind), dom.index("state", p.state),
+                       dom.index("action", p.action)] for p in picks)

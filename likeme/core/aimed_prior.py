@@ -14,8 +14,18 @@ with ``μ`` the pooled rate at which such rows reached their aim (all kinds, sta
 actions: Laplace's ``(hits + 1) / (trials + 2)``, never 0 or 1, so the prior stays proper)
 and the strength ``λ`` the one of highest exact
 Dirichlet-multinomial evidence of those rows' counts (likeme.core.empirical_bayes, over
-PRIOR_RANGE). Rows without an aim elsewhere keep the symmetric ``base``. When no aimed row
+PRIOR_RANGE; the strongest when no row has two trials, as one trial's evidence does not
+depend on it). Rows without an aim elsewhere keep the symmetric ``base``. When no aimed row
 has a trial yet, every row keeps ``base``.
+
+With ``stay=True`` (a directed exploration's belief), a row whose action aims at the state
+the object is already in (e.g. moving it toward where it lies) joins a second pool, fitted
+the same way on its own: ``Dirichlet(λ' μ' at the state itself, λ' (1 - μ') / (S - 1)
+elsewhere)``. Under ``base`` alone such a row, after one trial that left the object where it
+was, still looks as if it might reach another state a fifth of the time, and a directed
+exploration keeps spending trials on it; the pool says how often such rows really stay.
+A model's ``--prior aimed`` keeps ``stay=False``: its numbers are the ones measured in the
+README's executed check.
 """
 
 from __future__ import annotations
@@ -23,7 +33,7 @@ from __future__ import annotations
 import numpy as np
 
 from likeme.core.domain import Domain
-from likeme.core.empirical_bayes import maximise_log, row_log_evidence
+from likeme.core.empirical_bayes import PRIOR_RANGE, maximise_log, row_log_evidence
 from likeme.core.errors import DomainError
 
 __all__ = ["AIMED", "aims", "aimed_pseudocounts"]
@@ -47,31 +57,45 @@ def aims(domain: Domain) -> np.ndarray:
     return out
 
 
-def aimed_pseudocounts(counts: np.ndarray, aim: np.ndarray, *, base: float
-                       ) -> np.ndarray:
+def aimed_pseudocounts(counts: np.ndarray, aim: np.ndarray, *, base: float,
+                       stay: bool = False) -> np.ndarray:
     """``(K, S, A, S)`` pseudo-counts of the aimed prior (see the module) for ``counts``
-    ``(K, S, A, S)`` and ``aim`` ``(A,)`` from :func:`aims`."""
+    ``(K, S, A, S)`` and ``aim`` ``(A,)`` from :func:`aims`; ``stay``: also pool the rows
+    whose action aims at their own state."""
     c = np.asarray(counts, dtype=np.float64)
-    n_states = c.shape[-1]
-    target = np.zeros(c.shape, dtype=bool)
+    elsewhere = np.zeros(c.shape, dtype=bool)
+    here = np.zeros(c.shape, dtype=bool)
     for a, t in enumerate(np.asarray(aim)):
         if t >= 0:
-            target[:, :, a, t] = True
-    for s in range(n_states):
-        target[:, s, :, s] = False  # aiming at where it already is: no aim elsewhere
-    aimed = target.any(axis=-1)  # (K, S, A)
+            elsewhere[:, :, a, t] = True
+            elsewhere[:, t, a, t] = False  # aiming at where it already is: no aim elsewhere
+            here[:, t, a, t] = True
     out = np.full(c.shape, float(base))
-    trials = c.sum(axis=-1)[aimed].sum()
+    _fit_pool(c, elsewhere, out)
+    if stay:
+        _fit_pool(c, here, out)
+    return out
+
+
+def _fit_pool(c: np.ndarray, target: np.ndarray, out: np.ndarray) -> None:
+    """Write into ``out`` the pseudo-counts of the rows with a ``target`` cell (``(K, S, A,
+    S)`` bool, one per row at most): the pooled rate of reaching it, at the strength of
+    highest evidence; rows keep ``out``'s values while the pool has no trial."""
+    n_states = c.shape[-1]
+    pooled = target.any(axis=-1)  # (K, S, A)
+    trials = c.sum(axis=-1)[pooled].sum()
     if not trials:
-        return out
+        return
     mu = float((c[target].sum() + 1.0) / (trials + 2.0))
-    shape = np.where(target, mu, (1.0 - mu) / (n_states - 1))[aimed]  # (R, S)
-    rows = c[aimed]
+    shape = np.where(target, mu, (1.0 - mu) / (n_states - 1))[pooled]  # (R, S)
+    rows = c[pooled]
 
     def evidence(strength: object) -> np.ndarray:
         lam = np.atleast_1d(np.asarray(strength, dtype=np.float64))
         values = np.array([row_log_evidence(rows, v * shape) for v in lam])
         return values if np.ndim(strength) else values[0]
 
-    out[aimed] = maximise_log(evidence) * shape
-    return out
+    # one trial per row says nothing about the strength (its evidence is the rate alone,
+    # whatever λ): nothing speaks against pooling, so the pool is trusted fully
+    flat = bool((rows.sum(axis=-1) <= 1).all())
+    out[pooled] = (PRIOR_RANGE[1] if flat else maximise_log(evidence)) * shape

@@ -57,10 +57,10 @@ DEFAULT_BATCH = 4
 #: usual numeric ``--prior`` (Jeffreys: 1/2 per next state): with 0, one success would make
 #: a row certain and it would never be tried again.
 DEFAULT_PRIOR = 0.5
-#: The belief a directed exploration chooses with unless told: the aimed prior
-#: (likeme.core.aimed_prior), DEFAULT_PRIOR for rows whose action aims nowhere else. On the
-#: exploration study's bank it decides more often right at 180 trials than DEFAULT_PRIOR
-#: alone, on seeds it was not developed on (README).
+#: The belief a directed exploration chooses with unless told: the aimed prior with its stay
+#: pool (likeme.core.aimed_prior, ``stay=True``), DEFAULT_PRIOR where an action aims nowhere.
+#: On the study's bank it decides right more often at 180 trials than DEFAULT_PRIOR alone,
+#: and than without the stay pool, on seeds neither was developed on (README).
 DEFAULT_BELIEF = AIMED
 SELF_DISCOVERY = "self-discovery"
 
@@ -107,9 +107,9 @@ class Planner:
 
     def belief(self, counts: np.ndarray) -> float | np.ndarray:
         """The pseudo-counts the choices after ``counts`` are made with: the fixed prior,
-        or the aimed prior fitted to ``counts`` (likeme.core.aimed_prior)."""
+        or the aimed prior with its stay pool fitted to ``counts`` (likeme.core.aimed_prior)."""
         if self.prior == AIMED:
-            return aimed_pseudocounts(counts, self.aims, base=DEFAULT_PRIOR)
+            return aimed_pseudocounts(counts, self.aims, base=DEFAULT_PRIOR, stay=True)
         return self.prior
 
     def counts(self, records: Sequence[dict[str, Any]]) -> np.ndarray:

@@ -30,23 +30,27 @@ def test_aims_follow_the_mimic_table():
                 d.index("state", final)
 
 
-@pytest.mark.parametrize("seed", [0, 1])
-def test_strength_maximises_the_exact_evidence_on_a_brute_force_grid(seed):
-    d = Domain.default()
-    counts, aim = _counts(seed), aims(d)
-    prior = aimed_pseudocounts(counts, aim, base=0.5)
-    s_dim = counts.shape[-1]
-    aimed = np.zeros(counts.shape[:3], dtype=bool)
+def _pools(aim: np.ndarray, n_states: int) -> tuple[np.ndarray, np.ndarray]:
+    """(K, S, A) masks of the rows aiming elsewhere and of those aiming at their own state,
+    written out cell by cell."""
+    shape = (len(Domain.default().kinds), n_states, len(aim))
+    elsewhere, here = np.zeros(shape, dtype=bool), np.zeros(shape, dtype=bool)
     for a, t in enumerate(aim):
-        aimed[:, :, a] = True
-        aimed[:, t, a] = False  # aimed where it already is
-    assert np.all(prior[~aimed] == 0.5)
-    rows, alpha = counts[aimed].astype(float), prior[aimed]
+        for s in range(n_states):
+            (here if s == t else elsewhere)[:, s, a] = t >= 0
+    return elsewhere, here
+
+
+def _check_pool(counts, prior, rows_mask, aim, own: bool) -> None:
+    """One strength for the pool, the Laplace rate of reaching the aim as its shape, and
+    the strength of highest exact evidence on a brute-force grid."""
+    s_dim = counts.shape[-1]
+    rows, alpha = counts[rows_mask].astype(float), prior[rows_mask]
     strength = alpha.sum(axis=-1)
-    assert np.allclose(strength, strength[0])  # one strength for every aimed row
+    assert np.allclose(strength, strength[0])  # one strength for every row of the pool
     hits = sum(counts[:, s, a, t].sum() for a, t in enumerate(aim) for s in range(s_dim)
-               if s != t)
-    mu = (hits + 1) / (counts.sum(axis=-1)[aimed].sum() + 2)
+               if (s == t) == own)
+    mu = (hits + 1) / (counts.sum(axis=-1)[rows_mask].sum() + 2)
     shape = alpha / strength[:, None]
     assert np.allclose(np.sort(np.unique(np.round(shape, 12))),
                        np.sort([mu, (1 - mu) / (s_dim - 1)]))
@@ -60,6 +64,34 @@ def test_strength_maximises_the_exact_evidence_on_a_brute_force_grid(seed):
     grid = np.exp(np.linspace(np.log(PRIOR_RANGE[0]), np.log(PRIOR_RANGE[1]), 400))
     best = max(evidence(v) for v in grid)
     assert evidence(strength[0]) >= best - 1e-9
+
+
+@pytest.mark.parametrize("seed", [0, 1])
+def test_strength_maximises_the_exact_evidence_on_a_brute_force_grid(seed):
+    counts, aim = _counts(seed), aims(Domain.default())
+    prior = aimed_pseudocounts(counts, aim, base=0.5)
+    elsewhere, _ = _pools(aim, counts.shape[-1])
+    assert np.all(prior[~elsewhere] == 0.5)
+    _check_pool(counts, prior, elsewhere, aim, own=False)
+
+
+def test_the_stay_pool_is_fitted_on_its_own_and_leaves_the_other_rows_alone():
+    counts, aim = _counts(4), aims(Domain.default())
+    elsewhere, here = _pools(aim, counts.shape[-1])
+    without = aimed_pseudocounts(counts, aim, base=0.5)
+    prior = aimed_pseudocounts(counts, aim, base=0.5, stay=True)
+    assert np.array_equal(prior[elsewhere], without[elsewhere])
+    assert np.all(prior[~(elsewhere | here)] == 0.5)
+    _check_pool(counts, prior, here, aim, own=True)
+    assert not np.allclose(prior[here], 0.5)
+    # rows that always stay: the pool puts nearly all their belief on staying
+    stays = counts.copy()
+    stays[here] = 0
+    for a, t in enumerate(aim):
+        stays[:, t, a, t] = 3 if t >= 0 else 0
+    pseudo = aimed_pseudocounts(stays, aim, base=0.5, stay=True)[here]
+    assert np.array_equal(pseudo.argmax(axis=-1), np.argwhere(here)[:, 1])  # its own state
+    assert np.all(pseudo.max(axis=-1) > 10 * (pseudo.sum(axis=-1) - pseudo.max(axis=-1)))
 
 
 def test_no_aimed_trial_keeps_the_base_prior():
@@ -110,3 +142,13 @@ def test_a_model_with_the_aimed_prior_is_the_posterior_mean_of_its_pseudo_counts
     again = load_model(tmp_path / "m.json")
     assert again.prior == "aimed"
     assert np.array_equal(again.transitions.probs_, model.transitions.probs_)
+
+
+def test_one_trial_per_row_says_nothing_about_the_strength_so_the_pool_is_trusted():
+    d = Domain.default()
+    counts, aim = _counts(5), aims(d)
+    counts = (counts > 0).astype(np.int64) * np.eye(counts.shape[-1], dtype=np.int64)[
+        np.argmax(counts, axis=-1)]  # at most one trial per row
+    prior = aimed_pseudocounts(counts, aim, base=0.5, stay=True)
+    for pool in _pools(aim, counts.shape[-1]):
+        assert np.allclose(prior[pool].sum(axis=-1), PRIOR_RANGE[1])
