@@ -82,10 +82,12 @@ def find_hands(skin: np.ndarray, fg: np.ndarray, outside: np.ndarray
 def _crosses(contours: Sequence[np.ndarray], outside: np.ndarray) -> list[bool]:
     """Whether each contour ((n, 1, 2) x, y) has a point where ``outside`` is set (all
     contours' points looked up at once)."""
+    flat, w = outside.ravel(), outside.shape[1]   # (flat lookups: cheaper than 2-D ones)
     if len(contours) < FEW_CONTOURS:
-        return [bool(outside[c[:, 0, 1], c[:, 0, 0]].any()) for c in contours]
+        return [bool(np.count_nonzero(flat.take(c[:, 0, 1] * w + c[:, 0, 0])))
+                for c in contours]
     pts = np.concatenate(contours)[:, 0]
-    hit = outside[pts[:, 1], pts[:, 0]] > 0
+    hit = flat.take(pts[:, 1] * w + pts[:, 0]) > 0
     lengths = np.fromiter(map(len, contours), np.intp, len(contours))
     starts = np.cumsum(lengths) - lengths
     return np.logical_or.reduceat(hit, starts).tolist()

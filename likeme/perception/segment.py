@@ -19,9 +19,12 @@ the pipeline fast; blob pixels carry their full-resolution (u, v) and depth.
   reading).
 
 Speed: every mask is a contiguous grid (one copy of the depth's grid pixels per frame, so
-flat indexing never copies), colours are looked up only at foreground pixels, the
-components come from their outlines (``likeme.perception.components``), not from a label
-image with per-pixel statistics, and every blob's points are back-projected at once.
+flat indexing never copies; at step 2 read as pixel pairs, ``_grid``), colours are looked
+up only at foreground pixels, the components come from their outlines
+(``likeme.perception.components``), not from a label image with per-pixel statistics, a
+blob's pixels come from ``cv2.findNonZero``, the hand's fringe and pixels are worked out
+in the hand's box only, and every blob's points are back-projected at once
+(``tests/perception/test_segment_fast.py`` pins each against the direct way).
 """
 
 from __future__ import annotations
@@ -232,8 +235,10 @@ def _hand(hand: np.ndarray, reading: np.ndarray, depth: np.ndarray, geo: TableGe
     xy = cv2.findNonZero((hand[y0:y1, x0:x1] & reading[y0:y1, x0:x1]).view(np.uint8))
     xy = np.zeros((0, 2), np.intp) if xy is None else xy.reshape(-1, 2)
     hidx = (xy[:, 1] + y0).astype(np.intp) * hand.shape[1] + (xy[:, 0] + x0)   # (raster
-    sample = hidx[::max(1, -(-len(hidx) // HAND_SAMPLE))]                     # order)
-    hpts = _points(sample, depth, geo)
+    every = _points(hidx, depth, geo) if keep else None   # (to carve the kept ones out)
+    k = max(1, -(-len(hidx) // HAND_SAMPLE))                                   # order)
+    sample = hidx[::k]
+    hpts = _points(sample, depth, geo) if every is None else every[::k]   # (the same floats)
     out = geo.outside.ravel()[sample] > 0
     if out.any():
         entry_pts = hpts[out]
@@ -241,13 +246,13 @@ def _hand(hand: np.ndarray, reading: np.ndarray, depth: np.ndarray, geo: TableGe
         entry = entry[depth.ravel()[entry] >= MIN_DEPTH_MM]
         entry_pts = _points(entry[::max(1, len(entry) // ENTRY_SAMPLE)], depth, geo)
     tip = hand_tip(hpts, entry_pts)
-    if keep:   # every hand pixel's point, to carve the kept ones out
-        carve = kept(_points(hidx, depth, geo), keep, tip)
+    if every is not None:
+        carve = kept(every, keep, tip)
         if carve.any():
             hand.ravel()[hidx[carve]] = False
-            hidx = hidx[~carve]
-            sample = hidx[::max(1, -(-len(hidx) // HAND_SAMPLE))]
-            return _points(sample, depth, geo), tip, bool(len(hidx)) or bool(hand.any())
+            hidx, every = hidx[~carve], every[~carve]
+            return every[::max(1, -(-len(hidx) // HAND_SAMPLE))], tip, \
+                bool(len(hidx)) or bool(hand.any())
     return hpts, tip, True
 
 

@@ -73,8 +73,17 @@ def describe_blobs(blobs: Sequence[Blob], *, domain: DomainSpec, step: int = 2,
     parts = [_measure(b, step) for b in blobs]
     states = domain.state_index(np.array([p["centroid"] for p in parts]))
     tints = [None] * len(blobs) if colors is None else _chromas(colors)
-    return [Detection(**p, state=domain.domain.states[int(k)], chroma=c)
+    return [_detection(p, domain.domain.states[int(k)], c)
             for p, k, c in zip(parts, states, tints, strict=True)]
+
+
+def _detection(fields: dict, state: str, chroma: tuple[float, float] | None) -> Detection:
+    """``Detection(**fields, state=state, chroma=chroma)`` without the frozen dataclass's
+    ``__init__`` (one ``object.__setattr__`` per field: a tenth of a frame's describing);
+    it has no checks to skip (``tests/perception/test_segment_fast.py``)."""
+    out = object.__new__(Detection)
+    out.__dict__.update(fields, state=state, chroma=chroma)
+    return out
 
 
 def _measure(blob: Blob, step: int) -> dict:

@@ -138,9 +138,8 @@ class Tracker:
         seen (where its last step takes it, if it was seen in the last frame), its colour
         and area at rest, whether it was seen in the last frame, its last top height."""
         last = self.frames[-1] if self.frames else None
-        return [Prior(xy=t.ahead if last in t.seen else t.last.centroid, chroma=t.ref.chroma,
-                      area_px=t.ref.area_px, seen=last in t.seen, top=t.last.height)
-                for t in self.objects]
+        return [_prior(t.ahead if last in t.seen else t.last.centroid, t.ref.chroma,
+                       t.ref.area_px, last in t.seen, t.last.height) for t in self.objects]
 
     def restart(self, index: int, detections: list[Detection]) -> None:
         """Begin again at frame ``index`` from these detections, all confirmed (a frame of
@@ -234,6 +233,16 @@ class Tracker:
         track.confirmed = True
         track.id = self._next_id
         self._next_id += 1
+
+
+def _prior(xy: tuple[float, float], chroma: tuple[float, float] | None, area_px: int,
+           seen: bool, top: float) -> Prior:
+    """``Prior(xy=xy, chroma=chroma, area_px=area_px, seen=seen, top=top)`` without the
+    frozen dataclass's ``__init__`` (one ``object.__setattr__`` per field); it has no
+    checks to skip (``tests/perception/test_track_fast.py``)."""
+    out = object.__new__(Prior)
+    out.__dict__.update(xy=xy, chroma=chroma, area_px=area_px, seen=seen, top=top)
+    return out
 
 
 def _greedy(tracks: list[Track], dets: list[Detection], free: list[int], gates: list[float],

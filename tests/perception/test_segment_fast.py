@@ -235,3 +235,37 @@ def test_the_quick_all_there_test_changes_no_split(monkeypatch):
         assert [(b.u.tobytes(), b.points.tobytes()) for b in out] == \
             [(b.u.tobytes(), b.points.tobytes()) for b in full]
     assert 30 < quick < 270   # both ways taken
+
+
+def test_detections_made_without_init_are_the_dataclasss():
+    from dataclasses import fields
+
+    from likeme.perception.state import Detection
+
+    blob = seg.Blob(u=np.arange(40), v=np.arange(40) // 4,
+                    points=np.random.default_rng(10).normal(0, 0.02, (40, 3)).astype(np.float32))
+    (fast,) = describe_blobs([blob], domain=load_domain(None),
+                             colors=[np.full((5, 3), 120, np.uint8)])
+    made = Detection(**{f.name: getattr(fast, f.name) for f in fields(Detection)})
+    assert fast == made and hash(fast) == hash(made) and repr(fast) == repr(made)
+    assert list(vars(fast)) == [f.name for f in fields(Detection)] and vars(fast) == vars(made)
+
+
+def test_the_hand_worked_out_in_its_box_is_the_whole_grids():
+    from likeme.perception.hand import find_hands
+
+    rng = np.random.default_rng(11)
+    for _ in range(60):
+        fg = _mask(rng)
+        skin = fg & (rng.uniform(size=fg.shape) < rng.uniform(0.3, 1.0)).astype(np.uint8)
+        outside = np.zeros(fg.shape, np.uint8)
+        outside[:, :int(rng.integers(1, 40))] = 1   # hands come in from the left
+        hand, _, box = find_hands(skin, fg, outside)
+        assert (box is None) == (not hand.any())
+        if box is None:
+            continue
+        ys, xs = np.nonzero(hand)
+        assert box[0] <= xs.min() and box[1] <= ys.min() and xs.max() < box[2] and \
+            ys.max() < box[3]
+        whole = cv2.subtract(fg, cv2.dilate(hand.view(np.uint8), seg._FRINGE))
+        assert np.array_equal(seg._without_hand(fg, hand, box), whole)

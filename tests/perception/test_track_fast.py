@@ -55,3 +55,15 @@ def test_reach_of_all_objects_at_once_is_each_ones():
             size = dets[0].size[0]
             dets[0] = _det(float(h[0]) + size / 2 + 0.1, float(h[1]), size)
         assert _touches_each(hand, dets) == [_touches(hand, d) for d in dets]
+
+
+def test_priors_made_without_init_are_the_dataclasss():
+    from dataclasses import fields
+
+    from likeme.perception.merge import Prior
+    from likeme.perception.track import _prior
+
+    args = dict(xy=(0.1, -0.2), chroma=(0.3, 0.35), area_px=420, seen=False, top=0.04)
+    fast, made = _prior(**args), Prior(**args)
+    assert fast == made and hash(fast) == hash(made) and repr(fast) == repr(made)
+    assert list(vars(fast)) == [f.name for f in fields(Prior)] and vars(fast) == vars(made)
