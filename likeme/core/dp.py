@@ -30,7 +30,10 @@ target's indicator has one nonzero term, so it is those very bits), the best act
 (``argmax``; one comparison tells whether some state has a tie, and only then the tie
 rule runs), one gather over the chosen actions' entries for what the policy carries, and
 the act-or-ask mask (:func:`likeme.core.act_or_ask.confident`); ``reach`` is one product
-after the loop. ``benchmarks/planning.py`` times it.
+after the loop. From the third backup on, only the rows that may still be a state's best
+are backed up (:mod:`likeme.core.bounds`: upper bounds from how much W grew, the same
+bits as backing up every row), which late in a long horizon is a few rows per state.
+``benchmarks/planning.py`` times it.
 """
 
 from __future__ import annotations
@@ -40,6 +43,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from likeme.core.act_or_ask import confident
+from likeme.core.bounds import Pruned
 from likeme.core.kernel import Kernel
 
 __all__ = ["Tables", "solve", "first_max", "alive"]
@@ -54,7 +58,7 @@ def first_max(x: np.ndarray, base: np.ndarray | None = None) -> np.ndarray:
     it are ties and go to the earliest index (the same cut as the paper-rule code for
     x >= 0). ``base``: ``arange(n) * m`` (each row's flat start), if the caller has it."""
     base = np.arange(len(x)) * x.shape[1] if base is None else base
-    top = np.take(x, x.argmax(axis=1) + base, mode="wrap")
+    top = x.take(x.argmax(axis=1) + base, mode="wrap")
     return (x >= _cut(top)[:, None]).argmax(axis=1)
 
 
@@ -63,17 +67,18 @@ def _cut(m: np.ndarray) -> np.ndarray:
     return m * np.where(m >= 0, 1.0 - _TIE_RTOL, 1.0 + _TIE_RTOL)
 
 
-def _best(qv: np.ndarray, now: np.ndarray, best: np.ndarray, val: np.ndarray,
-          tie: np.ndarray) -> bool:
+def _best(qv: np.ndarray, now: np.ndarray, best: np.ndarray, cut: np.ndarray,
+          tie: np.ndarray, base: np.ndarray) -> bool:
     """The action of largest ``qv`` (n, A) in each row; ties (as :func:`first_max`) go to
     the largest ``now`` (>= 0), then to the earliest. ``best`` (n,) holds ``argmax`` and
-    ``val`` (n,) the maximum; ``tie`` is an (n, A) bool buffer. One comparison tells
-    whether any row has a tie (without, ``argmax`` is the answer); if so, ``best`` is
-    rewritten and the result True."""
-    np.greater_equal(qv, _cut(val)[:, None], out=tie)
+    ``cut`` (n,) the tie cut of the maximum (:func:`_cut`); ``tie`` is an (n, A) bool
+    buffer; ``base`` as :func:`first_max`'s. One comparison tells whether any row has a
+    tie (without, ``argmax`` is the answer); if so, ``best`` is rewritten and the result
+    True."""
+    np.greater_equal(qv, cut[:, None], out=tie)
     if np.count_nonzero(tie) == len(best):
         return False
-    best[:] = first_max(np.where(tie, now, -1.0))
+    best[:] = first_max(np.where(tie, now, -1.0), base)
     return True
 
 
@@ -108,12 +113,14 @@ class Tables:
 
 
 def solve(kernel: Kernel, now: np.ndarray, step: np.ndarray, targets: np.ndarray,
-          live: np.ndarray, kappa: np.ndarray, tau: float, horizon: int) -> Tables:
+          live: np.ndarray, kappa: np.ndarray, tau: float, horizon: int, *,
+          prune: bool = True) -> Tables:
     """Backward induction for ``horizon`` steps. Goal first: ``now`` (G, K, S, A)
     ``P(target | s, a)`` of each goal's target, ``live`` (G, K, S) bool (not dead);
     ``step`` (K, S, S) one-step reachability as 0/1 floats, ``targets`` (G,) target state
     of each goal, ``kappa`` (A,) normalised action costs, ``tau`` the normalised ask
-    utility.
+    utility. ``prune``: back up only the rows that may be best
+    (:mod:`likeme.core.bounds`; the same bits as backing up all, which False does).
 
     The (goal, kind, state) pairs are flat, goal first. Each step: the backup of every
     (state, action) (with one step left it is ``now``: the backup of the target's
@@ -135,7 +142,8 @@ def solve(kernel: Kernel, now: np.ndarray, step: np.ndarray, targets: np.ndarray
     action = np.empty((horizon, n), dtype=np.intp)
     acts = np.empty((horizon, n), dtype=bool)
     ext = carried[0] * tgt  # W_0 and its carried numbers: 1 at the target only
-    qv, scratch, tie = np.empty((n, a)), kernel.scratch(), np.empty((n, a), dtype=bool)
+    qv, tie = np.empty((n, a)), np.empty((n, a), dtype=bool)
+    pruned = Pruned(kernel, kappa, g, prune=prune)
     base = np.arange(n) * a  # flat index of each pair's first action in qv
     idx, p, c = np.empty(n, dtype=np.intp), *kernel.buffers(n)
     if g > 1:  # the kernel's first row of each pair, and where its goal's pairs are in ext
@@ -144,30 +152,33 @@ def solve(kernel: Kernel, now: np.ndarray, step: np.ndarray, targets: np.ndarray
     # acting needs P(self) > 0, and never at the target (there the task is done)
     floor = np.where(tgt, np.inf, 0.0)
     dead = not live.all()
+    spare = np.empty((2, 4, n))  # W and its carried numbers, this step's and the last
+    before, cut = ext, np.empty(n)  # the last step's W and tie cut (set before use)
     for h in range(horizon):
         x, best = acted[h], action[h]
         if h:
-            kernel.backup(ext[_V].reshape(g, ks), out=qv.reshape(g, ks * a), scratch=scratch)
-            qv -= kappa
+            pruned.backup(ext[_V], None if h == 1 else before[_V], qv, cut)
         else:
             np.subtract(now, kappa, out=qv)
-        np.argmax(qv, axis=1, out=best)
+        qv.argmax(axis=1, out=best)
         np.add(best, base, out=idx)
-        np.take(qv, idx, out=x[_V], mode="wrap")
-        if _best(qv, now, best, x[_V], tie):
+        qv.take(idx, out=x[_V], mode="wrap")
+        cut = _cut(x[_V])
+        if _best(qv, now, best, cut, tie, base):
             np.add(best, base, out=idx)
-            np.take(qv, idx, out=x[_V], mode="wrap")
+            qv.take(idx, out=x[_V], mode="wrap")
         if g > 1:
             np.add(best, row0, out=idx)
         kernel.rows(idx, out=(p, c))  # (n, width): the chosen rows' entries
         if g > 1:
             c += col0
-        np.take(ext[_SELF:], c, axis=1, out=succ, mode="wrap")
+        ext[_SELF:].take(c, axis=1, out=succ, mode="wrap")
         np.einsum("cnw,nw->cn", succ, p, out=x[_SELF:])
         x[_N] += 1.0  # acting adds one action to the expected count
         confident(x[_V], tau=tau, reachable=np.greater(x[_SELF], floor), out=acts[h])
         np.copyto(carried[h], x, where=acts[h])
-        ext = np.multiply(carried[h], live, out=ext) if dead else carried[h]
+        before = ext
+        ext = np.multiply(carried[h], live, out=spare[h % 2]) if dead else carried[h]
     # reach: some action leads, in one step, to where P(self) > 0 with a step less
     positive = np.empty((horizon, n))
     positive[0] = tgt

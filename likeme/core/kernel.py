@@ -21,6 +21,19 @@ __all__ = ["Kernel"]
 _SCATTER = 2  # entries of gather work one overflow row's add-back costs (measured ~2)
 
 
+def _column_sums(p: np.ndarray, v: np.ndarray, *, out: np.ndarray | None = None) -> np.ndarray:
+    """``sum_w p[w, r] * v[w, r]`` of each column r of (width, m) tables, term by term in
+    order whatever m: a single column is padded to two, since einsum would sum one column
+    by its other (unrolled) loop and give other bits."""
+    if p.shape[1] != 1:
+        return np.einsum("wr,wr->r", p, v, out=out)
+    two = np.einsum("wr,wr->r", np.repeat(p, 2, axis=1), np.repeat(v, 2, axis=1))
+    if out is None:
+        return two[:1]
+    out[:] = two[:1]
+    return out
+
+
 @dataclass(frozen=True)
 class Kernel:
     """``P(s' | s, a)`` of ``n_kinds`` kinds as padded sparse rows.
@@ -60,11 +73,29 @@ class Kernel:
         main_data, main_cols, rows, data, cols = self._split
         part, extra = self.scratch() if scratch is None else scratch
         for j in range(len(w)):  # (cols are in range: no bounds check)
-            np.take(w[j], main_cols, out=part, mode="wrap")
-            np.einsum("wr,wr->r", main_data, part, out=out[j])
+            w[j].take(main_cols, out=part, mode="wrap")
+            _column_sums(main_data, part, out=out[j])
             if len(rows):
-                np.take(w[j], cols, out=extra, mode="wrap")
-                out[j, rows] += np.einsum("wr,wr->r", data, extra)
+                w[j].take(cols, out=extra, mode="wrap")
+                out[j, rows] += _column_sums(data, extra)
+        return out
+
+    def backup_rows(self, w: np.ndarray, index: np.ndarray) -> np.ndarray:
+        """The backup of only some rows, the same bits as :meth:`backup` gives them:
+        ``w`` (G * K * S,) flat, goal first; ``index`` (m,) flat indices into the
+        (G, K * S * A) output. Returns (m,). Each row sums its first ``main`` entries,
+        then its others (padding adds +0.0, which changes no sum), as :meth:`backup`."""
+        n_rows = self.cols.shape[1]
+        row = index if len(w) == self.n_kinds * self.n_states else index % n_rows
+        cols = self.cols.take(row, axis=1)  # (width, m)
+        if row is not index:
+            cols += (index // n_rows) * (self.n_kinds * self.n_states)  # the goal's w
+        part = w.take(cols, mode="wrap")
+        data = self.data.take(row, axis=1)
+        main = len(self._split[0])
+        out = _column_sums(data[:main], part[:main])
+        if main < len(data):
+            out += _column_sums(data[main:], part[main:])
         return out
 
     def rows(self, index: np.ndarray, *,
@@ -72,8 +103,8 @@ class Kernel:
         """All nonzero entries of rows ``index`` (n,): probabilities and columns, each
         (n, width); ``out``: from :meth:`buffers`."""
         p, c = self.buffers(len(index)) if out is None else out
-        np.take(self.data_t, index, axis=0, out=p, mode="wrap")
-        np.take(self.cols_t, index, axis=0, out=c, mode="wrap")
+        self.data_t.take(index, axis=0, out=p, mode="wrap")
+        self.cols_t.take(index, axis=0, out=c, mode="wrap")
         return p, c
 
     def buffers(self, n: int) -> tuple[np.ndarray, np.ndarray]:
