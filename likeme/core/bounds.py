@@ -38,18 +38,23 @@ __all__ = ["SLACK", "FULL_SHARE", "Pruned"]
 #: many times over and is still far below the gaps that leave rows out.
 SLACK = 1e-9
 #: Back up every row when more than this share of them may be best: a chosen row costs
-#: about four of the full backup's (three gathers of its entries instead of one), measured.
-FULL_SHARE = 0.25
+#: about seven rows of the full backup (three gathers of every entry of the widest row
+#: instead of one of the common width), measured on the planning benchmark.
+FULL_SHARE = 0.125
 
 
 class Pruned:
     """The backups of one solve: ``n`` (goal, kind, state) pairs x ``a`` actions, goal
-    first, for ``n_goals`` goals; ``kappa`` (a,) the normalised action costs; ``prune``
+    first, for ``n_goals`` goals; ``kappa`` (a,) the normalised action costs; ``live``
+    (n,) bool, the pairs from which the goal can still be reached; ``prune``
     False backs up every row at every step (the reference the tests compare with)."""
 
-    def __init__(self, kernel: Kernel, kappa: np.ndarray, n_goals: int, *,
+    def __init__(self, kernel: Kernel, kappa: np.ndarray, n_goals: int, live: np.ndarray, *,
                  prune: bool = True) -> None:
         self.kernel, self.kappa, self.n_goals = kernel, kappa, n_goals
+        # a dead pair's successors are dead (W = 0 for good): its Q is -kappa at every
+        # step, exact since the first backup, so it never needs another
+        self.dead = np.where(live, 0.0, np.inf)
         self.share = FULL_SHARE if prune else -1.0  # below 0: every step backs up all
         # (n, a) the bounds of Q less each goal's growth of W since the first backup
         # (exact less it where computed), so that the growth is added once per goal
@@ -63,11 +68,13 @@ class Pruned:
         W of the last call (None on the first); ``floor`` (n,): the tie cut of each
         pair's best value of the last step (at most today's cut)."""
         index = None if before is None or self.share < 0 else self._rows(w, before, floor)
-        if index is None or len(index) > self.share * qv.size:
+        if index is None:
             ks = self.kernel.n_kinds * self.kernel.n_states
             self.kernel.backup(w.reshape(self.n_goals, ks), out=qv.reshape(self.n_goals, -1))
             qv -= self.kappa
-            self.upper = qv.copy()
+            if self.upper is None:
+                self.upper = np.empty_like(qv)
+            np.copyto(self.upper, qv)
             self.grown[:] = 0.0
         else:
             values = self.kernel.backup_rows(w, index)
@@ -78,7 +85,8 @@ class Pruned:
             self.upper.put(index, values - shift)
 
     def _rows(self, w: np.ndarray, before: np.ndarray, floor: np.ndarray) -> np.ndarray | None:
-        """Flat indices of the rows that may be best now, or None where W decreased."""
+        """Flat indices of the rows that may be best now; None where W decreased or when
+        they are more than ``share`` of all rows."""
         growth = np.subtract(w, before)
         if growth.min() < 0:
             return None
@@ -88,4 +96,8 @@ class Pruned:
         else:
             self.grown += growth.reshape(self.n_goals, -1).max(axis=1) + 2 * SLACK
             floor = floor - np.repeat(self.grown, len(w) // self.n_goals)
-        return np.flatnonzero(self.upper >= floor[:, None])
+        floor += self.dead
+        may = self.upper >= floor[:, None]
+        if np.count_nonzero(may) > self.share * may.size:
+            return None  # too many: the full backup is cheaper
+        return np.flatnonzero(may)

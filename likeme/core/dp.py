@@ -143,7 +143,7 @@ def solve(kernel: Kernel, now: np.ndarray, step: np.ndarray, targets: np.ndarray
     acts = np.empty((horizon, n), dtype=bool)
     ext = carried[0] * tgt  # W_0 and its carried numbers: 1 at the target only
     qv, tie = np.empty((n, a)), np.empty((n, a), dtype=bool)
-    pruned = Pruned(kernel, kappa, g, prune=prune)
+    pruned = Pruned(kernel, kappa, g, live, prune=prune)
     base = np.arange(n) * a  # flat index of each pair's first action in qv
     idx, p, c = np.empty(n, dtype=np.intp), *kernel.buffers(n)
     if g > 1:  # the kernel's first row of each pair, and where its goal's pairs are in ext
@@ -196,5 +196,7 @@ def solve(kernel: Kernel, now: np.ndarray, step: np.ndarray, targets: np.ndarray
 
 
 def _out(x: np.ndarray, g: int, k: int, s: int) -> np.ndarray:
-    """A table (H, G * K * S), goal first, as (H, K, S, G)."""
+    """A table (H, G * K * S), goal first, as (H, K, S, G) (for one goal, a view)."""
+    if g == 1:
+        return x.reshape(len(x), k, s, 1)
     return np.ascontiguousarray(x.reshape(len(x), g, k, s).transpose(0, 2, 3, 1))

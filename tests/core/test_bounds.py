@@ -10,7 +10,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from likeme.core import Domain, Model
-from likeme.core.bounds import Pruned
+from likeme.core.bounds import FULL_SHARE, Pruned
 from likeme.core.costs import Costs
 from likeme.core.dp import solve
 from likeme.core.kernel import Kernel
@@ -57,7 +57,11 @@ def test_pruned_backups_give_the_same_bits(seed, n_states, n_actions, horizon, a
 
 
 def test_the_benchmark_shape_prunes_most_rows(monkeypatch):
-    planner = _problem(0, 60, 30)
+    rng = np.random.default_rng(0)  # as benchmarks/planning.py, at 60 states x 30 actions
+    dom = Domain(states=[f"s{i}" for i in range(60)], actions=[f"a{i}" for i in range(30)],
+                 kinds=["k0"])
+    counts = rng.multinomial(10, rng.dirichlet(np.full(60, 0.05)), size=(1, 60, 30))
+    planner = Planner(Model.from_counts(counts, dom))
     costs = Costs(reward=1.0, ask=0.4, fail=1.0, act_default=0.02, horizon=10)
     chosen = []
     real = Kernel.backup_rows
@@ -71,7 +75,7 @@ def test_the_benchmark_shape_prunes_most_rows(monkeypatch):
         chosen.clear()
         pruned = _solve(planner, costs, 0, goals, True)
         assert len(chosen) >= 3  # most late steps take the shortcut
-        assert max(chosen) < 0.25 * 60 * 30 * len(goals)
+        assert max(chosen) <= FULL_SHARE * 60 * 30 * len(goals)
         _same(pruned, _solve(planner, costs, 0, goals, False))
 
 
@@ -80,7 +84,7 @@ def test_values_that_decrease_back_up_every_row():
     probs = rng.dirichlet(np.full(8, 0.3), size=(1, 8, 4))
     kernel = Kernel.from_probs(probs)
     kappa = np.zeros(4)
-    pruned = Pruned(kernel, kappa, 1)
+    pruned = Pruned(kernel, kappa, 1, np.ones(8, dtype=bool))
     qv = np.empty((8, 4))
     w0 = rng.random(8)
     pruned.backup(w0, None, qv, np.full(8, np.inf))
