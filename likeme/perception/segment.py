@@ -26,6 +26,7 @@ image with per-pixel statistics, and every blob's points are back-projected at o
 
 from __future__ import annotations
 
+import sys
 from collections.abc import Sequence
 from dataclasses import dataclass, field
 
@@ -96,7 +97,8 @@ class Blob:
 class Segmentation:
     """Grid masks (h, w) bool and the object blobs, largest first. hand_points: up to
     HAND_SAMPLE table points (n, 3) [m] of the hand, evenly drawn (empty: no hand); tip:
-    the hand's tip (x, y) [m] (``likeme.perception.hand.hand_tip``; None: no hand)."""
+    the hand's tip (x, y) [m] (``likeme.perception.hand.hand_tip``; None: no hand);
+    has_hand: whether ``hand`` has a pixel (known while segmenting: no pass over it)."""
 
     step: int
     foreground: np.ndarray
@@ -105,9 +107,11 @@ class Segmentation:
     blobs: list[Blob]
     hand_points: np.ndarray = field(default_factory=lambda: np.zeros((0, 3), np.float32))
     tip: tuple[float, float] | None = None
+    has_hand: bool = False
 
 
 _CLOSE = cv2.getStructuringElement(cv2.MORPH_ELLIPSE, (5, 5))
+_LITTLE = sys.byteorder == "little"
 _FRINGE = np.ones((2 * HAND_FRINGE + 1,) * 2, np.uint8)
 
 
@@ -168,7 +172,7 @@ def segment(frame: Frame, *, camera: Camera, background: Background, skin: SkinM
         raise FrameError(f"{where}: frame is {frame.depth.shape[::-1]} but the background is "
                          f"{background.shape[::-1]}")
     geo = table_geometry(camera, step, table)
-    depth = np.ascontiguousarray(frame.depth[::step, ::step])   # (flat indexing is free)
+    depth = _grid(frame.depth, step)   # (contiguous: flat indexing is free)
     reading = depth >= MIN_DEPTH_MM
     valid = np.count_nonzero(reading & geo.table) / geo.table_grid_px
     if valid < MIN_VALID_FRACTION:
@@ -179,28 +183,56 @@ def segment(frame: Frame, *, camera: Camera, background: Background, skin: SkinM
     raw = raw.view(np.uint8)
     fg = cv2.medianBlur(raw, 3)  # fills salt holes (dropouts) and drops speckle
     skin_mask = _skin(frame.color, fg, skin, geo)
-    hand, entry = find_hands(skin_mask, fg, geo.outside)
+    hand, entry, box = find_hands(skin_mask, fg, geo.outside)
     objects = fg
-    hand_points, tip, has_hand = _hand(hand, reading, depth, geo, entry, keep)
+    hand_points, tip, has_hand = _hand(hand, reading, depth, geo, entry, keep, box)
     if has_hand:
-        ring = cv2.dilate(hand.view(np.uint8), _FRINGE)
-        objects = cv2.subtract(fg, ring)   # (0/1 masks: fg where no ring, saturated)
+        objects = _without_hand(fg, hand, box)
     min_area = min_area_frac * geo.table_area_px / (step * step)
     blobs = _blobs(objects, raw, depth, geo, min_area,
                    arm_radius=geo.radius + ARM_BEYOND if has_hand else None)
     return Segmentation(step=step, foreground=fg.view(bool), skin=skin_mask.view(bool),
-                        hand=hand, blobs=blobs, hand_points=hand_points, tip=tip)
+                        hand=hand, blobs=blobs, hand_points=hand_points, tip=tip,
+                        has_hand=has_hand)
+
+
+def _grid(depth: np.ndarray, step: int) -> np.ndarray:
+    """``depth[::step, ::step]``, contiguous. At step 2 a native uint16 image with
+    contiguous rows of even width is read as 32-bit words, two pixels each, whose low
+    half (little-endian) is the even pixel: one cast of every other row instead of
+    numpy's 2-byte strided copy, about 2.5x faster, the same values."""
+    if step == 2 and _LITTLE and depth.dtype == np.uint16 and depth.ndim == 2 \
+            and depth.strides[1] == 2 and depth.shape[1] % 2 == 0:
+        return depth.view(np.uint32)[::2].astype(np.uint16)
+    return np.ascontiguousarray(depth[::step, ::step])
+
+
+def _without_hand(fg: np.ndarray, hand: np.ndarray, box: tuple[int, int, int, int]
+                  ) -> np.ndarray:
+    """fg (uint8 0/1) without the hand and a fringe of HAND_FRINGE around it, worked out
+    in the hand's ``box`` grown by the fringe only (outside it the fringe is empty)."""
+    h, w = fg.shape
+    x0, y0 = max(box[0] - HAND_FRINGE, 0), max(box[1] - HAND_FRINGE, 0)
+    x1, y1 = min(box[2] + HAND_FRINGE, w), min(box[3] + HAND_FRINGE, h)
+    ring = cv2.dilate(hand[y0:y1, x0:x1].view(np.uint8), _FRINGE)
+    objects = fg.copy()
+    objects[y0:y1, x0:x1] = cv2.subtract(fg[y0:y1, x0:x1], ring)   # (0/1: saturated)
+    return objects
 
 
 def _hand(hand: np.ndarray, reading: np.ndarray, depth: np.ndarray, geo: TableGeometry,
-          entry: np.ndarray, keep: Sequence[Keep]
+          entry: np.ndarray, keep: Sequence[Keep], box: tuple[int, int, int, int] | None
           ) -> tuple[np.ndarray, tuple[float, float] | None, bool]:
     """The hand's sampled table points (n, 3) [m], its tip and whether a hand is left,
-    after carving the ``keep`` regions out of ``hand`` (h, w) bool (in place)."""
-    if not hand.any():
+    after carving the ``keep`` regions out of ``hand`` (h, w) bool (in place); box: where
+    the hand's pixels are (``find_hands``; None: none)."""
+    if box is None:
         return np.zeros((0, 3), np.float32), None, False
-    hidx = np.flatnonzero(hand & reading)   # (a pixel without a reading would sit
-    sample = hidx[::max(1, -(-len(hidx) // HAND_SAMPLE))]   # at the camera)
+    x0, y0, x1, y1 = box   # its pixels with a reading (without, a point is at the camera)
+    xy = cv2.findNonZero((hand[y0:y1, x0:x1] & reading[y0:y1, x0:x1]).view(np.uint8))
+    xy = np.zeros((0, 2), np.intp) if xy is None else xy.reshape(-1, 2)
+    hidx = (xy[:, 1] + y0).astype(np.intp) * hand.shape[1] + (xy[:, 0] + x0)   # (raster
+    sample = hidx[::max(1, -(-len(hidx) // HAND_SAMPLE))]                     # order)
     hpts = _points(sample, depth, geo)
     out = geo.outside.ravel()[sample] > 0
     if out.any():
@@ -226,7 +258,8 @@ def _skin(color: np.ndarray, fg: np.ndarray, skin: SkinModel, geo: TableGeometry
     idx = np.flatnonzero(fg.view(bool))   # (a bool view: ~10x faster than on uint8)
     if idx.size:
         if color.flags.c_contiguous:
-            colors = np.take(color.reshape(-1, 3), geo.full_index[idx], axis=0)
+            full = idx if geo.step == 1 else geo.full_index[idx]   # (step 1: the same)
+            colors = np.take(color.reshape(-1, 3), full, axis=0)
         else:   # (a flat view would be a copy of the whole image)
             vs, us = np.divmod(idx, fg.shape[1])
             colors = color[vs * geo.step, us * geo.step]
@@ -250,19 +283,19 @@ def _blobs(mask: np.ndarray, raw: np.ndarray, depth: np.ndarray, geo: TableGeome
         sub = np.zeros((ch, cw), np.uint8)
         cv2.drawContours(sub, [outline], -1, 1, thickness=cv2.FILLED, offset=(-x0, -y0))
         sub &= raw[y0:y0 + ch, x0:x0 + cw]   # holes filled, then its foreground pixels
-        vs, us = np.divmod(np.flatnonzero(sub.view(bool)), cw)
-        if len(vs) >= min_area:
-            vs += y0
-            us += x0
-            found.append((len(vs), x0, y0, vs, us))
+        xy = cv2.findNonZero(sub)   # (x, y) in raster order, as np.nonzero's
+        if xy is not None and len(xy) >= min_area:
+            xy = xy.reshape(-1, 2).astype(np.intp)
+            vs, us = xy[:, 1] + y0, xy[:, 0] + x0
+            found.append((len(vs), x0, y0, int(vs[0]), int(us[0]), vs, us))
     # largest first, then by box corner and first pixel (raster order): a fixed order
-    found = sorted((f for f in found if f[0]), key=lambda f: (-f[0], f[1], f[2], f[3][0], f[4][0]))
+    found.sort(key=lambda f: (-f[0], f[1], f[2], f[3], f[4]))
     if not found:
         return []
     # every blob's points at once (the same floats as blob by blob), then cut per blob
     counts = np.array([f[0] for f in found])
     starts = np.cumsum(counts) - counts
-    vs, us = np.concatenate([f[3] for f in found]), np.concatenate([f[4] for f in found])
+    vs, us = np.concatenate([f[5] for f in found]), np.concatenate([f[6] for f in found])
     pts = _points(vs * m.shape[1] + us, depth, geo)
     low = pts[:, 2] <= MAX_HEIGHT
     n_low = np.add.reduceat(low, starts, dtype=np.intp)

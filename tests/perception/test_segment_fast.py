@@ -64,13 +64,19 @@ def _label_blobs(mask, raw, min_area):
     return sorted(out)
 
 
-def test_components_are_opencvs_labelled_components():
+def test_components_are_opencvs_labelled_components(monkeypatch):
     rng = np.random.default_rng(0)
+    module = importlib.import_module("likeme.perception.components")
     for _ in range(60):
         mask = _mask(rng)
         min_area = float(rng.uniform(1, 60))
-        fast = sorted(box for _, box in components(mask, min_area))
-        assert fast == sorted(_stats_components(mask, min_area)[1])
+        fast = components(mask, min_area)
+        for many in (0, 10**9):   # boxes from all outlines at once, and one by one
+            monkeypatch.setattr(module, "MANY_CONTOURS", many)
+            assert [(c.tobytes(), b) for c, b in components(mask, min_area)] == \
+                [(c.tobytes(), b) for c, b in fast]
+        monkeypatch.undo()
+        assert sorted(box for _, box in fast) == sorted(_stats_components(mask, min_area)[1])
 
 
 def test_filled_outlines_hold_the_same_pixels_as_the_label_path():
@@ -88,16 +94,21 @@ def test_filled_outlines_hold_the_same_pixels_as_the_label_path():
         assert sorted(fast) == _label_blobs(mask, raw, 20.0)
 
 
-@settings(max_examples=40, deadline=None)
-@given(centre=st.floats(0, 180), width=st.floats(0, 90), s_min=st.floats(0, 255),
-       v_min=st.floats(0, 255), seed=st.integers(0, 2**16))
-def test_skin_hue_table_is_the_per_pixel_test(centre, width, s_min, v_min, seed):
+@settings(max_examples=80, deadline=None)
+@given(centre=st.floats(0, 180), width=st.floats(0, 100), s_min=st.floats(-10, 300),
+       v_min=st.floats(-10, 300), seed=st.integers(0, 2**16))
+def test_skin_hsv_boxes_and_hue_table_are_the_per_pixel_test(centre, width, s_min, v_min,
+                                                             seed):
     model = SkinModel(hue_centre=centre, hue_width=width, s_min=s_min, v_min=v_min)
     rgb = np.random.default_rng(seed).integers(0, 256, (500, 3), dtype=np.uint8)
+    rgb[:4] = [(255, 0, 0), (255, 0, 1), (0, 0, 0), (255, 255, 255)]   # hue 0, 179, grey
     hsv = _hsv(rgb)
     direct = (_hue_distance(hsv[:, 0], centre) <= width) & (hsv[:, 1] > s_min) & \
         (hsv[:, 2] > v_min)
-    assert np.array_equal(model.classify(rgb), direct)
+    assert np.array_equal(model.classify(rgb), direct)            # the HSV boxes
+    table = SkinModel(hue_centre=centre, hue_width=width, s_min=s_min, v_min=v_min)
+    object.__setattr__(table, "_boxes", None)                     # the hue table
+    assert np.array_equal(table.classify(rgb), direct)
     assert model == SkinModel.from_json(model.to_json())
 
 
@@ -158,3 +169,69 @@ def test_table_geometry_is_made_once_per_camera_and_stays_with_it(camera):
     sent = pickle.loads(pickle.dumps(fresh))  # e.g. to a worker: the memo stays behind
     assert sent.geometry_memo == {}
     assert np.array_equal(seg.table_geometry(sent, 2).table, geo.table)
+
+
+def test_colours_of_all_blobs_at_once_are_each_ones():
+    from likeme.perception.state import _chromas, chroma
+
+    rng = np.random.default_rng(6)
+    for _ in range(200):
+        sets = [rng.integers(0, 256, (int(rng.integers(1, 80)), 3), dtype=np.uint8)
+                for _ in range(int(rng.integers(1, 6)))]
+        assert _chromas(sets) == [chroma(c) for c in sets]
+
+
+def test_the_table_edge_once_per_call_is_each_regions_own():
+    domain = load_domain(None)
+    xy = np.random.default_rng(7).uniform(-0.8, 0.8, (500, 2))
+    xy[:3] = [(0.0, 0.0), (0.6, 0.0), (0.1, 0.0)]   # on the lines and the edge
+    direct = np.argmax(np.stack([r.depth(xy) >= 0.0 for r in domain.regions.values()]), axis=0)
+    assert np.array_equal(domain.state_index(xy), direct)
+
+
+def test_near_line_is_the_classifier_of_each_point_around():
+    from likeme.perception.reading import LINE_MARGIN, _near_line
+
+    domain = load_domain(None)
+    for xy in [(0.1, 0.0), (0.1, LINE_MARGIN), (0.1, LINE_MARGIN * 1.01), (0.3, -0.2),
+               (0.59, 0.1), (0.0, 0.6 - LINE_MARGIN / 2), (-0.2, 0.5)]:
+        here = domain.state_of(xy)
+        each = any(domain.state_of((xy[0] + LINE_MARGIN * np.cos(a),
+                                    xy[1] + LINE_MARGIN * np.sin(a))) != here
+                   for a in np.linspace(0, 2 * np.pi, 8, endpoint=False))
+        assert _near_line(xy, domain) == each
+
+
+def test_the_depth_grid_is_every_other_pixel():
+    rng = np.random.default_rng(8)
+    full = rng.integers(0, 65536, (61, 84), dtype=np.uint16)
+    for depth in (full, full[:, 1:81], full[:, :83], full[1::3], full.astype(">u2"),
+                  np.asfortranarray(full)):
+        for step in (1, 2, 3):
+            got = seg._grid(depth, step)
+            assert got.flags.c_contiguous and got.dtype == depth.dtype
+            assert np.array_equal(got, depth[::step, ::step])
+
+
+def test_the_quick_all_there_test_changes_no_split(monkeypatch):
+    merge = importlib.import_module("likeme.perception.merge")
+    rng = np.random.default_rng(9)
+    quick = 0
+    for _ in range(300):
+        blobs, priors = [], []
+        for _ in range(int(rng.integers(1, 4))):
+            centre = rng.uniform(-0.4, 0.4, 2)
+            n = int(rng.integers(30, 400))
+            pts = np.column_stack([rng.normal(centre, 0.02, (n, 2)), rng.uniform(0, 0.05, n)])
+            blobs.append(seg.Blob(u=rng.integers(0, 640, n), v=rng.integers(0, 480, n),
+                                  points=pts.astype(np.float32)))
+            for _ in range(int(rng.integers(1, 3))):
+                priors.append(merge.Prior(xy=tuple(centre + rng.normal(0, 0.03, 2))))
+        out = merge.split_merged(blobs, priors)
+        quick += merge._enough_near(blobs, np.array([p.xy for p in priors]), merge.REACH)
+        with monkeypatch.context() as m:
+            m.setattr(merge, "_enough_near", lambda *a: False)
+            full = merge.split_merged(blobs, priors)
+        assert [(b.u.tobytes(), b.points.tobytes()) for b in out] == \
+            [(b.u.tobytes(), b.points.tobytes()) for b in full]
+    assert 30 < quick < 270   # both ways taken
