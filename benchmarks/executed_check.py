@@ -125,7 +125,7 @@ def main() -> None:
     p.add_argument("--workers", type=int, default=1)
     p.add_argument("--objective", default=DEFAULT_OBJECTIVE)
     p.add_argument("--out", type=Path, default=HERE / "out" / "executed_check.json")
-    p.add_argument("--replay-seeds", type=int, default=100)
+    p.add_argument("--replay-seeds", type=int, default=100, help="0 skips the replay")
     p.add_argument("--belief", default=DEFAULT_BELIEF,
                    help="the directed planner's belief: 'aimed' (default) or a pseudo-count")
     args = p.parse_args()
@@ -144,7 +144,8 @@ def main() -> None:
                 label = f"{name}, prior {'0' if prior == 0 else prior if prior == AIMED else 'eb'}"
                 results[label] = check(Model.from_counts(counts, domain, prior), cache,
                                        args.workers, label)
-    results["replayed"] = _replayed(bank, args.replay_seeds)
+    if args.replay_seeds > 0:  # 0: skip the replay
+        results["replayed"] = _replayed(bank, args.replay_seeds)
     from likeme.core.files import write_atomic
 
     args.out.parent.mkdir(parents=True, exist_ok=True)
