@@ -27,11 +27,12 @@ from typing import Any
 
 import numpy as np
 
-from likeme.core import Domain, check_prior
+from likeme.core import Domain
 from likeme.core.aimed_prior import AIMED, aimed_pseudocounts, aims
 from likeme.core.choose import DEFAULT_OBJECTIVE, check_objective, choose_trials
 from likeme.core.errors import DataError
 from likeme.core.inference import check_tau
+from likeme.core.transitions import check_model_prior
 from likeme.explore.executor import open_executor
 from likeme.explore.log import LogWriter, read_log, trial_key
 from likeme.explore.pool import RobotPool
@@ -145,8 +146,9 @@ class Planner:
 
 
 def check_belief(prior: object) -> float | str:
-    """A directed exploration's ``--prior``: AIMED, or a pseudo-count >= 0 (DataError)."""
-    return AIMED if prior == AIMED else check_prior(prior, flag="--prior")
+    """A directed exploration's ``--prior``: AIMED, or a pseudo-count >= 0 (DataError
+    listing both): the values a model's prior takes (check_model_prior)."""
+    return check_model_prior(prior, flag="--prior")
 
 
 def _check(budget: object, batch: object) -> tuple[int, int]:
