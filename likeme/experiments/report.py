@@ -208,13 +208,14 @@ def write_report(out: str | Path, *, model: Model, tau: float, predicted: Mappin
                  trials: float = 10, kinds: Sequence[str] | None = None,
                  notes: Sequence[str] = (), disagreements: Mapping[tuple, int] | None = None,
                  explored_trials: Mapping[str, int] | None = None,
-                 calibration: tuple[Any, Any] | None = None,
+                 calibration: tuple[Any, ...] | None = None,
                  sections: Sequence[str] = ()) -> Path:
     """Write ``out/report.html`` (figures expected beside it as fig5.png, fig6.png).
 
     disagreements: exploration's (kind, true state, seen state) -> count where perception
     and ground truth differed; explored_trials: exploration trials per kind; calibration:
-    (Reliability, Sweep) drawn in calibration.png; extra: more HTML sections at the end."""
+    (Reliability, Sweep[, NoiseFloor]) drawn in calibration.png, with the ECE's noise
+    floor when given; extra: more HTML sections at the end."""
     out = Path(out)
     kinds = tuple(predicted if kinds is None else kinds)
     distance = gambit_distance(model)
@@ -268,7 +269,7 @@ def write_report(out: str | Path, *, model: Model, tau: float, predicted: Mappin
     return write_atomic(out / "report.html", "\n".join(parts) + "\n")
 
 
-def _calibration(rel: Any, sweep: Any, *, tau: float) -> str:
+def _calibration(rel: Any, sweep: Any, floor: Any = None, *, tau: float) -> str:
     asks, success = sweep.at(0.5)
     rows = "".join(f"<tr><td>{i / len(rel.runs):.1f}–{(i + 1) / len(rel.runs):.1f}</td>"
                    f"<td>{int(n)}</td><td>{p:.3f}</td><td>{f:.3f}</td></tr>"
@@ -276,7 +277,12 @@ def _calibration(rel: Any, sweep: Any, *, tau: float) -> str:
                                                      strict=True)) if n)
     return ("<h2>Calibration</h2><img src=calibration.png><p>Left: every distinct executed "
             "robot run (goal-based and trajectory) binned by the model's predicted success; "
-            f"expected calibration error ECE = {rel.ece:.3f} over {rel.total} runs. Right: "
+            f"expected calibration error ECE = {rel.ece:.3f} over {rel.total} runs"
+            + ("" if floor is None else
+               f" (the executions' sampling noise alone: a perfectly calibrated predictor "
+               f"with these runs shows {floor.mean:.3f} on average, 95 % below "
+               f"{floor.upper:.3f}; {floor.p_value:.0%} of its draws reach the measured ECE)")
+            + ". Right: "
             "the threshold tau swept from 0 to 1, the share of demonstrations asking for help "
             "against the executed success of interactive imitation; at the paper's tau = 0.5 "
             f"the robot asks in {asks:.0%} of the demonstrations and succeeds in "

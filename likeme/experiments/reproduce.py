@@ -8,12 +8,20 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
+import numpy as np
+
 from likeme.core import Costs, DataError, Domain, Model, learn, load_model
 from likeme.core.empirical_bayes import resolve_prior
 from likeme.core.files import make_folder
 from likeme.core.rules import RuleSet
 from likeme.experiments.cache import RunCache
-from likeme.experiments.calibration import calibration_figure, reliability, threshold_sweep
+from likeme.experiments.calibration import (
+    calibration_figure,
+    reliability,
+    reliability_groups,
+    threshold_sweep,
+)
+from likeme.experiments.calibration_noise import noise_floor
 from likeme.experiments.executed import ExecutedTable, executed_table
 from likeme.experiments.exploration import exploration_study
 from likeme.experiments.figures import fig5, fig6
@@ -156,9 +164,11 @@ def reproduce(*, out: str | Path, model: Model | str | Path | None = None,
              "fig6": fig6(model, out / "fig6.png", tau=tau, kinds=kinds)}
     calibration = None
     if executed is not None:
-        calibration = (reliability(model, executed, executions=executions),
-                       threshold_sweep(executed, confidence_lower=confidence is not None))
-        files["calibration"] = calibration_figure(*calibration, out / "calibration.png",
+        rel = reliability(model, executed, executions=executions)
+        pred, _ = reliability_groups(model, executed)
+        calibration = (rel, threshold_sweep(executed, confidence_lower=confidence is not None),
+                       noise_floor(pred, np.full(len(pred), executions), measured=rel.ece))
+        files["calibration"] = calibration_figure(*calibration[:2], out / "calibration.png",
                                                   tau=tau)
     files["table1.json"], files["table1.md"] = write_table1(
         out, tau=tau, trials=exploration_trials(model), executions=executions,

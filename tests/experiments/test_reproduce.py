@@ -42,6 +42,7 @@ def test_files_exist_and_figures_are_real_pictures(small):
     _non_trivial(out / "exploration.png")
     html = (out / "report.html").read_text()
     assert "<img src=calibration.png>" in html and "ECE = " in html
+    assert "a perfectly calibrated predictor with these runs shows" in html  # noise floor
     assert "<img src=exploration.png>" in html and "| 24 |" in (out / "exploration.md").read_text()
     bank = [json.loads(line) for line in (out / "study-bank.jsonl").read_text().splitlines()][1:]
     assert len(bank) == 24 and {r["kind"] for r in bank} == {"chicken"}
