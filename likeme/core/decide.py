@@ -6,6 +6,7 @@ from dataclasses import asdict, dataclass
 from typing import TYPE_CHECKING, Any
 
 from likeme.core.act_or_ask import REASONS, act_or_ask, asks
+from likeme.core.fast import assemble
 from likeme.core.inference import check_tau, goal_from_likelihood_1
 from likeme.core.posterior import check_confidence
 
@@ -99,12 +100,9 @@ def _decision(kind: str, initial: str, final: str, current: str, goal: str | Non
               reason: str, tau: float, p_lower: float | None,
               confidence: float | None) -> Decision:
     """A :class:`Decision` of every field, without the frozen dataclass's ``__init__``
-    (one ``object.__setattr__`` per field: a fifth of one decision's time); it has no
-    checks to skip."""
-    out = object.__new__(Decision)
-    out.__dict__.update(
-        kind=kind, initial=initial, final=final, current=current, goal=goal,
+    (:func:`likeme.core.fast.assemble`: a fifth of one decision's time)."""
+    return assemble(
+        Decision, kind=kind, initial=initial, final=final, current=current, goal=goal,
         goal_posterior=goal_posterior, action=action, action_posterior=action_posterior,
         p_success=p_success, ask_human=ask_human, reason=reason, tau=tau, p_lower=p_lower,
         confidence=confidence)
-    return out

@@ -25,6 +25,8 @@ from dataclasses import dataclass
 import cv2
 import numpy as np
 
+from likeme.core.fast import mean_rows
+
 __all__ = ["Keep", "find_hands", "hand_tip", "kept"]
 
 FOLLOW_SLACK = 0.02  # [m] a following keep disc grows by this (the tip is a sampled point)
@@ -100,7 +102,7 @@ def hand_tip(points: np.ndarray, entry: np.ndarray) -> tuple[float, float] | Non
         return None
     xy = points[:, :2].astype(np.float64)
     arm = entry[:, :2].astype(np.float64)
-    d = xy - np.add.reduce(arm, axis=0) / np.intp(len(arm))   # (arm.mean(axis=0))
+    d = xy - mean_rows(arm)
     d *= d   # the squared distances, as einsum("ij,ij->i", d, d) adds them
     tip = xy[np.argmax(np.add(d[:, 0], d[:, 1]))]
     return float(tip[0]), float(tip[1])

@@ -23,6 +23,7 @@ from dataclasses import dataclass
 import cv2
 import numpy as np
 
+from likeme.core.fast import assemble, mean_rows
 from likeme.perception.background import Background
 from likeme.perception.frames import Camera, Frame
 from likeme.perception.merge import pixel_chroma, split_merged
@@ -79,11 +80,8 @@ def describe_blobs(blobs: Sequence[Blob], *, domain: DomainSpec, step: int = 2,
 
 def _detection(fields: dict, state: str, chroma: tuple[float, float] | None) -> Detection:
     """``Detection(**fields, state=state, chroma=chroma)`` without the frozen dataclass's
-    ``__init__`` (one ``object.__setattr__`` per field: a tenth of a frame's describing);
-    it has no checks to skip (``tests/perception/test_segment_fast.py``)."""
-    out = object.__new__(Detection)
-    out.__dict__.update(fields, state=state, chroma=chroma)
-    return out
+    ``__init__`` (:func:`likeme.core.fast.assemble`: a tenth of a frame's describing)."""
+    return assemble(Detection, **fields, state=state, chroma=chroma)
 
 
 def _measure(blob: Blob, step: int) -> dict:
@@ -96,7 +94,7 @@ def _measure(blob: Blob, step: int) -> dict:
     top = blob.points[z >= 0.5 * (z10 + z90)]
     if len(top) < 3:
         top = blob.points
-    mean = _mean(top[:, :2])
+    mean = mean_rows(top[:, :2])
     x, y = float(mean[0]), float(mean[1])
     angle, size = _box(top[:, :2], mean)
     n_px = len(blob.u)
@@ -106,24 +104,17 @@ def _measure(blob: Blob, step: int) -> dict:
                 area_px=int(n_px) * step * step, pixel_centroid=(float(u), float(v)))
 
 
-def _mean(a: np.ndarray) -> np.ndarray:
-    """``a.mean(axis=0)`` of a float array, the same floats without numpy's Python
-    wrapper: its own two steps, a sum along axis 0 divided in place by the count."""
-    total = np.add.reduce(a, axis=0)
-    return np.true_divide(total, np.intp(len(a)), out=total, casting="unsafe")
-
-
 def _chromas(colors: Sequence[np.ndarray]) -> list[tuple[float, float]]:
     """``chroma`` of each set of colours: every pixel's chromaticity from one call over
-    all of them (per pixel, so the same floats), then each set's mean (``_mean``: the
-    same floats as ``mean(axis=0)``) of its own rows."""
+    all of them (per pixel, so the same floats), then each set's mean (``mean_rows``:
+    the same floats as ``mean(axis=0)``) of its own rows."""
     flat = [np.asarray(c).reshape(-1, 3) for c in colors]
     if any(not len(c) for c in flat):
         return [chroma(c) for c in colors]
     every = pixel_chroma(np.concatenate(flat))
     out, start = [], 0
     for c in flat:
-        r, g = _mean(every[start:start + len(c)])
+        r, g = mean_rows(every[start:start + len(c)])
         out.append((float(r), float(g)))
         start += len(c)
     return out
@@ -138,7 +129,7 @@ def chroma(colors: np.ndarray) -> tuple[float, float]:
 def _box(xy: np.ndarray, mean: np.ndarray | None = None) -> tuple[float, tuple[float, float]]:
     """Major-axis angle (principal axis of the points) and extents along the axes [m];
     ``mean``: the points' mean, if known."""
-    d = xy - (_mean(xy) if mean is None else mean)
+    d = xy - (mean_rows(xy) if mean is None else mean)
     sxx, syy, sxy = float(d[:, 0] @ d[:, 0]), float(d[:, 1] @ d[:, 1]), float(d[:, 0] @ d[:, 1])
     angle = 0.5 * math.atan2(2 * sxy, sxx - syy)  # the major eigenvector of the 2x2 scatter
     angle = (angle + math.pi / 2) % math.pi - math.pi / 2

@@ -57,6 +57,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from likeme.core.fast import assemble
 from likeme.perception.assign import best_assignment
 from likeme.perception.merge import Prior
 from likeme.perception.state import Detection
@@ -238,11 +239,8 @@ class Tracker:
 def _prior(xy: tuple[float, float], chroma: tuple[float, float] | None, area_px: int,
            seen: bool, top: float) -> Prior:
     """``Prior(xy=xy, chroma=chroma, area_px=area_px, seen=seen, top=top)`` without the
-    frozen dataclass's ``__init__`` (one ``object.__setattr__`` per field); it has no
-    checks to skip (``tests/perception/test_track_fast.py``)."""
-    out = object.__new__(Prior)
-    out.__dict__.update(xy=xy, chroma=chroma, area_px=area_px, seen=seen, top=top)
-    return out
+    frozen dataclass's ``__init__`` (:func:`likeme.core.fast.assemble`)."""
+    return assemble(Prior, xy=xy, chroma=chroma, area_px=area_px, seen=seen, top=top)
 
 
 def _greedy(tracks: list[Track], dets: list[Detection], free: list[int], gates: list[float],

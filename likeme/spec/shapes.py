@@ -26,12 +26,10 @@ def _unit(normal: tuple[float, float]) -> np.ndarray:
     return n / np.linalg.norm(n)
 
 
-@dataclass(frozen=True)
-class HalfPlane:
-    """Points with ``unit(normal) . xy >= offset`` [m]."""
+class _Normal:
+    """A shape with a ``normal`` (2,) field, and its unit vector made once."""
 
     normal: tuple[float, float]
-    offset: float = 0.0
 
     @cached_property
     def unit(self) -> np.ndarray:
@@ -39,6 +37,14 @@ class HalfPlane:
         unit = _unit(self.normal)
         unit.flags.writeable = False
         return unit
+
+
+@dataclass(frozen=True)
+class HalfPlane(_Normal):
+    """Points with ``unit(normal) . xy >= offset`` [m]."""
+
+    normal: tuple[float, float]
+    offset: float = 0.0
 
     def depth(self, xy) -> np.ndarray:
         return _xy(xy) @ self.unit - self.offset
@@ -48,19 +54,12 @@ class HalfPlane:
 
 
 @dataclass(frozen=True)
-class Band:
+class Band(_Normal):
     """A strip across the table: ``low <= unit(normal) . xy <= high`` [m]."""
 
     normal: tuple[float, float]
     low: float
     high: float
-
-    @cached_property
-    def unit(self) -> np.ndarray:
-        """unit(normal) (2,), made once (not a field: not in eq, hash or to_dict)."""
-        unit = _unit(self.normal)
-        unit.flags.writeable = False
-        return unit
 
     def depth(self, xy) -> np.ndarray:
         t = _xy(xy) @ self.unit
