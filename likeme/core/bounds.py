@@ -55,7 +55,7 @@ class Pruned:
         # a dead pair's successors are dead (W = 0 for good): its Q is -kappa at every
         # step, exact since the first backup, so it never needs another
         self.dead = np.where(live, 0.0, np.inf)
-        self.share = FULL_SHARE if prune else -1.0  # below 0: every step backs up all
+        self.prune = prune
         # (n, a) the bounds of Q less each goal's growth of W since the first backup
         # (exact less it where computed), so that the growth is added once per goal
         self.upper: np.ndarray | None = None
@@ -67,7 +67,7 @@ class Pruned:
         row that may be best or tie with it, a lower bound elsewhere. ``before`` (n,): the
         W of the last call (None on the first); ``floor`` (n,): the tie cut of each
         pair's best value of the last step (at most today's cut)."""
-        index = None if before is None or self.share < 0 else self._rows(w, before, floor)
+        index = self._rows(w, before, floor) if self.prune and before is not None else None
         if index is None:
             ks = self.kernel.n_kinds * self.kernel.n_states
             self.kernel.backup(w.reshape(self.n_goals, ks), out=qv.reshape(self.n_goals, -1))
@@ -86,7 +86,7 @@ class Pruned:
 
     def _rows(self, w: np.ndarray, before: np.ndarray, floor: np.ndarray) -> np.ndarray | None:
         """Flat indices of the rows that may be best now; None where W decreased or when
-        they are more than ``share`` of all rows."""
+        they are more than ``FULL_SHARE`` of all rows."""
         growth = np.subtract(w, before)
         if growth.min() < 0:
             return None
@@ -98,6 +98,6 @@ class Pruned:
             floor = floor - np.repeat(self.grown, len(w) // self.n_goals)
         floor += self.dead
         may = self.upper >= floor[:, None]
-        if np.count_nonzero(may) > self.share * may.size:
+        if np.count_nonzero(may) > FULL_SHARE * may.size:
             return None  # too many: the full backup is cheaper
         return np.flatnonzero(may)
