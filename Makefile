@@ -10,7 +10,7 @@ INTEROP := .venv-interop
 LEROBOT ?= lerobot==0.4.4
 export MUJOCO_GL ?= egl
 
-.PHONY: demo test lint bench clean interop
+.PHONY: demo test lint bench clean interop docs serve-docs
 
 $(PY):
 	$(PYTHON) -m venv $(VENV)
@@ -40,6 +40,13 @@ bench: $(STAMP_TEST)
 	$(PY) benchmarks/learn_memory.py --quick
 	$(PY) benchmarks/executors.py
 
+# The documentation site: site/ (mkdocs build --strict; make test builds it too).
+docs: $(STAMP_TEST)
+	$(VENV)/bin/mkdocs build --strict
+
+serve-docs: $(STAMP_TEST)
+	$(VENV)/bin/mkdocs serve
+
 # LeRobot reads likeme's LeRobot exports: lerobot (with torch) in its own environment.
 interop: $(STAMP_TEST)
 	test -x $(INTEROP)/bin/python || $(PYTHON) -m venv $(INTEROP)
@@ -52,4 +59,4 @@ interop: $(STAMP_TEST)
 	HF_HUB_OFFLINE=1 $(INTEROP)/bin/python examples/interop/lerobot_load.py interop-out/lerobot-demos interop-out/lerobot-images interop-out/lerobot-trials
 
 clean:
-	rm -rf $(VENV) $(INTEROP) interop-out likeme-report .pytest_cache .hypothesis
+	rm -rf $(VENV) $(INTEROP) interop-out likeme-report site .pytest_cache .hypothesis
