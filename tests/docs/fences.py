@@ -77,7 +77,7 @@ def match_output(output: str, expect: str) -> str | None:
     for want in (" ".join(w.split()) for w in expect.splitlines()):
         if not want:
             continue
-        pattern = re.compile(".*".join(re.escape(part) for part in want.split("...")))
+        pattern = re.compile(".*".join(re.escape(part.strip()) for part in want.split("...")))
         while at < len(lines) and not pattern.search(lines[at]):
             at += 1
         if at == len(lines):
