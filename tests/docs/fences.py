@@ -105,8 +105,9 @@ def _run_python(block: Block, namespace: dict, where: str) -> str:
 
 def _run_bash(block: Block, cwd: Path, where: str) -> str:
     done = subprocess.run(["bash", "-e", "-c", block.source], cwd=cwd, env=_env(),
-                          capture_output=True, text=True, timeout=SHELL_TIMEOUT)
-    output = done.stdout + done.stderr
+                          stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True,
+                          timeout=SHELL_TIMEOUT)
+    output = done.stdout
     if done.returncode:
         raise AssertionError(f"{where}: exit status {done.returncode}\n{block.source}\n"
                              f"--- output ---\n{output[-4000:]}")
