@@ -27,6 +27,7 @@ hooks:
   - docs/hooks/cli_reference.py
   - docs/hooks/api_reference.py
   - docs/hooks/math.py
+  - docs/hooks/layers.py
 
 plugins:
   - search
