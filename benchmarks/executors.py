@@ -13,7 +13,7 @@ figures are from what an idle one gives.
     .venv/bin/python benchmarks/executors.py --executors ray --address auto --workers 8 16 32
 
 Without ``--address`` the Ray rows start a private Ray instance each (its start-up is in
-the start-up column); ``--address`` joins a running cluster (see the README).
+the start-up column); ``--address`` joins a running cluster (see docs/tutorials/cluster.md).
 """
 
 from __future__ import annotations

@@ -9,7 +9,7 @@ calibration on held-out simulator trials.
 3. Calibration on held-out trials (likeme.experiments.holdout): models learned from 10
    trials per row predict the bank's other trials of the same rows.
 
-Full size (what the README reports):
+Full size (what docs/results.md reports):
 
     nice -n 10 .venv/bin/python benchmarks/exploration.py --bank-trials 100 --seeds 20
     nice -n 10 .venv/bin/python benchmarks/exploration.py --seeds 20 --objective success

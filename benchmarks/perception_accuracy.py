@@ -179,7 +179,7 @@ def main() -> None:
     parser.add_argument("--seed", type=int, default=0)
     parser.add_argument("--table-i", type=int, default=0, metavar="ROUNDS",
                         help="also watch the Table I demonstrations on the simulator, ROUNDS "
-                             "seeds each (3: the 72 of the README)")
+                             "seeds each (3: the 72 of docs/results.md)")
     parser.add_argument("--verbose", action="store_true", help="print every wrong reading")
     args = parser.parse_args()
     global VERBOSE

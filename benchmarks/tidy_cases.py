@@ -3,7 +3,7 @@ drive its actions; its ray-cast camera drives every decision), many seeded cases
 
     .venv/bin/python benchmarks/tidy_cases.py [--cases 100] [--width 320] [--out DIR]
 
-Prints the table of the README's "Tidying a table" section; ``--out`` also writes
+Prints the scripted-robot table of docs/results.md ("The tidy-up"); ``--out`` also writes
 tidy.json and tidy.png there. The simulator's run is ``likeme reproduce --tidy N``.
 """
 
