@@ -1,10 +1,12 @@
 """Self-discovery, learning and one imitation on the simulated tabletop, in a few lines.
 
-    MUJOCO_GL=egl .venv/bin/python examples/explore_learn_imitate.py
+    MUJOCO_GL=egl .venv/bin/python examples/explore_learn_imitate.py [--trials 5] [--workers 2]
 
 Worker processes are started with 'spawn', which re-imports this script in each of them:
 keep the work under ``if __name__ == "__main__":``.
 """
+
+import argparse
 
 import likeme
 from likeme.explore import explore
@@ -13,9 +15,15 @@ from likeme.world import Tabletop
 
 
 def main() -> None:
-    # 1. The robot tries every action 5 times on the chicken from both table states.
-    result = explore(log="chicken.jsonl", kinds=["chicken"], trials=5, seed=0, workers=2,
-                     progress=True)
+    p = argparse.ArgumentParser(description=__doc__, allow_abbrev=False,
+                                formatter_class=argparse.RawDescriptionHelpFormatter)
+    p.add_argument("--trials", type=int, default=5, help="trials per state and action")
+    p.add_argument("--workers", type=int, default=2, help="simulators running in parallel")
+    args = p.parse_args()
+
+    # 1. The robot tries every action --trials times on the chicken from both table states.
+    result = explore(log="chicken.jsonl", kinds=["chicken"], trials=args.trials, seed=0,
+                     workers=args.workers, progress=True)
     print(f"{len(result.records)} trials, {result.n_disagreements} perception disagreements")
 
     # 2. Learn P(X_f | X_i, A) from what it saw.
