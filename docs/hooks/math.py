@@ -25,7 +25,9 @@ def _math(latex: str, display: str) -> str:
 def _prose(text: str) -> str:
     text = _BLOCK.sub(lambda m: '\n<div class="math">' + _math(m.group(1), "block")
                       + "</div>\n", text)
-    return _INLINE.sub(lambda m: _math(m.group(1), "inline"), text)
+    # in a span: Python-Markdown takes a line that starts with <math> for an HTML block
+    return _INLINE.sub(lambda m: '<span class="math">' + _math(m.group(1), "inline")
+                       + "</span>", text)
 
 
 def render(markdown: str) -> str:

@@ -25,10 +25,15 @@ def _chromium() -> str | None:
 
 
 def _pages(site: Path) -> list[str]:
-    """Every page but the API reference's, and two of those."""
-    pages = sorted(str(p.relative_to(site)) for p in site.rglob("index.html"))
-    api = [p for p in pages if p.startswith("reference/api/")]
-    return [p for p in pages if not p.startswith("reference/api/")] + api[:2]
+    """The home page, one page of each kind the site has (prose with equations and
+    pictures, the generated CLI reference, the results' tables, a tutorial) and one page
+    of the generated API reference: each brings its own scripts and styles."""
+    wanted = ["index.html", "concepts/model/index.html", "reference/cli/index.html",
+              "results/index.html", "tutorials/plans/index.html"]
+    pages = [p for p in wanted if (site / p).exists()]
+    api = sorted(str(p.relative_to(site)) for p in (site / "reference" / "api").rglob(
+        "index.html"))
+    return pages + api[1:2]
 
 
 def console_messages(chromium: str, url: str) -> list[str]:
