@@ -146,7 +146,7 @@ def main() -> None:
                                        args.workers, label)
     if args.replay_seeds > 0:  # 0: skip the replay
         results["replayed"] = _replayed(bank, args.replay_seeds)
-    from likeme.core.files import write_atomic
+    from likeme.base.files import write_atomic
 
     args.out.parent.mkdir(parents=True, exist_ok=True)
     write_atomic(args.out, json.dumps(results, indent=1) + "\n")

@@ -34,8 +34,8 @@ from pathlib import Path
 
 import numpy as np
 
+from likeme.base.files import write_atomic
 from likeme.core import Costs, Model, Planner, demonstrations, learn, load_model
-from likeme.core.files import write_atomic
 from likeme.core.pursuit import infer_goal
 from likeme.explore import explore, trial_seed
 from likeme.imitate import imitate

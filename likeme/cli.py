@@ -15,7 +15,7 @@ import sys
 from collections.abc import Sequence
 from typing import NoReturn
 
-from likeme.core.errors import LikemeError, os_error_text
+from likeme.base.errors import LikemeError, os_error_text
 
 __all__ = ["main", "COMMANDS"]
 

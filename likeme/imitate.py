@@ -87,7 +87,7 @@ def choose(model: Model, spec: Any, *, kind: str, seen: Seen, current: str, tau:
     ``perception-uncertain``), who then does what they meant: ``intended`` (default: the
     inferred goal's target, else the final state seen)."""
     if approach not in APPROACHES:
-        from likeme.core.errors import UnknownNameError
+        from likeme.base.errors import UnknownNameError
 
         raise UnknownNameError("approach", approach, APPROACHES)
     dom = model.domain

@@ -20,8 +20,8 @@ from collections.abc import Mapping
 from dataclasses import dataclass
 from typing import TYPE_CHECKING, Any, Literal, Protocol, runtime_checkable
 
+from likeme.base.errors import DomainError
 from likeme.core import Domain
-from likeme.core.errors import DomainError
 from likeme.perception.frames import Camera, Frame
 
 if TYPE_CHECKING:

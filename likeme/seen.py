@@ -17,7 +17,7 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
-from likeme.core.errors import FrameError
+from likeme.base.errors import FrameError
 from likeme.explore import OBJECT, perceive_state, start_scene
 from likeme.perception import Background, Recording, load_recording, watch
 from likeme.perception.frames import Camera, Frame

@@ -32,8 +32,8 @@ from collections.abc import Callable, Collection, Mapping
 from dataclasses import dataclass, replace
 from typing import Any
 
+from likeme.base.errors import FrameError
 from likeme.core import Costs, Model
-from likeme.core.errors import FrameError
 from likeme.core.rule_inference import RulePosterior, outcome_given_target, rule_posterior
 from likeme.core.rules import RuleSet
 from likeme.core.scene import Scene

@@ -7,7 +7,7 @@ import os
 import time
 from typing import Any
 
-from likeme.core.errors import DataError
+from likeme.base.errors import DataError
 from likeme.explore import TrialSpec
 
 __all__ = ["JOBS", "die_at", "fail_at", "record_start"]

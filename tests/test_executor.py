@@ -20,7 +20,7 @@ import pytest
 from executor_tasks import DOOMED, JOBS
 from test_explore import _canonical  # the log as a sorted set, apart from wall_seconds
 
-from likeme.core.errors import DataError, ExecutorError, UnknownNameError, WorldError
+from likeme.base.errors import DataError, ExecutorError, UnknownNameError, WorldError
 from likeme.explore import IN_FLIGHT_PER_WORKER, explore, make_executor
 
 PLAN = {"kinds": ["pear"], "states": ["left"], "actions": ["push_right", "place_left"],

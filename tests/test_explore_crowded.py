@@ -11,8 +11,8 @@ import sys
 import numpy as np
 import pytest
 
+from likeme.base.errors import DataError
 from likeme.core import learn
-from likeme.core.errors import DataError
 from likeme.explore import explore
 from likeme.explore.appearance_trials import collect_appearance, samples_from_log
 from likeme.explore.crowded import MAX_DISTRACTORS, distractors

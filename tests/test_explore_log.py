@@ -9,7 +9,7 @@ import sys
 
 import pytest
 
-from likeme.core.errors import DataError
+from likeme.base.errors import DataError
 from likeme.explore import trial_seed
 from likeme.explore.log import LogWriter, read_log
 

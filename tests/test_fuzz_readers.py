@@ -31,8 +31,8 @@ import pytest
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
+from likeme.base.errors import LikemeError
 from likeme.core import Domain, learn, load_model
-from likeme.core.errors import LikemeError
 from likeme.core.experience import MAX_COUNT, count_log, read_counts
 from likeme.experiments.cache import RunCache
 from likeme.explore.log import LogWriter, read_log

@@ -16,6 +16,7 @@ PACKAGE = Path(__file__).resolve().parents[1] / "likeme"
 # Layer of each part of the package, lowest first. A module may import likeme
 # modules of its own layer or lower only.
 LAYERS = {
+    "likeme.base": -1,
     "likeme.core": 0,
     "likeme.spec": 1,
     "likeme.perception": 2,
@@ -38,6 +39,7 @@ LAYERS = {
 # What each low layer may import besides the standard library: a top-level package, or
 # one dotted submodule (and its children) only, e.g. scipy.special but not scipy.stats.
 THIRD_PARTY = {
+    "likeme.base": {"numpy"},
     "likeme.core": {"numpy", "scipy.special"},
     "likeme.spec": {"numpy"},
     "likeme.perception": {"numpy", "cv2"},

@@ -13,9 +13,9 @@ from pathlib import Path
 import numpy as np
 import pytest
 
+from likeme.base.errors import DataError
 from likeme.commands.imitate import story
 from likeme.core import evaluate, learn
-from likeme.core.errors import DataError
 from likeme.experiments import reproduce
 from likeme.explore import RobotFactory, explore
 from likeme.imitate import imitate, watch_recording

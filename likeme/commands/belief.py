@@ -7,10 +7,10 @@ from __future__ import annotations
 
 import argparse
 
+from likeme.base.errors import DataError
 from likeme.core import Model, check_prior
 from likeme.core.aimed_prior import AIMED
 from likeme.core.empirical_bayes import EB, resolve_prior
-from likeme.core.errors import DataError
 from likeme.core.posterior import check_confidence
 
 __all__ = ["add_arguments", "check", "with_prior"]

@@ -70,11 +70,11 @@ def run(args: argparse.Namespace) -> int:
 
 
 def _run(args: argparse.Namespace) -> int:
+    from likeme.base.files import make_folder
     from likeme.commands.explore import summary as explore_summary
     from likeme.commands.imitate import story
     from likeme.commands.reproduce import check
     from likeme.core import learn
-    from likeme.core.files import make_folder
     from likeme.experiments import reproduce
     from likeme.explore import explore, make_executor
 

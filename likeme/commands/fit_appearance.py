@@ -8,9 +8,9 @@ from __future__ import annotations
 import argparse
 import json
 
+from likeme.base.errors import DataError
+from likeme.base.files import write_atomic
 from likeme.commands.robot_options import add_robot_options, robot_factory
-from likeme.core.errors import DataError
-from likeme.core.files import write_atomic
 from likeme.perception.appearance import DEFAULT_MIN_P
 
 HELP = "fit the per-kind appearance model (colour, size) from the robot's own frames"

@@ -107,7 +107,7 @@ def story(ep: Episode) -> list[str]:
 
 def _scripted(args: argparse.Namespace, spec: Any) -> dict[str, Any]:
     """The scripted human's demonstration, defaults from the domain."""
-    from likeme.core.errors import UnknownNameError
+    from likeme.base.errors import UnknownNameError
 
     dom = spec.domain
     initial = args.initial or dom.start_states[0]
@@ -122,7 +122,7 @@ def _scripted(args: argparse.Namespace, spec: Any) -> dict[str, Any]:
 
 
 def run(args: argparse.Namespace) -> int:
-    from likeme.core.errors import DataError
+    from likeme.base.errors import DataError
     from likeme.experiments import model_from
     from likeme.imitate import imitate, watch_recording
     from likeme.robot import check_model_domain
@@ -184,8 +184,8 @@ def run(args: argparse.Namespace) -> int:
 
 def _run_scene(args: argparse.Namespace, factory: Any, model: Any, costs: Any,
                spec: Any) -> int:
+    from likeme.base.errors import DataError
     from likeme.commands.scene_imitate import imitate_scene, print_episode
-    from likeme.core.errors import DataError
 
     given = [f for f, v in (("--kind", args.kind), ("--from", args.initial),
                             ("--to", args.final), ("--recording", args.recording),

@@ -6,7 +6,7 @@ from __future__ import annotations
 
 import argparse
 
-from likeme.core.errors import DataError
+from likeme.base.errors import DataError
 from likeme.io.bag_import import DEFAULT_MAX_SKEW, import_bag
 
 __all__ = ["HELP", "add_arguments", "run"]

@@ -5,8 +5,8 @@ from __future__ import annotations
 import argparse
 from pathlib import Path
 
+from likeme.base.errors import DataError
 from likeme.commands.robot_options import add_domain_option, domain_spec
-from likeme.core.errors import DataError
 from likeme.perception import load_recording, overlay
 from likeme.perception.overlay import write_png
 from likeme.perception.watch import recording_background

@@ -45,8 +45,8 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 
 def check(args: argparse.Namespace) -> float:
     """tau, after checking the counts flags (a DataError naming the flag)."""
+    from likeme.base.errors import DataError
     from likeme.core import check_tau
-    from likeme.core.errors import DataError
 
     for name in ("trials", "workers"):
         if getattr(args, name) < 1:

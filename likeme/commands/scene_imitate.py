@@ -7,9 +7,9 @@ from __future__ import annotations
 import json
 from typing import Any
 
+from likeme.base.errors import DataError
+from likeme.base.files import load_json, read_bounded
 from likeme.core import Costs, Model
-from likeme.core.errors import DataError
-from likeme.core.files import load_json, read_bounded
 from likeme.core.rules import RuleSet
 from likeme.core.scene import MAX_SCENE_BYTES, Scene
 from likeme.tidy_loop import TidyEpisode, tidy_scene

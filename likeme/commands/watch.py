@@ -7,8 +7,8 @@ import json
 import sys
 from pathlib import Path
 
+from likeme.base.errors import DataError, FrameError
 from likeme.commands.robot_options import add_domain_option, domain_spec
-from likeme.core.errors import DataError, FrameError
 from likeme.perception import Background, load_recording, overlay
 from likeme.perception.appearance import read_appearance
 from likeme.perception.overlay import strip, strip_frames, write_png

@@ -5,13 +5,7 @@ demonstration, choose the action most likely to reach it, and act or ask the hum
 (the paper's section II, Algorithms 1 and 2).
 """
 
-from likeme.core.act_or_ask import REASONS, act_or_ask, asks
-from likeme.core.batch import BatchDecision
-from likeme.core.costs import Costs
-from likeme.core.datasets import DATASETS, dataset_info, dataset_text
-from likeme.core.decide import Decision, decide
-from likeme.core.domain import Domain
-from likeme.core.errors import (
+from likeme.base.errors import (
     CameraError,
     DataError,
     DomainError,
@@ -21,6 +15,12 @@ from likeme.core.errors import (
     UnknownNameError,
     WorldError,
 )
+from likeme.core.act_or_ask import REASONS, act_or_ask, asks
+from likeme.core.batch import BatchDecision
+from likeme.core.costs import Costs
+from likeme.core.datasets import DATASETS, dataset_info, dataset_text
+from likeme.core.decide import Decision, decide
+from likeme.core.domain import Domain
 from likeme.core.evaluate import APPROACHES, demonstrations, evaluate
 from likeme.core.experience import Experience, count_experiences, read_counts, read_experiences
 from likeme.core.goals import GoalModel

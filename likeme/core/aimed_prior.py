@@ -32,9 +32,9 @@ from __future__ import annotations
 
 import numpy as np
 
+from likeme.base.errors import DomainError
 from likeme.core.domain import Domain
 from likeme.core.empirical_bayes import PRIOR_RANGE, maximise_log, row_log_evidence
-from likeme.core.errors import DomainError
 
 __all__ = ["AIMED", "aims", "aimed_pseudocounts"]
 

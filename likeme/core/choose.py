@@ -26,8 +26,8 @@ from __future__ import annotations
 
 import numpy as np
 
+from likeme.base.errors import DataError
 from likeme.core.correct import DEFAULT_TIE, correct_values
-from likeme.core.errors import DataError
 from likeme.core.thompson import thompson_values
 from likeme.core.value import row_values
 

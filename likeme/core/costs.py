@@ -23,7 +23,7 @@ from dataclasses import dataclass, field
 from types import MappingProxyType
 from typing import Any
 
-from likeme.core.errors import DataError, UnknownNameError
+from likeme.base.errors import DataError, UnknownNameError
 from likeme.core.transitions import check_nonnegative
 
 __all__ = ["Costs", "COST_KEYS", "MAX_HORIZON"]

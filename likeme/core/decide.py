@@ -5,8 +5,8 @@ from __future__ import annotations
 from dataclasses import asdict, dataclass
 from typing import TYPE_CHECKING, Any
 
+from likeme.base.fast import assemble
 from likeme.core.act_or_ask import REASONS, act_or_ask, asks
-from likeme.core.fast import assemble
 from likeme.core.inference import check_tau, goal_from_likelihood_1
 from likeme.core.posterior import check_confidence
 
@@ -100,7 +100,7 @@ def _decision(kind: str, initial: str, final: str, current: str, goal: str | Non
               reason: str, tau: float, p_lower: float | None,
               confidence: float | None) -> Decision:
     """A :class:`Decision` of every field, without the frozen dataclass's ``__init__``
-    (:func:`likeme.core.fast.assemble`: a fifth of one decision's time)."""
+    (:func:`likeme.base.fast.assemble`: a fifth of one decision's time)."""
     return assemble(
         Decision, kind=kind, initial=initial, final=final, current=current, goal=goal,
         goal_posterior=goal_posterior, action=action, action_posterior=action_posterior,

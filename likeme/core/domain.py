@@ -12,8 +12,8 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
-from likeme.core.errors import DomainError, UnknownNameError
-from likeme.core.files import read_toml
+from likeme.base.errors import DomainError, UnknownNameError
+from likeme.base.files import read_toml
 
 __all__ = ["Domain", "MAX_DOMAIN_BYTES"]
 

@@ -25,7 +25,7 @@ from typing import Any
 import numpy as np
 from scipy.special import gammaln
 
-from likeme.core.errors import DataError
+from likeme.base.errors import DataError
 
 __all__ = ["PRIOR_RANGE", "TOLERANCE", "EB", "log_evidence", "row_log_evidence", "fit_prior",
            "maximise_log", "resolve_prior"]

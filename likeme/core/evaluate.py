@@ -26,8 +26,8 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
+from likeme.base.errors import DomainError
 from likeme.core.domain import Domain
-from likeme.core.errors import DomainError
 
 if TYPE_CHECKING:
     from likeme.core.model import Model

@@ -19,10 +19,10 @@ from typing import Any, NamedTuple
 
 import numpy as np
 
+from likeme.base.errors import DataError, os_error_text
+from likeme.base.files import load_json, open_regular
+from likeme.base.seeds import trial_seed
 from likeme.core.domain import Domain
-from likeme.core.errors import DataError, os_error_text
-from likeme.core.files import load_json, open_regular
-from likeme.core.seeds import trial_seed
 
 __all__ = ["Experience", "read_experiences", "iter_experiences", "read_counts",
            "count_experiences", "count_log", "check_count", "FIELDS", "parse_record",

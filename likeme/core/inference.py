@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from likeme.core.errors import DataError
+from likeme.base.errors import DataError
 
 __all__ = [
     "check_tau", "argmax_first", "map_goal", "goal_posterior", "first_max",

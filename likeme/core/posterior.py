@@ -20,7 +20,7 @@ from __future__ import annotations
 import numpy as np
 from scipy.special import betaincinv
 
-from likeme.core.errors import DataError
+from likeme.base.errors import DataError
 
 __all__ = ["check_confidence", "beta_params", "beta_mean", "beta_lower", "success_beta"]
 

@@ -26,8 +26,8 @@ from typing import Any
 
 import numpy as np
 
+from likeme.base.errors import DomainError, UnknownNameError
 from likeme.core.domain import Domain
-from likeme.core.errors import DomainError, UnknownNameError
 
 __all__ = ["RuleSet", "UNCOVERED", "DEFAULT_THRESHOLD", "DEFAULT_P_ACT", "DEFAULT_P_STRAY"]
 

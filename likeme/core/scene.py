@@ -21,8 +21,8 @@ from typing import Any
 
 import numpy as np
 
+from likeme.base.errors import DataError
 from likeme.core.domain import Domain
-from likeme.core.errors import DataError
 
 __all__ = ["SceneObject", "Scene", "MAX_SCENE_BYTES", "MAX_SCENE_OBJECTS"]
 

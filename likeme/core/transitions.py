@@ -7,9 +7,9 @@ from collections.abc import Iterable
 
 import numpy as np
 
+from likeme.base.errors import DataError
 from likeme.core.aimed_prior import AIMED, aimed_pseudocounts, aims
 from likeme.core.domain import Domain
-from likeme.core.errors import DataError
 from likeme.core.experience import MAX_COUNT, Experience, count_experiences
 
 __all__ = ["TransitionModel", "check_prior", "check_model_prior", "check_nonnegative",

@@ -9,7 +9,7 @@
     obs, info = env.reset(seed=0, options={"kind": "pear", "start": start, "goal": goal})
 """
 
-from likeme.core.extras import require
+from likeme.base.extras import require
 
 require("gymnasium", extra="gym", what="likeme.envs")
 

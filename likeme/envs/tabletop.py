@@ -25,8 +25,8 @@ import gymnasium as gym
 import numpy as np
 from gymnasium import spaces
 
+from likeme.base.errors import DataError
 from likeme.core import Domain
-from likeme.core.errors import DataError
 from likeme.explore import OBJECT, perceive_state, simulated_robot, start_scene
 from likeme.robot import true_state
 

@@ -10,9 +10,9 @@ import json
 from pathlib import Path
 from typing import Any
 
-from likeme.core.appendlog import AppendLog
-from likeme.core.errors import DataError
-from likeme.core.files import load_json
+from likeme.base.appendlog import AppendLog
+from likeme.base.errors import DataError
+from likeme.base.files import load_json
 
 __all__ = ["RunCache"]
 

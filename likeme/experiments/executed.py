@@ -30,8 +30,8 @@ from typing import Any
 
 import numpy as np
 
+from likeme.base.files import make_folder
 from likeme.core import Decision, Model, demonstrations
-from likeme.core.files import make_folder
 from likeme.experiments.cache import RunCache
 from likeme.explore import Executor, domain_of, make_executor, progress_bar, trial_seed
 from likeme.imitate import APPROACHES, Deed, Done, Seen, choose, look, perform, score

@@ -248,7 +248,7 @@ def exploration_study(out: Path, records: Sequence[dict[str, Any]], domain: Doma
     into ``out``; return their paths and the report's HTML section."""
     import html
 
-    from likeme.core.files import write_atomic
+    from likeme.base.files import write_atomic
 
     bank = bank_from_records(records, domain)
     per_row = [n for n in STUDY_PER_ROW if n <= bank.per_row] or [bank.per_row]

@@ -11,8 +11,8 @@ import numpy as np
 from matplotlib.axes import Axes
 from matplotlib.figure import Figure
 
+from likeme.base.files import write_atomic
 from likeme.core import Model, decide, demonstrations
-from likeme.core.files import write_atomic
 
 __all__ = ["fig5", "fig6", "short_action", "save_figure"]
 

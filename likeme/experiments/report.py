@@ -12,8 +12,8 @@ from typing import Any
 
 import numpy as np
 
+from likeme.base.files import write_atomic
 from likeme.core import Model, learn
-from likeme.core.files import write_atomic
 from likeme.experiments.executed import ExecutedTable
 from likeme.experiments.paper import TABLE_I, TABLE_I_NOTE
 from likeme.experiments.table1 import APPROACHES

@@ -10,9 +10,9 @@ from typing import Any
 
 import numpy as np
 
+from likeme.base.files import make_folder
 from likeme.core import Costs, DataError, Domain, Model, learn, load_model
 from likeme.core.empirical_bayes import resolve_prior
-from likeme.core.files import make_folder
 from likeme.core.rules import RuleSet
 from likeme.experiments.cache import RunCache
 from likeme.experiments.calibration import (

@@ -14,8 +14,8 @@ from typing import Any
 
 import numpy as np
 
+from likeme.base.files import write_atomic
 from likeme.core import Model, evaluate
-from likeme.core.files import write_atomic
 from likeme.experiments.paper import TABLE_I
 
 __all__ = ["APPROACHES", "predicted_table", "exploration_trials", "write_table1",

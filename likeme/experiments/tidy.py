@@ -40,8 +40,8 @@ from typing import Any
 
 import numpy as np
 
+from likeme.base.errors import UnknownNameError
 from likeme.core import Costs, DataError, Model
-from likeme.core.errors import UnknownNameError
 from likeme.core.pursuit import infer_goal
 from likeme.core.rule_inference import outcome_given_target, rule_posterior
 from likeme.core.rules import UNCOVERED, RuleSet

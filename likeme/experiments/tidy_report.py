@@ -21,8 +21,8 @@ from typing import Any
 
 from matplotlib.figure import Figure
 
+from likeme.base.files import write_atomic
 from likeme.core import Costs, Model
-from likeme.core.files import write_atomic
 from likeme.core.rules import RuleSet
 from likeme.experiments.tidy import TIDY_APPROACHES, TidyRun, run_case, tidy_cases
 from likeme.explore.appearance_trials import fit_appearance

@@ -23,8 +23,8 @@ from functools import partial
 from pathlib import Path
 from typing import Any
 
+from likeme.base.errors import DataError
 from likeme.core import Domain
-from likeme.core.errors import DataError
 from likeme.core.experience import TRIAL_SEED_TAG
 from likeme.explore.crowded import check_distractors, crowded_task
 from likeme.explore.executor import (

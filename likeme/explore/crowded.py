@@ -24,7 +24,7 @@ from typing import Any
 
 import numpy as np
 
-from likeme.core.errors import DataError
+from likeme.base.errors import DataError
 from likeme.explore.appearance_trials import RECORD_KEY, labelled_features
 from likeme.explore.seeds import trial_seed
 from likeme.explore.trial import OBJECT, TrialSpec, perceive_state, run_trial, trial_record

@@ -27,10 +27,10 @@ from typing import Any
 
 import numpy as np
 
+from likeme.base.errors import DataError
 from likeme.core import Domain
 from likeme.core.aimed_prior import AIMED, aimed_pseudocounts, aims
 from likeme.core.choose import DEFAULT_OBJECTIVE, check_objective, choose_trials
-from likeme.core.errors import DataError
 from likeme.core.inference import check_tau
 from likeme.core.transitions import check_model_prior
 from likeme.explore.executor import open_executor

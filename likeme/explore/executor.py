@@ -22,7 +22,7 @@ from collections.abc import Callable, Iterator, Sequence
 from contextlib import contextmanager
 from typing import Any, Protocol, runtime_checkable
 
-from likeme.core.errors import DataError, UnknownNameError
+from likeme.base.errors import DataError, UnknownNameError
 
 __all__ = ["Executor", "EXECUTORS", "IN_FLIGHT_PER_WORKER", "make_executor", "open_executor",
            "job_name"]

@@ -16,7 +16,7 @@ import sys
 from pathlib import Path
 from typing import Any
 
-from likeme.core.errors import DataError, DomainError
+from likeme.base.errors import DataError, DomainError
 from likeme.robot import Robot
 
 __all__ = ["RobotFactory", "load_factory"]

@@ -23,10 +23,10 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
-from likeme.core.appendlog import MAX_LOG_BYTES, AppendLog, split_lines
-from likeme.core.errors import DataError
+from likeme.base.appendlog import MAX_LOG_BYTES, AppendLog, split_lines
+from likeme.base.errors import DataError
+from likeme.base.files import read_bounded
 from likeme.core.experience import is_header, parse_record
-from likeme.core.files import read_bounded
 
 __all__ = ["FIELDS", "LogContents", "read_log", "LogWriter", "trial_key"]
 

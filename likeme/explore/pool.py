@@ -22,7 +22,7 @@ from concurrent.futures import FIRST_COMPLETED, Future, ProcessPoolExecutor, wai
 from concurrent.futures.process import BrokenProcessPool
 from typing import Any
 
-from likeme.core.errors import WorldError
+from likeme.base.errors import WorldError
 from likeme.explore.executor import IN_FLIGHT_PER_WORKER, job_name
 
 __all__ = ["RobotPool"]

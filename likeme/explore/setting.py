@@ -14,8 +14,8 @@ from collections.abc import Callable, Sequence
 from pathlib import Path
 from typing import Any
 
+from likeme.base.errors import DataError
 from likeme.core import Domain
-from likeme.core.errors import DataError
 from likeme.core.experience import LOG_FORMAT
 from likeme.explore.factory import RobotFactory
 from likeme.robot import Robot

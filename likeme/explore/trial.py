@@ -10,7 +10,7 @@ from __future__ import annotations
 import time
 from typing import Any, NamedTuple
 
-from likeme.core.errors import WorldError
+from likeme.base.errors import WorldError
 from likeme.perception import Background, detect
 from likeme.robot import Outcome, Robot
 

@@ -18,8 +18,8 @@ from typing import Any
 
 import numpy as np
 
-from likeme.core.errors import CameraError
-from likeme.core.files import write_atomic
+from likeme.base.errors import CameraError
+from likeme.base.files import write_atomic
 from likeme.io.folders import atomic_folder
 from likeme.io.rosbag import (
     IMAGE,

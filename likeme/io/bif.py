@@ -14,9 +14,9 @@ from xml.sax.saxutils import escape
 
 import numpy as np
 
+from likeme.base.errors import UnknownNameError
+from likeme.base.files import write_atomic
 from likeme.core import DataError, Model
-from likeme.core.errors import UnknownNameError
-from likeme.core.files import write_atomic
 from likeme.io.network import Network, model_network
 
 __all__ = ["BIF_FORMATS", "network_text", "export_network", "format_for"]

@@ -11,7 +11,7 @@ from collections.abc import Iterator
 from contextlib import contextmanager
 from pathlib import Path
 
-from likeme.core.errors import DataError, LikemeError
+from likeme.base.errors import DataError, LikemeError
 
 __all__ = ["atomic_folder"]
 

@@ -23,8 +23,8 @@ from typing import Any
 
 import numpy as np
 
+from likeme.base.extras import require
 from likeme.core import DataError, Domain, read_experiences
-from likeme.core.extras import require
 from likeme.io.folders import atomic_folder
 from likeme.perception import Background, load_recording, watch
 

@@ -12,8 +12,8 @@ import numpy as np
 import pyarrow as pa
 import pyarrow.parquet as pq
 
-from likeme.core.errors import DataError
-from likeme.core.files import write_atomic
+from likeme.base.errors import DataError
+from likeme.base.files import write_atomic
 from likeme.io.lerobot_meta import (
     DATA_PATH,
     EPISODES_PATH,

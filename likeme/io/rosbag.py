@@ -17,8 +17,8 @@ from typing import Any
 
 import numpy as np
 
-from likeme.core.errors import LikemeError
-from likeme.core.extras import require
+from likeme.base.errors import LikemeError
+from likeme.base.extras import require
 from likeme.io.ros1_check import check_ros1_lengths
 from likeme.perception.frames import MAX_SIDE
 

@@ -11,8 +11,8 @@ from typing import Any
 
 import numpy as np
 
-from likeme.core.errors import DataError
-from likeme.core.extras import require
+from likeme.base.errors import DataError
+from likeme.base.extras import require
 
 __all__ = ["Mp4Writer", "CODEC", "PIX_FMT", "GOP", "CRF"]
 

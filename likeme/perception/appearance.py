@@ -22,8 +22,8 @@ from typing import Any
 import cv2
 import numpy as np
 
-from likeme.core.errors import DataError, UnknownNameError
-from likeme.core.files import load_json, read_bounded
+from likeme.base.errors import DataError, UnknownNameError
+from likeme.base.files import load_json, read_bounded
 from likeme.perception.frames import Frame
 from likeme.perception.segment import Blob
 from likeme.perception.state import Detection

@@ -16,7 +16,7 @@ from dataclasses import dataclass, field
 import cv2
 import numpy as np
 
-from likeme.core.errors import FrameError
+from likeme.base.errors import FrameError
 from likeme.perception.frames import Frame, validate_frame
 
 __all__ = ["Background"]

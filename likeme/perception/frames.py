@@ -20,8 +20,8 @@ from typing import Any
 
 import numpy as np
 
-from likeme.core.errors import CameraError, FrameError
-from likeme.core.files import load_json, read_bounded, write_atomic
+from likeme.base.errors import CameraError, FrameError
+from likeme.base.files import load_json, read_bounded, write_atomic
 
 __all__ = ["Camera", "Frame", "validate_frame", "look_at", "MAX_PIXELS", "MAX_SIDE",
            "MAX_CAMERA_BYTES"]
@@ -139,7 +139,7 @@ class Camera:
         return cls(camera_to_table=pose, extra=extra, **vals)
 
     def save(self, path: str | Path) -> None:
-        """Write camera.json atomically (likeme.core.files.write_atomic)."""
+        """Write camera.json atomically (likeme.base.files.write_atomic)."""
         write_atomic(path, json.dumps(self.to_json(), indent=1) + "\n", error=CameraError)
 
     @classmethod

@@ -25,7 +25,7 @@ from dataclasses import dataclass
 import cv2
 import numpy as np
 
-from likeme.core.fast import mean_rows
+from likeme.base.fast import mean_rows
 
 __all__ = ["Keep", "find_hands", "hand_tip", "kept"]
 

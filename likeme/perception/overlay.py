@@ -15,8 +15,8 @@ from typing import Any, NamedTuple
 import cv2
 import numpy as np
 
-from likeme.core.errors import FrameError
-from likeme.core.files import write_atomic
+from likeme.base.errors import FrameError
+from likeme.base.files import write_atomic
 from likeme.perception.background import Background
 from likeme.perception.frames import Camera, Frame
 from likeme.perception.segment import MIN_AREA_FRAC, Segmentation, segment

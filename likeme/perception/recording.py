@@ -26,8 +26,8 @@ from pathlib import Path
 import cv2
 import numpy as np
 
-from likeme.core.errors import FrameError, os_error_text
-from likeme.core.files import make_folder, read_bounded, write_atomic
+from likeme.base.errors import FrameError, os_error_text
+from likeme.base.files import make_folder, read_bounded, write_atomic
 from likeme.perception.frames import MAX_PIXELS, MAX_SIDE, Camera, Frame, validate_frame
 
 __all__ = ["Recording", "load_recording", "save_recording", "read_frame", "write_frame",

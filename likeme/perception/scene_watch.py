@@ -21,7 +21,7 @@ from typing import Any
 
 import numpy as np
 
-from likeme.core.errors import FrameError
+from likeme.base.errors import FrameError
 from likeme.perception.appearance import AppearanceModel, KindGuess, appearance_features
 from likeme.perception.background import Background
 from likeme.perception.frames import Frame

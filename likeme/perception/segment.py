@@ -36,7 +36,7 @@ from dataclasses import dataclass, field
 import cv2
 import numpy as np
 
-from likeme.core.errors import FrameError
+from likeme.base.errors import FrameError
 from likeme.perception.background import Background
 from likeme.perception.components import components
 from likeme.perception.frames import Camera, Frame, validate_frame

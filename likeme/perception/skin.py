@@ -19,7 +19,7 @@ from typing import Any
 import cv2
 import numpy as np
 
-from likeme.core.errors import CameraError, DataError
+from likeme.base.errors import CameraError, DataError
 
 __all__ = ["SkinModel"]
 

@@ -23,7 +23,7 @@ from dataclasses import dataclass
 import cv2
 import numpy as np
 
-from likeme.core.fast import assemble, mean_rows
+from likeme.base.fast import assemble, mean_rows
 from likeme.perception.background import Background
 from likeme.perception.frames import Camera, Frame
 from likeme.perception.merge import pixel_chroma, split_merged
@@ -80,7 +80,7 @@ def describe_blobs(blobs: Sequence[Blob], *, domain: DomainSpec, step: int = 2,
 
 def _detection(fields: dict, state: str, chroma: tuple[float, float] | None) -> Detection:
     """``Detection(**fields, state=state, chroma=chroma)`` without the frozen dataclass's
-    ``__init__`` (:func:`likeme.core.fast.assemble`: a tenth of a frame's describing)."""
+    ``__init__`` (:func:`likeme.base.fast.assemble`: a tenth of a frame's describing)."""
     return assemble(Detection, **fields, state=state, chroma=chroma)
 
 

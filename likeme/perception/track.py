@@ -57,7 +57,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from likeme.core.fast import assemble
+from likeme.base.fast import assemble
 from likeme.perception.assign import best_assignment
 from likeme.perception.merge import Prior
 from likeme.perception.state import Detection
@@ -239,7 +239,7 @@ class Tracker:
 def _prior(xy: tuple[float, float], chroma: tuple[float, float] | None, area_px: int,
            seen: bool, top: float) -> Prior:
     """``Prior(xy=xy, chroma=chroma, area_px=area_px, seen=seen, top=top)`` without the
-    frozen dataclass's ``__init__`` (:func:`likeme.core.fast.assemble`)."""
+    frozen dataclass's ``__init__`` (:func:`likeme.base.fast.assemble`)."""
     return assemble(Prior, xy=xy, chroma=chroma, area_px=area_px, seen=seen, top=top)
 
 

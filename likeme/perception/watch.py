@@ -32,7 +32,7 @@ from typing import Any
 
 import numpy as np
 
-from likeme.core.errors import FrameError
+from likeme.base.errors import FrameError
 from likeme.perception.background import Background
 from likeme.perception.frames import Camera, Frame
 from likeme.perception.merge import split_merged, split_touching

@@ -12,7 +12,7 @@ from collections.abc import Sequence
 
 import numpy as np
 
-from likeme.core.errors import DomainError
+from likeme.base.errors import DomainError
 from likeme.spec.regions import Region
 from likeme.spec.table import Table
 from likeme.spec.values import Where

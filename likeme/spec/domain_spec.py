@@ -15,8 +15,8 @@ from typing import Any
 
 import numpy as np
 
+from likeme.base.errors import DomainError
 from likeme.core.domain import Domain
-from likeme.core.errors import DomainError
 from likeme.spec.actions import ActionSpec, MotionSpec
 from likeme.spec.kinds import KindSpec
 from likeme.spec.regions import Region

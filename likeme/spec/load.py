@@ -25,9 +25,9 @@ from importlib import resources
 from pathlib import Path
 from typing import Any
 
+from likeme.base.errors import DomainError
+from likeme.base.files import load_toml, read_toml
 from likeme.core.domain import MAX_DOMAIN_BYTES, Domain
-from likeme.core.errors import DomainError
-from likeme.core.files import load_toml, read_toml
 from likeme.core.rules import RuleSet
 from likeme.spec import values as v
 from likeme.spec.actions import LIFTING_SKILLS, ActionSpec, MotionSpec

@@ -22,7 +22,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from likeme.core.errors import DomainError
+from likeme.base.errors import DomainError
 from likeme.spec.shapes import Band, HalfPlane, Shape
 from likeme.spec.table import Table
 

@@ -6,7 +6,7 @@ import math
 from collections.abc import Iterable, Mapping
 from typing import Any
 
-from likeme.core.errors import DomainError
+from likeme.base.errors import DomainError
 
 __all__ = ["Where", "table", "keys", "number", "vector", "interval", "span", "flag", "name", "text"]
 

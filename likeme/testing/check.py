@@ -21,7 +21,7 @@ from typing import Any
 
 import numpy as np
 
-from likeme.core.errors import CameraError, FrameError, LikemeError
+from likeme.base.errors import CameraError, FrameError, LikemeError
 from likeme.perception import Background, Camera, Frame, detect, validate_frame
 from likeme.robot import REASONS, Outcome, true_state
 from likeme.spec import DomainSpec

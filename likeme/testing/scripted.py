@@ -24,8 +24,8 @@ from typing import Any
 
 import numpy as np
 
+from likeme.base.errors import DataError, UnknownNameError
 from likeme.core import dataset_text, read_counts
-from likeme.core.errors import DataError, UnknownNameError
 from likeme.perception.frames import Camera, Frame, look_at
 from likeme.perception.synthetic import Ellipsoid, demonstration, render
 from likeme.robot import Outcome

@@ -28,7 +28,7 @@ from collections.abc import Iterable
 import mujoco
 import numpy as np
 
-from likeme.core.errors import CameraError, UnknownNameError
+from likeme.base.errors import CameraError, UnknownNameError
 from likeme.perception.frames import Camera, Frame
 from likeme.world import layout
 

@@ -20,7 +20,7 @@ from __future__ import annotations
 import mujoco
 import numpy as np
 
-from likeme.core.errors import UnknownNameError, WorldError
+from likeme.base.errors import UnknownNameError, WorldError
 from likeme.perception.frames import Frame
 from likeme.spec import Disc, DomainSpec, Table, load_domain
 from likeme.world import layout

@@ -19,7 +19,7 @@ from xml.sax.saxutils import quoteattr
 import mujoco
 import numpy as np
 
-from likeme.core.errors import DomainError
+from likeme.base.errors import DomainError
 from likeme.spec import KindSpec, Primitive
 from likeme.world import layout
 

@@ -16,7 +16,7 @@ from dataclasses import dataclass
 import mujoco
 import numpy as np
 
-from likeme.core.errors import UnknownNameError
+from likeme.base.errors import UnknownNameError
 from likeme.world import layout
 
 __all__ = ["Person", "random_person", "dress", "hand_mjcf", "GRASPS", "PUSHES", "SKIN_RGBA",

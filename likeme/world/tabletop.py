@@ -30,7 +30,7 @@ from pathlib import Path
 import mujoco
 import numpy as np
 
-from likeme.core.errors import DomainError, UnknownNameError, WorldError
+from likeme.base.errors import DomainError, UnknownNameError, WorldError
 from likeme.perception.frames import Camera, Frame
 from likeme.robot import Outcome
 from likeme.spec import DomainSpec, load_domain

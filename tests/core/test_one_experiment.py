@@ -11,10 +11,10 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
+from likeme.base.errors import DataError
+from likeme.base.seeds import trial_seed
 from likeme.core import Domain, learn
-from likeme.core.errors import DataError
 from likeme.core.experience import LOG_FORMAT, TRIAL_SEED_TAG
-from likeme.core.seeds import trial_seed
 
 KEYS = [("pear", "left", "push_right", t) for t in range(4)]
 

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import pytest
 
-from likeme.core.errors import DataError
+from likeme.base.errors import DataError
 from likeme.experiments.cache import RunCache
 
 

@@ -18,10 +18,10 @@ from bags import COLOR, DEPTH, INFO, write_bag
 from hypothesis import given, settings
 from test_fuzz_readers import FUZZ, FUZZ_EXAMPLES, contract, mutate, mutations
 
+from likeme.base.errors import LikemeError
+from likeme.base.files import load_toml
 from likeme.core import Domain
 from likeme.core.costs import Costs
-from likeme.core.errors import LikemeError
-from likeme.core.files import load_toml
 from likeme.core.rules import RuleSet
 from likeme.core.scene import Scene
 from likeme.perception import Frame

@@ -11,7 +11,7 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 from perception_scenes import OBJECTS
 
-from likeme.core.errors import FrameError
+from likeme.base.errors import FrameError
 from likeme.perception import Frame, detect, watch
 from likeme.perception.synthetic import arm_towards, render
 from likeme.spec import load_domain

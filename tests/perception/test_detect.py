@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 from perception_scenes import CHICKEN, LEMON, OBJECTS, PEAR
 
-from likeme.core.errors import FrameError
+from likeme.base.errors import FrameError
 from likeme.perception import Background, Frame, SkinModel, UnusableFrameError, detect
 from likeme.perception.state import rotated_box
 from likeme.perception.synthetic import SKIN_RGB, Ellipsoid, arm_towards, render

@@ -14,7 +14,7 @@ import cv2
 import numpy as np
 import pytest
 
-from likeme.core.errors import CameraError, FrameError
+from likeme.base.errors import CameraError, FrameError
 from likeme.perception import Frame, load_recording, save_recording, watch
 from likeme.perception.frames import MAX_PIXELS, look_at
 from likeme.perception.recording import read_frame
@@ -65,7 +65,7 @@ def test_a_bomb_png_is_refused_before_decoding(tmp_path):
     depth.write_bytes(_bomb_png(16000, 16000, depth=True))
     code = ("import sys, time; from pathlib import Path;"
             "from likeme.perception.recording import read_frame;"
-            "from likeme.core.errors import FrameError;\nstart = time.perf_counter()\n"
+            "from likeme.base.errors import FrameError;\nstart = time.perf_counter()\n"
             "try:\n    read_frame(Path(sys.argv[1]), Path(sys.argv[2]))\n"
             "except FrameError as exc:\n    print(exc)\n"
             "print(time.perf_counter() - start, [line.split()[1] for line in "

@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 from perception_scenes import OBJECTS
 
-from likeme.core.errors import CameraError, FrameError
+from likeme.base.errors import CameraError, FrameError
 from likeme.perception import Background, Camera, load_recording, save_recording, watch
 from likeme.perception.synthetic import demonstration, render
 

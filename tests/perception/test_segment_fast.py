@@ -147,7 +147,7 @@ def test_skin_pixels_are_the_same_from_a_non_contiguous_image(camera):
 
 
 def test_means_and_extents_are_numpys():
-    from likeme.core.fast import mean_rows as _mean
+    from likeme.base.fast import mean_rows as _mean
     from likeme.perception.state import _ptp
 
     rng = np.random.default_rng(5)

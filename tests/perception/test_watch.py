@@ -10,7 +10,7 @@ import numpy as np
 import pytest
 from perception_scenes import LEMON, OBJECTS, PEAR
 
-from likeme.core.errors import FrameError
+from likeme.base.errors import FrameError
 from likeme.perception import Frame, Tracker, watch
 from likeme.perception.merge import split_merged
 from likeme.perception.segment import Blob

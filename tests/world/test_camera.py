@@ -10,7 +10,7 @@ import mujoco
 import numpy as np
 import pytest
 
-from likeme.core.errors import UnknownNameError
+from likeme.base.errors import UnknownNameError
 from likeme.perception.frames import Camera
 from likeme.world import layout
 from likeme.world.camera import FOVY_DEG, Kinect, kinect_mjcf

@@ -12,7 +12,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from likeme.core.errors import DomainError
+from likeme.base.errors import DomainError
 from likeme.spec import load_domain
 from likeme.world import Tabletop
 from likeme.world.tabletop import check_domain

@@ -10,7 +10,7 @@ import mujoco
 import numpy as np
 import pytest
 
-from likeme.core.errors import UnknownNameError, WorldError
+from likeme.base.errors import UnknownNameError, WorldError
 from likeme.spec import load_domain
 from likeme.world import layout
 from likeme.world.camera import Kinect, kinect_mjcf

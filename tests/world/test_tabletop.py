@@ -8,7 +8,7 @@ os.environ.setdefault("MUJOCO_GL", "egl")
 import numpy as np
 import pytest
 
-from likeme.core.errors import UnknownNameError, WorldError
+from likeme.base.errors import UnknownNameError, WorldError
 from likeme.robot import REASONS, Demonstrator, Robot
 from likeme.spec import load_domain
 from likeme.world import Tabletop

@@ -7,8 +7,8 @@ import stat
 
 import pytest
 
-from likeme.core.errors import DataError, ModelFileError
-from likeme.core.files import write_atomic
+from likeme.base.errors import DataError, ModelFileError
+from likeme.base.files import write_atomic
 
 
 def test_writes_text_and_bytes(tmp_path):

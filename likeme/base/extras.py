@@ -5,7 +5,7 @@ from __future__ import annotations
 import importlib
 from types import ModuleType
 
-from likeme.core.errors import LikemeError
+from likeme.base.errors import LikemeError
 
 __all__ = ["MissingExtraError", "require"]
 

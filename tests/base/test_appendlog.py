@@ -10,8 +10,8 @@ import time
 
 import pytest
 
-from likeme.core.appendlog import AppendLog
-from likeme.core.errors import DataError, LockedError
+from likeme.base.appendlog import AppendLog
+from likeme.base.errors import DataError, LockedError
 from likeme.experiments.cache import RunCache
 from likeme.explore.log import LogWriter, read_log
 
@@ -19,7 +19,7 @@ from likeme.explore.log import LogWriter, read_log
 # 0, says so, and holds the lock until its stdin closes -- then writes record 1.
 _HOLDER = """
 import json, sys
-from likeme.core.appendlog import AppendLog
+from likeme.base.appendlog import AppendLog
 from likeme.experiments.cache import RunCache
 from likeme.explore.log import LogWriter
 record = lambda t: {"kind": "pear", "state": "left", "action": "push_right",
@@ -100,8 +100,8 @@ def test_full_disk_is_one_error_naming_the_path():
 
 _FILE_LIMIT = """
 import resource, signal, sys
-from likeme.core.appendlog import AppendLog
-from likeme.core.errors import DataError
+from likeme.base.appendlog import AppendLog
+from likeme.base.errors import DataError
 signal.signal(signal.SIGXFSZ, signal.SIG_IGN)
 with AppendLog(sys.argv[1]) as log:
     log.append(b"x" * 10)

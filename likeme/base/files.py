@@ -20,7 +20,7 @@ from typing import Any, BinaryIO
 
 import numpy as np
 
-from likeme.core.errors import DataError, LikemeError, os_error_text
+from likeme.base.errors import DataError, LikemeError, os_error_text
 
 __all__ = ["write_atomic", "make_folder", "read_bounded", "open_regular", "load_json",
            "load_toml", "read_toml", "MAX_JSON_DEPTH"]

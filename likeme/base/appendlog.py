@@ -17,7 +17,7 @@ import fcntl
 import os
 from pathlib import Path
 
-from likeme.core.errors import DataError, LikemeError, LockedError, os_error_text
+from likeme.base.errors import DataError, LikemeError, LockedError, os_error_text
 
 __all__ = ["AppendLog", "split_lines", "MAX_LOG_BYTES"]
 

@@ -4,8 +4,8 @@ from __future__ import annotations
 
 import pytest
 
+from likeme.base.extras import MissingExtraError, require
 from likeme.core import LikemeError
-from likeme.core.extras import MissingExtraError, require
 
 
 def test_require_returns_the_module():
