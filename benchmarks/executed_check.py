@@ -8,7 +8,7 @@ Models, all from the exploration bank of benchmarks/exploration.py (seed 1000):
 - directed: the bank replayed in trial order by the directed planner (exactly ``likeme
   explore --budget 360 --seed 1000``, with ``--belief`` its ``--prior``: the same choices
   see the same outcomes);
-each decided with prior 0 (the paper) and ``--prior eb`` (likeme.core.empirical_bayes).
+each decided with prior 0 (the paper) and ``--prior eb`` (likeme.core.learning.empirical_bayes).
 Executions: 40 per demonstration on the simulator, cached in ``--runs`` and shared by all
 models (runs depend on the deed and its scene seed only); the first call runs about 1300.
 
@@ -33,9 +33,9 @@ from pathlib import Path
 import numpy as np
 
 from likeme.core import Domain, Model, evaluate
-from likeme.core.aimed_prior import AIMED
 from likeme.core.choose import DEFAULT_OBJECTIVE
-from likeme.core.empirical_bayes import fit_prior
+from likeme.core.learning.aimed_prior import AIMED
+from likeme.core.learning.empirical_bayes import fit_prior
 from likeme.experiments.cache import RunCache
 from likeme.experiments.calibration import reliability, reliability_groups
 from likeme.experiments.calibration_noise import debiased_error, noise_floor

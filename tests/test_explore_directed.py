@@ -8,12 +8,12 @@ import json
 
 import numpy as np
 import pytest
-from one_decision import one_decision
 
 from likeme.core import DataError, Domain, learn
 from likeme.core.choose import choose_trials
 from likeme.core.value import row_values
 from likeme.explore.directed import Planner, check_belief, explore_directed
+from tests.one_decision import one_decision
 
 ARGS = dict(kinds=["chicken"], states=["left"], actions=["push_right", "place_right"],
             seed=11, batch=2)
@@ -146,8 +146,8 @@ def test_the_aimed_belief_writes_off_rows_that_aim_where_the_object_already_is()
     # after one trial of every row (an action aimed elsewhere reached its aim or stayed,
     # one aimed at the object's own state stayed), the aimed belief's stay pool says such
     # rows stay: they are worth no trial, where the elsewhere pool alone leaves them some
-    from likeme.core.aimed_prior import aimed_pseudocounts, aims
     from likeme.core.choose import row_scores
+    from likeme.core.learning.aimed_prior import aimed_pseudocounts, aims
     from likeme.explore.directed import DEFAULT_PRIOR
 
     dom = Domain.default()

@@ -33,7 +33,7 @@ from hypothesis import strategies as st
 
 from likeme.base.errors import LikemeError
 from likeme.core import Domain, learn, load_model
-from likeme.core.experience import MAX_COUNT, count_log, read_counts
+from likeme.core.learning.experience import MAX_COUNT, count_log, read_counts
 from likeme.experiments.cache import RunCache
 from likeme.explore.log import LogWriter, read_log
 from likeme.perception import Frame, load_recording, save_recording

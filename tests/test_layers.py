@@ -150,7 +150,7 @@ def test_core_has_no_import_cycle() -> None:
     """Every import counts, TYPE_CHECKING ones included: core's modules form a DAG."""
     folder = PACKAGE / "core"
     graph = {_module_name(p): {n for _, n in _imports(p) if n.startswith("likeme.core.")}
-             for p in sorted(folder.glob("*.py")) if p.name != "__init__.py"}
+             for p in sorted(folder.rglob("*.py")) if p.name != "__init__.py"}
     done: set[str] = set()
 
     def visit(node: str, path: tuple[str, ...]) -> None:

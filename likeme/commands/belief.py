@@ -9,8 +9,8 @@ import argparse
 
 from likeme.base.errors import DataError
 from likeme.core import Model, check_prior
-from likeme.core.aimed_prior import AIMED
-from likeme.core.empirical_bayes import EB, resolve_prior
+from likeme.core.learning.aimed_prior import AIMED
+from likeme.core.learning.empirical_bayes import EB, resolve_prior
 from likeme.core.posterior import check_confidence
 
 __all__ = ["add_arguments", "check", "with_prior"]

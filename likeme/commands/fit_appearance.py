@@ -41,7 +41,7 @@ def run(args: argparse.Namespace) -> int:
         raise DataError(f"--min-p must be in (0, 1], got {args.min_p}")
     if args.log is not None:
         from likeme.core import Domain  # noqa: PLC0415
-        from likeme.core.experience import read_log_header  # noqa: PLC0415
+        from likeme.core.learning.experience import read_log_header  # noqa: PLC0415
         from likeme.explore import domain_of  # noqa: PLC0415
 
         header = read_log_header(args.log)

@@ -18,18 +18,23 @@ from likeme.base.errors import (
 from likeme.core.act_or_ask import REASONS, act_or_ask, asks
 from likeme.core.batch import BatchDecision
 from likeme.core.costs import Costs
-from likeme.core.datasets import DATASETS, dataset_info, dataset_text
 from likeme.core.decide import Decision, decide
 from likeme.core.domain import Domain
 from likeme.core.evaluate import APPROACHES, demonstrations, evaluate
-from likeme.core.experience import Experience, count_experiences, read_counts, read_experiences
-from likeme.core.goals import GoalModel
 from likeme.core.inference import check_tau
-from likeme.core.model import Model, learn, load_model
+from likeme.core.learning.datasets import DATASETS, dataset_info, dataset_text
+from likeme.core.learning.experience import (
+    Experience,
+    count_experiences,
+    read_counts,
+    read_experiences,
+)
+from likeme.core.learning.goals import GoalModel
+from likeme.core.learning.model import Model, learn, load_model
+from likeme.core.learning.transitions import TransitionModel, check_prior
 from likeme.core.plan import PLAN_REASONS, Plan, Planner, Step, plan
 from likeme.core.posterior import check_confidence
 from likeme.core.pursuit import pursuit_likelihood
-from likeme.core.transitions import TransitionModel, check_prior
 
 __all__ = [
     "APPROACHES",

@@ -24,7 +24,7 @@ from types import MappingProxyType
 from typing import Any
 
 from likeme.base.errors import DataError, UnknownNameError
-from likeme.core.transitions import check_nonnegative
+from likeme.core.learning.transitions import check_nonnegative
 
 __all__ = ["Costs", "COST_KEYS", "MAX_HORIZON"]
 

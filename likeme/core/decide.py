@@ -11,7 +11,7 @@ from likeme.core.inference import check_tau, goal_from_likelihood_1
 from likeme.core.posterior import check_confidence
 
 if TYPE_CHECKING:
-    from likeme.core.model import Model
+    from likeme.core.learning.model import Model
 
 __all__ = ["Decision", "decide", "REASONS"]
 

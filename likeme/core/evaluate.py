@@ -30,7 +30,7 @@ from likeme.base.errors import DomainError
 from likeme.core.domain import Domain
 
 if TYPE_CHECKING:
-    from likeme.core.model import Model
+    from likeme.core.learning.model import Model
 
 __all__ = ["evaluate", "demonstrations", "APPROACHES"]
 

@@ -31,7 +31,7 @@ from likeme.core.dp import Tables, alive, solve
 from likeme.core.kernel import Kernel
 
 if TYPE_CHECKING:
-    from likeme.core.model import Model
+    from likeme.core.learning.model import Model
 
 __all__ = ["Plan", "Planner", "Step", "plan", "PLAN_REASONS"]
 

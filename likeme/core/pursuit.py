@@ -25,7 +25,7 @@ import numpy as np
 from likeme.core.inference import goal_from_likelihood_1
 
 if TYPE_CHECKING:
-    from likeme.core.model import Model
+    from likeme.core.learning.model import Model
 
 __all__ = ["pursuit_likelihood", "infer_goal"]
 

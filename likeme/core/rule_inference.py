@@ -34,10 +34,10 @@ from dataclasses import dataclass
 import numpy as np
 
 from likeme.core.inference import argmax_first
+from likeme.core.learning.transitions import TransitionModel
 from likeme.core.pursuit import pursuit_likelihood
 from likeme.core.rules import UNCOVERED, RuleSet
 from likeme.core.scene import Scene
-from likeme.core.transitions import TransitionModel
 
 __all__ = ["RulePosterior", "outcome_given_target", "rule_posterior", "satisfied"]
 

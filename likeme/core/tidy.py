@@ -21,7 +21,7 @@ from typing import Any
 
 from likeme.core.costs import Costs
 from likeme.core.domain import Domain
-from likeme.core.model import Model
+from likeme.core.learning.model import Model
 from likeme.core.plan import Plan, Planner
 from likeme.core.rules import RuleSet
 

@@ -61,7 +61,7 @@ def beta_fields(counts: np.ndarray, *, prior: float | np.ndarray, targets: np.nd
     """Beta ``(α, β)`` of reaching each goal's target, ``(K, S, G, A)`` each, from counts
     ``(K, S, A, S)`` with pseudo-count ``prior`` (likeme.core.posterior): one number for
     every next state, or ``(K, S, A, S)`` pseudo-counts of each row's own Dirichlet (e.g.
-    likeme.core.aimed_prior)."""
+    likeme.core.learning.aimed_prior)."""
     c = np.asarray(counts, dtype=np.float64)
     if np.ndim(prior) == 0:
         alpha = np.moveaxis(c[..., np.asarray(targets)], -1, -2) + prior

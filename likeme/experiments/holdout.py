@@ -122,11 +122,11 @@ def replayed_ece(bank: Bank, *, per_row: int, seeds: Sequence[int], executions: 
                  prior: float | str = 0.0, tau: float = 0.5) -> ReplayedECE:
     """The executed check's ECE as a random quantity: for each seed, a model of
     ``per_row`` uniform trials per row (prior ``prior``: a number, ``"eb"`` fitted to them,
-    or ``"aimed"``, likeme.core.aimed_prior), its
+    or ``"aimed"``, likeme.core.learning.aimed_prior), its
     executed runs (goal-based decisions and trajectory actions, each distinct group once)
     "executed" ``executions`` times by the row's next held-out bank trials (real
     simulator outcomes the model never saw); the reliability diagram of that seed."""
-    from likeme.core.empirical_bayes import resolve_prior
+    from likeme.core.learning.empirical_bayes import resolve_prior
     from likeme.experiments.calibration_noise import noise_floor
 
     eces, floors = [], []

@@ -12,7 +12,7 @@ import numpy as np
 
 from likeme.base.files import make_folder
 from likeme.core import Costs, DataError, Domain, Model, learn, load_model
-from likeme.core.empirical_bayes import resolve_prior
+from likeme.core.learning.empirical_bayes import resolve_prior
 from likeme.core.rules import RuleSet
 from likeme.experiments.cache import RunCache
 from likeme.experiments.calibration import (
@@ -93,7 +93,7 @@ def reproduce(*, out: str | Path, model: Model | str | Path | None = None,
     Robots: ``workers`` in an ``executor`` (``local`` or ``ray`` at ``address``; see
     ``likeme.explore.make_executor``) or an open ``pool``, shared by both stages.
     prior: the Dirichlet pseudo-count (None: the model's own, 0 when exploring; ``"eb"``:
-    fitted to the model's counts, likeme.core.empirical_bayes);
+    fitted to the model's counts, likeme.core.learning.empirical_bayes);
     confidence: decisions also need the lower credible bound to clear tau. study_trials:
     with > 0, the exploration study (uniform vs directed, ``study_seeds`` seeds) on a bank
     of that many trials per row, explored into ``out/study-bank.jsonl`` (seed + 1).

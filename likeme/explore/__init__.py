@@ -25,7 +25,7 @@ from typing import Any
 
 from likeme.base.errors import DataError
 from likeme.core import Domain
-from likeme.core.experience import TRIAL_SEED_TAG
+from likeme.core.learning.experience import TRIAL_SEED_TAG
 from likeme.explore.crowded import check_distractors, crowded_task
 from likeme.explore.executor import (
     EXECUTORS,

@@ -29,10 +29,10 @@ import numpy as np
 
 from likeme.base.errors import DataError
 from likeme.core import Domain
-from likeme.core.aimed_prior import AIMED, aimed_pseudocounts, aims
 from likeme.core.choose import DEFAULT_OBJECTIVE, check_objective, choose_trials
 from likeme.core.inference import check_tau
-from likeme.core.transitions import check_model_prior
+from likeme.core.learning.aimed_prior import AIMED, aimed_pseudocounts, aims
+from likeme.core.learning.transitions import check_model_prior
 from likeme.explore.executor import open_executor
 from likeme.explore.log import LogWriter, read_log, trial_key
 from likeme.explore.pool import RobotPool
@@ -59,7 +59,8 @@ DEFAULT_BATCH = 4
 #: a row certain and it would never be tried again.
 DEFAULT_PRIOR = 0.5
 #: The belief a directed exploration chooses with unless told: the aimed prior with its stay
-#: pool (likeme.core.aimed_prior, ``stay=True``), DEFAULT_PRIOR where an action aims nowhere.
+#: pool (likeme.core.learning.aimed_prior, ``stay=True``), DEFAULT_PRIOR where an action
+#: aims nowhere.
 #: On the study's bank it decides right more often at 180 trials than DEFAULT_PRIOR alone,
 #: and than without the stay pool, on seeds neither was developed on (README).
 DEFAULT_BELIEF = AIMED
@@ -108,7 +109,8 @@ class Planner:
 
     def belief(self, counts: np.ndarray) -> float | np.ndarray:
         """The pseudo-counts the choices after ``counts`` are made with: the fixed prior,
-        or the aimed prior with its stay pool fitted to ``counts`` (likeme.core.aimed_prior)."""
+        or the aimed prior with its stay pool fitted to ``counts``
+        (likeme.core.learning.aimed_prior)."""
         if self.prior == AIMED:
             return aimed_pseudocounts(counts, self.aims, base=DEFAULT_PRIOR, stay=True)
         return self.prior

@@ -26,7 +26,7 @@ from typing import Any
 from likeme.base.appendlog import MAX_LOG_BYTES, AppendLog, split_lines
 from likeme.base.errors import DataError
 from likeme.base.files import read_bounded
-from likeme.core.experience import is_header, parse_record
+from likeme.core.learning.experience import is_header, parse_record
 
 __all__ = ["FIELDS", "LogContents", "read_log", "LogWriter", "trial_key"]
 

@@ -16,7 +16,7 @@ from typing import Any
 
 from likeme.base.errors import DataError
 from likeme.core import Domain
-from likeme.core.experience import LOG_FORMAT
+from likeme.core.learning.experience import LOG_FORMAT
 from likeme.explore.factory import RobotFactory
 from likeme.robot import Robot
 

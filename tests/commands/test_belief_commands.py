@@ -68,7 +68,7 @@ def test_bad_flag_is_one_line_naming_it(unsure_model, command, flag, value, matc
 
 def test_prior_eb_is_the_fitted_pseudo_count(unsure_model):
     from likeme.core import load_model
-    from likeme.core.empirical_bayes import fit_prior
+    from likeme.core.learning.empirical_bayes import fit_prior
 
     js = json.loads(likeme("evaluate", unsure_model, "--json", "--prior", "eb").stdout)
     assert js["prior"] == pytest.approx(fit_prior(load_model(unsure_model).counts))

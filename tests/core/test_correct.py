@@ -6,11 +6,11 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-from one_decision import one_decision
 
 from likeme.core import DataError
 from likeme.core.choose import check_objective, choose_trials, row_scores
 from likeme.core.correct import GRID, p_right
+from tests.one_decision import one_decision
 
 SAMPLES = 200_000  # Monte Carlo draws: standard error < 0.0012 on a probability
 

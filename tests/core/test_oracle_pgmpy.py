@@ -5,11 +5,11 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-from core_pgmpy import engines, query
-from core_strategies import models
 from hypothesis import HealthCheck, given, settings
 
 from likeme.core import decide, learn
+from tests.core.core_pgmpy import engines, query
+from tests.core.core_strategies import models
 
 
 def _agree(model, k, initial_states, engine_names=("BeliefPropagation", "VariableElimination")):

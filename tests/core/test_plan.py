@@ -7,7 +7,6 @@ import itertools
 
 import numpy as np
 import pytest
-from core_strategies import models
 from hypothesis import given, settings
 from hypothesis import strategies as st
 from hypothesis.extra.numpy import arrays
@@ -15,6 +14,7 @@ from hypothesis.extra.numpy import arrays
 from likeme.core import Domain, Model, decide, learn
 from likeme.core.costs import Costs
 from likeme.core.plan import Planner, plan
+from tests.core.core_strategies import models
 
 FAST = settings(max_examples=40, deadline=None, derandomize=True)
 ASK = -1

@@ -6,12 +6,12 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-from core_strategies import models
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from likeme.core import DataError, Model, decide, evaluate, learn
 from likeme.core.posterior import beta_lower, beta_mean, beta_params, check_confidence
+from tests.core.core_strategies import models
 
 MC_SAMPLES = 200_000  # Dirichlet draws per row: the CDF at the bound has s.e. <= 0.0011
 MC_MARGIN = 0.006     # > 5 standard errors: never flickers, still catches a wrong quantile

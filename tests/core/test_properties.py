@@ -4,11 +4,16 @@ enumeration of the joint, and one decision equals the batched one."""
 from __future__ import annotations
 
 import numpy as np
-from core_strategies import brute_action_posterior, brute_goal_posterior, first_max, models
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from likeme.core import REASONS, decide
+from tests.core.core_strategies import (
+    brute_action_posterior,
+    brute_goal_posterior,
+    first_max,
+    models,
+)
 
 FAST = settings(max_examples=60, deadline=None, derandomize=True)
 

@@ -7,12 +7,12 @@ import functools
 import itertools
 
 import numpy as np
-from core_strategies import models
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from likeme.core import Domain, Model, learn
 from likeme.core.pursuit import pursuit_likelihood
+from tests.core.core_strategies import models
 
 FAST = settings(max_examples=40, deadline=None, derandomize=True)
 

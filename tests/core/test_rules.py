@@ -11,7 +11,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from likeme.core import Domain, DomainError, LikemeError, Model
-from likeme.core.model import learn
+from likeme.core.learning.model import learn
 from likeme.core.rule_inference import outcome_given_target, rule_posterior, satisfied
 from likeme.core.rules import UNCOVERED, RuleSet
 from likeme.core.scene import Scene

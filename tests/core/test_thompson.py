@@ -6,11 +6,11 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-from one_decision import one_decision
 
 from likeme.core.choose import OBJECTIVES, choose_trials, row_scores
 from likeme.core.correct import GRID
 from likeme.core.thompson import best_probabilities, top_two_shares
+from tests.one_decision import one_decision
 
 SAMPLES = 50_000  # posterior draws: standard error < 0.0023 on a probability
 

@@ -6,7 +6,7 @@ from __future__ import annotations
 import pytest
 
 from likeme.core.costs import Costs
-from likeme.core.model import learn
+from likeme.core.learning.model import learn
 from likeme.core.plan import Planner
 from likeme.core.rules import RuleSet
 from likeme.core.tidy import TidyPlanner

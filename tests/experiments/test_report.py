@@ -3,7 +3,7 @@
 import numpy as np
 
 from likeme.core import learn
-from likeme.core.model import Model
+from likeme.core.learning.model import Model
 from likeme.experiments.report import gambit_distance
 from likeme.spec import load_domain
 

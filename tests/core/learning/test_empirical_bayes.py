@@ -1,5 +1,5 @@
-"""Empirical Bayes (likeme.core.empirical_bayes): the Dirichlet-multinomial evidence against
-an independent derivation (the Polya urn's sequential predictive), and the fitted prior
+"""Empirical Bayes (likeme.core.learning.empirical_bayes): the Dirichlet-multinomial evidence
+against an independent derivation (the Polya urn's sequential predictive), and the fitted prior
 against a brute-force search."""
 
 from __future__ import annotations
@@ -12,7 +12,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from likeme.core import DataError
-from likeme.core.empirical_bayes import PRIOR_RANGE, fit_prior, log_evidence
+from likeme.core.learning.empirical_bayes import PRIOR_RANGE, fit_prior, log_evidence
 
 
 def _urn(row: list[int], alpha: float) -> float:

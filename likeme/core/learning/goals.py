@@ -22,8 +22,8 @@ from likeme.base.errors import DataError
 from likeme.core.act_or_ask import act_or_ask
 from likeme.core.batch import BatchDecision
 from likeme.core.inference import argmax_first, check_tau, goal_from_likelihood_1, map_goal
+from likeme.core.learning.transitions import TransitionModel
 from likeme.core.posterior import beta_lower, check_confidence
-from likeme.core.transitions import TransitionModel
 
 __all__ = ["GoalModel"]
 

@@ -14,7 +14,7 @@ from hypothesis import strategies as st
 from likeme.base.errors import DataError
 from likeme.base.seeds import trial_seed
 from likeme.core import Domain, learn
-from likeme.core.experience import LOG_FORMAT, TRIAL_SEED_TAG
+from likeme.core.learning.experience import LOG_FORMAT, TRIAL_SEED_TAG
 
 KEYS = [("pear", "left", "push_right", t) for t in range(4)]
 

@@ -11,7 +11,7 @@ import sys
 import numpy as np
 
 from likeme.core import Domain, count_experiences, read_experiences
-from likeme.core.experience import count_log
+from likeme.core.learning.experience import count_log
 
 # The child's own peak: VmHWM is per address space, so unlike ru_maxrss it does not start
 # from the size of the (large) pytest process the child was forked from.

@@ -13,7 +13,7 @@ whose action aims at a state ``t`` other than ``state`` is
 with ``μ`` the pooled rate at which such rows reached their aim (all kinds, states and
 actions: Laplace's ``(hits + 1) / (trials + 2)``, never 0 or 1, so the prior stays proper)
 and the strength ``λ`` the one of highest exact
-Dirichlet-multinomial evidence of those rows' counts (likeme.core.empirical_bayes, over
+Dirichlet-multinomial evidence of those rows' counts (likeme.core.learning.empirical_bayes, over
 PRIOR_RANGE; the strongest when no row has two trials, as one trial's evidence does not
 depend on it). Rows without an aim elsewhere keep the symmetric ``base``. When no aimed row
 has a trial yet, every row keeps ``base``.
@@ -34,7 +34,7 @@ import numpy as np
 
 from likeme.base.errors import DomainError
 from likeme.core.domain import Domain
-from likeme.core.empirical_bayes import PRIOR_RANGE, maximise_log, row_log_evidence
+from likeme.core.learning.empirical_bayes import PRIOR_RANGE, maximise_log, row_log_evidence
 
 __all__ = ["AIMED", "aims", "aimed_pseudocounts"]
 

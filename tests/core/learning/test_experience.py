@@ -89,7 +89,7 @@ def test_counts_csv_and_log_with_a_byte_order_mark(tmp_path):
 
 
 def test_a_huge_line_is_refused_without_reading_it_whole(tmp_path):
-    from likeme.core.experience import MAX_LINE_BYTES
+    from likeme.core.learning.experience import MAX_LINE_BYTES
 
     log = tmp_path / "l.jsonl"
     log.write_bytes(b'{"kind": "' + b"p" * MAX_LINE_BYTES + b'"}\n')

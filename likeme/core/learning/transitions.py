@@ -8,9 +8,9 @@ from collections.abc import Iterable
 import numpy as np
 
 from likeme.base.errors import DataError
-from likeme.core.aimed_prior import AIMED, aimed_pseudocounts, aims
 from likeme.core.domain import Domain
-from likeme.core.experience import MAX_COUNT, Experience, count_experiences
+from likeme.core.learning.aimed_prior import AIMED, aimed_pseudocounts, aims
+from likeme.core.learning.experience import MAX_COUNT, Experience, count_experiences
 
 __all__ = ["TransitionModel", "check_prior", "check_model_prior", "check_nonnegative",
            "check_counts", "total_count"]
@@ -36,8 +36,8 @@ def check_prior(prior: object, *, flag: str = "prior") -> float:
 
 
 def check_model_prior(prior: object, *, flag: str = "prior") -> float | str:
-    """A model's prior: a pseudo-count >= 0 (check_prior) or AIMED (likeme.core.aimed_prior),
-    or DataError naming ``flag`` and both choices."""
+    """A model's prior: a pseudo-count >= 0 (check_prior) or AIMED
+    (likeme.core.learning.aimed_prior), or DataError naming ``flag`` and both choices."""
     if prior == AIMED:
         return AIMED
     try:
@@ -86,7 +86,7 @@ class TransitionModel:
     pseudo-count to every next state (posterior mean). With ``prior=0`` an *unexplored*
     (state, action) -- no trials -- has an all-zero row, never a silent uniform one.
     ``prior="aimed"`` gives every row whose action aims at another state its own
-    pseudo-counts, fitted to the counts by empirical Bayes (likeme.core.aimed_prior, base
+    pseudo-counts, fitted to the counts by empirical Bayes (likeme.core.learning.aimed_prior, base
     0: the other rows keep the paper's estimates).
 
     Attributes after ``fit``:

@@ -8,8 +8,8 @@ import pytest
 from scipy.special import gammaln
 
 from likeme.core import Domain
-from likeme.core.aimed_prior import aimed_pseudocounts, aims
-from likeme.core.empirical_bayes import PRIOR_RANGE
+from likeme.core.learning.aimed_prior import aimed_pseudocounts, aims
+from likeme.core.learning.empirical_bayes import PRIOR_RANGE
 from likeme.core.value import beta_fields, row_values
 
 
@@ -116,7 +116,7 @@ def test_a_model_with_the_aimed_prior_is_the_posterior_mean_of_its_pseudo_counts
     from scipy.special import betaincinv
 
     from likeme.core import Model
-    from likeme.core.model import load_model
+    from likeme.core.learning.model import load_model
 
     d = Domain.default()
     counts = _counts(3)

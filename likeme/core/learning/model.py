@@ -11,12 +11,18 @@ import numpy as np
 
 from likeme.base.errors import DataError, LikemeError, ModelFileError, UnknownNameError
 from likeme.base.files import load_json, read_bounded, write_atomic
-from likeme.core.aimed_prior import AIMED
-from likeme.core.datasets import DATASETS, dataset_text
 from likeme.core.domain import Domain
-from likeme.core.experience import MAX_COUNT, check_count, count_log, read_counts, read_log_header
-from likeme.core.goals import GoalModel
-from likeme.core.transitions import TransitionModel, check_model_prior, check_prior
+from likeme.core.learning.aimed_prior import AIMED
+from likeme.core.learning.datasets import DATASETS, dataset_text
+from likeme.core.learning.experience import (
+    MAX_COUNT,
+    check_count,
+    count_log,
+    read_counts,
+    read_log_header,
+)
+from likeme.core.learning.goals import GoalModel
+from likeme.core.learning.transitions import TransitionModel, check_model_prior, check_prior
 
 __all__ = ["Model", "learn", "load_model", "FORMAT", "VERSION", "MAX_MODEL_BYTES"]
 
