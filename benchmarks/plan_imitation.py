@@ -36,7 +36,7 @@ import numpy as np
 
 from likeme.base.files import write_atomic
 from likeme.core import Costs, Model, Planner, demonstrations, learn, load_model
-from likeme.core.pursuit import infer_goal
+from likeme.core.decisions.pursuit import infer_goal
 from likeme.explore import explore, trial_seed
 from likeme.imitate import imitate
 from likeme.seen import watch_demonstration

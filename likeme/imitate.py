@@ -28,8 +28,8 @@ from dataclasses import asdict, dataclass
 from typing import Any, NamedTuple
 
 from likeme.core import Costs, Decision, Model, Planner, decide
-from likeme.core.act_or_ask import PERCEPTION_UNCERTAIN, REASONS
-from likeme.core.pursuit import infer_goal
+from likeme.core.decisions.act_or_ask import PERCEPTION_UNCERTAIN, REASONS
+from likeme.core.decisions.pursuit import infer_goal
 from likeme.explore import OBJECT, perceive_state, start_scene, trial_seed
 from likeme.pursue import Move, pursue
 from likeme.robot import check_model_domain, true_state

@@ -6,7 +6,7 @@ What perception doubts travels with it: ``Seen.uncertain`` and its ``doubts`` (t
 object's, from ``likeme watch``: a motion read with low confidence, an object resting near
 a line between states, one not seen at the end; or nothing seen to move). Every loop that
 imitates a watched demonstration then asks the person (reason ``perception-uncertain``,
-``likeme.core.act_or_ask``) rather than act on a reading it does not trust. After a
+``likeme.core.decisions.act_or_ask``) rather than act on a reading it does not trust. After a
 scripted demonstration the robot looks at the table itself, which settles where the object
 ended: "not seen at the end" is then no longer a doubt."""
 

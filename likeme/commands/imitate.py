@@ -11,7 +11,7 @@ from typing import TYPE_CHECKING, Any
 from likeme.commands import belief
 from likeme.commands.costflags import add_cost_arguments, costs_from_args
 from likeme.commands.robot_options import add_robot_options, robot_factory
-from likeme.core.act_or_ask import PERCEPTION_UNCERTAIN, REASONS
+from likeme.core.decisions.act_or_ask import PERCEPTION_UNCERTAIN, REASONS
 
 if TYPE_CHECKING:
     from likeme.imitate import Episode

@@ -11,7 +11,7 @@ from likeme.commands import belief
 from likeme.commands.costflags import add_cost_arguments, costs_from_args
 from likeme.commands.show import table
 from likeme.core import Costs, DataError, DomainError, Model, Plan, Planner, decide, load_model
-from likeme.core.pursuit import infer_goal
+from likeme.core.decisions.pursuit import infer_goal
 
 __all__ = ["HELP", "add_arguments", "run", "describe", "plan_words"]
 

@@ -15,13 +15,14 @@ from likeme.base.errors import (
     UnknownNameError,
     WorldError,
 )
-from likeme.core.act_or_ask import REASONS, act_or_ask, asks
-from likeme.core.batch import BatchDecision
 from likeme.core.costs import Costs
-from likeme.core.decide import Decision, decide
+from likeme.core.decisions.act_or_ask import REASONS, act_or_ask, asks
+from likeme.core.decisions.batch import BatchDecision
+from likeme.core.decisions.decide import Decision, decide
+from likeme.core.decisions.evaluate import APPROACHES, demonstrations, evaluate
+from likeme.core.decisions.inference import check_tau
+from likeme.core.decisions.pursuit import pursuit_likelihood
 from likeme.core.domain import Domain
-from likeme.core.evaluate import APPROACHES, demonstrations, evaluate
-from likeme.core.inference import check_tau
 from likeme.core.learning.datasets import DATASETS, dataset_info, dataset_text
 from likeme.core.learning.experience import (
     Experience,
@@ -34,7 +35,6 @@ from likeme.core.learning.model import Model, learn, load_model
 from likeme.core.learning.transitions import TransitionModel, check_prior
 from likeme.core.plan import PLAN_REASONS, Plan, Planner, Step, plan
 from likeme.core.posterior import check_confidence
-from likeme.core.pursuit import pursuit_likelihood
 
 __all__ = [
     "APPROACHES",

@@ -83,7 +83,7 @@ class Costs:
     def from_tau(cls, tau: float, *, horizon: int = 1) -> Costs:
         """The paper's threshold as costs: reward 1, fail 0, ask 1 - tau, free actions;
         ``tau`` is kept bit for bit (``1 - (1 - tau)`` may round)."""
-        from likeme.core.inference import check_tau  # noqa: PLC0415 (keeps costs import-light)
+        from likeme.core.decisions.inference import check_tau  # noqa: PLC0415 (keeps costs import-light)
 
         t = check_tau(tau)
         return cls(reward=1.0, ask=1.0 - t, fail=0.0, horizon=horizon, tau=t)

@@ -14,7 +14,7 @@ and an action costs ``kappa = act / (reward + fail)``. With ``h`` steps left, in
 with this very step (so free actions never wait with a no-op before the move that gets
 there), then the earliest in domain order; the robot acts
 iff ``Q_h(s, b) >= tau`` and ``b`` can reach the target by itself (else asking is at least
-as good): the one act-or-ask rule (:func:`likeme.core.act_or_ask`) with the normalised
+as good): the one act-or-ask rule (:func:`likeme.core.decisions.act_or_ask`) with the normalised
 utility of acting in the place of the paper's success probability. At H = 1 with free
 actions ``Q_1(s, a) = P(target | s, a)`` exactly, so the rule is the paper's ``p >= tau``
 bit for bit. Along with the value, a gather over the chosen action's successors carries,
@@ -29,7 +29,7 @@ action: the backup (with one step left, ``P(target | s, a)`` itself: the backup 
 target's indicator has one nonzero term, so it is those very bits), the best action
 (``argmax``; one comparison tells whether some state has a tie, and only then the tie
 rule runs), one gather over the chosen actions' entries for what the policy carries, and
-the act-or-ask mask (:func:`likeme.core.act_or_ask.confident`); ``reach`` is one product
+the act-or-ask mask (:func:`likeme.core.decisions.act_or_ask.confident`); ``reach`` is one product
 after the loop. From the third backup on, only the rows that may still be a state's best
 are backed up (:mod:`likeme.core.bounds`: upper bounds from how much W grew, the same
 bits as backing up every row), which late in a long horizon is a few rows per state.
@@ -42,13 +42,13 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from likeme.core.act_or_ask import confident
 from likeme.core.bounds import Pruned
+from likeme.core.decisions.act_or_ask import confident
 from likeme.core.kernel import Kernel
 
 __all__ = ["Tables", "solve", "first_max", "alive"]
 
-_TIE_RTOL = 1e-12  # as likeme.core.inference: values this close are a tie
+_TIE_RTOL = 1e-12  # as likeme.core.decisions.inference: values this close are a tie
 _V, _SELF, _ASK, _N = range(4)  # value, then what the policy's backup carries
 _DONE = ((1.0,), (1.0,), (0.0,), (0.0,))  # at the target: value 1, reached by itself
 

@@ -18,7 +18,8 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
-from likeme.core.act_or_ask import (
+from likeme.core.costs import Costs
+from likeme.core.decisions.act_or_ask import (
     CONFIDENT,
     IMPOSSIBLE,
     REASONS,
@@ -26,7 +27,6 @@ from likeme.core.act_or_ask import (
     UNEXPLORED,
     act_or_ask,
 )
-from likeme.core.costs import Costs
 from likeme.core.dp import Tables, alive, solve
 from likeme.core.kernel import Kernel
 

@@ -33,9 +33,9 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from likeme.core.inference import argmax_first
+from likeme.core.decisions.inference import argmax_first
+from likeme.core.decisions.pursuit import pursuit_likelihood
 from likeme.core.learning.transitions import TransitionModel
-from likeme.core.pursuit import pursuit_likelihood
 from likeme.core.rules import UNCOVERED, RuleSet
 from likeme.core.scene import Scene
 
@@ -45,7 +45,7 @@ __all__ = ["RulePosterior", "outcome_given_target", "rule_posterior", "satisfied
 def outcome_given_target(transitions: TransitionModel, *, horizon: int = 1) -> np.ndarray:
     """``L[k, i, f, t]``: P(an object of kind k that starts in i ends in f | it is pursued
     toward state t the way the robot would, for up to ``horizon`` steps), ``(n_kinds,
-    n_states, n_states, n_states)`` (:func:`likeme.core.pursuit.pursuit_likelihood` with
+    n_states, n_states, n_states)`` (:func:`likeme.core.decisions.pursuit.pursuit_likelihood` with
     one target per state). At ``horizon=1`` it is Fig. 2d's
     ``Σ_a P(a | x_i, X_f=t) P(x_f | x_i, a)``; a start from which nothing reaches ``t``
     has ``L[k, i, :, t] = 0``."""

@@ -42,7 +42,7 @@ import numpy as np
 
 from likeme.base.errors import UnknownNameError
 from likeme.core import Costs, DataError, Model
-from likeme.core.pursuit import infer_goal
+from likeme.core.decisions.pursuit import infer_goal
 from likeme.core.rule_inference import outcome_given_target, rule_posterior
 from likeme.core.rules import UNCOVERED, RuleSet
 from likeme.core.scene import Scene, SceneObject

@@ -30,7 +30,7 @@ import numpy as np
 from likeme.base.errors import DataError
 from likeme.core import Domain
 from likeme.core.choose import DEFAULT_OBJECTIVE, check_objective, choose_trials
-from likeme.core.inference import check_tau
+from likeme.core.decisions.inference import check_tau
 from likeme.core.learning.aimed_prior import AIMED, aimed_pseudocounts, aims
 from likeme.core.learning.transitions import check_model_prior
 from likeme.explore.executor import open_executor

@@ -19,9 +19,14 @@ from __future__ import annotations
 import numpy as np
 
 from likeme.base.errors import DataError
-from likeme.core.act_or_ask import act_or_ask
-from likeme.core.batch import BatchDecision
-from likeme.core.inference import argmax_first, check_tau, goal_from_likelihood_1, map_goal
+from likeme.core.decisions.act_or_ask import act_or_ask
+from likeme.core.decisions.batch import BatchDecision
+from likeme.core.decisions.inference import (
+    argmax_first,
+    check_tau,
+    goal_from_likelihood_1,
+    map_goal,
+)
 from likeme.core.learning.transitions import TransitionModel
 from likeme.core.posterior import beta_lower, check_confidence
 

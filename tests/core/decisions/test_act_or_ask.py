@@ -7,7 +7,7 @@ from hypothesis import given
 from hypothesis import strategies as st
 
 from likeme.core import REASONS, act_or_ask, asks, decide, demonstrations, learn
-from likeme.core.act_or_ask import CONFIDENT, confident
+from likeme.core.decisions.act_or_ask import CONFIDENT, confident
 
 
 def _by_hand(p: float, tau: float, reachable: bool, explored: bool) -> str:

@@ -11,7 +11,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from likeme.core import Domain, Model, learn
-from likeme.core.pursuit import pursuit_likelihood
+from likeme.core.decisions.pursuit import pursuit_likelihood
 from tests.core.core_strategies import models
 
 FAST = settings(max_examples=40, deadline=None, derandomize=True)

@@ -22,7 +22,7 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
-from likeme.core.inference import goal_from_likelihood_1
+from likeme.core.decisions.inference import goal_from_likelihood_1
 
 if TYPE_CHECKING:
     from likeme.core.learning.model import Model

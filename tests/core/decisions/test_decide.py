@@ -99,7 +99,7 @@ def test_a_decision_is_the_dataclass_its_constructor_builds(gambit, final):
     very object the constructor makes, with every field and no other attribute."""
     from dataclasses import asdict, fields
 
-    from likeme.core.decide import Decision
+    from likeme.core.decisions.decide import Decision
 
     d = decide(gambit, kind="lemon", initial="left", final=final, confidence=0.9)
     assert set(vars(d)) == {f.name for f in fields(Decision)}

@@ -9,8 +9,8 @@ from typing import TYPE_CHECKING, Protocol
 
 import numpy as np
 
-from likeme.core.act_or_ask import REASONS, asks
-from likeme.core.inference import goal_posterior
+from likeme.core.decisions.act_or_ask import REASONS, asks
+from likeme.core.decisions.inference import goal_posterior
 
 if TYPE_CHECKING:
     from likeme.core.domain import Domain

@@ -32,7 +32,7 @@ def test_table_one_from_the_paper_data():
 
 
 def test_the_differing_cell_is_documented():
-    mod = sys.modules["likeme.core.evaluate"]  # the module, not the function it exports
+    mod = sys.modules["likeme.core.decisions.evaluate"]  # the module, not the function it exports
     assert "0.725" in mod.__doc__ and "0.825" in mod.__doc__
 
 

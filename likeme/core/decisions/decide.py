@@ -6,8 +6,8 @@ from dataclasses import asdict, dataclass
 from typing import TYPE_CHECKING, Any
 
 from likeme.base.fast import assemble
-from likeme.core.act_or_ask import REASONS, act_or_ask, asks
-from likeme.core.inference import check_tau, goal_from_likelihood_1
+from likeme.core.decisions.act_or_ask import REASONS, act_or_ask, asks
+from likeme.core.decisions.inference import check_tau, goal_from_likelihood_1
 from likeme.core.posterior import check_confidence
 
 if TYPE_CHECKING:
