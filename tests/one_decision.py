@@ -1,5 +1,5 @@
 """A domain of one decision (goal "right" from "left") over three actions, for the tests of
-the value of information (likeme.core.value, likeme.core.correct)."""
+the value of information (likeme.core.uncertainty.value, likeme.core.uncertainty.correct)."""
 
 from __future__ import annotations
 

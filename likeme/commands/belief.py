@@ -11,7 +11,7 @@ from likeme.base.errors import DataError
 from likeme.core import Model, check_prior
 from likeme.core.learning.aimed_prior import AIMED
 from likeme.core.learning.empirical_bayes import EB, resolve_prior
-from likeme.core.posterior import check_confidence
+from likeme.core.uncertainty.posterior import check_confidence
 
 __all__ = ["add_arguments", "check", "with_prior"]
 

@@ -96,7 +96,7 @@ def summary(result: ExploreResult) -> list[str]:
 
 def _explore(args: argparse.Namespace) -> Any:
     from likeme.base.errors import DataError
-    from likeme.core.choose import DEFAULT_OBJECTIVE
+    from likeme.core.uncertainty.choose import DEFAULT_OBJECTIVE
     from likeme.explore import explore
     from likeme.explore.directed import DEFAULT_BATCH, DEFAULT_BELIEF, explore_directed
 

@@ -139,7 +139,8 @@ def _decision(model: Model, args: argparse.Namespace, costs: Costs,
               "ask_human": True if p is None else p.ask,
               "reason": "impossible" if p is None else p.reason, "tau": costs.tau,
               "horizon": costs.horizon, "p_lower": None, "confidence": confidence}
-    if x is not None and confidence is not None:  # the credible bound (likeme.core.posterior)
+    # the credible bound (likeme.core.uncertainty.posterior)
+    if x is not None and confidence is not None:
         result["p_lower"] = x.p_lower
         if x.reason == "unsure" and not result["ask_human"]:
             result["ask_human"], result["reason"] = True, "unsure"

@@ -34,7 +34,7 @@ from likeme.core.learning.goals import GoalModel
 from likeme.core.learning.model import Model, learn, load_model
 from likeme.core.learning.transitions import TransitionModel, check_prior
 from likeme.core.plan import PLAN_REASONS, Plan, Planner, Step, plan
-from likeme.core.posterior import check_confidence
+from likeme.core.uncertainty.posterior import check_confidence
 
 __all__ = [
     "APPROACHES",

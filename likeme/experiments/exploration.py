@@ -1,5 +1,6 @@
 """The exploration study: decision accuracy and goal-based success against the number of
-trials, uniform (the paper's N per row) vs directed (likeme.core.value), averaged over seeds.
+trials, uniform (the paper's N per row) vs directed (likeme.core.uncertainty.value), averaged over
+seeds.
 
 Both strategies replay one *bank* of simulator trials: a large uniform exploration (e.g.
 100 trials per row, cached in a log). The reference model is learned from the whole bank;
@@ -29,7 +30,7 @@ from typing import Any
 import numpy as np
 
 from likeme.core import Domain, Model, demonstrations
-from likeme.core.choose import DEFAULT_OBJECTIVE, choose_trials
+from likeme.core.uncertainty.choose import DEFAULT_OBJECTIVE, choose_trials
 from likeme.explore.directed import DEFAULT_BATCH, DEFAULT_BELIEF, DEFAULT_PRIOR, Planner
 
 __all__ = ["REFERENCE_TIE", "Bank", "StudyResult", "bank_from_records", "study",
@@ -168,8 +169,8 @@ def study(bank: Bank, *, per_row: Sequence[int] = STUDY_PER_ROW,
           objective: str = DEFAULT_OBJECTIVE, belief: float | str = DEFAULT_BELIEF
           ) -> StudyResult:
     """Uniform (``n`` trials per row for ``n`` in ``per_row``) vs directed exploration
-    (for ``objective``, see likeme.core.choose) at the same total budgets, over ``seeds``;
-    see the module docstring. ``prior``: the decisions' pseudo-count; ``belief``: the
+    (for ``objective``, see likeme.core.uncertainty.choose) at the same total budgets, over
+    ``seeds``; see the module docstring. ``prior``: the decisions' pseudo-count; ``belief``: the
     directed choices' (a pseudo-count or "aimed", likeme.explore.directed)."""
     d = bank.domain
     kinds = [d.kinds[k] for k in sorted({k for k, _, _ in bank.outcomes})]

@@ -1,6 +1,6 @@
 """Directed exploration: choose each next batch of trials by what it is expected to change in
-the decisions the robot will have to make (likeme.core.value), instead of the same number of
-trials for every (kind, state, action).
+the decisions the robot will have to make (likeme.core.uncertainty.value), instead of the same
+number of trials for every (kind, state, action).
 
     from likeme.explore.directed import explore_directed
     result = explore_directed(log="explore.jsonl", budget=180, seed=0, workers=2)
@@ -29,10 +29,10 @@ import numpy as np
 
 from likeme.base.errors import DataError
 from likeme.core import Domain
-from likeme.core.choose import DEFAULT_OBJECTIVE, check_objective, choose_trials
 from likeme.core.decisions.inference import check_tau
 from likeme.core.learning.aimed_prior import AIMED, aimed_pseudocounts, aims
 from likeme.core.learning.transitions import check_model_prior
+from likeme.core.uncertainty.choose import DEFAULT_OBJECTIVE, check_objective, choose_trials
 from likeme.explore.executor import open_executor
 from likeme.explore.log import LogWriter, read_log, trial_key
 from likeme.explore.pool import RobotPool
@@ -246,8 +246,9 @@ def explore_directed(robot: Callable[[], Robot] | None = None, *, log: str | Pat
                      pool: RobotPool | None = None) -> DirectedResult:
     """Spend ``budget`` trials of plan ``focus`` (None: self-discovery) on ``log``, resuming
     what is there. ``prior`` and ``tau``: the belief (a pseudo-count, or AIMED) and threshold
-    the choices are made for; ``objective``: what they serve (likeme.core.choose.OBJECTIVES).
-    A budget below the rows that need a first trial is a DataError naming ``--budget``."""
+    the choices are made for; ``objective``: what they serve
+    (likeme.core.uncertainty.choose.OBJECTIVES). A budget below the rows that need a first trial is
+    a DataError naming ``--budget``."""
     robot = simulated_robot if robot is None else robot
     spec = domain_of(robot, domain)  # the DomainSpec the robots speak (see explore)
     domain = spec.domain

@@ -18,7 +18,7 @@ on plain Python scalars (no numpy overhead for one decision) and on numpy arrays
 :func:`confident` is its ``confident`` case alone as a mask, for the planner's inner loop
 (a test pins the two equal).
 
-This is the seam for other decision policies. Model uncertainty (likeme.core.posterior)
+This is the seam for other decision policies. Model uncertainty (likeme.core.uncertainty.posterior)
 passes the credible lower bound of the success as ``lower``: a decision whose mean clears
 tau but whose bound does not is ``unsure`` (more trials would settle it), one whose mean
 is below tau stays ``uncertain`` (a risky outcome). A finite-horizon planner whose

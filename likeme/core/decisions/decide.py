@@ -8,7 +8,7 @@ from typing import TYPE_CHECKING, Any
 from likeme.base.fast import assemble
 from likeme.core.decisions.act_or_ask import REASONS, act_or_ask, asks
 from likeme.core.decisions.inference import check_tau, goal_from_likelihood_1
-from likeme.core.posterior import check_confidence
+from likeme.core.uncertainty.posterior import check_confidence
 
 if TYPE_CHECKING:
     from likeme.core.learning.model import Model

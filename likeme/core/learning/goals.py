@@ -28,7 +28,7 @@ from likeme.core.decisions.inference import (
     map_goal,
 )
 from likeme.core.learning.transitions import TransitionModel
-from likeme.core.posterior import beta_lower, check_confidence
+from likeme.core.uncertainty.posterior import beta_lower, check_confidence
 
 __all__ = ["GoalModel"]
 
@@ -53,7 +53,7 @@ class GoalModel:
         plan_explored_      (n_kinds, n_states, n_goals) bool, ``a_MAP`` was tried there
         plan_beta_          two (n_kinds, n_states, n_goals) float arrays ``(a, b)``: the exact
                             Beta posterior of ``plan_p_success_`` (its mean); 0, 0 if
-                            unreachable (see likeme.core.posterior)
+                            unreachable (see likeme.core.uncertainty.posterior)
         fallback_goal_      (n_states,) int, first goal aiming at each state, -1 if none
         fallback_post_      (n_states, n_goals) one-hot of ``fallback_goal_`` (0 row if none)
     The ``*_padded_`` plan tables have one more goal column meaning "no goal"; the

@@ -10,7 +10,7 @@ from scipy.special import gammaln
 from likeme.core import Domain
 from likeme.core.learning.aimed_prior import aimed_pseudocounts, aims
 from likeme.core.learning.empirical_bayes import PRIOR_RANGE
-from likeme.core.value import beta_fields, row_values
+from likeme.core.uncertainty.value import beta_fields, row_values
 
 
 def _counts(seed: int) -> np.ndarray:

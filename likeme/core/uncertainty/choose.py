@@ -1,11 +1,11 @@
 """Which trials to run next in a directed exploration: the rows with the highest value of
 information for the decisions, by one of three objectives.
 
-- ``"success"`` (the default): the decisions' expected success (likeme.core.value);
+- ``"success"`` (the default): the decisions' expected success (likeme.core.uncertainty.value);
 - ``"correct"``: the probability that each decision is right up to a tie
-  (likeme.core.correct): trials go where a decision is close, e.g. two actions within a
+  (likeme.core.uncertainty.correct): trials go where a decision is close, e.g. two actions within a
   few points of each other or a success near tau, and none where it is settled;
-- ``"thompson"``: top-two Thompson sampling's exact shares (likeme.core.thompson): the
+- ``"thompson"``: top-two Thompson sampling's exact shares (likeme.core.uncertainty.thompson): the
   actions that may still be the best of a decision that may still be wrong.
 
 On the exploration study's bank (benchmarks/exploration.py, 50 seeds) the two are equally
@@ -27,9 +27,9 @@ from __future__ import annotations
 import numpy as np
 
 from likeme.base.errors import DataError
-from likeme.core.correct import DEFAULT_TIE, correct_values
-from likeme.core.thompson import thompson_values
-from likeme.core.value import row_values
+from likeme.core.uncertainty.correct import DEFAULT_TIE, correct_values
+from likeme.core.uncertainty.thompson import thompson_values
+from likeme.core.uncertainty.value import row_values
 
 __all__ = ["OBJECTIVES", "DEFAULT_OBJECTIVE", "WORTH_SHARE", "check_objective", "row_scores",
            "choose_trials"]
@@ -70,7 +70,7 @@ def choose_trials(counts: np.ndarray, *, rows: np.ndarray, prior: float | np.nda
     """The next ``batch`` trials as row indices ``(k, s, a)`` (see the module).
 
     counts: ``(K, S, A, S)`` trials so far; rows: ``(K, S, A)`` bool, the rows that may be
-    tried; the rest as in likeme.core.value.row_values. Fewer than ``batch`` only when
+    tried; the rest as in likeme.core.uncertainty.value.row_values. Fewer than ``batch`` only when
     rows never tried are fewer (they are returned alone) or no row may be tried.
     """
     n = np.asarray(counts).sum(axis=-1)

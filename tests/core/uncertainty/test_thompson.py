@@ -1,4 +1,4 @@
-"""Top-two allocation (likeme.core.thompson): the shares against a simulated top-two
+"""Top-two allocation (likeme.core.uncertainty.thompson): the shares against a simulated top-two
 Thompson sampler on the exact Beta posteriors, settled decisions draw nothing, an action
 left at one failed trial keeps a share, and the scores depend only on the counts."""
 
@@ -7,9 +7,9 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from likeme.core.choose import OBJECTIVES, choose_trials, row_scores
-from likeme.core.correct import GRID
-from likeme.core.thompson import best_probabilities, top_two_shares
+from likeme.core.uncertainty.choose import OBJECTIVES, choose_trials, row_scores
+from likeme.core.uncertainty.correct import GRID
+from likeme.core.uncertainty.thompson import best_probabilities, top_two_shares
 from tests.one_decision import one_decision
 
 SAMPLES = 50_000  # posterior draws: standard error < 0.0023 on a probability

@@ -5,8 +5,8 @@ A decision ``(kind, state, goal)`` picks, under the posterior, the action with t
 mean success ``μ_a`` for the goal's target, or asks the human (worth ``tau``: the act-or-ask
 rule acts iff ``max_a μ_a >= tau``). Its value is ``V = max(tau, max_a μ_a)``. ``m`` more
 trials of row ``a`` reach the target ``x`` times, ``x ~ BetaBinomial(m, α, β)`` (the exact
-predictive of the row's Beta marginal, see likeme.core.posterior), after which the mean is
-``(α + x) / (α + β + m)``; the expected value of that sample information is
+predictive of the row's Beta marginal, see likeme.core.uncertainty.posterior), after which the mean
+is ``(α + x) / (α + β + m)``; the expected value of that sample information is
 
     EVSI_m = E_x[max(best_other, (α + x) / (α + β + m))] - max(best_other, μ_a) >= 0,
 
@@ -24,7 +24,7 @@ from collections.abc import Callable
 import numpy as np
 from scipy.special import betaln, gammaln
 
-from likeme.core.posterior import beta_mean
+from likeme.core.uncertainty.posterior import beta_mean
 
 __all__ = ["LOOKAHEADS", "beta_fields", "row_values", "SCORE_DECIMALS", "betabinom_pmf",
            "best_lookahead"]
@@ -59,7 +59,7 @@ def _best_other(mean: np.ndarray, tau: float) -> np.ndarray:
 def beta_fields(counts: np.ndarray, *, prior: float | np.ndarray, targets: np.ndarray
                 ) -> tuple[np.ndarray, np.ndarray]:
     """Beta ``(α, β)`` of reaching each goal's target, ``(K, S, G, A)`` each, from counts
-    ``(K, S, A, S)`` with pseudo-count ``prior`` (likeme.core.posterior): one number for
+    ``(K, S, A, S)`` with pseudo-count ``prior`` (likeme.core.uncertainty.posterior): one number for
     every next state, or ``(K, S, A, S)`` pseudo-counts of each row's own Dirichlet (e.g.
     likeme.core.learning.aimed_prior)."""
     c = np.asarray(counts, dtype=np.float64)

@@ -10,7 +10,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from likeme.core import DataError, Model, decide, evaluate, learn
-from likeme.core.posterior import beta_lower, beta_mean, beta_params, check_confidence
+from likeme.core.uncertainty.posterior import beta_lower, beta_mean, beta_params, check_confidence
 from tests.core.core_strategies import models
 
 MC_SAMPLES = 200_000  # Dirichlet draws per row: the CDF at the bound has s.e. <= 0.0011

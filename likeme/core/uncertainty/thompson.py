@@ -4,24 +4,24 @@ top-two Thompson sampling would give them (Russo 2016, "Simple Bayesian algorith
 best arm identification"), computed exactly instead of sampled.
 
 A decision ``(kind, state, goal)`` has one arm per action (success ``θ_a``, independent
-Beta posteriors: the rows' Dirichlet marginals, likeme.core.posterior) and one for asking
-(worth ``tau``). The probability that arm ``c`` is the best,
+Beta posteriors: the rows' Dirichlet marginals, likeme.core.uncertainty.posterior) and one for
+asking (worth ``tau``). The probability that arm ``c`` is the best,
 
     π_a   = P(θ_a >= tau and θ_a >= θ_a' for all a') = ∫_tau^1 f_a(x) Π_{a'≠a} F_a'(x) dx,
     π_ask = Π_a F_a(tau),
 
-is likeme.core.correct.p_right with no tie (the same exact-mass quadrature). Top-two
+is likeme.core.uncertainty.correct.p_right with no tie (the same exact-mass quadrature). Top-two
 Thompson sampling takes the sampled best arm with probability ``TOP_TWO_BETA`` and else
 re-samples until another arm is best (the challenger); the chance that it plays ``c`` is
 
     ψ_c = π_c (β + (1 - β) Σ_{j≠c} π_j / (1 - π_j)).
 
-Unlike the knowledge gradient (likeme.core.value), ``ψ`` keeps trying an action whose mean
-dropped after one bad trial as long as its posterior still gives it a fair chance of being
+Unlike the knowledge gradient (likeme.core.uncertainty.value), ``ψ`` keeps trying an action whose
+mean dropped after one bad trial as long as its posterior still gives it a fair chance of being
 the best. Many decisions share the budget, so each one's ``ψ`` is weighted by how unsettled
 it is: the probability ``1 - max_c P(c right up to DEFAULT_TIE)`` that its best choice is
-wrong by more than the tie (likeme.core.correct), which also stops two actions of the same
-worth from drawing trials forever. A row ``(kind, state, action)`` serves every goal of its
+wrong by more than the tie (likeme.core.uncertainty.correct), which also stops two actions of the
+same worth from drawing trials forever. A row ``(kind, state, action)`` serves every goal of its
 (kind, state): its score is ``Σ_g w_g (1 - max_c P_g(c right)) ψ_{g,a}`` (the ask arm's
 share goes to no row). The scores are exact and deterministic: the choices depend only on
 the counts.
@@ -31,8 +31,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from likeme.core.correct import DEFAULT_TIE, p_right
-from likeme.core.value import SCORE_DECIMALS, beta_fields
+from likeme.core.uncertainty.correct import DEFAULT_TIE, p_right
+from likeme.core.uncertainty.value import SCORE_DECIMALS, beta_fields
 
 __all__ = ["TOP_TWO_BETA", "best_probabilities", "top_two_shares", "thompson_values"]
 
@@ -64,7 +64,7 @@ def thompson_values(counts: np.ndarray, *, prior: float | np.ndarray, targets: n
                     tau: float, weights: np.ndarray, tie: float = DEFAULT_TIE,
                     beta: float = TOP_TWO_BETA) -> np.ndarray:
     """``(K, S, A)`` top-two score of every row (see the module); arguments and shapes as
-    likeme.core.value.row_values."""
+    likeme.core.uncertainty.value.row_values."""
     alpha, bet = beta_fields(counts, prior=prior, targets=targets)  # (K, S, G, A)
     w = np.asarray(weights, dtype=np.float64)
     shape = alpha.shape[:2] + alpha.shape[3:]

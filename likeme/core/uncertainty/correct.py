@@ -2,8 +2,8 @@
 decisions are most likely right up to a tie (directed exploration, ``objective="correct"``).
 
 A decision ``(kind, state, goal)`` chooses one of the actions, whose successes ``θ_a`` have
-independent Beta posteriors (the rows' Dirichlet marginals, likeme.core.posterior), or asks
-(worth ``tau``). A choice is *right up to the tie* ``δ`` when its worth is within ``δ`` of
+independent Beta posteriors (the rows' Dirichlet marginals, likeme.core.uncertainty.posterior), or
+asks (worth ``tau``). A choice is *right up to the tie* ``δ`` when its worth is within ``δ`` of
 the best worth ``max(tau, max_a θ_a)``:
 
     P(act a right) = P(θ_a >= tau - δ and θ_a >= θ_a' - δ for all a')
@@ -17,8 +17,8 @@ value is the probability that its best choice is right, ``max_c P(c right)``; ``
 trials of row ``a`` reach the goal's target ``x ~ BetaBinomial(m, α, β)`` times (exact),
 and the value of that information is ``E_x[max_c P(c right | x)] - max_c P(c right) >= 0``
 (the knowledge gradient of the 0-1 loss with an indifference zone ``δ``). As in
-likeme.core.value, a row serves every goal of its (kind, state) (weighted sum) and is scored
-by its best value per trial over the look-aheads ``LOOKAHEADS``.
+likeme.core.uncertainty.value, a row serves every goal of its (kind, state) (weighted sum) and is
+scored by its best value per trial over the look-aheads ``LOOKAHEADS``.
 """
 
 from __future__ import annotations
@@ -26,7 +26,7 @@ from __future__ import annotations
 import numpy as np
 from scipy.special import betainc
 
-from likeme.core.value import best_lookahead, beta_fields, betabinom_pmf
+from likeme.core.uncertainty.value import best_lookahead, beta_fields, betabinom_pmf
 
 __all__ = ["GRID", "DEFAULT_TIE", "p_right", "correct_values"]
 
@@ -116,7 +116,7 @@ def correct_values(counts: np.ndarray, *, prior: float | np.ndarray, targets: np
                    tau: float, weights: np.ndarray, tie: float = DEFAULT_TIE
                    ) -> tuple[np.ndarray, np.ndarray]:
     """KG* score of every row for right decisions and the look-ahead it wants: as
-    likeme.core.value.row_values (same arguments and shapes) with the 0-1 loss of a
+    likeme.core.uncertainty.value.row_values (same arguments and shapes) with the 0-1 loss of a
     decision up to ``tie`` instead of its expected success."""
     alpha, beta = beta_fields(counts, prior=prior, targets=targets)  # (K, S, G, A)
     w = np.asarray(weights, dtype=np.float64)
