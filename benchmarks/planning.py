@@ -26,8 +26,8 @@ with warnings.catch_warnings():
 
 import likeme
 from likeme.core import Domain, Model, demonstrations
-from likeme.core.costs import Costs
-from likeme.core.plan import Planner
+from likeme.core.planning.costs import Costs
+from likeme.core.planning.plan import Planner
 
 TRIALS = 10  # per (state, action), as the paper's exploration
 CPU_WINDOW = 0.02  # [s] of CPU time per timed window: process_time ticks are ~1 us

@@ -20,7 +20,7 @@ import numpy as np
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))  # the tests' pgmpy oracle
 from likeme.core import Domain, Model
-from likeme.core.costs import Costs
+from likeme.core.planning.costs import Costs
 from likeme.core.rule_inference import outcome_given_target, rule_posterior
 from likeme.core.rules import RuleSet
 from likeme.core.scene import Scene

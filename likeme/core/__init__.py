@@ -15,7 +15,6 @@ from likeme.base.errors import (
     UnknownNameError,
     WorldError,
 )
-from likeme.core.costs import Costs
 from likeme.core.decisions.act_or_ask import REASONS, act_or_ask, asks
 from likeme.core.decisions.batch import BatchDecision
 from likeme.core.decisions.decide import Decision, decide
@@ -33,7 +32,8 @@ from likeme.core.learning.experience import (
 from likeme.core.learning.goals import GoalModel
 from likeme.core.learning.model import Model, learn, load_model
 from likeme.core.learning.transitions import TransitionModel, check_prior
-from likeme.core.plan import PLAN_REASONS, Plan, Planner, Step, plan
+from likeme.core.planning.costs import Costs
+from likeme.core.planning.plan import PLAN_REASONS, Plan, Planner, Step, plan
 from likeme.core.uncertainty.posterior import check_confidence
 
 __all__ = [

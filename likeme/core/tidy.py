@@ -19,10 +19,10 @@ from collections.abc import Mapping
 from dataclasses import dataclass
 from typing import Any
 
-from likeme.core.costs import Costs
 from likeme.core.domain import Domain
 from likeme.core.learning.model import Model
-from likeme.core.plan import Plan, Planner
+from likeme.core.planning.costs import Costs
+from likeme.core.planning.plan import Plan, Planner
 from likeme.core.rules import RuleSet
 
 __all__ = ["Task", "TidyPlan", "TidyPlanner"]

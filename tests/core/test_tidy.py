@@ -5,9 +5,9 @@ from __future__ import annotations
 
 import pytest
 
-from likeme.core.costs import Costs
 from likeme.core.learning.model import learn
-from likeme.core.plan import Planner
+from likeme.core.planning.costs import Costs
+from likeme.core.planning.plan import Planner
 from likeme.core.rules import RuleSet
 from likeme.core.tidy import TidyPlanner
 

@@ -21,7 +21,7 @@ from test_fuzz_readers import FUZZ, FUZZ_EXAMPLES, contract, mutate, mutations
 from likeme.base.errors import LikemeError
 from likeme.base.files import load_toml
 from likeme.core import Domain
-from likeme.core.costs import Costs
+from likeme.core.planning.costs import Costs
 from likeme.core.rules import RuleSet
 from likeme.core.scene import Scene
 from likeme.perception import Frame

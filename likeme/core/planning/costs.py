@@ -2,7 +2,7 @@
 steps the robot may plan ahead (the paper's footnote 2: tau from rewards and costs).
 
 Units are arbitrary but shared (e.g. seconds of a person's time). The planner
-(:mod:`likeme.core.plan`) maximises expected utility:
+(:mod:`likeme.core.planning.plan`) maximises expected utility:
 
 - reaching the goal's target state is worth ``reward`` (R);
 - every action the robot takes costs ``act`` (one number, or per action name; unlisted

@@ -1,5 +1,5 @@
 """The act-or-ask planner: the expected-utility policy over several steps on the robot's own
-learned model, with asking the human as one of its actions (see :mod:`likeme.core.dp`).
+learned model, with asking the human as one of its actions (see :mod:`likeme.core.planning.dp`).
 
 An episode ends when the object reaches the goal's target (+reward), when the robot asks
 (-ask; the human finishes), when a robot action leaves the object where none of its actions
@@ -18,7 +18,6 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
-from likeme.core.costs import Costs
 from likeme.core.decisions.act_or_ask import (
     CONFIDENT,
     IMPOSSIBLE,
@@ -27,8 +26,9 @@ from likeme.core.decisions.act_or_ask import (
     UNEXPLORED,
     act_or_ask,
 )
-from likeme.core.dp import Tables, alive, solve
-from likeme.core.kernel import Kernel
+from likeme.core.planning.costs import Costs
+from likeme.core.planning.dp import Tables, alive, solve
+from likeme.core.planning.kernel import Kernel
 
 if TYPE_CHECKING:
     from likeme.core.learning.model import Model

@@ -1,5 +1,5 @@
 """The planner's transitions as sparse rows: ``P(s' | s, a)`` of every (kind, state, action)
-by its nonzero entries only, for the backup of :mod:`likeme.core.dp`.
+by its nonzero entries only, for the backup of :mod:`likeme.core.planning.dp`.
 
 A learned model has few successors per (state, action), and most rows have about as many
 as the others: the backup gathers over a table of a common width ``main`` (rows with fewer

@@ -8,7 +8,7 @@ import numpy as np
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from likeme.core.kernel import Kernel
+from likeme.core.planning.kernel import Kernel
 
 
 def _probs(seed: int, n_kinds: int, n_states: int, n_actions: int) -> np.ndarray:

@@ -16,9 +16,9 @@ bound it without computing it:
   but a caller's costs might find a way), every row is backed up.
 
 A row whose upper bound is below the tie cut of its state's lower bound can be neither the
-best action nor tied with it (:func:`likeme.core.dp.first_max`), so it keeps its stale,
+best action nor tied with it (:func:`likeme.core.planning.dp.first_max`), so it keeps its stale,
 lower value, which no comparison of the step can pick. The rows that may be best are
-backed up by :meth:`likeme.core.kernel.Kernel.backup_rows`, the same bits as the full
+backed up by :meth:`likeme.core.planning.kernel.Kernel.backup_rows`, the same bits as the full
 backup; when they are more than ``FULL_SHARE`` of all rows, the full backup is cheaper.
 Late in a long horizon the values settle (the growth shrinks geometrically), and a few
 rows per state remain: on the planning benchmark (100 states x 60 actions, H = 10) the
@@ -29,7 +29,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from likeme.core.kernel import Kernel
+from likeme.core.planning.kernel import Kernel
 
 __all__ = ["SLACK", "FULL_SHARE", "Pruned"]
 

@@ -12,8 +12,8 @@ from hypothesis import strategies as st
 from hypothesis.extra.numpy import arrays
 
 from likeme.core import Domain, Model, decide, learn
-from likeme.core.costs import Costs
-from likeme.core.plan import Planner, plan
+from likeme.core.planning.costs import Costs
+from likeme.core.planning.plan import Planner, plan
 from tests.core.core_strategies import models
 
 FAST = settings(max_examples=40, deadline=None, derandomize=True)

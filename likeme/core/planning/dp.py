@@ -22,7 +22,7 @@ for the chosen policy, the probability of reaching the target by itself, of endi
 asking, and the expected number of actions.
 
 A learned model has few successors per (state, action): the backup gathers over the
-nonzero entries only (:class:`likeme.core.kernel.Kernel`, built once per model), one goal
+nonzero entries only (:class:`likeme.core.planning.kernel.Kernel`, built once per model), one goal
 at a time so a goal's numbers are the same bits whether it is solved alone or with every
 goal. Each step is then a fixed, small number of whole-array numpy calls, none per state or
 action: the backup (with one step left, ``P(target | s, a)`` itself: the backup of the
@@ -31,7 +31,7 @@ target's indicator has one nonzero term, so it is those very bits), the best act
 rule runs), one gather over the chosen actions' entries for what the policy carries, and
 the act-or-ask mask (:func:`likeme.core.decisions.act_or_ask.confident`); ``reach`` is one product
 after the loop. From the third backup on, only the rows that may still be a state's best
-are backed up (:mod:`likeme.core.bounds`: upper bounds from how much W grew, the same
+are backed up (:mod:`likeme.core.planning.bounds`: upper bounds from how much W grew, the same
 bits as backing up every row), which late in a long horizon is a few rows per state.
 ``benchmarks/planning.py`` times it.
 """
@@ -42,9 +42,9 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from likeme.core.bounds import Pruned
 from likeme.core.decisions.act_or_ask import confident
-from likeme.core.kernel import Kernel
+from likeme.core.planning.bounds import Pruned
+from likeme.core.planning.kernel import Kernel
 
 __all__ = ["Tables", "solve", "first_max", "alive"]
 
@@ -120,7 +120,7 @@ def solve(kernel: Kernel, now: np.ndarray, step: np.ndarray, targets: np.ndarray
     ``step`` (K, S, S) one-step reachability as 0/1 floats, ``targets`` (G,) target state
     of each goal, ``kappa`` (A,) normalised action costs, ``tau`` the normalised ask
     utility. ``prune``: back up only the rows that may be best
-    (:mod:`likeme.core.bounds`; the same bits as backing up all, which False does).
+    (:mod:`likeme.core.planning.bounds`; the same bits as backing up all, which False does).
 
     The (goal, kind, state) pairs are flat, goal first. Each step: the backup of every
     (state, action) (with one step left it is ``now``: the backup of the target's

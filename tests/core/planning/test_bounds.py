@@ -10,11 +10,11 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from likeme.core import Domain, Model
-from likeme.core.bounds import FULL_SHARE, Pruned
-from likeme.core.costs import Costs
-from likeme.core.dp import solve
-from likeme.core.kernel import Kernel
-from likeme.core.plan import Planner
+from likeme.core.planning.bounds import FULL_SHARE, Pruned
+from likeme.core.planning.costs import Costs
+from likeme.core.planning.dp import solve
+from likeme.core.planning.kernel import Kernel
+from likeme.core.planning.plan import Planner
 
 
 def _problem(seed: int, n_states: int, n_actions: int, n_kinds: int = 1):
