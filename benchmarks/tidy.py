@@ -21,10 +21,10 @@ import numpy as np
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))  # the tests' pgmpy oracle
 from likeme.core import Domain, Model
 from likeme.core.planning.costs import Costs
-from likeme.core.rule_inference import outcome_given_target, rule_posterior
-from likeme.core.rules import RuleSet
-from likeme.core.scene import Scene
-from likeme.core.tidy import TidyPlanner
+from likeme.core.tidying.rule_inference import outcome_given_target, rule_posterior
+from likeme.core.tidying.rules import RuleSet
+from likeme.core.tidying.scene import Scene
+from likeme.core.tidying.tidy import TidyPlanner
 from tests.core.core_pgmpy import rule_posterior_pgmpy  # noqa: E402
 
 

@@ -14,7 +14,7 @@ import time
 from pathlib import Path
 
 from likeme.core import Costs, learn
-from likeme.core.rules import RuleSet
+from likeme.core.tidying.rules import RuleSet
 from likeme.experiments.tidy_report import tidy_experiment, write_tidy
 from likeme.perception.frames import look_at
 from likeme.spec import load_domain

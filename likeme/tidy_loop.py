@@ -6,7 +6,7 @@ again, re-plan -- one loop for ``likeme imitate --scene`` and the tidy experimen
     for step in episode.steps: print(step.name, step.what, step.seen, step.truth)
 
 ``tidy_scene`` puts the scene's objects where the person left them (their ``final``
-states), infers the rule (exact posterior, :func:`likeme.core.rule_inference`), asks
+states), infers the rule (exact posterior, :func:`likeme.core.tidying.rule_inference`), asks
 "did you mean ...?" when it is not decisive (``answer`` is the person: a callable given
 the question and the posterior, returning a rule name; without one the MAP rule stands),
 then ``finish`` runs the loop: from the states known now, plan every open object with the
@@ -34,10 +34,10 @@ from typing import Any
 
 from likeme.base.errors import FrameError
 from likeme.core import Costs, Model
-from likeme.core.rule_inference import RulePosterior, outcome_given_target, rule_posterior
-from likeme.core.rules import RuleSet
-from likeme.core.scene import Scene
-from likeme.core.tidy import TidyPlanner
+from likeme.core.tidying.rule_inference import RulePosterior, outcome_given_target, rule_posterior
+from likeme.core.tidying.rules import RuleSet
+from likeme.core.tidying.scene import Scene
+from likeme.core.tidying.tidy import TidyPlanner
 from likeme.perception.appearance import AppearanceModel
 from likeme.robot import true_state
 from likeme.table_view import Look, TableView, has_camera

@@ -6,8 +6,8 @@ from __future__ import annotations
 from pathlib import Path
 
 from likeme.core import learn
-from likeme.core.rules import RuleSet
-from likeme.core.scene import Scene
+from likeme.core.tidying.rules import RuleSet
+from likeme.core.tidying.scene import Scene
 from likeme.testing import ScriptedRobot
 from likeme.tidy_loop import tidy_scene
 

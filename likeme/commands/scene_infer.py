@@ -8,10 +8,10 @@ from typing import Any
 
 from likeme.commands.show import table
 from likeme.core import Costs, Model
-from likeme.core.rule_inference import outcome_given_target, rule_posterior
-from likeme.core.rules import RuleSet
-from likeme.core.scene import Scene
-from likeme.core.tidy import TidyPlanner
+from likeme.core.tidying.rule_inference import outcome_given_target, rule_posterior
+from likeme.core.tidying.rules import RuleSet
+from likeme.core.tidying.scene import Scene
+from likeme.core.tidying.tidy import TidyPlanner
 from likeme.tidy_loop import question
 
 __all__ = ["infer_scene", "describe_scene", "print_scene"]

@@ -13,7 +13,7 @@ import numpy as np
 from likeme.base.files import make_folder
 from likeme.core import Costs, DataError, Domain, Model, learn, load_model
 from likeme.core.learning.empirical_bayes import resolve_prior
-from likeme.core.rules import RuleSet
+from likeme.core.tidying.rules import RuleSet
 from likeme.experiments.cache import RunCache
 from likeme.experiments.calibration import (
     calibration_figure,

@@ -9,7 +9,7 @@ wants them, one after the other; the robot watches each move through its camera
 
 - ``rules`` (likeme): ``P(rule | demonstration)``; when the MAP rule is not decisive the
   robot asks "did you mean ...?" (a help request; the person names the hidden rule), then
-  plans every object (:class:`likeme.core.tidy.TidyPlanner`) and runs the closed loop:
+  plans every object (:class:`likeme.core.tidying.tidy.TidyPlanner`) and runs the closed loop:
   the task of highest expected utility first, act or ask, look again, re-plan;
 - ``repeat``: repeat the demonstrated moves only: every untouched object of a
   demonstrated kind gets the motion the person used, toward the final state it saw
@@ -43,10 +43,10 @@ import numpy as np
 from likeme.base.errors import UnknownNameError
 from likeme.core import Costs, DataError, Model
 from likeme.core.decisions.pursuit import infer_goal
-from likeme.core.rule_inference import outcome_given_target, rule_posterior
-from likeme.core.rules import UNCOVERED, RuleSet
-from likeme.core.scene import Scene, SceneObject
-from likeme.core.tidy import TidyPlanner
+from likeme.core.tidying.rule_inference import outcome_given_target, rule_posterior
+from likeme.core.tidying.rules import UNCOVERED, RuleSet
+from likeme.core.tidying.scene import Scene, SceneObject
+from likeme.core.tidying.tidy import TidyPlanner
 from likeme.experiments.frame_list import FrameList
 from likeme.perception.appearance import AppearanceModel
 from likeme.perception.scene_watch import SceneWatch, join_demonstrations, watch_scene

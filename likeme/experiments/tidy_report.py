@@ -23,7 +23,7 @@ from matplotlib.figure import Figure
 
 from likeme.base.files import write_atomic
 from likeme.core import Costs, Model
-from likeme.core.rules import RuleSet
+from likeme.core.tidying.rules import RuleSet
 from likeme.experiments.tidy import TIDY_APPROACHES, TidyRun, run_case, tidy_cases
 from likeme.explore.appearance_trials import fit_appearance
 from likeme.perception.appearance import AppearanceModel

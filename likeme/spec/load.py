@@ -28,7 +28,7 @@ from typing import Any
 from likeme.base.errors import DomainError
 from likeme.base.files import load_toml, read_toml
 from likeme.core.domain import MAX_DOMAIN_BYTES, Domain
-from likeme.core.rules import RuleSet
+from likeme.core.tidying.rules import RuleSet
 from likeme.spec import values as v
 from likeme.spec.actions import LIFTING_SKILLS, ActionSpec, MotionSpec
 from likeme.spec.builtin import BUILTIN_KINDS
@@ -215,7 +215,7 @@ def _same_mimic(plain: Domain, derived: Mapping[str, Mapping[str, str]]) -> bool
 
 
 def _rules(w: v.Where, domain: Domain, raw: Any) -> dict[str, Any]:
-    """The ``[rules]`` table, checked by the one rule parser (likeme.core.rules)."""
+    """The ``[rules]`` table, checked by the one rule parser (likeme.core.tidying.rules)."""
     rules = v.table(w, "rules", raw)
     RuleSet.from_dict(domain, rules, where=w.source)
     return {k: dict(r) if isinstance(r, Mapping) else r for k, r in rules.items()}

@@ -18,8 +18,8 @@ with warnings.catch_warnings():
     from pgmpy.models import DiscreteBayesianNetwork
 
 from likeme.core import Model
-from likeme.core.rules import UNCOVERED, RuleSet
-from likeme.core.scene import Scene
+from likeme.core.tidying.rules import UNCOVERED, RuleSet
+from likeme.core.tidying.scene import Scene
 
 
 def network(model: Model, k: int) -> DiscreteBayesianNetwork:
@@ -55,7 +55,7 @@ def query(engine, var: str, evidence: dict[str, int]) -> np.ndarray:
 def rule_posterior_pgmpy(model: Model, rules: RuleSet, scene: Scene) -> np.ndarray:
     """P(rule | scene) from the tidy-up human model as a pgmpy network R -> Act_n -> F_n
     (start states as given; Act_n is "stay", an action, or "stray"), by variable
-    elimination: the oracle of likeme.core.rule_inference (tests and benchmarks/tidy.py)."""
+    elimination: the oracle of likeme.core.tidying.rule_inference (tests and benchmarks/tidy.py)."""
     d = model.domain
     probs = model.transitions.probs_
     n_r, n_a, n_s = len(rules), len(d.actions), len(d.states)

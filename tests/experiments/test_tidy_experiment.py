@@ -10,7 +10,7 @@ import sys
 import pytest
 
 from likeme.core import Costs, learn
-from likeme.core.rules import RuleSet
+from likeme.core.tidying.rules import RuleSet
 from likeme.experiments.tidy import run_case, tidy_cases
 from likeme.experiments.tidy_report import tidy_experiment, write_tidy
 from likeme.testing import ScriptedRobot

@@ -22,8 +22,8 @@ from likeme.base.errors import LikemeError
 from likeme.base.files import load_toml
 from likeme.core import Domain
 from likeme.core.planning.costs import Costs
-from likeme.core.rules import RuleSet
-from likeme.core.scene import Scene
+from likeme.core.tidying.rules import RuleSet
+from likeme.core.tidying.scene import Scene
 from likeme.perception import Frame
 from likeme.perception.frames import look_at
 

@@ -6,7 +6,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from likeme.core.scene import Scene
+from likeme.core.tidying.scene import Scene
 from likeme.explore.appearance_trials import collect_appearance, fit_appearance
 from likeme.perception import load_recording, save_recording
 from likeme.perception.appearance import AppearanceModel

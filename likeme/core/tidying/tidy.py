@@ -1,6 +1,6 @@
 """Finishing the job: the rule applied to every object on the table, each planned.
 
-Given the rule (the MAP rule of :func:`likeme.core.rule_inference.rule_posterior`, or one
+Given the rule (the MAP rule of :func:`likeme.core.tidying.rule_inference.rule_posterior`, or one
 the person confirmed), every object the rule covers and that is not yet where the rule
 wants it becomes a task: the planner's policy for its kind, from its current state, toward
 the rule's target (asking the person is one of its actions). Objects are independent under
@@ -23,7 +23,7 @@ from likeme.core.domain import Domain
 from likeme.core.learning.model import Model
 from likeme.core.planning.costs import Costs
 from likeme.core.planning.plan import Plan, Planner
-from likeme.core.rules import RuleSet
+from likeme.core.tidying.rules import RuleSet
 
 __all__ = ["Task", "TidyPlan", "TidyPlanner"]
 

@@ -12,9 +12,9 @@ from hypothesis import strategies as st
 
 from likeme.core import Domain, DomainError, LikemeError, Model
 from likeme.core.learning.model import learn
-from likeme.core.rule_inference import outcome_given_target, rule_posterior, satisfied
-from likeme.core.rules import UNCOVERED, RuleSet
-from likeme.core.scene import Scene
+from likeme.core.tidying.rule_inference import outcome_given_target, rule_posterior, satisfied
+from likeme.core.tidying.rules import UNCOVERED, RuleSet
+from likeme.core.tidying.scene import Scene
 from tests.core.core_pgmpy import rule_posterior_pgmpy
 from tests.core.core_strategies import models
 

@@ -8,8 +8,8 @@ import pytest
 from likeme.core.learning.model import learn
 from likeme.core.planning.costs import Costs
 from likeme.core.planning.plan import Planner
-from likeme.core.rules import RuleSet
-from likeme.core.tidy import TidyPlanner
+from likeme.core.tidying.rules import RuleSet
+from likeme.core.tidying.tidy import TidyPlanner
 
 
 @pytest.fixture(scope="module")

@@ -36,8 +36,8 @@ import numpy as np
 from likeme.core.decisions.inference import argmax_first
 from likeme.core.decisions.pursuit import pursuit_likelihood
 from likeme.core.learning.transitions import TransitionModel
-from likeme.core.rules import UNCOVERED, RuleSet
-from likeme.core.scene import Scene
+from likeme.core.tidying.rules import UNCOVERED, RuleSet
+from likeme.core.tidying.scene import Scene
 
 __all__ = ["RulePosterior", "outcome_given_target", "rule_posterior", "satisfied"]
 
