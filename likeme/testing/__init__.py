@@ -5,9 +5,12 @@
 - :class:`ScriptedRobot`: a robot (and Demonstrator) that moves objects by a transition
   table and renders its frames with the procedural ray-caster; ``ScriptedRobot()`` is
   ready on the paper's domain.
+
+Both live in ``likeme.robot`` (``check`` and ``scripted``); this is their public import
+path. It may import anything below the experiments.
 """
 
-from likeme.testing.check import ConformanceError, check_robot
-from likeme.testing.scripted import ScriptedRobot
+from likeme.robot.check import ConformanceError, check_robot
+from likeme.robot.scripted import ScriptedRobot
 
 __all__ = ["check_robot", "ConformanceError", "ScriptedRobot"]
