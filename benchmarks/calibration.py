@@ -20,7 +20,7 @@ from typing import Any
 
 import numpy as np
 
-from likeme.explore import make_executor
+from likeme.loops.explore import make_executor
 from likeme.world import Tabletop
 
 STATES = ("left", "right", "off_table")

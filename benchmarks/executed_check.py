@@ -42,8 +42,8 @@ from likeme.experiments.calibration_noise import debiased_error, noise_floor
 from likeme.experiments.executed import executed_table
 from likeme.experiments.exploration import Bank, bank_from_records, directed_counts
 from likeme.experiments.holdout import replayed_ece
-from likeme.explore import simulated_robot
-from likeme.explore.directed import DEFAULT_BATCH, DEFAULT_BELIEF, Planner
+from likeme.loops.explore import simulated_robot
+from likeme.loops.explore.directed import DEFAULT_BATCH, DEFAULT_BELIEF, Planner
 
 HERE = Path(__file__).resolve().parent
 BUDGET = 360  # the paper's: 10 trials per (kind, state, action)

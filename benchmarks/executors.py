@@ -1,7 +1,7 @@
 """Trials per second against the number of workers, for the local and the Ray executor.
 
 Runs the same exploration trials (``--kinds`` x the table states x all actions x
-``--trials``, real simulator and perception) through ``likeme.explore.make_executor`` for
+``--trials``, real simulator and perception) through ``likeme.loops.explore.make_executor`` for
 each executor and each worker count, and prints, per row: the start-up time (workers
 started and robots built, measured up to the end of two warm-up trials per worker), the
 steady throughput over the measured trials, and its ratio to the local executor with
@@ -22,8 +22,10 @@ import argparse
 import os
 import time
 
+from likeme.base.seeds import trial_seed
 from likeme.core import Domain
-from likeme.explore import make_executor, plan_trials, run_trial, simulated_robot, trial_seed
+from likeme.loops.explore import make_executor, plan_trials, simulated_robot
+from likeme.loops.trial import run_trial
 
 SEED = 0  # the benchmark's base seed: every row runs the same trials
 

@@ -34,8 +34,8 @@ from likeme.core.learning.aimed_prior import AIMED
 from likeme.core.uncertainty.choose import DEFAULT_OBJECTIVE
 from likeme.experiments.exploration import bank_from_records, study, study_figure, study_table
 from likeme.experiments.holdout import holdout
-from likeme.explore import explore
-from likeme.explore.directed import DEFAULT_BELIEF
+from likeme.loops.explore import explore
+from likeme.loops.explore.directed import DEFAULT_BELIEF
 
 HERE = Path(__file__).resolve().parent
 PAPER_PER_ROW = 10  # the paper's trials per (kind, state, action)

@@ -143,11 +143,11 @@ def run(cases, label: str) -> dict:
 
 def table_i(rounds: int, seed: int) -> None:
     """The project's own simulated demonstrations, as Table I watches them
-    (``likeme.seen.watch_demonstration`` on the simulator: one object, the default human
+    (``likeme.loops.seen.watch_demonstration`` on the simulator: one object, the default human
     and Kinect): every kind x motion x interesting demonstration, ``rounds`` seeds each."""
     os.environ.setdefault("MUJOCO_GL", "egl")
     from likeme.core import demonstrations
-    from likeme.seen import watch_demonstration
+    from likeme.loops.seen import watch_demonstration
     from likeme.world import Tabletop
 
     robot = Tabletop()

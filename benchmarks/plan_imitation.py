@@ -35,11 +35,12 @@ from pathlib import Path
 import numpy as np
 
 from likeme.base.files import write_atomic
+from likeme.base.seeds import trial_seed
 from likeme.core import Costs, Model, Planner, demonstrations, learn, load_model
 from likeme.core.decisions.pursuit import infer_goal
-from likeme.explore import explore, trial_seed
-from likeme.imitate import imitate
-from likeme.seen import watch_demonstration
+from likeme.loops.explore import explore
+from likeme.loops.imitate import imitate
+from likeme.loops.seen import watch_demonstration
 from likeme.spec import load_domain
 from likeme.world import Tabletop
 

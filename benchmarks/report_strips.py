@@ -3,7 +3,7 @@
 For each of the paper's watched demonstrations (``make demo``'s executed Table I: every
 kind, motion and interesting demonstration, seed 0), the simulated human demonstrates,
 perception watches the frames, and the strip of ``likeme watch --overlay`` is drawn and
-written as the report writes it (``likeme.seen.write_strip``). Prints the CPU time [s] of each
+written as the report writes it (``likeme.loops.seen.write_strip``). Prints the CPU time [s] of each
 stage summed over the demonstrations, the strip's share of the watch + demonstration, and
 the strips' total size. CPU time is the process's (all threads); ``make demo`` spreads the
 demonstrations over its two workers.
@@ -18,10 +18,11 @@ import tempfile
 import time
 from pathlib import Path
 
+from likeme.base.seeds import trial_seed
 from likeme.core import demonstrations
-from likeme.explore import OBJECT, start_scene, trial_seed
+from likeme.loops.seen import write_strip
+from likeme.loops.trial import OBJECT, start_scene
 from likeme.perception import watch
-from likeme.seen import write_strip
 
 
 def main() -> None:

@@ -15,7 +15,7 @@ import argparse
 import tempfile
 from pathlib import Path
 
-from likeme.explore.appearance_trials import fit_appearance
+from likeme.loops.explore.appearance_trials import fit_appearance
 from likeme.perception import load_recording, save_recording
 from likeme.perception.scene_watch import join_demonstrations, watch_scene
 from likeme.testing import ScriptedRobot

@@ -16,7 +16,7 @@ import argparse
 import time
 from typing import Any
 
-from likeme.explore import make_executor
+from likeme.loops.explore import make_executor
 from likeme.world import Tabletop
 
 ACTIONS = ("place_left", "place_right", "place_off_table", "push_left", "push_right",

@@ -7,8 +7,8 @@ keep the work under ``if __name__ == "__main__":``.
 """
 
 import likeme
-from likeme.explore import explore
-from likeme.imitate import imitate
+from likeme.loops.explore import explore
+from likeme.loops.imitate import imitate
 from likeme.world import Tabletop
 
 

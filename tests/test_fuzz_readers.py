@@ -35,7 +35,7 @@ from likeme.base.errors import LikemeError
 from likeme.core import Domain, learn, load_model
 from likeme.core.learning.experience import MAX_COUNT, count_log, read_counts
 from likeme.experiments.cache import RunCache
-from likeme.explore.log import LogWriter, read_log
+from likeme.loops.explore.log import LogWriter, read_log
 from likeme.perception import Frame, load_recording, save_recording
 from likeme.perception.frames import Camera, look_at
 from likeme.perception.recording import read_frame

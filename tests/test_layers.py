@@ -1,6 +1,7 @@
-"""The layer rule: a lower layer never imports a higher one, and likeme.core imports
-nothing but numpy, scipy.special (the Beta quantiles of the uncertainty module) and the
-standard library (likeme.spec, the domain file, adds only likeme.core)."""
+"""The layer rule, read from the folders: a lower layer never imports a higher one;
+likeme.base imports nothing but numpy and the standard library, likeme.core adds only
+scipy.special (the Beta quantiles of the uncertainty room), and every folder says in its
+__init__ docstring what it is."""
 
 from __future__ import annotations
 
@@ -13,39 +14,42 @@ import pytest
 
 PACKAGE = Path(__file__).resolve().parents[1] / "likeme"
 
-# Layer of each part of the package, lowest first. A module may import likeme
-# modules of its own layer or lower only.
+# Every top-level folder and module of likeme, with its layer, lowest first. A module may
+# import likeme modules of its own layer or lower only. A dotted key (``world.arms``) gives
+# a subfolder its own row. A new top-level folder fails test_every_folder_has_a_layer
+# until it has a row here (and, for the low layers, a row in THIRD_PARTY).
 LAYERS = {
-    "likeme.base": -1,
-    "likeme.core": 0,
-    "likeme.spec": 1,
-    "likeme.perception": 2,
-    "likeme.robot": 3,
-    "likeme.world": 4,
-    "likeme.table_view": 4,  # re-perceiving named objects through the robot's camera
-    "likeme.explore": 5,
-    "likeme.imitate": 5,
-    "likeme.pursue": 5,
-    "likeme.tidy_loop": 5,
-    "likeme.seen": 5,
-    "likeme.testing": 5,  # conformance checker and scripted robot: run the loops' parts
-    "likeme.experiments": 6,
-    "likeme.io": 6,  # other tools' formats: BIF out, ROS 2 bags in, LeRobot out
-    "likeme.envs": 6,  # Gymnasium environments over a Robot
-    "likeme.commands": 7,
-    "likeme.cli": 7,
-    "likeme": 8,  # the package __init__
+    "base": 0,  # files, locks, errors, extras, seeds: stdlib and numpy only
+    "core": 1,  # the mind: learning, decisions, uncertainty, planning, tidying
+    "spec": 2,  # the domain file
+    "continuous": 2,  # continuous positions and the Gaussian-process self-model
+    "perception": 3,  # frames -> object states
+    "robot": 4,  # the Robot protocol, its conformance checker, the scripted robot
+    "world": 5,  # the MuJoCo tabletop standing in for a robot
+    "world.arms": 5,  # arm models for the simulated tabletop
+    "loops": 6,  # explore, watch, imitate, pursue, tidy: everything that drives a robot
+    "testing": 7,  # the public import path of check_robot and ScriptedRobot
+    "experiments": 7,  # the paper's figures and tables, the studies
+    "io": 7,  # other tools' formats: BIF out, ROS 2 bags in, LeRobot out
+    "envs": 7,  # Gymnasium environments over a Robot
+    "commands": 8,  # one module per CLI command
+    "cli": 8,
+    "__init__": 9,  # the package __init__
 }
+# Entries of likeme/ that hold no code.
+NOT_CODE = {"data", "py.typed", "__pycache__"}
 # What each low layer may import besides the standard library: a top-level package, or
 # one dotted submodule (and its children) only, e.g. scipy.special but not scipy.stats.
 THIRD_PARTY = {
-    "likeme.base": {"numpy"},
-    "likeme.core": {"numpy", "scipy.special"},
-    "likeme.spec": {"numpy"},
-    "likeme.perception": {"numpy", "cv2"},
+    "base": {"numpy"},
+    "core": {"numpy", "scipy.special"},
+    "spec": {"numpy"},
+    "continuous": {"numpy", "scipy", "sklearn"},
+    "perception": {"numpy", "cv2"},
+    "robot": {"numpy", "cv2"},
 }
 # The one module that may import Ray (an extra): the ray executor.
-RAY_MODULES = {"likeme.explore.ray_pool"}
+RAY_MODULES = {"likeme.loops.explore.ray_pool"}
 
 
 def _allowed(name: str, allowed: set[str]) -> bool:
@@ -53,7 +57,8 @@ def _allowed(name: str, allowed: set[str]) -> bool:
 
 
 def _layer(module: str) -> int:
-    best = max((k for k in LAYERS if module == k or module.startswith(k + ".")), key=len)
+    rel = module.removeprefix("likeme").removeprefix(".") or "__init__"
+    best = max((k for k in LAYERS if rel == k or rel.startswith(k + ".")), key=len)
     return LAYERS[best]
 
 
@@ -89,17 +94,35 @@ def test_no_upward_imports(path: Path) -> None:
                 f"(layer {_layer(name)})")
 
 
+def test_every_folder_has_a_layer() -> None:
+    """ls likeme shows the layers: every folder and module there has a row in LAYERS (and
+    every row names something that exists, apart from folders other work adds)."""
+    entries = {p.stem if p.suffix == ".py" else p.name for p in PACKAGE.iterdir()} - NOT_CODE
+    assert not entries - set(LAYERS), f"add to LAYERS: {sorted(entries - set(LAYERS))}"
+
+
+@pytest.mark.parametrize("folder", sorted(p for p in PACKAGE.rglob("*") if p.is_dir()
+                                          and p.name != "__pycache__" and any(p.glob("*.py"))),
+                         ids=lambda p: _module_name(p / "__init__.py"))
+def test_every_folder_says_what_it_is(folder: Path) -> None:
+    init = folder / "__init__.py"
+    assert init.exists(), f"{folder} has modules but no __init__.py"
+    assert ast.get_docstring(ast.parse(init.read_text())), f"{init}: no docstring"
+
+
 @pytest.mark.parametrize("part", sorted(THIRD_PARTY))
 def test_low_layers_import_only_what_they_may(part: str) -> None:
     allowed = THIRD_PARTY[part] | set(sys.stdlib_module_names) | {"likeme"}
-    folder = PACKAGE / part.split(".", 1)[1]
+    folder = PACKAGE / part
+    if not folder.exists():
+        pytest.skip(f"likeme/{part} does not exist (yet)")
     for path in sorted(folder.rglob("*.py")):
         for lineno, name in _imports(path):
             assert _allowed(name, allowed), f"{path}:{lineno}: {part} may not import {name}"
 
 
 def test_the_allowance_is_one_submodule() -> None:
-    allowed = THIRD_PARTY["likeme.core"]
+    allowed = THIRD_PARTY["core"]
     assert _allowed("scipy.special", allowed)
     assert _allowed("scipy.special._ufuncs", allowed)
     assert not _allowed("scipy", allowed)
@@ -118,7 +141,7 @@ def test_optional_dependencies_load_only_when_used() -> None:
     assert out.stdout.strip() == ""
 
 
-@pytest.mark.parametrize("part", ["likeme.core", "likeme.spec"])
+@pytest.mark.parametrize("part", ["likeme.base", "likeme.core", "likeme.spec"])
 def test_low_layers_are_importable_without_heavy_dependencies(part: str) -> None:
     import subprocess
 
@@ -139,7 +162,7 @@ def test_only_the_ray_executor_imports_ray(path: Path) -> None:
 def test_the_whole_package_loads_without_ray() -> None:
     import subprocess
 
-    code = ("import sys; import likeme, likeme.explore, likeme.experiments, likeme.cli; "
+    code = ("import sys; import likeme, likeme.loops.explore, likeme.experiments, likeme.cli; "
             "print('ray' in sys.modules)")
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True,
                          env={**os.environ, "MUJOCO_GL": "egl"})

@@ -53,7 +53,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 
 
 def _imitate_task(robot: Any, model: Any, episode: tuple, tau: float, seed: int) -> Any:
-    from likeme.imitate import imitate
+    from likeme.loops.imitate import imitate
 
     kind, motion, initial, final, robot_from = episode
     return imitate(model, robot, kind=kind, initial=initial, final=final, motion=motion,
@@ -76,7 +76,7 @@ def _run(args: argparse.Namespace) -> int:
     from likeme.commands.reproduce import check
     from likeme.core import learn
     from likeme.experiments import reproduce
-    from likeme.explore import explore, make_executor
+    from likeme.loops.explore import explore, make_executor
 
     tau = check(args)
     factory = robot_factory(args)

@@ -11,7 +11,7 @@ from typing import TYPE_CHECKING, Any
 from likeme.commands.robot_options import add_robot_options, robot_factory
 
 if TYPE_CHECKING:
-    from likeme.explore import ExploreResult
+    from likeme.loops.explore import ExploreResult
 
 HELP = "let the robot try its actions and log what it sees happen (resumable)"
 
@@ -97,8 +97,8 @@ def summary(result: ExploreResult) -> list[str]:
 def _explore(args: argparse.Namespace) -> Any:
     from likeme.base.errors import DataError
     from likeme.core.uncertainty.choose import DEFAULT_OBJECTIVE
-    from likeme.explore import explore
-    from likeme.explore.directed import DEFAULT_BATCH, DEFAULT_BELIEF, explore_directed
+    from likeme.loops.explore import explore
+    from likeme.loops.explore.directed import DEFAULT_BATCH, DEFAULT_BELIEF, explore_directed
 
     if args.workers < 1:
         raise DataError(f"--workers must be >= 1, got {args.workers}")

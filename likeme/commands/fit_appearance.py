@@ -32,7 +32,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
-    from likeme.explore.appearance_trials import (  # noqa: PLC0415
+    from likeme.loops.explore.appearance_trials import (  # noqa: PLC0415
         collect_appearance,
         samples_from_log,
     )
@@ -42,7 +42,7 @@ def run(args: argparse.Namespace) -> int:
     if args.log is not None:
         from likeme.core import Domain  # noqa: PLC0415
         from likeme.core.learning.experience import read_log_header  # noqa: PLC0415
-        from likeme.explore import domain_of  # noqa: PLC0415
+        from likeme.loops.explore import domain_of  # noqa: PLC0415
 
         header = read_log_header(args.log)
         domain = (Domain.from_dict(header["domain"], where=f"{args.log}:1")

@@ -14,7 +14,7 @@ from likeme.commands.robot_options import add_robot_options, robot_factory
 from likeme.core.decisions.act_or_ask import PERCEPTION_UNCERTAIN, REASONS
 
 if TYPE_CHECKING:
-    from likeme.imitate import Episode
+    from likeme.loops.imitate import Episode
 
 HELP = "watch a (simulated or recorded) human, infer the goal, then imitate it or ask for help"
 
@@ -124,7 +124,7 @@ def _scripted(args: argparse.Namespace, spec: Any) -> dict[str, Any]:
 def run(args: argparse.Namespace) -> int:
     from likeme.base.errors import DataError
     from likeme.experiments import model_from
-    from likeme.imitate import imitate, watch_recording
+    from likeme.loops.imitate import imitate, watch_recording
     from likeme.robot import check_model_domain
 
     prior, confidence = belief.check(args)
@@ -209,7 +209,7 @@ def _settle(args: argparse.Namespace, episode: Episode, tau: float, prior: float
             factory: Any) -> tuple[list[str], Any]:
     """Directed trials for an unsure decision; the lines told and the relearned model."""
     from likeme.core import learn
-    from likeme.explore.directed import DEFAULT_BELIEF, explore_directed
+    from likeme.loops.explore.directed import DEFAULT_BELIEF, explore_directed
 
     d = episode.decision
     result = explore_directed(factory, log=args.model, budget=args.budget,

@@ -26,7 +26,7 @@ def add_robot_options(parser: argparse.ArgumentParser) -> None:
 
 def robot_factory(args: argparse.Namespace) -> Any:
     """The RobotFactory the options name (``args.robot``, ``args.domain``)."""
-    from likeme.explore import RobotFactory
+    from likeme.loops.explore import RobotFactory
 
     return RobotFactory(getattr(args, "robot", None), domain=args.domain)
 

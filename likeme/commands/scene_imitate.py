@@ -12,7 +12,7 @@ from likeme.base.files import load_json, read_bounded
 from likeme.core import Costs, Model
 from likeme.core.tidying.rules import RuleSet
 from likeme.core.tidying.scene import MAX_SCENE_BYTES, Scene
-from likeme.tidy_loop import TidyEpisode, tidy_scene
+from likeme.loops.tidy_loop import TidyEpisode, tidy_scene
 
 __all__ = ["imitate_scene", "episode_lines", "print_episode"]
 

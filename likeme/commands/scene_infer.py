@@ -12,7 +12,7 @@ from likeme.core.tidying.rule_inference import outcome_given_target, rule_poster
 from likeme.core.tidying.rules import RuleSet
 from likeme.core.tidying.scene import Scene
 from likeme.core.tidying.tidy import TidyPlanner
-from likeme.tidy_loop import question
+from likeme.loops.tidy_loop import question
 
 __all__ = ["infer_scene", "describe_scene", "print_scene"]
 

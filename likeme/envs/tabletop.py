@@ -27,7 +27,8 @@ from gymnasium import spaces
 
 from likeme.base.errors import DataError
 from likeme.core import Domain
-from likeme.explore import OBJECT, perceive_state, simulated_robot, start_scene
+from likeme.loops.explore import simulated_robot
+from likeme.loops.trial import OBJECT, perceive_state, start_scene
 from likeme.robot import true_state
 
 __all__ = ["ENV_ID", "TabletopEnv", "register"]

@@ -1,13 +1,14 @@
 """Table I *executed*: every approach actually run on the robot, M times per demonstration,
-through the one Algorithm 2 loop (``likeme.imitate``: :func:`~likeme.imitate.look`,
-:func:`~likeme.imitate.choose`, :func:`~likeme.imitate.perform`, :func:`~likeme.imitate.score`).
+through the one Algorithm 2 loop (``likeme.loops.imitate``: :func:`~likeme.loops.imitate.look`,
+:func:`~likeme.loops.imitate.choose`, :func:`~likeme.loops.imitate.perform`,
+:func:`~likeme.loops.imitate.score`).
 
 For each kind, demonstration motion and interesting demonstration, the human
 demonstrates once and the robot watches it through perception. Then, M times from the
 demonstration's start state, on a fresh scene per run m: the robot perceives its object,
 decides, and each approach does its deed (trajectory: the motion it saw; goal-based: the
 decided action; interactive: that action when confident, else the human helps). A run is
-scored as ``likeme.imitate`` scores every episode: the object ends in the demonstrated
+scored as ``likeme.loops.imitate`` scores every episode: the object ends in the demonstrated
 final state, by the robot's ground truth (else its camera).
 
 Run m's scene comes from (seed, kind, start, m) whatever the approach, so identical
@@ -31,12 +32,13 @@ from typing import Any
 import numpy as np
 
 from likeme.base.files import make_folder
+from likeme.base.seeds import trial_seed
 from likeme.core import Decision, Model, demonstrations
 from likeme.experiments.cache import RunCache
-from likeme.explore import Executor, domain_of, make_executor, progress_bar, trial_seed
-from likeme.imitate import APPROACHES, Deed, Done, Seen, choose, look, perform, score
+from likeme.loops.explore import Executor, domain_of, make_executor, progress_bar
+from likeme.loops.imitate import APPROACHES, Deed, Done, Seen, choose, look, perform, score
+from likeme.loops.seen import watch_demonstration
 from likeme.robot import check_model_domain
-from likeme.seen import watch_demonstration
 
 __all__ = ["DemoRun", "ExecutedTable", "executed_table"]
 
@@ -121,8 +123,8 @@ def executed_table(model: Model, robot: Callable[[], Any], *, spec: Any = None,
                    strips: str | Path | None = None) -> ExecutedTable:
     """Run every approach on every demonstration ``executions`` times (see module doc),
     for ``kinds`` (default: all the domain's kinds). ``spec``: the robots' DomainSpec
-    (default: see ``likeme.explore.domain_of``). Robots: ``workers`` built by ``robot`` in
-    an ``executor`` (see ``likeme.explore.make_executor``), or an open ``pool``.
+    (default: see ``likeme.loops.explore.domain_of``). Robots: ``workers`` built by ``robot`` in
+    an ``executor`` (see ``likeme.loops.explore.make_executor``), or an open ``pool``.
     ``confidence`` as in ``decide``. ``strips``: a folder (created) for each
     demonstration's picture of what the robot saw (a cached watch without its picture
     is watched again)."""

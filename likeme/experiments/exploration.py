@@ -31,7 +31,7 @@ import numpy as np
 
 from likeme.core import Domain, Model, demonstrations
 from likeme.core.uncertainty.choose import DEFAULT_OBJECTIVE, choose_trials
-from likeme.explore.directed import DEFAULT_BATCH, DEFAULT_BELIEF, DEFAULT_PRIOR, Planner
+from likeme.loops.explore.directed import DEFAULT_BATCH, DEFAULT_BELIEF, DEFAULT_PRIOR, Planner
 
 __all__ = ["REFERENCE_TIE", "Bank", "StudyResult", "bank_from_records", "study",
            "study_figure", "study_table", "replay_order", "uniform_counts", "directed_counts",
@@ -171,7 +171,7 @@ def study(bank: Bank, *, per_row: Sequence[int] = STUDY_PER_ROW,
     """Uniform (``n`` trials per row for ``n`` in ``per_row``) vs directed exploration
     (for ``objective``, see likeme.core.uncertainty.choose) at the same total budgets, over
     ``seeds``; see the module docstring. ``prior``: the decisions' pseudo-count; ``belief``: the
-    directed choices' (a pseudo-count or "aimed", likeme.explore.directed)."""
+    directed choices' (a pseudo-count or "aimed", likeme.loops.explore.directed)."""
     d = bank.domain
     kinds = [d.kinds[k] for k in sorted({k for k, _, _ in bank.outcomes})]
     states = [d.states[s] for s in sorted({s for _, s, _ in bank.outcomes})]

@@ -18,7 +18,7 @@ import numpy as np
 from likeme.core import Model, demonstrations
 from likeme.experiments.calibration import binned
 from likeme.experiments.exploration import Bank, directed_counts, replay_order, uniform_counts
-from likeme.explore.directed import DEFAULT_BATCH, DEFAULT_PRIOR, Planner
+from likeme.loops.explore.directed import DEFAULT_BATCH, DEFAULT_PRIOR, Planner
 
 __all__ = ["Holdout", "holdout", "ReplayedECE", "replayed_ece"]
 

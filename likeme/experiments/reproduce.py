@@ -28,7 +28,7 @@ from likeme.experiments.figures import fig5, fig6
 from likeme.experiments.report import write_report
 from likeme.experiments.table1 import exploration_trials, predicted_table, write_table1
 from likeme.experiments.tidy_report import TidySummary, tidy_experiment, tidy_html, write_tidy
-from likeme.explore import (
+from likeme.loops.explore import (
     Executor,
     ExploreResult,
     domain_of,
@@ -37,7 +37,7 @@ from likeme.explore import (
     progress_bar,
     simulated_robot,
 )
-from likeme.explore.appearance_trials import samples_from_log
+from likeme.loops.explore.appearance_trials import samples_from_log
 from likeme.robot import check_model_domain
 
 __all__ = ["ReproduceResult", "reproduce", "model_from"]
@@ -91,7 +91,7 @@ def reproduce(*, out: str | Path, model: Model | str | Path | None = None,
     ``out/runs.jsonl`` and reused on the next call. robot / domain: the robot factory and
     the DomainSpec (or file) it speaks (default: the simulator, the paper's domain).
     Robots: ``workers`` in an ``executor`` (``local`` or ``ray`` at ``address``; see
-    ``likeme.explore.make_executor``) or an open ``pool``, shared by both stages.
+    ``likeme.loops.explore.make_executor``) or an open ``pool``, shared by both stages.
     prior: the Dirichlet pseudo-count (None: the model's own, 0 when exploring; ``"eb"``:
     fitted to the model's counts, likeme.core.learning.empirical_bayes);
     confidence: decisions also need the lower credible bound to clear tau. study_trials:

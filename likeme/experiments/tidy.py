@@ -22,8 +22,8 @@ robot's ground truth (``robot.state``: the scorer's, never the robot's). What th
 decides from is what its camera sees: the person's moves are one recording, watched by
 :func:`likeme.perception.scene_watch.watch_scene` (every move, each object's initial and
 final state and, with an appearance model, its kind), and after each of its own actions
-the loop looks at the table again (:class:`likeme.table_view.TableView`). The closed
-loop itself is :func:`likeme.tidy_loop.finish`, the one ``likeme imitate --scene`` runs.
+the loop looks at the table again (:class:`likeme.loops.table_view.TableView`). The closed
+loop itself is :func:`likeme.loops.tidy_loop.finish`, the one ``likeme imitate --scene`` runs.
 
 The robot acts on objects by name (the ``Robot`` protocol), so what was watched is
 matched to the names: the i-th move seen is the i-th object the person was asked to
@@ -48,11 +48,11 @@ from likeme.core.tidying.rules import UNCOVERED, RuleSet
 from likeme.core.tidying.scene import Scene, SceneObject
 from likeme.core.tidying.tidy import TidyPlanner
 from likeme.experiments.frame_list import FrameList
+from likeme.loops.table_view import TableView, has_camera
+from likeme.loops.tidy_loop import finish, first_look, rule_targets
 from likeme.perception.appearance import AppearanceModel
 from likeme.perception.scene_watch import SceneWatch, join_demonstrations, watch_scene
 from likeme.robot import true_state
-from likeme.table_view import TableView, has_camera
-from likeme.tidy_loop import finish, first_look, rule_targets
 
 __all__ = ["TidyCase", "TidyRun", "TIDY_APPROACHES", "tidy_cases", "run_case"]
 
@@ -81,7 +81,7 @@ class TidyRun:
     handed to the person), the robot's own ``actions``, the ``predicted`` P(complete)
     from the plan at the start, and ``explaining``: how many rules put every object the
     person moved where it was seen to end (rules only); ``sources``: how many steps'
-    states came from each source (``likeme.tidy_loop.SOURCES``); ``disagreements``: steps
+    states came from each source (``likeme.loops.tidy_loop.SOURCES``); ``disagreements``: steps
     whose state seen differs from the ground truth (recorded, never used)."""
 
     approach: str

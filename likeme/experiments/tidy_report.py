@@ -25,7 +25,7 @@ from likeme.base.files import write_atomic
 from likeme.core import Costs, Model
 from likeme.core.tidying.rules import RuleSet
 from likeme.experiments.tidy import TIDY_APPROACHES, TidyRun, run_case, tidy_cases
-from likeme.explore.appearance_trials import fit_appearance
+from likeme.loops.explore.appearance_trials import fit_appearance
 from likeme.perception.appearance import AppearanceModel
 
 __all__ = ["TidySummary", "tidy_experiment", "write_tidy"]

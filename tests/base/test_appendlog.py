@@ -13,7 +13,7 @@ import pytest
 from likeme.base.appendlog import AppendLog
 from likeme.base.errors import DataError, LockedError
 from likeme.experiments.cache import RunCache
-from likeme.explore.log import LogWriter, read_log
+from likeme.loops.explore.log import LogWriter, read_log
 
 # A writer in another process: takes the lock on argv[2] as argv[1] says, writes record
 # 0, says so, and holds the lock until its stdin closes -- then writes record 1.
@@ -21,7 +21,7 @@ _HOLDER = """
 import json, sys
 from likeme.base.appendlog import AppendLog
 from likeme.experiments.cache import RunCache
-from likeme.explore.log import LogWriter
+from likeme.loops.explore.log import LogWriter
 record = lambda t: {"kind": "pear", "state": "left", "action": "push_right",
                     "next_state": "right", "seed": 0, "trial": t}
 mode, path = sys.argv[1:]

@@ -11,7 +11,7 @@ from likeme.experiments.calibration import N_BINS, reliability, threshold_sweep
 from likeme.experiments.executed import DemoRun, ExecutedTable
 from likeme.experiments.exploration import bank_from_records, study
 from likeme.experiments.holdout import replayed_ece
-from likeme.imitate import Deed, Seen
+from likeme.loops.imitate import Deed, Seen
 
 
 def _executed(model, rate_of):

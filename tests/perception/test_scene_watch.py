@@ -7,7 +7,7 @@ import numpy as np
 import pytest
 
 from likeme.core.tidying.scene import Scene
-from likeme.explore.appearance_trials import collect_appearance, fit_appearance
+from likeme.loops.explore.appearance_trials import collect_appearance, fit_appearance
 from likeme.perception import load_recording, save_recording
 from likeme.perception.appearance import AppearanceModel
 from likeme.perception.scene_watch import join_demonstrations, watch_scene

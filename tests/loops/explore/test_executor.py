@@ -21,7 +21,7 @@ from executor_tasks import DOOMED, JOBS
 from test_explore import _canonical  # the log as a sorted set, apart from wall_seconds
 
 from likeme.base.errors import DataError, ExecutorError, UnknownNameError, WorldError
-from likeme.explore import IN_FLIGHT_PER_WORKER, explore, make_executor
+from likeme.loops.explore import IN_FLIGHT_PER_WORKER, explore, make_executor
 
 PLAN = {"kinds": ["pear"], "states": ["left"], "actions": ["push_right", "place_left"],
         "seed": 3}
@@ -47,8 +47,8 @@ def _plan_args(trials: int) -> list[str]:
 @pytest.fixture(scope="module", autouse=True)
 def loopback_only():
     """Every Ray process these tests start, in this process or a child, on loopback only
-    (set before Ray is first imported; see likeme.explore.ray_pool.LOOPBACK_ENV)."""
-    from likeme.explore.ray_pool import LOOPBACK_ENV
+    (set before Ray is first imported; see likeme.loops.explore.ray_pool.LOOPBACK_ENV)."""
+    from likeme.loops.explore.ray_pool import LOOPBACK_ENV
 
     old = os.environ.get(LOOPBACK_ENV)
     os.environ[LOOPBACK_ENV] = "0"
@@ -144,7 +144,7 @@ def test_killed_ray_driver_resumes_from_its_log_on_any_number_of_actors(
 def test_executed_table_on_ray_equals_the_local_one(ray_address):
     from likeme.core import learn
     from likeme.experiments.executed import executed_table
-    from likeme.explore import simulated_robot
+    from likeme.loops.explore import simulated_robot
 
     model, same = learn("gambit"), {"executions": 1, "kinds": ["chicken"], "seed": 4}
     local = executed_table(model, simulated_robot, workers=1, **same)

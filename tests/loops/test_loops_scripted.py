@@ -17,13 +17,13 @@ from likeme.base.errors import DataError
 from likeme.commands.imitate import story
 from likeme.core import evaluate, learn
 from likeme.experiments import reproduce
-from likeme.explore import RobotFactory, explore
-from likeme.imitate import imitate, watch_recording
+from likeme.loops.explore import RobotFactory, explore
+from likeme.loops.imitate import imitate, watch_recording
 from likeme.perception import look_at, save_recording
 from likeme.perception.synthetic import Demonstrator, Ellipsoid, demonstration, render
 from likeme.testing import ScriptedRobot
 
-ROOT = Path(__file__).resolve().parents[1]
+ROOT = Path(__file__).resolve().parents[2]
 ROBOT = "tests.robots:make"
 
 

@@ -15,7 +15,7 @@ from dataclasses import asdict, dataclass, replace
 from typing import Any
 
 from likeme.core import Costs, Plan, Planner
-from likeme.explore import OBJECT, perceive_state
+from likeme.loops.trial import OBJECT, perceive_state
 from likeme.perception import Background
 
 __all__ = ["Move", "Pursuit", "pursue", "ENDINGS"]

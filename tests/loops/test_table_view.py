@@ -1,11 +1,11 @@
-"""Looking again (likeme.table_view) on the scripted robot's ray-cast frames: names kept
+"""Looking again (likeme.loops.table_view) on the scripted robot's ray-cast frames: names kept
 from look to look, the object acted on found wherever it went, an object off the table
 seen as outside, an unseen untouched one kept where it was."""
 
 from __future__ import annotations
 
-from likeme.explore.appearance_trials import fit_appearance
-from likeme.table_view import TableView, has_camera
+from likeme.loops.explore.appearance_trials import fit_appearance
+from likeme.loops.table_view import TableView, has_camera
 from likeme.testing import ScriptedRobot
 
 ROBOT = ScriptedRobot()

@@ -10,7 +10,7 @@ from dataclasses import replace
 import pytest
 
 from likeme.core import Costs, decide, learn
-from likeme.imitate import APPROACHES, Seen, choose, imitate
+from likeme.loops.imitate import APPROACHES, Seen, choose, imitate
 from likeme.testing import ScriptedRobot
 
 

@@ -2,7 +2,7 @@
 the decisions the robot will have to make (likeme.core.uncertainty.value), instead of the same
 number of trials for every (kind, state, action).
 
-    from likeme.explore.directed import explore_directed
+    from likeme.loops.explore.directed import explore_directed
     result = explore_directed(log="explore.jsonl", budget=180, seed=0, workers=2)
 
 Two modes: *self-discovery* (every decision of the domain: each kind, start state and goal
@@ -28,24 +28,24 @@ from typing import Any
 import numpy as np
 
 from likeme.base.errors import DataError
+from likeme.base.seeds import trial_seed
 from likeme.core import Domain
 from likeme.core.decisions.inference import check_tau
 from likeme.core.learning.aimed_prior import AIMED, aimed_pseudocounts, aims
 from likeme.core.learning.transitions import check_model_prior
 from likeme.core.uncertainty.choose import DEFAULT_OBJECTIVE, check_objective, choose_trials
-from likeme.explore.executor import open_executor
-from likeme.explore.log import LogWriter, read_log, trial_key
-from likeme.explore.pool import RobotPool
-from likeme.explore.progress import progress_bar
-from likeme.explore.seeds import trial_seed
-from likeme.explore.setting import (
+from likeme.loops.explore.executor import open_executor
+from likeme.loops.explore.log import LogWriter, read_log, trial_key
+from likeme.loops.explore.pool import RobotPool
+from likeme.loops.explore.progress import progress_bar
+from likeme.loops.explore.setting import (
     check_header,
     check_names,
     domain_of,
     log_header,
     simulated_robot,
 )
-from likeme.explore.trial import TrialSpec, run_trial
+from likeme.loops.trial import TrialSpec, run_trial
 from likeme.robot import Robot
 
 __all__ = ["DEFAULT_BATCH", "DEFAULT_PRIOR", "DEFAULT_BELIEF", "plan_name", "explore_directed",

@@ -10,9 +10,9 @@ import numpy as np
 import pytest
 
 from likeme.core import Costs, Model, Planner, learn
-from likeme.explore import OBJECT, perceive_state, start_scene
-from likeme.imitate import imitate
-from likeme.pursue import ENDINGS, pursue
+from likeme.loops.imitate import imitate
+from likeme.loops.pursue import ENDINGS, pursue
+from likeme.loops.trial import OBJECT, perceive_state, start_scene
 from likeme.spec import load_domain
 from likeme.testing import ScriptedRobot
 

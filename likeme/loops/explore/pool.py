@@ -7,7 +7,7 @@ factory and keeps it for all the tasks it is given. With ``workers=1`` tasks run
 process, on one robot. Results come back as they finish, tagged with the task's index;
 determinism comes from the per-task seeds, not from the order. A worker that dies (or
 whose robot cannot be built) stops the run with a WorldError naming the jobs that were in
-flight, never a hang. This is the ``local`` Executor (see ``likeme.explore.executor``).
+flight, never a hang. This is the ``local`` Executor (see ``likeme.loops.explore.executor``).
 """
 
 from __future__ import annotations
@@ -23,7 +23,7 @@ from concurrent.futures.process import BrokenProcessPool
 from typing import Any
 
 from likeme.base.errors import WorldError
-from likeme.explore.executor import IN_FLIGHT_PER_WORKER, job_name
+from likeme.loops.explore.executor import IN_FLIGHT_PER_WORKER, job_name
 
 __all__ = ["RobotPool"]
 

@@ -1,7 +1,7 @@
 """The closed tidy loop: apply a rule to every object on the table, act or ask, look
 again, re-plan -- one loop for ``likeme imitate --scene`` and the tidy experiment.
 
-    from likeme.tidy_loop import tidy_scene
+    from likeme.loops.tidy_loop import tidy_scene
     episode = tidy_scene(model, robot, rules, scene, seed=0)
     for step in episode.steps: print(step.name, step.what, step.seen, step.truth)
 
@@ -18,7 +18,7 @@ from the start is asked for.
 
 The states the loop decides from are what the robot sees: on a robot with a camera
 (``observe``), after each action or hand-over it looks at the table again
-(:class:`likeme.table_view.TableView`: segmentation, each object's state by the domain's
+(:class:`likeme.loops.table_view.TableView`: segmentation, each object's state by the domain's
 regions, its kind by the appearance model when one is given, identities kept from look
 to look); on a robot without one, what its action reported (``Outcome.final_state``) or,
 after asking, the state the person was asked for. Each step records its ``source``
@@ -38,9 +38,9 @@ from likeme.core.tidying.rule_inference import RulePosterior, outcome_given_targ
 from likeme.core.tidying.rules import RuleSet
 from likeme.core.tidying.scene import Scene
 from likeme.core.tidying.tidy import TidyPlanner
+from likeme.loops.table_view import Look, TableView, has_camera
 from likeme.perception.appearance import AppearanceModel
 from likeme.robot import true_state
-from likeme.table_view import Look, TableView, has_camera
 
 __all__ = ["TidyStep", "TidyEpisode", "finish", "first_look", "tidy_scene", "question",
            "rule_targets", "SOURCES"]

@@ -1,7 +1,7 @@
 """Self-discovery (Algorithm 1): the robot tries every action from every start state,
 ``trials`` times per object kind, and logs what it sees happen.
 
-    from likeme.explore import explore
+    from likeme.loops.explore import explore
     result = explore(log="explore.jsonl", trials=10, seed=0, workers=2)
     result = explore(log="explore.jsonl", workers=64, executor="ray", address="auto")
     model = likeme.learn("explore.jsonl")
@@ -11,7 +11,7 @@ only the trials that are missing (a torn last line is cut off and redone), so th
 finished log equals one uninterrupted run, line for line once sorted, apart from
 ``wall_seconds``. Each trial's seed comes from (seed, kind, state, action, trial), so
 results depend neither on the order nor on the number of workers, nor on where they
-ran: local worker processes or Ray actors (``likeme.explore.executor``).
+ran: local worker processes or Ray actors (``likeme.loops.explore.executor``).
 """
 
 from __future__ import annotations
@@ -24,30 +24,35 @@ from pathlib import Path
 from typing import Any
 
 from likeme.base.errors import DataError
+from likeme.base.seeds import trial_seed
 from likeme.core import Domain
 from likeme.core.learning.experience import TRIAL_SEED_TAG
-from likeme.explore.crowded import check_distractors, crowded_task
-from likeme.explore.executor import (
+from likeme.loops.explore.crowded import check_distractors, crowded_task
+from likeme.loops.explore.executor import (
     EXECUTORS,
     IN_FLIGHT_PER_WORKER,
     Executor,
     make_executor,
     open_executor,
 )
-from likeme.explore.factory import RobotFactory, load_factory
-from likeme.explore.log import LogContents, LogWriter, read_log, trial_key
-from likeme.explore.pool import RobotPool
-from likeme.explore.progress import progress_bar
-from likeme.explore.seeds import trial_seed
-from likeme.explore.setting import check_header, check_names, domain_of, log_header, simulated_robot
-from likeme.explore.trial import OBJECT, TrialSpec, perceive_state, run_trial, start_scene
+from likeme.loops.explore.factory import RobotFactory, load_factory
+from likeme.loops.explore.log import LogContents, LogWriter, read_log, trial_key
+from likeme.loops.explore.pool import RobotPool
+from likeme.loops.explore.progress import progress_bar
+from likeme.loops.explore.setting import (
+    check_header,
+    check_names,
+    domain_of,
+    log_header,
+    simulated_robot,
+)
+from likeme.loops.trial import TrialSpec, run_trial
 from likeme.robot import Robot
 
 __all__ = [
-    "explore", "plan_trials", "ExploreResult", "TrialSpec", "RobotPool", "simulated_robot",
-    "Executor", "EXECUTORS", "IN_FLIGHT_PER_WORKER", "make_executor",
-    "trial_seed", "read_log", "run_trial", "perceive_state", "start_scene", "progress_bar",
-    "OBJECT", "RobotFactory", "load_factory", "log_header", "domain_of", "check_header",
+    "explore", "plan_trials", "ExploreResult", "RobotPool", "simulated_robot",
+    "Executor", "EXECUTORS", "IN_FLIGHT_PER_WORKER", "make_executor", "read_log",
+    "progress_bar", "RobotFactory", "load_factory", "log_header", "domain_of", "check_header",
     "check_names", "open_executor",
 ]
 
@@ -145,7 +150,7 @@ def explore(robot: Callable[[], Robot] = simulated_robot, *, log: str | Path,
     ``pool``: an open Executor to use instead (its factory and workers win). ``domain``:
     the DomainSpec (or file) the robots speak, recorded in the log's header (see
     :func:`domain_of`). ``distractors``: other objects on the table in every trial, and
-    ``appearance``: record appearance samples (see ``likeme.explore.crowded``)."""
+    ``appearance``: record appearance samples (see ``likeme.loops.explore.crowded``)."""
     spec = domain_of(robot, domain)
     log = Path(log)
     plan = plan_trials(spec.domain, kinds=kinds, states=states, actions=actions,

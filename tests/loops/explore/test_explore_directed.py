@@ -12,7 +12,7 @@ import pytest
 from likeme.core import DataError, Domain, learn
 from likeme.core.uncertainty.choose import choose_trials
 from likeme.core.uncertainty.value import row_values
-from likeme.explore.directed import Planner, check_belief, explore_directed
+from likeme.loops.explore.directed import Planner, check_belief, explore_directed
 from tests.one_decision import one_decision
 
 ARGS = dict(kinds=["chicken"], states=["left"], actions=["push_right", "place_right"],
@@ -148,7 +148,7 @@ def test_the_aimed_belief_writes_off_rows_that_aim_where_the_object_already_is()
     # rows stay: they are worth no trial, where the elsewhere pool alone leaves them some
     from likeme.core.learning.aimed_prior import aimed_pseudocounts, aims
     from likeme.core.uncertainty.choose import row_scores
-    from likeme.explore.directed import DEFAULT_PRIOR
+    from likeme.loops.explore.directed import DEFAULT_PRIOR
 
     dom = Domain.default()
     planner = Planner(dom, kinds=dom.kinds, states=dom.start_states, actions=dom.actions,

@@ -77,11 +77,11 @@ def make_executor(factory: Callable[[], Any], *, executor: str = "local", worker
         if address is not None:
             raise DataError(f"an address ({address!r}) is for the ray executor only; the "
                             "local executor runs on this machine")
-        from likeme.explore.pool import RobotPool
+        from likeme.loops.explore.pool import RobotPool
 
         return RobotPool(factory, workers=workers)
     if executor == "ray":
-        from likeme.explore.ray_pool import RayPool
+        from likeme.loops.explore.ray_pool import RayPool
 
         return RayPool(factory, workers=workers, address=address)
     raise UnknownNameError("executor", executor, EXECUTORS)

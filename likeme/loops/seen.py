@@ -18,7 +18,7 @@ from pathlib import Path
 from typing import Any
 
 from likeme.base.errors import FrameError
-from likeme.explore import OBJECT, perceive_state, start_scene
+from likeme.loops.trial import OBJECT, perceive_state, start_scene
 from likeme.perception import Background, Recording, load_recording, watch
 from likeme.perception.frames import Camera, Frame
 from likeme.perception.overlay import strip as overlay_strip

@@ -13,7 +13,7 @@ import time
 import pytest
 
 from likeme.core import learn
-from likeme.explore import explore
+from likeme.loops.explore import explore
 
 ARGS = ["--kinds", "chicken", "--states", "left", "--actions", "push_right", "place_right",
         "--trials", "6", "--seed", "11"]

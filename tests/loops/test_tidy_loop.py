@@ -1,4 +1,4 @@
-"""The closed tidy loop (likeme.tidy_loop) on the scripted robot: every step recorded,
+"""The closed tidy loop (likeme.loops.tidy_loop) on the scripted robot: every step recorded,
 the person's answer used when the robot asks, the job finished under the rule."""
 
 from __future__ import annotations
@@ -8,10 +8,10 @@ from pathlib import Path
 from likeme.core import learn
 from likeme.core.tidying.rules import RuleSet
 from likeme.core.tidying.scene import Scene
+from likeme.loops.tidy_loop import tidy_scene
 from likeme.testing import ScriptedRobot
-from likeme.tidy_loop import tidy_scene
 
-TIDY = Path(__file__).resolve().parents[1] / "examples" / "domains" / "tidy.toml"
+TIDY = Path(__file__).resolve().parents[2] / "examples" / "domains" / "tidy.toml"
 
 
 def _setup():
@@ -92,7 +92,7 @@ class _Blind:
 
 
 def _looks():
-    from likeme.explore.appearance_trials import fit_appearance
+    from likeme.loops.explore.appearance_trials import fit_appearance
 
     return fit_appearance(ScriptedRobot(domain=TIDY), trials=2, seed=4)
 

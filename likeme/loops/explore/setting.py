@@ -1,5 +1,5 @@
-"""The setting of an exploration, shared by the uniform (``likeme.explore.explore``) and the
-directed (``likeme.explore.directed``) one: the robots it runs on, the names it covers and
+"""The setting of an exploration, shared by the uniform (``likeme.loops.explore.explore``) and the
+directed (``likeme.loops.explore.directed``) one: the robots it runs on, the names it covers and
 the header its log starts with.
 
     spec = domain_of(simulated_robot)            # the DomainSpec the robots speak
@@ -17,7 +17,7 @@ from typing import Any
 from likeme.base.errors import DataError
 from likeme.core import Domain
 from likeme.core.learning.experience import LOG_FORMAT
-from likeme.explore.factory import RobotFactory
+from likeme.loops.explore.factory import RobotFactory
 from likeme.robot import Robot
 
 __all__ = ["simulated_robot", "domain_of", "check_names", "log_header", "check_header"]
@@ -54,7 +54,7 @@ def check_names(domain: Domain, what: str, given: Sequence[str] | None,
 
 def log_header(spec: Any, *, seed: int) -> dict[str, Any]:
     """The header line of a log explored in ``spec`` with base ``seed`` (which fixes every
-    trial's seed, checked by ``learn``; see likeme.explore.log)."""
+    trial's seed, checked by ``learn``; see likeme.loops.explore.log)."""
     return {"format": LOG_FORMAT, "source": spec.source, "digest": spec.digest,
             "seed": int(seed), "domain": spec.domain.to_dict(), "spec": spec.to_dict()}
 

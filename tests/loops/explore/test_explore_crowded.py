@@ -13,9 +13,9 @@ import pytest
 
 from likeme.base.errors import DataError
 from likeme.core import learn
-from likeme.explore import explore
-from likeme.explore.appearance_trials import collect_appearance, samples_from_log
-from likeme.explore.crowded import MAX_DISTRACTORS, distractors
+from likeme.loops.explore import explore
+from likeme.loops.explore.appearance_trials import collect_appearance, samples_from_log
+from likeme.loops.explore.crowded import MAX_DISTRACTORS, distractors
 from likeme.testing import ScriptedRobot
 
 KW = dict(kinds=["pear", "chicken"], actions=["push_right", "place_off_table"], trials=3,

@@ -3,7 +3,7 @@ imitate``, the executed Table I and the demo all run: the human demonstrates (or
 recording is watched), the robot perceives what happened, looks at its own object,
 infers the goal, decides, and then acts or asks the human, who then does it.
 
-    from likeme.imitate import imitate
+    from likeme.loops.imitate import imitate
     left, right = model.domain.start_states[:2]
     episode = imitate(model, robot, kind="pear", initial=left, final=right, tau=0.5, seed=0)
     episode.decision.action, episode.performer, episode.success
@@ -27,13 +27,14 @@ from __future__ import annotations
 from dataclasses import asdict, dataclass
 from typing import Any, NamedTuple
 
+from likeme.base.seeds import trial_seed
 from likeme.core import Costs, Decision, Model, Planner, decide
 from likeme.core.decisions.act_or_ask import PERCEPTION_UNCERTAIN, REASONS
 from likeme.core.decisions.pursuit import infer_goal
-from likeme.explore import OBJECT, perceive_state, start_scene, trial_seed
-from likeme.pursue import Move, pursue
+from likeme.loops.pursue import Move, pursue
+from likeme.loops.seen import Seen, watch_demonstration, watch_recording
+from likeme.loops.trial import OBJECT, perceive_state, start_scene
 from likeme.robot import check_model_domain, true_state
-from likeme.seen import Seen, watch_demonstration, watch_recording
 
 __all__ = ["APPROACHES", "Seen", "Deed", "Done", "Episode", "watch_demonstration",
            "watch_recording", "choose", "look", "perform", "imitate", "score"]
@@ -184,7 +185,7 @@ def imitate(model: Model, robot: Any, *, kind: str, initial: str | None = None,
     a Demonstrator) or give what was ``seen`` (e.g. :func:`watch_recording` of a recorded,
     unscripted demonstration). ``run``: which repetition (a fresh scene per run).
 
-    ``interactive`` runs the closed loop (:func:`likeme.pursue.pursue`): the planner's
+    ``interactive`` runs the closed loop (:func:`likeme.loops.pursue.pursue`): the planner's
     policy with ``costs`` (default: the paper's ``tau``, one step), executed step by step
     from what the robot perceives; ``steps`` lists every step and ``ended`` how it ended.
     ``confidence``: act only if the success's lower credible bound also clears ``tau``

@@ -28,7 +28,7 @@ from collections.abc import Callable, Iterator, Sequence
 from typing import Any
 
 from likeme.base.errors import ExecutorError, WorldError
-from likeme.explore.executor import IN_FLIGHT_PER_WORKER, job_name
+from likeme.loops.explore.executor import IN_FLIGHT_PER_WORKER, job_name
 
 __all__ = ["RayPool", "RAY_EXTRA"]
 

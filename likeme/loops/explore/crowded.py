@@ -5,13 +5,13 @@ other objects (``distractor1`` ... ``distractorK``) of the domain's kinds in its
 states, drawn from the trial's seed (so the same trial has the same distractors whatever
 the order, the workers or a resume); the robot's ``reset`` keeps objects apart, so they
 start away from the object tried. The final state of the object tried is read through
-the camera by :class:`likeme.table_view.TableView`, which tells it from the distractors
+the camera by :class:`likeme.loops.table_view.TableView`, which tells it from the distractors
 (the distractors were not acted on and should be where they were). The record lists the
 distractors (``"distractors": [[kind, state], ...]``); learning reads only the object
 tried, so it is unchanged.
 
 With ``appearance``, the frame before the action also yields appearance samples of the
-objects the robot knows (``likeme.explore.appearance_trials.labelled_features``) in the
+objects the robot knows (``likeme.loops.explore.appearance_trials.labelled_features``) in the
 record's ``"appearance"`` key, for ``likeme fit-appearance --log``.
 """
 
@@ -25,11 +25,11 @@ from typing import Any
 import numpy as np
 
 from likeme.base.errors import DataError
-from likeme.explore.appearance_trials import RECORD_KEY, labelled_features
-from likeme.explore.seeds import trial_seed
-from likeme.explore.trial import OBJECT, TrialSpec, perceive_state, run_trial, trial_record
+from likeme.base.seeds import trial_seed
+from likeme.loops.explore.appearance_trials import RECORD_KEY, labelled_features
+from likeme.loops.table_view import TableView
+from likeme.loops.trial import OBJECT, TrialSpec, perceive_state, run_trial, trial_record
 from likeme.robot import Robot
-from likeme.table_view import TableView
 
 __all__ = ["distractors", "run_crowded_trial", "crowded_task", "check_distractors",
            "MAX_DISTRACTORS", "DISTRACTOR_TAG"]

@@ -8,7 +8,7 @@ import time
 from typing import Any
 
 from likeme.base.errors import DataError
-from likeme.explore import TrialSpec
+from likeme.loops.trial import TrialSpec
 
 __all__ = ["JOBS", "die_at", "fail_at", "record_start"]
 

@@ -10,8 +10,8 @@ import sys
 import pytest
 
 from likeme.base.errors import DataError
-from likeme.explore import trial_seed
-from likeme.explore.log import LogWriter, read_log
+from likeme.base.seeds import trial_seed
+from likeme.loops.explore.log import LogWriter, read_log
 
 
 def _record(trial: int) -> dict:
@@ -90,7 +90,7 @@ def test_missing_log_is_empty(tmp_path):
 
 def test_trial_seed_is_stable_across_processes():
     here = trial_seed(3, "explore", "pear", "left", "push_right", 4)
-    code = ("from likeme.explore.seeds import trial_seed;"
+    code = ("from likeme.base.seeds import trial_seed;"
             "print(trial_seed(3, 'explore', 'pear', 'left', 'push_right', 4))")
     env = dict(os.environ, PYTHONHASHSEED="12345")
     there = subprocess.run([sys.executable, "-c", code], env=env, capture_output=True,
@@ -111,7 +111,7 @@ def _explore_record(seed: int, kind: str, state: str, action: str, trial: int) -
 
 @pytest.mark.parametrize("where", [0, 1, 2])
 def test_a_log_is_one_experiment_wherever_the_other_seed_is(tmp_path, where):
-    from likeme.explore import explore
+    from likeme.loops.explore import explore
 
     log = tmp_path / "log.jsonl"
     keys = [("pear", "left", "push_right", t) for t in range(3)]
@@ -126,7 +126,7 @@ def test_a_log_is_one_experiment_wherever_the_other_seed_is(tmp_path, where):
 
 
 def test_a_trial_twice_in_a_log_is_refused(tmp_path):
-    from likeme.explore import explore
+    from likeme.loops.explore import explore
 
     log = tmp_path / "log.jsonl"
     rec = _explore_record(0, "pear", "left", "push_right", 0)

@@ -28,7 +28,7 @@ from typing import Any
 import numpy as np
 
 from likeme.base.errors import DataError
-from likeme.explore.log import read_log
+from likeme.loops.explore.log import read_log
 from likeme.perception.appearance import DEFAULT_MIN_P, FEATURES, AppearanceModel
 from likeme.perception.appearance import appearance_features as _features
 from likeme.perception.background import Background
