@@ -6,7 +6,7 @@ Models, all from the exploration bank of benchmarks/exploration.py (seed 1000):
 - uniform: the bank's trials 0..9 of every row (exactly ``likeme explore --trials 10
   --seed 1000``, whose trial seeds they are);
 - directed: the bank replayed in trial order by the directed planner (exactly ``likeme
-  explore --budget 360 --seed 1000``, with ``--belief`` its ``--prior``: the same choices
+  explore --budget 360 --seed 1000``, with the same ``--belief``: the same choices
   see the same outcomes);
 each decided with prior 0 (the paper) and ``--prior eb`` (likeme.core.learning.empirical_bayes).
 Executions: 40 per demonstration on the simulator, cached in ``--runs`` and shared by all

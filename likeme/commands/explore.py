@@ -52,10 +52,12 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
                              "'unsure' decision)")
     parser.add_argument("--batch", type=int, default=None,
                         help="with --budget: trials chosen per round (default 4)")
-    parser.add_argument("--prior", default=None, metavar="P",
+    parser.add_argument("--belief", default=None, metavar="P",
                         help="with --budget: Dirichlet pseudo-count of the belief the choices "
                              "are made with, or 'aimed' (default: each action's aimed state "
                              "as the prior mean, strength by empirical Bayes; 0.5 elsewhere)")
+    # --prior is the decision prior of learn, infer and evaluate; here it names --belief.
+    parser.add_argument("--prior", dest="old_prior", default=None, help=argparse.SUPPRESS)
     parser.add_argument("--objective", default=None, metavar="OBJ",
                         help="with --budget: what the trials serve: 'success' (default; the "
                              "decisions' expected success) or 'correct' (the chance each "
@@ -100,10 +102,14 @@ def _explore(args: argparse.Namespace) -> Any:
     from likeme.loops.explore import explore
     from likeme.loops.explore.directed import DEFAULT_BATCH, DEFAULT_BELIEF, explore_directed
 
+    if args.old_prior is not None:
+        raise DataError("explore has no --prior: the belief a directed exploration chooses "
+                        f"with is --belief (e.g. --belief {args.old_prior}); --prior is the "
+                        "decision prior of learn, infer and evaluate")
     if args.workers < 1:
         raise DataError(f"--workers must be >= 1, got {args.workers}")
     if args.budget is None:
-        for flag in ("decision", "batch", "prior", "objective"):
+        for flag in ("decision", "batch", "belief", "objective"):
             if getattr(args, flag) is not None:
                 raise DataError(f"--{flag} needs --budget (directed exploration)")
         return explore(robot_factory(args), log=args.log, kinds=args.kinds, states=args.states,
@@ -119,7 +125,7 @@ def _explore(args: argparse.Namespace) -> Any:
         actions=args.actions, focus=None if args.decision is None else tuple(args.decision),
         seed=args.seed, workers=args.workers,
         batch=DEFAULT_BATCH if args.batch is None else args.batch,
-        prior=DEFAULT_BELIEF if args.prior is None else args.prior, tau=args.tau,
+        prior=DEFAULT_BELIEF if args.belief is None else args.belief, tau=args.tau,
         objective=DEFAULT_OBJECTIVE if args.objective is None else args.objective,
         progress=not args.quiet)
 

@@ -38,7 +38,8 @@ from likeme.core.learning.empirical_bayes import PRIOR_RANGE, maximise_log, row_
 
 __all__ = ["AIMED", "aims", "aimed_pseudocounts"]
 
-#: The ``--prior`` value of a directed exploration's belief that asks for the aimed prior.
+#: The value of a model's ``--prior`` or a directed exploration's ``--belief`` that asks for
+#: the aimed prior.
 AIMED = "aimed"
 
 

@@ -55,7 +55,7 @@ __all__ = ["DEFAULT_BATCH", "DEFAULT_PRIOR", "DEFAULT_BELIEF", "plan_name", "exp
 #: keep two workers busy (rounds are fixed by this, never by the number of workers).
 DEFAULT_BATCH = 4
 #: Pseudo-count of the exploration's own belief where the aimed prior gives none, and the
-#: usual numeric ``--prior`` (Jeffreys: 1/2 per next state): with 0, one success would make
+#: usual numeric ``--belief`` (Jeffreys: 1/2 per next state): with 0, one success would make
 #: a row certain and it would never be tried again.
 DEFAULT_PRIOR = 0.5
 #: The belief a directed exploration chooses with unless told: the aimed prior with its stay
@@ -148,9 +148,9 @@ class Planner:
 
 
 def check_belief(prior: object) -> float | str:
-    """A directed exploration's ``--prior``: AIMED, or a pseudo-count >= 0 (DataError
+    """A directed exploration's ``--belief``: AIMED, or a pseudo-count >= 0 (DataError
     listing both): the values a model's prior takes (check_model_prior)."""
-    return check_model_prior(prior, flag="--prior")
+    return check_model_prior(prior, flag="--belief")
 
 
 def _check(budget: object, batch: object) -> tuple[int, int]:
@@ -278,7 +278,7 @@ def explore_directed(robot: Callable[[], Robot] | None = None, *, log: str | Pat
                 logged = [trial_key(r) for r in records[len(before):] if r.get("plan") == plan]
                 if [tuple(s) for s in specs[:have]] != logged:
                     raise DataError(f"{log}: round {rnd} of {plan!r} is not what this "
-                                    "--budget/--batch/--prior/--tau/--objective would "
+                                    "--budget/--batch/--belief/--tau/--objective would "
                                     "choose; rerun with the settings that wrote it or give "
                                     "a new --log")
                 new = _run_round(specs, have, pool=active, writer=writer, seed=seed,

@@ -90,7 +90,7 @@ def test_choices_depend_only_on_the_counts(prior):
 
 def test_a_belief_is_a_pseudo_count_or_aimed():
     assert check_belief("aimed") == "aimed" and check_belief("0.5") == 0.5
-    with pytest.raises(DataError, match="--prior must be a finite number >= 0 or aimed, got 'eb'"):
+    with pytest.raises(DataError, match="--belief must be a finite number >= 0 or aimed, got 'eb'"):
         check_belief("eb")
 
 
@@ -174,3 +174,17 @@ def test_the_aimed_belief_writes_off_rows_that_aim_where_the_object_already_is()
     picks = planner.choose(records, 4)
     assert not any(own[dom.index("kind", p.kind), dom.index("state", p.state),
                        dom.index("action", p.action)] for p in picks)
+
+
+def test_explore_names_its_belief_belief_and_points_prior_there(tmp_path, capsys):
+    """explore's belief is --belief; --prior (the decision prior of learn, infer and
+    evaluate) is one line naming --belief, exit 2, before any trial runs."""
+    from likeme.cli import main
+
+    log = tmp_path / "x.jsonl"
+    assert main(["explore", "--budget", "4", "--prior", "1", "--log", str(log)]) == 2
+    err = capsys.readouterr().err.strip()
+    assert err.count("\n") == 0 and "--belief 1" in err and "--prior" in err, err
+    assert main(["explore", "--trials", "1", "--belief", "1", "--log", str(log)]) == 2
+    assert "--belief needs --budget" in capsys.readouterr().err
+    assert not log.exists()
