@@ -11,10 +11,10 @@ from typing import TYPE_CHECKING, Any
 from likeme.commands import belief
 from likeme.commands.costflags import add_cost_arguments, costs_from_args
 from likeme.commands.robot_options import add_robot_options, robot_factory
-from likeme.core.act_or_ask import PERCEPTION_UNCERTAIN, REASONS
+from likeme.core.decisions.act_or_ask import PERCEPTION_UNCERTAIN, REASONS
 
 if TYPE_CHECKING:
-    from likeme.imitate import Episode
+    from likeme.loops.imitate import Episode
 
 HELP = "watch a (simulated or recorded) human, infer the goal, then imitate it or ask for help"
 
@@ -107,7 +107,7 @@ def story(ep: Episode) -> list[str]:
 
 def _scripted(args: argparse.Namespace, spec: Any) -> dict[str, Any]:
     """The scripted human's demonstration, defaults from the domain."""
-    from likeme.core.errors import UnknownNameError
+    from likeme.base.errors import UnknownNameError
 
     dom = spec.domain
     initial = args.initial or dom.start_states[0]
@@ -122,9 +122,9 @@ def _scripted(args: argparse.Namespace, spec: Any) -> dict[str, Any]:
 
 
 def run(args: argparse.Namespace) -> int:
-    from likeme.core.errors import DataError
+    from likeme.base.errors import DataError
     from likeme.experiments import model_from
-    from likeme.imitate import imitate, watch_recording
+    from likeme.loops.imitate import imitate, watch_recording
     from likeme.robot import check_model_domain
 
     prior, confidence = belief.check(args)
@@ -184,8 +184,8 @@ def run(args: argparse.Namespace) -> int:
 
 def _run_scene(args: argparse.Namespace, factory: Any, model: Any, costs: Any,
                spec: Any) -> int:
+    from likeme.base.errors import DataError
     from likeme.commands.scene_imitate import imitate_scene, print_episode
-    from likeme.core.errors import DataError
 
     given = [f for f, v in (("--kind", args.kind), ("--from", args.initial),
                             ("--to", args.final), ("--recording", args.recording),
@@ -209,7 +209,7 @@ def _settle(args: argparse.Namespace, episode: Episode, tau: float, prior: float
             factory: Any) -> tuple[list[str], Any]:
     """Directed trials for an unsure decision; the lines told and the relearned model."""
     from likeme.core import learn
-    from likeme.explore.directed import DEFAULT_BELIEF, explore_directed
+    from likeme.loops.explore.directed import DEFAULT_BELIEF, explore_directed
 
     d = episode.decision
     result = explore_directed(factory, log=args.model, budget=args.budget,
