@@ -28,7 +28,7 @@ demo: $(STAMP_RUN)
 	$(VENV)/bin/likeme demo --out likeme-report
 
 test: $(STAMP_TEST)
-	$(VENV)/bin/ruff check likeme tests benchmarks examples
+	$(VENV)/bin/ruff check likeme tests benchmarks examples docs
 	$(PY) -m pytest
 
 bench: $(STAMP_TEST)

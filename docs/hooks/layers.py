@@ -20,10 +20,15 @@ TEST = Path("tests") / "test_layers.py"
 def _constants(path: Path) -> dict[str, object]:
     found: dict[str, object] = {}
     for node in ast.parse(path.read_text(encoding="utf-8")).body:
-        target = node.target if isinstance(node, ast.AnnAssign) else (
-            node.targets[0] if isinstance(node, ast.Assign) else None)
+        target: ast.expr
+        if isinstance(node, ast.AnnAssign) and node.value is not None:
+            target, value = node.target, node.value
+        elif isinstance(node, ast.Assign):
+            target, value = node.targets[0], node.value
+        else:
+            continue
         if isinstance(target, ast.Name) and target.id in ("LAYERS", "THIRD_PARTY"):
-            found[target.id] = ast.literal_eval(node.value)  # type: ignore[arg-type]
+            found[target.id] = ast.literal_eval(value)
     return found
 
 

@@ -6,7 +6,6 @@ from __future__ import annotations
 
 import importlib
 import re
-from pathlib import Path
 
 from tests.docs.conftest import ROOT
 
