@@ -115,5 +115,8 @@ def test_the_api_reference_has_every_public_module(built_site: Path) -> None:
     for name, _, _ in found:
         page = built_site / "reference" / "api" / name / "index.html"
         assert page.exists(), name
-    decide = (built_site / "reference/api/likeme.core.decide/index.html").read_text("utf-8")
-    assert 'id="likeme.core.decide.decide"' in decide
+    where = next(n for n, _, _ in found if n.endswith(".decide"))   # the module of decide
+    page = (built_site / "reference/api" / where / "index.html").read_text("utf-8")
+    assert f'id="{where}.decide"' in page
+    core = (built_site / "reference/api/likeme.core/index.html").read_text("utf-8")
+    assert f'href="../{where}/#{where}.decide"' in core   # the package links to it
