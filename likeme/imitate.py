@@ -27,6 +27,7 @@ from __future__ import annotations
 from dataclasses import asdict, dataclass
 from typing import Any, NamedTuple
 
+from likeme.boundary import checked
 from likeme.core import Costs, Decision, Model, Planner, decide
 from likeme.core.act_or_ask import PERCEPTION_UNCERTAIN, REASONS
 from likeme.core.pursuit import infer_goal
@@ -189,6 +190,7 @@ def imitate(model: Model, robot: Any, *, kind: str, initial: str | None = None,
     from what the robot perceives; ``steps`` lists every step and ``ended`` how it ended.
     ``confidence``: act only if the success's lower credible bound also clears ``tau``
     (the one-step rule of ``choose``, also for ``interactive``: the bound is one action's)."""
+    robot = checked(robot)
     check_model_domain(model.domain, robot.domain)
     dom = model.domain
     dom.index("kind", kind)

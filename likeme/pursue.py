@@ -14,6 +14,7 @@ from collections.abc import Callable
 from dataclasses import asdict, dataclass, replace
 from typing import Any
 
+from likeme.boundary import checked
 from likeme.core import Costs, Plan, Planner
 from likeme.explore import OBJECT, perceive_state
 from likeme.perception import Background
@@ -65,6 +66,7 @@ def pursue(robot: Any, planner: Planner, *, kind: str, goal: str, costs: Costs,
 
     ``human(state, target)`` asks the human to move the object from ``state`` to
     ``target``; ``truth()`` is the robot's ground truth for the object (or None)."""
+    robot = checked(robot)
     d = planner.domain
     k, g = d.index("kind", kind), d.index("goal", goal)
     first = planner.plan(kind=kind, current=current, goal=goal, costs=costs)

@@ -32,6 +32,7 @@ from collections.abc import Callable, Collection, Mapping
 from dataclasses import dataclass, replace
 from typing import Any
 
+from likeme.boundary import checked
 from likeme.core import Costs, Model
 from likeme.core.errors import FrameError
 from likeme.core.rule_inference import RulePosterior, outcome_given_target, rule_posterior
@@ -221,6 +222,7 @@ def tidy_scene(model: Model, robot: Any, rules: RuleSet, scene: Scene, *,
     states): asked about likewise, even when they seem to be where the rule wants them.
     ``appearance``: the kinds' looks, for telling objects apart in the loop's looks;
     ``camera``: False to go by the actions' reports even on a robot with a camera."""
+    robot = checked(robot)
     costs = costs or Costs()
     motion = motion or robot.domain.motion(lifted=True) or model.domain.motions[0]
     robot.reset({o.name: (o.kind, o.final) for o in scene.objects}, seed=seed)

@@ -20,6 +20,7 @@ LAYERS = {
     "likeme.spec": 1,
     "likeme.perception": 2,
     "likeme.robot": 3,
+    "likeme.boundary": 3,  # every value a robot returns, checked where it enters
     "likeme.world": 4,
     "likeme.table_view": 4,  # re-perceiving named objects through the robot's camera
     "likeme.explore": 5,

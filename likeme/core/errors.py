@@ -17,6 +17,7 @@ __all__ = [
     "FrameError",
     "CameraError",
     "WorldError",
+    "RobotError",
     "ExecutorError",
     "LockedError",
     "os_error_text",
@@ -64,6 +65,12 @@ class CameraError(LikemeError, ValueError):
 
 class WorldError(LikemeError, RuntimeError):
     """The simulated world was asked something it cannot do (unknown object, bad scene)."""
+
+
+class RobotError(WorldError):
+    """A robot raised inside one of its calls, or returned what the Robot protocol does not
+    allow (a state outside its domain, a frame of the wrong shape); the message names the
+    robot's factory, the call and the trial."""
 
 
 class ExecutorError(LikemeError, RuntimeError):

@@ -25,6 +25,7 @@ import gymnasium as gym
 import numpy as np
 from gymnasium import spaces
 
+from likeme.boundary import checked
 from likeme.core import Domain
 from likeme.core.errors import DataError
 from likeme.explore import OBJECT, perceive_state, simulated_robot, start_scene
@@ -74,7 +75,7 @@ class TabletopEnv(gym.Env):
             raise DataError(f"max_steps must be >= 1, got {max_steps!r}")
         factory: Callable[[], Any] = robot if callable(robot) else (lambda: robot)
         self._own_robot = robot is None or callable(robot)
-        self.robot = simulated_robot() if robot is None else factory()
+        self.robot = checked(simulated_robot() if robot is None else factory())
         self.domain = _domain(self.robot, domain)
         if ask_cost is not None and not self.domain.motions:
             raise DataError("ask_cost given but the domain has no demonstration motions for "

@@ -16,10 +16,14 @@ import sys
 from pathlib import Path
 from typing import Any
 
-from likeme.core.errors import DataError, DomainError
+from likeme.boundary import CheckedRobot, checked
+from likeme.core.errors import DataError, DomainError, LikemeError, RobotError
 from likeme.robot import Robot
 
 __all__ = ["RobotFactory", "load_factory"]
+
+#: What a factory's product must have before it is a robot at all.
+_MEMBERS = ("domain", "camera", "reset", "act", "observe", "observe_background")
 
 
 def load_factory(text: str) -> Any:
@@ -63,27 +67,47 @@ class RobotFactory:
             return Tabletop
         return load_factory(self.robot)
 
-    def _build(self) -> Robot:
+    @property
+    def name(self) -> str:
+        """The factory as errors name it: ``MODULE:FACTORY`` (the simulator's too)."""
+        return self.robot or "likeme.world:Tabletop"
+
+    def _build(self) -> CheckedRobot:
         make = self._callable()
-        if self.domain is None:
-            return make()
+        kwargs = {} if self.domain is None else {"domain": self.domain}
+        if kwargs:
+            try:
+                inspect.signature(make).bind(**kwargs)
+            except TypeError:
+                raise DataError(f"--robot {self.robot}: the factory takes no domain= keyword, "
+                                f"and --domain {self.domain} needs one (FACTORY(domain=FILE))"
+                                ) from None
+            except ValueError:  # a builtin without a signature: just call it
+                pass
+        call = "FACTORY(domain=...)" if kwargs else "FACTORY()"
         try:
-            inspect.signature(make).bind(domain=self.domain)
-        except TypeError:
-            raise DataError(f"--robot {self.robot}: the factory takes no domain= keyword, and "
-                            f"--domain {self.domain} needs one (FACTORY(domain=FILE))") from None
-        except ValueError:  # a builtin without a signature: just call it
-            pass
-        return make(domain=self.domain)
+            robot = make(**kwargs)
+        except LikemeError:
+            raise
+        except Exception as exc:  # noqa: BLE001 - whatever a factory raises is its error
+            text = " ".join(str(exc).split()) or "(no message)"
+            raise RobotError(f"robot {self.name}: building it ({call}) raised "
+                             f"{type(exc).__name__}: {text}") from None
+        missing = [m for m in _MEMBERS if not hasattr(robot, m)]
+        if missing:
+            raise RobotError(f"robot {self.name}: {call} returned a {type(robot).__name__} "
+                             f"without {', '.join(missing)} (a Robot has "
+                             f"{', '.join(_MEMBERS)})")
+        return checked(robot, name=self.name)
 
     def __call__(self) -> Robot:
         robot = self._build()
-        spec = getattr(robot, "domain", None)
+        spec = robot.domain
         if self.domain is not None and getattr(spec, "digest", None) != self.spec().digest:
             raise DomainError(f"--robot {self.robot}: the robot built with domain="
                               f"{self.domain} speaks another domain "
                               f"({getattr(spec, 'source', spec)!r})")
-        return robot
+        return robot  # type: ignore[return-value]  # a CheckedRobot is a Robot
 
     def spec(self) -> Any:
         """The DomainSpec the robots speak (a robot without --domain is built once to ask)."""

@@ -22,12 +22,15 @@ from concurrent.futures import FIRST_COMPLETED, Future, ProcessPoolExecutor, wai
 from concurrent.futures.process import BrokenProcessPool
 from typing import Any
 
-from likeme.core.errors import WorldError
+from likeme.boundary import checked
+from likeme.core.errors import LikemeError, WorldError
 from likeme.explore.executor import IN_FLIGHT_PER_WORKER, job_name
 
 __all__ = ["RobotPool"]
 
 _ROBOT: Any = None
+#: Why this worker has no robot (its factory raised): every task it is given raises it.
+_BUILD_ERROR: LikemeError | None = None
 
 
 def _exit_with_parent() -> None:
@@ -39,13 +42,18 @@ def _exit_with_parent() -> None:
 
 
 def _init_worker(factory: Callable[[], Any]) -> None:
-    global _ROBOT
+    global _ROBOT, _BUILD_ERROR
     signal.signal(signal.SIGINT, signal.SIG_IGN)  # the parent handles Ctrl-C
     threading.Thread(target=_exit_with_parent, daemon=True).start()
-    _ROBOT = factory()
+    try:  # a factory's error goes to the parent as one error, not a worker's traceback
+        _ROBOT = checked(factory())
+    except LikemeError as exc:
+        _BUILD_ERROR = exc
 
 
 def _call(index: int, task: Callable[..., Any], args: tuple[Any, ...]) -> tuple[int, Any]:
+    if _BUILD_ERROR is not None:
+        raise _BUILD_ERROR
     return index, task(_ROBOT, *args)
 
 
@@ -73,7 +81,7 @@ class RobotPool:
             return
         if self.workers == 1:
             if self._robot is None:
-                self._robot = self.factory()
+                self._robot = checked(self.factory())
             for index, args in enumerate(jobs):
                 yield index, task(self._robot, *args)
             return

@@ -27,7 +27,8 @@ from collections import deque
 from collections.abc import Callable, Iterator, Sequence
 from typing import Any
 
-from likeme.core.errors import ExecutorError, WorldError
+from likeme.boundary import checked
+from likeme.core.errors import ExecutorError, LikemeError, WorldError
 from likeme.explore.executor import IN_FLIGHT_PER_WORKER, job_name
 
 __all__ = ["RayPool", "RAY_EXTRA"]
@@ -107,12 +108,21 @@ class _RobotActor:
     """The Ray actor: one robot, built from the factory when the actor starts."""
 
     def __init__(self, factory: Callable[[], Any]) -> None:
-        self.robot = factory()
+        self.robot: Any = None
+        self.error: LikemeError | None = None
+        try:  # a factory's error reaches the driver as itself, not as a dead actor
+            self.robot = checked(factory())
+        except LikemeError as exc:
+            self.error = exc
 
     def ready(self) -> str:
+        if self.error is not None:
+            raise self.error
         return _version()
 
     def call(self, task: Callable[..., Any], args: tuple[Any, ...]) -> Any:
+        if self.error is not None:
+            raise self.error
         return task(self.robot, *args)
 
 
@@ -165,6 +175,11 @@ class RayPool:
                                 "have no free CPUs ('ray status' shows them)")
         try:
             versions = set(ray.get(done))
+        except ray.exceptions.RayTaskError as exc:
+            cause = getattr(exc, "cause", None)
+            if isinstance(cause, LikemeError):
+                raise cause from None
+            raise self._start_error(exc) from None
         except ray.exceptions.RayError as exc:
             raise self._start_error(exc) from None
         if versions != {_version()}:
