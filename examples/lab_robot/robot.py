@@ -20,7 +20,7 @@ from typing import Any
 
 import numpy as np
 
-from examples.lab_robot.camera import SKIN_RGB, FLOOR_Z, Prism, overhead_camera, render
+from examples.lab_robot.camera import FLOOR_Z, SKIN_RGB, Prism, overhead_camera, render
 from likeme.core.errors import UnknownNameError
 from likeme.perception import Camera, Frame
 from likeme.robot import Outcome
