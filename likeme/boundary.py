@@ -38,12 +38,13 @@ def robot_name(robot: Any) -> str:
     return f"{kind.__module__}:{kind.__qualname__}"
 
 
-def checked(robot: Any, *, name: str | None = None) -> CheckedRobot:
+def checked(robot: Any, *, name: str | None = None, hint: bool = True) -> CheckedRobot:
     """``robot`` behind the boundary (itself when it already is); ``name``: the factory
-    it was built by, as errors will name it (default ``module:Class``)."""
+    it was built by, as errors will name it (default ``module:Class``); ``hint``: end
+    errors with how to check the robot."""
     if isinstance(robot, CheckedRobot):
         return robot
-    return CheckedRobot(robot, name=name or robot_name(robot))
+    return CheckedRobot(robot, name=name or robot_name(robot), hint=hint)
 
 
 def _number(value: object) -> bool:
@@ -55,9 +56,10 @@ class CheckedRobot:
     """A robot whose every returned value is checked (see the module). Attributes that
     are not part of the protocol (``close``, a simulator's own) pass straight through."""
 
-    def __init__(self, robot: Any, *, name: str) -> None:
+    def __init__(self, robot: Any, *, name: str, hint: bool = True) -> None:
         self._robot = robot
         self.factory_name = name
+        self._hint = hint
         self._scene: dict[str, list[Any]] = {}   # name -> [kind, state now]
         self._seed: int | None = None
         self._action: tuple[str, str, Any] | None = None   # object, action, state before
@@ -176,8 +178,8 @@ class CheckedRobot:
             self._fail(call, f"raised {type(exc).__name__}: {text}")
 
     def _fail(self, call: str, problem: str) -> None:
-        raise RobotError(f"robot {self.factory_name}: {call} {problem} ({self._trial()}); "
-                         f"'likeme check-robot {self.factory_name}' checks a robot")
+        hint = f"; 'likeme check-robot {self.factory_name}' checks a robot" if self._hint else ""
+        raise RobotError(f"robot {self.factory_name}: {call} {problem} ({self._trial()}){hint}")
 
     def _trial(self) -> str:
         """The trial the call was part of, in words."""

@@ -23,7 +23,7 @@ COMMANDS: tuple[str, ...] = (
     "learn", "infer", "evaluate", "show",
     "watch", "look", "fit-appearance",
     "explore", "imitate", "reproduce", "demo",
-    "export", "export-lerobot", "import-bag",
+    "export", "export-lerobot", "import-bag", "check-robot",
 )
 
 

@@ -1,37 +1,43 @@
-"""check_robot: does a robot conform to ``likeme.robot.Robot``? (In the spirit of
-Gymnasium's ``check_env``.) It raises :class:`ConformanceError` naming the first problem
-it finds and returns None when there is none.
+"""check_robot: does a robot conform to ``likeme.robot.Robot``, and do its camera, its
+ground truth and its reports agree? (In the spirit of Gymnasium's ``check_env``.) It
+raises :class:`ConformanceError` naming the first problem and returns a
+:class:`Conformance` (what it ran) when there is none.
 
     from likeme.testing import check_robot
-    check_robot(MyRobot())
+    check_robot(MyRobot(), trials=3)          # or: likeme check-robot mylab.robot:make
 
 What it checks, in order: the protocol's members; the domain (a DomainSpec that survives
-its JSON round trip); the camera (valid calibration); frames (RGB-D of the camera's size,
-mostly valid depth); reset (the ground truth, when offered, says the state asked for, and
-perception sees the object there); every action's Outcome (a state of the domain, a known
-reason, times >= 0, the ground truth agrees); determinism (the same seed gives the same
-frames and outcomes, bit for bit); and, for a Demonstrator, a demonstration's frames.
+its JSON round trip); the camera (a valid calibration); then every kind x start state x
+action, ``trials`` seeds each, every call through likeme's boundary
+(``likeme.boundary``: a state outside the domain, a bad frame, an exception is the call
+named); the ground-truth hook against the robot's own reports (the state it was reset
+to, each Outcome's final state); the colours the camera sees against the kinds' ``rgba``
+(frames sent as BGR); whether perception sees each kind at all; the camera's reading
+against the ground truth, per kind and state (at most MAX_MISREAD of a state's readings
+may differ: objects resting on a line between states); determinism (the same seed gives
+the same frames and outcomes, bit for bit); and, for a Demonstrator, every motion from
+every start state watched back as what was shown.
 """
 
 from __future__ import annotations
 
-import math
+import time
 from collections.abc import Sequence
+from dataclasses import dataclass
 from typing import Any
 
-import numpy as np
-
-from likeme.core.errors import CameraError, FrameError, LikemeError
-from likeme.perception import Background, Camera, Frame, detect, validate_frame
-from likeme.robot import REASONS, Outcome, true_state
+from likeme.boundary import checked
+from likeme.core.errors import CameraError, LikemeError
+from likeme.perception import Camera
 from likeme.spec import DomainSpec
+from likeme.testing.sweep import OBJECT, run_sweep
+from likeme.testing.verdicts import colour_problem, demonstration_problem, reading_problem
 
-__all__ = ["check_robot", "ConformanceError", "MIN_VALID_DEPTH", "OBJECT"]
+__all__ = ["check_robot", "Conformance", "ConformanceError", "DEFAULT_TRIALS", "OBJECT"]
 
-#: The name check_robot gives the one object it puts on the table.
-OBJECT = "object"
-#: Fraction of a frame's pixels that must hold a depth reading (a Kinect gives > 0.9).
-MIN_VALID_DEPTH = 0.5
+#: Seeds per kind x start state x action: 216 trials on the lab robot's domain (2 x 4 x 9),
+#: 108 on the paper's (3 x 2 x 6) -- under a minute on 2 cores for the simulator.
+DEFAULT_TRIALS = 3
 _MEMBERS = ("domain", "camera", "reset", "act", "observe", "observe_background")
 
 
@@ -39,42 +45,72 @@ class ConformanceError(LikemeError):
     """A robot does not conform to the Robot protocol; the message says how."""
 
 
+@dataclass(frozen=True)
+class Conformance:
+    """What a passing check ran: ``trials`` actions (of ``kinds`` x ``starts`` x
+    ``actions`` x ``seeds``, plus the determinism repeats), ``readings`` camera readings
+    compared with the ground truth (``misread`` of them differed), ``hook`` whether the
+    robot offers ``state(name)``, ``demonstrations`` watched back right, ``seconds`` [s]."""
+
+    trials: int
+    kinds: int
+    starts: int
+    actions: int
+    seeds: int
+    readings: int
+    misread: int
+    hook: bool
+    demonstrations: int
+    seconds: float
+
+
 def _fail(problem: str) -> None:
     raise ConformanceError(f"check_robot: {problem}")
 
 
-def check_robot(robot: Any, *, seed: int = 0, actions: Sequence[str] | None = None) -> None:
+def check_robot(robot: Any, *, trials: int = DEFAULT_TRIALS, seed: int = 0,
+                actions: Sequence[str] | None = None, name: str | None = None) -> Conformance:
     """Raise ConformanceError naming the first way ``robot`` breaks the protocol.
 
-    seed: the seed of every reset it makes. actions: the actions whose outcomes it
-    checks (default: all the domain's).
+    trials: seeds per kind x start state x action (``seed``, ``seed + 1``, ...).
+    actions: the actions it tries (default: all the domain's). name: the robot's factory,
+    as messages name it (default ``module:Class``).
     """
+    began = time.perf_counter()
+    if trials < 1:
+        _fail(f"trials must be >= 1, got {trials!r}")
     for member in _MEMBERS:
         if not hasattr(robot, member):
             _fail(f"{type(robot).__name__} has no {member!r} (a Robot needs "
                   f"{', '.join(_MEMBERS)})")
     spec = _check_domain(robot.domain)
-    camera = _check_camera(robot.camera)
+    _check_camera(robot.camera)
     dom = spec.domain
-    kind = dom.kinds[0]
-    start = next((s for s in dom.start_states if spec.regions[s].reachable), dom.start_states[0])
     actions = dom.actions if actions is None else tuple(actions)
     for action in actions:
         dom.index("action", action, where="check_robot actions")
-    first = _check_reset(robot, spec, camera, kind, start, seed)
-    for action in actions:
-        _check_act(robot, spec, kind, start, action, seed)
-    again = _check_reset(robot, spec, camera, kind, start, seed)
-    if not _same(first, again):
-        _fail(f"reset(seed={seed}) twice gave different frames: not deterministic under a "
-              "seed (draw every random number from the seed)")
-    if actions:
-        a, b = (_run(robot, kind, start, actions[0], seed) for _ in range(2))
-        if a[0].final_state != b[0].final_state or not _same((a[1],), (b[1],)):
-            _fail(f"act({actions[0]!r}) after reset(seed={seed}) twice gave different "
-                  "outcomes or frames: not deterministic under a seed")
-    if callable(getattr(robot, "demonstrate", None)):
-        _check_demonstrate(robot, spec, camera, kind, start, seed)
+    seeds = [seed + i for i in range(trials)]
+    try:
+        robot = checked(robot, name=name, hint=False)
+        sweep = run_sweep(robot, kinds=dom.kinds, starts=dom.start_states, actions=actions,
+                          seeds=seeds)
+        for problem in (_lies(sweep), colour_problem(sweep, spec), reading_problem(sweep, outside=spec.outside_state),
+                        _unseeded(sweep)):
+            if problem:
+                _fail(problem)
+        demos = _demonstrations(robot, spec, seed)
+    except ConformanceError:
+        raise
+    except LikemeError as exc:  # the boundary's RobotError, perception's FrameError
+        raise ConformanceError(f"check_robot: {exc}") from None
+    outside = spec.outside_state
+    misread = sum(n for (_, truth), seen in sweep.readings.items()
+                  for state, n in seen.items() if (outside if state is None else state) != truth)
+    return Conformance(trials=sweep.trials, kinds=len(dom.kinds), starts=len(dom.start_states),
+                       actions=len(actions), seeds=trials,
+                       readings=sum(sum(c.values()) for c in sweep.readings.values()),
+                       misread=misread, hook=sweep.hook_checks > 0, demonstrations=demos,
+                       seconds=time.perf_counter() - began)
 
 
 def _check_domain(spec: Any) -> DomainSpec:
@@ -99,90 +135,42 @@ def _check_camera(camera: Any) -> Camera:
     return camera
 
 
-def _frame(robot: Any, camera: Camera, what: str) -> Frame:
-    try:
-        frame = validate_frame(getattr(robot, what)(), camera, where=f"robot.{what}()")
-    except FrameError as exc:
-        _fail(str(exc))
-    valid = float(np.count_nonzero(frame.depth)) / frame.depth.size
-    if valid < MIN_VALID_DEPTH:
-        _fail(f"robot.{what}(): only {valid:.0%} of the pixels have a depth reading (at least "
-              f"{MIN_VALID_DEPTH:.0%} needed)")
-    return frame
+def _lies(sweep: Any) -> str | None:
+    if not sweep.lies:
+        return None
+    reported, said, trial = sweep.lies[0]
+    return (f"robot.state({OBJECT!r}) contradicts the robot's own reports in "
+            f"{len(sweep.lies)} of {sweep.hook_checks} checks (first: {trial} the robot "
+            f"reported {reported} but state() says {said}): the ground-truth hook must "
+            "say where the object is")
 
 
-def _check_reset(robot: Any, spec: DomainSpec, camera: Camera, kind: str, state: str,
-                 seed: int) -> tuple[Frame, Frame]:
-    robot.reset({OBJECT: (kind, state)}, seed=seed)
-    background = _frame(robot, camera, "observe_background")
-    frame = _frame(robot, camera, "observe")
-    truth = true_state(robot, OBJECT)
-    if truth is not None and truth != state:
-        _fail(f"after reset to {state!r}, robot.state({OBJECT!r}) says {truth!r}")
-    seen = detect(frame, camera=camera, background=Background.from_frames([background]),
-                  domain=spec)
-    if not seen:
-        _fail(f"after reset of a {kind} to {state!r}, perception sees no object in "
-              "robot.observe() (is the object in view, and the background empty?)")
-    found = max(seen, key=lambda d: d.area_px)
-    if found.state != state:
-        _fail(f"after reset of a {kind} to {state!r}, perception sees it {found.state!r} at "
-              f"({found.centroid[0]:+.3f}, {found.centroid[1]:+.3f}) m: camera pose or "
-              "regions disagree")
-    return background, frame
+def _unseeded(sweep: Any) -> str | None:
+    if sweep.unseeded is None:
+        return None
+    return (f"{sweep.unseeded} twice gave different frames or outcomes: the robot is not "
+            "deterministic under a seed (unseeded randomness: draw every random number "
+            "from reset's seed)")
 
 
-def _run(robot: Any, kind: str, state: str, action: str, seed: int) -> tuple[Outcome, Frame]:
-    robot.reset({OBJECT: (kind, state)}, seed=seed)
-    outcome = robot.act(OBJECT, action)
-    return outcome, robot.observe()
+def _demonstrations(robot: Any, spec: DomainSpec, seed: int) -> int:
+    """Watch every motion from every start state (to the next start state, kinds in
+    turn); the number watched back right, or the first one watched wrong as a failure."""
+    if not callable(getattr(robot, "demonstrate", None)):
+        return 0
+    from likeme.seen import watch_demonstration
 
-
-def _check_act(robot: Any, spec: DomainSpec, kind: str, state: str, action: str,
-               seed: int) -> None:
-    outcome, _ = _run(robot, kind, state, action, seed)
-    where = f"act({OBJECT!r}, {action!r})"
-    if not isinstance(outcome, Outcome):
-        _fail(f"{where} must return a likeme.robot.Outcome, got {type(outcome).__name__}")
-    if outcome.final_state not in spec.domain.states:
-        _fail(f"{where}: final_state {outcome.final_state!r} is not a state of the domain "
-              f"({', '.join(spec.domain.states)})")
-    if not isinstance(outcome.completed, bool):
-        _fail(f"{where}: completed must be a bool, got {outcome.completed!r}")
-    if outcome.completed != (outcome.reason is None) or (
-            outcome.reason is not None and outcome.reason not in REASONS):
-        _fail(f"{where}: reason {outcome.reason!r} with completed={outcome.completed}; reason "
-              f"is None when completed, else one of {', '.join(REASONS)}")
-    for name in ("sim_seconds", "wall_seconds"):
-        value = getattr(outcome, name)
-        if not isinstance(value, (int, float)) or not math.isfinite(value) or value < 0:
-            _fail(f"{where}: {name} must be a finite number >= 0, got {value!r}")
-    truth = true_state(robot, OBJECT)
-    if truth is not None and truth != outcome.final_state:
-        _fail(f"{where}: final_state {outcome.final_state!r} but robot.state({OBJECT!r}) "
-              f"says {truth!r}")
-
-
-def _check_demonstrate(robot: Any, spec: DomainSpec, camera: Camera, kind: str, start: str,
-                       seed: int) -> None:
-    target = next((s for s in spec.domain.states if s != start), start)
-    motion = next(iter(spec.motions))
-    robot.reset({OBJECT: (kind, start)}, seed=seed)
-    frames = robot.demonstrate(OBJECT, motion=motion, target=target)
-    if not isinstance(frames, list) or not frames:
-        _fail(f"demonstrate({OBJECT!r}, motion={motion!r}, target={target!r}) must return a "
-              "non-empty list of frames")
-    for i, frame in enumerate(frames):
-        try:
-            validate_frame(frame, camera, where=f"demonstrate(...) frame {i}")
-        except FrameError as exc:
-            _fail(str(exc))
-    truth = true_state(robot, OBJECT)
-    if truth is not None and truth != target:
-        _fail(f"after demonstrate(..., target={target!r}), robot.state({OBJECT!r}) says "
-              f"{truth!r}")
-
-
-def _same(a: Sequence[Frame], b: Sequence[Frame]) -> bool:
-    return all(np.array_equal(x.color, y.color) and np.array_equal(x.depth, y.depth)
-               for x, y in zip(a, b, strict=True))
+    dom = spec.domain
+    done = 0
+    for m, motion in enumerate(spec.motions):
+        for i, start in enumerate(dom.start_states):
+            target = dom.start_states[(i + 1) % len(dom.start_states)]
+            kind = dom.kinds[(m + i) % len(dom.kinds)]
+            seen = watch_demonstration(robot, kind=kind, initial=start, final=target,
+                                       motion=motion, seed=seed + done)
+            problem = demonstration_problem(seen, kind=kind, start=start, target=target,
+                                            motion=motion)
+            if problem:
+                _fail(problem)
+            done += 1
+    return done
