@@ -94,8 +94,8 @@ def check_robot(robot: Any, *, trials: int = DEFAULT_TRIALS, seed: int = 0,
         robot = checked(robot, name=name, hint=False)
         sweep = run_sweep(robot, kinds=dom.kinds, starts=dom.start_states, actions=actions,
                           seeds=seeds)
-        for problem in (_lies(sweep), colour_problem(sweep, spec), reading_problem(sweep, outside=spec.outside_state),
-                        _unseeded(sweep)):
+        for problem in (_lies(sweep), colour_problem(sweep, spec),
+                        reading_problem(sweep, outside=spec.outside_state), _unseeded(sweep)):
             if problem:
                 _fail(problem)
         demos = _demonstrations(robot, spec, seed)

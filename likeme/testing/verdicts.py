@@ -54,7 +54,8 @@ def colour_problem(sweep: Sweep, spec: Any) -> str | None:
 
 def _swapped(sweep: Sweep, kind: str, truth: str, seen: str) -> bool:
     back = sweep.readings.get((kind, seen))
-    return bool(back) and back.most_common(1)[0][0] == truth and truth != seen
+    return back is not None and bool(back) and back.most_common(1)[0][0] == truth \
+        and truth != seen
 
 
 def reading_problem(sweep: Sweep, *, outside: str | None) -> str | None:
@@ -81,14 +82,14 @@ def reading_problem(sweep: Sweep, *, outside: str | None) -> str | None:
             worst = (share, kind, truth, state, sum(w[0] for w in wrong), total)
     if worst is None:
         return None
-    _, kind, truth, state, wrong, total = worst
+    _, kind, truth, state, count, total = worst
     read = "nothing" if state is NOTHING else state
     why = (f"{truth} and {state} look swapped: regions mirrored, or the camera pose is"
            if state is not NOTHING and _swapped(sweep, kind, truth, state)
            else "camera pose or regions disagree with the robot")
     first = sweep.examples[(kind, truth, state)]
     return (f"the camera disagrees with the ground truth for a {kind} in {truth} in "
-            f"{wrong} of {total} readings (it saw {read}; first: {first}): {why}")
+            f"{count} of {total} readings (it saw {read}; first: {first}): {why}")
 
 
 def demonstration_problem(seen: Any, *, kind: str, start: str, target: str,
