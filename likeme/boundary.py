@@ -48,8 +48,11 @@ def checked(robot: Any, *, name: str | None = None, hint: bool = True) -> Checke
 
 
 def _number(value: object) -> bool:
-    return isinstance(value, Real) and not isinstance(value, bool) and math.isfinite(value) \
-        and value >= 0
+    """A finite real number >= 0 (not a bool)."""
+    if not isinstance(value, Real) or isinstance(value, bool):
+        return False
+    number = float(value)
+    return math.isfinite(number) and number >= 0
 
 
 class CheckedRobot:
