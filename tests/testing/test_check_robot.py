@@ -13,13 +13,16 @@ from likeme.testing import ConformanceError, ScriptedRobot, check_robot
 
 
 def test_scripted_robot_passes():
-    assert check_robot(ScriptedRobot()) is None
+    report = check_robot(ScriptedRobot())
+    assert report.trials == 3 * 2 * 6 * 3 + 6 and report.misread == 0
+    assert report.demonstrations == 2 * 2
 
 
 def test_simulator_passes(table):
     dom = table.domain.domain
     push = next(a for a in dom.actions if table.domain.actions[a].skill == "push")
-    assert check_robot(table, actions=[dom.actions[0], push]) is None
+    report = check_robot(table, trials=1, actions=[dom.actions[0], push])
+    assert report.trials == 3 * 2 * 2 + 2 and report.readings > report.trials
 
 
 class NoBackground(ScriptedRobot):
@@ -78,16 +81,17 @@ class MirroredCamera(ScriptedRobot):
 @pytest.mark.parametrize("robot, words", [
     (NoBackground, "no 'observe_background'"),
     (NamesOnly, "robot.domain must be a likeme.spec.DomainSpec"),
-    (SmallFrames, "robot.observe(): image is 160x118 but the camera says 160x120"),
-    (WrongOutcome, "final_state 'ceiling' is not a state of the domain"),
-    (FailsWithoutReason, "reason None with completed=False"),
-    (LyingTruth, "robot.state('object') says"),
-    (MirroredCamera, "camera pose or regions disagree"),
+    (SmallFrames, "observe() returned a bad frame: image is 160x118 but the camera says "
+                  "160x120"),
+    (WrongOutcome, "returned final_state 'ceiling', not a state of the domain"),
+    (FailsWithoutReason, "returned completed=False with reason None"),
+    (LyingTruth, "robot.state('object') contradicts the robot's own reports"),
+    (MirroredCamera, "left and right look swapped: regions mirrored, or the camera pose"),
     (IgnoresSeed, "not deterministic under a seed"),
 ])
 def test_each_problem_is_named(robot, words):
     with pytest.raises(ConformanceError) as info:
-        check_robot(robot(), actions=["push_right"])
+        check_robot(robot(), trials=1, actions=["push_right"])
     message = str(info.value)
     assert message.startswith("check_robot: ") and words in message, message
     assert "\n" not in message
