@@ -20,8 +20,8 @@ from likeme.perception import Camera, Frame
 __all__ = ["Prism", "overhead_camera", "render", "FLOOR_Z", "SKIN_RGB", "CAMERA_HEIGHT"]
 
 CAMERA_HEIGHT = 1.5         # [m] above the table top, optical axis straight down
-IMAGE = (320, 240)          # [px] width, height: a cup 8 cm across is ~14 px wide
-FOCAL = 240.0               # [px] the view is 2.0 x 1.5 m at the table: table and floor
+IMAGE = (160, 120)          # [px] width, height: a cup 8 cm across is ~7 px wide
+FOCAL = 120.0               # [px] the view is 2.0 x 1.5 m at the table: table and floor
 FLOOR_Z = -0.75             # [m] the floor below the table top
 NOISE_MM = 2.0              # [mm] depth noise, a structured-light camera's at 1.5 m
 SKIN_RGB = (222, 165, 135)  # a person's forearm: hue ~10 on OpenCV's scale, skin

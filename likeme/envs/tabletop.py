@@ -12,13 +12,16 @@ Actions: ``Discrete(n_actions [+ 1])`` in domain order, the last one "ask" when
 ``ask_cost`` is given: the human (the robot's Demonstrator) moves the object to the
 target and the step's reward is lowered by ``ask_cost``. Reward: 1 when the achieved
 goal equals the desired one, else 0 (minus ``ask_cost`` for an ask). An episode
-terminates on success and is truncated after ``max_steps`` steps (default 1: one attempt
-per demonstration, as in the paper's Table I).
+terminates on success and is truncated after ``max_steps`` steps (default
+``STEPS_PER_MOVE`` per state but one: room to pass through every state and retry each
+move once; ``max_steps=1`` is one attempt per demonstration, as in the paper's Table I).
+A goal drawn at reset is never the state the object starts in: no episode starts solved.
 """
 
 from __future__ import annotations
 
 from collections.abc import Callable, Mapping
+from numbers import Integral
 from typing import Any
 
 import gymnasium as gym
@@ -31,10 +34,13 @@ from likeme.core.errors import DataError
 from likeme.explore import OBJECT, perceive_state, simulated_robot, start_scene
 from likeme.robot import true_state
 
-__all__ = ["ENV_ID", "TabletopEnv", "register"]
+__all__ = ["ENV_ID", "TabletopEnv", "register", "STEPS_PER_MOVE"]
 
 ENV_ID = "likeme/Tabletop-v0"
 SEED_SPAN = 2**31  # robot reset seeds are drawn from [0, SEED_SPAN) by the env's generator
+#: Default steps per episode, per state of the domain but one: every state on the way
+#: to the goal, each move tried twice.
+STEPS_PER_MOVE = 2
 
 
 def register() -> None:
@@ -67,12 +73,14 @@ class TabletopEnv(gym.Env):
     metadata = {"render_modes": ["rgb_array"], "render_fps": 15}
 
     def __init__(self, robot: Any = None, *, domain: Domain | None = None,
-                 ask_cost: float | None = None, max_steps: int = 1, frames: bool = False,
+                 ask_cost: float | None = None, max_steps: int | None = None,
+                 frames: bool = False,
                  render_mode: str | None = None) -> None:
         if render_mode not in (None, *self.metadata["render_modes"]):
             raise DataError(f"unknown render_mode {render_mode!r}; valid: rgb_array, None")
-        if max_steps < 1:
-            raise DataError(f"max_steps must be >= 1, got {max_steps!r}")
+        if max_steps is not None and (isinstance(max_steps, bool) or not isinstance(
+                max_steps, Integral) or max_steps < 1):
+            raise DataError(f"max_steps must be an integer >= 1, got {max_steps!r}")
         factory: Callable[[], Any] = robot if callable(robot) else (lambda: robot)
         self._own_robot = robot is None or callable(robot)
         self.robot = checked(simulated_robot() if robot is None else factory())
@@ -81,7 +89,8 @@ class TabletopEnv(gym.Env):
             raise DataError("ask_cost given but the domain has no demonstration motions for "
                             "the human to help with")
         self.ask_cost = ask_cost
-        self.max_steps = int(max_steps)
+        self.max_steps = (int(max_steps) if max_steps is not None
+                          else STEPS_PER_MOVE * max(len(self.domain.states) - 1, 1))
         self.frames = bool(frames)
         self.render_mode = render_mode
         d = self.domain
@@ -143,7 +152,8 @@ class TabletopEnv(gym.Env):
         d = self.domain
         kind = self._option(options, "kind", "kind", d.kinds)
         start = self._option(options, "start", "state", d.start_states)
-        goal = self._option(options, "goal", "goal", d.goal_names)
+        unsolved = tuple(g for g in d.goal_names if d.goals[g] != start) or d.goal_names
+        goal = self._option(options, "goal", "goal", unsolved)
         scene_seed = int(self.np_random.integers(SEED_SPAN))
         background = start_scene(self.robot, kind, start, seed=scene_seed)
         self._episode = {"kind": kind, "start": start, "goal": goal, "target": d.goals[goal],

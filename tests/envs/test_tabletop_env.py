@@ -14,7 +14,9 @@ from gymnasium.utils.env_checker import check_env
 
 import likeme.envs
 from likeme.core import DataError, UnknownNameError
+from examples.lab_robot import LabRobot
 from likeme.envs import ENV_ID, TabletopEnv
+from likeme.envs.tabletop import STEPS_PER_MOVE
 from likeme.testing import ScriptedRobot
 
 ASK_COST = 0.3
@@ -36,7 +38,7 @@ def test_registered_on_import(table):
     assert ENV_ID in gym.registry and likeme.envs.TabletopEnv is TabletopEnv
     # gym.make deep-copies its kwargs: give it a robot factory (here: the shared table)
     made = gym.make(ENV_ID, robot=lambda: table, render_mode="rgb_array")
-    assert isinstance(made.unwrapped, TabletopEnv) and made.unwrapped.robot is table
+    assert isinstance(made.unwrapped, TabletopEnv) and made.unwrapped.robot.inner is table
     assert made.spec.id == ENV_ID
 
 
@@ -55,6 +57,40 @@ def test_passes_check_env(robot, scripted, table):
     frame = env.render()
     cam = env.robot.camera
     assert frame.dtype == np.uint8 and frame.shape == (cam.height, cam.width, 3)
+
+
+class _Shifted(gym.Wrapper):
+    """check_env resets with its own fixed seeds; this moves them by ``shift``."""
+
+    def __init__(self, env, shift):
+        super().__init__(env)
+        self.shift = shift
+
+    def reset(self, *, seed=None, options=None):
+        return self.env.reset(seed=None if seed is None else seed + self.shift,
+                              options=options)
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("make", [ScriptedRobot, LabRobot], ids=["scripted", "lab"])
+def test_check_env_passes_on_20_seeds_on_every_conforming_robot(make):
+    env = TabletopEnv(make, ask_cost=ASK_COST)
+    assert env.max_steps == STEPS_PER_MOVE * (len(env.domain.states) - 1)
+    for shift in range(20):
+        check_env(_Shifted(env, 1000 * shift), skip_render_check=True)
+
+
+def test_no_reset_starts_solved_and_the_default_horizon_fits_the_domain():
+    env = TabletopEnv(LabRobot)
+    assert env.max_steps == 8   # five states: four moves, each tried twice
+    starts = set()
+    for seed in range(30):
+        _, info = env.reset(seed=seed)
+        assert not info["is_success"] and info["state"] == info["start"]
+        starts.add(info["start"])
+    assert starts == set(env.domain.start_states)
+    with pytest.raises(DataError, match="max_steps must be an integer >= 1, got 0"):
+        TabletopEnv(LabRobot, max_steps=0)
 
 
 def _episode(env, seed, action):
@@ -105,8 +141,9 @@ def test_compute_reward_is_batched_as_her_needs(env):
             env.compute_reward(achieved, desired, infos)[i]
     assert env.compute_terminated(achieved, desired, infos).tolist() == [True, False, True,
                                                                           False]
-    assert env.compute_truncated(achieved, desired, [{"steps": 1}, {"steps": 0}] * 2).tolist() \
-        == [True, False, True, False]
+    last = env.max_steps
+    assert env.compute_truncated(achieved, desired, [{"steps": last}, {"steps": last - 1}] * 2
+                                 ).tolist() == [True, False, True, False]
 
 
 def test_frames_in_the_observation(scripted):

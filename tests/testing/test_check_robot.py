@@ -18,6 +18,7 @@ def test_scripted_robot_passes():
     assert report.demonstrations == 2 * 2
 
 
+@pytest.mark.slow
 def test_simulator_passes(table):
     dom = table.domain.domain
     push = next(a for a in dom.actions if table.domain.actions[a].skill == "push")
