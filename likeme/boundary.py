@@ -66,6 +66,7 @@ class CheckedRobot:
         self._scene: dict[str, list[Any]] = {}   # name -> [kind, state now]
         self._seed: int | None = None
         self._action: tuple[str, str, Any] | None = None   # object, action, state before
+        self._planned: str | None = None
         self._spec = self._get("domain", lambda: robot.domain)
         self._camera: Camera = self._get("camera", lambda: robot.camera)
         if not isinstance(self._camera, Camera):
@@ -87,9 +88,18 @@ class CheckedRobot:
         """The robot behind the boundary."""
         return self._robot
 
+    def expect(self, action: str) -> None:
+        """Say which action the next reset's trial is for, so that an error in the reset
+        names it too (the loops' trials do)."""
+        self._planned = action
+
     def reset(self, objects: Mapping[str, tuple[str, str]], *, seed: int | None = None) -> None:
         self._scene = {str(n): [k, s] for n, (k, s) in objects.items()}
         self._seed, self._action = seed, None
+        self._planned, planned = None, self._planned
+        if planned is not None:
+            name = next(iter(self._scene), "")
+            self._action = (name, planned, self._scene.get(name, [None, None])[1])
         self._get(f"reset(seed={seed})", lambda: self._robot.reset(objects, seed=seed))
 
     def act(self, name: str, action: str) -> Outcome:

@@ -53,6 +53,9 @@ def perceive_state(robot: Robot, background: Background) -> str:
 def run_trial(robot: Robot, spec: TrialSpec, seed: int) -> dict[str, Any]:
     """Run one trial from a fresh, seeded scene; return its log record."""
     start = time.perf_counter()
+    expect = getattr(robot, "expect", None)  # a CheckedRobot names the trial in its errors
+    if callable(expect):
+        expect(spec.action)
     background = start_scene(robot, spec.kind, spec.state, seed=seed)
     outcome = robot.act(OBJECT, spec.action)
     perceived = perceive_state(robot, background)

@@ -13,8 +13,8 @@ import pytest
 from gymnasium.utils.env_checker import check_env
 
 import likeme.envs
-from likeme.core import DataError, UnknownNameError
 from examples.lab_robot import LabRobot
+from likeme.core import DataError, UnknownNameError
 from likeme.envs import ENV_ID, TabletopEnv
 from likeme.envs.tabletop import STEPS_PER_MOVE
 from likeme.testing import ScriptedRobot
