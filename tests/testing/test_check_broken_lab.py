@@ -109,6 +109,6 @@ def test_the_camera_disagreement_names_kind_state_and_count():
 
 def test_the_lab_robot_passes_and_says_what_it_ran():
     report = check_robot(LabRobot(), trials=1)
-    assert (report.kinds, report.starts, report.actions, report.seeds) == (2, 4, 9, 1)
-    assert report.trials == 2 * 4 * 9 + 9          # and the determinism repeats
+    assert (report.kinds, report.starts, report.actions, report.seeds) == (2, 4, 10, 1)
+    assert report.trials == 2 * 4 * 10 + 10          # and the determinism repeats
     assert report.misread == 0 and report.hook and report.demonstrations == 8
