@@ -21,7 +21,7 @@ from typing import Any
 import numpy as np
 
 from examples.lab_robot.camera import FLOOR_Z, SKIN_RGB, Prism, overhead_camera, render
-from likeme.core.errors import UnknownNameError
+from likeme.base.errors import UnknownNameError
 from likeme.perception import Camera, Frame
 from likeme.robot import Outcome
 from likeme.spec import DomainSpec, load_domain

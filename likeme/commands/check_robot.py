@@ -6,14 +6,14 @@ from __future__ import annotations
 
 import argparse
 
+from likeme.base.errors import DataError
 from likeme.commands.robot_options import add_domain_option
-from likeme.core.errors import DataError
 
 HELP = "check a robot: protocol, camera against ground truth, outcomes, demonstrations, seeds"
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
-    from likeme.testing.check import DEFAULT_TRIALS
+    from likeme.robot.check import DEFAULT_TRIALS
 
     parser.add_argument("robot", metavar="MODULE:FACTORY",
                         help="the robot FACTORY() of MODULE (FACTORY(domain=FILE) with "
@@ -26,7 +26,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
-    from likeme.explore import RobotFactory
+    from likeme.loops.explore import RobotFactory
     from likeme.testing import check_robot
 
     if args.trials < 1:

@@ -9,7 +9,7 @@ wants them, one after the other; the robot watches each move through its camera
 
 - ``rules`` (likeme): ``P(rule | demonstration)``; when the MAP rule is not decisive the
   robot asks "did you mean ...?" (a help request; the person names the hidden rule), then
-  plans every object (:class:`likeme.core.tidy.TidyPlanner`) and runs the closed loop:
+  plans every object (:class:`likeme.core.tidying.tidy.TidyPlanner`) and runs the closed loop:
   the task of highest expected utility first, act or ask, look again, re-plan;
 - ``repeat``: repeat the demonstrated moves only: every untouched object of a
   demonstrated kind gets the motion the person used, toward the final state it saw
@@ -22,8 +22,8 @@ robot's ground truth (``robot.state``: the scorer's, never the robot's). What th
 decides from is what its camera sees: the person's moves are one recording, watched by
 :func:`likeme.perception.scene_watch.watch_scene` (every move, each object's initial and
 final state and, with an appearance model, its kind), and after each of its own actions
-the loop looks at the table again (:class:`likeme.table_view.TableView`). The closed
-loop itself is :func:`likeme.tidy_loop.finish`, the one ``likeme imitate --scene`` runs.
+the loop looks at the table again (:class:`likeme.loops.table_view.TableView`). The closed
+loop itself is :func:`likeme.loops.tidy_loop.finish`, the one ``likeme imitate --scene`` runs.
 
 The robot acts on objects by name (the ``Robot`` protocol), so what was watched is
 matched to the names: the i-th move seen is the i-th object the person was asked to
@@ -40,19 +40,19 @@ from typing import Any
 
 import numpy as np
 
+from likeme.base.errors import UnknownNameError
 from likeme.core import Costs, DataError, Model
-from likeme.core.errors import UnknownNameError
-from likeme.core.pursuit import infer_goal
-from likeme.core.rule_inference import outcome_given_target, rule_posterior
-from likeme.core.rules import UNCOVERED, RuleSet
-from likeme.core.scene import Scene, SceneObject
-from likeme.core.tidy import TidyPlanner
+from likeme.core.decisions.pursuit import infer_goal
+from likeme.core.tidying.rule_inference import outcome_given_target, rule_posterior
+from likeme.core.tidying.rules import UNCOVERED, RuleSet
+from likeme.core.tidying.scene import Scene, SceneObject
+from likeme.core.tidying.tidy import TidyPlanner
 from likeme.experiments.frame_list import FrameList
+from likeme.loops.table_view import TableView, has_camera
+from likeme.loops.tidy_loop import finish, first_look, rule_targets
 from likeme.perception.appearance import AppearanceModel
 from likeme.perception.scene_watch import SceneWatch, join_demonstrations, watch_scene
 from likeme.robot import true_state
-from likeme.table_view import TableView, has_camera
-from likeme.tidy_loop import finish, first_look, rule_targets
 
 __all__ = ["TidyCase", "TidyRun", "TIDY_APPROACHES", "tidy_cases", "run_case"]
 
@@ -81,7 +81,7 @@ class TidyRun:
     handed to the person), the robot's own ``actions``, the ``predicted`` P(complete)
     from the plan at the start, and ``explaining``: how many rules put every object the
     person moved where it was seen to end (rules only); ``sources``: how many steps'
-    states came from each source (``likeme.tidy_loop.SOURCES``); ``disagreements``: steps
+    states came from each source (``likeme.loops.tidy_loop.SOURCES``); ``disagreements``: steps
     whose state seen differs from the ground truth (recorded, never used)."""
 
     approach: str

@@ -12,9 +12,9 @@ import numpy as np
 import pytest
 
 from examples.lab_robot import LabRobot
-from likeme.boundary import CheckedRobot, checked
-from likeme.core.errors import RobotError
+from likeme.base.errors import RobotError
 from likeme.envs import TabletopEnv
+from likeme.robot.boundary import CheckedRobot, checked
 from tests.commands.cli_run import likeme
 from tests.lab import broken
 
@@ -114,7 +114,7 @@ def test_the_gymnasium_env_checks_its_robot():
 
 def test_imitate_checks_its_robot():
     from likeme import Model
-    from likeme.imitate import imitate
+    from likeme.loops.imitate import imitate
 
     robot = broken.NanState()
     model = Model.from_counts(np.round(robot.probabilities * 20), robot.domain.domain)
