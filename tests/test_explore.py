@@ -126,6 +126,8 @@ def test_killed_then_resumed_equals_uninterrupted(uninterrupted, tmp_path):
     assert resumed.returncode == 0, resumed.stderr
     assert f"{N - lines} run now, {lines} reused" in resumed.stdout
     assert f"line {lines + 2} of the log was torn" in resumed.stdout
+    assert (tmp_path / "log.jsonl.torn").read_bytes() == \
+        b'{"kind": "chicken", "state": "left", "act\n'  # the cut bytes are kept
     assert _canonical(log) == _canonical(full)
     again = _cli("explore", *ARGS, "--quiet", "--log", str(log))
     assert f"0 run now, {N} reused" in again.stdout and _canonical(log) == _canonical(full)

@@ -36,7 +36,7 @@ def test_round_trip(tmp_path):
         "kind", "state", "action", "next_state"]
 
 
-@pytest.mark.parametrize("tail", [b'{"kind": "pe', b'{"kind": "pear"}', b"{"])
+@pytest.mark.parametrize("tail", [b'{"kind": "pe', b'{"kind": "pear"', b"{", b"  "])
 def test_unterminated_last_line_is_torn_cut_and_redone(tmp_path, tail):
     log = tmp_path / "log.jsonl"
     _write(log, 2)
@@ -102,6 +102,13 @@ def test_trial_seed_is_stable_across_processes():
     assert trial_seed(4, "explore", "pear", "left", "push_right", 4) != here
 
 
+def _header(seed: int) -> str:
+    """The header line explore writes for the paper's domain and ``seed``."""
+    from likeme.explore.setting import domain_of, log_header
+
+    return json.dumps(log_header(domain_of(lambda: None), seed=seed)) + "\n"
+
+
 def _explore_record(seed: int, kind: str, state: str, action: str, trial: int) -> dict:
     rec = _record(trial)
     rec.update(kind=kind, state=state, action=action,
@@ -116,9 +123,9 @@ def test_a_log_is_one_experiment_wherever_the_other_seed_is(tmp_path, where):
     log = tmp_path / "log.jsonl"
     keys = [("pear", "left", "push_right", t) for t in range(3)]
     lines = [_explore_record(5 if i == where else 0, *k) for i, k in enumerate(keys)]
-    log.write_text("".join(json.dumps(r) + "\n" for r in lines))
+    log.write_text(_header(0) + "".join(json.dumps(r) + "\n" for r in lines))
     before = log.read_bytes()
-    with pytest.raises(DataError, match=rf"log\.jsonl:{where + 1}: trial pear/left/push_right/"
+    with pytest.raises(DataError, match=rf"log\.jsonl:{where + 2}: trial pear/left/push_right/"
                                         rf"{where} was recorded with another --seed"):
         explore(lambda: None, log=log, kinds=["pear"], states=["left"], actions=["push_left"],
                 trials=1, seed=0)
@@ -130,8 +137,8 @@ def test_a_trial_twice_in_a_log_is_refused(tmp_path):
 
     log = tmp_path / "log.jsonl"
     rec = _explore_record(0, "pear", "left", "push_right", 0)
-    log.write_text(json.dumps(rec) + "\n" + json.dumps(_explore_record(0, "pear", "left",
-                   "push_left", 0)) + "\n" + json.dumps(rec) + "\n")
-    with pytest.raises(DataError, match=r"log\.jsonl:3: trial pear/left/push_right/0 is "
-                                        r"already on line 1"):
+    log.write_text(_header(0) + json.dumps(rec) + "\n" + json.dumps(_explore_record(
+        0, "pear", "left", "push_left", 0)) + "\n" + json.dumps(rec) + "\n")
+    with pytest.raises(DataError, match=r"log\.jsonl:4: trial pear/left/push_right/0 is "
+                                        r"already on line 2"):
         explore(lambda: None, log=log, trials=1, seed=0)

@@ -78,6 +78,8 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 
 def summary(result: ExploreResult) -> list[str]:
     """The lines a user reads after an exploration."""
+    from likeme.core.appendlog import torn_path
+
     lines = [f"explored {len(result.records)} trials: {result.ran} run now, {result.reused} "
              f"reused from {result.log}"]
     plan = getattr(result, "plan", None)
@@ -85,7 +87,7 @@ def summary(result: ExploreResult) -> list[str]:
         lines[0] += f" (directed, {plan}, budget {result.budget}, {result.rounds} rounds)"
     if result.torn_line:
         lines.append(f"  line {result.torn_line} of the log was torn (an interrupted run): "
-                     "cut off and redone")
+                     f"cut off, kept in {torn_path(result.log)} and redone when asked for")
     n = result.n_disagreements
     lines.append(f"perception disagreed with ground truth on {n} of {len(result.records)} "
                  "final states" + (":" if n else " (camera calibration looks right)"))

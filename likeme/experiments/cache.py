@@ -1,7 +1,9 @@
 """A resumable JSON Lines cache of finished robot runs: ``{"key": [...], "value": {...}}``
 a line, appended and synced one by one. One process writes it at a time: the cache is
 locked while open (a second one is refused at once, naming the holder's pid) and read
-under the lock. Only an unterminated last line is torn and is cut off; any bad complete
+under the lock. Only a run cache is opened (a file whose first line is not a cache line is
+refused, untouched). An unterminated last line that is whole JSON lost only its newline
+and is kept; any other is torn, moved to ``CACHE.torn`` and cut off; any bad complete
 line is a DataError with its line number."""
 
 from __future__ import annotations
@@ -26,10 +28,15 @@ class RunCache:
         self._log: AppendLog | None = None
         if self.path is None:
             return
-        self._log = AppendLog(self.path, what="run cache")
+        self._log = AppendLog(self.path, what="run cache", recognise=_is_cache_line)
         try:
-            self._load(self._log.split()[0])
-            self._log.cut_torn()
+            lines, tail = self._log.split()
+            whole = _is_json(tail)
+            self._load([*lines, tail] if whole else lines)
+            if whole:
+                self._log.end_tail()
+            else:
+                self._log.cut_torn()
         except BaseException:
             self.close()
             raise
@@ -70,6 +77,23 @@ class RunCache:
 
     def __exit__(self, *exc: object) -> None:
         self.close()
+
+
+#: How every cache line starts.
+_START = json.dumps({"key": []})[:-4].encode("ascii")
+
+
+def _is_json(line: bytes) -> bool:
+    try:
+        json.loads(line)
+    except ValueError:
+        return False
+    return True
+
+
+def _is_cache_line(line: bytes, terminated: bool) -> bool:
+    """A cache line's start (a torn one only as the file's only line)."""
+    return line.startswith(_START) or (not terminated and _START.startswith(line))
 
 
 def _freeze(value: Any) -> Any:

@@ -258,7 +258,8 @@ def explore_directed(robot: Callable[[], Robot] | None = None, *, log: str | Pat
                       actions=check_names(domain, "action", actions, domain.actions),
                       focus=focus, prior=prior, tau=tau, batch=batch, objective=objective)
     log = Path(log)
-    _check_start(log, read_log(log), spec, planner, plan, seed, budget)  # before any write
+    before_any_write = read_log(log, header=True)
+    _check_start(log, before_any_write, spec, planner, plan, seed, budget)
     ran = 0
     bar = progress_bar(budget, desc="explore (directed)", enabled=progress)
     try:

@@ -11,22 +11,28 @@ record whose seed disagrees (a log is one experiment).
 
 One process writes a log at a time: ``LogWriter`` holds an exclusive lock on it for the
 whole run (a second writer is refused at once, naming the holder's pid) and reads the
-log under that lock. Reading is strict: only an unterminated last line is torn (what a
-killed writer leaves) and is cut off to be redone; any bad complete line, the last one
-included, is a DataError naming its line number.
+log under that lock. It appends only to an exploration log: an empty or missing file, or
+one whose first line is the header (a record, too, for a writer given no header) --
+anything else is refused, untouched. Reading is strict: an unterminated last line that
+is a whole JSON value is a complete line that lost only its newline (it is kept, the
+newline added); any other unterminated last line is torn (what a killed writer leaves),
+moved to ``LOG.torn`` and redone by any run that asks for its trial; any bad complete
+line is a DataError naming its line number.
 """
 
 from __future__ import annotations
 
 import json
+from collections.abc import Callable
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
-from likeme.core.appendlog import MAX_LOG_BYTES, AppendLog, split_lines
+from likeme.core.appendlog import MAX_LOG_BYTES, AppendLog, check_ends, split_lines
 from likeme.core.errors import DataError
-from likeme.core.experience import is_header, parse_record
-from likeme.core.files import read_bounded
+from likeme.core.experience import FIELDS as RECORD_FIELDS
+from likeme.core.experience import LOG_FORMAT, is_header, parse_record
+from likeme.core.files import open_regular, read_bounded
 
 __all__ = ["FIELDS", "LogContents", "read_log", "LogWriter", "trial_key"]
 
@@ -34,6 +40,9 @@ __all__ = ["FIELDS", "LogContents", "read_log", "LogWriter", "trial_key"]
 FIELDS = ("kind", "state", "action", "next_state", "true_state", "completed", "reason",
           "seed", "trial", "sim_seconds", "wall_seconds")
 _REQUIRED = ("kind", "state", "action", "next_state", "trial", "seed")
+#: How every header line starts (``format`` is its first key), and every record line.
+_HEADER_START = json.dumps({"format": LOG_FORMAT})[:-1].encode("ascii")
+_RECORD_START = json.dumps({"kind": ""})[:-3].encode("ascii")
 
 
 @dataclass(frozen=True)
@@ -64,8 +73,33 @@ def _parse(line: bytes, where: str) -> dict[str, Any]:
     return record
 
 
+def _whole(line: bytes) -> Any:
+    """The JSON value ``line`` holds, or None if it holds none (e.g. a torn line: no
+    proper prefix of a JSON object is one)."""
+    try:
+        return json.loads(line)
+    except ValueError:
+        return None
+
+
+def _recogniser(*, records: bool) -> Callable[[bytes, bool], bool]:
+    """Whether a first line is an exploration log's: the header (or, with ``records``, a
+    record), or a torn start of one when it is the file's only line."""
+    starts = (_HEADER_START, _RECORD_START) if records else (_HEADER_START,)
+
+    def recognise(line: bytes, terminated: bool) -> bool:
+        obj = _whole(line)
+        if isinstance(obj, dict):
+            return is_header(obj) or (records and all(k in obj for k in RECORD_FIELDS))
+        return not terminated and obj is None and any(
+            line.startswith(s) or s.startswith(line) for s in starts)
+    return recognise
+
+
 def _contents(data: bytes, path: Path) -> LogContents:
     complete, tail = split_lines(data)
+    if tail.strip() and _whole(tail) is not None:  # complete; only its newline is missing
+        complete, tail = [*complete, tail], b""
     records, lines, header = [], [], None
     for number, line in enumerate(complete, start=1):
         if not line.strip():
@@ -80,25 +114,35 @@ def _contents(data: bytes, path: Path) -> LogContents:
     return LogContents(records, len(data) - len(tail), torn, lines, header)
 
 
-def read_log(path: str | Path) -> LogContents:
-    """Read an exploration log (without locking it); a missing file is an empty log."""
+def read_log(path: str | Path, *, header: bool = False) -> LogContents:
+    """Read an exploration log (without locking it); a missing file is an empty log. A file
+    that is no exploration log (``header``: that does not start with the header) is a
+    DataError naming it, found before it is read whole."""
     path = Path(path)
     if not path.exists() and not path.is_symlink():
         return LogContents([], 0, 0)
+    with open_regular(path, what="exploration log") as fh:
+        check_ends(fh.fileno(), path=path, what="exploration log", error=DataError,
+                   recognise=_recogniser(records=not header))
     return _contents(read_bounded(path, limit=MAX_LOG_BYTES, what="exploration log"), path)
 
 
 class LogWriter:
     """Hold a log for appending: locked until ``close()``, read under the lock
-    (``contents``), a torn last line cut off; each record is one line, synced to disk.
-    A new (empty) log starts with ``header`` when one is given."""
+    (``contents``), a torn last line moved to ``LOG.torn``; each record is one line,
+    synced to disk. A new (empty) log starts with ``header`` when one is given; with a
+    ``header``, a non-empty log must start with one."""
 
     def __init__(self, path: str | Path, *, header: dict[str, Any] | None = None) -> None:
         self.path = Path(path)
-        self._log = AppendLog(self.path, what="exploration log")
+        self._log = AppendLog(self.path, what="exploration log",
+                              recognise=_recogniser(records=header is None))
         try:
             self.contents = _contents(self._log.data, self.path)
-            self._log.cut_torn()
+            if self.contents.torn_line:
+                self._log.cut_torn()
+            else:
+                self._log.end_tail()
             if header is not None and not self._log.data:
                 self._log.append(json.dumps(header).encode("utf-8"))
         except BaseException:

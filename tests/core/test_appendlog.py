@@ -4,6 +4,7 @@ of the run cache is refused at once, naming the holder's pid, and nothing is los
 from __future__ import annotations
 
 import json
+import os
 import subprocess
 import sys
 import time
@@ -91,11 +92,17 @@ def test_explore_command_refuses_a_log_in_use(tmp_path):
     assert [json.loads(line)["trial"] for line in log.read_text().splitlines()] == [0, 1]
 
 
-def test_full_disk_is_one_error_naming_the_path():
-    # /dev/full fails every write with ENOSPC, as a full disk does
-    with AppendLog("/dev/full") as log, \
-            pytest.raises(DataError, match=r"/dev/full: No space left on device"):
-        log.append(b"{}")
+@pytest.mark.parametrize("path", ["/dev/full", "/dev/zero", "/dev/null"])
+def test_a_device_is_refused_not_written(path):
+    with pytest.raises(DataError, match=rf"{path}: is not a regular file"):
+        AppendLog(path)
+
+
+def test_a_fifo_is_refused_at_once(tmp_path):
+    fifo = tmp_path / "fifo"
+    os.mkfifo(fifo)
+    with pytest.raises(DataError, match=r"fifo: is not a regular file"):
+        AppendLog(fifo)
 
 
 _FILE_LIMIT = """

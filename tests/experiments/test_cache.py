@@ -39,3 +39,21 @@ def test_bad_line_in_the_middle_is_an_error(tmp_path):
     path.write_text('{"key": ["a"], "value": 1}\nnonsense\n{"key": ["b"], "value": 2}\n')
     with pytest.raises(DataError, match=r"runs\.jsonl:2:"):
         RunCache(path)
+
+
+def test_a_file_that_is_no_cache_is_refused_untouched(tmp_path):
+    path = tmp_path / "model.json"
+    path.write_bytes(b'{"format": "likeme-model"}')
+    with pytest.raises(DataError, match=r"model\.json: its first line is no run cache line"):
+        RunCache(path)
+    assert path.read_bytes() == b'{"format": "likeme-model"}'
+
+
+def test_a_whole_last_cache_line_without_newline_is_kept(tmp_path):
+    path = tmp_path / "runs.jsonl"
+    with RunCache(path) as cache:
+        cache.put(("a", 1), {"v": 1})
+    path.write_bytes(path.read_bytes()[:-1])
+    with RunCache(path) as cache:
+        assert cache.get(("a", 1)) == {"v": 1}
+    assert path.read_bytes().endswith(b"}\n")
