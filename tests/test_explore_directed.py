@@ -90,7 +90,8 @@ def test_choices_depend_only_on_the_counts(prior):
 
 def test_a_belief_is_a_pseudo_count_or_aimed():
     assert check_belief("aimed") == "aimed" and check_belief("0.5") == 0.5
-    with pytest.raises(DataError, match="--prior must be a finite number >= 0 or aimed, got 'eb'"):
+    with pytest.raises(DataError, match="--prior must be a number in 0..1000000 or aimed, "
+                                        "got .eb."):
         check_belief("eb")
 
 

@@ -28,10 +28,26 @@ def add_executor_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--executor", default="local", metavar="{local,ray}",
                         help="where the robots run: local processes (default) or Ray "
                              "actors (pip install 'likeme[ray]')")
+    parser.add_argument("--oversubscribe", action="store_true",
+                        help="allow more --workers than this machine's CPUs (default: "
+                             "refused; a Ray cluster's CPUs always bound its actors)")
     parser.add_argument("--address", default=None, metavar="ADDRESS",
                         help="with --executor ray: the cluster's head HOST:PORT (as 'ray "
                              "start --head' prints it), ray://HOST:PORT or auto; default "
                              "$RAY_ADDRESS, else a private Ray instance on this machine")
+
+
+def check_executor_flags(args: argparse.Namespace) -> int:
+    """``--workers``, checked: 1..the CPUs of this machine for local workers and a private
+    Ray instance (any number with ``--oversubscribe``, up to MAX_WORKERS); a Ray
+    cluster's own CPUs bound it when it is joined. A DataError naming the flag."""
+    from likeme.core.limits import MAX_WORKERS, check_count_flag, check_workers, usable_cpus
+
+    workers = check_count_flag(args.workers, flag="--workers", limit=MAX_WORKERS)
+    joined = args.executor == "ray" and (args.address or os.environ.get("RAY_ADDRESS"))
+    if not joined:
+        check_workers(workers, cpus=usable_cpus(), oversubscribe=args.oversubscribe)
+    return workers
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
@@ -99,11 +115,13 @@ def summary(result: ExploreResult) -> list[str]:
 def _explore(args: argparse.Namespace) -> Any:
     from likeme.core.choose import DEFAULT_OBJECTIVE
     from likeme.core.errors import DataError
+    from likeme.core.limits import MAX_TRIALS, check_count_flag
     from likeme.explore import explore
     from likeme.explore.directed import DEFAULT_BATCH, DEFAULT_BELIEF, explore_directed
 
-    if args.workers < 1:
-        raise DataError(f"--workers must be >= 1, got {args.workers}")
+    check_executor_flags(args)
+    if args.trials is not None:
+        check_count_flag(args.trials, flag="--trials", limit=MAX_TRIALS)
     if args.budget is None:
         for flag in ("decision", "batch", "prior", "objective"):
             if getattr(args, flag) is not None:

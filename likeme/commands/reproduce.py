@@ -45,15 +45,16 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 
 def check(args: argparse.Namespace) -> float:
     """tau, after checking the counts flags (a DataError naming the flag)."""
+    from likeme.commands.explore import check_executor_flags
     from likeme.core import check_tau
     from likeme.core.errors import DataError
+    from likeme.core.limits import MAX_EXECUTIONS, MAX_TIDY_CASES, MAX_TRIALS, check_count_flag
 
-    for name in ("trials", "workers"):
-        if getattr(args, name) < 1:
-            raise DataError(f"--{name} must be >= 1, got {getattr(args, name)}")
-    for name in ("executions", "tidy"):  # demo shares this check and has no --tidy
-        if getattr(args, name, 0) < 0:
-            raise DataError(f"--{name} must be >= 0, got {getattr(args, name)}")
+    check_count_flag(args.trials, flag="--trials", limit=MAX_TRIALS)
+    check_executor_flags(args)
+    check_count_flag(args.executions, flag="--executions", limit=MAX_EXECUTIONS, minimum=0)
+    if hasattr(args, "tidy"):  # demo shares this check and has no --tidy
+        check_count_flag(args.tidy, flag="--tidy", limit=MAX_TIDY_CASES, minimum=0)
     for name in ("study_trials", "study_seeds"):
         if getattr(args, name, 0) < 0 or (name == "study_seeds" and getattr(args, name, 1) < 1):
             flag = "--" + name.replace("_", "-")

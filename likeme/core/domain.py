@@ -14,6 +14,16 @@ from typing import Any
 
 from likeme.core.errors import DomainError, UnknownNameError
 from likeme.core.files import read_toml
+from likeme.core.limits import (
+    MAX_ACTIONS,
+    MAX_GOALS,
+    MAX_KINDS,
+    MAX_STATES,
+    MAX_TABLE_CELLS,
+    check_name,
+    check_size,
+    duplicates,
+)
 
 __all__ = ["Domain", "MAX_DOMAIN_BYTES"]
 
@@ -21,6 +31,9 @@ __all__ = ["Domain", "MAX_DOMAIN_BYTES"]
 MAX_DOMAIN_BYTES = 1 << 20
 
 _AXES = ("state", "action", "kind", "goal")
+#: The most names of each list of a domain (see likeme.core.limits).
+_MOST = {"states": MAX_STATES, "actions": MAX_ACTIONS, "kinds": MAX_KINDS,
+         "start_states": MAX_STATES}
 
 
 def _names(value: Any, what: str, where: str, *, required: bool = True) -> tuple[str, ...]:
@@ -29,11 +42,14 @@ def _names(value: Any, what: str, where: str, *, required: bool = True) -> tuple
     names = tuple(value)
     if required and not names:
         raise DomainError(f"{where}: {what} must not be empty")
+    check_size(len(names), limit=_MOST.get(what, MAX_STATES), what=what, where=where,
+               error=DomainError)
     for n in names:
         if not isinstance(n, str) or not n:
             raise DomainError(f"{where}: every name in {what} must be a non-empty string, "
                               f"got {n!r}")
-    dup = sorted({n for n in names if names.count(n) > 1})
+        check_name(n, what=what, where=where, error=DomainError)
+    dup = duplicates(names)
     if dup:
         raise DomainError(f"{where}: duplicate name in {what}: {', '.join(dup)}")
     return names
@@ -60,13 +76,18 @@ class Domain:
         object.__setattr__(self, "states", _names(self.states, "states", where))
         object.__setattr__(self, "actions", _names(self.actions, "actions", where))
         object.__setattr__(self, "kinds", _names(self.kinds, "kinds", where))
+        cells = len(self.kinds) * len(self.states) ** 2 * len(self.actions)
+        check_size(cells, limit=MAX_TABLE_CELLS, error=DomainError, where=where,
+                   what="transition-table cells (kinds x states x actions x states)")
         lookup = {axis: {n: j for j, n in enumerate(getattr(self, axis + "s"))}
                   for axis in ("state", "action", "kind")}
         object.__setattr__(self, "_lookup", lookup)
         goals = dict(self.goals) if self.goals else {s: s for s in self.states}
+        check_size(len(goals), limit=MAX_GOALS, what="goals", where=where, error=DomainError)
         for g, s in goals.items():
             if not isinstance(g, str) or not g:
                 raise DomainError(f"{where}: goal names must be non-empty strings, got {g!r}")
+            check_name(g, what="goals", where=where, error=DomainError)
             if s not in self.states:
                 raise UnknownNameError("state", s, self.states, where=f"{where}: goal {g!r}")
         object.__setattr__(self, "goals", goals)

@@ -11,14 +11,17 @@ from likeme.core.aimed_prior import AIMED, aimed_pseudocounts, aims
 from likeme.core.domain import Domain
 from likeme.core.errors import DataError
 from likeme.core.experience import MAX_COUNT, Experience, count_experiences
+from likeme.core.limits import MAX_COST, MAX_PRIOR
 
 __all__ = ["TransitionModel", "check_prior", "check_model_prior", "check_nonnegative",
            "check_counts", "total_count"]
 
 
-def check_nonnegative(value: object, *, name: str) -> float:
-    """``value`` as a finite float >= 0, or DataError naming ``name`` (a flag or a key): the
-    one check of pseudo-counts and costs. A bool is not a number here."""
+def check_nonnegative(value: object, *, name: str, maximum: float = MAX_COST) -> float:
+    """``value`` as a finite float in 0..``maximum``, or DataError naming ``name`` (a flag or
+    a key) and the range: the one check of pseudo-counts and costs (both bounded so that
+    no sum or product of them overflows; see likeme.core.limits). A bool is not a number
+    here."""
     if isinstance(value, bool):
         raise DataError(f"{name} must be a number >= 0, got {value!r}")
     try:
@@ -27,12 +30,14 @@ def check_nonnegative(value: object, *, name: str) -> float:
         raise DataError(f"{name} must be a number >= 0, got {value!r}") from None
     if not np.isfinite(x) or x < 0:
         raise DataError(f"{name} must be a finite number >= 0, got {value!r}")
+    if x > maximum:
+        raise DataError(f"{name} must be a number in 0..{maximum:.0f}, got {value!r}")
     return x
 
 
 def check_prior(prior: object, *, flag: str = "prior") -> float:
-    """The Dirichlet pseudo-count as a float >= 0, or DataError naming ``flag``."""
-    return check_nonnegative(prior, name=flag)
+    """The Dirichlet pseudo-count as a float in 0..MAX_PRIOR, or DataError naming ``flag``."""
+    return check_nonnegative(prior, name=flag, maximum=MAX_PRIOR)
 
 
 def check_model_prior(prior: object, *, flag: str = "prior") -> float | str:
@@ -43,7 +48,7 @@ def check_model_prior(prior: object, *, flag: str = "prior") -> float | str:
     try:
         return check_prior(prior, flag=flag)
     except DataError:
-        raise DataError(f"{flag} must be a finite number >= 0 or {AIMED}, got "
+        raise DataError(f"{flag} must be a number in 0..{MAX_PRIOR:.0f} or {AIMED}, got "
                         f"{prior!r}") from None
 
 

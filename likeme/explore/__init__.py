@@ -26,6 +26,7 @@ from typing import Any
 from likeme.core import Domain
 from likeme.core.errors import DataError
 from likeme.core.experience import TRIAL_SEED_TAG
+from likeme.core.limits import MAX_PLANNED_TRIALS, MAX_TRIALS, check_count_flag, check_size
 from likeme.explore.crowded import check_distractors, crowded_task
 from likeme.explore.executor import (
     EXECUTORS,
@@ -79,11 +80,12 @@ def plan_trials(domain: Domain, *, kinds: Sequence[str] | None = None,
                 trials: int = 10) -> list[TrialSpec]:
     """Every (kind, state, action, trial) of an exploration, in domain order. Defaults are
     the paper's: all kinds, the start (table) states, all actions, 10 trials."""
-    if isinstance(trials, bool) or not isinstance(trials, int) or trials < 1:
-        raise DataError(f"trials must be a positive integer, got {trials!r}")
+    check_count_flag(trials, flag="trials", limit=MAX_TRIALS)
     kinds = check_names(domain, "kind", kinds, domain.kinds)
     states = check_names(domain, "state", states, domain.start_states)
     actions = check_names(domain, "action", actions, domain.actions)
+    check_size(len(kinds) * len(states) * len(actions) * trials, limit=MAX_PLANNED_TRIALS,
+               what="trials planned (kinds x states x actions x trials)", where="explore")
     return [TrialSpec(k, s, a, t) for k in kinds for s in states for a in actions
             for t in range(trials)]
 

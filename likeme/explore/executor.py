@@ -23,6 +23,7 @@ from contextlib import contextmanager
 from typing import Any, Protocol, runtime_checkable
 
 from likeme.core.errors import DataError, UnknownNameError
+from likeme.core.limits import MAX_WORKERS, check_count_flag
 
 __all__ = ["Executor", "EXECUTORS", "IN_FLIGHT_PER_WORKER", "make_executor", "open_executor",
            "job_name"]
@@ -71,8 +72,7 @@ def make_executor(factory: Callable[[], Any], *, executor: str = "local", worker
     ``factory``. ``address``: the Ray cluster to join (``HOST:PORT``, ``ray://HOST:PORT``
     or ``auto``; default: the ``RAY_ADDRESS`` environment variable, else a private local
     Ray instance); only for ``ray``."""
-    if isinstance(workers, bool) or not isinstance(workers, int) or workers < 1:
-        raise DataError(f"workers must be a positive integer, got {workers!r}")
+    check_count_flag(workers, flag="workers", limit=MAX_WORKERS)
     if executor == "local":
         if address is not None:
             raise DataError(f"an address ({address!r}) is for the ray executor only; the "

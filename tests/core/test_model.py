@@ -81,7 +81,7 @@ def _good():
     (lambda d: {**d, "counts": [[[[-1] * 3] * 6] * 3] * 3}, "non-negative integer, got -1"),
     (lambda d: {**d, "counts": [[[[1.5] * 3] * 6] * 3] * 3}, "non-negative integer, got 1.5"),
     (lambda d: {**d, "counts": [[[[True] * 3] * 6] * 3] * 3}, "non-negative integer, got True"),
-    (lambda d: {**d, "prior": -2}, "prior must be a finite number"),
+    (lambda d: {**d, "prior": -2}, "prior must be a number in 0..1000000"),
     (lambda d: {**d, "domain": {**d["domain"], "goals": {"left": "up"}}}, "unknown state 'up'"),
 ])
 def test_bad_model_files(tmp_path, mutate, match):

@@ -83,4 +83,4 @@ def test_reproduce_tidy_through_the_cli(tmp_path) -> None:
     bad = subprocess.run([sys.executable, "-m", "likeme.cli", "reproduce", "--model", "gambit",
                           "--tidy", "-1", "--out", str(out)], capture_output=True, text=True,
                          timeout=60)
-    assert bad.returncode == 2 and "--tidy must be >= 0" in bad.stderr
+    assert bad.returncode == 2 and "--tidy must be a whole number in 0..100000" in bad.stderr
