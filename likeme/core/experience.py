@@ -27,12 +27,16 @@ from likeme.core.seeds import trial_seed
 __all__ = ["Experience", "read_experiences", "iter_experiences", "read_counts",
            "count_experiences", "count_log", "check_count", "FIELDS", "parse_record",
            "MAX_COUNT", "MAX_LINE_BYTES", "LOG_FORMAT", "read_log_header", "is_header",
-           "TRIAL_SEED_TAG", "check_trial_seed"]
+           "TRIAL_SEED_TAG", "check_trial_seed", "DIVERGED"]
 
 FIELDS = ("kind", "state", "action", "next_state")
 #: ``format`` of a log's header line: ``{"format", "domain": <Domain dict>, "source",
 #: "spec": <the robot's full domain file as a dict>}``, the domain it was explored in.
 LOG_FORMAT = "likeme-exploration-log"
+
+#: A trial's ``reason`` when the simulation diverged (the robot protocol's "unstable"):
+#: what the physics did then says nothing about the action, so it never counts.
+DIVERGED = "unstable"
 
 #: What a header's ``seed`` (the run's base --seed) fixes: each record's ``seed`` must be
 #: ``trial_seed(seed, TRIAL_SEED_TAG, kind, state, action, trial)``.
@@ -150,8 +154,9 @@ def _header_seed(header: dict[str, Any], where: str) -> int | None:
 
 def _trials(path: Path, domain: Domain) -> Iterator[tuple[dict[str, Any], tuple[int, ...]]]:
     """(record, its (kind, state, action, next state) indices) per trial of a log; blank
-    lines and the header are skipped. When the header records the run's base ``seed``,
-    every record must carry its trial seed (see check_trial_seed); O(1) memory a line."""
+    lines, the header and diverged trials (``reason`` DIVERGED: no outcome of the action)
+    are skipped. When the header records the run's base ``seed``, every record must carry
+    its trial seed (see check_trial_seed); O(1) memory a line."""
     base = None
     for n, line in _lines(path):
         if n == 1:
@@ -167,7 +172,8 @@ def _trials(path: Path, domain: Domain) -> Iterator[tuple[dict[str, Any], tuple[
         index = _index(domain, where, ((k, obj[k]) for k in FIELDS))
         if base is not None:
             check_trial_seed(obj, base, where)
-        yield obj, index
+        if obj.get("reason") != DIVERGED:
+            yield obj, index
 
 
 def iter_experiences(path: str | Path, domain: Domain) -> Iterator[Experience]:

@@ -31,6 +31,7 @@ from likeme.core import Domain
 from likeme.core.aimed_prior import AIMED, aimed_pseudocounts, aims
 from likeme.core.choose import DEFAULT_OBJECTIVE, check_objective, choose_trials
 from likeme.core.errors import DataError
+from likeme.core.experience import DIVERGED
 from likeme.core.inference import check_tau
 from likeme.core.transitions import check_model_prior
 from likeme.explore.executor import open_executor
@@ -117,6 +118,8 @@ class Planner:
         d = self.domain
         c = np.zeros(d.shape, dtype=np.int64)
         for r in records:
+            if r.get("reason") == DIVERGED:  # no outcome of the action: never counts
+                continue
             c[d.index("kind", r["kind"]), d.index("state", r["state"]),
               d.index("action", r["action"]), d.index("state", r["next_state"])] += 1
         return c

@@ -35,7 +35,7 @@ from likeme.world import arm, layout
 from likeme.world.motion import Driver, IKFailed
 
 __all__ = ["SKILLS", "state_of", "SIGMA_XY", "SIGMA_YAW", "SIGMA_TOP", "perceive",
-           "PUSH_PARAMS"]
+           "PUSH_PARAMS", "MAX_OVERSHOOT", "param_problem"]
 
 SIGMA_XY = 0.010    # [m] perceived centroid noise, per axis
 SIGMA_YAW = 0.10    # [rad] perceived major-axis noise
@@ -52,6 +52,19 @@ BELOW_TABLE = -0.02  # [m] a centre of mass lower than this has fallen off the t
 LATERAL_LIMIT = 0.35  # [m] a push across a boundary stays within this of the table's axis
 OFF_EDGE = 0.12     # [m] a push off the table aims this far beyond the edge
 PUSH_PARAMS = ("stop_on_change", "overshoot")
+MAX_OVERSHOOT = 1.0  # [m] a push's overshoot beyond the state change: more leaves any table
+
+
+def param_problem(key: str, value: object) -> str | None:
+    """What is wrong with the value of push parameter ``key`` (None: nothing):
+    ``stop_on_change`` is a boolean (a string "false" is not), ``overshoot`` a finite
+    number of metres in 0..MAX_OVERSHOOT."""
+    if key == "stop_on_change" and not isinstance(value, bool):
+        return f"must be true or false, got {value!r}"
+    if key == "overshoot" and (isinstance(value, bool) or not isinstance(value, int | float)
+                               or not 0 <= value <= MAX_OVERSHOOT):  # NaN fails this too
+        return f"must be a number of metres in 0..{MAX_OVERSHOOT:g}, got {value!r}"
+    return None
 
 
 def state_of(data, body: int, domain: DomainSpec) -> str:

@@ -63,6 +63,9 @@ def check_domain(domain: DomainSpec) -> dict[str, float]:
                 valid = ", ".join(skills.PUSH_PARAMS) if action.skill == "push" else "(none)"
                 raise DomainError(f"{src}: actions.{name}.params.{p}: unknown parameter of "
                                   f"skill {action.skill!r}; valid: {valid}")
+            problem = skills.param_problem(p, action.params[p])
+            if problem:
+                raise DomainError(f"{src}: actions.{name}.params.{p}: {problem}")
     heights = {}
     for kind in domain.domain.kinds:
         if kind not in domain.kinds:

@@ -95,3 +95,15 @@ def test_a_huge_line_is_refused_without_reading_it_whole(tmp_path):
     log.write_bytes(b'{"kind": "' + b"p" * MAX_LINE_BYTES + b'"}\n')
     with pytest.raises(DataError, match=rf"l\.jsonl:1: line longer than {MAX_LINE_BYTES} bytes"):
         read_experiences(log, Domain.default())
+
+
+def test_a_diverged_trial_never_counts(tmp_path):
+    from likeme.core.experience import count_log
+
+    path = tmp_path / "log.jsonl"
+    diverged = LINE.replace('"right"}', '"off_table", "completed": false, '
+                                        '"reason": "unstable"}')
+    path.write_text(LINE + "\n" + diverged + "\n" + LINE + "\n")
+    assert read_experiences(path, DOM) == [Experience("pear", "left", "push_right", "right")] * 2
+    counts = count_log(path, DOM)
+    assert counts.sum() == 2 and counts[0, 0, 4, 1] == 2
