@@ -4,6 +4,7 @@ an HTML report, from a model or after exploring."""
 from __future__ import annotations
 
 import argparse
+import sys
 from typing import TYPE_CHECKING
 
 from likeme.commands import belief
@@ -84,6 +85,15 @@ def summary(result: ReproduceResult) -> list[str]:
 
 
 def run(args: argparse.Namespace) -> int:
+    try:
+        return _run(args)
+    except KeyboardInterrupt:
+        print(f"likeme reproduce: interrupted; {args.out} keeps every finished trial and "
+              "run: run the same command again to resume", file=sys.stderr)
+        return 130
+
+
+def _run(args: argparse.Namespace) -> int:
     from likeme.experiments import reproduce
 
     tau = check(args)
