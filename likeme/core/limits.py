@@ -53,9 +53,11 @@ MAX_COST = 1e12
 #: Most workers of one run [processes or Ray actors], even with --oversubscribe: each
 #: holds a simulator (~100 MB); without it, no more than the CPUs.
 MAX_WORKERS = 1024
-#: Most rules of a tidy-up rule set, and points of a region's polygon.
+#: Most rules of a tidy-up rule set [rules]: inference holds rules x objects tables.
 MAX_RULES = 10_000
-MAX_POLYGON_POINTS = 1000
+#: Most points of a polygon (the table's outline or a region) [points]: a domain file's
+#: geometry check evaluates every edge at each point of a grid of up to a million points.
+MAX_POLYGON_POINTS = 64
 #: Characters that no name may hold: C0/C1 control characters (not well-formed XML, and
 #: line breaks in CSV and logs), surrogates and the non-characters U+FFFE, U+FFFF.
 _BAD_CATEGORIES = frozenset({"Cc", "Cs"})

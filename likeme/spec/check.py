@@ -42,7 +42,8 @@ def check_regions(where: Where, states: Sequence[str], regions: Sequence[Region]
                   table: Table) -> None:
     """Raise a DomainError naming the first region problem found."""
     grid = _grid(table, where)
-    depth = np.stack([r.depth(grid) for r in regions])
+    edge = np.asarray(table.outline.depth(grid))  # once for all regions (the costly part)
+    depth = np.stack([r.depth(grid, edge) for r in regions])
     inside = depth >= 0.0
     none = ~inside.any(axis=0)
     if none.any():

@@ -34,7 +34,7 @@ from likeme.spec.actions import LIFTING_SKILLS, ActionSpec, MotionSpec
 from likeme.spec.builtin import BUILTIN_KINDS
 from likeme.spec.check import check_regions
 from likeme.spec.domain_spec import DomainSpec
-from likeme.spec.parse_geometry import parse_region, parse_table
+from likeme.spec.parse_geometry import check_centre, parse_region, parse_table
 from likeme.spec.parse_kinds import parse_kind
 
 __all__ = ["load_domain", "parse_domain", "PAPER", "MAX_DOMAIN_BYTES"]
@@ -157,6 +157,9 @@ def _geometry(w: v.Where, d: Mapping[str, Any], states: tuple[str, ...]):
             raise w.error("regions", f"missing [regions.{s}]: every state needs a region")
     regions = {s: parse_region(w, s, raw[s], table) for s in states}
     check_regions(w, states, list(regions.values()), table)
+    for s in states:
+        if "centre" in raw[s]:
+            check_centre(w, s, regions[s])
     return table, regions
 
 

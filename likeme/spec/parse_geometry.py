@@ -2,17 +2,22 @@
 
 from __future__ import annotations
 
+import math
 from collections.abc import Mapping
 from typing import Any
 
 import numpy as np
 
+from likeme.core.limits import MAX_POLYGON_POINTS
 from likeme.spec import values as v
 from likeme.spec.regions import OUTSIDE_SPAWN, SPAWN_MARGIN, Region, Spawn
 from likeme.spec.shapes import SHAPES, Band, Disc, HalfPlane, Polygon, Rectangle, Shape
 from likeme.spec.table import Table
 
-__all__ = ["parse_table", "parse_region"]
+__all__ = ["parse_table", "parse_region", "check_centre", "MIN_NORMAL"]
+
+#: Shortest normal vector accepted [m]: shorter ones have no reliable direction.
+MIN_NORMAL = 1e-9
 
 _SHAPE_KEYS = {"half_plane": ("normal", "offset"), "band": ("normal", "range"),
                "rectangle": ("x", "y"), "disc": ("centre", "radius"), "polygon": ("points",),
@@ -55,6 +60,16 @@ def parse_region(where: v.Where, state: str, raw: Any, table: Table) -> Region:
     return region
 
 
+def check_centre(where: v.Where, state: str, region: Region) -> None:
+    """A region's given centre must be in it: on the table for a region on it, off the
+    table for an outside one (checked once the regions themselves are sound)."""
+    if not region.contains(region.centre):
+        place = "on the table, inside the region" if region.on_table else "off the table"
+        raise where.error(f"regions.{state}.centre", f"{list(region.centre)} is not in the "
+                                                     f"region: a centre is where objects are "
+                                                     f"put, {place}")
+
+
 def _shape(where: v.Where, key: str, shape: str, d: Mapping[str, Any]) -> Shape:
     if shape == "half_plane":
         normal = _normal(where, f"{key}.normal", d["normal"])
@@ -71,7 +86,16 @@ def _shape(where: v.Where, key: str, shape: str, d: Mapping[str, Any]) -> Shape:
     points = d["points"]
     if not isinstance(points, list) or len(points) < 3:
         raise where.error(f"{key}.points", f"must list at least 3 points [x, y], got {points!r}")
+    if len(points) > MAX_POLYGON_POINTS:
+        raise where.error(f"{key}.points", f"{len(points)} points, more than the limit of "
+                                           f"{MAX_POLYGON_POINTS}")
     pts = tuple(v.vector(where, f"{key}.points[{i}]", p, 2) for i, p in enumerate(points))
+    seen: dict[tuple[float, float], int] = {}
+    for i, p in enumerate(pts):
+        if p in seen:
+            raise where.error(f"{key}.points[{i}]", f"repeats point {seen[p]} {list(p)}; "
+                                                    "every vertex of a polygon is a new point")
+        seen[p] = i
     poly = Polygon(pts)
     if abs(_area(pts)) < 1e-6:
         raise where.error(f"{key}.points", "the polygon encloses no area")
@@ -80,8 +104,9 @@ def _shape(where: v.Where, key: str, shape: str, d: Mapping[str, Any]) -> Shape:
 
 def _normal(where: v.Where, key: str, raw: Any) -> tuple[float, float]:
     n = v.vector(where, key, raw, 2)
-    if n[0] == 0.0 and n[1] == 0.0:
-        raise where.error(key, "must not be the zero vector")
+    if math.hypot(*n) < MIN_NORMAL:  # zero, or too short to have a direction in float64
+        raise where.error(key, f"must not be the zero vector (length at least {MIN_NORMAL:g}),"
+                               f" got {list(n)}")
     return n
 
 
