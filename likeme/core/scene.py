@@ -13,7 +13,6 @@ accepts.
 
 from __future__ import annotations
 
-import json
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 from pathlib import Path
@@ -23,6 +22,7 @@ import numpy as np
 
 from likeme.core.domain import Domain
 from likeme.core.errors import DataError
+from likeme.core.files import load_json, read_bounded
 
 __all__ = ["SceneObject", "Scene", "MAX_SCENE_BYTES", "MAX_SCENE_OBJECTS"]
 
@@ -117,22 +117,11 @@ class Scene:
 
     @classmethod
     def read(cls, path: str | Path, domain: Domain) -> Scene:
-        """Read a scene file; every problem is one DataError naming the file."""
+        """Read a scene file (a regular file of at most MAX_SCENE_BYTES: a device or a FIFO
+        is refused, never read); every problem is one DataError naming the file."""
         path = Path(path)
-        try:
-            size = path.stat().st_size
-            if size > MAX_SCENE_BYTES:
-                raise DataError(f"{path}: {size} bytes; a scene file is at most "
-                                f"{MAX_SCENE_BYTES} bytes")
-            text = path.read_text(encoding="utf-8")
-        except OSError as exc:
-            raise DataError(f"{path}: cannot read scene ({exc.strerror or exc})") from None
-        except UnicodeDecodeError:
-            raise DataError(f"{path}: a scene file must be UTF-8 JSON") from None
-        try:
-            data = json.loads(text)
-        except (json.JSONDecodeError, RecursionError) as exc:
-            raise DataError(f"{path}: not valid JSON ({exc})") from None
+        raw = read_bounded(path, limit=MAX_SCENE_BYTES, what="scene file")
+        data = load_json(raw, where=str(path))
         return cls.from_dict(domain, data, where=str(path))
 
     def to_dict(self) -> dict[str, Any]:

@@ -11,7 +11,6 @@ pairs not yet written (a few), never the bag.
 from __future__ import annotations
 
 import bisect
-import json
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
@@ -19,7 +18,7 @@ from typing import Any
 import numpy as np
 
 from likeme.core.errors import CameraError
-from likeme.core.files import write_atomic
+from likeme.core.files import load_json, read_bounded, write_atomic
 from likeme.io.folders import atomic_folder
 from likeme.io.rosbag import (
     IMAGE,
@@ -33,7 +32,7 @@ from likeme.io.rosbag import (
     static_transform,
     topic_connections,
 )
-from likeme.perception.frames import Camera, Frame
+from likeme.perception.frames import MAX_CAMERA_BYTES, Camera, Frame
 from likeme.perception.recording import load_recording, write_frame
 
 __all__ = ["BagImport", "import_bag", "DEFAULT_MAX_SKEW"]
@@ -93,11 +92,9 @@ def _pose(bag: BagReader, pose: str | Path | None, tf: str | None,
     if tf is not None:
         return static_transform(bag, tf, frame_id), {}
     path = Path(str(pose))
-    try:
-        data = json.loads(path.read_text(encoding="utf-8"))
-    except (OSError, UnicodeDecodeError, json.JSONDecodeError) as exc:
-        raise CameraError(f"{path}: cannot read the pose (--pose: a camera.json or a JSON 4x4 "
-                          f"camera-to-table matrix): {exc}") from None
+    what = "pose file (--pose: a camera.json or a JSON 4x4 camera-to-table matrix)"
+    raw = read_bounded(path, limit=MAX_CAMERA_BYTES, error=CameraError, what=what)
+    data = load_json(raw, where=f"{path}: --pose", error=CameraError)
     if isinstance(data, dict):
         cam = Camera.from_json(data, where=str(path))
         keep = {k: v for k, v in cam.to_json().items()

@@ -168,9 +168,13 @@ def _pose(value: Iterable[Any], where: str) -> np.ndarray:
         pose = np.asarray(value, dtype=float)
     except (TypeError, ValueError):
         raise CameraError(f"{where}: camera_to_table must be a 4x4 matrix of numbers") from None
-    if pose.shape != (4, 4) or not np.all(np.isfinite(pose)):
+    if pose.shape != (4, 4):
         raise CameraError(f"{where}: camera_to_table must be a finite 4x4 matrix, "
                           f"got shape {pose.shape}")
+    if not np.all(np.isfinite(pose)):
+        i, j = np.argwhere(~np.isfinite(pose))[0]
+        raise CameraError(f"{where}: camera_to_table must be a finite 4x4 matrix, got "
+                          f"{pose[i, j]} at row {i}, column {j}")
     rot = pose[:3, :3]
     if not np.allclose(rot @ rot.T, np.eye(3), atol=1e-3) or not np.allclose(pose[3], [0, 0, 0, 1]):
         raise CameraError(f"{where}: camera_to_table is not a rigid transform "
