@@ -6,9 +6,9 @@ Models, all from the exploration bank of benchmarks/exploration.py (seed 1000):
 - uniform: the bank's trials 0..9 of every row (exactly ``likeme explore --trials 10
   --seed 1000``, whose trial seeds they are);
 - directed: the bank replayed in trial order by the directed planner (exactly ``likeme
-  explore --budget 360 --seed 1000``, with ``--belief`` its ``--prior``: the same choices
+  explore --budget 360 --seed 1000``, with the same ``--belief``: the same choices
   see the same outcomes);
-each decided with prior 0 (the paper) and ``--prior eb`` (likeme.core.empirical_bayes).
+each decided with prior 0 (the paper) and ``--prior eb`` (likeme.core.learning.empirical_bayes).
 Executions: 40 per demonstration on the simulator, cached in ``--runs`` and shared by all
 models (runs depend on the deed and its scene seed only); the first call runs about 1300.
 
@@ -33,17 +33,17 @@ from pathlib import Path
 import numpy as np
 
 from likeme.core import Domain, Model, evaluate
-from likeme.core.aimed_prior import AIMED
-from likeme.core.choose import DEFAULT_OBJECTIVE
-from likeme.core.empirical_bayes import fit_prior
+from likeme.core.learning.aimed_prior import AIMED
+from likeme.core.learning.empirical_bayes import fit_prior
+from likeme.core.uncertainty.choose import DEFAULT_OBJECTIVE
 from likeme.experiments.cache import RunCache
 from likeme.experiments.calibration import reliability, reliability_groups
 from likeme.experiments.calibration_noise import debiased_error, noise_floor
 from likeme.experiments.executed import executed_table
 from likeme.experiments.exploration import Bank, bank_from_records, directed_counts
 from likeme.experiments.holdout import replayed_ece
-from likeme.explore import simulated_robot
-from likeme.explore.directed import DEFAULT_BATCH, DEFAULT_BELIEF, Planner
+from likeme.loops.explore import simulated_robot
+from likeme.loops.explore.directed import DEFAULT_BATCH, DEFAULT_BELIEF, Planner
 
 HERE = Path(__file__).resolve().parent
 BUDGET = 360  # the paper's: 10 trials per (kind, state, action)
@@ -146,7 +146,7 @@ def main() -> None:
                                        args.workers, label)
     if args.replay_seeds > 0:  # 0: skip the replay
         results["replayed"] = _replayed(bank, args.replay_seeds)
-    from likeme.core.files import write_atomic
+    from likeme.base.files import write_atomic
 
     args.out.parent.mkdir(parents=True, exist_ok=True)
     write_atomic(args.out, json.dumps(results, indent=1) + "\n")

@@ -9,9 +9,9 @@ import os
 import numpy as np
 import pytest
 
+from likeme.base.errors import CameraError, DataError
 from likeme.core import Domain
-from likeme.core.errors import CameraError, DataError
-from likeme.core.scene import Scene
+from likeme.core.tidying.scene import Scene
 from likeme.perception.frames import Camera
 
 DOM = Domain.default()

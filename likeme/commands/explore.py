@@ -11,7 +11,7 @@ from typing import TYPE_CHECKING, Any
 from likeme.commands.robot_options import add_robot_options, robot_factory
 
 if TYPE_CHECKING:
-    from likeme.explore import ExploreResult
+    from likeme.loops.explore import ExploreResult
 
 HELP = "let the robot try its actions and log what it sees happen (resumable)"
 
@@ -41,7 +41,7 @@ def check_executor_flags(args: argparse.Namespace) -> int:
     """``--workers``, checked: 1..the CPUs of this machine for local workers and a private
     Ray instance (any number with ``--oversubscribe``, up to MAX_WORKERS); a Ray
     cluster's own CPUs bound it when it is joined. A DataError naming the flag."""
-    from likeme.core.limits import MAX_WORKERS, check_count_flag, check_workers, usable_cpus
+    from likeme.base.limits import MAX_WORKERS, check_count_flag, check_workers, usable_cpus
 
     workers = check_count_flag(args.workers, flag="--workers", limit=MAX_WORKERS)
     joined = args.executor == "ray" and (args.address or os.environ.get("RAY_ADDRESS"))
@@ -68,10 +68,12 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
                              "'unsure' decision)")
     parser.add_argument("--batch", type=int, default=None,
                         help="with --budget: trials chosen per round (default 4)")
-    parser.add_argument("--prior", default=None, metavar="P",
+    parser.add_argument("--belief", default=None, metavar="P",
                         help="with --budget: Dirichlet pseudo-count of the belief the choices "
                              "are made with, or 'aimed' (default: each action's aimed state "
                              "as the prior mean, strength by empirical Bayes; 0.5 elsewhere)")
+    # --prior is the decision prior of learn, infer and evaluate; here it names --belief.
+    parser.add_argument("--prior", dest="old_prior", default=None, help=argparse.SUPPRESS)
     parser.add_argument("--objective", default=None, metavar="OBJ",
                         help="with --budget: what the trials serve: 'success' (default; the "
                              "decisions' expected success) or 'correct' (the chance each "
@@ -94,7 +96,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 
 def summary(result: ExploreResult) -> list[str]:
     """The lines a user reads after an exploration."""
-    from likeme.core.appendlog import torn_path
+    from likeme.base.appendlog import torn_path
 
     lines = [f"explored {len(result.records)} trials: {result.ran} run now, {result.reused} "
              f"reused from {result.log}"]
@@ -113,17 +115,21 @@ def summary(result: ExploreResult) -> list[str]:
 
 
 def _explore(args: argparse.Namespace) -> Any:
-    from likeme.core.choose import DEFAULT_OBJECTIVE
-    from likeme.core.errors import DataError
-    from likeme.core.limits import MAX_TRIALS, check_count_flag
-    from likeme.explore import explore
-    from likeme.explore.directed import DEFAULT_BATCH, DEFAULT_BELIEF, explore_directed
+    from likeme.base.errors import DataError
+    from likeme.base.limits import MAX_TRIALS, check_count_flag
+    from likeme.core.uncertainty.choose import DEFAULT_OBJECTIVE
+    from likeme.loops.explore import explore
+    from likeme.loops.explore.directed import DEFAULT_BATCH, DEFAULT_BELIEF, explore_directed
 
+    if args.old_prior is not None:
+        raise DataError("explore has no --prior: the belief a directed exploration chooses "
+                        f"with is --belief (e.g. --belief {args.old_prior}); --prior is the "
+                        "decision prior of learn, infer and evaluate")
     check_executor_flags(args)
     if args.trials is not None:
         check_count_flag(args.trials, flag="--trials", limit=MAX_TRIALS)
     if args.budget is None:
-        for flag in ("decision", "batch", "prior", "objective"):
+        for flag in ("decision", "batch", "belief", "objective"):
             if getattr(args, flag) is not None:
                 raise DataError(f"--{flag} needs --budget (directed exploration)")
         return explore(robot_factory(args), log=args.log, kinds=args.kinds, states=args.states,
@@ -139,7 +145,7 @@ def _explore(args: argparse.Namespace) -> Any:
         actions=args.actions, focus=None if args.decision is None else tuple(args.decision),
         seed=args.seed, workers=args.workers,
         batch=DEFAULT_BATCH if args.batch is None else args.batch,
-        prior=DEFAULT_BELIEF if args.prior is None else args.prior, tau=args.tau,
+        prior=DEFAULT_BELIEF if args.belief is None else args.belief, tau=args.tau,
         objective=DEFAULT_OBJECTIVE if args.objective is None else args.objective,
         progress=not args.quiet)
 

@@ -46,10 +46,10 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 
 def check(args: argparse.Namespace) -> float:
     """tau, after checking the counts flags (a DataError naming the flag)."""
+    from likeme.base.errors import DataError
+    from likeme.base.limits import MAX_EXECUTIONS, MAX_TIDY_CASES, MAX_TRIALS, check_count_flag
     from likeme.commands.explore import check_executor_flags
     from likeme.core import check_tau
-    from likeme.core.errors import DataError
-    from likeme.core.limits import MAX_EXECUTIONS, MAX_TIDY_CASES, MAX_TRIALS, check_count_flag
 
     check_count_flag(args.trials, flag="--trials", limit=MAX_TRIALS)
     check_executor_flags(args)

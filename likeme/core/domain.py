@@ -12,9 +12,9 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
-from likeme.core.errors import DomainError, UnknownNameError
-from likeme.core.files import read_toml
-from likeme.core.limits import (
+from likeme.base.errors import DomainError, UnknownNameError
+from likeme.base.files import read_toml
+from likeme.base.limits import (
     MAX_ACTIONS,
     MAX_GOALS,
     MAX_KINDS,
@@ -31,7 +31,7 @@ __all__ = ["Domain", "MAX_DOMAIN_BYTES"]
 MAX_DOMAIN_BYTES = 1 << 20
 
 _AXES = ("state", "action", "kind", "goal")
-#: The most names of each list of a domain (see likeme.core.limits).
+#: The most names of each list of a domain (see likeme.base.limits).
 _MOST = {"states": MAX_STATES, "actions": MAX_ACTIONS, "kinds": MAX_KINDS,
          "start_states": MAX_STATES}
 

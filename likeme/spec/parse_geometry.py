@@ -8,7 +8,7 @@ from typing import Any
 
 import numpy as np
 
-from likeme.core.limits import MAX_POLYGON_POINTS
+from likeme.base.limits import MAX_POLYGON_POINTS
 from likeme.spec import values as v
 from likeme.spec.regions import OUTSIDE_SPAWN, SPAWN_MARGIN, Region, Spawn
 from likeme.spec.shapes import SHAPES, Band, Disc, HalfPlane, Polygon, Rectangle, Shape

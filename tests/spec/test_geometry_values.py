@@ -10,8 +10,8 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from likeme.core.errors import DomainError
-from likeme.core.limits import MAX_POLYGON_POINTS
+from likeme.base.errors import DomainError
+from likeme.base.limits import MAX_POLYGON_POINTS
 from likeme.spec import load_domain
 
 _HEAD = ('states = ["a", "b", "out"]\nactions = ["push_a", "push_b", "push_out"]\n'

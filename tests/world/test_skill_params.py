@@ -9,7 +9,7 @@ import pytest
 from hypothesis import given
 from hypothesis import strategies as st
 
-from likeme.core.errors import DomainError
+from likeme.base.errors import DomainError
 from likeme.spec import load_domain
 from likeme.world.skills import MAX_OVERSHOOT, param_problem
 from likeme.world.tabletop import check_domain
