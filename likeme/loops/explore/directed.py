@@ -32,6 +32,7 @@ from likeme.base.seeds import trial_seed
 from likeme.core import Domain
 from likeme.core.decisions.inference import check_tau
 from likeme.core.learning.aimed_prior import AIMED, aimed_pseudocounts, aims
+from likeme.core.learning.experience import DIVERGED
 from likeme.core.learning.transitions import check_model_prior
 from likeme.core.uncertainty.choose import DEFAULT_OBJECTIVE, check_objective, choose_trials
 from likeme.loops.explore.executor import open_executor
@@ -119,6 +120,8 @@ class Planner:
         d = self.domain
         c = np.zeros(d.shape, dtype=np.int64)
         for r in records:
+            if r.get("reason") == DIVERGED:  # no outcome of the action: never counts
+                continue
             c[d.index("kind", r["kind"]), d.index("state", r["state"]),
               d.index("action", r["action"]), d.index("state", r["next_state"])] += 1
         return c
@@ -261,7 +264,8 @@ def explore_directed(robot: Callable[[], Robot] | None = None, *, log: str | Pat
                       actions=check_names(domain, "action", actions, domain.actions),
                       focus=focus, prior=prior, tau=tau, batch=batch, objective=objective)
     log = Path(log)
-    _check_start(log, read_log(log), spec, planner, plan, seed, budget)  # before any write
+    before_any_write = read_log(log, header=True)
+    _check_start(log, before_any_write, spec, planner, plan, seed, budget)
     ran = 0
     bar = progress_bar(budget, desc="explore (directed)", enabled=progress)
     try:
