@@ -9,7 +9,7 @@ from __future__ import annotations
 import hashlib
 import json
 from collections.abc import Mapping
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from pathlib import Path
 from typing import Any
 
@@ -35,7 +35,8 @@ class DomainSpec:
     does not define are absent).  motions: demonstration motion -> MotionSpec.  costs,
     rules: raw tables (validated by the planner and rule code).  horizon: steps or None.
     lay_with: actions the simulator lays a fresh scene's objects with (``[scene]``; empty:
-    spawned where each region's ``spawn`` says).
+    spawned where each region's ``spawn`` says).  arm: the simulator's arm (``[robot]``;
+    None: the simulator's default).
     source: the file path, or "paper" for the shipped default.
     """
 
@@ -49,6 +50,7 @@ class DomainSpec:
     rules: Mapping[str, Any] = field(default_factory=dict)
     horizon: int | None = None
     lay_with: tuple[str, ...] = ()
+    arm: str | None = None
     description: str = ""
     source: str = "domain"
 
@@ -115,9 +117,15 @@ class DomainSpec:
             d["horizon"] = self.horizon
         if self.lay_with:
             d["scene"] = {"lay_with": list(self.lay_with)}
+        if self.arm is not None:
+            d["robot"] = {"arm": self.arm}
         if self.description:
             d["description"] = self.description
         return d
+
+    def with_arm(self, arm: str | None) -> DomainSpec:
+        """This domain with the simulator's arm ``arm`` (None: the simulator's default)."""
+        return replace(self, arm=arm)
 
     @classmethod
     def from_dict(cls, d: Any, *, where: str = "domain") -> DomainSpec:

@@ -4,7 +4,8 @@ Top-level keys: ``states``, ``actions``, ``kinds``, ``goals``, ``start_states``,
 (today's names-only format), ``description``, ``[table]``, ``[regions.STATE]``,
 ``[actions.NAME]``, ``[kinds.NAME]``, ``[motions.NAME]``, ``[costs]``, ``horizon``,
 ``[rules.NAME]``, ``[scene]`` (``lay_with``: the actions the simulator lays objects with,
-see ``likeme.world.tabletop``). Rules for files that leave things out (documented in the README):
+see ``likeme.world.tabletop``), ``[robot]`` (``arm``: the simulator's arm, see
+``likeme.world.arms``; the simulator checks the name). Rules for files that leave things out (documented in the README):
 
 - no ``[table]``: the paper's round table (``load_domain(None)``'s);
 - no ``[regions]``: a file with as many states as the paper's gets the paper's regions
@@ -41,7 +42,7 @@ __all__ = ["load_domain", "parse_domain", "PAPER", "MAX_DOMAIN_BYTES"]
 
 PAPER = "paper"                  # the source name of the shipped default domain
 _KEYS = ("description", "states", "actions", "kinds", "goals", "start_states", "mimic",
-         "table", "regions", "motions", "costs", "horizon", "rules", "scene")
+         "table", "regions", "motions", "costs", "horizon", "rules", "scene", "robot")
 
 
 def load_domain(path: str | Path | None) -> DomainSpec:
@@ -85,6 +86,7 @@ def parse_domain(data: Any, *, where: str = "domain", folder: Path | None = None
                       rules=_rules(w, domain, d.get("rules", {})),
                       horizon=_horizon(w, d.get("horizon")),
                       lay_with=_lay_with(w, d.get("scene", {}), actions),
+                      arm=_arm(w, d.get("robot", {})),
                       description=str(d.get("description", "")), source=where)
 
 
@@ -238,3 +240,10 @@ def _lay_with(w: v.Where, raw: Any, actions: Mapping[str, ActionSpec]) -> tuple[
         raise w.error("scene.lay_with", f"must be a list of action names, got {names!r}")
     aimed = [a for a, spec in actions.items() if spec.skill is not None]
     return tuple(v.name(w, "scene.lay_with", a, aimed, "action with a skill") for a in names)
+
+
+def _arm(w: v.Where, raw: Any) -> str | None:
+    """``[robot] arm``: the simulator's arm by name (default: none said, the simulator's)."""
+    robot = v.table(w, "robot", raw)
+    v.keys(w, "robot", robot, ("arm",))
+    return None if "arm" not in robot else v.text(w, "robot.arm", robot["arm"])

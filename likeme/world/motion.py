@@ -2,7 +2,7 @@
 
 ``Driver`` steps MuJoCo (no rendering) while it moves the position-actuator targets:
 joint-space moves interpolate the targets with a smoothstep; Cartesian line moves solve
-inverse kinematics (``arm.ArmIK``) every ``IK_PERIOD`` physics steps and ramp the targets
+inverse kinematics (``arms.ik.ArmIK``) every ``IK_PERIOD`` physics steps and ramp the targets
 linearly in between. Every tick it checks for divergence (NaN, speed blow-up, MuJoCo
 warnings) and raises ``Unstable``.
 """
@@ -15,7 +15,7 @@ from collections.abc import Callable
 import mujoco
 import numpy as np
 
-from likeme.world import arm
+from likeme.world.arms.ik import ArmIK
 
 __all__ = ["Driver", "Unstable", "IKFailed", "IK_PERIOD", "MAX_SPEED"]
 
@@ -37,14 +37,17 @@ class IKFailed(Exception):
 
 
 class Driver:
-    """Moves the arm of ``model``/``data``; ``ik_seconds`` accumulates wall time in IK."""
+    """Moves the arm (``ik.arm``) of ``model``/``data``; ``ik_seconds`` accumulates wall
+    time in IK."""
 
-    def __init__(self, model: mujoco.MjModel, data: mujoco.MjData, ik: arm.ArmIK) -> None:
+    def __init__(self, model: mujoco.MjModel, data: mujoco.MjData, ik: ArmIK) -> None:
         self.model, self.data, self.ik = model, data, ik
-        self.qadr = np.array([model.joint(j).qposadr[0] for j in arm.JOINTS])
-        self.act = np.array([model.actuator(j).id for j in arm.JOINTS])
-        self.fingers = np.array([model.actuator(f).id for f in arm.FINGERS])
-        self.q_ref = np.array(arm.HOME, dtype=float)
+        self.arm = arm = ik.arm
+        self.qadr = np.array([model.joint(arm.prefix + j).qposadr[0] for j in arm.joints])
+        self.act = np.array([model.actuator(arm.prefix + j).id for j in arm.joints])
+        self.fingers = np.array([model.actuator(arm.prefix + f).id for f in arm.fingers])
+        self._site = model.site(arm.prefix + arm.grip_site).id
+        self.q_ref = arm.home_q
         self.ik_seconds = 0.0
 
     # ---- low level ---------------------------------------------------------------------
@@ -77,18 +80,17 @@ class Driver:
 
     def gripper(self, width: float) -> None:
         """Set the finger targets for an opening ``width`` [m] (0 = closed)."""
-        self.data.ctrl[self.fingers] = np.clip(width / 2, 0.0, arm.MAX_OPENING / 2)
+        self.data.ctrl[self.fingers] = self.arm.finger_targets(width)
 
     def grip_position(self) -> np.ndarray:
-        return self.data.site(arm.GRIP_SITE).xpos.copy()
+        return self.data.site_xpos[self._site].copy()
 
     # ---- moves -------------------------------------------------------------------------
     def solve(self, position: np.ndarray, yaw: float) -> np.ndarray:
         """Joint angles for a top-down grip at ``position`` [m] with ``yaw`` [rad], solved
         from the IK seed posture; raises ``IKFailed``."""
         t = time.perf_counter()
-        q = arm.READY.copy()
-        q[0] = np.arctan2(position[1] - self.ik_base[1], position[0] - self.ik_base[0])
+        q = self.arm.seed(position)
         err = np.inf
         for _ in range(60):
             q, err = self.ik.solve(q, position, yaw)
@@ -99,12 +101,8 @@ class Driver:
             raise IKFailed(f"cannot reach {position}")
         return q
 
-    @property
-    def ik_base(self) -> np.ndarray:
-        return self.model.body("arm_turret").pos
-
     def move_joints(self, q: np.ndarray, seconds: float) -> None:
-        """Joint-space move of the targets to ``q`` (6,) [rad], smoothstep in time."""
+        """Joint-space move of the targets to ``q`` (n,) [rad], smoothstep in time."""
         q0 = self.q_ref.copy()
         ticks = max(1, round(seconds / (self.model.opt.timestep * IK_PERIOD)))
         prev = q0

@@ -23,7 +23,8 @@ import numpy as np
 
 from likeme.spec import Disc, DomainSpec, Rectangle
 from likeme.spec.boundaries import boundary_segments
-from likeme.world import arm, camera, human, layout, objects
+from likeme.world import camera, human, layout, objects
+from likeme.world.arms import Arm, get_arm
 
 __all__ = ["scene_mjcf", "build_model", "TIMESTEP", "GROUP_COLLISION"]
 
@@ -87,12 +88,12 @@ def _z(v: float) -> str:
     return "0" if abs(v) < 1e-12 else f"{v:g}"
 
 
-def _static(domain: DomainSpec) -> str:
+def _static(domain: DomainSpec, arm: Arm) -> str:
     g = layout.GROUP_STATIC
     h = layout.TABLE_HEIGHT
     sx, sy = domain.regions[domain.outside_state].centre
     sz = layout.OFF_TABLE_SHELF_Z
-    bx, by = layout.ARM_BASE
+    bx, by = arm.base
     fric = 'friction="0.3 0.005 0.0001"'
     return f"""
 <geom name="floor" type="plane" size="3 3 0.1" pos="0 0 {-h}" rgba="0.42 0.40 0.38 1"
@@ -111,8 +112,12 @@ def _static(domain: DomainSpec) -> str:
        specular="0 0 0" castshadow="false"/>"""
 
 
-def scene_mjcf(items: Sequence[tuple[str, str]], domain: DomainSpec) -> str:
-    """The whole scene for objects ``items`` = [(name, kind), ...] as an MJCF string."""
+def scene_mjcf(items: Sequence[tuple[str, str]], domain: DomainSpec,
+               arm: Arm | None = None) -> str:
+    """The whole scene for objects ``items`` = [(name, kind), ...] as an MJCF string; an
+    arm built as an MjSpec (not inline MJCF) is left out (``build_model`` attaches it)."""
+    arm = arm or get_arm(None)
+    bodies_, actuators, excludes = arm.mjcf() if arm.mjcf is not None else ("", "", "")
     kinds = {kind: domain.kinds[kind] for _, kind in items}
     bodies = "\n".join(objects.object_mjcf(name, domain.kinds[kind], kind_name=kind)
                        for name, kind in items)
@@ -127,27 +132,36 @@ def scene_mjcf(items: Sequence[tuple[str, str]], domain: DomainSpec) -> str:
 {objects.asset_mjcf(kinds)}
 </asset>
 <worldbody>
-{_static(domain)}
-{arm.arm_mjcf()}
+{_static(domain, arm)}
+{bodies_}
 {bodies}
 {camera.kinect_mjcf()}
 {human.hand_mjcf()}
 </worldbody>
-<contact><exclude body1="finger_l" body2="finger_r"/></contact>
+<contact>{excludes}</contact>
 <actuator>
-{arm.arm_actuators_mjcf()}
+{actuators}
 </actuator>
 </mujoco>"""
 
 
-def build_model(items: Sequence[tuple[str, str]], domain: DomainSpec) -> mujoco.MjModel:
-    """Compile the scene for ``items`` = [(name, kind), ...].
+def build_model(items: Sequence[tuple[str, str]], domain: DomainSpec,
+                arm: Arm | None = None) -> mujoco.MjModel:
+    """Compile the scene for ``items`` = [(name, kind), ...] with ``arm`` (default: the
+    Gambit arm).
 
     Each object's rotational inertia is made isotropic (its mean principal moment):
     ``implicitfast`` integrates gyroscopic forces explicitly, which pumps energy into a
     tumbling asymmetric body until it diverges; an isotropic body has none.
     """
-    model = mujoco.MjModel.from_xml_string(scene_mjcf(items, domain))
+    arm = arm or get_arm(None)
+    xml = scene_mjcf(items, domain, arm)
+    if arm.mjcf is not None:
+        model = mujoco.MjModel.from_xml_string(xml)
+    else:
+        spec = mujoco.MjSpec.from_string(xml)
+        arm.attach(spec)
+        model = spec.compile()
     for name, _ in items:
         body = model.body(name).id
         model.body_inertia[body] = model.body_inertia[body].mean()

@@ -31,7 +31,6 @@ from __future__ import annotations
 import numpy as np
 
 from likeme.spec import ActionSpec, DomainSpec
-from likeme.world import arm, layout
 from likeme.world.motion import Driver, IKFailed
 
 __all__ = ["SKILLS", "state_of", "SIGMA_XY", "SIGMA_YAW", "SIGMA_TOP", "perceive",
@@ -84,19 +83,20 @@ def perceive(model, data, body: int, rng: np.random.Generator) -> tuple[np.ndarr
     return centre, yaw, top
 
 
-def _wrist_yaw(yaw: float, point: np.ndarray) -> float:
+def _wrist_yaw(drv: Driver, yaw: float, point: np.ndarray) -> float:
     """``yaw`` modulo pi, nearest to the direction the base faces when reaching ``point``."""
-    bx, by = layout.ARM_BASE
+    bx, by = drv.arm.base
     facing = np.arctan2(point[1] - by, point[0] - bx)
     return float(facing + (yaw - facing + np.pi / 2) % np.pi - np.pi / 2)
 
 
-def _reachable(domain: DomainSpec, centre: np.ndarray) -> bool:
-    return domain.regions[domain.state_of(centre)].reachable
+def _reachable(drv: Driver, domain: DomainSpec, centre: np.ndarray) -> bool:
+    """The object's region is in the workspace, and the arm reaches its centroid."""
+    return domain.regions[domain.state_of(centre)].reachable and drv.arm.reachable(centre)
 
 
 def _home(drv: Driver) -> None:
-    drv.move_joints(arm.HOME, 1.0)
+    drv.move_joints(drv.arm.home_q, 1.0)
 
 
 def place(drv: Driver, body: int, action: ActionSpec, domain: DomainSpec,
@@ -104,12 +104,12 @@ def place(drv: Driver, body: int, action: ActionSpec, domain: DomainSpec,
     model, data = drv.model, drv.data
     region = domain.regions[action.target]
     centre, major, top = perceive(model, data, body, rng)
-    if not _reachable(domain, centre):
+    if not _reachable(drv, domain, centre):
         return "ik_failed"
-    yaw = _wrist_yaw(major + np.pi / 2, centre)
+    yaw = _wrist_yaw(drv, major + np.pi / 2, centre)
     grasp_z = max(top - GRASP_DEPTH, 0.012)
     try:
-        drv.gripper(arm.MAX_OPENING)
+        drv.gripper(drv.arm.max_opening)
         drv.move_joints(drv.solve(np.array([*centre, top + HOVER]), yaw), 1.2)
         drv.move_line(np.array([*centre, grasp_z]), yaw, SPEED)
         drv.wait(0.2)
@@ -119,7 +119,7 @@ def place(drv: Driver, body: int, action: ActionSpec, domain: DomainSpec,
         drv.move_line(np.array([*centre, CARRY_Z]), yaw, SPEED)
         drv.wait(0.1)
         if data.xipos[body][2] - z0 < 0.05 or not _held(drv, body):
-            drv.gripper(arm.MAX_OPENING)
+            drv.gripper(drv.arm.max_opening)
             drv.wait(0.2)
             return _retreat(drv, "not_lifted")
         goal = np.asarray(region.centre, dtype=float)
@@ -131,7 +131,7 @@ def place(drv: Driver, body: int, action: ActionSpec, domain: DomainSpec,
             bottom = _corners(model, data, body)[:, 2].min()
             grip_z = drv.grip_position()[2]
             drv.move_line(np.array([*goal, max(grip_z - bottom + 0.01, PUSH_Z)]), yaw, SPEED)
-        drv.gripper(arm.MAX_OPENING)
+        drv.gripper(drv.arm.max_opening)
         drv.wait(0.3)
         return _retreat(drv, None)
     except IKFailed:
@@ -155,8 +155,7 @@ def _retreat(drv: Driver, reason: str | None) -> str | None:
 
 
 def _current_yaw(drv: Driver) -> float:
-    xmat = drv.ik.configuration.data.site_xmat[drv.ik.model.site(arm.GRIP_SITE).id]
-    return float(np.arctan2(xmat[3], xmat[0]))
+    return drv.ik.grip_yaw()
 
 
 def push(drv: Driver, body: int, action: ActionSpec, domain: DomainSpec,
@@ -164,7 +163,7 @@ def push(drv: Driver, body: int, action: ActionSpec, domain: DomainSpec,
     model, data = drv.model, drv.data
     region = domain.regions[action.target]
     centre, _, _ = perceive(model, data, body, rng)
-    if not _reachable(domain, centre):
+    if not _reachable(drv, domain, centre):
         return "ik_failed"
     start_state = state_of(data, body, domain)
     if not region.on_table:  # straight out over the edge
@@ -180,9 +179,8 @@ def push(drv: Driver, body: int, action: ActionSpec, domain: DomainSpec,
     d = delta / np.linalg.norm(delta)
     corners = _corners(model, data, body)[:, :2]
     reach_back = float(np.max((corners - centre) @ -d))
-    # how far the pusher's front is ahead of the grip site [m]: pad half-width when turned,
-    # else pad thickness plus the rounded knuckle
-    front = 0.01 + arm.KNUCKLE if region.on_table else 0.03
+    # how far the pusher's front is ahead of the grip site [m] (the arm's declaration)
+    front = drv.arm.push_front if region.on_table else drv.arm.push_side
     start = centre - d * (reach_back + front + PUSH_GAP)
     end = goal - d * 0.01
     # Pads face the push into an on-table region; turned parallel to the boundary for off
@@ -190,7 +188,7 @@ def push(drv: Driver, body: int, action: ActionSpec, domain: DomainSpec,
     turn = 0.0 if region.on_table else np.pi / 2
     stop = action.target != start_state and bool(action.param("stop_on_change", True))
     extra = float(action.param("overshoot", PUSH_EXTRA))
-    yaw = _wrist_yaw(float(np.arctan2(d[1], d[0])) + turn, start)
+    yaw = _wrist_yaw(drv, float(np.arctan2(d[1], d[0])) + turn, start)
 
     def changed() -> bool:
         return state_of(data, body, domain) != start_state

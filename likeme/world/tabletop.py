@@ -34,7 +34,9 @@ from likeme.core.errors import DomainError, UnknownNameError, WorldError
 from likeme.perception.frames import Camera, Frame
 from likeme.robot import Outcome
 from likeme.spec import DomainSpec, load_domain
-from likeme.world import arm, layout, objects, scene, skills
+from likeme.world import layout, objects, scene, skills
+from likeme.world.arms import DEFAULT_ARM, get_arm
+from likeme.world.arms.ik import ArmIK
 from likeme.world.motion import Driver, Unstable
 
 __all__ = ["Tabletop", "SETTLE_SECONDS", "check_domain"]
@@ -73,20 +75,26 @@ def check_domain(domain: DomainSpec) -> dict[str, float]:
 
 
 class Tabletop:
-    """The simulated Gambit arm, Kinect and human on the domain's table.
+    """The simulated arm, Kinect and human on the domain's table.
 
     domain: the domain it speaks (a DomainSpec, a domain file, or None: the paper's).
+    arm: the arm (``likeme.world.arms.ARM_NAMES``; None: the domain's ``[robot] arm``,
+    else the Gambit arm); an arm other than the domain's makes the domain say it.
     width, height: camera image size [px].  noise: depth and colour noise on frames.
     """
 
-    def __init__(self, *, domain: DomainSpec | str | Path | None = None, width: int = 640,
-                 height: int = 480, noise: bool = True) -> None:
-        self._spec = domain if isinstance(domain, DomainSpec) else load_domain(domain)
+    def __init__(self, *, domain: DomainSpec | str | Path | None = None,
+                 arm: str | None = None, width: int = 640, height: int = 480,
+                 noise: bool = True) -> None:
+        spec = domain if isinstance(domain, DomainSpec) else load_domain(domain)
+        self._spec = spec if arm is None else spec.with_arm(None if arm == DEFAULT_ARM else arm)
+        self.arm = get_arm(self._spec.arm, where="arm" if arm is not None
+                           else f"{self._spec.source}: robot.arm")
         self._rest = check_domain(self._spec)
         self._size = (width, height)
         self._noise = noise
         self._cache: dict[tuple, tuple[mujoco.MjModel, mujoco.MjModel]] = {}
-        self._ik = arm.ArmIK()
+        self._ik = ArmIK(self.arm)
         self.model: mujoco.MjModel | None = None
         self.data: mujoco.MjData | None = None
         self._kinect = None
@@ -113,8 +121,8 @@ class Tabletop:
             items.append((name, kind))
         key = tuple(items)
         if key not in self._cache:
-            model = scene.build_model(items, self.domain)
-            self._cache[key] = (model, scene.build_model(items, self.domain))
+            model = scene.build_model(items, self.domain, self.arm)
+            self._cache[key] = (model, scene.build_model(items, self.domain, self.arm))
         self.model, nominal = self._cache[key]
         self.data = mujoco.MjData(self.model)
         self._kinds = dict(items)
@@ -252,9 +260,9 @@ class Tabletop:
     def _arm_home(self) -> None:
         """The arm at home, at rest and commanded to stay there."""
         drv = self._driver()
-        drv.q_ref = arm.HOME.copy()
-        self.data.qpos[drv.qadr] = arm.HOME
-        self.data.ctrl[drv.act] = arm.HOME
+        drv.q_ref = self.arm.home_q
+        self.data.qpos[drv.qadr] = self.arm.home_q
+        self.data.ctrl[drv.act] = self.arm.home_q
         mujoco.mj_forward(self.model, self.data)
 
     def _place(self, name: str, state: str, rng: np.random.Generator,

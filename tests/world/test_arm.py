@@ -3,7 +3,9 @@
 import numpy as np
 import pytest
 
-from likeme.world import arm, layout
+from likeme.world import layout
+from likeme.world.arms import gambit as arm
+from likeme.world.arms.ik import ArmIK
 
 GRID = [(x, y) for x in np.linspace(-0.45, 0.45, 7) for y in np.linspace(-0.5, 0.5, 9)
         if np.hypot(x, y) <= 0.55 and abs(y) >= 0.05]
@@ -11,7 +13,7 @@ GRID = [(x, y) for x in np.linspace(-0.45, 0.45, 7) for y in np.linspace(-0.5, 0
 
 @pytest.fixture(scope="module")
 def ik():
-    return arm.ArmIK()
+    return ArmIK()
 
 
 @pytest.mark.parametrize("z", [0.015, 0.2])

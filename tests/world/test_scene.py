@@ -6,7 +6,8 @@ import numpy as np
 import pytest
 
 from likeme.spec import BUILTIN_KINDS, load_domain
-from likeme.world import arm, layout, scene
+from likeme.world import layout, scene
+from likeme.world.arms import gambit as arm
 
 PAPER = load_domain(None)
 

@@ -1,4 +1,4 @@
-"""A Gambit-like arm in MJCF, and differential inverse kinematics for it with mink.
+"""The Gambit-like arm written for likeme (the default arm), in MJCF.
 
 Joints (Gambit, paper III): base yaw, shoulder pitch, elbow pitch, forearm roll, wrist
 pitch, wrist roll, and a parallel-jaw gripper (two slides). Position actuators, gravity
@@ -10,14 +10,13 @@ the gripper closes along the site's x axis.
 
 from __future__ import annotations
 
-import mink
-import mujoco
 import numpy as np
 
 from likeme.world import layout
+from likeme.world.arms.arm_spec import Arm
 
-__all__ = ["JOINTS", "FINGERS", "HOME", "READY", "GRIP_SITE", "arm_mjcf", "arm_actuators_mjcf",
-           "ArmIK", "MAX_OPENING", "KNUCKLE"]
+__all__ = ["ARM", "JOINTS", "FINGERS", "HOME", "READY", "GRIP_SITE", "arm_mjcf",
+           "arm_actuators_mjcf", "MAX_OPENING", "KNUCKLE"]
 
 JOINTS = ("base_yaw", "shoulder", "elbow", "forearm_roll", "wrist_pitch", "wrist_roll")
 FINGERS = ("finger_l", "finger_r")
@@ -118,47 +117,18 @@ def arm_actuators_mjcf() -> str:
     return "\n".join(rows)
 
 
-def _arm_only_model() -> mujoco.MjModel:
-    xml = f"""<mujoco><compiler angle="radian"/><worldbody>{arm_mjcf()}</worldbody></mujoco>"""
-    return mujoco.MjModel.from_xml_string(xml)
+def _inline() -> tuple[str, str, str]:
+    return (arm_mjcf(), arm_actuators_mjcf(),
+            '<exclude body1="finger_l" body2="finger_r"/>')
 
 
-class ArmIK:
-    """Differential IK (mink + daqp) on a kinematic copy of the arm alone.
-
-    ``solve(q, position, yaw)`` moves from joint angles ``q`` (6,) [rad] towards the
-    top-down grip pose at ``position`` (3,) [m] with yaw ``yaw`` [rad]; it returns the new
-    joint angles and the remaining position error [m]. Joint limits are enforced.
-    """
-
-    def __init__(self, *, dt: float = 0.02, iterations: int = 1) -> None:
-        self.model = _arm_only_model()
-        self.configuration = mink.Configuration(self.model)
-        self.task = mink.FrameTask(GRIP_SITE, "site", position_cost=1.0, orientation_cost=0.3,
-                                   lm_damping=1e-3)
-        self.limits = [mink.ConfigurationLimit(self.model)]
-        self.dt = dt
-        self.iterations = iterations
-        self._site = self.model.site(GRIP_SITE).id
-
-    def solve(self, q: np.ndarray, position: np.ndarray, yaw: float, *,
-              iterations: int | None = None) -> tuple[np.ndarray, float]:
-        full = np.zeros(self.model.nq)
-        full[:6] = q
-        self.configuration.update(full)
-        c, s = np.cos(yaw), np.sin(yaw)
-        rot = mink.SO3.from_matrix(np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]]))
-        self.task.set_target(mink.SE3.from_rotation_and_translation(rot, np.asarray(position)))
-        for _ in range(iterations or self.iterations):
-            vel = mink.solve_ik(self.configuration, [self.task], self.dt, "daqp",
-                                limits=self.limits)
-            self.configuration.integrate_inplace(vel, self.dt)
-        err = float(np.linalg.norm(self.configuration.data.site_xpos[self._site] - position))
-        return self.configuration.q[:6].copy(), err
-
-    def grip_position(self, q: np.ndarray) -> np.ndarray:
-        """Forward kinematics: the grip site position (3,) [m] for joint angles ``q`` (6,)."""
-        full = np.zeros(self.model.nq)
-        full[:6] = q
-        self.configuration.update(full)
-        return self.configuration.data.site_xpos[self._site].copy()
+#: The arm, declared: base on its pedestal at ``layout.ARM_BASE``; it reaches the whole
+#: table (its far edge is 1.3 m from the base); the front finger's knuckle pushes (pad
+#: thickness plus knuckle ahead of the grip site), turned: the pad's half width.
+ARM = Arm(name="gambit", joints=JOINTS, fingers=FINGERS, grip_site=GRIP_SITE,
+          home=tuple(HOME), ready=tuple(READY), base=layout.ARM_BASE,
+          reach=UPPER_ARM + FOREARM + HAND, max_opening=MAX_OPENING,
+          finger_closed=(0.0, 0.0), finger_open=(MAX_OPENING / 2, MAX_OPENING / 2),
+          push_front=0.01 + KNUCKLE, push_side=0.03,
+          source="likeme (written for the project, after the paper's Gambit)",
+          licence="likeme's own (the project's licence)", mjcf=_inline)
