@@ -36,6 +36,13 @@ class IKFailed(Exception):
     """No joint angles reach the requested grip pose."""
 
 
+def _actuator(model: mujoco.MjModel, joint: str) -> int:
+    """The id of the (first) actuator that drives ``joint``."""
+    jid = model.joint(joint).id
+    return int(np.flatnonzero((model.actuator_trntype == mujoco.mjtTrn.mjTRN_JOINT)
+                              & (model.actuator_trnid[:, 0] == jid))[0])
+
+
 class Driver:
     """Moves the arm (``ik.arm``) of ``model``/``data``; ``ik_seconds`` accumulates wall
     time in IK."""
@@ -44,7 +51,7 @@ class Driver:
         self.model, self.data, self.ik = model, data, ik
         self.arm = arm = ik.arm
         self.qadr = np.array([model.joint(arm.prefix + j).qposadr[0] for j in arm.joints])
-        self.act = np.array([model.actuator(arm.prefix + j).id for j in arm.joints])
+        self.act = np.array([_actuator(model, arm.prefix + j) for j in arm.joints])
         self.fingers = np.array([model.actuator(arm.prefix + f).id for f in arm.fingers])
         self._site = model.site(arm.prefix + arm.grip_site).id
         self.q_ref = arm.home_q

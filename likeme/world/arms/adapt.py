@@ -7,7 +7,7 @@ from collections.abc import Iterable, Sequence
 import mujoco
 import numpy as np
 
-__all__ = ["adapt_bodies", "add_grip_site", "GRIP_SITE"]
+__all__ = ["adapt_bodies", "add_grip_site", "servo", "GRIP_SITE"]
 
 GRIP_SITE = "grip"  # the common grip site's name in every packaged arm
 SITE_GROUP = 5      # sites the camera never draws (likeme.world.camera hides them all)
@@ -48,3 +48,23 @@ def add_grip_site(body: mujoco.MjsBody, *, pos: Sequence[float], x: Sequence[flo
     mujoco.mju_mat2Quat(quat, mat.flatten())
     body.add_site(name=GRIP_SITE, pos=list(pos), quat=list(quat), size=[0.005] * 3,
                   group=SITE_GROUP)
+
+
+def servo(spec: mujoco.MjSpec, *, joints: Iterable[str], kp: Sequence[float],
+          damping: float, armature: float, dampratio: float = 1.0) -> None:
+    """Position servos on ``joints`` (each its own actuator, added if it has none) with
+    stiffness ``kp`` [N m/rad] and critical damping (``dampratio``); the joints' passive
+    ``damping`` [N m s/rad] and ``armature`` [kg m^2] replace the package's (a servo
+    that tracks its targets, as a lab's position controller does)."""
+    by_joint = {a.target: a for a in spec.actuators}
+    for name, gain in zip(joints, kp, strict=True):
+        joint = spec.joint(name)
+        joint.damping = [damping, *joint.damping[1:]]
+        joint.armature = armature
+        act = by_joint.get(name)
+        if act is None:
+            act = spec.add_actuator(name=name, target=name,
+                                    trntype=mujoco.mjtTrn.mjTRN_JOINT)
+            if joint.limited:
+                act.ctrlrange = list(joint.range)
+        act.set_to_position(kp=float(gain), dampratio=dampratio)

@@ -25,8 +25,10 @@ class ArmIK:
     def __init__(self, arm: Arm | None = None, *, dt: float = 0.02,
                  iterations: int = 1) -> None:
         if arm is None:
-            from likeme.world.arms.gambit import ARM as arm
-        self.arm = arm
+            from likeme.world.arms.gambit import ARM
+
+            arm = ARM
+        self.arm: Arm = arm
         self.model = arm.alone()
         self.configuration = mink.Configuration(self.model)
         self.task = mink.FrameTask(arm.prefix + arm.grip_site, "site",

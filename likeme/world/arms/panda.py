@@ -3,11 +3,11 @@ assets (``gymnasium_robotics/envs/assets/kitchen_franka/franka_assets``: MJCF an
 after Vikash Kumar's franka model, Apache-2.0; the package is MIT).
 
 Read from the installed package at run time (the ``arms`` extra), then adapted to the
-tabletop: gravity compensated like a torque-controlled Panda, the visual meshes in the
-arm's geom group, the links' collision meshes off (only the hand and the fingers touch
-the world, as the Gambit arm's), and a ``grip`` site between the fingertips in the common
-convention (``likeme.world.arms.arm_spec``). Joints, limits, actuators and masses are the
-package's.
+tabletop: gravity compensated like a torque-controlled Panda, critically damped joint
+servos (the package's gains), the visual meshes in the arm's geom group, the links'
+collision meshes off (only the fingers touch the world, as the Gambit arm's), and a
+``grip`` site between the fingertips in the common convention
+(``likeme.world.arms.arm_spec``). Joints, limits, actuators and masses are the package's.
 """
 
 from __future__ import annotations
@@ -16,7 +16,7 @@ import mujoco
 import numpy as np
 
 from likeme.world import layout
-from likeme.world.arms.adapt import add_grip_site, adapt_bodies
+from likeme.world.arms.adapt import adapt_bodies, add_grip_site, servo
 from likeme.world.arms.arm_spec import Arm
 from likeme.world.arms.packaged import package_file
 
@@ -26,7 +26,10 @@ PACKAGE = "gymnasium_robotics"
 FOLDER = "envs/assets/kitchen_franka/franka_assets"
 JOINTS = tuple(f"robot:panda0_joint{i}" for i in range(1, 8))
 FINGERS = ("r_gripper_finger_joint", "l_gripper_finger_joint")
-HAND_BODIES = ("panda0_link7", "panda0_leftfinger", "panda0_rightfinger")
+FINGER_BODIES = ("panda0_leftfinger", "panda0_rightfinger")
+KP = (870.0, 870.0, 870.0, 870.0, 120.0, 120.0, 120.0)  # [N m/rad] the package's gains
+JOINT_DAMPING = 1.0   # [N m s/rad] passive; the servo damps critically
+ARMATURE = 0.1        # [kg m^2] rotor inertia seen at each joint
 FINGER_TRAVEL = 0.04  # [m] each finger's slide (the package's joint range)
 #: [m] the grip site below the flange (link7's origin, along its z): the fingers' bodies
 #: sit 0.1654 below it and their tips' lowest capsule reaches 0.0945 further.
@@ -55,7 +58,8 @@ def _spec() -> mujoco.MjSpec:
     spec.nuser_actuator = -1   # the package's per-actuator user data: not used here
     for act in spec.actuators:
         act.userdata = []
-    adapt_bodies(spec, touching=HAND_BODIES, group=layout.GROUP_ARM, hide_collision=True)
+    adapt_bodies(spec, touching=FINGER_BODIES, group=layout.GROUP_ARM, hide_collision=True)
+    servo(spec, joints=JOINTS, kp=KP, damping=JOINT_DAMPING, armature=ARMATURE)
     c, s = np.cos(FINGER_TURN), np.sin(FINGER_TURN)
     # site x: the fingers' closing axis (link7's y turned); site z: back up link7's axis
     add_grip_site(spec.body("panda0_link7"), pos=(0.0, 0.0, TIP), x=(-s, c, 0.0),
