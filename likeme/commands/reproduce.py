@@ -4,7 +4,7 @@ an HTML report, from a model or after exploring."""
 from __future__ import annotations
 
 import argparse
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, Any
 
 from likeme.commands import belief
 from likeme.commands.explore import add_executor_arguments
@@ -39,6 +39,11 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
                         help="also run the tidy-up experiment on N seeded scenes (rules from "
                              "the domain file's [rules], else one per goal; default 0)")
     parser.add_argument("--out", required=True, help="folder for the figures, tables, report")
+    parser.add_argument("--arms", nargs="+", metavar="ARM", default=None,
+                        help="one person, several bodies: reproduce with each of these "
+                             "simulator arms into OUT/ARM (each explores and learns its "
+                             "own model) and compare them in OUT/arms.md, e.g. "
+                             "--arms gambit panda jaco")
     parser.add_argument("--quiet", action="store_true", help="no progress bars")
     add_robot_options(parser)
 
@@ -87,6 +92,8 @@ def run(args: argparse.Namespace) -> int:
 
     tau = check(args)
     prior, confidence = belief.check(args)
+    if args.arms is not None:
+        return _run_arms(args, tau=tau, prior=prior, confidence=confidence)
     result = reproduce(out=args.out, model=args.model, robot=robot_factory(args),
                        trials=args.trials, executions=args.executions, tau=tau, seed=args.seed,
                        prior=prior, confidence=confidence, study_trials=args.study_trials,
@@ -96,4 +103,30 @@ def run(args: argparse.Namespace) -> int:
     for line in summary(result):
         print(line)
     print(f"open {result.files['report.html']}")
+    return 0
+
+
+def _run_arms(args: argparse.Namespace, *, tau: float, prior: Any,
+              confidence: float | None) -> int:
+    from likeme.core.errors import DataError
+    from likeme.experiments.arms import compare_arms
+
+    for flag, value in (("--model", args.model), ("--robot", args.robot),
+                        ("--arm", args.arm), ("--tidy", args.tidy or None),
+                        ("--study-trials", args.study_trials or None)):
+        if value is not None:
+            raise DataError(f"--arms: each arm explores and learns its own model; drop "
+                            f"{flag} (valid with --arms: --trials, --executions, --kinds, "
+                            "--tau, --confidence, --prior, --seed, --workers, --domain)")
+    result = compare_arms(out=args.out, arms=args.arms, domain=args.domain, tau=tau,
+                          confidence=confidence, prior=prior, trials=args.trials,
+                          executions=args.executions, seed=args.seed,
+                          workers=args.workers, executor=args.executor,
+                          address=args.address, kinds=args.kinds,
+                          progress=not args.quiet)
+    differ = sum(r["differ"] for r in result.rows)
+    print(f"{len(result.rows)} demonstrations, the bodies decide differently on {differ}")
+    print((result.out / "arms.md").read_text(encoding="utf-8").rstrip())
+    print("wrote " + ", ".join(str(p) for p in result.files.values()))
+    print(f"open {result.files['arms.html']}")
     return 0

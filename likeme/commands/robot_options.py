@@ -1,6 +1,6 @@
 """The options that choose a robot and a domain, shared by the loop commands:
-``--robot MODULE:FACTORY`` (default: the simulator) and ``--domain FILE`` (default: the
-robot's own; the simulator's is the paper's)."""
+``--robot MODULE:FACTORY`` (default: the simulator), ``--arm NAME`` (the simulator's arm)
+and ``--domain FILE`` (default: the robot's own; the simulator's is the paper's)."""
 
 from __future__ import annotations
 
@@ -21,6 +21,9 @@ def add_robot_options(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--robot", metavar="MODULE:FACTORY", default=None,
                         help="run on the robot FACTORY() of MODULE (FACTORY(domain=FILE) "
                              "with --domain) instead of the simulator, e.g. mylab.robot:make")
+    parser.add_argument("--arm", metavar="NAME", default=None,
+                        help="the simulator's arm, e.g. panda or jaco (default: the "
+                             "domain's [robot] arm, else gambit; an unknown name lists them)")
     add_domain_option(parser)
 
 
@@ -28,7 +31,8 @@ def robot_factory(args: argparse.Namespace) -> Any:
     """The RobotFactory the options name (``args.robot``, ``args.domain``)."""
     from likeme.explore import RobotFactory
 
-    return RobotFactory(getattr(args, "robot", None), domain=args.domain)
+    return RobotFactory(getattr(args, "robot", None), domain=args.domain,
+                        arm=getattr(args, "arm", None))
 
 
 def domain_spec(args: argparse.Namespace) -> Any:

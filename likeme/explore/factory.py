@@ -45,15 +45,21 @@ def load_factory(text: str) -> Any:
 
 
 class RobotFactory:
-    """``RobotFactory(robot=None, domain=None)()`` builds a robot.
+    """``RobotFactory(robot=None, domain=None, arm=None)()`` builds a robot.
 
     robot: ``MODULE:FACTORY`` or None (the simulator, ``likeme.world.Tabletop``).
     domain: a domain file, or None (the robot's own; the simulator's is the paper's).
+    arm: the simulator's arm (``likeme.world.arms``; None: the domain's, else the default).
     """
 
-    def __init__(self, robot: str | None = None, *, domain: str | Path | None = None) -> None:
+    def __init__(self, robot: str | None = None, *, domain: str | Path | None = None,
+                 arm: str | None = None) -> None:
+        if arm is not None and robot is not None:
+            raise DataError(f"--arm {arm}: chooses the simulator's arm; --robot {robot} "
+                            "builds its own robot (give one of the two)")
         self.robot = robot
         self.domain = None if domain is None else str(domain)
+        self.arm = arm
         self._spec: Any = None
 
     def _callable(self) -> Any:
@@ -65,6 +71,8 @@ class RobotFactory:
 
     def _build(self) -> Robot:
         make = self._callable()
+        if self.arm is not None:
+            return make(domain=self.domain, arm=self.arm)
         if self.domain is None:
             return make()
         try:
@@ -79,7 +87,8 @@ class RobotFactory:
     def __call__(self) -> Robot:
         robot = self._build()
         spec = getattr(robot, "domain", None)
-        if self.domain is not None and getattr(spec, "digest", None) != self.spec().digest:
+        if ((self.domain is not None or self.arm is not None)
+                and getattr(spec, "digest", None) != self.spec().digest):
             raise DomainError(f"--robot {self.robot}: the robot built with domain="
                               f"{self.domain} speaks another domain "
                               f"({getattr(spec, 'source', spec)!r})")
@@ -91,7 +100,9 @@ class RobotFactory:
             from likeme.spec import load_domain
 
             if self.domain is not None or self.robot is None:
-                self._spec = load_domain(self.domain)
+                from likeme.world.arms import with_arm
+
+                self._spec = with_arm(load_domain(self.domain), self.arm)
             else:
                 robot = self._build()
                 self._spec = robot.domain
@@ -101,7 +112,10 @@ class RobotFactory:
         return self._spec
 
     def __getstate__(self) -> dict[str, Any]:
-        return {"robot": self.robot, "domain": self.domain, "_spec": None}
+        return {"robot": self.robot, "domain": self.domain, "arm": self.arm, "_spec": None}
+
+    def __setstate__(self, state: dict[str, Any]) -> None:
+        self.__dict__.update({"arm": None, **state})
 
     def __repr__(self) -> str:
-        return f"RobotFactory(robot={self.robot!r}, domain={self.domain!r})"
+        return f"RobotFactory(robot={self.robot!r}, domain={self.domain!r}, arm={self.arm!r})"

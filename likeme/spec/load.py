@@ -5,7 +5,8 @@ Top-level keys: ``states``, ``actions``, ``kinds``, ``goals``, ``start_states``,
 ``[actions.NAME]``, ``[kinds.NAME]``, ``[motions.NAME]``, ``[costs]``, ``horizon``,
 ``[rules.NAME]``, ``[scene]`` (``lay_with``: the actions the simulator lays objects with,
 see ``likeme.world.tabletop``), ``[robot]`` (``arm``: the simulator's arm, see
-``likeme.world.arms``; the simulator checks the name). Rules for files that leave things out (documented in the README):
+``likeme.world.arms``; the simulator checks the name). Rules for files that leave things
+out (documented in the README):
 
 - no ``[table]``: the paper's round table (``load_domain(None)``'s);
 - no ``[regions]``: a file with as many states as the paper's gets the paper's regions

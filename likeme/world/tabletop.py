@@ -35,7 +35,7 @@ from likeme.perception.frames import Camera, Frame
 from likeme.robot import Outcome
 from likeme.spec import DomainSpec, load_domain
 from likeme.world import layout, objects, scene, skills
-from likeme.world.arms import DEFAULT_ARM, get_arm
+from likeme.world.arms import get_arm, with_arm
 from likeme.world.arms.ik import ArmIK
 from likeme.world.motion import Driver, Unstable
 
@@ -87,9 +87,8 @@ class Tabletop:
                  arm: str | None = None, width: int = 640, height: int = 480,
                  noise: bool = True) -> None:
         spec = domain if isinstance(domain, DomainSpec) else load_domain(domain)
-        self._spec = spec if arm is None else spec.with_arm(None if arm == DEFAULT_ARM else arm)
-        self.arm = get_arm(self._spec.arm, where="arm" if arm is not None
-                           else f"{self._spec.source}: robot.arm")
+        self._spec = with_arm(spec, arm, where="arm")
+        self.arm = get_arm(self._spec.arm, where=f"{self._spec.source}: robot.arm")
         self._rest = check_domain(self._spec)
         self._size = (width, height)
         self._noise = noise

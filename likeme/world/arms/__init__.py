@@ -12,11 +12,12 @@ are loaded from those installed packages at run time (the ``arms`` extra).
 from __future__ import annotations
 
 import importlib
+from typing import Any
 
 from likeme.core.errors import UnknownNameError
 from likeme.world.arms.arm_spec import Arm
 
-__all__ = ["Arm", "get_arm", "ARM_NAMES", "DEFAULT_ARM"]
+__all__ = ["Arm", "get_arm", "with_arm", "ARM_NAMES", "DEFAULT_ARM"]
 
 _MODULES = {"gambit": "likeme.world.arms.gambit", "panda": "likeme.world.arms.panda",
             "jaco": "likeme.world.arms.jaco"}
@@ -31,3 +32,12 @@ def get_arm(name: str | None, *, where: str = "arm") -> Arm:
         raise UnknownNameError("arm", name, ARM_NAMES, where=where)
     arm: Arm = importlib.import_module(_MODULES[name]).ARM
     return arm
+
+
+def with_arm(spec: Any, arm: str | None, *, where: str = "--arm") -> Any:
+    """DomainSpec ``spec`` with the simulator's arm ``arm`` (None: unchanged; the default
+    arm: none said, so a run on it is the same run as one without the choice)."""
+    if arm is None:
+        return spec
+    get_arm(arm, where=where)
+    return spec.with_arm(None if arm == DEFAULT_ARM else arm)
