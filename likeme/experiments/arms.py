@@ -79,12 +79,13 @@ def decision_rows(runs: dict[str, ReproduceResult], *, tau: float,
     """One row per kind and demonstration: ``{"kind", "initial", "final", "differ",
     "arms": {arm: {"action", "ask", "reason", "p_success", "executed": {approach: rate}}}}``;
     ``differ``: the arms choose different actions, or some ask where others act."""
-    first = next(iter(runs.values())).model.domain
+    first_run = next(iter(runs.values()))
+    first = first_run.model.domain
     for arm, run in runs.items():
         if run.model.domain.to_dict() != first.to_dict():
             raise DataError(f"arm {arm}: its model speaks another domain than the others'")
     rows = []
-    for kind in first.kinds:
+    for kind in first_run.predicted:  # the kinds the runs were restricted to
         for initial, final in demonstrations(first):
             per_arm = {}
             for arm, run in runs.items():

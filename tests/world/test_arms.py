@@ -1,0 +1,149 @@
+"""The arms: each one declared, loaded from its package, reaching what it says it reaches,
+grasping and placing with the same skills; the registry and the missing extra speak in
+one line."""
+
+from __future__ import annotations
+
+import pickle
+from importlib import resources
+
+import numpy as np
+import pytest
+
+from likeme.core.errors import DomainError, UnknownNameError
+from likeme.core.extras import MissingExtraError
+from likeme.explore import RobotFactory
+from likeme.spec import load_domain
+from likeme.spec.actions import LIFTING_SKILLS
+from likeme.world import Tabletop, layout, skills
+from likeme.world.arms import ARM_NAMES, DEFAULT_ARM, get_arm
+from likeme.world.arms.ik import ArmIK
+from likeme.world.arms.packaged import package_file
+
+PACKAGED = [a for a in ARM_NAMES if a != DEFAULT_ARM]
+
+
+@pytest.fixture(scope="module", params=PACKAGED)
+def table(request):
+    t = Tabletop(arm=request.param)
+    yield t
+    t.close()
+
+
+def _place_between_table_states(spec):
+    """An action lifting an object into an on-table state, and another start state."""
+    for name, act in spec.actions.items():
+        starts = [s for s in spec.domain.start_states if s != act.target]
+        if act.skill in LIFTING_SKILLS and spec.regions[act.target].on_table and starts:
+            return name, starts[0]
+    raise AssertionError("the paper's domain places between table states")
+
+
+def test_unknown_arm_lists_the_known_ones():
+    with pytest.raises(UnknownNameError) as err:
+        get_arm("ur5e")
+    assert str(err.value) == f"arm: unknown arm 'ur5e'; valid: {', '.join(ARM_NAMES)}"
+    with pytest.raises(UnknownNameError, match="valid: gambit, panda, jaco"):
+        Tabletop(arm="ur5e")
+
+
+def test_missing_package_is_one_line_naming_the_extra():
+    with pytest.raises(MissingExtraError) as err:
+        package_file("likeme_no_such_package", "arm.xml", arm="panda")
+    text = str(err.value)
+    assert "\n" not in text and "pip install 'likeme[arms]'" in text
+    assert "'likeme_no_such_package', which is not installed" in text
+
+
+def test_the_default_arm_is_the_same_run_and_another_arm_another(tmp_path):
+    paper = load_domain(None)
+    assert Tabletop(arm=DEFAULT_ARM).domain.digest == paper.digest
+    panda = Tabletop(arm="panda").domain
+    assert panda.arm == "panda" and panda.digest != paper.digest
+    text = resources.files("likeme").joinpath("data/domains/paper.toml").read_text("utf-8")
+    file = tmp_path / "d.toml"
+    file.write_text(text + '\n[robot]\narm = "jaco"\n')
+    assert load_domain(file).arm == "jaco"
+    file.write_text(text + '\n[robot]\nhand = "jaco"\n')
+    with pytest.raises(DomainError, match=r"robot\.hand: unknown key; valid: arm"):
+        load_domain(file)
+
+
+def test_factory_carries_the_arm_to_workers():
+    factory = pickle.loads(pickle.dumps(RobotFactory(arm="jaco")))
+    assert factory.arm == "jaco" and factory.spec().arm == "jaco"
+
+
+@pytest.mark.parametrize("name", PACKAGED)
+def test_reach_is_what_the_ik_reaches(name):
+    """Top-down grasps converge within the declared reach at the skills' heights, and the
+    arm says so beyond it."""
+    arm = get_arm(name)
+    ik = ArmIK(arm)
+    for height in (skills.PUSH_Z, skills.CARRY_Z):
+        for radius in (0.45 * arm.reach, 0.97 * arm.reach):
+            for turn in (-0.5, 0.0, 0.5):
+                p = np.array([arm.base[0] + radius * np.cos(turn),
+                              arm.base[1] + radius * np.sin(turn), height])
+                assert arm.reachable(p)
+                q = arm.seed(p)
+                for _ in range(60):
+                    q, err = ik.solve(q, p, turn)
+                    if err < 1e-3:
+                        break
+                assert err < 1e-3, (name, height, radius, turn, err)
+    far = np.array([arm.base[0] + 1.05 * arm.reach, arm.base[1]])
+    assert not arm.reachable(far)
+
+
+def test_only_the_fingers_touch_and_the_arm_is_drawn_as_the_arm(table):
+    table.reset({}, seed=0)
+    model = table.model
+    arm = table.arm
+    bodies = {i for i in range(model.nbody) if model.body(i).name.startswith(arm.prefix)}
+    touching = {model.geom_bodyid[g] for g in range(model.ngeom)
+                if model.geom_bodyid[g] in bodies
+                and (model.geom_contype[g] or model.geom_conaffinity[g])}
+    assert touching and all("finger" in model.body(b).name for b in touching)
+    for g in range(model.ngeom):
+        if model.geom_bodyid[g] in bodies:
+            assert model.geom_group[g] == layout.GROUP_ARM
+
+
+@pytest.mark.parametrize(("name", "seed"), [("panda", 3), ("jaco", 1)])
+def test_places_an_object_in_another_region(name, seed):
+    """The Panda (parallel jaw) and the Jaco (three fingers) grasp, carry and release."""
+    t = Tabletop(arm=name)
+    action, start = _place_between_table_states(t.domain)
+    t.reset({"o": ("lemon", start)}, seed=seed)
+    out = t.act("o", action)
+    assert out.completed and out.reason is None
+    assert out.final_state == t.domain.actions[action].target != start
+    t.close()
+
+
+def test_an_object_beyond_reach_fails_through_reachable(table):
+    """Seed 4 lays the object beyond either packaged arm's reach: the skill refuses
+    before moving (ik_failed), the object stays, and the trial is a trial like any other."""
+    action, start = _place_between_table_states(table.domain)
+    table.reset({"o": ("lemon", start)}, seed=4)
+    body = table.model.body("o").id
+    assert not table.arm.reachable(table.data.xpos[body][:2])
+    out = table.act("o", action)
+    assert out.reason == "ik_failed" and not out.completed and out.final_state == start
+    assert out.sim_seconds < 1.0  # it settled, it did not move
+
+
+def test_cli_names_the_known_arms_and_the_missing_extra(tmp_path, capsys, monkeypatch):
+    from likeme.cli import main
+    from likeme.world.arms import panda
+
+    log = str(tmp_path / "x.jsonl")
+    assert main(["explore", "--arm", "ur5e", "--trials", "1", "--log", log]) == 2
+    err = capsys.readouterr().err.strip()
+    assert err == f"likeme explore: error: --arm: unknown arm 'ur5e'; valid: {', '.join(ARM_NAMES)}"
+    monkeypatch.setattr(panda, "PACKAGE", "likeme_no_such_package")
+    assert main(["explore", "--arm", "panda", "--trials", "1", "--log", log,
+                 "--workers", "1", "--quiet"]) == 2
+    err = capsys.readouterr().err.strip()
+    assert "\n" not in err and err.endswith("pip install 'likeme[arms]'")
