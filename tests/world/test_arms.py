@@ -147,3 +147,13 @@ def test_cli_names_the_known_arms_and_the_missing_extra(tmp_path, capsys, monkey
                  "--workers", "1", "--quiet"]) == 2
     err = capsys.readouterr().err.strip()
     assert "\n" not in err and err.endswith("pip install 'likeme[arms]'")
+
+
+@pytest.mark.slow
+def test_each_packaged_arm_passes_check_robot(table):
+    """Checked like any robot: one action of each skill (check_robot's own checks)."""
+    from likeme.testing import check_robot
+
+    spec = table.domain
+    one_per_skill = {act.skill: name for name, act in spec.actions.items()}
+    assert check_robot(table, actions=list(one_per_skill.values())) is None
