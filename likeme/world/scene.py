@@ -117,7 +117,7 @@ def scene_mjcf(items: Sequence[tuple[str, str]], domain: DomainSpec,
     """The whole scene for objects ``items`` = [(name, kind), ...] as an MJCF string; an
     arm built as an MjSpec (not inline MJCF) is left out (``build_model`` attaches it)."""
     arm = arm or get_arm(None)
-    bodies_, actuators, excludes = arm.mjcf() if arm.mjcf is not None else ("", "", "")
+    bodies_, actuators, excludes = arm.mjcf(arm) if arm.mjcf is not None else ("", "", "")
     kinds = {kind: domain.kinds[kind] for _, kind in items}
     bodies = "\n".join(objects.object_mjcf(name, domain.kinds[kind], kind_name=kind)
                        for name, kind in items)

@@ -10,7 +10,7 @@ from importlib import resources
 import numpy as np
 import pytest
 
-from likeme.core.errors import DomainError, UnknownNameError
+from likeme.core.errors import DataError, DomainError, UnknownNameError
 from likeme.core.extras import MissingExtraError
 from likeme.explore import RobotFactory
 from likeme.spec import load_domain
@@ -42,7 +42,7 @@ def _place_between_table_states(spec):
 def test_unknown_arm_lists_the_known_ones():
     with pytest.raises(UnknownNameError) as err:
         get_arm("ur5e")
-    assert str(err.value) == f"arm: unknown arm 'ur5e'; valid: {', '.join(ARM_NAMES)}"
+    assert str(err.value) == f"arm: unknown arm 'ur5e'; valid: {', '.join(ARM_NAMES)}, MODULE:NAME"
     with pytest.raises(UnknownNameError, match="valid: gambit, panda, jaco"):
         Tabletop(arm="ur5e")
 
@@ -141,7 +141,8 @@ def test_cli_names_the_known_arms_and_the_missing_extra(tmp_path, capsys, monkey
     log = str(tmp_path / "x.jsonl")
     assert main(["explore", "--arm", "ur5e", "--trials", "1", "--log", log]) == 2
     err = capsys.readouterr().err.strip()
-    assert err == f"likeme explore: error: --arm: unknown arm 'ur5e'; valid: {', '.join(ARM_NAMES)}"
+    assert err == ("likeme explore: error: --arm: unknown arm 'ur5e'; valid: "
+                   f"{', '.join(ARM_NAMES)}, MODULE:NAME")
     monkeypatch.setattr(panda, "PACKAGE", "likeme_no_such_package")
     assert main(["explore", "--arm", "panda", "--trials", "1", "--log", log,
                  "--workers", "1", "--quiet"]) == 2
@@ -157,3 +158,20 @@ def test_each_packaged_arm_passes_check_robot(table):
     spec = table.domain
     one_per_skill = {act.skill: name for name, act in spec.actions.items()}
     assert check_robot(table, actions=list(one_per_skill.values())) is None
+
+
+def test_your_own_arm_by_module_and_name(tmp_path, monkeypatch):
+    """An Arm declared in your module (here the Gambit arm on another base) is found by
+    MODULE:NAME; anything else there is named."""
+    (tmp_path / "mylab_arms.py").write_text(
+        "import dataclasses\nfrom likeme.world.arms import get_arm\n"
+        "SHIFTED = dataclasses.replace(get_arm('gambit'), name='shifted', base=(-0.75, 0.1))\n"
+        "NOT_AN_ARM = 3\n")
+    monkeypatch.syspath_prepend(str(tmp_path))
+    arm = get_arm("mylab_arms:SHIFTED")
+    assert arm.name == "shifted" and arm.base == (-0.75, 0.1)
+    with pytest.raises(DataError, match="has no Arm 'NOT_AN_ARM' \\(found int\\)"):
+        get_arm("mylab_arms:NOT_AN_ARM")
+    table = Tabletop(arm="mylab_arms:SHIFTED")
+    table.reset({}, seed=0)
+    assert table.model.body("arm_turret").pos[:2].tolist() == [-0.75, 0.1]

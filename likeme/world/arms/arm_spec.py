@@ -15,7 +15,7 @@ Every arm follows one convention, so the skills never ask which arm they drive:
 - ``push_front`` / ``push_side``: how far the closed hand's pushing face is ahead of the
   grip site [m], pushing with the fingers' face and turned parallel to the boundary.
 
-An arm is either built inline as MJCF text (``mjcf``: body tree, actuators, contact
+An arm is either built inline as MJCF text (``mjcf(arm)``: body tree, actuators, contact
 excludes) or as a ``mujoco.MjSpec`` (``spec``: a model with the arm alone, base at the
 origin; it is attached at ``base`` under ``prefix``).
 """
@@ -56,7 +56,7 @@ class Arm:
     base_z: float = 0.0
     base_sign: float = 1.0
     prefix: str = ""
-    mjcf: Callable[[], InlineMjcf] | None = None
+    mjcf: Callable[[Arm], InlineMjcf] | None = None
     spec: Callable[[], mujoco.MjSpec] | None = None
 
     def __post_init__(self) -> None:
@@ -100,7 +100,7 @@ class Arm:
         """The arm alone at its base (the IK's kinematic copy)."""
         if self.mjcf is not None:
             xml = ('<mujoco><compiler angle="radian"/><worldbody>'
-                   f"{self.mjcf()[0]}</worldbody></mujoco>")
+                   f"{self.mjcf(self)[0]}</worldbody></mujoco>")
             return mujoco.MjModel.from_xml_string(xml)
         scene = mujoco.MjSpec()
         self.attach(scene)

@@ -63,10 +63,10 @@ def _finger(side: str, sign: int, material: str) -> str:
 </body>"""
 
 
-def arm_mjcf() -> str:
-    """The arm as a ``<body>`` tree for ``<worldbody>``, base at ``layout.ARM_BASE``."""
+def arm_mjcf(base: tuple[float, float] = layout.ARM_BASE) -> str:
+    """The arm as a ``<body>`` tree for ``<worldbody>``, base at ``base`` (x, y) [m]."""
     g = layout.GROUP_ARM
-    bx, by = layout.ARM_BASE
+    bx, by = base
     r = _RANGES
     fing = (f'group="{g}" condim="4" friction="0.1 0.005 0.0001" {_DARK} '
             'solref="0.01 1" mass="0.05"')
@@ -117,8 +117,8 @@ def arm_actuators_mjcf() -> str:
     return "\n".join(rows)
 
 
-def _inline() -> tuple[str, str, str]:
-    return (arm_mjcf(), arm_actuators_mjcf(),
+def _inline(arm: Arm) -> tuple[str, str, str]:
+    return (arm_mjcf(arm.base), arm_actuators_mjcf(),
             '<exclude body1="finger_l" body2="finger_r"/>')
 
 
