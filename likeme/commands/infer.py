@@ -11,7 +11,7 @@ from likeme.commands import belief
 from likeme.commands.costflags import add_cost_arguments, costs_from_args
 from likeme.commands.show import table
 from likeme.core import Costs, DataError, DomainError, Model, Plan, Planner, decide, load_model
-from likeme.core.pursuit import infer_goal
+from likeme.core.decisions.pursuit import infer_goal
 
 __all__ = ["HELP", "add_arguments", "run", "describe", "plan_words"]
 
@@ -139,7 +139,8 @@ def _decision(model: Model, args: argparse.Namespace, costs: Costs,
               "ask_human": True if p is None else p.ask,
               "reason": "impossible" if p is None else p.reason, "tau": costs.tau,
               "horizon": costs.horizon, "p_lower": None, "confidence": confidence}
-    if x is not None and confidence is not None:  # the credible bound (likeme.core.posterior)
+    # the credible bound (likeme.core.uncertainty.posterior)
+    if x is not None and confidence is not None:
         result["p_lower"] = x.p_lower
         if x.reason == "unsure" and not result["ask_human"]:
             result["ask_human"], result["reason"] = True, "unsure"

@@ -1,0 +1,149 @@
+"""TransitionModel: ``P(X_f | X_i, A)`` per object kind from trial counts (Fig. 2a,
+Algorithm 1 lines 1-6)."""
+
+from __future__ import annotations
+
+from collections.abc import Iterable
+
+import numpy as np
+
+from likeme.base.errors import DataError
+from likeme.core.domain import Domain
+from likeme.core.learning.aimed_prior import AIMED, aimed_pseudocounts, aims
+from likeme.core.learning.experience import MAX_COUNT, Experience, count_experiences
+
+__all__ = ["TransitionModel", "check_prior", "check_model_prior", "check_nonnegative",
+           "check_counts", "total_count"]
+
+
+def check_nonnegative(value: object, *, name: str) -> float:
+    """``value`` as a finite float >= 0, or DataError naming ``name`` (a flag or a key): the
+    one check of pseudo-counts and costs. A bool is not a number here."""
+    if isinstance(value, bool):
+        raise DataError(f"{name} must be a number >= 0, got {value!r}")
+    try:
+        x = float(value)  # type: ignore[arg-type]
+    except (TypeError, ValueError, OverflowError):
+        raise DataError(f"{name} must be a number >= 0, got {value!r}") from None
+    if not np.isfinite(x) or x < 0:
+        raise DataError(f"{name} must be a finite number >= 0, got {value!r}")
+    return x
+
+
+def check_prior(prior: object, *, flag: str = "prior") -> float:
+    """The Dirichlet pseudo-count as a float >= 0, or DataError naming ``flag``."""
+    return check_nonnegative(prior, name=flag)
+
+
+def check_model_prior(prior: object, *, flag: str = "prior") -> float | str:
+    """A model's prior: a pseudo-count >= 0 (check_prior) or AIMED
+    (likeme.core.learning.aimed_prior), or DataError naming ``flag`` and both choices."""
+    if prior == AIMED:
+        return AIMED
+    try:
+        return check_prior(prior, flag=flag)
+    except DataError:
+        raise DataError(f"{flag} must be a finite number >= 0 or {AIMED}, got "
+                        f"{prior!r}") from None
+
+
+def check_counts(counts: object, domain: Domain, *, where: str = "counts") -> np.ndarray:
+    """``counts`` as an int64 array of the domain's shape, non-negative integers, or DataError."""
+    arr = np.asarray(counts)
+    if arr.shape != domain.shape:
+        raise DataError(f"{where}: shape {arr.shape} does not match the domain's "
+                        f"(n_kinds, n_states, n_actions, n_states) = {domain.shape}")
+    if arr.dtype == object or not (np.issubdtype(arr.dtype, np.integer)
+                                   or np.issubdtype(arr.dtype, np.floating)):
+        raise DataError(f"{where}: counts must be numbers, got dtype {arr.dtype}")
+    if arr.size and (not np.all(np.isfinite(arr)) or np.any(arr < 0)
+                     or np.any(arr != np.floor(arr))):
+        raise DataError(f"{where}: counts must be non-negative integers")
+    if arr.size and np.max(arr) > MAX_COUNT:
+        raise DataError(f"{where}: a count of {np.max(arr)!r} is more than the maximum "
+                        f"{MAX_COUNT} (2**53)")
+    out = arr.astype(np.int64)
+    if total_count(out) > MAX_COUNT:
+        raise DataError(f"{where}: counts add up to {total_count(out)}, more than the maximum "
+                        f"{MAX_COUNT} (2**53)")
+    return out
+
+
+def total_count(counts: np.ndarray) -> int:
+    """The exact sum of an int64 array of counts each <= MAX_COUNT (no int64 overflow:
+    summed as Python integers when int64 could overflow)."""
+    if counts.size == 0:
+        return 0
+    if int(np.max(counts)) * counts.size < 2**63:
+        return int(counts.sum())
+    return sum(int(x) for x in counts.flat)
+
+
+class TransitionModel:
+    """Counts per (kind, state, action, next state) and the transition probabilities.
+
+    ``prior=0`` is maximum likelihood (the paper); ``prior>0`` adds a symmetric Dirichlet
+    pseudo-count to every next state (posterior mean). With ``prior=0`` an *unexplored*
+    (state, action) -- no trials -- has an all-zero row, never a silent uniform one.
+    ``prior="aimed"`` gives every row whose action aims at another state its own
+    pseudo-counts, fitted to the counts by empirical Bayes (likeme.core.learning.aimed_prior, base
+    0: the other rows keep the paper's estimates).
+
+    Attributes after ``fit``:
+        counts_   (n_kinds, n_states, n_actions, n_states) int64
+        explored_ (n_kinds, n_states, n_actions) bool, any trial
+        probs_    (n_kinds, n_states, n_actions, n_states) float64, rows sum to 1 or are 0
+        pseudo_counts_ (n_kinds, n_states, n_actions, n_states) float64 for "aimed", else
+                  None (the scalar ``prior`` for every cell)
+    """
+
+    def __init__(self, *, domain: Domain | None = None, prior: float | str = 0.0) -> None:
+        self.domain = domain
+        self.prior = prior
+
+    def fit(self, experiences: Iterable[Experience]) -> TransitionModel:
+        """Learn from trials ``(kind, state, action, next_state)``."""
+        domain = self.domain or Domain.default()
+        return self.fit_counts(count_experiences(experiences, domain))
+
+    def fit_counts(self, counts: np.ndarray) -> TransitionModel:
+        """Learn from a counts array ``(n_kinds, n_states, n_actions, n_states)``."""
+        domain = self.domain or Domain.default()
+        prior = check_model_prior(self.prior)
+        c = check_counts(counts, domain)
+        self.domain_ = domain
+        self.counts_ = c
+        self.counts_.setflags(write=False)
+        totals = c.sum(axis=-1, keepdims=True)
+        self.explored_ = totals[..., 0] > 0
+        self.pseudo_counts_ = None
+        if prior == AIMED:  # each row's own pseudo-counts (None: the scalar for every cell)
+            pseudo = aimed_pseudocounts(c, aims(domain), base=0.0)
+            pseudo.setflags(write=False)
+            self.pseudo_counts_ = pseudo
+            denom = totals + pseudo.sum(axis=-1, keepdims=True)
+            numerator = c + pseudo
+        else:
+            denom = totals + prior * c.shape[-1]
+            numerator = c + prior
+        with np.errstate(invalid="ignore", divide="ignore"):
+            probs = np.where(denom > 0, numerator / np.where(denom > 0, denom, 1), 0.0)
+        self.probs_ = probs
+        self.probs_.setflags(write=False)
+        return self
+
+    def _check_fitted(self) -> None:
+        if not hasattr(self, "probs_"):
+            raise DataError("TransitionModel is not fitted; call fit() or fit_counts() first")
+
+    def proba(self, kind: str, state: str, action: str) -> dict[str, float]:
+        """``P(X_f | state, action)`` for ``kind`` as next state -> probability
+        (all 0 for an unexplored pair when ``prior=0``)."""
+        self._check_fitted()
+        d = self.domain_
+        row = self.probs_[d.index("kind", kind), d.index("state", state), d.index("action", action)]
+        return {s: float(p) for s, p in zip(d.states, row, strict=True)}
+
+    def __repr__(self) -> str:
+        n = int(self.counts_.sum()) if hasattr(self, "counts_") else None
+        return f"TransitionModel(prior={self.prior!r}, trials={n})"
