@@ -21,12 +21,12 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
+from likeme.base.files import make_folder
 from likeme.core import DataError, decide, demonstrations
-from likeme.core.files import make_folder
 from likeme.experiments.arms_report import write_arms
 from likeme.experiments.reproduce import ReproduceResult, reproduce
 from likeme.experiments.table1 import APPROACHES
-from likeme.explore import RobotFactory
+from likeme.loops.explore import RobotFactory
 
 __all__ = ["ArmsResult", "compare_arms", "decision_rows"]
 

@@ -11,7 +11,8 @@ from typing import Any
 import cv2
 import numpy as np
 
-from likeme.core.files import write_atomic
+from likeme.base.errors import DataError
+from likeme.base.files import write_atomic
 from likeme.experiments.table1 import APPROACHES
 
 __all__ = ["write_arms", "arms_markdown", "side_by_side"]
@@ -59,7 +60,12 @@ def arms_markdown(rows: list[dict[str, Any]], arms: list[str], *, tau: float,
 def side_by_side(images: list[Path], path: Path, *, titles: list[str]) -> Path:
     """The PNG figures ``images`` in one row, each under its title (shorter ones padded
     white), at ``path``."""
-    read = [cv2.imread(str(p), cv2.IMREAD_COLOR) for p in images]
+    read = []
+    for p in images:
+        im = cv2.imread(str(p), cv2.IMREAD_COLOR)
+        if im is None:
+            raise DataError(f"{p}: cannot read the figure")
+        read.append(im)
     height = max(im.shape[0] for im in read)
     padded = []
     for im, title in zip(read, titles, strict=True):
@@ -70,7 +76,7 @@ def side_by_side(images: list[Path], path: Path, *, titles: list[str]) -> Path:
                                               constant_values=WHITE)]))
     ok, png = cv2.imencode(".png", np.hstack(padded))
     if not ok:
-        raise RuntimeError(f"{path}: OpenCV could not encode the figure")
+        raise DataError(f"{path}: OpenCV could not encode the figure")
     write_atomic(path, png.tobytes())
     return path
 

@@ -7,8 +7,8 @@ import json
 
 import pytest
 
+from likeme.base.errors import DataError
 from likeme.core import demonstrations
-from likeme.core.errors import DataError
 from likeme.experiments.arms import compare_arms
 
 ARMS = ["gambit", "jaco"]

@@ -10,9 +10,9 @@ from importlib import resources
 import numpy as np
 import pytest
 
-from likeme.core.errors import DataError, DomainError, UnknownNameError
-from likeme.core.extras import MissingExtraError
-from likeme.explore import RobotFactory
+from likeme.base.errors import DataError, DomainError, UnknownNameError
+from likeme.base.extras import MissingExtraError
+from likeme.loops.explore import RobotFactory
 from likeme.spec import load_domain
 from likeme.spec.actions import LIFTING_SKILLS
 from likeme.world import Tabletop, layout, skills

@@ -18,7 +18,7 @@ import os
 import sys
 from typing import Any
 
-from likeme.core.errors import DataError, UnknownNameError
+from likeme.base.errors import DataError, UnknownNameError
 from likeme.world.arms.arm_spec import Arm
 
 __all__ = ["Arm", "get_arm", "with_arm", "ARM_NAMES", "DEFAULT_ARM"]

@@ -9,7 +9,7 @@ from __future__ import annotations
 import importlib.util
 from pathlib import Path
 
-from likeme.core.extras import MissingExtraError
+from likeme.base.extras import MissingExtraError
 
 __all__ = ["package_file", "EXTRA"]
 
