@@ -49,15 +49,21 @@ def load_factory(text: str) -> Any:
 
 
 class RobotFactory:
-    """``RobotFactory(robot=None, domain=None)()`` builds a robot.
+    """``RobotFactory(robot=None, domain=None, arm=None)()`` builds a robot.
 
     robot: ``MODULE:FACTORY`` or None (the simulator, ``likeme.world.Tabletop``).
     domain: a domain file, or None (the robot's own; the simulator's is the paper's).
+    arm: the simulator's arm (``likeme.world.arms``; None: the domain's, else the default).
     """
 
-    def __init__(self, robot: str | None = None, *, domain: str | Path | None = None) -> None:
+    def __init__(self, robot: str | None = None, *, domain: str | Path | None = None,
+                 arm: str | None = None) -> None:
+        if arm is not None and robot is not None:
+            raise DataError(f"--arm {arm}: chooses the simulator's arm; --robot {robot} "
+                            "builds its own robot (give one of the two)")
         self.robot = robot
         self.domain = None if domain is None else str(domain)
+        self.arm = arm
         self._spec: Any = None
 
     def _callable(self) -> Any:
@@ -74,8 +80,10 @@ class RobotFactory:
 
     def _build(self) -> CheckedRobot:
         make = self._callable()
-        kwargs = {} if self.domain is None else {"domain": self.domain}
-        if kwargs:
+        kwargs: dict[str, Any] = {} if self.domain is None else {"domain": self.domain}
+        if self.arm is not None:  # the simulator's arm: Tabletop(domain=..., arm=...)
+            kwargs = {"domain": self.domain, "arm": self.arm}
+        elif kwargs:
             try:
                 inspect.signature(make).bind(**kwargs)
             except TypeError:
@@ -84,7 +92,7 @@ class RobotFactory:
                                 ) from None
             except ValueError:  # a builtin without a signature: just call it
                 pass
-        call = "FACTORY(domain=...)" if kwargs else "FACTORY()"
+        call = "FACTORY(" + ", ".join(f"{k}=..." for k in kwargs) + ")"
         try:
             robot = make(**kwargs)
         except LikemeError:
@@ -103,7 +111,8 @@ class RobotFactory:
     def __call__(self) -> Robot:
         robot = self._build()
         spec = robot.domain
-        if self.domain is not None and getattr(spec, "digest", None) != self.spec().digest:
+        if ((self.domain is not None or self.arm is not None)
+                and getattr(spec, "digest", None) != self.spec().digest):
             raise DomainError(f"--robot {self.robot}: the robot built with domain="
                               f"{self.domain} speaks another domain "
                               f"({getattr(spec, 'source', spec)!r})")
@@ -115,7 +124,9 @@ class RobotFactory:
             from likeme.spec import load_domain
 
             if self.domain is not None or self.robot is None:
-                self._spec = load_domain(self.domain)
+                from likeme.world.arms import with_arm
+
+                self._spec = with_arm(load_domain(self.domain), self.arm)
             else:
                 robot = self._build()
                 self._spec = robot.domain
@@ -125,7 +136,10 @@ class RobotFactory:
         return self._spec
 
     def __getstate__(self) -> dict[str, Any]:
-        return {"robot": self.robot, "domain": self.domain, "_spec": None}
+        return {"robot": self.robot, "domain": self.domain, "arm": self.arm, "_spec": None}
+
+    def __setstate__(self, state: dict[str, Any]) -> None:
+        self.__dict__.update({"arm": None, **state})
 
     def __repr__(self) -> str:
-        return f"RobotFactory(robot={self.robot!r}, domain={self.domain!r})"
+        return f"RobotFactory(robot={self.robot!r}, domain={self.domain!r}, arm={self.arm!r})"
