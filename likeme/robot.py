@@ -28,7 +28,8 @@ if TYPE_CHECKING:
     from likeme.spec import DomainSpec
 
 __all__ = ["Outcome", "Robot", "Demonstrator", "GroundTruth", "REASONS", "true_state",
-           "check_model_domain", "first_difference"]
+           "check_model_domain", "first_difference", "ParameterisedRobot", "GroundTruthPosition",
+           "true_position"]
 
 #: Why an action did not complete. ``None`` on an Outcome means it completed.
 REASONS = ("ik_failed", "not_lifted", "dropped", "timeout", "unstable")
@@ -92,6 +93,33 @@ class GroundTruth(Protocol):
     def state(self, name: str) -> str:
         """The true state of object ``name`` now (a state of ``robot.domain``)."""
         ...
+
+
+@runtime_checkable
+class ParameterisedRobot(Robot, Protocol):
+    """Optional: a robot with parameterised actions (``likeme.continuous``): the domain's
+    actions that declare ``ranges`` (a place *at* a point, a push *along* a heading *for*
+    a distance ...)."""
+
+    def act_with(self, name: str, action: str, params: Mapping[str, float]) -> Outcome:
+        """Perform the parameterised ``action`` on object ``name`` with ``params`` (one
+        finite number per parameter the action declares, inside its range)."""
+        ...
+
+
+@runtime_checkable
+class GroundTruthPosition(Protocol):
+    """Optional: a robot that knows where an object truly is on the table."""
+
+    def position(self, name: str) -> tuple[float, float]:
+        """The true ``(x, y)`` of object ``name`` now, in the table frame [m]."""
+        ...
+
+
+def true_position(robot: Any, name: str) -> tuple[float, float] | None:
+    """The robot's true position of ``name`` when it offers the hook; else None."""
+    position = getattr(robot, "position", None)
+    return position(name) if callable(position) else None
 
 
 @runtime_checkable

@@ -28,6 +28,7 @@ LAYERS = {
     "likeme.tidy_loop": 5,
     "likeme.seen": 5,
     "likeme.testing": 5,  # conformance checker and scripted robot: run the loops' parts
+    "likeme.continuous": 5,  # positions, parameterised actions, the GP self-model
     "likeme.experiments": 6,
     "likeme.io": 6,  # other tools' formats: BIF out, ROS 2 bags in, LeRobot out
     "likeme.envs": 6,  # Gymnasium environments over a Robot
@@ -41,6 +42,8 @@ THIRD_PARTY = {
     "likeme.core": {"numpy", "scipy.special"},
     "likeme.spec": {"numpy"},
     "likeme.perception": {"numpy", "cv2"},
+    # the GP self-model: scikit-learn fits it (imported only inside the fit)
+    "likeme.continuous": {"numpy", "scipy", "sklearn", "threadpoolctl"},
 }
 # The one module that may import Ray (an extra): the ray executor.
 RAY_MODULES = {"likeme.explore.ray_pool"}
@@ -111,7 +114,7 @@ def test_optional_dependencies_load_only_when_used() -> None:
     import subprocess
 
     code = ("import sys, likeme.io, likeme.cli; bad = sorted(m for m in ('rosbags', 'pyarrow', "
-            "'av', 'gymnasium', 'pgmpy') if m in sys.modules); print(','.join(bad))")
+            "'av', 'gymnasium', 'pgmpy', 'sklearn') if m in sys.modules); print(','.join(bad))")
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
     assert out.stdout.strip() == ""
 

@@ -24,17 +24,22 @@ LIFTING_SKILLS = frozenset({"place"})
 @dataclass(frozen=True)
 class ActionSpec:
     """skill: the robot's skill (None in a names-only domain); target: a state (or None);
-    params: skill parameters."""
+    params: skill parameters; ranges: for a parameterised action (``likeme.continuous``),
+    each continuous parameter's ``(low, high)`` range that exploration samples from (empty:
+    a discrete action)."""
 
     skill: str | None
     target: str | None
     params: Mapping[str, Any] = field(default_factory=dict)
+    ranges: Mapping[str, tuple[float, float]] = field(default_factory=dict)
 
     def __post_init__(self) -> None:
         object.__setattr__(self, "params", MappingProxyType(dict(self.params)))
+        object.__setattr__(self, "ranges", MappingProxyType(dict(self.ranges)))
 
     def __hash__(self) -> int:
-        return hash((self.skill, self.target, tuple(sorted(self.params.items()))))
+        return hash((self.skill, self.target, tuple(sorted(self.params.items())),
+                     tuple(sorted(self.ranges.items()))))
 
     def param(self, key: str, default: Any) -> Any:
         return self.params.get(key, default)
@@ -47,6 +52,8 @@ class ActionSpec:
             d["target"] = self.target
         if self.params:
             d["params"] = dict(self.params)
+        if self.ranges:
+            d["ranges"] = {k: list(r) for k, r in self.ranges.items()}
         return d
 
 

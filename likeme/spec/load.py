@@ -19,6 +19,7 @@ see ``likeme.world.tabletop``). Rules for files that leave things out (documente
 
 from __future__ import annotations
 
+import math
 from collections.abc import Mapping
 from functools import lru_cache
 from importlib import resources
@@ -111,15 +112,33 @@ def _actions(w: v.Where, raw: Any, states: tuple[str, ...]) -> dict[str, ActionS
     for a, spec in v.table(w, "actions", raw).items():
         key = f"actions.{a}"
         spec = v.table(w, key, spec)
-        v.keys(w, key, spec, ("skill", "target", "params"), ("skill", "target"))
+        ranges = _ranges(w, key, spec.get("ranges", {}))
+        v.keys(w, key, spec, ("skill", "target", "params", "ranges"),
+               ("skill",) if ranges else ("skill", "target"))
         params = dict(v.table(w, f"{key}.params", spec.get("params", {})))
         for p, value in params.items():
             if not isinstance(value, bool | int | float | str):
                 raise w.error(f"{key}.params.{p}", f"must be a number, boolean or string, "
                               f"got {value!r}")
+        target = spec.get("target")
         out[a] = ActionSpec(skill=v.text(w, f"{key}.skill", spec["skill"]),
-                            target=v.name(w, f"{key}.target", spec["target"], states, "state"),
-                            params=params)
+                            target=None if target is None else
+                            v.name(w, f"{key}.target", target, states, "state"),
+                            params=params, ranges=ranges)
+    return out
+
+
+def _ranges(w: v.Where, key: str, raw: Any) -> dict[str, tuple[float, float]]:
+    """``[actions.NAME] ranges``: parameter -> [low, high], finite numbers, low < high."""
+    out = {}
+    for p, r in v.table(w, f"{key}.ranges", raw).items():
+        ok = (isinstance(r, list) and len(r) == 2
+              and all(isinstance(x, int | float) and not isinstance(x, bool) for x in r)
+              and all(math.isfinite(x) for x in r) and r[0] < r[1])
+        if not ok:
+            raise w.error(f"{key}.ranges.{p}", f"must be [low, high] with finite low < high, "
+                          f"got {r!r}")
+        out[p] = (float(r[0]), float(r[1]))
     return out
 
 

@@ -30,6 +30,8 @@ from likeme.perception.frames import Camera, Frame, look_at
 from likeme.perception.synthetic import Ellipsoid, demonstration, render
 from likeme.robot import Outcome
 from likeme.spec import DomainSpec, load_domain
+from likeme.spec.params import check_params
+from likeme.testing.scripted_motion import SKILL_PARAMS, move
 
 __all__ = ["ScriptedRobot", "DEFAULT_COUNTS", "OBJECT_AXES"]
 
@@ -63,7 +65,11 @@ def _table(spec: DomainSpec, counts: np.ndarray | str | None) -> np.ndarray:
     if counts is None:
         table = np.zeros(dom.shape)
         for a, action in enumerate(dom.actions):
-            table[:, :, a, dom.index("state", spec.actions[action].target)] = 1.0
+            target = spec.actions[action].target
+            if target is None:   # a parameterised action (act_with): act leaves it put
+                table[:, :, a] = np.eye(len(dom.states))
+            else:
+                table[:, :, a, dom.index("state", target)] = 1.0
         return table
     if isinstance(counts, str):
         counts = read_counts(counts, dom, text=dataset_text(counts))
@@ -143,6 +149,31 @@ class ScriptedRobot:
     def state(self, name: str) -> str:
         """Ground truth: the state the object is in."""
         return self._object(name, "state")[1]
+
+    def position(self, name: str) -> tuple[float, float]:
+        """Ground truth: the object's (x, y) in the table frame [m]."""
+        xy = self._object(name, "position")[2]
+        return float(xy[0]), float(xy[1])
+
+    def act_with(self, name: str, action: str, params: Mapping[str, float]) -> Outcome:
+        """A parameterised action (its skill in ``scripted_motion.SKILL_PARAMS``): the
+        object ends where that skill's hand for its kind puts it."""
+        start = time.perf_counter()
+        kind, state, xy = self._object(name, "act_with")
+        spec = self._spec.actions.get(action)
+        valid = [a for a, s in self._spec.actions.items()
+                 if s.ranges and s.skill in SKILL_PARAMS]
+        if spec is None or action not in valid:
+            raise UnknownNameError("parameterised action", action, valid, where="act_with")
+        check_params("act_with", action, spec.ranges, dict(params))
+        if not self._spec.regions[state].reachable:
+            return Outcome(state, False, "ik_failed", 0.0, time.perf_counter() - start)
+        end, completed, reason = move(skill=str(spec.skill), start=xy, params=params,
+                                      kind=self._spec.domain.kinds.index(kind),
+                                      rng=self._rngs["act"])
+        new = self._spec.state_of(end)
+        self._objects[name][1:] = [new, end]
+        return Outcome(new, completed, reason, 0.0, time.perf_counter() - start)
 
     # ---- Demonstrator ------------------------------------------------------------------
     def demonstrate(self, name: str, *, motion: str, target: str) -> list[Frame]:

@@ -1,0 +1,125 @@
+"""Act or ask, precisely: the action and parameters most likely to put the object at the goal.
+
+From the robot's own object position x_r (which may differ from where the person's object
+started), for each parameterised action a of the kind the success is
+
+    p(a, θ) = P(|X_f - g| < r | x_r, a, θ)      (the self-model's disc integral)
+
+aimed at the posterior mean of the goal (the Bayes point under squared error: with a
+tolerance the posterior has a flat top of about the tolerance's size around x_f, on which
+the most probable point is ill-determined), searched over each action's range: a
+scrambled Sobol pass of ``N_SEARCH`` points, then ``N_REFINE`` points in a box of one
+pass spacing around the best, twice. The best
+(a, θ) is chosen (ties: domain order); its success goes to the project's one act-or-ask
+rule (``likeme.core.act_or_ask``): ``unexplored`` when the estimate rests on fewer than
+``MIN_TRIALS`` nearby trials (the mode model's effective count), ``impossible`` when the
+goal lies in a region the domain marks unreachable, else act when p >= tau. The
+uncertainty is a Jeffreys interval of p on that effective count (``LEVEL``).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+from scipy.special import betaincinv
+
+from likeme.continuous.goals import GOAL_TOLERANCE, GoalPosterior, infer_place, sobol_unit
+from likeme.continuous.model import ActionModel
+from likeme.continuous.store import ContinuousModel
+from likeme.core.act_or_ask import REASONS, act_or_ask, asks
+from likeme.core.errors import UnknownNameError
+
+__all__ = ["Choice", "PlaceDecision", "choose", "decide_place", "N_SEARCH", "N_REFINE",
+           "MIN_TRIALS", "LEVEL"]
+
+#: Sobol points of the first search over an action's whole range [count].
+N_SEARCH = 1024
+#: Sobol points of each refinement around the best [count].
+N_REFINE = 256
+#: Fewer effective nearby trials than this: the success is the prior's, "unexplored".
+MIN_TRIALS = 1.0
+#: Central credibility of the success interval [probability].
+LEVEL = 0.9
+
+
+@dataclass(frozen=True)
+class Choice:
+    """action, params (name -> value), p_success, p_interval (low, high), n_trials (the
+    effective count the mode estimate rests on)."""
+
+    action: str
+    params: dict[str, float]
+    p_success: float
+    p_interval: tuple[float, float]
+    n_trials: float
+
+
+@dataclass(frozen=True)
+class PlaceDecision:
+    """goal: the posterior over goal points; choice: the best action; ask_human; reason
+    (one of ``likeme.core.act_or_ask.REASONS``)."""
+
+    goal: GoalPosterior
+    choice: Choice
+    ask_human: bool
+    reason: str
+
+
+def _search(m: ActionModel, start: np.ndarray, goal: np.ndarray, tolerance: float
+            ) -> tuple[np.ndarray, float, float]:
+    """(best params (P,), its success, its effective trial count) of one action."""
+    d = len(m.names_)
+    lo, hi = np.zeros(d), np.ones(d)
+    u = sobol_unit(N_SEARCH, d, 4)
+    best_u, best_p, best_n = u[0], -1.0, 0.0
+    for seed in (5, 6, None):
+        pred = m.predict(start, m.low_ + u * (m.high_ - m.low_))
+        p = m.p_near(pred, goal[None, :], tolerance)
+        j = int(np.argmax(p))
+        if p[j] > best_p:
+            best_u, best_p, best_n = u[j], float(p[j]), float(pred.n_eff[j])
+        if seed is None:
+            break
+        half = (hi - lo) * len(u) ** (-1.0 / d)
+        lo, hi = np.clip(best_u - half, 0, 1), np.clip(best_u + half, 0, 1)
+        u = lo + sobol_unit(N_REFINE, d, seed) * (hi - lo)
+    return m.low_ + best_u * (m.high_ - m.low_), best_p, best_n
+
+
+def _interval(p: float, n: float) -> tuple[float, float]:
+    a, b = p * n + 0.5, (1 - p) * n + 0.5
+    tail = (1 - LEVEL) / 2
+    return float(betaincinv(a, b, tail)), float(betaincinv(a, b, 1 - tail))
+
+
+def choose(model: ContinuousModel, *, kind: str, start: np.ndarray, goal: np.ndarray,
+           tolerance: float = GOAL_TOLERANCE) -> Choice:
+    """The action and parameters of highest predicted success of putting the ``kind``
+    object at ``start`` (2,) [m] within ``tolerance`` of ``goal`` (2,) [m]."""
+    start, goal = np.asarray(start, float), np.asarray(goal, float)
+    best: Choice | None = None
+    for m in model.for_kind(kind):
+        theta, p, n = _search(m, start, goal, tolerance)
+        if best is None or p > best.p_success:
+            params = {k: round(float(v), 6) for k, v in zip(m.names_, theta, strict=True)}
+            best = Choice(m.action, params, p, _interval(p, n), n)
+    if best is None:
+        raise UnknownNameError("kind with a continuous model", kind,
+                               sorted({k for k, _ in model.actions_}), where="choose")
+    return best
+
+
+def decide_place(model: ContinuousModel, *, kind: str, start: np.ndarray, end: np.ndarray,
+                 robot_start: np.ndarray | None = None, tolerance: float = GOAL_TOLERANCE,
+                 tau: float = 0.5) -> PlaceDecision:
+    """Infer the goal of a demonstration from ``start`` to ``end`` and decide, from the
+    robot's own object at ``robot_start`` (default: ``start``): act or ask."""
+    goal = infer_place(model, kind=kind, start=start, end=end, tolerance=tolerance)
+    own = np.asarray(start if robot_start is None else robot_start, float)
+    choice = choose(model, kind=kind, start=own, goal=goal.mean_, tolerance=tolerance)
+    spec = model.spec
+    reachable = spec.regions[spec.state_of(goal.mean_)].reachable if spec.regions else True
+    code = int(act_or_ask(choice.p_success, tau=tau, reachable=bool(reachable),
+                          explored=choice.n_trials >= MIN_TRIALS))
+    return PlaceDecision(goal, choice, bool(asks(code)), REASONS[code])

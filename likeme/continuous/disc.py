@@ -1,0 +1,52 @@
+"""P(|X - g| < r) for a Gaussian X ~ N(mu, diag(s1^2, s2^2)): the chance of landing near g.
+
+Exactly, P = int_{g1-r}^{g1+r} phi1(x) [Phi2(g2 + w(x)) - Phi2(g2 - w(x))] dx with
+w(x) = sqrt(r^2 - (x - g1)^2). With x = g1 + r sin t the integrand is smooth in t (the
+square root's kink at the circle's ends goes away); the outer axis is the one with the
+smaller standard deviation (the inner one's step across the circle's edge is then the
+softer); the range is cut to where phi1 is not negligible (mu1 +- ``CUT`` s1, dropping
+< 2e-9 of its mass) and integrated by Gauss-Legendre with ``NODES`` nodes. Its error,
+measured against scipy's adaptive ``dblquad`` over sigma/r from 1/50 to 20
+(tests/continuous/test_disc.py): below ``DISC_ERROR``.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from scipy.special import ndtr
+
+__all__ = ["disc_probability", "NODES", "CUT", "DISC_ERROR"]
+
+#: Gauss-Legendre nodes over the cut range [count].
+NODES = 24
+#: The x range kept: mu1 +- CUT standard deviations [sd].
+CUT = 6.0
+#: The stated absolute error of :func:`disc_probability` (what its test asserts).
+DISC_ERROR = 1e-6
+_T, _W = np.polynomial.legendre.leggauss(NODES)
+
+
+def disc_probability(*, mean: np.ndarray, var: np.ndarray, goal: np.ndarray,
+                     radius: float) -> np.ndarray:
+    """P(|X - goal| < radius) for X ~ N(mean, diag(var)), elementwise over broadcast
+    shapes. mean, goal: (..., 2) [m]; var: (..., 2) [m^2]; radius [m]. Returns (...)."""
+    mean, var, goal = np.broadcast_arrays(np.asarray(mean, float), np.asarray(var, float),
+                                          np.asarray(goal, float))
+    s = np.sqrt(np.maximum(var, 1e-30))
+    flip = s[..., 0] > s[..., 1]          # the outer axis is the narrower one
+    i, j = flip.astype(int), 1 - flip.astype(int)
+    pick = lambda a, k: np.take_along_axis(a, k[..., None], axis=-1)[..., 0]  # noqa: E731
+    m1, m2, s1, s2 = pick(mean, i), pick(mean, j), pick(s, i), pick(s, j)
+    g1, g2 = pick(goal, i), pick(goal, j)
+    lo = np.clip((np.maximum(g1 - radius, m1 - CUT * s1) - g1) / radius, -1.0, 1.0)
+    hi = np.clip((np.minimum(g1 + radius, m1 + CUT * s1) - g1) / radius, -1.0, 1.0)
+    t_lo, t_hi = np.arcsin(lo), np.arcsin(np.maximum(hi, lo))
+    half = 0.5 * (t_hi - t_lo)
+    t = (t_lo + half)[..., None] + half[..., None] * _T           # (..., NODES)
+    x = g1[..., None] + radius * np.sin(t)
+    w = radius * np.cos(t)
+    pdf = np.exp(-0.5 * ((x - m1[..., None]) / s1[..., None]) ** 2) / (
+        np.sqrt(2 * np.pi) * s1[..., None])
+    band = (ndtr((g2[..., None] + w - m2[..., None]) / s2[..., None])
+            - ndtr((g2[..., None] - w - m2[..., None]) / s2[..., None]))
+    return np.clip((pdf * band * w * _W).sum(-1) * half, 0.0, 1.0)

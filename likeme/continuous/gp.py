@@ -1,0 +1,129 @@
+"""A Gaussian process with a squared-exponential ARD kernel plus noise (the journal version's).
+
+    k(z, z') = s2 * exp(-1/2 * sum_d ((z_d - z'_d) / l_d)^2) + n2 * [z == z']
+
+on inputs scaled to about [0, 1] and outputs standardised per column (the mean and standard
+deviation of the training targets). Hyperparameters ``(s2, l_1..l_D, n2)`` maximise the log
+marginal likelihood; scikit-learn's ``GaussianProcessRegressor`` (L-BFGS-B, shared
+hyperparameters over the output columns) fits them. Prediction is this module's own exact
+numpy code from the stored training data and hyperparameters, so a model file needs no
+pickle and no refit; a test pins it to scikit-learn's ``predict``.
+"""
+
+from __future__ import annotations
+
+import warnings
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+
+__all__ = ["GP", "fit_gp", "LENGTH_BOUNDS", "NOISE_BOUNDS", "MIN_FIT_POINTS"]
+
+#: Length-scale search range on the scaled inputs [unit range]: from 1/100 of a range (a
+#: centimetre on a metre-wide table) to 100 ranges (the output ignores that input).
+LENGTH_BOUNDS = (1e-2, 1e2)
+#: Noise-variance search range [standardised output variance]: 1e-5 (0.3 % of the spread)
+#: keeps a few points from being fitted exactly and the Cholesky factor well conditioned;
+#: 1 means all of the output is noise.
+NOISE_BOUNDS = (1e-5, 1.0)
+#: Signal-variance search range [standardised output variance].
+SIGNAL_BOUNDS = (1e-3, 1e3)
+#: Fewer training points than this: the hyperparameters stay at their start values (a
+#: marginal likelihood of one or two points does not determine D + 2 numbers) [count].
+MIN_FIT_POINTS = 5
+_START = {"signal": 1.0, "length": 0.5, "noise": 0.01}   # start values (standardised units)
+_JITTER = 1e-10   # [standardised variance] added to the diagonal before the Cholesky
+
+
+@dataclass(frozen=True)
+class GP:
+    """A fitted GP: x_ (N, D) scaled inputs, y_ (N, P) targets; signal_, lengths_ (D,),
+    noise_ (standardised units); y_mean_, y_std_ (P,) the standardisation. ``alpha_`` and
+    ``chol_`` are derived from them."""
+
+    x_: np.ndarray
+    y_: np.ndarray
+    signal_: float
+    lengths_: np.ndarray
+    noise_: float
+    y_mean_: np.ndarray
+    y_std_: np.ndarray
+    chol_: np.ndarray
+    alpha_: np.ndarray
+
+    @classmethod
+    def build(cls, *, x: np.ndarray, y: np.ndarray, signal: float, lengths: np.ndarray,
+              noise: float) -> GP:
+        """The GP on (x, y) with these hyperparameters (no fitting)."""
+        x = np.asarray(x, dtype=float)
+        y = np.asarray(y, dtype=float)
+        lengths = np.asarray(lengths, dtype=float)
+        mean = y.mean(axis=0)
+        std = y.std(axis=0)
+        std = np.where(std > 0, std, 1.0)
+        k = _kernel(x, x, signal, lengths)
+        k[np.diag_indices_from(k)] += noise + _JITTER
+        chol = np.linalg.cholesky(k)
+        alpha = _solve(chol, (y - mean) / std)
+        return cls(x, y, float(signal), lengths, float(noise), mean, std, chol, alpha)
+
+    def predict(self, z: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """Predictive mean (M, P) and variance (M, P) of a new observation (noise
+        included) at scaled inputs z (M, D), in the targets' units."""
+        ks = _kernel(np.asarray(z, dtype=float), self.x_, self.signal_, self.lengths_)
+        mean = ks @ self.alpha_
+        v = np.linalg.solve(self.chol_, ks.T) if len(self.x_) else ks.T
+        var = np.maximum(self.signal_ - (v * v).sum(axis=0), 0.0) + self.noise_
+        return (mean * self.y_std_ + self.y_mean_,
+                var[:, None] * self.y_std_[None, :] ** 2)
+
+    def to_dict(self) -> dict[str, Any]:
+        return {"x": self.x_.tolist(), "y": self.y_.tolist(), "signal": self.signal_,
+                "lengths": self.lengths_.tolist(), "noise": self.noise_}
+
+
+def _kernel(a: np.ndarray, b: np.ndarray, signal: float, lengths: np.ndarray) -> np.ndarray:
+    sa, sb = a / lengths, b / lengths
+    d2 = (sa * sa).sum(1)[:, None] + (sb * sb).sum(1)[None, :] - 2.0 * sa @ sb.T
+    return signal * np.exp(-0.5 * np.maximum(d2, 0.0))
+
+
+def _solve(chol: np.ndarray, y: np.ndarray) -> np.ndarray:
+    return np.linalg.solve(chol.T, np.linalg.solve(chol, y))
+
+
+def fit_gp(*, x: np.ndarray, y: np.ndarray) -> GP:
+    """Fit the hyperparameters by maximum marginal likelihood (scikit-learn, its default
+    L-BFGS-B from the start values, no restarts: deterministic) and return the GP.
+    x: (N, D) scaled inputs; y: (N, P) targets."""
+    x = np.asarray(x, dtype=float)
+    y = np.asarray(y, dtype=float)
+    d = x.shape[1]
+    lengths = np.full(d, _START["length"])
+    if len(x) < MIN_FIT_POINTS:
+        return GP.build(x=x, y=y, signal=_START["signal"], lengths=lengths,
+                        noise=_START["noise"])
+    from threadpoolctl import threadpool_limits
+    reg = _sklearn(d, fit=True)
+    # One BLAS thread: N x N factorisations this small only lose time to threads (5x on a
+    # busy 2-core machine, measured).
+    with warnings.catch_warnings(), threadpool_limits(limits=1):
+        warnings.simplefilter("ignore")   # a bound reached is an answer, not a fault
+        reg.fit(x, y)
+    k = reg.kernel_
+    return GP.build(x=x, y=y, signal=float(k.k1.k1.constant_value),
+                    lengths=np.atleast_1d(k.k1.k2.length_scale).astype(float),
+                    noise=float(k.k2.noise_level))
+
+
+def _sklearn(d: int, *, fit: bool) -> Any:
+    """scikit-learn's regressor with this module's kernel, start values and bounds."""
+    from sklearn.gaussian_process import GaussianProcessRegressor
+    from sklearn.gaussian_process.kernels import RBF, ConstantKernel, WhiteKernel
+    kernel = (ConstantKernel(_START["signal"], SIGNAL_BOUNDS)
+              * RBF(np.full(d, _START["length"]), LENGTH_BOUNDS)
+              + WhiteKernel(_START["noise"], NOISE_BOUNDS))
+    return GaussianProcessRegressor(kernel=kernel, normalize_y=True, alpha=_JITTER,
+                                    optimizer="fmin_l_bfgs_b" if fit else None,
+                                    n_restarts_optimizer=0)

@@ -1,0 +1,137 @@
+"""The continuous self-model of one (kind, parameterised action), learned from its trials.
+
+Inputs are the start position and the parameters, scaled to about [0, 1]:
+``z = (x_i / R, y_i / R, (theta - low) / (high - low))`` with R the table's radius. The
+model is a mixture over how a trial ends (its mode, ``likeme.continuous.trials``):
+
+    P(x_f | x_i, theta) = sum_m P(m | z) N(x_f; mu_m(z), diag(v_m(z)))
+
+with P(m | z) the smoothed mode frequency (``modes``) and mu_m, v_m one Gaussian process
+per mode that has positions (``gp``: SE-ARD kernel plus noise, by marginal likelihood;
+both coordinates share its hyperparameters). The mode ``left_table`` has no position.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+
+from likeme.continuous.disc import disc_probability
+from likeme.continuous.gp import GP, fit_gp
+from likeme.continuous.modes import ModeModel, fit_modes
+from likeme.continuous.trials import LEFT_TABLE, ActionTrials
+
+__all__ = ["ActionModel", "Prediction", "fit_action"]
+
+
+@dataclass(frozen=True)
+class Prediction:
+    """At Q inputs: p_modes (Q, M); n_eff (Q,) trials the mode estimate rests on; mean
+    (Q, M, 2) [m] and var (Q, M, 2) [m^2] of the end position per mode (NaN for a mode
+    without positions)."""
+
+    p_modes: np.ndarray
+    n_eff: np.ndarray
+    mean: np.ndarray
+    var: np.ndarray
+
+
+@dataclass(frozen=True)
+class ActionModel:
+    """kind, action; names_ (P,) parameter names, low_, high_ (P,) their ranges; radius_
+    [m] the position scale; trials_ the training data; modes_ the mode model; gps_ mode ->
+    GP of the end position."""
+
+    kind: str
+    action: str
+    names_: tuple[str, ...]
+    low_: np.ndarray
+    high_: np.ndarray
+    radius_: float
+    trials_: ActionTrials
+    modes_: ModeModel
+    gps_: dict[str, GP]
+
+    def inputs(self, start: np.ndarray, params: np.ndarray) -> np.ndarray:
+        """Scaled inputs (Q, 2 + P) of start (Q, 2) [m] and params (Q, P)."""
+        start = np.asarray(start, dtype=float).reshape(-1, 2)
+        params = np.asarray(params, dtype=float).reshape(-1, len(self.names_))
+        start = np.broadcast_to(start, (max(len(start), len(params)), 2))
+        scaled = (params - self.low_) / (self.high_ - self.low_)
+        return np.hstack([start / self.radius_,
+                          np.broadcast_to(scaled, (len(start), scaled.shape[1]))])
+
+    def predict(self, start: np.ndarray, params: np.ndarray) -> Prediction:
+        """The mixture at start (Q, 2) or (2,) and params (Q, P)."""
+        z = self.inputs(start, params)
+        p, n = self.modes_.predict(z)
+        mean = np.full((len(z), len(self.modes_.modes_), 2), np.nan)
+        var = np.full_like(mean, np.nan)
+        for m, mode in enumerate(self.modes_.modes_):
+            if mode in self.gps_:
+                mean[:, m], var[:, m] = self.gps_[mode].predict(z)
+        return Prediction(p, n, mean, var)
+
+    def p_near(self, pred: Prediction, goal: np.ndarray, radius: float) -> np.ndarray:
+        """P(|x_f - goal| < radius) at each of the prediction's Q inputs, for goals
+        broadcasting against (Q,): goal (..., Q, 2) -> (..., Q)."""
+        out = np.zeros(np.broadcast_shapes(np.shape(goal)[:-1], pred.p_modes.shape[:1]))
+        for m, mode in enumerate(self.modes_.modes_):
+            if mode in self.gps_:
+                out = out + pred.p_modes[:, m] * disc_probability(
+                    mean=pred.mean[:, m], var=pred.var[:, m], goal=goal, radius=radius)
+        return out
+
+    def density(self, pred: Prediction, end: np.ndarray) -> np.ndarray:
+        """p(x_f = end | inputs) [1/m^2] at the Q inputs; end (2,)."""
+        out = np.zeros(len(pred.p_modes))
+        for m, mode in enumerate(self.modes_.modes_):
+            if mode in self.gps_:
+                d2 = ((end - pred.mean[:, m]) ** 2 / pred.var[:, m]).sum(-1)
+                out += pred.p_modes[:, m] * np.exp(-0.5 * d2) / (
+                    2 * np.pi * np.sqrt(pred.var[:, m].prod(-1)))
+        return out
+
+    def to_dict(self) -> dict[str, Any]:
+        t = self.trials_
+        return {"kind": self.kind, "action": self.action,
+                "start": t.start.tolist(), "params": t.params.tolist(),
+                "end": [None if np.isnan(e).any() else e.tolist() for e in t.end],
+                "modes": list(t.modes), "states": list(t.states),
+                "next_states": list(t.next_states),
+                "mode_bandwidth": self.modes_.to_dict()["bandwidth"],
+                "gps": {m: {k: g.to_dict()[k] for k in ("signal", "lengths", "noise")}
+                        for m, g in self.gps_.items()}}
+
+
+def fit_action(trials: ActionTrials, *, ranges: dict[str, tuple[float, float]],
+               radius: float, hyper: dict[str, dict[str, Any]] | None = None,
+               bandwidth: float | None = None) -> ActionModel:
+    """Fit the mode model and one GP per mode with positions; ``hyper`` (mode ->
+    signal, lengths, noise) and ``bandwidth`` given: rebuild without fitting (a loaded
+    model file)."""
+    names = tuple(ranges)
+    low = np.array([ranges[p][0] for p in names], dtype=float)
+    high = np.array([ranges[p][1] for p in names], dtype=float)
+    shell = ActionModel(trials.kind, trials.action, names, low, high, float(radius), trials,
+                        ModeModel((), np.zeros((0, 0)), np.zeros(0, int), 1.0), {})
+    z = shell.inputs(trials.start, trials.params)
+    modes = tuple(dict.fromkeys(trials.modes))
+    labels = np.array([modes.index(m) for m in trials.modes], dtype=int)
+    mode_model = (fit_modes(x=z, modes=modes, labels=labels) if bandwidth is None and
+                  hyper is None else ModeModel(modes, z, labels, bandwidth or float("inf")))
+    gps = {}
+    for m, mode in enumerate(modes):
+        if mode == LEFT_TABLE:
+            continue
+        rows = labels == m
+        if hyper is None:
+            gps[mode] = fit_gp(x=z[rows], y=trials.end[rows])
+        else:
+            h = hyper[mode]
+            gps[mode] = GP.build(x=z[rows], y=trials.end[rows], signal=h["signal"],
+                                 lengths=np.asarray(h["lengths"], float), noise=h["noise"])
+    return ActionModel(trials.kind, trials.action, names, low, high, float(radius), trials,
+                       mode_model, gps)

@@ -1,0 +1,32 @@
+"""The parameters of a parameterised action (``[actions.NAME] ranges``), checked."""
+
+from __future__ import annotations
+
+import json
+import math
+from collections.abc import Mapping
+from typing import Any
+
+from likeme.core.errors import DataError
+
+__all__ = ["check_params"]
+
+
+def check_params(where: str, action: str, ranges: Mapping[str, tuple[float, float]],
+                 params: Any) -> tuple[float, ...]:
+    """The parameters as a tuple in ``ranges``' order: exactly its keys, each a finite
+    number inside its ``(low, high)``. DataError naming ``where``, the key and the value."""
+    if not isinstance(params, dict) or set(params) != set(ranges):
+        shown = json.dumps(params, default=str)[:60]
+        raise DataError(f"{where}: params = {shown} must give exactly "
+                        f"{', '.join(ranges)} for {action}")
+    out = []
+    for p, (lo, hi) in ranges.items():
+        x = params[p]
+        if isinstance(x, bool) or not isinstance(x, int | float) or not math.isfinite(x):
+            raise DataError(f"{where}: params.{p} = {x!r} is not a finite number")
+        if not lo <= x <= hi:
+            raise DataError(f"{where}: params.{p} = {x!r} is outside {action}'s range "
+                            f"[{lo:g}, {hi:g}]")
+        out.append(float(x))
+    return tuple(out)
