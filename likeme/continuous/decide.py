@@ -5,12 +5,14 @@ started), for each parameterised action a of the kind the success is
 
     p(a, θ) = P(|X_f - g| < r | x_r, a, θ)      (the self-model's disc integral)
 
-aimed at the posterior mean of the goal (the Bayes point under squared error: with a
+aimed at the goal posterior's local mean around its mode (``GoalPosterior.aim_``: with a
 tolerance the posterior has a flat top of about the tolerance's size around x_f, on which
-the most probable point is ill-determined), searched over each action's range: a
+the most probable point alone is ill-determined; the global mean would be pulled by a
+broad, poorly known mode), searched over each action's range: a
 scrambled Sobol pass of ``N_SEARCH`` points, then ``N_REFINE`` points in a box of one
 pass spacing around the best, twice. The best
-(a, θ) is chosen (ties: domain order); its success goes to the project's one act-or-ask
+(a, θ) is chosen (near-ties: the one aimed nearest the goal, ``TIE``; then domain order);
+its success goes to the project's one act-or-ask
 rule (``likeme.core.act_or_ask``): ``unexplored`` when the estimate rests on fewer than
 ``MIN_TRIALS`` nearby trials (the mode model's effective count), ``impossible`` when the
 goal lies in a region the domain marks unreachable, else act when p >= tau. The
@@ -24,7 +26,8 @@ from dataclasses import dataclass
 import numpy as np
 from scipy.special import betaincinv
 
-from likeme.continuous.goals import GOAL_TOLERANCE, GoalPosterior, infer_place, sobol_unit
+from likeme.continuous.boxes import sobol_unit
+from likeme.continuous.goals import GOAL_TOLERANCE, GoalPosterior, infer_place
 from likeme.continuous.model import ActionModel
 from likeme.continuous.store import ContinuousModel
 from likeme.core.act_or_ask import REASONS, act_or_ask, asks
@@ -39,6 +42,10 @@ N_SEARCH = 1024
 N_REFINE = 256
 #: Fewer effective nearby trials than this: the success is the prior's, "unexplored".
 MIN_TRIALS = 1.0
+#: Among parameters of about equal success, the one whose outcome lands nearest the goal:
+#: a miss of one tolerance costs this much success [probability]. (Many parameters reach a
+#: goal almost surely; the robot should still aim at its centre.)
+TIE = 0.01
 #: Central credibility of the success interval [probability].
 LEVEL = 0.9
 
@@ -76,7 +83,7 @@ def _search(m: ActionModel, start: np.ndarray, goal: np.ndarray, tolerance: floa
     for seed in (5, 6, None):
         pred = m.predict(start, m.low_ + u * (m.high_ - m.low_))
         p = m.p_near(pred, goal[None, :], tolerance)
-        j = int(np.argmax(p))
+        j = int(np.argmax(p - TIE * _miss(pred, goal) / tolerance ** 2))
         if p[j] > best_p:
             best_u, best_p, best_n = u[j], float(p[j]), float(pred.n_eff[j])
         if seed is None:
@@ -85,6 +92,14 @@ def _search(m: ActionModel, start: np.ndarray, goal: np.ndarray, tolerance: floa
         lo, hi = np.clip(best_u - half, 0, 1), np.clip(best_u + half, 0, 1)
         u = lo + sobol_unit(N_REFINE, d, seed) * (hi - lo)
     return m.low_ + best_u * (m.high_ - m.low_), best_p, best_n
+
+
+def _miss(pred, goal: np.ndarray) -> np.ndarray:
+    """(Q,) the squared distance [m^2] of the likely outcomes' means from the goal
+    (modes with positions, weighted by their probability)."""
+    w = np.where(np.isfinite(pred.mean[..., 0]), pred.p_modes, 0.0)
+    d2 = np.nan_to_num(((pred.mean - goal) ** 2).sum(-1), nan=0.0)
+    return (w * d2).sum(-1) / np.maximum(w.sum(-1), 1e-12)
 
 
 def _interval(p: float, n: float) -> tuple[float, float]:
@@ -117,9 +132,10 @@ def decide_place(model: ContinuousModel, *, kind: str, start: np.ndarray, end: n
     robot's own object at ``robot_start`` (default: ``start``): act or ask."""
     goal = infer_place(model, kind=kind, start=start, end=end, tolerance=tolerance)
     own = np.asarray(start if robot_start is None else robot_start, float)
-    choice = choose(model, kind=kind, start=own, goal=goal.mean_, tolerance=tolerance)
+    aim = goal.aim_
+    choice = choose(model, kind=kind, start=own, goal=aim, tolerance=tolerance)
     spec = model.spec
-    reachable = spec.regions[spec.state_of(goal.mean_)].reachable if spec.regions else True
+    reachable = spec.regions[spec.state_of(aim)].reachable if spec.regions else True
     code = int(act_or_ask(choice.p_success, tau=tau, reachable=bool(reachable),
                           explored=choice.n_trials >= MIN_TRIALS))
     return PlaceDecision(goal, choice, bool(asks(code)), REASONS[code])

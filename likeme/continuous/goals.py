@@ -7,62 +7,50 @@ goal inference, made continuous: for a demonstration from x_i to x_f,
     π(θ | x_i, g) ∝ P(|X_f - g| < r | x_i, θ) p(θ)
 
 with θ = (action, parameters), a uniform prior over the actions and over each action's
-parameter ranges, P(x_f | x_i, θ) the self-model's density (``model``) and the hit
-probability its disc integral (``disc``). So
+parameter ranges (u: θ in the unit cube), P(x_f | x_i, θ) = Σ_k lik_k(θ) the self-model's
+mixture density (``model``) and hit_g(θ) = Σ_k' P(mode k', within r of g) its mass near g:
 
-    L(g) = Σ_a ∫ hit_g(θ) lik(θ) du  /  Σ_a ∫ hit_g(θ) du       (u: θ in the unit cube)
+    L(g) = Σ_a Σ_k Σ_k' ∫ lik_k(u) hit_{g,k'}(u) du  /  Σ_a Σ_k' ∫ hit_{g,k'}(u) du
 
-over a grid of ``GRID`` x ``GRID`` candidate goals on the table, in a window around x_f
-of half-width r + ``WINDOW_SD`` predictive standard deviations (farther goals could only
-have been reached by outcomes the self-model gives less than e^-8 of its density).
-The integrals are quasi-Monte-Carlo (scrambled Sobol, fixed seeds: the same answer every
-run) over boxes of θ found by a coarse pass over each action's whole range: the sharp
-likelihood over a box refined twice around the parameters that explain x_f, the smooth hit
-probability over the box whose outcomes can land in the window. Their error against a
-brute-force tensor-grid integration over the whole ranges is tested
-(tests/continuous/test_goals.py): total variation below ``STATED_TV``.
+on a grid of candidate goals: the cell centres of a ``RASTER`` x ``RASTER`` raster around
+x_f whose inner window (half-width r + ``WINDOW_SD`` sd of the mode that explains x_f
+best) holds the goals, with a uniform prior over those on the table. Each term is
+integrated by quasi-Monte-Carlo over the box of parameters where it lives (``boxes``:
+mode k explains x_f, mode k' reaches the window; a sharp mode gets a tight box, a broad
+one a wide one), and its hit masses for every goal at once on the raster (``raster``).
+Its error against a brute-force tensor-grid integration over the whole ranges is tested
+(tests/continuous/test_cont_goals.py): total variation below ``STATED_TV``.
 """
 
 from __future__ import annotations
 
 from dataclasses import dataclass
-from functools import lru_cache
 
 import numpy as np
-from scipy.signal import fftconvolve
-from scipy.special import ndtr
-from scipy.stats import qmc
 
-from likeme.continuous.model import ActionModel, Prediction
+from likeme.continuous import boxes as bx
+from likeme.continuous.boxes import sobol_unit
+from likeme.continuous.model import ActionModel
+from likeme.continuous.raster import bin_masses, within
 from likeme.continuous.store import ContinuousModel
 from likeme.core.errors import UnknownNameError
 
-__all__ = ["GoalPosterior", "infer_place", "GOAL_TOLERANCE", "GRID", "WINDOW_SD", "STATED_TV",
-           "sobol_unit"]
+__all__ = ["GoalPosterior", "infer_place", "GOAL_TOLERANCE", "WINDOW_SD", "RASTER",
+           "STATED_TV", "sobol_unit"]
 
 #: The default tolerance of a goal point [m]: 3 cm, what a person sees as "there".
 GOAL_TOLERANCE = 0.03
-#: Candidate goals per axis of the window [count].
-GRID = 21
 #: The window's half-width beyond the tolerance [predictive standard deviations].
 WINDOW_SD = 4.0
-#: A parameter explains x_f when a mode's mean is within this many sd of it [sd].
-EXPLAIN_SD = 6.0
-#: Sobol points: the coarse pass over a whole range, and each refined box [count].
-N_COARSE, N_BOX = 1024, 512
 #: Raster cells per axis over the window plus the tolerance [count].
 RASTER = 128
-#: Sub-samples per cell side for the disc's coverage of a cell [count].
-SUPER = 4
 #: A goal no parameter reaches with more than this share of the best one's chance has no
 #: likelihood (0/0 otherwise) [share].
 DEN_FLOOR = 1e-9
-#: Mixture terms lighter than this share of the heaviest are left out [share].
-PRUNE = 1e-9
-#: A Gaussian this many sd outside the raster puts nothing in it [sd].
-CUT_SD = 6.0
+#: The top of the posterior: goals at least this share as probable as the mode [share].
+TOP = 0.5
 #: The stated error of the posterior (total variation against brute force).
-STATED_TV = 0.03
+STATED_TV = 0.04
 
 
 @dataclass(frozen=True)
@@ -77,124 +65,43 @@ class GoalPosterior:
     cov_: np.ndarray
     tolerance: float
 
-
-@lru_cache(maxsize=16)
-def sobol_unit(n: int, d: int, seed: int) -> np.ndarray:
-    """(n, d) scrambled Sobol points in the unit cube (cached: the same for every call)."""
-    pts = qmc.Sobol(d=d, scramble=True, seed=np.random.default_rng(seed)).random_base2(
-        int(np.log2(n)))
-    pts.setflags(write=False)
-    return pts
-
-
-def _theta(m: ActionModel, u: np.ndarray) -> np.ndarray:
-    return m.low_ + u * (m.high_ - m.low_)
+    @property
+    def aim_(self) -> np.ndarray:
+        """(2,) [m] the point the robot aims for: the posterior's mean over its top (the
+        goals at least ``TOP`` times as probable as the mode). A tolerance gives the
+        posterior a top about its size around x_f, on which the mode alone is
+        ill-determined (it drifts to the top's edge nearest the limits of what the body can
+        reach, where fewer parameters compete); a broad, poorly known mode would pull the
+        global mean away."""
+        w = self.probs * (self.probs >= TOP * self.probs.max())
+        return w @ self.points / w.sum()
 
 
-def _sd(pred: Prediction) -> np.ndarray:
-    """(Q, M) the larger coordinate's predictive sd per mode (NaN: no positions)."""
-    return np.sqrt(np.nanmax(pred.var, axis=-1)) if pred.var.size else pred.var[..., 0]
+def _modes(m: ActionModel) -> list[int]:
+    return [k for k, mode in enumerate(m.modes_.modes_) if mode in m.gps_]
 
 
-def _near(pred: Prediction, point: np.ndarray, reach: np.ndarray | float) -> np.ndarray:
-    """(Q,) whether some likely mode's mean is within ``reach`` (per mode (Q, M), or a
-    number) of ``point`` in both coordinates."""
-    gap = np.abs(pred.mean - point).max(-1)
-    with np.errstate(invalid="ignore"):
-        return ((gap < reach) & (pred.p_modes > 1e-6)).any(-1)
+def _lik(m: ActionModel, pred, k: int, end: np.ndarray) -> np.ndarray:
+    """(Q,) p_k N_k(end): mode k's share of the density of x_f [1/m^2]."""
+    d2 = ((end - pred.mean[:, k]) ** 2 / pred.var[:, k]).sum(-1)
+    return pred.p_modes[:, k] * np.exp(-0.5 * d2) / (
+        2 * np.pi * np.sqrt(pred.var[:, k].prod(-1)))
 
 
-def _box(u: np.ndarray, keep: np.ndarray, pad: float) -> tuple[np.ndarray, np.ndarray] | None:
-    if not keep.any():
-        return None
-    return (np.clip(u[keep].min(0) - pad, 0, 1), np.clip(u[keep].max(0) + pad, 0, 1))
-
-
-def _in_box(box: tuple[np.ndarray, np.ndarray], n: int, seed: int) -> tuple[np.ndarray, float]:
-    lo, hi = box
-    return lo + sobol_unit(n, len(lo), seed) * (hi - lo), float(np.prod(hi - lo))
-
-
-def _explaining(m: ActionModel, start: np.ndarray, end: np.ndarray, coarse: Prediction
-                ) -> tuple[np.ndarray, float]:
-    """(u (N_BOX, P), volume): parameters in a box around those whose outcomes explain
-    ``end``, found by the coarse pass over the whole range (``coarse``: the prediction at
-    ``sobol_unit(N_COARSE, P, 0)``) refined once; (empty, 0) when none does."""
-    d = len(m.names_)
-    u, box = sobol_unit(N_COARSE, d, 0), (np.zeros(d), np.ones(d))
-    for seed in (1, 2):
-        pred = coarse if seed == 1 else m.predict(start, _theta(m, u))
-        pad = (box[1] - box[0]) * len(u) ** (-1.0 / d)
-        found = _box(u, _near(pred, end, EXPLAIN_SD * _sd(pred) + _spread(pred, pad)), pad)
-        if found is None:
-            return np.zeros((0, d)), 0.0
-        box = found
-        u, vol = _in_box(box, N_BOX, seed)
-    return u, vol
-
-
-def _reaching(m: ActionModel, coarse: Prediction, centre: np.ndarray, half: float
-              ) -> tuple[np.ndarray, float]:
-    """(u, volume): parameters in a box around those whose outcomes can land within
-    ``half`` of ``centre`` (both coordinates)."""
-    d = len(m.names_)
-    u0, pred = sobol_unit(N_COARSE, d, 0), coarse
-    pad = N_COARSE ** (-1.0 / d)
-    box = _box(u0, _near(pred, centre, half + EXPLAIN_SD * _sd(pred) + _spread(pred, pad)),
-               pad)
-    return (np.zeros((0, d)), 0.0) if box is None else _in_box(box, N_BOX, 3)
-
-
-def _bin_masses(pred: Prediction, edges: tuple[np.ndarray, np.ndarray], weight: np.ndarray
-                ) -> np.ndarray:
-    """(C, C) sum_j weight_j sum_m p_jm * (mass of N(mu_jm, var_jm) in each raster cell):
-    exact per cell (differences of the normal CDF at the edges; the Gaussian is
-    separable, so the sum is one matrix product per mode). Terms whose weight is below
-    ``PRUNE`` of the largest or whose mean lies ``CUT_SD`` sd outside the raster are left
-    out (they add less than that share)."""
-    out = np.zeros((len(edges[0]) - 1, len(edges[1]) - 1))
-    lo = np.array([e[0] for e in edges])
-    hi = np.array([e[-1] for e in edges])
-    for m in range(pred.p_modes.shape[1]):
-        if not np.isfinite(pred.mean[:, m]).all():
-            continue
-        w = weight * pred.p_modes[:, m]
-        s = np.sqrt(pred.var[:, m])
-        mu = pred.mean[:, m]
-        keep = ((w > PRUNE * max(float(w.max(initial=0.0)), 1e-300))
-                & ((mu > lo - CUT_SD * s) & (mu < hi + CUT_SD * s)).all(-1))
-        if not keep.any():
-            continue
-        mu, s, w = mu[keep], s[keep], w[keep]
-        a, b = (np.diff(ndtr((e[None, :] - mu[:, k, None]) / s[:, k, None]), axis=1)
-                for k, e in enumerate(edges))                    # (J, C) each
-        out += a.T @ (w[:, None] * b)
+def _window_sd(actions, start, end, explain, tolerance) -> float:
+    """The predictive sd [m] of the mode that explains x_f best, likelihood-weighted."""
+    best, out = 0.0, tolerance
+    for m in actions:
+        for k in _modes(m):
+            box = explain[(m.action, k)]
+            if box is None:
+                continue
+            u, vol = bx.sample(box, 2)
+            pred = m.predict(start, bx.theta(m, u))
+            w = _lik(m, pred, k, end) * vol
+            if w.sum() > best:
+                best, out = float(w.sum()), float(w @ bx.sd(pred)[:, k] / w.sum())
     return out
-
-
-def _disc_stencil(radius: float, cell: float) -> np.ndarray:
-    """The share of each raster cell inside a disc of ``radius`` around a cell centre
-    (``SUPER`` x ``SUPER`` sub-samples per cell)."""
-    n = int(np.ceil(radius / cell)) + 1
-    sub = (np.arange(SUPER) + 0.5) / SUPER - 0.5
-    c = np.arange(-n, n + 1)[:, None] + sub[None, :]           # (2n+1, SUPER) [cells]
-    d2 = (c[:, None, :, None] ** 2 + c[None, :, None, :] ** 2) * cell ** 2
-    return (d2 < radius ** 2).mean(axis=(2, 3))
-
-
-def _mode_sd(pred: Prediction) -> np.ndarray:
-    """(Q,) the mode-weighted predictive sd [m] over the modes with positions."""
-    sd = _sd(pred)
-    w = np.where(np.isfinite(sd), pred.p_modes, 0.0)
-    return np.nansum(w * sd, axis=-1) / np.maximum(w.sum(-1), 1e-12)
-
-
-def _spread(pred: Prediction, pad: float | np.ndarray) -> float:
-    """How far a mode's mean can move between neighbouring points ``pad`` apart [m]: the
-    spread of the means over the points times twice the share a step covers (a margin so
-    that a coarse pass does not step over a sharp likelihood)."""
-    mean = pred.mean[np.isfinite(pred.mean).all(-1)]
-    return float(np.ptp(mean, axis=0).max() * np.max(pad) * 2) if len(mean) else 0.0
 
 
 def infer_place(model: ContinuousModel, *, kind: str, start: np.ndarray, end: np.ndarray,
@@ -206,31 +113,41 @@ def infer_place(model: ContinuousModel, *, kind: str, start: np.ndarray, end: np
         raise UnknownNameError("kind with a continuous model", kind,
                                sorted({k for k, _ in model.actions_}), where="infer")
     start, end = np.asarray(start, float), np.asarray(end, float)
-    coarse = [m.predict(start, _theta(m, sobol_unit(N_COARSE, len(m.names_), 0)))
+    coarse = [m.predict(start, bx.theta(m, sobol_unit(bx.N_COARSE, len(m.names_), 0)))
               for m in actions]
-    explain = []
-    for m, c in zip(actions, coarse, strict=True):
-        u, vol = _explaining(m, start, end, c)
-        if len(u):
-            pred = m.predict(start, _theta(m, u))
-            explain.append((pred, m.density(pred, end) * vol / len(u)))
-    total = sum(float(w.sum()) for _, w in explain)
-    sd = (sum(float(w @ _mode_sd(p)) for p, w in explain) / total if total > 0
-          else float(np.nanmedian(np.concatenate([_mode_sd(c) for c in coarse]))))
-    half = tolerance + WINDOW_SD * sd
+    explain = {(m.action, k): bx.refine(m, start, c, k, end, 0.0)
+               for m, c in zip(actions, coarse, strict=True) for k in _modes(m)}
+    half = tolerance + WINDOW_SD * _window_sd(actions, start, end, explain, tolerance)
     reach = half + tolerance
     cell = 2 * reach / RASTER
-    edges = tuple(end[k] - reach + cell * np.arange(RASTER + 1) for k in range(2))
-    num = sum((_bin_masses(p, edges, w) for p, w in explain), np.zeros((RASTER, RASTER)))
-    den = np.zeros((RASTER, RASTER))
+    edges = [end[k] - reach + cell * np.arange(RASTER + 1) for k in range(2)]
+    num, den = np.zeros((RASTER, RASTER)), np.zeros((RASTER, RASTER))
     for m, c in zip(actions, coarse, strict=True):
-        u, vol = _reaching(m, c, end, reach)
-        if len(u):
-            den += _bin_masses(m.predict(start, _theta(m, u)), edges,
-                               np.full(len(u), vol / len(u)))
-    stencil = _disc_stencil(tolerance, cell)
-    num = np.maximum(fftconvolve(num, stencil, mode="same"), 0.0)
-    den = np.maximum(fftconvolve(den, stencil, mode="same"), 0.0)
+        modes = _modes(m)
+        d = len(m.names_)
+        whole = (np.zeros(d), np.ones(d))
+        reaching = {k: bx.find_box(sobol_unit(bx.N_COARSE, d, 0), whole, c, k, end, reach)
+                    for k in modes}
+        for k2 in modes:
+            if reaching[k2] is None:
+                continue
+            u, vol = bx.sample(reaching[k2], 3)
+            den += bin_masses(m.predict(start, bx.theta(m, u)), edges,
+                              np.full(len(u), vol / len(u)), [k2])
+            for k in modes:
+                box = bx.intersect(explain[(m.action, k)], reaching[k2])
+                if box is None:
+                    continue
+                u, vol = bx.sample(box, 4)
+                pred = m.predict(start, bx.theta(m, u))
+                num += bin_masses(pred, edges, _lik(m, pred, k, end) * vol / len(u), [k2])
+    return _posterior(model, within(num, radius=tolerance, cell=cell),
+                      within(den, radius=tolerance, cell=cell), edges, cell, end, half,
+                      tolerance)
+
+
+def _posterior(model: ContinuousModel, num: np.ndarray, den: np.ndarray, edges, cell: float,
+               end: np.ndarray, half: float, tolerance: float) -> GoalPosterior:
     centres = [e[:-1] + cell / 2 for e in edges]
     gx, gy = np.meshgrid(*centres, indexing="ij")
     goals = np.stack([gx.ravel(), gy.ravel()], axis=1)

@@ -2,8 +2,11 @@
 
     k(z, z') = s2 * exp(-1/2 * sum_d ((z_d - z'_d) / l_d)^2) + n2 * [z == z']
 
-on inputs scaled to about [0, 1] and outputs standardised per column (the mean and standard
-deviation of the training targets). Hyperparameters ``(s2, l_1..l_D, n2)`` maximise the log
+on inputs scaled to about [0, 1], around a linear mean m(z) = [1, z] beta fitted by least
+squares (Rasmussen & Williams 2006, section 2.7, with beta at its estimate: a place at a
+point and a push from a start are nearly linear, and the SE kernel alone would shrink them
+toward a constant at the edges of the data), the residuals standardised per column.
+Hyperparameters ``(s2, l_1..l_D, n2)`` maximise the log
 marginal likelihood; scikit-learn's ``GaussianProcessRegressor`` (L-BFGS-B, shared
 hyperparameters over the output columns) fits them. Prediction is this module's own exact
 numpy code from the stored training data and hyperparameters, so a model file needs no
@@ -18,7 +21,7 @@ from typing import Any
 
 import numpy as np
 
-__all__ = ["GP", "fit_gp", "LENGTH_BOUNDS", "NOISE_BOUNDS", "MIN_FIT_POINTS"]
+__all__ = ["GP", "fit_gp", "linear_mean", "LENGTH_BOUNDS", "NOISE_BOUNDS", "MIN_FIT_POINTS"]
 
 #: Length-scale search range on the scaled inputs [unit range]: from 1/100 of a range (a
 #: centimetre on a metre-wide table) to 100 ranges (the output ignores that input).
@@ -33,54 +36,77 @@ SIGNAL_BOUNDS = (1e-3, 1e3)
 #: marginal likelihood of one or two points does not determine D + 2 numbers) [count].
 MIN_FIT_POINTS = 5
 _START = {"signal": 1.0, "length": 0.5, "noise": 0.01}   # start values (standardised units)
+#: Points per coefficient the linear mean needs, else it is a constant [count].
+LINEAR_PER_INPUT = 2
 _JITTER = 1e-10   # [standardised variance] added to the diagonal before the Cholesky
 
 
 @dataclass(frozen=True)
 class GP:
     """A fitted GP: x_ (N, D) scaled inputs, y_ (N, P) targets; signal_, lengths_ (D,),
-    noise_ (standardised units); y_mean_, y_std_ (P,) the standardisation. ``alpha_`` and
-    ``chol_`` are derived from them."""
+    noise_ (standardised units); beta_ (D + 1, P) the linear mean, y_std_ (P,) the
+    residuals' standardisation. ``beta_``, ``alpha_`` and ``chol_`` are derived."""
 
     x_: np.ndarray
     y_: np.ndarray
     signal_: float
     lengths_: np.ndarray
     noise_: float
-    y_mean_: np.ndarray
+    beta_: np.ndarray
     y_std_: np.ndarray
     chol_: np.ndarray
     alpha_: np.ndarray
 
     @classmethod
     def build(cls, *, x: np.ndarray, y: np.ndarray, signal: float, lengths: np.ndarray,
-              noise: float) -> GP:
-        """The GP on (x, y) with these hyperparameters (no fitting)."""
+              noise: float, scale: np.ndarray | None = None) -> GP:
+        """The GP on (x, y) with these hyperparameters (no fitting). ``scale`` (P,): the
+        targets' standard deviation to use when fewer than ``MIN_FIT_POINTS`` cannot
+        tell it (default 1)."""
         x = np.asarray(x, dtype=float)
         y = np.asarray(y, dtype=float)
         lengths = np.asarray(lengths, dtype=float)
-        mean = y.mean(axis=0)
-        std = y.std(axis=0)
+        beta = linear_mean(x, y)
+        resid = y - _basis(x) @ beta
+        std = resid.std(axis=0)
+        if len(y) < MIN_FIT_POINTS:
+            std = np.ones(y.shape[1]) if scale is None else np.asarray(scale, dtype=float)
         std = np.where(std > 0, std, 1.0)
         k = _kernel(x, x, signal, lengths)
         k[np.diag_indices_from(k)] += noise + _JITTER
         chol = np.linalg.cholesky(k)
-        alpha = _solve(chol, (y - mean) / std)
-        return cls(x, y, float(signal), lengths, float(noise), mean, std, chol, alpha)
+        alpha = _solve(chol, resid / std)
+        return cls(x, y, float(signal), lengths, float(noise), beta, std, chol, alpha)
 
     def predict(self, z: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """Predictive mean (M, P) and variance (M, P) of a new observation (noise
         included) at scaled inputs z (M, D), in the targets' units."""
-        ks = _kernel(np.asarray(z, dtype=float), self.x_, self.signal_, self.lengths_)
+        z = np.asarray(z, dtype=float)
+        ks = _kernel(z, self.x_, self.signal_, self.lengths_)
         mean = ks @ self.alpha_
         v = np.linalg.solve(self.chol_, ks.T) if len(self.x_) else ks.T
         var = np.maximum(self.signal_ - (v * v).sum(axis=0), 0.0) + self.noise_
-        return (mean * self.y_std_ + self.y_mean_,
+        return (mean * self.y_std_ + _basis(z) @ self.beta_,
                 var[:, None] * self.y_std_[None, :] ** 2)
 
     def to_dict(self) -> dict[str, Any]:
         return {"x": self.x_.tolist(), "y": self.y_.tolist(), "signal": self.signal_,
                 "lengths": self.lengths_.tolist(), "noise": self.noise_}
+
+
+def _basis(x: np.ndarray) -> np.ndarray:
+    return np.hstack([np.ones((len(x), 1)), x])
+
+
+def linear_mean(x: np.ndarray, y: np.ndarray) -> np.ndarray:
+    """(D + 1, P) least-squares beta of y ~ [1, x] beta; a constant (the mean) when fewer
+    than ``LINEAR_PER_INPUT`` points per coefficient would fit it."""
+    d = x.shape[1]
+    beta = np.zeros((d + 1, y.shape[1]))
+    if len(x) < LINEAR_PER_INPUT * (d + 1):
+        beta[0] = y.mean(axis=0) if len(y) else 0.0
+        return beta
+    return np.linalg.lstsq(_basis(x), y, rcond=None)[0]
 
 
 def _kernel(a: np.ndarray, b: np.ndarray, signal: float, lengths: np.ndarray) -> np.ndarray:
@@ -93,24 +119,25 @@ def _solve(chol: np.ndarray, y: np.ndarray) -> np.ndarray:
     return np.linalg.solve(chol.T, np.linalg.solve(chol, y))
 
 
-def fit_gp(*, x: np.ndarray, y: np.ndarray) -> GP:
+def fit_gp(*, x: np.ndarray, y: np.ndarray, scale: np.ndarray | None = None) -> GP:
     """Fit the hyperparameters by maximum marginal likelihood (scikit-learn, its default
     L-BFGS-B from the start values, no restarts: deterministic) and return the GP.
-    x: (N, D) scaled inputs; y: (N, P) targets."""
+    x: (N, D) scaled inputs; y: (N, P) targets; scale: see :meth:`GP.build`."""
     x = np.asarray(x, dtype=float)
     y = np.asarray(y, dtype=float)
     d = x.shape[1]
     lengths = np.full(d, _START["length"])
     if len(x) < MIN_FIT_POINTS:
         return GP.build(x=x, y=y, signal=_START["signal"], lengths=lengths,
-                        noise=_START["noise"])
+                        noise=_START["noise"], scale=scale)
     from threadpoolctl import threadpool_limits
     reg = _sklearn(d, fit=True)
+    resid = y - _basis(x) @ linear_mean(x, y)
     # One BLAS thread: N x N factorisations this small only lose time to threads (5x on a
     # busy 2-core machine, measured).
     with warnings.catch_warnings(), threadpool_limits(limits=1):
         warnings.simplefilter("ignore")   # a bound reached is an answer, not a fault
-        reg.fit(x, y)
+        reg.fit(x, resid)
     k = reg.kernel_
     return GP.build(x=x, y=y, signal=float(k.k1.k1.constant_value),
                     lengths=np.atleast_1d(k.k1.k2.length_scale).astype(float),

@@ -123,15 +123,19 @@ def fit_action(trials: ActionTrials, *, ranges: dict[str, tuple[float, float]],
     mode_model = (fit_modes(x=z, modes=modes, labels=labels) if bandwidth is None and
                   hyper is None else ModeModel(modes, z, labels, bandwidth or float("inf")))
     gps = {}
+    seen = np.isfinite(trials.end).all(axis=1)
+    # a mode too rare to tell its own spread borrows that of all the action's outcomes
+    scale = trials.end[seen].std(axis=0) if seen.sum() > 1 else None
     for m, mode in enumerate(modes):
         if mode == LEFT_TABLE:
             continue
         rows = labels == m
         if hyper is None:
-            gps[mode] = fit_gp(x=z[rows], y=trials.end[rows])
+            gps[mode] = fit_gp(x=z[rows], y=trials.end[rows], scale=scale)
         else:
             h = hyper[mode]
             gps[mode] = GP.build(x=z[rows], y=trials.end[rows], signal=h["signal"],
-                                 lengths=np.asarray(h["lengths"], float), noise=h["noise"])
+                                 lengths=np.asarray(h["lengths"], float), noise=h["noise"],
+                                 scale=scale)
     return ActionModel(trials.kind, trials.action, names, low, high, float(radius), trials,
                        mode_model, gps)

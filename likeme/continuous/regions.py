@@ -7,11 +7,12 @@ question is
 
     P(X_f = s' | s, a) = E_{x_i ~ spawn(s), θ ~ U(ranges)} [ sum_m P(m | x_i, θ) P(s' | m, x_i, θ) ]
 
-with P(s' | m, ...) the mass of the mode's Gaussian in region s' (Monte Carlo: ``DRAWS``
-end points per input, classified by the domain's regions) and the mode ``left_table``
-ending where its trials did (their recorded next states). The expectation is over
-``STARTS`` seeded start and parameter draws. A test holds it to the count model learned
-from the same log within sampling noise.
+with P(s' | m, ...) the mass of the mode's Gaussian in region s' given that it ended on
+the table (Monte Carlo: ``DRAWS`` end points per input, classified by the domain's
+regions, those off the table dropped: a mode with positions is one seen on the table) and
+the mode ``left_table`` ending where its trials did (their recorded next states). The
+expectation is over ``STARTS`` seeded start and parameter draws. A test holds it to the
+count model learned from the same log within sampling noise.
 """
 
 from __future__ import annotations
@@ -38,6 +39,16 @@ def _left(m: ActionModel, states: tuple[str, ...]) -> np.ndarray:
     return out / max(out.sum(), 1.0)
 
 
+def _nearest(m: ActionModel, mean: np.ndarray, spec, on: np.ndarray) -> np.ndarray:
+    """(Q, S) one-hot of the on-table state nearest each mean (all draws fell off)."""
+    radius = spec.table.radius
+    inside = mean * np.minimum(1.0, 0.999 * radius / np.maximum(np.hypot(*mean.T), 1e-12))[:, None]
+    index = np.asarray(spec.state_index(inside))
+    out = (index[:, None] == np.arange(len(on))).astype(float)
+    out[:, ~on] = 0.0
+    return out
+
+
 def _row(model: ContinuousModel, m: ActionModel, state: str,
          rng: np.random.Generator) -> np.ndarray:
     spec = model.spec
@@ -46,6 +57,7 @@ def _row(model: ContinuousModel, m: ActionModel, state: str,
     params = m.low_ + rng.random((STARTS, len(m.names_))) * (m.high_ - m.low_)
     pred = m.predict(start, params)
     row = np.zeros(len(states))
+    on = np.array([spec.regions[s].on_table for s in states])
     for k, mode in enumerate(m.modes_.modes_):
         weight = pred.p_modes[:, k]
         if mode == LEFT_TABLE:
@@ -54,8 +66,12 @@ def _row(model: ContinuousModel, m: ActionModel, state: str,
         draws = pred.mean[:, k, None, :] + np.sqrt(pred.var[:, k, None, :]) * rng.standard_normal(
             (STARTS, DRAWS, 2))
         index = np.asarray(spec.state_index(draws.reshape(-1, 2))).reshape(STARTS, DRAWS)
-        hits = (index[:, :, None] == np.arange(len(states))).mean(axis=1)   # (STARTS, S)
-        row += weight @ hits
+        hits = (index[:, :, None] == np.arange(len(states))).astype(float)
+        hits[:, :, ~on] = 0.0                       # a mode with positions ended on the table
+        hits = hits.sum(axis=1)
+        total = hits.sum(axis=1, keepdims=True)
+        row += weight @ np.where(total > 0, hits / np.where(total > 0, total, 1.0),
+                                 _nearest(m, pred.mean[:, k], spec, on))
     return row / STARTS
 
 

@@ -15,6 +15,7 @@ rebuilds the GPs without refitting.
 
 from __future__ import annotations
 
+import json
 import math
 from dataclasses import dataclass
 from pathlib import Path
@@ -25,13 +26,13 @@ import numpy as np
 from likeme.continuous.model import ActionModel, fit_action
 from likeme.continuous.trials import LEFT_TABLE, ActionTrials, parameterised, position, read_trials
 from likeme.core.errors import LikemeError, ModelFileError
-from likeme.core.files import load_json, read_bounded
-from likeme.core.model import MAX_MODEL_BYTES
+from likeme.core.files import load_json, read_bounded, write_atomic
+from likeme.core.model import MAX_MODEL_BYTES, Model
 from likeme.spec import DomainSpec
 from likeme.spec.params import check_params
 
-__all__ = ["ContinuousModel", "learn_continuous", "load_continuous", "FORMAT", "VERSION",
-           "KEY"]
+__all__ = ["ContinuousModel", "learn_continuous", "load_continuous", "save_model", "FORMAT",
+           "VERSION", "KEY"]
 
 FORMAT = "likeme-continuous"
 VERSION = 1
@@ -69,6 +70,17 @@ def learn_continuous(path: str | Path, spec: DomainSpec) -> ContinuousModel | No
     models = {k: fit_action(trials[k], ranges=dict(spec.actions[k[1]].ranges), radius=radius)
               for k in _order(spec, trials)}
     return ContinuousModel(spec, models)
+
+
+def save_model(path: str | Path, *, counts: Model, continuous: ContinuousModel | None) -> None:
+    """Write the count model's file with the continuous model inside it (``KEY``),
+    atomically; None: exactly the count model's file."""
+    if continuous is None:
+        counts.save(path)
+        return
+    data = {**counts.to_dict(), KEY: continuous.to_dict()}
+    write_atomic(Path(path), json.dumps(data, separators=(",", ":")) + "\n",
+                 error=ModelFileError, what="model")
 
 
 def load_continuous(path: str | Path) -> ContinuousModel | None:

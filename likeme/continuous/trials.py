@@ -26,7 +26,7 @@ from typing import Any
 import numpy as np
 
 from likeme.core.errors import DataError
-from likeme.core.experience import is_header
+from likeme.core.experience import is_header, parse_record
 from likeme.spec import DomainSpec
 from likeme.spec.params import check_params
 
@@ -114,10 +114,10 @@ def read_trials(path: str | Path, spec: DomainSpec) -> dict[tuple[str, str], Act
         for n, line in enumerate(fh, start=1):
             if not line.strip():
                 continue
-            rec = json.loads(line)
-            if not isinstance(rec, dict) or is_header(rec):
-                continue
             where = f"{path}:{n}"
+            rec = parse_record(line, where, ())
+            if is_header(rec):
+                continue
             action = rec.get("action")
             marked = any(k in rec for k in CONTINUOUS_KEYS)
             if marked and action not in actions:
