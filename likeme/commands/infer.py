@@ -22,9 +22,10 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("model", metavar="MODEL", help="model file written by `likeme learn`")
     parser.add_argument("--kind", help="object kind, e.g. pear")
     parser.add_argument("--from", dest="initial", metavar="S",
-                        help="state where the demonstration started")
+                        help="state where the demonstration started (or a position X,Y [m] "
+                             "with a continuous model)")
     parser.add_argument("--to", dest="final", metavar="S",
-                        help="state where the demonstration ended")
+                        help="state where the demonstration ended (or a position X,Y [m])")
     parser.add_argument("--scene", default=None, metavar="SCENE.json",
                         help="instead of --kind/--from/--to: a demonstration of several "
                              "objects; prints the rule posterior and the plan that finishes "
@@ -35,6 +36,11 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
                         help="domain file whose [costs] and horizon are the defaults")
     add_cost_arguments(parser)
     belief.add_arguments(parser)
+    parser.add_argument("--robot-from", dest="robot_from", default=None, metavar="X,Y",
+                        help="with positions: where the robot's own object is [m] (default: "
+                             "--from)")
+    parser.add_argument("--tolerance", default=None, metavar="R",
+                        help="with positions: the goal's radius [m] (default 0.03)")
     parser.add_argument("--json", action="store_true", help="print the decision as JSON")
 
 
@@ -147,6 +153,10 @@ def _decision(model: Model, args: argparse.Namespace, costs: Costs,
 
 
 def run(args: argparse.Namespace) -> int:
+    from likeme.commands import infer_place  # noqa: PLC0415 (positions: likeme.continuous)
+
+    if infer_place.is_position(args.initial):
+        return infer_place.run(args)
     prior, confidence = belief.check(args)
     model = belief.with_prior(load_model(args.model), prior)
     file_costs, file_horizon, file_rules = {}, None, None

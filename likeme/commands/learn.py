@@ -24,11 +24,40 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
                         help="model file to write (atomically)")
 
 
+def _continuous(args: argparse.Namespace):
+    """The continuous model of a .jsonl log with positions and parameters (None without),
+    in --domain's file or the one its header records."""
+    from pathlib import Path  # noqa: PLC0415
+
+    if Path(args.input).suffix.lower() != ".jsonl" or not Path(args.input).is_file():
+        return None
+    from likeme.core.experience import read_log_header  # noqa: PLC0415
+    from likeme.spec import DomainSpec, load_domain  # noqa: PLC0415
+
+    if args.domain:
+        spec = load_domain(args.domain)
+    else:
+        header = read_log_header(args.input)
+        if header is None or not isinstance(header.get("spec"), dict):
+            return None
+        spec = DomainSpec.from_dict(header["spec"], where=f"{args.input}:1: spec")
+    if not any(a.ranges for a in spec.actions.values()):
+        return None
+    from likeme.continuous import learn_continuous  # noqa: PLC0415
+
+    return learn_continuous(args.input, spec)
+
+
 def run(args: argparse.Namespace) -> int:
     prior = check_prior(args.prior, flag="--prior")
     domain = Domain.from_toml(args.domain) if args.domain else None
     model = learn(args.input, domain=domain, prior=prior)
-    model.save(args.output)
+    continuous = _continuous(args)
+    if continuous is None:
+        model.save(args.output)
+    else:
+        from likeme.continuous.store import save_model  # noqa: PLC0415
+        save_model(args.output, counts=model, continuous=continuous)
     d = model.domain
     explored = model.transitions.explored_
     n_unexplored = int((~explored).sum())
@@ -37,5 +66,9 @@ def run(args: argparse.Namespace) -> int:
           f"{len(d.states)} states, {len(d.actions)} actions, prior {prior:g}")
     if n_unexplored:
         print(f"unexplored (kind, state, action): {n_unexplored} of {explored.size}")
+    if continuous is not None:
+        n_c = sum(len(m.trials_.modes) for m in continuous.actions_.values())
+        print(f"continuous model: {n_c} trials with positions, {len(continuous.actions_)} "
+              "(kind, parameterised action) Gaussian-process self-models")
     print(f"wrote {args.output}")
     return 0

@@ -38,6 +38,11 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--tidy", type=int, default=0, metavar="N",
                         help="also run the tidy-up experiment on N seeded scenes (rules from "
                              "the domain file's [rules], else one per goal; default 0)")
+    parser.add_argument("--continuous", type=int, default=0, metavar="N",
+                        help="instead: the experiment 'put it where I put it' with N "
+                             "demonstrations per kind and motion (positions, the GP "
+                             "self-model; on the ScriptedRobot in --domain, default the "
+                             "shipped continuous.toml; --trials per cell)")
     parser.add_argument("--out", required=True, help="folder for the figures, tables, report")
     parser.add_argument("--quiet", action="store_true", help="no progress bars")
     add_robot_options(parser)
@@ -86,6 +91,8 @@ def run(args: argparse.Namespace) -> int:
     from likeme.experiments import reproduce
 
     tau = check(args)
+    if args.continuous:
+        return _continuous(args, tau)
     prior, confidence = belief.check(args)
     result = reproduce(out=args.out, model=args.model, robot=robot_factory(args),
                        trials=args.trials, executions=args.executions, tau=tau, seed=args.seed,
@@ -96,4 +103,31 @@ def run(args: argparse.Namespace) -> int:
     for line in summary(result):
         print(line)
     print(f"open {result.files['report.html']}")
+    return 0
+
+
+def _continuous(args: argparse.Namespace, tau: float) -> int:
+    """``--continuous N``: the experiment of likeme.experiments.continuous_report."""
+    from importlib import resources  # noqa: PLC0415
+    from pathlib import Path  # noqa: PLC0415
+
+    from likeme.core.errors import DataError  # noqa: PLC0415
+    from likeme.experiments.continuous_report import reproduce_continuous  # noqa: PLC0415
+    from likeme.spec import load_domain  # noqa: PLC0415
+    from likeme.testing import ScriptedRobot  # noqa: PLC0415
+
+    if args.continuous < 0:
+        raise DataError(f"--continuous must be >= 0, got {args.continuous}")
+    path = args.domain or Path(str(resources.files("likeme").joinpath(
+        "data/domains/continuous.toml")))
+    robot = ScriptedRobot(domain=load_domain(path))
+    sizes = sorted({max(2, args.trials // 4), max(2, args.trials // 2)} - {args.trials})
+    s = reproduce_continuous(out=args.out, robot=robot, demos=args.continuous,
+                             trials=args.trials, sizes=sizes, seed=args.seed, tau=tau,
+                             kinds=args.kinds)
+    out = Path(args.out)
+    print(f"put it where I put it: {args.continuous} demonstrations per kind and motion; "
+          f"ECE {s['ece']:.4f}; continuous beats both baselines in "
+          f"{sum(s['beats_both'].values())} of {len(s['beats_both'])} (kind, motion) cells")
+    print(f"wrote {out / 'continuous.md'} and {out / 'continuous.json'}")
     return 0

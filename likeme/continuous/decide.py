@@ -21,6 +21,7 @@ uncertainty is a Jeffreys interval of p on that effective count (``LEVEL``).
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from dataclasses import dataclass
 
 import numpy as np
@@ -109,12 +110,15 @@ def _interval(p: float, n: float) -> tuple[float, float]:
 
 
 def choose(model: ContinuousModel, *, kind: str, start: np.ndarray, goal: np.ndarray,
-           tolerance: float = GOAL_TOLERANCE) -> Choice:
+           tolerance: float = GOAL_TOLERANCE, actions: Sequence[str] | None = None) -> Choice:
     """The action and parameters of highest predicted success of putting the ``kind``
-    object at ``start`` (2,) [m] within ``tolerance`` of ``goal`` (2,) [m]."""
+    object at ``start`` (2,) [m] within ``tolerance`` of ``goal`` (2,) [m]; ``actions``:
+    only these (default all the kind's parameterised actions)."""
     start, goal = np.asarray(start, float), np.asarray(goal, float)
     best: Choice | None = None
     for m in model.for_kind(kind):
+        if actions is not None and m.action not in actions:
+            continue
         theta, p, n = _search(m, start, goal, tolerance)
         if best is None or p > best.p_success:
             params = {k: round(float(v), 6) for k, v in zip(m.names_, theta, strict=True)}

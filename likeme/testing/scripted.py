@@ -194,6 +194,24 @@ class ScriptedRobot:
         self._objects[name][1:] = [target, goal]
         return frames
 
+    def demonstrate_at(self, name: str, *, motion: str, point: tuple[float, float]
+                       ) -> list[Frame]:
+        """The scripted human moves the object to ``point`` (x, y) [m] on the table by
+        ``motion``: a demonstration whose goal is a place."""
+        self._object(name, "demonstrate_at")
+        motions = self._spec.motions
+        if motion not in motions:
+            raise UnknownNameError("motion", motion, list(motions), where="demonstrate_at")
+        goal = np.asarray(point, dtype=float)
+        frames = demonstration(self._camera, self._shapes(),
+                               mover=list(self._objects).index(name),
+                               target=(float(goal[0]), float(goal[1])),
+                               motion="place" if motions[motion].lifted else "push",
+                               rng=self._rngs["render"], lift=_LIFT, floor_z=_FLOOR_Z,
+                               noise_mm=_NOISE_MM)
+        self._objects[name][1:] = [self._spec.state_of(goal), goal]
+        return frames
+
     # ---- internals ---------------------------------------------------------------------
     def _object(self, name: str, where: str) -> list[Any]:
         if name not in self._objects:

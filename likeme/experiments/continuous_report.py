@@ -1,0 +1,161 @@
+"""``likeme reproduce --continuous N``: the "put it where I put it" experiment, end to end.
+
+Explores the robot with positions and parameters (a learning curve: the same resumable
+log grown through ``sizes`` trials per cell, the continuous model learned at each), the
+discrete actions too (for the region model), runs N demonstrations per (kind, motion)
+(``likeme.experiments.continuous``) and writes ``continuous.json``, ``continuous.md``
+and two figures: the reliability diagram of the predicted success and the learning curve.
+"""
+
+from __future__ import annotations
+
+import functools
+import json
+from collections.abc import Sequence
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from likeme.continuous import GOAL_TOLERANCE, learn_continuous, parameterised
+from likeme.continuous.explore import explore_continuous
+from likeme.core import learn
+from likeme.core.files import make_folder, write_atomic
+from likeme.experiments.continuous import Trial, run_demos
+
+__all__ = ["reproduce_continuous", "summarise", "BINS"]
+
+#: Bins of the reliability diagram over predicted success [count].
+BINS = 10
+
+
+def _cm(x: Sequence[float], q: float) -> float:
+    return round(float(np.quantile(np.asarray(x), q)) * 100, 2)
+
+
+def summarise(trials: list[Trial], *, tolerance: float) -> dict[str, Any]:
+    """Per (kind, motion, method) error and success; per (kind, motion) the continuous
+    model's predicted vs executed success; the reliability bins and ECE."""
+    rows, cells = [], []
+    keys = list(dict.fromkeys((t.kind, t.motion) for t in trials))
+    for kind, motion in keys:
+        sel = [t for t in trials if (t.kind, t.motion) == (kind, motion)]
+        for method in sel[0].error:
+            err = [t.error[method] for t in sel]
+            rows.append({"kind": kind, "motion": motion, "method": method, "n": len(sel),
+                         "median_cm": _cm(err, 0.5), "p90_cm": _cm(err, 0.9),
+                         "success": round(float(np.mean(np.array(err) < tolerance)), 3),
+                         "help": (round(float(np.mean([t.asked for t in sel])), 3)
+                                  if method == "continuous" else None)})
+        p = np.array([t.predicted["continuous"] for t in sel])
+        hit = np.array([t.error["continuous"] < tolerance for t in sel], dtype=float)
+        se = float(np.sqrt(max(p.mean() * (1 - p.mean()), 1e-12) / len(sel)))
+        cells.append({"kind": kind, "motion": motion, "predicted": round(float(p.mean()), 3),
+                      "executed": round(float(hit.mean()), 3), "se": round(se, 3),
+                      "within_2se": bool(abs(hit.mean() - p.mean()) <= 2 * se)})
+    p = np.array([t.predicted["continuous"] for t in trials])
+    hit = np.array([t.error["continuous"] < tolerance for t in trials], dtype=float)
+    edges = np.linspace(0, 1, BINS + 1)
+    index = np.clip(np.digitize(p, edges) - 1, 0, BINS - 1)
+    bins = [{"low": float(edges[b]), "high": float(edges[b + 1]), "n": int((index == b).sum()),
+             "predicted": float(p[index == b].mean()) if (index == b).any() else None,
+             "executed": float(hit[index == b].mean()) if (index == b).any() else None}
+            for b in range(BINS)]
+    ece = sum(b["n"] * abs(b["executed"] - b["predicted"]) for b in bins if b["n"]) / len(p)
+    return {"rows": rows, "cells": cells, "bins": bins, "ece": round(float(ece), 4)}
+
+
+def _beats(rows: list[dict[str, Any]]) -> dict[str, bool]:
+    out = {}
+    for r in rows:
+        if r["method"] != "continuous":
+            continue
+        others = [o["median_cm"] for o in rows if (o["kind"], o["motion"]) ==
+                  (r["kind"], r["motion"]) and o["method"] != "continuous"]
+        out[f"{r['kind']}/{r['motion']}"] = all(r["median_cm"] < o for o in others)
+    return out
+
+
+def reproduce_continuous(*, out: str | Path, robot: Any, demos: int, trials: int = 24,
+                         sizes: Sequence[int] = (), seed: int = 0, tau: float = 0.5,
+                         tolerance: float = GOAL_TOLERANCE,
+                         kinds: Sequence[str] | None = None) -> dict[str, Any]:
+    """Run the experiment on ``robot`` (a ParameterisedRobot that is also a
+    Demonstrator with ``demonstrate_at`` and has the ``position`` hook) into ``out``."""
+    out = make_folder(out)
+    spec = robot.domain
+    from likeme.explore import explore
+    discrete = [a for a in spec.domain.actions if a not in parameterised(spec)]
+    explore(functools.partial(type(robot), domain=spec), log=out / "discrete.jsonl",
+            domain=spec, actions=discrete, trials=max(1, trials // 4), seed=seed, kinds=kinds)
+    counts = learn(out / "discrete.jsonl", domain=spec.domain)
+    log = out / "explore.jsonl"
+    curve = []
+    for size in sorted(set(sizes) - {trials}):
+        explore_continuous(robot, log=log, trials=size, seed=seed, kinds=kinds)
+        model = learn_continuous(log, spec)
+        part = run_demos(robot, model=model, counts=counts, demos=max(1, demos // 2),
+                         seed=seed + 1, tau=tau, tolerance=tolerance, kinds=kinds,
+                         methods=("continuous",))
+        curve.append({"trials": size, "median_cm": _cm([t.error["continuous"] for t in part],
+                                                       0.5)})
+    explore_continuous(robot, log=log, trials=trials, seed=seed, kinds=kinds)
+    model = learn_continuous(log, spec)
+    result = run_demos(robot, model=model, counts=counts, demos=demos, seed=seed + 1,
+                       tau=tau, tolerance=tolerance, kinds=kinds)
+    if sizes:
+        curve.append({"trials": trials, "median_cm": _cm([t.error["continuous"]
+                                                          for t in result], 0.5)})
+    summary = summarise(result, tolerance=tolerance)
+    summary.update(learning_curve=curve, beats_both=_beats(summary["rows"]), demos=demos,
+                   trials=trials, tolerance=tolerance, tau=tau, seed=seed,
+                   robot=type(robot).__name__)
+    write_atomic(out / "continuous.json", json.dumps(summary, indent=1) + "\n")
+    write_atomic(out / "continuous.md", markdown(summary))
+    _figures(summary, out)
+    return summary
+
+
+def markdown(s: dict[str, Any]) -> str:
+    """The report section: the tables of the experiment."""
+    lines = [f"## Put it where I put it ({s['robot']}, {s['demos']} demonstrations per "
+             f"kind and motion, {s['trials']} exploration trials per cell, tolerance "
+             f"{s['tolerance'] * 100:g} cm)", "",
+             "| kind | motion | method | median error [cm] | 90th pct [cm] | success | "
+             "help |", "|---|---|---|---:|---:|---:|---:|"]
+    for r in s["rows"]:
+        help_ = "" if r["help"] is None else f"{r['help']:.2f}"
+        lines.append(f"| {r['kind']} | {r['motion']} | {r['method']} | {r['median_cm']:.2f} "
+                     f"| {r['p90_cm']:.2f} | {r['success']:.2f} | {help_} |")
+    lines += ["", "| kind | motion | predicted success | executed | s.e. | within 2 s.e. |",
+              "|---|---|---:|---:|---:|---|"]
+    for c in s["cells"]:
+        lines.append(f"| {c['kind']} | {c['motion']} | {c['predicted']:.3f} | "
+                     f"{c['executed']:.3f} | {c['se']:.3f} | {c['within_2se']} |")
+    lines += ["", f"ECE of the predicted success: {s['ece']:.4f}", ""]
+    if s["learning_curve"]:
+        lines += ["| exploration trials per cell | median error [cm] |", "|---:|---:|"]
+        lines += [f"| {c['trials']} | {c['median_cm']:.2f} |" for c in s["learning_curve"]]
+    return "\n".join(lines) + "\n"
+
+
+def _figures(s: dict[str, Any], out: Path) -> None:
+    from matplotlib.figure import Figure
+
+    from likeme.experiments.figures import save_figure
+    fig = Figure(figsize=(4, 4))
+    ax = fig.subplots()
+    full = [b for b in s["bins"] if b["n"]]
+    ax.plot([0, 1], [0, 1], color="grey", lw=1)
+    ax.plot([b["predicted"] for b in full], [b["executed"] for b in full], "o-")
+    ax.set(xlabel="predicted success", ylabel="executed success",
+           title=f"reliability (ECE {s['ece']:.3f})", xlim=(0, 1), ylim=(0, 1))
+    save_figure(fig, out / "continuous_reliability.png")
+    if s["learning_curve"]:
+        fig = Figure(figsize=(4, 3))
+        ax = fig.subplots()
+        c = s["learning_curve"]
+        ax.plot([x["trials"] for x in c], [x["median_cm"] for x in c], "o-")
+        ax.set(xlabel="exploration trials per cell", ylabel="median error [cm]",
+               xscale="log")
+        save_figure(fig, out / "continuous_learning.png")
