@@ -8,9 +8,9 @@ from __future__ import annotations
 import argparse
 import json
 
+from likeme.base.errors import DataError
+from likeme.base.files import write_atomic
 from likeme.commands.robot_options import add_robot_options, robot_factory
-from likeme.core.errors import DataError
-from likeme.core.files import write_atomic
 from likeme.perception.appearance import DEFAULT_MIN_P
 
 HELP = "fit the per-kind appearance model (colour, size) from the robot's own frames"
@@ -32,7 +32,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
-    from likeme.explore.appearance_trials import (  # noqa: PLC0415
+    from likeme.loops.explore.appearance_trials import (  # noqa: PLC0415
         collect_appearance,
         samples_from_log,
     )
@@ -41,8 +41,8 @@ def run(args: argparse.Namespace) -> int:
         raise DataError(f"--min-p must be in (0, 1], got {args.min_p}")
     if args.log is not None:
         from likeme.core import Domain  # noqa: PLC0415
-        from likeme.core.experience import read_log_header  # noqa: PLC0415
-        from likeme.explore import domain_of  # noqa: PLC0415
+        from likeme.core.learning.experience import read_log_header  # noqa: PLC0415
+        from likeme.loops.explore import domain_of  # noqa: PLC0415
 
         header = read_log_header(args.log)
         domain = (Domain.from_dict(header["domain"], where=f"{args.log}:1")

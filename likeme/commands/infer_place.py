@@ -18,8 +18,8 @@ from typing import Any
 
 import numpy as np
 
+from likeme.base.errors import DataError, ModelFileError
 from likeme.core import check_tau
-from likeme.core.errors import DataError, ModelFileError
 
 __all__ = ["is_position", "parse_position", "run", "result_dict", "PAPER_TAU"]
 

@@ -31,7 +31,7 @@ def _continuous(args: argparse.Namespace):
 
     if Path(args.input).suffix.lower() != ".jsonl" or not Path(args.input).is_file():
         return None
-    from likeme.core.experience import read_log_header  # noqa: PLC0415
+    from likeme.core.learning.experience import read_log_header  # noqa: PLC0415
     from likeme.spec import DomainSpec, load_domain  # noqa: PLC0415
 
     if args.domain:

@@ -50,8 +50,8 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 
 def check(args: argparse.Namespace) -> float:
     """tau, after checking the counts flags (a DataError naming the flag)."""
+    from likeme.base.errors import DataError
     from likeme.core import check_tau
-    from likeme.core.errors import DataError
 
     for name in ("trials", "workers"):
         if getattr(args, name) < 1:
@@ -111,7 +111,7 @@ def _continuous(args: argparse.Namespace, tau: float) -> int:
     from importlib import resources  # noqa: PLC0415
     from pathlib import Path  # noqa: PLC0415
 
-    from likeme.core.errors import DataError  # noqa: PLC0415
+    from likeme.base.errors import DataError  # noqa: PLC0415
     from likeme.experiments.continuous_report import reproduce_continuous  # noqa: PLC0415
     from likeme.spec import load_domain  # noqa: PLC0415
     from likeme.testing import ScriptedRobot  # noqa: PLC0415

@@ -13,7 +13,7 @@ scrambled Sobol pass of ``N_SEARCH`` points, then ``N_REFINE`` points in a box o
 pass spacing around the best, twice. The best
 (a, θ) is chosen (near-ties: the one aimed nearest the goal, ``TIE``; then domain order);
 its success goes to the project's one act-or-ask
-rule (``likeme.core.act_or_ask``): ``unexplored`` when the estimate rests on fewer than
+rule (``likeme.core.decisions.act_or_ask``): ``unexplored`` when the estimate rests on fewer than
 ``MIN_TRIALS`` nearby trials (the mode model's effective count), ``impossible`` when the
 goal lies in a region the domain marks unreachable, else act when p >= tau. The
 uncertainty is a Jeffreys interval of p on that effective count (``LEVEL``).
@@ -27,12 +27,12 @@ from dataclasses import dataclass
 import numpy as np
 from scipy.special import betaincinv
 
+from likeme.base.errors import UnknownNameError
 from likeme.continuous.boxes import sobol_unit
 from likeme.continuous.goals import GOAL_TOLERANCE, GoalPosterior, infer_place
 from likeme.continuous.model import ActionModel
 from likeme.continuous.store import ContinuousModel
-from likeme.core.act_or_ask import REASONS, act_or_ask, asks
-from likeme.core.errors import UnknownNameError
+from likeme.core.decisions.act_or_ask import REASONS, act_or_ask, asks
 
 __all__ = ["Choice", "PlaceDecision", "choose", "decide_place", "N_SEARCH", "N_REFINE",
            "MIN_TRIALS", "LEVEL"]
@@ -66,7 +66,7 @@ class Choice:
 @dataclass(frozen=True)
 class PlaceDecision:
     """goal: the posterior over goal points; choice: the best action; ask_human; reason
-    (one of ``likeme.core.act_or_ask.REASONS``)."""
+    (one of ``likeme.core.decisions.act_or_ask.REASONS``)."""
 
     goal: GoalPosterior
     choice: Choice

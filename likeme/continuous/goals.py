@@ -28,12 +28,12 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from likeme.base.errors import UnknownNameError
 from likeme.continuous import boxes as bx
 from likeme.continuous.boxes import sobol_unit
 from likeme.continuous.model import ActionModel
 from likeme.continuous.raster import bin_masses, within
 from likeme.continuous.store import ContinuousModel
-from likeme.core.errors import UnknownNameError
 
 __all__ = ["GoalPosterior", "infer_place", "GOAL_TOLERANCE", "WINDOW_SD", "RASTER",
            "STATED_TV", "sobol_unit"]

@@ -23,11 +23,11 @@ from typing import Any
 
 import numpy as np
 
+from likeme.base.errors import LikemeError, ModelFileError
+from likeme.base.files import load_json, read_bounded, write_atomic
 from likeme.continuous.model import ActionModel, fit_action
 from likeme.continuous.trials import LEFT_TABLE, ActionTrials, parameterised, position, read_trials
-from likeme.core.errors import LikemeError, ModelFileError
-from likeme.core.files import load_json, read_bounded, write_atomic
-from likeme.core.model import MAX_MODEL_BYTES, Model
+from likeme.core.learning.model import MAX_MODEL_BYTES, Model
 from likeme.spec import DomainSpec
 from likeme.spec.params import check_params
 

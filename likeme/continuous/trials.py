@@ -25,8 +25,8 @@ from typing import Any
 
 import numpy as np
 
-from likeme.core.errors import DataError
-from likeme.core.experience import is_header, parse_record
+from likeme.base.errors import DataError
+from likeme.core.learning.experience import is_header, parse_record
 from likeme.spec import DomainSpec
 from likeme.spec.params import check_params
 

@@ -28,11 +28,11 @@ from typing import Any
 
 import numpy as np
 
+from likeme.base.seeds import trial_seed
 from likeme.continuous import ContinuousModel, choose, decide_place, parameterised
-from likeme.continuous.explore import _look
 from likeme.core import Model, decide
-from likeme.core.seeds import trial_seed
-from likeme.explore.trial import OBJECT, start_scene
+from likeme.loops.param_trials import _look
+from likeme.loops.trial import OBJECT, start_scene
 
 __all__ = ["Trial", "run_demos", "METHODS", "DEMO_TAG"]
 

@@ -17,11 +17,11 @@ from typing import Any
 
 import numpy as np
 
+from likeme.base.files import make_folder, write_atomic
 from likeme.continuous import GOAL_TOLERANCE, learn_continuous, parameterised
-from likeme.continuous.explore import explore_continuous
 from likeme.core import learn
-from likeme.core.files import make_folder, write_atomic
 from likeme.experiments.continuous import Trial, run_demos
+from likeme.loops.param_trials import explore_continuous
 
 __all__ = ["reproduce_continuous", "summarise", "BINS"]
 
@@ -84,7 +84,7 @@ def reproduce_continuous(*, out: str | Path, robot: Any, demos: int, trials: int
     Demonstrator with ``demonstrate_at`` and has the ``position`` hook) into ``out``."""
     out = make_folder(out)
     spec = robot.domain
-    from likeme.explore import explore
+    from likeme.loops.explore import explore
     discrete = [a for a in spec.domain.actions if a not in parameterised(spec)]
     explore(functools.partial(type(robot), domain=spec), log=out / "discrete.jsonl",
             domain=spec, actions=discrete, trials=max(1, trials // 4), seed=seed, kinds=kinds)

@@ -7,7 +7,7 @@ import math
 from collections.abc import Mapping
 from typing import Any
 
-from likeme.core.errors import DataError
+from likeme.base.errors import DataError
 
 __all__ = ["check_params"]
 

@@ -8,7 +8,7 @@ from pathlib import Path
 import pytest
 
 from likeme.continuous import learn_continuous
-from likeme.continuous.explore import explore_continuous
+from likeme.loops.param_trials import explore_continuous
 from likeme.spec import load_domain
 from likeme.testing import ScriptedRobot
 

@@ -5,10 +5,10 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
+from likeme.base.errors import UnknownNameError
 from likeme.continuous import infer_place
 from likeme.continuous.disc import disc_probability
 from likeme.continuous.goals import STATED_TV
-from likeme.core.errors import UnknownNameError
 
 GRID = 200          # tensor-grid points per parameter axis of the reference [count]
 CHUNK = 20000       # parameters predicted at once [count]

@@ -9,11 +9,11 @@ from pathlib import Path
 import numpy as np
 import pytest
 
+from likeme.base.errors import ModelFileError
 from likeme.continuous import learn_continuous, load_continuous, region_table
-from likeme.continuous.explore import draw_params, explore_continuous
 from likeme.continuous.store import KEY, save_model
 from likeme.core import learn
-from likeme.core.errors import ModelFileError
+from likeme.loops.param_trials import draw_params, explore_continuous
 from likeme.testing import ScriptedRobot
 
 

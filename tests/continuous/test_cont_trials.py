@@ -7,8 +7,8 @@ from pathlib import Path
 
 import pytest
 
+from likeme.base.errors import DataError
 from likeme.continuous.trials import COMPLETED, LEFT_TABLE, read_trials
-from likeme.core.errors import DataError
 
 GOOD = {"kind": "pear", "state": "left", "action": "place_at", "next_state": "right",
         "completed": True, "reason": None, "params": {"x": 0.1, "y": -0.2},
