@@ -11,7 +11,7 @@ not another type), whose ``completed`` is a bool and whose reason is one of
 ``likeme.robot.REASONS`` (None exactly when completed), with finite times >= 0; frames of
 the camera's size and the frame format's dtypes; a ground truth ``state(name)`` that is a
 state of the domain. Anything else, and any exception the robot raises inside a call,
-is a :class:`~likeme.core.errors.RobotError`: one line naming the robot's factory, the
+is a :class:`~likeme.base.errors.RobotError`: one line naming the robot's factory, the
 call and the trial it was part of (object, kind, state, action, seed), so that the
 command stops with that line (exit 2) and whatever it had recorded is kept.
 """
