@@ -30,7 +30,7 @@ runs, user = json.loads(sys.stdin.read())
 if user is not None:
     for name in cli.COMMANDS:
         cli.build_parser(name)
-    import likeme.loops.explore, likeme.perception.recording, importlib.readers  # noqa: F401
+    import likeme.loops.explore, likeme.perception.recording, likeme.world, importlib.readers  # noqa: F401,E501
     os.setgroups([]); os.setgid(user); os.setuid(user)
 out = []
 for argv in runs:
