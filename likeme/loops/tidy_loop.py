@@ -41,6 +41,7 @@ from likeme.core.tidying.tidy import TidyPlanner
 from likeme.loops.table_view import Look, TableView, has_camera
 from likeme.perception.appearance import AppearanceModel
 from likeme.robot import true_state
+from likeme.robot.boundary import checked
 
 __all__ = ["TidyStep", "TidyEpisode", "finish", "first_look", "tidy_scene", "question",
            "rule_targets", "SOURCES"]
@@ -221,6 +222,7 @@ def tidy_scene(model: Model, robot: Any, rules: RuleSet, scene: Scene, *,
     states): asked about likewise, even when they seem to be where the rule wants them.
     ``appearance``: the kinds' looks, for telling objects apart in the loop's looks;
     ``camera``: False to go by the actions' reports even on a robot with a camera."""
+    robot = checked(robot)
     costs = costs or Costs()
     motion = motion or robot.domain.motion(lifted=True) or model.domain.motions[0]
     robot.reset({o.name: (o.kind, o.final) for o in scene.objects}, seed=seed)

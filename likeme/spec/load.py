@@ -4,7 +4,9 @@ Top-level keys: ``states``, ``actions``, ``kinds``, ``goals``, ``start_states``,
 (today's names-only format), ``description``, ``[table]``, ``[regions.STATE]``,
 ``[actions.NAME]``, ``[kinds.NAME]``, ``[motions.NAME]``, ``[costs]``, ``horizon``,
 ``[rules.NAME]``, ``[scene]`` (``lay_with``: the actions the simulator lays objects with,
-see ``likeme.world.tabletop``). Rules for files that leave things out (documented in the README):
+see ``likeme.world.tabletop``), ``[robot]`` (``arm``: the simulator's arm, see
+``likeme.world.arms``; the simulator checks the name). Rules for files that leave things
+out (documented in the README):
 
 - no ``[table]``: the paper's round table (``load_domain(None)``'s);
 - no ``[regions]``: a file with as many states as the paper's gets the paper's regions
@@ -19,6 +21,7 @@ see ``likeme.world.tabletop``). Rules for files that leave things out (documente
 
 from __future__ import annotations
 
+import math
 from collections.abc import Mapping
 from functools import lru_cache
 from importlib import resources
@@ -34,14 +37,14 @@ from likeme.spec.actions import LIFTING_SKILLS, ActionSpec, MotionSpec
 from likeme.spec.builtin import BUILTIN_KINDS
 from likeme.spec.check import check_regions
 from likeme.spec.domain_spec import DomainSpec
-from likeme.spec.parse_geometry import parse_region, parse_table
+from likeme.spec.parse_geometry import check_centre, parse_region, parse_table
 from likeme.spec.parse_kinds import parse_kind
 
 __all__ = ["load_domain", "parse_domain", "PAPER", "MAX_DOMAIN_BYTES"]
 
 PAPER = "paper"                  # the source name of the shipped default domain
 _KEYS = ("description", "states", "actions", "kinds", "goals", "start_states", "mimic",
-         "table", "regions", "motions", "costs", "horizon", "rules", "scene")
+         "table", "regions", "motions", "costs", "horizon", "rules", "scene", "robot")
 
 
 def load_domain(path: str | Path | None) -> DomainSpec:
@@ -85,6 +88,7 @@ def parse_domain(data: Any, *, where: str = "domain", folder: Path | None = None
                       rules=_rules(w, domain, d.get("rules", {})),
                       horizon=_horizon(w, d.get("horizon")),
                       lay_with=_lay_with(w, d.get("scene", {}), actions),
+                      arm=_arm(w, d.get("robot", {})),
                       description=str(d.get("description", "")), source=where)
 
 
@@ -111,15 +115,33 @@ def _actions(w: v.Where, raw: Any, states: tuple[str, ...]) -> dict[str, ActionS
     for a, spec in v.table(w, "actions", raw).items():
         key = f"actions.{a}"
         spec = v.table(w, key, spec)
-        v.keys(w, key, spec, ("skill", "target", "params"), ("skill", "target"))
+        ranges = _ranges(w, key, spec.get("ranges", {}))
+        v.keys(w, key, spec, ("skill", "target", "params", "ranges"),
+               ("skill",) if ranges else ("skill", "target"))
         params = dict(v.table(w, f"{key}.params", spec.get("params", {})))
         for p, value in params.items():
             if not isinstance(value, bool | int | float | str):
                 raise w.error(f"{key}.params.{p}", f"must be a number, boolean or string, "
                               f"got {value!r}")
+        target = spec.get("target")
         out[a] = ActionSpec(skill=v.text(w, f"{key}.skill", spec["skill"]),
-                            target=v.name(w, f"{key}.target", spec["target"], states, "state"),
-                            params=params)
+                            target=None if target is None else
+                            v.name(w, f"{key}.target", target, states, "state"),
+                            params=params, ranges=ranges)
+    return out
+
+
+def _ranges(w: v.Where, key: str, raw: Any) -> dict[str, tuple[float, float]]:
+    """``[actions.NAME] ranges``: parameter -> [low, high], finite numbers, low < high."""
+    out = {}
+    for p, r in v.table(w, f"{key}.ranges", raw).items():
+        ok = (isinstance(r, list) and len(r) == 2
+              and all(isinstance(x, int | float) and not isinstance(x, bool) for x in r)
+              and all(math.isfinite(x) for x in r) and r[0] < r[1])
+        if not ok:
+            raise w.error(f"{key}.ranges.{p}", f"must be [low, high] with finite low < high, "
+                          f"got {r!r}")
+        out[p] = (float(r[0]), float(r[1]))
     return out
 
 
@@ -157,6 +179,9 @@ def _geometry(w: v.Where, d: Mapping[str, Any], states: tuple[str, ...]):
             raise w.error("regions", f"missing [regions.{s}]: every state needs a region")
     regions = {s: parse_region(w, s, raw[s], table) for s in states}
     check_regions(w, states, list(regions.values()), table)
+    for s in states:
+        if "centre" in raw[s]:
+            check_centre(w, s, regions[s])
     return table, regions
 
 
@@ -238,3 +263,10 @@ def _lay_with(w: v.Where, raw: Any, actions: Mapping[str, ActionSpec]) -> tuple[
         raise w.error("scene.lay_with", f"must be a list of action names, got {names!r}")
     aimed = [a for a, spec in actions.items() if spec.skill is not None]
     return tuple(v.name(w, "scene.lay_with", a, aimed, "action with a skill") for a in names)
+
+
+def _arm(w: v.Where, raw: Any) -> str | None:
+    """``[robot] arm``: the simulator's arm by name (default: none said, the simulator's)."""
+    robot = v.table(w, "robot", raw)
+    v.keys(w, "robot", robot, ("arm",))
+    return None if "arm" not in robot else v.text(w, "robot.arm", robot["arm"])
