@@ -115,7 +115,7 @@ def test_the_api_reference_has_every_public_module(built_site: Path) -> None:
     for name, _, _ in found:
         page = built_site / "reference" / "api" / name / "index.html"
         assert page.exists(), name
-    where = next(n for n, _, _ in found if n.endswith(".decide"))   # the module of decide
+    where = hook._exports(ROOT / "likeme/core/__init__.py")[1]["decide"]   # decide's module
     page = (built_site / "reference/api" / where / "index.html").read_text("utf-8")
     assert f'id="{where}.decide"' in page
     core = (built_site / "reference/api/likeme.core/index.html").read_text("utf-8")
