@@ -98,7 +98,8 @@ def _nav(found: list[tuple[str, Path, bool]]) -> list:
     for name, _, _ in found:
         parts = name.split(".")
         group = ".".join(parts[:2]) if len(parts) > 1 else PACKAGE
-        groups.setdefault(group, []).append({name: f"reference/api/{name}.md"})
+        title = name[len(group) + 1:] if name != group else name   # short, under its group
+        groups.setdefault(group, []).append({title: f"reference/api/{name}.md"})
     return [API_INDEX] + [{g: items} if len(items) > 1 else items[0]
                           for g, items in groups.items()]
 

@@ -8,6 +8,8 @@ from html.parser import HTMLParser
 from pathlib import Path
 from urllib.parse import unquote, urlsplit
 
+import pytest
+
 from tests.docs.conftest import ROOT
 
 #: (tag, attribute) pairs that point at another file of the site
@@ -68,6 +70,7 @@ def _broken(site: Path) -> list[str]:
     return broken
 
 
+@pytest.mark.slow  # the site is built once (about 20 s)
 def test_every_internal_link_anchor_and_image_resolves(built_site: Path) -> None:
     assert len(list(built_site.rglob("*.html"))) > 20
     assert _broken(built_site) == []
@@ -87,6 +90,7 @@ def test_the_checker_finds_a_broken_link_and_anchor(tmp_path: Path) -> None:
     ]
 
 
+@pytest.mark.slow  # the site is built once (about 20 s)
 def test_the_cli_reference_has_every_command_and_flag(built_site: Path) -> None:
     from likeme.cli import build_parser
 
@@ -101,6 +105,7 @@ def test_the_cli_reference_has_every_command_and_flag(built_site: Path) -> None:
                 assert f"<code>{flag}</code>" in text, (name, flag)
 
 
+@pytest.mark.slow  # the site is built once (about 20 s)
 def test_the_api_reference_has_every_public_module(built_site: Path) -> None:
     import importlib.util
     import sys
