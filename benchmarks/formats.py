@@ -66,7 +66,7 @@ def bif(tmp: Path) -> None:
 def frames(n: int) -> tuple:
     cam = look_at((-0.5, 0.0, 1.5), (0.0, 0.0, 0.0), up=(1, 0, 0))  # 640 x 480
     bg = render(cam, rng=np.random.default_rng(1))
-    fr = demonstration(cam, (PEAR,), mover=0, target=(0.05, -0.28), motion="push",
+    fr = demonstration(cam, (PEAR,), mover=0, target=(0.05, -0.28), lifted=False,
                        rng=np.random.default_rng(3))
     fr = [Frame(color=f.color, depth=f.depth, time=i / 15) for i, f in
           enumerate((fr * (n // len(fr) + 1))[:n])]

@@ -39,7 +39,7 @@ OBJECTS = (Ellipsoid((0.05, 0.28, 0.03), (0.05, 0.03, 0.03), (120, 180, 60), yaw
 def synthetic_set():
     camera = look_at((-0.5, 0.0, 1.5), (0.0, 0.0, 0.0), up=(1, 0, 0))
     rng = np.random.default_rng(0)
-    frames = demonstration(camera, OBJECTS, mover=0, target=(0.05, -0.28), motion="place",
+    frames = demonstration(camera, OBJECTS, mover=0, target=(0.05, -0.28), lifted=True,
                            rng=rng)
     return "ray-cast place demo", camera, render(camera, rng=rng, noise_mm=2.0), frames
 

@@ -92,7 +92,7 @@ def test_imitate_asks_about_an_object_left_on_the_region_line(tmp_path):
     lemon = Ellipsoid((-0.2, -0.25, 0.04), (0.04, 0.04, 0.04), (230, 210, 40))
     rng = np.random.default_rng(3)
     frames = demonstration(camera, (pear, lemon), mover=1, target=(-0.2, 0.002),
-                           motion="push", rng=rng, person=Demonstrator(push="fingertips"))
+                           lifted=False, rng=rng, person=Demonstrator(push="fingertips"))
     folder = save_recording(tmp_path / "rec", camera, render(camera, rng=rng, noise_mm=2.0),
                             frames)
     done = _cli("imitate", "gambit", "--kind", "lemon", "--recording", str(folder),

@@ -27,7 +27,7 @@ def main(out: Path) -> None:
     background = render(cam, rng=np.random.default_rng(1))
     for name, target, motion, seed in (("demo-push", (0.05, -0.28), "push", 3),
                                        ("demo-place", (0.05, 0.9), "place", 4)):
-        frames = demonstration(cam, (PEAR,), mover=0, target=target, motion=motion,
+        frames = demonstration(cam, (PEAR,), mover=0, target=target, lifted=motion == "place",
                                rng=np.random.default_rng(seed))
         save_recording(out / name, cam, background, frames, overwrite=True)
     (out / "explore.jsonl").write_text("".join(

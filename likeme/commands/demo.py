@@ -73,20 +73,25 @@ def _run(args: argparse.Namespace) -> int:
     from likeme.commands.explore import summary as explore_summary
     from likeme.commands.imitate import story
     from likeme.commands.reproduce import check
-    from likeme.core import learn
+    from likeme.core import check_mimic, learn
     from likeme.core.files import make_folder
     from likeme.experiments import reproduce
+    from likeme.experiments.provenance import ran_on
     from likeme.explore import explore, make_executor
 
     tau = check(args)
     factory = robot_factory(args)
     spec = factory.spec()
+    check_mimic(spec.domain, where=spec.source)   # before any robot work
+    ran = ran_on(robot=factory, domain=spec.domain, spec=spec)
+    on = ("on the simulated tabletop" if ran.simulated and ran.is_paper
+          else f"{ran.where} ({ran.domain})")
     shown = episodes(spec.domain)
     start = time.perf_counter()
     out = make_folder(Path(args.out))
     log = out / "explore.jsonl"
-    print(f"likeme demo: goal-based imitation on the simulated tabletop; everything goes "
-          f"into {out}/", flush=True)
+    print(f"likeme demo: goal-based imitation {on}; everything goes into {out}/",
+          flush=True)
     with make_executor(factory, executor=args.executor, workers=args.workers,
                        address=args.address) as pool:
         print(f"\n[1/4] self-discovery: the robot tries each action {args.trials} times per "

@@ -102,6 +102,8 @@ def _explore(args: argparse.Namespace) -> Any:
 
     if args.workers < 1:
         raise DataError(f"--workers must be >= 1, got {args.workers}")
+    if args.states:
+        _reachable(robot_factory(args).spec(), args.states)
     if args.budget is None:
         for flag in ("decision", "batch", "prior", "objective"):
             if getattr(args, flag) is not None:
@@ -135,3 +137,18 @@ def run(args: argparse.Namespace) -> int:
         print(line)
     print(f"next: likeme learn {args.log} -o model.json")
     return 0
+
+
+def _reachable(spec: Any, states: list[str]) -> None:
+    """DataError for a ``--states`` name the domain marks unreachable (the robot cannot
+    act on an object there: its trials would teach nothing)."""
+    from likeme.core.errors import DataError
+
+    for s in states:
+        spec.domain.index("state", s, where="--states")
+        region = spec.regions.get(s)
+        if region is not None and not region.reachable:
+            ok = [r for r, reg in spec.regions.items() if reg.reachable]
+            raise DataError(f"--states {s}: the domain ({spec.source}) marks it unreachable "
+                            f"(regions.{s}.reachable = false): the robot cannot act on an "
+                            f"object there; reachable states: {', '.join(ok)}")

@@ -21,7 +21,7 @@ from likeme.core.errors import (
     UnknownNameError,
     WorldError,
 )
-from likeme.core.evaluate import APPROACHES, demonstrations, evaluate
+from likeme.core.evaluate import APPROACHES, check_mimic, demonstrations, evaluate
 from likeme.core.experience import Experience, count_experiences, read_counts, read_experiences
 from likeme.core.goals import GoalModel
 from likeme.core.inference import check_tau
@@ -58,6 +58,7 @@ __all__ = [
     "check_confidence",
     "act_or_ask",
     "asks",
+    "check_mimic",
     "check_prior",
     "check_tau",
     "count_experiences",

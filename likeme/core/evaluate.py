@@ -5,7 +5,8 @@ For each kind and demonstration motion, the mean over the interesting demonstrat
 
 - ``trajectory``: the robot repeats the demonstrated motion toward the final state
   (``domain.mimic(motion, final)``, e.g. ``push_left``), success ``P(x_f | x_i, that action)``;
-  0 when the robot has no such action;
+  a domain where no action mimics a motion toward a demonstration's final state is refused
+  (:func:`check_mimic` names the ``[mimic]`` entry to add);
 - ``goal_based``: the decided action ``a_MAP`` (Algorithm 2), success ``p_success``;
 - ``interactive``: as goal-based, but a demonstration where the robot asks the human counts
   as success 1 (the human does it).
@@ -32,7 +33,7 @@ from likeme.core.errors import DomainError
 if TYPE_CHECKING:
     from likeme.core.model import Model
 
-__all__ = ["evaluate", "demonstrations", "APPROACHES"]
+__all__ = ["evaluate", "demonstrations", "check_mimic", "unmimicked", "APPROACHES"]
 
 APPROACHES = ("trajectory", "goal_based", "interactive")
 
@@ -43,11 +44,36 @@ def demonstrations(domain: Domain) -> list[tuple[str, str]]:
     return [(i, f) for i in domain.start_states for f in domain.states if f != i]
 
 
+def unmimicked(domain: Domain) -> list[tuple[str, str]]:
+    """``(motion, final)`` of every motion and demonstration final state that no action
+    mimics (the trajectory baseline could not repeat it), in domain order."""
+    finals = dict.fromkeys(f for _, f in demonstrations(domain))
+    out = []
+    for motion in domain.motions:
+        for final in finals:
+            try:
+                domain.mimic(motion=motion, final=final)
+            except DomainError:
+                out.append((motion, final))
+    return out
+
+
+def check_mimic(domain: Domain, *, where: str = "domain") -> None:
+    """DomainError naming the first motion and final state no action mimics, and the
+    ``[mimic]`` entry that would fix it; nothing when every one is mimicked."""
+    missing = unmimicked(domain)
+    if not missing:
+        return
+    motion, final = missing[0]
+    more = f" ({len(missing) - 1} more pair(s) like it)" if len(missing) > 1 else ""
+    raise DomainError(f"{where}: no action mimics motion {motion!r} toward {final!r}{more}; "
+                      "the trajectory baseline repeats the demonstrated motion: add "
+                      f"[mimic.{motion}] {final} = \"ACTION\" to the domain file, ACTION one "
+                      f"of: {', '.join(domain.actions)}")
+
+
 def _mimic_index(domain: Domain, motion: str, final: str) -> int:
-    try:
-        return domain.index("action", domain.mimic(motion=motion, final=final))
-    except DomainError:
-        return -1
+    return domain.index("action", domain.mimic(motion=motion, final=final))
 
 
 def evaluate(model: Model, *, tau: float = 0.5,
@@ -56,6 +82,7 @@ def evaluate(model: Model, *, tau: float = 0.5,
     (the paper's "hypothetical success rate"); empty per kind if there is no demonstration.
     ``confidence``: interactive also asks when the lower credible bound is below ``tau``."""
     d = model.domain
+    check_mimic(d, where="evaluate")
     batch = model.goals.decide_all(tau=tau, confidence=confidence)
     demos = demonstrations(d)
     probs = model.transitions.probs_
@@ -72,7 +99,7 @@ def evaluate(model: Model, *, tau: float = 0.5,
         out[kind] = {}
         for motion in d.motions:
             aa = np.array([_mimic_index(d, motion, f) for _, f in demos])
-            traj = np.where(aa >= 0, probs[k, ii, np.maximum(aa, 0), ff], 0.0)
+            traj = probs[k, ii, aa, ff]
             out[kind][motion] = {"trajectory": float(traj.mean()),
                                  "goal_based": float(goal_based[k].mean()),
                                  "interactive": float(interactive[k].mean())}

@@ -11,21 +11,47 @@ import numpy as np
 from matplotlib.axes import Axes
 from matplotlib.figure import Figure
 
-from likeme.core import Model, decide, demonstrations
+from likeme.core import Domain, Model, decide, demonstrations
+from likeme.core.errors import DomainError
 from likeme.core.files import write_atomic
 
-__all__ = ["fig5", "fig6", "short_action", "save_figure"]
+__all__ = ["fig5", "fig6", "short_labels", "letters", "aims", "save_figure"]
 
 _COLOURS = ["#1f77b4", "#ff7f0e", "#2ca02c", "#d62728", "#9467bd", "#8c564b"]
-_MOTION_LETTER = {"place": "P", "push": "U"}
 
 
-def short_action(action: str, states: Sequence[str]) -> str:
-    """The paper's labels: place_left -> PL, push_off_table -> UO; other names unchanged."""
-    motion, _, target = action.partition("_")
-    if motion in _MOTION_LETTER and target in states:
-        return _MOTION_LETTER[motion] + target[0].upper()
-    return action
+def letters(names: Sequence[str]) -> dict[str, str]:
+    """A one-character label per name, in order: the first letter or digit of the name
+    that no earlier name took (upper case); the whole name when none is left. The paper's
+    motions place, push -> P, U; its states left, right, off_table -> L, R, O."""
+    out: dict[str, str] = {}
+    for name in names:
+        free = [c for c in name.upper() if c.isalnum() and c not in out.values()]
+        out[name] = free[0] if free else name
+    return out
+
+
+def aims(domain: Domain) -> dict[str, tuple[str, str]]:
+    """action -> (motion, state) it repeats (the domain's mimic table), for the actions
+    that mimic a motion toward a state (the first such pair in domain order)."""
+    out: dict[str, tuple[str, str]] = {}
+    for motion in domain.motions:
+        for state in domain.states:
+            try:
+                out.setdefault(domain.mimic(motion=motion, final=state), (motion, state))
+            except DomainError:
+                continue  # no action mimics this motion toward this state
+    return out
+
+
+def short_labels(domain: Domain) -> dict[str, str]:
+    """action -> axis label: its motion's letter and its target state's (the paper's PL,
+    UO, ...), for an action that mimics a motion toward a state; other actions, or every
+    action when two labels would coincide, by name."""
+    m, s = letters(domain.motions), letters(domain.states)
+    aimed = aims(domain)
+    out = {a: m[aimed[a][0]] + s[aimed[a][1]] if a in aimed else a for a in domain.actions}
+    return out if len(set(out.values())) == len(out) else {a: a for a in domain.actions}
 
 
 def save_figure(fig: Figure, path: Path) -> Path:
@@ -46,13 +72,14 @@ def fig5(model: Model, path: str | Path, *, kinds: Sequence[str] | None = None) 
     states = [s for s in dom.states
               if tm.explored_[[dom.index("kind", k) for k in kinds], dom.index("state", s)].any()]
     states = states or list(dom.start_states)
+    label, aimed = short_labels(dom), aims(dom)
     fig = Figure(figsize=(3.2 * len(states) + 1.5, 2.2 * len(kinds) + 0.6))
     axes = fig.subplots(len(kinds), len(states), squeeze=False, sharey=True)
     for r, kind in enumerate(kinds):
         ki = dom.index("kind", kind)
         for c, state in enumerate(states):
             ax, si = axes[r][c], dom.index("state", state)
-            actions = [a for a in dom.actions if not a.endswith("_" + state)]
+            actions = [a for a in dom.actions if aimed.get(a, ("", ""))[1] != state]
             x = np.arange(len(actions))
             bottom = np.zeros(len(actions))
             for fi, final in enumerate(dom.states):
@@ -62,7 +89,7 @@ def fig5(model: Model, path: str | Path, *, kinds: Sequence[str] | None = None) 
             for xi, a in zip(x, actions, strict=True):
                 if not tm.explored_[ki, si, dom.index("action", a)]:
                     ax.bar(xi, 1.0, color="#dddddd", hatch="//", width=0.7)
-            ax.set_xticks(x, [short_action(a, dom.states) for a in actions], fontsize=8)
+            ax.set_xticks(x, [label[a] for a in actions], fontsize=8)
             ax.set_ylim(0, 1.05)
             if r == 0:
                 ax.set_title(f"X_i = {state}", fontsize=10)
@@ -91,6 +118,7 @@ def fig6(model: Model, path: str | Path, *, tau: float = 0.5,
     ax_b = sub_b.subplots(len(kinds), len(demos), squeeze=False, sharey=True)
     ax_c = sub_c.subplots(1, len(kinds), squeeze=False, sharey=True)[0]
     goals, actions = list(dom.goals), list(dom.actions)
+    label, letter = short_labels(dom), letters(dom.states)
     for r, kind in enumerate(kinds):
         p_success, acts = [], []
         for c, (initial, final) in enumerate(demos):
@@ -98,7 +126,7 @@ def fig6(model: Model, path: str | Path, *, tau: float = 0.5,
             _bars(ax_a[r][c], goals, [d.goal_posterior[g] for g in goals],
                   star=goal_of.get(final), labels=goals)
             _bars(ax_b[r][c], actions, [d.action_posterior[a] for a in actions],
-                  star=d.action, labels=[short_action(a, dom.states) for a in actions])
+                  star=d.action, labels=[label[a] for a in actions])
             for ax, what in ((ax_a[r][c], "G"), (ax_b[r][c], "A")):
                 if r == 0:
                     ax.set_title(f"{initial} -> {final}", fontsize=9)
@@ -110,7 +138,7 @@ def fig6(model: Model, path: str | Path, *, tau: float = 0.5,
         colours = ["#2ca02c" if act else "#999999" for act in acts]  # green: it acts
         ax.bar(np.arange(len(demos)), p_success, color=colours, width=0.6)
         ax.axhline(tau, color="red", lw=1.5)
-        ax.set_xticks(np.arange(len(demos)), [f"{i[0].upper()}->{f[0].upper()}"
+        ax.set_xticks(np.arange(len(demos)), [f"{letter[i]}->{letter[f]}"
                                               for i, f in demos], fontsize=8)
         ax.set_ylim(0, 1.05)
         ax.set_xlabel(kind, fontsize=9)

@@ -10,15 +10,14 @@ from collections.abc import Mapping, Sequence
 from pathlib import Path
 from typing import Any
 
-import numpy as np
-
-from likeme.core import Model, learn
+from likeme.core import Model
 from likeme.core.files import write_atomic
 from likeme.experiments.executed import ExecutedTable
-from likeme.experiments.paper import TABLE_I, TABLE_I_NOTE
+from likeme.experiments.provenance import RanOn, ran_on
 from likeme.experiments.table1 import APPROACHES
+from likeme.experiments.versus_paper import versus_paper
 
-__all__ = ["write_report", "gambit_distance"]
+__all__ = ["write_report"]
 
 _CSS = """body{font-family:sans-serif;max-width:1100px;margin:2em auto;color:#222}
 table{border-collapse:collapse;margin:.5em 1em .5em 0}td,th{border:1px solid #bbb;
@@ -26,41 +25,12 @@ padding:2px 8px;text-align:right}th{background:#eee}.row{display:flex;flex-wrap:
 .bad{background:#fdd}.note{color:#555;font-size:90%}img{max-width:100%}"""
 
 
-def _gambit_like(model: Model) -> Any:
-    """The Gambit robot's transitions when ``model`` speaks its states and actions (in its
-    order); else None: rows of another domain have nothing to compare with."""
-    gambit = learn("gambit").transitions
-    dom = model.domain
-    if (dom.states, dom.actions) != (gambit.domain.states, gambit.domain.actions):
-        return None
-    return gambit
-
-
-def gambit_distance(model: Model) -> dict[str, float]:
-    """Per kind, the mean total-variation distance between this model's transition rows and
-    the Gambit robot's (the paper's data), over the (state, action) pairs both explored;
-    empty for a model of another domain."""
-    gambit = _gambit_like(model)
-    if gambit is None:
-        return {}
-    tm, dom = model.transitions, model.domain
-    out = {}
-    for kind in dom.kinds:
-        if kind not in gambit.domain.kinds:
-            continue
-        ki, gi = dom.index("kind", kind), gambit.domain.index("kind", kind)
-        both = tm.explored_[ki] & gambit.explored_[gi]
-        if both.any():
-            tv = 0.5 * np.abs(tm.probs_[ki] - gambit.probs_[gi]).sum(axis=-1)
-            out[kind] = float(tv[both].mean())
-    return out
-
-
 def _table(title: str, table: Mapping[str, Any] | None, kinds: Sequence[str],
-           compare: Mapping[str, Any] | None = None, margin: float = 0.0) -> str:
+           motions: Sequence[str], compare: Mapping[str, Any] | None = None,
+           margin: float = 0.0) -> str:
     rows = [f"<div><h3>{html.escape(title)}</h3><table><tr><th></th>"
             + "".join(f"<th>{a}</th>" for a in APPROACHES) + "</tr>"]
-    for motion in ("place", "push"):
+    for motion in motions:
         rows.append(f"<tr><th colspan=4 style='text-align:left'>{motion} demonstration</th></tr>")
         for kind in kinds:
             cells = []
@@ -78,7 +48,8 @@ def _table(title: str, table: Mapping[str, Any] | None, kinds: Sequence[str],
 
 
 def _differences(predicted: Mapping[str, Any], executed: ExecutedTable | None,
-                 executions: int, trials: float, kinds: Sequence[str]) -> list[str]:
+                 executions: int, trials: float, kinds: Sequence[str],
+                 motions: Sequence[str]) -> list[str]:
     """Cells whose executed rate departs from the predicted one by more than twice the
     standard error of the difference of two binomial rates (the prediction rests on
     ``trials`` per row, the execution on ``executions`` per demonstration; 4 demonstrations
@@ -88,7 +59,7 @@ def _differences(predicted: Mapping[str, Any], executed: ExecutedTable | None,
     n_exec, n_pred = 4 * executions, 4 * max(float(trials), 1.0)
     out = []
     for kind in kinds:
-        for motion in ("place", "push"):
+        for motion in motions:
             for a in APPROACHES:
                 p = predicted[kind][motion][a]
                 e = executed.rates[kind][motion][a]
@@ -106,35 +77,8 @@ def _differences(predicted: Mapping[str, Any], executed: ExecutedTable | None,
             "explains:</p><ul>", *out, "</ul>"]
 
 
-def _largest_rows(model: Model, limit: int = 4) -> str:
-    """The transition rows where this robot and the Gambit differ most, as a list."""
-    gambit = _gambit_like(model)
-    if gambit is None:
-        return ""
-    tm, dom = model.transitions, model.domain
-    rows = []
-    for kind in dom.kinds:
-        if kind not in gambit.domain.kinds:
-            continue
-        ki, gi = dom.index("kind", kind), gambit.domain.index("kind", kind)
-        for si, state in enumerate(dom.states):
-            for ai, action in enumerate(dom.actions):
-                if tm.explored_[ki, si, ai] and gambit.explored_[gi, si, ai]:
-                    p, g = tm.probs_[ki, si, ai], gambit.probs_[gi, si, ai]
-                    tv = 0.5 * float(np.abs(p - g).sum())
-                    rows.append((tv, kind, state, action, p, g))
-    rows.sort(key=lambda r: -r[0])
-
-    def fmt(p: np.ndarray) -> str:
-        return ", ".join(f"{s} {v:.1f}" for s, v in zip(dom.states, p, strict=True) if v > 0)
-
-    items = [f"<li>{k}, {a} from {s}: here {fmt(p)}; Gambit {fmt(g)} (distance {tv:.2f})</li>"
-             for tv, k, s, a, p, g in rows[:limit] if tv > 0]
-    return "<p>Largest differences:</p><ul>" + "".join(items) + "</ul>" if items else ""
-
-
 def _exploration_errors(disagreements: Mapping[tuple, int] | None,
-                        trials: Mapping[str, int] | None) -> str:
+                        trials: Mapping[str, int] | None, owner: str) -> str:
     """Per kind, how often exploration saw a final state other than the true one."""
     if not disagreements:
         return ""
@@ -146,7 +90,8 @@ def _exploration_errors(disagreements: Mapping[tuple, int] | None,
                           sorted(rows.items(), key=lambda r: -r[1])[:3])
         of = f" of {trials[kind]}" if trials and kind in trials else ""
         items.append(f"<li>{kind}: {total}{of} exploration trials ({worst})</li>")
-    return ("<p>Perception disagreed with the simulator's ground truth during exploration. The "
+    return (f"<p>Perception disagreed with {html.escape(owner, quote=False)} ground truth during "
+            "exploration. The "
             "model learns outcomes as the robot <em>saw</em> them, while executions are "
             "scored by where the object really ended, so a kind the camera misjudges is "
             "predicted to do better (or worse) than it then does:</p><ul>" + "".join(items)
@@ -209,43 +154,45 @@ def write_report(out: str | Path, *, model: Model, tau: float, predicted: Mappin
                  notes: Sequence[str] = (), disagreements: Mapping[tuple, int] | None = None,
                  explored_trials: Mapping[str, int] | None = None,
                  calibration: tuple[Any, ...] | None = None,
-                 sections: Sequence[str] = ()) -> Path:
+                 sections: Sequence[str] = (), ran: RanOn | None = None) -> Path:
     """Write ``out/report.html`` (figures expected beside it as fig5.png, fig6.png).
 
     disagreements: exploration's (kind, true state, seen state) -> count where perception
     and ground truth differed; explored_trials: exploration trials per kind; calibration:
     (Reliability, Sweep[, NoiseFloor]) drawn in calibration.png, with the ECE's noise
-    floor when given; extra: more HTML sections at the end."""
+    floor when given; sections: more HTML sections at the end; ran: the robot and domain
+    (default: the simulator, on the model's domain), named in the title and the text; the
+    paper's numbers stand beside ours only on the domain the paper measured."""
     out = Path(out)
+    ran = ran_on(robot=None, domain=model.domain) if ran is None else ran
     kinds = tuple(predicted if kinds is None else kinds)
-    distance = gambit_distance(model)
+    motions = model.domain.motions
+    paper = ran.paper
+    ref = None if paper is None else paper.rates
+    title = ("the paper's results, reproduced" if paper is not None and ran.simulated
+             else f"the paper's experiments {ran.where} ({ran.domain})")
     parts = [f"<!doctype html><meta charset=utf-8><title>likeme report</title><style>{_CSS}"
-             "</style><h1>likeme: the paper's results, reproduced</h1>",
+             f"</style><h1>likeme: {html.escape(title, quote=False)}</h1>",
              f"<p>Model: {html.escape(source)}. Threshold tau = {tau}. Executions per "
              f"demonstration: {executions}.</p>", *[f"<p>{html.escape(n)}</p>" for n in notes],
              "<h2>Fig. 5: the learned transition model</h2><img src=fig5.png>",
              "<h2>Fig. 6: goal inference, action inference, success prediction</h2>"
              "<img src=fig6.png>",
              "<h2>Table I</h2><p class=note>Predicted: the model's probabilities (the paper's "
-             "method). Executed: each approach run on the robot. Paper: as printed. Red "
-             "cells differ from the paper by more than 0.1.</p><div class=row>",
-             _table("Predicted", predicted, kinds, TABLE_I, 0.1),
-             _table("Executed", None if executed is None else executed.rates, kinds,
-                    TABLE_I, 0.1),
-             _table("Paper (Gambit robot)", TABLE_I, kinds), "</div>",
-             "<h2>Where and why they differ</h2><h3>Predicted vs paper</h3>"
-             "<p>The paper's table comes from the Gambit's own 10 trials per state and action; "
-             "ours from this robot's exploration. Rates differ as far as the two robots' "
-             "transition models differ. Mean total-variation distance between our rows and "
-             "the Gambit's, per kind: "
-             + (", ".join(f"{k} {v:.3f}" for k, v in distance.items()) or "n/a")
-             + ". With 10 trials a row, even two explorations of the same robot differ by up "
-             "to about 0.2 on its uncertain rows.</p>" + _largest_rows(model)
-             + "<p>The goal-based rates follow: where our robot is surer of its best action "
-             "than the Gambit was, predicted goal-based and interactive rates are higher.</p>"
-             f"<p class=note>{html.escape(TABLE_I_NOTE)}</p><h3>Executed vs predicted</h3>",
-             *_differences(predicted, executed, executions, trials, kinds),
-             _exploration_errors(disagreements, explored_trials),
+             "method). Executed: each approach run on the robot."
+             + ("" if paper is None else " Paper: as printed. Red cells differ from the "
+                                         "paper by more than 0.1.")
+             + "</p><div class=row>",
+             _table("Predicted", predicted, kinds, motions, ref, 0.1),
+             _table("Executed", None if executed is None else executed.rates, kinds, motions,
+                    ref, 0.1),
+             *(() if paper is None else
+               (_table(f"Paper ({paper.robot} robot)", paper.rates, kinds, motions),)),
+             "</div>", "<h2>Where and why they differ</h2>"
+             + ("" if paper is None else versus_paper(model, paper))
+             + "<h3>Executed vs predicted</h3>",
+             *_differences(predicted, executed, executions, trials, kinds, motions),
+             _exploration_errors(disagreements, explored_trials, ran.owner),
              "<p>Execution tests the model on fresh trials (seeds unseen in exploration): "
              "the gap is the model's estimation error plus the executions' own sampling "
              "noise. The error leans one way for goal-based and interactive imitation: "

@@ -10,7 +10,7 @@ from typing import Any
 
 import numpy as np
 
-from likeme.core import Costs, DataError, Domain, Model, learn, load_model
+from likeme.core import Costs, DataError, Domain, Model, check_mimic, learn, load_model
 from likeme.core.empirical_bayes import resolve_prior
 from likeme.core.files import make_folder
 from likeme.core.rules import RuleSet
@@ -25,6 +25,7 @@ from likeme.experiments.calibration_noise import noise_floor
 from likeme.experiments.executed import ExecutedTable, executed_table
 from likeme.experiments.exploration import exploration_study
 from likeme.experiments.figures import fig5, fig6
+from likeme.experiments.provenance import ran_on
 from likeme.experiments.report import write_report
 from likeme.experiments.table1 import exploration_trials, predicted_table, write_table1
 from likeme.experiments.tidy_report import TidySummary, tidy_experiment, tidy_html, write_tidy
@@ -104,6 +105,9 @@ def reproduce(*, out: str | Path, model: Model | str | Path | None = None,
     its own.
     """
     spec = domain_of(robot, domain)
+    if executions > 0 or model is None:
+        check_mimic(spec.domain, where=spec.source)   # before any robot work
+    ran = ran_on(robot=robot, domain=spec.domain, spec=spec)
     out = Path(out)
     make_folder(out)
     own_pool = pool is None
@@ -172,7 +176,7 @@ def reproduce(*, out: str | Path, model: Model | str | Path | None = None,
                                                   tau=tau)
     files["table1.json"], files["table1.md"] = write_table1(
         out, tau=tau, trials=exploration_trials(model), executions=executions,
-        predicted=predicted, executed=None if executed is None else executed.rates)
+        predicted=predicted, executed=None if executed is None else executed.rates, ran=ran)
     extra = []
     if bank is not None:
         files["exploration"], files["exploration.md"], section = exploration_study(
@@ -184,8 +188,8 @@ def reproduce(*, out: str | Path, model: Model | str | Path | None = None,
         for record in explored.records:
             per_kind[record["kind"]] = per_kind.get(record["kind"], 0) + 1
         notes.append(f"Exploration: {len(explored.records)} trials ({explored.ran} run now, "
-                     f"{explored.reused} reused from the log); perception disagreed with the "
-                     f"simulator's ground truth on {explored.n_disagreements} final states.")
+                     f"{explored.reused} reused from the log); perception disagreed with "
+                     f"{ran.owner} ground truth on {explored.n_disagreements} final states.")
     files["report.html"] = write_report(out, model=model, tau=tau, predicted=predicted,
                                         executed=executed, executions=executions,
                                         source=source, trials=exploration_trials(model),
@@ -193,6 +197,7 @@ def reproduce(*, out: str | Path, model: Model | str | Path | None = None,
                                         disagreements=None if explored is None
                                         else explored.disagreements,
                                         explored_trials=per_kind, calibration=calibration,
+                                        ran=ran,
                                         sections=(*extra, *(() if tidied is None
                                                             else (tidy_html(tidied),))))
     if tidied is not None:

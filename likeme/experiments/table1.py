@@ -1,8 +1,10 @@
 """Table I, predicted (the model's probabilities: the paper's method) and executed
 (every approach run on the robot), written as ``table1.json`` and ``table1.md``.
 
-JSON shape: ``{"tau", "trials", "executions", "predicted": {kind: {"place"|"push":
-{"trajectory", "goal_based", "interactive"}}}, "executed": {...same...}}``.
+JSON shape: ``{"tau", "trials", "executions", "predicted": {kind: {motion:
+{"trajectory", "goal_based", "interactive"}}}, "executed": {...same...}}``, the motions
+the domain's. The Markdown names the robot it ran on, and sets the paper's printed
+numbers beside each cell only on the domain the paper measured (``paper_table``).
 """
 
 from __future__ import annotations
@@ -16,7 +18,7 @@ import numpy as np
 
 from likeme.core import Model, evaluate
 from likeme.core.files import write_atomic
-from likeme.experiments.paper import TABLE_I
+from likeme.experiments.provenance import RanOn
 
 __all__ = ["APPROACHES", "predicted_table", "exploration_trials", "write_table1",
            "table_markdown"]
@@ -24,7 +26,6 @@ __all__ = ["APPROACHES", "predicted_table", "exploration_trials", "write_table1"
 APPROACHES = ("trajectory", "goal_based", "interactive")
 _TITLES = {"trajectory": "Trajectory", "goal_based": "Goal-Based",
            "interactive": "Interactive Goal-Based"}
-_MOTION_TITLES = {"place": "Pick & Place Demonstration", "push": "Push Demonstration"}
 
 Table = Mapping[str, Mapping[str, Mapping[str, float]]]
 
@@ -46,15 +47,18 @@ def exploration_trials(model: Model) -> int | float:
 
 
 def write_table1(out: str | Path, *, tau: float, trials: int | float, executions: int,
-                 predicted: Table, executed: Table | None) -> tuple[Path, Path]:
-    """Write ``table1.json`` and ``table1.md`` into ``out``; returns their paths."""
+                 predicted: Table, executed: Table | None,
+                 ran: RanOn | None = None) -> tuple[Path, Path]:
+    """Write ``table1.json`` and ``table1.md`` into ``out``; returns their paths. ran:
+    the robot and domain (default: the simulator on the paper's domain)."""
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
     data = {"tau": tau, "trials": trials, "executions": executions,
             "predicted": _plain(predicted), "executed": _plain(executed or {})}
     write_atomic(out / "table1.json", json.dumps(data, indent=1) + "\n")
     write_atomic(out / "table1.md", table_markdown(predicted, executed, tau=tau,
-                                                    trials=trials, executions=executions))
+                                                    trials=trials, executions=executions,
+                                                    ran=ran))
     return out / "table1.json", out / "table1.md"
 
 
@@ -71,21 +75,30 @@ def _cell(table: Table | None, kind: str, motion: str, approach: str) -> str:
 
 
 def table_markdown(predicted: Table, executed: Table | None, *, tau: float,
-                   trials: int | float, executions: int) -> str:
-    """Table I as Markdown: each cell ``predicted / executed / paper``."""
+                   trials: int | float, executions: int, ran: RanOn | None = None) -> str:
+    """Table I as Markdown: each cell ``predicted / executed`` (``/ paper`` on the domain
+    the paper measured), a row block per motion in the table's order."""
+    ran = RanOn() if ran is None else ran
+    paper = ran.paper
     lines = [f"# Table I: success rates of imitation (tau = {tau})", "",
              f"Each cell: **predicted** (the model's probability, the paper's method; "
              f"{trials} exploration trials per state and action) / **executed** (run "
-             f"{executions} times per demonstration in the simulator) / **paper** "
-             "(Table I as printed, from the Gambit robot).", "",
+             f"{executions} times per demonstration {ran.where})"
+             + ("" if paper is None else f" / **paper** (Table I as printed, from the "
+                                         f"{paper.robot} robot)")
+             + "." + ("" if ran.is_paper else f" Domain: {ran.domain}."), "",
              "| | " + " | ".join(_TITLES[a] for a in APPROACHES) + " |",
              "|---|" + "---|" * len(APPROACHES)]
-    motions = [m for m in _MOTION_TITLES if any(m in predicted[k] for k in predicted)]
+    motions = list(dict.fromkeys(m for rows in predicted.values() for m in rows))
     for motion in motions:
-        lines.append(f"| **{_MOTION_TITLES[motion]}** |" + " |" * len(APPROACHES))
+        title = (paper.titles[motion] if paper is not None
+                 else f"{motion.capitalize()} Demonstration")
+        lines.append(f"| **{title}** |" + " |" * len(APPROACHES))
         for kind in predicted:
             cells = [" / ".join((_cell(predicted, kind, motion, a),
                                  _cell(executed, kind, motion, a),
-                                 _cell(TABLE_I, kind, motion, a))) for a in APPROACHES]
+                                 *(() if paper is None else
+                                   (_cell(paper.rates, kind, motion, a),))))
+                     for a in APPROACHES]
             lines.append(f"| {kind.capitalize()} | " + " | ".join(cells) + " |")
     return "\n".join(lines) + "\n"

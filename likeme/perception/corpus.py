@@ -3,8 +3,9 @@
 Each case draws, from its own seed: a camera pose around the table (height 1.35-1.8 m,
 0-0.45 m off centre, tilted to look at the table; "overhead" when under 0.2 m off
 centre, else "tilted"), the moved object's kind (lemon, pear, chicken or a skin-coloured
-kind, by seed), the motion (place or push, by seed), the grasp or push style (side, top
-with the palm over the object, fingertip pinch; flat hand or fingertips), one to three
+kind, by seed), the motion (the domain's lifted or slid one, by seed), the grasp or
+push style (side, top with the palm over the object, fingertip pinch; flat hand or
+fingertips), one to three
 other objects (two of them touching in about half the scenes with two or more), a target
 in another state (off the table in a fifth of the scenes), an arm entering from any side,
 a skin tone from dark to light and a sleeve of any colour (or none).
@@ -84,7 +85,8 @@ def synthetic_case(seed: int, *, frames: bool = True):
     camera, pose = _camera(rng)
     kinds = list(KINDS)
     kind = kinds[seed % len(kinds)]
-    motion = ("place", "push")[(seed // len(kinds)) % 2]
+    lifted = (seed // len(kinds)) % 2 == 0
+    motion = _domain().motion(lifted=lifted)   # the domain's name of that way of moving
     n_other = 1 + (seed // 8) % 3
     touching = n_other >= 2 and rng.uniform() < 0.5
     placed, shapes = [], []
@@ -116,9 +118,9 @@ def synthetic_case(seed: int, *, frames: bool = True):
     tone = rng.uniform()
     skin = tuple(int(a + (b - a) * tone) for a, b in zip(SKIN_DARK, SKIN_LIGHT, strict=True))
     sleeve = None if rng.uniform() < 0.4 else tuple(int(v) for v in rng.integers(0, 256, 3))
-    style = GRASPS[seed % 3] if motion == "place" else PUSHES[seed % 2]
-    person = Demonstrator(grasp=style if motion == "place" else "side",
-                          push=style if motion == "push" else "fingertips",
+    style = GRASPS[seed % 3] if lifted else PUSHES[seed % 2]
+    person = Demonstrator(grasp=style if lifted else "side",
+                          push="fingertips" if lifted else style,
                           arm_from=float(rng.uniform(-math.pi, math.pi)), skin=skin,
                           sleeve=sleeve)
     category = {"style": f"{motion}/{style}", "kind": kind, "camera": pose,
@@ -126,7 +128,7 @@ def synthetic_case(seed: int, *, frames: bool = True):
                 "touching": "touching" if touching else "apart"}
     if not frames:
         return category
-    frames = demonstration(camera, shapes, mover=0, target=tuple(goal), motion=motion, rng=rng,
+    frames = demonstration(camera, shapes, mover=0, target=tuple(goal), lifted=lifted, rng=rng,
                            person=person)
     background = render(camera, rng=rng, noise_mm=2.0, dropout=0.01)
     truth = []

@@ -108,16 +108,16 @@ def hand_shapes(tip: Sequence[float], *, towards: float, person: Demonstrator,
 
 
 def demonstration(camera: Camera, objects: Sequence[Ellipsoid], *, mover: int,
-                  target: tuple[float, float], motion: str, rng: np.random.Generator,
+                  target: tuple[float, float], lifted: bool, rng: np.random.Generator,
                   lift: float = 0.1, steps: int = 10, floor_z: float = -0.75,
                   noise_mm: float = 2.0, dropout: float = 0.01,
                   person: Demonstrator = Demonstrator()) -> list[Frame]:
     """Frames of a scripted demonstration: ``objects[mover]`` goes to ``target`` (x, y) [m]
-    by ``motion`` "place" (held as ``person.grasp`` says, lifted by ``lift``) or "push"
-    (slid, the hand behind it); a forearm reaches in past the table edge and leaves again.
-    A target beyond the table radius ends on the floor; a mover that starts beyond it is
-    carried in from the floor. 2 empty frames, 3 approaching, ``steps`` moving (+ 2
-    lifting and 2 lowering for place), 3 withdrawing, 2 empty."""
+    ``lifted`` (held as ``person.grasp`` says, lifted by ``lift``) or not (slid, the hand
+    behind it, as ``person.push`` says); a forearm reaches in past the table edge and
+    leaves again. A target beyond the table radius ends on the floor; a mover that starts
+    beyond it is carried in from the floor. 2 empty frames, 3 approaching, ``steps`` moving
+    (+ 2 lifting and 2 lowering when lifted), 3 withdrawing, 2 empty."""
     obj = objects[mover]
     start = np.array(obj.centre[:2], float)
     goal = np.array(target, float)
@@ -126,15 +126,15 @@ def demonstration(camera: Camera, objects: Sequence[Ellipsoid], *, mover: int,
     start_z = obj.centre[2]
     heading = (goal - start) / max(np.linalg.norm(goal - start), 1e-9)
     reach = max(obj.axes[:2])
-    palm = person.push if motion == "push" else person.grasp
-    if motion == "push":
+    palm = person.grasp if lifted else person.push
+    if not lifted:
         away = -heading
     else:
         side = np.array([-heading[1], heading[0]])
         away = side if side @ start >= 0 else -side      # the side nearer the edge
     if person.arm_from is not None:
         away = np.array([np.cos(person.arm_from), np.sin(person.arm_from)])
-        if motion == "push" and away @ heading > -0.3:   # a push comes from behind
+        if not lifted and away @ heading > -0.3:   # a push comes from behind
             away = -heading
     towards = float(np.arctan2(away[1], away[0]))
     if palm == "top":
@@ -152,12 +152,12 @@ def demonstration(camera: Camera, objects: Sequence[Ellipsoid], *, mover: int,
     for a in np.linspace(0, 1, 4)[:3]:
         hand = far + (start + offset - far) * (a + 1 / 3)
         poses.append((start, start_z, np.array([*hand, start_z + hand_dz + 0.1 * (1 - a)])))
-    up = lift if motion == "place" else 0.0
+    up = lift if lifted else 0.0
     path: list[tuple[np.ndarray, float]] = []
-    if motion == "place":
+    if lifted:
         path += [(start, start_z + (rest_z + up - start_z) * a) for a in (0.5, 1.0)]
     path += [(start + (goal - start) * a, rest_z + up) for a in np.linspace(0, 1, steps)]
-    if motion == "place":
+    if lifted:
         path += [(goal, rest_z + up * a) for a in (0.5, 0.0)]
     for xy, z in path:
         poses.append((xy, z, np.array([*(xy + offset), z + hand_dz])))

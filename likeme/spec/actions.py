@@ -1,7 +1,7 @@
 """Actions and demonstration motions: what the robot can do, how the human moves things.
 
-An action is a *skill* of the robot (``place``, ``push``, ... -- the robot says which it
-has) aimed at a *target* state, with skill parameters (a flat mapping of numbers,
+An action is a *skill* of the robot (whatever the robot calls them -- the robot says
+which it has) aimed at a *target* state, with skill parameters (a flat mapping of numbers,
 booleans and strings that the robot's skill validates). A demonstration motion is how
 the human moved an object -- ``lifted`` (carried through the air) or slid along the table
 -- and the skill the trajectory baseline repeats it with.
@@ -14,11 +14,7 @@ from dataclasses import dataclass, field
 from types import MappingProxyType
 from typing import Any
 
-__all__ = ["ActionSpec", "MotionSpec", "LIFTING_SKILLS"]
-
-# Skills that carry the object through the air: the default motion a skill is seen as
-# (a file's [motions] table overrides it).
-LIFTING_SKILLS = frozenset({"place"})
+__all__ = ["ActionSpec", "MotionSpec"]
 
 
 @dataclass(frozen=True)

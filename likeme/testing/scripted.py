@@ -157,7 +157,7 @@ class ScriptedRobot:
         goal = self._point(target, moving=name)
         frames = demonstration(self._camera, self._shapes(), mover=names.index(name),
                                target=(float(goal[0]), float(goal[1])),
-                               motion="place" if motions[motion].lifted else "push",
+                               lifted=motions[motion].lifted,
                                rng=self._rngs["render"], lift=_LIFT, floor_z=_FLOOR_Z,
                                noise_mm=_NOISE_MM)
         self._objects[name][1:] = [target, goal]

@@ -1,13 +1,14 @@
 """The simulated human demonstrator: a skin-coloured hand and a long forearm on a mocap body.
 
 The human always succeeds (paper IV), so its motion is scripted and kinematic: while the
-hand holds (``place``) or pushes (``push``) the object, the object's free joint follows the
-hand (qpos and qvel set every physics step); after release physics takes over and lets
-it settle (or fall, when it went over the edge). The hand's geoms do not collide; how the
-person looks and holds its hand is ``likeme.world.person``'s. ``place`` grasps
-the object from the human's side (+x, opposite the robot) so it stays visible from
-above, lifts it ``LIFT`` clear of the table, carries it and puts it down; ``push`` slides
-it along the table to the target (over the edge for ``off_table``) without lifting it.
+hand holds (a lifted motion) or pushes (a slid one) the object, the object's free joint
+follows the hand (qpos and qvel set every physics step); after release physics takes over
+and lets it settle (or fall, when it went over the edge). The hand's geoms do not collide;
+how the person looks and holds its hand is ``likeme.world.person``'s. A lifted motion
+grasps the object from the human's side (+x, opposite the robot) so it stays visible from
+above, lifts it ``LIFT`` clear of the table, carries it and puts it down; a slid one slides
+it along the table to the target (over the edge for a state beyond it) without lifting it.
+Which a motion is, the domain's ``[motions]`` say (``lifted``).
 Targets come from the domain (``likeme.spec``, default the paper's): the target region's
 centre plus up to ``TARGET_JITTER`` from ``rng``; for the region outside the table,
 towards its centre (the shelf; radially outwards if that lies on the table); if that path
@@ -40,16 +41,16 @@ from likeme.world.person import (
 
 __all__ = ["hand_mjcf", "demonstrate", "Person", "random_person", "dress", "GRASPS", "PUSHES",
            "SKIN_RGBA", "SKIN_DARK", "SKIN_LIGHT", "LIFT", "TARGET_JITTER", "CLEARANCE",
-           "ARM_CLEARANCE", "MOTIONS", "LIFTED", "SLID"]
+           "ARM_CLEARANCE"]
 
-LIFT = 0.12             # [m] how far a place lifts the object's bottom above the table
+LIFT = 0.12             # [m] how far a lifted motion raises the object's bottom
 TARGET_JITTER = 0.04    # [m] uniform jitter of the put-down point around the region centre
 CLEARANCE = 0.14        # [m] the object's path keeps this far from other objects' centres
 ARM_CLEARANCE = 0.3     # [m] ... and this far from the arm's base (layout.ARM_BASE)
 _N_CANDIDATES = 24      # seeded candidate end points tried in turn
-MOTIONS = ("place", "push")  # the human's two ways of moving a thing: lifted, slid
-LIFTED, SLID = MOTIONS
 _MAX_SECONDS = 3.8      # [s] a demonstration is squeezed to at most this much simulated time
+
+
 def demonstrate(model: mujoco.MjModel, data: mujoco.MjData, *, body: str | int, motion: str,
                 target: str, kinect: Kinect, rng: np.random.Generator, fps: float = 15.0,
                 trace: list | None = None, domain: DomainSpec | None = None,
@@ -58,17 +59,18 @@ def demonstrate(model: mujoco.MjModel, data: mujoco.MjData, *, body: str | int, 
 
     kinect: a ``likeme.world.camera.Kinect`` on ``model``; frames at ``fps`` of simulated
     time, the first before the hand enters, the last after it left (<= 3.8 s, <= 58
-    frames). ``motion``: ``LIFTED`` or ``SLID``; ``target``: a state of ``domain`` (None:
-    the paper's).
+    frames). ``motion``: a motion of ``domain`` (None: the paper's), lifted or slid as its
+    ``[motions]`` say; ``target``: a state of it.
     trace: if given, gets one ``(time [s], (x, y, z) [m] of the object's bottom centre)``
     per frame, for checking lift height. person: how the person moves and looks
     (default ``Person()``: a bare-armed side grasp from the human's side, +x). Advances
     ``data`` (physics) as it goes.
     """
     person = Person() if person is None else person
-    if motion not in MOTIONS:
-        raise UnknownNameError("motion", motion, MOTIONS, where="demonstrate")
     domain = load_domain(None) if domain is None else domain
+    if motion not in domain.motions:
+        raise UnknownNameError("motion", motion, tuple(domain.motions), where="demonstrate")
+    lifted = domain.motions[motion].lifted
     if target not in domain.regions:
         raise UnknownNameError("target", target, tuple(domain.regions), where="demonstrate")
     if not fps > 0:
@@ -78,11 +80,11 @@ def demonstrate(model: mujoco.MjModel, data: mujoco.MjData, *, body: str | int, 
     joint = _free_joint(model, bid)
     mujoco.mj_forward(model, data)
     xyz = data.xpos[bid]
-    if motion == SLID and (xyz[2] < -0.05 or not domain.table.contains(xyz[:2])):
-        raise WorldError(f"demonstrate: {model.body(bid).name!r} is off the table; a push "
-                         "cannot slide it back up onto the table (use motion='place')")
-    goal = _goal_xy(model, data, bid, target, motion, rng, domain)
-    lifted = motion == LIFTED
+    if not lifted and (xyz[2] < -0.05 or not domain.table.contains(xyz[:2])):
+        raise WorldError(f"demonstrate: {model.body(bid).name!r} is off the table; a slid "
+                         f"motion ({motion!r}) cannot slide it back up onto the table (use "
+                         f"a lifted one: motion={domain.motion(lifted=True)!r})")
+    goal = _goal_xy(model, data, bid, target, lifted, rng, domain)
     style = person.grasp if lifted else person.push
     dress(model, person, style="top" if style == "top" else "side")
     if lifted:
@@ -98,7 +100,7 @@ def demonstrate(model: mujoco.MjModel, data: mujoco.MjData, *, body: str | int, 
 
 
 def _goal_xy(model: mujoco.MjModel, data: mujoco.MjData, bid: int, target: str,
-             motion: str, rng: np.random.Generator, domain: DomainSpec) -> np.ndarray:
+             lifted: bool, rng: np.random.Generator, domain: DomainSpec) -> np.ndarray:
     """Where the object's centre should end (x, y) [m]: the first of a few seeded candidate
     points in the target area whose path keeps ``CLEARANCE`` from every other object and
     ``ARM_CLEARANCE`` from the arm's base (as a person puts a thing down in a free spot),
@@ -109,9 +111,9 @@ def _goal_xy(model: mujoco.MjModel, data: mujoco.MjData, bid: int, target: str,
         obstacles.append((np.asarray(layout.ARM_BASE, dtype=float), ARM_CLEARANCE))
     best, room = None, -np.inf
     outside = not domain.regions[target].on_table
-    for goal in _candidates(start, target, motion, rng, domain):
+    for goal in _candidates(start, target, lifted, rng, domain):
         path_end = goal
-        if outside and motion == SLID:   # the object falls at the edge
+        if outside and not lifted:   # the object falls at the edge
             line = (goal - start) / max(np.linalg.norm(goal - start), 1e-9)
             path_end = start + line * (_to_edge(domain.table, start, line) + 0.05)
         gap = min((_distance_to_segment(p, start, path_end) - need for p, need in obstacles),
@@ -133,7 +135,7 @@ def _to_edge(table: Table, xy: np.ndarray, direction: np.ndarray) -> float:
     return float(ts[np.argmax(off)]) if off.any() else float(ts[-1])
 
 
-def _candidates(start: np.ndarray, target: str, motion: str, rng: np.random.Generator,
+def _candidates(start: np.ndarray, target: str, lifted: bool, rng: np.random.Generator,
                 domain: DomainSpec):
     """Candidate end points: the nominal one (jittered by TARGET_JITTER), then wider
     points of the target region; a push off the table tries directions around the
@@ -142,7 +144,7 @@ def _candidates(start: np.ndarray, target: str, motion: str, rng: np.random.Gene
     centre = np.asarray(region.centre, dtype=float)
     has_shelf = table.edge_distance(centre) < -0.05
     radial = np.arctan2(start[1], start[0]) if np.hypot(*start) > 1e-3 else np.pi / 2
-    if not region.on_table and (motion == SLID or not has_shelf):
+    if not region.on_table and (not lifted or not has_shelf):
         first = centre if has_shelf else start + np.array([np.cos(radial), np.sin(radial)])
         yield first + rng.uniform(-TARGET_JITTER, TARGET_JITTER, size=2)
         for _ in range(_N_CANDIDATES - 1):

@@ -188,8 +188,7 @@ class Tabletop:
         if motion not in self.domain.motions:
             raise UnknownNameError("motion", motion, list(self.domain.motions),
                                    where="demonstrate")
-        how = human.LIFTED if self.domain.motions[motion].lifted else human.SLID
-        return human.demonstrate(self.model, self.data, body=name, motion=how,
+        return human.demonstrate(self.model, self.data, body=name, motion=motion,
                                  target=target, kinect=self._camera(), rng=self._render_rng,
                                  domain=self.domain)
 

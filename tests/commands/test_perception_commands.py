@@ -23,7 +23,7 @@ def folder(tmp_path_factory):
     camera = look_at((-0.5, 0.0, 1.5), (0.0, 0.0, 0.0), up=(1, 0, 0))
     rng = np.random.default_rng(50)
     frames = demonstration(camera, [PEAR, LEMON], mover=0, target=(0.05, -0.28),
-                           motion="place", rng=rng)
+                           lifted=True, rng=rng)
     out = tmp_path_factory.mktemp("cli") / "demo"
     return save_recording(out, camera, render(camera, rng=rng, noise_mm=2.0), frames)
 

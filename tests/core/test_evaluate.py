@@ -7,7 +7,7 @@ import sys
 import numpy as np
 import pytest
 
-from likeme.core import Domain, Model, demonstrations, evaluate, learn
+from likeme.core import Domain, DomainError, Model, demonstrations, evaluate, learn
 
 # The paper's Table I: (trajectory, goal-based, interactive goal-based).
 PAPER = {
@@ -53,10 +53,17 @@ def test_tau_moves_interactive_between_goal_based_and_one():
     assert always_ask["pear"]["place"]["interactive"] == pytest.approx(1.0)
 
 
-def test_a_motion_without_a_mimicking_action_scores_zero():
+def test_a_motion_without_a_mimicking_action_is_refused_naming_the_entry_to_add():
     dom = Domain(states=["a", "b"], actions=["go_a", "go_b", "hop_b"], kinds=["k"])
     counts = np.full(dom.shape, 5, dtype=np.int64)
-    rates = evaluate(Model.from_counts(counts, dom))["k"]
+    with pytest.raises(DomainError, match=r"motion 'hop' toward 'a'.*\[mimic\.hop\] a = "):
+        evaluate(Model.from_counts(counts, dom))
+    fixed = Domain(states=["a", "b"], actions=["go_a", "go_b", "hop_b"], kinds=["k"],
+                   mimic_table={"go": {"a": "go_a", "b": "go_b"},
+                                "hop": {"a": "go_a", "b": "hop_b"}})
+    rates = evaluate(Model.from_counts(counts, fixed))["k"]
     assert set(rates) == {"go", "hop"}
     assert rates["go"]["trajectory"] == pytest.approx(0.5)  # both demos mimicked, p = 0.5
-    assert rates["hop"]["trajectory"] == pytest.approx(0.25)  # a->b by hop_b (0.5); no hop_a: 0
+    assert rates["hop"]["trajectory"] == pytest.approx(0.5)
+
+

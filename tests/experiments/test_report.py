@@ -4,7 +4,7 @@ import numpy as np
 
 from likeme.core import learn
 from likeme.core.model import Model
-from likeme.experiments.report import gambit_distance
+from likeme.experiments.versus_paper import gambit_distance
 from likeme.spec import load_domain
 
 

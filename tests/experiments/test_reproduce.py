@@ -10,7 +10,7 @@ import pytest
 from matplotlib.image import imread
 
 from likeme.core import decide, demonstrations, evaluate, learn
-from likeme.experiments import TABLE_I, reproduce
+from likeme.experiments import paper_table, reproduce
 
 APPROACHES = ("trajectory", "goal_based", "interactive")
 
@@ -47,7 +47,8 @@ def test_files_exist_and_figures_are_real_pictures(small):
     bank = [json.loads(line) for line in (out / "study-bank.jsonl").read_text().splitlines()][1:]
     assert len(bank) == 24 and {r["kind"] for r in bank} == {"chicken"}
     assert "<img src=fig5.png>" in html and "<img src=fig6.png>" in html
-    assert "Paper" in html and f"{TABLE_I['chicken']['place']['goal_based']:.3f}" in html
+    printed = paper_table().rates["chicken"]["place"]["goal_based"]
+    assert "Paper" in html and f"{printed:.3f}" in html
     assert "Where and why they differ" in html
     strips = sorted((out / "strips").glob("*.png"))
     assert [p.name for p in strips] == [f"demo{n:02d}.png" for n in range(8)]

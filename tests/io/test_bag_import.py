@@ -33,7 +33,7 @@ def scene(tmp_path_factory):
     camera = look_at((-0.5, 0.0, 1.5), (0.0, 0.0, 0.0), up=(1, 0, 0))
     background = render(camera, rng=np.random.default_rng(1), noise_mm=2.0, dropout=0.01)
     frames = demonstration(camera, (PEAR, LEMON), mover=0, target=(0.05, -0.28),
-                           motion="push", rng=np.random.default_rng(30))
+                           lifted=False, rng=np.random.default_rng(30))
     root = tmp_path_factory.mktemp("bags")
     original = save_recording(root / "original", camera, background, frames)
     watched = likeme("watch", original, "--json")

@@ -37,7 +37,7 @@ def sources(tmp_path_factory):
     bg = render(cam, rng=np.random.default_rng(1))
     for name, target, motion, seed in (("push", (0.05, -0.28), "push", 3),
                                        ("place", (0.05, 0.9), "place", 4)):
-        frames = demonstration(cam, (PEAR,), mover=0, target=target, motion=motion,
+        frames = demonstration(cam, (PEAR,), mover=0, target=target, lifted=motion == "place",
                                rng=np.random.default_rng(seed))
         save_recording(root / name, cam, bg, frames)
     log = root / "explore.jsonl"

@@ -17,7 +17,7 @@ from likeme.perception.synthetic import demonstration, render
 @pytest.fixture(scope="module")
 def demo(camera):
     rng = np.random.default_rng(30)
-    return demonstration(camera, OBJECTS, mover=0, target=(0.05, -0.28), motion="push",
+    return demonstration(camera, OBJECTS, mover=0, target=(0.05, -0.28), lifted=False,
                          rng=rng)
 
 

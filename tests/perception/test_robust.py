@@ -19,7 +19,7 @@ SKINNY = replace(CHICKEN, color=(205, 140, 105))   # hue inside the skin band
 
 
 def _read(camera, background, objects, mover, target, motion, person, seed=3):
-    frames = demonstration(camera, objects, mover=mover, target=target, motion=motion,
+    frames = demonstration(camera, objects, mover=mover, target=target, lifted=motion == "place",
                            rng=np.random.default_rng(seed), person=person)
     return frames, watch(frames, camera=camera, background=background)
 

@@ -31,7 +31,8 @@ CASES = [  # mover, target, motion, initial, final
 def test_demonstration_is_read_back(camera, background, mover, target, motion, initial,
                                     final):
     rng = np.random.default_rng(10 + mover)
-    frames = demonstration(camera, OBJECTS, mover=mover, target=target, motion=motion, rng=rng)
+    frames = demonstration(camera, OBJECTS, mover=mover, target=target,
+                           lifted=motion == "place", rng=rng)
     w = watch(frames, camera=camera, background=background)
     assert w.frames_used == len(frames) and w.frames_skipped == 0
     assert len(w.objects) == 3  # the hand is never an object
@@ -68,7 +69,7 @@ def test_object_hidden_by_the_arm_keeps_its_identity(camera, background):
 
 def test_unusable_frames_are_skipped_and_counted(camera, background):
     rng = np.random.default_rng(21)
-    frames = demonstration(camera, OBJECTS, mover=0, target=(0.05, -0.28), motion="push",
+    frames = demonstration(camera, OBJECTS, mover=0, target=(0.05, -0.28), lifted=False,
                            rng=rng)
     blank = Frame(frames[0].color, np.zeros_like(frames[0].depth))
     frames[4] = blank
