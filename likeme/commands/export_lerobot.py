@@ -5,8 +5,8 @@ from __future__ import annotations
 
 import argparse
 
-from likeme.core import Domain
 from likeme.io.lerobot import export_lerobot
+from likeme.spec import load_domain
 
 __all__ = ["HELP", "add_arguments", "run"]
 
@@ -26,7 +26,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
-    domain = Domain.from_toml(args.domain) if args.domain else None
+    domain = load_domain(args.domain).domain if args.domain else None
     res = export_lerobot(args.sources, args.output, domain=domain, video=not args.images)
     print(f"wrote {res.folder}: LeRobot v3.0, {res.episodes} episodes, {res.frames} frames, "
           f"{len(res.tasks)} tasks ({', '.join(res.tasks)})")

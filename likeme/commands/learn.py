@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import argparse
 
-from likeme.core import DATASETS, Domain, check_prior, learn
+from likeme.core import DATASETS, check_prior, learn
 
 __all__ = ["HELP", "add_arguments", "run"]
 
@@ -16,7 +16,9 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
                         help="a .jsonl experience log, a .csv counts table, or a built-in "
                              f"dataset ({', '.join(DATASETS)})")
     parser.add_argument("--domain", metavar="FILE", default=None,
-                        help="domain TOML file (default: the paper's tabletop domain)")
+                        help="domain file, any (a names-only one or the one the robot was "
+                             "explored with); with a log, its kinds, states and actions must "
+                             "be the log's (default: the log's own domain, else the paper's)")
     parser.add_argument("--prior", metavar="P", default="0",
                         help="Dirichlet pseudo-count per next state (default 0 = maximum "
                              "likelihood, as in the paper)")
@@ -26,7 +28,9 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 
 def run(args: argparse.Namespace) -> int:
     prior = check_prior(args.prior, flag="--prior")
-    domain = Domain.from_toml(args.domain) if args.domain else None
+    from likeme.spec import load_domain
+
+    domain = load_domain(args.domain).domain if args.domain else None
     model = learn(args.input, domain=domain, prior=prior)
     model.save(args.output)
     d = model.domain

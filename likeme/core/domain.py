@@ -21,6 +21,8 @@ __all__ = ["Domain", "MAX_DOMAIN_BYTES"]
 MAX_DOMAIN_BYTES = 1 << 20
 
 _AXES = ("state", "action", "kind", "goal")
+#: Keys of a domain file that only ``likeme.spec.load_domain`` reads (geometry, rules...).
+_FULL_KEYS = ("description", "table", "regions", "motions", "costs", "horizon", "rules", "scene")
 
 
 def _names(value: Any, what: str, where: str, *, required: bool = True) -> tuple[str, ...]:
@@ -114,6 +116,11 @@ class Domain:
         if not isinstance(d, Mapping):
             raise DomainError(f"{where}: a domain must be a table/object, got {type(d).__name__}")
         unknown = sorted(set(d) - {"states", "actions", "kinds", "goals", "start_states", "mimic"})
+        full = [k for k in unknown if k in _FULL_KEYS]
+        if full:
+            raise DomainError(f"{where}: {full[0]!r} belongs to a full domain file; read it with "
+                              "likeme.spec.load_domain(path) (its .domain is this Domain; every "
+                              "likeme command does so)")
         if unknown:
             raise DomainError(f"{where}: unknown domain key {unknown[0]!r}; valid: states, "
                               "actions, kinds, goals, start_states, mimic")

@@ -12,7 +12,13 @@ import numpy as np
 from likeme.core.aimed_prior import AIMED
 from likeme.core.datasets import DATASETS, dataset_text
 from likeme.core.domain import Domain
-from likeme.core.errors import DataError, LikemeError, ModelFileError, UnknownNameError
+from likeme.core.errors import (
+    DataError,
+    DomainError,
+    LikemeError,
+    ModelFileError,
+    UnknownNameError,
+)
 from likeme.core.experience import MAX_COUNT, check_count, count_log, read_counts, read_log_header
 from likeme.core.files import load_json, read_bounded, write_atomic
 from likeme.core.goals import GoalModel
@@ -144,6 +150,8 @@ def learn(source: str | Path, domain: Domain | str | Path | None = None,
     if domain is None and path.suffix.lower() == ".jsonl" and path.is_file():
         return _learn_log(path, prior)
     dom = _domain(domain)
+    if path.suffix.lower() == ".jsonl" and path.is_file():
+        _same_names(path, dom)
     prior = check_prior(prior)
     if not path.exists() and str(source) in DATASETS:
         counts = read_counts(str(source), dom, text=dataset_text(str(source)))
@@ -155,6 +163,25 @@ def learn(source: str | Path, domain: Domain | str | Path | None = None,
     if suffix == ".jsonl":
         return Model.from_counts(count_log(path, dom), dom, prior)
     return Model.from_counts(read_counts(path, dom), dom, prior)
+
+
+def _same_names(path: Path, domain: Domain) -> None:
+    """DomainError naming the first kind, state or action in which ``domain`` differs from
+    the one the log's header records (a log without one is not checked here)."""
+    header = read_log_header(path)
+    if header is None:
+        return
+    logged = Domain.from_dict(header["domain"], where=f"{path}:1: domain")
+    for axis in ("kind", "state", "action"):
+        mine, theirs = logged.names(axis), domain.names(axis)
+        for j in range(max(len(mine), len(theirs))):
+            x = mine[j] if j < len(mine) else None
+            y = theirs[j] if j < len(theirs) else None
+            if x != y:
+                x, y = (repr(n) if n is not None else "missing" for n in (x, y))
+                raise DomainError(f"{path}: {axis} {j + 1} is {x} in the log but {y} in "
+                                  "the given domain; re-learning with another domain needs "
+                                  "the log's kinds, states and actions, in its order")
 
 
 def _learn_log(path: Path, prior: float) -> Model:

@@ -13,8 +13,13 @@ see ``likeme.world.tabletop``). Rules for files that leave things out (documente
 - ``actions`` as a list: an action named ``<skill>_<state>`` is that skill aimed at that
   state, any other name has no skill (a names-only action);
 - ``kinds`` as a list: the built-in kinds by name, other names undefined;
-- no ``[motions]``: one motion per skill, named after it, lifted for ``place``;
-- no ``mimic``: each motion is mimicked by its skill's action toward the final state.
+- no ``[motions]``: one motion per skill, named after it; the first skill (in action
+  order) is the lifted one, the others slid;
+- ``[mimic.MOTION]``: each entry ``final = "action"`` overrides only that pair; every other
+  motion and final state keeps its default (the motion's skill aimed at the final state).
+
+Every list of names is checked for duplicates, every name a key refers to against the
+names it may be (the message lists them).
 """
 
 from __future__ import annotations
@@ -30,7 +35,7 @@ from likeme.core.errors import DomainError
 from likeme.core.files import load_toml, read_toml
 from likeme.core.rules import RuleSet
 from likeme.spec import values as v
-from likeme.spec.actions import LIFTING_SKILLS, ActionSpec, MotionSpec
+from likeme.spec.actions import ActionSpec, MotionSpec
 from likeme.spec.builtin import BUILTIN_KINDS
 from likeme.spec.check import check_regions
 from likeme.spec.domain_spec import DomainSpec
@@ -93,8 +98,18 @@ def _states(w: v.Where, d: Mapping[str, Any]) -> tuple[str, ...]:
         states = d["states"]
         if not isinstance(states, list) or not states:
             raise w.error("states", f"must be a non-empty list of names, got {states!r}")
-        return tuple(v.text(w, "states", s) for s in states)
+        return _unique(w, "states", [v.text(w, "states", s) for s in states])
     return tuple(v.table(w, "regions", d["regions"]))
+
+
+def _unique(w: v.Where, key: str, names: list[str]) -> tuple[str, ...]:
+    """``names`` as a tuple, or an error naming the first one listed twice."""
+    seen: set[str] = set()
+    for n in names:
+        if n in seen:
+            raise w.error(key, f"{n!r} is listed twice; every name must be unique")
+        seen.add(n)
+    return tuple(names)
 
 
 def _actions(w: v.Where, raw: Any, states: tuple[str, ...]) -> dict[str, ActionSpec]:
@@ -102,8 +117,7 @@ def _actions(w: v.Where, raw: Any, states: tuple[str, ...]) -> dict[str, ActionS
         raise w.error("", "missing key 'actions'")
     if isinstance(raw, list):
         out = {}
-        for a in raw:
-            a = v.text(w, "actions", a)
+        for a in _unique(w, "actions", [v.text(w, "actions", a) for a in raw]):
             skill, target = _split(a, states)
             out[a] = ActionSpec(skill=skill, target=target)
         return out
@@ -135,7 +149,8 @@ def _kinds(w: v.Where, raw: Any, folder: Path | None) -> dict[str, Any]:
     if raw is None:
         raise w.error("", "missing key 'kinds'")
     if isinstance(raw, list):
-        return {v.text(w, "kinds", k): BUILTIN_KINDS.get(k) for k in raw}
+        names = _unique(w, "kinds", [v.text(w, "kinds", k) for k in raw])
+        return {k: BUILTIN_KINDS.get(k) for k in names}
     return {k: parse_kind(w, k, spec, folder) for k, spec in v.table(w, "kinds", raw).items()}
 
 
@@ -165,9 +180,9 @@ def _paper_states() -> tuple[str, ...]:
 
 
 def _motions(w: v.Where, raw: Any, actions: Mapping[str, ActionSpec]) -> dict[str, MotionSpec]:
-    if raw is None:
+    if raw is None:   # one motion per skill; the first lifted, the others slid
         skills = dict.fromkeys(a.skill for a in actions.values() if a.skill is not None)
-        return {s: MotionSpec(lifted=s in LIFTING_SKILLS, skill=s) for s in skills}
+        return {s: MotionSpec(lifted=j == 0, skill=s) for j, s in enumerate(skills)}
     out = {}
     skills = tuple(dict.fromkeys(a.skill for a in actions.values() if a.skill is not None))
     for m, spec in v.table(w, "motions", raw).items():
@@ -186,17 +201,33 @@ def _domain(w: v.Where, d: Mapping[str, Any], states, actions, kinds, motions) -
     for key in ("goals", "start_states"):
         if key in d:
             names[key] = d[key]
-    if "mimic" in d:
-        return Domain.from_dict({**names, "mimic": d["mimic"]}, where=w.source)
     plain = Domain.from_dict(names, where=w.source)
     derived = {m: {a.target: name for name, a in reversed(actions.items())
                    if a.skill == spec.skill and a.target is not None}
                for m, spec in motions.items() if spec.skill is not None}
     derived = {m: dict(sorted(t.items(), key=lambda kv: states.index(kv[0])))
                for m, t in derived.items() if t}
-    if not derived or _same_mimic(plain, derived):
+    given = _mimic(w, d.get("mimic", {}), tuple(derived) if derived else plain.motions)
+    if not given and (not derived or _same_mimic(plain, derived)):
         return plain
-    return Domain.from_dict({**names, "mimic": derived}, where=w.source)
+    if not derived:   # a names-only file: the defaults are the actions named <motion>_<state>
+        derived = {m: {s: plain.mimic(motion=m, final=s) for s in states
+                       if f"{m}_{s}" in plain.actions} for m in plain.motions}
+    merged = {m: {**derived.get(m, {}), **given.get(m, {})} for m in (*derived, *given)}
+    merged = {m: dict(sorted(t.items(), key=lambda kv: states.index(kv[0])))
+              for m, t in merged.items()}
+    return Domain.from_dict({**names, "mimic": merged}, where=w.source)
+
+
+def _mimic(w: v.Where, raw: Any, motions: tuple[str, ...]) -> dict[str, dict[str, str]]:
+    """``[mimic.MOTION]`` tables as given (checked by Domain); a motion not in ``motions``
+    (when there are any) names the valid ones."""
+    out = {}
+    for m, table in v.table(w, "mimic", raw).items():
+        if motions:
+            v.name(w, "mimic", m, motions, "motion")
+        out[m] = dict(v.table(w, f"mimic.{m}", table))
+    return out
 
 
 def _same_mimic(plain: Domain, derived: Mapping[str, Mapping[str, str]]) -> bool:
