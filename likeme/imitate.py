@@ -24,7 +24,7 @@ reach the goal); ``trajectory`` repeats the motion it saw toward the final state
 
 from __future__ import annotations
 
-from dataclasses import asdict, dataclass
+from dataclasses import asdict, dataclass, replace
 from typing import Any, NamedTuple
 
 from likeme.core import Costs, Decision, Model, Planner, decide
@@ -231,8 +231,9 @@ def _closed_loop(model: Model, robot: Any, *, kind: str, seen: Seen,
     doubts is asked for at once (``perception-uncertain``): the person does what they meant."""
     decision = decide(model, kind=kind, initial=seen.initial, final=seen.final,
                       tau=costs.tau, current=current, seen_sure=not seen.uncertain)
-    goal = decision.goal if costs.horizon == 1 else infer_goal(
-        model, kind=kind, initial=seen.initial, final=seen.final, horizon=costs.horizon)[1]
+    posterior, goal = (decision.goal_posterior, decision.goal) if costs.horizon == 1 else \
+        infer_goal(model, kind=kind, initial=seen.initial, final=seen.final,
+                   horizon=costs.horizon)
     background = start_scene(robot, kind, start, seed=scene)
     now = perceive_state(robot, background)
     how = seen.motion if motion is None else motion
@@ -264,7 +265,23 @@ def _closed_loop(model: Model, robot: Any, *, kind: str, seen: Seen,
                 true_state(robot, OBJECT) if last is None else last.truth,
                 None if last is None else last.outcome)
     steps = p.to_dict()["moves"]
+    if costs.horizon > 1:   # the decision acted on: the plan's first step, H-step posterior
+        episode["decision"] = _acted(model, decision, p.plan, posterior)
     return Episode(**episode, performer=p.performer, outcome=done.outcome, result=done.result,
                    result_true=done.result_true, target=model.domain.goals[goal],
                    success=score(done, intended), steps=tuple(steps), ended=p.ended,
                    plan=p.plan.to_dict())
+
+
+def _acted(model: Model, decision: Decision, plan: Any, posterior: dict[str, float]) -> Decision:
+    """The Decision the robot acted on in a plan over several steps: the plan's goal (from
+    the ``posterior`` over H-step plans), its first step (``action``, ``ask_human``,
+    ``reason``) and ``p_success`` had it acted now; the action posterior given that goal."""
+    d = model.domain
+    k, c, g = (d.index("kind", plan.kind), d.index("state", plan.current),
+               d.index("goal", plan.goal))
+    row = model.goals.action_given_goal_[k, c, g]
+    return replace(decision, goal=plan.goal, goal_posterior=dict(posterior),
+                   action=plan.action, action_posterior=dict(zip(d.actions, row.tolist(),
+                                                                 strict=True)),
+                   p_success=float(plan.p_act), ask_human=bool(plan.ask), reason=plan.reason)

@@ -43,7 +43,7 @@ from likeme.robot import true_state
 from likeme.table_view import Look, TableView, has_camera
 
 __all__ = ["TidyStep", "TidyEpisode", "finish", "first_look", "tidy_scene", "question",
-           "rule_targets", "SOURCES"]
+           "rule_targets", "undoing", "SOURCES"]
 
 #: Where a step's ``seen`` state came from: the camera, the action's report, or the
 #: state the person was asked to put the object in (a robot without a camera).
@@ -115,6 +115,23 @@ def question(post: RulePosterior) -> str | None:
         return None
     other = post.runner_up()
     return f"did you mean {post.rule!r}" + (f" or {other!r}?" if other else "?")
+
+
+def undoing(scene: Scene, targets: Mapping[str, str]) -> list[str]:
+    """Names of the objects the person moved that ``targets`` would move away from where
+    the person put them (undoing a demonstrated move), in scene order."""
+    return [o.name for o in scene.objects
+            if o.moved and targets.get(o.name, o.final) != o.final]
+
+
+def _undo_question(rule: str, scene: Scene, targets: Mapping[str, str],
+                   undo: list[str]) -> str:
+    """"did you mean ...?" before a rule undoes a demonstrated move: the robot never
+    undoes the person's work without asking."""
+    o = next(o for o in scene.objects if o.name == undo[0])
+    more = f" (and {len(undo) - 1} more you moved)" if len(undo) > 1 else ""
+    return (f"did you mean {rule!r}? it would move the {o.name} back from {o.final} to "
+            f"{targets[o.name]}{more}")
 
 
 def _truth(robot: Any, names: Collection[str]) -> dict[str, str] | None:
@@ -241,6 +258,13 @@ def tidy_scene(model: Model, robot: Any, rules: RuleSet, scene: Scene, *,
     current = first_look(view, {o.name: o.final for o in scene.objects})
     tidy = TidyPlanner(model, costs=costs)
     targets = rule_targets(rules, rule, kinds)
+    undo = undoing(scene, targets)
+    if asked is None and undo:   # never undo a demonstrated move without asking
+        asked = _undo_question(rule, scene, targets, undo)
+        if answer is not None:
+            rule = answer(asked, post)
+            rules.index(rule)
+            targets = rule_targets(rules, rule, kinds)
     predicted = tidy.plan(rules, rule, {n: (kinds[n], current[n]) for n in kinds}).p_complete
     asked_for = [n for n in scene.names if n in targets and (
         n in set(doubted) or (n in set(unsure) and current[n] != targets[n]))]

@@ -52,7 +52,7 @@ from likeme.perception.appearance import AppearanceModel
 from likeme.perception.scene_watch import SceneWatch, join_demonstrations, watch_scene
 from likeme.robot import true_state
 from likeme.table_view import TableView, has_camera
-from likeme.tidy_loop import finish, first_look, rule_targets
+from likeme.tidy_loop import finish, first_look, rule_targets, undoing
 
 __all__ = ["TidyCase", "TidyRun", "TIDY_APPROACHES", "tidy_cases", "run_case"]
 
@@ -255,7 +255,9 @@ def run_case(model: Model, robot: Any, rules: RuleSet, case: TidyCase, *,
             post = rule_posterior(rules, scene, outcome=outcome_given_target(
                 model.transitions, horizon=costs.horizon))
             rule = post.rule if post.decisive else case.rule  # asked: the person says
-            helps += not post.decisive
+            targets = rule_targets(rules, rule, kinds)
+            asks = not post.decisive or bool(undoing(scene, targets))  # never undo unasked
+            rule, helps = (case.rule if asks else rule), helps + asks
             correct = post.rule == case.rule
             explaining = _explaining(rules, scene)
             targets = rule_targets(rules, rule, kinds)

@@ -17,11 +17,11 @@ __all__ = ["versus_paper", "gambit_distance"]
 def _gambit_like(model: Model) -> Any:
     """The Gambit robot's transitions when ``model`` speaks its states and actions (in its
     order); else None: rows of another domain have nothing to compare with."""
-    gambit = learn("gambit").transitions
-    dom = model.domain
-    if (dom.states, dom.actions) != (gambit.domain.states, gambit.domain.actions):
+    learned = learn("gambit")
+    dom, theirs = model.domain, learned.domain
+    if (dom.states, dom.actions) != (theirs.states, theirs.actions):
         return None
-    return gambit
+    return learned.transitions
 
 
 def gambit_distance(model: Model) -> dict[str, float]:
