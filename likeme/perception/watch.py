@@ -32,7 +32,7 @@ from typing import Any
 
 import numpy as np
 
-from likeme.core.errors import FrameError
+from likeme.core.errors import CameraError, FrameError
 from likeme.perception.background import Background
 from likeme.perception.frames import Camera, Frame
 from likeme.perception.merge import split_merged, split_touching
@@ -42,7 +42,7 @@ from likeme.perception.segment import Blob, Keep, Segmentation, segment, table_g
 from likeme.perception.skin import SkinModel
 from likeme.perception.state import describe_blobs
 from likeme.perception.track import Tracker
-from likeme.spec import DomainSpec, load_domain
+from likeme.spec import Disc, DomainSpec, load_domain
 
 __all__ = ["ObjectTrack", "Watch", "watch", "recording_background", "LIFT_THRESHOLD",
            "MOVE_THRESHOLD"]
@@ -76,6 +76,7 @@ def watch(frames: Iterable[Frame] | Recording, *, camera: Camera | None = None,
         raise FrameError("watch: camera and background are required for plain frame lists")
     skin = SkinModel.for_camera(camera.extra) if skin is None else skin
     domain = load_domain(None) if domain is None else domain
+    check_table_radius(camera, domain)
     tracker = Tracker(max_objects=camera.max_objects, gate=gate)
     eyes = Eyes()
     skipped: list[tuple[int, str]] = []
@@ -219,3 +220,25 @@ def _where(frames: Any, index: int) -> str:
     if isinstance(frames, Recording):
         return str(frames.paths[index][1])
     return f"frame {index}"
+
+
+#: How far a camera's ``table_radius`` may be from a non-round table's own radius [m]
+#: (a rounding of the written value, no more).
+RADIUS_TOLERANCE = 1e-3
+
+
+def check_table_radius(camera: Camera, domain: DomainSpec) -> None:
+    """CameraError when the camera's ``table_radius`` claims a round table of another size
+    than the domain's table, which is not round: perception takes the table's outline from
+    the domain's ``[table]``, so the radius would mean nothing. (On a round table the domain's
+    disc is the outline too; ``table_radius`` is what a camera without a domain uses.)"""
+    table = domain.table
+    if table is None or isinstance(table.outline, Disc):
+        return
+    if abs(camera.table_radius - table.radius) > RADIUS_TOLERANCE:
+        shape = type(table.outline).__name__.lower()
+        raise CameraError(f"camera: table_radius = {camera.table_radius:g} m describes a round "
+                          f"table, but the domain's table ({domain.source}) is a {shape}, whose "
+                          "outline perception takes from the domain's [table]; set table_radius "
+                          f"to {table.radius:.4g} (its largest distance from the table origin to "
+                          "the edge) or leave the camera's file as likeme writes it")
