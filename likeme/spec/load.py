@@ -30,6 +30,7 @@ from importlib import resources
 from pathlib import Path
 from typing import Any
 
+from likeme.core.costs import Costs
 from likeme.core.domain import MAX_DOMAIN_BYTES, Domain
 from likeme.core.errors import DomainError
 from likeme.core.files import load_toml, read_toml
@@ -86,7 +87,7 @@ def parse_domain(data: Any, *, where: str = "domain", folder: Path | None = None
     domain = _domain(w, d, states, actions, kinds, motions)
     return DomainSpec(domain=domain, table=table, regions=regions, actions=actions,
                       kinds={k: s for k, s in kinds.items() if s is not None}, motions=motions,
-                      costs=dict(v.table(w, "costs", d.get("costs", {}))),
+                      costs=_costs(w, domain, d.get("costs", {})),
                       rules=_rules(w, domain, d.get("rules", {})),
                       horizon=_horizon(w, d.get("horizon")),
                       lay_with=_lay_with(w, d.get("scene", {}), actions),
@@ -250,6 +251,14 @@ def _rules(w: v.Where, domain: Domain, raw: Any) -> dict[str, Any]:
     rules = v.table(w, "rules", raw)
     RuleSet.from_dict(domain, rules, where=w.source)
     return {k: dict(r) if isinstance(r, Mapping) else r for k, r in rules.items()}
+
+
+def _costs(w: v.Where, domain: Domain, raw: Any) -> dict[str, Any]:
+    """The ``[costs]`` table, checked by the one cost parser (likeme.core.costs): an
+    unknown key or action names the valid ones."""
+    costs = dict(v.table(w, "costs", raw))
+    Costs.from_mapping(costs, actions=domain.actions, where=f"{w.source}: costs")
+    return costs
 
 
 def _horizon(w: v.Where, raw: Any) -> int | None:
