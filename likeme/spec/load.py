@@ -30,7 +30,7 @@ from importlib import resources
 from pathlib import Path
 from typing import Any
 
-from likeme.core.costs import Costs
+from likeme.core.costs import COST_KEYS
 from likeme.core.domain import MAX_DOMAIN_BYTES, Domain
 from likeme.core.errors import DomainError
 from likeme.core.files import load_toml, read_toml
@@ -254,10 +254,14 @@ def _rules(w: v.Where, domain: Domain, raw: Any) -> dict[str, Any]:
 
 
 def _costs(w: v.Where, domain: Domain, raw: Any) -> dict[str, Any]:
-    """The ``[costs]`` table, checked by the one cost parser (likeme.core.costs): an
-    unknown key or action names the valid ones."""
+    """The ``[costs]`` table: its keys and ``act``'s action names checked here (the values
+    together, with any command-line flags over them, by likeme.core.costs when used)."""
     costs = dict(v.table(w, "costs", raw))
-    Costs.from_mapping(costs, actions=domain.actions, where=f"{w.source}: costs")
+    v.keys(w, "costs", costs, COST_KEYS)
+    act = costs.get("act")
+    if isinstance(act, Mapping):
+        for a in act:
+            v.name(w, "costs.act", a, domain.actions, "action")
     return costs
 
 

@@ -34,8 +34,8 @@ from likeme.spec import ActionSpec, DomainSpec
 from likeme.world import arm, layout
 from likeme.world.motion import Driver, IKFailed
 
-__all__ = ["SKILLS", "state_of", "SIGMA_XY", "SIGMA_YAW", "SIGMA_TOP", "perceive",
-           "PUSH_PARAMS"]
+__all__ = ["SKILLS", "SKILL_PARAMS", "state_of", "SIGMA_XY", "SIGMA_YAW", "SIGMA_TOP",
+           "perceive", "PUSH_PARAMS"]
 
 SIGMA_XY = 0.010    # [m] perceived centroid noise, per axis
 SIGMA_YAW = 0.10    # [rad] perceived major-axis noise
@@ -212,3 +212,5 @@ def push(drv: Driver, body: int, action: ActionSpec, domain: DomainSpec,
 
 
 SKILLS = {"place": place, "push": push}
+#: The parameters each skill reads from its action's ``params``.
+SKILL_PARAMS: dict[str, tuple[str, ...]] = {"place": (), "push": PUSH_PARAMS}

@@ -58,9 +58,10 @@ def check_domain(domain: DomainSpec) -> dict[str, float]:
         if action.skill not in skills.SKILLS:
             raise DomainError(f"{src}: actions.{name}.skill: the simulator has no skill "
                               f"{action.skill!r}; valid: {', '.join(skills.SKILLS)}")
+        known = skills.SKILL_PARAMS[action.skill]
         for p in action.params:
-            if p not in skills.PUSH_PARAMS or action.skill != "push":
-                valid = ", ".join(skills.PUSH_PARAMS) if action.skill == "push" else "(none)"
+            if p not in known:
+                valid = ", ".join(known) or "(none)"
                 raise DomainError(f"{src}: actions.{name}.params.{p}: unknown parameter of "
                                   f"skill {action.skill!r}; valid: {valid}")
     heights = {}
