@@ -243,9 +243,10 @@ def study_table(result: StudyResult) -> str:
 
 
 def exploration_study(out: Path, records: Sequence[dict[str, Any]], domain: Domain, *,
-                      seeds: int, tau: float) -> tuple[Path, Path, str]:
+                      seeds: int, tau: float, robot: str = "simulator") -> tuple[Path, Path, str]:
     """Run the study on a bank's records; write ``exploration.png`` and ``exploration.md``
-    into ``out``; return their paths and the report's HTML section."""
+    into ``out``; return their paths and the report's HTML section (``robot``: whose
+    trials the bank holds, as the text names it)."""
     import html
 
     from likeme.core.files import write_atomic
@@ -259,7 +260,8 @@ def exploration_study(out: Path, records: Sequence[dict[str, Any]], domain: Doma
                       f"# Exploration study ({seeds} seeds, bank of {bank.per_row} trials per "
                       f"row)\n\n{table}")
     section = ("<h2>Exploration study: uniform vs directed</h2><img src=exploration.png>"
-               f"<p>Both strategies replay a bank of {bank.per_row} simulator trials per row "
+               f"<p>Both strategies replay a bank of {bank.per_row} "
+               f"{html.escape(robot, quote=False)} trials per row "
                f"({seeds} seeds, each drawing the rows' trials in its own order); accuracy "
                "is agreement with the decisions of the model learned from the whole bank."
                f"</p><pre>{html.escape(table)}</pre>")

@@ -180,7 +180,8 @@ def reproduce(*, out: str | Path, model: Model | str | Path | None = None,
     extra = []
     if bank is not None:
         files["exploration"], files["exploration.md"], section = exploration_study(
-            out, bank.records, model.domain, seeds=study_seeds, tau=tau)
+            out, bank.records, model.domain, seeds=study_seeds, tau=tau,
+            robot="simulator" if ran.simulated else ran.robot)
         extra.append(section)
     notes, per_kind = [], None
     if explored is not None:

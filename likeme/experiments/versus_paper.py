@@ -44,7 +44,7 @@ def gambit_distance(model: Model) -> dict[str, float]:
     return out
 
 
-def _largest_rows(model: Model, limit: int = 4) -> str:
+def _largest_rows(model: Model, robot: str, limit: int = 4) -> str:
     """The transition rows where this robot and the Gambit differ most, as a list."""
     gambit = _gambit_like(model)
     if gambit is None:
@@ -66,7 +66,7 @@ def _largest_rows(model: Model, limit: int = 4) -> str:
     def fmt(p: np.ndarray) -> str:
         return ", ".join(f"{s} {v:.1f}" for s, v in zip(dom.states, p, strict=True) if v > 0)
 
-    items = [f"<li>{k}, {a} from {s}: here {fmt(p)}; Gambit {fmt(g)} (distance {tv:.2f})</li>"
+    items = [f"<li>{k}, {a} from {s}: here {fmt(p)}; {robot} {fmt(g)} (distance {tv:.2f})</li>"
              for tv, k, s, a, p, g in rows[:limit] if tv > 0]
     return "<p>Largest differences:</p><ul>" + "".join(items) + "</ul>" if items else ""
 
@@ -83,7 +83,7 @@ def versus_paper(model: Model, paper: PaperTable) -> str:
             f"rows and the {robot}'s, per kind: "
             + (", ".join(f"{k} {v:.3f}" for k, v in distance.items()) or "n/a")
             + ". With 10 trials a row, even two explorations of the same robot differ by up "
-            "to about 0.2 on its uncertain rows.</p>" + _largest_rows(model)
+            "to about 0.2 on its uncertain rows.</p>" + _largest_rows(model, robot)
             + "<p>The goal-based rates follow: where our robot is surer of its best action "
             f"than the {robot} was, predicted goal-based and interactive rates are higher.</p>"
             f"<p class=note>{html.escape(paper.note)}</p>")
