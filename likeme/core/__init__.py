@@ -5,13 +5,7 @@ demonstration, choose the action most likely to reach it, and act or ask the hum
 (the paper's section II, Algorithms 1 and 2).
 """
 
-from likeme.core.act_or_ask import REASONS, act_or_ask, asks
-from likeme.core.batch import BatchDecision
-from likeme.core.costs import Costs
-from likeme.core.datasets import DATASETS, dataset_info, dataset_text
-from likeme.core.decide import Decision, decide
-from likeme.core.domain import Domain
-from likeme.core.errors import (
+from likeme.base.errors import (
     CameraError,
     DataError,
     DomainError,
@@ -21,15 +15,26 @@ from likeme.core.errors import (
     UnknownNameError,
     WorldError,
 )
-from likeme.core.evaluate import APPROACHES, check_mimic, demonstrations, evaluate
-from likeme.core.experience import Experience, count_experiences, read_counts, read_experiences
-from likeme.core.goals import GoalModel
-from likeme.core.inference import check_tau
-from likeme.core.model import Model, learn, load_model
-from likeme.core.plan import PLAN_REASONS, Plan, Planner, Step, plan
-from likeme.core.posterior import check_confidence
-from likeme.core.pursuit import pursuit_likelihood
-from likeme.core.transitions import TransitionModel, check_prior
+from likeme.core.decisions.act_or_ask import REASONS, act_or_ask, asks
+from likeme.core.decisions.batch import BatchDecision
+from likeme.core.decisions.decide import Decision, decide
+from likeme.core.decisions.evaluate import APPROACHES, check_mimic, demonstrations, evaluate
+from likeme.core.decisions.inference import check_tau
+from likeme.core.decisions.pursuit import pursuit_likelihood
+from likeme.core.domain import Domain
+from likeme.core.learning.datasets import DATASETS, dataset_info, dataset_text
+from likeme.core.learning.experience import (
+    Experience,
+    count_experiences,
+    read_counts,
+    read_experiences,
+)
+from likeme.core.learning.goals import GoalModel
+from likeme.core.learning.model import Model, learn, load_model
+from likeme.core.learning.transitions import TransitionModel, check_prior
+from likeme.core.planning.costs import Costs
+from likeme.core.planning.plan import PLAN_REASONS, Plan, Planner, Step, plan
+from likeme.core.uncertainty.posterior import check_confidence
 
 __all__ = [
     "APPROACHES",

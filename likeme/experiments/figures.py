@@ -11,9 +11,9 @@ import numpy as np
 from matplotlib.axes import Axes
 from matplotlib.figure import Figure
 
+from likeme.base.errors import DomainError
+from likeme.base.files import write_atomic
 from likeme.core import Domain, Model, decide, demonstrations
-from likeme.core.errors import DomainError
-from likeme.core.files import write_atomic
 
 __all__ = ["fig5", "fig6", "short_labels", "letters", "aims", "save_figure"]
 

@@ -14,9 +14,9 @@ from dataclasses import dataclass
 from functools import lru_cache
 from importlib import resources
 
+from likeme.base.errors import DataError
+from likeme.base.files import load_toml
 from likeme.core import Domain
-from likeme.core.errors import DataError
-from likeme.core.files import load_toml
 
 __all__ = ["PaperTable", "paper_table", "PAPER_TABLE_FILE"]
 

@@ -50,7 +50,7 @@ class RanOn:
 def robot_label(robot: Callable[[], Any]) -> str:
     """How prose names the robot factory ``robot``: the simulator, a ``--robot
     MODULE:FACTORY``, or a callable's ``module:qualname``."""
-    from likeme.explore import simulated_robot
+    from likeme.loops.explore import simulated_robot
 
     if robot is simulated_robot or getattr(robot, "robot", False) is None:
         return SIMULATOR   # the default factory, or a RobotFactory without --robot

@@ -10,8 +10,8 @@ from collections.abc import Mapping, Sequence
 from pathlib import Path
 from typing import Any
 
+from likeme.base.files import write_atomic
 from likeme.core import Model
-from likeme.core.files import write_atomic
 from likeme.experiments.executed import ExecutedTable
 from likeme.experiments.provenance import RanOn, ran_on
 from likeme.experiments.table1 import APPROACHES

@@ -16,8 +16,8 @@ from typing import Any
 
 import numpy as np
 
+from likeme.base.files import write_atomic
 from likeme.core import Model, evaluate
-from likeme.core.files import write_atomic
 from likeme.experiments.provenance import RanOn
 
 __all__ = ["APPROACHES", "predicted_table", "exploration_trials", "write_table1",

@@ -13,7 +13,7 @@ import pytest
 from likeme.core import Domain, DomainError, check_mimic
 from likeme.experiments import paper_table, reproduce
 from likeme.experiments.figures import letters, short_labels
-from likeme.explore import RobotFactory
+from likeme.loops.explore import RobotFactory
 from likeme.spec import load_domain
 
 LAB = Path(__file__).parents[1] / "domains" / "lab.toml"

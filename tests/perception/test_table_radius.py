@@ -5,7 +5,7 @@ from __future__ import annotations
 
 import pytest
 
-from likeme.core.errors import CameraError
+from likeme.base.errors import CameraError
 from likeme.perception.frames import look_at
 from likeme.perception.watch import check_table_radius
 from likeme.spec import load_domain, parse_domain
