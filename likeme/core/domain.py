@@ -9,11 +9,13 @@ from __future__ import annotations
 
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
+from functools import lru_cache
+from importlib import resources
 from pathlib import Path
 from typing import Any
 
 from likeme.base.errors import DomainError, UnknownNameError
-from likeme.base.files import read_toml
+from likeme.base.files import load_toml, read_toml
 
 __all__ = ["Domain", "MAX_DOMAIN_BYTES"]
 
@@ -21,6 +23,8 @@ __all__ = ["Domain", "MAX_DOMAIN_BYTES"]
 MAX_DOMAIN_BYTES = 1 << 20
 
 _AXES = ("state", "action", "kind", "goal")
+#: The shipped paper domain (inside the ``likeme`` package), whose names default() reads.
+PAPER_FILE = "data/domains/paper.toml"
 #: Keys of a domain file that only ``likeme.spec.load_domain`` reads (geometry, rules...).
 _FULL_KEYS = ("description", "table", "regions", "motions", "costs", "horizon", "rules", "scene")
 
@@ -98,16 +102,12 @@ class Domain:
     def default(cls) -> Domain:
         """The paper's domain: three regions, six actions, three toy objects.
 
-        The built-in definition of the names the shipped ``likeme/data/domains/paper.toml``
-        declares (core reads no files and cannot import ``likeme.spec``);
-        ``tests/spec/test_load.py`` pins the two equal. No code tests these names."""
-        return cls(
-            states=("left", "right", "off_table"),
-            actions=("place_left", "place_right", "place_off_table",
-                     "push_left", "push_right", "push_off_table"),
-            kinds=("pear", "lemon", "chicken"),
-            start_states=("left", "right"),
-        )
+        The names the shipped ``likeme/data/domains/paper.toml`` declares (its ``states``,
+        ``start_states`` and the keys of its ``[actions]`` and ``[kinds]`` tables; the rest
+        of that file is ``likeme.spec.load_domain``'s); ``tests/spec/test_load.py`` pins
+        the two equal. No code tests these names."""
+        states, actions, kinds, starts = _paper_names()
+        return cls(states=states, actions=actions, kinds=kinds, start_states=starts)
 
     @classmethod
     def from_dict(cls, d: Any, *, where: str = "domain") -> Domain:
@@ -212,3 +212,13 @@ class Domain:
     def shape(self) -> tuple[int, int, int, int]:
         """Shape of a counts array: ``(n_kinds, n_states, n_actions, n_states)``."""
         return (len(self.kinds), len(self.states), len(self.actions), len(self.states))
+
+
+@lru_cache(maxsize=1)
+def _paper_names() -> tuple[tuple[str, ...], ...]:
+    """(states, actions, kinds, start_states) of the shipped paper domain, read once (a
+    constant file of the installed package)."""
+    text = resources.files("likeme").joinpath(PAPER_FILE).read_text("utf-8")
+    d = load_toml(text, where=PAPER_FILE, error=DomainError)
+    return (tuple(d["states"]), tuple(d["actions"]), tuple(d["kinds"]),
+            tuple(d["start_states"]))
