@@ -41,9 +41,13 @@ def check_executor_flags(args: argparse.Namespace) -> int:
     """``--workers``, checked: 1..the CPUs of this machine for local workers and a private
     Ray instance (any number with ``--oversubscribe``, up to MAX_WORKERS); a Ray
     cluster's own CPUs bound it when it is joined. A DataError naming the flag."""
+    from likeme.base.errors import DataError
     from likeme.base.limits import MAX_WORKERS, check_count_flag, check_workers, usable_cpus
 
     workers = check_count_flag(args.workers, flag="--workers", limit=MAX_WORKERS)
+    if args.address is not None and not args.address.strip():
+        raise DataError(f"--address must be HOST:PORT, ray://HOST:PORT or auto, got "
+                        f"{args.address!r}")
     joined = args.executor == "ray" and (args.address or os.environ.get("RAY_ADDRESS"))
     if not joined:
         check_workers(workers, cpus=usable_cpus(), oversubscribe=args.oversubscribe)

@@ -85,7 +85,8 @@ def parse_domain(data: Any, *, where: str = "domain", folder: Path | None = None
                       rules=_rules(w, domain, d.get("rules", {})),
                       horizon=_horizon(w, d.get("horizon")),
                       lay_with=_lay_with(w, d.get("scene", {}), actions),
-                      description=str(d.get("description", "")), source=where)
+                      description=_description(w, d.get("description", "")),
+                      source=where)
 
 
 def _states(w: v.Where, d: Mapping[str, Any]) -> tuple[str, ...]:
@@ -161,6 +162,13 @@ def _geometry(w: v.Where, d: Mapping[str, Any], states: tuple[str, ...]):
         if "centre" in raw[s]:
             check_centre(w, s, regions[s])
     return table, regions
+
+
+def _description(w: v.Where, raw: Any) -> str:
+    """The file's one-line description: a string (a table or a number is refused)."""
+    if not isinstance(raw, str):
+        raise w.error("description", f"must be a string, got {raw!r}")
+    return raw
 
 
 def _paper_states() -> tuple[str, ...]:

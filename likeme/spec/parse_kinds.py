@@ -18,10 +18,15 @@ from likeme.spec import values as v
 from likeme.spec.builtin import BUILTIN_KINDS
 from likeme.spec.kinds import PRIMITIVES, KindSpec, Primitive
 
-__all__ = ["parse_kind", "MAX_ASSET_BYTES", "MAX_GEOMS"]
+__all__ = ["parse_kind", "MAX_ASSET_BYTES", "MAX_GEOMS", "GEOM_SIZE_RANGE", "MASS_RANGE"]
 
 MAX_ASSET_BYTES = 50 * 1024 * 1024  # [bytes] largest MJCF or mesh file a kind may name
 MAX_GEOMS = 64                       # most primitives in one kind
+#: Range of a primitive's sizes (half-extents, radii) [m]: below 0.1 mm MuJoCo's inertia
+#: and collision computations break down; above 2 m it is no object for a tabletop.
+GEOM_SIZE_RANGE = (1e-4, 2.0)
+#: Range of a kind's mass [kg]: a gram to a hundred kilograms keeps the simulation stable.
+MASS_RANGE = (1e-3, 100.0)
 _KEYS = ("builtin", "geoms", "mjcf", "mesh", "mesh_scale", "mass", "rgba", "friction",
          "condim", "friction_scale", "mass_scale")
 _GEOM_KEYS = ("type", "size", "pos", "friction")
@@ -53,6 +58,9 @@ def parse_kind(where: v.Where, kind: str, raw: Any, folder: Path | None) -> Kind
                                         positive=True)
     if "mass" in d:
         fields["mass"] = v.number(where, f"{key}.mass", d["mass"], positive=True)
+        if not MASS_RANGE[0] <= fields["mass"] <= MASS_RANGE[1]:
+            raise where.error(f"{key}.mass", f"must be in {MASS_RANGE[0]:g}..{MASS_RANGE[1]:g} "
+                                             f"kg, got {d['mass']!r}")
     if "rgba" in d:
         rgba = v.vector(where, f"{key}.rgba", d["rgba"], (3, 4))
         if not all(0.0 <= c <= 1.0 for c in rgba):
@@ -61,6 +69,9 @@ def parse_kind(where: v.Where, kind: str, raw: Any, folder: Path | None) -> Kind
     if "friction" in d:
         fields["friction"] = v.vector(where, f"{key}.friction", d["friction"], 3, positive=True)
     if "condim" in d:
+        if isinstance(d["condim"], bool):
+            raise where.error(f"{key}.condim", f"unknown condim {d['condim']!r}; valid: 1, 3, "
+                                               "4, 6")
         fields["condim"] = int(v.name(where, f"{key}.condim", d["condim"], (1, 3, 4, 6),
                                       "condim"))
     for scale in ("friction_scale", "mass_scale"):
@@ -82,6 +93,9 @@ def _geoms(where: v.Where, key: str, raw: Any) -> tuple[Primitive, ...]:
         v.keys(where, k, g, _GEOM_KEYS, ("type", "size"))
         t = v.name(where, f"{k}.type", g["type"], PRIMITIVES, "primitive")
         size = v.vector(where, f"{k}.size", g["size"], PRIMITIVES[t], positive=True)
+        if not all(GEOM_SIZE_RANGE[0] <= x <= GEOM_SIZE_RANGE[1] for x in size):
+            raise where.error(f"{k}.size", f"every size must be in {GEOM_SIZE_RANGE[0]:g}.."
+                                           f"{GEOM_SIZE_RANGE[1]:g} m, got {g['size']!r}")
         pos = v.vector(where, f"{k}.pos", g.get("pos", [0.0, 0.0, 0.0]), 3)
         friction = (v.vector(where, f"{k}.friction", g["friction"], 3, positive=True)
                     if "friction" in g else None)

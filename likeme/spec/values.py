@@ -90,5 +90,6 @@ def text(where: Where, key: str, value: Any) -> str:
 def name(where: Where, key: str, value: Any, valid: Iterable[str], what: str) -> str:
     valid = tuple(valid)
     if value not in valid:
-        raise where.error(key, f"unknown {what} {value!r}; valid: {', '.join(valid) or '(none)'}")
+        raise where.error(key, f"unknown {what} {value!r}; valid: "
+                                f"{', '.join(map(str, valid)) or '(none)'}")
     return value

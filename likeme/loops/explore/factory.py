@@ -36,6 +36,10 @@ def load_factory(text: str) -> Any:
         mod = importlib.import_module(module)
     except ImportError as exc:
         raise DataError(f"--robot {text}: cannot import {module!r} ({exc})") from None
+    except SystemExit as exc:  # the module ran as a script: never exit 0 having done nothing
+        raise DataError(f"--robot {text}: importing {module!r} called sys.exit({exc.code!r}); "
+                        "a robot module defines its factory and runs nothing on import "
+                        "(guard scripts with if __name__ == '__main__')") from None
     factory = getattr(mod, name, None)
     if not callable(factory):
         found = "nothing" if factory is None else type(factory).__name__
