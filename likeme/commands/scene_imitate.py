@@ -26,6 +26,8 @@ def imitate_scene(model: Model, robot: Any, scene_path: str, *, raw_rules: Any,
 
     scene = Scene.read(scene_path, model.domain)
     looks = None if appearance is None else read_appearance(appearance)
+    if looks is not None:
+        looks.check_kinds(model.domain.kinds, where=str(appearance))
     missing = [o.kind for o in scene.objects if looks is not None and o.kind not in looks.kinds]
     if missing:
         raise DataError(f"{appearance}: no appearance of kind {missing[0]!r} (the file has "

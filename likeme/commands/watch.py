@@ -45,6 +45,8 @@ def run(args: argparse.Namespace) -> int:
     rec = load_recording(args.folder)
     bg = recording_background(rec, tolerance_mm=args.tolerance_mm)
     looks = None if args.appearance is None else read_appearance(args.appearance)
+    if looks is not None:
+        looks.check_kinds(domain_spec(args).domain.kinds, where=args.appearance)
     scene = watch_scene(rec, appearance=looks, background=bg, lift_threshold=args.lift,
                         domain=domain_spec(args))
     result = scene.watch

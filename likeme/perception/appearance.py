@@ -24,6 +24,7 @@ import numpy as np
 
 from likeme.base.errors import DataError, UnknownNameError
 from likeme.base.files import load_json, read_bounded
+from likeme.base.limits import duplicates
 from likeme.perception.frames import Frame
 from likeme.perception.segment import Blob
 from likeme.perception.state import Detection
@@ -126,7 +127,8 @@ class AppearanceModel:
             means = np.asarray(d["means"], dtype=float)
             stds = np.asarray(d["stds"], dtype=float)
             counts = np.asarray(d["counts"], dtype=np.int64)
-            model = cls(kinds=kinds, min_p=float(d.get("min_p", DEFAULT_MIN_P)))
+            min_p = d.get("min_p", DEFAULT_MIN_P)
+            model = cls(kinds=kinds, min_p=min_p if isinstance(min_p, bool) else float(min_p))
         except (KeyError, TypeError, ValueError) as exc:
             raise DataError(f"{where}: not an appearance model ({exc})") from None
         shape = (len(kinds), len(FEATURES))
@@ -135,8 +137,37 @@ class AppearanceModel:
                 or not np.isfinite(means).all() or not (stds > 0).all()):
             raise DataError(f"{where}: appearance tables must be {shape} over features "
                             f"{', '.join(FEATURES)} with positive deviations")
+        _check_values(model, stds, counts, where)
         model.means_, model.stds_, model.counts_ = means, stds, counts
         return model
+
+    def check_kinds(self, kinds: Sequence[str], *, where: str) -> None:
+        """DataError naming ``where`` unless every kind of the model is one of ``kinds``
+        (the domain's): the model's guesses must be names the domain knows."""
+        unknown = [k for k in self.kinds if k not in kinds]
+        if unknown:
+            raise DataError(f"{where}: appearance of kind {unknown[0]!r}, which the domain "
+                            f"does not have (kinds: {', '.join(kinds)}); fit it in this domain")
+
+
+def _check_values(model: AppearanceModel, stds: np.ndarray, counts: np.ndarray,
+                  where: str) -> None:
+    """The scalar checks of a model read from a file: min_p a probability, kinds distinct,
+    deviations at least MIN_STD (a smaller one, e.g. 1e-320, would make every z-score
+    overflow), every kind with a sample."""
+    if isinstance(model.min_p, bool) or not 0.0 <= model.min_p <= 1.0:
+        raise DataError(f"{where}: min_p must be a probability in 0..1, got {model.min_p!r}")
+    dup = duplicates(model.kinds)
+    if dup or not all(model.kinds):
+        raise DataError(f"{where}: kinds must be distinct names, got {list(model.kinds)!r}")
+    low = ~np.isfinite(stds) | (stds < MIN_STD * (1 - 1e-9))
+    if low.any():
+        j, f = np.argwhere(low)[0]
+        raise DataError(f"{where}: stds of kind {model.kinds[j]!r}, feature {FEATURES[f]!r} "
+                        f"is {stds[j, f]!r}; at least {MIN_STD[f]:g} (and finite)")
+    if (counts < 1).any():
+        raise DataError(f"{where}: counts must be >= 1 (a kind without samples has no "
+                        f"appearance), got {counts.tolist()}")
 
 
 def _kind(kinds: tuple[str, ...], name: str) -> int:
