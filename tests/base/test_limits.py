@@ -115,3 +115,13 @@ def test_every_prior_in_range_is_accepted(prior):
 def test_costs_that_could_overflow_are_refused(key):
     with pytest.raises(DataError, match=rf"costs\.{key} must be a number in 0\.\."):
         Costs.from_mapping({key: 1e308})
+
+
+def test_rule_sets_are_bounded_in_size_and_weight():
+    from likeme.core.tidying.rules import RuleSet
+
+    domain = Domain.default()
+    with pytest.raises(DomainError, match=r"rules\.r\.prior must be a positive number up to"):
+        RuleSet.from_dict(domain, {"r": {"target": "left", "prior": 1e308}})
+    with pytest.raises(DomainError, match=r"10001 rules, more than the limit of 10000"):
+        RuleSet.from_dict(domain, {f"r{i}": {} for i in range(10_001)})

@@ -27,6 +27,7 @@ from typing import Any
 import numpy as np
 
 from likeme.base.errors import DomainError, UnknownNameError
+from likeme.base.limits import MAX_PRIOR, MAX_RULES, check_size
 from likeme.core.domain import Domain
 
 __all__ = ["RuleSet", "UNCOVERED", "DEFAULT_THRESHOLD", "DEFAULT_P_ACT", "DEFAULT_P_STRAY"]
@@ -129,6 +130,8 @@ class RuleSet:
             if not isinstance(v, Mapping):
                 raise DomainError(f"{where}: rules.{k} is neither a rule table nor one of "
                                   f"the settings {', '.join(_SETTINGS)}")
+        check_size(len(raw), limit=MAX_RULES, what="rules", where=f"{where}: rules",
+                   error=DomainError)
         if not raw:
             base = cls.from_goals(domain)
             return cls._frozen(domain, base.names, base.targets, base.prior, settings, where)
@@ -139,9 +142,9 @@ class RuleSet:
         weights = [raw[name].get("prior", 1.0) for name in raw]
         for name, w in zip(raw, weights, strict=True):
             if not (isinstance(w, int | float) and not isinstance(w, bool)
-                    and math.isfinite(w) and w > 0):
-                raise DomainError(f"{where}: rules.{name}.prior must be a positive number, "
-                                  f"got {w!r}")
+                    and math.isfinite(w) and 0 < w <= MAX_PRIOR):
+                raise DomainError(f"{where}: rules.{name}.prior must be a positive number "
+                                  f"up to {MAX_PRIOR:.0f}, got {w!r}")
         prior = np.asarray(weights, dtype=float)
         return cls._frozen(domain, tuple(raw), np.asarray(rows, dtype=np.int64),
                            prior / prior.sum(), settings, where)
