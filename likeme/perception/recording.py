@@ -28,6 +28,7 @@ import numpy as np
 
 from likeme.base.errors import FrameError, os_error_text
 from likeme.base.files import make_folder, read_bounded, write_atomic
+from likeme.base.quiet import native_stderr
 from likeme.perception.frames import MAX_PIXELS, MAX_SIDE, Camera, Frame, validate_frame
 
 __all__ = ["Recording", "load_recording", "save_recording", "read_frame", "write_frame",
@@ -232,7 +233,8 @@ def _read_png(path: Path, camera: Camera | None = None) -> np.ndarray:
     problem = _png_chunks_problem(data)
     if problem:
         raise FrameError(f"{path}: damaged PNG ({problem})")
-    img = cv2.imdecode(np.frombuffer(data, np.uint8), cv2.IMREAD_UNCHANGED)
+    with native_stderr():  # libpng's warnings (e.g. a bad colour profile) are not ours
+        img = cv2.imdecode(np.frombuffer(data, np.uint8), cv2.IMREAD_UNCHANGED)
     if img is None:
         raise FrameError(f"{path}: not a readable PNG image")
     if img.shape[:2] != (height, width):

@@ -24,6 +24,7 @@ import numpy as np
 from likeme.spec import Disc, DomainSpec, Rectangle
 from likeme.spec.boundaries import boundary_segments
 from likeme.world import arm, camera, human, layout, objects
+from likeme.world.quiet import quiet_mujoco
 
 __all__ = ["scene_mjcf", "build_model", "TIMESTEP", "GROUP_COLLISION"]
 
@@ -147,6 +148,7 @@ def build_model(items: Sequence[tuple[str, str]], domain: DomainSpec) -> mujoco.
     ``implicitfast`` integrates gyroscopic forces explicitly, which pumps energy into a
     tumbling asymmetric body until it diverges; an isotropic body has none.
     """
+    quiet_mujoco()
     model = mujoco.MjModel.from_xml_string(scene_mjcf(items, domain))
     for name, _ in items:
         body = model.body(name).id
