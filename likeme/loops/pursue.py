@@ -17,6 +17,7 @@ from typing import Any
 from likeme.core import Costs, Plan, Planner
 from likeme.loops.trial import OBJECT, perceive_state
 from likeme.perception import Background
+from likeme.robot.boundary import checked
 
 __all__ = ["Move", "Pursuit", "pursue", "ENDINGS"]
 
@@ -65,6 +66,7 @@ def pursue(robot: Any, planner: Planner, *, kind: str, goal: str, costs: Costs,
 
     ``human(state, target)`` asks the human to move the object from ``state`` to
     ``target``; ``truth()`` is the robot's ground truth for the object (or None)."""
+    robot = checked(robot)
     d = planner.domain
     k, g = d.index("kind", kind), d.index("goal", goal)
     first = planner.plan(kind=kind, current=current, goal=goal, costs=costs)

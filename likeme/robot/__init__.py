@@ -14,12 +14,16 @@ from likeme.robot.protocol import (
     REASONS,
     Demonstrator,
     GroundTruth,
+    GroundTruthPosition,
     Outcome,
+    ParameterisedRobot,
     Robot,
     check_model_domain,
     first_difference,
+    true_position,
     true_state,
 )
 
 __all__ = ["Outcome", "Robot", "Demonstrator", "GroundTruth", "REASONS", "true_state",
-           "check_model_domain", "first_difference"]
+           "check_model_domain", "first_difference", "ParameterisedRobot",
+           "GroundTruthPosition", "true_position"]

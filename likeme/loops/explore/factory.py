@@ -16,10 +16,14 @@ import sys
 from pathlib import Path
 from typing import Any
 
-from likeme.base.errors import DataError, DomainError
+from likeme.base.errors import DataError, DomainError, LikemeError, RobotError
 from likeme.robot import Robot
+from likeme.robot.boundary import CheckedRobot, checked
 
 __all__ = ["RobotFactory", "load_factory"]
+
+#: What a factory's product must have before it is a robot at all.
+_MEMBERS = ("domain", "camera", "reset", "act", "observe", "observe_background")
 
 
 def load_factory(text: str) -> Any:
@@ -49,15 +53,21 @@ def load_factory(text: str) -> Any:
 
 
 class RobotFactory:
-    """``RobotFactory(robot=None, domain=None)()`` builds a robot.
+    """``RobotFactory(robot=None, domain=None, arm=None)()`` builds a robot.
 
     robot: ``MODULE:FACTORY`` or None (the simulator, ``likeme.world.Tabletop``).
     domain: a domain file, or None (the robot's own; the simulator's is the paper's).
+    arm: the simulator's arm (``likeme.world.arms``; None: the domain's, else the default).
     """
 
-    def __init__(self, robot: str | None = None, *, domain: str | Path | None = None) -> None:
+    def __init__(self, robot: str | None = None, *, domain: str | Path | None = None,
+                 arm: str | None = None) -> None:
+        if arm is not None and robot is not None:
+            raise DataError(f"--arm {arm}: chooses the simulator's arm; --robot {robot} "
+                            "builds its own robot (give one of the two)")
         self.robot = robot
         self.domain = None if domain is None else str(domain)
+        self.arm = arm
         self._spec: Any = None
 
     def _callable(self) -> Any:
@@ -67,27 +77,50 @@ class RobotFactory:
             return Tabletop
         return load_factory(self.robot)
 
-    def _build(self) -> Robot:
+    @property
+    def name(self) -> str:
+        """The factory as errors name it: ``MODULE:FACTORY`` (the simulator's too)."""
+        return self.robot or "likeme.world:Tabletop"
+
+    def _build(self) -> CheckedRobot:
         make = self._callable()
-        if self.domain is None:
-            return make()
+        kwargs: dict[str, Any] = {} if self.domain is None else {"domain": self.domain}
+        if self.arm is not None:  # the simulator's arm: Tabletop(domain=..., arm=...)
+            kwargs = {"domain": self.domain, "arm": self.arm}
+        elif kwargs:
+            try:
+                inspect.signature(make).bind(**kwargs)
+            except TypeError:
+                raise DataError(f"--robot {self.robot}: the factory takes no domain= keyword, "
+                                f"and --domain {self.domain} needs one (FACTORY(domain=FILE))"
+                                ) from None
+            except ValueError:  # a builtin without a signature: just call it
+                pass
+        call = "FACTORY(" + ", ".join(f"{k}=..." for k in kwargs) + ")"
         try:
-            inspect.signature(make).bind(domain=self.domain)
-        except TypeError:
-            raise DataError(f"--robot {self.robot}: the factory takes no domain= keyword, and "
-                            f"--domain {self.domain} needs one (FACTORY(domain=FILE))") from None
-        except ValueError:  # a builtin without a signature: just call it
-            pass
-        return make(domain=self.domain)
+            robot = make(**kwargs)
+        except LikemeError:
+            raise
+        except Exception as exc:  # noqa: BLE001 - whatever a factory raises is its error
+            text = " ".join(str(exc).split()) or "(no message)"
+            raise RobotError(f"robot {self.name}: building it ({call}) raised "
+                             f"{type(exc).__name__}: {text}") from None
+        missing = [m for m in _MEMBERS if not hasattr(robot, m)]
+        if missing:
+            raise RobotError(f"robot {self.name}: {call} returned a {type(robot).__name__} "
+                             f"without {', '.join(missing)} (a Robot has "
+                             f"{', '.join(_MEMBERS)})")
+        return checked(robot, name=self.name)
 
     def __call__(self) -> Robot:
         robot = self._build()
-        spec = getattr(robot, "domain", None)
-        if self.domain is not None and getattr(spec, "digest", None) != self.spec().digest:
+        spec = robot.domain
+        if ((self.domain is not None or self.arm is not None)
+                and getattr(spec, "digest", None) != self.spec().digest):
             raise DomainError(f"--robot {self.robot}: the robot built with domain="
                               f"{self.domain} speaks another domain "
                               f"({getattr(spec, 'source', spec)!r})")
-        return robot
+        return robot  # type: ignore[return-value]  # a CheckedRobot is a Robot
 
     def spec(self) -> Any:
         """The DomainSpec the robots speak (a robot without --domain is built once to ask)."""
@@ -95,7 +128,9 @@ class RobotFactory:
             from likeme.spec import load_domain
 
             if self.domain is not None or self.robot is None:
-                self._spec = load_domain(self.domain)
+                from likeme.world.arms import with_arm
+
+                self._spec = with_arm(load_domain(self.domain), self.arm)
             else:
                 robot = self._build()
                 self._spec = robot.domain
@@ -105,7 +140,10 @@ class RobotFactory:
         return self._spec
 
     def __getstate__(self) -> dict[str, Any]:
-        return {"robot": self.robot, "domain": self.domain, "_spec": None}
+        return {"robot": self.robot, "domain": self.domain, "arm": self.arm, "_spec": None}
+
+    def __setstate__(self, state: dict[str, Any]) -> None:
+        self.__dict__.update({"arm": None, **state})
 
     def __repr__(self) -> str:
-        return f"RobotFactory(robot={self.robot!r}, domain={self.domain!r})"
+        return f"RobotFactory(robot={self.robot!r}, domain={self.domain!r}, arm={self.arm!r})"
