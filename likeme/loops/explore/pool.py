@@ -28,6 +28,9 @@ from likeme.robot.boundary import checked
 
 __all__ = ["RobotPool"]
 
+#: How long a worker told to stop may take before it is killed [s].
+STOP_TIMEOUT_S = 5.0
+
 _ROBOT: Any = None
 #: Why this worker has no robot (its factory raised): every task it is given raises it.
 _BUILD_ERROR: LikemeError | None = None
@@ -126,8 +129,26 @@ class RobotPool:
             close()
         self._robot = None
 
+    def stop_now(self) -> None:
+        """Stop the workers at once, whatever they are doing (Ctrl-C or an error: a robot
+        that hangs must not hold the run): terminated, then killed after STOP_TIMEOUT_S."""
+        executor, self._executor = self._executor, None
+        if executor is None:
+            return
+        workers = list((getattr(executor, "_processes", None) or {}).values())
+        for proc in workers:
+            proc.terminate()
+        executor.shutdown(wait=False, cancel_futures=True)
+        for proc in workers:
+            proc.join(STOP_TIMEOUT_S)
+            if proc.is_alive():
+                proc.kill()
+                proc.join(STOP_TIMEOUT_S)
+
     def __enter__(self) -> RobotPool:
         return self
 
-    def __exit__(self, *exc: object) -> None:
+    def __exit__(self, exc_type: object, *exc: object) -> None:
+        if exc_type is not None:
+            self.stop_now()
         self.close()
