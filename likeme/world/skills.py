@@ -35,7 +35,7 @@ from likeme.world import arm, layout
 from likeme.world.motion import Driver, IKFailed
 
 __all__ = ["SKILLS", "state_of", "SIGMA_XY", "SIGMA_YAW", "SIGMA_TOP", "perceive",
-           "PUSH_PARAMS"]
+           "PUSH_PARAMS", "PLACE_AT", "PUSH_ALONG"]
 
 SIGMA_XY = 0.010    # [m] perceived centroid noise, per axis
 SIGMA_YAW = 0.10    # [rad] perceived major-axis noise
@@ -52,6 +52,10 @@ BELOW_TABLE = -0.02  # [m] a centre of mass lower than this has fallen off the t
 LATERAL_LIMIT = 0.35  # [m] a push across a boundary stays within this of the table's axis
 OFF_EDGE = 0.12     # [m] a push off the table aims this far beyond the edge
 PUSH_PARAMS = ("stop_on_change", "overshoot")
+#: The parameterised forms (an action without a target, ``likeme.continuous``): a place
+#: *at* a point and a push *along* a heading [rad] *for* a distance [m].
+PLACE_AT = ("x", "y")
+PUSH_ALONG = ("heading", "distance")
 
 
 def state_of(data, body: int, domain: DomainSpec) -> str:
@@ -102,7 +106,7 @@ def _home(drv: Driver) -> None:
 def place(drv: Driver, body: int, action: ActionSpec, domain: DomainSpec,
           rng: np.random.Generator) -> str | None:
     model, data = drv.model, drv.data
-    region = domain.regions[action.target]
+    region = None if action.target is None else domain.regions[action.target]
     centre, major, top = perceive(model, data, body, rng)
     if not _reachable(domain, centre):
         return "ik_failed"
@@ -122,12 +126,13 @@ def place(drv: Driver, body: int, action: ActionSpec, domain: DomainSpec,
             drv.gripper(arm.MAX_OPENING)
             drv.wait(0.2)
             return _retreat(drv, "not_lifted")
-        goal = np.asarray(region.centre, dtype=float)
+        goal = np.asarray(region.centre if region is not None else
+                          [action.params[p] for p in PLACE_AT], dtype=float)
         lost = drv.move_line(np.array([*goal, CARRY_Z]), yaw, CARRY_SPEED,
                              stop=lambda: not _held(drv, body))
         if lost:
             return _retreat(drv, "dropped")
-        if region.on_table:
+        if region.on_table if region is not None else domain.table.contains(goal):
             bottom = _corners(model, data, body)[:, 2].min()
             grip_z = drv.grip_position()[2]
             drv.move_line(np.array([*goal, max(grip_z - bottom + 0.01, PUSH_Z)]), yaw, SPEED)
@@ -162,10 +167,14 @@ def _current_yaw(drv: Driver) -> float:
 def push(drv: Driver, body: int, action: ActionSpec, domain: DomainSpec,
          rng: np.random.Generator) -> str | None:
     model, data = drv.model, drv.data
-    region = domain.regions[action.target]
     centre, _, _ = perceive(model, data, body, rng)
     if not _reachable(domain, centre):
         return "ik_failed"
+    if action.target is None:   # along a heading for a distance
+        h, dist = (float(action.params[p]) for p in PUSH_ALONG)
+        return _push_to(drv, body, domain, centre, centre + dist * np.array(
+            [np.cos(h), np.sin(h)]), on_table=True, stop=False, extra=0.0)
+    region = domain.regions[action.target]
     start_state = state_of(data, body, domain)
     if not region.on_table:  # straight out over the edge
         d = domain.regions[domain.state_of(centre)].outward(centre)
@@ -174,6 +183,18 @@ def push(drv: Driver, body: int, action: ActionSpec, domain: DomainSpec,
         goal = np.asarray(region.centre, dtype=float)
     else:  # across the boundary, perpendicular to it (paper III-D)
         goal = region.aim(centre, lateral_limit=LATERAL_LIMIT)
+    stop = action.target != start_state and bool(action.param("stop_on_change", True))
+    extra = float(action.param("overshoot", PUSH_EXTRA))
+    return _push_to(drv, body, domain, centre, goal, on_table=region.on_table, stop=stop,
+                    extra=extra)
+
+
+def _push_to(drv: Driver, body: int, domain: DomainSpec, centre: np.ndarray,
+             goal: np.ndarray, *, on_table: bool, stop: bool, extra: float) -> str | None:
+    """Push the object at ``centre`` toward ``goal``; ``stop``: once its state changed
+    (then ``extra`` [m] further)."""
+    model, data = drv.model, drv.data
+    start_state = state_of(data, body, domain)
     delta = goal - centre
     if np.linalg.norm(delta) < 0.03:
         return None
@@ -182,14 +203,12 @@ def push(drv: Driver, body: int, action: ActionSpec, domain: DomainSpec,
     reach_back = float(np.max((corners - centre) @ -d))
     # how far the pusher's front is ahead of the grip site [m]: pad half-width when turned,
     # else pad thickness plus the rounded knuckle
-    front = 0.01 + arm.KNUCKLE if region.on_table else 0.03
+    front = 0.01 + arm.KNUCKLE if on_table else 0.03
     start = centre - d * (reach_back + front + PUSH_GAP)
     end = goal - d * 0.01
     # Pads face the push into an on-table region; turned parallel to the boundary for off
     # the table (paper III-D), which pushes with the fingers' narrow side.
-    turn = 0.0 if region.on_table else np.pi / 2
-    stop = action.target != start_state and bool(action.param("stop_on_change", True))
-    extra = float(action.param("overshoot", PUSH_EXTRA))
+    turn = 0.0 if on_table else np.pi / 2
     yaw = _wrist_yaw(float(np.arctan2(d[1], d[0])) + turn, start)
 
     def changed() -> bool:

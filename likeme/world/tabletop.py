@@ -33,7 +33,8 @@ import numpy as np
 from likeme.base.errors import DomainError, UnknownNameError, WorldError
 from likeme.perception.frames import Camera, Frame
 from likeme.robot import Outcome
-from likeme.spec import DomainSpec, load_domain
+from likeme.spec import ActionSpec, DomainSpec, load_domain
+from likeme.spec.params import check_params
 from likeme.world import arm, layout, objects, scene, skills
 from likeme.world.motion import Driver, Unstable
 
@@ -143,7 +144,29 @@ class Tabletop:
             raise UnknownNameError("object", name, list(self._kinds), where="act")
         if action not in self.domain.actions:
             raise UnknownNameError("action", action, self.domain.domain.actions, where="act")
+        return self._perform(name, self.domain.actions[action])
+
+    def act_with(self, name: str, action: str, params: Mapping[str, float]) -> Outcome:
+        """Perform the parameterised ``action`` (``[actions.NAME] ranges``: a place at
+        ``x, y``, a push along ``heading`` for ``distance``) with ``params``."""
+        if self.data is None:
+            raise WorldError("act_with: call reset() first")
+        if name not in self._kinds:
+            raise UnknownNameError("object", name, list(self._kinds), where="act_with")
+        valid = [a for a, s in self.domain.actions.items() if s.ranges]
+        if action not in valid:
+            raise UnknownNameError("parameterised action", action, valid, where="act_with")
         spec = self.domain.actions[action]
+        check_params("act_with", action, spec.ranges, dict(params))
+        return self._perform(name, ActionSpec(skill=spec.skill, target=None,
+                                              params={**spec.params, **params}))
+
+    def position(self, name: str) -> tuple[float, float]:
+        """The true (x, y) of object ``name``'s centre of mass [m]."""
+        x, y = self.data.xipos[self.model.body(name).id][:2]
+        return float(x), float(y)
+
+    def _perform(self, name: str, spec: ActionSpec) -> Outcome:
         skill = skills.SKILLS[spec.skill]
         body = self.model.body(name).id
         drv = self._driver()

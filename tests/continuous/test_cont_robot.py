@@ -50,3 +50,20 @@ class _Careless(ScriptedRobot):
 def test_the_check_has_teeth(spec) -> None:
     with pytest.raises(ConformanceError, match="outside its range .* was performed"):
         check_parameterised(_Careless(domain=spec))
+
+
+@pytest.mark.slow
+def test_the_simulator_conforms_and_places_at_a_point(spec) -> None:
+    from likeme.world import Tabletop
+    table = Tabletop(domain=spec)
+    try:
+        check_parameterised(table)
+        done = []
+        for seed in range(4):
+            table.reset({"object": ("lemon", "left")}, seed=seed)
+            if table.act_with("object", "place_at", {"x": 0.1, "y": -0.2}).completed:
+                done.append(table.position("object"))
+        assert done, "no place completed in 4 seeded tries"
+        assert max(np.hypot(x - 0.1, y + 0.2) for x, y in done) < 0.05
+    finally:
+        table.close()
