@@ -97,7 +97,7 @@ def _window_sd(actions, start, end, explain, tolerance) -> float:
             if box is None:
                 continue
             u, vol = bx.sample(box, 2)
-            pred = m.predict(start, bx.theta(m, u))
+            pred = m.predict(start, bx.theta(m, u), [k])
             w = _lik(m, pred, k, end) * vol
             if w.sum() > best:
                 best, out = float(w.sum()), float(w @ bx.sd(pred)[:, k] / w.sum())
@@ -132,14 +132,14 @@ def infer_place(model: ContinuousModel, *, kind: str, start: np.ndarray, end: np
             if reaching[k2] is None:
                 continue
             u, vol = bx.sample(reaching[k2], 3)
-            den += bin_masses(m.predict(start, bx.theta(m, u)), edges,
+            den += bin_masses(m.predict(start, bx.theta(m, u), [k2]), edges,
                               np.full(len(u), vol / len(u)), [k2])
             for k in modes:
                 box = bx.intersect(explain[(m.action, k)], reaching[k2])
                 if box is None:
                     continue
                 u, vol = bx.sample(box, 4)
-                pred = m.predict(start, bx.theta(m, u))
+                pred = m.predict(start, bx.theta(m, u), sorted({k, k2}))
                 num += bin_masses(pred, edges, _lik(m, pred, k, end) * vol / len(u), [k2])
     return _posterior(model, within(num, radius=tolerance, cell=cell),
                       within(den, radius=tolerance, cell=cell), edges, cell, end, half,

@@ -20,6 +20,7 @@ from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
+from scipy.linalg import cho_solve, solve_triangular
 
 __all__ = ["GP", "fit_gp", "linear_mean", "LENGTH_BOUNDS", "NOISE_BOUNDS", "MIN_FIT_POINTS"]
 
@@ -84,7 +85,7 @@ class GP:
         z = np.asarray(z, dtype=float)
         ks = _kernel(z, self.x_, self.signal_, self.lengths_)
         mean = ks @ self.alpha_
-        v = np.linalg.solve(self.chol_, ks.T) if len(self.x_) else ks.T
+        v = solve_triangular(self.chol_, ks.T, lower=True) if len(self.x_) else ks.T
         var = np.maximum(self.signal_ - (v * v).sum(axis=0), 0.0) + self.noise_
         return (mean * self.y_std_ + _basis(z) @ self.beta_,
                 var[:, None] * self.y_std_[None, :] ** 2)
@@ -116,7 +117,7 @@ def _kernel(a: np.ndarray, b: np.ndarray, signal: float, lengths: np.ndarray) ->
 
 
 def _solve(chol: np.ndarray, y: np.ndarray) -> np.ndarray:
-    return np.linalg.solve(chol.T, np.linalg.solve(chol, y))
+    return cho_solve((chol, True), y)
 
 
 def fit_gp(*, x: np.ndarray, y: np.ndarray, scale: np.ndarray | None = None) -> GP:

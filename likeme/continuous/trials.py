@@ -26,7 +26,7 @@ from typing import Any
 import numpy as np
 
 from likeme.base.errors import DataError
-from likeme.core.learning.experience import is_header, parse_record
+from likeme.core.learning.experience import DIVERGED, is_header, parse_record
 from likeme.spec import DomainSpec
 from likeme.spec.params import check_params
 
@@ -125,6 +125,8 @@ def read_trials(path: str | Path, spec: DomainSpec) -> dict[tuple[str, str], Act
                            f"positions (parameterised: {', '.join(actions) or 'none'})")
             if not marked:
                 plain.setdefault(str(action), n)
+                continue
+            if rec.get("reason") == DIVERGED:   # no outcome, as the count model skips it
                 continue
             t = _trial(rec, where, spec, spec.table)
             rows.setdefault((str(rec["kind"]), str(action)), []).append(

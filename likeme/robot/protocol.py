@@ -32,7 +32,8 @@ __all__ = ["Outcome", "Robot", "Demonstrator", "GroundTruth", "REASONS", "true_s
            "true_position"]
 
 #: Why an action did not complete. ``None`` on an Outcome means it completed.
-REASONS = ("ik_failed", "not_lifted", "dropped", "timeout", "unstable")
+#: (``unstable``: the simulation diverged, no outcome; ``fell_over``: the object tipped.)
+REASONS = ("ik_failed", "not_lifted", "dropped", "timeout", "unstable", "fell_over")
 
 
 @dataclass(frozen=True)
@@ -49,7 +50,8 @@ class Outcome:
 
     final_state: str
     completed: bool
-    reason: Literal["ik_failed", "not_lifted", "dropped", "timeout", "unstable"] | None
+    reason: Literal["ik_failed", "not_lifted", "dropped", "timeout", "unstable",
+                    "fell_over"] | None
     sim_seconds: float
     wall_seconds: float
 

@@ -68,7 +68,7 @@ def _push(start: np.ndarray, heading: float, distance: float, k: int,
         d *= TIP_SHARE
     end = start + d * np.array([np.cos(h), np.sin(h)])
     if tipped:
-        return end + rng.normal(0.0, TIP_SD, 2), False, "unstable"
+        return end + rng.normal(0.0, TIP_SD, 2), False, "fell_over"
     return end, True, None
 
 
