@@ -85,7 +85,7 @@ nav:
       - tutorials/index.md
       # Pages written by other helpers go here when they are merged:
       #   - Your own robot: tutorials/own-robot.md
-      #   - (continuous positions / Gaussian-process self-model)
+      - Places, not regions: tutorials/continuous.md
       #   - (Panda / Jaco arms)
       #   - (shared prior / fewer trials)
       - Your own table and objects: tutorials/own-table.md

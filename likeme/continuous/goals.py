@@ -34,6 +34,7 @@ from likeme.continuous.boxes import sobol_unit
 from likeme.continuous.model import ActionModel
 from likeme.continuous.raster import bin_masses, within
 from likeme.continuous.store import ContinuousModel
+from likeme.continuous.trials import table_of
 
 __all__ = ["GoalPosterior", "infer_place", "GOAL_TOLERANCE", "WINDOW_SD", "RASTER",
            "STATED_TV", "sobol_unit"]
@@ -129,13 +130,14 @@ def infer_place(model: ContinuousModel, *, kind: str, start: np.ndarray, end: np
         reaching = {k: bx.find_box(sobol_unit(bx.N_COARSE, d, 0), whole, c, k, end, reach)
                     for k in modes}
         for k2 in modes:
-            if reaching[k2] is None:
+            rbox = reaching[k2]
+            if rbox is None:
                 continue
-            u, vol = bx.sample(reaching[k2], 3)
+            u, vol = bx.sample(rbox, 3)
             den += bin_masses(m.predict(start, bx.theta(m, u), [k2]), edges,
                               np.full(len(u), vol / len(u)), [k2])
             for k in modes:
-                box = bx.intersect(explain[(m.action, k)], reaching[k2])
+                box = bx.intersect(explain[(m.action, k)], rbox)
                 if box is None:
                     continue
                 u, vol = bx.sample(box, 4)
@@ -152,7 +154,7 @@ def _posterior(model: ContinuousModel, num: np.ndarray, den: np.ndarray, edges, 
     gx, gy = np.meshgrid(*centres, indexing="ij")
     goals = np.stack([gx.ravel(), gy.ravel()], axis=1)
     keep = (np.abs(goals - end).max(1) <= half) & np.asarray(
-        model.spec.table.contains(goals), bool)
+        table_of(model.spec).contains(goals), bool)
     num, den, goals = num.ravel()[keep], den.ravel()[keep], goals[keep]
     ok = den > DEN_FLOOR * max(float(den.max(initial=0.0)), 1e-300)
     like = np.where(ok, num / np.where(ok, den, 1.0), 0.0)

@@ -21,7 +21,7 @@ import numpy as np
 
 from likeme.continuous.model import ActionModel
 from likeme.continuous.store import ContinuousModel
-from likeme.continuous.trials import LEFT_TABLE
+from likeme.continuous.trials import LEFT_TABLE, table_of
 
 __all__ = ["region_table", "STARTS", "DRAWS"]
 
@@ -41,7 +41,7 @@ def _left(m: ActionModel, states: tuple[str, ...]) -> np.ndarray:
 
 def _nearest(m: ActionModel, mean: np.ndarray, spec, on: np.ndarray) -> np.ndarray:
     """(Q, S) one-hot of the on-table state nearest each mean (all draws fell off)."""
-    radius = spec.table.radius
+    radius = table_of(spec).radius
     inside = mean * np.minimum(1.0, 0.999 * radius / np.maximum(np.hypot(*mean.T), 1e-12))[:, None]
     index = np.asarray(spec.state_index(inside))
     out = (index[:, None] == np.arange(len(on))).astype(float)

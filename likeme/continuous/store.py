@@ -26,7 +26,14 @@ import numpy as np
 from likeme.base.errors import LikemeError, ModelFileError
 from likeme.base.files import load_json, read_bounded, write_atomic
 from likeme.continuous.model import ActionModel, fit_action
-from likeme.continuous.trials import LEFT_TABLE, ActionTrials, parameterised, position, read_trials
+from likeme.continuous.trials import (
+    LEFT_TABLE,
+    ActionTrials,
+    parameterised,
+    position,
+    read_trials,
+    table_of,
+)
 from likeme.core.learning.model import MAX_MODEL_BYTES, Model
 from likeme.spec import DomainSpec
 from likeme.spec.params import check_params
@@ -66,7 +73,7 @@ def learn_continuous(path: str | Path, spec: DomainSpec) -> ContinuousModel | No
     trials = read_trials(path, spec)
     if not trials:
         return None
-    radius = spec.table.radius
+    radius = table_of(spec).radius
     models = {k: fit_action(trials[k], ranges=dict(spec.actions[k[1]].ranges), radius=radius)
               for k in _order(spec, trials)}
     return ContinuousModel(spec, models)
@@ -147,7 +154,7 @@ def _entry(e: Any, spec: DomainSpec, where: str) -> ActionModel:
     if bw is not None and (not isinstance(bw, int | float) or not bw > 0):
         raise ModelFileError(f"{where}.mode_bandwidth: must be a positive number or null, "
                              f"got {bw!r}")
-    return fit_action(trials, ranges=ranges, radius=spec.table.radius, hyper=hyper,
+    return fit_action(trials, ranges=ranges, radius=table_of(spec).radius, hyper=hyper,
                       bandwidth=float("inf") if bw is None else float(bw))
 
 

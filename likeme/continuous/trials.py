@@ -25,13 +25,13 @@ from typing import Any
 
 import numpy as np
 
-from likeme.base.errors import DataError
+from likeme.base.errors import DataError, DomainError
 from likeme.core.learning.experience import DIVERGED, is_header, parse_record
 from likeme.spec import DomainSpec
 from likeme.spec.params import check_params
 
 __all__ = ["ActionTrials", "read_trials", "COMPLETED", "LEFT_TABLE", "MAX_COORDINATE",
-           "parameterised", "position", "CONTINUOUS_KEYS"]
+           "parameterised", "position", "CONTINUOUS_KEYS", "table_of"]
 
 #: The mode of a trial whose action ran to its end with the object seen on the table.
 COMPLETED = "completed"
@@ -61,6 +61,14 @@ class ActionTrials:
     lines: tuple[int, ...]
 
 
+def table_of(spec: DomainSpec) -> Any:
+    """The domain's table; DomainError when it has no geometry (positions need one)."""
+    if spec.table is None:
+        raise DomainError(f"{spec.source}: the domain has no geometry ([table] and "
+                          "[regions.STATE]): positions need one")
+    return spec.table
+
+
 def parameterised(spec: DomainSpec) -> dict[str, Any]:
     """Name -> ActionSpec of the domain's parameterised actions, in domain order."""
     return {a: s for a, s in spec.actions.items() if s.ranges}
@@ -85,7 +93,7 @@ def position(where: str, key: str, value: Any) -> tuple[float, float]:
 
 
 def _trial(rec: dict[str, Any], where: str, spec: DomainSpec, table: Any) -> tuple:
-    action = rec.get("action")
+    action = str(rec.get("action"))
     ranges = spec.actions[action].ranges if action in spec.actions else {}
     params = check_params(where, str(action), ranges, rec.get("params"))
     start = position(where, "start_xy", rec.get("start_xy"))
@@ -128,7 +136,7 @@ def read_trials(path: str | Path, spec: DomainSpec) -> dict[tuple[str, str], Act
                 continue
             if rec.get("reason") == DIVERGED:   # no outcome, as the count model skips it
                 continue
-            t = _trial(rec, where, spec, spec.table)
+            t = _trial(rec, where, spec, table_of(spec))
             rows.setdefault((str(rec["kind"]), str(action)), []).append(
                 (*t, str(rec["state"]), str(rec["next_state"]), n))
     for (_, action), items in rows.items():

@@ -17,8 +17,9 @@ from typing import Any
 
 import numpy as np
 
+from likeme.base.errors import DataError
 from likeme.base.files import make_folder, write_atomic
-from likeme.continuous import GOAL_TOLERANCE, learn_continuous, parameterised
+from likeme.continuous import GOAL_TOLERANCE, ContinuousModel, learn_continuous, parameterised
 from likeme.core import learn
 from likeme.experiments.continuous import Trial, run_demos
 from likeme.loops.param_trials import explore_continuous
@@ -61,7 +62,8 @@ def summarise(trials: list[Trial], *, tolerance: float) -> dict[str, Any]:
              "predicted": float(p[index == b].mean()) if (index == b).any() else None,
              "executed": float(hit[index == b].mean()) if (index == b).any() else None}
             for b in range(BINS)]
-    ece = sum(b["n"] * abs(b["executed"] - b["predicted"]) for b in bins if b["n"]) / len(p)
+    ece = sum(int((index == b).sum()) * abs(hit[index == b].mean() - p[index == b].mean())
+              for b in range(BINS) if (index == b).any()) / len(p)
     return {"rows": rows, "cells": cells, "bins": bins, "ece": round(float(ece), 4)}
 
 
@@ -85,22 +87,23 @@ def reproduce_continuous(*, out: str | Path, robot: Any, demos: int, trials: int
     out = make_folder(out)
     spec = robot.domain
     from likeme.loops.explore import explore
+    factory = functools.partial(robot.__class__, domain=spec)
     discrete = [a for a in spec.domain.actions if a not in parameterised(spec)]
-    explore(functools.partial(type(robot), domain=spec), log=out / "discrete.jsonl",
+    explore(factory, log=out / "discrete.jsonl",
             domain=spec, actions=discrete, trials=max(1, trials // 4), seed=seed, kinds=kinds)
     counts = learn(out / "discrete.jsonl", domain=spec.domain)
     log = out / "explore.jsonl"
     curve = []
     for size in sorted(set(sizes) - {trials}):
         explore_continuous(robot, log=log, trials=size, seed=seed, kinds=kinds)
-        model = learn_continuous(log, spec)
+        model = _learned(log, spec)
         part = run_demos(robot, model=model, counts=counts, demos=max(1, demos // 2),
                          seed=seed + 1, tau=tau, tolerance=tolerance, kinds=kinds,
                          methods=("continuous",))
         curve.append({"trials": size, "median_cm": _cm([t.error["continuous"] for t in part],
                                                        0.5)})
     explore_continuous(robot, log=log, trials=trials, seed=seed, kinds=kinds)
-    model = learn_continuous(log, spec)
+    model = _learned(log, spec)
     result = run_demos(robot, model=model, counts=counts, demos=demos, seed=seed + 1,
                        tau=tau, tolerance=tolerance, kinds=kinds)
     if sizes:
@@ -114,6 +117,13 @@ def reproduce_continuous(*, out: str | Path, robot: Any, demos: int, trials: int
     write_atomic(out / "continuous.md", markdown(summary))
     _figures(summary, out)
     return summary
+
+
+def _learned(log: Path, spec: Any) -> ContinuousModel:
+    model = learn_continuous(log, spec)
+    if model is None:
+        raise DataError(f"{log}: no trials with positions to learn from")
+    return model
 
 
 def markdown(s: dict[str, Any]) -> str:

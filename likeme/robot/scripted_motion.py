@@ -44,8 +44,8 @@ def move(*, skill: str, start: np.ndarray, params: Mapping[str, float], kind: in
     ``kind`` at ``start`` (2,) [m]."""
     k = kind % len(PLACE_SD)
     start = np.asarray(start, dtype=float)
-    values = [float(params[p]) for p in SKILL_PARAMS[skill]]
-    return _SKILLS[skill](start, *values, k, rng)
+    a, b = (float(params[p]) for p in SKILL_PARAMS[skill])
+    return _SKILLS[skill](start, a, b, k, rng)
 
 
 def _place(start: np.ndarray, x: float, y: float, k: int,
