@@ -33,7 +33,7 @@ rather than act confidently on what may be a wrong reading.
 
 from __future__ import annotations
 
-from typing import TypeVar
+from typing import overload
 
 import numpy as np
 
@@ -45,7 +45,16 @@ REASONS = ("confident", "uncertain", "impossible", "unexplored", "unsure",
            "perception-uncertain")
 CONFIDENT, UNCERTAIN, IMPOSSIBLE, UNEXPLORED, UNSURE, PERCEPTION_UNCERTAIN = range(6)
 
-T = TypeVar("T", int, np.ndarray)
+
+@overload
+def act_or_ask(p_success: float, *, tau: float, reachable: bool = ..., explored: bool = ...,
+               lower: float | None = ..., seen_sure: bool = ...) -> int: ...
+
+
+@overload
+def act_or_ask(p_success: np.ndarray, *, tau: float, reachable: bool | np.ndarray = ...,
+               explored: bool | np.ndarray = ..., lower: float | np.ndarray | None = ...,
+               seen_sure: bool | np.ndarray = ...) -> np.ndarray: ...
 
 
 def act_or_ask(p_success: float | np.ndarray, *, tau: float,
@@ -90,6 +99,14 @@ def confident(p_success: np.ndarray, *, tau: float, reachable: np.ndarray,
     return np.logical_and(reachable, np.logical_not(np.less(p_success, tau)), out=out)
 
 
-def asks(code: T) -> T:
+@overload
+def asks(code: int) -> bool: ...
+
+
+@overload
+def asks(code: np.ndarray) -> np.ndarray: ...
+
+
+def asks(code: int | np.ndarray) -> bool | np.ndarray:
     """Whether the robot asks the human (every reason but ``confident``), elementwise."""
     return code != CONFIDENT

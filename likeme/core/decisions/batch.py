@@ -5,7 +5,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 from functools import cached_property
-from typing import TYPE_CHECKING, Protocol
+from typing import TYPE_CHECKING, Literal, Protocol, overload
 
 import numpy as np
 
@@ -115,7 +115,14 @@ class BatchDecision:
         """(K, S_initial, S_final, S_current) bool: anything but ``confident`` asks."""
         return asks(self.reason)
 
-    def at_initial(self, name: str) -> np.ndarray:
+    @overload
+    def at_initial(self, name: Literal["action", "p_success", "reason", "ask_human"]
+                   ) -> np.ndarray: ...
+
+    @overload
+    def at_initial(self, name: str) -> np.ndarray | None: ...
+
+    def at_initial(self, name: str) -> np.ndarray | None:
         """``(K, S_initial, S_final)`` decision field ``name`` ("action", "p_success",
         "p_lower", "reason" or "ask_human") with the robot's object where the human's
         started ("p_lower" is None without a confidence)."""

@@ -91,7 +91,7 @@ def _fit_pool(c: np.ndarray, target: np.ndarray, out: np.ndarray) -> None:
     shape = np.where(target, mu, (1.0 - mu) / (n_states - 1))[pooled]  # (R, S)
     rows = c[pooled]
 
-    def evidence(strength: object) -> np.ndarray:
+    def evidence(strength: float | np.ndarray) -> np.ndarray:
         lam = np.atleast_1d(np.asarray(strength, dtype=np.float64))
         values = np.array([row_log_evidence(rows, v * shape) for v in lam])
         return values if np.ndim(strength) else values[0]

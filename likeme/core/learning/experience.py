@@ -191,7 +191,7 @@ def count_log(path: str | Path, domain: Domain) -> np.ndarray:
     return _to_array(rows, domain)
 
 
-def _to_array(rows: Counter, domain: Domain) -> np.ndarray:
+def _to_array(rows: Counter[tuple[int, ...]], domain: Domain) -> np.ndarray:
     counts = np.zeros(domain.shape, dtype=np.int64)
     for idx, c in rows.items():
         counts[idx] = c
@@ -253,7 +253,7 @@ def read_counts(path: str | Path, domain: Domain, *, text: str | None = None) ->
         raise DataError(f"{path}:{reader.line_num}: not a valid CSV line ({exc})") from None
 
 
-def _read_rows(reader: csv.DictReader, path: Path, domain: Domain) -> np.ndarray:
+def _read_rows(reader: csv.DictReader[str], path: Path, domain: Domain) -> np.ndarray:
     header = reader.fieldnames or []
     if not header:
         raise DataError(f"{path}: empty file; expected header {','.join((*FIELDS, 'count'))}")

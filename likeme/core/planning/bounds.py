@@ -82,6 +82,7 @@ class Pruned:
             qv.put(index, values)
             shift = self.grown[0] if self.n_goals == 1 else self.grown.take(
                 index // (qv.size // self.n_goals))
+            assert self.upper is not None  # set with the first full backup
             self.upper.put(index, values - shift)
 
     def _rows(self, w: np.ndarray, before: np.ndarray, floor: np.ndarray) -> np.ndarray | None:

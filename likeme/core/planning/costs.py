@@ -34,15 +34,15 @@ _FLAGS = {"reward": "--reward", "act": "--cost-act", "ask": "--cost-ask",
           "fail": "--cost-fail", "horizon": "--horizon"}
 
 
-def _horizon(value: object, name: str) -> int:
+def _horizon(value: Any, name: str) -> int:
     try:
-        ok = not isinstance(value, bool) and float(value) == int(value)  # type: ignore[arg-type]
+        ok = not isinstance(value, bool) and float(value) == int(value)
     except (TypeError, ValueError, OverflowError):
         ok = False
-    if not ok or not 1 <= int(value) <= MAX_HORIZON:  # type: ignore[call-overload]
+    if not ok or not 1 <= int(value) <= MAX_HORIZON:
         raise DataError(f"{name} must be a whole number of steps in 1..{MAX_HORIZON}, "
                         f"got {value!r}")
-    return int(value)  # type: ignore[call-overload]
+    return int(value)
 
 
 @dataclass(frozen=True)
@@ -100,7 +100,7 @@ class Costs:
         unknown = sorted(set(values) - set(COST_KEYS))
         if unknown:
             raise DataError(f"{where}: unknown key {unknown[0]!r}; valid: {', '.join(COST_KEYS)}")
-        name = (lambda k: _FLAGS[k]) if flags else (lambda k: f"{where}.{k}")
+        name: Callable[[str], str] = (lambda k: _FLAGS[k]) if flags else (lambda k: f"{where}.{k}")
         kw: dict[str, Any] = {k: check_nonnegative(values[k], name=name(k))
                               for k in ("reward", "ask", "fail") if k in values}
         if "horizon" in values:

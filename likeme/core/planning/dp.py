@@ -131,7 +131,7 @@ def solve(kernel: Kernel, now: np.ndarray, step: np.ndarray, targets: np.ndarray
     k, s, a, g = kernel.n_kinds, kernel.n_states, kernel.n_actions, len(targets)
     ks = k * s
     n = g * ks
-    tgt = np.zeros((g, k, s), dtype=bool)
+    tgt: np.ndarray = np.zeros((g, k, s), dtype=bool)
     tgt[np.arange(g), :, targets] = True
     tgt, live, now = tgt.reshape(n), live.reshape(n), now.reshape(n, a)
     carried = np.empty((horizon, 4, n))  # value, P(self), P(ask), E[actions] of the policy

@@ -117,11 +117,12 @@ class Planner:
     def __init__(self, model: Model) -> None:
         self.model = model
         self.domain = d = model.domain
-        probs = model.transitions.probs_
+        probs: np.ndarray = model.transitions.probs_
         self.targets_ = np.asarray(d.targets(), dtype=np.intp)
         self.kernels_ = [Kernel.from_probs(probs[k:k + 1]) for k in range(len(d.kinds))]
         self.alive_ = alive(probs, self.targets_)
-        self.step_ = (probs > 0).any(axis=2).astype(np.float64)  # (K, S, S) one-step reach
+        # (K, S, S) one-step reach
+        self.step_ = np.asarray((probs > 0).any(axis=2), dtype=np.float64)
         self.explored_ = model.transitions.explored_
         self._probs_t = model.goals.probs_t_  # (K, S, S', A): P(s' | s, a) by successor
         self._solved: dict[Costs, tuple[Tables, np.ndarray]] = {}
@@ -246,7 +247,7 @@ class Planner:
                 break
         return tuple(line)
 
-    def _then(self, j: int, h: int, target: int, alive_: np.ndarray, t: Tables,
+    def _then(self, j: int | np.integer, h: int, target: int, alive_: np.ndarray, t: Tables,
               codes: np.ndarray) -> dict[str, str | None]:
         """What the policy does after an action's outcome ``j`` with ``h`` steps left."""
         if j == target:

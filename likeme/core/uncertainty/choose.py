@@ -24,6 +24,9 @@ of the one before.
 
 from __future__ import annotations
 
+from collections.abc import Sequence
+from typing import Any
+
 import numpy as np
 
 from likeme.base.errors import DataError
@@ -74,7 +77,7 @@ def choose_trials(counts: np.ndarray, *, rows: np.ndarray, prior: float | np.nda
     rows never tried are fewer (they are returned alone) or no row may be tried.
     """
     n = np.asarray(counts).sum(axis=-1)
-    fresh = [tuple(int(v) for v in idx) for idx in np.argwhere(rows & (n == 0))]
+    fresh = [_row(idx) for idx in np.argwhere(rows & (n == 0))]
     if fresh:
         return fresh[:batch]
     flat = np.flatnonzero(np.asarray(rows).reshape(-1))
@@ -86,4 +89,10 @@ def choose_trials(counts: np.ndarray, *, rows: np.ndarray, prior: float | np.nda
     top = score.flat[order[0]]
     worth = [i for i in order if top > 0 and score.flat[i] >= WORTH_SHARE * top] or order
     picks = [worth[j % len(worth)] for j in range(batch)]  # round robin over the worthy
-    return [tuple(int(v) for v in np.unravel_index(i, rows.shape)) for i in picks]
+    return [_row(np.unravel_index(i, rows.shape)) for i in picks]
+
+
+def _row(index: Sequence[Any] | np.ndarray) -> tuple[int, int, int]:
+    """A row index ``(k, s, a)`` as Python ints."""
+    k, s, a = index
+    return int(k), int(s), int(a)
