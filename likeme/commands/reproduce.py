@@ -83,8 +83,10 @@ def summary(result: ReproduceResult) -> list[str]:
 
 
 def run(args: argparse.Namespace) -> int:
+    from likeme.base.extras import require
     from likeme.experiments import reproduce
 
+    require("matplotlib", extra="report", what="likeme reproduce (the report's figures)")
     tau = check(args)
     prior, confidence = belief.check(args)
     result = reproduce(out=args.out, model=args.model, robot=robot_factory(args),

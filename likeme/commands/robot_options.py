@@ -26,9 +26,14 @@ def add_robot_options(parser: argparse.ArgumentParser) -> None:
 
 def robot_factory(args: argparse.Namespace) -> Any:
     """The RobotFactory the options name (``args.robot``, ``args.domain``)."""
+    from likeme.base.extras import require
     from likeme.loops.explore import RobotFactory
 
-    return RobotFactory(getattr(args, "robot", None), domain=args.domain)
+    robot = getattr(args, "robot", None)
+    if robot is None:  # the simulator: say now, not in a worker, that it is not installed
+        for module in ("mujoco", "mink", "daqp"):
+            require(module, extra="sim", what="the simulated robot (without --robot)")
+    return RobotFactory(robot, domain=args.domain)
 
 
 def domain_spec(args: argparse.Namespace) -> Any:

@@ -127,11 +127,9 @@ def threshold_sweep(executed: ExecutedTable, *, confidence_lower: bool = False) 
 def calibration_figure(rel: Reliability, sweep: Sweep, path: str | Path, *,
                        tau: float = 0.5) -> Path:
     """Two panels: the reliability diagram (with runs per bin) and the threshold sweep."""
-    from matplotlib.figure import Figure
+    from likeme.experiments.figures import new_figure, save_figure
 
-    from likeme.experiments.figures import save_figure
-
-    fig = Figure(figsize=(10, 4.2))
+    fig = new_figure(figsize=(10, 4.2))
     ax1, ax2 = fig.subplots(1, 2)
     edges = np.linspace(0, 1, N_BINS + 1)
     full = rel.runs > 0

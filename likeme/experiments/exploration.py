@@ -205,11 +205,9 @@ _STYLE = {"uniform": ("#1f77b4", "o-"), "uniform, prior 0": ("#7f7f7f", "s--"),
 
 def study_figure(result: StudyResult, path: str | Path) -> Path:
     """Decision accuracy and goal-based success against trials, mean ± s.e. over seeds."""
-    from matplotlib.figure import Figure
+    from likeme.experiments.figures import new_figure, save_figure
 
-    from likeme.experiments.figures import save_figure
-
-    fig = Figure(figsize=(10, 4))
+    fig = new_figure(figsize=(10, 4))
     axes = fig.subplots(1, 2)
     for ax, what, label in ((axes[0], "accuracy", "decision accuracy vs reference"),
                             (axes[1], "success", "goal-based success (reference world)")):

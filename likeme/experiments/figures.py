@@ -6,15 +6,26 @@ from __future__ import annotations
 import io
 from collections.abc import Sequence
 from pathlib import Path
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
-from matplotlib.axes import Axes
-from matplotlib.figure import Figure
 
+from likeme.base.extras import require
 from likeme.base.files import write_atomic
 from likeme.core import Model, decide, demonstrations
 
-__all__ = ["fig5", "fig6", "short_action", "save_figure"]
+if TYPE_CHECKING:
+    from matplotlib.axes import Axes
+    from matplotlib.figure import Figure
+
+__all__ = ["fig5", "fig6", "short_action", "save_figure", "new_figure"]
+
+
+def new_figure(**kwargs: Any) -> Figure:
+    """A bare matplotlib Figure (no pyplot, no global state); MissingExtraError naming the
+    ``report`` extra without matplotlib."""
+    return require("matplotlib.figure", extra="report", what="the report's figures").Figure(
+        **kwargs)
 
 _COLOURS = ["#1f77b4", "#ff7f0e", "#2ca02c", "#d62728", "#9467bd", "#8c564b"]
 _MOTION_LETTER = {"place": "P", "push": "U"}
@@ -46,7 +57,7 @@ def fig5(model: Model, path: str | Path, *, kinds: Sequence[str] | None = None) 
     states = [s for s in dom.states
               if tm.explored_[[dom.index("kind", k) for k in kinds], dom.index("state", s)].any()]
     states = states or list(dom.start_states)
-    fig = Figure(figsize=(3.2 * len(states) + 1.5, 2.2 * len(kinds) + 0.6))
+    fig = new_figure(figsize=(3.2 * len(states) + 1.5, 2.2 * len(kinds) + 0.6))
     axes = fig.subplots(len(kinds), len(states), squeeze=False, sharey=True)
     for r, kind in enumerate(kinds):
         ki = dom.index("kind", kind)
@@ -85,7 +96,7 @@ def fig6(model: Model, path: str | Path, *, tau: float = 0.5,
     kinds = tuple(dom.kinds if kinds is None else kinds)
     demos = demonstrations(dom)
     goal_of = {target: goal for goal, target in dom.goals.items()}
-    fig = Figure(figsize=(2.4 * len(demos) + 1, 2.0 * (2 * len(kinds) + 1) + 1))
+    fig = new_figure(figsize=(2.4 * len(demos) + 1, 2.0 * (2 * len(kinds) + 1) + 1))
     sub_a, sub_b, sub_c = fig.subfigures(3, 1, height_ratios=[len(kinds), len(kinds), 1.2])
     ax_a = sub_a.subplots(len(kinds), len(demos), squeeze=False, sharey=True)
     ax_b = sub_b.subplots(len(kinds), len(demos), squeeze=False, sharey=True)

@@ -19,11 +19,10 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
-from matplotlib.figure import Figure
-
 from likeme.base.files import write_atomic
 from likeme.core import Costs, Model
 from likeme.core.tidying.rules import RuleSet
+from likeme.experiments.figures import new_figure
 from likeme.experiments.tidy import TIDY_APPROACHES, TidyRun, run_case, tidy_cases
 from likeme.loops.explore.appearance_trials import fit_appearance
 from likeme.perception.appearance import AppearanceModel
@@ -128,7 +127,7 @@ def tidy_experiment(model: Model, robot: Callable[[], Any], rules: RuleSet, *, c
 
 
 def _figure(s: TidySummary, path: Path) -> Path:
-    fig = Figure(figsize=(9, 3.2))
+    fig = new_figure(figsize=(9, 3.2))
     ax1, ax2 = fig.subplots(1, 2)
     names = list(TIDY_APPROACHES)
     ax1.bar([_LABELS[a] for a in names], [s.completion[a] for a in names],

@@ -9,6 +9,11 @@ import os
 
 os.environ.setdefault("MUJOCO_GL", "egl")
 
+from likeme.base.extras import require  # noqa: E402
+
+for _module in ("mujoco", "mink", "daqp"):
+    require(_module, extra="sim", what="the simulated tabletop (likeme.world)")
+
 from likeme.world.tabletop import Tabletop  # noqa: E402
 
 __all__ = ["Tabletop"]
