@@ -1,6 +1,7 @@
 # likeme: two commands on a fresh machine.
 #   make demo   the whole story on the embedded simulator
-#   make test   the test suite (and ruff)
+#   make test   ruff, mypy and the whole test suite (two workers)
+#   make check  ruff, mypy and the quick tests (not marked slow): the lane to run often
 PYTHON ?= python3
 VENV   := .venv
 PY     := $(VENV)/bin/python
@@ -10,14 +11,14 @@ INTEROP := .venv-interop
 LEROBOT ?= lerobot==0.4.4
 export MUJOCO_GL ?= egl
 
-.PHONY: demo test lint bench clean interop
+.PHONY: demo test check lint types bench clean interop
 
 $(PY):
 	$(PYTHON) -m venv $(VENV)
 	$(PY) -m pip install --quiet --upgrade pip
 
 $(STAMP_RUN): pyproject.toml | $(PY)
-	$(PY) -m pip install --quiet -e .
+	$(PY) -m pip install --quiet -e '.[sim]'
 	touch $@
 
 $(STAMP_TEST): pyproject.toml | $(PY)
@@ -27,9 +28,17 @@ $(STAMP_TEST): pyproject.toml | $(PY)
 demo: $(STAMP_RUN)
 	$(VENV)/bin/likeme demo --out likeme-report
 
-test: $(STAMP_TEST)
+lint: $(STAMP_TEST)
 	$(VENV)/bin/ruff check likeme tests benchmarks examples
-	$(PY) -m pytest
+
+types: $(STAMP_TEST)
+	$(VENV)/bin/mypy
+
+test: lint types
+	$(PY) -m pytest -n 2
+
+check: lint types
+	$(PY) -m pytest -n 2 -m "not slow"
 
 bench: $(STAMP_TEST)
 	$(PY) benchmarks/inference.py

@@ -10,6 +10,7 @@ import sys
 import pytest
 
 from likeme.core import evaluate, learn
+from tests.commands.cli_run import likeme
 
 
 def _cli(*args: str) -> subprocess.CompletedProcess:
@@ -77,7 +78,7 @@ def test_reproduce_from_a_model_predicted_only(tmp_path):
 ])
 def test_bad_input_is_one_line_and_exit_2(args, word, model_file, tmp_path):
     args = [a.format(model=model_file, tmp=tmp_path) for a in args]
-    done = _cli(*args)
+    done = likeme(*args)  # in this process: validation needs no interpreter of its own
     assert done.returncode == 2, (args, done.stdout, done.stderr)
     lines = done.stderr.strip().splitlines()
     assert len(lines) == 1 and word in lines[0] and "Traceback" not in done.stderr

@@ -12,6 +12,8 @@ from matplotlib.image import imread
 from likeme.core import decide, demonstrations, evaluate, learn
 from likeme.experiments import TABLE_I, reproduce
 
+pytestmark = pytest.mark.slow  # one shared reproduce run
+
 APPROACHES = ("trajectory", "goal_based", "interactive")
 
 

@@ -41,6 +41,7 @@ def test_cases_are_seeded_and_partial(setting) -> None:
         assert set(c.demonstrated) <= set(out)
 
 
+@pytest.mark.slow
 def test_rules_finish_what_the_baselines_do_not(setting, tmp_path) -> None:
     model, rules = setting
     costs = Costs.from_tau(0.5, horizon=2)

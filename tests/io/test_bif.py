@@ -89,6 +89,7 @@ def models():
     return random_models(max_states=3, max_actions=3, max_count=3, priors=(0.0, 0.0, 0.5))
 
 
+@pytest.mark.slow
 @settings(max_examples=8, deadline=None, derandomize=True,
           suppress_health_check=[HealthCheck.too_slow])
 @given(models(), st.sampled_from(["bif", "xmlbif"]))

@@ -92,6 +92,7 @@ def test_log_trials_are_two_frame_episodes_with_the_goal_as_task(sources, tmp_pa
     assert stats["action"]["count"] == [8] and len(stats["observation.state"]["mean"]) == 6
 
 
+@pytest.mark.slow
 def test_recordings_become_video_and_exact_depth(sources, tmp_path):
     proc = subprocess.run([sys.executable, "-m", "likeme.cli", "export-lerobot",
                            sources / "push", sources / "place", "-o", tmp_path / "ds"],
@@ -131,6 +132,7 @@ def test_images_mode_stores_exact_pngs(sources, tmp_path):
     assert np.array_equal(img, load_recording(sources / "push")[4].color)
 
 
+@pytest.mark.slow
 def test_bad_input_is_one_line_and_writes_nothing(sources, tmp_path):
     def run(*args):
         return subprocess.run([sys.executable, "-m", "likeme.cli", "export-lerobot",

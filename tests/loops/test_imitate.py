@@ -19,6 +19,7 @@ def gambit():
     return learn("gambit")  # the paper's model: its Fig. 6(a) infers every goal right
 
 
+@pytest.mark.slow
 def test_interactive_never_acts_below_tau(table, gambit):
     # pear right -> left: the best action's predicted success is 0.4 in the paper's model
     episodes = [imitate(gambit, table, kind="pear", initial="right", final="left",
@@ -37,6 +38,7 @@ def test_interactive_never_acts_below_tau(table, gambit):
     assert acted.result_true == acted.outcome["final_state"]
 
 
+@pytest.mark.slow
 def test_robot_object_elsewhere_uses_its_own_start(table, gambit):
     ep = imitate(gambit, table, kind="chicken", initial="right", final="off_table",
                  motion="place", robot_from="left", seed=3)

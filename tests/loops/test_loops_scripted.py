@@ -39,6 +39,7 @@ def explored(tmp_path_factory):
     return explore(ScriptedRobot, log=log, kinds=["pear"], trials=3, seed=0)
 
 
+@pytest.mark.slow
 def test_explore_learn_imitate_reproduce(explored, tmp_path):
     assert explored.ran == 36 and explored.n_disagreements == 0  # the camera sees true
     header = json.loads(explored.log.read_text().splitlines()[0])
@@ -64,6 +65,7 @@ def test_explore_learn_imitate_reproduce(explored, tmp_path):
     assert (tmp_path / "report.html").exists()
 
 
+@pytest.mark.slow
 def test_imitate_a_recorded_demonstration(tmp_path):
     human = ScriptedRobot()
     human.reset({"object": ("lemon", "right")}, seed=3)
@@ -83,6 +85,7 @@ def test_imitate_a_recorded_demonstration(tmp_path):
     assert not out["seen"]["uncertain"] and out["decision"]["reason"] != "perception-uncertain"
 
 
+@pytest.mark.slow
 def test_imitate_asks_about_an_object_left_on_the_region_line(tmp_path):
     """A seeded ray-cast recording: the lemon pushed from right to rest on the line between
     right and left. ``likeme imitate`` asks the person (the paper's model alone would have
@@ -110,6 +113,7 @@ def test_imitate_asks_about_an_object_left_on_the_region_line(tmp_path):
     assert "asks the person rather than act (perception-uncertain)" in text[3]
 
 
+@pytest.mark.slow
 def test_cli_on_a_robot_from_a_module(tmp_path):
     log, model = tmp_path / "log.jsonl", tmp_path / "model.json"
     done = _cli("explore", "--robot", ROBOT, "--kinds", "chicken", "--trials", "1",
@@ -143,6 +147,7 @@ def test_a_factory_without_domain_keyword_is_told_so():
     assert RobotFactory("tests.robots:make_paper").spec().source == "paper"
 
 
+@pytest.mark.slow
 def test_a_bad_robot_is_one_line_and_exit_2():
     done = _cli("imitate", "gambit", "--robot", "tests.nothere:make")
     assert done.returncode == 2, done.stderr

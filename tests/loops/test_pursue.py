@@ -41,6 +41,7 @@ def four():
     return spec, Model.from_counts(c, d)
 
 
+@pytest.mark.slow
 def test_two_push_plan_executes_as_predicted(four):
     spec, model = four
     robot = ScriptedRobot(domain=spec, counts=model.counts)

@@ -36,6 +36,7 @@ FAILED_IN_ROUND_3 = {
 PINNED = {**FAILED_IN_ROUND_2, **FAILED_IN_ROUND_3}
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("seed", sorted(PINNED), ids=PINNED.get)
 def test_corpus_seed_is_read_right(seed):
     camera, background, frames, truth, _ = synthetic_case(seed)

@@ -28,6 +28,7 @@ def _mover(w, xy):
     return min(w.objects, key=lambda o: math.dist(o.centroid_start, xy))
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("objects, mover", [(OBJECTS, 1), ((PEAR, LEMON, SKINNY), 2)])
 def test_a_carry_hidden_under_the_palm_is_a_place(camera, background, objects, mover):
     _, w = _read(camera, background, objects, mover, (-0.15, 0.3), "place",
@@ -50,6 +51,7 @@ def test_a_skin_coloured_object_stays_an_object_while_touching_the_hand(camera, 
     assert (obj.initial, obj.final, obj.motion) == ("right", "left", motion)
 
 
+@pytest.mark.slow
 def test_a_sleeve_is_never_an_object(camera, background):
     person = Demonstrator(grasp="pinch", sleeve=(40, 60, 160), arm_from=2.5)
     _, w = _read(camera, background, OBJECTS, 1, (-0.15, 0.3), "place", person)
@@ -57,6 +59,7 @@ def test_a_sleeve_is_never_an_object(camera, background):
     assert (_mover(w, LEMON.centre[:2]).motion, len(w.moved)) == ("place", 1)
 
 
+@pytest.mark.slow
 def test_carried_in_from_the_floor_is_a_place(camera, background):
     floor = replace(LEMON, centre=(-0.15, -0.8, -0.75 + LEMON.axes[2]))
     _, w = _read(camera, background, (PEAR, floor), 1, (-0.1, -0.25), "place",
@@ -66,6 +69,7 @@ def test_carried_in_from_the_floor_is_a_place(camera, background):
     assert (obj.initial, obj.final, obj.motion) == ("off_table", "right", "place")
 
 
+@pytest.mark.slow
 def test_identities_survive_a_carry_past_another_object(camera, background):
     near_pear = (PEAR.centre[0] - 0.16, PEAR.centre[1])
     _, w = _read(camera, background, OBJECTS, 1, near_pear, "place", Demonstrator(grasp="top"))
@@ -99,6 +103,7 @@ def test_no_hand_and_swapped_channels_are_warned_about(camera, background):
     assert any("channel-swapped" in m for m in swapped.warnings)
 
 
+@pytest.mark.slow
 def test_simulated_top_grasp_and_skin_toned_chicken_are_read(table):
     from likeme.perception import Background
     from likeme.world.human import Person, demonstrate

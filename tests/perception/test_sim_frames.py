@@ -21,6 +21,7 @@ CASES = [  # seed, object, motion, target (seeds whose scenes leave the path cle
 
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("seed, name, motion, target", CASES)
 def test_simulated_demonstration_is_read_back(table, tmp_path, seed, name, motion, target):
     table.reset(SCENE, seed=seed)

@@ -7,6 +7,7 @@ from __future__ import annotations
 import math
 
 import numpy as np
+import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
@@ -18,6 +19,7 @@ _COST = st.one_of(st.floats(0.0, 0.5), st.just(math.inf), st.just(0.1), st.just(
                   st.just(0.1 + 2 * CLEAR))
 
 
+@pytest.mark.slow
 @settings(max_examples=400, deadline=None)
 @given(st.integers(0, 4), st.integers(0, 4), st.data())
 def test_the_clear_assignment_is_the_searchs(n_rows, n_cols, data):

@@ -16,6 +16,7 @@ def test_scripted_robot_passes():
     assert check_robot(ScriptedRobot()) is None
 
 
+@pytest.mark.slow
 def test_simulator_passes(table):
     dom = table.domain.domain
     push = next(a for a in dom.actions if table.domain.actions[a].skill == "push")

@@ -80,6 +80,7 @@ def demo(request):
     return request.param, _run(*request.param)
 
 
+@pytest.mark.slow
 def test_the_object_ends_in_the_target_state(demo):
     (_motion, target), (model, data, _, trace, _) = demo
     final = data.xpos[model.body("box").id]
@@ -154,6 +155,7 @@ def test_the_hand_renders_as_skin():
     assert _skin_share(*_world()) > 0.97
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("motion", ["place", "push"])
 def test_the_human_leaves_other_objects_alone(motion):
     model, data = _world(others=[PAPER.regions["left"].centre])
@@ -169,6 +171,7 @@ def test_the_human_leaves_other_objects_alone(motion):
     assert np.linalg.norm(final - before[:2]) > 0.1
 
 
+@pytest.mark.slow
 def test_same_seed_same_frames():
     a, b = _run("push", "left", seed=3)[2], _run("push", "left", seed=3)[2]
     assert len(a) == len(b)
@@ -197,6 +200,7 @@ def test_bad_requests_are_clear_errors():
                     rng=rng)
 
 
+@pytest.mark.slow
 def test_tabletop_demonstrations_are_read_back_by_perception(tmp_path):
     from likeme.perception import load_recording, save_recording, watch
     from likeme.world import Tabletop

@@ -59,6 +59,7 @@ def runs():
     return out
 
 
+@pytest.mark.slow
 def test_the_same_trials_bit_for_bit(runs):
     (_, plain), (_, renamed) = runs
     for (seen_a, a, qpos_a, _), (seen_b, b, qpos_b, _) in zip(plain, renamed, strict=True):

@@ -32,6 +32,7 @@ def rates():
                                        for m in ("place", "push"))}
 
 
+@pytest.mark.slow
 def test_chicken_place_and_push_mostly_succeed(rates):
     assert rates["chicken", "place"] >= 0.6
     assert rates["chicken", "push"] >= 0.7

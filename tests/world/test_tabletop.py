@@ -29,6 +29,7 @@ def test_is_a_robot_and_a_demonstrator(table):
     assert isinstance(table, Robot) and isinstance(table, Demonstrator)
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("kind", ["pear", "lemon", "chicken"])
 def test_every_action_from_every_state_runs(table, kind):
     for i, state in enumerate(STATES):

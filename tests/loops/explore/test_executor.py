@@ -93,6 +93,7 @@ def reference(tmp_path_factory):
     return log
 
 
+@pytest.mark.slow
 def test_a_dying_worker_is_an_error_naming_its_trial(executor):
     seen = []
     with make_executor(dict, executor=executor, workers=2) as pool, \
@@ -104,6 +105,7 @@ def test_a_dying_worker_is_an_error_naming_its_trial(executor):
     assert DOOMED not in seen and len(seen) == len(set(seen))
 
 
+@pytest.mark.slow
 def test_back_pressure_bounds_the_jobs_in_flight_and_errors_pass_through(executor,
                                                                         tmp_path):
     started = tmp_path / "started"
@@ -120,6 +122,7 @@ def test_back_pressure_bounds_the_jobs_in_flight_and_errors_pass_through(executo
     assert sorted(i for i, _ in first + rest) == list(range(40))  # none lost or repeated
 
 
+@pytest.mark.slow
 def test_killed_ray_driver_resumes_from_its_log_on_any_number_of_actors(
         ray_address, reference, tmp_path):
     log = tmp_path / "log.jsonl"
@@ -141,6 +144,7 @@ def test_killed_ray_driver_resumes_from_its_log_on_any_number_of_actors(
     assert _canonical(log) == _canonical(reference)  # 2 actors, then 1, equal 1 process
 
 
+@pytest.mark.slow
 def test_executed_table_on_ray_equals_the_local_one(ray_address):
     from likeme.core import learn
     from likeme.experiments.executed import executed_table
@@ -154,6 +158,7 @@ def test_executed_table_on_ray_equals_the_local_one(ray_address):
     assert [d.seen for d in on_ray.demos] == [d.seen for d in local.demos]
 
 
+@pytest.mark.slow
 def test_nodes_that_cannot_import_the_factory_are_one_error(ray_address, tmp_path,
                                                              monkeypatch):
     (tmp_path / "mylab_robot.py").write_text("def make():\n    return {}\n")
@@ -182,6 +187,7 @@ def _closed_port() -> int:
         return s.getsockname()[1]
 
 
+@pytest.mark.slow
 def test_unreachable_address_is_one_line_and_exit_2(tmp_path):
     done = _cli("explore", *_plan_args(1), "--log", str(tmp_path / "x.jsonl"),
                 "--executor", "ray", "--address", f"127.0.0.1:{_closed_port()}")
@@ -190,6 +196,7 @@ def test_unreachable_address_is_one_line_and_exit_2(tmp_path):
     assert len(done.stderr.strip().splitlines()) == 1 and "Traceback" not in done.stderr
 
 
+@pytest.mark.slow
 def test_without_ray_the_error_names_the_extra(tmp_path):
     code = ("import sys; sys.modules['ray'] = None; from likeme.cli import main; "
             "sys.exit(main(sys.argv[1:]))")

@@ -14,6 +14,7 @@ import pytest
 
 from likeme.core import learn
 from likeme.loops.explore import explore
+from tests.commands.cli_run import likeme
 
 ARGS = ["--kinds", "chicken", "--states", "left", "--actions", "push_right", "place_right",
         "--trials", "6", "--seed", "11"]
@@ -86,6 +87,7 @@ def uninterrupted(tmp_path_factory):
     return log, done.stdout
 
 
+@pytest.mark.slow
 def test_uninterrupted_log_is_complete_and_learnable(uninterrupted):
     log, stdout = uninterrupted
     header, *records = [json.loads(line) for line in log.read_text().splitlines()]
@@ -105,6 +107,7 @@ def test_uninterrupted_log_is_complete_and_learnable(uninterrupted):
     assert model.transitions.counts_.sum() == N
 
 
+@pytest.mark.slow
 def test_killed_then_resumed_equals_uninterrupted(uninterrupted, tmp_path):
     full, _ = uninterrupted
     log = tmp_path / "log.jsonl"
@@ -156,12 +159,13 @@ def test_another_seed_on_the_same_log_is_refused(uninterrupted, tmp_path):
 def test_unknown_names_and_bad_sizes_exit_2(tmp_path):
     for args, word in ((["--kinds", "banana"], "banana"), (["--trials", "0"], "trials"),
                        (["--actions", "fly"], "fly"), (["--workers", "0"], "workers")):
-        done = _cli("explore", *args, "--log", str(tmp_path / "x.jsonl"))
+        done = likeme("explore", *args, "--log", tmp_path / "x.jsonl")  # in this process
         assert done.returncode == 2, (args, done.stderr)
         assert word in done.stderr and "Traceback" not in done.stderr
     assert not (tmp_path / "x.jsonl").exists()
 
 
+@pytest.mark.slow
 def test_ctrl_c_exits_130_with_how_to_resume_and_resume_finishes(uninterrupted, tmp_path):
     """SIGINT to the whole process group (what Ctrl-C in a terminal does), workers too."""
     full, _ = uninterrupted

@@ -96,6 +96,7 @@ def test_bad_distractor_counts_are_refused() -> None:
             distractors(spec, count=bad, seed=0)
 
 
+@pytest.mark.slow
 def test_cli_explore_with_distractors_then_fit_appearance_from_its_log(tmp_path) -> None:
     log, out = tmp_path / "log.jsonl", tmp_path / "looks.json"
     run = [sys.executable, "-m", "likeme.cli"]

@@ -48,6 +48,7 @@ def test_log_is_tagged_and_learnable(uninterrupted):
     assert learn(uninterrupted).counts.sum() == BUDGET
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("kept", [1, 3])  # killed mid-round, after a torn line
 def test_killed_after_any_line_resumes_to_the_same_log(uninterrupted, tmp_path, table, kept):
     log = tmp_path / "log.jsonl"
@@ -131,6 +132,7 @@ def test_demonstration_directed_tries_only_the_rows_that_decide_it():
         explore_directed(log="unused.jsonl", budget=6, focus=("lemon", "left", "moon"))
 
 
+@pytest.mark.slow
 def test_thompson_run_killed_mid_round_resumes_to_the_same_log(tmp_path, table):
     args = {**ARGS, "objective": "thompson"}
     full = tmp_path / "full.jsonl"

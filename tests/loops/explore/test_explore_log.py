@@ -88,6 +88,7 @@ def test_missing_log_is_empty(tmp_path):
     assert read_log(tmp_path / "none.jsonl").records == []
 
 
+@pytest.mark.slow
 def test_trial_seed_is_stable_across_processes():
     here = trial_seed(3, "explore", "pear", "left", "push_right", 4)
     code = ("from likeme.base.seeds import trial_seed;"
