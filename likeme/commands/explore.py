@@ -28,10 +28,26 @@ def add_executor_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--executor", default="local", metavar="{local,ray}",
                         help="where the robots run: local processes (default) or Ray "
                              "actors (pip install 'likeme[ray]')")
+    parser.add_argument("--oversubscribe", action="store_true",
+                        help="allow more --workers than this machine's CPUs (default: "
+                             "refused; a Ray cluster's CPUs always bound its actors)")
     parser.add_argument("--address", default=None, metavar="ADDRESS",
                         help="with --executor ray: the cluster's head HOST:PORT (as 'ray "
                              "start --head' prints it), ray://HOST:PORT or auto; default "
                              "$RAY_ADDRESS, else a private Ray instance on this machine")
+
+
+def check_executor_flags(args: argparse.Namespace) -> int:
+    """``--workers``, checked: 1..the CPUs of this machine for local workers and a private
+    Ray instance (any number with ``--oversubscribe``, up to MAX_WORKERS); a Ray
+    cluster's own CPUs bound it when it is joined. A DataError naming the flag."""
+    from likeme.base.limits import MAX_WORKERS, check_count_flag, check_workers, usable_cpus
+
+    workers = check_count_flag(args.workers, flag="--workers", limit=MAX_WORKERS)
+    joined = args.executor == "ray" and (args.address or os.environ.get("RAY_ADDRESS"))
+    if not joined:
+        check_workers(workers, cpus=usable_cpus(), oversubscribe=args.oversubscribe)
+    return workers
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
@@ -80,6 +96,8 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 
 def summary(result: ExploreResult) -> list[str]:
     """The lines a user reads after an exploration."""
+    from likeme.base.appendlog import torn_path
+
     lines = [f"explored {len(result.records)} trials: {result.ran} run now, {result.reused} "
              f"reused from {result.log}"]
     plan = getattr(result, "plan", None)
@@ -87,7 +105,7 @@ def summary(result: ExploreResult) -> list[str]:
         lines[0] += f" (directed, {plan}, budget {result.budget}, {result.rounds} rounds)"
     if result.torn_line:
         lines.append(f"  line {result.torn_line} of the log was torn (an interrupted run): "
-                     "cut off and redone")
+                     f"cut off, kept in {torn_path(result.log)} and redone when asked for")
     n = result.n_disagreements
     lines.append(f"perception disagreed with ground truth on {n} of {len(result.records)} "
                  "final states" + (":" if n else " (camera calibration looks right)"))
@@ -98,6 +116,7 @@ def summary(result: ExploreResult) -> list[str]:
 
 def _explore(args: argparse.Namespace) -> Any:
     from likeme.base.errors import DataError
+    from likeme.base.limits import MAX_TRIALS, check_count_flag
     from likeme.core.uncertainty.choose import DEFAULT_OBJECTIVE
     from likeme.loops.explore import explore
     from likeme.loops.explore.directed import DEFAULT_BATCH, DEFAULT_BELIEF, explore_directed
@@ -106,8 +125,9 @@ def _explore(args: argparse.Namespace) -> Any:
         raise DataError("explore has no --prior: the belief a directed exploration chooses "
                         f"with is --belief (e.g. --belief {args.old_prior}); --prior is the "
                         "decision prior of learn, infer and evaluate")
-    if args.workers < 1:
-        raise DataError(f"--workers must be >= 1, got {args.workers}")
+    check_executor_flags(args)
+    if args.trials is not None:
+        check_count_flag(args.trials, flag="--trials", limit=MAX_TRIALS)
     if args.budget is None:
         for flag in ("decision", "batch", "belief", "objective"):
             if getattr(args, flag) is not None:
