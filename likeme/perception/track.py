@@ -127,12 +127,6 @@ class Tracker:
         """The confirmed tracks, by id."""
         return [t for t in self.tracks if t.confirmed]
 
-    def previous(self) -> list[tuple[float, float]]:
-        """Centroids (x, y) [m] of the confirmed objects seen in the last frame."""
-        if not self.frames:
-            return []
-        last = self.frames[-1]
-        return [t.seen[last].centroid for t in self.objects if last in t.seen]
 
     def priors(self) -> list[Prior]:
         """Every confirmed object as a ``likeme.perception.merge.Prior``: where it was last

@@ -87,10 +87,10 @@ def parse_record(line: str | bytes, where: str, required: Sequence[str] = FIELDS
     obj = load_json(line, where=where)
     if not isinstance(obj, dict):
         raise DataError(f"{where}: expected a JSON object, got {type(obj).__name__}")
-    return require(obj, where, required, what)
+    return require_fields(obj, where, required, what)
 
 
-def require(obj: dict[str, Any], where: str, required: Sequence[str] = FIELDS,
+def require_fields(obj: dict[str, Any], where: str, required: Sequence[str] = FIELDS,
             what: str = "a line") -> dict[str, Any]:
     """``obj`` if it holds the ``required`` keys, else DataError naming ``where``."""
     missing = [k for k in required if k not in obj]
@@ -168,7 +168,7 @@ def _trials(path: Path, domain: Domain) -> Iterator[tuple[dict[str, Any], tuple[
         if n == 1 and is_header(obj):
             base = _header_seed(obj, where)
             continue
-        require(obj, where)
+        require_fields(obj, where)
         index = _index(domain, where, ((k, obj[k]) for k in FIELDS))
         if base is not None:
             check_trial_seed(obj, base, where)

@@ -22,7 +22,7 @@ from scipy.special import betaincinv
 
 from likeme.base.errors import DataError
 
-__all__ = ["check_confidence", "beta_params", "beta_mean", "beta_lower", "success_beta"]
+__all__ = ["check_confidence", "beta_params", "beta_mean", "beta_lower"]
 
 
 def check_confidence(confidence: object, *, flag: str = "confidence") -> float | None:
@@ -68,15 +68,3 @@ def beta_lower(a: np.ndarray, b: np.ndarray, confidence: float) -> np.ndarray:
     q = np.full(np.broadcast(a, b).shape, 1.0 - confidence)
     inner = betaincinv(np.where(proper, a, 1.0), np.where(proper, b, 1.0), q)
     return np.where(proper, inner, np.where((a > 0) & (b == 0), 1.0, 0.0))
-
-
-def success_beta(counts: np.ndarray, prior: float, target: np.ndarray) -> tuple[np.ndarray,
-                                                                              np.ndarray]:
-    """Beta ``(a, b)`` of reaching ``target[...]`` for rows ``counts[..., :]``.
-
-    counts: ``(..., n_states)``; target: int array broadcastable to ``counts.shape[:-1]``.
-    """
-    a, b = beta_params(counts, prior)
-    idx = np.broadcast_to(np.asarray(target), a.shape[:-1])[..., None]
-    return (np.take_along_axis(a, idx, axis=-1)[..., 0],
-            np.take_along_axis(b, idx, axis=-1)[..., 0])
