@@ -11,7 +11,7 @@ never the world, the loops or anything above them.
 """
 
 from likeme.robot.protocol import (
-    REASONS,
+    FAILURES,
     Demonstrator,
     GroundTruth,
     GroundTruthPosition,
@@ -24,6 +24,6 @@ from likeme.robot.protocol import (
     true_state,
 )
 
-__all__ = ["Outcome", "Robot", "Demonstrator", "GroundTruth", "REASONS", "true_state",
+__all__ = ["Outcome", "Robot", "Demonstrator", "GroundTruth", "FAILURES", "true_state",
            "check_model_domain", "first_difference", "ParameterisedRobot",
            "GroundTruthPosition", "true_position"]

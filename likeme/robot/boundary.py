@@ -8,7 +8,7 @@ processes and on Ray actors; imitate, pursue, tidy; the Gymnasium env).
 :func:`checked` wraps a robot in a :class:`CheckedRobot`, which passes each call on and
 checks what comes back: an Outcome whose final state is a state of the domain (not a NaN,
 not another type), whose ``completed`` is a bool and whose reason is one of
-``likeme.robot.REASONS`` (None exactly when completed), with finite times >= 0; frames of
+``likeme.robot.FAILURES`` (None exactly when completed), with finite times >= 0; frames of
 the camera's size and the frame format's dtypes; a ground truth ``state(name)`` that is a
 state of the domain. Anything else, and any exception the robot raises inside a call,
 is a :class:`~likeme.base.errors.RobotError`: one line naming the robot's factory, the
@@ -27,7 +27,7 @@ import numpy as np
 
 from likeme.base.errors import FrameError, RobotError
 from likeme.perception.frames import Camera, Frame, validate_frame
-from likeme.robot.protocol import REASONS, Outcome
+from likeme.robot.protocol import FAILURES, Outcome
 
 __all__ = ["CheckedRobot", "checked", "robot_name"]
 
@@ -163,9 +163,9 @@ class CheckedRobot:
         if not isinstance(outcome.completed, (bool, np.bool_)):
             self._fail(call, f"returned completed={outcome.completed!r}, not a bool")
         reason = outcome.reason
-        if reason is not None and (not isinstance(reason, str) or reason not in REASONS):
+        if reason is not None and (not isinstance(reason, str) or reason not in FAILURES):
             self._fail(call, f"returned reason {reason!r}; valid: None (completed), "
-                       f"{', '.join(REASONS)}")
+                       f"{', '.join(FAILURES)}")
         if bool(outcome.completed) != (reason is None):
             self._fail(call, f"returned completed={bool(outcome.completed)} with reason "
                        f"{reason!r}: the reason is None exactly when the action completed")

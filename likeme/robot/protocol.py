@@ -27,12 +27,12 @@ from likeme.perception.frames import Camera, Frame
 if TYPE_CHECKING:
     from likeme.spec import DomainSpec
 
-__all__ = ["Outcome", "Robot", "Demonstrator", "GroundTruth", "REASONS", "true_state",
+__all__ = ["Outcome", "Robot", "Demonstrator", "GroundTruth", "FAILURES", "true_state",
            "check_model_domain", "first_difference", "ParameterisedRobot", "GroundTruthPosition",
            "true_position"]
 
 #: Why an action did not complete. ``None`` on an Outcome means it completed.
-REASONS = ("ik_failed", "not_lifted", "dropped", "timeout", "unstable")
+FAILURES = ("ik_failed", "not_lifted", "dropped", "timeout", "unstable")
 
 
 @dataclass(frozen=True)
@@ -42,7 +42,7 @@ class Outcome:
     final_state: the object's state afterwards, as the robot's ground truth knows it
         (the simulator's true pose; on a real robot, your best measurement).
     completed: whether the motion ran to its end.
-    reason: ``None`` if completed, else one of ``REASONS``.
+    reason: ``None`` if completed, else one of ``FAILURES``.
     sim_seconds: simulated time the action took [s] (real robots: wall time).
     wall_seconds: wall-clock time the action took [s].
     """

@@ -7,7 +7,7 @@ reached and what state it ends in all come from the domain's regions (``likeme.s
 Skills see the object as perception would: its centroid and rotated-box major axis with
 seeded Gaussian noise (``SIGMA_XY``, ``SIGMA_YAW``), and its top from depth
 (``SIGMA_TOP``). Physics then decides what happens. A skill returns ``None`` when its
-motion completed, else the reason of ``likeme.robot.REASONS``; the caller reads the final
+motion completed, else the reason of ``likeme.robot.FAILURES``; the caller reads the final
 state from the simulation (``state_of``).
 
 - place: above the centroid, gripper closing across the major axis, descend to

@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 
 from likeme.base.errors import UnknownNameError, WorldError
-from likeme.robot import REASONS, Demonstrator, Robot
+from likeme.robot import FAILURES, Demonstrator, Robot
 from likeme.spec import load_domain
 from likeme.world import Tabletop
 
@@ -38,7 +38,7 @@ def test_every_action_from_every_state_runs(table, kind):
             assert table.state("o") == state
             out = table.act("o", action)
             assert out.final_state in STATES
-            assert out.reason is None or out.reason in REASONS
+            assert out.reason is None or out.reason in FAILURES
             assert out.completed == (out.reason is None)
             assert out.reason != "unstable"
             assert 0.0 < out.sim_seconds < 30.0 and out.wall_seconds > 0.0
