@@ -35,7 +35,7 @@ import numpy as np
 from likeme.core import Domain, Model, evaluate
 from likeme.core.learning.aimed_prior import AIMED
 from likeme.core.learning.empirical_bayes import fit_prior
-from likeme.core.uncertainty.choose import DEFAULT_OBJECTIVE
+from likeme.core.uncertainty.objectives import DEFAULT_OBJECTIVE
 from likeme.experiments.cache import RunCache
 from likeme.experiments.calibration import reliability, reliability_groups
 from likeme.experiments.calibration_noise import debiased_error, noise_floor

@@ -31,7 +31,7 @@ import numpy as np
 from likeme.base.files import write_atomic
 from likeme.core import Domain
 from likeme.core.learning.aimed_prior import AIMED
-from likeme.core.uncertainty.choose import DEFAULT_OBJECTIVE
+from likeme.core.uncertainty.objectives import DEFAULT_OBJECTIVE
 from likeme.experiments.exploration import bank_from_records, study, study_figure, study_table
 from likeme.experiments.holdout import holdout
 from likeme.loops.explore import explore

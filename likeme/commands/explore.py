@@ -117,7 +117,7 @@ def summary(result: ExploreResult) -> list[str]:
 def _explore(args: argparse.Namespace) -> Any:
     from likeme.base.errors import DataError
     from likeme.base.limits import MAX_TRIALS, check_count_flag
-    from likeme.core.uncertainty.choose import DEFAULT_OBJECTIVE
+    from likeme.core.uncertainty.objectives import DEFAULT_OBJECTIVE
     from likeme.loops.explore import explore
     from likeme.loops.explore.directed import DEFAULT_BATCH, DEFAULT_BELIEF, explore_directed
 

@@ -30,7 +30,7 @@ from typing import Any
 import numpy as np
 
 from likeme.core import Domain, Model, demonstrations
-from likeme.core.uncertainty.choose import DEFAULT_OBJECTIVE, choose_trials
+from likeme.core.uncertainty.objectives import DEFAULT_OBJECTIVE, choose_trials
 from likeme.loops.explore.directed import DEFAULT_BATCH, DEFAULT_BELIEF, DEFAULT_PRIOR, Planner
 
 __all__ = ["REFERENCE_TIE", "Bank", "StudyResult", "bank_from_records", "study",
@@ -169,7 +169,7 @@ def study(bank: Bank, *, per_row: Sequence[int] = STUDY_PER_ROW,
           objective: str = DEFAULT_OBJECTIVE, belief: float | str = DEFAULT_BELIEF
           ) -> StudyResult:
     """Uniform (``n`` trials per row for ``n`` in ``per_row``) vs directed exploration
-    (for ``objective``, see likeme.core.uncertainty.choose) at the same total budgets, over
+    (for ``objective``, see likeme.core.uncertainty.objectives) at the same total budgets, over
     ``seeds``; see the module docstring. ``prior``: the decisions' pseudo-count; ``belief``: the
     directed choices' (a pseudo-count or "aimed", likeme.loops.explore.directed)."""
     d = bank.domain

@@ -34,7 +34,7 @@ from likeme.core.decisions.inference import check_tau
 from likeme.core.learning.aimed_prior import AIMED, aimed_pseudocounts, aims
 from likeme.core.learning.experience import DIVERGED
 from likeme.core.learning.transitions import check_model_prior
-from likeme.core.uncertainty.choose import DEFAULT_OBJECTIVE, check_objective, choose_trials
+from likeme.core.uncertainty.objectives import DEFAULT_OBJECTIVE, check_objective, choose_trials
 from likeme.loops.explore.executor import open_executor
 from likeme.loops.explore.log import LogWriter, read_log, trial_key
 from likeme.loops.explore.pool import RobotPool
@@ -250,8 +250,8 @@ def explore_directed(robot: Callable[[], Robot] | None = None, *, log: str | Pat
     """Spend ``budget`` trials of plan ``focus`` (None: self-discovery) on ``log``, resuming
     what is there. ``prior`` and ``tau``: the belief (a pseudo-count, or AIMED) and threshold
     the choices are made for; ``objective``: what they serve
-    (likeme.core.uncertainty.choose.OBJECTIVES). A budget below the rows that need a first trial is
-    a DataError naming ``--budget``."""
+    (likeme.core.uncertainty.objectives.OBJECTIVES). A budget below the rows that need a first trial
+    is a DataError naming ``--budget``."""
     robot = simulated_robot if robot is None else robot
     spec = domain_of(robot, domain)  # the DomainSpec the robots speak (see explore)
     domain = spec.domain

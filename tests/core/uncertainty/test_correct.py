@@ -1,6 +1,6 @@
 """The value of information for right decisions (likeme.core.uncertainty.correct) and the batch rule
-(likeme.core.uncertainty.choose): P(choice right up to the tie) against Monte Carlo sampling of the
-Beta posteriors, the close call targeted, and batches of distinct rows."""
+(likeme.core.uncertainty.objectives): P(choice right up to the tie) against Monte Carlo sampling of
+the Beta posteriors, the close call targeted, and batches of distinct rows."""
 
 from __future__ import annotations
 
@@ -8,8 +8,8 @@ import numpy as np
 import pytest
 
 from likeme.core import DataError
-from likeme.core.uncertainty.choose import check_objective, choose_trials, row_scores
 from likeme.core.uncertainty.correct import GRID, p_right
+from likeme.core.uncertainty.objectives import check_objective, choose_trials, row_scores
 from tests.one_decision import one_decision
 
 SAMPLES = 200_000  # Monte Carlo draws: standard error < 0.0012 on a probability

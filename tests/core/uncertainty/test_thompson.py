@@ -7,8 +7,8 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from likeme.core.uncertainty.choose import OBJECTIVES, choose_trials, row_scores
 from likeme.core.uncertainty.correct import GRID
+from likeme.core.uncertainty.objectives import OBJECTIVES, choose_trials, row_scores
 from likeme.core.uncertainty.thompson import best_probabilities, top_two_shares
 from tests.one_decision import one_decision
 

@@ -10,7 +10,7 @@ import numpy as np
 import pytest
 
 from likeme.core import DataError, Domain, learn
-from likeme.core.uncertainty.choose import choose_trials
+from likeme.core.uncertainty.objectives import choose_trials
 from likeme.core.uncertainty.value import row_values
 from likeme.loops.explore.directed import Planner, check_belief, explore_directed
 from tests.one_decision import one_decision
@@ -150,7 +150,7 @@ def test_the_aimed_belief_writes_off_rows_that_aim_where_the_object_already_is()
     # one aimed at the object's own state stayed), the aimed belief's stay pool says such
     # rows stay: they are worth no trial, where the elsewhere pool alone leaves them some
     from likeme.core.learning.aimed_prior import aimed_pseudocounts, aims
-    from likeme.core.uncertainty.choose import row_scores
+    from likeme.core.uncertainty.objectives import row_scores
     from likeme.loops.explore.directed import DEFAULT_PRIOR
 
     dom = Domain.default()
