@@ -152,7 +152,7 @@ def _posterior(model: ContinuousModel, num: np.ndarray, den: np.ndarray, edges, 
     gx, gy = np.meshgrid(*centres, indexing="ij")
     goals = np.stack([gx.ravel(), gy.ravel()], axis=1)
     keep = (np.abs(goals - end).max(1) <= half) & np.asarray(
-        model.spec.table.contains(goals), bool)
+        model.spec.geometry.contains(goals), bool)
     num, den, goals = num.ravel()[keep], den.ravel()[keep], goals[keep]
     ok = den > DEN_FLOOR * max(float(den.max(initial=0.0)), 1e-300)
     like = np.where(ok, num / np.where(ok, den, 1.0), 0.0)

@@ -66,7 +66,7 @@ def learn_continuous(path: str | Path, spec: DomainSpec) -> ContinuousModel | No
     trials = read_trials(path, spec)
     if not trials:
         return None
-    radius = spec.table.radius
+    radius = spec.geometry.radius
     models = {k: fit_action(trials[k], ranges=dict(spec.actions[k[1]].ranges), radius=radius)
               for k in _order(spec, trials)}
     return ContinuousModel(spec, models)
@@ -147,7 +147,7 @@ def _entry(e: Any, spec: DomainSpec, where: str) -> ActionModel:
     if bw is not None and (not isinstance(bw, int | float) or not bw > 0):
         raise ModelFileError(f"{where}.mode_bandwidth: must be a positive number or null, "
                              f"got {bw!r}")
-    return fit_action(trials, ranges=ranges, radius=spec.table.radius, hyper=hyper,
+    return fit_action(trials, ranges=ranges, radius=spec.geometry.radius, hyper=hyper,
                       bandwidth=float("inf") if bw is None else float(bw))
 
 

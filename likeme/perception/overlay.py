@@ -79,7 +79,7 @@ def _poly(camera: Camera, pts: np.ndarray) -> np.ndarray | None:
 
 
 def _draw_table(img: np.ndarray, camera: Camera, domain: DomainSpec) -> None:
-    pts = domain.table.outline_points()
+    pts = domain.geometry.outline_points()
     edge = _poly(camera, np.column_stack([pts, np.zeros(len(pts))]))
     if edge is not None:
         cv2.polylines(img, [edge], True, (255, 255, 255), 1, cv2.LINE_AA)

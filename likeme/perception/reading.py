@@ -133,7 +133,7 @@ def summarise(t: Track, tracks: list[Track], used: list[int], eyes: Eyes,
     outside = domain.outside_state
     final = last.state
     rest = float(np.median([d.height for d in seen[:3]]))
-    at_edge = last.state == outside or domain.table.edge_distance(last.centroid) < edge_margin \
+    at_edge = last.state == outside or domain.geometry.edge_distance(last.centroid) < edge_margin \
         or (not seen_at_end and _heading_over(t.seen, order, used, domain, rest, lift_threshold))
     hand_after = any(i in eyes.hands for i in used if i > order[-1])
     carried_off = not seen_at_end and hand_after and not eyes.occupied(last.centroid)
@@ -177,7 +177,7 @@ def _heading_over(seen: dict[int, Detection], order: list[int], used: list[int],
     if seen[order[-1]].height - rest > lift_threshold or \
             np.linalg.norm(step - before) > STEADY * np.linalg.norm(step):
         return False
-    return bool(domain.table.edge_distance(tuple(c + EDGE_STEPS * step)) < 0)
+    return bool(domain.geometry.edge_distance(tuple(c + EDGE_STEPS * step)) < 0)
 
 
 def _motion(domain: DomainSpec, lifted: bool) -> str:

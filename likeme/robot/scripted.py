@@ -94,7 +94,7 @@ class ScriptedRobot:
         self.probs = _table(self._spec, counts)
         self._camera = camera or look_at((-0.5, 0.0, 1.5), (0.0, 0.0, 0.0), up=(1, 0, 0),
                                          width=_IMAGE[0], height=_IMAGE[1], fx=_FOCAL,
-                                         fy=_FOCAL, table_radius=self._spec.table.radius)
+                                         fy=_FOCAL, table_radius=self._spec.geometry.radius)
         self._objects: dict[str, list[Any]] = {}   # name -> [kind, state, (x, y)]
         self._rngs = self._streams(0)
 
@@ -232,7 +232,7 @@ class ScriptedRobot:
         shapes = []
         kinds = self._spec.domain.kinds
         for kind, _state, xy in self._objects.values():
-            on_table = bool(self._spec.table.contains(xy))
+            on_table = bool(self._spec.geometry.contains(xy))
             z = OBJECT_AXES[2] if on_table else _FLOOR_Z + OBJECT_AXES[2]
             shapes.append(Ellipsoid((float(xy[0]), float(xy[1]), z), OBJECT_AXES,
                                     _COLOURS[kinds.index(kind) % len(_COLOURS)]))

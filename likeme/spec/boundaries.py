@@ -31,7 +31,7 @@ def _lines(domain: DomainSpec) -> list[tuple[np.ndarray, float]]:
 def boundary_segments(domain: DomainSpec) -> list[tuple[np.ndarray, np.ndarray]]:
     """Each boundary line's chord across the table: (start (2,), end (2,)) [m]."""
     out = []
-    table = domain.table
+    table = domain.geometry
     for n, c in _lines(domain):
         t = np.array([n[1], -n[0]])
         if isinstance(table.outline, Disc):  # the chord, exactly

@@ -82,6 +82,15 @@ class DomainSpec:
         return self.domain.states[int(self.state_index(np.asarray(xy, dtype=float)[:2]))]
 
     @property
+    def geometry(self) -> Table:
+        """The table of a domain with geometry; DomainError for a names-only domain (its
+        states have no regions, so nothing can be placed, rendered or read on it)."""
+        if self.table is None:
+            raise DomainError(f"{self.source}: the domain has no table geometry (no [regions]); "
+                              "its states are names only")
+        return self.table
+
+    @property
     def outside_state(self) -> str | None:
         """The state beyond the table's edge (the first outside region's), if any."""
         return next((s for s, r in self.regions.items() if not r.on_table), None)
@@ -107,7 +116,7 @@ class DomainSpec:
         if dom.mimic_table:
             d["mimic"] = {m: dict(t) for m, t in dom.mimic_table.items()}
         if self.regions:
-            d["table"] = self.table.to_dict()
+            d["table"] = self.geometry.to_dict()
             d["regions"] = {s: r.to_dict() for s, r in self.regions.items()}
         d["motions"] = {m: s.to_dict() for m, s in self.motions.items()}
         for key in ("costs", "rules"):

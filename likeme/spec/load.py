@@ -169,7 +169,7 @@ def _geometry(w: v.Where, d: Mapping[str, Any], states: tuple[str, ...]):
             return None, {}
         paper = _paper()
         return paper.table, dict(zip(states, paper.regions.values(), strict=True))
-    table = parse_table(w, d["table"]) if "table" in d else _paper().table
+    table = parse_table(w, d["table"]) if "table" in d else _paper().geometry
     raw = v.table(w, "regions", d["regions"])
     for s in raw:
         if s not in states:

@@ -78,7 +78,7 @@ def demonstrate(model: mujoco.MjModel, data: mujoco.MjData, *, body: str | int, 
     joint = _free_joint(model, bid)
     mujoco.mj_forward(model, data)
     xyz = data.xpos[bid]
-    if motion == SLID and (xyz[2] < -0.05 or not domain.table.contains(xyz[:2])):
+    if motion == SLID and (xyz[2] < -0.05 or not domain.geometry.contains(xyz[:2])):
         raise WorldError(f"demonstrate: {model.body(bid).name!r} is off the table; a push "
                          "cannot slide it back up onto the table (use motion='place')")
     goal = _goal_xy(model, data, bid, target, motion, rng, domain)
@@ -87,11 +87,11 @@ def demonstrate(model: mujoco.MjModel, data: mujoco.MjData, *, body: str | int, 
     dress(model, person, style="top" if style == "top" else "side")
     if lifted:
         segments = plan_place(model, data, bid, goal, lift=LIFT, grasp=person.grasp,
-                              side=person.side, table_radius=domain.table.radius)
+                              side=person.side, table_radius=domain.geometry.radius)
     else:
         segments = plan_push(model, data, bid, goal,
                              off_table=not domain.regions[target].on_table,
-                             low=person.push == "fingertips", table_radius=domain.table.radius)
+                             low=person.push == "fingertips", table_radius=domain.geometry.radius)
     segments = _squeeze(segments, _MAX_SECONDS)
     return play(model, data, segments, bid=bid, joint=joint, mocap=hand_mocap,
                 kinect=kinect, rng=rng, fps=fps, trace=trace)
@@ -138,7 +138,7 @@ def _candidates(start: np.ndarray, target: str, motion: str, rng: np.random.Gene
     """Candidate end points: the nominal one (jittered by TARGET_JITTER), then wider
     points of the target region; a push off the table tries directions around the
     nearest edge's."""
-    region, table = domain.regions[target], domain.table
+    region, table = domain.regions[target], domain.geometry
     centre = np.asarray(region.centre, dtype=float)
     has_shelf = table.edge_distance(centre) < -0.05
     radial = np.arctan2(start[1], start[0]) if np.hypot(*start) > 1e-3 else np.pi / 2

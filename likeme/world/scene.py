@@ -34,7 +34,7 @@ GROUP_COLLISION = 4  # invisible collision-only static geoms (not rendered by de
 
 def _table(domain: DomainSpec, fric: str) -> str:
     g, h = layout.GROUP_STATIC, layout.TABLE_HEIGHT
-    outline = domain.table.outline
+    outline = domain.geometry.outline
     top = f'rgba="0.66 0.68 0.72 1" group="{g}" contype="0" conaffinity="0"'
     solid = f'group="{GROUP_COLLISION}" rgba="0 0 0 0" {fric}'
     if isinstance(outline, Disc):
@@ -59,7 +59,7 @@ def _table(domain: DomainSpec, fric: str) -> str:
 
 def _table_assets(domain: DomainSpec) -> str:
     """Mesh prisms of a polygon table (its convex hull), top 2 cm and solid 15 cm thick."""
-    outline = domain.table.outline
+    outline = domain.geometry.outline
     if isinstance(outline, Disc | Rectangle):
         return ""
     out = []

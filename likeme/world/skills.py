@@ -181,7 +181,7 @@ def push(drv: Driver, body: int, action: ActionSpec, domain: DomainSpec,
     start_state = state_of(data, body, domain)
     if not region.on_table:  # straight out over the edge
         d = domain.regions[domain.state_of(centre)].outward(centre)
-        goal = centre - (centre @ d) * d + d * (domain.table.support(d) + OFF_EDGE)
+        goal = centre - (centre @ d) * d + d * (domain.geometry.support(d) + OFF_EDGE)
     elif action.target == start_state:
         goal = np.asarray(region.centre, dtype=float)
     else:  # across the boundary, perpendicular to it (paper III-D)
