@@ -104,8 +104,10 @@ def run(args: argparse.Namespace) -> int:
 
 
 def _run(args: argparse.Namespace) -> int:
+    from likeme.base.extras import require
     from likeme.experiments import reproduce
 
+    require("matplotlib", extra="report", what="likeme reproduce (the report's figures)")
     tau = check(args)
     if args.continuous:
         return _continuous(args, tau)
