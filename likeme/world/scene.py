@@ -5,7 +5,7 @@ Floor; the domain's table (a disc, a rectangle, or a convex polygon as a mesh pr
 with blue lines on the boundaries between its regions (half-planes' and bands' edges);
 it collides as an invisible 30 cm thick solid, ``GROUP_COLLISION``, so deep contacts
 never push objects through a thin top; a low shelf at the outside region's centre (where
-objects put off the table land); the arm on a pedestal at ``layout.ARM_BASE``; the
+objects put off the table land); the arm (``likeme.world.arms``) on a pedestal at its base; the
 objects; the Kinect and the human's hand. Lights cast no shadows.
 
 Physics: 2 ms steps; ``implicit`` integration (``implicitfast`` let spinning objects that
