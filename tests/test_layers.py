@@ -44,7 +44,7 @@ THIRD_PARTY = {
     "base": {"numpy"},
     "core": {"numpy", "scipy.special"},
     "spec": {"numpy"},
-    "continuous": {"numpy", "scipy", "sklearn"},
+    "continuous": {"numpy", "scipy", "sklearn", "threadpoolctl"},  # sklearn: inside the fit
     "perception": {"numpy", "cv2"},
     "robot": {"numpy", "cv2"},
 }

@@ -35,6 +35,7 @@ from likeme.loops.pursue import Move, pursue
 from likeme.loops.seen import Seen, watch_demonstration, watch_recording
 from likeme.loops.trial import OBJECT, perceive_state, start_scene
 from likeme.robot import check_model_domain, true_state
+from likeme.robot.boundary import checked
 
 __all__ = ["APPROACHES", "Seen", "Deed", "Done", "Episode", "watch_demonstration",
            "watch_recording", "choose", "look", "perform", "imitate", "score"]
@@ -190,6 +191,7 @@ def imitate(model: Model, robot: Any, *, kind: str, initial: str | None = None,
     from what the robot perceives; ``steps`` lists every step and ``ended`` how it ended.
     ``confidence``: act only if the success's lower credible bound also clears ``tau``
     (the one-step rule of ``choose``, also for ``interactive``: the bound is one action's)."""
+    robot = checked(robot)
     check_model_domain(model.domain, robot.domain)
     dom = model.domain
     dom.index("kind", kind)
