@@ -19,6 +19,8 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
                         help="the robot FACTORY() of MODULE (FACTORY(domain=FILE) with "
                              "--domain), e.g. mylab.robot:make")
     add_domain_option(parser)
+    parser.add_argument("--arm", metavar="NAME", default=None,
+                        help="the simulator's arm (likeme.world:Tabletop), e.g. panda or jaco")
     parser.add_argument("--trials", type=int, default=DEFAULT_TRIALS, metavar="N",
                         help="seeds per kind x start state x action (default "
                              f"{DEFAULT_TRIALS})")
@@ -31,7 +33,7 @@ def run(args: argparse.Namespace) -> int:
 
     if args.trials < 1:
         raise DataError(f"--trials must be >= 1, got {args.trials}")
-    factory = RobotFactory(args.robot, domain=args.domain)
+    factory = RobotFactory(args.robot, domain=args.domain, arm=args.arm)
     robot = factory()
     try:
         report = check_robot(robot, trials=args.trials, seed=args.seed, name=factory.name)

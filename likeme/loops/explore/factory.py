@@ -53,14 +53,12 @@ class RobotFactory:
 
     robot: ``MODULE:FACTORY`` or None (the simulator, ``likeme.world.Tabletop``).
     domain: a domain file, or None (the robot's own; the simulator's is the paper's).
-    arm: the simulator's arm (``likeme.world.arms``; None: the domain's, else the default).
+    arm: the simulator's arm (``likeme.world.arms``; None: the domain's, else the default);
+    with ``robot``, passed to a factory that takes ``arm=``.
     """
 
     def __init__(self, robot: str | None = None, *, domain: str | Path | None = None,
                  arm: str | None = None) -> None:
-        if arm is not None and robot is not None:
-            raise DataError(f"--arm {arm}: chooses the simulator's arm; --robot {robot} "
-                            "builds its own robot (give one of the two)")
         self.robot = robot
         self.domain = None if domain is None else str(domain)
         self.arm = arm
@@ -83,6 +81,13 @@ class RobotFactory:
         kwargs: dict[str, Any] = {} if self.domain is None else {"domain": self.domain}
         if self.arm is not None:  # the simulator's arm: Tabletop(domain=..., arm=...)
             kwargs = {"domain": self.domain, "arm": self.arm}
+            try:
+                inspect.signature(make).bind(**kwargs)
+            except TypeError:
+                raise DataError(f"--arm {self.arm}: the factory {self.name} takes no arm= "
+                                "keyword (the simulator, likeme.world:Tabletop, does)") from None
+            except ValueError:
+                pass
         elif kwargs:
             try:
                 inspect.signature(make).bind(**kwargs)
