@@ -13,7 +13,8 @@ state from the simulation (``state_of``).
 - place: above the centroid, gripper closing across the major axis, descend to
   ``GRASP_DEPTH`` below the top, close, lift. Not up → ``not_lifted``; lost on the way →
   ``dropped``; else carry to the target region's centre (for a region outside the
-  table: over its landing spot, the off-table shelf) and release.
+  table: over its landing spot, the off-table shelf) and release. A target beyond the
+  arm's reach on the way (``ik_failed``): it lets go of the object where it is.
 - push: gripper closed, started behind the object on the line from it to the target
   (straight across a half-plane's or band's boundary, ``Region.aim``; to the region's
   centre if already there; straight out over the edge along the object's region's
@@ -147,7 +148,10 @@ def place(drv: Driver, body: int, action: ActionSpec, domain: DomainSpec,
         drv.gripper(drv.arm.max_opening)
         drv.wait(0.3)
         return _retreat(drv, None)
-    except IKFailed:
+    except IKFailed:  # beyond reach on the way: let go of what it holds, where it is
+        if _held(drv, body):
+            drv.gripper(drv.arm.max_opening)
+            drv.wait(0.3)
         return _retreat(drv, "ik_failed")
 
 
