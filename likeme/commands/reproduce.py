@@ -147,6 +147,8 @@ def _run_arms(args: argparse.Namespace, *, tau: float, prior: Any,
     print((result.out / "arms.md").read_text(encoding="utf-8").rstrip())
     print("wrote " + ", ".join(str(p) for p in result.files.values()))
     print(f"open {result.files['arms.html']}")
+    return 0
+
 
 def _continuous(args: argparse.Namespace, tau: float) -> int:
     """``--continuous N``: the experiment of likeme.experiments.continuous_report."""

@@ -49,3 +49,12 @@ def test_rows_line_up_the_decisions(compared):
 def test_each_arm_once(tmp_path):
     with pytest.raises(DataError, match="give each arm once"):
         compare_arms(out=tmp_path, arms=["jaco", "jaco"])
+
+
+def test_cli_arms_refuses_a_shared_model(tmp_path, capsys):
+    from likeme.cli import main
+
+    assert main(["reproduce", "--arms", "gambit", "jaco", "--model", "gambit",
+                 "--out", str(tmp_path / "o")]) == 2
+    err = capsys.readouterr().err.strip()
+    assert "\n" not in err and "each arm explores and learns its own model; drop --model" in err
