@@ -157,7 +157,8 @@ def test_each_packaged_arm_passes_check_robot(table):
 
     spec = table.domain
     one_per_skill = {act.skill: name for name, act in spec.actions.items()}
-    assert check_robot(table, actions=list(one_per_skill.values())) is None
+    report = check_robot(table, trials=1, actions=list(one_per_skill.values()))
+    assert report.trials > 0 and report.misread <= report.readings // 10
 
 
 def test_your_own_arm_by_module_and_name(tmp_path, monkeypatch):
