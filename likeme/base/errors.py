@@ -18,6 +18,7 @@ __all__ = [
     "CameraError",
     "WorldError",
     "RobotError",
+    "RobotFrameError",
     "ExecutorError",
     "LockedError",
     "os_error_text",
@@ -71,6 +72,11 @@ class RobotError(WorldError):
     """A robot raised inside one of its calls, or returned what the Robot protocol does not
     allow (a state outside its domain, a frame of the wrong shape); the message names the
     robot's factory, the call and the trial."""
+
+
+class RobotFrameError(RobotError, FrameError):
+    """A robot's frame that breaks the frame format (shape, dtype, size): a RobotError, and
+    a FrameError for the loops that fall back when a frame is unusable."""
 
 
 class ExecutorError(LikemeError, RuntimeError):

@@ -6,12 +6,14 @@ processes and on Ray actors; imitate, pursue, tidy; the Gymnasium env).
     robot.act("object", "slide_left")    # an Outcome that is valid in robot.domain
 
 :func:`checked` wraps a robot in a :class:`CheckedRobot`, which passes each call on and
-checks what comes back: an Outcome whose final state is a state of the domain (not a NaN,
+checks what comes back (the frame calls, the camera and the optional hooks exist on it
+exactly where the robot has them): an Outcome whose final state is a state of the domain (not a NaN,
 not another type), whose ``completed`` is a bool and whose reason is one of
 ``likeme.robot.REASONS`` (None exactly when completed), with finite times >= 0; frames of
 the camera's size and the frame format's dtypes; a ground truth ``state(name)`` that is a
 state of the domain. Anything else, and any exception the robot raises inside a call,
-is a :class:`~likeme.core.errors.RobotError`: one line naming the robot's factory, the
+is a :class:`~likeme.base.errors.RobotError` (a bad frame a ``RobotFrameError``, also a
+``FrameError``: a loop that can do without a look falls back as for any unusable frame): one line naming the robot's factory, the
 call and the trial it was part of (object, kind, state, action, seed), so that the
 command stops with that line (exit 2) and whatever it had recorded is kept.
 """
@@ -25,17 +27,25 @@ from typing import Any
 
 import numpy as np
 
-from likeme.base.errors import FrameError, RobotError
+from likeme.base.errors import FrameError, RobotError, RobotFrameError
 from likeme.perception.frames import Camera, Frame, validate_frame
 from likeme.robot.protocol import REASONS, Outcome
 
-__all__ = ["CheckedRobot", "checked", "robot_name"]
+__all__ = ["CheckedRobot", "checked", "checked_if_robot", "robot_name"]
 
 
 def robot_name(robot: Any) -> str:
     """``module:Class`` of a robot, the name errors give it when no factory is known."""
     kind = type(robot)
     return f"{kind.__module__}:{kind.__qualname__}"
+
+
+def checked_if_robot(thing: Any, *, name: str | None = None) -> Any:
+    """``thing`` behind the boundary when it has a robot's members (a factory's product in a
+    worker); anything else (a generic task's state) as it is."""
+    if all(hasattr(thing, m) for m in ("domain", "reset", "act")):
+        return checked(thing, name=name)
+    return thing
 
 
 def checked(robot: Any, *, name: str | None = None, hint: bool = True) -> CheckedRobot:
@@ -68,20 +78,13 @@ class CheckedRobot:
         self._action: tuple[str, str, Any] | None = None   # object, action, state before
         self._planned: str | None = None
         self._spec = self._get("domain", lambda: robot.domain)
-        self._camera: Camera = self._get("camera", lambda: robot.camera)
-        if not isinstance(self._camera, Camera):
-            self._fail("camera", f"is a {type(self._camera).__name__}, not a "
-                       "likeme.perception.Camera")
+        self._camera: Camera | None = None
         self._states = tuple(self._spec.domain.states)
 
     # ---- the protocol --------------------------------------------------------------------
     @property
     def domain(self) -> Any:
         return self._spec
-
-    @property
-    def camera(self) -> Camera:
-        return self._camera
 
     @property
     def inner(self) -> Any:
@@ -111,24 +114,34 @@ class CheckedRobot:
             self._scene[name][1] = outcome.final_state
         return outcome
 
-    def observe(self) -> Frame:
-        return self._frame("observe()", self._get("observe()", self._robot.observe))
-
-    def observe_background(self) -> Frame:
-        return self._frame("observe_background()",
-                           self._get("observe_background()", self._robot.observe_background))
-
     def __getattr__(self, attr: str) -> Any:
+        """The camera and the frame calls (checked), the optional hooks (checked) where the
+        robot offers them; anything else as the robot has it."""
         if attr.startswith("_"):
             raise AttributeError(attr)
         inner = getattr(self._robot, attr)
-        if attr == "state" and callable(inner):
-            return self._state
-        if attr == "demonstrate" and callable(inner):
-            return self._demonstrate
-        return inner
+        if attr == "camera":
+            return self._the_camera(inner)
+        checked_call = {"observe": self._observe, "observe_background": self._background,
+                        "state": self._state, "demonstrate": self._demonstrate}.get(attr)
+        return checked_call if checked_call is not None and callable(inner) else inner
 
-    # ---- the optional hooks --------------------------------------------------------------
+    # ---- the camera and the optional members ---------------------------------------------
+    def _the_camera(self, camera: Any) -> Camera:
+        if self._camera is None:
+            if not isinstance(camera, Camera):
+                self._fail("camera", f"is a {type(camera).__name__}, not a "
+                           "likeme.perception.Camera")
+            self._camera = camera
+        return self._camera
+
+    def _observe(self) -> Frame:
+        return self._frame("observe()", self._get("observe()", self._robot.observe))
+
+    def _background(self) -> Frame:
+        return self._frame("observe_background()",
+                           self._get("observe_background()", self._robot.observe_background))
+
     def _state(self, name: str) -> str:
         call = f"state({name!r})"
         value = self._get(call, lambda: self._robot.state(name))
@@ -175,10 +188,12 @@ class CheckedRobot:
                 self._fail(call, f"returned {key}={value!r}, not a finite number >= 0")
 
     def _frame(self, call: str, frame: Any) -> Frame:
+        camera = (self._the_camera(self._get("camera", lambda: self._robot.camera))
+                  if hasattr(self._robot, "camera") else None)   # no camera: format only
         try:
-            return validate_frame(frame, self._camera, where="frame")
+            return validate_frame(frame, camera, where="frame")
         except FrameError as exc:
-            self._fail(call, f"returned a bad {exc}")
+            self._fail(call, f"returned a bad {exc}", error=RobotFrameError)
         raise AssertionError  # unreachable: _fail raises
 
     def _get(self, call: str, get: Callable[[], Any]) -> Any:
@@ -190,9 +205,9 @@ class CheckedRobot:
             text = " ".join(str(exc).split()) or "(no message)"
             self._fail(call, f"raised {type(exc).__name__}: {text}")
 
-    def _fail(self, call: str, problem: str) -> None:
+    def _fail(self, call: str, problem: str, *, error: type[RobotError] = RobotError) -> None:
         hint = f"; 'likeme check-robot {self.factory_name}' checks a robot" if self._hint else ""
-        raise RobotError(f"robot {self.factory_name}: {call} {problem} ({self._trial()}){hint}")
+        raise error(f"robot {self.factory_name}: {call} {problem} ({self._trial()}){hint}")
 
     def _trial(self) -> str:
         """The trial the call was part of, in words."""

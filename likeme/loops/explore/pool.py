@@ -24,7 +24,7 @@ from typing import Any
 
 from likeme.base.errors import LikemeError, WorldError
 from likeme.loops.explore.executor import IN_FLIGHT_PER_WORKER, job_name
-from likeme.robot.boundary import checked
+from likeme.robot.boundary import checked_if_robot
 
 __all__ = ["RobotPool"]
 
@@ -46,7 +46,7 @@ def _init_worker(factory: Callable[[], Any]) -> None:
     signal.signal(signal.SIGINT, signal.SIG_IGN)  # the parent handles Ctrl-C
     threading.Thread(target=_exit_with_parent, daemon=True).start()
     try:  # a factory's error goes to the parent as one error, not a worker's traceback
-        _ROBOT = checked(factory())
+        _ROBOT = checked_if_robot(factory())
     except LikemeError as exc:
         _BUILD_ERROR = exc
 
@@ -81,7 +81,7 @@ class RobotPool:
             return
         if self.workers == 1:
             if self._robot is None:
-                self._robot = checked(self.factory())
+                self._robot = checked_if_robot(self.factory())
             for index, args in enumerate(jobs):
                 yield index, task(self._robot, *args)
             return

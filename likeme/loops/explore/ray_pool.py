@@ -29,7 +29,7 @@ from typing import Any
 
 from likeme.base.errors import ExecutorError, LikemeError, WorldError
 from likeme.loops.explore.executor import IN_FLIGHT_PER_WORKER, job_name
-from likeme.robot.boundary import checked
+from likeme.robot.boundary import checked_if_robot
 
 __all__ = ["RayPool", "RAY_EXTRA"]
 
@@ -111,7 +111,7 @@ class _RobotActor:
         self.robot: Any = None
         self.error: LikemeError | None = None
         try:  # a factory's error reaches the driver as itself, not as a dead actor
-            self.robot = checked(factory())
+            self.robot = checked_if_robot(factory())
         except LikemeError as exc:
             self.error = exc
 
