@@ -13,8 +13,8 @@ not another type), whose ``completed`` is a bool and whose reason is one of
 the camera's size and the frame format's dtypes; a ground truth ``state(name)`` that is a
 state of the domain. Anything else, and any exception the robot raises inside a call,
 is a :class:`~likeme.base.errors.RobotError` (a bad frame a ``RobotFrameError``, also a
-``FrameError``: a loop that can do without a look falls back as for any unusable frame): one line naming the robot's factory, the
-call and the trial it was part of (object, kind, state, action, seed), so that the
+``FrameError``: a loop that can do without a look falls back as for any unusable
+frame): one line naming the robot's factory, the call and the trial it was part of (object, kind, state, action, seed), so that the
 command stops with that line (exit 2) and whatever it had recorded is kept.
 """
 
