@@ -7,15 +7,16 @@ processes and on Ray actors; imitate, pursue, tidy; the Gymnasium env).
 
 :func:`checked` wraps a robot in a :class:`CheckedRobot`, which passes each call on and
 checks what comes back (the frame calls, the camera and the optional hooks exist on it
-exactly where the robot has them): an Outcome whose final state is a state of the domain (not a NaN,
-not another type), whose ``completed`` is a bool and whose reason is one of
-``likeme.robot.REASONS`` (None exactly when completed), with finite times >= 0; frames of
-the camera's size and the frame format's dtypes; a ground truth ``state(name)`` that is a
-state of the domain. Anything else, and any exception the robot raises inside a call,
-is a :class:`~likeme.base.errors.RobotError` (a bad frame a ``RobotFrameError``, also a
-``FrameError``: a loop that can do without a look falls back as for any unusable
-frame): one line naming the robot's factory, the call and the trial it was part of (object, kind, state, action, seed), so that the
-command stops with that line (exit 2) and whatever it had recorded is kept.
+exactly where the robot has them): an Outcome whose final state is a state of the
+domain (not a NaN, not another type), whose ``completed`` is a bool and whose reason is
+one of ``likeme.robot.REASONS`` (None exactly when completed), with finite times >= 0;
+frames of the camera's size and the frame format's dtypes; a ground truth
+``state(name)`` that is a state of the domain. Anything else, and any exception the
+robot raises inside a call, is a :class:`~likeme.base.errors.RobotError` (a bad frame a
+``RobotFrameError``, also a ``FrameError``: a loop that can do without a look falls back
+as for any unusable frame): one line naming the robot's factory, the call and the trial
+it was part of (object, kind, state, action, seed), so that the command stops with that
+line (exit 2) and whatever it had recorded is kept.
 """
 
 from __future__ import annotations
