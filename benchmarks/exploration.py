@@ -9,7 +9,7 @@ calibration on held-out simulator trials.
 3. Calibration on held-out trials (likeme.experiments.holdout): models learned from 10
    trials per row predict the bank's other trials of the same rows.
 
-Full size (what the README reports):
+Full size (what docs/results.md reports):
 
     nice -n 10 .venv/bin/python benchmarks/exploration.py --bank-trials 100 --seeds 20
     nice -n 10 .venv/bin/python benchmarks/exploration.py --seeds 20 --objective success
@@ -31,7 +31,7 @@ import numpy as np
 from likeme.base.files import write_atomic
 from likeme.core import Domain
 from likeme.core.learning.aimed_prior import AIMED
-from likeme.core.uncertainty.choose import DEFAULT_OBJECTIVE
+from likeme.core.uncertainty.objectives import DEFAULT_OBJECTIVE
 from likeme.experiments.exploration import bank_from_records, study, study_figure, study_table
 from likeme.experiments.holdout import holdout
 from likeme.loops.explore import explore

@@ -39,6 +39,11 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--tidy", type=int, default=0, metavar="N",
                         help="also run the tidy-up experiment on N seeded scenes (rules from "
                              "the domain file's [rules], else one per goal; default 0)")
+    parser.add_argument("--continuous", type=int, default=0, metavar="N",
+                        help="instead: the experiment 'put it where I put it' with N "
+                             "demonstrations per kind and motion (positions, the GP "
+                             "self-model; on the ScriptedRobot in --domain, default the "
+                             "shipped continuous.toml; --trials per cell)")
     parser.add_argument("--out", required=True, help="folder for the figures, tables, report")
     parser.add_argument("--arms", nargs="+", metavar="ARM", default=None,
                         help="one person, several bodies: reproduce with each of these "
@@ -99,9 +104,13 @@ def run(args: argparse.Namespace) -> int:
 
 
 def _run(args: argparse.Namespace) -> int:
+    from likeme.base.extras import require
     from likeme.experiments import reproduce
 
+    require("matplotlib", extra="report", what="likeme reproduce (the report's figures)")
     tau = check(args)
+    if args.continuous:
+        return _continuous(args, tau)
     prior, confidence = belief.check(args)
     if args.arms is not None:
         return _run_arms(args, tau=tau, prior=prior, confidence=confidence)
@@ -119,7 +128,7 @@ def _run(args: argparse.Namespace) -> int:
 
 def _run_arms(args: argparse.Namespace, *, tau: float, prior: Any,
               confidence: float | None) -> int:
-    from likeme.core.errors import DataError
+    from likeme.base.errors import DataError
     from likeme.experiments.arms import compare_arms
 
     for flag, value in (("--model", args.model), ("--robot", args.robot),
@@ -140,4 +149,31 @@ def _run_arms(args: argparse.Namespace, *, tau: float, prior: Any,
     print((result.out / "arms.md").read_text(encoding="utf-8").rstrip())
     print("wrote " + ", ".join(str(p) for p in result.files.values()))
     print(f"open {result.files['arms.html']}")
+    return 0
+
+
+def _continuous(args: argparse.Namespace, tau: float) -> int:
+    """``--continuous N``: the experiment of likeme.experiments.continuous_report."""
+    from importlib import resources  # noqa: PLC0415
+    from pathlib import Path  # noqa: PLC0415
+
+    from likeme.base.errors import DataError  # noqa: PLC0415
+    from likeme.experiments.continuous_report import reproduce_continuous  # noqa: PLC0415
+    from likeme.spec import load_domain  # noqa: PLC0415
+    from likeme.testing import ScriptedRobot  # noqa: PLC0415
+
+    if args.continuous < 0:
+        raise DataError(f"--continuous must be >= 0, got {args.continuous}")
+    path = args.domain or Path(str(resources.files("likeme").joinpath(
+        "data/domains/continuous.toml")))
+    robot = ScriptedRobot(domain=load_domain(path))
+    sizes = sorted({max(2, args.trials // 4), max(2, args.trials // 2)} - {args.trials})
+    s = reproduce_continuous(out=args.out, robot=robot, demos=args.continuous,
+                             trials=args.trials, sizes=sizes, seed=args.seed, tau=tau,
+                             kinds=args.kinds)
+    out = Path(args.out)
+    print(f"put it where I put it: {args.continuous} demonstrations per kind and motion; "
+          f"ECE {s['ece']:.4f}; continuous beats both baselines in "
+          f"{sum(s['beats_both'].values())} of {len(s['beats_both'])} (kind, motion) cells")
+    print(f"wrote {out / 'continuous.md'} and {out / 'continuous.json'}")
     return 0

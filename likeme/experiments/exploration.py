@@ -30,7 +30,7 @@ from typing import Any
 import numpy as np
 
 from likeme.core import Domain, Model, demonstrations
-from likeme.core.uncertainty.choose import DEFAULT_OBJECTIVE, choose_trials
+from likeme.core.uncertainty.objectives import DEFAULT_OBJECTIVE, choose_trials
 from likeme.loops.explore.directed import DEFAULT_BATCH, DEFAULT_BELIEF, DEFAULT_PRIOR, Planner
 
 __all__ = ["REFERENCE_TIE", "Bank", "StudyResult", "bank_from_records", "study",
@@ -169,7 +169,7 @@ def study(bank: Bank, *, per_row: Sequence[int] = STUDY_PER_ROW,
           objective: str = DEFAULT_OBJECTIVE, belief: float | str = DEFAULT_BELIEF
           ) -> StudyResult:
     """Uniform (``n`` trials per row for ``n`` in ``per_row``) vs directed exploration
-    (for ``objective``, see likeme.core.uncertainty.choose) at the same total budgets, over
+    (for ``objective``, see likeme.core.uncertainty.objectives) at the same total budgets, over
     ``seeds``; see the module docstring. ``prior``: the decisions' pseudo-count; ``belief``: the
     directed choices' (a pseudo-count or "aimed", likeme.loops.explore.directed)."""
     d = bank.domain
@@ -205,11 +205,9 @@ _STYLE = {"uniform": ("#1f77b4", "o-"), "uniform, prior 0": ("#7f7f7f", "s--"),
 
 def study_figure(result: StudyResult, path: str | Path) -> Path:
     """Decision accuracy and goal-based success against trials, mean ± s.e. over seeds."""
-    from matplotlib.figure import Figure
+    from likeme.experiments.figures import new_figure, save_figure
 
-    from likeme.experiments.figures import save_figure
-
-    fig = Figure(figsize=(10, 4))
+    fig = new_figure(figsize=(10, 4))
     axes = fig.subplots(1, 2)
     for ax, what, label in ((axes[0], "accuracy", "decision accuracy vs reference"),
                             (axes[1], "success", "goal-based success (reference world)")):

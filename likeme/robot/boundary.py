@@ -9,7 +9,7 @@ processes and on Ray actors; imitate, pursue, tidy; the Gymnasium env).
 checks what comes back (the frame calls, the camera and the optional hooks exist on it
 exactly where the robot has them): an Outcome whose final state is a state of the
 domain (not a NaN, not another type), whose ``completed`` is a bool and whose reason is
-one of ``likeme.robot.REASONS`` (None exactly when completed), with finite times >= 0;
+one of ``likeme.robot.FAILURES`` (None exactly when completed), with finite times >= 0;
 frames of the camera's size and the frame format's dtypes; a ground truth
 ``state(name)`` that is a state of the domain. Anything else, and any exception the
 robot raises inside a call, is a :class:`~likeme.base.errors.RobotError` (a bad frame a
@@ -30,7 +30,7 @@ import numpy as np
 
 from likeme.base.errors import FrameError, RobotError, RobotFrameError
 from likeme.perception.frames import Camera, Frame, validate_frame
-from likeme.robot.protocol import REASONS, Outcome
+from likeme.robot.protocol import FAILURES, Outcome
 
 __all__ = ["CheckedRobot", "checked", "checked_if_robot", "robot_name"]
 
@@ -177,9 +177,9 @@ class CheckedRobot:
         if not isinstance(outcome.completed, (bool, np.bool_)):
             self._fail(call, f"returned completed={outcome.completed!r}, not a bool")
         reason = outcome.reason
-        if reason is not None and (not isinstance(reason, str) or reason not in REASONS):
+        if reason is not None and (not isinstance(reason, str) or reason not in FAILURES):
             self._fail(call, f"returned reason {reason!r}; valid: None (completed), "
-                       f"{', '.join(REASONS)}")
+                       f"{', '.join(FAILURES)}")
         if bool(outcome.completed) != (reason is None):
             self._fail(call, f"returned completed={bool(outcome.completed)} with reason "
                        f"{reason!r}: the reason is None exactly when the action completed")

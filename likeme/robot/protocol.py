@@ -27,11 +27,13 @@ from likeme.perception.frames import Camera, Frame
 if TYPE_CHECKING:
     from likeme.spec import DomainSpec
 
-__all__ = ["Outcome", "Robot", "Demonstrator", "GroundTruth", "REASONS", "true_state",
-           "check_model_domain", "first_difference"]
+__all__ = ["Outcome", "Robot", "Demonstrator", "GroundTruth", "FAILURES", "true_state",
+           "check_model_domain", "first_difference", "ParameterisedRobot", "GroundTruthPosition",
+           "true_position"]
 
 #: Why an action did not complete. ``None`` on an Outcome means it completed.
-REASONS = ("ik_failed", "not_lifted", "dropped", "timeout", "unstable")
+#: (``unstable``: the simulation diverged, no outcome; ``fell_over``: the object tipped.)
+FAILURES = ("ik_failed", "not_lifted", "dropped", "timeout", "unstable", "fell_over")
 
 
 @dataclass(frozen=True)
@@ -41,14 +43,15 @@ class Outcome:
     final_state: the object's state afterwards, as the robot's ground truth knows it
         (the simulator's true pose; on a real robot, your best measurement).
     completed: whether the motion ran to its end.
-    reason: ``None`` if completed, else one of ``REASONS``.
+    reason: ``None`` if completed, else one of ``FAILURES``.
     sim_seconds: simulated time the action took [s] (real robots: wall time).
     wall_seconds: wall-clock time the action took [s].
     """
 
     final_state: str
     completed: bool
-    reason: Literal["ik_failed", "not_lifted", "dropped", "timeout", "unstable"] | None
+    reason: Literal["ik_failed", "not_lifted", "dropped", "timeout", "unstable",
+                    "fell_over"] | None
     sim_seconds: float
     wall_seconds: float
 
@@ -92,6 +95,33 @@ class GroundTruth(Protocol):
     def state(self, name: str) -> str:
         """The true state of object ``name`` now (a state of ``robot.domain``)."""
         ...
+
+
+@runtime_checkable
+class ParameterisedRobot(Robot, Protocol):
+    """Optional: a robot with parameterised actions (``likeme.continuous``): the domain's
+    actions that declare ``ranges`` (a place *at* a point, a push *along* a heading *for*
+    a distance ...)."""
+
+    def act_with(self, name: str, action: str, params: Mapping[str, float]) -> Outcome:
+        """Perform the parameterised ``action`` on object ``name`` with ``params`` (one
+        finite number per parameter the action declares, inside its range)."""
+        ...
+
+
+@runtime_checkable
+class GroundTruthPosition(Protocol):
+    """Optional: a robot that knows where an object truly is on the table."""
+
+    def position(self, name: str) -> tuple[float, float]:
+        """The true ``(x, y)`` of object ``name`` now, in the table frame [m]."""
+        ...
+
+
+def true_position(robot: Any, name: str) -> tuple[float, float] | None:
+    """The robot's true position of ``name`` when it offers the hook; else None."""
+    position = getattr(robot, "position", None)
+    return position(name) if callable(position) else None
 
 
 @runtime_checkable

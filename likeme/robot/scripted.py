@@ -29,7 +29,9 @@ from likeme.core import dataset_text, read_counts
 from likeme.perception.frames import Camera, Frame, look_at
 from likeme.perception.synthetic import Ellipsoid, demonstration, render
 from likeme.robot import Outcome
+from likeme.robot.scripted_motion import move
 from likeme.spec import DomainSpec, load_domain
+from likeme.spec.params import with_params
 
 __all__ = ["ScriptedRobot", "DEFAULT_COUNTS", "OBJECT_AXES"]
 
@@ -63,7 +65,11 @@ def _table(spec: DomainSpec, counts: np.ndarray | str | None) -> np.ndarray:
     if counts is None:
         table = np.zeros(dom.shape)
         for a, action in enumerate(dom.actions):
-            table[:, :, a, dom.index("state", spec.actions[action].target)] = 1.0
+            target = spec.actions[action].target
+            if target is None:   # a parameterised action (act_with): act leaves it put
+                table[:, :, a] = np.eye(len(dom.states))
+            else:
+                table[:, :, a, dom.index("state", target)] = 1.0
         return table
     if isinstance(counts, str):
         counts = read_counts(counts, dom, text=dataset_text(counts))
@@ -88,7 +94,7 @@ class ScriptedRobot:
         self.probs = _table(self._spec, counts)
         self._camera = camera or look_at((-0.5, 0.0, 1.5), (0.0, 0.0, 0.0), up=(1, 0, 0),
                                          width=_IMAGE[0], height=_IMAGE[1], fx=_FOCAL,
-                                         fy=_FOCAL, table_radius=self._spec.table.radius)
+                                         fy=_FOCAL, table_radius=self._spec.geometry.radius)
         self._objects: dict[str, list[Any]] = {}   # name -> [kind, state, (x, y)]
         self._rngs = self._streams(0)
 
@@ -144,6 +150,26 @@ class ScriptedRobot:
         """Ground truth: the state the object is in."""
         return self._object(name, "state")[1]
 
+    def position(self, name: str) -> tuple[float, float]:
+        """Ground truth: the object's (x, y) in the table frame [m]."""
+        xy = self._object(name, "position")[2]
+        return float(xy[0]), float(xy[1])
+
+    def act_with(self, name: str, action: str, params: Mapping[str, float]) -> Outcome:
+        """A parameterised action (its skill in ``scripted_motion.SKILL_PARAMS``): the
+        object ends where that skill's hand for its kind puts it."""
+        start = time.perf_counter()
+        kind, state, xy = self._object(name, "act_with")
+        spec = with_params(self._spec.actions, action, params, where="act_with")
+        if not self._spec.regions[state].reachable:
+            return Outcome(state, False, "ik_failed", 0.0, time.perf_counter() - start)
+        end, completed, reason = move(skill=str(spec.skill), start=xy, params=params,
+                                      kind=self._spec.domain.kinds.index(kind),
+                                      rng=self._rngs["act"])
+        new = self._spec.state_of(end)
+        self._objects[name][1:] = [new, end]
+        return Outcome(new, completed, reason, 0.0, time.perf_counter() - start)
+
     # ---- Demonstrator ------------------------------------------------------------------
     def demonstrate(self, name: str, *, motion: str, target: str) -> list[Frame]:
         """A scripted human lifts (a motion that lifts) or slides the object to a point of
@@ -161,6 +187,24 @@ class ScriptedRobot:
                                rng=self._rngs["render"], lift=_LIFT, floor_z=_FLOOR_Z,
                                noise_mm=_NOISE_MM)
         self._objects[name][1:] = [target, goal]
+        return frames
+
+    def demonstrate_at(self, name: str, *, motion: str, point: tuple[float, float]
+                       ) -> list[Frame]:
+        """The scripted human moves the object to ``point`` (x, y) [m] on the table by
+        ``motion``: a demonstration whose goal is a place."""
+        self._object(name, "demonstrate_at")
+        motions = self._spec.motions
+        if motion not in motions:
+            raise UnknownNameError("motion", motion, list(motions), where="demonstrate_at")
+        goal = np.asarray(point, dtype=float)
+        frames = demonstration(self._camera, self._shapes(),
+                               mover=list(self._objects).index(name),
+                               target=(float(goal[0]), float(goal[1])),
+                               motion="place" if motions[motion].lifted else "push",
+                               rng=self._rngs["render"], lift=_LIFT, floor_z=_FLOOR_Z,
+                               noise_mm=_NOISE_MM)
+        self._objects[name][1:] = [self._spec.state_of(goal), goal]
         return frames
 
     # ---- internals ---------------------------------------------------------------------
@@ -183,7 +227,7 @@ class ScriptedRobot:
         shapes = []
         kinds = self._spec.domain.kinds
         for kind, _state, xy in self._objects.values():
-            on_table = bool(self._spec.table.contains(xy))
+            on_table = bool(self._spec.geometry.contains(xy))
             z = OBJECT_AXES[2] if on_table else _FLOOR_Z + OBJECT_AXES[2]
             shapes.append(Ellipsoid((float(xy[0]), float(xy[1]), z), OBJECT_AXES,
                                     _COLOURS[kinds.index(kind) % len(_COLOURS)]))
