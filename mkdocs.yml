@@ -84,7 +84,7 @@ nav:
   - Tutorials:
       - tutorials/index.md
       # Pages written by other helpers go here when they are merged:
-      #   - Your own robot: tutorials/own-robot.md
+      - Your own robot: tutorials/own-robot.md
       - Places, not regions: tutorials/continuous.md
       #   - (Panda / Jaco arms)
       #   - (shared prior / fewer trials)
