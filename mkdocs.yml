@@ -99,9 +99,9 @@ nav:
       - Command line: reference/cli.md
       - File formats: reference/formats.md
       - Error messages: reference/errors.md
+      - Limits: reference/limits.md
       # Pages written by other helpers go here when they are merged:
       #   - The domain file: reference/domain-file.md
-      #   - Limits: reference/limits.md
       - API reference: reference/api/index.md
   - Results: results.md
   - Development: development.md
