@@ -46,7 +46,7 @@ def parse_region(where: v.Where, state: str, raw: Any, table: Table) -> Region:
     shape = None if shape_name == "outside" else _shape(where, key, shape_name, d)
     reachable = v.flag(where, f"{key}.reachable", d.get("reachable", shape is not None))
     if "centre" in d:
-        centre = v.vector(where, f"{key}.centre", d["centre"], 2)
+        centre = v.point(where, f"{key}.centre", d["centre"])
     elif shape is None:
         raise where.error(key, "an outside region needs centre = [x, y] (where objects "
                                "put off the table land)")
@@ -81,7 +81,7 @@ def _shape(where: v.Where, key: str, shape: str, d: Mapping[str, Any]) -> Shape:
         return Rectangle(v.interval(where, f"{key}.x", d["x"]),
                          v.interval(where, f"{key}.y", d["y"]))
     if shape == "disc":
-        return Disc(v.vector(where, f"{key}.centre", d.get("centre", [0.0, 0.0]), 2),
+        return Disc(v.point(where, f"{key}.centre", d.get("centre", [0.0, 0.0])),
                     v.number(where, f"{key}.radius", d["radius"], positive=True))
     points = d["points"]
     if not isinstance(points, list) or len(points) < 3:
@@ -89,7 +89,7 @@ def _shape(where: v.Where, key: str, shape: str, d: Mapping[str, Any]) -> Shape:
     if len(points) > MAX_POLYGON_POINTS:
         raise where.error(f"{key}.points", f"{len(points)} points, more than the limit of "
                                            f"{MAX_POLYGON_POINTS}")
-    pts = tuple(v.vector(where, f"{key}.points[{i}]", p, 2) for i, p in enumerate(points))
+    pts = tuple(v.point(where, f"{key}.points[{i}]", p) for i, p in enumerate(points))
     seen: dict[tuple[float, float], int] = {}
     for i, p in enumerate(pts):
         if p in seen:
@@ -103,7 +103,7 @@ def _shape(where: v.Where, key: str, shape: str, d: Mapping[str, Any]) -> Shape:
 
 
 def _normal(where: v.Where, key: str, raw: Any) -> tuple[float, float]:
-    n = v.vector(where, key, raw, 2)
+    n = v.point(where, key, raw)
     if math.hypot(*n) < MIN_NORMAL:  # zero, or too short to have a direction in float64
         raise where.error(key, f"must not be the zero vector (length at least {MIN_NORMAL:g}),"
                                f" got {list(n)}")

@@ -59,7 +59,7 @@ def parse_kind(where: v.Where, kind: str, raw: Any, folder: Path | None) -> Kind
             raise where.error(f"{key}.rgba", f"components must be in [0, 1], got {d['rgba']!r}")
         fields["rgba"] = (*rgba, 1.0) if len(rgba) == 3 else rgba
     if "friction" in d:
-        fields["friction"] = v.vector(where, f"{key}.friction", d["friction"], 3, positive=True)
+        fields["friction"] = v.triple(where, f"{key}.friction", d["friction"], positive=True)
     if "condim" in d:
         fields["condim"] = int(v.name(where, f"{key}.condim", d["condim"], (1, 3, 4, 6),
                                       "condim"))
@@ -82,8 +82,8 @@ def _geoms(where: v.Where, key: str, raw: Any) -> tuple[Primitive, ...]:
         v.keys(where, k, g, _GEOM_KEYS, ("type", "size"))
         t = v.name(where, f"{k}.type", g["type"], PRIMITIVES, "primitive")
         size = v.vector(where, f"{k}.size", g["size"], PRIMITIVES[t], positive=True)
-        pos = v.vector(where, f"{k}.pos", g.get("pos", [0.0, 0.0, 0.0]), 3)
-        friction = (v.vector(where, f"{k}.friction", g["friction"], 3, positive=True)
+        pos = v.triple(where, f"{k}.pos", g.get("pos", [0.0, 0.0, 0.0]))
+        friction = (v.triple(where, f"{k}.friction", g["friction"], positive=True)
                     if "friction" in g else None)
         out.append(Primitive(t, size, pos, friction))
     return tuple(out)

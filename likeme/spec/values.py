@@ -8,7 +8,8 @@ from typing import Any
 
 from likeme.base.errors import DomainError
 
-__all__ = ["Where", "table", "keys", "number", "vector", "interval", "span", "flag", "name", "text"]
+__all__ = ["Where", "table", "keys", "number", "vector", "point", "triple", "interval", "span",
+           "flag", "name", "text"]
 
 
 class Where:
@@ -58,6 +59,19 @@ def vector(where: Where, key: str, value: Any, n: int | tuple[int, ...], *,
         want = " or ".join(str(s) for s in sizes)
         raise where.error(key, f"must be a list of {want} numbers, got {value!r}")
     return tuple(number(where, f"{key}[{i}]", v, positive=positive) for i, v in enumerate(value))
+
+
+def point(where: Where, key: str, value: Any, *, positive: bool = False) -> tuple[float, float]:
+    """A list of 2 numbers, as a pair (see :func:`vector`)."""
+    x, y = vector(where, key, value, 2, positive=positive)
+    return x, y
+
+
+def triple(where: Where, key: str, value: Any, *,
+           positive: bool = False) -> tuple[float, float, float]:
+    """A list of 3 numbers, as a triple (see :func:`vector`)."""
+    x, y, z = vector(where, key, value, 3, positive=positive)
+    return x, y, z
 
 
 def interval(where: Where, key: str, value: Any) -> tuple[float, float]:
