@@ -29,7 +29,7 @@ demo: $(STAMP_RUN)
 	$(VENV)/bin/likeme demo --out likeme-report
 
 lint: $(STAMP_TEST)
-	$(VENV)/bin/ruff check likeme tests benchmarks examples
+	$(VENV)/bin/ruff check likeme tests benchmarks examples docs
 
 types: $(STAMP_TEST)
 	$(VENV)/bin/mypy

@@ -26,7 +26,7 @@ from typing import Any
 import numpy as np
 
 from likeme.base.errors import DataError
-from likeme.core.learning.experience import is_header, parse_record
+from likeme.core.learning.experience import DIVERGED, is_header, parse_record
 from likeme.spec import DomainSpec
 from likeme.spec.params import check_params
 
@@ -85,7 +85,7 @@ def position(where: str, key: str, value: Any) -> tuple[float, float]:
 
 
 def _trial(rec: dict[str, Any], where: str, spec: DomainSpec, table: Any) -> tuple:
-    action = rec.get("action")
+    action = str(rec.get("action"))
     ranges = spec.actions[action].ranges if action in spec.actions else {}
     params = check_params(where, str(action), ranges, rec.get("params"))
     start = position(where, "start_xy", rec.get("start_xy"))
@@ -126,7 +126,9 @@ def read_trials(path: str | Path, spec: DomainSpec) -> dict[tuple[str, str], Act
             if not marked:
                 plain.setdefault(str(action), n)
                 continue
-            t = _trial(rec, where, spec, spec.table)
+            if rec.get("reason") == DIVERGED:   # no outcome, as the count model skips it
+                continue
+            t = _trial(rec, where, spec, spec.geometry)
             rows.setdefault((str(rec["kind"]), str(action)), []).append(
                 (*t, str(rec["state"]), str(rec["next_state"]), n))
     for (_, action), items in rows.items():

@@ -33,7 +33,8 @@ import numpy as np
 from likeme.base.errors import DomainError, UnknownNameError, WorldError
 from likeme.perception.frames import Camera, Frame
 from likeme.robot import Outcome
-from likeme.spec import DomainSpec, load_domain
+from likeme.spec import ActionSpec, DomainSpec, load_domain
+from likeme.spec.params import with_params
 from likeme.world import layout, objects, scene, skills
 from likeme.world.arms import get_arm, with_arm
 from likeme.world.arms.ik import ArmIK
@@ -153,7 +154,24 @@ class Tabletop:
             raise UnknownNameError("object", name, list(self._kinds), where="act")
         if action not in self.domain.actions:
             raise UnknownNameError("action", action, self.domain.domain.actions, where="act")
-        spec = self.domain.actions[action]
+        return self._perform(name, self.domain.actions[action])
+
+    def act_with(self, name: str, action: str, params: Mapping[str, float]) -> Outcome:
+        """Perform the parameterised ``action`` (``[actions.NAME] ranges``: a place at
+        ``x, y``, a push along ``heading`` for ``distance``) with ``params``."""
+        if self.data is None:
+            raise WorldError("act_with: call reset() first")
+        if name not in self._kinds:
+            raise UnknownNameError("object", name, list(self._kinds), where="act_with")
+        return self._perform(name, with_params(self.domain.actions, action, params,
+                                               where="act_with"))
+
+    def position(self, name: str) -> tuple[float, float]:
+        """The true (x, y) of object ``name``'s centre of mass [m]."""
+        x, y = self.data.xipos[self.model.body(name).id][:2]
+        return float(x), float(y)
+
+    def _perform(self, name: str, spec: ActionSpec) -> Outcome:
         skill = skills.SKILLS[spec.skill]
         body = self.model.body(name).id
         drv = self._driver()
