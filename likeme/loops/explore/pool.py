@@ -148,7 +148,7 @@ class RobotPool:
     def __enter__(self) -> RobotPool:
         return self
 
-    def __exit__(self, exc_type: object, *exc: object) -> None:
-        if exc_type is not None:
+    def __exit__(self, *exc: object) -> None:
+        if exc and exc[0] is not None:  # leaving on an exception (exc_type first)
             self.stop_now()
         self.close()
