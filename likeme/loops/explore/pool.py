@@ -149,6 +149,6 @@ class RobotPool:
         return self
 
     def __exit__(self, *exc: object) -> None:
-        if exc and exc[0] is not None:  # leaving on an error or Ctrl-C: stop the workers now
+        if exc and exc[0] is not None:  # leaving on an exception (exc_type first)
             self.stop_now()
         self.close()
