@@ -4,7 +4,8 @@ an HTML report, from a model or after exploring."""
 from __future__ import annotations
 
 import argparse
-from typing import TYPE_CHECKING
+import sys
+from typing import TYPE_CHECKING, Any
 
 from likeme.commands import belief
 from likeme.commands.explore import add_executor_arguments
@@ -38,7 +39,17 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--tidy", type=int, default=0, metavar="N",
                         help="also run the tidy-up experiment on N seeded scenes (rules from "
                              "the domain file's [rules], else one per goal; default 0)")
+    parser.add_argument("--continuous", type=int, default=0, metavar="N",
+                        help="instead: the experiment 'put it where I put it' with N "
+                             "demonstrations per kind and motion (positions, the GP "
+                             "self-model; on the ScriptedRobot in --domain, default the "
+                             "shipped continuous.toml; --trials per cell)")
     parser.add_argument("--out", required=True, help="folder for the figures, tables, report")
+    parser.add_argument("--arms", nargs="+", metavar="ARM", default=None,
+                        help="one person, several bodies: reproduce with each of these "
+                             "simulator arms into OUT/ARM (each explores and learns its "
+                             "own model) and compare them in OUT/arms.md, e.g. "
+                             "--arms gambit panda jaco")
     parser.add_argument("--quiet", action="store_true", help="no progress bars")
     add_robot_options(parser)
 
@@ -46,14 +57,15 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 def check(args: argparse.Namespace) -> float:
     """tau, after checking the counts flags (a DataError naming the flag)."""
     from likeme.base.errors import DataError
+    from likeme.base.limits import MAX_EXECUTIONS, MAX_TIDY_CASES, MAX_TRIALS, check_count_flag
+    from likeme.commands.explore import check_executor_flags
     from likeme.core import check_tau
 
-    for name in ("trials", "workers"):
-        if getattr(args, name) < 1:
-            raise DataError(f"--{name} must be >= 1, got {getattr(args, name)}")
-    for name in ("executions", "tidy"):  # demo shares this check and has no --tidy
-        if getattr(args, name, 0) < 0:
-            raise DataError(f"--{name} must be >= 0, got {getattr(args, name)}")
+    check_count_flag(args.trials, flag="--trials", limit=MAX_TRIALS)
+    check_executor_flags(args)
+    check_count_flag(args.executions, flag="--executions", limit=MAX_EXECUTIONS, minimum=0)
+    if hasattr(args, "tidy"):  # demo shares this check and has no --tidy
+        check_count_flag(args.tidy, flag="--tidy", limit=MAX_TIDY_CASES, minimum=0)
     for name in ("study_trials", "study_seeds"):
         if getattr(args, name, 0) < 0 or (name == "study_seeds" and getattr(args, name, 1) < 1):
             flag = "--" + name.replace("_", "-")
@@ -83,10 +95,25 @@ def summary(result: ReproduceResult) -> list[str]:
 
 
 def run(args: argparse.Namespace) -> int:
+    try:
+        return _run(args)
+    except KeyboardInterrupt:
+        print(f"likeme reproduce: interrupted; {args.out} keeps every finished trial and "
+              "run: run the same command again to resume", file=sys.stderr)
+        return 130
+
+
+def _run(args: argparse.Namespace) -> int:
+    from likeme.base.extras import require
     from likeme.experiments import reproduce
 
+    require("matplotlib", extra="report", what="likeme reproduce (the report's figures)")
     tau = check(args)
+    if args.continuous:
+        return _continuous(args, tau)
     prior, confidence = belief.check(args)
+    if args.arms is not None:
+        return _run_arms(args, tau=tau, prior=prior, confidence=confidence)
     result = reproduce(out=args.out, model=args.model, robot=robot_factory(args),
                        trials=args.trials, executions=args.executions, tau=tau, seed=args.seed,
                        prior=prior, confidence=confidence, study_trials=args.study_trials,
@@ -96,4 +123,57 @@ def run(args: argparse.Namespace) -> int:
     for line in summary(result):
         print(line)
     print(f"open {result.files['report.html']}")
+    return 0
+
+
+def _run_arms(args: argparse.Namespace, *, tau: float, prior: Any,
+              confidence: float | None) -> int:
+    from likeme.base.errors import DataError
+    from likeme.experiments.arms import compare_arms
+
+    for flag, value in (("--model", args.model), ("--robot", args.robot),
+                        ("--arm", args.arm), ("--tidy", args.tidy or None),
+                        ("--study-trials", args.study_trials or None)):
+        if value is not None:
+            raise DataError(f"--arms: each arm explores and learns its own model; drop "
+                            f"{flag} (valid with --arms: --trials, --executions, --kinds, "
+                            "--tau, --confidence, --prior, --seed, --workers, --domain)")
+    result = compare_arms(out=args.out, arms=args.arms, domain=args.domain, tau=tau,
+                          confidence=confidence, prior=prior, trials=args.trials,
+                          executions=args.executions, seed=args.seed,
+                          workers=args.workers, executor=args.executor,
+                          address=args.address, kinds=args.kinds,
+                          progress=not args.quiet)
+    differ = sum(r["differ"] for r in result.rows)
+    print(f"{len(result.rows)} demonstrations, the bodies decide differently on {differ}")
+    print((result.out / "arms.md").read_text(encoding="utf-8").rstrip())
+    print("wrote " + ", ".join(str(p) for p in result.files.values()))
+    print(f"open {result.files['arms.html']}")
+    return 0
+
+
+def _continuous(args: argparse.Namespace, tau: float) -> int:
+    """``--continuous N``: the experiment of likeme.experiments.continuous_report."""
+    from importlib import resources  # noqa: PLC0415
+    from pathlib import Path  # noqa: PLC0415
+
+    from likeme.base.errors import DataError  # noqa: PLC0415
+    from likeme.experiments.continuous_report import reproduce_continuous  # noqa: PLC0415
+    from likeme.spec import load_domain  # noqa: PLC0415
+    from likeme.testing import ScriptedRobot  # noqa: PLC0415
+
+    if args.continuous < 0:
+        raise DataError(f"--continuous must be >= 0, got {args.continuous}")
+    path = args.domain or Path(str(resources.files("likeme").joinpath(
+        "data/domains/continuous.toml")))
+    robot = ScriptedRobot(domain=load_domain(path))
+    sizes = sorted({max(2, args.trials // 4), max(2, args.trials // 2)} - {args.trials})
+    s = reproduce_continuous(out=args.out, robot=robot, demos=args.continuous,
+                             trials=args.trials, sizes=sizes, seed=args.seed, tau=tau,
+                             kinds=args.kinds)
+    out = Path(args.out)
+    print(f"put it where I put it: {args.continuous} demonstrations per kind and motion; "
+          f"ECE {s['ece']:.4f}; continuous beats both baselines in "
+          f"{sum(s['beats_both'].values())} of {len(s['beats_both'])} (kind, motion) cells")
+    print(f"wrote {out / 'continuous.md'} and {out / 'continuous.json'}")
     return 0

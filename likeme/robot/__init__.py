@@ -11,15 +11,19 @@ never the world, the loops or anything above them.
 """
 
 from likeme.robot.protocol import (
-    REASONS,
+    FAILURES,
     Demonstrator,
     GroundTruth,
+    GroundTruthPosition,
     Outcome,
+    ParameterisedRobot,
     Robot,
     check_model_domain,
     first_difference,
+    true_position,
     true_state,
 )
 
-__all__ = ["Outcome", "Robot", "Demonstrator", "GroundTruth", "REASONS", "true_state",
-           "check_model_domain", "first_difference"]
+__all__ = ["Outcome", "Robot", "Demonstrator", "GroundTruth", "FAILURES", "true_state",
+           "check_model_domain", "first_difference", "ParameterisedRobot",
+           "GroundTruthPosition", "true_position"]

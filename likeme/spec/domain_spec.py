@@ -9,7 +9,7 @@ from __future__ import annotations
 import hashlib
 import json
 from collections.abc import Mapping
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from pathlib import Path
 from typing import Any
 
@@ -35,7 +35,8 @@ class DomainSpec:
     does not define are absent).  motions: demonstration motion -> MotionSpec.  costs,
     rules: raw tables (validated by the planner and rule code).  horizon: steps or None.
     lay_with: actions the simulator lays a fresh scene's objects with (``[scene]``; empty:
-    spawned where each region's ``spawn`` says).
+    spawned where each region's ``spawn`` says).  arm: the simulator's arm (``[robot]``;
+    None: the simulator's default).
     source: the file path, or "paper" for the shipped default.
     """
 
@@ -49,6 +50,7 @@ class DomainSpec:
     rules: Mapping[str, Any] = field(default_factory=dict)
     horizon: int | None = None
     lay_with: tuple[str, ...] = ()
+    arm: str | None = None
     description: str = ""
     source: str = "domain"
 
@@ -80,6 +82,15 @@ class DomainSpec:
         return self.domain.states[int(self.state_index(np.asarray(xy, dtype=float)[:2]))]
 
     @property
+    def geometry(self) -> Table:
+        """The table of a domain with geometry; DomainError for a names-only domain (its
+        states have no regions, so nothing can be placed, rendered or read on it)."""
+        if self.table is None:
+            raise DomainError(f"{self.source}: the domain has no table geometry (no [regions]); "
+                              "its states are names only")
+        return self.table
+
+    @property
     def outside_state(self) -> str | None:
         """The state beyond the table's edge (the first outside region's), if any."""
         return next((s for s, r in self.regions.items() if not r.on_table), None)
@@ -105,7 +116,7 @@ class DomainSpec:
         if dom.mimic_table:
             d["mimic"] = {m: dict(t) for m, t in dom.mimic_table.items()}
         if self.regions:
-            d["table"] = self.table.to_dict()
+            d["table"] = self.geometry.to_dict()
             d["regions"] = {s: r.to_dict() for s, r in self.regions.items()}
         d["motions"] = {m: s.to_dict() for m, s in self.motions.items()}
         for key in ("costs", "rules"):
@@ -115,9 +126,15 @@ class DomainSpec:
             d["horizon"] = self.horizon
         if self.lay_with:
             d["scene"] = {"lay_with": list(self.lay_with)}
+        if self.arm is not None:
+            d["robot"] = {"arm": self.arm}
         if self.description:
             d["description"] = self.description
         return d
+
+    def with_arm(self, arm: str | None) -> DomainSpec:
+        """This domain with the simulator's arm ``arm`` (None: the simulator's default)."""
+        return replace(self, arm=arm)
 
     @classmethod
     def from_dict(cls, d: Any, *, where: str = "domain") -> DomainSpec:

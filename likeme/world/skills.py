@@ -7,13 +7,14 @@ reached and what state it ends in all come from the domain's regions (``likeme.s
 Skills see the object as perception would: its centroid and rotated-box major axis with
 seeded Gaussian noise (``SIGMA_XY``, ``SIGMA_YAW``), and its top from depth
 (``SIGMA_TOP``). Physics then decides what happens. A skill returns ``None`` when its
-motion completed, else the reason of ``likeme.robot.REASONS``; the caller reads the final
+motion completed, else the reason of ``likeme.robot.FAILURES``; the caller reads the final
 state from the simulation (``state_of``).
 
 - place: above the centroid, gripper closing across the major axis, descend to
   ``GRASP_DEPTH`` below the top, close, lift. Not up → ``not_lifted``; lost on the way →
   ``dropped``; else carry to the target region's centre (for a region outside the
-  table: over its landing spot, the off-table shelf) and release.
+  table: over its landing spot, the off-table shelf) and release. A target beyond the
+  arm's reach on the way (``ik_failed``): it lets go of the object where it is.
 - push: gripper closed, started behind the object on the line from it to the target
   (straight across a half-plane's or band's boundary, ``Region.aim``; to the region's
   centre if already there; straight out over the edge along the object's region's
@@ -31,11 +32,10 @@ from __future__ import annotations
 import numpy as np
 
 from likeme.spec import ActionSpec, DomainSpec
-from likeme.world import arm, layout
 from likeme.world.motion import Driver, IKFailed
 
 __all__ = ["SKILLS", "SKILL_PARAMS", "state_of", "SIGMA_XY", "SIGMA_YAW", "SIGMA_TOP",
-           "perceive", "PUSH_PARAMS"]
+           "perceive", "PUSH_PARAMS", "MAX_OVERSHOOT", "param_problem", "PLACE_AT", "PUSH_ALONG"]
 
 SIGMA_XY = 0.010    # [m] perceived centroid noise, per axis
 SIGMA_YAW = 0.10    # [rad] perceived major-axis noise
@@ -52,6 +52,23 @@ BELOW_TABLE = -0.02  # [m] a centre of mass lower than this has fallen off the t
 LATERAL_LIMIT = 0.35  # [m] a push across a boundary stays within this of the table's axis
 OFF_EDGE = 0.12     # [m] a push off the table aims this far beyond the edge
 PUSH_PARAMS = ("stop_on_change", "overshoot")
+#: The parameterised forms (an action without a target, ``likeme.continuous``): a place
+#: *at* a point and a push *along* a heading [rad] *for* a distance [m].
+PLACE_AT = ("x", "y")
+PUSH_ALONG = ("heading", "distance")
+MAX_OVERSHOOT = 1.0  # [m] a push's overshoot beyond the state change: more leaves any table
+
+
+def param_problem(key: str, value: object) -> str | None:
+    """What is wrong with the value of push parameter ``key`` (None: nothing):
+    ``stop_on_change`` is a boolean (a string "false" is not), ``overshoot`` a finite
+    number of metres in 0..MAX_OVERSHOOT."""
+    if key == "stop_on_change" and not isinstance(value, bool):
+        return f"must be true or false, got {value!r}"
+    if key == "overshoot" and (isinstance(value, bool) or not isinstance(value, int | float)
+                               or not 0 <= value <= MAX_OVERSHOOT):  # NaN fails this too
+        return f"must be a number of metres in 0..{MAX_OVERSHOOT:g}, got {value!r}"
+    return None
 
 
 def state_of(data, body: int, domain: DomainSpec) -> str:
@@ -84,32 +101,33 @@ def perceive(model, data, body: int, rng: np.random.Generator) -> tuple[np.ndarr
     return centre, yaw, top
 
 
-def _wrist_yaw(yaw: float, point: np.ndarray) -> float:
+def _wrist_yaw(drv: Driver, yaw: float, point: np.ndarray) -> float:
     """``yaw`` modulo pi, nearest to the direction the base faces when reaching ``point``."""
-    bx, by = layout.ARM_BASE
+    bx, by = drv.arm.base
     facing = np.arctan2(point[1] - by, point[0] - bx)
     return float(facing + (yaw - facing + np.pi / 2) % np.pi - np.pi / 2)
 
 
-def _reachable(domain: DomainSpec, centre: np.ndarray) -> bool:
-    return domain.regions[domain.state_of(centre)].reachable
+def _reachable(drv: Driver, domain: DomainSpec, centre: np.ndarray) -> bool:
+    """The object's region is in the workspace, and the arm reaches its centroid."""
+    return domain.regions[domain.state_of(centre)].reachable and drv.arm.reachable(centre)
 
 
 def _home(drv: Driver) -> None:
-    drv.move_joints(arm.HOME, 1.0)
+    drv.move_joints(drv.arm.home_q, 1.0)
 
 
 def place(drv: Driver, body: int, action: ActionSpec, domain: DomainSpec,
           rng: np.random.Generator) -> str | None:
     model, data = drv.model, drv.data
-    region = domain.regions[action.target]
+    region = None if action.target is None else domain.regions[action.target]
     centre, major, top = perceive(model, data, body, rng)
-    if not _reachable(domain, centre):
+    if not _reachable(drv, domain, centre):
         return "ik_failed"
-    yaw = _wrist_yaw(major + np.pi / 2, centre)
+    yaw = _wrist_yaw(drv, major + np.pi / 2, centre)
     grasp_z = max(top - GRASP_DEPTH, 0.012)
     try:
-        drv.gripper(arm.MAX_OPENING)
+        drv.gripper(drv.arm.max_opening)
         drv.move_joints(drv.solve(np.array([*centre, top + HOVER]), yaw), 1.2)
         drv.move_line(np.array([*centre, grasp_z]), yaw, SPEED)
         drv.wait(0.2)
@@ -119,22 +137,26 @@ def place(drv: Driver, body: int, action: ActionSpec, domain: DomainSpec,
         drv.move_line(np.array([*centre, CARRY_Z]), yaw, SPEED)
         drv.wait(0.1)
         if data.xipos[body][2] - z0 < 0.05 or not _held(drv, body):
-            drv.gripper(arm.MAX_OPENING)
+            drv.gripper(drv.arm.max_opening)
             drv.wait(0.2)
             return _retreat(drv, "not_lifted")
-        goal = np.asarray(region.centre, dtype=float)
+        goal = np.asarray(region.centre if region is not None else
+                          [action.params[p] for p in PLACE_AT], dtype=float)
         lost = drv.move_line(np.array([*goal, CARRY_Z]), yaw, CARRY_SPEED,
                              stop=lambda: not _held(drv, body))
         if lost:
             return _retreat(drv, "dropped")
-        if region.on_table:
+        if region.on_table if region is not None else domain.table.contains(goal):
             bottom = _corners(model, data, body)[:, 2].min()
             grip_z = drv.grip_position()[2]
             drv.move_line(np.array([*goal, max(grip_z - bottom + 0.01, PUSH_Z)]), yaw, SPEED)
-        drv.gripper(arm.MAX_OPENING)
+        drv.gripper(drv.arm.max_opening)
         drv.wait(0.3)
         return _retreat(drv, None)
-    except IKFailed:
+    except IKFailed:  # beyond reach on the way: let go of what it holds, where it is
+        if _held(drv, body):
+            drv.gripper(drv.arm.max_opening)
+            drv.wait(0.3)
         return _retreat(drv, "ik_failed")
 
 
@@ -155,42 +177,54 @@ def _retreat(drv: Driver, reason: str | None) -> str | None:
 
 
 def _current_yaw(drv: Driver) -> float:
-    xmat = drv.ik.configuration.data.site_xmat[drv.ik.model.site(arm.GRIP_SITE).id]
-    return float(np.arctan2(xmat[3], xmat[0]))
+    return drv.ik.grip_yaw()
 
 
 def push(drv: Driver, body: int, action: ActionSpec, domain: DomainSpec,
          rng: np.random.Generator) -> str | None:
     model, data = drv.model, drv.data
-    region = domain.regions[action.target]
     centre, _, _ = perceive(model, data, body, rng)
-    if not _reachable(domain, centre):
+    if not _reachable(drv, domain, centre):
         return "ik_failed"
+    if action.target is None:   # along a heading for a distance
+        h, dist = (float(action.params[p]) for p in PUSH_ALONG)
+        return _push_to(drv, body, domain, centre, centre + dist * np.array(
+            [np.cos(h), np.sin(h)]), on_table=True, stop=False, extra=0.0)
+    region = domain.regions[action.target]
     start_state = state_of(data, body, domain)
     if not region.on_table:  # straight out over the edge
         d = domain.regions[domain.state_of(centre)].outward(centre)
-        goal = centre - (centre @ d) * d + d * (domain.table.support(d) + OFF_EDGE)
+        goal = centre - (centre @ d) * d + d * (domain.geometry.support(d) + OFF_EDGE)
     elif action.target == start_state:
         goal = np.asarray(region.centre, dtype=float)
     else:  # across the boundary, perpendicular to it (paper III-D)
         goal = region.aim(centre, lateral_limit=LATERAL_LIMIT)
+    stop = action.target != start_state and bool(action.param("stop_on_change", True))
+    extra = float(action.param("overshoot", PUSH_EXTRA))
+    return _push_to(drv, body, domain, centre, goal, on_table=region.on_table, stop=stop,
+                    extra=extra)
+
+
+def _push_to(drv: Driver, body: int, domain: DomainSpec, centre: np.ndarray,
+             goal: np.ndarray, *, on_table: bool, stop: bool, extra: float) -> str | None:
+    """Push the object at ``centre`` toward ``goal``; ``stop``: once its state changed
+    (then ``extra`` [m] further)."""
+    model, data = drv.model, drv.data
+    start_state = state_of(data, body, domain)
     delta = goal - centre
     if np.linalg.norm(delta) < 0.03:
         return None
     d = delta / np.linalg.norm(delta)
     corners = _corners(model, data, body)[:, :2]
     reach_back = float(np.max((corners - centre) @ -d))
-    # how far the pusher's front is ahead of the grip site [m]: pad half-width when turned,
-    # else pad thickness plus the rounded knuckle
-    front = 0.01 + arm.KNUCKLE if region.on_table else 0.03
+    # how far the pusher's front is ahead of the grip site [m] (the arm's declaration)
+    front = drv.arm.push_front if on_table else drv.arm.push_side
     start = centre - d * (reach_back + front + PUSH_GAP)
     end = goal - d * 0.01
     # Pads face the push into an on-table region; turned parallel to the boundary for off
     # the table (paper III-D), which pushes with the fingers' narrow side.
-    turn = 0.0 if region.on_table else np.pi / 2
-    stop = action.target != start_state and bool(action.param("stop_on_change", True))
-    extra = float(action.param("overshoot", PUSH_EXTRA))
-    yaw = _wrist_yaw(float(np.arctan2(d[1], d[0])) + turn, start)
+    turn = 0.0 if on_table else np.pi / 2
+    yaw = _wrist_yaw(drv, float(np.arctan2(d[1], d[0])) + turn, start)
 
     def changed() -> bool:
         return state_of(data, body, domain) != start_state

@@ -41,6 +41,7 @@ def test_cases_are_seeded_and_partial(setting) -> None:
         assert set(c.demonstrated) <= set(out)
 
 
+@pytest.mark.slow
 def test_rules_finish_what_the_baselines_do_not(setting, tmp_path) -> None:
     model, rules = setting
     costs = Costs.from_tau(0.5, horizon=2)
@@ -83,4 +84,4 @@ def test_reproduce_tidy_through_the_cli(tmp_path) -> None:
     bad = subprocess.run([sys.executable, "-m", "likeme.cli", "reproduce", "--model", "gambit",
                           "--tidy", "-1", "--out", str(out)], capture_output=True, text=True,
                          timeout=60)
-    assert bad.returncode == 2 and "--tidy must be >= 0" in bad.stderr
+    assert bad.returncode == 2 and "--tidy must be a whole number in 0..100000" in bad.stderr

@@ -27,12 +27,16 @@ from likeme.core.domain import Domain
 __all__ = ["Experience", "read_experiences", "iter_experiences", "read_counts",
            "count_experiences", "count_log", "check_count", "FIELDS", "parse_record",
            "MAX_COUNT", "MAX_LINE_BYTES", "LOG_FORMAT", "read_log_header", "is_header",
-           "TRIAL_SEED_TAG", "check_trial_seed"]
+           "TRIAL_SEED_TAG", "check_trial_seed", "DIVERGED"]
 
 FIELDS = ("kind", "state", "action", "next_state")
 #: ``format`` of a log's header line: ``{"format", "domain": <Domain dict>, "source",
 #: "spec": <the robot's full domain file as a dict>}``, the domain it was explored in.
 LOG_FORMAT = "likeme-exploration-log"
+
+#: A trial's ``reason`` when the simulation diverged (the robot protocol's "unstable"):
+#: what the physics did then says nothing about the action, so it never counts.
+DIVERGED = "unstable"
 
 #: What a header's ``seed`` (the run's base --seed) fixes: each record's ``seed`` must be
 #: ``trial_seed(seed, TRIAL_SEED_TAG, kind, state, action, trial)``.
@@ -83,10 +87,10 @@ def parse_record(line: str | bytes, where: str, required: Sequence[str] = FIELDS
     obj = load_json(line, where=where)
     if not isinstance(obj, dict):
         raise DataError(f"{where}: expected a JSON object, got {type(obj).__name__}")
-    return require(obj, where, required, what)
+    return require_fields(obj, where, required, what)
 
 
-def require(obj: dict[str, Any], where: str, required: Sequence[str] = FIELDS,
+def require_fields(obj: dict[str, Any], where: str, required: Sequence[str] = FIELDS,
             what: str = "a line") -> dict[str, Any]:
     """``obj`` if it holds the ``required`` keys, else DataError naming ``where``."""
     missing = [k for k in required if k not in obj]
@@ -150,8 +154,9 @@ def _header_seed(header: dict[str, Any], where: str) -> int | None:
 
 def _trials(path: Path, domain: Domain) -> Iterator[tuple[dict[str, Any], tuple[int, ...]]]:
     """(record, its (kind, state, action, next state) indices) per trial of a log; blank
-    lines and the header are skipped. When the header records the run's base ``seed``,
-    every record must carry its trial seed (see check_trial_seed); O(1) memory a line."""
+    lines, the header and diverged trials (``reason`` DIVERGED: no outcome of the action)
+    are skipped. When the header records the run's base ``seed``, every record must carry
+    its trial seed (see check_trial_seed); O(1) memory a line."""
     base = None
     for n, line in _lines(path):
         if n == 1:
@@ -163,11 +168,12 @@ def _trials(path: Path, domain: Domain) -> Iterator[tuple[dict[str, Any], tuple[
         if n == 1 and is_header(obj):
             base = _header_seed(obj, where)
             continue
-        require(obj, where)
+        require_fields(obj, where)
         index = _index(domain, where, ((k, obj[k]) for k in FIELDS))
         if base is not None:
             check_trial_seed(obj, base, where)
-        yield obj, index
+        if obj.get("reason") != DIVERGED:
+            yield obj, index
 
 
 def iter_experiences(path: str | Path, domain: Domain) -> Iterator[Experience]:
@@ -191,7 +197,7 @@ def count_log(path: str | Path, domain: Domain) -> np.ndarray:
     return _to_array(rows, domain)
 
 
-def _to_array(rows: Counter, domain: Domain) -> np.ndarray:
+def _to_array(rows: Counter[tuple[int, ...]], domain: Domain) -> np.ndarray:
     counts = np.zeros(domain.shape, dtype=np.int64)
     for idx, c in rows.items():
         counts[idx] = c
@@ -253,7 +259,7 @@ def read_counts(path: str | Path, domain: Domain, *, text: str | None = None) ->
         raise DataError(f"{path}:{reader.line_num}: not a valid CSV line ({exc})") from None
 
 
-def _read_rows(reader: csv.DictReader, path: Path, domain: Domain) -> np.ndarray:
+def _read_rows(reader: csv.DictReader[str], path: Path, domain: Domain) -> np.ndarray:
     header = reader.fieldnames or []
     if not header:
         raise DataError(f"{path}: empty file; expected header {','.join((*FIELDS, 'count'))}")
