@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import numpy as np
+import pytest
 from scipy import integrate
 
 from likeme.continuous.disc import DISC_ERROR, disc_probability
@@ -22,6 +23,7 @@ def _reference(mu, s, r):
     return integrate.dblquad(f, -r, r, lo, hi, epsabs=1e-11, epsrel=1e-11)[0]
 
 
+@pytest.mark.slow
 def test_within_the_stated_error_over_sigma_from_r_over_50_to_20_r() -> None:
     rng = np.random.default_rng(0)
     r = 0.03
