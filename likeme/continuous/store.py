@@ -32,7 +32,6 @@ from likeme.continuous.trials import (
     parameterised,
     position,
     read_trials,
-    table_of,
 )
 from likeme.core.learning.model import MAX_MODEL_BYTES, Model
 from likeme.spec import DomainSpec
@@ -73,7 +72,7 @@ def learn_continuous(path: str | Path, spec: DomainSpec) -> ContinuousModel | No
     trials = read_trials(path, spec)
     if not trials:
         return None
-    radius = table_of(spec).radius
+    radius = spec.geometry.radius
     models = {k: fit_action(trials[k], ranges=dict(spec.actions[k[1]].ranges), radius=radius)
               for k in _order(spec, trials)}
     return ContinuousModel(spec, models)
@@ -154,7 +153,7 @@ def _entry(e: Any, spec: DomainSpec, where: str) -> ActionModel:
     if bw is not None and (not isinstance(bw, int | float) or not bw > 0):
         raise ModelFileError(f"{where}.mode_bandwidth: must be a positive number or null, "
                              f"got {bw!r}")
-    return fit_action(trials, ranges=ranges, radius=table_of(spec).radius, hyper=hyper,
+    return fit_action(trials, ranges=ranges, radius=spec.geometry.radius, hyper=hyper,
                       bandwidth=float("inf") if bw is None else float(bw))
 
 

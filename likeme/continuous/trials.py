@@ -25,13 +25,13 @@ from typing import Any
 
 import numpy as np
 
-from likeme.base.errors import DataError, DomainError
+from likeme.base.errors import DataError
 from likeme.core.learning.experience import DIVERGED, is_header, parse_record
 from likeme.spec import DomainSpec
 from likeme.spec.params import check_params
 
 __all__ = ["ActionTrials", "read_trials", "COMPLETED", "LEFT_TABLE", "MAX_COORDINATE",
-           "parameterised", "position", "CONTINUOUS_KEYS", "table_of"]
+           "parameterised", "position", "CONTINUOUS_KEYS"]
 
 #: The mode of a trial whose action ran to its end with the object seen on the table.
 COMPLETED = "completed"
@@ -59,14 +59,6 @@ class ActionTrials:
     states: tuple[str, ...]
     next_states: tuple[str, ...]
     lines: tuple[int, ...]
-
-
-def table_of(spec: DomainSpec) -> Any:
-    """The domain's table; DomainError when it has no geometry (positions need one)."""
-    if spec.table is None:
-        raise DomainError(f"{spec.source}: the domain has no geometry ([table] and "
-                          "[regions.STATE]): positions need one")
-    return spec.table
 
 
 def parameterised(spec: DomainSpec) -> dict[str, Any]:
@@ -136,7 +128,7 @@ def read_trials(path: str | Path, spec: DomainSpec) -> dict[tuple[str, str], Act
                 continue
             if rec.get("reason") == DIVERGED:   # no outcome, as the count model skips it
                 continue
-            t = _trial(rec, where, spec, table_of(spec))
+            t = _trial(rec, where, spec, spec.geometry)
             rows.setdefault((str(rec["kind"]), str(action)), []).append(
                 (*t, str(rec["state"]), str(rec["next_state"]), n))
     for (_, action), items in rows.items():
