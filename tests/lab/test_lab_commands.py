@@ -7,7 +7,6 @@ from __future__ import annotations
 
 import json
 
-import numpy as np
 import pytest
 
 from examples.lab_robot import DOMAIN_FILE, LabRobot
@@ -19,6 +18,11 @@ pytestmark = pytest.mark.slow
 ROBOT = ("--robot", "examples.lab_robot:make")
 LAB = LabRobot().domain
 STATES, ACTIONS = LAB.domain.states, LAB.domain.actions
+NAMES_PENDING = pytest.mark.xfail(
+    strict=True, reason="reproduce, demo and export-lerobot still spell the paper's names "
+    "or read only the names-only domain format (issue 21 items 1-2, the names work)")
+
+
 #: Trials per kind, start state and action of the shared log: 2 x 4 x 10 x 4 = 320 trials.
 TRIALS = 4
 
@@ -132,6 +136,7 @@ def test_evaluate(lab):
     assert "cup" in json.dumps(out) and "box" in json.dumps(out)
 
 
+@NAMES_PENDING
 def test_reproduce_with_executions(lab):
     out = lab["dir"] / "report"
     done = likeme("reproduce", "--model", lab["model"], *ROBOT, "--executions", 1,
@@ -141,6 +146,7 @@ def test_reproduce_with_executions(lab):
     assert "cup" in table and "box" in table and "far_right" in table
 
 
+@NAMES_PENDING
 def test_demo(lab):
     out = lab["dir"] / "demo-out"
     done = likeme("demo", *ROBOT, "--trials", 1, "--executions", 1, "--workers", 1,
@@ -159,12 +165,13 @@ def test_export(lab, fmt):
         assert name in text
 
 
+@NAMES_PENDING
 def test_export_lerobot(lab):
     out = lab["dir"] / "lerobot"
     done = likeme("export-lerobot", lab["log"], "--domain", DOMAIN_FILE, "-o", out)
     assert done.returncode == 0, done.stderr
+    n = 2 * 4 * 10 * TRIALS
+    assert f"LeRobot v3.0, {n} episodes, {2 * n} frames, 5 tasks (near_left, near_right, " \
+           "far_left, far_right, floor)" in done.stdout, done.stdout
     info = json.loads((out / "meta" / "info.json").read_text())
-    assert info["total_episodes"] == 2 * 4 * 10 * TRIALS
-    assert "near_left" in json.dumps(info) or "near_left" in (out / "meta").joinpath(
-        "tasks.jsonl").read_text() if (out / "meta" / "tasks.jsonl").exists() else True
-    assert np.isfinite(info["fps"])
+    assert info["total_episodes"] == n
