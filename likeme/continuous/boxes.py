@@ -81,7 +81,7 @@ def refine(m: ActionModel, start: np.ndarray, coarse: Prediction, k: int,
     if box is None:
         return None
     u, _ = sample(box, 1)
-    return find_box(u, box, m.predict(start, theta(m, u)), k, point, reach)
+    return find_box(u, box, m.predict(start, theta(m, u), [k]), k, point, reach)
 
 
 def intersect(a: Box | None, b: Box | None) -> Box | None:

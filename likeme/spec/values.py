@@ -8,7 +8,8 @@ from typing import Any
 
 from likeme.base.errors import DomainError
 
-__all__ = ["Where", "table", "keys", "number", "vector", "interval", "span", "flag", "name", "text"]
+__all__ = ["Where", "table", "keys", "number", "vector", "point", "triple", "interval", "span",
+           "flag", "name", "text"]
 
 
 class Where:
@@ -60,6 +61,19 @@ def vector(where: Where, key: str, value: Any, n: int | tuple[int, ...], *,
     return tuple(number(where, f"{key}[{i}]", v, positive=positive) for i, v in enumerate(value))
 
 
+def point(where: Where, key: str, value: Any, *, positive: bool = False) -> tuple[float, float]:
+    """A list of 2 numbers, as a pair (see :func:`vector`)."""
+    x, y = vector(where, key, value, 2, positive=positive)
+    return x, y
+
+
+def triple(where: Where, key: str, value: Any, *,
+           positive: bool = False) -> tuple[float, float, float]:
+    """A list of 3 numbers, as a triple (see :func:`vector`)."""
+    x, y, z = vector(where, key, value, 3, positive=positive)
+    return x, y, z
+
+
 def interval(where: Where, key: str, value: Any) -> tuple[float, float]:
     lo, hi = vector(where, key, value, 2)
     if not lo < hi:
@@ -90,5 +104,6 @@ def text(where: Where, key: str, value: Any) -> str:
 def name(where: Where, key: str, value: Any, valid: Iterable[str], what: str) -> str:
     valid = tuple(valid)
     if value not in valid:
-        raise where.error(key, f"unknown {what} {value!r}; valid: {', '.join(valid) or '(none)'}")
+        raise where.error(key, f"unknown {what} {value!r}; valid: "
+                                f"{', '.join(map(str, valid)) or '(none)'}")
     return value
