@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import fcntl
 import os
 import subprocess
 import sys
@@ -14,13 +15,7 @@ ROOT = Path(__file__).resolve().parents[2]
 BUILD_TIMEOUT = 600
 
 
-@pytest.fixture(scope="session")
-def built_site(tmp_path_factory: pytest.TempPathFactory) -> Path:
-    """The folder of the built site (a strict build: any warning fails it)."""
-    pytest.importorskip("mkdocs")
-    pytest.importorskip("material")
-    pytest.importorskip("mkdocstrings_handlers.python")
-    out = tmp_path_factory.mktemp("site")
+def _build(out: Path) -> None:
     env = dict(os.environ, NO_MKDOCS_2_WARNING="1",
                PYTHONPATH=os.pathsep.join(p for p in (str(ROOT), os.environ.get("PYTHONPATH"))
                                           if p))
@@ -29,4 +24,23 @@ def built_site(tmp_path_factory: pytest.TempPathFactory) -> Path:
                           cwd=ROOT, env=env, capture_output=True, text=True,
                           timeout=BUILD_TIMEOUT)
     assert done.returncode == 0, f"mkdocs build --strict failed:\n{done.stdout}{done.stderr}"
+
+
+@pytest.fixture(scope="session")
+def built_site(tmp_path_factory: pytest.TempPathFactory) -> Path:
+    """The folder of the built site (a strict build: any warning fails it). Under
+    pytest-xdist the workers share one build: the first builds it under a lock."""
+    pytest.importorskip("mkdocs")
+    pytest.importorskip("material")
+    pytest.importorskip("mkdocstrings_handlers.python")
+    if "PYTEST_XDIST_WORKER" not in os.environ:
+        out = tmp_path_factory.mktemp("site")
+        _build(out)
+        return out
+    shared = tmp_path_factory.getbasetemp().parent   # the session's, common to its workers
+    out = shared / "docs-site"
+    with open(shared / "docs-site.lock", "w") as lock:
+        fcntl.flock(lock, fcntl.LOCK_EX)
+        if not (out / "index.html").exists():
+            _build(out)
     return out

@@ -48,34 +48,34 @@ def console_messages(chromium: str, url: str) -> list[str]:
 
 
 @pytest.fixture
-def served(built_site: Path):  # noqa: ANN201
-    """The site on a local HTTP server (a page opened from file:// may not fetch)."""
+def served(built_site: Path, tmp_path: Path):  # noqa: ANN201
+    """A local HTTP server over a folder holding the site (as ``site/``) and room for a
+    check page beside it (a page opened from file:// may not fetch)."""
+    (tmp_path / "site").symlink_to(built_site, target_is_directory=True)
     server = subprocess.Popen(
         [sys.executable, "-u", "-m", "http.server", "0", "--bind", "127.0.0.1",
-         "--directory", str(built_site)],
+         "--directory", str(tmp_path)],
         stdout=subprocess.PIPE, stderr=subprocess.DEVNULL, text=True)
     try:
         line = server.stdout.readline() if server.stdout else ""
         port = re.search(r"port (\d+)", line)
         assert port, line
-        yield f"http://127.0.0.1:{port.group(1)}/"
+        yield tmp_path, f"http://127.0.0.1:{port.group(1)}/"
     finally:
         server.terminate()
         server.wait(timeout=10)
 
 
 @pytest.mark.slow
-def test_pages_log_no_console_message(built_site: Path, served: str) -> None:
+def test_pages_log_no_console_message(built_site: Path, served: tuple[Path, str]) -> None:
     chromium = _chromium()
     if chromium is None:
         pytest.skip("chromium is not installed")
-    frames = "".join(f'<iframe src="{p}"></iframe>' for p in _pages(built_site))
-    check = built_site / CHECK_PAGE
-    check.write_text(f"<!doctype html><html><body>{frames}</body></html>", encoding="utf-8")
-    try:
-        assert console_messages(chromium, served + CHECK_PAGE) == []
-    finally:
-        check.unlink()
+    root, url = served
+    frames = "".join(f'<iframe src="site/{p}"></iframe>' for p in _pages(built_site))
+    (root / CHECK_PAGE).write_text(f"<!doctype html><html><body>{frames}</body></html>",
+                                   encoding="utf-8")
+    assert console_messages(chromium, url + CHECK_PAGE) == []
 
 
 def test_a_page_error_is_seen(tmp_path: Path) -> None:
