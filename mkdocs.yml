@@ -83,11 +83,9 @@ nav:
       - Plans, rules and uncertainty: concepts/extensions.md
   - Tutorials:
       - tutorials/index.md
-      # Pages written by other helpers go here when they are merged:
       - Your own robot: tutorials/own-robot.md
       - Places, not regions: tutorials/continuous.md
-      #   - (Panda / Jaco arms)
-      #   - (shared prior / fewer trials)
+      - Other bodies (Panda, Jaco): tutorials/arms.md
       - Your own table and objects: tutorials/own-table.md
       - Plans and costs: tutorials/plans.md
       - Tidying a table: tutorials/tidy.md
@@ -100,8 +98,8 @@ nav:
       - File formats: reference/formats.md
       - Error messages: reference/errors.md
       - Limits: reference/limits.md
-      # Pages written by other helpers go here when they are merged:
-      #   - The domain file: reference/domain-file.md
+      - The domain file: reference/domain-file.md
+      - What the loops report: reference/loop-reports.md
       - API reference: reference/api/index.md
   - Results: results.md
   - Development: development.md
