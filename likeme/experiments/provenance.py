@@ -12,7 +12,7 @@ from collections.abc import Callable
 from dataclasses import dataclass
 from typing import Any
 
-from likeme.core import Domain
+from likeme.core import Domain, demonstrations
 from likeme.experiments.paper import PaperTable, paper_table
 
 __all__ = ["RanOn", "ran_on", "robot_label", "SIMULATOR"]
@@ -25,12 +25,14 @@ SIMULATOR = "the simulator"
 class RanOn:
     """robot: how prose names the robot ("the simulator", or its factory); domain: the
     domain's description (else its source); paper: the paper's Table I when the domain is
-    the one it was measured in, else None; is_paper: the shipped paper domain itself."""
+    the one it was measured in, else None; is_paper: the shipped paper domain itself;
+    demonstrations: the interesting demonstrations, as ``initial->final``."""
 
     robot: str = SIMULATOR
     domain: str = "the paper's domain"
     paper: PaperTable | None = None
     is_paper: bool = True
+    demonstrations: tuple[str, ...] = ()
 
     @property
     def simulated(self) -> bool:
@@ -69,4 +71,5 @@ def ran_on(*, robot: Callable[[], Any] | None, domain: Domain, spec: Any = None)
     described = getattr(spec, "description", "") or source
     return RanOn(robot=SIMULATOR if robot is None else robot_label(robot),
                  domain="the paper's domain" if is_paper else described,
-                 paper=paper_table(domain), is_paper=is_paper)
+                 paper=paper_table(domain), is_paper=is_paper,
+                 demonstrations=tuple(f"{i}->{f}" for i, f in demonstrations(domain)))

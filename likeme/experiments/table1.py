@@ -86,7 +86,9 @@ def table_markdown(predicted: Table, executed: Table | None, *, tau: float,
              f"{executions} times per demonstration {ran.where})"
              + ("" if paper is None else f" / **paper** (Table I as printed, from the "
                                          f"{paper.robot} robot)")
-             + "." + ("" if ran.is_paper else f" Domain: {ran.domain}."), "",
+             + "." + ("" if ran.is_paper else f" Domain: {ran.domain}; the mean over the "
+                                              "demonstrations "
+                                              f"{', '.join(ran.demonstrations)}."), "",
              "| | " + " | ".join(_TITLES[a] for a in APPROACHES) + " |",
              "|---|" + "---|" * len(APPROACHES)]
     motions = list(dict.fromkeys(m for rows in predicted.values() for m in rows))
