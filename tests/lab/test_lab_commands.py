@@ -18,11 +18,6 @@ pytestmark = pytest.mark.slow
 ROBOT = ("--robot", "examples.lab_robot:make")
 LAB = LabRobot().domain
 STATES, ACTIONS = LAB.domain.states, LAB.domain.actions
-NAMES_PENDING = pytest.mark.xfail(
-    strict=True, reason="reproduce, demo and export-lerobot still spell the paper's names "
-    "or read only the names-only domain format (issue 21 items 1-2, the names work)")
-
-
 #: Trials per kind, start state and action of the shared log: 2 x 4 x 10 x 4 = 320 trials.
 TRIALS = 4
 
@@ -136,7 +131,6 @@ def test_evaluate(lab):
     assert "cup" in json.dumps(out) and "box" in json.dumps(out)
 
 
-@NAMES_PENDING
 def test_reproduce_with_executions(lab):
     out = lab["dir"] / "report"
     done = likeme("reproduce", "--model", lab["model"], *ROBOT, "--executions", 1,
@@ -146,7 +140,6 @@ def test_reproduce_with_executions(lab):
     assert "cup" in table and "box" in table and "far_right" in table
 
 
-@NAMES_PENDING
 def test_demo(lab):
     out = lab["dir"] / "demo-out"
     done = likeme("demo", *ROBOT, "--trials", 1, "--executions", 1, "--workers", 1,
@@ -165,7 +158,6 @@ def test_export(lab, fmt):
         assert name in text
 
 
-@NAMES_PENDING
 def test_export_lerobot(lab):
     out = lab["dir"] / "lerobot"
     done = likeme("export-lerobot", lab["log"], "--domain", DOMAIN_FILE, "-o", out)
