@@ -100,8 +100,8 @@ nav:
       - File formats: reference/formats.md
       - Error messages: reference/errors.md
       - Limits: reference/limits.md
-      # Pages written by other helpers go here when they are merged:
-      #   - The domain file: reference/domain-file.md
+      - The domain file: reference/domain-file.md
+      - What the loops report: reference/loop-reports.md
       - API reference: reference/api/index.md
   - Results: results.md
   - Development: development.md
