@@ -78,6 +78,7 @@ def test_second_run_cache_is_refused_naming_the_holder(tmp_path):
         assert len(cache) == 2 and cache.get(("k", 1)) == {"v": 1}
 
 
+@pytest.mark.slow
 def test_explore_command_refuses_a_log_in_use(tmp_path):
     log = tmp_path / "explore.jsonl"
     proc = _holder("raw", log)

@@ -26,6 +26,7 @@ def model_file(tmp_path_factory):
     return path
 
 
+@pytest.mark.slow
 def test_imitate_json_tells_the_episode(model_file):
     done = _cli("imitate", str(model_file), "--kind", "chicken", "--from", "left",
                 "--to", "right", "--motion", "push", "--seed", "1", "--json")
@@ -50,6 +51,7 @@ def test_imitate_story(model_file):
     assert "asks the human" in out and "tau 0.5): uncertain" in out  # 0.4 < tau here
 
 
+@pytest.mark.slow
 def test_reproduce_from_a_model_predicted_only(tmp_path):
     done = _cli("reproduce", "--model", "gambit", "--executions", "0", "--quiet",
                 "--out", str(tmp_path))

@@ -88,6 +88,7 @@ def _model_with(model: Path, tmp_path: Path, cell: object) -> Path:
     return out
 
 
+@pytest.mark.slow
 def test_a_huge_count_in_a_model_is_one_line_in_every_command(model, tmp_path):
     bad = str(_model_with(model, tmp_path, 10**30))
     runs = [["infer", bad, "--kind", "pear", "--from", "left", "--to", "right"],
@@ -141,6 +142,7 @@ def test_symlink_loop_and_folders_name_the_path(tmp_path):
     _one_line_error(explored, str(folder), "directory")
 
 
+@pytest.mark.slow
 def test_outputs_that_cannot_be_made_leave_nothing(tmp_path):
     afile = tmp_path / "afile"
     afile.write_text("keep\n")

@@ -36,6 +36,7 @@ def files(tmp_path_factory, gambit_model):
     return model, looks, rec, d
 
 
+@pytest.mark.slow
 def test_watch_infer_imitate_on_a_multi_move_recording(files) -> None:
     model, looks, rec, d = files
     text = likeme("watch", rec, "--appearance", looks, "--domain", TIDY)

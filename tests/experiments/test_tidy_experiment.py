@@ -67,6 +67,7 @@ def test_a_case_run_by_hand(setting) -> None:
     assert run.complete == done
 
 
+@pytest.mark.slow
 def test_reproduce_tidy_through_the_cli(tmp_path) -> None:
     out = tmp_path / "r"
     proc = subprocess.run(

@@ -61,6 +61,7 @@ def _same_frames(rec, scene):
     np.testing.assert_allclose(rec.times, np.arange(n) * PERIOD / 1e9, atol=1e-9)
 
 
+@pytest.mark.slow
 def test_rosbag2_sqlite3_imports_and_perception_sees_the_demonstration(scene):
     root = scene["root"]
     bag = write_bag(root / "demo-sqlite3", scene["camera"], scene["background"],

@@ -42,6 +42,7 @@ def _agree(model, k, initial_states, engine_names=("BeliefPropagation", "Variabl
                 assert dec.p_success == pytest.approx(xf[gm.targets_[g]], abs=1e-9)
 
 
+@pytest.mark.slow
 @settings(max_examples=15, deadline=None, derandomize=True,
           suppress_health_check=[HealthCheck.too_slow])
 @given(models(positive=True, max_states=3, max_actions=3))

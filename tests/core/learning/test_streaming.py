@@ -9,6 +9,7 @@ import subprocess
 import sys
 
 import numpy as np
+import pytest
 
 from likeme.core import Domain, count_experiences, read_experiences
 from likeme.core.learning.experience import count_log
@@ -38,6 +39,7 @@ def _peak_rss_mb(log, out) -> float:
     return int(done.stdout.split()[-1]) / 1024
 
 
+@pytest.mark.slow
 def test_learn_memory_does_not_grow_with_the_log(tmp_path):
     small, big = tmp_path / "small.jsonl", tmp_path / "big.jsonl"
     _write_log(small, 1_500)
