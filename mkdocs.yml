@@ -84,7 +84,7 @@ nav:
   - Tutorials:
       - tutorials/index.md
       # Pages written by other helpers go here when they are merged:
-      #   - Your own robot: tutorials/own-robot.md
+      - Your own robot: tutorials/own-robot.md
       - Places, not regions: tutorials/continuous.md
       #   - (Panda / Jaco arms)
       #   - (shared prior / fewer trials)
@@ -99,9 +99,9 @@ nav:
       - Command line: reference/cli.md
       - File formats: reference/formats.md
       - Error messages: reference/errors.md
+      - Limits: reference/limits.md
       # Pages written by other helpers go here when they are merged:
       #   - The domain file: reference/domain-file.md
-      #   - Limits: reference/limits.md
       - API reference: reference/api/index.md
   - Results: results.md
   - Development: development.md

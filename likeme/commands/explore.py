@@ -132,6 +132,8 @@ def _explore(args: argparse.Namespace) -> Any:
     check_executor_flags(args)
     if args.trials is not None:
         check_count_flag(args.trials, flag="--trials", limit=MAX_TRIALS)
+    if args.states:
+        _reachable(robot_factory(args).spec(), args.states)
     if args.budget is None:
         for flag in ("decision", "batch", "belief", "objective"):
             if getattr(args, flag) is not None:
@@ -165,3 +167,18 @@ def run(args: argparse.Namespace) -> int:
         print(line)
     print(f"next: likeme learn {args.log} -o model.json")
     return 0
+
+
+def _reachable(spec: Any, states: list[str]) -> None:
+    """DataError for a ``--states`` name the domain marks unreachable (the robot cannot
+    act on an object there: its trials would teach nothing)."""
+    from likeme.base.errors import DataError
+
+    for s in states:
+        spec.domain.index("state", s, where="--states")
+        region = spec.regions.get(s)
+        if region is not None and not region.reachable:
+            ok = [r for r, reg in spec.regions.items() if reg.reachable]
+            raise DataError(f"--states {s}: the domain ({spec.source}) marks it unreachable "
+                            f"(regions.{s}.reachable = false): the robot cannot act on an "
+                            f"object there; reachable states: {', '.join(ok)}")

@@ -61,9 +61,10 @@ def check_domain(domain: DomainSpec) -> dict[str, float]:
         if action.skill not in skills.SKILLS:
             raise DomainError(f"{src}: actions.{name}.skill: the simulator has no skill "
                               f"{action.skill!r}; valid: {', '.join(skills.SKILLS)}")
+        known = skills.SKILL_PARAMS[action.skill]
         for p in action.params:
-            if p not in skills.PUSH_PARAMS or action.skill != "push":
-                valid = ", ".join(skills.PUSH_PARAMS) if action.skill == "push" else "(none)"
+            if p not in known:
+                valid = ", ".join(known) or "(none)"
                 raise DomainError(f"{src}: actions.{name}.params.{p}: unknown parameter of "
                                   f"skill {action.skill!r}; valid: {valid}")
             problem = skills.param_problem(p, action.params[p])
@@ -216,8 +217,7 @@ class Tabletop:
         if motion not in self.domain.motions:
             raise UnknownNameError("motion", motion, list(self.domain.motions),
                                    where="demonstrate")
-        how = human.LIFTED if self.domain.motions[motion].lifted else human.SLID
-        return human.demonstrate(self.model, self.data, body=name, motion=how,
+        return human.demonstrate(self.model, self.data, body=name, motion=motion,
                                  target=target, kinect=self._camera(), rng=self._render_rng,
                                  domain=self.domain)
 
