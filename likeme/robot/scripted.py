@@ -29,9 +29,9 @@ from likeme.core import dataset_text, read_counts
 from likeme.perception.frames import Camera, Frame, look_at
 from likeme.perception.synthetic import Ellipsoid, demonstration, render
 from likeme.robot import Outcome
-from likeme.robot.scripted_motion import SKILL_PARAMS, move
+from likeme.robot.scripted_motion import move
 from likeme.spec import DomainSpec, load_domain
-from likeme.spec.params import check_params
+from likeme.spec.params import with_params
 
 __all__ = ["ScriptedRobot", "DEFAULT_COUNTS", "OBJECT_AXES"]
 
@@ -94,7 +94,7 @@ class ScriptedRobot:
         self.probs = _table(self._spec, counts)
         self._camera = camera or look_at((-0.5, 0.0, 1.5), (0.0, 0.0, 0.0), up=(1, 0, 0),
                                          width=_IMAGE[0], height=_IMAGE[1], fx=_FOCAL,
-                                         fy=_FOCAL, table_radius=self._spec.table.radius)
+                                         fy=_FOCAL, table_radius=self._spec.geometry.radius)
         self._objects: dict[str, list[Any]] = {}   # name -> [kind, state, (x, y)]
         self._rngs = self._streams(0)
 
@@ -160,12 +160,7 @@ class ScriptedRobot:
         object ends where that skill's hand for its kind puts it."""
         start = time.perf_counter()
         kind, state, xy = self._object(name, "act_with")
-        spec = self._spec.actions.get(action)
-        valid = [a for a, s in self._spec.actions.items()
-                 if s.ranges and s.skill in SKILL_PARAMS]
-        if spec is None or action not in valid:
-            raise UnknownNameError("parameterised action", action, valid, where="act_with")
-        check_params("act_with", action, spec.ranges, dict(params))
+        spec = with_params(self._spec.actions, action, params, where="act_with")
         if not self._spec.regions[state].reachable:
             return Outcome(state, False, "ik_failed", 0.0, time.perf_counter() - start)
         end, completed, reason = move(skill=str(spec.skill), start=xy, params=params,
@@ -188,7 +183,7 @@ class ScriptedRobot:
         goal = self._point(target, moving=name)
         frames = demonstration(self._camera, self._shapes(), mover=names.index(name),
                                target=(float(goal[0]), float(goal[1])),
-                               motion="place" if motions[motion].lifted else "push",
+                               lifted=motions[motion].lifted,
                                rng=self._rngs["render"], lift=_LIFT, floor_z=_FLOOR_Z,
                                noise_mm=_NOISE_MM)
         self._objects[name][1:] = [target, goal]
@@ -232,7 +227,7 @@ class ScriptedRobot:
         shapes = []
         kinds = self._spec.domain.kinds
         for kind, _state, xy in self._objects.values():
-            on_table = bool(self._spec.table.contains(xy))
+            on_table = bool(self._spec.geometry.contains(xy))
             z = OBJECT_AXES[2] if on_table else _FLOOR_Z + OBJECT_AXES[2]
             shapes.append(Ellipsoid((float(xy[0]), float(xy[1]), z), OBJECT_AXES,
                                     _COLOURS[kinds.index(kind) % len(_COLOURS)]))

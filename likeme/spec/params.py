@@ -7,9 +7,10 @@ import math
 from collections.abc import Mapping
 from typing import Any
 
-from likeme.base.errors import DataError
+from likeme.base.errors import DataError, UnknownNameError
+from likeme.spec.actions import ActionSpec
 
-__all__ = ["check_params"]
+__all__ = ["check_params", "with_params"]
 
 
 def check_params(where: str, action: str, ranges: Mapping[str, tuple[float, float]],
@@ -30,3 +31,17 @@ def check_params(where: str, action: str, ranges: Mapping[str, tuple[float, floa
                             f"[{lo:g}, {hi:g}]")
         out.append(float(x))
     return tuple(out)
+
+
+def with_params(actions: Mapping[str, ActionSpec], action: str, params: Any, *,
+                where: str) -> ActionSpec:
+    """The parameterised ``action`` of ``actions`` as an ActionSpec without a target whose
+    params carry ``params`` (checked: UnknownNameError for an action without ranges,
+    DataError for a bad parameter)."""
+    valid = [a for a, s in actions.items() if s.ranges]
+    if action not in valid:
+        raise UnknownNameError("parameterised action", action, valid, where=where)
+    spec = actions[action]
+    check_params(where, action, spec.ranges, dict(params) if isinstance(params, Mapping)
+                 else params)
+    return ActionSpec(skill=spec.skill, target=None, params={**spec.params, **params})
