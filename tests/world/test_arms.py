@@ -14,7 +14,6 @@ from likeme.base.errors import DataError, DomainError, UnknownNameError
 from likeme.base.extras import MissingExtraError
 from likeme.loops.explore import RobotFactory
 from likeme.spec import load_domain
-from likeme.spec.actions import LIFTING_SKILLS
 from likeme.world import Tabletop, layout, skills
 from likeme.world.arms import ARM_NAMES, DEFAULT_ARM, get_arm
 from likeme.world.arms.ik import ArmIK
@@ -31,10 +30,12 @@ def table(request):
 
 
 def _place_between_table_states(spec):
-    """An action lifting an object into an on-table state, and another start state."""
+    """An action lifting an object into an on-table state (the skill that mimics the
+    domain's lifted demonstration motion), and another start state."""
+    lifting = spec.motions[spec.motion(lifted=True)].skill
     for name, act in spec.actions.items():
         starts = [s for s in spec.domain.start_states if s != act.target]
-        if act.skill in LIFTING_SKILLS and spec.regions[act.target].on_table and starts:
+        if act.skill == lifting and spec.regions[act.target].on_table and starts:
             return name, starts[0]
     raise AssertionError("the paper's domain places between table states")
 
