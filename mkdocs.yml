@@ -85,6 +85,7 @@ nav:
       - tutorials/index.md
       # Pages written by other helpers go here when they are merged:
       - Your own robot: tutorials/own-robot.md
+      - Other bodies: the Panda, the Jaco, your own arm: tutorials/arms.md
       - Places, not regions: tutorials/continuous.md
       #   - (Panda / Jaco arms)
       #   - (shared prior / fewer trials)
