@@ -85,9 +85,8 @@ nav:
       - tutorials/index.md
       # Pages written by other helpers go here when they are merged:
       - Your own robot: tutorials/own-robot.md
-      - Other bodies: the Panda, the Jaco, your own arm: tutorials/arms.md
       - Places, not regions: tutorials/continuous.md
-      #   - (Panda / Jaco arms)
+      - Other bodies, Panda and Jaco: tutorials/arms.md
       #   - (shared prior / fewer trials)
       - Your own table and objects: tutorials/own-table.md
       - Plans and costs: tutorials/plans.md
