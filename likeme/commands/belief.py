@@ -12,6 +12,7 @@ from likeme.core.aimed_prior import AIMED
 from likeme.core.empirical_bayes import EB, resolve_prior
 from likeme.core.errors import DataError
 from likeme.core.posterior import check_confidence
+from likeme.core.shared_prior import SHARED
 
 __all__ = ["add_arguments", "check", "with_prior"]
 
@@ -26,22 +27,24 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
                              "of highest marginal likelihood of the model's own counts; "
                              "'aimed': each row whose action aims at another state shrunk "
                              "toward the pooled rate of reaching the aim, strength by "
-                             "empirical Bayes; "
+                             "empirical Bayes; 'shared': each kind's rows drawn from a "
+                             "Dirichlet fitted to the other kinds' counts of the same state "
+                             "and action; "
                              "default: the model's own, 0 for logs and counts); use e.g. "
                              "eb or 1 with --confidence, since prior 0 makes 10/10 a "
                              "certainty")
 
 
 def check(args: argparse.Namespace) -> tuple[float | str | None, float | None]:
-    """``(prior: a number, 'eb', 'aimed' or None; confidence or None)`` from the flags, or a
-    DataError naming one."""
+    """``(prior: a number, 'eb', 'aimed', 'shared' or None; confidence or None)`` from the
+    flags, or a DataError naming one."""
     prior = args.prior
-    if prior not in (None, EB, AIMED):
+    if prior not in (None, EB, AIMED, SHARED):
         try:
             prior = check_prior(prior, flag="--prior")
         except DataError:
-            raise DataError(f"--prior must be a finite number >= 0, {EB} or {AIMED}, got "
-                            f"{args.prior!r}") from None
+            raise DataError(f"--prior must be a finite number >= 0, {EB}, {AIMED} or "
+                            f"{SHARED}, got {args.prior!r}") from None
     return prior, check_confidence(args.confidence, flag="--confidence")
 
 

@@ -55,7 +55,13 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--prior", default=None, metavar="P",
                         help="with --budget: Dirichlet pseudo-count of the belief the choices "
                              "are made with, or 'aimed' (default: each action's aimed state "
-                             "as the prior mean, strength by empirical Bayes; 0.5 elsewhere)")
+                             "as the prior mean, strength by empirical Bayes; 0.5 elsewhere), "
+                             "or 'shared' (what the other kinds' trials in the log say, e.g. "
+                             "for a new kind given with --kinds)")
+    parser.add_argument("--teacher", default=None, metavar="DEMOS.jsonl",
+                        help="with --budget: weight each decision by how likely the person "
+                             "asks for it, from the demonstrations watched so far (one "
+                             "{\"kind\", \"initial\", \"final\"} a line)")
     parser.add_argument("--objective", default=None, metavar="OBJ",
                         help="with --budget: what the trials serve: 'success' (default; the "
                              "decisions' expected success) or 'correct' (the chance each "
@@ -103,7 +109,7 @@ def _explore(args: argparse.Namespace) -> Any:
     if args.workers < 1:
         raise DataError(f"--workers must be >= 1, got {args.workers}")
     if args.budget is None:
-        for flag in ("decision", "batch", "prior", "objective"):
+        for flag in ("decision", "batch", "prior", "objective", "teacher"):
             if getattr(args, flag) is not None:
                 raise DataError(f"--{flag} needs --budget (directed exploration)")
         return explore(robot_factory(args), log=args.log, kinds=args.kinds, states=args.states,
@@ -114,14 +120,21 @@ def _explore(args: argparse.Namespace) -> Any:
     if args.distractors or args.appearance:
         raise DataError("--distractors and --appearance are for uniform exploration "
                         "(--trials), not yet for --budget")
+    factory = robot_factory(args)
+    teacher = None
+    if args.teacher is not None:
+        from likeme.explore.demonstrations import teacher_from_file
+        from likeme.explore.setting import domain_of
+
+        teacher = teacher_from_file(args.teacher, domain_of(factory, None).domain)
     return explore_directed(
-        robot_factory(args), log=args.log, budget=args.budget, kinds=args.kinds, states=args.states,
+        factory, log=args.log, budget=args.budget, kinds=args.kinds, states=args.states,
         actions=args.actions, focus=None if args.decision is None else tuple(args.decision),
         seed=args.seed, workers=args.workers,
         batch=DEFAULT_BATCH if args.batch is None else args.batch,
         prior=DEFAULT_BELIEF if args.prior is None else args.prior, tau=args.tau,
         objective=DEFAULT_OBJECTIVE if args.objective is None else args.objective,
-        progress=not args.quiet)
+        progress=not args.quiet, teacher=teacher)
 
 
 def run(args: argparse.Namespace) -> int:

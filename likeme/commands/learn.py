@@ -4,7 +4,8 @@ from __future__ import annotations
 
 import argparse
 
-from likeme.core import DATASETS, Domain, check_prior, learn
+from likeme.core import DATASETS, Domain, learn
+from likeme.core.transitions import check_model_prior
 
 __all__ = ["HELP", "add_arguments", "run"]
 
@@ -19,13 +20,15 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
                         help="domain TOML file (default: the paper's tabletop domain)")
     parser.add_argument("--prior", metavar="P", default="0",
                         help="Dirichlet pseudo-count per next state (default 0 = maximum "
-                             "likelihood, as in the paper)")
+                             "likelihood, as in the paper), 'aimed', or 'shared': each kind's "
+                             "rows drawn from a Dirichlet fitted to the other kinds' counts "
+                             "(recorded in the model file)")
     parser.add_argument("-o", "--output", metavar="MODEL", required=True,
                         help="model file to write (atomically)")
 
 
 def run(args: argparse.Namespace) -> int:
-    prior = check_prior(args.prior, flag="--prior")
+    prior = check_model_prior(args.prior, flag="--prior")
     domain = Domain.from_toml(args.domain) if args.domain else None
     model = learn(args.input, domain=domain, prior=prior)
     model.save(args.output)
@@ -34,8 +37,16 @@ def run(args: argparse.Namespace) -> int:
     n_unexplored = int((~explored).sum())
     n = int(model.counts.sum())
     print(f"learned from {args.input}: {n} trial{'s' if n != 1 else ''}, {len(d.kinds)} kinds, "
-          f"{len(d.states)} states, {len(d.actions)} actions, prior {prior:g}")
+          f"{len(d.states)} states, {len(d.actions)} actions, prior {_prior_text(model)}")
     if n_unexplored:
         print(f"unexplored (kind, state, action): {n_unexplored} of {explored.size}")
     print(f"wrote {args.output}")
     return 0
+
+
+def _prior_text(model: object) -> str:
+    """The prior as the summary line prints it (a shared prior with its strength)."""
+    tm = model.transitions  # type: ignore[attr-defined]
+    if tm.shared_ is not None and tm.shared_.strength_ is not None:
+        return f"shared (strength {tm.shared_.strength_:.3g} pseudo-trials)"
+    return str(tm.prior) if isinstance(tm.prior, str) else f"{tm.prior:g}"

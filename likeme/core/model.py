@@ -1,5 +1,6 @@
 """Model: a domain, its learned transition model and goal model; learned from data, saved
-and loaded as a validated JSON file (``"format": "likeme-model"``, ``"version": 1``)."""
+and loaded as a validated JSON file (``"format": "likeme-model"``, ``"version"``: 1, or 2
+for a model with the shared prior, which a reader of version 1 would not know; both load)."""
 
 from __future__ import annotations
 
@@ -9,19 +10,23 @@ from typing import Any
 
 import numpy as np
 
-from likeme.core.aimed_prior import AIMED
 from likeme.core.datasets import DATASETS, dataset_text
 from likeme.core.domain import Domain
 from likeme.core.errors import DataError, LikemeError, ModelFileError, UnknownNameError
 from likeme.core.experience import MAX_COUNT, check_count, count_log, read_counts, read_log_header
 from likeme.core.files import load_json, read_bounded, write_atomic
 from likeme.core.goals import GoalModel
-from likeme.core.transitions import TransitionModel, check_model_prior, check_prior
+from likeme.core.shared_prior import SHARED
+from likeme.core.transitions import TransitionModel, check_model_prior
 
-__all__ = ["Model", "learn", "load_model", "FORMAT", "VERSION", "MAX_MODEL_BYTES"]
+__all__ = ["Model", "learn", "load_model", "FORMAT", "VERSION", "SHARED_VERSION",
+           "MAX_MODEL_BYTES"]
 
 FORMAT = "likeme-model"
 VERSION = 1
+#: The version a model with the shared prior is written as (likeme.core.shared_prior).
+SHARED_VERSION = 2
+_READS = (VERSION, SHARED_VERSION)
 
 #: Largest model file read [bytes], checked before reading: 64 MiB holds the counts of a
 #: domain with ~4 million (kind, state, action, next state) cells.
@@ -36,7 +41,7 @@ class Model:
         self.transitions = transitions
         self.goals = GoalModel(transitions)
         self.domain: Domain = transitions.domain_
-        self.prior: float | str = (transitions.prior if transitions.prior == AIMED
+        self.prior: float | str = (transitions.prior if isinstance(transitions.prior, str)
                                    else float(transitions.prior))
 
     @classmethod
@@ -52,7 +57,8 @@ class Model:
         return self.transitions.counts_
 
     def to_dict(self) -> dict[str, Any]:
-        return {"format": FORMAT, "version": VERSION, "domain": self.domain.to_dict(),
+        version = SHARED_VERSION if self.prior == SHARED else VERSION
+        return {"format": FORMAT, "version": version, "domain": self.domain.to_dict(),
                 "prior": self.prior, "counts": self.counts.tolist()}
 
     def save(self, path: str | Path) -> None:
@@ -110,9 +116,9 @@ def load_model(path: str | Path) -> Model:
                      error=ModelFileError)
     if not isinstance(data, dict) or data.get("format") != FORMAT:
         raise ModelFileError(f"{path}: not a likeme model file (no \"format\": \"{FORMAT}\")")
-    if data.get("version") != VERSION:
+    if data.get("version") not in _READS:
         raise ModelFileError(f"{path}: unsupported model version {data.get('version')!r}; "
-                             f"this likeme reads version {VERSION}")
+                             f"this likeme reads versions {VERSION} and {SHARED_VERSION}")
     for key in ("domain", "counts"):
         if key not in data:
             raise ModelFileError(f"{path}: model file has no {key!r}")
@@ -135,16 +141,17 @@ def _domain(domain: Domain | str | Path | None) -> Domain:
 
 
 def learn(source: str | Path, domain: Domain | str | Path | None = None,
-          prior: float = 0.0) -> Model:
+          prior: float | str = 0.0) -> Model:
     """Learn a model from a JSON Lines log (``.jsonl``), a counts table (``.csv``) or a
     built-in dataset name (``"gambit"``). ``domain``: a Domain, a TOML path or None (the
     log's own domain when its header records one, else the paper's). ``prior``:
-    Dirichlet pseudo-count (0 = maximum likelihood). Logs are read as a stream."""
+    Dirichlet pseudo-count (0 = maximum likelihood), "aimed" or "shared"
+    (likeme.core.transitions.check_model_prior). Logs are read as a stream."""
     path = Path(source)
     if domain is None and path.suffix.lower() == ".jsonl" and path.is_file():
         return _learn_log(path, prior)
     dom = _domain(domain)
-    prior = check_prior(prior)
+    prior = check_model_prior(prior)
     if not path.exists() and str(source) in DATASETS:
         counts = read_counts(str(source), dom, text=dataset_text(str(source)))
         return Model.from_counts(counts, dom, prior)
@@ -157,7 +164,7 @@ def learn(source: str | Path, domain: Domain | str | Path | None = None,
     return Model.from_counts(read_counts(path, dom), dom, prior)
 
 
-def _learn_log(path: Path, prior: float) -> Model:
+def _learn_log(path: Path, prior: float | str) -> Model:
     """A log in the domain its header records (else the paper's); a name that domain
     lacks says which domain was used."""
     header = read_log_header(path)
@@ -172,4 +179,4 @@ def _learn_log(path: Path, prior: float) -> Model:
         exc.args = (f"{exc} (in {used}; give the domain it was explored in with "
                     "--domain FILE)",)
         raise exc from None
-    return Model.from_counts(counts, dom, check_prior(prior))
+    return Model.from_counts(counts, dom, check_model_prior(prior))

@@ -11,6 +11,7 @@ from likeme.core.aimed_prior import AIMED, aimed_pseudocounts, aims
 from likeme.core.domain import Domain
 from likeme.core.errors import DataError
 from likeme.core.experience import MAX_COUNT, Experience, count_experiences
+from likeme.core.shared_prior import SHARED, fit_shared
 
 __all__ = ["TransitionModel", "check_prior", "check_model_prior", "check_nonnegative",
            "check_counts", "total_count"]
@@ -36,14 +37,14 @@ def check_prior(prior: object, *, flag: str = "prior") -> float:
 
 
 def check_model_prior(prior: object, *, flag: str = "prior") -> float | str:
-    """A model's prior: a pseudo-count >= 0 (check_prior) or AIMED (likeme.core.aimed_prior),
-    or DataError naming ``flag`` and both choices."""
-    if prior == AIMED:
-        return AIMED
+    """A model's prior: a pseudo-count >= 0 (check_prior), AIMED (likeme.core.aimed_prior)
+    or SHARED (likeme.core.shared_prior), or DataError naming ``flag`` and the choices."""
+    if prior in (AIMED, SHARED):
+        return str(prior)
     try:
         return check_prior(prior, flag=flag)
     except DataError:
-        raise DataError(f"{flag} must be a finite number >= 0 or {AIMED}, got "
+        raise DataError(f"{flag} must be a finite number >= 0, {AIMED} or {SHARED}, got "
                         f"{prior!r}") from None
 
 
@@ -87,14 +88,19 @@ class TransitionModel:
     (state, action) -- no trials -- has an all-zero row, never a silent uniform one.
     ``prior="aimed"`` gives every row whose action aims at another state its own
     pseudo-counts, fitted to the counts by empirical Bayes (likeme.core.aimed_prior, base
-    0: the other rows keep the paper's estimates).
+    0: the other rows keep the paper's estimates). ``prior="shared"`` gives every row the
+    Dirichlet the other kinds' counts of its (state, action) support
+    (likeme.core.shared_prior, base 0); such a row counts as explored (it has the other
+    kinds' evidence) even before its own first trial.
 
     Attributes after ``fit``:
         counts_   (n_kinds, n_states, n_actions, n_states) int64
-        explored_ (n_kinds, n_states, n_actions) bool, any trial
+        explored_ (n_kinds, n_states, n_actions) bool, any trial (for "shared": or any
+                  trial of another kind from the same state with the same action)
         probs_    (n_kinds, n_states, n_actions, n_states) float64, rows sum to 1 or are 0
-        pseudo_counts_ (n_kinds, n_states, n_actions, n_states) float64 for "aimed", else
-                  None (the scalar ``prior`` for every cell)
+        pseudo_counts_ (n_kinds, n_states, n_actions, n_states) float64 for "aimed" and
+                  "shared", else None (the scalar ``prior`` for every cell)
+        shared_   the fitted SharedPrior for "shared", else None
     """
 
     def __init__(self, *, domain: Domain | None = None, prior: float | str = 0.0) -> None:
@@ -117,8 +123,14 @@ class TransitionModel:
         totals = c.sum(axis=-1, keepdims=True)
         self.explored_ = totals[..., 0] > 0
         self.pseudo_counts_ = None
-        if prior == AIMED:  # each row's own pseudo-counts (None: the scalar for every cell)
-            pseudo = aimed_pseudocounts(c, aims(domain), base=0.0)
+        self.shared_ = None
+        if prior in (AIMED, SHARED):  # each row's own pseudo-counts (None: the scalar)
+            if prior == AIMED:
+                pseudo = aimed_pseudocounts(c, aims(domain), base=0.0)
+            else:
+                self.shared_ = fit_shared(c)
+                pseudo = self.shared_.pseudocounts(base=0.0)
+                self.explored_ = self.explored_ | self.shared_.informed_
             pseudo.setflags(write=False)
             self.pseudo_counts_ = pseudo
             denom = totals + pseudo.sum(axis=-1, keepdims=True)

@@ -28,11 +28,12 @@ from typing import Any
 import numpy as np
 
 from likeme.core import Domain
-from likeme.core.aimed_prior import AIMED, aimed_pseudocounts, aims
+from likeme.core.aimed_prior import AIMED, aims
 from likeme.core.choose import DEFAULT_OBJECTIVE, check_objective, choose_trials
 from likeme.core.errors import DataError
 from likeme.core.inference import check_tau
 from likeme.core.transitions import check_model_prior
+from likeme.explore.belief import belief_pseudocounts
 from likeme.explore.executor import open_executor
 from likeme.explore.log import LogWriter, read_log, trial_key
 from likeme.explore.pool import RobotPool
@@ -84,7 +85,8 @@ class Planner:
     def __init__(self, domain: Domain, *, kinds: Sequence[str], states: Sequence[str],
                  actions: Sequence[str], focus: tuple[str, str, str] | None,
                  prior: float | str, tau: float, batch: int,
-                 objective: str = DEFAULT_OBJECTIVE) -> None:
+                 objective: str = DEFAULT_OBJECTIVE, teacher: np.ndarray | None = None
+                 ) -> None:
         self.domain, self.tau, self.batch = domain, tau, batch
         self.prior = check_belief(prior)
         self.aims = aims(domain)
@@ -105,13 +107,13 @@ class Planner:
             g = list(d.goals).index(focus[2])
             self.rows[k, s, a_idx] = True
             self.weights[k, s, g] = 1.0
+        if teacher is not None:  # (K, S, G): how likely the person asks for each decision
+            self.weights = self.weights * np.asarray(teacher, dtype=np.float64)
 
     def belief(self, counts: np.ndarray) -> float | np.ndarray:
-        """The pseudo-counts the choices after ``counts`` are made with: the fixed prior,
-        or the aimed prior with its stay pool fitted to ``counts`` (likeme.core.aimed_prior)."""
-        if self.prior == AIMED:
-            return aimed_pseudocounts(counts, self.aims, base=DEFAULT_PRIOR, stay=True)
-        return self.prior
+        """The pseudo-counts the choices after ``counts`` are made with
+        (likeme.explore.belief: a fixed prior, the aimed or the shared one)."""
+        return belief_pseudocounts(self.prior, counts, aims=self.aims, base=DEFAULT_PRIOR)
 
     def counts(self, records: Sequence[dict[str, Any]]) -> np.ndarray:
         d = self.domain
@@ -146,8 +148,8 @@ class Planner:
 
 
 def check_belief(prior: object) -> float | str:
-    """A directed exploration's ``--prior``: AIMED, or a pseudo-count >= 0 (DataError
-    listing both): the values a model's prior takes (check_model_prior)."""
+    """A directed exploration's ``--prior``: AIMED, SHARED, or a pseudo-count >= 0
+    (DataError listing them): the values a model's prior takes (check_model_prior)."""
     return check_model_prior(prior, flag="--prior")
 
 
@@ -241,10 +243,12 @@ def explore_directed(robot: Callable[[], Robot] | None = None, *, log: str | Pat
                      workers: int = 1, batch: int = DEFAULT_BATCH,
                      prior: float | str = DEFAULT_BELIEF, tau: float = 0.5,
                      objective: str = DEFAULT_OBJECTIVE, progress: bool = False,
-                     pool: RobotPool | None = None) -> DirectedResult:
+                     pool: RobotPool | None = None,
+                     teacher: np.ndarray | None = None) -> DirectedResult:
     """Spend ``budget`` trials of plan ``focus`` (None: self-discovery) on ``log``, resuming
     what is there. ``prior`` and ``tau``: the belief (a pseudo-count, or AIMED) and threshold
-    the choices are made for; ``objective``: what they serve (likeme.core.choose.OBJECTIVES).
+    the choices are made for; ``objective``: what they serve (likeme.core.choose.OBJECTIVES);
+    ``teacher``: ``(K, S, G)`` weight of each decision (likeme.core.teacher), None: all alike.
     A budget below the rows that need a first trial is a DataError naming ``--budget``."""
     robot = simulated_robot if robot is None else robot
     spec = domain_of(robot, domain)  # the DomainSpec the robots speak (see explore)
@@ -256,7 +260,8 @@ def explore_directed(robot: Callable[[], Robot] | None = None, *, log: str | Pat
     planner = Planner(domain, kinds=check_names(domain, "kind", kinds, domain.kinds),
                       states=check_names(domain, "state", states, default_states),
                       actions=check_names(domain, "action", actions, domain.actions),
-                      focus=focus, prior=prior, tau=tau, batch=batch, objective=objective)
+                      focus=focus, prior=prior, tau=tau, batch=batch, objective=objective,
+                      teacher=teacher)
     log = Path(log)
     _check_start(log, read_log(log), spec, planner, plan, seed, budget)  # before any write
     ran = 0

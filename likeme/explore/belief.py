@@ -1,0 +1,31 @@
+"""A directed exploration's belief: the Dirichlet pseudo-counts its choices are made with,
+fitted afresh to the counts before every round.
+
+- a number: that symmetric pseudo-count in every cell;
+- ``"aimed"`` (the default): the aimed prior with its stay pool (likeme.core.aimed_prior,
+  ``stay=True``), ``base`` where an action aims nowhere;
+- ``"shared"``: the shared prior across kinds (likeme.core.shared_prior) on every row
+  another kind has tried from the same state with the same action, the aimed belief on
+  the rest. A new kind explored next to kinds already known starts from what they did.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from likeme.core.aimed_prior import AIMED, aimed_pseudocounts
+from likeme.core.shared_prior import SHARED, shared_pseudocounts
+
+__all__ = ["belief_pseudocounts"]
+
+
+def belief_pseudocounts(prior: float | str, counts: np.ndarray, *, aims: np.ndarray,
+                        base: float) -> float | np.ndarray:
+    """The pseudo-counts (a number, or ``(K, S, A, S)``) of belief ``prior`` after
+    ``counts`` ``(K, S, A, S)``; ``aims`` ``(A,)`` from likeme.core.aimed_prior.aims."""
+    if prior == AIMED:
+        return aimed_pseudocounts(counts, aims, base=base, stay=True)
+    if prior == SHARED:
+        aimed = aimed_pseudocounts(counts, aims, base=base, stay=True)
+        return shared_pseudocounts(counts, base=aimed)
+    return float(prior)
