@@ -32,7 +32,7 @@ from likeme.core import Domain, Model, demonstrations
 from likeme.core.choose import DEFAULT_OBJECTIVE, choose_trials
 from likeme.explore.directed import DEFAULT_BATCH, DEFAULT_BELIEF, DEFAULT_PRIOR, Planner
 
-__all__ = ["REFERENCE_TIE", "Bank", "StudyResult", "bank_from_records", "study",
+__all__ = ["REFERENCE_TIE", "Bank", "Judge", "StudyResult", "bank_from_records", "study",
            "study_figure", "study_table", "replay_order", "uniform_counts", "directed_counts",
            "exploration_study"]
 
@@ -87,7 +87,7 @@ class StudyResult:
     accuracy: dict[str, np.ndarray]
     success: dict[str, np.ndarray]
     seeds: tuple[int, ...]
-    prior: float
+    prior: float | str
     tau: float
     reference_per_row: int
 
@@ -99,7 +99,7 @@ class StudyResult:
         return x.std(axis=0, ddof=1) / np.sqrt(len(x)) if len(x) > 1 else np.zeros(x.shape[1])
 
 
-class _Judge:
+class Judge:
     """Scores a model's decisions against the reference (bank) model."""
 
     def __init__(self, bank: Bank, tau: float) -> None:
@@ -112,7 +112,10 @@ class _Judge:
         best = self.ref[:, self.ii, :, self.ff]  # (n_demos, K, A)
         self.best = np.moveaxis(best, 0, 1).max(axis=-1)  # (K, n_demos)
 
-    def score(self, counts: np.ndarray, prior: float, domain: Domain) -> tuple[float, float]:
+    def judge(self, counts: np.ndarray, prior: float | str, domain: Domain
+              ) -> tuple[np.ndarray, np.ndarray]:
+        """``(good, success)``, ``(K, n_demos)`` each: whether each decision agrees with the
+        reference's, and the reference's success of the action chosen (0 when asking)."""
         batch = Model.from_counts(counts, domain, prior).goals.decide_all(tau=self.tau)
         action = batch.at_initial("action")[:, self.ii, self.ff]  # (K, n_demos)
         ask = batch.at_initial("ask_human")[:, self.ii, self.ff]
@@ -120,7 +123,11 @@ class _Judge:
         p = np.where(action >= 0, self.ref[kk, self.ii, np.maximum(action, 0), self.ff], 0.0)
         value = np.where(ask, self.tau, p)  # what the choice is worth to the reference
         good = value >= np.maximum(self.best, self.tau) - REFERENCE_TIE
-        success = np.where(ask, 0.0, p)
+        return good, np.where(ask, 0.0, p)
+
+    def score(self, counts: np.ndarray, prior: float | str, domain: Domain
+              ) -> tuple[float, float]:
+        good, success = self.judge(counts, prior, domain)
         return float(np.mean(good)), float(success.mean())
 
 
@@ -163,7 +170,7 @@ def directed_counts(bank: Bank, order: dict, budgets: np.ndarray, planner: Plann
 
 
 def study(bank: Bank, *, per_row: Sequence[int] = STUDY_PER_ROW,
-          seeds: Sequence[int] = tuple(range(10)), prior: float = DEFAULT_PRIOR,
+          seeds: Sequence[int] = tuple(range(10)), prior: float | str = DEFAULT_PRIOR,
           tau: float = 0.5, batch: int = DEFAULT_BATCH,
           objective: str = DEFAULT_OBJECTIVE, belief: float | str = DEFAULT_BELIEF
           ) -> StudyResult:
@@ -180,7 +187,7 @@ def study(bank: Bank, *, per_row: Sequence[int] = STUDY_PER_ROW,
     planner.rows &= bank.rows  # only what the bank has trials of
     n_rows = int(planner.rows.sum())
     budgets = np.array([n * n_rows for n in per_row])
-    judge = _Judge(bank, tau)
+    judge = Judge(bank, tau)
     names = ("uniform", "uniform, prior 0", "directed", "directed, prior 0")
     acc = {s: np.zeros((len(seeds), len(budgets))) for s in names}
     suc = {s: np.zeros((len(seeds), len(budgets))) for s in names}
@@ -215,7 +222,8 @@ def study_figure(result: StudyResult, path: str | Path) -> Path:
         for name in result.accuracy:
             colour, style = _STYLE.get(name, ("black", "-"))
             m, e = result.mean(what, name), result.sem(what, name)
-            label_name = name if name != "uniform" else f"uniform, prior {result.prior:g}"
+            prior = result.prior if isinstance(result.prior, str) else f"{result.prior:g}"
+            label_name = name if name != "uniform" else f"uniform, prior {prior}"
             ax.plot(result.budgets, m, style, color=colour, label=label_name, ms=4)
             ax.fill_between(result.budgets, m - e, m + e, color=colour, alpha=0.15)
         ax.set(xlabel="exploration trials in all", ylabel=label)

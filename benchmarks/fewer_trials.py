@@ -1,0 +1,167 @@
+"""Fewer trials: a new kind next to known ones (shared prior vs learned alone), exploring
+for a teacher's favourite goals (teacher-directed vs directed vs uniform), and the whole
+table (trials needed to reach uniform-360's decision accuracy), on the bank of simulator
+trials of the exploration study (benchmarks/exploration.py), replayed.
+
+    nice -n 10 .venv/bin/python benchmarks/fewer_trials.py --seeds 40 --first-seed 2000
+
+The bank: one or more exploration logs (--bank), each row's first --bank-per-row trials
+(explore them with `likeme explore --trials N --seed 1000`; the logs are cached under
+benchmarks/cache/). Prints the tables, the targets as measured (paired, seed by seed) and
+the calibration of the new kind's model on its held-out bank trials; writes the figure.
+"""
+
+from __future__ import annotations
+
+import argparse
+import time
+from pathlib import Path
+
+import numpy as np
+
+from likeme.core import Domain
+from likeme.core.shared_prior import SHARED
+from likeme.experiments.exploration import bank_from_records, replay_order
+from likeme.experiments.fewer_trials import (
+    fewer_trials_figure,
+    table_table,
+    teacher_table,
+    transfer_table,
+    whole_table,
+)
+from likeme.experiments.holdout import _holdout_seed
+from likeme.experiments.teacher_study import teacher_study
+from likeme.experiments.transfer import NEW_KIND_PER_ROW, transfer_counts, transfer_study
+from likeme.explore.log import read_log
+
+HERE = Path(__file__).resolve().parent
+CACHE = HERE / "cache"
+DEFAULT_BANK = [CACHE / name for name in ("exploration-bank.jsonl", "bank-lemon-left.jsonl",
+                                          "bank-lemon-right.jsonl", "bank-chicken.jsonl",
+                                          "bank-chicken-right.jsonl")]
+PAPER_PER_ROW = 10  # the paper's trials per (kind, state, action)
+NEW_KIND_TARGET = 3  # the issue's: a new kind with at most this many trials per row
+TABLE_TARGET = 120  # the issue's: uniform-360's accuracy with at most this many trials
+ECE_TARGET = 0.05
+
+
+def load_bank(paths: list[Path], per_row: int):
+    records, seen = [], set()
+    for path in paths:
+        if not path.exists():
+            continue
+        for r in read_log(path).records:
+            key = (r["kind"], r["state"], r["action"], int(r["trial"]))
+            if key not in seen and key[3] < per_row:
+                seen.add(key)
+                records.append(r)
+    return bank_from_records(records, Domain.default())
+
+
+def _new_kind(bank, seeds, others: int) -> None:
+    r = transfer_study(bank, per_row=NEW_KIND_PER_ROW, seeds=seeds, others=others)
+    print(f"\n(a) a new kind, the others at {others} trials per row "
+          f"(kinds left out in turn: {', '.join(r.kinds)}):\n")
+    print(transfer_table(r))
+    goal = r.mean("alone")[r.per_row.index(PAPER_PER_ROW)]
+    reach = [n for n, a in zip(r.per_row, r.mean("shared"), strict=True) if a >= goal]
+    diff, se = r.paired(("shared", NEW_KIND_TARGET), ("alone", PAPER_PER_ROW))
+    met = bool(reach) and reach[0] <= NEW_KIND_TARGET
+    print(f"target: alone at {PAPER_PER_ROW} per row decides {goal:.3f} right; shared first "
+          f"reaches it at {reach[0] if reach else None} per row; shared at "
+          f"{NEW_KIND_TARGET} - alone at {PAPER_PER_ROW} = {diff:+.3f} +- {se:.3f} (paired): "
+          f"{'MET' if met else 'NOT MET'}")
+    return r
+
+
+def _calibration(bank, seeds, others: int) -> None:
+    """The new kind's model at NEW_KIND_TARGET per row, on its held-out bank trials."""
+    from likeme.experiments.calibration import binned
+
+    print(f"\ncalibration of the new kind at {NEW_KIND_TARGET} per row (others at {others}), "
+          "held-out bank trials:")
+    d = bank.domain
+    for label, prior, n in (("shared", SHARED, NEW_KIND_TARGET), ("alone, prior 0", 0.0,
+                                                                  NEW_KIND_TARGET),
+                            ("alone, prior 0, 10 per row", 0.0, PAPER_PER_ROW)):
+        rows_all, cells_all = [], []
+        for k in sorted({k for k, _, _ in bank.outcomes}):
+            for seed in seeds:
+                order = replay_order(bank, seed)
+                counts = transfer_counts(bank, order, new=k, n=n, others=others)
+                rows, cells = [], []
+                _holdout_seed(bank, order, counts, 0.5, rows, cells, seed, prior)
+                rows_all += rows  # every kind's runs: the whole model's calibration
+                cells_all += [c for c in cells if c["kind"] == d.kinds[k]]
+        p, x, m = (np.array(v, float) for v in zip(*rows_all, strict=True))
+        ece = binned(p, x, m).ece
+        within = np.mean([abs(c["executed"] - c["predicted"]) <= 2 * c["se"]
+                          for c in cells_all])
+        print(f"  {label}: ECE {ece:.3f} ({'<=' if ece <= ECE_TARGET else '>'} "
+              f"{ECE_TARGET}); the new kind's goal-based cells within 2 s.e.: {within:.0%}")
+
+
+def _teacher(bank, seeds) -> None:
+    r = teacher_study(bank, seeds=seeds)
+    print(f"\n(b) a teacher's favourite goals ({r.per_demo} trials per demonstration):\n")
+    print(teacher_table(r))
+    return r
+
+
+def _table(bank, seeds):
+    per_row = (1, 2, 3, 4, 5, 6, 8, 10)
+    table = whole_table(bank, seeds=seeds, tau=0.5, per_row=per_row)
+    print("\n(c) the whole table:\n")
+    print(table_table(table))
+    labels = list(table)
+    base = table[labels[0]]
+    j360 = list(per_row).index(PAPER_PER_ROW)
+    goal = base.mean("accuracy", "uniform")[j360]
+    for label in labels[1:3]:
+        name = label.split(" | ")[1]
+        acc = table[label].mean("accuracy", name)
+        reach = [int(b) for b, a in zip(base.budgets, acc, strict=True) if a >= goal]
+        j = int(np.searchsorted(base.budgets, TABLE_TARGET))
+        j = min(j, len(base.budgets) - 1)
+        diff = table[label].accuracy[name][:, j] - base.accuracy["uniform"][:, j360]
+        print(f"{label.split(' | ')[0]}: first reaches uniform-360's {goal:.3f} at "
+              f"{reach[0] if reach else None} trials; at {int(base.budgets[j])} - uniform at "
+              f"360 = {diff.mean():+.3f} +- {diff.std(ddof=1) / np.sqrt(len(diff)):.3f}: "
+              f"{'MET' if reach and reach[0] <= TABLE_TARGET else 'NOT MET'} "
+              f"(target <= {TABLE_TARGET})")
+    return table
+
+
+def main() -> None:
+    p = argparse.ArgumentParser(description=__doc__.split("\n")[0], allow_abbrev=False)
+    p.add_argument("--bank", type=Path, nargs="+", default=DEFAULT_BANK)
+    p.add_argument("--bank-per-row", type=int, default=40)
+    p.add_argument("--seeds", type=int, default=40)
+    p.add_argument("--first-seed", type=int, default=2000,
+                   help="seeds FIRST .. FIRST + SEEDS - 1 (choices were tuned on 0..19)")
+    p.add_argument("--others", type=int, default=PAPER_PER_ROW,
+                   help="trials per row of the kinds already known (default 10)")
+    p.add_argument("--figure", type=Path, default=HERE / "out" / "fewer-trials.png")
+    p.add_argument("--only", choices=("new-kind", "teacher", "table"), default=None)
+    args = p.parse_args()
+    bank = load_bank(args.bank, args.bank_per_row)
+    print(f"bank: {int(bank.counts.sum())} trials, {int(bank.rows.sum())} rows, "
+          f"{bank.per_row} per row")
+    seeds = tuple(range(args.first_seed, args.first_seed + args.seeds))
+    start = time.perf_counter()
+    runs = {}
+    if args.only in (None, "new-kind"):
+        runs["a"] = _new_kind(bank, seeds, args.others)
+        _calibration(bank, seeds, args.others)
+    if args.only in (None, "teacher"):
+        runs["b"] = _teacher(bank, seeds)
+    if args.only in (None, "table"):
+        runs["c"] = _table(bank, seeds)
+    print(f"\n{len(seeds)} seeds ({seeds[0]}..{seeds[-1]}), {time.perf_counter() - start:.0f} s")
+    if len(runs) == 3:
+        fewer_trials_figure(runs["a"], runs["b"], runs["c"], args.figure)
+        print(f"wrote {args.figure}")
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,65 @@
+"""The fewer-trials studies on a small synthetic bank: what each strategy sees, and what
+must come out whatever the numbers (the same trials give the same decisions)."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from likeme.core import Domain
+from likeme.core.teacher import allowed_cells
+from likeme.experiments.exploration import bank_from_records, replay_order
+from likeme.experiments.teacher_study import FAVOURITE_SHARE, FAVOURITES, teacher, teacher_study
+from likeme.experiments.transfer import transfer_counts, transfer_study
+
+
+def _bank(*, alike: bool, per_row: int = 12, seed: int = 0):
+    """Kinds that behave the same (alike) or each its own way."""
+    d = Domain.default()
+    rng = np.random.default_rng(seed)
+    shared = rng.dirichlet([0.3] * 3, size=(len(d.states), len(d.actions)))
+    records = []
+    for kind in d.kinds:
+        own = shared if alike else rng.dirichlet([0.3] * 3, size=shared.shape[:2])
+        for s in d.start_states:
+            for a, action in enumerate(d.actions):
+                p = own[d.index("state", s), a]
+                for t in range(per_row):
+                    records.append({"kind": kind, "state": s, "action": action, "trial": t,
+                                    "next_state": d.states[rng.choice(3, p=p)]})
+    return bank_from_records(records, d)
+
+
+def test_transfer_counts_give_the_new_kind_its_trials_only():
+    bank = _bank(alike=True)
+    order = replay_order(bank, 0)
+    c = transfer_counts(bank, order, new=1, n=2, others=5)
+    n = c.sum(axis=-1)[:, [0, 1]]
+    assert (n[1] == 2).all() and (n[0] == 5).all() and (n[2] == 5).all()
+    assert (transfer_counts(bank, order, new=1, n=0, others=None).sum(axis=-1)[0, :2] == 12).all()
+
+
+@pytest.mark.slow
+def test_kinds_alike_transfer_and_kinds_apart_do_not_mislead():
+    alike = transfer_study(_bank(alike=True), per_row=(1, 10), seeds=range(4), others=10)
+    assert alike.mean("shared")[0] > alike.mean("alone")[0] + 0.15
+    assert np.nanmin(alike.strength) > 5  # the kinds agree: a strong prior
+    apart = transfer_study(_bank(alike=False), per_row=(1, 10), seeds=range(4), others=10)
+    assert np.nanmean(apart.strength) < np.nanmean(alike.strength)
+
+
+def test_a_teacher_favours_a_few_cells():
+    allowed = allowed_cells(Domain.default())
+    p = teacher(allowed, np.random.default_rng(1))
+    assert p.sum() == pytest.approx(1.0) and (p[~allowed] == 0).all()
+    top = np.sort(p[allowed])[::-1]
+    assert top[:FAVOURITES].sum() == pytest.approx(FAVOURITE_SHARE)
+
+
+@pytest.mark.slow
+def test_with_one_trial_per_row_every_strategy_has_the_same_trials():
+    r = teacher_study(_bank(alike=False), per_row=(1, 2), seeds=range(2), per_demo=6)
+    first = {name: acc[:, 0] for name, acc in r.accuracy.items()}
+    assert np.array_equal(first["teacher-directed"], first["uniform"])
+    assert np.array_equal(first["directed"], first["uniform"])
+    assert r.accuracy["uniform"].shape == (2, 2)
