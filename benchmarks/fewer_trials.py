@@ -58,23 +58,24 @@ def load_bank(paths: list[Path], per_row: int):
     return bank_from_records(records, Domain.default())
 
 
-def _new_kind(bank, seeds, others: int) -> None:
+def _new_kind(bank, seeds, others: int | None):
     r = transfer_study(bank, per_row=NEW_KIND_PER_ROW, seeds=seeds, others=others)
     print(f"\n(a) a new kind, the others at {others} trials per row "
           f"(kinds left out in turn: {', '.join(r.kinds)}):\n")
     print(transfer_table(r))
     goal = r.mean("alone")[r.per_row.index(PAPER_PER_ROW)]
-    reach = [n for n, a in zip(r.per_row, r.mean("shared"), strict=True) if a >= goal]
-    diff, se = r.paired(("shared", NEW_KIND_TARGET), ("alone", PAPER_PER_ROW))
-    met = bool(reach) and reach[0] <= NEW_KIND_TARGET
-    print(f"target: alone at {PAPER_PER_ROW} per row decides {goal:.3f} right; shared first "
-          f"reaches it at {reach[0] if reach else None} per row; shared at "
-          f"{NEW_KIND_TARGET} - alone at {PAPER_PER_ROW} = {diff:+.3f} +- {se:.3f} (paired): "
-          f"{'MET' if met else 'NOT MET'}")
+    for name in ("shared", "shared, directed"):
+        reach = [n for n, a in zip(r.per_row, r.mean(name), strict=True) if a >= goal]
+        diff, se = r.paired((name, NEW_KIND_TARGET), ("alone", PAPER_PER_ROW))
+        met = bool(reach) and reach[0] <= NEW_KIND_TARGET
+        print(f"target: alone at {PAPER_PER_ROW} per row decides {goal:.3f} right; {name} "
+              f"first reaches it at {reach[0] if reach else None} per row; at "
+              f"{NEW_KIND_TARGET} - alone at {PAPER_PER_ROW} = {diff:+.3f} +- {se:.3f} "
+              f"(paired): {'MET' if met else 'NOT MET'}")
     return r
 
 
-def _calibration(bank, seeds, others: int) -> None:
+def _calibration(bank, seeds, others: int | None) -> None:
     """The new kind's model at NEW_KIND_TARGET per row, on its held-out bank trials."""
     from likeme.experiments.calibration import binned
 
@@ -101,7 +102,7 @@ def _calibration(bank, seeds, others: int) -> None:
               f"{ECE_TARGET}); the new kind's goal-based cells within 2 s.e.: {within:.0%}")
 
 
-def _teacher(bank, seeds) -> None:
+def _teacher(bank, seeds):
     r = teacher_study(bank, seeds=seeds)
     print(f"\n(b) a teacher's favourite goals ({r.per_demo} trials per demonstration):\n")
     print(teacher_table(r))
@@ -139,12 +140,14 @@ def main() -> None:
     p.add_argument("--seeds", type=int, default=40)
     p.add_argument("--first-seed", type=int, default=2000,
                    help="seeds FIRST .. FIRST + SEEDS - 1 (choices were tuned on 0..19)")
-    p.add_argument("--others", type=int, default=PAPER_PER_ROW,
-                   help="trials per row of the kinds already known (default 10)")
+    p.add_argument("--others", default=str(PAPER_PER_ROW),
+                   help="trials per row of the kinds already known (default 10; 'all': the "
+                        "whole bank)")
     p.add_argument("--figure", type=Path, default=HERE / "out" / "fewer-trials.png")
     p.add_argument("--only", choices=("new-kind", "teacher", "table"), default=None)
     args = p.parse_args()
     bank = load_bank(args.bank, args.bank_per_row)
+    args.others = None if args.others == "all" else int(args.others)
     print(f"bank: {int(bank.counts.sum())} trials, {int(bank.rows.sum())} rows, "
           f"{bank.per_row} per row")
     seeds = tuple(range(args.first_seed, args.first_seed + args.seeds))

@@ -3,6 +3,9 @@
 from __future__ import annotations
 
 import argparse
+from typing import Any
+
+import numpy as np
 
 from likeme.core import DATASETS, Domain, learn
 from likeme.core.transitions import check_model_prior
@@ -44,9 +47,11 @@ def run(args: argparse.Namespace) -> int:
     return 0
 
 
-def _prior_text(model: object) -> str:
-    """The prior as the summary line prints it (a shared prior with its strength)."""
-    tm = model.transitions  # type: ignore[attr-defined]
-    if tm.shared_ is not None and tm.shared_.strength_ is not None:
-        return f"shared (strength {tm.shared_.strength_:.3g} pseudo-trials)"
-    return str(tm.prior) if isinstance(tm.prior, str) else f"{tm.prior:g}"
+def _prior_text(model: Any) -> str:
+    """The prior as the summary line prints it (the shared prior with its strengths)."""
+    tm = model.transitions
+    if tm.shared_ is None or np.isnan(tm.shared_.strength_).all():
+        return str(tm.prior) if isinstance(tm.prior, str) else f"{tm.prior:g}"
+    pairs = zip(model.domain.actions, tm.shared_.strength_, strict=True)
+    lam = ", ".join(f"{a} {v:.3g}" for a, v in pairs if not np.isnan(v))
+    return f"shared (strength in pseudo-trials: {lam})"

@@ -30,7 +30,8 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     belief.add_arguments(parser)
     parser.add_argument("--study-trials", type=int, default=0, metavar="N",
                         help="also run the exploration study (uniform vs directed) on a bank "
-                             "of N simulator trials per row, e.g. 100 (default 0: off)")
+                             "of N simulator trials per row, e.g. 100, and with two kinds or "
+                             "more the fewer-trials study (default 0: off)")
     parser.add_argument("--study-seeds", type=int, default=10, metavar="S",
                         help="seeds the study averages over (default 10)")
     parser.add_argument("--seed", type=int, default=0, help="base seed (default 0)")

@@ -12,18 +12,22 @@ with ``w_kk`` ignored):
     m^{(-k)}_{s,a,t} = (Σ_{j≠k} w_kj c_{j,s,a,t} + MEAN_PSEUDO)
                        / (Σ_{j≠k} w_kj n_{j,s,a} + S MEAN_PSEUDO),
 
-and whose strength ``λ`` (pseudo-trials in all, one for the domain) is the one of highest
-exact Dirichlet-multinomial evidence of every kind's own counts under the prior it gets,
+and whose strength ``λ_a`` (pseudo-trials in all, one per action: pooled over the kinds
+and start states, as an action's physics is what the kinds share or not) is the one of
+highest exact Dirichlet-multinomial evidence of every kind's own counts under the prior
+it gets,
 
-    λ = argmax_λ Σ_k Σ_{(s,a) informed} log p(c_{k,s,a} | λ m^{(-k)}_{s,a}),
+    λ_a = argmax_λ Σ_k Σ_{s: (s,a) informed} log p(c_{k,s,a} | λ m^{(-k)}_{s,a}),
 
 (likeme.core.empirical_bayes: gammaln, golden section on log λ over PRIOR_RANGE). So λ
 measures how well one kind's trials predict another's: kinds that behave alike give a
 strong prior (a new kind's first trials are then confirmations), kinds that differ a weak
-one. A row is *informed* when some other kind with weight > 0 has a trial of its (s, a);
-uninformed rows keep the symmetric ``base``. With no informed row that has a trial (e.g.
-one kind only) λ is PRIOR_RANGE's largest when the other kinds have trials (nothing speaks
-against them, as in likeme.core.aimed_prior) and every row keeps ``base`` when none do.
+one. (One strength for the whole domain decided the study's new kinds less well on the
+seeds the choice was made on: 0.842 against 0.867 at 3 trials per row, seeds 0..9.) A
+row is *informed* when some other kind with weight > 0 has a trial of its (s, a);
+uninformed rows keep the symmetric ``base``. When an action's informed rows have at most
+one trial each, λ_a is PRIOR_RANGE's largest (nothing speaks against the other kinds, as
+in likeme.core.aimed_prior).
 
 The posterior of every row is ``Dirichlet(c + λ m)``: exact, so the Beta marginals,
 credible bounds, decisions, plans and the value of information work on it unchanged.
@@ -75,20 +79,24 @@ def kind_means(counts: np.ndarray, *, similarity: np.ndarray | None = None
     return mean, tried
 
 
-def shared_log_evidence(counts: np.ndarray, strength: float, *,
+def shared_log_evidence(counts: np.ndarray, strength: float | np.ndarray, *,
                         similarity: np.ndarray | None = None) -> float:
-    """``Σ_k Σ_{informed (s,a)} log p(c_{k,s,a} | strength · m^{(-k)}_{s,a})`` of counts
-    ``(K, S, A, S)`` (without the multinomial coefficients, which do not depend on it)."""
+    """``Σ_k Σ_{informed (s,a)} log p(c_{k,s,a} | λ_a m^{(-k)}_{s,a})`` of counts
+    ``(K, S, A, S)``, ``strength`` λ one number or ``(A,)`` (without the multinomial
+    coefficients, which do not depend on it)."""
     mean, informed = kind_means(counts, similarity=similarity)
     c = np.asarray(counts, dtype=np.float64)
-    return row_log_evidence(c[informed], float(strength) * mean[informed])
+    lam = np.broadcast_to(np.asarray(strength, dtype=np.float64), (c.shape[2],))
+    alpha = lam[None, None, :, None] * mean
+    return row_log_evidence(c[informed], alpha[informed])
 
 
 class SharedPrior:
     """The fitted shared prior of counts ``(K, S, A, S)``.
 
-    Attributes after ``fit``: ``strength_`` λ (pseudo-trials, or None when no row is
-    informed), ``mean_`` ``(K, S, A, S)``, ``informed_`` ``(K, S, A)`` bool.
+    Attributes after ``fit``: ``strength_`` ``(A,)`` λ of each action [pseudo-trials]
+    (NaN for an action no informed row has), ``mean_`` ``(K, S, A, S)``, ``informed_``
+    ``(K, S, A)`` bool.
     """
 
     def __init__(self, *, similarity: np.ndarray | None = None) -> None:
@@ -97,29 +105,35 @@ class SharedPrior:
     def fit(self, counts: np.ndarray) -> SharedPrior:
         c = np.asarray(counts, dtype=np.float64)
         self.mean_, self.informed_ = kind_means(c, similarity=self.similarity)
-        self.strength_ = None
-        if not self.informed_.any():
-            return self
-        rows, mean = c[self.informed_], self.mean_[self.informed_]
-        if (rows.sum(axis=-1) <= 1).all():  # one trial a row says nothing about λ
-            self.strength_ = PRIOR_RANGE[1]
-            return self
-
-        def evidence(strength: Any) -> Any:
-            lam = np.atleast_1d(np.asarray(strength, dtype=np.float64))
-            values = np.array([row_log_evidence(rows, v * mean) for v in lam])
-            return values if np.ndim(strength) else values[0]
-
-        self.strength_ = maximise_log(evidence)
+        self.strength_ = np.full(c.shape[2], np.nan)
+        for a in range(c.shape[2]):
+            mask = self.informed_[:, :, a]
+            if mask.any():
+                self.strength_[a] = _fit_strength(c[:, :, a][mask], self.mean_[:, :, a][mask])
         return self
 
     def pseudocounts(self, *, base: float | np.ndarray) -> np.ndarray:
-        """``(K, S, A, S)``: ``λ m`` on informed rows, ``base`` (a number or an array of
+        """``(K, S, A, S)``: ``λ_a m`` on informed rows, ``base`` (a number or an array of
         that shape) elsewhere."""
         out = np.array(np.broadcast_to(np.asarray(base, dtype=np.float64), self.mean_.shape))
-        if self.strength_ is not None:
-            out[self.informed_] = self.strength_ * self.mean_[self.informed_]
+        lam = np.broadcast_to(self.strength_[None, None, :, None], self.mean_.shape)
+        where = np.broadcast_to(self.informed_[..., None], self.mean_.shape)
+        out[where] = (lam * self.mean_)[where]
         return out
+
+
+def _fit_strength(rows: np.ndarray, mean: np.ndarray) -> float:
+    """λ of highest evidence of ``rows`` ``(R, S)`` under ``Dirichlet(λ mean)``; one trial
+    a row says nothing about λ: then PRIOR_RANGE's largest (nothing speaks against it)."""
+    if (rows.sum(axis=-1) <= 1).all():
+        return PRIOR_RANGE[1]
+
+    def evidence(strength: Any) -> Any:
+        lam = np.atleast_1d(np.asarray(strength, dtype=np.float64))
+        values = np.array([row_log_evidence(rows, v * mean) for v in lam])
+        return values if np.ndim(strength) else values[0]
+
+    return maximise_log(evidence)
 
 
 def fit_shared(counts: np.ndarray, *, similarity: np.ndarray | None = None) -> SharedPrior:

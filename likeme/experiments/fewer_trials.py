@@ -19,7 +19,7 @@ from likeme.experiments.transfer import TransferResult, transfer_study
 __all__ = ["fewer_trials_figure", "transfer_table", "teacher_table", "table_table",
            "fewer_trials_study"]
 
-_COLOURS = {"shared": "#d62728", "alone": "#1f77b4", "teacher-directed": "#d62728",
+_COLOURS = {"shared": "#d62728", "alone": "#1f77b4", "shared, directed": "#2ca02c", "teacher-directed": "#d62728",
             "directed": "#ff7f0e", "uniform": "#1f77b4"}
 
 
@@ -41,8 +41,8 @@ def fewer_trials_figure(transfer: TransferResult, teacher: TeacherResult,
     axes = fig.subplots(1, 3)
     x = np.array(transfer.per_row)
     for name in transfer.accuracy:
-        _curve(axes[0], x, transfer.mean(name), transfer.sem(name),
-               "shared prior" if name == "shared" else "learned alone (prior 0)",
+        label = {"shared": "shared prior, uniform", "alone": "learned alone (prior 0)"}
+        _curve(axes[0], x, transfer.mean(name), transfer.sem(name), label.get(name, name),
                _COLOURS[name])
     axes[0].set(xlabel="trials per row of the new kind", ylabel="new kind's decision accuracy",
                 title=f"a new kind, the others at "
@@ -72,13 +72,16 @@ def fewer_trials_figure(transfer: TransferResult, teacher: TeacherResult,
 def transfer_table(r: TransferResult) -> str:
     names = list(r.accuracy)
     lines = ["| new kind's trials per row | " + " | ".join(names)
-             + " | shared − alone (paired) | shared λ |",
-             "|---:|" + "---:|" * (len(names) + 2)]
+             + " | shared − alone (paired) | shared, directed − alone at 10 | shared λ |",
+             "|---:|" + "---:|" * (len(names) + 3)]
     for j, n in enumerate(r.per_row):
         cells = [f"{r.mean(name)[j]:.3f} ± {r.sem(name)[j]:.3f}" for name in names]
         diff, se = r.paired(("shared", n), ("alone", n))
+        ten = (f"{r.paired(('shared, directed', n), ('alone', 10))[0]:+.3f} ± "
+               f"{r.paired(('shared, directed', n), ('alone', 10))[1]:.3f}"
+               if 10 in r.per_row and "shared, directed" in r.accuracy else "")
         lam = np.nanmean(r.strength[:, :, j])
-        lines.append(f"| {n} | " + " | ".join(cells) + f" | {diff:+.3f} ± {se:.3f} | "
+        lines.append(f"| {n} | " + " | ".join(cells) + f" | {diff:+.3f} ± {se:.3f} | {ten} | "
                      f"{lam:.3g} |")
     return "\n".join(lines) + "\n"
 

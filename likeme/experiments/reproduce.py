@@ -24,6 +24,7 @@ from likeme.experiments.calibration import (
 from likeme.experiments.calibration_noise import noise_floor
 from likeme.experiments.executed import ExecutedTable, executed_table
 from likeme.experiments.exploration import exploration_study
+from likeme.experiments.fewer_trials import fewer_trials_study
 from likeme.experiments.figures import fig5, fig6
 from likeme.experiments.report import write_report
 from likeme.experiments.table1 import exploration_trials, predicted_table, write_table1
@@ -96,7 +97,8 @@ def reproduce(*, out: str | Path, model: Model | str | Path | None = None,
     fitted to the model's counts, likeme.core.empirical_bayes);
     confidence: decisions also need the lower credible bound to clear tau. study_trials:
     with > 0, the exploration study (uniform vs directed, ``study_seeds`` seeds) on a bank
-    of that many trials per row, explored into ``out/study-bank.jsonl`` (seed + 1).
+    of that many trials per row, explored into ``out/study-bank.jsonl`` (seed + 1), and
+    with more than one kind the fewer-trials study on it (likeme.experiments.fewer_trials).
     tidy: seeded scenes of the tidy-up experiment (0: none; rules from the domain file's
     ``[rules]``, costs and horizon from its ``[costs]``), written as tidy.json, tidy.png
     and a section of the report; the appearance model it needs comes from the
@@ -178,6 +180,10 @@ def reproduce(*, out: str | Path, model: Model | str | Path | None = None,
         files["exploration"], files["exploration.md"], section = exploration_study(
             out, bank.records, model.domain, seeds=study_seeds, tau=tau)
         extra.append(section)
+        if len({r["kind"] for r in bank.records}) > 1:  # a kind learned next to others
+            files["fewer-trials"], files["fewer-trials.md"], section = fewer_trials_study(
+                out, bank.records, model.domain, seeds=study_seeds, tau=tau)
+            extra.append(section)
     notes, per_kind = [], None
     if explored is not None:
         per_kind = {}

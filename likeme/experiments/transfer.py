@@ -5,7 +5,11 @@ Leave one kind out of the bank (likeme.experiments.exploration): the other kinds
 ``others`` replayed trials per row (None: all of the bank's), the new kind ``n`` per row
 for each ``n`` in ``per_row``. Both models see the same trials; the shared one decides
 with ``--prior shared``, the alone one as the paper does (prior 0, the new kind's own
-counts: under it the other kinds' counts change none of its decisions). Decision accuracy
+counts: under it the other kinds' counts change none of its decisions). *Shared,
+directed* spends the same ``n`` trials per row of the new kind in all where a directed
+exploration with the shared belief chooses (``likeme explore --kinds NEW --budget N
+--prior shared``: the rows where the shared prior is least sure for the decisions) and
+decides with the shared prior. Decision accuracy
 is that of the new kind's decisions against the reference model of the whole bank (the
 exploration study's metric), per held-out kind and seed.
 """
@@ -17,8 +21,10 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from likeme.core.choose import choose_trials
 from likeme.core.shared_prior import SHARED
 from likeme.experiments.exploration import Bank, Judge, replay_order
+from likeme.explore.directed import DEFAULT_BATCH, Planner
 
 __all__ = ["NEW_KIND_PER_ROW", "TransferResult", "transfer_counts", "transfer_study"]
 
@@ -26,13 +32,14 @@ __all__ = ["NEW_KIND_PER_ROW", "TransferResult", "transfer_counts", "transfer_st
 NEW_KIND_PER_ROW = (0, 1, 2, 3, 5, 10)
 #: The strategies compared: the decisions' prior of each.
 STRATEGIES = {"shared": SHARED, "alone": 0.0}
+DIRECTED = "shared, directed"
 
 
 @dataclass(frozen=True)
 class TransferResult:
     """accuracy[strategy]: ``(n_kinds_left_out, n_seeds, len(per_row))`` decision accuracy
     of the new kind; kinds: the kinds left out in turn; strength: ``(kinds, seeds,
-    per_row)`` the shared prior's fitted strength λ [pseudo-trials]."""
+    per_row)`` the shared prior's fitted strength λ, mean over the actions [pseudo-trials]."""
 
     per_row: tuple[int, ...]
     kinds: tuple[str, ...]
@@ -72,6 +79,37 @@ def transfer_counts(bank: Bank, order: dict, *, new: int, n: int,
     return counts
 
 
+def directed_new_kind(bank: Bank, order: dict, planner: Planner, *, start: np.ndarray,
+                      budget: int) -> np.ndarray:
+    """``start`` (the other kinds' counts) plus ``budget`` trials of the planner's rows,
+    chosen round by round with its belief, drawn from the bank in ``order``."""
+    counts = start.copy()
+    used = np.zeros(bank.rows.shape, dtype=np.int64)
+    total = 0
+    while total < budget:
+        rows = planner.rows & (used < bank.per_row)
+        if not rows.any():
+            break
+        for k, s, a in choose_trials(counts, rows=rows, prior=planner.belief(counts),
+                                     targets=planner.targets, tau=planner.tau,
+                                     weights=planner.weights, objective=planner.objective,
+                                     batch=int(min(planner.batch, budget - total))):
+            if used[k, s, a] < bank.per_row:
+                counts[k, s, a, order[k, s, a][used[k, s, a]]] += 1
+                used[k, s, a] += 1
+                total += 1
+    return counts
+
+
+def _planner(bank: Bank, kind: int, tau: float) -> Planner:
+    d = bank.domain
+    states = [d.states[s] for s in sorted({s for _, s, _ in bank.outcomes})]
+    planner = Planner(d, kinds=[d.kinds[kind]], states=states, actions=d.actions,
+                      focus=None, prior=SHARED, tau=tau, batch=DEFAULT_BATCH)
+    planner.rows &= bank.rows
+    return planner
+
+
 def transfer_study(bank: Bank, *, per_row: Sequence[int] = NEW_KIND_PER_ROW,
                    seeds: Sequence[int] = tuple(range(10)), others: int | None = 10,
                    tau: float = 0.5) -> TransferResult:
@@ -82,17 +120,22 @@ def transfer_study(bank: Bank, *, per_row: Sequence[int] = NEW_KIND_PER_ROW,
     kinds = sorted({k for k, _, _ in bank.outcomes})
     judge = Judge(bank, tau)
     shape = (len(kinds), len(seeds), len(per_row))
-    acc = {name: np.zeros(shape) for name in STRATEGIES}
+    acc = {name: np.zeros(shape) for name in (*STRATEGIES, DIRECTED)}
     strength = np.full(shape, np.nan)
     for i, k in enumerate(kinds):
+        planner = _planner(bank, k, tau)
         for j, seed in enumerate(seeds):
             order = replay_order(bank, seed)
+            start = transfer_counts(bank, order, new=k, n=0, others=others)
             for m, n in enumerate(per_row):
                 counts = transfer_counts(bank, order, new=k, n=n, others=others)
                 for name, prior in STRATEGIES.items():
                     acc[name][i, j, m] = judge.judge(counts, prior, d)[0][k].mean()
+                chosen = directed_new_kind(bank, order, planner, start=start,
+                                           budget=n * int(planner.rows.sum()))
+                acc[DIRECTED][i, j, m] = judge.judge(chosen, SHARED, d)[0][k].mean()
                 fitted = Model.from_counts(counts, d, SHARED).transitions.shared_
-                if fitted is not None and fitted.strength_ is not None:
-                    strength[i, j, m] = fitted.strength_
+                if fitted is not None and not np.isnan(fitted.strength_).all():
+                    strength[i, j, m] = np.nanmean(fitted.strength_)
     return TransferResult(per_row=tuple(per_row), kinds=tuple(d.kinds[k] for k in kinds),
                           seeds=tuple(seeds), others=others, accuracy=acc, strength=strength)

@@ -34,9 +34,9 @@ def _polya_log(row: np.ndarray, alpha: np.ndarray) -> float:
     return total
 
 
-def _direct_evidence(counts: np.ndarray, strength: float,
+def _direct_evidence(counts: np.ndarray, strength: np.ndarray,
                      similarity: np.ndarray | None = None) -> float:
-    """The shared evidence written out kind by kind, row by row."""
+    """The shared evidence written out kind by kind, row by row (``strength`` per action)."""
     k_n, s_n, a_n, t_n = counts.shape
     w = np.ones((k_n, k_n)) if similarity is None else similarity
     total = 0.0
@@ -49,7 +49,7 @@ def _direct_evidence(counts: np.ndarray, strength: float,
                     continue
                 pool = sum(w[k, j] * counts[j, s, a] for j in others)
                 mean = (pool + MEAN_PSEUDO) / (pool.sum() + t_n * MEAN_PSEUDO)
-                total += _polya_log(counts[k, s, a], strength * mean)
+                total += _polya_log(counts[k, s, a], strength[a] * mean)
     return total
 
 
@@ -57,15 +57,19 @@ tables = st.lists(st.integers(0, 4), min_size=int(np.prod(SMALL)),
                   max_size=int(np.prod(SMALL))).map(lambda v: np.array(v).reshape(SMALL))
 
 
+strengths = st.lists(st.floats(0.01, 50.0), min_size=SMALL[2],
+                     max_size=SMALL[2]).map(np.array)
+
+
 @settings(max_examples=40, deadline=None)
-@given(counts=tables, strength=st.floats(0.01, 50.0))
+@given(counts=tables, strength=strengths)
 def test_evidence_is_the_direct_sum_over_sequences(counts, strength):
     assert shared_log_evidence(counts, strength) == pytest.approx(
         _direct_evidence(counts, strength), rel=1e-9, abs=1e-9)
 
 
 @settings(max_examples=30, deadline=None)
-@given(counts=tables, strength=st.floats(0.01, 50.0),
+@given(counts=tables, strength=strengths,
        weights=st.lists(st.sampled_from([0.0, 0.5, 1.0, 2.0]), min_size=9, max_size=9))
 def test_weighted_evidence_is_the_direct_sum(counts, strength, weights):
     w = np.array(weights).reshape(3, 3)
@@ -79,8 +83,6 @@ def test_posterior_mean_is_the_evidence_ratio(counts):
     """P(next trial reaches t | counts) of the hierarchical model, by enumeration (the
     ratio of sequence probabilities), is the posterior Dirichlet's mean."""
     prior = fit_shared(counts)
-    if prior.strength_ is None:
-        return
     pseudo = prior.pseudocounts(base=0.0)
     for idx in np.argwhere(prior.informed_):
         k, s, a = idx
@@ -97,12 +99,15 @@ def test_posterior_mean_is_the_evidence_ratio(counts):
 @settings(max_examples=25, deadline=None)
 @given(counts=tables)
 def test_fitted_strength_beats_a_grid(counts):
+    """Each action's strength against a grid of its own, the others held."""
     prior = fit_shared(counts)
-    if prior.strength_ is None:
-        return
-    best = shared_log_evidence(counts, prior.strength_)
-    for lam in np.geomspace(*PRIOR_RANGE, 121):
-        assert best >= shared_log_evidence(counts, float(lam)) - 1e-7
+    fitted = np.nan_to_num(prior.strength_, nan=1.0)
+    best = shared_log_evidence(counts, fitted)
+    for a in range(SMALL[2]):
+        for lam in np.geomspace(*PRIOR_RANGE, 121):
+            other = fitted.copy()
+            other[a] = lam
+            assert best >= shared_log_evidence(counts, other) - 1e-7
 
 
 def test_a_kinds_mean_ignores_its_own_counts():
@@ -125,7 +130,8 @@ def test_rows_no_other_kind_tried_keep_the_base():
     assert prior.informed_[2, 0, 0] and prior.informed_[0, 0, 0]
     assert not prior.informed_[:, 1].any() and not prior.informed_[:, 0, 1].any()
     assert np.all(pseudo[:, 1] == 0.25)
-    assert pseudo[2, 0, 0].sum() == pytest.approx(prior.strength_)
+    assert pseudo[2, 0, 0].sum() == pytest.approx(prior.strength_[0])
+    assert np.isnan(prior.strength_[1])
 
 
 def test_kinds_that_agree_share_more_than_kinds_that_differ():
@@ -133,7 +139,7 @@ def test_kinds_that_agree_share_more_than_kinds_that_differ():
     agree[:, :, :] = [18, 1, 1]
     differ = agree.copy()
     differ[1, :, :] = [1, 18, 1]
-    assert fit_shared(agree).strength_ > 10 * fit_shared(differ).strength_
+    assert (fit_shared(agree).strength_ > 10 * fit_shared(differ).strength_).all()
 
 
 def _model(prior: object) -> Model:

@@ -63,3 +63,21 @@ def test_with_one_trial_per_row_every_strategy_has_the_same_trials():
     assert np.array_equal(first["teacher-directed"], first["uniform"])
     assert np.array_equal(first["directed"], first["uniform"])
     assert r.accuracy["uniform"].shape == (2, 2)
+
+
+@pytest.mark.slow
+def test_the_report_section_writes_its_figure_and_tables(tmp_path):
+    from matplotlib.image import imread
+
+    from likeme.experiments.fewer_trials import fewer_trials_study
+
+    bank = _bank(alike=True, per_row=2)
+    records = [{"kind": bank.domain.kinds[k], "state": bank.domain.states[s],
+                "action": bank.domain.actions[a], "trial": t,
+                "next_state": bank.domain.states[x]}
+               for (k, s, a), out in bank.outcomes.items() for t, x in enumerate(out)]
+    figure, md, section = fewer_trials_study(tmp_path, records, bank.domain, seeds=2, tau=0.5)
+    assert imread(figure).shape[1] > 1000
+    text = md.read_text()
+    assert "## A new kind" in text and "| 2 |" in text and "teacher-directed" in text
+    assert "<img src=fewer-trials.png>" in section
