@@ -23,15 +23,18 @@ from likeme.core import Domain
 from likeme.core.shared_prior import SHARED
 from likeme.experiments.exploration import bank_from_records, replay_order
 from likeme.experiments.fewer_trials import (
-    fewer_trials_figure,
+    new_kind_panel,
+    panel_figure,
+    table_panel,
     table_table,
+    teacher_panel,
     teacher_table,
     transfer_table,
-    whole_table,
 )
 from likeme.experiments.holdout import _holdout_seed
 from likeme.experiments.teacher_study import teacher_study
 from likeme.experiments.transfer import NEW_KIND_PER_ROW, transfer_counts, transfer_study
+from likeme.experiments.whole_table import UNIFORM, whole_table
 from likeme.explore.log import read_log
 
 HERE = Path(__file__).resolve().parent
@@ -110,27 +113,22 @@ def _teacher(bank, seeds):
 
 
 def _table(bank, seeds):
-    per_row = (1, 2, 3, 4, 5, 6, 8, 10)
-    table = whole_table(bank, seeds=seeds, tau=0.5, per_row=per_row)
+    c = whole_table(bank, seeds=seeds)
     print("\n(c) the whole table:\n")
-    print(table_table(table))
-    labels = list(table)
-    base = table[labels[0]]
-    j360 = list(per_row).index(PAPER_PER_ROW)
-    goal = base.mean("accuracy", "uniform")[j360]
-    for label in labels[1:3]:
-        name = label.split(" | ")[1]
-        acc = table[label].mean("accuracy", name)
-        reach = [int(b) for b, a in zip(base.budgets, acc, strict=True) if a >= goal]
-        j = int(np.searchsorted(base.budgets, TABLE_TARGET))
-        j = min(j, len(base.budgets) - 1)
-        diff = table[label].accuracy[name][:, j] - base.accuracy["uniform"][:, j360]
-        print(f"{label.split(' | ')[0]}: first reaches uniform-360's {goal:.3f} at "
-              f"{reach[0] if reach else None} trials; at {int(base.budgets[j])} - uniform at "
-              f"360 = {diff.mean():+.3f} +- {diff.std(ddof=1) / np.sqrt(len(diff)):.3f}: "
+    print(table_table(c))
+    goal = c.mean(UNIFORM)[-1]
+    paper = int(c.budgets[UNIFORM][-1])
+    for label in list(c.accuracy)[1:]:
+        reach = [int(b) for b, a in zip(c.budgets[label], c.mean(label), strict=True)
+                 if a >= goal]
+        at = TABLE_TARGET if TABLE_TARGET in c.budgets[label] else int(c.budgets[label][-1])
+        diff, se = c.paired((label, at), (UNIFORM, paper))
+        print(f"{label}: first reaches uniform-{paper}'s {goal:.3f} at "
+              f"{reach[0] if reach else None} trials; at {at} - uniform at {paper} = "
+              f"{diff:+.3f} +- {se:.3f} (paired): "
               f"{'MET' if reach and reach[0] <= TABLE_TARGET else 'NOT MET'} "
               f"(target <= {TABLE_TARGET})")
-    return table
+    return c
 
 
 def main() -> None:
@@ -143,7 +141,8 @@ def main() -> None:
     p.add_argument("--others", default=str(PAPER_PER_ROW),
                    help="trials per row of the kinds already known (default 10; 'all': the "
                         "whole bank)")
-    p.add_argument("--figure", type=Path, default=HERE / "out" / "fewer-trials.png")
+    p.add_argument("--figures", type=Path, default=HERE / "out",
+                   help="folder of the figures (fewer-trials-{new-kind,teacher,table}.png)")
     p.add_argument("--only", choices=("new-kind", "teacher", "table"), default=None)
     args = p.parse_args()
     bank = load_bank(args.bank, args.bank_per_row)
@@ -152,18 +151,18 @@ def main() -> None:
           f"{bank.per_row} per row")
     seeds = tuple(range(args.first_seed, args.first_seed + args.seeds))
     start = time.perf_counter()
-    runs = {}
-    if args.only in (None, "new-kind"):
-        runs["a"] = _new_kind(bank, seeds, args.others)
-        _calibration(bank, seeds, args.others)
-    if args.only in (None, "teacher"):
-        runs["b"] = _teacher(bank, seeds)
-    if args.only in (None, "table"):
-        runs["c"] = _table(bank, seeds)
+    parts = {"new-kind": (lambda: _new_kind(bank, seeds, args.others), new_kind_panel),
+             "teacher": (lambda: _teacher(bank, seeds), teacher_panel),
+             "table": (lambda: _table(bank, seeds), table_panel)}
+    for name, (run, panel) in parts.items():
+        if args.only not in (None, name):
+            continue
+        result = run()
+        path = panel_figure(panel, result, args.figures / f"fewer-trials-{name}.png")
+        print(f"wrote {path}")
+        if name == "new-kind":
+            _calibration(bank, seeds, args.others)
     print(f"\n{len(seeds)} seeds ({seeds[0]}..{seeds[-1]}), {time.perf_counter() - start:.0f} s")
-    if len(runs) == 3:
-        fewer_trials_figure(runs["a"], runs["b"], runs["c"], args.figure)
-        print(f"wrote {args.figure}")
 
 
 if __name__ == "__main__":

@@ -1,6 +1,7 @@
 """Fewer trials, shown: the new-kind study (likeme.experiments.transfer), the teacher study
-(likeme.experiments.teacher_study) and the whole table (likeme.experiments.exploration
-with the shared belief) as learning curves, Markdown tables and a report section."""
+(likeme.experiments.teacher_study) and the whole table (likeme.experiments.whole_table)
+as learning curves (one panel each, or the three side by side), Markdown tables and a
+report section."""
 
 from __future__ import annotations
 
@@ -12,116 +13,136 @@ from typing import Any
 import numpy as np
 
 from likeme.core import Domain
-from likeme.experiments.exploration import StudyResult, bank_from_records, study
+from likeme.experiments.exploration import bank_from_records
 from likeme.experiments.teacher_study import TeacherResult, teacher_study
 from likeme.experiments.transfer import TransferResult, transfer_study
+from likeme.experiments.whole_table import UNIFORM, Curves, whole_table
 
-__all__ = ["fewer_trials_figure", "transfer_table", "teacher_table", "table_table",
+__all__ = ["new_kind_panel", "teacher_panel", "table_panel", "panel_figure",
+           "fewer_trials_figure", "transfer_table", "teacher_table", "table_table",
            "fewer_trials_study"]
 
-_COLOURS = {"shared": "#d62728", "alone": "#1f77b4", "shared, directed": "#2ca02c", "teacher-directed": "#d62728",
-            "directed": "#ff7f0e", "uniform": "#1f77b4"}
+_COLOURS = ("#1f77b4", "#d62728", "#2ca02c", "#ff7f0e")
+_NEW_KIND_LABELS = {"shared": "shared prior, uniform trials", "alone": "learned alone (prior 0)",
+                    "shared, directed": "shared prior, directed trials (shared belief)"}
 
 
 def _curve(ax: Any, x: np.ndarray, mean: np.ndarray, sem: np.ndarray, label: str,
-           colour: str, style: str = "o-") -> None:
-    ax.plot(x, mean, style, color=colour, label=label, ms=4)
+           colour: str) -> None:
+    ax.plot(x, mean, "o-", color=colour, label=label, ms=4)
     ax.fill_between(x, mean - sem, mean + sem, color=colour, alpha=0.15)
 
 
-def fewer_trials_figure(transfer: TransferResult, teacher: TeacherResult,
-                        table: dict[str, StudyResult], path: str | Path) -> Path:
-    """Three panels: the new kind's accuracy against its trials per row; the teacher's
-    next-demonstration accuracy against trials; the whole table's against trials."""
-    from matplotlib.figure import Figure
+def new_kind_panel(ax: Any, r: TransferResult) -> None:
+    """The new kind's decision accuracy against its trials per row, per strategy."""
+    order = [n for n in ("alone", "shared", "shared, directed") if n in r.accuracy]
+    for colour, name in zip(_COLOURS, order, strict=False):
+        _curve(ax, np.array(r.per_row), r.mean(name), r.sem(name),
+               _NEW_KIND_LABELS.get(name, name), colour)
+    if 10 in r.per_row:
+        ax.axhline(r.mean("alone")[r.per_row.index(10)], color="grey", ls=":", lw=1,
+                   label="alone at 10 per row")
+    ax.set(xlabel="trials per row of the new kind", ylabel="new kind's decision accuracy",
+           title=f"a new kind, the others at {'all' if r.others is None else r.others} per row")
 
+
+def teacher_panel(ax: Any, r: TeacherResult) -> None:
+    """Accuracy on the teacher's next demonstration against trials in all."""
+    for colour, name in zip(_COLOURS[1:] + _COLOURS[:1], ("teacher-directed", "directed",
+                                                            "uniform"), strict=False):
+        _curve(ax, r.budgets, r.mean(name), r.sem(name), name, colour)
+    ax.set(xlabel="exploration trials in all", ylabel="accuracy on the teacher's next demo",
+           title=f"a teacher's few favourite goals ({r.per_demo} trials a demonstration)")
+
+
+def table_panel(ax: Any, c: Curves) -> None:
+    """The whole table's accuracy against trials in all, uniform-360's level dotted."""
+    for colour, label in zip(_COLOURS, c.accuracy, strict=False):
+        _curve(ax, c.budgets[label], c.mean(label), c.sem(label), label, colour)
+    ax.axhline(c.mean(UNIFORM)[-1], color="grey", ls=":", lw=1,
+               label=f"uniform at {int(c.budgets[UNIFORM][-1])}")
+    ax.set(xlabel="exploration trials in all", ylabel="decision accuracy (every decision)",
+           title="the whole table")
+
+
+def _finish(fig: Any, axes: Sequence[Any], seeds: Sequence[int], path: str | Path) -> Path:
     from likeme.experiments.figures import save_figure
 
-    fig = Figure(figsize=(15, 4.2))
-    axes = fig.subplots(1, 3)
-    x = np.array(transfer.per_row)
-    for name in transfer.accuracy:
-        label = {"shared": "shared prior, uniform", "alone": "learned alone (prior 0)"}
-        _curve(axes[0], x, transfer.mean(name), transfer.sem(name), label.get(name, name),
-               _COLOURS[name])
-    axes[0].set(xlabel="trials per row of the new kind", ylabel="new kind's decision accuracy",
-                title=f"a new kind, the others at "
-                      f"{'all' if transfer.others is None else transfer.others} per row")
-    for name in teacher.accuracy:
-        _curve(axes[1], teacher.budgets, teacher.mean(name), teacher.sem(name), name,
-               _COLOURS[name])
-    axes[1].set(xlabel="exploration trials in all",
-                ylabel="accuracy on the teacher's next demonstration",
-                title=f"a teacher's few favourite goals ({teacher.per_demo} trials a demo)")
-    styles = ("o-", "^-", "s--", "v--")
-    for (label, result), style in zip(table.items(), styles, strict=False):
-        _curve(axes[2], result.budgets, result.mean("accuracy", label.split(" | ")[1]),
-               result.sem("accuracy", label.split(" | ")[1]), label.split(" | ")[0],
-               ("#1f77b4", "#ff7f0e", "#d62728", "#7f7f7f")[styles.index(style)], style)
-    axes[2].set(xlabel="exploration trials in all", ylabel="decision accuracy (all 12)",
-                title="the whole table")
     for ax in axes:
         ax.grid(alpha=0.3)
         ax.legend(fontsize=8, loc="lower right")
-    seeds = transfer.seeds
-    fig.suptitle(f"fewer trials: seeds {seeds[0]}..{seeds[-1]} (mean ± s.e.)", fontsize=10)
+    fig.suptitle(f"seeds {seeds[0]}..{seeds[-1]} (mean ± s.e.)", fontsize=9)
     fig.tight_layout()
     return save_figure(fig, Path(path))
 
 
+def panel_figure(panel: Any, result: Any, path: str | Path) -> Path:
+    """One panel (``new_kind_panel``, ...) of ``result`` as its own PNG."""
+    from matplotlib.figure import Figure
+
+    fig = Figure(figsize=(6, 4.2))
+    ax = fig.subplots()
+    panel(ax, result)
+    return _finish(fig, [ax], result.seeds, path)
+
+
+def fewer_trials_figure(transfer: TransferResult, teacher: TeacherResult, table: Curves,
+                        path: str | Path) -> Path:
+    """The three panels side by side."""
+    from matplotlib.figure import Figure
+
+    fig = Figure(figsize=(16, 4.4))
+    axes = fig.subplots(1, 3)
+    for ax, panel, result in zip(axes, (new_kind_panel, teacher_panel, table_panel),
+                                 (transfer, teacher, table), strict=True):
+        panel(ax, result)
+    return _finish(fig, axes, transfer.seeds, path)
+
+
+def _cell(mean: float, se: float, signed: bool = False) -> str:
+    return f"{mean:+.3f} ± {se:.3f}" if signed else f"{mean:.3f} ± {se:.3f}"
+
+
 def transfer_table(r: TransferResult) -> str:
     names = list(r.accuracy)
-    lines = ["| new kind's trials per row | " + " | ".join(names)
-             + " | shared − alone (paired) | shared, directed − alone at 10 | shared λ |",
-             "|---:|" + "---:|" * (len(names) + 3)]
+    ten = 10 in r.per_row
+    lines = ["| new kind's trials per row | " + " | ".join(names) + " | shared − alone"
+             + (" | shared, directed − alone at 10" if ten else "") + " | mean λ |",
+             "|---:|" + "---:|" * (len(names) + 2 + ten)]
     for j, n in enumerate(r.per_row):
-        cells = [f"{r.mean(name)[j]:.3f} ± {r.sem(name)[j]:.3f}" for name in names]
-        diff, se = r.paired(("shared", n), ("alone", n))
-        ten = (f"{r.paired(('shared, directed', n), ('alone', 10))[0]:+.3f} ± "
-               f"{r.paired(('shared, directed', n), ('alone', 10))[1]:.3f}"
-               if 10 in r.per_row and "shared, directed" in r.accuracy else "")
-        lam = np.nanmean(r.strength[:, :, j])
-        lines.append(f"| {n} | " + " | ".join(cells) + f" | {diff:+.3f} ± {se:.3f} | {ten} | "
-                     f"{lam:.3g} |")
+        cells = [_cell(r.mean(name)[j], r.sem(name)[j]) for name in names]
+        cells.append(_cell(*r.paired(("shared", n), ("alone", n)), signed=True))
+        if ten:
+            cells.append(_cell(*r.paired(("shared, directed", n), ("alone", 10)), signed=True))
+        cells.append(f"{np.nanmean(r.strength[:, :, j]):.3g}")
+        lines.append(f"| {n} | " + " | ".join(cells) + " |")
     return "\n".join(lines) + "\n"
 
 
 def teacher_table(r: TeacherResult) -> str:
     names = list(r.accuracy)
-    lines = ["| trials | " + " | ".join(names) + " | teacher-directed − directed |",
-             "|---:|" + "---:|" * (len(names) + 1)]
+    lines = ["| trials | " + " | ".join(names) + " | teacher-directed − directed "
+             "| teacher-directed − uniform |", "|---:|" + "---:|" * (len(names) + 2)]
     for j, b in enumerate(r.budgets):
-        cells = [f"{r.mean(name)[j]:.3f} ± {r.sem(name)[j]:.3f}" for name in names]
-        diff, se = r.paired("teacher-directed", "directed", j)
-        lines.append(f"| {int(b)} | " + " | ".join(cells) + f" | {diff:+.3f} ± {se:.3f} |")
-    return "\n".join(lines) + "\n"
-
-
-def table_table(table: dict[str, StudyResult]) -> str:
-    labels = list(table)
-    first = table[labels[0]]
-    lines = ["| trials | " + " | ".join(label.split(" | ")[0] for label in labels) + " |",
-             "|---:|" + "---:|" * len(labels)]
-    for j, b in enumerate(first.budgets):
-        cells = []
-        for label in labels:
-            name = label.split(" | ")[1]
-            r = table[label]
-            cells.append(f"{r.mean('accuracy', name)[j]:.3f} ± {r.sem('accuracy', name)[j]:.3f}")
+        cells = [_cell(r.mean(name)[j], r.sem(name)[j]) for name in names]
+        cells += [_cell(*r.paired("teacher-directed", other, j), signed=True)
+                  for other in ("directed", "uniform")]
         lines.append(f"| {int(b)} | " + " | ".join(cells) + " |")
     return "\n".join(lines) + "\n"
 
 
-def whole_table(bank: Any, *, seeds: Sequence[int], tau: float,
-                per_row: Sequence[int]) -> dict[str, StudyResult]:
-    """The whole table's curves: label "what | strategy of its StudyResult"."""
-    today = study(bank, per_row=per_row, seeds=seeds, tau=tau, prior=0.0)
-    shared = study(bank, per_row=per_row, seeds=seeds, tau=tau, prior="shared",
-                   belief="shared")
-    return {"uniform, prior 0 (paper) | uniform": today,
-            "directed, aimed belief, prior 0 (today's default) | directed": today,
-            "directed, shared belief, prior shared | directed": shared,
-            "uniform, prior shared | uniform": shared}
+def table_table(c: Curves) -> str:
+    labels = list(c.accuracy)
+    every = sorted({int(b) for bs in c.budgets.values() for b in bs})
+    lines = ["| trials | " + " | ".join(labels) + " |", "|---:|" + "---:|" * len(labels)]
+    for b in every:
+        cells = []
+        for label in labels:
+            here = list(c.budgets[label])
+            j = here.index(b) if b in here else None
+            cells.append("" if j is None else _cell(c.mean(label)[j], c.sem(label)[j]))
+        lines.append(f"| {b} | " + " | ".join(cells) + " |")
+    return "\n".join(lines) + "\n"
 
 
 def fewer_trials_study(out: Path, records: Sequence[dict[str, Any]], domain: Domain, *,
@@ -138,7 +159,8 @@ def fewer_trials_study(out: Path, records: Sequence[dict[str, Any]], domain: Dom
     transfer = transfer_study(bank, per_row=ks, seeds=seed_list, others=others, tau=tau)
     per_row = [n for n in (1, 2, 3, 4, 5, 6, 8, 10) if n <= bank.per_row] or [bank.per_row]
     teach = teacher_study(bank, per_row=per_row, seeds=seed_list, tau=tau)
-    table = whole_table(bank, seeds=seed_list, tau=tau, per_row=per_row)
+    table = whole_table(bank, seeds=seed_list, tau=tau, uniform=per_row,
+                        directed=[n for n in per_row if n <= 6])
     figure = fewer_trials_figure(transfer, teach, table, Path(out) / "fewer-trials.png")
     text = (f"## A new kind (the others at {others} trials per row)\n\n"
             f"{transfer_table(transfer)}\n## A teacher's favourite goals\n\n"
