@@ -20,7 +20,7 @@ from pathlib import Path
 import numpy as np
 
 from likeme.core import Domain
-from likeme.core.shared_prior import SHARED
+from likeme.core.learning.shared_prior import SHARED
 from likeme.experiments.exploration import bank_from_records, replay_order
 from likeme.experiments.fewer_trials import (
     new_kind_panel,
@@ -35,7 +35,7 @@ from likeme.experiments.holdout import _holdout_seed
 from likeme.experiments.teacher_study import teacher_study
 from likeme.experiments.transfer import NEW_KIND_PER_ROW, transfer_counts, transfer_study
 from likeme.experiments.whole_table import UNIFORM, whole_table
-from likeme.explore.log import read_log
+from likeme.loops.explore.log import read_log
 
 HERE = Path(__file__).resolve().parent
 CACHE = HERE / "cache"

@@ -3,7 +3,7 @@ drive its actions; its ray-cast camera drives every decision), many seeded cases
 
     .venv/bin/python benchmarks/tidy_cases.py [--cases 100] [--width 320] [--out DIR]
 
-Prints the table of the README's "Tidying a table" section; ``--out`` also writes
+Prints the scripted-robot table of docs/results.md ("The tidy-up"); ``--out`` also writes
 tidy.json and tidy.png there. The simulator's run is ``likeme reproduce --tidy N``.
 """
 
@@ -14,7 +14,7 @@ import time
 from pathlib import Path
 
 from likeme.core import Costs, learn
-from likeme.core.rules import RuleSet
+from likeme.core.tidying.rules import RuleSet
 from likeme.experiments.tidy_report import tidy_experiment, write_tidy
 from likeme.perception.frames import look_at
 from likeme.spec import load_domain

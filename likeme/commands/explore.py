@@ -11,7 +11,7 @@ from typing import TYPE_CHECKING, Any
 from likeme.commands.robot_options import add_robot_options, robot_factory
 
 if TYPE_CHECKING:
-    from likeme.explore import ExploreResult
+    from likeme.loops.explore import ExploreResult
 
 HELP = "let the robot try its actions and log what it sees happen (resumable)"
 
@@ -28,10 +28,26 @@ def add_executor_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--executor", default="local", metavar="{local,ray}",
                         help="where the robots run: local processes (default) or Ray "
                              "actors (pip install 'likeme[ray]')")
+    parser.add_argument("--oversubscribe", action="store_true",
+                        help="allow more --workers than this machine's CPUs (default: "
+                             "refused; a Ray cluster's CPUs always bound its actors)")
     parser.add_argument("--address", default=None, metavar="ADDRESS",
                         help="with --executor ray: the cluster's head HOST:PORT (as 'ray "
                              "start --head' prints it), ray://HOST:PORT or auto; default "
                              "$RAY_ADDRESS, else a private Ray instance on this machine")
+
+
+def check_executor_flags(args: argparse.Namespace) -> int:
+    """``--workers``, checked: 1..the CPUs of this machine for local workers and a private
+    Ray instance (any number with ``--oversubscribe``, up to MAX_WORKERS); a Ray
+    cluster's own CPUs bound it when it is joined. A DataError naming the flag."""
+    from likeme.base.limits import MAX_WORKERS, check_count_flag, check_workers, usable_cpus
+
+    workers = check_count_flag(args.workers, flag="--workers", limit=MAX_WORKERS)
+    joined = args.executor == "ray" and (args.address or os.environ.get("RAY_ADDRESS"))
+    if not joined:
+        check_workers(workers, cpus=usable_cpus(), oversubscribe=args.oversubscribe)
+    return workers
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
@@ -52,7 +68,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
                              "'unsure' decision)")
     parser.add_argument("--batch", type=int, default=None,
                         help="with --budget: trials chosen per round (default 4)")
-    parser.add_argument("--prior", default=None, metavar="P",
+    parser.add_argument("--belief", default=None, metavar="P",
                         help="with --budget: Dirichlet pseudo-count of the belief the choices "
                              "are made with, or 'aimed' (default: each action's aimed state "
                              "as the prior mean, strength by empirical Bayes; 0.5 elsewhere), "
@@ -62,6 +78,8 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
                         help="with --budget: weight each decision by how likely the person "
                              "asks for it, from the demonstrations watched so far (one "
                              "{\"kind\", \"initial\", \"final\"} a line)")
+    # --prior is the decision prior of learn, infer and evaluate; here it names --belief.
+    parser.add_argument("--prior", dest="old_prior", default=None, help=argparse.SUPPRESS)
     parser.add_argument("--objective", default=None, metavar="OBJ",
                         help="with --budget: what the trials serve: 'success' (default; the "
                              "decisions' expected success) or 'correct' (the chance each "
@@ -84,6 +102,8 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 
 def summary(result: ExploreResult) -> list[str]:
     """The lines a user reads after an exploration."""
+    from likeme.base.appendlog import torn_path
+
     lines = [f"explored {len(result.records)} trials: {result.ran} run now, {result.reused} "
              f"reused from {result.log}"]
     plan = getattr(result, "plan", None)
@@ -91,7 +111,7 @@ def summary(result: ExploreResult) -> list[str]:
         lines[0] += f" (directed, {plan}, budget {result.budget}, {result.rounds} rounds)"
     if result.torn_line:
         lines.append(f"  line {result.torn_line} of the log was torn (an interrupted run): "
-                     "cut off and redone")
+                     f"cut off, kept in {torn_path(result.log)} and redone when asked for")
     n = result.n_disagreements
     lines.append(f"perception disagreed with ground truth on {n} of {len(result.records)} "
                  "final states" + (":" if n else " (camera calibration looks right)"))
@@ -101,15 +121,21 @@ def summary(result: ExploreResult) -> list[str]:
 
 
 def _explore(args: argparse.Namespace) -> Any:
-    from likeme.core.choose import DEFAULT_OBJECTIVE
-    from likeme.core.errors import DataError
-    from likeme.explore import explore
-    from likeme.explore.directed import DEFAULT_BATCH, DEFAULT_BELIEF, explore_directed
+    from likeme.base.errors import DataError
+    from likeme.base.limits import MAX_TRIALS, check_count_flag
+    from likeme.core.uncertainty.choose import DEFAULT_OBJECTIVE
+    from likeme.loops.explore import explore
+    from likeme.loops.explore.directed import DEFAULT_BATCH, DEFAULT_BELIEF, explore_directed
 
-    if args.workers < 1:
-        raise DataError(f"--workers must be >= 1, got {args.workers}")
+    if args.old_prior is not None:
+        raise DataError("explore has no --prior: the belief a directed exploration chooses "
+                        f"with is --belief (e.g. --belief {args.old_prior}); --prior is the "
+                        "decision prior of learn, infer and evaluate")
+    check_executor_flags(args)
+    if args.trials is not None:
+        check_count_flag(args.trials, flag="--trials", limit=MAX_TRIALS)
     if args.budget is None:
-        for flag in ("decision", "batch", "prior", "objective", "teacher"):
+        for flag in ("decision", "batch", "belief", "objective", "teacher"):
             if getattr(args, flag) is not None:
                 raise DataError(f"--{flag} needs --budget (directed exploration)")
         return explore(robot_factory(args), log=args.log, kinds=args.kinds, states=args.states,
@@ -123,8 +149,8 @@ def _explore(args: argparse.Namespace) -> Any:
     factory = robot_factory(args)
     teacher = None
     if args.teacher is not None:
-        from likeme.explore.demonstrations import teacher_from_file
-        from likeme.explore.setting import domain_of
+        from likeme.loops.explore.demonstrations import teacher_from_file
+        from likeme.loops.explore.setting import domain_of
 
         teacher = teacher_from_file(args.teacher, domain_of(factory, None).domain)
     return explore_directed(
@@ -132,7 +158,7 @@ def _explore(args: argparse.Namespace) -> Any:
         actions=args.actions, focus=None if args.decision is None else tuple(args.decision),
         seed=args.seed, workers=args.workers,
         batch=DEFAULT_BATCH if args.batch is None else args.batch,
-        prior=DEFAULT_BELIEF if args.prior is None else args.prior, tau=args.tau,
+        prior=DEFAULT_BELIEF if args.belief is None else args.belief, tau=args.tau,
         objective=DEFAULT_OBJECTIVE if args.objective is None else args.objective,
         progress=not args.quiet, teacher=teacher)
 

@@ -150,7 +150,7 @@ def fewer_trials_study(out: Path, records: Sequence[dict[str, Any]], domain: Dom
     """All three studies on a bank's records (seeds 0 .. seeds - 1); write
     ``fewer-trials.png`` and ``fewer-trials.md`` into ``out``; return their paths and the
     report's HTML section."""
-    from likeme.core.files import write_atomic
+    from likeme.base.files import write_atomic
 
     bank = bank_from_records(records, domain)
     seed_list = tuple(range(seeds))

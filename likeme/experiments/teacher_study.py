@@ -1,11 +1,11 @@
 """The teacher study: a seeded stream of demonstrations from a teacher with a few favourite
-decisions, and exploration that follows it (likeme.core.teacher) against exploration that
-serves every decision alike and the paper's uniform trials.
+decisions, and exploration that follows it (likeme.core.uncertainty.teacher) against
+exploration that serves every decision alike and the paper's uniform trials.
 
 A teacher (one per seed) favours ``FAVOURITES`` of the decision cells (kind, start, goal
 elsewhere): each demonstration asks for one of them with chance ``FAVOURITE_SHARE``
 (evenly), else for any other cell (evenly). After each demonstration the robot spends
-``per_demo`` trials chosen by the directed planner (likeme.explore.directed) with each
+``per_demo`` trials chosen by the directed planner (likeme.loops.explore.directed) with each
 decision weighted by the teacher's belief so far (*teacher-directed*), or alike
 (*directed*); *uniform* spends the same totals ``n`` per row. All three replay the bank's
 trials in the seed's order (likeme.experiments.exploration). The score at a budget is the
@@ -20,10 +20,10 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from likeme.core.choose import choose_trials
-from likeme.core.teacher import allowed_cells, teacher_weights
+from likeme.core.uncertainty.choose import choose_trials
+from likeme.core.uncertainty.teacher import allowed_cells, teacher_weights
 from likeme.experiments.exploration import Bank, Judge, replay_order, uniform_counts
-from likeme.explore.directed import DEFAULT_BATCH, DEFAULT_BELIEF, Planner
+from likeme.loops.explore.directed import DEFAULT_BATCH, DEFAULT_BELIEF, Planner
 
 __all__ = ["FAVOURITES", "FAVOURITE_SHARE", "TEACHER_PER_ROW", "TeacherResult", "teacher",
            "teacher_study"]

@@ -1,5 +1,5 @@
 """The new-kind study: how few trials a kind needs when the other kinds are known, with the
-shared prior (likeme.core.shared_prior) against the kind learned alone.
+shared prior (likeme.core.learning.shared_prior) against the kind learned alone.
 
 Leave one kind out of the bank (likeme.experiments.exploration): the other kinds get
 ``others`` replayed trials per row (None: all of the bank's), the new kind ``n`` per row
@@ -21,10 +21,10 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from likeme.core.choose import choose_trials
-from likeme.core.shared_prior import SHARED
+from likeme.core.learning.shared_prior import SHARED
+from likeme.core.uncertainty.choose import choose_trials
 from likeme.experiments.exploration import Bank, Judge, replay_order
-from likeme.explore.directed import DEFAULT_BATCH, Planner
+from likeme.loops.explore.directed import DEFAULT_BATCH, Planner
 
 __all__ = ["NEW_KIND_PER_ROW", "TransferResult", "transfer_counts", "transfer_study"]
 

@@ -13,8 +13,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from likeme.core.aimed_prior import AIMED
-from likeme.core.shared_prior import SHARED
+from likeme.core.learning.aimed_prior import AIMED
+from likeme.core.learning.shared_prior import SHARED
 from likeme.experiments.exploration import (
     Bank,
     Judge,
@@ -22,7 +22,7 @@ from likeme.experiments.exploration import (
     replay_order,
     uniform_counts,
 )
-from likeme.explore.directed import DEFAULT_BATCH, Planner
+from likeme.loops.explore.directed import DEFAULT_BATCH, Planner
 
 __all__ = ["UNIFORM", "TABLE_DIRECTED_PER_ROW", "Curves", "whole_table"]
 

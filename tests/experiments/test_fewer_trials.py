@@ -7,7 +7,7 @@ import numpy as np
 import pytest
 
 from likeme.core import Domain
-from likeme.core.teacher import allowed_cells
+from likeme.core.uncertainty.teacher import allowed_cells
 from likeme.experiments.exploration import bank_from_records, replay_order
 from likeme.experiments.teacher_study import FAVOURITE_SHARE, FAVOURITES, teacher, teacher_study
 from likeme.experiments.transfer import transfer_counts, transfer_study

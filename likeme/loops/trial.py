@@ -1,0 +1,75 @@
+"""One trial of self-discovery (Algorithm 1, line 3): reset, act, look.
+
+The final state recorded as ``next_state`` is what the robot's camera sees, through
+the same perception that watches the human; the robot's ground truth goes beside it
+as ``true_state``, so a mis-calibrated camera shows up as disagreements.
+"""
+
+from __future__ import annotations
+
+import time
+from typing import Any, NamedTuple
+
+from likeme.base.errors import WorldError
+from likeme.perception import Background, detect
+from likeme.robot import Outcome, Robot
+
+__all__ = ["TrialSpec", "OBJECT", "start_scene", "perceive_state", "run_trial", "trial_record"]
+
+#: The name of the one object on the table during exploration.
+OBJECT = "object"
+
+
+class TrialSpec(NamedTuple):
+    """Which trial: object kind, start state, action, and trial number (0-based)."""
+
+    kind: str
+    state: str
+    action: str
+    trial: int
+
+
+def start_scene(robot: Robot, kind: str, state: str, *, seed: int) -> Background:
+    """Lay out the one object (``OBJECT``) of ``kind`` in ``state`` from ``seed``, and
+    take the empty-table background as the system does when it starts."""
+    robot.reset({OBJECT: (kind, state)}, seed=seed)
+    return Background.from_frames([robot.observe_background()])
+
+
+def perceive_state(robot: Robot, background: Background) -> str:
+    """The state of the (largest) object the camera sees now; the domain's state outside
+    the table when it sees none (an object that left the work area and the view)."""
+    detections = detect(robot.observe(), camera=robot.camera, background=background,
+                        domain=robot.domain)
+    if detections:
+        return max(detections, key=lambda d: d.area_px).state
+    outside = robot.domain.outside_state
+    if outside is None:
+        raise WorldError("the camera sees no object, and the domain has no state outside "
+                         "the table to put it in")
+    return outside
+
+
+def run_trial(robot: Robot, spec: TrialSpec, seed: int) -> dict[str, Any]:
+    """Run one trial from a fresh, seeded scene; return its log record."""
+    start = time.perf_counter()
+    expect = getattr(robot, "expect", None)  # a CheckedRobot names the trial in its errors
+    if callable(expect):
+        expect(spec.action)
+    background = start_scene(robot, spec.kind, spec.state, seed=seed)
+    outcome = robot.act(OBJECT, spec.action)
+    perceived = perceive_state(robot, background)
+    return trial_record(spec, seed, perceived, outcome, start)
+
+
+def trial_record(spec: TrialSpec, seed: int, perceived: str, outcome: Outcome,
+                 start: float) -> dict[str, Any]:
+    """The log record of a trial begun at ``start`` (``time.perf_counter()``)."""
+    return {
+        "kind": spec.kind, "state": spec.state, "action": spec.action,
+        "next_state": perceived, "true_state": outcome.final_state,
+        "completed": bool(outcome.completed), "reason": outcome.reason,
+        "seed": int(seed), "trial": int(spec.trial),
+        "sim_seconds": round(float(outcome.sim_seconds), 6),
+        "wall_seconds": round(time.perf_counter() - start, 3),
+    }
