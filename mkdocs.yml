@@ -87,11 +87,11 @@ nav:
       #   - Your own robot: tutorials/own-robot.md
       #   - (continuous positions / Gaussian-process self-model)
       #   - (Panda / Jaco arms)
-      #   - (shared prior / fewer trials)
       - Your own table and objects: tutorials/own-table.md
       - Plans and costs: tutorials/plans.md
       - Tidying a table: tutorials/tidy.md
       - Knowing what it does not know: tutorials/uncertainty.md
+      - Fewer trials: tutorials/fewer-trials.md
       - Other tools' formats: tutorials/interop.md
       - Running on a Ray cluster: tutorials/cluster.md
   - Reference:
