@@ -93,8 +93,8 @@ def fewer_trials_figure(transfer: TransferResult, teacher: TeacherResult, table:
 
     fig = Figure(figsize=(16, 4.4))
     axes = fig.subplots(1, 3)
-    for ax, panel, result in zip(axes, (new_kind_panel, teacher_panel, table_panel),
-                                 (transfer, teacher, table), strict=True):
+    panels: tuple[Any, ...] = (new_kind_panel, teacher_panel, table_panel)
+    for ax, panel, result in zip(axes, panels, (transfer, teacher, table), strict=True):
         panel(ax, result)
     return _finish(fig, axes, transfer.seeds, path)
 

@@ -31,7 +31,7 @@ __all__ = ["NEW_KIND_PER_ROW", "TransferResult", "transfer_counts", "transfer_st
 #: Trials per row given to the new kind (the issue's: none, a few, the paper's 10).
 NEW_KIND_PER_ROW = (0, 1, 2, 3, 5, 10)
 #: The strategies compared: the decisions' prior of each.
-STRATEGIES = {"shared": SHARED, "alone": 0.0}
+STRATEGIES: dict[str, float | str] = {"shared": SHARED, "alone": 0.0}
 DIRECTED = "shared, directed"
 
 

@@ -28,8 +28,9 @@ __all__ = ["UNIFORM", "TABLE_DIRECTED_PER_ROW", "Curves", "whole_table"]
 
 UNIFORM = "uniform, prior 0 (paper)"
 #: (label, belief of the directed choices, prior of the decisions)
-DIRECTED = (("directed, aimed belief, prior 0 (the default)", AIMED, 0.0),
-            ("directed, shared belief, prior shared", SHARED, SHARED))
+DIRECTED: tuple[tuple[str, str, float | str], ...] = (
+    ("directed, aimed belief, prior 0 (the default)", AIMED, 0.0),
+    ("directed, shared belief, prior shared", SHARED, SHARED))
 #: Uniform budgets compared, in trials per row (10: the paper's).
 TABLE_UNIFORM_PER_ROW = (1, 2, 3, 4, 5, 6, 8, 10)
 #: Directed budgets, in trials per row of the same total: up to 6 (the question is how
