@@ -41,9 +41,13 @@ def check_executor_flags(args: argparse.Namespace) -> int:
     """``--workers``, checked: 1..the CPUs of this machine for local workers and a private
     Ray instance (any number with ``--oversubscribe``, up to MAX_WORKERS); a Ray
     cluster's own CPUs bound it when it is joined. A DataError naming the flag."""
+    from likeme.base.errors import DataError
     from likeme.base.limits import MAX_WORKERS, check_count_flag, check_workers, usable_cpus
 
     workers = check_count_flag(args.workers, flag="--workers", limit=MAX_WORKERS)
+    if args.address is not None and not args.address.strip():
+        raise DataError(f"--address must be HOST:PORT, ray://HOST:PORT or auto, got "
+                        f"{args.address!r}")
     joined = args.executor == "ray" and (args.address or os.environ.get("RAY_ADDRESS"))
     if not joined:
         check_workers(workers, cpus=usable_cpus(), oversubscribe=args.oversubscribe)
@@ -123,7 +127,7 @@ def summary(result: ExploreResult) -> list[str]:
 def _explore(args: argparse.Namespace) -> Any:
     from likeme.base.errors import DataError
     from likeme.base.limits import MAX_TRIALS, check_count_flag
-    from likeme.core.uncertainty.choose import DEFAULT_OBJECTIVE
+    from likeme.core.uncertainty.objectives import DEFAULT_OBJECTIVE
     from likeme.loops.explore import explore
     from likeme.loops.explore.directed import DEFAULT_BATCH, DEFAULT_BELIEF, explore_directed
 
@@ -134,6 +138,8 @@ def _explore(args: argparse.Namespace) -> Any:
     check_executor_flags(args)
     if args.trials is not None:
         check_count_flag(args.trials, flag="--trials", limit=MAX_TRIALS)
+    if args.states:
+        _reachable(robot_factory(args).spec(), args.states)
     if args.budget is None:
         for flag in ("decision", "batch", "belief", "objective", "teacher"):
             if getattr(args, flag) is not None:
@@ -174,3 +180,18 @@ def run(args: argparse.Namespace) -> int:
         print(line)
     print(f"next: likeme learn {args.log} -o model.json")
     return 0
+
+
+def _reachable(spec: Any, states: list[str]) -> None:
+    """DataError for a ``--states`` name the domain marks unreachable (the robot cannot
+    act on an object there: its trials would teach nothing)."""
+    from likeme.base.errors import DataError
+
+    for s in states:
+        spec.domain.index("state", s, where="--states")
+        region = spec.regions.get(s)
+        if region is not None and not region.reachable:
+            ok = [r for r, reg in spec.regions.items() if reg.reachable]
+            raise DataError(f"--states {s}: the domain ({spec.source}) marks it unreachable "
+                            f"(regions.{s}.reachable = false): the robot cannot act on an "
+                            f"object there; reachable states: {', '.join(ok)}")

@@ -97,7 +97,7 @@ def _window_sd(actions, start, end, explain, tolerance) -> float:
             if box is None:
                 continue
             u, vol = bx.sample(box, 2)
-            pred = m.predict(start, bx.theta(m, u))
+            pred = m.predict(start, bx.theta(m, u), [k])
             w = _lik(m, pred, k, end) * vol
             if w.sum() > best:
                 best, out = float(w.sum()), float(w @ bx.sd(pred)[:, k] / w.sum())
@@ -129,17 +129,18 @@ def infer_place(model: ContinuousModel, *, kind: str, start: np.ndarray, end: np
         reaching = {k: bx.find_box(sobol_unit(bx.N_COARSE, d, 0), whole, c, k, end, reach)
                     for k in modes}
         for k2 in modes:
-            if reaching[k2] is None:
+            rbox = reaching[k2]
+            if rbox is None:
                 continue
-            u, vol = bx.sample(reaching[k2], 3)
-            den += bin_masses(m.predict(start, bx.theta(m, u)), edges,
+            u, vol = bx.sample(rbox, 3)
+            den += bin_masses(m.predict(start, bx.theta(m, u), [k2]), edges,
                               np.full(len(u), vol / len(u)), [k2])
             for k in modes:
-                box = bx.intersect(explain[(m.action, k)], reaching[k2])
+                box = bx.intersect(explain[(m.action, k)], rbox)
                 if box is None:
                     continue
                 u, vol = bx.sample(box, 4)
-                pred = m.predict(start, bx.theta(m, u))
+                pred = m.predict(start, bx.theta(m, u), sorted({k, k2}))
                 num += bin_masses(pred, edges, _lik(m, pred, k, end) * vol / len(u), [k2])
     return _posterior(model, within(num, radius=tolerance, cell=cell),
                       within(den, radius=tolerance, cell=cell), edges, cell, end, half,
@@ -152,7 +153,7 @@ def _posterior(model: ContinuousModel, num: np.ndarray, den: np.ndarray, edges, 
     gx, gy = np.meshgrid(*centres, indexing="ij")
     goals = np.stack([gx.ravel(), gy.ravel()], axis=1)
     keep = (np.abs(goals - end).max(1) <= half) & np.asarray(
-        model.spec.table.contains(goals), bool)
+        model.spec.geometry.contains(goals), bool)
     num, den, goals = num.ravel()[keep], den.ravel()[keep], goals[keep]
     ok = den > DEN_FLOOR * max(float(den.max(initial=0.0)), 1e-300)
     like = np.where(ok, num / np.where(ok, den, 1.0), 0.0)

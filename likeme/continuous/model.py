@@ -63,14 +63,16 @@ class ActionModel:
         return np.hstack([start / self.radius_,
                           np.broadcast_to(scaled, (len(start), scaled.shape[1]))])
 
-    def predict(self, start: np.ndarray, params: np.ndarray) -> Prediction:
-        """The mixture at start (Q, 2) or (2,) and params (Q, P)."""
+    def predict(self, start: np.ndarray, params: np.ndarray,
+                modes: list[int] | None = None) -> Prediction:
+        """The mixture at start (Q, 2) or (2,) and params (Q, P); ``modes``: the indices
+        of the modes whose positions are wanted (default all; the others' stay NaN)."""
         z = self.inputs(start, params)
         p, n = self.modes_.predict(z)
         mean = np.full((len(z), len(self.modes_.modes_), 2), np.nan)
         var = np.full_like(mean, np.nan)
         for m, mode in enumerate(self.modes_.modes_):
-            if mode in self.gps_:
+            if mode in self.gps_ and (modes is None or m in modes):
                 mean[:, m], var[:, m] = self.gps_[mode].predict(z)
         return Prediction(p, n, mean, var)
 

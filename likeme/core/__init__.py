@@ -18,7 +18,7 @@ from likeme.base.errors import (
 from likeme.core.decisions.act_or_ask import REASONS, act_or_ask, asks
 from likeme.core.decisions.batch import BatchDecision
 from likeme.core.decisions.decide import Decision, decide
-from likeme.core.decisions.evaluate import APPROACHES, demonstrations, evaluate
+from likeme.core.decisions.evaluate import APPROACHES, check_mimic, demonstrations, evaluate
 from likeme.core.decisions.inference import check_tau
 from likeme.core.decisions.pursuit import pursuit_likelihood
 from likeme.core.domain import Domain
@@ -63,6 +63,7 @@ __all__ = [
     "check_confidence",
     "act_or_ask",
     "asks",
+    "check_mimic",
     "check_prior",
     "check_tau",
     "count_experiences",

@@ -30,7 +30,7 @@ from typing import Any
 import numpy as np
 
 from likeme.core import Domain, Model, demonstrations
-from likeme.core.uncertainty.choose import DEFAULT_OBJECTIVE, choose_trials
+from likeme.core.uncertainty.objectives import DEFAULT_OBJECTIVE, choose_trials
 from likeme.loops.explore.directed import DEFAULT_BATCH, DEFAULT_BELIEF, DEFAULT_PRIOR, Planner
 
 __all__ = ["REFERENCE_TIE", "Bank", "Judge", "StudyResult", "bank_from_records", "study",
@@ -176,7 +176,7 @@ def study(bank: Bank, *, per_row: Sequence[int] = STUDY_PER_ROW,
           objective: str = DEFAULT_OBJECTIVE, belief: float | str = DEFAULT_BELIEF
           ) -> StudyResult:
     """Uniform (``n`` trials per row for ``n`` in ``per_row``) vs directed exploration
-    (for ``objective``, see likeme.core.uncertainty.choose) at the same total budgets, over
+    (for ``objective``, see likeme.core.uncertainty.objectives) at the same total budgets, over
     ``seeds``; see the module docstring. ``prior``: the decisions' pseudo-count; ``belief``: the
     directed choices' (a pseudo-count or "aimed", likeme.loops.explore.directed)."""
     d = bank.domain
@@ -212,11 +212,9 @@ _STYLE = {"uniform": ("#1f77b4", "o-"), "uniform, prior 0": ("#7f7f7f", "s--"),
 
 def study_figure(result: StudyResult, path: str | Path) -> Path:
     """Decision accuracy and goal-based success against trials, mean ± s.e. over seeds."""
-    from matplotlib.figure import Figure
+    from likeme.experiments.figures import new_figure, save_figure
 
-    from likeme.experiments.figures import save_figure
-
-    fig = Figure(figsize=(10, 4))
+    fig = new_figure(figsize=(10, 4))
     axes = fig.subplots(1, 2)
     for ax, what, label in ((axes[0], "accuracy", "decision accuracy vs reference"),
                             (axes[1], "success", "goal-based success (reference world)")):
@@ -252,9 +250,10 @@ def study_table(result: StudyResult) -> str:
 
 
 def exploration_study(out: Path, records: Sequence[dict[str, Any]], domain: Domain, *,
-                      seeds: int, tau: float) -> tuple[Path, Path, str]:
+                      seeds: int, tau: float, robot: str = "simulator") -> tuple[Path, Path, str]:
     """Run the study on a bank's records; write ``exploration.png`` and ``exploration.md``
-    into ``out``; return their paths and the report's HTML section."""
+    into ``out``; return their paths and the report's HTML section (``robot``: whose
+    trials the bank holds, as the text names it)."""
     import html
 
     from likeme.base.files import write_atomic
@@ -268,7 +267,8 @@ def exploration_study(out: Path, records: Sequence[dict[str, Any]], domain: Doma
                       f"# Exploration study ({seeds} seeds, bank of {bank.per_row} trials per "
                       f"row)\n\n{table}")
     section = ("<h2>Exploration study: uniform vs directed</h2><img src=exploration.png>"
-               f"<p>Both strategies replay a bank of {bank.per_row} simulator trials per row "
+               f"<p>Both strategies replay a bank of {bank.per_row} "
+               f"{html.escape(robot, quote=False)} trials per row "
                f"({seeds} seeds, each drawing the rows' trials in its own order); accuracy "
                "is agreement with the decisions of the model learned from the whole bank."
                f"</p><pre>{html.escape(table)}</pre>")

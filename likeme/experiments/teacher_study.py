@@ -20,7 +20,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from likeme.core.uncertainty.choose import choose_trials
+from likeme.core.uncertainty.objectives import choose_trials
 from likeme.core.uncertainty.teacher import allowed_cells, teacher_weights
 from likeme.experiments.exploration import Bank, Judge, replay_order, uniform_counts
 from likeme.loops.explore.directed import DEFAULT_BATCH, DEFAULT_BELIEF, Planner

@@ -22,7 +22,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from likeme.core.learning.shared_prior import SHARED
-from likeme.core.uncertainty.choose import choose_trials
+from likeme.core.uncertainty.objectives import choose_trials
 from likeme.experiments.exploration import Bank, Judge, replay_order
 from likeme.loops.explore.directed import DEFAULT_BATCH, Planner
 

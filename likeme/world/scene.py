@@ -5,7 +5,7 @@ Floor; the domain's table (a disc, a rectangle, or a convex polygon as a mesh pr
 with blue lines on the boundaries between its regions (half-planes' and bands' edges);
 it collides as an invisible 30 cm thick solid, ``GROUP_COLLISION``, so deep contacts
 never push objects through a thin top; a low shelf at the outside region's centre (where
-objects put off the table land); the arm on a pedestal at ``layout.ARM_BASE``; the
+objects put off the table land); the arm (``likeme.world.arms``) on a pedestal at its base; the
 objects; the Kinect and the human's hand. Lights cast no shadows.
 
 Physics: 2 ms steps; ``implicit`` integration (``implicitfast`` let spinning objects that
@@ -25,6 +25,7 @@ from likeme.spec import Disc, DomainSpec, Rectangle
 from likeme.spec.boundaries import boundary_segments
 from likeme.world import camera, human, layout, objects
 from likeme.world.arms import Arm, get_arm
+from likeme.world.quiet import quiet_mujoco
 
 __all__ = ["scene_mjcf", "build_model", "TIMESTEP", "GROUP_COLLISION"]
 
@@ -34,7 +35,7 @@ GROUP_COLLISION = 4  # invisible collision-only static geoms (not rendered by de
 
 def _table(domain: DomainSpec, fric: str) -> str:
     g, h = layout.GROUP_STATIC, layout.TABLE_HEIGHT
-    outline = domain.table.outline
+    outline = domain.geometry.outline
     top = f'rgba="0.66 0.68 0.72 1" group="{g}" contype="0" conaffinity="0"'
     solid = f'group="{GROUP_COLLISION}" rgba="0 0 0 0" {fric}'
     if isinstance(outline, Disc):
@@ -59,7 +60,7 @@ def _table(domain: DomainSpec, fric: str) -> str:
 
 def _table_assets(domain: DomainSpec) -> str:
     """Mesh prisms of a polygon table (its convex hull), top 2 cm and solid 15 cm thick."""
-    outline = domain.table.outline
+    outline = domain.geometry.outline
     if isinstance(outline, Disc | Rectangle):
         return ""
     out = []
@@ -154,6 +155,7 @@ def build_model(items: Sequence[tuple[str, str]], domain: DomainSpec,
     ``implicitfast`` integrates gyroscopic forces explicitly, which pumps energy into a
     tumbling asymmetric body until it diverges; an isotropic body has none.
     """
+    quiet_mujoco()
     arm = arm or get_arm(None)
     xml = scene_mjcf(items, domain, arm)
     if arm.mjcf is not None:

@@ -33,7 +33,8 @@ import numpy as np
 from likeme.base.errors import DomainError, UnknownNameError, WorldError
 from likeme.perception.frames import Camera, Frame
 from likeme.robot import Outcome
-from likeme.spec import DomainSpec, load_domain
+from likeme.spec import ActionSpec, DomainSpec, load_domain
+from likeme.spec.params import with_params
 from likeme.world import layout, objects, scene, skills
 from likeme.world.arms import get_arm, with_arm
 from likeme.world.arms.ik import ArmIK
@@ -60,9 +61,10 @@ def check_domain(domain: DomainSpec) -> dict[str, float]:
         if action.skill not in skills.SKILLS:
             raise DomainError(f"{src}: actions.{name}.skill: the simulator has no skill "
                               f"{action.skill!r}; valid: {', '.join(skills.SKILLS)}")
+        known = skills.SKILL_PARAMS[action.skill]
         for p in action.params:
-            if p not in skills.PUSH_PARAMS or action.skill != "push":
-                valid = ", ".join(skills.PUSH_PARAMS) if action.skill == "push" else "(none)"
+            if p not in known:
+                valid = ", ".join(known) or "(none)"
                 raise DomainError(f"{src}: actions.{name}.params.{p}: unknown parameter of "
                                   f"skill {action.skill!r}; valid: {valid}")
             problem = skills.param_problem(p, action.params[p])
@@ -153,7 +155,24 @@ class Tabletop:
             raise UnknownNameError("object", name, list(self._kinds), where="act")
         if action not in self.domain.actions:
             raise UnknownNameError("action", action, self.domain.domain.actions, where="act")
-        spec = self.domain.actions[action]
+        return self._perform(name, self.domain.actions[action])
+
+    def act_with(self, name: str, action: str, params: Mapping[str, float]) -> Outcome:
+        """Perform the parameterised ``action`` (``[actions.NAME] ranges``: a place at
+        ``x, y``, a push along ``heading`` for ``distance``) with ``params``."""
+        if self.data is None:
+            raise WorldError("act_with: call reset() first")
+        if name not in self._kinds:
+            raise UnknownNameError("object", name, list(self._kinds), where="act_with")
+        return self._perform(name, with_params(self.domain.actions, action, params,
+                                               where="act_with"))
+
+    def position(self, name: str) -> tuple[float, float]:
+        """The true (x, y) of object ``name``'s centre of mass [m]."""
+        x, y = self.data.xipos[self.model.body(name).id][:2]
+        return float(x), float(y)
+
+    def _perform(self, name: str, spec: ActionSpec) -> Outcome:
         skill = skills.SKILLS[spec.skill]
         body = self.model.body(name).id
         drv = self._driver()
@@ -198,8 +217,7 @@ class Tabletop:
         if motion not in self.domain.motions:
             raise UnknownNameError("motion", motion, list(self.domain.motions),
                                    where="demonstrate")
-        how = human.LIFTED if self.domain.motions[motion].lifted else human.SLID
-        return human.demonstrate(self.model, self.data, body=name, motion=how,
+        return human.demonstrate(self.model, self.data, body=name, motion=motion,
                                  target=target, kinect=self._camera(), rng=self._render_rng,
                                  domain=self.domain)
 

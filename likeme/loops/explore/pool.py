@@ -24,9 +24,12 @@ from typing import Any
 
 from likeme.base.errors import LikemeError, WorldError
 from likeme.loops.explore.executor import IN_FLIGHT_PER_WORKER, job_name
-from likeme.robot.boundary import checked
+from likeme.robot.boundary import checked_if_robot
 
 __all__ = ["RobotPool"]
+
+#: How long a worker told to stop may take before it is killed [s].
+STOP_TIMEOUT_S = 5.0
 
 _ROBOT: Any = None
 #: Why this worker has no robot (its factory raised): every task it is given raises it.
@@ -46,7 +49,7 @@ def _init_worker(factory: Callable[[], Any]) -> None:
     signal.signal(signal.SIGINT, signal.SIG_IGN)  # the parent handles Ctrl-C
     threading.Thread(target=_exit_with_parent, daemon=True).start()
     try:  # a factory's error goes to the parent as one error, not a worker's traceback
-        _ROBOT = checked(factory())
+        _ROBOT = checked_if_robot(factory())
     except LikemeError as exc:
         _BUILD_ERROR = exc
 
@@ -81,7 +84,7 @@ class RobotPool:
             return
         if self.workers == 1:
             if self._robot is None:
-                self._robot = checked(self.factory())
+                self._robot = checked_if_robot(self.factory())
             for index, args in enumerate(jobs):
                 yield index, task(self._robot, *args)
             return
@@ -126,8 +129,26 @@ class RobotPool:
             close()
         self._robot = None
 
+    def stop_now(self) -> None:
+        """Stop the workers at once, whatever they are doing (Ctrl-C or an error: a robot
+        that hangs must not hold the run): terminated, then killed after STOP_TIMEOUT_S."""
+        executor, self._executor = self._executor, None
+        if executor is None:
+            return
+        workers = list((getattr(executor, "_processes", None) or {}).values())
+        for proc in workers:
+            proc.terminate()
+        executor.shutdown(wait=False, cancel_futures=True)
+        for proc in workers:
+            proc.join(STOP_TIMEOUT_S)
+            if proc.is_alive():
+                proc.kill()
+                proc.join(STOP_TIMEOUT_S)
+
     def __enter__(self) -> RobotPool:
         return self
 
     def __exit__(self, *exc: object) -> None:
+        if exc and exc[0] is not None:  # leaving on an exception (exc_type first)
+            self.stop_now()
         self.close()

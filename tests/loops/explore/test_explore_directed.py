@@ -10,7 +10,7 @@ import numpy as np
 import pytest
 
 from likeme.core import DataError, Domain, learn
-from likeme.core.uncertainty.choose import choose_trials
+from likeme.core.uncertainty.objectives import choose_trials
 from likeme.core.uncertainty.value import row_values
 from likeme.loops.explore.directed import Planner, check_belief, explore_directed
 from tests.one_decision import one_decision
@@ -48,6 +48,7 @@ def test_log_is_tagged_and_learnable(uninterrupted):
     assert learn(uninterrupted).counts.sum() == BUDGET
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("kept", [1, 3])  # killed mid-round, after a torn line
 def test_killed_after_any_line_resumes_to_the_same_log(uninterrupted, tmp_path, table, kept):
     log = tmp_path / "log.jsonl"
@@ -132,6 +133,7 @@ def test_demonstration_directed_tries_only_the_rows_that_decide_it():
         explore_directed(log="unused.jsonl", budget=6, focus=("lemon", "left", "moon"))
 
 
+@pytest.mark.slow
 def test_thompson_run_killed_mid_round_resumes_to_the_same_log(tmp_path, table):
     args = {**ARGS, "objective": "thompson"}
     full = tmp_path / "full.jsonl"
@@ -148,7 +150,7 @@ def test_the_aimed_belief_writes_off_rows_that_aim_where_the_object_already_is()
     # one aimed at the object's own state stayed), the aimed belief's stay pool says such
     # rows stay: they are worth no trial, where the elsewhere pool alone leaves them some
     from likeme.core.learning.aimed_prior import aimed_pseudocounts, aims
-    from likeme.core.uncertainty.choose import row_scores
+    from likeme.core.uncertainty.objectives import row_scores
     from likeme.loops.explore.directed import DEFAULT_PRIOR
 
     dom = Domain.default()
