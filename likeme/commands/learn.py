@@ -5,14 +5,10 @@ from __future__ import annotations
 import argparse
 from typing import Any
 
-<<<<<<< HEAD
 import numpy as np
 
-from likeme.core import DATASETS, Domain, learn
+from likeme.core import DATASETS, learn
 from likeme.core.learning.transitions import check_model_prior
-=======
-from likeme.core import DATASETS, check_prior, learn
->>>>>>> main
 
 __all__ = ["HELP", "add_arguments", "run"]
 
@@ -61,15 +57,10 @@ def _continuous(args: argparse.Namespace):
 
 
 def run(args: argparse.Namespace) -> int:
-<<<<<<< HEAD
     prior = check_model_prior(args.prior, flag="--prior")
-    domain = Domain.from_toml(args.domain) if args.domain else None
-=======
-    prior = check_prior(args.prior, flag="--prior")
     from likeme.spec import load_domain
 
     domain = load_domain(args.domain).domain if args.domain else None
->>>>>>> main
     model = learn(args.input, domain=domain, prior=prior)
     continuous = _continuous(args)
     if continuous is None:

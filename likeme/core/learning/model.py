@@ -163,13 +163,9 @@ def learn(source: str | Path, domain: Domain | str | Path | None = None,
     if domain is None and path.suffix.lower() == ".jsonl" and path.is_file():
         return _learn_log(path, prior)
     dom = _domain(domain)
-<<<<<<< HEAD
-    prior = check_model_prior(prior)
-=======
     if path.suffix.lower() == ".jsonl" and path.is_file():
         _same_names(path, dom)
-    prior = check_prior(prior)
->>>>>>> main
+    prior = check_model_prior(prior)
     if not path.exists() and str(source) in DATASETS:
         counts = read_counts(str(source), dom, text=dataset_text(str(source)))
         return Model.from_counts(counts, dom, prior)
@@ -182,9 +178,6 @@ def learn(source: str | Path, domain: Domain | str | Path | None = None,
     return Model.from_counts(read_counts(path, dom), dom, prior)
 
 
-<<<<<<< HEAD
-def _learn_log(path: Path, prior: float | str) -> Model:
-=======
 def _same_names(path: Path, domain: Domain) -> None:
     """DomainError naming the first kind, state or action in which ``domain`` differs from
     the one the log's header records (a log without one is not checked here)."""
@@ -204,8 +197,7 @@ def _same_names(path: Path, domain: Domain) -> None:
                                   "the log's kinds, states and actions, in its order")
 
 
-def _learn_log(path: Path, prior: float) -> Model:
->>>>>>> main
+def _learn_log(path: Path, prior: float | str) -> Model:
     """A log in the domain its header records (else the paper's); a name that domain
     lacks says which domain was used."""
     header = read_log_header(path)
