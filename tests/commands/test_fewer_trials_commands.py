@@ -27,7 +27,7 @@ def test_a_new_kind_is_explored_with_the_shared_belief_for_the_teacher(tmp_path)
     demos.write_text(json.dumps({"kind": "chicken", "initial": "left", "final": "right"})
                      + "\n\n" + json.dumps({"kind": "chicken", "initial": "left",
                                             "final": "right", "note": "ignored"}) + "\n")
-    new = likeme("explore", *ROBOT, "--kinds", "chicken", "--budget", "16", "--prior",
+    new = likeme("explore", *ROBOT, "--kinds", "chicken", "--budget", "16", "--belief",
                  "shared", "--teacher", demos, "--log", log, "--quiet")
     assert new.returncode == 0, new.stderr
     records = [json.loads(line) for line in log.read_text().splitlines()[1:]]
