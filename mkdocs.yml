@@ -90,6 +90,7 @@ nav:
       - Plans and costs: tutorials/plans.md
       - Tidying a table: tutorials/tidy.md
       - Knowing what it does not know: tutorials/uncertainty.md
+      - Fewer trials: tutorials/fewer-trials.md
       - Other tools' formats: tutorials/interop.md
       - Running on a Ray cluster: tutorials/cluster.md
   - Reference:

@@ -1,0 +1,169 @@
+"""Fewer trials: a new kind next to known ones (shared prior vs learned alone), exploring
+for a teacher's favourite goals (teacher-directed vs directed vs uniform), and the whole
+table (trials needed to reach uniform-360's decision accuracy), on the bank of simulator
+trials of the exploration study (benchmarks/exploration.py), replayed.
+
+    nice -n 10 .venv/bin/python benchmarks/fewer_trials.py --seeds 40 --first-seed 2000
+
+The bank: one or more exploration logs (--bank), each row's first --bank-per-row trials
+(explore them with `likeme explore --trials N --seed 1000`; the logs are cached under
+benchmarks/cache/). Prints the tables, the targets as measured (paired, seed by seed) and
+the calibration of the new kind's model on its held-out bank trials; writes the figure.
+"""
+
+from __future__ import annotations
+
+import argparse
+import time
+from pathlib import Path
+
+import numpy as np
+
+from likeme.core import Domain
+from likeme.core.learning.shared_prior import SHARED
+from likeme.experiments.exploration import bank_from_records, replay_order
+from likeme.experiments.fewer_trials import (
+    new_kind_panel,
+    panel_figure,
+    table_panel,
+    table_table,
+    teacher_panel,
+    teacher_table,
+    transfer_table,
+)
+from likeme.experiments.holdout import _holdout_seed
+from likeme.experiments.teacher_study import teacher_study
+from likeme.experiments.transfer import NEW_KIND_PER_ROW, transfer_counts, transfer_study
+from likeme.experiments.whole_table import UNIFORM, whole_table
+from likeme.loops.explore.log import read_log
+
+HERE = Path(__file__).resolve().parent
+CACHE = HERE / "cache"
+DEFAULT_BANK = [CACHE / name for name in ("exploration-bank.jsonl", "bank-lemon-left.jsonl",
+                                          "bank-lemon-right.jsonl", "bank-chicken.jsonl",
+                                          "bank-chicken-right.jsonl")]
+PAPER_PER_ROW = 10  # the paper's trials per (kind, state, action)
+NEW_KIND_TARGET = 3  # the issue's: a new kind with at most this many trials per row
+TABLE_TARGET = 120  # the issue's: uniform-360's accuracy with at most this many trials
+ECE_TARGET = 0.05
+
+
+def load_bank(paths: list[Path], per_row: int):
+    records, seen = [], set()
+    for path in paths:
+        if not path.exists():
+            continue
+        for r in read_log(path).records:
+            key = (r["kind"], r["state"], r["action"], int(r["trial"]))
+            if key not in seen and key[3] < per_row:
+                seen.add(key)
+                records.append(r)
+    return bank_from_records(records, Domain.default())
+
+
+def _new_kind(bank, seeds, others: int | None):
+    r = transfer_study(bank, per_row=NEW_KIND_PER_ROW, seeds=seeds, others=others)
+    print(f"\n(a) a new kind, the others at {others} trials per row "
+          f"(kinds left out in turn: {', '.join(r.kinds)}):\n")
+    print(transfer_table(r))
+    goal = r.mean("alone")[r.per_row.index(PAPER_PER_ROW)]
+    for name in ("shared", "shared, directed"):
+        reach = [n for n, a in zip(r.per_row, r.mean(name), strict=True) if a >= goal]
+        diff, se = r.paired((name, NEW_KIND_TARGET), ("alone", PAPER_PER_ROW))
+        met = bool(reach) and reach[0] <= NEW_KIND_TARGET
+        print(f"target: alone at {PAPER_PER_ROW} per row decides {goal:.3f} right; {name} "
+              f"first reaches it at {reach[0] if reach else None} per row; at "
+              f"{NEW_KIND_TARGET} - alone at {PAPER_PER_ROW} = {diff:+.3f} +- {se:.3f} "
+              f"(paired): {'MET' if met else 'NOT MET'}")
+    return r
+
+
+def _calibration(bank, seeds, others: int | None) -> None:
+    """The new kind's model at NEW_KIND_TARGET per row, on its held-out bank trials."""
+    from likeme.experiments.calibration import binned
+
+    print(f"\ncalibration of the new kind at {NEW_KIND_TARGET} per row (others at {others}), "
+          "held-out bank trials:")
+    d = bank.domain
+    for label, prior, n in (("shared", SHARED, NEW_KIND_TARGET), ("alone, prior 0", 0.0,
+                                                                  NEW_KIND_TARGET),
+                            ("alone, prior 0, 10 per row", 0.0, PAPER_PER_ROW)):
+        rows_all, cells_all = [], []
+        for k in sorted({k for k, _, _ in bank.outcomes}):
+            for seed in seeds:
+                order = replay_order(bank, seed)
+                counts = transfer_counts(bank, order, new=k, n=n, others=others)
+                rows, cells = [], []
+                _holdout_seed(bank, order, counts, 0.5, rows, cells, seed, prior)
+                rows_all += rows  # every kind's runs: the whole model's calibration
+                cells_all += [c for c in cells if c["kind"] == d.kinds[k]]
+        p, x, m = (np.array(v, float) for v in zip(*rows_all, strict=True))
+        ece = binned(p, x, m).ece
+        within = np.mean([abs(c["executed"] - c["predicted"]) <= 2 * c["se"]
+                          for c in cells_all])
+        print(f"  {label}: ECE {ece:.3f} ({'<=' if ece <= ECE_TARGET else '>'} "
+              f"{ECE_TARGET}); the new kind's goal-based cells within 2 s.e.: {within:.0%}")
+
+
+def _teacher(bank, seeds):
+    r = teacher_study(bank, seeds=seeds)
+    print(f"\n(b) a teacher's favourite goals ({r.per_demo} trials per demonstration):\n")
+    print(teacher_table(r))
+    return r
+
+
+def _table(bank, seeds):
+    c = whole_table(bank, seeds=seeds)
+    print("\n(c) the whole table:\n")
+    print(table_table(c))
+    goal = c.mean(UNIFORM)[-1]
+    paper = int(c.budgets[UNIFORM][-1])
+    for label in list(c.accuracy)[1:]:
+        reach = [int(b) for b, a in zip(c.budgets[label], c.mean(label), strict=True)
+                 if a >= goal]
+        at = TABLE_TARGET if TABLE_TARGET in c.budgets[label] else int(c.budgets[label][-1])
+        diff, se = c.paired((label, at), (UNIFORM, paper))
+        print(f"{label}: first reaches uniform-{paper}'s {goal:.3f} at "
+              f"{reach[0] if reach else None} trials; at {at} - uniform at {paper} = "
+              f"{diff:+.3f} +- {se:.3f} (paired): "
+              f"{'MET' if reach and reach[0] <= TABLE_TARGET else 'NOT MET'} "
+              f"(target <= {TABLE_TARGET})")
+    return c
+
+
+def main() -> None:
+    p = argparse.ArgumentParser(description=__doc__.split("\n")[0], allow_abbrev=False)
+    p.add_argument("--bank", type=Path, nargs="+", default=DEFAULT_BANK)
+    p.add_argument("--bank-per-row", type=int, default=40)
+    p.add_argument("--seeds", type=int, default=40)
+    p.add_argument("--first-seed", type=int, default=2000,
+                   help="seeds FIRST .. FIRST + SEEDS - 1 (choices were tuned on 0..19)")
+    p.add_argument("--others", default=str(PAPER_PER_ROW),
+                   help="trials per row of the kinds already known (default 10; 'all': the "
+                        "whole bank)")
+    p.add_argument("--figures", type=Path, default=HERE / "out",
+                   help="folder of the figures (fewer-trials-{new-kind,teacher,table}.png)")
+    p.add_argument("--only", choices=("new-kind", "teacher", "table"), default=None)
+    args = p.parse_args()
+    bank = load_bank(args.bank, args.bank_per_row)
+    args.others = None if args.others == "all" else int(args.others)
+    print(f"bank: {int(bank.counts.sum())} trials, {int(bank.rows.sum())} rows, "
+          f"{bank.per_row} per row")
+    seeds = tuple(range(args.first_seed, args.first_seed + args.seeds))
+    start = time.perf_counter()
+    parts = {"new-kind": (lambda: _new_kind(bank, seeds, args.others), new_kind_panel),
+             "teacher": (lambda: _teacher(bank, seeds), teacher_panel),
+             "table": (lambda: _table(bank, seeds), table_panel)}
+    for name, (run, panel) in parts.items():
+        if args.only not in (None, name):
+            continue
+        result = run()
+        path = panel_figure(panel, result, args.figures / f"fewer-trials-{name}.png")
+        print(f"wrote {path}")
+        if name == "new-kind":
+            _calibration(bank, seeds, args.others)
+    print(f"\n{len(seeds)} seeds ({seeds[0]}..{seeds[-1]}), {time.perf_counter() - start:.0f} s")
+
+
+if __name__ == "__main__":
+    main()
