@@ -61,7 +61,7 @@ def true_probabilities(spec: DomainSpec) -> np.ndarray:
                 row = probs[k, i, a]
                 act = spec.actions[action]
                 target = act.target
-                if not spec.regions[start].reachable:
+                if target is None or not spec.regions[start].reachable:
                     row[i] = 1.0
                 elif act.skill == "carry":
                     p = PUT_SUCCESS.get(kind, 0.8)
@@ -92,7 +92,8 @@ def _bodies(spec: DomainSpec, kind: str, xy: np.ndarray, z: float) -> list[Prism
     """The kind's geoms (cylinders and boxes of the domain file) as prisms at ``xy``,
     standing on height ``z`` [m]."""
     info = spec.kinds[kind]
-    rgb = tuple(int(round(255 * c)) for c in info.rgba[:3])
+    red, green, blue = (int(round(255 * c)) for c in info.rgba[:3])
+    rgb = (red, green, blue)
     prisms = []
     for g in info.geoms:
         cx, cy = float(xy[0]) + g.pos[0], float(xy[1]) + g.pos[1]
@@ -117,7 +118,7 @@ class LabRobot:
             DOMAIN_FILE if domain is None else domain)
         self.probabilities = (true_probabilities(self._spec) if probabilities is None
                               else np.asarray(probabilities, float))
-        self._camera = overhead_camera(table_radius=self._spec.table.radius)
+        self._camera = overhead_camera(table_radius=self._spec.geometry.radius)
         self._objects: dict[str, list[Any]] = {}   # name -> [kind, state, xy]
         self._rng = self._streams(0)
 
@@ -201,7 +202,7 @@ class LabRobot:
         return np.asarray(self._spec.regions[state].sample(self._rng["pose"]), float)
 
     def _at(self, kind: str, xy: np.ndarray, lift: float) -> list[Prism]:
-        on_table = bool(self._spec.table.contains(xy))
+        on_table = bool(self._spec.geometry.contains(xy))
         return _bodies(self._spec, kind, xy, lift if on_table else FLOOR_Z)
 
     def _prisms(self, skip: str | None = None) -> list[Prism]:
@@ -211,13 +212,13 @@ class LabRobot:
     def _hand(self, xy: np.ndarray, lift: float) -> list[Prism]:
         """The person's forearm, from beside the object to beyond the far edge (+x)."""
         x0 = float(xy[0]) + 0.07
-        x1 = float(self._spec.table.bounds()[1]) + 0.5
+        x1 = float(self._spec.geometry.bounds()[1]) + 0.5
         top = lift + 0.12
         return [Prism(((x0 + x1) / 2, float(xy[1])), top - 0.06, top, SKIN_RGB,
                       half=((x1 - x0) / 2, _ARM))]
 
     def _render(self, prisms: list[Prism]) -> Frame:
-        return render(self._camera, self._spec.table.contains, prisms,
+        return render(self._camera, self._spec.geometry.contains, prisms,
                       rng=self._rng["camera"])
 
 
