@@ -67,7 +67,7 @@ def parse_kind(where: v.Where, kind: str, raw: Any, folder: Path | None) -> Kind
             raise where.error(f"{key}.rgba", f"components must be in [0, 1], got {d['rgba']!r}")
         fields["rgba"] = (*rgba, 1.0) if len(rgba) == 3 else rgba
     if "friction" in d:
-        fields["friction"] = v.vector(where, f"{key}.friction", d["friction"], 3, positive=True)
+        fields["friction"] = v.triple(where, f"{key}.friction", d["friction"], positive=True)
     if "condim" in d:
         if isinstance(d["condim"], bool):
             raise where.error(f"{key}.condim", f"unknown condim {d['condim']!r}; valid: 1, 3, "
@@ -96,8 +96,8 @@ def _geoms(where: v.Where, key: str, raw: Any) -> tuple[Primitive, ...]:
         if not all(GEOM_SIZE_RANGE[0] <= x <= GEOM_SIZE_RANGE[1] for x in size):
             raise where.error(f"{k}.size", f"every size must be in {GEOM_SIZE_RANGE[0]:g}.."
                                            f"{GEOM_SIZE_RANGE[1]:g} m, got {g['size']!r}")
-        pos = v.vector(where, f"{k}.pos", g.get("pos", [0.0, 0.0, 0.0]), 3)
-        friction = (v.vector(where, f"{k}.friction", g["friction"], 3, positive=True)
+        pos = v.triple(where, f"{k}.pos", g.get("pos", [0.0, 0.0, 0.0]))
+        friction = (v.triple(where, f"{k}.friction", g["friction"], positive=True)
                     if "friction" in g else None)
         out.append(Primitive(t, size, pos, friction))
     return tuple(out)

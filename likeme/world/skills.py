@@ -34,8 +34,8 @@ import numpy as np
 from likeme.spec import ActionSpec, DomainSpec
 from likeme.world.motion import Driver, IKFailed
 
-__all__ = ["SKILLS", "state_of", "SIGMA_XY", "SIGMA_YAW", "SIGMA_TOP", "perceive",
-           "PUSH_PARAMS", "MAX_OVERSHOOT", "param_problem", "PLACE_AT", "PUSH_ALONG"]
+__all__ = ["SKILLS", "SKILL_PARAMS", "state_of", "SIGMA_XY", "SIGMA_YAW", "SIGMA_TOP",
+           "perceive", "PUSH_PARAMS", "MAX_OVERSHOOT", "param_problem", "PLACE_AT", "PUSH_ALONG"]
 
 SIGMA_XY = 0.010    # [m] perceived centroid noise, per axis
 SIGMA_YAW = 0.10    # [rad] perceived major-axis noise
@@ -246,3 +246,5 @@ def _push_to(drv: Driver, body: int, domain: DomainSpec, centre: np.ndarray,
 
 
 SKILLS = {"place": place, "push": push}
+#: The parameters each skill reads from its action's ``params``.
+SKILL_PARAMS: dict[str, tuple[str, ...]] = {"place": (), "push": PUSH_PARAMS}
