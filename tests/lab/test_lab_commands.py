@@ -18,10 +18,6 @@ pytestmark = pytest.mark.slow
 ROBOT = ("--robot", "examples.lab_robot:make")
 LAB = LabRobot().domain
 STATES, ACTIONS = LAB.domain.states, LAB.domain.actions
-NAMES_PENDING = pytest.mark.xfail(
-    strict=True, reason="reproduce, demo and export-lerobot still spell the paper's names "
-    "or read only the names-only domain format (issue 21 items 1-2, the names work)")
-
 
 #: Trials per kind, start state and action of the shared log: 2 x 4 x 10 x 4 = 320 trials.
 TRIALS = 4
@@ -136,17 +132,22 @@ def test_evaluate(lab):
     assert "cup" in json.dumps(out) and "box" in json.dumps(out)
 
 
-@NAMES_PENDING
 def test_reproduce_with_executions(lab):
     out = lab["dir"] / "report"
     done = likeme("reproduce", "--model", lab["model"], *ROBOT, "--executions", 1,
                   "--workers", 1, "--out", out, "--quiet")
     assert done.returncode == 0, done.stderr
     table = (out / "table1.md").read_text()
-    assert "cup" in table and "box" in table and "far_right" in table
+    rows = [line for line in table.splitlines() if line.startswith(("| Cup |", "| Box |"))]
+    assert len(rows) == 2 * 2, table          # cup and box under each of lift and slide
+    assert "**Lift Demonstration**" in table and "**Slide Demonstration**" in table
+    assert "run 1 times per demonstration on examples.lab_robot:make" in table
+    for row in rows:   # predicted / executed for each of the three approaches
+        cells = [c.strip() for c in row.strip("|").split("|")[1:]]
+        assert len(cells) == 3 and all(len(c.split(" / ")) == 2 for c in cells), row
+        assert all(0 <= float(x) <= 1 for c in cells for x in c.split(" / ")), row
 
 
-@NAMES_PENDING
 def test_demo(lab):
     out = lab["dir"] / "demo-out"
     done = likeme("demo", *ROBOT, "--trials", 1, "--executions", 1, "--workers", 1,
@@ -165,7 +166,6 @@ def test_export(lab, fmt):
         assert name in text
 
 
-@NAMES_PENDING
 def test_export_lerobot(lab):
     out = lab["dir"] / "lerobot"
     done = likeme("export-lerobot", lab["log"], "--domain", DOMAIN_FILE, "-o", out)
