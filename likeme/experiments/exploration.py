@@ -22,7 +22,7 @@ costs no simulation: a study of 20 seeds takes seconds once the bank exists.
 
 from __future__ import annotations
 
-from collections.abc import Sequence
+from collections.abc import Iterable, Sequence
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
@@ -34,7 +34,8 @@ from likeme.core.uncertainty.objectives import DEFAULT_OBJECTIVE, choose_trials
 from likeme.loops.explore.directed import DEFAULT_BATCH, DEFAULT_BELIEF, DEFAULT_PRIOR, Planner
 
 __all__ = ["REFERENCE_TIE", "Bank", "Judge", "StudyResult", "bank_from_records", "study",
-           "study_figure", "study_table", "replay_order", "uniform_counts", "directed_counts",
+           "study_figure", "study_table", "replay_order", "uniform_counts", "draw_replayed",
+           "directed_counts",
            "exploration_study"]
 
 #: Two successes closer than this count as equally good for the reference [probability]:
@@ -146,6 +147,21 @@ def uniform_counts(bank: Bank, order: dict, n: int) -> np.ndarray:
     return counts
 
 
+def draw_replayed(picks: Iterable[tuple[int, int, int]], *, counts: np.ndarray,
+                  used: np.ndarray, order: dict, per_row: int) -> int:
+    """Add each picked row's next replayed bank outcome to ``counts`` (in place, as
+    ``used`` counts what each row has drawn); a row picked twice in a batch whose bank
+    trials ran out is skipped. Returns how many trials were drawn."""
+    drawn = 0
+    for k, s, a in picks:
+        if used[k, s, a] >= per_row:  # chosen twice in a batch, none left
+            continue
+        counts[k, s, a, order[k, s, a][used[k, s, a]]] += 1
+        used[k, s, a] += 1
+        drawn += 1
+    return drawn
+
+
 def directed_counts(bank: Bank, order: dict, budgets: np.ndarray, planner: Planner) -> list:
     """Counts of a replayed directed exploration after each of ``budgets`` (ascending)."""
     counts = np.zeros_like(bank.counts)
@@ -156,16 +172,12 @@ def directed_counts(bank: Bank, order: dict, budgets: np.ndarray, planner: Plann
             rows = planner.rows & (used < bank.per_row)  # the bank's trials run out
             if not rows.any():
                 break
-            for k, s, a in choose_trials(counts, rows=rows, prior=planner.belief(counts),
-                                         targets=planner.targets, tau=planner.tau,
-                                         weights=planner.weights,
-                                         objective=planner.objective,
-                                         batch=int(min(planner.batch, budget - total))):
-                if used[k, s, a] >= bank.per_row:  # chosen twice in a batch, none left
-                    continue
-                counts[k, s, a, order[k, s, a][used[k, s, a]]] += 1
-                used[k, s, a] += 1
-                total += 1
+            picks = choose_trials(counts, rows=rows, prior=planner.belief(counts),
+                                  targets=planner.targets, tau=planner.tau,
+                                  weights=planner.weights, objective=planner.objective,
+                                  batch=int(min(planner.batch, budget - total)))
+            total += draw_replayed(picks, counts=counts, used=used, order=order,
+                                   per_row=bank.per_row)
         snapshots.append(counts.copy())
     return snapshots
 

@@ -22,7 +22,13 @@ import numpy as np
 
 from likeme.core.uncertainty.objectives import choose_trials
 from likeme.core.uncertainty.teacher import allowed_cells, teacher_weights
-from likeme.experiments.exploration import Bank, Judge, replay_order, uniform_counts
+from likeme.experiments.exploration import (
+    Bank,
+    Judge,
+    draw_replayed,
+    replay_order,
+    uniform_counts,
+)
 from likeme.loops.explore.directed import DEFAULT_BATCH, DEFAULT_BELIEF, Planner
 
 __all__ = ["FAVOURITES", "FAVOURITE_SHARE", "TEACHER_PER_ROW", "TeacherResult", "teacher",
@@ -93,15 +99,11 @@ def _replay(bank: Bank, order: dict, planner: Planner, budgets: np.ndarray, *,
             if not rows.any():
                 break
             size = int(min(planner.batch, budget - total, per_demo - total % per_demo))
-            for k, s, a in choose_trials(counts, rows=rows, prior=planner.belief(counts),
-                                         targets=planner.targets, tau=planner.tau,
-                                         weights=weights, objective=planner.objective,
-                                         batch=size):
-                if used[k, s, a] >= bank.per_row:
-                    continue
-                counts[k, s, a, order[k, s, a][used[k, s, a]]] += 1
-                used[k, s, a] += 1
-                total += 1
+            picks = choose_trials(counts, rows=rows, prior=planner.belief(counts),
+                                  targets=planner.targets, tau=planner.tau,
+                                  weights=weights, objective=planner.objective, batch=size)
+            total += draw_replayed(picks, counts=counts, used=used, order=order,
+                                   per_row=bank.per_row)
         snapshots.append(counts.copy())
     return snapshots
 
