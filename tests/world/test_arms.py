@@ -151,6 +151,34 @@ def test_cli_names_the_known_arms_and_the_missing_extra(tmp_path, capsys, monkey
     assert "\n" not in err and err.endswith("pip install 'likeme[arms]'")
 
 
+#: Carries the packaged arms cannot finish (a target beyond reach on the way, the object
+#: already in the hand): (arm, start, action, seed) from check_robot's sweep.
+FAILED_CARRIES = [("panda", "left", "place_right", 2), ("jaco", "left", "place_off_table", 2)]
+HOLD_RADIUS = 0.08  # [m] an object's centre this near the grip site is in the hand
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize(("name", "start", "action", "seed"), FAILED_CARRIES)
+def test_a_failed_carry_leaves_the_object_where_the_camera_sees_it(name, start, action,
+                                                                   seed):
+    """ik_failed while holding: the hand lets go where it is, so the object does not go
+    home in the hand, under the arm's links where the overhead camera cannot see it; the
+    camera reads the state the simulator says."""
+    from likeme.perception import Background
+    from likeme.robot.sweep import NOTHING, read_state
+
+    t = Tabletop(arm=name)
+    t.reset({"o": ("lemon", start)}, seed=seed)
+    empty = Background.from_frames([t.observe_background()])
+    out = t.act("o", action)
+    assert out.reason == "ik_failed"
+    grip = t.data.site_xpos[t.model.site(t.arm.prefix + t.arm.grip_site).id]
+    assert np.linalg.norm(t.data.xipos[t.model.body("o").id] - grip) > HOLD_RADIUS
+    seen = read_state(t, t.observe(), empty)
+    assert (t.domain.outside_state if seen is NOTHING else seen) == t.state("o")
+    t.close()
+
+
 @pytest.mark.slow
 def test_each_packaged_arm_passes_check_robot(table):
     """Checked like any robot: one action of each skill (check_robot's own checks)."""
