@@ -31,7 +31,7 @@ import numpy as np
 from likeme.base.errors import UnknownNameError
 from likeme.continuous import boxes as bx
 from likeme.continuous.boxes import sobol_unit
-from likeme.continuous.model import ActionModel
+from likeme.continuous.model import ActionModel, Prediction
 from likeme.continuous.raster import bin_masses, within
 from likeme.continuous.store import ContinuousModel
 
@@ -51,6 +51,9 @@ DEN_FLOOR = 1e-9
 TOP = 0.5
 #: The stated error of the posterior (total variation against brute force).
 STATED_TV = 0.04
+#: The Sobol seed of the points a likelihood term is integrated on (and the window's sd
+#: estimated on), shared so that terms over the same box share one prediction.
+INTEGRAND_SEED = 4
 
 
 @dataclass(frozen=True)
@@ -77,6 +80,23 @@ class GoalPosterior:
         return w @ self.points / w.sum()
 
 
+class _Samples:
+    """The box samples of one inference, each predicted once for every mode: the terms of
+    the mixture that integrate over the same box share its points (``INTEGRAND_SEED``)."""
+
+    def __init__(self, start: np.ndarray) -> None:
+        self.start = start
+        self.seen: dict[tuple, tuple[np.ndarray, float, Prediction]] = {}
+
+    def get(self, m: ActionModel, box: bx.Box, seed: int
+            ) -> tuple[np.ndarray, float, Prediction]:
+        key = (m.kind, m.action, seed, box[0].tobytes(), box[1].tobytes())
+        if key not in self.seen:
+            u, vol = bx.sample(box, seed)
+            self.seen[key] = (u, vol, m.predict(self.start, bx.theta(m, u), _modes(m)))
+        return self.seen[key]
+
+
 def _modes(m: ActionModel) -> list[int]:
     return [k for k, mode in enumerate(m.modes_.modes_) if mode in m.gps_]
 
@@ -88,7 +108,7 @@ def _lik(m: ActionModel, pred, k: int, end: np.ndarray) -> np.ndarray:
         2 * np.pi * np.sqrt(pred.var[:, k].prod(-1)))
 
 
-def _window_sd(actions, start, end, explain, tolerance) -> float:
+def _window_sd(actions, samples: _Samples, end, explain, tolerance) -> float:
     """The predictive sd [m] of the mode that explains x_f best, likelihood-weighted."""
     best, out = 0.0, tolerance
     for m in actions:
@@ -96,8 +116,7 @@ def _window_sd(actions, start, end, explain, tolerance) -> float:
             box = explain[(m.action, k)]
             if box is None:
                 continue
-            u, vol = bx.sample(box, 2)
-            pred = m.predict(start, bx.theta(m, u), [k])
+            _, vol, pred = samples.get(m, box, INTEGRAND_SEED)
             w = _lik(m, pred, k, end) * vol
             if w.sum() > best:
                 best, out = float(w.sum()), float(w @ bx.sd(pred)[:, k] / w.sum())
@@ -117,7 +136,8 @@ def infer_place(model: ContinuousModel, *, kind: str, start: np.ndarray, end: np
               for m in actions]
     explain = {(m.action, k): bx.refine(m, start, c, k, end, 0.0)
                for m, c in zip(actions, coarse, strict=True) for k in _modes(m)}
-    half = tolerance + WINDOW_SD * _window_sd(actions, start, end, explain, tolerance)
+    samples = _Samples(start)
+    half = tolerance + WINDOW_SD * _window_sd(actions, samples, end, explain, tolerance)
     reach = half + tolerance
     cell = 2 * reach / RASTER
     edges = [end[k] - reach + cell * np.arange(RASTER + 1) for k in range(2)]
@@ -139,8 +159,7 @@ def infer_place(model: ContinuousModel, *, kind: str, start: np.ndarray, end: np
                 box = bx.intersect(explain[(m.action, k)], rbox)
                 if box is None:
                     continue
-                u, vol = bx.sample(box, 4)
-                pred = m.predict(start, bx.theta(m, u), sorted({k, k2}))
+                u, vol, pred = samples.get(m, box, INTEGRAND_SEED)
                 num += bin_masses(pred, edges, _lik(m, pred, k, end) * vol / len(u), [k2])
     return _posterior(model, within(num, radius=tolerance, cell=cell),
                       within(den, radius=tolerance, cell=cell), edges, cell, end, half,

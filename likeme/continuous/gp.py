@@ -20,7 +20,7 @@ from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
-from scipy.linalg import cho_solve, solve_triangular
+from scipy.linalg import cho_solve
 
 __all__ = ["GP", "fit_gp", "linear_mean", "LENGTH_BOUNDS", "NOISE_BOUNDS", "MIN_FIT_POINTS"]
 
@@ -46,7 +46,9 @@ _JITTER = 1e-10   # [standardised variance] added to the diagonal before the Cho
 class GP:
     """A fitted GP: x_ (N, D) scaled inputs, y_ (N, P) targets; signal_, lengths_ (D,),
     noise_ (standardised units); beta_ (D + 1, P) the linear mean, y_std_ (P,) the
-    residuals' standardisation. ``beta_``, ``alpha_`` and ``chol_`` are derived."""
+    residuals' standardisation. ``beta_``, ``alpha_``, ``chol_`` and ``kinv_`` (the
+    inverse of the noisy kernel matrix, so a prediction's variance is one matrix product)
+    are derived."""
 
     x_: np.ndarray
     y_: np.ndarray
@@ -57,6 +59,7 @@ class GP:
     y_std_: np.ndarray
     chol_: np.ndarray
     alpha_: np.ndarray
+    kinv_: np.ndarray
 
     @classmethod
     def build(cls, *, x: np.ndarray, y: np.ndarray, signal: float, lengths: np.ndarray,
@@ -77,7 +80,8 @@ class GP:
         k[np.diag_indices_from(k)] += noise + _JITTER
         chol = np.linalg.cholesky(k)
         alpha = _solve(chol, resid / std)
-        return cls(x, y, float(signal), lengths, float(noise), beta, std, chol, alpha)
+        kinv = _solve(chol, np.eye(len(x)))
+        return cls(x, y, float(signal), lengths, float(noise), beta, std, chol, alpha, kinv)
 
     def predict(self, z: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """Predictive mean (M, P) and variance (M, P) of a new observation (noise
@@ -85,8 +89,8 @@ class GP:
         z = np.asarray(z, dtype=float)
         ks = _kernel(z, self.x_, self.signal_, self.lengths_)
         mean = ks @ self.alpha_
-        v = solve_triangular(self.chol_, ks.T, lower=True) if len(self.x_) else ks.T
-        var = np.maximum(self.signal_ - (v * v).sum(axis=0), 0.0) + self.noise_
+        quad = np.einsum("ij,ij->i", ks @ self.kinv_, ks)
+        var = np.maximum(self.signal_ - quad, 0.0) + self.noise_
         return (mean * self.y_std_ + _basis(z) @ self.beta_,
                 var[:, None] * self.y_std_[None, :] ** 2)
 
@@ -112,8 +116,15 @@ def linear_mean(x: np.ndarray, y: np.ndarray) -> np.ndarray:
 
 def _kernel(a: np.ndarray, b: np.ndarray, signal: float, lengths: np.ndarray) -> np.ndarray:
     sa, sb = a / lengths, b / lengths
-    d2 = (sa * sa).sum(1)[:, None] + (sb * sb).sum(1)[None, :] - 2.0 * sa @ sb.T
-    return signal * np.exp(-0.5 * np.maximum(d2, 0.0))
+    d2 = sa @ sb.T
+    d2 *= -2.0
+    d2 += (sa * sa).sum(1)[:, None]
+    d2 += (sb * sb).sum(1)[None, :]
+    np.maximum(d2, 0.0, out=d2)
+    d2 *= -0.5
+    np.exp(d2, out=d2)
+    d2 *= signal
+    return d2
 
 
 def _solve(chol: np.ndarray, y: np.ndarray) -> np.ndarray:

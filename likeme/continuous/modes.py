@@ -45,15 +45,24 @@ class ModeModel:
         z = np.asarray(z, dtype=float)
         if not np.isfinite(self.bandwidth_):
             return np.ones((len(z), len(self.x_)))
-        d2 = (z * z).sum(1)[:, None] + (self.x_ * self.x_).sum(1)[None, :] - 2 * z @ self.x_.T
-        return np.exp(-0.5 * np.maximum(d2, 0.0) / self.bandwidth_ ** 2)
+        d2 = z @ self.x_.T
+        d2 *= -2.0
+        d2 += (z * z).sum(1)[:, None]
+        d2 += (self.x_ * self.x_).sum(1)[None, :]
+        np.maximum(d2, 0.0, out=d2)
+        d2 *= -0.5 / self.bandwidth_ ** 2
+        return np.exp(d2, out=d2)
 
     def predict(self, z: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """(Q, M) mode probabilities and (Q,) effective trial counts at z (Q, D)."""
-        w = self.weights(z)
         onehot = np.eye(len(self.modes_))[self.labels_]
-        n = w.sum(axis=1)
-        p = (w @ onehot + PSEUDO / len(self.modes_)) / (n + PSEUDO)[:, None]
+        if not np.isfinite(self.bandwidth_):      # the plain counts, the same everywhere
+            n = np.full(len(z), float(len(self.x_)))
+            counts = np.broadcast_to(onehot.sum(axis=0), (len(z), len(self.modes_)))
+        else:
+            w = self.weights(z)
+            n, counts = w.sum(axis=1), w @ onehot
+        p = (counts + PSEUDO / len(self.modes_)) / (n + PSEUDO)[:, None]
         return p, n
 
     def to_dict(self) -> dict[str, Any]:

@@ -201,7 +201,7 @@ class ScriptedRobot:
         frames = demonstration(self._camera, self._shapes(),
                                mover=list(self._objects).index(name),
                                target=(float(goal[0]), float(goal[1])),
-                               motion="place" if motions[motion].lifted else "push",
+                               lifted=bool(motions[motion].lifted),
                                rng=self._rngs["render"], lift=_LIFT, floor_z=_FLOOR_Z,
                                noise_mm=_NOISE_MM)
         self._objects[name][1:] = [self._spec.state_of(goal), goal]
