@@ -28,7 +28,7 @@ COMMANDS: tuple[str, ...] = (
 
 
 def _available(names: Sequence[str] = COMMANDS) -> dict[str, object]:
-    mods = {}
+    mods: dict[str, object] = {}
     for name in names:
         module = f"likeme.commands.{name.replace('-', '_')}"
         try:

@@ -29,7 +29,7 @@ def imitate_scene(model: Model, robot: Any, scene_path: str, *, raw_rules: Any,
     if looks is not None:
         looks.check_kinds(model.domain.kinds, where=str(appearance))
     missing = [o.kind for o in scene.objects if looks is not None and o.kind not in looks.kinds]
-    if missing:
+    if missing and looks is not None:
         raise DataError(f"{appearance}: no appearance of kind {missing[0]!r} (the file has "
                         f"{', '.join(looks.kinds)}); fit it in the robot's domain")
     rules = RuleSet.from_dict(model.domain, raw_rules, where="--domain")

@@ -65,7 +65,7 @@ def short_labels(domain: Domain) -> dict[str, str]:
     return out if len(set(out.values())) == len(out) else {a: a for a in domain.actions}
 
 
-def save_figure(fig: Figure, path: Path) -> Path:
+def save_figure(fig: Figure, path: str | Path) -> Path:
     """Write ``fig`` as a PNG through the one atomic writer, and close it."""
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)

@@ -21,5 +21,5 @@ class FrameList(Recording):
                          [float(f.time) for f in frames])
         self._frames = list(frames)
 
-    def __getitem__(self, i):  # type: ignore[override]
+    def __getitem__(self, i):
         return self._frames[i]  # an index or a slice

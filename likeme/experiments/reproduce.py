@@ -183,7 +183,8 @@ def reproduce(*, out: str | Path, model: Model | str | Path | None = None,
             out, bank.records, model.domain, seeds=study_seeds, tau=tau,
             robot="simulator" if ran.simulated else ran.robot)
         extra.append(section)
-    notes, per_kind = [], None
+    notes: list[str] = []
+    per_kind: dict[str, int] | None = None
     if explored is not None:
         per_kind = {}
         for record in explored.records:

@@ -13,7 +13,7 @@ from collections.abc import Iterator
 from contextlib import contextmanager
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Any
+from typing import Any, Literal
 
 import numpy as np
 
@@ -119,7 +119,7 @@ def _pixels(msg: Any, dtype: np.dtype, channels: int, where: str) -> np.ndarray:
         raise BagError(f"{where}: image data too short ({data.size} bytes for {w}x{h}, "
                        f"step {step})")
     rows = data[: step * h].reshape(h, step)[:, :row]
-    order = ">" if msg.is_bigendian else "<"
+    order: Literal[">", "<"] = ">" if msg.is_bigendian else "<"
     img = np.ascontiguousarray(rows).view(dtype.newbyteorder(order))
     return img.reshape(h, w, channels) if channels > 1 else img.reshape(h, w)
 

@@ -61,7 +61,7 @@ class Background:
 
     @property
     def shape(self) -> tuple[int, int]:
-        return self.depth_mm.shape  # type: ignore[return-value]
+        return self.depth_mm.shape[0], self.depth_mm.shape[1]
 
     def threshold(self, step: int = 1) -> np.ndarray:
         """(H/step, W/step) uint16: a reading d is foreground iff 0 < d < threshold."""

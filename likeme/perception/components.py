@@ -50,9 +50,9 @@ def _boxes_each(contours, top: np.ndarray, shape: tuple[int, int], min_area: flo
     for k in np.flatnonzero(top).tolist():
         if len(contours[k]) == 1 and min_area > 1:
             continue   # one point: one pixel (a floor speck), 1 x 1
-        x, y, bw, bh = box = cv2.boundingRect(contours[k])
+        x, y, bw, bh = cv2.boundingRect(contours[k])
         if x > 0 and y > 0 and x + bw < w and y + bh < h and bw * bh >= min_area:
-            out.append((k, box))
+            out.append((k, (x, y, bw, bh)))
     return out
 
 

@@ -58,7 +58,7 @@ class Recording(Sequence[Frame]):
     def __len__(self) -> int:
         return len(self.paths)
 
-    def __getitem__(self, i):  # type: ignore[override]
+    def __getitem__(self, i):
         if isinstance(i, slice):
             return [self[j] for j in range(*i.indices(len(self)))]
         color, depth = self.paths[i]

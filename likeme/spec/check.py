@@ -70,7 +70,7 @@ def check_regions(where: Where, states: Sequence[str], regions: Sequence[Region]
             xy = region.sample(rng)
         except DomainError as exc:
             raise where.error(f"regions.{state}.spawn", str(exc)) from None
-        got = int(np.argmax([r.contains(xy) for r in regions]))
+        got = int(np.argmax([bool(r.contains(xy)) for r in regions]))
         if got != i:
             raise where.error(f"regions.{state}.spawn", f"holds ({xy[0]:.3f}, {xy[1]:.3f}), "
                               f"which is in regions.{states[got]}")

@@ -105,7 +105,8 @@ class KindSpec:
             return (0.0, 0.0, 0.0)
         lo = np.min([np.subtract(g.pos, g.half_extent) for g in self.geoms], axis=0)
         hi = np.max([np.add(g.pos, g.half_extent) for g in self.geoms], axis=0)
-        return tuple(float(v) for v in 0.5 * (hi - lo))
+        x, y, z = (float(v) for v in 0.5 * (hi - lo))
+        return x, y, z
 
     def to_dict(self) -> dict:
         d = {"mass": self.mass, "rgba": list(self.rgba), "friction": list(self.friction),

@@ -215,8 +215,8 @@ def _paper_states() -> tuple[str, ...]:
 
 def _motions(w: v.Where, raw: Any, actions: Mapping[str, ActionSpec]) -> dict[str, MotionSpec]:
     if raw is None:   # one motion per skill; the first lifted, the others slid
-        skills = dict.fromkeys(a.skill for a in actions.values() if a.skill is not None)
-        return {s: MotionSpec(lifted=j == 0, skill=s) for j, s in enumerate(skills)}
+        firsts = dict.fromkeys(a.skill for a in actions.values() if a.skill is not None)
+        return {s: MotionSpec(lifted=j == 0, skill=s) for j, s in enumerate(firsts)}
     out = {}
     skills = tuple(dict.fromkeys(a.skill for a in actions.values() if a.skill is not None))
     for m, spec in v.table(w, "motions", raw).items():

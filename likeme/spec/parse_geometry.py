@@ -31,7 +31,9 @@ def parse_table(where: v.Where, raw: Any) -> Table:
     d = v.table(where, "table", raw)
     shape = v.name(where, "table.shape", d.get("shape"), _TABLE_SHAPES, "table shape")
     v.keys(where, "table", d, ("shape", *_SHAPE_KEYS[shape]), _REQUIRED[shape])
-    return Table(_shape(where, "table", shape, d))
+    outline = _shape(where, "table", shape, d)
+    assert isinstance(outline, Disc | Rectangle | Polygon)   # _TABLE_SHAPES
+    return Table(outline)
 
 
 def parse_region(where: v.Where, state: str, raw: Any, table: Table) -> Region:
@@ -39,7 +41,7 @@ def parse_region(where: v.Where, state: str, raw: Any, table: Table) -> Region:
     d = v.table(where, key, raw)
     shape_name = v.name(where, f"{key}.shape", d.get("shape"), SHAPES, "region shape")
     if shape_name == "disc":  # a disc's own centre is its 'centre'; where objects go too
-        allowed = (*_REGION_KEYS, "radius")
+        allowed: tuple[str, ...] = (*_REGION_KEYS, "radius")
     else:
         allowed = (*_REGION_KEYS, *_SHAPE_KEYS[shape_name])
     v.keys(where, key, d, allowed, ("shape", *_REQUIRED[shape_name]))

@@ -4,9 +4,11 @@ from __future__ import annotations
 
 import math
 from collections.abc import Iterable, Mapping
-from typing import Any
+from typing import Any, TypeVar
 
 from likeme.base.errors import DomainError
+
+T = TypeVar("T")
 
 __all__ = ["Where", "table", "keys", "number", "vector", "point", "triple", "interval", "span",
            "flag", "name", "text"]
@@ -101,9 +103,9 @@ def text(where: Where, key: str, value: Any) -> str:
     return value
 
 
-def name(where: Where, key: str, value: Any, valid: Iterable[str], what: str) -> str:
-    valid = tuple(valid)
-    if value not in valid:
+def name(where: Where, key: str, value: Any, valid: Iterable[T], what: str) -> T:
+    choices = tuple(valid)
+    if value not in choices:
         raise where.error(key, f"unknown {what} {value!r}; valid: "
-                                f"{', '.join(map(str, valid)) or '(none)'}")
+                                f"{', '.join(map(str, choices)) or '(none)'}")
     return value
