@@ -121,8 +121,9 @@ def watch_scene(recording: Recording, *, appearance: AppearanceModel | None = No
         starts.append(x)
         objects.append(SeenObject(name=f"o{t.id}", track=t, guess=guess,
                                   moved_at=_moved_at(t, move_threshold)))
-    if appearance is not None and all(x is not None for x in starts):
-        finals = _reidentify(recording, seen, starts, appearance, background, domain)
+    known = [x for x in starts if x is not None]
+    if appearance is not None and len(known) == len(starts):
+        finals = _reidentify(recording, seen, known, appearance, background, domain)
         objects = [_with_end(o, f, c, move_threshold)
                    for o, (f, c) in zip(objects, finals, strict=True)]
     return SceneWatch(objects=tuple(objects), watch=seen)

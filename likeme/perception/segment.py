@@ -189,7 +189,7 @@ def segment(frame: Frame, *, camera: Camera, background: Background, skin: SkinM
     hand, entry, box = find_hands(skin_mask, fg, geo.outside)
     objects = fg
     hand_points, tip, has_hand = _hand(hand, reading, depth, geo, entry, keep, box)
-    if has_hand:
+    if has_hand and box is not None:   # a hand has its box
         objects = _without_hand(fg, hand, box)
     min_area = min_area_frac * geo.table_area_px / (step * step)
     blobs = _blobs(objects, raw, depth, geo, min_area,

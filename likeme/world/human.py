@@ -115,7 +115,7 @@ def _goal_xy(model: mujoco.MjModel, data: mujoco.MjData, bid: int, target: str,
         path_end = goal
         if outside and not lifted:   # the object falls at the edge
             line = (goal - start) / max(np.linalg.norm(goal - start), 1e-9)
-            path_end = start + line * (_to_edge(domain.table, start, line) + 0.05)
+            path_end = start + line * (_to_edge(domain.geometry, start, line) + 0.05)
         gap = min((_distance_to_segment(p, start, path_end) - need for p, need in obstacles),
                   default=np.inf)
         if gap >= 0.0:

@@ -75,6 +75,7 @@ def _mesh_name(kind_name: str) -> str:
 
 
 def _fragment(kind: KindSpec) -> str:
+    assert kind.mjcf is not None   # a kind of neither geoms nor a mesh is a fragment's
     path = Path(kind.mjcf)
     try:
         if path.stat().st_size > MAX_FRAGMENT_BYTES:
@@ -102,7 +103,8 @@ def probe(kind_name: str, kind: KindSpec, *, where: str) -> float:
     body = model.body("probe").id
     data.qpos[:3] = 0.0
     mujoco.mj_forward(model, data)
-    lowest = min(_lowest(model, data, g) for g in np.flatnonzero(model.geom_bodyid == body))
+    geoms = np.flatnonzero(model.geom_bodyid == body).tolist()
+    lowest = min(_lowest(model, data, g) for g in geoms)
     return float(-lowest)
 
 

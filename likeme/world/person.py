@@ -98,8 +98,12 @@ class Person:
 def random_person(rng: np.random.Generator) -> Person:
     """A person drawn from ``rng``: grasp, push style, side, skin tone and sleeve."""
     tone = rng.uniform()
-    skin = tuple(float(a + (b - a) * tone) for a, b in zip(SKIN_DARK, SKIN_LIGHT, strict=True))
-    sleeve = None if rng.uniform() < 0.4 else tuple(float(v) for v in rng.uniform(0, 1, 3))
+    sr, sg, sb = (float(a + (b - a) * tone) for a, b in zip(SKIN_DARK, SKIN_LIGHT, strict=True))
+    skin = (sr, sg, sb)
+    sleeve: tuple[float, float, float] | None = None
+    if rng.uniform() >= 0.4:
+        r, g, b = (float(v) for v in rng.uniform(0, 1, 3))
+        sleeve = (r, g, b)
     return Person(grasp=GRASPS[rng.integers(len(GRASPS))],
                   push=PUSHES[rng.integers(len(PUSHES))],
                   side=float(rng.uniform(-np.pi, np.pi)), skin=skin, sleeve=sleeve)
