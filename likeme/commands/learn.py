@@ -3,8 +3,12 @@
 from __future__ import annotations
 
 import argparse
+from typing import Any
 
-from likeme.core import DATASETS, check_prior, learn
+import numpy as np
+
+from likeme.core import DATASETS, learn
+from likeme.core.learning.transitions import check_model_prior
 
 __all__ = ["HELP", "add_arguments", "run"]
 
@@ -21,7 +25,9 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
                              "be the log's (default: the log's own domain, else the paper's)")
     parser.add_argument("--prior", metavar="P", default="0",
                         help="Dirichlet pseudo-count per next state (default 0 = maximum "
-                             "likelihood, as in the paper)")
+                             "likelihood, as in the paper), 'aimed', or 'shared': each kind's "
+                             "rows drawn from a Dirichlet fitted to the other kinds' counts "
+                             "(recorded in the model file)")
     parser.add_argument("-o", "--output", metavar="MODEL", required=True,
                         help="model file to write (atomically)")
 
@@ -51,7 +57,7 @@ def _continuous(args: argparse.Namespace):
 
 
 def run(args: argparse.Namespace) -> int:
-    prior = check_prior(args.prior, flag="--prior")
+    prior = check_model_prior(args.prior, flag="--prior")
     from likeme.spec import load_domain
 
     domain = load_domain(args.domain).domain if args.domain else None
@@ -67,7 +73,7 @@ def run(args: argparse.Namespace) -> int:
     n_unexplored = int((~explored).sum())
     n = int(model.counts.sum())
     print(f"learned from {args.input}: {n} trial{'s' if n != 1 else ''}, {len(d.kinds)} kinds, "
-          f"{len(d.states)} states, {len(d.actions)} actions, prior {prior:g}")
+          f"{len(d.states)} states, {len(d.actions)} actions, prior {_prior_text(model)}")
     if n_unexplored:
         print(f"unexplored (kind, state, action): {n_unexplored} of {explored.size}")
     if continuous is not None:
@@ -76,3 +82,13 @@ def run(args: argparse.Namespace) -> int:
               "(kind, parameterised action) Gaussian-process self-models")
     print(f"wrote {args.output}")
     return 0
+
+
+def _prior_text(model: Any) -> str:
+    """The prior as the summary line prints it (the shared prior with its strengths)."""
+    tm = model.transitions
+    if tm.shared_ is None or np.isnan(tm.shared_.strength_).all():
+        return str(tm.prior) if isinstance(tm.prior, str) else f"{tm.prior:g}"
+    pairs = zip(model.domain.actions, tm.shared_.strength_, strict=True)
+    lam = ", ".join(f"{a} {v:.3g}" for a, v in pairs if not np.isnan(v))
+    return f"shared (strength in pseudo-trials: {lam})"

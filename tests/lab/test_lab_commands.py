@@ -18,6 +18,7 @@ pytestmark = pytest.mark.slow
 ROBOT = ("--robot", "examples.lab_robot:make")
 LAB = LabRobot().domain
 STATES, ACTIONS = LAB.domain.states, LAB.domain.actions
+
 #: Trials per kind, start state and action of the shared log: 2 x 4 x 10 x 4 = 320 trials.
 TRIALS = 4
 
@@ -137,7 +138,14 @@ def test_reproduce_with_executions(lab):
                   "--workers", 1, "--out", out, "--quiet")
     assert done.returncode == 0, done.stderr
     table = (out / "table1.md").read_text()
-    assert "cup" in table and "box" in table and "far_right" in table
+    rows = [line for line in table.splitlines() if line.startswith(("| Cup |", "| Box |"))]
+    assert len(rows) == 2 * 2, table          # cup and box under each of lift and slide
+    assert "**Lift Demonstration**" in table and "**Slide Demonstration**" in table
+    assert "run 1 times per demonstration on examples.lab_robot:make" in table
+    for row in rows:   # predicted / executed for each of the three approaches
+        cells = [c.strip() for c in row.strip("|").split("|")[1:]]
+        assert len(cells) == 3 and all(len(c.split(" / ")) == 2 for c in cells), row
+        assert all(0 <= float(x) <= 1 for c in cells for x in c.split(" / ")), row
 
 
 def test_demo(lab):
