@@ -12,6 +12,7 @@ from likeme.commands.robot_options import add_robot_options, robot_factory
 
 if TYPE_CHECKING:
     from likeme.loops.explore import ExploreResult
+    from likeme.loops.explore.directed import DirectedResult
 
 HELP = "let the robot try its actions and log what it sees happen (resumable)"
 
@@ -104,15 +105,16 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     add_robot_options(parser)
 
 
-def summary(result: ExploreResult) -> list[str]:
+def summary(result: ExploreResult | DirectedResult) -> list[str]:
     """The lines a user reads after an exploration."""
     from likeme.base.appendlog import torn_path
 
     lines = [f"explored {len(result.records)} trials: {result.ran} run now, {result.reused} "
              f"reused from {result.log}"]
-    plan = getattr(result, "plan", None)
-    if plan is not None:
-        lines[0] += f" (directed, {plan}, budget {result.budget}, {result.rounds} rounds)"
+    from likeme.loops.explore.directed import DirectedResult  # noqa: PLC0415 (loaded by now)
+
+    if isinstance(result, DirectedResult):
+        lines[0] += f" (directed, {result.plan}, budget {result.budget}, {result.rounds} rounds)"
     if result.torn_line:
         lines.append(f"  line {result.torn_line} of the log was torn (an interrupted run): "
                      f"cut off, kept in {torn_path(result.log)} and redone when asked for")

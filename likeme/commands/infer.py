@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import argparse
 import json
+from collections.abc import Mapping
 from typing import Any
 
 from likeme.commands import belief
@@ -160,7 +161,8 @@ def run(args: argparse.Namespace) -> int:
         return infer_place.run(args)
     prior, confidence = belief.check(args)
     model = belief.with_prior(load_model(args.model), prior)
-    file_costs, file_horizon, file_rules = {}, None, None
+    file_costs: Mapping[str, Any] = {}
+    file_horizon, file_rules = None, None
     if args.domain is not None:
         from likeme.spec import load_domain  # noqa: PLC0415 (only with --domain)
 

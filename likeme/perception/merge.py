@@ -78,7 +78,7 @@ def split_merged(blobs: Sequence[Blob], priors: Sequence[tuple[float, float] | P
     """The blobs, with every merged blob split into one blob per object it holds (module
     docstring). colors(blob): the (N, 3) uint8 RGB of its pixels (for priors whose colour
     is known); step: the grid step of the blobs (for areas)."""
-    known = [p if isinstance(p, Prior) else Prior(xy=tuple(p)) for p in priors]
+    known = [p if isinstance(p, Prior) else Prior(xy=(p[0], p[1])) for p in priors]
     if len(known) < 2 or not blobs:
         return list(blobs)
     seeds = np.array([p.xy for p in known], dtype=np.float64).reshape(-1, 2)
@@ -123,7 +123,7 @@ def _enough_near(blobs: Sequence[Blob], seeds: np.ndarray, reach: float) -> bool
     starts = np.cumsum([0] + [len(s) for s in sample[:-1]])
     every = np.concatenate(sample).astype(np.float64)
     near = np.minimum.reduceat(_distances(every, seeds), starts, axis=0)
-    return np.count_nonzero(near.min(axis=1) < reach) >= len(seeds)
+    return bool(np.count_nonzero(near.min(axis=1) < reach) >= len(seeds))
 
 
 def _split(xy: np.ndarray, blob: Blob, priors: list[Prior],
@@ -194,6 +194,7 @@ def split_touching(blob: Blob, colors: np.ndarray | None = None, *, cell: float 
     top = np.full((h, w), -np.inf)
     np.maximum.at(top, (ij[:, 0], ij[:, 1]), z)
     seeds = _peaks(top, valley, lo, cell)
+    parts: np.ndarray | None
     if len(seeds) >= 2:
         parts = _kmeans(xy, seeds, iterations)
     elif colors is not None:
