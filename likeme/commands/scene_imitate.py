@@ -13,11 +13,12 @@ from likeme.core import Costs, Model
 from likeme.core.tidying.rules import RuleSet
 from likeme.core.tidying.scene import MAX_SCENE_BYTES, Scene
 from likeme.loops.tidy_loop import TidyEpisode, tidy_scene
+from likeme.robot import Robot
 
 __all__ = ["imitate_scene", "episode_lines", "print_episode"]
 
 
-def imitate_scene(model: Model, robot: Any, scene_path: str, *, raw_rules: Any,
+def imitate_scene(model: Model, robot: Robot, scene_path: str, *, raw_rules: Any,
                   costs: Costs, seed: int, rule: str | None,
                   appearance: str | None = None) -> TidyEpisode:
     """The tidy episode on ``robot``; ``rule``: the person's answer when asked (None: the

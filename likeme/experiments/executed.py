@@ -38,7 +38,7 @@ from likeme.experiments.cache import RunCache
 from likeme.loops.explore import Executor, domain_of, make_executor, progress_bar
 from likeme.loops.imitate import APPROACHES, Deed, Done, Seen, choose, look, perform, score
 from likeme.loops.seen import watch_demonstration
-from likeme.robot import check_model_domain
+from likeme.robot import Robot, check_model_domain
 
 __all__ = ["DemoRun", "ExecutedTable", "executed_table"]
 
@@ -84,11 +84,11 @@ def _watch_task(robot: Any, kind: str, initial: str, final: str, motion: str,
                                seed=seed, strip=strip).__dict__.copy()
 
 
-def _look_task(robot: Any, kind: str, start: str, seed: int) -> str:
+def _look_task(robot: Robot, kind: str, start: str, seed: int) -> str:
     return look(robot, kind=kind, start=start, seed=seed)
 
 
-def _do_task(robot: Any, kind: str, start: str, deed: list, seed: int) -> dict[str, Any]:
+def _do_task(robot: Robot, kind: str, start: str, deed: list, seed: int) -> dict[str, Any]:
     return perform(robot, kind=kind, start=start, deed=Deed(*deed), seed=seed).__dict__.copy()
 
 

@@ -52,7 +52,7 @@ from likeme.loops.table_view import TableView, has_camera
 from likeme.loops.tidy_loop import finish, first_look, rule_targets, undoing
 from likeme.perception.appearance import AppearanceModel
 from likeme.perception.scene_watch import SceneWatch, join_demonstrations, watch_scene
-from likeme.robot import true_state
+from likeme.robot import Robot, true_state
 
 __all__ = ["TidyCase", "TidyRun", "TIDY_APPROACHES", "tidy_cases", "run_case"]
 
@@ -182,7 +182,7 @@ def _row(obj: Any, kind: str | None, looks: bool) -> tuple[str, str, str, str]:
     return (k or "", obj.track.initial, obj.end, obj.motion)
 
 
-def _truth(robot: Any, names: Sequence[str]) -> dict[str, str]:
+def _truth(robot: Robot, names: Sequence[str]) -> dict[str, str]:
     out = {}
     for name in names:
         s = true_state(robot, name)
@@ -212,7 +212,7 @@ def _goal_targets(model: Model, scene: Scene, costs: Costs) -> dict[str, str]:
     return {o.name: by_kind[o.kind] for o in scene.objects if o.kind in by_kind}
 
 
-def _repeat(robot: Any, model: Model, scene: Scene, motions: Mapping[str, str]) -> int:
+def _repeat(robot: Robot, model: Model, scene: Scene, motions: Mapping[str, str]) -> int:
     """Repeat the demonstrated moves only: every untouched object of a demonstrated kind
     gets the motion seen, toward the final state seen. Returns the actions run."""
     d = model.domain
@@ -228,7 +228,7 @@ def _repeat(robot: Any, model: Model, scene: Scene, motions: Mapping[str, str]) 
     return n
 
 
-def run_case(model: Model, robot: Any, rules: RuleSet, case: TidyCase, *,
+def run_case(model: Model, robot: Robot, rules: RuleSet, case: TidyCase, *,
              approach: str = "rules", costs: Costs | None = None,
              motion: str | None = None, appearance: AppearanceModel | None = None) -> TidyRun:
     """Run ``approach`` (one of TIDY_APPROACHES) on ``case`` with ``robot`` (a Robot,
@@ -254,7 +254,8 @@ def run_case(model: Model, robot: Any, rules: RuleSet, case: TidyCase, *,
         if approach == "rules":
             post = rule_posterior(rules, scene, outcome=outcome_given_target(
                 model.transitions, horizon=costs.horizon))
-            rule = post.rule if post.decisive else case.rule  # asked: the person says
+            # asked: the person says (a decisive posterior has a rule: p > 0)
+            rule = post.rule if post.decisive and post.rule is not None else case.rule
             targets = rule_targets(rules, rule, kinds)
             asks = not post.decisive or bool(undoing(scene, targets))  # never undo unasked
             rule, helps = (case.rule if asks else rule), helps + asks
