@@ -67,6 +67,7 @@ def run(args: argparse.Namespace) -> int:
     print(f"{rec.folder}: {result.frames_used} frames used, {result.frames_skipped} skipped, "
           f"{len(result.objects)} object(s)")
     for n, m in enumerate(scene.moves, start=1):
+        assert m.moved_at is not None   # a move has the frame it began (SceneWatch.moves)
         print(f"  move {n} (from frame {rec.name(m.moved_at)}): {m.name} "
               f"{_kind(m)} {m.track.initial} -> {m.end} ({m.motion})")
     for s, o in zip(scene.objects, result.objects, strict=True):

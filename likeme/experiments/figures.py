@@ -124,7 +124,9 @@ def fig6(model: Model, path: str | Path, *, tau: float = 0.5,
     demos = demonstrations(dom)
     goal_of = {target: goal for goal, target in dom.goals.items()}
     fig = new_figure(figsize=(2.4 * len(demos) + 1, 2.0 * (2 * len(kinds) + 1) + 1))
-    sub_a, sub_b, sub_c = fig.subfigures(3, 1, height_ratios=[len(kinds), len(kinds), 1.2])
+    subs = fig.subfigures(3, 1, height_ratios=[len(kinds), len(kinds), 1.2])
+    assert isinstance(subs, np.ndarray)   # 3 x 1: an array of subfigures, never one
+    sub_a, sub_b, sub_c = subs
     ax_a = sub_a.subplots(len(kinds), len(demos), squeeze=False, sharey=True)
     ax_b = sub_b.subplots(len(kinds), len(demos), squeeze=False, sharey=True)
     ax_c = sub_c.subplots(1, len(kinds), squeeze=False, sharey=True)[0]
