@@ -127,15 +127,16 @@ def _demos(executed: ExecutedTable | None) -> str:
 
 def _strips(executed: ExecutedTable | None, out: Path) -> str:
     """Per watched demonstration, its strip: a few overlay frames under what was read."""
-    demos = [] if executed is None else [d for d in executed.demos if d.strip is not None]
+    demos = [] if executed is None else [(d, d.strip) for d in executed.demos
+                                         if d.strip is not None]
     if not demos:
         return ""
     items = []
-    for d in demos:
+    for d, strip in demos:
         s = d.seen
         doubt = (f"; uncertain ({html.escape(', '.join(s.doubts))}): the robot asks"
                  if s.uncertain else "")
-        src = html.escape(Path(os.path.relpath(d.strip, out)).as_posix())
+        src = html.escape(Path(os.path.relpath(strip, out)).as_posix())
         items.append(f"<figure><img src='{src}' loading=lazy alt='what the robot saw'>"
                      f"<figcaption>{d.kind}: shown {d.initial}→{d.final} ({d.motion}); seen "
                      f"{s.initial}→{s.final} ({s.motion}), confidence {s.confidence:.2f}"
