@@ -89,7 +89,7 @@ class Track:
     seen: dict[int, Detection] = field(default_factory=dict)
     tags: dict = field(default_factory=dict)
     reached: bool = True
-    ref: Detection | None = None
+    ref: Detection = field(init=False)   # the first detection until it rests (module doc)
     step: tuple[float, float] = (0.0, 0.0)
 
     before: tuple[float, float] = (0.0, 0.0)
@@ -105,8 +105,7 @@ class Track:
         return (self.last.centroid[0] + self.step[0], self.last.centroid[1] + self.step[1])
 
     def __post_init__(self) -> None:
-        if self.ref is None:
-            self.ref = self.last
+        self.ref = self.last
 
 
 class Tracker:
