@@ -99,8 +99,9 @@ class TabletopEnv(gym.Env):
         self.action_names = d.actions + (("ask",) if ask_cost is not None else ())
         self.action_space = spaces.Discrete(len(self.action_names))
         onehot = spaces.Box(0.0, 1.0, (n_s,), np.float32)
-        obs = {"observation": spaces.Box(0.0, 1.0, (n_k + n_s,), np.float32),
-               "achieved_goal": onehot, "desired_goal": onehot}
+        obs: dict[str, spaces.Space[Any]] = {
+            "observation": spaces.Box(0.0, 1.0, (n_k + n_s,), np.float32),
+            "achieved_goal": onehot, "desired_goal": onehot}
         if self.frames:
             cam = self.robot.camera
             obs["color"] = spaces.Box(0, 255, (cam.height, cam.width, 3), np.uint8)
@@ -166,7 +167,7 @@ class TabletopEnv(gym.Env):
             raise DataError("call reset() before step()")
         if not self.action_space.contains(action):
             raise DataError(f"action {action!r} is not in {self.action_space}; valid: "
-                            f"0..{self.action_space.n - 1} = {', '.join(self.action_names)}")
+                            f"0..{len(self.action_names) - 1} = {', '.join(self.action_names)}")
         name = self.action_names[int(action)]
         ep = self._episode
         ep["steps"] += 1

@@ -89,7 +89,8 @@ def synthetic_case(seed: int, *, frames: bool = True):
     motion = _domain().motion(lifted=lifted)   # the domain's name of that way of moving
     n_other = 1 + (seed // 8) % 3
     touching = n_other >= 2 and rng.uniform() < 0.5
-    placed, shapes = [], []
+    placed: list[tuple[np.ndarray, float]] = []
+    shapes: list[Ellipsoid] = []
     for i, k in enumerate([kind] + [kinds[j] for j in rng.integers(0, 3, n_other)]):
         axes, rgb = KINDS[k]
         if i == 2 and touching:   # against the previous one, along a random direction
@@ -116,8 +117,12 @@ def synthetic_case(seed: int, *, frames: bool = True):
             goal = _free_spot(rng, placed, placed[0][1] + 0.03)
             tries += 1
     tone = rng.uniform()
-    skin = tuple(int(a + (b - a) * tone) for a, b in zip(SKIN_DARK, SKIN_LIGHT, strict=True))
-    sleeve = None if rng.uniform() < 0.4 else tuple(int(v) for v in rng.integers(0, 256, 3))
+    sr, sg, sb = (int(a + (b - a) * tone) for a, b in zip(SKIN_DARK, SKIN_LIGHT, strict=True))
+    skin = (sr, sg, sb)
+    sleeve: tuple[int, int, int] | None = None
+    if rng.uniform() >= 0.4:
+        r, g, b = (int(v) for v in rng.integers(0, 256, 3))
+        sleeve = (r, g, b)
     style = GRASPS[seed % 3] if lifted else PUSHES[seed % 2]
     person = Demonstrator(grasp=style if lifted else "side",
                           push="fingertips" if lifted else style,
@@ -128,15 +133,15 @@ def synthetic_case(seed: int, *, frames: bool = True):
                 "touching": "touching" if touching else "apart"}
     if not frames:
         return category
-    frames = demonstration(camera, shapes, mover=0, target=tuple(goal), lifted=lifted, rng=rng,
-                           person=person)
+    shots = demonstration(camera, shapes, mover=0, target=tuple(goal), lifted=lifted, rng=rng,
+                          person=person)
     background = render(camera, rng=rng, noise_mm=2.0, dropout=0.01)
     truth = []
     for i, sh in enumerate(shapes):
         end = goal if i == 0 else np.asarray(sh.centre[:2])
         truth.append((np.asarray(sh.centre[:2]), _domain().state_of(sh.centre[:2]),
                       _domain().state_of(end), motion if i == 0 else "none"))
-    return camera, background, frames, truth, category
+    return camera, background, shots, truth, category
 
 
 def score(result, truth) -> tuple[bool, bool]:
