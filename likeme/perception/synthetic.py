@@ -74,27 +74,27 @@ _RISE = np.radians(15.0)   # [rad] the forearm rises towards the elbow
 _WRIST = 0.09              # [m] bare skin from the hand's tip before the sleeve starts
 
 
-def hand_shapes(tip: Sequence[float], *, towards: float, person: Demonstrator,
+def hand_shapes(tip: Sequence[float] | np.ndarray, *, towards: float, person: Demonstrator,
                 palm: str) -> list[Ellipsoid]:
     """The hand at ``tip`` (x, y, z) [m] with the arm going out at polar angle ``towards``:
     ``palm`` "side" (a vertical hand), "top" (a flat palm, centred on ``tip``, over what it
     holds), "pinch" (fingertips), "flat" (a wide vertical palm)."""
-    tip = np.asarray(tip, float)
+    at = np.asarray(tip, float)
     d = np.array([np.cos(towards), np.sin(towards), 0.0])
     shapes = []
     if palm == "top":
-        shapes.append(Ellipsoid(tuple(tip), (0.065, 0.05, 0.018), person.skin, yaw=towards))
-        wrist = tip + d * 0.06
+        shapes.append(Ellipsoid(_xyz(at), (0.065, 0.05, 0.018), person.skin, yaw=towards))
+        wrist = at + d * 0.06
     elif palm == "flat":
-        shapes.append(Ellipsoid(tuple(tip + d * 0.012), (0.015, 0.06, 0.045), person.skin,
+        shapes.append(Ellipsoid(_xyz(at + d * 0.012), (0.015, 0.06, 0.045), person.skin,
                                 yaw=towards))
-        wrist = tip + d * 0.03
+        wrist = at + d * 0.03
     elif palm == "pinch":
-        shapes.append(Ellipsoid(tuple(tip + d * 0.03), (0.04, 0.018, 0.015), person.skin,
+        shapes.append(Ellipsoid(_xyz(at + d * 0.03), (0.04, 0.018, 0.015), person.skin,
                                 yaw=towards, pitch=-0.5))
-        wrist = tip + d * 0.06 + np.array([0, 0, 0.03])
+        wrist = at + d * 0.06 + np.array([0, 0, 0.03])
     else:
-        wrist = tip
+        wrist = at
     if person.sleeve is None:
         shapes.append(arm_towards(wrist, from_angle=towards, length=1.6, rise=_RISE,
                                   color=person.skin))
@@ -105,6 +105,11 @@ def hand_shapes(tip: Sequence[float], *, towards: float, person: Demonstrator,
         shapes.append(arm_towards(elbow, from_angle=towards, length=1.6, radius=0.055,
                                   rise=_RISE, color=person.sleeve))
     return shapes
+
+
+def _xyz(v: np.ndarray) -> tuple[float, float, float]:
+    """``tuple(v)`` of a point (3,), typed as one."""
+    return v[0], v[1], v[2]
 
 
 def demonstration(camera: Camera, objects: Sequence[Ellipsoid], *, mover: int,
