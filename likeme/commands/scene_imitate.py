@@ -13,11 +13,12 @@ from likeme.core import Costs, Model
 from likeme.core.tidying.rules import RuleSet
 from likeme.core.tidying.scene import MAX_SCENE_BYTES, Scene
 from likeme.loops.tidy_loop import TidyEpisode, tidy_scene
+from likeme.robot import Robot
 
 __all__ = ["imitate_scene", "episode_lines", "print_episode"]
 
 
-def imitate_scene(model: Model, robot: Any, scene_path: str, *, raw_rules: Any,
+def imitate_scene(model: Model, robot: Robot, scene_path: str, *, raw_rules: Any,
                   costs: Costs, seed: int, rule: str | None,
                   appearance: str | None = None) -> TidyEpisode:
     """The tidy episode on ``robot``; ``rule``: the person's answer when asked (None: the
@@ -29,7 +30,7 @@ def imitate_scene(model: Model, robot: Any, scene_path: str, *, raw_rules: Any,
     if looks is not None:
         looks.check_kinds(model.domain.kinds, where=str(appearance))
     missing = [o.kind for o in scene.objects if looks is not None and o.kind not in looks.kinds]
-    if missing:
+    if missing and looks is not None:
         raise DataError(f"{appearance}: no appearance of kind {missing[0]!r} (the file has "
                         f"{', '.join(looks.kinds)}); fit it in the robot's domain")
     rules = RuleSet.from_dict(model.domain, raw_rules, where="--domain")

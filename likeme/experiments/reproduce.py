@@ -189,7 +189,8 @@ def reproduce(*, out: str | Path, model: Model | str | Path | None = None,
             files["fewer-trials"], files["fewer-trials.md"], section = fewer_trials_study(
                 out, bank.records, model.domain, seeds=study_seeds, tau=tau)
             extra.append(section)
-    notes, per_kind = [], None
+    notes: list[str] = []
+    per_kind: dict[str, int] | None = None
     if explored is not None:
         per_kind = {}
         for record in explored.records:
