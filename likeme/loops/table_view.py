@@ -6,7 +6,7 @@ ground truth. :class:`TableView` keeps the identity of the named objects across 
 
     view = TableView(robot, kinds={"a": "pear", "b": "lemon"}, appearance=looks)
     first = view.look(hints=believed)   # believed: name -> state, e.g. the scene's initial
-    robot.act("a", "push_right")
+    robot.act("a", action)              # any action of the domain
     after = view.look(moved={"a"})
     after.states["a"], after.objects["a"].kind, after.objects["a"].kind_p
 
