@@ -218,6 +218,21 @@ class Domain:
             raise UnknownNameError("axis", axis, _AXES)
         return getattr(self, axis + "s")
 
+    def first_difference(self, other: Domain, axes: tuple[str, ...]
+                         ) -> tuple[str, int, str, str] | None:
+        """The first name along ``axes`` (in that order, then domain order) where ``other``
+        differs: ``(axis, position from 1, this name, other's name)``, each name as its
+        repr or ``missing``; None when they agree."""
+        for axis in axes:
+            mine, theirs = self.names(axis), other.names(axis)
+            for j in range(max(len(mine), len(theirs))):
+                x = mine[j] if j < len(mine) else None
+                y = theirs[j] if j < len(theirs) else None
+                if x != y:
+                    told = tuple(repr(n) if n is not None else "missing" for n in (x, y))
+                    return axis, j + 1, told[0], told[1]
+        return None
+
     def index(self, axis: str, name: str, *, where: str = "") -> int:
         """Position of ``name`` along ``axis``; raises UnknownNameError listing valid names."""
         try:

@@ -144,15 +144,11 @@ def true_state(robot: Any, name: str) -> str | None:
 def first_difference(a: Domain, b: Domain) -> str | None:
     """The first name that differs between two domains (kinds, states, actions, goals, in
     that order and in domain order), told in words; None when they agree."""
-    for axis in ("kind", "state", "action", "goal"):
-        mine, theirs = a.names(axis), b.names(axis)
-        for j in range(max(len(mine), len(theirs))):
-            x = mine[j] if j < len(mine) else None
-            y = theirs[j] if j < len(theirs) else None
-            if x != y:
-                mine_, theirs_ = (repr(n) if n is not None else "missing" for n in (x, y))
-                return f"{axis} {j + 1} is {mine_} in the model but {theirs_} on the robot"
-    return None
+    diff = a.first_difference(b, ("kind", "state", "action", "goal"))
+    if diff is None:
+        return None
+    axis, j, mine, theirs = diff
+    return f"{axis} {j} is {mine} in the model but {theirs} on the robot"
 
 
 def check_model_domain(model_domain: Domain, spec: DomainSpec) -> None:

@@ -185,16 +185,12 @@ def _same_names(path: Path, domain: Domain) -> None:
     if header is None:
         return
     logged = Domain.from_dict(header["domain"], where=f"{path}:1: domain")
-    for axis in ("kind", "state", "action"):
-        mine, theirs = logged.names(axis), domain.names(axis)
-        for j in range(max(len(mine), len(theirs))):
-            x = mine[j] if j < len(mine) else None
-            y = theirs[j] if j < len(theirs) else None
-            if x != y:
-                x, y = (repr(n) if n is not None else "missing" for n in (x, y))
-                raise DomainError(f"{path}: {axis} {j + 1} is {x} in the log but {y} in "
-                                  "the given domain; re-learning with another domain needs "
-                                  "the log's kinds, states and actions, in its order")
+    diff = logged.first_difference(domain, ("kind", "state", "action"))
+    if diff is not None:
+        axis, j, x, y = diff
+        raise DomainError(f"{path}: {axis} {j} is {x} in the log but {y} in "
+                          "the given domain; re-learning with another domain needs "
+                          "the log's kinds, states and actions, in its order")
 
 
 def _learn_log(path: Path, prior: float | str) -> Model:
