@@ -4,7 +4,9 @@ Each command module offers ``HELP`` (one line), ``add_arguments(parser)`` and
 ``run(args) -> int``. Errors that likeme raises on purpose (LikemeError), bad arguments
 and every OS error (permission denied, a folder where a file should be, a symlink loop,
 a full disk, a read-only folder, ...) become one line on stderr naming the path and the
-cause, and exit status 2, never a traceback; Ctrl-C is exit status 130.
+cause, and exit status 2, never a traceback; Ctrl-C is exit status 130. A command that resumes
+also offers ``resume_hint(args) -> str`` (what the interrupted run kept), printed with the
+same "run the same command again to resume" line for every such command.
 """
 
 from __future__ import annotations
@@ -58,7 +60,8 @@ def build_parser(only: str | None = None) -> argparse.ArgumentParser:
         info = mod.HELP  # type: ignore[attr-defined]
         p = sub.add_parser(name, help=info, description=info, allow_abbrev=False)
         mod.add_arguments(p)  # type: ignore[attr-defined]
-        p.set_defaults(_run=mod.run)  # type: ignore[attr-defined]
+        p.set_defaults(_run=mod.run,  # type: ignore[attr-defined]
+                       _resume=getattr(mod, "resume_hint", None))
     return parser
 
 
@@ -78,8 +81,16 @@ def main(argv: Sequence[str] | None = None) -> int:
     except RecursionError:
         return _fail(args.command, "input nested too deeply to read")
     except KeyboardInterrupt:
-        print(f"likeme {args.command}: interrupted", file=sys.stderr)
+        print(_interrupted(args), file=sys.stderr)
         return 130
+
+
+def _interrupted(args: argparse.Namespace) -> str:
+    """The Ctrl-C line: what the run kept and how to resume, for a command that resumes."""
+    hint = args._resume(args) if args._resume is not None else None
+    if hint is None:
+        return f"likeme {args.command}: interrupted"
+    return f"likeme {args.command}: interrupted; {hint}: run the same command again to resume"
 
 
 def _fail(command: str, message: str) -> int:

@@ -4,7 +4,6 @@ watch and imitate a few demonstrations, reproduce the paper's figures and table.
 from __future__ import annotations
 
 import argparse
-import sys
 import time
 from pathlib import Path
 from typing import Any
@@ -60,16 +59,12 @@ def _imitate_task(robot: Any, model: Any, episode: tuple, tau: float, seed: int)
                    robot_from=robot_from, tau=tau, seed=seed)
 
 
+def resume_hint(args: argparse.Namespace) -> str:
+    """What an interrupted demo kept (the CLI prints it on Ctrl-C)."""
+    return f"{args.out} keeps every finished trial and run"
+
+
 def run(args: argparse.Namespace) -> int:
-    try:
-        return _run(args)
-    except KeyboardInterrupt:
-        print(f"likeme demo: interrupted; {args.out} keeps every finished trial and run: "
-              "run the same command again to resume", file=sys.stderr)
-        return 130
-
-
-def _run(args: argparse.Namespace) -> int:
     from likeme.base.files import make_folder
     from likeme.commands.explore import summary as explore_summary
     from likeme.commands.imitate import story

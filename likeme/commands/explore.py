@@ -5,7 +5,6 @@ from __future__ import annotations
 
 import argparse
 import os
-import sys
 from typing import TYPE_CHECKING, Any
 
 from likeme.commands.robot_options import add_robot_options, robot_factory
@@ -171,13 +170,13 @@ def _explore(args: argparse.Namespace) -> Any:
         progress=not args.quiet, teacher=teacher)
 
 
+def resume_hint(args: argparse.Namespace) -> str:
+    """What an interrupted exploration kept (the CLI prints it on Ctrl-C)."""
+    return f"{args.log} keeps every finished trial"
+
+
 def run(args: argparse.Namespace) -> int:
-    try:
-        result = _explore(args)
-    except KeyboardInterrupt:
-        print(f"likeme explore: interrupted; {args.log} keeps every finished trial: run the "
-              "same command again to resume", file=sys.stderr)
-        return 130
+    result = _explore(args)
     for line in summary(result):
         print(line)
     print(f"next: likeme learn {args.log} -o model.json")

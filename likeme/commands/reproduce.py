@@ -4,7 +4,6 @@ an HTML report, from a model or after exploring."""
 from __future__ import annotations
 
 import argparse
-import sys
 from typing import TYPE_CHECKING, Any
 
 from likeme.commands import belief
@@ -95,16 +94,12 @@ def summary(result: ReproduceResult) -> list[str]:
     return lines
 
 
+def resume_hint(args: argparse.Namespace) -> str:
+    """What an interrupted reproduce kept (the CLI prints it on Ctrl-C)."""
+    return f"{args.out} keeps every finished trial and run"
+
+
 def run(args: argparse.Namespace) -> int:
-    try:
-        return _run(args)
-    except KeyboardInterrupt:
-        print(f"likeme reproduce: interrupted; {args.out} keeps every finished trial and "
-              "run: run the same command again to resume", file=sys.stderr)
-        return 130
-
-
-def _run(args: argparse.Namespace) -> int:
     from likeme.base.extras import require
     from likeme.experiments import reproduce
 
