@@ -10,6 +10,7 @@ from collections.abc import Mapping, Sequence
 from typing import Any
 
 from likeme.core import Costs, DataError
+from likeme.core.decisions.inference import check_tau
 
 __all__ = ["add_cost_arguments", "costs_from_args"]
 
@@ -61,7 +62,8 @@ def costs_from_args(args: argparse.Namespace, *, actions: Sequence[str],
     if args.tau is not None:
         if flags.keys() - {"horizon"}:
             raise DataError("--tau is the short form of --reward/--cost-*: give one or the other")
-        return Costs.from_tau(args.tau, horizon=flags.get("horizon", file_part.horizon))
+        tau = check_tau(args.tau, name="--tau")
+        return Costs.from_tau(tau, horizon=flags.get("horizon", file_part.horizon))
     if not flags:
         return file_part
     merged = {**base, **flags}

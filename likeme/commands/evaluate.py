@@ -25,7 +25,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
-    tau = check_tau(args.tau)
+    tau = check_tau(args.tau, name="--tau")
     prior, confidence = belief.check(args)
     model = belief.with_prior(load_model(args.model), prior)
     rates = evaluate(model, tau=tau, confidence=confidence)

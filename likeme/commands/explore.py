@@ -128,6 +128,7 @@ def summary(result: ExploreResult | DirectedResult) -> list[str]:
 def _explore(args: argparse.Namespace) -> Any:
     from likeme.base.errors import DataError
     from likeme.base.limits import MAX_TRIALS, check_count_flag
+    from likeme.core.decisions.inference import check_tau
     from likeme.core.uncertainty.objectives import DEFAULT_OBJECTIVE
     from likeme.loops.explore import explore
     from likeme.loops.explore.directed import DEFAULT_BATCH, DEFAULT_BELIEF, explore_directed
@@ -165,7 +166,8 @@ def _explore(args: argparse.Namespace) -> Any:
         actions=args.actions, focus=None if args.decision is None else tuple(args.decision),
         seed=args.seed, workers=args.workers,
         batch=DEFAULT_BATCH if args.batch is None else args.batch,
-        prior=DEFAULT_BELIEF if args.belief is None else args.belief, tau=args.tau,
+        prior=DEFAULT_BELIEF if args.belief is None else args.belief,
+        tau=check_tau(args.tau, name="--tau"),
         objective=DEFAULT_OBJECTIVE if args.objective is None else args.objective,
         progress=not args.quiet, teacher=teacher)
 

@@ -113,7 +113,7 @@ def run(args: argparse.Namespace) -> int:
     start = parse_position(args.initial, "--from")
     end = parse_position(args.final, "--to")
     own = start if args.robot_from is None else parse_position(args.robot_from, "--robot-from")
-    tau = PAPER_TAU if args.tau is None else check_tau(args.tau)
+    tau = PAPER_TAU if args.tau is None else check_tau(args.tau, name="--tau")
     decision = decide_place(model, kind=args.kind, start=start, end=end, robot_start=own,
                             tolerance=_tolerance(args.tolerance), tau=tau)
     result = result_dict(decision, kind=args.kind, start=start, end=end, robot_start=own,

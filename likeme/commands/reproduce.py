@@ -71,7 +71,7 @@ def check(args: argparse.Namespace) -> float:
             flag = "--" + name.replace("_", "-")
             raise DataError(f"{flag} must be >= {int(name == 'study_seeds')}, got "
                             f"{getattr(args, name)}")
-    return check_tau(args.tau)
+    return check_tau(args.tau, name="--tau")
 
 
 def summary(result: ReproduceResult) -> list[str]:

@@ -14,14 +14,15 @@ __all__ = [
 _TIE_RTOL = 1e-12  # values this close count as a tie (guards against rounding order)
 
 
-def check_tau(tau: object) -> float:
-    """The act-or-ask threshold as a float in [0, 1], or DataError."""
+def check_tau(tau: object, *, name: str = "tau") -> float:
+    """The act-or-ask threshold as a float in [0, 1], or DataError naming it as ``name``
+    (e.g. the command-line flag)."""
     try:
         t = float(tau)  # type: ignore[arg-type]
     except (TypeError, ValueError):
-        raise DataError(f"tau must be a number in [0, 1], got {tau!r}") from None
+        raise DataError(f"{name} must be a number in [0, 1], got {tau!r}") from None
     if not 0.0 <= t <= 1.0:  # also rejects NaN
-        raise DataError(f"tau must be in [0, 1], got {tau!r}")
+        raise DataError(f"{name} must be in [0, 1], got {tau!r}")
     return t
 
 
