@@ -32,7 +32,7 @@ hidden jump with a hand at table level in ``min_lift_frames`` frames is a hidden
 (0.7); a hidden jump with no height cue is ``place`` with confidence 0.5 (a carry
 hidden in every frame: uncertain); otherwise ``push`` with confidence 0.6 + 0.4 x
 continuity. Measured on the seeded corpus of ``benchmarks/perception_accuracy.py``
-(README table).
+(docs/results.md, "Perception").
 """
 
 from __future__ import annotations

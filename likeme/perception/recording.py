@@ -1,5 +1,6 @@
-"""Read and write a recorded-frames folder (the format in the README: camera.json, the
-empty table as background PNGs, numbered colour + depth PNGs).
+"""Read and write a recorded-frames folder (the format in docs/reference/formats.md,
+"Recording folder": camera.json, the empty table as background PNGs, numbered colour +
+depth PNGs).
 
 ::
 

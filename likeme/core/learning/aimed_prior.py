@@ -25,7 +25,7 @@ elsewhere)``. Under ``base`` alone such a row, after one trial that left the obj
 was, still looks as if it might reach another state a fifth of the time, and a directed
 exploration keeps spending trials on it; the pool says how often such rows really stay.
 A model's ``--prior aimed`` keeps ``stay=False``: its numbers are the ones measured in the
-README's executed check.
+results page's executed check (docs/results.md).
 """
 
 from __future__ import annotations

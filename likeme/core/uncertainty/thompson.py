@@ -40,7 +40,7 @@ __all__ = ["TOP_TWO_BETA", "best_probabilities", "top_two_shares", "thompson_val
 #: challenger. Russo's default 1/2 is within a factor 2 of the optimal allocation whatever
 #: the value; with several actions plus asking, the best arm's optimal share is nearer 1/4
 #: to 1/3, and on the exploration study's development seeds (0-49) 1/4 decided best of
-#: {0, 0.1, 0.25, 0.35, 0.5, 0.75} (README: its figures on fresh seeds).
+#: {0, 0.1, 0.25, 0.35, 0.5, 0.75} (docs/results.md, "Exploration": its figures on fresh seeds).
 TOP_TWO_BETA = 0.25
 _FLOOR = 1e-12  # keeps 1 - π_j > 0 when one arm is certain (its challengers get ~0)
 

@@ -64,7 +64,8 @@ DEFAULT_PRIOR = 0.5
 #: pool (likeme.core.learning.aimed_prior, ``stay=True``), DEFAULT_PRIOR where an action
 #: aims nowhere.
 #: On the study's bank it decides right more often at 180 trials than DEFAULT_PRIOR alone,
-#: and than without the stay pool, on seeds neither was developed on (README).
+#: and than without the stay pool, on seeds neither was developed on (docs/results.md,
+#: "Exploration").
 DEFAULT_BELIEF = AIMED
 SELF_DISCOVERY = "self-discovery"
 
