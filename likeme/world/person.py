@@ -90,9 +90,9 @@ class Person:
 
     def __post_init__(self) -> None:
         if self.grasp not in GRASPS:
-            raise UnknownNameError("grasp", self.grasp, GRASPS, where="Person")
+            raise UnknownNameError("grasp style", self.grasp, GRASPS, where="Person")
         if self.push not in PUSHES:
-            raise UnknownNameError("push", self.push, PUSHES, where="Person")
+            raise UnknownNameError("push style", self.push, PUSHES, where="Person")
 
 
 def random_person(rng: np.random.Generator) -> Person:
