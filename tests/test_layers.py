@@ -34,6 +34,7 @@ LAYERS = {
     "envs": 7,  # Gymnasium environments over a Robot
     "commands": 8,  # one module per CLI command
     "cli": 8,
+    "__main__": 8,  # python -m likeme: the CLI
     "__init__": 9,  # the package __init__
 }
 # Entries of likeme/ that hold no code.
