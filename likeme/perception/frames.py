@@ -70,7 +70,7 @@ class Camera:
     max_objects: int = 3
     extra: Mapping[str, Any] = field(default_factory=dict)
     #: this camera's table geometry per (grid step, table outline), made on first use by
-    #: ``likeme.perception.segment.table_geometry``: owned by the camera, not the module
+    #: ``likeme.perception.table_grid.table_geometry``: owned by the camera, not the module
     geometry_memo: dict = field(default_factory=dict, init=False, repr=False, compare=False)
 
     def __getstate__(self) -> dict:

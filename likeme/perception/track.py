@@ -46,7 +46,8 @@ three rounds:
 
 The objects of the first frame are confirmed at once (the scene before the hand enters);
 ``restart`` begins again from a later frame of that scene that shows more of them (two
-touching objects seen as one in the first frame, apart in the next).
+touching objects seen as one in the first frame, apart in the next). The distances, their
+constants and the matching rounds' assignment are ``likeme.perception.track_match``'s.
 """
 
 from __future__ import annotations
@@ -58,20 +59,12 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from likeme.base.fast import assemble
-from likeme.perception.assign import best_assignment
 from likeme.perception.merge import Prior
 from likeme.perception.state import Detection
+from likeme.perception.track_match import greedy, touches, touches_each
 
-__all__ = ["Tracker", "Track"]
+__all__ = ["Tracker", "Track", "STEADY"]
 
-HEIGHT_WEIGHT = 1.0  # [m per m] a change of top height costs as much as a move
-TOUCH_REACH = 0.1    # [m] hand points this near an object's rim (table plane) reach it
-#: [m per chroma unit] a chroma difference costs this much: lemon and pear differ by 0.10
-#: (10 cm), one object's views by under 0.01 (a few mm; ray-cast and simulator frames).
-CHROMA_WEIGHT = 1.0
-#: Largest chroma distance of a re-identified object from its colour at rest: half of
-#: lemon-pear's 0.10; a blob that merges two objects sits about halfway between them.
-CHROMA_GATE = 0.04
 STEADY = 0.5         # a step within this share of its length of the step before is steady
 
 
@@ -157,19 +150,19 @@ class Tracker:
             for det in detections[:self.max_objects]:
                 self._new(index, det, confirmed=True)
                 if hand is not None:
-                    self.tracks[-1].reached = _touches(hand, det)
+                    self.tracks[-1].reached = touches(hand, det)
             return
         free = list(range(len(detections)))
         matched: set[int] = set()
         for group in (self.objects, [t for t in self.tracks if not t.confirmed]):
             gates = [self.gate if prev in t.seen else self.reappear for t in group]
-            for ti, di in _greedy(group, detections, free, gates, prev=prev):
+            for ti, di in greedy(group, detections, free, gates, prev=prev):
                 self._hit(group[ti], index, detections[di])
                 matched.add(id(group[ti]))
                 free.remove(di)
         if hand is not None:
             objects = self.objects
-            for t, near in zip(objects, _touches_each(hand, [t.last for t in objects]),
+            for t, near in zip(objects, touches_each(hand, [t.last for t in objects]),
                                strict=True):
                 t.reached = near if id(t) in matched else (t.reached or near)
                 if id(t) in matched and not near:
@@ -186,7 +179,7 @@ class Tracker:
                 t.last, t.step, t.before = t.glimpse[1:]
             t.glimpse = None
         for group in groups:
-            for ti, di in _greedy(group, detections, free, [math.inf] * len(group),
+            for ti, di in greedy(group, detections, free, [math.inf] * len(group),
                                   recent_first=True, same_colour=True, prev=prev):
                 t = group[ti]
                 t.glimpse = (index, t.last, t.step, t.before)
@@ -234,83 +227,3 @@ def _prior(xy: tuple[float, float], chroma: tuple[float, float] | None, area_px:
     """``Prior(xy=xy, chroma=chroma, area_px=area_px, seen=seen, top=top)`` without the
     frozen dataclass's ``__init__`` (:func:`likeme.base.fast.assemble`)."""
     return assemble(Prior, xy=xy, chroma=chroma, area_px=area_px, seen=seen, top=top)
-
-
-def _greedy(tracks: list[Track], dets: list[Detection], free: list[int], gates: list[float],
-            recent_first: bool = False, same_colour: bool = False,
-            prev: int | None = None) -> list[tuple[int, int]]:
-    """Track-detection pairs within each track's gate: the most pairs, then the least total distance
-    (not closest pairs first: that swaps identities when two distances nearly tie). With
-    ``recent_first``, tracks seen most recently are matched first (one that just vanished
-    was carried off; one missing for long is hidden where it was); with ``same_colour``
-    only pairs within CHROMA_GATE of the track's colour at rest. A track not seen in
-    frame ``prev`` is hidden."""
-    if not tracks or not free:
-        return []
-    hidden = [prev not in t.seen for t in tracks]
-    ahead = [None if h else t.ahead for t, h in zip(tracks, hidden, strict=True)]
-    groups = ([[ti for ti, t in enumerate(tracks) if max(t.seen) == last]
-               for last in sorted({max(t.seen) for t in tracks}, reverse=True)]
-              if recent_first else [list(range(len(tracks)))])
-    out: list[tuple[int, int]] = []
-    left = list(free)
-    for group in groups:
-        pairs = best_assignment(group, left, lambda ti, d: _cost(tracks[ti], dets[d], hidden[ti],
-                                                       same_colour, ahead[ti]), gates)
-        out.extend(pairs)
-        left = [d for d in left if d not in {d for _, d in pairs}]
-    return out
-
-
-def _cost(t: Track, det: Detection, hidden: bool, same_colour: bool,
-          ahead: tuple[float, float] | None = None) -> float:
-    """The distance of a detection from a track (module docstring): from its last
-    position, or, when ``hidden``, from its place at rest if nearer; inf when
-    ``same_colour`` and the colours differ by more than CHROMA_GATE. ahead: the track's
-    ``Track.ahead``, if known (the same for every detection of a frame)."""
-    colour = _chroma_dist(t.ref, det)
-    if same_colour and colour > CHROMA_GATE:
-        return math.inf
-    move = min(_dist(t.last, det), _dist(t.ref, det)) if hidden else \
-        min(_dist(t.last, det), _dist(t.last, det, t.ahead if ahead is None else ahead))
-    return move + CHROMA_WEIGHT * colour
-
-
-def _chroma_dist(a: Detection, b: Detection) -> float:
-    if a.chroma is None or b.chroma is None:
-        return 0.0
-    return math.hypot(a.chroma[0] - b.chroma[0], a.chroma[1] - b.chroma[1])
-
-
-def _dist(a: Detection, b: Detection, at: tuple[float, float] | None = None) -> float:
-    """Distance in the table plane (from ``a``, or from ``at`` for it) plus the change of
-    top height [m]: an object carried over another stays the lifted one."""
-    x, y = a.centroid if at is None else at
-    return math.hypot(x - b.centroid[0], y - b.centroid[1]) \
-        + HEIGHT_WEIGHT * abs(a.height - b.height)
-
-
-def _touches_each(hand: np.ndarray, dets: list[Detection]) -> list[bool]:
-    """``_touches`` of each detection, from one pass over the hand points: the same
-    float32 arithmetic (the centroids and reaches rounded to the points' float32, as
-    numpy does with a Python float against a float32 array), so the same answers."""
-    if not len(hand) or not dets or hand.dtype.kind != "f":
-        return [_touches(hand, d) for d in dets]
-    centre = np.array([d.centroid for d in dets], hand.dtype)
-    reach = np.array([r * r for r in (max(d.size) / 2 + TOUCH_REACH for d in dets)],
-                     hand.dtype)
-    dx = hand[:, 0, None] - centre[:, 0]
-    dy = hand[:, 1, None] - centre[:, 1]
-    dx **= 2
-    dy **= 2
-    dx += dy
-    return np.any(dx <= reach, axis=0).tolist()
-
-
-def _touches(hand: np.ndarray, det: Detection) -> bool:
-    """Some hand point (n, 3) [m] within TOUCH_REACH of the object's rim (table plane)."""
-    if not len(hand):
-        return False
-    reach = max(det.size) / 2 + TOUCH_REACH
-    d2 = (hand[:, 0] - det.centroid[0]) ** 2 + (hand[:, 1] - det.centroid[1]) ** 2
-    return bool(np.any(d2 <= reach * reach))

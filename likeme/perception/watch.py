@@ -38,9 +38,10 @@ from likeme.perception.frames import Camera, Frame
 from likeme.perception.merge import split_merged, split_touching
 from likeme.perception.reading import Eyes, ObjectTrack, Watch, summarise
 from likeme.perception.recording import Recording
-from likeme.perception.segment import Blob, Keep, Segmentation, segment, table_geometry
+from likeme.perception.segment import Blob, Keep, Segmentation, segment
 from likeme.perception.skin import SkinModel
 from likeme.perception.state import describe_blobs
+from likeme.perception.table_grid import table_geometry
 from likeme.perception.track import Tracker
 from likeme.spec import Disc, DomainSpec, load_domain
 

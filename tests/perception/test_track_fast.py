@@ -13,7 +13,7 @@ from hypothesis import strategies as st
 
 from likeme.perception.assign import CLEAR, _search, best_assignment
 from likeme.perception.state import Detection
-from likeme.perception.track import _touches, _touches_each
+from likeme.perception.track_match import touches, touches_each
 
 _COST = st.one_of(st.floats(0.0, 0.5), st.just(math.inf), st.just(0.1), st.just(0.1 + CLEAR),
                   st.just(0.1 + 2 * CLEAR))
@@ -56,7 +56,7 @@ def test_reach_of_all_objects_at_once_is_each_ones():
             h = hand[int(rng.integers(len(hand)))]
             size = dets[0].size[0]
             dets[0] = _det(float(h[0]) + size / 2 + 0.1, float(h[1]), size)
-        assert _touches_each(hand, dets) == [_touches(hand, d) for d in dets]
+        assert touches_each(hand, dets) == [touches(hand, d) for d in dets]
 
 
 def test_priors_made_without_init_are_the_dataclasss():
