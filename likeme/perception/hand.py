@@ -66,7 +66,7 @@ def find_hands(skin: np.ndarray, fg: np.ndarray, outside: np.ndarray
             if not reach[i]:
                 point = (float(c[0, 0, 0]), float(c[0, 0, 1]))
                 reach[i] = any(cv2.pointPolygonTest(a, point, False) >= 0 for a in arms)
-    hands = [c for c, r in zip(contours, reach, strict=True) if r]
+    hands: list[np.ndarray] = [c for c, r in zip(contours, reach, strict=True) if r]
     if not hands:
         return hand.view(bool), np.zeros(0, np.intp), None
     cv2.drawContours(hand, hands, -1, 1, thickness=cv2.FILLED)

@@ -133,15 +133,16 @@ def summarise(t: Track, tracks: list[Track], used: list[int], eyes: Eyes,
     outside = domain.outside_state
     final = last.state
     rest = float(np.median([d.height for d in seen[:3]]))
-    at_edge = last.state == outside or domain.geometry.edge_distance(last.centroid) < edge_margin \
+    at_edge = last.state == outside \
+        or float(domain.geometry.edge_distance(last.centroid)) < edge_margin \
         or (not seen_at_end and _heading_over(t.seen, order, used, domain, rest, lift_threshold))
     hand_after = any(i in eyes.hands for i in used if i > order[-1])
     carried_off = not seen_at_end and hand_after and not eyes.occupied(last.centroid)
-    if not seen_at_end and (at_edge or carried_off):
-        final = outside
+    if not seen_at_end and (at_edge or carried_off) and outside is not None:
+        final = outside   # (a domain without an outside region: its last state stays)
     populated = min(min(o.seen) for o in tracks)   # the first frame any object was seen
     arrived = order[0] > populated and any(i in eyes.hands for i in used if i <= order[0])
-    initial = outside if arrived else first.state
+    initial = outside if arrived and outside is not None else first.state
     lifts = np.array([d.height - rest for d in seen])
     moved = arrived or final != first.state or _dist(first, last) > move_threshold
     read = read_motion(t.seen, used, eyes.hands, moved=moved, arrived=arrived,

@@ -14,6 +14,7 @@ from __future__ import annotations
 import math
 from collections.abc import Mapping
 from dataclasses import asdict, dataclass
+from functools import cached_property
 from typing import Any
 
 import cv2
@@ -39,13 +40,17 @@ class SkinModel:
     s_min: float = 50.0
     v_min: float = 50.0
 
-    def __post_init__(self) -> None:
-        # per 8-bit hue, whether it is in the band (the same test as on every pixel): a
-        # table of the model's own, not a field (so not in eq, repr or to_json)
-        hue_ok = _hue_distance(np.arange(HUE_LEVELS, dtype=np.int16),
-                               self.hue_centre) <= self.hue_width
-        object.__setattr__(self, "_hue_ok", hue_ok)
-        object.__setattr__(self, "_boxes", _hsv_boxes(hue_ok, self.s_min, self.v_min))
+    # per 8-bit hue, whether it is in the band (the same test as on every pixel), and the
+    # test as boxes: tables of the model's own, not fields (so not in eq, repr or to_json),
+    # made on first use
+    @cached_property
+    def _hue_ok(self) -> np.ndarray:
+        return _hue_distance(np.arange(HUE_LEVELS, dtype=np.int16),
+                             self.hue_centre) <= self.hue_width
+
+    @cached_property
+    def _boxes(self) -> list[tuple[tuple[int, int, int], tuple[int, int, int]]] | None:
+        return _hsv_boxes(self._hue_ok, self.s_min, self.v_min)
 
     @classmethod
     def default(cls) -> SkinModel:
@@ -83,7 +88,7 @@ class SkinModel:
             if not self._boxes:
                 return np.zeros(px.shape[:-1], bool)
             hsv = hsv.reshape(1, -1, 3)   # (one row of 3-channel pixels, as OpenCV's)
-            inside = cv2.inRange(hsv, *self._boxes[0])
+            inside: np.ndarray = cv2.inRange(hsv, *self._boxes[0])   # (uint8 0/255)
             for low, high in self._boxes[1:]:
                 inside |= cv2.inRange(hsv, low, high)
             return (inside != 0).reshape(px.shape[:-1])
@@ -118,7 +123,8 @@ class SkinModel:
             else cls.default()
 
 
-def _hsv_boxes(hue_ok: np.ndarray, s_min: float, v_min: float) -> list | None:
+def _hsv_boxes(hue_ok: np.ndarray, s_min: float, v_min: float
+               ) -> list[tuple[tuple[int, int, int], tuple[int, int, int]]] | None:
     """The skin test as boxes ((h, s, v) low, high, inclusive) of 8-bit HSV: one per run
     of hues in the band, S and V from the integer above their minima (S > 50.0 is
     S >= 51); None when it is not a few boxes (the per-channel test then runs)."""

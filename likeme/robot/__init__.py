@@ -13,6 +13,7 @@ never the world, the loops or anything above them.
 from likeme.robot.protocol import (
     FAILURES,
     Demonstrator,
+    Failure,
     GroundTruth,
     GroundTruthPosition,
     Outcome,
@@ -24,6 +25,6 @@ from likeme.robot.protocol import (
     true_state,
 )
 
-__all__ = ["Outcome", "Robot", "Demonstrator", "GroundTruth", "FAILURES", "true_state",
+__all__ = ["Outcome", "Robot", "Demonstrator", "GroundTruth", "FAILURES", "Failure", "true_state",
            "check_model_domain", "first_difference", "ParameterisedRobot",
            "GroundTruthPosition", "true_position"]

@@ -23,6 +23,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Callable, Mapping
+from functools import partial
 from numbers import Real
 from typing import Any
 
@@ -30,12 +31,12 @@ import numpy as np
 
 from likeme.base.errors import FrameError, RobotError, RobotFrameError
 from likeme.perception.frames import Camera, Frame, validate_frame
-from likeme.robot.protocol import FAILURES, Outcome
+from likeme.robot.protocol import FAILURES, Outcome, Robot
 
 __all__ = ["CheckedRobot", "checked", "checked_if_robot", "robot_name"]
 
 
-def robot_name(robot: Any) -> str:
+def robot_name(robot: object) -> str:
     """``module:Class`` of a robot, the name errors give it when no factory is known."""
     kind = type(robot)
     return f"{kind.__module__}:{kind.__qualname__}"
@@ -49,7 +50,7 @@ def checked_if_robot(thing: Any, *, name: str | None = None) -> Any:
     return thing
 
 
-def checked(robot: Any, *, name: str | None = None, hint: bool = True) -> CheckedRobot:
+def checked(robot: Robot, *, name: str | None = None, hint: bool = True) -> CheckedRobot:
     """``robot`` behind the boundary (itself when it already is); ``name``: the factory
     it was built by, as errors will name it (default ``module:Class``); ``hint``: end
     errors with how to check the robot."""
@@ -70,7 +71,7 @@ class CheckedRobot:
     """A robot whose every returned value is checked (see the module). Attributes that
     are not part of the protocol (``close``, a simulator's own) pass straight through."""
 
-    def __init__(self, robot: Any, *, name: str, hint: bool = True) -> None:
+    def __init__(self, robot: Robot, *, name: str, hint: bool = True) -> None:
         self._robot = robot
         self.factory_name = name
         self._hint = hint
@@ -124,7 +125,8 @@ class CheckedRobot:
         if attr == "camera":
             return self._the_camera(inner)
         checked_call = {"observe": self._observe, "observe_background": self._background,
-                        "state": self._state, "demonstrate": self._demonstrate}.get(attr)
+                        "state": partial(self._state, inner),
+                        "demonstrate": partial(self._demonstrate, inner)}.get(attr)
         return checked_call if checked_call is not None and callable(inner) else inner
 
     # ---- the camera and the optional members ---------------------------------------------
@@ -143,20 +145,20 @@ class CheckedRobot:
         return self._frame("observe_background()",
                            self._get("observe_background()", self._robot.observe_background))
 
-    def _state(self, name: str) -> str:
+    def _state(self, hook: Callable[[str], object], name: str) -> str:
         call = f"state({name!r})"
-        value = self._get(call, lambda: self._robot.state(name))
+        value = self._get(call, lambda: hook(name))
         if not isinstance(value, str) or value not in self._states:
             self._fail(call, f"returned {value!r}, not a state of the domain "
                        f"({', '.join(self._states)})")
         return value
 
-    def _demonstrate(self, name: str, *, motion: str, target: str) -> list[Frame]:
+    def _demonstrate(self, hook: Callable[..., object], name: str, *, motion: str,
+                     target: str) -> list[Frame]:
         call = f"demonstrate({name!r}, motion={motion!r}, target={target!r})"
         self._action = (name, f"demonstration {motion} to {target}",
                         self._scene.get(name, [None, None])[1])
-        frames = self._get(call, lambda: self._robot.demonstrate(name, motion=motion,
-                                                                  target=target))
+        frames = self._get(call, lambda: hook(name, motion=motion, target=target))
         if not isinstance(frames, list) or not frames:
             self._fail(call, f"returned {type(frames).__name__}, not a non-empty list of "
                        "frames")

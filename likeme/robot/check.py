@@ -22,13 +22,14 @@ every start state watched back as what was shown.
 from __future__ import annotations
 
 import time
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass
-from typing import Any
+from typing import Any, NoReturn
 
 from likeme.base.errors import CameraError, LikemeError
-from likeme.perception import Background, Camera, watch
+from likeme.perception import Background, Camera, Frame, watch
 from likeme.robot.boundary import checked
+from likeme.robot.protocol import Robot
 from likeme.robot.sweep import OBJECT, read_state, run_sweep
 from likeme.robot.verdicts import colour_problem, demonstration_problem, reading_problem
 from likeme.spec import DomainSpec
@@ -66,11 +67,11 @@ class Conformance:
     seconds: float
 
 
-def _fail(problem: str) -> None:
+def _fail(problem: str) -> NoReturn:
     raise ConformanceError(f"check_robot: {problem}")
 
 
-def check_robot(robot: Any, *, trials: int = DEFAULT_TRIALS, seed: int = 0,
+def check_robot(robot: Robot, *, trials: int = DEFAULT_TRIALS, seed: int = 0,
                 actions: Sequence[str] | None = None, name: str | None = None) -> Conformance:
     """Raise ConformanceError naming the first way ``robot`` breaks the protocol.
 
@@ -155,10 +156,11 @@ def _unseeded(sweep: Any) -> str | None:
             "from reset's seed)")
 
 
-def _demonstrations(robot: Any, spec: DomainSpec, seed: int) -> int:
+def _demonstrations(robot: Robot, spec: DomainSpec, seed: int) -> int:
     """Watch every motion from every start state (to the next start state, kinds in
     turn); the number watched back right, or the first one watched wrong as a failure."""
-    if not callable(getattr(robot, "demonstrate", None)):
+    demonstrate = getattr(robot, "demonstrate", None)   # (the optional Demonstrator)
+    if not callable(demonstrate):
         return 0
     dom = spec.domain
     done = 0
@@ -166,8 +168,8 @@ def _demonstrations(robot: Any, spec: DomainSpec, seed: int) -> int:
         for i, start in enumerate(dom.start_states):
             target = dom.start_states[(i + 1) % len(dom.start_states)]
             kind = dom.kinds[(m + i) % len(dom.kinds)]
-            seen = _watch(robot, spec, kind=kind, start=start, target=target, motion=motion,
-                          seed=seed + done)
+            seen = _watch(robot, demonstrate, spec, kind=kind, start=start, target=target,
+                          motion=motion, seed=seed + done)
             problem = demonstration_problem(seen, kind=kind, start=start, target=target,
                                             motion=motion)
             if problem:
@@ -176,13 +178,13 @@ def _demonstrations(robot: Any, spec: DomainSpec, seed: int) -> int:
     return done
 
 
-def _watch(robot: Any, spec: DomainSpec, *, kind: str, start: str, target: str, motion: str,
-           seed: int) -> Watched:
+def _watch(robot: Robot, demonstrate: Callable[..., list[Frame]], spec: DomainSpec, *,
+           kind: str, start: str, target: str, motion: str, seed: int) -> Watched:
     """What perception reads of one demonstration: the moved object's first state and
     motion from the frames, its final state from the robot's look at the table after."""
     robot.reset({OBJECT: (kind, start)}, seed=seed)
     background = Background.from_frames([robot.observe_background()])
-    frames = robot.demonstrate(OBJECT, motion=motion, target=target)
+    frames = demonstrate(OBJECT, motion=motion, target=target)
     tracks = sorted(watch(frames, camera=robot.camera, background=background,
                           domain=spec).objects, key=lambda t: t.motion == STILL)
     after = read_state(robot, robot.observe(), background) or spec.outside_state

@@ -11,22 +11,23 @@ hook gives two finite coordinates [m]. A domain without parameterised actions pa
 from __future__ import annotations
 
 import math
-from typing import Any
+from collections.abc import Callable
+from typing import NoReturn
 
 from likeme.base.errors import LikemeError
 from likeme.robot.check import ConformanceError
-from likeme.robot.protocol import Outcome, true_position
+from likeme.robot.protocol import Outcome, Robot, true_position
 
 __all__ = ["check_parameterised"]
 
 _NAME = "object"
 
 
-def _fail(problem: str) -> None:
+def _fail(problem: str) -> NoReturn:
     raise ConformanceError(f"check_robot: {problem}")
 
 
-def _position(robot: Any, where: str) -> tuple[float, float] | None:
+def _position(robot: Robot, where: str) -> tuple[float, float] | None:
     xy = true_position(robot, _NAME)
     if xy is None:
         return None
@@ -37,11 +38,11 @@ def _position(robot: Any, where: str) -> tuple[float, float] | None:
     return float(xy[0]), float(xy[1])
 
 
-def _once(robot: Any, kind: str, state: str, action: str, params: dict[str, float],
-          seed: int) -> tuple[Outcome, tuple[float, float] | None]:
+def _once(robot: Robot, act_with: Callable[..., Outcome], kind: str, state: str, action: str,
+          params: dict[str, float], seed: int) -> tuple[Outcome, tuple[float, float] | None]:
     robot.reset({_NAME: (kind, state)}, seed=seed)
     where = f"act_with({_NAME!r}, {action!r}, {params})"
-    outcome = robot.act_with(_NAME, action, params)
+    outcome = act_with(_NAME, action, params)
     if not isinstance(outcome, Outcome):
         _fail(f"{where} must return a likeme.robot.Outcome, got {type(outcome).__name__}")
     if outcome.final_state not in robot.domain.domain.states:
@@ -49,14 +50,15 @@ def _once(robot: Any, kind: str, state: str, action: str, params: dict[str, floa
     return outcome, _position(robot, where)
 
 
-def check_parameterised(robot: Any, *, seed: int = 0) -> None:
+def check_parameterised(robot: Robot, *, seed: int = 0) -> None:
     """Raise ConformanceError naming the first way ``robot``'s parameterised call breaks
     the protocol (see the module docstring)."""
     spec = robot.domain
     actions = {a: s for a, s in spec.actions.items() if s.ranges}
     if not actions:
         return
-    if not callable(getattr(robot, "act_with", None)):
+    act_with = getattr(robot, "act_with", None)   # (the optional ParameterisedRobot's)
+    if not callable(act_with):
         _fail(f"the domain declares parameterised actions ({', '.join(actions)}) but "
               f"{type(robot).__name__} has no act_with(name, action, params)")
     dom = spec.domain
@@ -64,7 +66,7 @@ def check_parameterised(robot: Any, *, seed: int = 0) -> None:
     state = next((s for s in dom.start_states if spec.regions[s].reachable), dom.start_states[0])
     for action, a in actions.items():
         mid = {p: (lo + hi) / 2 for p, (lo, hi) in a.ranges.items()}
-        first, second = (_once(robot, kind, state, action, mid, seed) for _ in range(2))
+        first, second = (_once(robot, act_with, kind, state, action, mid, seed) for _ in range(2))
         if first[0].final_state != second[0].final_state or first[1] != second[1]:
             _fail(f"act_with({action!r}) after reset(seed={seed}) twice ended differently: "
                   "not deterministic under a seed")
@@ -72,7 +74,7 @@ def check_parameterised(robot: Any, *, seed: int = 0) -> None:
         bad = {**mid, p: hi + (hi - lo)}
         robot.reset({_NAME: (kind, state)}, seed=seed)
         try:
-            robot.act_with(_NAME, action, bad)
+            act_with(_NAME, action, bad)
         except LikemeError:
             continue
         _fail(f"act_with({action!r}, {p}={bad[p]:g}) outside its range [{lo:g}, {hi:g}] was "

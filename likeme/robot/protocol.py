@@ -18,7 +18,7 @@ from __future__ import annotations
 
 from collections.abc import Mapping
 from dataclasses import dataclass
-from typing import TYPE_CHECKING, Any, Literal, Protocol, runtime_checkable
+from typing import TYPE_CHECKING, Literal, Protocol, get_args, runtime_checkable
 
 from likeme.base.errors import DomainError
 from likeme.core import Domain
@@ -27,13 +27,14 @@ from likeme.perception.frames import Camera, Frame
 if TYPE_CHECKING:
     from likeme.spec import DomainSpec
 
-__all__ = ["Outcome", "Robot", "Demonstrator", "GroundTruth", "FAILURES", "true_state",
+__all__ = ["Outcome", "Robot", "Demonstrator", "GroundTruth", "FAILURES", "Failure", "true_state",
            "check_model_domain", "first_difference", "ParameterisedRobot", "GroundTruthPosition",
            "true_position"]
 
 #: Why an action did not complete. ``None`` on an Outcome means it completed.
 #: (``unstable``: the simulation diverged, no outcome; ``fell_over``: the object tipped.)
-FAILURES = ("ik_failed", "not_lifted", "dropped", "timeout", "unstable", "fell_over")
+Failure = Literal["ik_failed", "not_lifted", "dropped", "timeout", "unstable", "fell_over"]
+FAILURES: tuple[Failure, ...] = get_args(Failure)
 
 
 @dataclass(frozen=True)
@@ -50,8 +51,7 @@ class Outcome:
 
     final_state: str
     completed: bool
-    reason: Literal["ik_failed", "not_lifted", "dropped", "timeout", "unstable",
-                    "fell_over"] | None
+    reason: Failure | None
     sim_seconds: float
     wall_seconds: float
 
@@ -118,7 +118,7 @@ class GroundTruthPosition(Protocol):
         ...
 
 
-def true_position(robot: Any, name: str) -> tuple[float, float] | None:
+def true_position(robot: Robot, name: str) -> tuple[float, float] | None:
     """The robot's true position of ``name`` when it offers the hook; else None."""
     position = getattr(robot, "position", None)
     return position(name) if callable(position) else None
@@ -135,7 +135,7 @@ class Demonstrator(Protocol):
         ...
 
 
-def true_state(robot: Any, name: str) -> str | None:
+def true_state(robot: Robot, name: str) -> str | None:
     """The robot's ground truth for object ``name`` when it offers the hook; else None."""
     state = getattr(robot, "state", None)
     return state(name) if callable(state) else None

@@ -13,6 +13,8 @@ from collections.abc import Mapping
 
 import numpy as np
 
+from likeme.robot.protocol import Failure
+
 __all__ = ["SKILL_PARAMS", "move", "PLACE_SD", "DROP_BASE", "DROP_PER_M", "SLIP", "HEADING_SD",
            "TIP"]
 
@@ -39,7 +41,7 @@ TIP_SHARE, TIP_SD = 0.5, 0.02
 
 
 def move(*, skill: str, start: np.ndarray, params: Mapping[str, float], kind: int,
-         rng: np.random.Generator) -> tuple[np.ndarray, bool, str | None]:
+         rng: np.random.Generator) -> tuple[np.ndarray, bool, Failure | None]:
     """(end position (2,) [m], completed, reason) of ``skill`` on an object of kind index
     ``kind`` at ``start`` (2,) [m]."""
     k = kind % len(PLACE_SD)
@@ -49,7 +51,7 @@ def move(*, skill: str, start: np.ndarray, params: Mapping[str, float], kind: in
 
 
 def _place(start: np.ndarray, x: float, y: float, k: int,
-           rng: np.random.Generator) -> tuple[np.ndarray, bool, str | None]:
+           rng: np.random.Generator) -> tuple[np.ndarray, bool, Failure | None]:
     target = np.array([x, y])
     reach = float(np.hypot(*(target - start)))
     u = rng.random(4)
@@ -60,7 +62,7 @@ def _place(start: np.ndarray, x: float, y: float, k: int,
 
 
 def _push(start: np.ndarray, heading: float, distance: float, k: int,
-          rng: np.random.Generator) -> tuple[np.ndarray, bool, str | None]:
+          rng: np.random.Generator) -> tuple[np.ndarray, bool, Failure | None]:
     h = heading + rng.normal(0.0, HEADING_SD[k])
     d = distance * SLIP[k] * (1.0 + rng.normal(0.0, SLIP_SD))
     tipped = rng.random() < TIP[k]

@@ -19,7 +19,7 @@ from typing import Any
 import numpy as np
 
 from likeme.perception import Background, Frame, detect
-from likeme.robot.protocol import true_state
+from likeme.robot.protocol import Robot, true_state
 
 __all__ = ["Sweep", "run_sweep", "read_state", "OBJECT", "NOTHING", "OBJECT_MM"]
 
@@ -48,12 +48,12 @@ class Sweep:
     colors: dict[str, list[np.ndarray]] = field(default_factory=lambda: defaultdict(list))
 
 
-def read_state(robot: Any, frame: Frame, background: Background) -> str | None:
+def read_state(robot: Robot, frame: Frame, background: Background) -> str | None:
     """The state of the largest object perception sees in ``frame``; NOTHING for none."""
     return _read(robot, frame, background)
 
 
-def _read(robot: Any, frame: Frame, background: Background) -> str | None:
+def _read(robot: Robot, frame: Frame, background: Background) -> str | None:
     seen = detect(frame, camera=robot.camera, background=background, domain=robot.domain)
     return max(seen, key=lambda d: d.area_px).state if seen else NOTHING
 
@@ -71,7 +71,7 @@ def _same(a: Sequence[Frame], b: Sequence[Frame]) -> bool:
 
 
 class _Trials:
-    def __init__(self, robot: Any) -> None:
+    def __init__(self, robot: Robot) -> None:
         self.robot = robot
         self.sweep = Sweep()
         self.first: dict[tuple[str, str, int], tuple[Frame, Frame]] = {}
@@ -121,7 +121,7 @@ def _bg(frame: Frame) -> Background:
     return Background.from_frames([frame])
 
 
-def run_sweep(robot: Any, *, kinds: Sequence[str], starts: Sequence[str],
+def run_sweep(robot: Robot, *, kinds: Sequence[str], starts: Sequence[str],
               actions: Sequence[str], seeds: Sequence[int]) -> Sweep:
     """Run every kind x start x action x seed trial on ``robot`` (a CheckedRobot), then
     repeat the first kind's and start's trials under the first seed (determinism)."""

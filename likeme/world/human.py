@@ -109,7 +109,8 @@ def _goal_xy(model: mujoco.MjModel, data: mujoco.MjData, bid: int, target: str,
     obstacles = [(p, CLEARANCE) for p in _other_objects(model, data, bid)]
     if hasattr(layout, "ARM_BASE"):
         obstacles.append((np.asarray(layout.ARM_BASE, dtype=float), ARM_CLEARANCE))
-    best, room = None, -np.inf
+    best: np.ndarray | None = None
+    room = -np.inf
     outside = not domain.regions[target].on_table
     for goal in _candidates(start, target, lifted, rng, domain):
         path_end = goal
@@ -122,6 +123,8 @@ def _goal_xy(model: mujoco.MjModel, data: mujoco.MjData, bid: int, target: str,
             return goal
         if gap > room:
             best, room = goal, gap
+    if best is None:   # (the nominal point is always a candidate: only a NaN room gets here)
+        raise WorldError(f"demonstrate: no end point for the object in {target!r}")
     return best
 
 

@@ -21,6 +21,7 @@ from collections.abc import Sequence
 import mujoco
 import numpy as np
 
+from likeme.base.errors import DomainError
 from likeme.spec import Disc, DomainSpec, Rectangle
 from likeme.spec.boundaries import boundary_segments
 from likeme.world import camera, human, layout, objects
@@ -92,7 +93,11 @@ def _z(v: float) -> str:
 def _static(domain: DomainSpec, arm: Arm) -> str:
     g = layout.GROUP_STATIC
     h = layout.TABLE_HEIGHT
-    sx, sy = domain.regions[domain.outside_state].centre
+    outside = domain.outside_state
+    if outside is None:
+        raise DomainError(f"{domain.source}: the simulator needs an outside region "
+                          "(shape = \"outside\"): its shelf stands at that region's centre")
+    sx, sy = domain.regions[outside].centre
     sz = layout.OFF_TABLE_SHELF_Z
     bx, by = arm.base
     fric = 'friction="0.3 0.005 0.0001"'

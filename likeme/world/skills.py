@@ -29,13 +29,18 @@ state from the simulation (``state_of``).
 
 from __future__ import annotations
 
+from collections.abc import Callable
+
 import numpy as np
 
+from likeme.base.errors import DomainError
+from likeme.robot import Failure
 from likeme.spec import ActionSpec, DomainSpec
 from likeme.world.motion import Driver, IKFailed
 
 __all__ = ["SKILLS", "SKILL_PARAMS", "state_of", "SIGMA_XY", "SIGMA_YAW", "SIGMA_TOP",
-           "perceive", "PUSH_PARAMS", "MAX_OVERSHOOT", "param_problem", "PLACE_AT", "PUSH_ALONG"]
+           "perceive", "PUSH_PARAMS", "MAX_OVERSHOOT", "param_problem", "PLACE_AT", "PUSH_ALONG",
+           "Skill", "skill_of"]
 
 SIGMA_XY = 0.010    # [m] perceived centroid noise, per axis
 SIGMA_YAW = 0.10    # [rad] perceived major-axis noise
@@ -75,8 +80,9 @@ def state_of(data, body: int, domain: DomainSpec) -> str:
     """The discrete state of ``body`` from its true pose: the domain's classifier of its
     centre of mass, or the outside state once it fell below the table top."""
     x, y, z = data.xipos[body]
-    if z < BELOW_TABLE:
-        return domain.outside_state
+    outside = domain.outside_state
+    if z < BELOW_TABLE and outside is not None:   # (no outside region: the state below it)
+        return outside
     return domain.state_of((x, y))
 
 
@@ -118,7 +124,7 @@ def _home(drv: Driver) -> None:
 
 
 def place(drv: Driver, body: int, action: ActionSpec, domain: DomainSpec,
-          rng: np.random.Generator) -> str | None:
+          rng: np.random.Generator) -> Failure | None:
     model, data = drv.model, drv.data
     region = None if action.target is None else domain.regions[action.target]
     centre, major, top = perceive(model, data, body, rng)
@@ -146,7 +152,7 @@ def place(drv: Driver, body: int, action: ActionSpec, domain: DomainSpec,
                              stop=lambda: not _held(drv, body))
         if lost:
             return _retreat(drv, "dropped")
-        if region.on_table if region is not None else domain.table.contains(goal):
+        if region.on_table if region is not None else domain.geometry.contains(goal):
             bottom = _corners(model, data, body)[:, 2].min()
             grip_z = drv.grip_position()[2]
             drv.move_line(np.array([*goal, max(grip_z - bottom + 0.01, PUSH_Z)]), yaw, SPEED)
@@ -164,7 +170,7 @@ def _held(drv: Driver, body: int) -> bool:
     return bool(np.linalg.norm(drv.data.xipos[body] - drv.grip_position()) < 0.08)
 
 
-def _retreat(drv: Driver, reason: str | None) -> str | None:
+def _retreat(drv: Driver, reason: Failure | None) -> Failure | None:
     """Lift straight up (if possible) and go home."""
     up = drv.ik.grip_position(drv.q_ref) + np.array([0.0, 0.0, 0.08])
     try:
@@ -181,7 +187,7 @@ def _current_yaw(drv: Driver) -> float:
 
 
 def push(drv: Driver, body: int, action: ActionSpec, domain: DomainSpec,
-         rng: np.random.Generator) -> str | None:
+         rng: np.random.Generator) -> Failure | None:
     model, data = drv.model, drv.data
     centre, _, _ = perceive(model, data, body, rng)
     if not _reachable(drv, domain, centre):
@@ -206,7 +212,7 @@ def push(drv: Driver, body: int, action: ActionSpec, domain: DomainSpec,
 
 
 def _push_to(drv: Driver, body: int, domain: DomainSpec, centre: np.ndarray,
-             goal: np.ndarray, *, on_table: bool, stop: bool, extra: float) -> str | None:
+             goal: np.ndarray, *, on_table: bool, stop: bool, extra: float) -> Failure | None:
     """Push the object at ``centre`` toward ``goal``; ``stop``: once its state changed
     (then ``extra`` [m] further)."""
     model, data = drv.model, drv.data
@@ -245,6 +251,17 @@ def _push_to(drv: Driver, body: int, domain: DomainSpec, centre: np.ndarray,
         return _retreat(drv, "ik_failed")
 
 
-SKILLS = {"place": place, "push": push}
+#: A skill: (driver, object body, action, domain, rng) -> None (completed) or why not.
+Skill = Callable[[Driver, int, ActionSpec, DomainSpec, np.random.Generator], Failure | None]
+SKILLS: dict[str, Skill] = {"place": place, "push": push}
 #: The parameters each skill reads from its action's ``params``.
 SKILL_PARAMS: dict[str, tuple[str, ...]] = {"place": (), "push": PUSH_PARAMS}
+
+
+def skill_of(action: ActionSpec) -> Skill:
+    """The skill ``action`` names (``likeme.world.tabletop.check_domain`` refuses a domain
+    with any other, so a DomainError here is a caller's slip)."""
+    if action.skill is None or action.skill not in SKILLS:
+        raise DomainError(f"action skill {action.skill!r}: the simulator has no such skill; "
+                          f"valid: {', '.join(SKILLS)}")
+    return SKILLS[action.skill]

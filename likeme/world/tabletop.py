@@ -32,7 +32,7 @@ import numpy as np
 
 from likeme.base.errors import DomainError, UnknownNameError, WorldError
 from likeme.perception.frames import Camera, Frame
-from likeme.robot import Outcome
+from likeme.robot import Failure, Outcome
 from likeme.spec import ActionSpec, DomainSpec, load_domain
 from likeme.spec.params import with_params
 from likeme.world import layout, objects, scene, skills
@@ -103,6 +103,7 @@ class Tabletop:
         self.data: mujoco.MjData | None = None
         self._kinect = None
         self._kinect_model = None
+        self._drv: Driver | None = None
         self._kinds: dict[str, str] = {}
         self._rng = np.random.default_rng(0)
         self.ik_seconds = 0.0
@@ -169,25 +170,28 @@ class Tabletop:
 
     def position(self, name: str) -> tuple[float, float]:
         """The true (x, y) of object ``name``'s centre of mass [m]."""
-        x, y = self.data.xipos[self.model.body(name).id][:2]
+        model, data = self._live("position")
+        x, y = data.xipos[model.body(name).id][:2]
         return float(x), float(y)
 
     def _perform(self, name: str, spec: ActionSpec) -> Outcome:
-        skill = skills.SKILLS[spec.skill]
-        body = self.model.body(name).id
+        skill = skills.skill_of(spec)
+        model, data = self._live("act")
+        body = model.body(name).id
         drv = self._driver()
-        t0, wall0, ik0 = self.data.time, time.perf_counter(), drv.ik_seconds
+        t0, wall0, ik0 = data.time, time.perf_counter(), drv.ik_seconds
+        reason: Failure | None
         try:
             reason = skill(drv, body, spec, self.domain, self._rng)
             drv.wait(SETTLE_SECONDS)
-            if self.data.time - t0 > MAX_SIM_SECONDS:
+            if data.time - t0 > MAX_SIM_SECONDS:
                 reason = "timeout"
         except Unstable:
             reason = "unstable"
         self.ik_seconds += drv.ik_seconds - ik0
-        return Outcome(final_state=skills.state_of(self.data, body, self.domain),
+        return Outcome(final_state=skills.state_of(data, body, self.domain),
                        completed=reason is None, reason=reason,
-                       sim_seconds=float(self.data.time - t0),
+                       sim_seconds=float(data.time - t0),
                        wall_seconds=time.perf_counter() - wall0)
 
     @property
@@ -196,12 +200,16 @@ class Tabletop:
 
     def observe(self) -> Frame:
         """The current RGB-D frame (arm at home)."""
-        return self._camera().render(self.data, rng=self._render_rng, time=float(self.data.time))
+        kinect = self._camera()
+        data = self._live("observe")[1]
+        return kinect.render(data, rng=self._render_rng, time=float(data.time))
 
     def observe_background(self) -> Frame:
         """The empty table: objects and hand hidden, arm at home."""
-        return self._camera().render(self.data, rng=self._render_rng, time=0.0,
-                                     hide_groups=(layout.GROUP_OBJECTS, layout.GROUP_HAND))
+        kinect = self._camera()
+        data = self._live("observe_background")[1]
+        return kinect.render(data, rng=self._render_rng, time=0.0,
+                             hide_groups=(layout.GROUP_OBJECTS, layout.GROUP_HAND))
 
     # ---- Demonstrator ------------------------------------------------------------------
     def demonstrate(self, name: str, *, motion: str, target: str) -> list[Frame]:
@@ -217,13 +225,15 @@ class Tabletop:
         if motion not in self.domain.motions:
             raise UnknownNameError("motion", motion, list(self.domain.motions),
                                    where="demonstrate")
-        return human.demonstrate(self.model, self.data, body=name, motion=motion,
+        model, data = self._live("demonstrate")
+        return human.demonstrate(model, data, body=name, motion=motion,
                                  target=target, kinect=self._camera(), rng=self._render_rng,
                                  domain=self.domain)
 
     def state(self, name: str) -> str:
         """The true state of object ``name``."""
-        return skills.state_of(self.data, self.model.body(name).id, self.domain)
+        model, data = self._live("state")
+        return skills.state_of(data, model.body(name).id, self.domain)
 
     def close(self) -> None:
         if self._kinect is not None:
@@ -231,9 +241,16 @@ class Tabletop:
             self._kinect = None
 
     # ---- internals ---------------------------------------------------------------------
+    def _live(self, where: str) -> tuple[mujoco.MjModel, mujoco.MjData]:
+        """The scene's model and data; WorldError before the first reset."""
+        if self.model is None or self.data is None:
+            raise WorldError(f"{where}: call reset() first")
+        return self.model, self.data
+
     def _driver(self) -> Driver:
-        if getattr(self, "_drv", None) is None or self._drv.data is not self.data:
-            self._drv = Driver(self.model, self.data, self._ik)
+        if self._drv is None or self._drv.data is not self.data:
+            model, data = self._live("driver")
+            self._drv = Driver(model, data, self._ik)
         return self._drv
 
     def _camera(self):
@@ -259,13 +276,14 @@ class Tabletop:
         froms = [s for s in spec.domain.start_states if s != state and spec.regions[s].reachable]
         if not ways or not froms:
             return
-        body, drv = self.model.body(name).id, self._driver()
+        model, data = self._live("reset")
+        body, drv = model.body(name).id, self._driver()
         for _ in range(LAY_TRIES):
             start, action = froms[rng.integers(len(froms))], ways[rng.integers(len(ways))]
             self._respawn(name, start, rng, others)
-            skills.SKILLS[spec.actions[action].skill](drv, body, spec.actions[action], spec, rng)
+            skills.skill_of(spec.actions[action])(drv, body, spec.actions[action], spec, rng)
             drv.wait(SETTLE_SECONDS)
-            if skills.state_of(self.data, body, spec) == state:
+            if skills.state_of(data, body, spec) == state:
                 return
         self._respawn(name, state, rng, others)
 
@@ -273,17 +291,18 @@ class Tabletop:
                  others: list[np.ndarray]) -> None:
         """Spawn ``name`` anew in ``state`` at rest, the arm at home, and let it settle."""
         self._place(name, state, rng, list(others))
-        self.data.qvel[:] = 0.0
+        self._live("reset")[1].qvel[:] = 0.0
         self._arm_home()
         self._driver().wait(SETTLE_SECONDS)
 
     def _arm_home(self) -> None:
         """The arm at home, at rest and commanded to stay there."""
         drv = self._driver()
+        model, data = self._live("reset")
         drv.q_ref = self.arm.home_q
-        self.data.qpos[drv.qadr] = self.arm.home_q
-        self.data.ctrl[drv.act] = self.arm.home_q
-        mujoco.mj_forward(self.model, self.data)
+        data.qpos[drv.qadr] = self.arm.home_q
+        data.ctrl[drv.act] = self.arm.home_q
+        mujoco.mj_forward(model, data)
 
     def _place(self, name: str, state: str, rng: np.random.Generator,
                placed: list[np.ndarray]) -> None:
@@ -296,5 +315,6 @@ class Tabletop:
         z = 0.0 if region.on_table else layout.OFF_TABLE_SHELF_Z
         z += self._rest[self._kinds[name]]
         yaw = rng.uniform(0.0, 2 * np.pi)
-        adr = self.model.joint(name).qposadr[0]
-        self.data.qpos[adr:adr + 7] = [*xy, z + 0.001, np.cos(yaw / 2), 0.0, 0.0, np.sin(yaw / 2)]
+        model, data = self._live("reset")
+        adr = model.joint(name).qposadr[0]
+        data.qpos[adr:adr + 7] = [*xy, z + 0.001, np.cos(yaw / 2), 0.0, 0.0, np.sin(yaw / 2)]

@@ -20,7 +20,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Callable
-from typing import Any
+from typing import Any, overload
 
 import numpy as np
 from scipy.special import gammaln
@@ -99,6 +99,16 @@ def maximise_log(evidence: Callable[[Any], Any]) -> float:
     return float(math.exp(0.5 * (a + b)))
 
 
-def resolve_prior(prior: float | str | None, counts: np.ndarray) -> float | None:
-    """``prior`` itself, or for ``EB`` the pseudo-count fitted to ``counts``."""
-    return fit_prior(counts) if prior == EB else prior  # type: ignore[return-value]
+@overload
+def resolve_prior(prior: None, counts: np.ndarray) -> None: ...
+@overload
+def resolve_prior(prior: float | str, counts: np.ndarray) -> float | str: ...
+@overload
+def resolve_prior(prior: float | str | None, counts: np.ndarray) -> float | str | None: ...
+
+
+def resolve_prior(prior: float | str | None, counts: np.ndarray) -> float | str | None:
+    """``prior`` itself, or for ``EB`` the pseudo-count fitted to ``counts``: a number, a
+    named prior other than ``EB`` (``"aimed"``, ``"shared"``: resolved by the model) as
+    given, None as None."""
+    return fit_prior(counts) if prior == EB else prior
