@@ -10,8 +10,12 @@ Goal-conditioned, as SB3's HER and gymnasium-robotics expect: a Dict observation
 
 Actions: ``Discrete(n_actions [+ 1])`` in domain order, the last one "ask" when
 ``ask_cost`` is given: the human (the robot's Demonstrator) moves the object to the
-target and the step's reward is lowered by ``ask_cost``. Reward: 1 when the achieved
-goal equals the desired one, else 0 (minus ``ask_cost`` for an ask). An episode
+target and the step's reward is lowered by ``ask_cost``. Reward: the planner's own
+``likeme.core.Costs`` (``costs``; ``ask_cost`` is its ``ask``): ``costs.reward`` when the
+achieved goal equals the desired one, minus the step's cost (``costs.act`` of the action,
+or ``ask`` for an ask), minus ``costs.fail`` when the episode runs out of steps unsolved.
+By default (reward 1, free actions, fail 0) that is 1 when the achieved goal equals the
+desired one, else 0 (minus ``ask_cost`` for an ask). An episode
 terminates on success and is truncated after ``max_steps`` steps (default
 ``STEPS_PER_MOVE`` per state but one: room to pass through every state and retry each
 move once; ``max_steps=1`` is one attempt per demonstration, as in the paper's Table I).
@@ -20,6 +24,8 @@ A goal drawn at reset is never the state the object starts in: no episode starts
 
 from __future__ import annotations
 
+import dataclasses
+import math
 from collections.abc import Callable, Mapping
 from numbers import Integral
 from typing import Any
@@ -29,11 +35,11 @@ import numpy as np
 from gymnasium import spaces
 
 from likeme.base.errors import DataError
-from likeme.core import Domain
+from likeme.core import Costs, Domain
 from likeme.loops.explore import simulated_robot
 from likeme.loops.trial import OBJECT, perceive_state, start_scene
-from likeme.robot import true_state
-from likeme.robot.boundary import checked
+from likeme.robot import Robot, true_state
+from likeme.robot.boundary import CheckedRobot, checked
 
 __all__ = ["ENV_ID", "TabletopEnv", "register", "STEPS_PER_MOVE"]
 
@@ -50,19 +56,30 @@ def register() -> None:
         gym.register(id=ENV_ID, entry_point="likeme.envs.tabletop:TabletopEnv")
 
 
-def _domain(robot: Any, domain: Domain | None) -> Domain:
+def _domain(robot: CheckedRobot, domain: Domain | None) -> Domain:
     if domain is not None:
         return domain
     spec = getattr(robot, "domain", None)  # Robot.domain -> DomainSpec (likeme.spec)
     return getattr(spec, "domain", spec) if spec is not None else Domain.default()
 
 
-def _asked(info: Any, n: int) -> np.ndarray:
-    """``info["asked"]`` of one info dict or of a batch (array/list of dicts) as bools."""
+def _each(info: Any, n: int, of: Callable[[Mapping[str, Any]], Any]) -> np.ndarray:
+    """``of(info)`` of one info dict (``n`` times, or a 0-d array for n = 0) or of each
+    of a batch (array/list of dicts)."""
     if isinstance(info, Mapping):
-        return np.full(n, bool(info.get("asked", False))) if n else np.array(
-            bool(info.get("asked", False)))
-    return np.array([bool(i.get("asked", False)) for i in info])
+        return np.full(n, of(info)) if n else np.array(of(info))
+    return np.array([of(i) for i in info])
+
+
+def _env_costs(costs: Costs | None, ask_cost: float | None) -> Costs:
+    """``costs`` (default: reward 1, free actions, fail 0) with ``ask_cost`` as its ask."""
+    base = Costs(reward=1.0, fail=0.0) if costs is None else costs
+    if ask_cost is None:
+        return base
+    try:
+        return dataclasses.replace(base, ask=ask_cost, tau=math.nan)
+    except DataError as exc:
+        raise DataError(f"ask_cost: {exc}") from None
 
 
 class TabletopEnv(gym.Env):
@@ -73,7 +90,8 @@ class TabletopEnv(gym.Env):
 
     metadata = {"render_modes": ["rgb_array"], "render_fps": 15}
 
-    def __init__(self, robot: Any = None, *, domain: Domain | None = None,
+    def __init__(self, robot: Robot | Callable[[], Robot] | None = None, *,
+                 domain: Domain | None = None, costs: Costs | None = None,
                  ask_cost: float | None = None, max_steps: int | None = None,
                  frames: bool = False,
                  render_mode: str | None = None) -> None:
@@ -83,6 +101,8 @@ class TabletopEnv(gym.Env):
                 max_steps, Integral) or max_steps < 1):
             raise DataError(f"max_steps must be an integer >= 1, got {max_steps!r}")
         factory: Callable[[], Any] = robot if callable(robot) else (lambda: robot)
+        if costs is not None and not isinstance(costs, Costs):
+            raise DataError(f"costs must be a likeme.core.Costs, got {type(costs).__name__}")
         self._own_robot = robot is None or callable(robot)
         self.robot = checked(simulated_robot() if robot is None else factory())
         self.domain = _domain(self.robot, domain)
@@ -90,6 +110,9 @@ class TabletopEnv(gym.Env):
             raise DataError("ask_cost given but the domain has no demonstration motions for "
                             "the human to help with")
         self.ask_cost = ask_cost
+        self.costs = _env_costs(costs, ask_cost)
+        self._act_costs = dict(zip(self.domain.actions,
+                                   self.costs.action_costs(self.domain.actions), strict=True))
         self.max_steps = (int(max_steps) if max_steps is not None
                           else STEPS_PER_MOVE * max(len(self.domain.states) - 1, 1))
         self.frames = bool(frames)
@@ -112,13 +135,24 @@ class TabletopEnv(gym.Env):
     # ------------------------------------------------------------------ goal-env API
     def compute_reward(self, achieved_goal: np.ndarray, desired_goal: np.ndarray,
                        info: Any) -> Any:
-        """1 where achieved equals desired, else 0; minus ``ask_cost`` where the step asked.
-        Works on one pair or a batch (leading axes), as HER relabelling needs."""
+        """``costs.reward`` where achieved equals desired, else 0; minus the step's cost
+        (``info["action"]``'s ``costs.act``, or ``ask_cost`` where the step asked), minus
+        ``costs.fail`` where it is unsolved at ``max_steps`` (module docstring). Works on
+        one pair or a batch (leading axes), as HER relabelling needs."""
         a, g = np.asarray(achieved_goal), np.asarray(desired_goal)
-        reward = np.all(a == g, axis=-1).astype(np.float64)
-        if self.ask_cost is not None:
-            reward = reward - self.ask_cost * _asked(info, reward.size if reward.ndim else 0)
+        success = np.all(a == g, axis=-1)
+        reward = self.costs.reward * success.astype(np.float64)
+        n = reward.size if reward.ndim else 0
+        reward = reward - _each(info, n, self._step_cost)
+        out = ~success & _each(info, n, lambda i: i.get("steps", 0) >= self.max_steps)
+        reward = reward - self.costs.fail * out
         return float(reward) if reward.ndim == 0 else reward
+
+    def _step_cost(self, info: Mapping[str, Any]) -> float:
+        """What the step of ``info`` cost: ``ask`` for an ask, else its action's ``act``."""
+        if self.ask_cost is not None and info.get("asked", False):
+            return self.costs.ask
+        return self._act_costs.get(info.get("action", ""), self.costs.act_default)
 
     def compute_terminated(self, achieved_goal: np.ndarray, desired_goal: np.ndarray,
                            info: Any) -> Any:

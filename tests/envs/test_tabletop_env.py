@@ -14,7 +14,7 @@ from gymnasium.utils.env_checker import check_env
 
 import likeme.envs
 from examples.lab_robot import LabRobot
-from likeme.core import DataError, UnknownNameError
+from likeme.core import Costs, DataError, UnknownNameError
 from likeme.envs import ENV_ID, TabletopEnv
 from likeme.envs.tabletop import STEPS_PER_MOVE
 from likeme.testing import ScriptedRobot
@@ -144,6 +144,25 @@ def test_compute_reward_is_batched_as_her_needs(env):
     last = env.max_steps
     assert env.compute_truncated(achieved, desired, [{"steps": last}, {"steps": last - 1}] * 2
                                  ).tolist() == [True, False, True, False]
+
+
+def test_the_reward_is_the_planners_costs(scripted):
+    """The env's reward is likeme.core.Costs: reward on success, minus the action's cost or
+    the ask's, minus fail when the steps run out unsolved."""
+    d = scripted.domain.domain
+    act = {d.actions[0]: 0.25}
+    costs = Costs(reward=2.0, ask=0.5, fail=1.5, act_default=0.125, act=act)
+    env = TabletopEnv(scripted, costs=costs, ask_cost=0.75, max_steps=3)
+    assert env.costs.ask == 0.75 and env.costs.act == act and env.costs.fail == 1.5
+    eye = np.eye(len(d.states), dtype=np.float32)
+    achieved, desired = eye[[0, 1, 1, 0]], eye[[0, 1, 2, 1]]
+    infos = [{"action": d.actions[0], "steps": 1}, {"action": "ask", "asked": True, "steps": 3},
+             {"action": d.actions[1], "steps": 2}, {"action": d.actions[1], "steps": 3}]
+    assert env.compute_reward(achieved, desired, infos).tolist() == [
+        2.0 - 0.25, 2.0 - 0.75, -0.125, -0.125 - 1.5]
+    assert TabletopEnv(scripted).costs == Costs(reward=1.0, fail=0.0)
+    with pytest.raises(DataError, match="ask_cost: costs.ask = 3 exceeds"):
+        TabletopEnv(scripted, ask_cost=3.0)
 
 
 def test_frames_in_the_observation(scripted):
