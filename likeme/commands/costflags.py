@@ -10,26 +10,20 @@ from collections.abc import Mapping, Sequence
 from typing import Any
 
 from likeme.core import Costs, DataError
+from likeme.core.planning.costs import COST_TERMS
 
 __all__ = ["add_cost_arguments", "costs_from_args"]
 
-_COST_FLAGS = (("reward", "reward"), ("cost_ask", "ask"), ("cost_fail", "fail"))
-
 
 def add_cost_arguments(parser: argparse.ArgumentParser) -> None:
+    """``--tau`` and one flag per ``likeme.core.planning.costs.COST_TERMS`` entry."""
     g = parser.add_argument_group("act or ask (the planner)")
     g.add_argument("--tau", default=None, metavar="T",
                    help="act only if P(success) >= T, else ask the human (default 0.5); "
                         "short for --reward 1 --cost-ask 1-T --cost-fail 0")
-    g.add_argument("--reward", default=None, metavar="R", help="worth of reaching the goal")
-    g.add_argument("--cost-act", action="append", default=None, metavar="C|ACTION=C",
-                   help="cost of each action the robot takes (repeat ACTION=C per action)")
-    g.add_argument("--cost-ask", default=None, metavar="C",
-                   help="cost of asking the human (who then reaches the goal for sure)")
-    g.add_argument("--cost-fail", default=None, metavar="C",
-                   help="cost of a failed task (e.g. the object off the table)")
-    g.add_argument("--horizon", default=None, metavar="H",
-                   help="steps the robot plans ahead (default: the domain file's, else 1)")
+    for t in COST_TERMS:
+        g.add_argument(t.flag, action="append" if t.per_action else "store", default=None,
+                       metavar=t.metavar, help=t.help)
 
 
 def _act(values: Sequence[str]) -> Any:
@@ -52,14 +46,13 @@ def costs_from_args(args: argparse.Namespace, *, actions: Sequence[str],
     if file_horizon is not None and "horizon" not in base:
         base["horizon"] = file_horizon
     file_part = Costs.from_mapping(base, actions=actions)  # the file's errors name its keys
-    flags: dict[str, Any] = {key: getattr(args, attr) for attr, key in _COST_FLAGS
-                             if getattr(args, attr) is not None}
-    if args.cost_act is not None:
-        flags["act"] = _act(args.cost_act)
-    if args.horizon is not None:
-        flags["horizon"] = _int(args.horizon)
+    flags: dict[str, Any] = {}
+    for t in COST_TERMS:
+        raw = getattr(args, t.flag.removeprefix("--").replace("-", "_"))
+        if raw is not None:
+            flags[t.key] = _act(raw) if t.per_action else _int(raw) if t.steps else raw
     if args.tau is not None:
-        if flags.keys() - {"horizon"}:
+        if flags.keys() - {t.key for t in COST_TERMS if t.steps}:
             raise DataError("--tau is the short form of --reward/--cost-*: give one or the other")
         return Costs.from_tau(args.tau, horizon=flags.get("horizon", file_part.horizon))
     if not flags:

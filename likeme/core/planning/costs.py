@@ -23,15 +23,46 @@ from dataclasses import dataclass, field
 from types import MappingProxyType
 from typing import Any
 
+import numpy as np
+
 from likeme.base.errors import DataError, UnknownNameError
 from likeme.core.learning.transitions import check_nonnegative
 
-__all__ = ["Costs", "COST_KEYS", "MAX_HORIZON"]
+__all__ = ["Costs", "CostTerm", "COST_TERMS", "COST_KEYS", "MAX_HORIZON"]
 
-COST_KEYS = ("reward", "act", "ask", "fail", "horizon")
 MAX_HORIZON = 1000  # steps; the policy table is (H, kinds, states, goals): bounds its memory
-_FLAGS = {"reward": "--reward", "act": "--cost-act", "ask": "--cost-ask",
-          "fail": "--cost-fail", "horizon": "--horizon"}
+
+
+@dataclass(frozen=True)
+class CostTerm:
+    """One term of the planner's costs: its ``[costs]`` key (and Costs field), its
+    command-line flag (``likeme.commands.costflags`` adds one per term), the flag's
+    metavar and help; ``per_action``: a number or ``ACTION=C`` per action (the flag
+    repeats); ``steps``: a whole number of steps (not a cost: ``--tau`` may go with it)."""
+
+    key: str
+    flag: str
+    metavar: str
+    help: str
+    per_action: bool = False
+    steps: bool = False
+
+
+#: The terms, in the order the flags are listed. A new term: one entry here, its field on
+#: Costs and how it enters the planner's numbers (``kappa``, ``tau``, ``scale``) below.
+COST_TERMS = (
+    CostTerm("reward", "--reward", "R", "worth of reaching the goal"),
+    CostTerm("act", "--cost-act", "C|ACTION=C",
+             "cost of each action the robot takes (repeat ACTION=C per action)",
+             per_action=True),
+    CostTerm("ask", "--cost-ask", "C",
+             "cost of asking the human (who then reaches the goal for sure)"),
+    CostTerm("fail", "--cost-fail", "C", "cost of a failed task (e.g. the object off the table)"),
+    CostTerm("horizon", "--horizon", "H",
+             "steps the robot plans ahead (default: the domain file's, else 1)", steps=True),
+)
+COST_KEYS = tuple(t.key for t in COST_TERMS)
+_FLAGS = {t.key: t.flag for t in COST_TERMS}
 
 
 def _horizon(value: Any, name: str) -> int:
@@ -101,16 +132,36 @@ class Costs:
         if unknown:
             raise DataError(f"{where}: unknown key {unknown[0]!r}; valid: {', '.join(COST_KEYS)}")
         name: Callable[[str], str] = (lambda k: _FLAGS[k]) if flags else (lambda k: f"{where}.{k}")
-        kw: dict[str, Any] = {k: check_nonnegative(values[k], name=name(k))
-                              for k in ("reward", "ask", "fail") if k in values}
-        if "horizon" in values:
-            kw["horizon"] = _horizon(values["horizon"], name("horizon"))
-        if "act" in values:
-            kw["act_default"], kw["act"] = _act(values["act"], name("act"), actions)
+        kw: dict[str, Any] = {}
+        # plain costs first, then the steps, then the per-action terms (the first bad one
+        # is the one named)
+        for t in sorted(COST_TERMS, key=lambda t: (t.per_action, t.steps)):
+            if t.key not in values:
+                continue
+            if t.per_action:
+                kw[f"{t.key}_default"], kw[t.key] = _act(values[t.key], name(t.key), actions)
+            elif t.steps:
+                kw[t.key] = _horizon(values[t.key], name(t.key))
+            else:
+                kw[t.key] = check_nonnegative(values[t.key], name=name(t.key))
         d = cls()
         _check_scale(kw.get("reward", d.reward), kw.get("ask", d.ask), kw.get("fail", d.fail),
                      name)
         return cls(**kw)
+
+    # ------------------------------------------------------------------ the planner's numbers
+    @property
+    def scale(self) -> float:
+        """What is at stake: the utility between a failed task and the goal."""
+        return self.reward + self.fail
+
+    def kappa(self, actions: Sequence[str]) -> np.ndarray:
+        """``(A,)`` each action's cost on the normalised scale (failure 0, the goal 1)."""
+        return np.asarray(self.action_costs(actions)) / self.scale
+
+    def utility(self, u: float) -> float:
+        """A normalised utility ``u`` back in the costs' units."""
+        return u * self.scale - self.fail
 
     # ------------------------------------------------------------------ queries
     def action_costs(self, actions: Sequence[str]) -> list[float]:

@@ -159,7 +159,7 @@ class Planner:
         (default: every goal); arrays ``(H, n_kinds', n_states, n_goals')``."""
         kinds = range(len(self.domain.kinds)) if kind is None else [kind]
         goals = np.arange(len(self.targets_)) if goal is None else np.array([goal])
-        kappa = np.asarray(costs.action_costs(self.domain.actions)) / (costs.reward + costs.fail)
+        kappa = costs.kappa(self.domain.actions)
         targets = self.targets_[goals]
         parts = [solve(self.kernels_[k], self._now(k, targets), self.step_[k:k + 1], targets,
                        np.moveaxis(self.alive_[k:k + 1, :, goals], -1, 0), kappa, costs.tau,
@@ -193,7 +193,6 @@ class Planner:
         h = costs.horizon - 1
         code = int(codes[h, c])
         acting = code == CONFIDENT
-        scale = costs.reward + costs.fail
         value = float(t.value[h, 0, c, 0]) if acting or code == _DONE else costs.tau
         p_self = float(t.p_self[h, 0, c, 0]) if acting or code == _DONE else 0.0
         p_ask = float(t.p_ask[h, 0, c, 0]) if acting else float(code != _DONE)
@@ -205,7 +204,7 @@ class Planner:
             p_self=p_self, p_ask=p_ask, p_fail=max(0.0, 1.0 - p_self - p_ask),
             p_act=float(t.p_act[h, 0, c, 0]) if code != _DONE else 1.0,
             expected_actions=float(t.n_actions[h, 0, c, 0]) if acting else 0.0,
-            expected_utility=value * scale - costs.fail, states=d.states,
+            expected_utility=costs.utility(value), states=d.states,
             policy=self._steps(t, codes), line=self._line(k, g, c, t, codes))
 
     def _steps(self, t: Tables, codes: np.ndarray) -> tuple[tuple[Step, ...], ...]:

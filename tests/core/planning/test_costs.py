@@ -2,11 +2,14 @@
 
 from __future__ import annotations
 
+import argparse
 import math
 
 import pytest
 
-from likeme.core import Costs, LikemeError
+from likeme.commands.costflags import add_cost_arguments, costs_from_args
+from likeme.core import Costs, DataError, LikemeError
+from likeme.core.planning.costs import COST_KEYS, COST_TERMS
 
 ACTIONS = ("push_left", "place_right")
 
@@ -51,3 +54,19 @@ def test_tau_from_costs_and_back():
     assert Costs.from_mapping({}) == Costs()
     with pytest.raises(LikemeError, match="valid: push_left, place_right"):
         Costs(act={"fly": 1}).action_costs(ACTIONS)
+
+
+@pytest.mark.parametrize("term", COST_TERMS, ids=lambda t: t.key)
+def test_every_cost_term_is_a_file_key_and_a_flag_and_its_errors_name_them(term):
+    """COST_TERMS is the one list: each term is a [costs] key, a flag of the deciding
+    commands (likeme.commands.costflags), and a bad value names the key or the flag."""
+    assert term.key in COST_KEYS
+    with pytest.raises(DataError, match=f"costs.{term.key}"):
+        Costs.from_mapping({term.key: -1})
+    with pytest.raises(DataError, match=term.flag):
+        Costs.from_mapping({term.key: -1}, flags=True)
+    parser = argparse.ArgumentParser()
+    add_cost_arguments(parser)
+    args = parser.parse_args([term.flag, "1"])
+    assert costs_from_args(args, actions=ACTIONS).to_dict()[term.key] == \
+        ({"default": 1.0} if term.per_action else 1)
