@@ -27,7 +27,7 @@ from bags import COLOR, DEPTH, INFO, write_bag  # noqa: E402
 
 import likeme  # noqa: E402
 from likeme.io.bag_import import import_bag  # noqa: E402
-from likeme.io.bif import export_network  # noqa: E402
+from likeme.io.formats import export_network  # noqa: E402
 from likeme.io.lerobot import export_lerobot  # noqa: E402
 from likeme.io.rosbag import open_bag  # noqa: E402
 from likeme.io.video import Mp4Writer  # noqa: E402

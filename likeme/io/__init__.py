@@ -4,6 +4,6 @@ Each converter imports its optional dependency only when called, and says which 
 (``ros``, ``lerobot``) installs it when it is missing.
 """
 
-from likeme.io.bif import BIF_FORMATS, export_network, network_text
+from likeme.io.formats import BIF_FORMATS, NETWORK_FORMATS, export_network, network_text
 
-__all__ = ["BIF_FORMATS", "export_network", "network_text"]
+__all__ = ["BIF_FORMATS", "NETWORK_FORMATS", "export_network", "network_text"]

@@ -1,5 +1,5 @@
-"""Write a model's goal network (likeme.io.network) as BIF or XMLBIF 0.3, the interchange
-formats that pgmpy, pyAgrum, GeNIe, Weka and JavaBayes read.
+"""A goal network (likeme.io.network) as BIF or XMLBIF 0.3 text, the interchange formats
+that pgmpy, pyAgrum, GeNIe, Weka and JavaBayes read (written by likeme.io.formats).
 
 Probabilities are written with 17 significant digits, so a reader gets likeme's doubles
 back exactly.
@@ -9,20 +9,15 @@ from __future__ import annotations
 
 import re
 from itertools import product
-from pathlib import Path
 from xml.sax.saxutils import escape
 
 import numpy as np
 
-from likeme.base.errors import UnknownNameError
-from likeme.base.files import write_atomic
-from likeme.core import DataError, Model
-from likeme.io.network import Network, model_network
+from likeme.core import DataError
+from likeme.io.network import Network
 
-__all__ = ["BIF_FORMATS", "network_text", "export_network", "format_for"]
+__all__ = ["to_bif", "to_xmlbif"]
 
-BIF_FORMATS = ("bif", "xmlbif")
-_SUFFIXES = {".bif": "bif", ".xml": "xmlbif", ".xmlbif": "xmlbif", ".bifxml": "xmlbif"}
 _BIF_WORD = re.compile(r"[A-Za-z_-][A-Za-z0-9_-]*\Z")  # BIF's WORD token
 
 
@@ -80,28 +75,3 @@ def to_xmlbif(net: Network) -> str:
         out.append("</DEFINITION>")
     out += ["</NETWORK>", "</BIF>"]
     return "\n".join(out) + "\n"
-
-
-def network_text(model: Model, *, fmt: str = "bif") -> str:
-    """``model``'s goal network as text in ``fmt`` ("bif" or "xmlbif")."""
-    if fmt not in BIF_FORMATS:
-        raise UnknownNameError("format", fmt, BIF_FORMATS)
-    net = model_network(model)
-    return to_bif(net) if fmt == "bif" else to_xmlbif(net)
-
-
-def format_for(path: str | Path) -> str:
-    """The format a file name implies (.bif -> bif; .xml, .xmlbif, .bifxml -> xmlbif)."""
-    suffix = Path(path).suffix.lower()
-    if suffix not in _SUFFIXES:
-        raise DataError(f"{path}: cannot tell the format from {suffix or '(no suffix)'!r}; "
-                        f"give --format ({', '.join(BIF_FORMATS)}) or a suffix: "
-                        f"{', '.join(_SUFFIXES)}")
-    return _SUFFIXES[suffix]
-
-
-def export_network(model: Model, path: str | Path, *, fmt: str | None = None) -> Path:
-    """Write ``model``'s goal network to ``path`` atomically; ``fmt`` defaults to the one the
-    suffix implies."""
-    text = network_text(model, fmt=fmt or format_for(path))
-    return write_atomic(path, text, what="network")

@@ -13,7 +13,7 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
 from likeme.core import DataError, Domain, Model, learn
-from likeme.io.bif import export_network, network_text
+from likeme.io.formats import export_network, network_text
 from likeme.io.network import NO_ACTION, UNEXPLORED
 from tests.core.core_strategies import models as random_models
 
@@ -164,3 +164,23 @@ def test_export_bad_input_is_one_line(tmp_path, args, message):
     assert proc.returncode == 2
     assert proc.stderr.count("\n") == 1 and message in proc.stderr, proc.stderr
     assert not list(tmp_path.glob("net*")) and not list(tmp_path.glob(".net*"))
+
+
+def test_the_export_command_offers_every_registered_format_and_each_suffix_implies_it(tmp_path):
+    """NETWORK_FORMATS is the one list: `likeme export --format`'s choices, and every suffix
+    a format declares writes that format's text."""
+    import argparse
+
+    from likeme.commands import export
+    from likeme.io.formats import NETWORK_FORMATS, format_for
+
+    parser = argparse.ArgumentParser()
+    export.add_arguments(parser)
+    action = next(a for a in parser._actions if a.dest == "format")
+    assert tuple(action.choices) == tuple(NETWORK_FORMATS)
+    model = learn("gambit")
+    for name, fmt in NETWORK_FORMATS.items():
+        for suffix in fmt.suffixes:
+            assert format_for(f"net{suffix.upper()}") == name
+            path = export_network(model, tmp_path / f"net{suffix}")
+            assert path.read_text() == network_text(model, fmt=name)
