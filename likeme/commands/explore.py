@@ -56,6 +56,7 @@ def check_executor_flags(args: argparse.Namespace) -> int:
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
+    from likeme.core.uncertainty.objectives import objectives_help  # noqa: PLC0415 (lazy: --help)
     parser.add_argument("--kinds", nargs="+", metavar="KIND", help="object kinds (default: all)")
     parser.add_argument("--states", nargs="+", metavar="STATE",
                         help="start states (default: the table states)")
@@ -86,10 +87,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     # --prior is the decision prior of learn, infer and evaluate; here it names --belief.
     parser.add_argument("--prior", dest="old_prior", default=None, help=argparse.SUPPRESS)
     parser.add_argument("--objective", default=None, metavar="OBJ",
-                        help="with --budget: what the trials serve: 'success' (default; the "
-                             "decisions' expected success) or 'correct' (the chance each "
-                             "decision is right, up to a tie of 0.05) or 'thompson' "
-                             "(top-two Thompson sampling's exact shares)")
+                        help=f"with --budget: what the trials serve: {objectives_help()}")
     parser.add_argument("--tau", default="0.5", metavar="T",
                         help="with --budget: the act-or-ask threshold the decisions use")
     parser.add_argument("--distractors", type=int, default=0, metavar="K",

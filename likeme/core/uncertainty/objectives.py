@@ -1,5 +1,5 @@
 """Which trials to run next in a directed exploration: the rows with the highest value of
-information for the decisions, by one of three objectives.
+information for the decisions, by one of the objectives of ``OBJECTIVE_SCORES``.
 
 - ``"success"`` (the default): the decisions' expected success (likeme.core.uncertainty.value);
 - ``"correct"``: the probability that each decision is right up to a tie
@@ -24,7 +24,8 @@ of the one before.
 
 from __future__ import annotations
 
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
@@ -34,11 +35,50 @@ from likeme.core.uncertainty.correct import DEFAULT_TIE, correct_values
 from likeme.core.uncertainty.thompson import thompson_values
 from likeme.core.uncertainty.value import row_values
 
-__all__ = ["OBJECTIVES", "DEFAULT_OBJECTIVE", "WORTH_SHARE", "check_objective", "row_scores",
-           "choose_trials"]
+__all__ = ["Objective", "OBJECTIVE_SCORES", "OBJECTIVES", "DEFAULT_OBJECTIVE", "WORTH_SHARE",
+           "check_objective", "row_scores", "choose_trials", "objectives_help"]
 
+#: A row scorer: (counts, prior, targets, tau, weights, tie) -> ``(K, S, A)`` value per trial.
+Scorer = Callable[[np.ndarray, float | np.ndarray, np.ndarray, float, np.ndarray, float],
+                  np.ndarray]
+
+
+@dataclass(frozen=True)
+class Objective:
+    """What a directed exploration's trials serve: ``score`` every row (arguments as
+    likeme.core.uncertainty.value.row_values, plus the tie); ``help``: what it is, in a
+    few words (``likeme explore --objective``'s help)."""
+
+    score: Scorer
+    help: str
+
+
+def _success(counts: np.ndarray, prior: float | np.ndarray, targets: np.ndarray, tau: float,
+             weights: np.ndarray, tie: float) -> np.ndarray:
+    return row_values(counts, prior=prior, targets=targets, tau=tau, weights=weights)[0]
+
+
+def _correct(counts: np.ndarray, prior: float | np.ndarray, targets: np.ndarray, tau: float,
+             weights: np.ndarray, tie: float) -> np.ndarray:
+    return correct_values(counts, prior=prior, targets=targets, tau=tau, weights=weights,
+                          tie=tie)[0]
+
+
+def _thompson(counts: np.ndarray, prior: float | np.ndarray, targets: np.ndarray, tau: float,
+              weights: np.ndarray, tie: float) -> np.ndarray:
+    return thompson_values(counts, prior=prior, targets=targets, tau=tau, weights=weights,
+                           tie=tie)
+
+
+#: name -> objective, the default first. A new objective: its values module and one entry.
+OBJECTIVE_SCORES: dict[str, Objective] = {
+    "success": Objective(_success, "the decisions' expected success"),
+    "correct": Objective(_correct, f"the chance each decision is right, up to a tie of "
+                                   f"{DEFAULT_TIE:g}"),
+    "thompson": Objective(_thompson, "top-two Thompson sampling's exact shares"),
+}
 #: The objectives a directed exploration can serve, the default first.
-OBJECTIVES = ("success", "correct", "thompson")
+OBJECTIVES = tuple(OBJECTIVE_SCORES)
 DEFAULT_OBJECTIVE = OBJECTIVES[0]
 #: A row worth less than this share of the best row's value per trial waits for a later
 #: round rather than fill a batch (1%: it would take a hundred of its trials to match one).
@@ -57,13 +97,13 @@ def row_scores(counts: np.ndarray, *, prior: float | np.ndarray, targets: np.nda
                tie: float = DEFAULT_TIE) -> np.ndarray:
     """``(K, S, A)`` value per trial of every row for ``objective`` (see the module)."""
     objective = check_objective(objective, flag="objective")
-    if objective == "thompson":
-        return thompson_values(counts, prior=prior, targets=targets, tau=tau,
-                               weights=weights, tie=tie)
-    if objective == "correct":
-        return correct_values(counts, prior=prior, targets=targets, tau=tau,
-                              weights=weights, tie=tie)[0]
-    return row_values(counts, prior=prior, targets=targets, tau=tau, weights=weights)[0]
+    return OBJECTIVE_SCORES[objective].score(counts, prior, targets, tau, weights, tie)
+
+
+def objectives_help() -> str:
+    """Every objective with its help, the default marked: ``'a' (default; ...) or 'b' (...)``."""
+    return " or ".join(f"{name!r} ({'default; ' if name == DEFAULT_OBJECTIVE else ''}{o.help})"
+                       for name, o in OBJECTIVE_SCORES.items())
 
 
 def choose_trials(counts: np.ndarray, *, rows: np.ndarray, prior: float | np.ndarray,
