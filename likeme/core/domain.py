@@ -12,6 +12,7 @@ from dataclasses import dataclass, field
 from functools import lru_cache
 from importlib import resources
 from pathlib import Path
+from types import MappingProxyType
 from typing import Any
 
 from likeme.base.errors import DomainError, UnknownNameError
@@ -123,12 +124,13 @@ class Domain:
     def default(cls) -> Domain:
         """The paper's domain: three regions, six actions, three toy objects.
 
-        The names the shipped ``likeme/data/domains/paper.toml`` declares (its ``states``,
-        ``start_states`` and the keys of its ``[actions]`` and ``[kinds]`` tables; the rest
-        of that file is ``likeme.spec.load_domain``'s); ``tests/spec/test_load.py`` pins
-        the two equal. No code tests these names."""
-        states, actions, kinds, starts = _paper_names()
-        return cls(states=states, actions=actions, kinds=kinds, start_states=starts)
+        The shipped ``likeme/data/domains/paper.toml`` read at the level of names (its
+        ``states``, ``start_states``, ``goals`` and the keys of its ``[actions]`` and
+        ``[kinds]`` tables) by :meth:`from_dict`, as ``likeme.spec.load_domain`` reads
+        them; the rest of that file (geometry, skills, motions) is the spec's, and
+        ``tests/spec/test_load.py`` checks that its motions imply no other mimic table.
+        No code tests these names."""
+        return cls.from_dict(_paper_names(), where=PAPER_FILE)
 
     @classmethod
     def from_dict(cls, d: Any, *, where: str = "domain") -> Domain:
@@ -251,10 +253,12 @@ class Domain:
 
 
 @lru_cache(maxsize=1)
-def _paper_names() -> tuple[tuple[str, ...], ...]:
-    """(states, actions, kinds, start_states) of the shipped paper domain, read once (a
-    constant file of the installed package)."""
+def _paper_names() -> Mapping[str, Any]:
+    """The name-level keys of the shipped paper domain, read once (a constant file of the
+    installed package): ``states``, ``start_states`` and ``goals`` as the file gives them,
+    ``actions`` and ``kinds`` as the names of its tables."""
     text = resources.files("likeme").joinpath(PAPER_FILE).read_text("utf-8")
     d = load_toml(text, where=PAPER_FILE, error=DomainError)
-    return (tuple(d["states"]), tuple(d["actions"]), tuple(d["kinds"]),
-            tuple(d["start_states"]))
+    names: dict[str, Any] = {k: d[k] for k in ("states", "start_states", "goals") if k in d}
+    names.update({k: tuple(d[k]) for k in ("actions", "kinds")})
+    return MappingProxyType(names)
