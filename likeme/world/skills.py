@@ -259,7 +259,7 @@ SKILL_PARAMS: dict[str, tuple[str, ...]] = {"place": (), "push": PUSH_PARAMS}
 
 
 def skill_of(action: ActionSpec) -> Skill:
-    """The skill ``action`` names (``likeme.world.tabletop.check_domain`` refuses a domain
+    """The skill ``action`` names (``likeme.world.simulable.check_domain`` refuses a domain
     with any other, so a DomainError here is a caller's slip)."""
     if action.skill is None or action.skill not in SKILLS:
         raise DomainError(f"action skill {action.skill!r}: the simulator has no such skill; "

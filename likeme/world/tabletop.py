@@ -30,7 +30,7 @@ from pathlib import Path
 import mujoco
 import numpy as np
 
-from likeme.base.errors import DomainError, UnknownNameError, WorldError
+from likeme.base.errors import UnknownNameError, WorldError
 from likeme.perception.frames import Camera, Frame
 from likeme.robot import Failure, Outcome
 from likeme.spec import ActionSpec, DomainSpec, load_domain
@@ -39,6 +39,7 @@ from likeme.world import layout, objects, scene, skills
 from likeme.world.arms import get_arm, with_arm
 from likeme.world.arms.ik import ArmIK
 from likeme.world.motion import Driver, Unstable
+from likeme.world.simulable import check_domain
 
 __all__ = ["Tabletop", "SETTLE_SECONDS", "check_domain"]
 
@@ -47,36 +48,6 @@ MAX_SIM_SECONDS = 30.0  # [s] an action that takes longer has timed out
 MIN_SEPARATION = 0.15  # [m] between objects at reset
 _PLACE_TRIES = 200     # seeded tries for a pose MIN_SEPARATION from the others
 LAY_TRIES = 8          # laid-by-the-robot attempts before an object is spawned instead
-
-
-def check_domain(domain: DomainSpec) -> dict[str, float]:
-    """Refuse a domain the simulator cannot build (no regions, a kind without a
-    definition or that MuJoCo cannot compile, a skill it lacks, bad skill parameters);
-    the resting height [m] of each kind."""
-    src = domain.source
-    if not domain.has_geometry:
-        raise DomainError(f"{src}: the simulator needs [table] and [regions.STATE] for "
-                          "every state")
-    for name, action in domain.actions.items():
-        if action.skill not in skills.SKILLS:
-            raise DomainError(f"{src}: actions.{name}.skill: the simulator has no skill "
-                              f"{action.skill!r}; valid: {', '.join(skills.SKILLS)}")
-        known = skills.SKILL_PARAMS[action.skill]
-        for p in action.params:
-            if p not in known:
-                valid = ", ".join(known) or "(none)"
-                raise DomainError(f"{src}: actions.{name}.params.{p}: unknown parameter of "
-                                  f"skill {action.skill!r}; valid: {valid}")
-            problem = skills.param_problem(p, action.params[p])
-            if problem:
-                raise DomainError(f"{src}: actions.{name}.params.{p}: {problem}")
-    heights = {}
-    for kind in domain.domain.kinds:
-        if kind not in domain.kinds:
-            raise DomainError(f"{src}: kinds.{kind}: not a built-in kind; define it in "
-                              "a [kinds.NAME] table (builtin, geoms, mjcf or mesh)")
-        heights[kind] = objects.probe(kind, domain.kinds[kind], where=src)
-    return heights
 
 
 class Tabletop:
