@@ -5,7 +5,6 @@ from __future__ import annotations
 
 import argparse
 import os
-import sys
 from typing import TYPE_CHECKING, Any
 
 from likeme.commands.robot_options import add_robot_options, robot_factory
@@ -127,6 +126,7 @@ def summary(result: ExploreResult | DirectedResult) -> list[str]:
 def _explore(args: argparse.Namespace) -> Any:
     from likeme.base.errors import DataError
     from likeme.base.limits import MAX_TRIALS, check_count_flag
+    from likeme.core.decisions.inference import check_tau
     from likeme.core.uncertainty.objectives import DEFAULT_OBJECTIVE
     from likeme.loops.explore import explore
     from likeme.loops.explore.directed import DEFAULT_BATCH, DEFAULT_BELIEF, explore_directed
@@ -164,18 +164,19 @@ def _explore(args: argparse.Namespace) -> Any:
         actions=args.actions, focus=None if args.decision is None else tuple(args.decision),
         seed=args.seed, workers=args.workers,
         batch=DEFAULT_BATCH if args.batch is None else args.batch,
-        prior=DEFAULT_BELIEF if args.belief is None else args.belief, tau=args.tau,
+        prior=DEFAULT_BELIEF if args.belief is None else args.belief,
+        tau=check_tau(args.tau, name="--tau"),
         objective=DEFAULT_OBJECTIVE if args.objective is None else args.objective,
         progress=not args.quiet, teacher=teacher)
 
 
+def resume_hint(args: argparse.Namespace) -> str:
+    """What an interrupted exploration kept (the CLI prints it on Ctrl-C)."""
+    return f"{args.log} keeps every finished trial"
+
+
 def run(args: argparse.Namespace) -> int:
-    try:
-        result = _explore(args)
-    except KeyboardInterrupt:
-        print(f"likeme explore: interrupted; {args.log} keeps every finished trial: run the "
-              "same command again to resume", file=sys.stderr)
-        return 130
+    result = _explore(args)
     for line in summary(result):
         print(line)
     print(f"next: likeme learn {args.log} -o model.json")
