@@ -7,12 +7,19 @@ a full disk, a read-only folder, ...) become one line on stderr naming the path 
 cause, and exit status 2, never a traceback; Ctrl-C is exit status 130. A command that resumes
 also offers ``resume_hint(args) -> str`` (what the interrupted run kept), printed with the
 same "run the same command again to resume" line for every such command.
+
+Run as the program (``main()`` without ``argv``), a process that loaded Ray ends with
+``os._exit`` once its exit handlers ran and its output is flushed: Ray's native threads
+can outlive ``ray.shutdown`` and crash the interpreter's teardown (a SIGSEGV in Ray's
+metrics timer after Ctrl-C), which would turn exit status 130 into -11.
 """
 
 from __future__ import annotations
 
 import argparse
+import atexit
 import importlib
+import os
 import sys
 from collections.abc import Sequence
 from typing import NoReturn
@@ -66,7 +73,25 @@ def build_parser(only: str | None = None) -> argparse.ArgumentParser:
 
 
 def main(argv: Sequence[str] | None = None) -> int:
-    argv = list(sys.argv[1:] if argv is None else argv)
+    """Run the command ``argv`` (default: the program's arguments); its exit status."""
+    code = _main(list(sys.argv[1:] if argv is None else argv))
+    if argv is None and "ray" in sys.modules:
+        _end(code)
+    return code
+
+
+def _end(code: int) -> NoReturn:
+    """End the process with ``code`` past the interpreter's teardown (see the module doc)."""
+    atexit._run_exitfuncs()
+    for stream in (sys.stdout, sys.stderr):
+        try:
+            stream.flush()
+        except (OSError, ValueError):  # a closed pipe or stream: nothing left to say
+            pass
+    os._exit(code)
+
+
+def _main(argv: list[str]) -> int:
     only = argv[0] if argv and argv[0] in COMMANDS else None
     parser = build_parser(only)
     args = parser.parse_args(argv)
