@@ -56,8 +56,9 @@ MAX_WORKERS = 1024
 #: Most rules of a tidy-up rule set [rules]: inference holds rules x objects tables.
 MAX_RULES = 10_000
 #: Most points of a polygon (the table's outline or a region) [points]: a domain file's
-#: geometry check evaluates every edge at each point of a grid of up to a million points.
-MAX_POLYGON_POINTS = 64
+#: check looks at every pair of edges (simple?) and at the grid points near each edge;
+#: two polygons at the limit load in about 2 s (benchmarks/polygons.py).
+MAX_POLYGON_POINTS = 1024
 #: Characters that no name may hold: C0/C1 control characters (not well-formed XML, and
 #: line breaks in CSV and logs), surrogates and the non-characters U+FFFE, U+FFFF.
 _BAD_CATEGORIES = frozenset({"Cc", "Cs"})

@@ -4,6 +4,8 @@ empty, and each spawn area lies in its own region.
 Checked on a grid of ``GRID_STEP`` over the table's bounding box grown by
 ``GRID_MARGIN``; two regions overlap when a grid point lies deeper than
 ``OVERLAP_TOLERANCE`` inside both (shared boundaries are fine: the earlier state wins).
+Depths are taken to ``CHECK_REACH`` only (all the check compares), which keeps a
+polygon's cost about linear in the grid's points.
 """
 
 from __future__ import annotations
@@ -17,11 +19,13 @@ from likeme.spec.regions import Region
 from likeme.spec.table import Table
 from likeme.spec.values import Where
 
-__all__ = ["check_regions", "GRID_STEP", "GRID_MARGIN", "OVERLAP_TOLERANCE", "MAX_GRID_POINTS"]
+__all__ = ["check_regions", "GRID_STEP", "GRID_MARGIN", "OVERLAP_TOLERANCE", "MAX_GRID_POINTS",
+           "CHECK_REACH"]
 
 GRID_STEP = 0.005          # [m] spacing of the check grid
 GRID_MARGIN = 0.3          # [m] the grid reaches this far beyond the table's bounding box
 OVERLAP_TOLERANCE = 0.002  # [m] depth inside two regions that counts as an overlap
+CHECK_REACH = 2 * GRID_STEP  # [m] depths beyond this are clipped: > OVERLAP_TOLERANCE
 _SPAWN_SEED = 0            # the fixed seed of the spawn check (the check is deterministic)
 MAX_GRID_POINTS = 1_000_000  # the check grid's size limit: a table ~4 m across; bounds memory
 
@@ -42,8 +46,8 @@ def check_regions(where: Where, states: Sequence[str], regions: Sequence[Region]
                   table: Table) -> None:
     """Raise a DomainError naming the first region problem found."""
     grid = _grid(table, where)
-    edge = np.asarray(table.outline.depth(grid))  # once for all regions (the costly part)
-    depth = np.stack([r.depth(grid, edge) for r in regions])
+    edge = np.asarray(table.outline.depth(grid, reach=CHECK_REACH))  # once for all regions
+    depth = np.stack([r.depth(grid, edge, reach=CHECK_REACH) for r in regions])
     inside = depth >= 0.0
     none = ~inside.any(axis=0)
     if none.any():

@@ -10,6 +10,7 @@ import numpy as np
 
 from likeme.base.limits import MAX_POLYGON_POINTS
 from likeme.spec import values as v
+from likeme.spec.polygon import crossing_edges
 from likeme.spec.regions import OUTSIDE_SPAWN, SPAWN_MARGIN, Region, Spawn
 from likeme.spec.shapes import SHAPES, Band, Disc, HalfPlane, Polygon, Rectangle, Shape
 from likeme.spec.table import Table
@@ -25,6 +26,7 @@ _SHAPE_KEYS = {"half_plane": ("normal", "offset"), "band": ("normal", "range"),
 _REQUIRED = {**_SHAPE_KEYS, "half_plane": ("normal",), "disc": ("radius",)}
 _REGION_KEYS = ("shape", "reachable", "centre", "spawn")
 _TABLE_SHAPES = ("disc", "rectangle", "polygon")
+_CENTROID_REACH = 0.01  # [m] depths past the spawn margin plus this need not be exact
 
 
 def parse_table(where: v.Where, raw: Any) -> Table:
@@ -101,7 +103,18 @@ def _shape(where: v.Where, key: str, shape: str, d: Mapping[str, Any]) -> Shape:
     poly = Polygon(pts)
     if abs(_area(pts)) < 1e-6:
         raise where.error(f"{key}.points", "the polygon encloses no area")
+    crossing = crossing_edges(poly.vertices())
+    if crossing is not None:
+        i, j = crossing
+        raise where.error(f"{key}.points", f"edge {_edge(i, len(pts))} meets edge "
+                                           f"{_edge(j, len(pts))}; a polygon's edges may "
+                                           "only share the vertex between neighbours "
+                                           "(list the points in order around the outline)")
     return poly
+
+
+def _edge(i: int, n: int) -> str:
+    return f"points[{i}]-points[{(i + 1) % n}]"
 
 
 def _normal(where: v.Where, key: str, raw: Any) -> tuple[float, float]:
@@ -139,7 +152,7 @@ def _centroid(region: Region, spawn: Spawn) -> tuple[float, float]:
     xs = np.linspace(*spawn.x, 61)
     ys = np.linspace(*spawn.y, 61)
     grid = np.stack(np.meshgrid(xs, ys), -1).reshape(-1, 2)
-    keep = region.depth(grid) >= spawn.margin
+    keep = region.depth(grid, reach=spawn.margin + _CENTROID_REACH) >= spawn.margin
     if spawn.max_radius is not None:
         keep &= np.hypot(*grid.T) <= spawn.max_radius
     if not keep.any():

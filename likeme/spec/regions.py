@@ -18,6 +18,7 @@ so every point of the plane has exactly one state.
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
 import numpy as np
@@ -64,13 +65,15 @@ class Region:
     def on_table(self) -> bool:
         return self.shape is not None
 
-    def depth(self, xy, edge: np.ndarray | None = None) -> np.ndarray:
-        """Signed depth inside the region [m] (the table's edge included), (..., 2) -> (...);
-        ``edge``: the table outline's depth at ``xy``, if known."""
-        edge = np.asarray(self.table.outline.depth(xy) if edge is None else edge)
+    def depth(self, xy, edge: np.ndarray | None = None, *,
+              reach: float = math.inf) -> np.ndarray:
+        """Signed depth inside the region [m] (the table's edge included), (..., 2) -> (...),
+        clipped to +-``reach`` [m]; ``edge``: the table outline's depth at ``xy`` (clipped
+        to the same reach), if known."""
+        edge = np.asarray(self.table.outline.depth(xy, reach=reach) if edge is None else edge)
         if self.shape is None:
             return -edge
-        return np.minimum(np.asarray(self.shape.depth(xy)), edge)
+        return np.minimum(np.asarray(self.shape.depth(xy, reach=reach)), edge)
 
     def contains(self, xy) -> np.ndarray | bool:
         inside = self.depth(xy) >= 0.0

@@ -4,21 +4,30 @@ Every shape answers ``depth(xy)``: a signed distance-like measure [m], positive 
 zero on the boundary, negative outside (exact Euclidean distance for discs, half-planes,
 bands and polygons; for rectangles the distance to the nearest side line). ``xy`` is
 (..., 2) [m]; the answer is (...). A shape is *closed*: ``depth >= 0`` is inside.
+``depth(xy, reach=r)`` clips the depth to ``[-r, r]`` [m] (the same signs), which a
+polygon computes in about linear time on many points (``likeme.spec.polygon``).
 Shapes are frozen dataclasses of plain floats, so they compare, hash and round-trip.
 """
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 from functools import cached_property
 
 import numpy as np
+
+from likeme.spec.polygon import polygon_depth
 
 __all__ = ["HalfPlane", "Band", "Rectangle", "Disc", "Polygon", "Shape", "SHAPES"]
 
 
 def _xy(xy) -> np.ndarray:
     return np.asarray(xy, dtype=float)
+
+
+def _clip(depth: np.ndarray, reach: float) -> np.ndarray:
+    return depth if math.isinf(reach) else np.clip(depth, -reach, reach)
 
 
 def _unit(normal: tuple[float, float]) -> np.ndarray:
@@ -46,8 +55,8 @@ class HalfPlane(_Normal):
     normal: tuple[float, float]
     offset: float = 0.0
 
-    def depth(self, xy) -> np.ndarray:
-        return _xy(xy) @ self.unit - self.offset
+    def depth(self, xy, *, reach: float = math.inf) -> np.ndarray:
+        return _clip(_xy(xy) @ self.unit - self.offset, reach)
 
     def to_dict(self) -> dict:
         return {"shape": "half_plane", "normal": list(self.normal), "offset": self.offset}
@@ -61,9 +70,9 @@ class Band(_Normal):
     low: float
     high: float
 
-    def depth(self, xy) -> np.ndarray:
+    def depth(self, xy, *, reach: float = math.inf) -> np.ndarray:
         t = _xy(xy) @ self.unit
-        return np.minimum(t - self.low, self.high - t)
+        return _clip(np.minimum(t - self.low, self.high - t), reach)
 
     def to_dict(self) -> dict:
         return {"shape": "band", "normal": list(self.normal), "range": [self.low, self.high]}
@@ -76,10 +85,11 @@ class Rectangle:
     x: tuple[float, float]
     y: tuple[float, float]
 
-    def depth(self, xy) -> np.ndarray:
+    def depth(self, xy, *, reach: float = math.inf) -> np.ndarray:
         p = _xy(xy)
-        return np.minimum(np.minimum(p[..., 0] - self.x[0], self.x[1] - p[..., 0]),
-                          np.minimum(p[..., 1] - self.y[0], self.y[1] - p[..., 1]))
+        return _clip(np.minimum(np.minimum(p[..., 0] - self.x[0], self.x[1] - p[..., 0]),
+                                np.minimum(p[..., 1] - self.y[0], self.y[1] - p[..., 1])),
+                     reach)
 
     def vertices(self) -> np.ndarray:
         (x0, x1), (y0, y1) = self.x, self.y
@@ -96,9 +106,9 @@ class Disc:
     centre: tuple[float, float]
     radius: float
 
-    def depth(self, xy) -> np.ndarray:
+    def depth(self, xy, *, reach: float = math.inf) -> np.ndarray:
         d = _xy(xy) - np.asarray(self.centre)
-        return self.radius - np.hypot(d[..., 0], d[..., 1])
+        return _clip(self.radius - np.hypot(d[..., 0], d[..., 1]), reach)
 
     def vertices(self, n: int = 120) -> np.ndarray:
         a = np.linspace(0.0, 2 * np.pi, n, endpoint=False)
@@ -114,22 +124,8 @@ class Polygon:
 
     points: tuple[tuple[float, float], ...]
 
-    def depth(self, xy) -> np.ndarray:
-        p = _xy(xy)
-        v = np.asarray(self.points, dtype=float)
-        w = np.roll(v, -1, axis=0)
-        inside = np.zeros(p.shape[:-1], dtype=bool)
-        dist = np.full(p.shape[:-1], np.inf)
-        for a, b in zip(v, w, strict=True):
-            ab = b - a
-            t = np.clip(((p - a) @ ab) / (ab @ ab), 0.0, 1.0)
-            q = a + t[..., None] * ab
-            dist = np.minimum(dist, np.hypot(*(p - q).transpose(-1, *range(p.ndim - 1))))
-            crosses = (a[1] > p[..., 1]) != (b[1] > p[..., 1])
-            with np.errstate(divide="ignore", invalid="ignore"):
-                x_at = a[0] + (p[..., 1] - a[1]) * ab[0] / ab[1]
-            inside ^= crosses & (p[..., 0] < x_at)
-        return np.where(inside, dist, -dist)
+    def depth(self, xy, *, reach: float = math.inf) -> np.ndarray:
+        return polygon_depth(self.vertices(), _xy(xy), reach=reach)
 
     def vertices(self) -> np.ndarray:
         return np.asarray(self.points, dtype=float)
