@@ -4,6 +4,8 @@ come first, are logged, and the run stops at the box's)."""
 
 from __future__ import annotations
 
+import sys
+
 import dataclasses
 
 import numpy as np
@@ -94,3 +96,7 @@ def wrong_type(domain=None):
 
 def raising_factory(domain=None):
     raise ValueError("no robot on the bench today")
+
+
+def exiting_factory(domain=None):
+    sys.exit(0)  # a script's habit: must not end explore with status 0 having done nothing

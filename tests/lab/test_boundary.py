@@ -83,6 +83,8 @@ def test_two_workers_give_the_same_one_line(tmp_path):
     ("tests.lab.broken:raising_factory", "robot tests.lab.broken:raising_factory: building "
                                          "it (FACTORY(domain=...)) raised ValueError: no "
                                          "robot on the bench today"),
+    ("tests.lab.broken:exiting_factory", "robot tests.lab.broken:exiting_factory: building "
+                                         "it (FACTORY(domain=...)) called sys.exit(0)"),
 ])
 def test_a_factory_that_fails_in_two_workers_is_one_line(tmp_path, robot, words):
     done = _explore(tmp_path / "x.jsonl", robot, "--workers", 2, "--domain", LAB)

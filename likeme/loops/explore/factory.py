@@ -106,6 +106,9 @@ class RobotFactory:
             robot = make(**kwargs)
         except LikemeError:
             raise
+        except SystemExit as exc:  # never exit 0 having done nothing
+            raise RobotError(f"robot {self.name}: building it ({call}) called "
+                             f"sys.exit({exc.code!r}); a factory returns a robot") from None
         except Exception as exc:  # noqa: BLE001 - whatever a factory raises is its error
             text = " ".join(str(exc).split()) or "(no message)"
             raise RobotError(f"robot {self.name}: building it ({call}) raised "
