@@ -4,9 +4,8 @@ come first, are logged, and the run stops at the box's)."""
 
 from __future__ import annotations
 
-import sys
-
 import dataclasses
+import sys
 
 import numpy as np
 
