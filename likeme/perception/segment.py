@@ -43,6 +43,7 @@ from likeme.perception.frames import Camera, Frame, validate_frame
 from likeme.perception.hand import Keep, find_hands, hand_tip, kept
 from likeme.perception.skin import SkinModel
 from likeme.spec import Disc, Table
+from likeme.spec.shapes import SIGN_REACH
 
 __all__ = ["Blob", "Keep", "Segmentation", "UnusableFrameError", "segment", "table_geometry",
            "MIN_AREA_FRAC"]
@@ -146,7 +147,8 @@ def _build_geometry(camera: Camera, pose: np.ndarray, step: int,
         table = (s > 0) & (np.hypot(hit[..., 0], hit[..., 1]) <= camera.table_radius)
     else:
         with np.errstate(invalid="ignore"):
-            edge = np.nan_to_num(outline.edge_distance(hit[..., :2]), nan=-1.0)
+            edge = np.nan_to_num(outline.edge_distance(hit[..., :2], reach=SIGN_REACH),
+                                 nan=-1.0)
         table = (s > 0) & (edge >= 0)
     inner = cv2.erode(table.astype(np.uint8), np.ones((3, 3), np.uint8), borderValue=0)
     outside = (1 - inner).astype(np.uint8)

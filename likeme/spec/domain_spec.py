@@ -20,6 +20,7 @@ from likeme.core.domain import Domain
 from likeme.spec.actions import ActionSpec, MotionSpec
 from likeme.spec.kinds import KindSpec
 from likeme.spec.regions import Region
+from likeme.spec.shapes import SIGN_REACH
 from likeme.spec.table import Table
 
 __all__ = ["DomainSpec"]
@@ -73,8 +74,8 @@ class DomainSpec:
         inside = []                         # share the domain's table)
         for r in self.regions.values():
             if id(r.table) not in edges:
-                edges[id(r.table)] = np.asarray(r.table.outline.depth(p))
-            inside.append(r.depth(p, edges[id(r.table)]) >= 0.0)
+                edges[id(r.table)] = np.asarray(r.table.outline.depth(p, reach=SIGN_REACH))
+            inside.append(r.depth(p, edges[id(r.table)], reach=SIGN_REACH) >= 0.0)
         return np.argmax(np.stack(inside), axis=0)
 
     def state_of(self, xy) -> str:

@@ -24,7 +24,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from likeme.base.errors import DomainError
-from likeme.spec.shapes import Band, HalfPlane, Shape
+from likeme.spec.shapes import SIGN_REACH, Band, HalfPlane, Shape
 from likeme.spec.table import Table
 
 __all__ = ["Region", "Spawn", "SPAWN_MARGIN", "OUTSIDE_SPAWN", "MAX_SAMPLE_TRIES"]
@@ -76,7 +76,7 @@ class Region:
         return np.minimum(np.asarray(self.shape.depth(xy, reach=reach)), edge)
 
     def contains(self, xy) -> np.ndarray | bool:
-        inside = self.depth(xy) >= 0.0
+        inside = self.depth(xy, reach=SIGN_REACH) >= 0.0
         return bool(inside) if np.ndim(inside) == 0 else inside
 
     def sample(self, rng: np.random.Generator) -> np.ndarray:

@@ -19,7 +19,11 @@ import numpy as np
 
 from likeme.spec.polygon import polygon_depth
 
-__all__ = ["HalfPlane", "Band", "Rectangle", "Disc", "Polygon", "Shape", "SHAPES"]
+__all__ = ["HalfPlane", "Band", "Rectangle", "Disc", "Polygon", "Shape", "SHAPES", "SIGN_REACH"]
+
+#: The reach [m] of a depth wanted only for its sign (inside or not): any positive one
+#: gives the same signs; a short one keeps a polygon's cost low on many points.
+SIGN_REACH = 1e-3
 
 
 def _xy(xy) -> np.ndarray:

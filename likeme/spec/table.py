@@ -7,11 +7,12 @@ simulator's table top.
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
 import numpy as np
 
-from likeme.spec.shapes import Disc, Polygon, Rectangle
+from likeme.spec.shapes import SIGN_REACH, Disc, Polygon, Rectangle
 
 __all__ = ["Table"]
 
@@ -24,12 +25,13 @@ class Table:
 
     def contains(self, xy) -> np.ndarray | bool:
         """Whether each point (..., 2) [m] is on the table (edge included)."""
-        inside = self.outline.depth(xy) >= 0.0
+        inside = self.outline.depth(xy, reach=SIGN_REACH) >= 0.0
         return bool(inside) if np.ndim(inside) == 0 else inside
 
-    def edge_distance(self, xy) -> np.ndarray | float:
-        """Signed distance to the edge [m]: positive on the table, negative beyond it."""
-        d = self.outline.depth(xy)
+    def edge_distance(self, xy, *, reach: float = math.inf) -> np.ndarray | float:
+        """Signed distance to the edge [m]: positive on the table, negative beyond it;
+        clipped to +-``reach`` [m]."""
+        d = self.outline.depth(xy, reach=reach)
         return float(d) if np.ndim(d) == 0 else d
 
     def support(self, direction) -> float:
