@@ -159,8 +159,8 @@ class Domain:
                        goals=goals, start_states=d.get("start_states", ()), mimic_table=mimic)
         except UnknownNameError as exc:
             raise UnknownNameError(exc.what, exc.name, exc.valid, where=where) from None
-        except DomainError as exc:
-            msg = str(exc).removeprefix("domain: ")
+        except DomainError as exc:  # the name checks name ``where`` already
+            msg = str(exc).removeprefix("domain: ").removeprefix(f"{where}: ")
             raise DomainError(f"{where}: {msg}") from None
 
     @classmethod

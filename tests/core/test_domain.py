@@ -72,13 +72,14 @@ def test_defaults_for_a_minimal_domain():
     ('states = ["a"]\nactions = ["x"]\nkinds = ["k"]\ncolour = 3', "unknown domain key 'colour'"),
     ('states = ["a"\n', "not valid TOML"),
     ('states = "a"\nactions = ["x"]\nkinds = ["k"]', "states must be a list of names"),
+    ('states = ["a\\u0001"]\nactions = ["x"]\nkinds = ["k"]', "control character U\\+0001"),
 ])
 def test_bad_toml_is_one_line_naming_the_file(tmp_path, text, match):
     path = tmp_path / "bad.toml"
     path.write_text(text)
     with pytest.raises((DomainError, UnknownNameError), match=match) as info:
         Domain.from_toml(path)
-    assert str(path) in str(info.value) and "\n" not in str(info.value)
+    assert str(info.value).count(str(path)) == 1 and "\n" not in str(info.value)
 
 
 def test_missing_toml_file(tmp_path):
