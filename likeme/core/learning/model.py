@@ -155,7 +155,9 @@ def _domain(domain: Domain | str | Path | None) -> Domain:
 def learn(source: str | Path, domain: Domain | str | Path | None = None,
           prior: float | str = 0.0) -> Model:
     """Learn a model from a JSON Lines log (``.jsonl``), a counts table (``.csv``) or a
-    built-in dataset name (``"gambit"``). ``domain``: a Domain, a TOML path or None (the
+    built-in dataset name (``"gambit"``; a str naming a dataset is that dataset even where
+    a file or folder of that name exists: a path to one is a ``Path`` or ``"./gambit"``).
+    ``domain``: a Domain, a TOML path or None (the
     log's own domain when its header records one, else the paper's). ``prior``:
     Dirichlet pseudo-count (0 = maximum likelihood), "aimed" or "shared"
     (likeme.core.learning.transitions.check_model_prior). Logs are read as a stream."""
@@ -166,7 +168,7 @@ def learn(source: str | Path, domain: Domain | str | Path | None = None,
     if path.suffix.lower() == ".jsonl" and path.is_file():
         _same_names(path, dom)
     prior = check_model_prior(prior)
-    if not path.exists() and str(source) in DATASETS:
+    if isinstance(source, str) and source in DATASETS:
         counts = read_counts(str(source), dom, text=dataset_text(str(source)))
         return Model.from_counts(counts, dom, prior)
     suffix = path.suffix.lower()

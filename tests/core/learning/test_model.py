@@ -109,6 +109,17 @@ def test_learn_from_log_csv_and_dataset(tmp_path):
     assert g.counts.sum() == 540 and np.all(g.counts.sum(-1) == 10)
 
 
+def test_a_dataset_name_is_the_dataset_and_a_path_is_explicit(tmp_path, monkeypatch):
+    monkeypatch.chdir(tmp_path)
+    (tmp_path / "gambit").mkdir()
+    assert learn("gambit").counts.sum() == 540
+    with pytest.raises(DataError, match="gambit: unknown input type"):
+        learn(tmp_path / "gambit")
+    (tmp_path / "gambit.csv").write_text(
+        "kind,state,action,next_state,count\npear,left,push_right,right,3\n")
+    assert learn("gambit.csv").counts.sum() == 3
+
+
 def test_learn_with_a_custom_domain_file(tmp_path):
     dom = tmp_path / "d.toml"
     dom.write_text('states = ["in", "out"]\nactions = ["toss_out"]\nkinds = ["ball"]\n')
