@@ -2,8 +2,9 @@
 
 Each arm (``likeme.world.arms``) explores with its own body (the paper's trials, in
 ``out/ARM/explore.jsonl``), learns its own self-model, watches the same person's
-demonstrations (the simulated human's motion depends on the seed and the demonstration
-only, never on the arm) and imitates them: ``likeme.experiments.reproduce`` into
+demonstrations (the simulated human's motion depends on the seed and the demonstration;
+only where its path would pass near the arm's base does the person put the object down in
+another free spot of the region) and imitates them: ``likeme.experiments.reproduce`` into
 ``out/ARM``, resumable like it. Then, in ``out``:
 
 - ``arms.json`` / ``arms.md``: per demonstration (kind, start -> final), each arm's

@@ -46,7 +46,7 @@ __all__ = ["hand_mjcf", "demonstrate", "Person", "random_person", "dress", "GRAS
 LIFT = 0.12             # [m] how far a lifted motion raises the object's bottom
 TARGET_JITTER = 0.04    # [m] uniform jitter of the put-down point around the region centre
 CLEARANCE = 0.14        # [m] the object's path keeps this far from other objects' centres
-ARM_CLEARANCE = 0.3     # [m] ... and this far from the arm's base (layout.ARM_BASE)
+ARM_CLEARANCE = 0.3     # [m] ... and this far from the arm's base (``arm_base``)
 _N_CANDIDATES = 24      # seeded candidate end points tried in turn
 _MAX_SECONDS = 3.8      # [s] a demonstration is squeezed to at most this much simulated time
 
@@ -54,7 +54,8 @@ _MAX_SECONDS = 3.8      # [s] a demonstration is squeezed to at most this much s
 def demonstrate(model: mujoco.MjModel, data: mujoco.MjData, *, body: str | int, motion: str,
                 target: str, kinect: Kinect, rng: np.random.Generator, fps: float = 15.0,
                 trace: list | None = None, domain: DomainSpec | None = None,
-                person: Person | None = None) -> list[Frame]:
+                person: Person | None = None,
+                arm_base: tuple[float, float] | None = layout.ARM_BASE) -> list[Frame]:
     """Move object ``body`` to state ``target`` by ``motion`` and return the frames seen.
 
     kinect: a ``likeme.world.camera.Kinect`` on ``model``; frames at ``fps`` of simulated
@@ -63,7 +64,9 @@ def demonstrate(model: mujoco.MjModel, data: mujoco.MjData, *, body: str | int, 
     ``[motions]`` say; ``target``: a state of it.
     trace: if given, gets one ``(time [s], (x, y, z) [m] of the object's bottom centre)``
     per frame, for checking lift height. person: how the person moves and looks
-    (default ``Person()``: a bare-armed side grasp from the human's side, +x). Advances
+    (default ``Person()``: a bare-armed side grasp from the human's side, +x).
+    arm_base: (x, y) [m] of the base of the arm in the scene, which the object's path
+    keeps ``ARM_CLEARANCE`` from (default: the default arm's; None: no arm). Advances
     ``data`` (physics) as it goes.
     """
     person = Person() if person is None else person
@@ -84,7 +87,7 @@ def demonstrate(model: mujoco.MjModel, data: mujoco.MjData, *, body: str | int, 
         raise WorldError(f"demonstrate: {model.body(bid).name!r} is off the table; a slid "
                          f"motion ({motion!r}) cannot slide it back up onto the table (use "
                          f"a lifted one: motion={domain.motion(lifted=True)!r})")
-    goal = _goal_xy(model, data, bid, target, lifted, rng, domain)
+    goal = _goal_xy(model, data, bid, target, lifted, rng, domain, arm_base)
     style = person.grasp if lifted else person.push
     dress(model, person, style="top" if style == "top" else "side")
     if lifted:
@@ -100,15 +103,16 @@ def demonstrate(model: mujoco.MjModel, data: mujoco.MjData, *, body: str | int, 
 
 
 def _goal_xy(model: mujoco.MjModel, data: mujoco.MjData, bid: int, target: str,
-             lifted: bool, rng: np.random.Generator, domain: DomainSpec) -> np.ndarray:
+             lifted: bool, rng: np.random.Generator, domain: DomainSpec,
+             arm_base: tuple[float, float] | None) -> np.ndarray:
     """Where the object's centre should end (x, y) [m]: the first of a few seeded candidate
     points in the target area whose path keeps ``CLEARANCE`` from every other object and
     ``ARM_CLEARANCE`` from the arm's base (as a person puts a thing down in a free spot),
     else the candidate with the most room."""
     start = data.xpos[bid, :2].copy()
     obstacles = [(p, CLEARANCE) for p in _other_objects(model, data, bid)]
-    if hasattr(layout, "ARM_BASE"):
-        obstacles.append((np.asarray(layout.ARM_BASE, dtype=float), ARM_CLEARANCE))
+    if arm_base is not None:
+        obstacles.append((np.asarray(arm_base, dtype=float), ARM_CLEARANCE))
     best, room = None, -np.inf
     outside = not domain.regions[target].on_table
     for goal in _candidates(start, target, lifted, rng, domain):

@@ -219,7 +219,7 @@ class Tabletop:
                                    where="demonstrate")
         return human.demonstrate(self.model, self.data, body=name, motion=motion,
                                  target=target, kinect=self._camera(), rng=self._render_rng,
-                                 domain=self.domain)
+                                 domain=self.domain, arm_base=self.arm.base)
 
     def state(self, name: str) -> str:
         """The true state of object ``name``."""

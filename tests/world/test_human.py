@@ -14,7 +14,7 @@ from likeme.base.errors import UnknownNameError, WorldError
 from likeme.spec import load_domain
 from likeme.world import layout
 from likeme.world.camera import Kinect, kinect_mjcf
-from likeme.world.human import demonstrate, hand_mjcf
+from likeme.world.human import ARM_CLEARANCE, demonstrate, hand_mjcf
 
 R = layout.TABLE_RADIUS
 PAPER = load_domain(None)
@@ -169,6 +169,30 @@ def test_the_human_leaves_other_objects_alone(motion):
     assert _state(final) == "left"
     assert np.linalg.norm(data.xpos[other] - before) < 0.005
     assert np.linalg.norm(final - before[:2]) > 0.1
+
+
+def test_the_path_keeps_clear_of_the_arm_in_the_scene():
+    base = (0.3, 0.1)  # an arm standing beside the nominal path to the left region
+    ends = {}
+    for arm_base in (layout.ARM_BASE, base):
+        model, data = _world()
+        kinect = Kinect(model)
+        box = model.body("box").id
+        start = data.xpos[box, :2].copy()
+        demonstrate(model, data, body="box", motion="place", target="left", kinect=kinect,
+                    rng=np.random.default_rng(0), arm_base=arm_base)
+        kinect.close()
+        ends[arm_base] = data.xpos[box, :2].copy()
+        assert _state(ends[arm_base]) == "left"
+    assert _distance(base, start, ends[layout.ARM_BASE]) < ARM_CLEARANCE  # in the way ...
+    assert _distance(base, start, ends[base]) > ARM_CLEARANCE - 0.01      # ... avoided
+
+
+def _distance(p, a, b) -> float:
+    """Distance [m] from point ``p`` to the segment ``a``-``b`` (x, y)."""
+    p, a, b = (np.asarray(v, dtype=float) for v in (p, a, b))
+    t = np.clip((p - a) @ (b - a) / ((b - a) @ (b - a)), 0.0, 1.0)
+    return float(np.linalg.norm(p - a - t * (b - a)))
 
 
 @pytest.mark.slow
