@@ -23,7 +23,7 @@ With ``noise=False`` depth is only rounded to millimetres and range-clipped.
 
 from __future__ import annotations
 
-from collections.abc import Iterable
+from collections.abc import Iterable, Sequence
 
 import mujoco
 import numpy as np
@@ -61,10 +61,14 @@ class Kinect:
 
     The OpenGL renderer is created on the first :meth:`render` and reused; call
     :meth:`close` to free it. ``camera`` is the calibrated model perception uses.
+    ``posture``: (qpos addresses (n,), values (n,)) the frames draw the model in, e.g. an
+    arm's observe posture (``likeme.world.arms.arm_spec``); the ``data`` rendered is
+    never changed (None: drawn as it is).
     """
 
     def __init__(self, model: mujoco.MjModel, *, width: int = 640, height: int = 480,
-                 noise: bool = True, table_radius: float = layout.TABLE_RADIUS) -> None:
+                 noise: bool = True, table_radius: float = layout.TABLE_RADIUS,
+                 posture: tuple[Sequence[int], Sequence[float]] | None = None) -> None:
         cam_id = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_CAMERA, layout.CAMERA_NAME)
         if cam_id < 0:
             names = [model.camera(i).name for i in range(model.ncam)]
@@ -78,6 +82,9 @@ class Kinect:
         self._width, self._height = int(width), int(height)
         self._noise = bool(noise)
         self._renderer: mujoco.Renderer | None = None
+        self._posture = None if posture is None else (np.asarray(posture[0], dtype=int),
+                                                      np.asarray(posture[1], dtype=float))
+        self._drawn: mujoco.MjData | None = None  # the copy of data drawn in the posture
         self.camera = _calibrate(model, cam_id, self._width, self._height, table_radius)
 
     def render(self, data: mujoco.MjData, *, rng: np.random.Generator, time: float = 0.0,
@@ -85,6 +92,7 @@ class Kinect:
         """The current scene as a Frame: colour (H, W, 3) uint8 RGB, depth (H, W) uint16 [mm]
         along the optical axis, 0 = no reading. ``hide_groups``: geom groups not drawn."""
         renderer = self._get_renderer()
+        data = self._in_posture(data)
         option = mujoco.MjvOption()
         option.geomgroup[:] = 1        # MuJoCo hides groups 3-5 by default; the hand is 3
         option.sitegroup[:] = 0        # markers are not things a camera sees
@@ -106,6 +114,19 @@ class Kinect:
         if self._noise:
             color, depth_m = _add_noise(color, depth_m, rng)
         return Frame(color=color, depth=_to_millimetres(depth_m), time=float(time))
+
+    def _in_posture(self, data: mujoco.MjData) -> mujoco.MjData:
+        """``data``, or a copy of it with the posture's qpos, its poses computed."""
+        if self._posture is None:
+            return data
+        if self._drawn is None:
+            self._drawn = mujoco.MjData(self._model)
+        mujoco.mj_copyData(self._drawn, self._model, data)
+        adr, q = self._posture
+        self._drawn.qpos[adr] = q
+        mujoco.mj_kinematics(self._model, self._drawn)
+        mujoco.mj_camlight(self._model, self._drawn)
+        return self._drawn
 
     def close(self) -> None:
         """Free the renderer (a later render() makes a new one)."""

@@ -5,11 +5,10 @@ paper's, ``likeme/data/domains/paper.toml``): the table, the states' regions, th
 actions (skill + target + params), the object kinds. Compiled models are cached per
 object set (names and kinds); ``reset`` restores the nominal materials, randomises them
 and the poses from ``numpy.random.default_rng(seed)`` and lets the objects settle with
-the arm at home. ``act`` never renders.
+the arm at home. ``act`` never renders; frames show the arm in its observe posture.
 
-Poses: uniform over the state's spawn area (``Region.sample``), at least
-``MIN_SEPARATION`` apart; objects in a region outside the table rest on the shelf.
-Yaw uniform in [0, 2 pi).
+Poses: uniform over the state's spawn area (``Region.sample``), ``MIN_SEPARATION`` apart,
+yaw uniform in [0, 2 pi); objects in a region outside the table rest on the shelf.
 
 Laid by the robot (``[scene] lay_with`` in the domain file): an object whose state is the
 target of one of those actions is put there by the robot's own hand, as a real robot's
@@ -195,11 +194,11 @@ class Tabletop:
         return self._camera().camera
 
     def observe(self) -> Frame:
-        """The current RGB-D frame (arm at home)."""
+        """The current RGB-D frame (the arm in its observe posture, ``Arm.observe_q``)."""
         return self._camera().render(self.data, rng=self._render_rng, time=float(self.data.time))
 
     def observe_background(self) -> Frame:
-        """The empty table: objects and hand hidden, arm at home."""
+        """The empty table: objects and hand hidden, the arm in its observe posture."""
         return self._camera().render(self.data, rng=self._render_rng, time=0.0,
                                      hide_groups=(layout.GROUP_OBJECTS, layout.GROUP_HAND))
 
@@ -244,9 +243,10 @@ class Tabletop:
         if self._kinect is None or self._kinect_model is not self.model:
             if self._kinect is not None:
                 self._kinect.close()
-            w, h = self._size
+            (w, h), arm = self._size, self.arm
+            posture = None if arm.observe is None else (self._driver().qadr, arm.observe_q)
             self._kinect = Kinect(self.model, width=w, height=h, noise=self._noise,
-                                  table_radius=self.domain.table.radius)
+                                  table_radius=self.domain.table.radius, posture=posture)
             self._kinect_model = self.model
         return self._kinect
 

@@ -4,6 +4,7 @@ one line."""
 
 from __future__ import annotations
 
+import dataclasses
 import pickle
 from importlib import resources
 
@@ -18,6 +19,7 @@ from likeme.world import Tabletop, layout, skills
 from likeme.world.arms import ARM_NAMES, DEFAULT_ARM, get_arm
 from likeme.world.arms.ik import ArmIK
 from likeme.world.arms.packaged import package_file
+from likeme.world.camera import Kinect
 
 PACKAGED = [a for a in ARM_NAMES if a != DEFAULT_ARM]
 
@@ -109,6 +111,43 @@ def test_only_the_fingers_touch_and_the_arm_is_drawn_as_the_arm(table):
     for g in range(model.ngeom):
         if model.geom_bodyid[g] in bodies:
             assert model.geom_group[g] == layout.GROUP_ARM
+
+
+def _table_pixels(camera) -> np.ndarray:
+    """(H, W): the pixels whose ray meets the table plane on the table top."""
+    v, u = np.mgrid[0:camera.height, 0:camera.width]
+    rays = np.stack([(u - camera.cx) / camera.fx, (v - camera.cy) / camera.fy,
+                     np.ones(u.shape)], axis=-1) @ camera.camera_to_table[:3, :3].T
+    origin = camera.camera_to_table[:3, 3]
+    hit = origin[:2] + rays[..., :2] * (-origin[2] / rays[..., 2:3])
+    return np.hypot(hit[..., 0], hit[..., 1]) < layout.TABLE_RADIUS
+
+
+@pytest.mark.parametrize("name", ARM_NAMES)
+def test_the_camera_sees_the_arm_in_its_observe_posture_and_moves_nothing(name):
+    table = Tabletop(arm=name, noise=False, width=160, height=120)
+    table.reset({}, seed=0)
+    before = (table.data.qpos.copy(), table.data.xpos.copy(), table.data.time)
+    seen = table.observe().depth
+    assert np.array_equal(table.data.qpos, before[0]) and table.data.time == before[2]
+    assert np.array_equal(table.data.xpos, before[1])
+    as_it_is = Kinect(table.model, width=160, height=120, noise=False)  # the arm at home
+    rng = np.random.default_rng(0)
+    home = as_it_is.render(table.data, rng=rng).depth
+    empty = as_it_is.render(table.data, rng=rng, hide_groups=(layout.GROUP_ARM,)).depth
+    on_table = _table_pixels(as_it_is.camera)
+    as_it_is.close()
+    table.close()
+    hidden, hidden_home = ((on_table & (d != empty)).sum() for d in (seen, home))
+    if table.arm.observe is None:
+        assert np.array_equal(seen, home)
+    else:
+        assert hidden < 0.5 * hidden_home, (hidden, hidden_home)
+
+
+def test_an_observe_posture_has_one_angle_per_joint():
+    with pytest.raises(ValueError, match="observe needs 6 joint angles"):
+        dataclasses.replace(get_arm(DEFAULT_ARM), observe=(0.0,))
 
 
 @pytest.mark.parametrize(("name", "seed"), [("panda", 3), ("jaco", 1)])

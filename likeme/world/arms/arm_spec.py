@@ -9,6 +9,11 @@ Every arm follows one convention, so the skills never ask which arm they drive:
 - ``fingers``: the finger actuators; ``finger_closed`` / ``finger_open`` their targets
   (position actuators) for a closed and a fully open hand (opening ``max_opening`` [m]);
 - ``home`` / ``ready``: the posture after every action and the IK's seed posture [rad];
+- ``observe``: the posture the arm holds while the camera looks, out of the table's view
+  (None: ``home``). A lab's arm moves there to take a picture; the simulator draws it
+  there in every frame and leaves the physics where it is (only the fingers touch the
+  world, and the move is through the free space behind the table, so it would disturb
+  nothing) [rad];
 - ``base``: the base's rotation axis on the table frame (x, y) [m]; ``reach``: how far
   from that axis [m] a top-down grasp can be aimed at table height (beyond it the arm
   says "unreachable", the skills answer ``ik_failed``);
@@ -56,6 +61,7 @@ class Arm:
     base_z: float = 0.0
     base_sign: float = 1.0
     prefix: str = ""
+    observe: tuple[float, ...] | None = None
     mjcf: Callable[[Arm], InlineMjcf] | None = None
     spec: Callable[[], mujoco.MjSpec] | None = None
 
@@ -65,6 +71,8 @@ class Arm:
         n = len(self.joints)
         if len(self.home) != n or len(self.ready) != n:
             raise ValueError(f"arm {self.name!r}: home and ready need {n} joint angles")
+        if self.observe is not None and len(self.observe) != n:
+            raise ValueError(f"arm {self.name!r}: observe needs {n} joint angles (or None)")
         if not len(self.finger_closed) == len(self.finger_open) == len(self.fingers):
             raise ValueError(f"arm {self.name!r}: one closed and one open target per finger")
 
@@ -72,6 +80,11 @@ class Arm:
     def home_q(self) -> np.ndarray:
         """The home posture, (n,) [rad]."""
         return np.array(self.home, dtype=float)
+
+    @property
+    def observe_q(self) -> np.ndarray:
+        """The posture the camera sees the arm in, (n,) [rad] (``home`` unless declared)."""
+        return np.array(self.home if self.observe is None else self.observe, dtype=float)
 
     def finger_targets(self, width: float) -> np.ndarray:
         """Finger actuator targets for an opening ``width`` [m] (0 = closed)."""

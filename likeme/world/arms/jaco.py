@@ -41,6 +41,9 @@ BASE = (-0.52, 0.0)    # [m] the base on the table frame: clamped on the table, 
 REACH = 0.68           # [m] top-down reach from the base axis (tests/world/test_arms.py)
 HOME = (-2.84, 3.7, 4.85, 1.1, -2.65, -0.17)  # [rad] turned back, hand behind its base
 READY = (0.0, 2.57, 4.77, 0.3, -1.11, 2.01)   # [rad] hand down, grip frame = world
+#: [rad] home with the shoulder upright: the arm above its base, hiding no more of the
+#: table than its base does (1314 of the table's 141018 pixels at 640x480; home: 4386)
+OBSERVE = (-2.84, 3.1, 4.85, 1.1, -2.65, -0.17)
 PUSH_FRONT = 0.03      # [m] the closed fingers' face ahead of the grip site
 PUSH_SIDE = 0.035      # [m] the fingers' side, turned
 
@@ -64,7 +67,7 @@ def _spec() -> mujoco.MjSpec:
 ARM = Arm(name="jaco", joints=JOINTS, fingers=FINGER_JOINTS, grip_site="grip", home=HOME,
           ready=READY, base=BASE, reach=REACH, max_opening=MAX_OPENING,
           finger_closed=(FINGER_CLOSED,) * 3, finger_open=(FINGER_OPEN,) * 3,
-          push_front=PUSH_FRONT, push_side=PUSH_SIDE, base_sign=-1.0,
+          push_front=PUSH_FRONT, push_side=PUSH_SIDE, base_sign=-1.0, observe=OBSERVE,
           source="dm_control (third_party/kinova)",
           licence="Apache-2.0 (dm_control); the Kinova models: BSD-3-Clause (Kinova)",
           prefix="jaco/", spec=_spec)
