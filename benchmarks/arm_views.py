@@ -35,7 +35,7 @@ def hidden(arm: str, *, width: int, height: int) -> tuple[int, int, int]:
     table.reset({}, seed=0)
     rng = np.random.default_rng(0)
     as_it_is = Kinect(table.model, width=width, height=height, noise=False,
-                      table_radius=table.domain.table.radius)   # the arm at home
+                      table_radius=table.camera.table_radius)   # the arm at home
     empty = as_it_is.render(table.data, rng=rng, hide_groups=(layout.GROUP_ARM,)).depth
     home = as_it_is.render(table.data, rng=rng).depth
     on_table = table_pixels(as_it_is.camera)
