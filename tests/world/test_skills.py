@@ -38,11 +38,13 @@ def test_chicken_place_and_push_mostly_succeed(rates):
     assert rates["chicken", "push"] >= 0.7
 
 
+@pytest.mark.slow
 def test_pear_place_rarely_succeeds_but_push_usually_does(rates):
     assert rates["pear", "place"] <= 0.4
     assert rates["pear", "push"] >= 0.5
 
 
+@pytest.mark.slow
 def test_lemon_is_worse_than_chicken_at_both(rates):
     assert rates["lemon", "place"] < rates["chicken", "place"]
     assert rates["lemon", "push"] < rates["chicken", "push"]
