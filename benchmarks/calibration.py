@@ -20,7 +20,7 @@ from typing import Any
 
 import numpy as np
 
-from likeme.loops.explore import make_executor
+from likeme.loops.explore import ExecutorSettings, make_executor
 from likeme.world import Tabletop
 
 STATES = ("left", "right", "off_table")
@@ -60,8 +60,8 @@ def main() -> int:
                                           for s in ("left", "right") for a in ACTIONS)
             for t in range(args.trials)]
     t0 = time.perf_counter()
-    with make_executor(Tabletop, executor=args.executor, workers=args.workers,
-                       address=args.address) as pool:
+    settings = ExecutorSettings(kind=args.executor, workers=args.workers, address=args.address)
+    with make_executor(Tabletop, settings) as pool:
         results = [r for _, r in pool.run(_trial, jobs)]
     wall = time.perf_counter() - t0
     sims: dict[tuple[str, str, str], Counter] = {}

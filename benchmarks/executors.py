@@ -24,7 +24,7 @@ import time
 
 from likeme.base.seeds import trial_seed
 from likeme.core import Domain
-from likeme.loops.explore import make_executor, plan_trials, simulated_robot
+from likeme.loops.explore import ExecutorSettings, make_executor, plan_trials, simulated_robot
 from likeme.loops.trial import run_trial
 
 SEED = 0  # the benchmark's base seed: every row runs the same trials
@@ -40,8 +40,8 @@ def measure(executor: str, workers: int, jobs: list[tuple],
     """(start-up s, trials per s) of ``jobs`` on ``workers`` robots of ``executor``."""
     warm, timed = jobs[:2 * workers], jobs[2 * workers:]
     start = time.perf_counter()
-    with make_executor(simulated_robot, executor=executor, workers=workers,
-                       address=address) as pool:
+    settings = ExecutorSettings(kind=executor, workers=workers, address=address)
+    with make_executor(simulated_robot, settings) as pool:
         for _ in pool.run(run_trial, warm):
             pass
         startup = time.perf_counter() - start

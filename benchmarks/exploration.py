@@ -34,7 +34,7 @@ from likeme.core.learning.aimed_prior import AIMED
 from likeme.core.uncertainty.objectives import DEFAULT_OBJECTIVE
 from likeme.experiments.exploration import bank_from_records, study, study_figure, study_table
 from likeme.experiments.holdout import holdout
-from likeme.loops.explore import explore
+from likeme.loops.explore import ExecutorSettings, ExploreSettings, explore
 from likeme.loops.explore.directed import DEFAULT_BELIEF
 
 HERE = Path(__file__).resolve().parent
@@ -43,8 +43,10 @@ PAPER_PER_ROW = 10  # the paper's trials per (kind, state, action)
 
 def _bank(args: argparse.Namespace):
     start = time.perf_counter()
-    result = explore(log=args.bank, trials=args.bank_trials, seed=args.bank_seed,
-                     kinds=args.kinds, workers=args.workers, progress=not args.quiet)
+    result = explore(settings=ExploreSettings(log=args.bank, kinds=args.kinds,
+                                              trials=args.bank_trials, seed=args.bank_seed,
+                                              progress=not args.quiet),
+                     executor=ExecutorSettings(workers=args.workers))
     print(f"bank: {len(result.records)} simulator trials ({result.ran} run now in "
           f"{time.perf_counter() - start:.0f} s, {result.reused} reused) in {args.bank}")
     return bank_from_records(result.records, Domain.default())

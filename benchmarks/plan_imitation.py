@@ -38,8 +38,8 @@ from likeme.base.files import write_atomic
 from likeme.base.seeds import trial_seed
 from likeme.core import Costs, Model, Planner, demonstrations, learn, load_model
 from likeme.core.decisions.pursuit import infer_goal
-from likeme.loops.explore import explore
-from likeme.loops.imitate import imitate
+from likeme.loops.explore import ExecutorSettings, ExploreSettings, explore
+from likeme.loops.imitate import Demonstration, ImitateSettings, imitate
 from likeme.loops.seen import watch_demonstration
 from likeme.spec import load_domain
 from likeme.world import Tabletop
@@ -99,8 +99,9 @@ def run_case(model, robot, spec, *, kind, initial, final, motion, costs, runs, s
     seen = watch_demonstration(robot, kind=kind, initial=initial, final=final, motion=motion,
                                seed=trial_seed(seed, "demonstrate", kind, initial, final,
                                                motion))
-    episodes = [imitate(model, robot, kind=kind, seen=seen, robot_from=initial, costs=costs,
-                        tau=costs.tau, seed=seed, run=m) for m in range(runs)]
+    shown = Demonstration(kind=kind, seen=seen, robot_from=initial)
+    episodes = [imitate(model, robot, demonstration=shown, settings=ImitateSettings(costs=costs),
+                        seed=seed, run=m) for m in range(runs)]
     first = episodes[0].plan or {}
     ended = [e.ended for e in episodes]
     by_self = sum(e.success and e.performer == "robot" for e in episodes) / runs
@@ -201,8 +202,9 @@ def main() -> None:
     start = time.perf_counter()
     factory = FourRegions(str(DOMAIN))
     spec = load_domain(DOMAIN)
-    explore(factory, log=out / "explore.jsonl", domain=spec, kinds=args.kinds,
-            trials=args.trials, seed=args.seed, workers=args.workers)
+    explore(factory, settings=ExploreSettings(log=out / "explore.jsonl", kinds=args.kinds,
+                                              trials=args.trials, seed=args.seed),
+            domain=spec, executor=ExecutorSettings(workers=args.workers))
     model = learn(out / "explore.jsonl")
     model.save(out / "model.json")
     costs = Costs.from_mapping({**spec.costs, "horizon": args.horizon},

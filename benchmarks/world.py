@@ -16,7 +16,7 @@ import argparse
 import time
 from typing import Any
 
-from likeme.loops.explore import make_executor
+from likeme.loops.explore import ExecutorSettings, make_executor
 from likeme.world import Tabletop
 
 ACTIONS = ("place_left", "place_right", "place_off_table", "push_left", "push_right",
@@ -56,8 +56,8 @@ def main() -> int:
         (k, s, a) for k in ("pear", "lemon", "chicken") for s in ("left", "right")
         for a in ACTIONS) for t in range(args.trials)]
     t0 = time.perf_counter()
-    with make_executor(Tabletop, executor=args.executor, workers=args.workers,
-                       address=args.address) as pool:
+    settings = ExecutorSettings(kind=args.executor, workers=args.workers, address=args.address)
+    with make_executor(Tabletop, settings) as pool:
         results = [r for _, r in sorted(pool.run(_trial, jobs))]
     round_wall = time.perf_counter() - t0
     print(f"{'skill':16} {'trials':>6} {'sim s':>8} {'wall s':>8} {'x real time':>11} "

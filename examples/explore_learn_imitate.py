@@ -9,8 +9,8 @@ keep the work under ``if __name__ == "__main__":``.
 import argparse
 
 import likeme
-from likeme.loops.explore import explore
-from likeme.loops.imitate import imitate
+from likeme.loops.explore import ExecutorSettings, ExploreSettings, explore
+from likeme.loops.imitate import Demonstration, imitate
 from likeme.world import Tabletop
 
 
@@ -22,8 +22,9 @@ def main() -> None:
     args = p.parse_args()
 
     # 1. The robot tries every action --trials times on the chicken from both table states.
-    result = explore(log="chicken.jsonl", kinds=["chicken"], trials=args.trials, seed=0,
-                     workers=args.workers, progress=True)
+    result = explore(settings=ExploreSettings(log="chicken.jsonl", kinds=["chicken"],
+                                              trials=args.trials, seed=0, progress=True),
+                     executor=ExecutorSettings(workers=args.workers))
     print(f"{len(result.records)} trials, {result.n_disagreements} perception disagreements")
 
     # 2. Learn P(X_f | X_i, A) from what it saw.
@@ -33,8 +34,8 @@ def main() -> None:
     # 3. The human lifts the chicken from left to right; the robot watches, infers the
     #    goal, and reaches it with its own best action (or asks for help).
     table = Tabletop()
-    episode = imitate(model, table, kind="chicken", initial="left", final="right",
-                      motion="place", tau=0.5, seed=1)
+    shown = Demonstration(kind="chicken", initial="left", final="right", motion="place")
+    episode = imitate(model, table, demonstration=shown, seed=1)   # tau 0.5, the paper's
     d = episode.decision
     print(f"saw {episode.seen.initial} -> {episode.seen.final}; goal {d.goal}; "
           f"{'asked the human' if d.ask_human else d.action} (P = {d.p_success:.2f}); "

@@ -6,11 +6,16 @@ from __future__ import annotations
 import argparse
 import time
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 from likeme.commands.explore import add_executor_arguments
 from likeme.commands.robot_options import add_robot_options, robot_factory
 from likeme.commands.show import model_tables
+
+if TYPE_CHECKING:
+    from likeme.core import Model
+    from likeme.loops.imitate import Episode
+    from likeme.robot import Robot
 
 HELP = "the whole story on the simulator: explore, learn, watch, imitate, reproduce"
 
@@ -51,12 +56,16 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     add_robot_options(parser)
 
 
-def _imitate_task(robot: Any, model: Any, episode: tuple, tau: float, seed: int) -> Any:
-    from likeme.loops.imitate import imitate
+def _imitate_task(robot: Robot, model: Model, episode: tuple[str, str, str, str, str | None],
+                  tau: float, seed: int) -> Episode:
+    from likeme.core import Costs
+    from likeme.loops.imitate import Demonstration, ImitateSettings, imitate
 
     kind, motion, initial, final, robot_from = episode
-    return imitate(model, robot, kind=kind, initial=initial, final=final, motion=motion,
-                   robot_from=robot_from, tau=tau, seed=seed)
+    shown = Demonstration(kind=kind, initial=initial, final=final, motion=motion,
+                          robot_from=robot_from)
+    return imitate(model, robot, demonstration=shown,
+                   settings=ImitateSettings(costs=Costs.from_tau(tau)), seed=seed)
 
 
 def resume_hint(args: argparse.Namespace) -> str:
@@ -66,15 +75,17 @@ def resume_hint(args: argparse.Namespace) -> str:
 
 def run(args: argparse.Namespace) -> int:
     from likeme.base.files import make_folder
+    from likeme.commands.explore import check_executor_flags
     from likeme.commands.explore import summary as explore_summary
     from likeme.commands.imitate import story
     from likeme.commands.reproduce import check
     from likeme.core import check_mimic, learn
     from likeme.experiments import reproduce
     from likeme.experiments.provenance import ran_on
-    from likeme.loops.explore import explore, make_executor
+    from likeme.loops.explore import ExploreSettings, explore, make_executor
 
     tau = check(args)
+    executor = check_executor_flags(args)
     factory = robot_factory(args)
     spec = factory.spec()
     check_mimic(spec.domain, where=spec.source)   # before any robot work
@@ -87,12 +98,11 @@ def run(args: argparse.Namespace) -> int:
     log = out / "explore.jsonl"
     print(f"likeme demo: goal-based imitation {on}; everything goes into {out}/",
           flush=True)
-    with make_executor(factory, executor=args.executor, workers=args.workers,
-                       address=args.address) as pool:
+    with make_executor(factory, executor) as pool:
         print(f"\n[1/4] self-discovery: the robot tries each action {args.trials} times per "
               f"kind and table state, and watches what happens -> {log}", flush=True)
-        explored = explore(factory, log=log, domain=spec, trials=args.trials, seed=args.seed,
-                           progress=True, pool=pool)
+        explored = explore(factory, settings=ExploreSettings(
+            log=log, trials=args.trials, seed=args.seed, progress=True), domain=spec, pool=pool)
         print("\n".join(explore_summary(explored)))
         model = learn(log)
         model.save(out / "model.json")

@@ -10,7 +10,7 @@ from typing import TYPE_CHECKING, Any
 from likeme.commands.robot_options import add_robot_options, robot_factory
 
 if TYPE_CHECKING:
-    from likeme.loops.explore import ExploreResult
+    from likeme.loops.explore import ExecutorSettings, ExploreResult
     from likeme.loops.explore.directed import DirectedResult
 
 HELP = "let the robot try its actions and log what it sees happen (resumable)"
@@ -37,12 +37,14 @@ def add_executor_arguments(parser: argparse.ArgumentParser) -> None:
                              "$RAY_ADDRESS, else a private Ray instance on this machine")
 
 
-def check_executor_flags(args: argparse.Namespace) -> int:
-    """``--workers``, checked: 1..the CPUs of this machine for local workers and a private
-    Ray instance (any number with ``--oversubscribe``, up to MAX_WORKERS); a Ray
-    cluster's own CPUs bound it when it is joined. A DataError naming the flag."""
+def check_executor_flags(args: argparse.Namespace) -> ExecutorSettings:
+    """The ExecutorSettings of ``--executor``, ``--workers`` and ``--address``; ``--workers``
+    checked: 1..the CPUs of this machine for local workers and a private Ray instance (any
+    number with ``--oversubscribe``, up to MAX_WORKERS); a Ray cluster's own CPUs bound it
+    when it is joined. A DataError naming the flag."""
     from likeme.base.errors import DataError
     from likeme.base.limits import MAX_WORKERS, check_count_flag, check_workers, usable_cpus
+    from likeme.loops.explore import ExecutorSettings
 
     workers = check_count_flag(args.workers, flag="--workers", limit=MAX_WORKERS)
     if args.address is not None and not args.address.strip():
@@ -51,7 +53,7 @@ def check_executor_flags(args: argparse.Namespace) -> int:
     joined = args.executor == "ray" and (args.address or os.environ.get("RAY_ADDRESS"))
     if not joined:
         check_workers(workers, cpus=usable_cpus(), oversubscribe=args.oversubscribe)
-    return workers
+    return ExecutorSettings(kind=args.executor, workers=workers, address=args.address)
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
@@ -128,14 +130,15 @@ def _explore(args: argparse.Namespace) -> Any:
     from likeme.base.limits import MAX_TRIALS, check_count_flag
     from likeme.core.decisions.inference import check_tau
     from likeme.core.uncertainty.objectives import DEFAULT_OBJECTIVE
-    from likeme.loops.explore import explore
-    from likeme.loops.explore.directed import DEFAULT_BATCH, DEFAULT_BELIEF, explore_directed
+    from likeme.loops.explore import ExploreSettings, explore
+    from likeme.loops.explore.directed import explore_directed
+    from likeme.loops.explore.settings import DEFAULT_BATCH, DEFAULT_BELIEF, DirectedSettings
 
     if args.old_prior is not None:
         raise DataError("explore has no --prior: the belief a directed exploration chooses "
                         f"with is --belief (e.g. --belief {args.old_prior}); --prior is the "
                         "decision prior of learn, infer and evaluate")
-    check_executor_flags(args)
+    executor = check_executor_flags(args)
     if args.trials is not None:
         check_count_flag(args.trials, flag="--trials", limit=MAX_TRIALS)
     if args.states:
@@ -144,14 +147,16 @@ def _explore(args: argparse.Namespace) -> Any:
         for flag in ("decision", "batch", "belief", "objective", "teacher"):
             if getattr(args, flag) is not None:
                 raise DataError(f"--{flag} needs --budget (directed exploration)")
-        return explore(robot_factory(args), log=args.log, kinds=args.kinds, states=args.states,
-                       actions=args.actions, trials=10 if args.trials is None else args.trials,
-                       seed=args.seed, workers=args.workers, executor=args.executor,
-                       address=args.address, progress=not args.quiet,
-                       distractors=args.distractors, appearance=args.appearance)
-    if args.distractors or args.appearance:
+    elif args.distractors or args.appearance:
         raise DataError("--distractors and --appearance are for uniform exploration "
                         "(--trials), not yet for --budget")
+    what = ExploreSettings(log=args.log, kinds=args.kinds, states=args.states,
+                           actions=args.actions,
+                           trials=10 if args.trials is None else args.trials, seed=args.seed,
+                           distractors=args.distractors, appearance=args.appearance,
+                           progress=not args.quiet)
+    if args.budget is None:
+        return explore(robot_factory(args), settings=what, executor=executor)
     factory = robot_factory(args)
     teacher = None
     if args.teacher is not None:
@@ -159,15 +164,14 @@ def _explore(args: argparse.Namespace) -> Any:
         from likeme.loops.explore.setting import domain_of
 
         teacher = teacher_from_file(args.teacher, domain_of(factory, None).domain)
-    return explore_directed(
-        factory, log=args.log, budget=args.budget, kinds=args.kinds, states=args.states,
-        actions=args.actions, focus=None if args.decision is None else tuple(args.decision),
-        seed=args.seed, workers=args.workers,
+    directed = DirectedSettings(
+        budget=args.budget, focus=None if args.decision is None else tuple(args.decision),
         batch=DEFAULT_BATCH if args.batch is None else args.batch,
-        prior=DEFAULT_BELIEF if args.belief is None else args.belief,
+        belief=DEFAULT_BELIEF if args.belief is None else args.belief,
         tau=check_tau(args.tau, name="--tau"),
         objective=DEFAULT_OBJECTIVE if args.objective is None else args.objective,
-        progress=not args.quiet, teacher=teacher)
+        teacher=teacher)
+    return explore_directed(factory, settings=what, directed=directed, executor=executor)
 
 
 def resume_hint(args: argparse.Namespace) -> str:

@@ -14,6 +14,8 @@ from likeme.commands.robot_options import add_robot_options, robot_factory
 from likeme.core.decisions.act_or_ask import PERCEPTION_UNCERTAIN, REASONS
 
 if TYPE_CHECKING:
+    from likeme.core import Costs, Model
+    from likeme.loops.explore import RobotFactory
     from likeme.loops.imitate import Episode
 
 HELP = "watch a (simulated or recorded) human, infer the goal, then imitate it or ask for help"
@@ -87,7 +89,7 @@ def story(ep: Episode) -> list[str]:
         for st in ep.steps:
             what = ("asks the human" if st["do"] == "ask" else st["action"])
             truth = "" if st["truth"] in (None, st["seen"]) else f" (really {st['truth']})"
-            lines.append(f"step {ep.plan['costs']['horizon'] - st['steps_left'] + 1}: in "
+            lines.append(f"step {plan['costs']['horizon'] - st['steps_left'] + 1}: in "
                          f"{st['state']}, {what} (P = {st['p_self']:.2f} by itself from "
                          f"here) -> sees {st['seen']}{truth}")
         lines.append(f"ended: {ep.ended}; the last move by the {ep.performer}")
@@ -124,7 +126,7 @@ def _scripted(args: argparse.Namespace, spec: Any) -> dict[str, Any]:
 def run(args: argparse.Namespace) -> int:
     from likeme.base.errors import DataError
     from likeme.experiments import model_from
-    from likeme.loops.imitate import imitate, watch_recording
+    from likeme.loops.imitate import Demonstration, ImitateSettings, imitate, watch_recording
     from likeme.robot import check_model_domain
 
     prior, confidence = belief.check(args)
@@ -157,19 +159,23 @@ def run(args: argparse.Namespace) -> int:
         how: dict[str, Any] = {"seen": watch_recording(args.recording, domain=spec)}
     else:
         how = _scripted(args, spec)
+    shown = Demonstration(kind=kind, robot_from=args.robot_from, **how)
+    # without --confidence the closed loop (the planner, step by step); with it the
+    # one-step rule, whose bound is one action's
+    settings = (ImitateSettings(costs=costs) if confidence is None else
+                ImitateSettings(rule="one_step", costs=costs, confidence=confidence))
 
     def episode_now(model: Any) -> Episode:
         robot = factory()
         try:
-            return imitate(model, robot, kind=kind, robot_from=args.robot_from,
-                           tau=costs.tau, costs=costs, confidence=confidence, seed=args.seed,
-                           **how)
+            return imitate(model, robot, demonstration=shown, settings=settings,
+                           seed=args.seed)
         finally:
             close = getattr(robot, "close", None)
             if callable(close):
                 close()
 
-    episode, lines = episode_now(model), []
+    episode, lines = episode_now(model), list[str]()
     if args.budget is not None and episode.decision.reason == "unsure":
         lines, model = _settle(args, episode, costs.tau, prior, factory)
         lines = story(episode) + lines
@@ -182,7 +188,7 @@ def run(args: argparse.Namespace) -> int:
     return 0
 
 
-def _run_scene(args: argparse.Namespace, factory: Any, model: Any, costs: Any,
+def _run_scene(args: argparse.Namespace, factory: RobotFactory, model: Model, costs: Costs,
                spec: Any) -> int:
     from likeme.base.errors import DataError
     from likeme.commands.scene_imitate import imitate_scene, print_episode
@@ -205,16 +211,22 @@ def _run_scene(args: argparse.Namespace, factory: Any, model: Any, costs: Any,
     return 0
 
 
-def _settle(args: argparse.Namespace, episode: Episode, tau: float, prior: float | None,
-            factory: Any) -> tuple[list[str], Any]:
+def _settle(args: argparse.Namespace, episode: Episode, tau: float,
+            prior: float | str | None, factory: RobotFactory) -> tuple[list[str], Model]:
     """Directed trials for an unsure decision; the lines told and the relearned model."""
+    from likeme.base.errors import DataError
     from likeme.core import learn
-    from likeme.loops.explore.directed import DEFAULT_BELIEF, explore_directed
+    from likeme.loops.explore import ExploreSettings
+    from likeme.loops.explore.directed import DEFAULT_BELIEF, DirectedSettings, explore_directed
 
     d = episode.decision
-    result = explore_directed(factory, log=args.model, budget=args.budget,
-                              focus=(episode.kind, d.current, d.goal), seed=args.seed,
-                              prior=DEFAULT_BELIEF if prior is None else prior, tau=tau)
+    if d.goal is None:  # an unsure decision always has a goal it is unsure about
+        raise DataError(f"--budget: the decision for the {episode.kind} has no goal to try "
+                        "for")
+    result = explore_directed(
+        factory, settings=ExploreSettings(log=args.model, seed=args.seed),
+        directed=DirectedSettings(budget=args.budget, focus=(episode.kind, d.current, d.goal),
+                                  belief=DEFAULT_BELIEF if prior is None else prior, tau=tau))
     tried = sorted({r["action"] for r in result.records})
     lines = [f"unsure: the robot tries the rows that decide it first ({result.ran} trials now, "
              f"{len(result.records)} in all, of {', '.join(tried)} from {d.current}; "

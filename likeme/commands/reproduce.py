@@ -7,11 +7,12 @@ import argparse
 from typing import TYPE_CHECKING, Any
 
 from likeme.commands import belief
-from likeme.commands.explore import add_executor_arguments
+from likeme.commands.explore import add_executor_arguments, check_executor_flags
 from likeme.commands.robot_options import add_robot_options, robot_factory
 
 if TYPE_CHECKING:
     from likeme.experiments import ReproduceResult
+    from likeme.loops.explore import ExecutorSettings
 
 HELP = "reproduce the paper's figures and Table I (predicted and executed) into a folder"
 
@@ -58,11 +59,9 @@ def check(args: argparse.Namespace) -> float:
     """tau, after checking the counts flags (a DataError naming the flag)."""
     from likeme.base.errors import DataError
     from likeme.base.limits import MAX_EXECUTIONS, MAX_TIDY_CASES, MAX_TRIALS, check_count_flag
-    from likeme.commands.explore import check_executor_flags
     from likeme.core import check_tau
 
     check_count_flag(args.trials, flag="--trials", limit=MAX_TRIALS)
-    check_executor_flags(args)
     check_count_flag(args.executions, flag="--executions", limit=MAX_EXECUTIONS, minimum=0)
     if hasattr(args, "tidy"):  # demo shares this check and has no --tidy
         check_count_flag(args.tidy, flag="--tidy", limit=MAX_TIDY_CASES, minimum=0)
@@ -105,17 +104,18 @@ def run(args: argparse.Namespace) -> int:
 
     require("matplotlib", extra="report", what="likeme reproduce (the report's figures)")
     tau = check(args)
+    executor = check_executor_flags(args)
     if args.continuous:
         return _continuous(args, tau)
     prior, confidence = belief.check(args)
     if args.arms is not None:
-        return _run_arms(args, tau=tau, prior=prior, confidence=confidence)
+        return _run_arms(args, tau=tau, prior=prior, confidence=confidence,
+                         executor=executor)
     result = reproduce(out=args.out, model=args.model, robot=robot_factory(args),
                        trials=args.trials, executions=args.executions, tau=tau, seed=args.seed,
                        prior=prior, confidence=confidence, study_trials=args.study_trials,
                        study_seeds=args.study_seeds,
-                       workers=args.workers, executor=args.executor, address=args.address,
-                       kinds=args.kinds, progress=not args.quiet, tidy=args.tidy)
+                       executor=executor, kinds=args.kinds, progress=not args.quiet, tidy=args.tidy)
     for line in summary(result):
         print(line)
     print(f"open {result.files['report.html']}")
@@ -123,7 +123,7 @@ def run(args: argparse.Namespace) -> int:
 
 
 def _run_arms(args: argparse.Namespace, *, tau: float, prior: Any,
-              confidence: float | None) -> int:
+              confidence: float | None, executor: ExecutorSettings) -> int:
     from likeme.base.errors import DataError
     from likeme.experiments.arms import compare_arms
 
@@ -137,8 +137,7 @@ def _run_arms(args: argparse.Namespace, *, tau: float, prior: Any,
     result = compare_arms(out=args.out, arms=args.arms, domain=args.domain, tau=tau,
                           confidence=confidence, prior=prior, trials=args.trials,
                           executions=args.executions, seed=args.seed,
-                          workers=args.workers, executor=args.executor,
-                          address=args.address, kinds=args.kinds,
+                          executor=executor, kinds=args.kinds,
                           progress=not args.quiet)
     differ = sum(r["differ"] for r in result.rows)
     print(f"{len(result.rows)} demonstrations, the bodies decide differently on {differ}")

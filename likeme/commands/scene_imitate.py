@@ -12,7 +12,7 @@ from likeme.base.files import load_json, read_bounded
 from likeme.core import Costs, Model
 from likeme.core.tidying.rules import RuleSet
 from likeme.core.tidying.scene import MAX_SCENE_BYTES, Scene
-from likeme.loops.tidy_loop import TidyEpisode, tidy_scene
+from likeme.loops.tidy_loop import TidyEpisode, TidySettings, tidy_scene
 from likeme.robot import Robot
 
 __all__ = ["imitate_scene", "episode_lines", "print_episode"]
@@ -38,8 +38,9 @@ def imitate_scene(model: Model, robot: Robot, scene_path: str, *, raw_rules: Any
         rules.index(rule)
     answer = None if rule is None else (lambda _q, _p: rule)
     ambiguous, uncertain = _marked(scene_path, "ambiguous"), _marked(scene_path, "uncertain")
-    return tidy_scene(model, robot, rules, scene, costs=costs, seed=seed, answer=answer,
-                      unsure=ambiguous, doubted=uncertain, appearance=looks)
+    return tidy_scene(model, robot, rules, scene,
+                      settings=TidySettings(costs=costs, appearance=looks), seed=seed,
+                      answer=answer, unsure=ambiguous, doubted=uncertain)
 
 
 def _marked(scene_path: str, mark: str) -> set[str]:

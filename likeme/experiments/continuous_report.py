@@ -86,11 +86,12 @@ def reproduce_continuous(*, out: str | Path, robot: Any, demos: int, trials: int
     Demonstrator with ``demonstrate_at`` and has the ``position`` hook) into ``out``."""
     out = make_folder(out)
     spec = robot.domain
-    from likeme.loops.explore import explore
+    from likeme.loops.explore import ExploreSettings, explore
     factory = functools.partial(robot.__class__, domain=spec)
     discrete = [a for a in spec.domain.actions if a not in parameterised(spec)]
-    explore(factory, log=out / "discrete.jsonl",
-            domain=spec, actions=discrete, trials=max(1, trials // 4), seed=seed, kinds=kinds)
+    explore(factory, settings=ExploreSettings(
+        log=out / "discrete.jsonl", actions=discrete, trials=max(1, trials // 4), seed=seed,
+        kinds=kinds), domain=spec)
     counts = learn(out / "discrete.jsonl", domain=spec.domain)
     log = out / "explore.jsonl"
     curve = []

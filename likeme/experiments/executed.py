@@ -35,9 +35,27 @@ from likeme.base.files import make_folder
 from likeme.base.seeds import trial_seed
 from likeme.core import Decision, Model, demonstrations
 from likeme.experiments.cache import RunCache
-from likeme.loops.explore import Executor, domain_of, make_executor, progress_bar
-from likeme.loops.imitate import APPROACHES, Deed, Done, Seen, choose, look, perform, score
+from likeme.loops.explore import (
+    DEFAULT_EXECUTOR,
+    Executor,
+    ExecutorSettings,
+    domain_of,
+    make_executor,
+    progress_bar,
+)
+from likeme.loops.imitate import (
+    APPROACHES,
+    Deed,
+    Done,
+    ImitateSettings,
+    Seen,
+    choose,
+    look,
+    perform,
+    score,
+)
 from likeme.loops.seen import watch_demonstration
+from likeme.loops.trial import demonstrating
 from likeme.robot import Robot, check_model_domain
 
 __all__ = ["DemoRun", "ExecutedTable", "executed_table"]
@@ -78,10 +96,10 @@ class ExecutedTable:
     disagreements: int
 
 
-def _watch_task(robot: Any, kind: str, initial: str, final: str, motion: str,
+def _watch_task(robot: Robot, kind: str, initial: str, final: str, motion: str,
                 seed: int, strip: str | None = None) -> dict[str, Any]:
-    return watch_demonstration(robot, kind=kind, initial=initial, final=final, motion=motion,
-                               seed=seed, strip=strip).__dict__.copy()
+    return watch_demonstration(demonstrating(robot), kind=kind, initial=initial, final=final,
+                               motion=motion, seed=seed, strip=strip).__dict__.copy()
 
 
 def _look_task(robot: Robot, kind: str, start: str, seed: int) -> str:
@@ -114,17 +132,18 @@ def _scene(seed: int, kind: str, start: str, m: int) -> int:
     return trial_seed(seed, "imitate", kind, start, m)
 
 
-def executed_table(model: Model, robot: Callable[[], Any], *, spec: Any = None,
-                   executions: int = 10, tau: float = 0.5, seed: int = 0, workers: int = 1,
+def executed_table(model: Model, robot: Callable[[], Robot], *, spec: Any = None,
+                   executions: int = 10, tau: float = 0.5, seed: int = 0,
                    progress: bool = False, kinds: Sequence[str] | None = None,
-                   cache: RunCache | None = None, executor: str = "local",
-                   address: str | None = None, pool: Executor | None = None,
+                   cache: RunCache | None = None,
+                   executor: ExecutorSettings = DEFAULT_EXECUTOR,
+                   pool: Executor | None = None,
                    confidence: float | None = None,
                    strips: str | Path | None = None) -> ExecutedTable:
     """Run every approach on every demonstration ``executions`` times (see module doc),
     for ``kinds`` (default: all the domain's kinds). ``spec``: the robots' DomainSpec
-    (default: see ``likeme.loops.explore.domain_of``). Robots: ``workers`` built by ``robot`` in
-    an ``executor`` (see ``likeme.loops.explore.make_executor``), or an open ``pool``.
+    (default: see ``likeme.loops.explore.domain_of``). Robots: built by ``robot`` in ``executor``'s
+    workers (see ``likeme.loops.explore.ExecutorSettings``), or an open ``pool``.
     ``confidence`` as in ``decide``. ``strips``: a folder (created) for each
     demonstration's picture of what the robot saw (a cached watch without its picture
     is watched again)."""
@@ -135,8 +154,7 @@ def executed_table(model: Model, robot: Callable[[], Any], *, spec: Any = None,
     domain = model.domain
     cache = RunCache(None) if cache is None else cache
     own_pool = pool is None
-    pool = (make_executor(robot, executor=executor, workers=workers, address=address)
-            if pool is None else pool)
+    pool = make_executor(robot, executor) if pool is None else pool
     kinds = tuple(domain.kinds if kinds is None else kinds)
     cases = [(k, mo, i, f) for k in kinds for mo in domain.motions
              for i, f in demonstrations(domain)]
@@ -152,6 +170,8 @@ def executed_table(model: Model, robot: Callable[[], Any], *, spec: Any = None,
         ran += _run_all(pool, cache, {key: (_look_task, (key[1], key[2], key[4]))
                                       for key in look_keys.values()}, "look", progress)
         plans, do_jobs = [], {}
+        rules = {a: ImitateSettings.one_step(a, tau=tau, confidence=confidence)
+                 for a in APPROACHES}
         for case in cases:
             k, mo, i, f = case
             seen = Seen(**cache.get(watch_keys[case]))
@@ -161,8 +181,7 @@ def executed_table(model: Model, robot: Callable[[], Any], *, spec: Any = None,
                 current = cache.get(look_keys[(k, i, m)])
                 for approach in APPROACHES:
                     decision, deed = choose(model, spec, kind=k, seen=seen, current=current,
-                                            tau=tau, approach=approach, motion=mo,
-                                            confidence=confidence, intended=f)
+                                            settings=rules[approach], motion=mo, intended=f)
                     deeds[approach].append(deed)
                     key = ("do", k, i, m, *deed, _scene(seed, k, i, m))
                     do_jobs[key] = (_do_task, (k, i, list(deed), key[-1]))

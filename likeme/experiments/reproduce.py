@@ -31,8 +31,11 @@ from likeme.experiments.report import write_report
 from likeme.experiments.table1 import exploration_trials, predicted_table, write_table1
 from likeme.experiments.tidy_report import TidySummary, tidy_experiment, tidy_html, write_tidy
 from likeme.loops.explore import (
+    DEFAULT_EXECUTOR,
     Executor,
+    ExecutorSettings,
     ExploreResult,
+    ExploreSettings,
     domain_of,
     explore,
     make_executor,
@@ -40,7 +43,7 @@ from likeme.loops.explore import (
     simulated_robot,
 )
 from likeme.loops.explore.appearance_trials import samples_from_log
-from likeme.robot import check_model_domain
+from likeme.robot import Robot, check_model_domain
 
 __all__ = ["ReproduceResult", "reproduce", "model_from"]
 
@@ -76,11 +79,11 @@ STRIPS = "strips"
 
 
 def reproduce(*, out: str | Path, model: Model | str | Path | None = None,
-              robot: Callable[[], Any] = simulated_robot, domain: Any = None, trials: int = 10,
-              executions: int = 10, tau: float = 0.5, seed: int = 0, workers: int = 1,
+              robot: Callable[[], Robot] = simulated_robot, domain: Any = None,
+              trials: int = 10, executions: int = 10, tau: float = 0.5, seed: int = 0,
               kinds: Sequence[str] | None = None, progress: bool = False,
-              executor: str = "local", address: str | None = None,
-              pool: Executor | None = None, prior: float | str | None = None,
+              executor: ExecutorSettings = DEFAULT_EXECUTOR, pool: Executor | None = None,
+              prior: float | str | None = None,
               confidence: float | None = None, study_trials: int = 0,
               study_seeds: int = 10, tidy: int = 0) -> ReproduceResult:
     """Write ``fig5.png``, ``fig6.png``, ``table1.json``, ``table1.md``, ``report.html``
@@ -92,8 +95,8 @@ def reproduce(*, out: str | Path, model: Model | str | Path | None = None,
     approach for the executed table (0: predicted only); finished runs are kept in
     ``out/runs.jsonl`` and reused on the next call. robot / domain: the robot factory and
     the DomainSpec (or file) it speaks (default: the simulator, the paper's domain).
-    Robots: ``workers`` in an ``executor`` (``local`` or ``ray`` at ``address``; see
-    ``likeme.loops.explore.make_executor``) or an open ``pool``, shared by both stages.
+    Robots: the workers of ``executor`` (``likeme.loops.explore.ExecutorSettings``) or an
+    open ``pool``, shared by both stages.
     prior: the Dirichlet pseudo-count (None: the model's own, 0 when exploring; ``"eb"``:
     fitted to the model's counts, likeme.core.learning.empirical_bayes);
     confidence: decisions also need the lower credible bound to clear tau. study_trials:
@@ -113,14 +116,14 @@ def reproduce(*, out: str | Path, model: Model | str | Path | None = None,
     out = Path(out)
     make_folder(out)
     own_pool = pool is None
-    pool = (make_executor(robot, executor=executor, workers=workers, address=address)
-            if pool is None else pool)
+    pool = make_executor(robot, executor) if pool is None else pool
     explored = None
     try:
         if model is None:
             log = out / "explore.jsonl"
-            explored = explore(robot, log=log, domain=spec, kinds=kinds, trials=trials,
-                               seed=seed, progress=progress, pool=pool, appearance=tidy > 0)
+            explored = explore(robot, settings=ExploreSettings(
+                log=log, kinds=kinds, trials=trials, seed=seed, progress=progress,
+                appearance=tidy > 0), domain=spec, pool=pool)
             model = learn(log, prior=0.0)
             prior = resolve_prior(prior, model.counts)
             if prior is not None and prior != model.prior:
@@ -139,8 +142,9 @@ def reproduce(*, out: str | Path, model: Model | str | Path | None = None,
             model.domain.index("kind", kind)
         bank = None
         if study_trials > 0:
-            bank = explore(robot, log=out / "study-bank.jsonl", kinds=kinds, trials=study_trials,
-                           seed=seed + 1, progress=progress, pool=pool)
+            bank = explore(robot, settings=ExploreSettings(
+                log=out / "study-bank.jsonl", kinds=kinds, trials=study_trials,
+                seed=seed + 1, progress=progress), pool=pool)
         executed = None
         if executions > 0:
             with RunCache(out / "runs.jsonl") as cache:

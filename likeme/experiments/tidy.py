@@ -50,6 +50,7 @@ from likeme.core.tidying.tidy import TidyPlanner
 from likeme.experiments.frame_list import FrameList
 from likeme.loops.table_view import TableView, has_camera
 from likeme.loops.tidy_loop import finish, first_look, rule_targets, undoing
+from likeme.loops.trial import demonstrating
 from likeme.perception.appearance import AppearanceModel
 from likeme.perception.scene_watch import SceneWatch, join_demonstrations, watch_scene
 from likeme.robot import Robot, true_state
@@ -134,7 +135,7 @@ def tidy_cases(rules: RuleSet, *, n_cases: int, seed: int,
     return cases
 
 
-def _demonstrate(robot: Any, rules: RuleSet, case: TidyCase, motion: str,
+def _demonstrate(robot: Robot, rules: RuleSet, case: TidyCase, motion: str,
                  appearance: AppearanceModel | None) -> tuple[Scene, dict[str, str]]:
     """The person moves each demonstrated object where the hidden rule wants it, one
     after the other, in one recording; the robot watches it. Returns what it saw as a
@@ -144,7 +145,8 @@ def _demonstrate(robot: Any, rules: RuleSet, case: TidyCase, motion: str,
     parts = []
     for name in case.demonstrated:
         target = rules.target_of(case.rule, case.objects[name][0])
-        parts.append(robot.demonstrate(name, motion=motion, target=target))
+        assert target is not None  # a case demonstrates only objects its rule covers
+        parts.append(demonstrating(robot).demonstrate(name, motion=motion, target=target))
     camera = replace(robot.camera, max_objects=max(robot.camera.max_objects,
                                                    len(case.objects)))
     seen = watch_scene(FrameList(camera, empty, join_demonstrations(parts)),

@@ -18,7 +18,7 @@ from pathlib import Path
 from typing import Any
 
 from likeme.base.errors import FrameError
-from likeme.loops.trial import OBJECT, perceive_state, start_scene
+from likeme.loops.trial import OBJECT, DemonstratingRobot, perceive_state, start_scene
 from likeme.perception import Background, Recording, load_recording, watch
 from likeme.perception.frames import Camera, Frame
 from likeme.perception.overlay import strip as overlay_strip
@@ -83,8 +83,8 @@ def _doubts(track: ObjectTrack, *, looked: bool) -> tuple[str, ...]:
     return doubts + ((NOTHING_MOVED,) if track.motion == STILL else ())
 
 
-def watch_demonstration(robot: Any, *, kind: str, initial: str, final: str, motion: str,
-                        seed: int, strip: str | Path | None = None) -> Seen:
+def watch_demonstration(robot: DemonstratingRobot, *, kind: str, initial: str, final: str,
+                        motion: str, seed: int, strip: str | Path | None = None) -> Seen:
     """Set up one object of ``kind`` in ``initial``; the human moves it to ``final`` by
     ``motion``; the robot watches the frames. ``robot`` is a Robot and a Demonstrator.
     ``strip``: also write there what the robot saw (:func:`write_strip`).

@@ -2,7 +2,8 @@
 again, re-plan -- one loop for ``likeme imitate --scene`` and the tidy experiment.
 
     from likeme.loops.tidy_loop import tidy_scene
-    episode = tidy_scene(model, robot, rules, scene, seed=0)
+    from likeme.loops.settings import TidySettings
+    episode = tidy_scene(model, robot, rules, scene, settings=TidySettings(), seed=0)
     for step in episode.steps: print(step.name, step.what, step.seen, step.truth)
 
 ``tidy_scene`` puts the scene's objects where the person left them (their ``final``
@@ -38,17 +39,20 @@ from likeme.core.tidying.rule_inference import RulePosterior, outcome_given_targ
 from likeme.core.tidying.rules import RuleSet
 from likeme.core.tidying.scene import Scene
 from likeme.core.tidying.tidy import TidyPlanner
+from likeme.loops.settings import TidySettings
 from likeme.loops.table_view import Look, TableView, has_camera
-from likeme.perception.appearance import AppearanceModel
-from likeme.robot import true_state
+from likeme.loops.trial import demonstrating
+from likeme.robot import Robot, true_state
 from likeme.robot.boundary import checked
 
 __all__ = ["TidyStep", "TidyEpisode", "finish", "first_look", "tidy_scene", "question",
-           "rule_targets", "undoing", "SOURCES"]
+           "rule_targets", "undoing", "SOURCES", "TidySettings", "DEFAULT_TIDY"]
 
 #: Where a step's ``seen`` state came from: the camera, the action's report, or the
 #: state the person was asked to put the object in (a robot without a camera).
 SOURCES = ("camera", "reported", "person")
+#: How the robot tidies unless told (likeme.loops.settings.TidySettings).
+DEFAULT_TIDY = TidySettings()
 
 
 @dataclass(frozen=True)
@@ -135,10 +139,11 @@ def _undo_question(rule: str, scene: Scene, targets: Mapping[str, str],
             f"{targets[o.name]}{more}")
 
 
-def _truth(robot: Any, names: Collection[str]) -> dict[str, str] | None:
+def _truth(robot: Robot, names: Collection[str]) -> dict[str, str] | None:
     """The ground truth of ``names`` (for the record), None without the robot's hook."""
     out = {n: true_state(robot, n) for n in names}
-    return None if any(v is None for v in out.values()) else out  # type: ignore[misc]
+    known = {n: v for n, v in out.items() if v is not None}
+    return known if len(known) == len(out) else None
 
 
 def _next(tidy: TidyPlanner, kinds: Mapping[str, str], targets: Mapping[str, str],
@@ -188,7 +193,7 @@ def _seen(look: Look | None, name: str, fallback: str, fallback_source: str,
     return state, "camera"
 
 
-def finish(robot: Any, tidy: TidyPlanner, kinds: Mapping[str, str],
+def finish(robot: Robot, tidy: TidyPlanner, kinds: Mapping[str, str],
            targets: Mapping[str, str], *, costs: Costs, motion: str,
            current: Mapping[str, str], view: TableView | None = None) -> tuple[TidyStep, ...]:
     """The closed loop (see the module) from ``current`` states; returns its steps.
@@ -199,7 +204,7 @@ def finish(robot: Any, tidy: TidyPlanner, kinds: Mapping[str, str],
     while (best := _next(tidy, kinds, targets, now, used, costs)) is not None:
         name, plan = best
         if plan.ask:
-            robot.demonstrate(name, motion=motion, target=targets[name])
+            demonstrating(robot).demonstrate(name, motion=motion, target=targets[name])
             used[name], action, reported, how = costs.horizon, None, targets[name], "person"
         else:
             reported = robot.act(name, plan.action).final_state
@@ -226,22 +231,21 @@ def first_look(view: TableView | None, current: Mapping[str, str]) -> dict[str, 
     return {n: s.state if s.state is not None else current[n] for n, s in look.objects.items()}
 
 
-def tidy_scene(model: Model, robot: Any, rules: RuleSet, scene: Scene, *,
-               costs: Costs | None = None, motion: str | None = None, seed: int = 0,
+def tidy_scene(model: Model, robot: Robot, rules: RuleSet, scene: Scene, *,
+               settings: TidySettings = DEFAULT_TIDY, seed: int = 0,
                answer: Callable[[str, RulePosterior], str] | None = None,
-               unsure: Collection[str] = (), appearance: AppearanceModel | None = None,
-               camera: bool = True, doubted: Collection[str] = ()) -> TidyEpisode:
+               unsure: Collection[str] = (), doubted: Collection[str] = ()) -> TidyEpisode:
     """Set the robot up with the scene's objects where they ended, infer the rule, ask when
-    not decisive, finish the job (see the module). ``unsure``: objects whose kind the
+    not decisive, finish the job (see the module), as ``settings`` say
+    (likeme.loops.settings.TidySettings). ``answer``: the person's answer to the robot's
+    question (None: its most probable rule stands). ``unsure``: objects whose kind the
     camera could not tell apart (``ambiguous``): the robot asks the person to put each
     where the rule wants its most probable kind, before its own work. ``doubted``: objects
     whose reading perception flagged ``uncertain`` (e.g. resting on a line between
-    states): asked about likewise, even when they seem to be where the rule wants them.
-    ``appearance``: the kinds' looks, for telling objects apart in the loop's looks;
-    ``camera``: False to go by the actions' reports even on a robot with a camera."""
+    states): asked about likewise, even when they seem to be where the rule wants them."""
     robot = checked(robot)
-    costs = costs or Costs()
-    motion = motion or robot.domain.motion(lifted=True) or model.domain.motions[0]
+    costs, appearance = settings.costs, settings.appearance
+    motion = settings.motion or robot.domain.motion(lifted=True) or model.domain.motions[0]
     robot.reset({o.name: (o.kind, o.final) for o in scene.objects}, seed=seed)
     post = rule_posterior(rules, scene, outcome=outcome_given_target(
         model.transitions, horizon=costs.horizon))
@@ -256,7 +260,7 @@ def tidy_scene(model: Model, robot: Any, rules: RuleSet, scene: Scene, *,
         return TidyEpisode(post, asked, None, None, (), current, False,
                            _truth(robot, kinds))
     view = (TableView(robot, kinds=kinds, appearance=appearance)
-            if camera and has_camera(robot) else None)
+            if settings.camera and has_camera(robot) else None)
     current = first_look(view, {o.name: o.final for o in scene.objects})
     tidy = TidyPlanner(model, costs=costs)
     targets = rule_targets(rules, rule, kinds)

@@ -8,13 +8,14 @@ as ``true_state``, so a mis-calibrated camera shows up as disagreements.
 from __future__ import annotations
 
 import time
-from typing import Any, NamedTuple
+from typing import Any, NamedTuple, Protocol, cast
 
-from likeme.base.errors import WorldError
+from likeme.base.errors import RobotError, WorldError
 from likeme.perception import Background, detect
-from likeme.robot import Outcome, Robot
+from likeme.robot import Demonstrator, Outcome, Robot
 
-__all__ = ["TrialSpec", "OBJECT", "start_scene", "perceive_state", "run_trial", "trial_record"]
+__all__ = ["TrialSpec", "OBJECT", "start_scene", "perceive_state", "run_trial", "trial_record",
+           "DemonstratingRobot", "demonstrating"]
 
 #: The name of the one object on the table during exploration.
 OBJECT = "object"
@@ -27,6 +28,19 @@ class TrialSpec(NamedTuple):
     state: str
     action: str
     trial: int
+
+
+class DemonstratingRobot(Robot, Demonstrator, Protocol):
+    """A robot that also stands in for the human: it demonstrates, and helps when asked
+    (the simulator does; likeme.robot.Demonstrator)."""
+
+
+def demonstrating(robot: Robot) -> DemonstratingRobot:
+    """``robot`` as the human's stand-in, or a RobotError when it cannot demonstrate."""
+    if not callable(getattr(robot, "demonstrate", None)):
+        raise RobotError(f"{type(robot).__name__} has no demonstrate(): a scripted human "
+                         "needs a robot that is also a Demonstrator (likeme.robot)")
+    return cast(DemonstratingRobot, robot)
 
 
 def start_scene(robot: Robot, kind: str, state: str, *, seed: int) -> Background:
@@ -62,9 +76,10 @@ def run_trial(robot: Robot, spec: TrialSpec, seed: int) -> dict[str, Any]:
     return trial_record(spec, seed, perceived, outcome, start)
 
 
-def trial_record(spec: TrialSpec, seed: int, perceived: str, outcome: Outcome,
+def trial_record(spec: TrialSpec, seed: int, perceived: str | None, outcome: Outcome,
                  start: float) -> dict[str, Any]:
-    """The log record of a trial begun at ``start`` (``time.perf_counter()``)."""
+    """The log record of a trial begun at ``start`` (``time.perf_counter()``); ``perceived``
+    None: the camera saw no object and the domain has no state outside the table."""
     return {
         "kind": spec.kind, "state": spec.state, "action": spec.action,
         "next_state": perceived, "true_state": outcome.final_state,

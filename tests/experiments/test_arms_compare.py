@@ -17,8 +17,7 @@ ARMS = ["gambit", "jaco"]
 @pytest.fixture(scope="module")
 def compared(tmp_path_factory):
     out = tmp_path_factory.mktemp("arms")
-    return compare_arms(out=out, arms=ARMS, trials=1, executions=0, kinds=["lemon"],
-                        workers=1, seed=3)
+    return compare_arms(out=out, arms=ARMS, trials=1, executions=0, kinds=["lemon"], seed=3)
 
 
 @pytest.mark.slow

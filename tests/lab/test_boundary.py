@@ -116,15 +116,16 @@ def test_the_gymnasium_env_checks_its_robot():
 
 def test_imitate_checks_its_robot():
     from likeme import Model
-    from likeme.loops.imitate import imitate
+    from likeme.loops.imitate import Demonstration, ImitateSettings, imitate
 
     robot = broken.NanState()
     model = Model.from_counts(np.round(robot.probabilities * 20), robot.domain.domain)
     with pytest.raises(RobotError, match=r"robot tests.lab.broken:NanState: act\('object', "
                                          r"'put_far_left'\) returned final_state nan.*\(trial: "
                                          r"object 'object', kind box, state near_right"):
-        imitate(model, robot, kind="box", initial="near_left", final="far_left",
-                motion="slide", robot_from="near_right", approach="goal_based", seed=3)
+        imitate(model, robot, demonstration=Demonstration(
+            kind="box", initial="near_left", final="far_left", motion="slide",
+            robot_from="near_right"), settings=ImitateSettings.one_step("goal_based"), seed=3)
 
 
 def test_checked_passes_through_and_is_idempotent():

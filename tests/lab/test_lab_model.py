@@ -11,7 +11,7 @@ from scipy.stats import chi2
 
 import likeme
 from examples.lab_robot import LabRobot
-from likeme.loops.explore import RobotFactory, explore
+from likeme.loops.explore import ExecutorSettings, ExploreSettings, RobotFactory, explore
 
 #: Trials per kind, start state and action: 2 x 4 x 10 x 30 = 2400 trials.
 TRIALS = 30
@@ -27,8 +27,9 @@ P_MIN = 1e-3
 @pytest.mark.slow
 def test_the_learned_model_matches_the_true_probabilities(tmp_path):
     log = tmp_path / "lab.jsonl"
-    result = explore(RobotFactory("examples.lab_robot:make"), log=log, trials=TRIALS,
-                     workers=2, seed=0)
+    result = explore(RobotFactory("examples.lab_robot:make"),
+                     settings=ExploreSettings(log=log, trials=TRIALS, seed=0),
+                     executor=ExecutorSettings(workers=2))
     assert result.ran == 2 * 4 * 10 * TRIALS and result.n_disagreements == 0
     model = likeme.learn(log)
     robot = LabRobot()

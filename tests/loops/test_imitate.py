@@ -10,7 +10,14 @@ from dataclasses import replace
 import pytest
 
 from likeme.core import Costs, decide, learn
-from likeme.loops.imitate import APPROACHES, Seen, choose, imitate
+from likeme.loops.imitate import (
+    APPROACHES,
+    Demonstration,
+    ImitateSettings,
+    Seen,
+    choose,
+    imitate,
+)
 from likeme.testing import ScriptedRobot
 
 
@@ -22,8 +29,10 @@ def gambit():
 @pytest.mark.slow
 def test_interactive_never_acts_below_tau(table, gambit):
     # pear right -> left: the best action's predicted success is 0.4 in the paper's model
-    episodes = [imitate(gambit, table, kind="pear", initial="right", final="left",
-                        motion="push", tau=tau, seed=2) for tau in (0.5, 0.3)]
+    shown = Demonstration(kind="pear", initial="right", final="left", motion="push")
+    episodes = [imitate(gambit, table, demonstration=shown,
+                        settings=ImitateSettings(costs=Costs.from_tau(tau)), seed=2)
+                for tau in (0.5, 0.3)]
     for ep in episodes:
         assert ep.decision.tau in (0.5, 0.3)
         if ep.performer == "robot":
@@ -40,8 +49,9 @@ def test_interactive_never_acts_below_tau(table, gambit):
 
 @pytest.mark.slow
 def test_robot_object_elsewhere_uses_its_own_start(table, gambit):
-    ep = imitate(gambit, table, kind="chicken", initial="right", final="off_table",
-                 motion="place", robot_from="left", seed=3)
+    ep = imitate(gambit, table, demonstration=Demonstration(
+        kind="chicken", initial="right", final="off_table", motion="place", robot_from="left"),
+        seed=3)
     assert ep.seen.initial == "right" and ep.target == "off_table"
     assert ep.current == "left" and ep.decision.current == "left"
     expected = decide(gambit, kind="chicken", initial="right", final="off_table",
@@ -61,10 +71,11 @@ DOUBTED = Seen("left", "right", "push", 24, 0, 0.45, ("rests near a line between
 def test_an_uncertain_reading_is_asked_for_by_the_interactive_robot_only(gambit):
     spec = ScriptedRobot().domain
     for approach in APPROACHES:
+        once = ImitateSettings.one_step(approach, tau=0.5)
         sure = choose(gambit, spec, kind="pear", seen=replace(DOUBTED, doubts=()),
-                      current="left", tau=0.5, approach=approach, intended="right")
-        doubt = choose(gambit, spec, kind="pear", seen=DOUBTED, current="left", tau=0.5,
-                       approach=approach, intended="right")
+                      current="left", settings=once, intended="right")
+        doubt = choose(gambit, spec, kind="pear", seen=DOUBTED, current="left", settings=once,
+                       intended="right")
         assert sure[0].reason == "confident" and doubt[0].reason == "perception-uncertain"
         if approach == "interactive":
             assert sure[1].what == "act" and doubt[1].what == "ask"
@@ -75,8 +86,11 @@ def test_an_uncertain_reading_is_asked_for_by_the_interactive_robot_only(gambit)
 
 @pytest.mark.parametrize("horizon, confidence", [(1, None), (2, None), (1, 0.9)])
 def test_every_loop_asks_the_person_about_an_uncertain_reading(gambit, horizon, confidence):
-    ep = imitate(gambit, ScriptedRobot(), kind="pear", seen=DOUBTED, seed=4,
-                 costs=Costs.from_tau(0.5, horizon=horizon), confidence=confidence)
+    costs = Costs.from_tau(0.5, horizon=horizon)
+    how = (ImitateSettings(costs=costs) if confidence is None else
+           ImitateSettings(rule="one_step", costs=costs, confidence=confidence))
+    ep = imitate(gambit, ScriptedRobot(), demonstration=Demonstration(kind="pear", seen=DOUBTED),
+                 settings=how, seed=4)
     assert ep.decision.reason == "perception-uncertain" and ep.performer == "human"
     assert ep.outcome is None and ep.result_true == "right" and ep.success
     if confidence is None:  # the closed loop records the step and why
@@ -84,7 +98,6 @@ def test_every_loop_asks_the_person_about_an_uncertain_reading(gambit, horizon, 
         assert ep.ended == "asked"
     d = ep.to_dict()
     assert d["seen"]["uncertain"] and tuple(d["seen"]["doubts"]) == DOUBTED.doubts
-    trusted = imitate(gambit, ScriptedRobot(), kind="pear", seen=replace(DOUBTED, doubts=()),
-                      seed=4, costs=Costs.from_tau(0.5, horizon=horizon),
-                      confidence=confidence)
+    trusted = imitate(gambit, ScriptedRobot(), demonstration=Demonstration(
+        kind="pear", seen=replace(DOUBTED, doubts=())), settings=how, seed=4)
     assert trusted.performer == "robot" and trusted.decision.reason == "confident"

@@ -13,8 +13,8 @@ from likeme.core import Costs, Model
 from likeme.core.decisions.pursuit import infer_goal
 from likeme.core.tidying.rules import RuleSet
 from likeme.core.tidying.scene import Scene
-from likeme.loops.imitate import imitate
-from likeme.loops.tidy_loop import tidy_scene, undoing
+from likeme.loops.imitate import Demonstration, ImitateSettings, imitate
+from likeme.loops.tidy_loop import TidySettings, tidy_scene, undoing
 from likeme.spec import load_domain
 from likeme.testing import ScriptedRobot
 
@@ -54,13 +54,14 @@ def test_a_rule_that_would_undo_a_demonstrated_move_is_asked_about_and_counted()
         questions.append(question)
         return post.rule
 
-    ep = tidy_scene(model, robot, rules, scene, seed=0, answer=person, camera=False)
+    reports = TidySettings(camera=False)
+    ep = tidy_scene(model, robot, rules, scene, seed=0, answer=person, settings=reports)
     assert ep.posterior.decisive and ep.rule == "floor"
     assert undoing(scene, {"c": "floor", "b": "floor"}) == ["b"]
     assert questions == [ep.question] and ep.question.startswith("did you mean 'floor'?")
     assert "box" not in ep.question and "b back from far to floor" in ep.question
     assert ep.helps == 1 + sum(s.what == "ask" for s in ep.steps) >= 1
-    silent = tidy_scene(model, robot, rules, scene, seed=0, camera=False)   # no answer
+    silent = tidy_scene(model, robot, rules, scene, seed=0, settings=reports)   # no answer
     assert silent.question == ep.question and silent.helps >= 1
 
 
@@ -70,8 +71,9 @@ def test_imitate_over_two_steps_reports_the_decision_it_acted_on():
     model = Model.from_counts(counts, spec.domain)
     robot = ScriptedRobot(domain=spec, counts=counts)
     costs = Costs.from_mapping({"horizon": 2}, actions=spec.domain.actions)
-    ep = imitate(model, robot, kind="box", initial="near", final="floor", motion="slide",
-                 seed=1, costs=costs)
+    shown = Demonstration(kind="box", initial="near", final="floor", motion="slide")
+    ep = imitate(model, robot, demonstration=shown, settings=ImitateSettings(costs=costs),
+                 seed=1)
     d, first = ep.decision, ep.steps[0]
     assert (first["do"] == "ask") == d.ask_human and first["state"] == d.current
     assert first["do"] == "ask" or first["action"] == d.action
@@ -79,7 +81,6 @@ def test_imitate_over_two_steps_reports_the_decision_it_acted_on():
                                  final=ep.seen.final, horizon=2)
     assert d.goal == goal == ep.plan["goal"] and d.goal_posterior == posterior
     assert d.reason == ep.plan["reason"]
-    one = imitate(model, robot, kind="box", initial="near", final="floor", motion="slide",
-                  seed=1)   # one step: the paper's decision, unchanged
+    one = imitate(model, robot, demonstration=shown, seed=1)  # one step: the paper's, unchanged
     assert one.decision.goal_posterior == infer_goal(model, kind="box", initial=one.seen.initial,
                                                      final=one.seen.final)[0]

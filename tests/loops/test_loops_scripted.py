@@ -17,8 +17,8 @@ from likeme.base.errors import DataError
 from likeme.commands.imitate import story
 from likeme.core import evaluate, learn
 from likeme.experiments import reproduce
-from likeme.loops.explore import RobotFactory, explore
-from likeme.loops.imitate import imitate, watch_recording
+from likeme.loops.explore import ExploreSettings, RobotFactory, explore
+from likeme.loops.imitate import Demonstration, imitate, watch_recording
 from likeme.perception import look_at, save_recording
 from likeme.perception.synthetic import Demonstrator, Ellipsoid, demonstration, render
 from likeme.testing import ScriptedRobot
@@ -36,7 +36,8 @@ def _cli(*args: str, cwd: Path = ROOT) -> subprocess.CompletedProcess:
 @pytest.fixture(scope="module")
 def explored(tmp_path_factory):
     log = tmp_path_factory.mktemp("scripted") / "explore.jsonl"
-    return explore(ScriptedRobot, log=log, kinds=["pear"], trials=3, seed=0)
+    return explore(ScriptedRobot, settings=ExploreSettings(log=log, kinds=["pear"], trials=3,
+                                                           seed=0))
 
 
 @pytest.mark.slow
@@ -47,8 +48,8 @@ def test_explore_learn_imitate_reproduce(explored, tmp_path):
     model = learn(explored.log)  # the log says its domain: no --domain needed
     assert int(model.counts.sum()) == 36
     robot = ScriptedRobot()
-    ep = imitate(model, robot, kind="pear", initial="left", final="right", motion="place",
-                 seed=1)
+    ep = imitate(model, robot, demonstration=Demonstration(
+        kind="pear", initial="left", final="right", motion="place"), seed=1)
     assert (ep.seen.initial, ep.seen.final, ep.seen.motion) == ("left", "right", "place")
     assert ep.current == "left" and ep.target == "right"
     assert ep.performer == ("human" if ep.decision.ask_human else "robot")
@@ -74,7 +75,8 @@ def test_imitate_a_recorded_demonstration(tmp_path):
     folder = save_recording(tmp_path / "rec", human.camera, background, frames)
     seen = watch_recording(folder)
     assert (seen.initial, seen.final, seen.motion) == ("right", "left", "push")
-    ep = imitate(learn("gambit"), ScriptedRobot(), kind="lemon", seen=seen, seed=0)
+    ep = imitate(learn("gambit"), ScriptedRobot(),
+                 demonstration=Demonstration(kind="lemon", seen=seen), seed=0)
     assert ep.demonstrated is None and ep.current == "right" and ep.target == "left"
     done = _cli("imitate", "gambit", "--kind", "lemon", "--recording", str(folder),
                 "--robot", ROBOT, "--json")
@@ -107,8 +109,8 @@ def test_imitate_asks_about_an_object_left_on_the_region_line(tmp_path):
     assert out["decision"]["reason"] == "perception-uncertain" and out["performer"] == "human"
     assert out["decision"]["action"] == "push_left" and out["decision"]["p_success"] >= 0.5
     assert [(m["do"], m["reason"]) for m in out["steps"]] == [("ask", "perception-uncertain")]
-    text = story(imitate(learn("gambit"), ScriptedRobot(), kind="lemon",
-                         seen=watch_recording(folder), seed=0))
+    text = story(imitate(learn("gambit"), ScriptedRobot(), demonstration=Demonstration(
+        kind="lemon", seen=watch_recording(folder)), seed=0))
     assert "uncertain (confidence 0.50: rests near a line between states)" in text[0]
     assert "asks the person rather than act (perception-uncertain)" in text[3]
 
@@ -168,8 +170,8 @@ def test_a_log_from_another_domain_is_refused(explored, tmp_path):
 def test_another_domain_from_file_to_robot(tmp_path):
     four = ROOT / "examples/domains/four-regions.toml"
     log = tmp_path / "four.jsonl"
-    result = explore(RobotFactory(ROBOT, domain=four), log=log, kinds=["mug"],
-                     states=["centre"], trials=2, seed=0)
+    result = explore(RobotFactory(ROBOT, domain=four), settings=ExploreSettings(
+        log=log, kinds=["mug"], states=["centre"], trials=2, seed=0))
     assert result.ran == 16 and result.n_disagreements == 0
     model = learn(log)  # no domain given: the log's header has it
     assert model.domain.states == ("left", "centre", "right", "off_table")
@@ -185,4 +187,5 @@ def test_another_domain_from_file_to_robot(tmp_path):
     assert [(o["initial"], o["final"], o["motion"]) for o in moved] == [
         ("left", "centre", "push")]
     with pytest.raises(Exception, match="kind 4 is 'mug' in the model but missing on the robot"):
-        imitate(model, ScriptedRobot(), kind="mug", seen=watch_recording(folder, domain=four))
+        imitate(model, ScriptedRobot(), demonstration=Demonstration(
+            kind="mug", seen=watch_recording(folder, domain=four)))

@@ -10,7 +10,7 @@ import numpy as np
 import pytest
 
 from likeme.core import Costs, Model, Planner, learn
-from likeme.loops.imitate import imitate
+from likeme.loops.imitate import Demonstration, ImitateSettings, imitate
 from likeme.loops.pursue import ENDINGS, pursue
 from likeme.loops.trial import OBJECT, perceive_state, start_scene
 from likeme.spec import load_domain
@@ -72,12 +72,12 @@ def test_imitate_closed_loop_records_every_step(four):
     spec, model = four
     robot = ScriptedRobot(domain=spec, counts=model.counts)
     kind = spec.domain.kinds[0]
-    one = imitate(model, robot, kind=kind, initial="left", final="right", motion="push",
-                  seed=4)
+    shown = Demonstration(kind=kind, initial="left", final="right", motion="push")
+    one = imitate(model, robot, demonstration=shown, seed=4)
     assert len(one.steps) == 1 and one.performer == "human"  # H = 1: no single push does it
     assert one.decision.reason == "impossible" and one.ended == "asked"
-    two = imitate(model, robot, kind=kind, initial="left", final="right", motion="push",
-                  costs=Costs(ask=0.5, fail=0.5, horizon=2), seed=4)
+    two = imitate(model, robot, demonstration=shown,
+                  settings=ImitateSettings(costs=Costs(ask=0.5, fail=0.5, horizon=2)), seed=4)
     assert two.plan["now"] == "push_right" and two.steps[0]["action"] == "push_right"
     assert two.steps[-1]["seen"] == two.result and two.success == (two.result == "right")
     d = two.to_dict()

@@ -8,7 +8,7 @@ from pathlib import Path
 from likeme.core import learn
 from likeme.core.tidying.rules import RuleSet
 from likeme.core.tidying.scene import Scene
-from likeme.loops.tidy_loop import tidy_scene
+from likeme.loops.tidy_loop import TidySettings, tidy_scene
 from likeme.testing import ScriptedRobot
 
 TIDY = Path(__file__).resolve().parents[2] / "examples" / "domains" / "tidy.toml"
@@ -101,7 +101,7 @@ def test_the_loop_sees_through_the_camera_and_never_by_ground_truth() -> None:
     robot, model, rules = _setup()
     scene = Scene.from_objects(rules.domain, SCENE)
     looks = _looks()
-    ep = tidy_scene(model, robot, rules, scene, seed=2, appearance=looks,
+    ep = tidy_scene(model, robot, rules, scene, seed=2, settings=TidySettings(appearance=looks),
                     answer=lambda q, post: "fruit_left")
     assert ep.steps and all(s.source == "camera" for s in ep.steps)
     assert all(s.seen == s.truth for s in ep.steps)  # the ray-caster's camera reads right
@@ -110,7 +110,8 @@ def test_the_loop_sees_through_the_camera_and_never_by_ground_truth() -> None:
         assert set(s.states) == set(scene.names)
     assert ep.truth == {n: robot.state(n) for n in scene.names} == dict(ep.final)
     liar = _LyingTruth(domain=TIDY)
-    again = tidy_scene(model, liar, rules, scene, seed=2, appearance=looks,
+    again = tidy_scene(model, liar, rules, scene, seed=2,
+                       settings=TidySettings(appearance=looks),
                        answer=lambda q, post: "fruit_left")
     strip = [(s.name, s.what, s.action, s.seen, s.source) for s in ep.steps]
     assert [(s.name, s.what, s.action, s.seen, s.source) for s in again.steps] == strip

@@ -1,9 +1,11 @@
 """Self-discovery (Algorithm 1): the robot tries every action from every start state,
 ``trials`` times per object kind, and logs what it sees happen.
 
-    from likeme.loops.explore import explore
-    result = explore(log="explore.jsonl", trials=10, seed=0, workers=2)
-    result = explore(log="explore.jsonl", workers=64, executor="ray", address="auto")
+    from likeme.loops.explore import ExecutorSettings, ExploreSettings, explore
+    what = ExploreSettings(log="explore.jsonl", trials=10, seed=0)
+    result = explore(settings=what, executor=ExecutorSettings(workers=2))
+    result = explore(settings=what,
+                     executor=ExecutorSettings(kind="ray", workers=64, address="auto"))
     model = likeme.learn("explore.jsonl")
 
 The log is appended and flushed trial by trial; running the same call again runs
@@ -30,9 +32,12 @@ from likeme.core import Domain
 from likeme.core.learning.experience import TRIAL_SEED_TAG
 from likeme.loops.explore.crowded import check_distractors, crowded_task
 from likeme.loops.explore.executor import (
+    DEFAULT_EXECUTOR,
     EXECUTORS,
     IN_FLIGHT_PER_WORKER,
     Executor,
+    ExecutorKind,
+    ExecutorSettings,
     make_executor,
     open_executor,
 )
@@ -47,12 +52,14 @@ from likeme.loops.explore.setting import (
     log_header,
     simulated_robot,
 )
+from likeme.loops.explore.settings import DEFAULT_TRIALS, ExploreSettings
 from likeme.loops.trial import TrialSpec, run_trial
 from likeme.robot import Robot
 
 __all__ = [
-    "explore", "plan_trials", "ExploreResult", "RobotPool", "simulated_robot",
-    "Executor", "EXECUTORS", "IN_FLIGHT_PER_WORKER", "make_executor", "read_log",
+    "explore", "plan_trials", "ExploreResult", "ExploreSettings", "RobotPool", "simulated_robot",
+    "Executor", "ExecutorKind", "ExecutorSettings", "DEFAULT_EXECUTOR", "EXECUTORS",
+    "IN_FLIGHT_PER_WORKER", "make_executor", "read_log",
     "progress_bar", "RobotFactory", "load_factory", "log_header", "domain_of", "check_header",
     "check_names", "open_executor",
 ]
@@ -82,7 +89,7 @@ class ExploreResult:
 
 def plan_trials(domain: Domain, *, kinds: Sequence[str] | None = None,
                 states: Sequence[str] | None = None, actions: Sequence[str] | None = None,
-                trials: int = 10) -> list[TrialSpec]:
+                trials: int = DEFAULT_TRIALS) -> list[TrialSpec]:
     """Every (kind, state, action, trial) of an exploration, in domain order. Defaults are
     the paper's: all kinds, the start (table) states, all actions, 10 trials."""
     check_count_flag(trials, flag="trials", limit=MAX_TRIALS)
@@ -120,17 +127,19 @@ def _existing(log: Path, contents: LogContents, plan: list[TrialSpec],
 
 
 def _run(writer: LogWriter, todo: list[TrialSpec], done: dict[tuple, dict[str, Any]], *,
-         seed: int, pool: Executor | None, robot: Callable[[], Robot], workers: int,
-         executor: str, address: str | None, bar: Callable[[], Any],
+         seed: int, pool: Executor | None, robot: Callable[[], Robot],
+         executor: ExecutorSettings, bar: Callable[[], Any],
          task: Callable[..., dict[str, Any]] = run_trial) -> None:
     """Run ``todo`` and log each trial; the bar appears once the workers have started
-    (so that an executor's error is the only line on the screen)."""
+    (so that an executor's error is the only line on the screen). Nothing to run starts
+    no workers."""
     jobs = [(spec, trial_seed(seed, TRIAL_SEED_TAG, *spec)) for spec in todo]
+    if not jobs:
+        with bar():
+            return
     wrong = sum(r["next_state"] != r.get("true_state", r["next_state"]) for r in done.values())
-    with open_executor(pool, robot, workers=workers, executor=executor,
-                          address=address, needed=bool(jobs)) as active, \
-            bar() as shown:
-        for index, record in active.run(task, jobs) if jobs else ():
+    with open_executor(pool, robot, executor) as active, bar() as shown:
+        for index, record in active.run(task, jobs):
             writer.write(record)
             done[tuple(todo[index])] = record
             wrong += record["next_state"] != record["true_state"]
@@ -139,25 +148,19 @@ def _run(writer: LogWriter, todo: list[TrialSpec], done: dict[tuple, dict[str, A
                 shown.set_postfix_str(f"perception disagrees {wrong}")
 
 
-def explore(robot: Callable[[], Robot] = simulated_robot, *, log: str | Path,
-            domain: Any = None, kinds: Sequence[str] | None = None,
-            states: Sequence[str] | None = None, actions: Sequence[str] | None = None,
-            trials: int = 10, seed: int = 0, workers: int = 1, progress: bool = False,
-            executor: str = "local", address: str | None = None,
-            pool: Executor | None = None, distractors: int = 0,
-            appearance: bool = False) -> ExploreResult:
-    """Run the missing trials of an exploration on robots built by ``robot`` (a picklable
-    factory, one robot per worker) and append them to ``log``. ``executor``: where the
-    workers run, one of EXECUTORS (``address``: the Ray cluster; see ``make_executor``).
-    ``pool``: an open Executor to use instead (its factory and workers win). ``domain``:
-    the DomainSpec (or file) the robots speak, recorded in the log's header (see
-    :func:`domain_of`). ``distractors``: other objects on the table in every trial, and
-    ``appearance``: record appearance samples (see ``likeme.loops.explore.crowded``)."""
+def explore(robot: Callable[[], Robot] = simulated_robot, *, settings: ExploreSettings,
+            executor: ExecutorSettings = DEFAULT_EXECUTOR, domain: Any = None,
+            pool: Executor | None = None) -> ExploreResult:
+    """Run the missing trials of the exploration ``settings`` describe on robots built by
+    ``robot`` (a picklable factory, one robot per worker of ``executor``) and append them to
+    ``settings.log``. ``pool``: an open Executor to use instead (its factory and workers
+    win). ``domain``: the DomainSpec (or file) the robots speak, recorded in the log's
+    header (see :func:`domain_of`)."""
     spec = domain_of(robot, domain)
-    log = Path(log)
-    plan = plan_trials(spec.domain, kinds=kinds, states=states, actions=actions,
-                       trials=trials)
-    task = crowded_task(distractors=distractors, appearance=appearance)
+    log, seed, distractors = settings.log, settings.seed, settings.distractors
+    plan = plan_trials(spec.domain, kinds=settings.kinds, states=settings.states,
+                       actions=settings.actions, trials=settings.trials)
+    task = crowded_task(distractors=distractors, appearance=settings.appearance)
     header = log_header(spec, seed=seed) | ({"distractors": distractors} if distractors else {})
     with LogWriter(log, header=header) as writer:
         contents = writer.contents
@@ -165,10 +168,9 @@ def explore(robot: Callable[[], Robot] = simulated_robot, *, log: str | Path,
         check_distractors(log, contents.header, distractors)
         done = _existing(log, contents, plan, seed)
         todo = [t for t in plan if tuple(t) not in done]
-        _run(writer, todo, done, seed=seed, pool=pool, robot=robot, workers=workers,
-             executor=executor, address=address, task=task,
-             bar=partial(progress_bar, len(plan), desc="explore", enabled=progress,
-                         initial=len(done)))
+        _run(writer, todo, done, seed=seed, pool=pool, robot=robot, executor=executor,
+             task=task, bar=partial(progress_bar, len(plan), desc="explore",
+                                    enabled=settings.progress, initial=len(done)))
     records = [done[tuple(spec)] for spec in plan]
     disagreements = Counter((r["kind"], r.get("true_state"), r["next_state"]) for r in records
                             if "true_state" in r and r["true_state"] != r["next_state"])

@@ -20,16 +20,19 @@ from __future__ import annotations
 
 from collections.abc import Callable, Iterator, Sequence
 from contextlib import contextmanager
-from typing import Any, Protocol, runtime_checkable
+from dataclasses import dataclass
+from typing import Any, Literal, Protocol, get_args, runtime_checkable
 
 from likeme.base.errors import DataError, UnknownNameError
 from likeme.base.limits import MAX_WORKERS, check_count_flag
 
-__all__ = ["Executor", "EXECUTORS", "IN_FLIGHT_PER_WORKER", "make_executor", "open_executor",
-           "job_name"]
+__all__ = ["Executor", "ExecutorKind", "ExecutorSettings", "DEFAULT_EXECUTOR", "EXECUTORS",
+           "IN_FLIGHT_PER_WORKER", "make_executor", "open_executor", "job_name"]
 
+#: Where the workers of a run live.
+ExecutorKind = Literal["local", "ray"]
 #: The executors ``make_executor`` knows, the default first.
-EXECUTORS = ("local", "ray")
+EXECUTORS: tuple[ExecutorKind, ...] = get_args(ExecutorKind)
 
 #: Jobs queued per worker: two keep a worker busy while the driver writes the previous
 #: result, and no more are needed since a trial (~0.1 s) dwarfs the hand-over.
@@ -56,6 +59,31 @@ class Executor(Protocol):
     def __exit__(self, *exc: object) -> None: ...
 
 
+@dataclass(frozen=True)
+class ExecutorSettings:
+    """Where a run's robots work and how many: ``kind`` (one of EXECUTORS), ``workers``
+    (1..MAX_WORKERS robots, one per worker process or Ray actor) and ``address`` (the Ray
+    cluster to join: ``HOST:PORT``, ``ray://HOST:PORT`` or ``auto``; default: the
+    ``RAY_ADDRESS`` environment variable, else a private local Ray instance; only for
+    ``ray``). Checked on construction (DataError / UnknownNameError, one line)."""
+
+    kind: ExecutorKind = "local"
+    workers: int = 1
+    address: str | None = None
+
+    def __post_init__(self) -> None:
+        if self.kind not in EXECUTORS:
+            raise UnknownNameError("executor", self.kind, EXECUTORS)
+        check_count_flag(self.workers, flag="workers", limit=MAX_WORKERS)
+        if self.kind == "local" and self.address is not None:
+            raise DataError(f"an address ({self.address!r}) is for the ray executor only; the "
+                            "local executor runs on this machine")
+
+
+#: The executor a run uses unless told: one robot in this process.
+DEFAULT_EXECUTOR = ExecutorSettings()
+
+
 def job_name(args: tuple[Any, ...]) -> str:
     """A job as a person names it in an error: ``pear/left/push_right/3 (seed 42)`` for a
     trial's (TrialSpec, seed); the plain arguments otherwise."""
@@ -66,36 +94,26 @@ def job_name(args: tuple[Any, ...]) -> str:
     return "job " + ", ".join(map(repr, args))
 
 
-def make_executor(factory: Callable[[], Any], *, executor: str = "local", workers: int = 1,
-                  address: str | None = None) -> Executor:
-    """An executor of kind ``executor`` (one of EXECUTORS) with ``workers`` robots built by
-    ``factory``. ``address``: the Ray cluster to join (``HOST:PORT``, ``ray://HOST:PORT``
-    or ``auto``; default: the ``RAY_ADDRESS`` environment variable, else a private local
-    Ray instance); only for ``ray``."""
-    check_count_flag(workers, flag="workers", limit=MAX_WORKERS)
-    if executor == "local":
-        if address is not None:
-            raise DataError(f"an address ({address!r}) is for the ray executor only; the "
-                            "local executor runs on this machine")
-        from likeme.loops.explore.pool import RobotPool
-
-        return RobotPool(factory, workers=workers)
-    if executor == "ray":
+def make_executor(factory: Callable[[], Any],
+                  settings: ExecutorSettings = DEFAULT_EXECUTOR) -> Executor:
+    """An executor of ``settings.kind`` with ``settings.workers`` robots built by
+    ``factory`` (see :class:`ExecutorSettings`)."""
+    if settings.kind == "ray":
         from likeme.loops.explore.ray_pool import RayPool
 
-        return RayPool(factory, workers=workers, address=address)
-    raise UnknownNameError("executor", executor, EXECUTORS)
+        return RayPool(factory, workers=settings.workers, address=settings.address)
+    from likeme.loops.explore.pool import RobotPool
+
+    return RobotPool(factory, workers=settings.workers)
 
 
 @contextmanager
-def open_executor(pool: Executor | None, factory: Callable[[], Any], *, workers: int,
-                  executor: str = "local", address: str | None = None,
-                  needed: bool = True) -> Iterator[Executor | None]:
-    """``pool`` itself when given (the caller closes it), None when no job is ``needed``
-    (no workers started for nothing), else a new executor (see :func:`make_executor`)
-    closed on exit."""
-    if pool is not None or not needed:
+def open_executor(pool: Executor | None, factory: Callable[[], Any],
+                  settings: ExecutorSettings) -> Iterator[Executor]:
+    """``pool`` itself when given (the caller closes it), else a new executor of
+    ``settings`` (see :func:`make_executor`) closed on exit."""
+    if pool is not None:
         yield pool
         return
-    with make_executor(factory, executor=executor, workers=workers, address=address) as own:
+    with make_executor(factory, settings) as own:
         yield own

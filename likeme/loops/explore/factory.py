@@ -128,7 +128,7 @@ class RobotFactory:
             raise DomainError(f"--robot {self.robot}: the robot built with domain="
                               f"{self.domain} speaks another domain "
                               f"({getattr(spec, 'source', spec)!r})")
-        return robot  # type: ignore[return-value]  # a CheckedRobot is a Robot
+        return robot
 
     def spec(self) -> Any:
         """The DomainSpec the robots speak (a robot without --domain is built once to ask)."""

@@ -21,7 +21,13 @@ from executor_tasks import DOOMED, JOBS
 from test_explore import _canonical  # the log as a sorted set, apart from wall_seconds
 
 from likeme.base.errors import DataError, ExecutorError, UnknownNameError, WorldError
-from likeme.loops.explore import IN_FLIGHT_PER_WORKER, explore, make_executor
+from likeme.loops.explore import (
+    IN_FLIGHT_PER_WORKER,
+    ExecutorSettings,
+    ExploreSettings,
+    explore,
+    make_executor,
+)
 
 PLAN = {"kinds": ["pear"], "states": ["left"], "actions": ["push_right", "place_left"],
         "seed": 3}
@@ -89,14 +95,14 @@ def executor(request) -> str:
 def reference(tmp_path_factory):
     """The uninterrupted local run the Ray runs must equal."""
     log = tmp_path_factory.mktemp("local") / "log.jsonl"
-    explore(log=log, trials=TRIALS, workers=1, **PLAN)
+    explore(settings=ExploreSettings(log=log, trials=TRIALS, **PLAN))
     return log
 
 
 @pytest.mark.slow
 def test_a_dying_worker_is_an_error_naming_its_trial(executor):
     seen = []
-    with make_executor(dict, executor=executor, workers=2) as pool, \
+    with make_executor(dict, ExecutorSettings(kind=executor, workers=2)) as pool, \
             pytest.raises(WorldError) as info:
         for index, _ in pool.run(executor_tasks.die_at, JOBS):
             seen.append(index)
@@ -110,7 +116,7 @@ def test_back_pressure_bounds_the_jobs_in_flight_and_errors_pass_through(executo
                                                                         tmp_path):
     started = tmp_path / "started"
     jobs = [(str(started), i, 0.01) for i in range(40)]
-    with make_executor(dict, executor=executor, workers=2) as pool:
+    with make_executor(dict, ExecutorSettings(kind=executor, workers=2)) as pool:
         results = pool.run(executor_tasks.record_start, jobs)
         first = [next(results)]
         time.sleep(0.5)  # a slow driver: without a bound, every job would start now
@@ -139,7 +145,8 @@ def test_killed_ray_driver_resumes_from_its_log_on_any_number_of_actors(
     proc.wait(timeout=30)
     lines = log.read_bytes().count(b"\n") - 1  # trials: the first line is the header
     assert 1 <= lines < N, "the driver should have been killed in the middle"
-    resumed = explore(log=log, trials=TRIALS, workers=1, executor="ray", **PLAN)
+    resumed = explore(settings=ExploreSettings(log=log, trials=TRIALS, **PLAN),
+                      executor=ExecutorSettings(kind="ray"))
     assert (resumed.ran, resumed.reused) == (N - lines, lines)
     assert _canonical(log) == _canonical(reference)  # 2 actors, then 1, equal 1 process
 
@@ -151,8 +158,9 @@ def test_executed_table_on_ray_equals_the_local_one(ray_address):
     from likeme.loops.explore import simulated_robot
 
     model, same = learn("gambit"), {"executions": 1, "kinds": ["chicken"], "seed": 4}
-    local = executed_table(model, simulated_robot, workers=1, **same)
-    on_ray = executed_table(model, simulated_robot, workers=2, executor="ray", **same)
+    local = executed_table(model, simulated_robot, **same)
+    on_ray = executed_table(model, simulated_robot,
+                            executor=ExecutorSettings(kind="ray", workers=2), **same)
     assert on_ray.runs == local.runs > 0 and on_ray.rates == local.rates
     assert [d.rates for d in on_ray.demos] == [d.rates for d in local.demos]
     assert [d.seen for d in on_ray.demos] == [d.seen for d in local.demos]
@@ -167,18 +175,18 @@ def test_nodes_that_cannot_import_the_factory_are_one_error(ray_address, tmp_pat
 
     try:
         with pytest.raises(ExecutorError, match="cannot import 'mylab_robot'.*every node"):
-            make_executor(mylab_robot.make, executor="ray", workers=1)
+            make_executor(mylab_robot.make, ExecutorSettings(kind="ray"))
     finally:
         sys.modules.pop("mylab_robot", None)
 
 
 def test_choosing_an_executor_checks_its_arguments():
     with pytest.raises(UnknownNameError, match="local, ray"):
-        make_executor(dict, executor="slurm")
+        ExecutorSettings(kind="slurm")
     with pytest.raises(DataError, match="ray executor only"):
-        make_executor(dict, address="127.0.0.1:6379")
+        ExecutorSettings(address="127.0.0.1:6379")
     with pytest.raises(DataError, match="workers"):
-        make_executor(dict, workers=0)
+        ExecutorSettings(workers=0)
 
 
 def _closed_port() -> int:

@@ -13,7 +13,7 @@ import time
 import pytest
 
 from likeme.core import learn
-from likeme.loops.explore import explore
+from likeme.loops.explore import ExploreSettings, explore
 from tests.commands.cli_run import likeme
 
 ARGS = ["--kinds", "chicken", "--states", "left", "--actions", "push_right", "place_right",
@@ -154,8 +154,8 @@ def test_another_seed_on_the_same_log_is_refused(uninterrupted, tmp_path):
     log = tmp_path / "log.jsonl"
     log.write_bytes(full.read_bytes())
     with pytest.raises(Exception, match="another --seed"):
-        explore(log=log, kinds=["chicken"], states=["left"], actions=["push_right"],
-                trials=4, seed=12)
+        explore(settings=ExploreSettings(log=log, kinds=["chicken"], states=["left"],
+                                         actions=["push_right"], trials=4, seed=12))
 
 
 def test_unknown_names_and_bad_sizes_exit_2(tmp_path):

@@ -13,7 +13,7 @@ import pytest
 
 from likeme.base.errors import DataError
 from likeme.core import learn
-from likeme.loops.explore import explore
+from likeme.loops.explore import ExploreSettings, explore
 from likeme.loops.explore.appearance_trials import collect_appearance, samples_from_log
 from likeme.loops.explore.crowded import MAX_DISTRACTORS, distractors
 from likeme.testing import ScriptedRobot
@@ -34,7 +34,8 @@ def _rows(path) -> list[str]:
 @pytest.fixture(scope="module")
 def crowded(tmp_path_factory):
     log = tmp_path_factory.mktemp("crowded") / "log.jsonl"
-    result = explore(ScriptedRobot, log=log, distractors=2, appearance=True, **KW)
+    result = explore(ScriptedRobot, settings=ExploreSettings(log=log, distractors=2,
+                                                             appearance=True, **KW))
     return log, result
 
 
@@ -59,11 +60,12 @@ def test_killed_then_resumed_equals_uninterrupted(crowded, tmp_path) -> None:
     lines = log.read_text().splitlines(keepends=True)
     cut = tmp_path / "cut.jsonl"
     cut.write_text("".join(lines[:6]) + lines[6][:25])  # a torn last line
-    again = explore(ScriptedRobot, log=cut, distractors=2, appearance=True, **KW)
+    again = explore(ScriptedRobot, settings=ExploreSettings(log=cut, distractors=2,
+                                                            appearance=True, **KW))
     assert again.torn_line == 7 and again.reused == 5
     assert _rows(cut) == _rows(log)
     with pytest.raises(DataError, match="--distractors 2"):
-        explore(ScriptedRobot, log=cut, distractors=1, **KW)
+        explore(ScriptedRobot, settings=ExploreSettings(log=cut, distractors=1, **KW))
 
 
 def test_learning_reads_the_object_tried_only(crowded, tmp_path) -> None:

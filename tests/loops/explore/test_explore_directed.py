@@ -12,12 +12,23 @@ import pytest
 from likeme.core import DataError, Domain, learn
 from likeme.core.uncertainty.objectives import choose_trials
 from likeme.core.uncertainty.value import row_values
-from likeme.loops.explore.directed import Planner, check_belief, explore_directed
+from likeme.loops.explore import ExploreSettings
+from likeme.loops.explore.directed import (
+    DirectedSettings,
+    Planner,
+    check_belief,
+    explore_directed,
+)
 from tests.one_decision import one_decision
 
-ARGS = dict(kinds=["chicken"], states=["left"], actions=["push_right", "place_right"],
-            seed=11, batch=2)
+WHAT = dict(kinds=["chicken"], states=["left"], actions=["push_right", "place_right"])
 BUDGET = 6
+
+
+def _directed(table, log, *, budget=BUDGET, seed=11, **directed):
+    """The test's directed exploration: two rows, rounds of 2."""
+    return explore_directed(lambda: table, settings=ExploreSettings(log=log, seed=seed, **WHAT),
+                            directed=DirectedSettings(budget=budget, batch=2, **directed))
 
 
 def _canonical(path) -> list[str]:
@@ -30,7 +41,7 @@ def _canonical(path) -> list[str]:
 @pytest.fixture(scope="module")
 def uninterrupted(tmp_path_factory, table):
     log = tmp_path_factory.mktemp("full") / "log.jsonl"
-    result = explore_directed(lambda: table, log=log, budget=BUDGET, **ARGS)
+    result = _directed(table, log)
     assert result.ran == BUDGET and result.reused == 0 and result.rounds == BUDGET // 2
     return log
 
@@ -54,24 +65,24 @@ def test_killed_after_any_line_resumes_to_the_same_log(uninterrupted, tmp_path, 
     log = tmp_path / "log.jsonl"
     lines = uninterrupted.read_bytes().split(b"\n")  # a header, then the trials
     log.write_bytes(b"\n".join(lines[:kept + 1]) + b"\n" + lines[kept + 1][:25])  # torn
-    result = explore_directed(lambda: table, log=log, budget=BUDGET, **ARGS)
+    result = _directed(table, log)
     assert result.ran == BUDGET - kept and result.reused == kept
     assert result.torn_line == kept + 2
     assert _canonical(log) == _canonical(uninterrupted)
-    again = explore_directed(lambda: table, log=log, budget=BUDGET, **ARGS)
+    again = _directed(table, log)
     assert again.ran == 0 and _canonical(log) == _canonical(uninterrupted)
 
 
 def test_budget_below_first_trials_and_other_settings_are_refused(uninterrupted, tmp_path,
                                                                  table):
     with pytest.raises(DataError, match=r"--budget 1 is below the 2 .* need a first trial"):
-        explore_directed(lambda: table, log=tmp_path / "x.jsonl", budget=1, **ARGS)
+        _directed(table, tmp_path / "x.jsonl", budget=1)
     assert not (tmp_path / "x.jsonl").exists() or (tmp_path / "x.jsonl").read_text() == ""
     log = tmp_path / "log.jsonl"
     lines = uninterrupted.read_text().splitlines()
     log.write_text("\n".join(lines[:4]) + "\n")  # the header, a partial round 1
     with pytest.raises(DataError, match="another --seed"):
-        explore_directed(lambda: table, log=log, budget=BUDGET, **{**ARGS, "seed": 12})
+        _directed(table, log, seed=12)
 
 
 @pytest.mark.parametrize("prior", [1.0, "aimed"])
@@ -130,18 +141,18 @@ def test_demonstration_directed_tries_only_the_rows_that_decide_it():
     assert {p.action for p in picks} <= {"push_off_table", "place_off_table"}
     assert all(p.kind == "lemon" and p.state == "left" and p.trial >= 4 for p in picks)
     with pytest.raises(DataError, match="unknown goal"):
-        explore_directed(log="unused.jsonl", budget=6, focus=("lemon", "left", "moon"))
+        explore_directed(settings=ExploreSettings(log="unused.jsonl"),
+                         directed=DirectedSettings(budget=6, focus=("lemon", "left", "moon")))
 
 
 @pytest.mark.slow
 def test_thompson_run_killed_mid_round_resumes_to_the_same_log(tmp_path, table):
-    args = {**ARGS, "objective": "thompson"}
     full = tmp_path / "full.jsonl"
-    explore_directed(lambda: table, log=full, budget=BUDGET, **args)
+    _directed(table, full, objective="thompson")
     log = tmp_path / "log.jsonl"
     lines = full.read_bytes().split(b"\n")
     log.write_bytes(b"\n".join(lines[:4]) + b"\n")  # killed after round 1's first trial
-    result = explore_directed(lambda: table, log=log, budget=BUDGET, **args)
+    result = _directed(table, log, objective="thompson")
     assert result.ran == BUDGET - 3 and _canonical(log) == _canonical(full)
 
 

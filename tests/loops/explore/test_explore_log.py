@@ -119,7 +119,7 @@ def _explore_record(seed: int, kind: str, state: str, action: str, trial: int) -
 
 @pytest.mark.parametrize("where", [0, 1, 2])
 def test_a_log_is_one_experiment_wherever_the_other_seed_is(tmp_path, where):
-    from likeme.loops.explore import explore
+    from likeme.loops.explore import ExploreSettings, explore
 
     log = tmp_path / "log.jsonl"
     keys = [("pear", "left", "push_right", t) for t in range(3)]
@@ -128,13 +128,13 @@ def test_a_log_is_one_experiment_wherever_the_other_seed_is(tmp_path, where):
     before = log.read_bytes()
     with pytest.raises(DataError, match=rf"log\.jsonl:{where + 2}: trial pear/left/push_right/"
                                         rf"{where} was recorded with another --seed"):
-        explore(lambda: None, log=log, kinds=["pear"], states=["left"], actions=["push_left"],
-                trials=1, seed=0)
+        explore(lambda: None, settings=ExploreSettings(
+            log=log, kinds=["pear"], states=["left"], actions=["push_left"], trials=1, seed=0))
     assert log.read_bytes() == before
 
 
 def test_a_trial_twice_in_a_log_is_refused(tmp_path):
-    from likeme.loops.explore import explore
+    from likeme.loops.explore import ExploreSettings, explore
 
     log = tmp_path / "log.jsonl"
     rec = _explore_record(0, "pear", "left", "push_right", 0)
@@ -142,4 +142,4 @@ def test_a_trial_twice_in_a_log_is_refused(tmp_path):
         0, "pear", "left", "push_left", 0)) + "\n" + json.dumps(rec) + "\n")
     with pytest.raises(DataError, match=r"log\.jsonl:4: trial pear/left/push_right/0 is "
                                         r"already on line 2"):
-        explore(lambda: None, log=log, trials=1, seed=0)
+        explore(lambda: None, settings=ExploreSettings(log=log, trials=1, seed=0))

@@ -7,6 +7,7 @@ from __future__ import annotations
 
 import json
 import tracemalloc
+from dataclasses import replace
 
 import pytest
 from hypothesis import given, settings
@@ -14,7 +15,7 @@ from hypothesis import strategies as st
 
 from likeme.base.appendlog import MAX_LOG_LINE_BYTES, torn_path
 from likeme.base.errors import DataError
-from likeme.loops.explore import explore
+from likeme.loops.explore import ExploreSettings, explore
 from likeme.loops.explore.log import LogWriter, read_log
 from likeme.loops.explore.setting import domain_of, log_header
 from likeme.testing import ScriptedRobot
@@ -49,7 +50,7 @@ def test_a_file_that_is_not_a_log_is_refused_untouched(tmp_path, content):
                                         r"log line; refused, the file is left untouched"):
         LogWriter(path, header=HEADER)
     with pytest.raises(DataError, match="left untouched"):
-        explore(ScriptedRobot, log=path, trials=1)
+        explore(ScriptedRobot, settings=ExploreSettings(log=path, trials=1))
     assert path.read_bytes() == content and not torn_path(path).exists()
 
 
@@ -146,15 +147,14 @@ def test_nothing_is_lost_wherever_a_write_stops(tmp_path_factory, cut):
 
 def test_a_torn_trial_is_redone_by_a_later_run_that_asks_for_it(tmp_path):
     path = tmp_path / "log.jsonl"
-    explore(ScriptedRobot, log=path, kinds=["pear"], states=["left"], actions=["push_right"],
-            trials=2)
+    right = ExploreSettings(log=path, kinds=["pear"], states=["left"], actions=["push_right"],
+                            trials=2)
+    explore(ScriptedRobot, settings=right)
     full = read_log(path).records
     with open(path, "ab") as fh:  # a run of another action killed mid-line
         fh.write(b'{"kind": "pear", "state": "left", "action": "push_le')
-    other = explore(ScriptedRobot, log=path, kinds=["pear"], states=["left"],
-                    actions=["push_right"], trials=2)
+    other = explore(ScriptedRobot, settings=right)
     assert other.torn_line == 4 and other.ran == 0
     assert torn_path(path).exists()
-    asked = explore(ScriptedRobot, log=path, kinds=["pear"], states=["left"],
-                    actions=["push_left"], trials=1)
+    asked = explore(ScriptedRobot, settings=replace(right, actions=("push_left",), trials=1))
     assert asked.ran == 1 and read_log(path).records[:2] == full
