@@ -14,6 +14,7 @@ from typing import Any
 
 from likeme.core import Domain, demonstrations
 from likeme.experiments.paper import PaperTable, paper_table
+from likeme.robot import Robot
 
 __all__ = ["RanOn", "ran_on", "robot_label", "SIMULATOR"]
 
@@ -49,7 +50,7 @@ class RanOn:
         return f"{self.robot}'s"
 
 
-def robot_label(robot: Callable[[], Any]) -> str:
+def robot_label(robot: Callable[[], Robot]) -> str:
     """How prose names the robot factory ``robot``: the simulator, a ``--robot
     MODULE:FACTORY``, or a callable's ``module:qualname``."""
     from likeme.loops.explore import simulated_robot
@@ -63,7 +64,7 @@ def robot_label(robot: Callable[[], Any]) -> str:
     return f"{getattr(robot, '__module__', '?')}:{name}"
 
 
-def ran_on(*, robot: Callable[[], Any] | None, domain: Domain, spec: Any = None) -> RanOn:
+def ran_on(*, robot: Callable[[], Robot] | None, domain: Domain, spec: Any = None) -> RanOn:
     """The RanOn of ``robot`` (None: the simulator) on ``domain``; ``spec``: the
     DomainSpec it came from (its description and source name the domain)."""
     source = getattr(spec, "source", "paper" if spec is None else "domain")

@@ -26,6 +26,7 @@ from likeme.experiments.figures import new_figure
 from likeme.experiments.tidy import TIDY_APPROACHES, TidyRun, run_case, tidy_cases
 from likeme.loops.explore.appearance_trials import fit_appearance
 from likeme.perception.appearance import AppearanceModel
+from likeme.robot import Robot
 
 __all__ = ["TidySummary", "tidy_experiment", "write_tidy"]
 
@@ -104,7 +105,7 @@ def summarise(runs: Sequence[TidyRun]) -> TidySummary:
         disagreements=sum(r.disagreements for r in runs))
 
 
-def tidy_experiment(model: Model, robot: Callable[[], Any], rules: RuleSet, *, cases: int,
+def tidy_experiment(model: Model, robot: Callable[[], Robot], rules: RuleSet, *, cases: int,
                     seed: int = 0, costs: Costs | None = None,
                     appearance: AppearanceModel | None = None,
                     appearance_trials: int = APPEARANCE_TRIALS,

@@ -29,7 +29,7 @@ from likeme.loops.explore.log import LogWriter, trial_key
 from likeme.loops.explore.setting import check_header, log_header
 from likeme.loops.trial import OBJECT, TrialSpec, start_scene, trial_record
 from likeme.perception import Background, detect
-from likeme.robot import true_position
+from likeme.robot import ParameterisedRobot, Robot, true_position
 
 __all__ = ["draw_params", "run_param_trial", "explore_continuous", "ContinuousRun",
            "PARAMS_TAG"]
@@ -61,7 +61,7 @@ def draw_params(ranges: dict[str, tuple[float, float]], *, seed: int, index: int
             zip(u, ranges.items(), strict=True)}
 
 
-def _look(robot: Any, background: Background) -> tuple[str | None, list[float] | None]:
+def _look(robot: Robot, background: Background) -> tuple[str | None, list[float] | None]:
     """(state, [x, y]) of the largest object the camera sees, (None, None) for none."""
     found = detect(robot.observe(), camera=robot.camera, background=background,
                    domain=robot.domain)
@@ -71,8 +71,8 @@ def _look(robot: Any, background: Background) -> tuple[str | None, list[float] |
     return best.state, [round(float(c), 5) for c in best.centroid]
 
 
-def run_param_trial(robot: Any, spec: TrialSpec, *, seed: int, params: dict[str, float]
-                    ) -> dict[str, Any]:
+def run_param_trial(robot: ParameterisedRobot, spec: TrialSpec, *, seed: int,
+                    params: dict[str, float]) -> dict[str, Any]:
     """One parameterised trial from a fresh seeded scene; its log record."""
     start = time.perf_counter()
     background = start_scene(robot, spec.kind, spec.state, seed=seed)

@@ -17,6 +17,7 @@ from typing import Any
 from likeme.core import Costs, Plan, Planner
 from likeme.loops.trial import OBJECT, perceive_state
 from likeme.perception import Background
+from likeme.robot import Robot
 from likeme.robot.boundary import checked
 
 __all__ = ["Move", "Pursuit", "pursue", "ENDINGS"]
@@ -59,7 +60,7 @@ class Pursuit:
                 "ended": self.ended, "performer": self.performer}
 
 
-def pursue(robot: Any, planner: Planner, *, kind: str, goal: str, costs: Costs,
+def pursue(robot: Robot, planner: Planner, *, kind: str, goal: str, costs: Costs,
            background: Background, current: str, human: Callable[[str, str], None],
            truth: Callable[[], str | None]) -> Pursuit:
     """Pursue ``goal`` for the object (``OBJECT``) the robot perceives in ``current``.
@@ -84,6 +85,7 @@ def pursue(robot: Any, planner: Planner, *, kind: str, goal: str, costs: Costs,
             moves.append(Move(h, state, "ask", None, plan.reason, plan.p_self, seen, truth(),
                               None))
             return Pursuit(first, tuple(moves), "asked", "human")
+        assert plan.action is not None  # a plan neither done nor asking acts
         outcome = robot.act(OBJECT, plan.action)
         seen = perceive_state(robot, background)
         moves.append(Move(h, state, "act", plan.action, plan.reason, plan.p_self, seen,

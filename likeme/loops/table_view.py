@@ -41,7 +41,6 @@ from __future__ import annotations
 
 from collections.abc import Collection, Mapping
 from dataclasses import dataclass
-from typing import Any
 
 import numpy as np
 from scipy.optimize import linear_sum_assignment
@@ -53,6 +52,7 @@ from likeme.perception.merge import split_merged, split_touching
 from likeme.perception.segment import segment
 from likeme.perception.skin import SkinModel
 from likeme.perception.state import Detection, describe_blob
+from likeme.robot import Robot
 
 __all__ = ["TableView", "Look", "Sighting", "has_camera", "MATCH_RADIUS", "UNSEEN_COST",
            "MOVED_UNSEEN_COST", "STATE_MISMATCH"]
@@ -73,7 +73,7 @@ STATE_MISMATCH = 9.0
 _FORBIDDEN = 1e9  # an assignment that must not happen (another object's "unseen" slot)
 
 
-def has_camera(robot: Any) -> bool:
+def has_camera(robot: Robot) -> bool:
     """Whether ``robot`` offers frames (``observe`` and ``observe_background``)."""
     return all(callable(getattr(robot, m, None)) for m in ("observe", "observe_background"))
 
@@ -111,7 +111,7 @@ class TableView:
     """The named objects ``kinds`` (name -> kind) on ``robot``'s table, followed from frame
     to frame (see the module). The empty-table background is taken once, here."""
 
-    def __init__(self, robot: Any, *, kinds: Mapping[str, str],
+    def __init__(self, robot: Robot, *, kinds: Mapping[str, str],
                  appearance: AppearanceModel | None = None) -> None:
         self.robot = robot
         self.kinds = dict(kinds)
