@@ -84,8 +84,9 @@ class Demonstration:
     """What the robot is shown: a scripted human moves a ``kind`` object ``initial`` ->
     ``final`` by ``motion`` (default: the domain's first lifting motion; the robot must
     also be a Demonstrator), or what was ``seen`` of an unscripted one (e.g.
-    :func:`likeme.loops.seen.watch_recording`). ``robot_from``: where the robot's own
-    object starts (default: where the human's did)."""
+    :func:`likeme.loops.seen.watch_recording`; ``motion`` then is how the human helps when
+    asked, default the motion seen). ``robot_from``: where the robot's own object starts
+    (default: where the human's did)."""
 
     kind: str
     initial: str | None = None
@@ -98,9 +99,9 @@ class Demonstration:
         if self.seen is None and (self.initial is None or self.final is None):
             raise DataError("a scripted demonstration needs its initial and final states "
                             "(or give what was seen)")
-        if self.seen is not None and (self.initial, self.final, self.motion) != (None,) * 3:
-            raise DataError("a demonstration is either scripted (initial, final, motion) or "
-                            "seen, not both")
+        if self.seen is not None and (self.initial, self.final) != (None, None):
+            raise DataError("a demonstration is either scripted (initial, final) or seen, "
+                            "not both")
 
 
 @dataclass(frozen=True, eq=False)
