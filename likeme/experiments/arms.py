@@ -47,7 +47,7 @@ def compare_arms(*, out: str | Path, arms: Sequence[str], domain: str | Path | N
                  tau: float = 0.5, confidence: float | None = None,
                  **reproduce_args: Any) -> ArmsResult:
     """Reproduce with each of ``arms`` into ``out/ARM`` and compare (module docstring).
-    ``reproduce_args``: passed on to ``reproduce`` (trials, executions, seed, workers ...)."""
+    ``reproduce_args``: passed on to ``reproduce`` (trials, executions, seed, executor ...)."""
     if len(set(arms)) != len(arms) or not arms:
         raise DataError(f"--arms {' '.join(arms)}: give each arm once, at least one")
     out = Path(out)
