@@ -11,6 +11,7 @@ keep the work under ``if __name__ == "__main__":``.
 import argparse
 
 from likeme.experiments import reproduce
+from likeme.loops.explore import ExecutorSettings
 from likeme.testing import ScriptedRobot
 
 
@@ -30,8 +31,8 @@ def main() -> None:
     print("paper, pear:", paper.predicted["pear"])   # the paper's Table I rows for the pear
 
     sim = reproduce(out="sim-report", kinds=["lemon"], trials=args.trials,
-                    executions=args.executions, workers=args.workers, progress=True,
-                    **robot)
+                    executions=args.executions, progress=True,
+                    executor=ExecutorSettings(workers=args.workers), **robot)
     print(f"{args.robot}, lemon:", sim.executed.rates["lemon"])   # what it actually achieved
     print("open", sim.files["report.html"])
 
