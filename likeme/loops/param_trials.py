@@ -91,7 +91,7 @@ def run_param_trial(robot: ParameterisedRobot, spec: TrialSpec, *, seed: int,
     return record
 
 
-def explore_continuous(robot: Any, *, log: str | Path, trials: int, seed: int = 0,
+def explore_continuous(robot: ParameterisedRobot, *, log: str | Path, trials: int, seed: int = 0,
                        kinds: Sequence[str] | None = None) -> ContinuousRun:
     """``trials`` trials of every (kind, start state, parameterised action) of
     ``robot.domain`` on ``robot`` (a ParameterisedRobot), appended to ``log``."""
