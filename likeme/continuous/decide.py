@@ -28,17 +28,19 @@ import numpy as np
 from scipy.special import betaincinv
 
 from likeme.base.errors import UnknownNameError
-from likeme.continuous.boxes import sobol_unit
+from likeme.continuous.boxes import N_COARSE, sobol_unit
 from likeme.continuous.goals import GOAL_TOLERANCE, GoalPosterior, infer_place
-from likeme.continuous.model import ActionModel
+from likeme.continuous.model import ActionModel, Prediction
 from likeme.continuous.store import ContinuousModel
 from likeme.core.decisions.act_or_ask import REASONS, act_or_ask, asks
 
 __all__ = ["Choice", "PlaceDecision", "choose", "decide_place", "N_SEARCH", "N_REFINE",
            "MIN_TRIALS", "LEVEL"]
 
-#: Sobol points of the first search over an action's whole range [count].
-N_SEARCH = 1024
+#: Sobol points of the first search over an action's whole range [count]: the goal
+#: inference's coarse pass (``boxes.N_COARSE``, seed 0), whose prediction from the same
+#: start the search reuses.
+N_SEARCH = N_COARSE
 #: Sobol points of each refinement around the best [count].
 N_REFINE = 256
 #: Fewer effective nearby trials than this: the success is the prior's, "unexplored".
@@ -74,25 +76,29 @@ class PlaceDecision:
     reason: str
 
 
-def _search(m: ActionModel, start: np.ndarray, goal: np.ndarray, tolerance: float
-            ) -> tuple[np.ndarray, float, float]:
-    """(best params (P,), its success, its effective trial count) of one action."""
+def _search(m: ActionModel, start: np.ndarray, goal: np.ndarray, tolerance: float,
+            first: Prediction | None = None) -> tuple[np.ndarray, float, float]:
+    """(best params (P,), its success, its effective trial count) of one action;
+    ``first``: the prediction at the first pass's points from ``start``, if known."""
     d = len(m.names_)
     lo, hi = np.zeros(d), np.ones(d)
-    u = sobol_unit(N_SEARCH, d, 4)
-    best_u, best_p, best_n = u[0], -1.0, 0.0
+    u = sobol_unit(N_SEARCH, d, 0)
+    best_u, best_p = u[0], -1.0
     for seed in (5, 6, None):
-        pred = m.predict(start, m.low_ + u * (m.high_ - m.low_))
+        pred = first if first is not None else m.predict(start, m.low_ + u * (m.high_ -
+                                                                             m.low_))
+        first = None
         p = m.p_near(pred, goal[None, :], tolerance)
         j = int(np.argmax(p - TIE * _miss(pred, goal) / tolerance ** 2))
         if p[j] > best_p:
-            best_u, best_p, best_n = u[j], float(p[j]), float(pred.n_eff[j])
+            best_u, best_p = u[j], float(p[j])
         if seed is None:
             break
         half = (hi - lo) * len(u) ** (-1.0 / d)
         lo, hi = np.clip(best_u - half, 0, 1), np.clip(best_u + half, 0, 1)
         u = lo + sobol_unit(N_REFINE, d, seed) * (hi - lo)
-    return m.low_ + best_u * (m.high_ - m.low_), best_p, best_n
+    best = m.low_ + best_u * (m.high_ - m.low_)
+    return best, best_p, float(m.n_eff(start, best)[0])
 
 
 def _miss(pred, goal: np.ndarray) -> np.ndarray:
@@ -110,16 +116,19 @@ def _interval(p: float, n: float) -> tuple[float, float]:
 
 
 def choose(model: ContinuousModel, *, kind: str, start: np.ndarray, goal: np.ndarray,
-           tolerance: float = GOAL_TOLERANCE, actions: Sequence[str] | None = None) -> Choice:
+           tolerance: float = GOAL_TOLERANCE, actions: Sequence[str] | None = None,
+           coarse: dict[str, Prediction] | None = None) -> Choice:
     """The action and parameters of highest predicted success of putting the ``kind``
     object at ``start`` (2,) [m] within ``tolerance`` of ``goal`` (2,) [m]; ``actions``:
-    only these (default all the kind's parameterised actions)."""
+    only these (default all the kind's parameterised actions); ``coarse``: action ->
+    the goal inference's coarse pass from this same start (``infer_place``'s
+    ``coarse_out``), reused as the search's first pass."""
     start, goal = np.asarray(start, float), np.asarray(goal, float)
     best: Choice | None = None
     for m in model.for_kind(kind):
         if actions is not None and m.action not in actions:
             continue
-        theta, p, n = _search(m, start, goal, tolerance)
+        theta, p, n = _search(m, start, goal, tolerance, (coarse or {}).get(m.action))
         if best is None or p > best.p_success:
             params = {k: round(float(v), 6) for k, v in zip(m.names_, theta, strict=True)}
             best = Choice(m.action, params, p, _interval(p, n), n)
@@ -134,10 +143,14 @@ def decide_place(model: ContinuousModel, *, kind: str, start: np.ndarray, end: n
                  tau: float = 0.5) -> PlaceDecision:
     """Infer the goal of a demonstration from ``start`` to ``end`` and decide, from the
     robot's own object at ``robot_start`` (default: ``start``): act or ask."""
-    goal = infer_place(model, kind=kind, start=start, end=end, tolerance=tolerance)
+    coarse: dict[str, Prediction] = {}
+    goal = infer_place(model, kind=kind, start=start, end=end, tolerance=tolerance,
+                       coarse_out=coarse)
     own = np.asarray(start if robot_start is None else robot_start, float)
+    same = np.array_equal(own, np.asarray(start, float))
     aim = goal.aim_
-    choice = choose(model, kind=kind, start=own, goal=aim, tolerance=tolerance)
+    choice = choose(model, kind=kind, start=own, goal=aim, tolerance=tolerance,
+                    coarse=coarse if same else None)
     spec = model.spec
     reachable = spec.regions[spec.state_of(aim)].reachable if spec.regions else True
     code = int(act_or_ask(choice.p_success, tau=tau, reachable=bool(reachable),

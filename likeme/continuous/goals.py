@@ -124,9 +124,12 @@ def _window_sd(actions, samples: _Samples, end, explain, tolerance) -> float:
 
 
 def infer_place(model: ContinuousModel, *, kind: str, start: np.ndarray, end: np.ndarray,
-                tolerance: float = GOAL_TOLERANCE) -> GoalPosterior:
+                tolerance: float = GOAL_TOLERANCE,
+                coarse_out: dict[str, Prediction] | None = None) -> GoalPosterior:
     """The posterior over goal points of a demonstration of a ``kind`` object from
-    ``start`` to ``end`` ((2,) [m], table frame)."""
+    ``start`` to ``end`` ((2,) [m], table frame). ``coarse_out``: filled with each
+    action's coarse pass (its prediction at ``boxes.sobol_unit(N_COARSE, P, 0)`` from
+    ``start``), which an action search from the same start reuses."""
     actions = model.for_kind(kind)
     if not actions:
         raise UnknownNameError("kind with a continuous model", kind,
@@ -134,6 +137,8 @@ def infer_place(model: ContinuousModel, *, kind: str, start: np.ndarray, end: np
     start, end = np.asarray(start, float), np.asarray(end, float)
     coarse = [m.predict(start, bx.theta(m, sobol_unit(bx.N_COARSE, len(m.names_), 0)))
               for m in actions]
+    if coarse_out is not None:
+        coarse_out.update((m.action, c) for m, c in zip(actions, coarse, strict=True))
     explain = {(m.action, k): bx.refine(m, start, c, k, end, 0.0)
                for m, c in zip(actions, coarse, strict=True) for k in _modes(m)}
     samples = _Samples(start)

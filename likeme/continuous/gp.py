@@ -16,13 +16,14 @@ pickle and no refit; a test pins it to scikit-learn's ``predict``.
 from __future__ import annotations
 
 import warnings
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from typing import Any
 
 import numpy as np
 from scipy.linalg import cho_solve
 
-__all__ = ["GP", "fit_gp", "linear_mean", "LENGTH_BOUNDS", "NOISE_BOUNDS", "MIN_FIT_POINTS"]
+__all__ = ["GP", "fit_gp", "linear_mean", "LENGTH_BOUNDS", "NOISE_BOUNDS", "MIN_FIT_POINTS",
+           "PRUNE_ERROR"]
 
 #: Length-scale search range on the scaled inputs [unit range]: from 1/100 of a range (a
 #: centimetre on a metre-wide table) to 100 ranges (the output ignores that input).
@@ -40,6 +41,10 @@ _START = {"signal": 1.0, "length": 0.5, "noise": 0.01}   # start values (standar
 #: Points per coefficient the linear mean needs, else it is a constant [count].
 LINEAR_PER_INPUT = 2
 _JITTER = 1e-10   # [standardised variance] added to the diagonal before the Cholesky
+#: The largest change of a prediction's standardised mean or variance from leaving out
+#: training points whose kernel factor is negligible (``GP.given``) [standardised units].
+PRUNE_ERROR = 1e-9
+_GIVEN_CACHE = 64   # starts whose kept training points a GP remembers [count]
 
 
 @dataclass(frozen=True)
@@ -60,6 +65,9 @@ class GP:
     chol_: np.ndarray
     alpha_: np.ndarray
     kinv_: np.ndarray
+    #: given(part) -> (kept indices, factors, K^-1 on them): a start is asked many times
+    _given: dict[bytes, tuple[np.ndarray, np.ndarray, np.ndarray]] = field(
+        default_factory=dict, compare=False, repr=False)
 
     @classmethod
     def build(cls, *, x: np.ndarray, y: np.ndarray, signal: float, lengths: np.ndarray,
@@ -83,16 +91,56 @@ class GP:
         kinv = _solve(chol, np.eye(len(x)))
         return cls(x, y, float(signal), lengths, float(noise), beta, std, chol, alpha, kinv)
 
-    def predict(self, z: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    def predict(self, z: np.ndarray, *, shared: int = 0) -> tuple[np.ndarray, np.ndarray]:
         """Predictive mean (M, P) and variance (M, P) of a new observation (noise
-        included) at scaled inputs z (M, D), in the targets' units."""
+        included) at scaled inputs z (M, D), in the targets' units. ``shared``: the first
+        ``shared`` columns of z are the same in every row (one start position): the
+        kernel factors into that part and the rest, and the training points whose factor
+        is negligible are left out (``given``; error at most ``PRUNE_ERROR``)."""
         z = np.asarray(z, dtype=float)
-        ks = _kernel(z, self.x_, self.signal_, self.lengths_)
-        mean = ks @ self.alpha_
-        quad = np.einsum("ij,ij->i", ks @ self.kinv_, ks)
+        if shared and len(z):
+            part = np.ascontiguousarray(z[0, :shared])
+            if part.tobytes() not in self._given:
+                if len(self._given) >= _GIVEN_CACHE:
+                    self._given.clear()
+                keep, factor = self.given(part)
+                self._given[part.tobytes()] = (keep, factor, self.kinv_[np.ix_(keep, keep)])
+            keep, factor, kinv = self._given[part.tobytes()]
+            ks = _kernel(z[:, shared:], self.x_[keep, shared:], self.signal_,
+                         self.lengths_[shared:])
+            ks *= factor
+            mean = ks @ self.alpha_[keep]
+            quad = np.einsum("ij,ij->i", ks @ kinv, ks)
+        else:
+            ks = _kernel(z, self.x_, self.signal_, self.lengths_)
+            mean = ks @ self.alpha_
+            quad = np.einsum("ij,ij->i", ks @ self.kinv_, ks)
         var = np.maximum(self.signal_ - quad, 0.0) + self.noise_
         return (mean * self.y_std_ + _basis(z) @ self.beta_,
                 var[:, None] * self.y_std_[None, :] ** 2)
+
+    def given(self, part: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """The training points that matter when the first len(part) scaled inputs are
+        ``part`` (S,): (their indices (K,), their kernel factors a_n (K,)).
+
+        With k(z, x_n) = s2 a_n k'(rest, rest_n), a_n = exp(-1/2 sum_{d<S} ((part_d -
+        x_nd) / l_d)^2) and k' <= 1, leaving out a set L of points changes the mean by at
+        most s2 sum_L a_n |alpha_n| and the quadratic form of the variance by at most
+        |K^-1| (2 |k_kept| |k_L| + |k_L|^2), |k_L| <= s2 sqrt(sum_L a_n^2) and |K^-1| <=
+        1 / (noise + jitter); the smallest a_n are left out while both bounds stay below
+        ``PRUNE_ERROR`` (standardised units)."""
+        d = (np.asarray(part, float) - self.x_[:, :len(part)]) / self.lengths_[:len(part)]
+        a = np.exp(-0.5 * (d * d).sum(axis=1))
+        order = np.argsort(a, kind="stable")
+        s2 = self.signal_
+        mean_err = s2 * np.cumsum(a[order] * np.abs(self.alpha_[order]).max(axis=1))
+        sq = np.cumsum(a[order] ** 2)
+        dropped, kept = s2 * np.sqrt(sq), s2 * np.sqrt(np.maximum(sq[-1] - sq, 0.0))
+        var_err = (2 * kept * dropped + dropped ** 2) / (self.noise_ + _JITTER)
+        over = np.maximum(mean_err, var_err) > PRUNE_ERROR
+        n_drop = int(np.argmax(over)) if over.any() else len(a)   # the first that is not
+        keep = np.sort(order[n_drop:])
+        return keep, a[keep]
 
     def to_dict(self) -> dict[str, Any]:
         return {"x": self.x_.tolist(), "y": self.y_.tolist(), "signal": self.signal_,

@@ -6,7 +6,7 @@ model is a mixture over how a trial ends (its mode, ``likeme.continuous.trials``
 
     P(x_f | x_i, theta) = sum_m P(m | z) N(x_f; mu_m(z), diag(v_m(z)))
 
-with P(m | z) the smoothed mode frequency (``modes``) and mu_m, v_m one Gaussian process
+with P(m | z) a softmax regression on the inputs (``logit``) and mu_m, v_m one Gaussian process
 per mode that has positions (``gp``: SE-ARD kernel plus noise, by marginal likelihood;
 both coordinates share its hyperparameters). The mode ``left_table`` has no position.
 """
@@ -18,9 +18,10 @@ from typing import Any
 
 import numpy as np
 
-from likeme.continuous.disc import disc_probability
+from likeme.continuous.disc import CUT, disc_probability
 from likeme.continuous.gp import GP, fit_gp
-from likeme.continuous.modes import ModeModel, fit_modes
+from likeme.continuous.logit import SoftmaxModes, fit_softmax
+from likeme.continuous.modes import ModeModel
 from likeme.continuous.trials import LEFT_TABLE, ActionTrials
 
 __all__ = ["ActionModel", "Prediction", "fit_action"]
@@ -28,12 +29,11 @@ __all__ = ["ActionModel", "Prediction", "fit_action"]
 
 @dataclass(frozen=True)
 class Prediction:
-    """At Q inputs: p_modes (Q, M); n_eff (Q,) trials the mode estimate rests on; mean
+    """At Q inputs: p_modes (Q, M); mean
     (Q, M, 2) [m] and var (Q, M, 2) [m^2] of the end position per mode (NaN for a mode
     without positions)."""
 
     p_modes: np.ndarray
-    n_eff: np.ndarray
     mean: np.ndarray
     var: np.ndarray
 
@@ -51,7 +51,7 @@ class ActionModel:
     high_: np.ndarray
     radius_: float
     trials_: ActionTrials
-    modes_: ModeModel
+    modes_: SoftmaxModes | ModeModel
     gps_: dict[str, GP]
 
     def inputs(self, start: np.ndarray, params: np.ndarray) -> np.ndarray:
@@ -68,23 +68,42 @@ class ActionModel:
         """The mixture at start (Q, 2) or (2,) and params (Q, P); ``modes``: the indices
         of the modes whose positions are wanted (default all; the others' stay NaN)."""
         z = self.inputs(start, params)
-        p, n = self.modes_.predict(z)
+        one = np.asarray(start).size == 2        # one start: the GPs prune (``GP.given``)
+        p = self.modes_.probs(z)
         mean = np.full((len(z), len(self.modes_.modes_), 2), np.nan)
         var = np.full_like(mean, np.nan)
         for m, mode in enumerate(self.modes_.modes_):
             if mode in self.gps_ and (modes is None or m in modes):
-                mean[:, m], var[:, m] = self.gps_[mode].predict(z)
-        return Prediction(p, n, mean, var)
+                mean[:, m], var[:, m] = self.gps_[mode].predict(z, shared=2 * one)
+        return Prediction(p, mean, var)
+
+    def n_eff(self, start: np.ndarray, params: np.ndarray) -> np.ndarray:
+        """(Q,) the trials the mode estimate rests on at start (Q, 2) or (2,) and params
+        (Q, P)."""
+        return self.modes_.effective(self.inputs(start, params))
 
     def p_near(self, pred: Prediction, goal: np.ndarray, radius: float) -> np.ndarray:
         """P(|x_f - goal| < radius) at each of the prediction's Q inputs, for goals
         broadcasting against (Q,): goal (..., Q, 2) -> (..., Q)."""
-        out = np.zeros(np.broadcast_shapes(np.shape(goal)[:-1], pred.p_modes.shape[:1]))
+        shape = np.broadcast_shapes(np.shape(goal)[:-1], pred.p_modes.shape[:1])
+        if np.size(goal) != 2:
+            out = np.zeros(shape)
+            for m, mode in enumerate(self.modes_.modes_):
+                if mode in self.gps_:
+                    out = out + pred.p_modes[:, m] * disc_probability(
+                        mean=pred.mean[:, m], var=pred.var[:, m], goal=goal, radius=radius)
+            return out
+        # one goal: only the inputs whose mean is within the radius + the disc's own cut
+        # (``disc.CUT`` sd) of it in both coordinates; the others' chance is below 1e-9
+        g, out = np.reshape(goal, 2), np.zeros(len(pred.p_modes))
         for m, mode in enumerate(self.modes_.modes_):
-            if mode in self.gps_:
-                out = out + pred.p_modes[:, m] * disc_probability(
-                    mean=pred.mean[:, m], var=pred.var[:, m], goal=goal, radius=radius)
-        return out
+            if mode not in self.gps_:
+                continue
+            near = (np.abs(pred.mean[:, m] - g) < radius + CUT * np.sqrt(pred.var[:, m])
+                    ).all(-1)
+            out[near] += pred.p_modes[near, m] * disc_probability(
+                mean=pred.mean[near, m], var=pred.var[near, m], goal=g, radius=radius)
+        return out.reshape(shape)
 
     def density(self, pred: Prediction, end: np.ndarray) -> np.ndarray:
         """p(x_f = end | inputs) [1/m^2] at the Q inputs; end (2,)."""
@@ -103,17 +122,18 @@ class ActionModel:
                 "end": [None if np.isnan(e).any() else e.tolist() for e in t.end],
                 "modes": list(t.modes), "states": list(t.states),
                 "next_states": list(t.next_states),
-                "mode_bandwidth": self.modes_.to_dict()["bandwidth"],
+                "mode_model": self.modes_.to_dict(),
                 "gps": {m: {k: g.to_dict()[k] for k in ("signal", "lengths", "noise")}
                         for m, g in self.gps_.items()}}
 
 
 def fit_action(trials: ActionTrials, *, ranges: dict[str, tuple[float, float]],
                radius: float, hyper: dict[str, dict[str, Any]] | None = None,
-               bandwidth: float | None = None) -> ActionModel:
+               mode_model: dict[str, Any] | None = None) -> ActionModel:
     """Fit the mode model and one GP per mode with positions; ``hyper`` (mode ->
-    signal, lengths, noise) and ``bandwidth`` given: rebuild without fitting (a loaded
-    model file)."""
+    signal, lengths, noise) and ``mode_model`` (``{"kind": "softmax", "l2": ...}``, or a
+    version-1 file's ``{"kind": "kernel", "bandwidth": ...}``) given: rebuild without
+    choosing them (a loaded model file)."""
     names = tuple(ranges)
     low = np.array([ranges[p][0] for p in names], dtype=float)
     high = np.array([ranges[p][1] for p in names], dtype=float)
@@ -122,8 +142,14 @@ def fit_action(trials: ActionTrials, *, ranges: dict[str, tuple[float, float]],
     z = shell.inputs(trials.start, trials.params)
     modes = tuple(dict.fromkeys(trials.modes))
     labels = np.array([modes.index(m) for m in trials.modes], dtype=int)
-    mode_model = (fit_modes(x=z, modes=modes, labels=labels) if bandwidth is None and
-                  hyper is None else ModeModel(modes, z, labels, bandwidth or float("inf")))
+    chosen: SoftmaxModes | ModeModel
+    if mode_model is None:
+        chosen = fit_softmax(x=z, modes=modes, labels=labels)
+    elif mode_model["kind"] == "kernel":
+        bw = mode_model["bandwidth"]
+        chosen = ModeModel(modes, z, labels, float("inf") if bw is None else float(bw))
+    else:
+        chosen = SoftmaxModes.build(x=z, modes=modes, labels=labels, l2=mode_model["l2"])
     gps = {}
     seen = np.isfinite(trials.end).all(axis=1)
     # a mode too rare to tell its own spread borrows that of all the action's outcomes
@@ -140,4 +166,4 @@ def fit_action(trials: ActionTrials, *, ranges: dict[str, tuple[float, float]],
                                  lengths=np.asarray(h["lengths"], float), noise=h["noise"],
                                  scale=scale)
     return ActionModel(trials.kind, trials.action, names, low, high, float(radius), trials,
-                       mode_model, gps)
+                       chosen, gps)

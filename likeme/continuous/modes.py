@@ -1,4 +1,6 @@
-"""P(mode | start, params): how a trial ended, as a smoothed frequency of the robot's own.
+"""P(mode | start, params) as a smoothed frequency: the mode model of version-1 model files.
+
+Model files of version 2 use ``likeme.continuous.logit``; this estimator reads version 1.
 
 A trial's *mode* is how it ended (completed, or the robot's reason it did not: dropped,
 unstable ..., or the object left the table; ``likeme.continuous.trials``). With M modes
@@ -53,6 +55,14 @@ class ModeModel:
         d2 *= -0.5 / self.bandwidth_ ** 2
         return np.exp(d2, out=d2)
 
+    def probs(self, z: np.ndarray) -> np.ndarray:
+        """(Q, M) mode probabilities at z (Q, D)."""
+        return self.predict(z)[0]
+
+    def effective(self, z: np.ndarray) -> np.ndarray:
+        """(Q,) effective trial counts at z (Q, D)."""
+        return self.predict(z)[1]
+
     def predict(self, z: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """(Q, M) mode probabilities and (Q,) effective trial counts at z (Q, D)."""
         onehot = np.eye(len(self.modes_))[self.labels_]
@@ -66,7 +76,7 @@ class ModeModel:
         return p, n
 
     def to_dict(self) -> dict[str, Any]:
-        return {"modes": list(self.modes_), "bandwidth": (self.bandwidth_ if
+        return {"kind": "kernel", "bandwidth": (self.bandwidth_ if
                 np.isfinite(self.bandwidth_) else None)}
 
 

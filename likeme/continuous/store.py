@@ -4,13 +4,16 @@ The model lives inside an ordinary model file (``likeme learn``'s ``"format":
 "likeme-model"``, whose count model every command reads as before) under the key
 ``"continuous"``:
 
-    {"format": "likeme-continuous", "version": 1, "spec": {... the domain file ...},
+    {"format": "likeme-continuous", "version": 2, "spec": {... the domain file ...},
      "actions": [{"kind", "action", "start", "params", "end", "modes", "states",
-                  "next_states", "mode_bandwidth", "gps": {mode: {signal, lengths, noise}}}]}
+                  "next_states", "mode_model": {"kind": "softmax", "l2": 1.0},
+                  "gps": {mode: {signal, lengths, noise}}}]}
 
 that is the training data and the fitted hyperparameters, never a pickle. Loading checks
 every value (positions, parameters inside their ranges, modes, hyperparameters) and
-rebuilds the GPs without refitting.
+rebuilds the GPs and the mode model without choosing their hyperparameters again.
+Version 1 (``"mode_bandwidth"``: the kernel-smoothed mode frequency,
+``likeme.continuous.modes``, in place of ``"mode_model"``) still loads, as it was learned.
 """
 
 from __future__ import annotations
@@ -38,10 +41,12 @@ from likeme.spec import DomainSpec
 from likeme.spec.params import check_params
 
 __all__ = ["ContinuousModel", "learn_continuous", "load_continuous", "save_model", "FORMAT",
-           "VERSION", "KEY"]
+           "VERSION", "VERSIONS", "KEY"]
 
 FORMAT = "likeme-continuous"
-VERSION = 1
+VERSION = 2
+#: The versions this likeme reads.
+VERSIONS = (1, 2)
 #: The key of the continuous model inside a model file.
 KEY = "continuous"
 
@@ -106,23 +111,24 @@ def from_dict(raw: Any, *, where: str) -> ContinuousModel:
     """Validate and rebuild; errors name ``where`` and the bad entry."""
     if not isinstance(raw, dict) or raw.get("format") != FORMAT:
         raise ModelFileError(f"{where}: not a continuous model (no \"format\": \"{FORMAT}\")")
-    if raw.get("version") != VERSION:
-        raise ModelFileError(f"{where}: unsupported version {raw.get('version')!r}; this "
-                             f"likeme reads version {VERSION}")
+    version = raw.get("version")
+    if version not in VERSIONS or isinstance(version, bool):
+        raise ModelFileError(f"{where}: unsupported version {version!r}; this likeme reads "
+                             f"versions {', '.join(map(str, VERSIONS))}")
     spec = DomainSpec.from_dict(raw.get("spec"), where=f"{where}.spec")
     entries = raw.get("actions")
     if not isinstance(entries, list):
         raise ModelFileError(f"{where}.actions: must be a list")
     models = {}
     for i, e in enumerate(entries):
-        m = _entry(e, spec, f"{where}.actions[{i}]")
+        m = _entry(e, spec, f"{where}.actions[{i}]", int(version))
         models[(m.kind, m.action)] = m
     return ContinuousModel(spec, models)
 
 
-def _entry(e: Any, spec: DomainSpec, where: str) -> ActionModel:
+def _entry(e: Any, spec: DomainSpec, where: str, version: int) -> ActionModel:
     keys = ("kind", "action", "start", "params", "end", "modes", "states", "next_states",
-            "mode_bandwidth", "gps")
+            "mode_bandwidth" if version == 1 else "mode_model", "gps")
     if not isinstance(e, dict) or any(k not in e for k in keys):
         raise ModelFileError(f"{where}: needs the keys {', '.join(keys)}")
     kind, action = e["kind"], e["action"]
@@ -149,12 +155,26 @@ def _entry(e: Any, spec: DomainSpec, where: str) -> ActionModel:
                           np.array(end), modes, tuple(map(str, e["states"])),
                           tuple(map(str, e["next_states"])), tuple(range(n)))
     hyper = _hyper(e["gps"], modes, 2 + len(ranges), where)
-    bw = e["mode_bandwidth"]
-    if bw is not None and (not isinstance(bw, int | float) or not bw > 0):
-        raise ModelFileError(f"{where}.mode_bandwidth: must be a positive number or null, "
-                             f"got {bw!r}")
     return fit_action(trials, ranges=ranges, radius=spec.geometry.radius, hyper=hyper,
-                      bandwidth=float("inf") if bw is None else float(bw))
+                      mode_model=_mode_model(e, version, where))
+
+
+def _mode_model(e: dict[str, Any], version: int, where: str) -> dict[str, Any]:
+    if version == 1:
+        bw = e["mode_bandwidth"]
+        if bw is not None and not _pos(bw):
+            raise ModelFileError(f"{where}.mode_bandwidth: must be a positive number or "
+                                 f"null, got {bw!r}")
+        return {"kind": "kernel", "bandwidth": bw}
+    raw = e["mode_model"]
+    ok = isinstance(raw, dict) and (
+        (raw.get("kind") == "softmax" and _pos(raw.get("l2")))
+        or (raw.get("kind") == "kernel" and (raw.get("bandwidth") is None
+                                             or _pos(raw.get("bandwidth")))))
+    if not ok:
+        raise ModelFileError(f"{where}.mode_model: must be {{\"kind\": \"softmax\", "
+                             f"\"l2\": a positive number}}, got {json.dumps(raw)[:60]}")
+    return dict(raw)
 
 
 def _hyper(raw: Any, modes: tuple[str, ...], dim: int, where: str) -> dict[str, Any]:
