@@ -8,7 +8,7 @@ import argparse
 import json
 from typing import TYPE_CHECKING, Any
 
-from likeme.commands import belief
+from likeme.commands import belief, imitate_place
 from likeme.commands.costflags import add_cost_arguments, costs_from_args
 from likeme.commands.robot_options import add_robot_options, robot_factory
 from likeme.core.decisions.act_or_ask import PERCEPTION_UNCERTAIN, REASONS
@@ -54,6 +54,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--json", action="store_true", help="print the episode as JSON")
     add_cost_arguments(parser)
     add_robot_options(parser)
+    imitate_place.add_arguments(parser)   # a continuous model: the goal is a place
 
 
 def story(ep: Episode) -> list[str]:
@@ -127,6 +128,8 @@ def run(args: argparse.Namespace) -> int:
     from likeme.loops.imitate import imitate, watch_recording
     from likeme.robot import check_model_domain
 
+    if (place := imitate_place.model_of(args)) is not None:
+        return imitate_place.run(args, place)
     prior, confidence = belief.check(args)
     factory = robot_factory(args)
     spec = factory.spec()
