@@ -146,11 +146,13 @@ def _explore(args: argparse.Namespace) -> Any:
         for flag in ("decision", "batch", "belief", "objective", "teacher"):
             if getattr(args, flag) is not None:
                 raise DataError(f"--{flag} needs --budget (directed exploration)")
-        return explore(robot_factory(args), log=args.log, kinds=args.kinds, states=args.states,
-                       actions=args.actions, trials=10 if args.trials is None else args.trials,
-                       seed=args.seed, workers=args.workers, executor=args.executor,
-                       address=args.address, progress=not args.quiet,
-                       distractors=args.distractors, appearance=args.appearance)
+        from likeme.commands import explore_params   # ranged actions: with positions
+        return explore_params.uniform(args, lambda actions: explore(
+            robot_factory(args), log=args.log, kinds=args.kinds, states=args.states,
+            actions=actions, trials=10 if args.trials is None else args.trials,
+            seed=args.seed, workers=args.workers, executor=args.executor,
+            address=args.address, progress=not args.quiet,
+            distractors=args.distractors, appearance=args.appearance))
     if args.distractors or args.appearance:
         raise DataError("--distractors and --appearance are for uniform exploration "
                         "(--trials), not yet for --budget")

@@ -92,19 +92,22 @@ def run_param_trial(robot: Any, spec: TrialSpec, *, seed: int, params: dict[str,
 
 
 def explore_continuous(robot: Any, *, log: str | Path, trials: int, seed: int = 0,
-                       kinds: Sequence[str] | None = None) -> ContinuousRun:
+                       kinds: Sequence[str] | None = None,
+                       states: Sequence[str] | None = None,
+                       actions: Sequence[str] | None = None) -> ContinuousRun:
     """``trials`` trials of every (kind, start state, parameterised action) of
-    ``robot.domain`` on ``robot`` (a ParameterisedRobot), appended to ``log``."""
+    ``robot.domain`` on ``robot`` (a ParameterisedRobot), appended to ``log``;
+    ``states``, ``actions``: only these start states and parameterised actions."""
     spec = robot.domain
     dom = spec.domain
-    actions = parameterised(spec)
+    todo = {a: s for a, s in parameterised(spec).items() if actions is None or a in actions}
     with LogWriter(log, header=log_header(spec, seed=seed)) as writer:
         check_header(writer.path, writer.contents.header, spec, seed)
         done = {trial_key(r) for r in writer.contents.records}
         ran = 0
         for kind in kinds or dom.kinds:
-            for state in dom.start_states:
-                for action, a in actions.items():
+            for state in states or dom.start_states:
+                for action, a in todo.items():
                     cell = trial_seed(seed, PARAMS_TAG, kind, state, action)
                     for t in range(trials):
                         ts = TrialSpec(kind, state, action, t)
