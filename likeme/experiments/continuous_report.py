@@ -4,6 +4,7 @@ Explores the robot with positions and parameters (a learning curve: the same res
 log grown through ``sizes`` trials per cell, the continuous model learned at each), the
 discrete actions too (for the region model), runs N demonstrations per (kind, motion)
 (``likeme.experiments.continuous``) and writes ``continuous.json``, ``continuous.md``
+``continuous.html`` (the report's section, ``likeme.experiments.continuous_html``)
 and two figures: the reliability diagram of the predicted success and the learning curve.
 """
 
@@ -24,7 +25,7 @@ from likeme.core import learn
 from likeme.experiments.continuous import Trial, run_demos
 from likeme.loops.param_trials import explore_continuous
 
-__all__ = ["reproduce_continuous", "summarise", "BINS"]
+__all__ = ["reproduce_continuous", "summarise", "page", "BINS"]
 
 #: Bins of the reliability diagram over predicted success [count].
 BINS = 10
@@ -116,7 +117,15 @@ def reproduce_continuous(*, out: str | Path, robot: Any, demos: int, trials: int
     write_atomic(out / "continuous.json", json.dumps(summary, indent=1) + "\n")
     write_atomic(out / "continuous.md", markdown(summary))
     _figures(summary, out)
+    write_atomic(out / "continuous.html", page(summary))
     return summary
+
+
+def page(s: dict[str, Any]) -> str:
+    """``continuous.html``: the report's section as a page of its own."""
+    from likeme.experiments.continuous_html import continuous_html
+    return ("<!doctype html><meta charset=utf-8><title>likeme: put it where I put it"
+            f"</title>\n{continuous_html(s)}\n")
 
 
 def _learned(log: Path, spec: Any) -> ContinuousModel:

@@ -29,6 +29,7 @@ from likeme.experiments.figures import fig5, fig6
 from likeme.experiments.provenance import ran_on
 from likeme.experiments.report import write_report
 from likeme.experiments.table1 import exploration_trials, predicted_table, write_table1
+from likeme.experiments.continuous_html import section_if_ran
 from likeme.experiments.tidy_report import TidySummary, tidy_experiment, tidy_html, write_tidy
 from likeme.loops.explore import (
     Executor,
@@ -189,6 +190,8 @@ def reproduce(*, out: str | Path, model: Model | str | Path | None = None,
             files["fewer-trials"], files["fewer-trials.md"], section = fewer_trials_study(
                 out, bank.records, model.domain, seeds=study_seeds, tau=tau)
             extra.append(section)
+    if (placed := section_if_ran(out)) is not None:   # reproduce --continuous ran here
+        extra.append(placed)
     notes: list[str] = []
     per_kind: dict[str, int] | None = None
     if explored is not None:
