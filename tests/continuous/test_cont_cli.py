@@ -84,3 +84,4 @@ def test_reproduce_continuous_writes_its_report(tmp_path: Path, capsys) -> None:
     assert {r["method"] for r in s["rows"]} == {"continuous", "region", "copy"}
     assert (out / "continuous_reliability.png").stat().st_size > 0
     assert "| pear | place | continuous |" in (out / "continuous.md").read_text()
+    assert "<h2>Put it where I put it</h2>" in (out / "continuous.html").read_text()
