@@ -8,6 +8,7 @@ import sys
 from pathlib import Path
 
 from likeme.base.errors import DataError, FrameError
+from likeme.commands import watch_place
 from likeme.commands.robot_options import add_domain_option, domain_spec
 from likeme.perception import Background, load_recording, overlay
 from likeme.perception.appearance import read_appearance
@@ -36,6 +37,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
                         help="write DIR/strip.png (a few overlay frames under what was read: "
                              "hand, objects, states, motion) and DIR/NNNNNN.overlay.png")
     add_domain_option(parser, default="the paper's")
+    watch_place.add_arguments(parser)   # --model: the goal of each move as a place
 
 
 def run(args: argparse.Namespace) -> int:
@@ -50,6 +52,7 @@ def run(args: argparse.Namespace) -> int:
     scene = watch_scene(rec, appearance=looks, background=bg, lift_threshold=args.lift,
                         domain=domain_spec(args))
     result = scene.watch
+    places = watch_place.goals(args, scene)
     for index, reason in result.skipped:
         print(f"likeme watch: warning: frame {rec.name(index)} skipped: {reason}",
               file=sys.stderr)
@@ -59,6 +62,9 @@ def run(args: argparse.Namespace) -> int:
         _write_overlays(Path(args.overlay), rec, bg, result, domain_spec(args))
     if args.json:
         out = scene.to_scene()
+        for obj in out["objects"]:
+            if obj["name"] in places:
+                obj["goal"] = places[obj["name"]]
         if args.track:
             for obj, o in zip(out["objects"], result.objects, strict=True):
                 obj["track"] = [[i, None if c is None else list(c)] for i, c in o.track]
@@ -70,6 +76,8 @@ def run(args: argparse.Namespace) -> int:
         assert m.moved_at is not None   # a move has the frame it began (SceneWatch.moves)
         print(f"  move {n} (from frame {rec.name(m.moved_at)}): {m.name} "
               f"{_kind(m)} {m.track.initial} -> {m.end} ({m.motion})")
+        if m.name in places:
+            print(watch_place.line(m.name, places[m.name]))
     for s, o in zip(scene.objects, result.objects, strict=True):
         hidden = ("" if o.seen_at_end else "  (not seen at the end)") + \
             (f"  confidence {o.confidence:.2f}"

@@ -80,3 +80,22 @@ def test_imitate_scripts_a_point_and_tells_the_story(capsys, model_file) -> None
                         "--to=0.1,-0.2", "--tolerance", "7", "--robot", ROBOT,
                         "--domain", DOMAIN)
     assert code == 2 and "--tolerance '7'" in err
+
+
+def test_watch_gives_the_goal_point_of_each_move(tmp_path, capsys, model_file, spec) -> None:
+    robot = ScriptedRobot(domain=spec)
+    start_scene(robot, "lemon", "right", seed=6)
+    background = robot.observe_background()
+    frames = robot.demonstrate_at(OBJECT, motion=spec.motion(lifted=True), point=(-0.1, 0.25))
+    folder = save_recording(tmp_path / "rec", robot.camera, background, frames)
+    code, out, err = _run(capsys, "watch", str(folder), "--domain", DOMAIN, "--model",
+                          str(model_file), "--kind", "lemon", "--json")
+    assert code == 0, err
+    moved = [o for o in json.loads(out)["objects"] if "goal" in o]
+    assert len(moved) == 1
+    assert np.hypot(*(np.array(moved[0]["goal"]["aim"]) - (-0.1, 0.25))) < 0.02
+    code, out, err = _run(capsys, "watch", str(folder), "--domain", DOMAIN, "--model",
+                          str(model_file), "--kind", "lemon")
+    assert code == 0 and "goal of o" in out and "within 3 cm of" in out
+    code, _, err = _run(capsys, "watch", str(folder), "--domain", DOMAIN, "--kind", "lemon")
+    assert code == 2 and "give --model" in err
