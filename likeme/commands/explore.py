@@ -146,7 +146,7 @@ def _explore(args: argparse.Namespace) -> Any:
         for flag in ("decision", "batch", "belief", "objective", "teacher"):
             if getattr(args, flag) is not None:
                 raise DataError(f"--{flag} needs --budget (directed exploration)")
-        from likeme.commands import explore_params   # ranged actions: with positions
+        from likeme.commands import explore_params  # ranged actions: with positions
         return explore_params.uniform(args, lambda actions: explore(
             robot_factory(args), log=args.log, kinds=args.kinds, states=args.states,
             actions=actions, trials=10 if args.trials is None else args.trials,

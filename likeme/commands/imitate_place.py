@@ -61,8 +61,7 @@ def run(args: argparse.Namespace, model: Any) -> int:
     from likeme.commands.infer_place import _tolerance, is_position, parse_position
     from likeme.commands.robot_options import robot_factory
     from likeme.core import check_tau
-    from likeme.loops.imitate_place import imitate_place, seen_at, seen_recording, \
-        seen_scripted
+    from likeme.loops.imitate_place import imitate_place, seen_at, seen_recording, seen_scripted
     from likeme.robot import check_model_domain
 
     robot = robot_factory(args)()

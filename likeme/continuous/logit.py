@@ -74,9 +74,9 @@ def _hessian(x: np.ndarray, p: np.ndarray, pen: np.ndarray) -> np.ndarray:
             w = p[:, a] * ((a == b) - p[:, b])
             h[a, :, b, :] = (x * w[:, None]).T @ x
             h[b, :, a, :] = h[a, :, b, :].T
-    h = h.reshape(m * f, m * f)
-    h[np.diag_indices_from(h)] += pen
-    return h
+    flat = h.reshape(m * f, m * f)
+    flat[np.diag_indices_from(flat)] += pen
+    return flat
 
 
 def _newton(x: np.ndarray, y: np.ndarray, l2: float) -> np.ndarray:

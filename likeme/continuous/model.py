@@ -95,15 +95,15 @@ class ActionModel:
             return out
         # one goal: only the inputs whose mean is within the radius + the disc's own cut
         # (``disc.CUT`` sd) of it in both coordinates; the others' chance is below 1e-9
-        g, out = np.reshape(goal, 2), np.zeros(len(pred.p_modes))
+        g, hits = np.reshape(goal, 2), np.zeros(len(pred.p_modes))
         for m, mode in enumerate(self.modes_.modes_):
             if mode not in self.gps_:
                 continue
             near = (np.abs(pred.mean[:, m] - g) < radius + CUT * np.sqrt(pred.var[:, m])
                     ).all(-1)
-            out[near] += pred.p_modes[near, m] * disc_probability(
+            hits[near] += pred.p_modes[near, m] * disc_probability(
                 mean=pred.mean[near, m], var=pred.var[near, m], goal=g, radius=radius)
-        return out.reshape(shape)
+        return hits.reshape(shape)
 
     def density(self, pred: Prediction, end: np.ndarray) -> np.ndarray:
         """p(x_f = end | inputs) [1/m^2] at the Q inputs; end (2,)."""

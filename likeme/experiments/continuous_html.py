@@ -63,7 +63,16 @@ def continuous_html(s: dict[str, Any]) -> str:
         "<table><tr><th>kind</th><th>motion</th><th>predicted</th><th>executed</th>"
         f"<th>s.e.</th><th>within 2 s.e.</th></tr>{cells}</table><p>Within two standard "
         f"errors in {within} of {len(s['cells'])} cells; expected calibration error "
-        f"{s['ece']:.4f} ({len(s['bins'])} bins).</p>{learning}")
+        f"{s['ece']:.4f} ({len(s['bins'])} bins){_floor(s)}.</p>{learning}")
+
+
+def _floor(s: dict[str, Any]) -> str:
+    f = s.get("ece_floor")
+    if not f:
+        return ""
+    return (f"; a perfectly calibrated predictor making these predictions has ECE "
+            f"{f['mean']:.4f} on average (95 %: {f['upper']:.4f}), and one at least "
+            f"{s['ece']:.4f} in a share {f['p_value']:.3f} of draws")
 
 
 def section_if_ran(out: str | Path) -> str | None:

@@ -22,6 +22,7 @@ from likeme.base.errors import DataError
 from likeme.base.files import make_folder, write_atomic
 from likeme.continuous import GOAL_TOLERANCE, ContinuousModel, learn_continuous, parameterised
 from likeme.core import learn
+from likeme.experiments.calibration_noise import noise_floor
 from likeme.experiments.continuous import Trial, run_demos
 from likeme.loops.param_trials import explore_continuous
 
@@ -37,7 +38,10 @@ def _cm(x: Sequence[float], q: float) -> float:
 
 def summarise(trials: list[Trial], *, tolerance: float) -> dict[str, Any]:
     """Per (kind, motion, method) error and success; per (kind, motion) the continuous
-    model's predicted vs executed success; the reliability bins and ECE."""
+    model's predicted vs executed success; the reliability bins, the ECE and its noise
+    floor (``likeme.experiments.calibration_noise``: the ECE of a perfectly calibrated
+    predictor making these predictions); every demonstration's (kind, motion, predicted
+    success, error [m])."""
     rows, cells = [], []
     keys = list(dict.fromkeys((t.kind, t.motion) for t in trials))
     for kind, motion in keys:
@@ -65,7 +69,12 @@ def summarise(trials: list[Trial], *, tolerance: float) -> dict[str, Any]:
             for b in range(BINS)]
     ece = sum(int((index == b).sum()) * abs(hit[index == b].mean() - p[index == b].mean())
               for b in range(BINS) if (index == b).any()) / len(p)
-    return {"rows": rows, "cells": cells, "bins": bins, "ece": round(float(ece), 4)}
+    floor = noise_floor(p, np.ones(len(p), dtype=int), measured=float(ece))
+    return {"rows": rows, "cells": cells, "bins": bins, "ece": round(float(ece), 4),
+            "ece_floor": {"mean": round(floor.mean, 4), "upper": round(floor.upper, 4),
+                          "p_value": floor.p_value},
+            "predictions": [[t.kind, t.motion, round(t.predicted["continuous"], 6),
+                             round(t.error["continuous"], 6)] for t in trials]}
 
 
 def _beats(rows: list[dict[str, Any]]) -> dict[str, bool]:
@@ -151,7 +160,10 @@ def markdown(s: dict[str, Any]) -> str:
     for c in s["cells"]:
         lines.append(f"| {c['kind']} | {c['motion']} | {c['predicted']:.3f} | "
                      f"{c['executed']:.3f} | {c['se']:.3f} | {c['within_2se']} |")
-    lines += ["", f"ECE of the predicted success: {s['ece']:.4f}", ""]
+    f = s["ece_floor"]
+    lines += ["", f"ECE of the predicted success: {s['ece']:.4f} (a perfectly calibrated "
+              f"predictor's, these predictions drawn 2000 times: mean {f['mean']:.4f}, 95 % "
+              f"{f['upper']:.4f}; share at least as large {f['p_value']:.3f})", ""]
     if s["learning_curve"]:
         lines += ["| exploration trials per cell | median error [cm] |", "|---:|---:|"]
         lines += [f"| {c['trials']} | {c['median_cm']:.2f} |" for c in s["learning_curve"]]

@@ -22,6 +22,7 @@ from likeme.experiments.calibration import (
     threshold_sweep,
 )
 from likeme.experiments.calibration_noise import noise_floor
+from likeme.experiments.continuous_html import section_if_ran
 from likeme.experiments.executed import ExecutedTable, executed_table
 from likeme.experiments.exploration import exploration_study
 from likeme.experiments.fewer_trials import fewer_trials_study
@@ -29,7 +30,6 @@ from likeme.experiments.figures import fig5, fig6
 from likeme.experiments.provenance import ran_on
 from likeme.experiments.report import write_report
 from likeme.experiments.table1 import exploration_trials, predicted_table, write_table1
-from likeme.experiments.continuous_html import section_if_ran
 from likeme.experiments.tidy_report import TidySummary, tidy_experiment, tidy_html, write_tidy
 from likeme.loops.explore import (
     Executor,

@@ -39,8 +39,8 @@ def _run(capsys, *argv: str) -> tuple[int, str, str]:
 
 def test_the_robot_puts_it_where_the_human_put_it(small_model, spec) -> None:
     robot = ScriptedRobot(domain=spec)
-    seen = seen_at(robot, kind="lemon", initial="left", motion=spec.motion(lifted=True), point=(0.12, -0.25),
-                   seed=4)
+    seen = seen_at(robot, kind="lemon", initial="left", motion=spec.motion(lifted=True),
+                   point=(0.12, -0.25), seed=4)
     assert np.hypot(*(np.array(seen.end) - (0.12, -0.25))) < 0.02      # the camera's view
     ep = imitate_place(small_model, robot, kind="lemon", seen=seen, robot_from="right",
                        seed=5)

@@ -27,6 +27,11 @@ def test_the_section_shows_the_tables_and_figures() -> None:
     assert f"{s['ece']:.4f}" in page and "1 of 1 (kind, motion) cells" in page
     assert page.count("<tr>") == 1 + 3 + 1 + 1 + 1 + 1     # headers and rows of 3 tables
     assert "1.75</td>" in page          # the continuous model's median error [cm]
+    f = s["ece_floor"]
+    assert 0 < f["mean"] < f["upper"] and 0 <= f["p_value"] <= 1
+    assert ("perfectly calibrated predictor making these predictions has ECE "
+            f"{f['mean']:.4f}") in page
+    assert len(s["predictions"]) == 4
 
 
 def test_the_section_appears_only_where_the_experiment_ran(tmp_path) -> None:
