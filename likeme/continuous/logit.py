@@ -16,9 +16,10 @@ maximise sum_n log P(m_n | z_n) - l2 / 2 * |W without the intercepts|^2 (- ``RID
 Newton's method to ``TOL`` (exact and deterministic). ``l2`` is the one of ``L2S`` with the
 highest held-out log likelihood over ``FOLDS`` folds of the training trials (trial n in
 fold n mod FOLDS; ties: the larger, smoother l2). The effective number of trials the
-estimate rests on at z, for the act-or-ask rule and the success interval, is the delta
-method's: the Beta count whose variance equals the Laplace posterior variance of the least
-certain mode's probability, at most N.
+estimate rests on at z, for the act-or-ask rule and the success interval, is the inverse
+of z's leverage in the linear design of the trials, 1 / ([1, s]' (X'X)^-1 [1, s]) =
+N / (1 + d^2) with d the Mahalanobis distance of z from the trials' inputs (a linear fit's
+variance at z is sigma^2 / n_eff): N at their centre, falling outside where they were.
 """
 
 from __future__ import annotations
@@ -79,11 +80,13 @@ def _hessian(x: np.ndarray, p: np.ndarray, pen: np.ndarray) -> np.ndarray:
     return flat
 
 
-def _newton(x: np.ndarray, y: np.ndarray, l2: float) -> np.ndarray:
-    """(M, F) the penalised maximum-likelihood weights; y (N, M) one-hot."""
+def _newton(x: np.ndarray, y: np.ndarray, l2: float,
+            start: np.ndarray | None = None) -> np.ndarray:
+    """(M, F) the penalised maximum-likelihood weights; y (N, M) one-hot; ``start``: the
+    weights to start from (default 0; the problem is convex, so only the steps differ)."""
     m, f = y.shape[1], x.shape[1]
     pen = _penalty(m, f, l2)
-    w = np.zeros(m * f)
+    w = np.zeros(m * f) if start is None else start.ravel().copy()
 
     def loss(v: np.ndarray) -> float:
         a = x @ v.reshape(m, f).T
@@ -111,8 +114,8 @@ def _newton(x: np.ndarray, y: np.ndarray, l2: float) -> np.ndarray:
 @dataclass(frozen=True)
 class SoftmaxModes:
     """modes_: names (M,); x_ (N, D) scaled inputs; labels_ (N,) mode indices; l2_ the
-    penalty; centre_, spread_ (D,) the standardisation; weights_ (M, F); cov_ (M F, M F)
-    the Laplace posterior covariance of the weights."""
+    penalty; centre_, spread_ (D,) the standardisation; weights_ (M, F); design_
+    (1 + D, 1 + D) the inverse of the linear design matrix X'X (the effective counts)."""
 
     modes_: tuple[str, ...]
     x_: np.ndarray
@@ -121,7 +124,7 @@ class SoftmaxModes:
     centre_: np.ndarray
     spread_: np.ndarray
     weights_: np.ndarray
-    cov_: np.ndarray
+    design_: np.ndarray
 
     @classmethod
     def build(cls, *, x: np.ndarray, modes: tuple[str, ...], labels: np.ndarray,
@@ -132,13 +135,12 @@ class SoftmaxModes:
         centre, spread = x.mean(axis=0), x.std(axis=0)
         spread = np.where(spread > 0, spread, 1.0)
         f = features((x - centre) / spread)
-        if len(modes) < 2:
-            w, cov = np.zeros((len(modes), f.shape[1])), np.zeros((0, 0))
-        else:
-            w = _newton(f, np.eye(len(modes))[labels], l2)
-            p = _softmax(f @ w.T)
-            cov = np.linalg.inv(_hessian(f, p, _penalty(len(modes), f.shape[1], l2)))
-        return cls(modes, x, labels, float(l2), centre, spread, w, cov)
+        w = (np.zeros((len(modes), f.shape[1])) if len(modes) < 2 else
+             _newton(f, np.eye(len(modes))[labels], l2))
+        lin = f[:, :1 + x.shape[1]]
+        gram = lin.T @ lin
+        gram[np.diag_indices_from(gram)] += RIDGE        # a constant input: still finite
+        return cls(modes, x, labels, float(l2), centre, spread, w, np.linalg.inv(gram))
 
     def probs(self, z: np.ndarray) -> np.ndarray:
         """(Q, M) mode probabilities at scaled inputs z (Q, D)."""
@@ -148,41 +150,37 @@ class SoftmaxModes:
         return _softmax(features((z - self.centre_) / self.spread_) @ self.weights_.T)
 
     def effective(self, z: np.ndarray) -> np.ndarray:
-        """(Q,) effective trial counts at z (Q, D): min over the modes of p (1 - p) /
-        var(p), var by the delta method on the weights' Laplace covariance; at most N."""
-        z = np.asarray(z, dtype=float)
-        n_all = float(len(self.x_))
-        if len(self.modes_) < 2:
-            return np.full(len(z), n_all)
-        f = features((z - self.centre_) / self.spread_)
-        p = _softmax(f @ self.weights_.T)
-        m, nf = self.weights_.shape
-        # var(p_a) = sum_bc J_ab J_ac f' C_bc f with J_ab = p_a (d_ab - p_b)
-        c = self.cov_.reshape(m, nf, m, nf).transpose(1, 0, 2, 3).reshape(nf, -1)
-        quad = ((f @ c).reshape(len(z), m, m, nf) * f[:, None, None, :]).sum(-1)
-        jac = p[:, :, None] * (np.eye(m)[None] - p[:, None, :])             # (Q, M, M)
-        var = np.einsum("qab,qbc,qac->qa", jac, quad, jac)
-        binom = p * (1 - p)
-        n = np.where(var > 0, binom / np.maximum(var, 1e-300), n_all)
-        n = np.where(binom > 1e-12, n, n_all).min(axis=1)
-        return np.minimum(n, n_all)
+        """(Q,) effective trial counts at z (Q, D): 1 / leverage, at most N."""
+        s = (np.asarray(z, dtype=float) - self.centre_) / self.spread_
+        lin = np.hstack([np.ones((len(s), 1)), s])
+        leverage = ((lin @ self.design_) * lin).sum(axis=1)
+        return np.minimum(1.0 / np.maximum(leverage, 1e-300), float(len(self.x_)))
 
     def to_dict(self) -> dict[str, Any]:
         return {"kind": "softmax", "l2": self.l2_}
 
 
-def _held_out(x: np.ndarray, modes: tuple[str, ...], labels: np.ndarray, l2: float) -> float:
+def _held_out(x: np.ndarray, modes: tuple[str, ...], labels: np.ndarray) -> list[float]:
+    """The held-out log likelihood of each of ``L2S``: per fold, standardised by its
+    training trials, the penalties from the largest down, each fit starting from the
+    last one's weights."""
     fold = np.arange(len(x)) % FOLDS
-    total = 0.0
+    total = np.zeros(len(L2S))
+    onehot = np.eye(len(modes))[labels]
     for k in range(FOLDS):
         test, train = fold == k, fold != k
         if not test.any() or len(set(labels[train])) < 2:
             continue
-        fit = SoftmaxModes.build(x=x[train], modes=modes, labels=labels[train], l2=l2)
-        p = fit.probs(x[test])
-        total += float(np.log(np.maximum(p[np.arange(test.sum()), labels[test]],
-                                         _FLOOR)).sum())
-    return total
+        centre, spread = x[train].mean(axis=0), x[train].std(axis=0)
+        spread = np.where(spread > 0, spread, 1.0)
+        f_train = features((x[train] - centre) / spread)
+        f_test = features((x[test] - centre) / spread)
+        w = None
+        for i in reversed(range(len(L2S))):
+            w = _newton(f_train, onehot[train], L2S[i], start=w)
+            p = _softmax(f_test @ w.T)[np.arange(test.sum()), labels[test]]
+            total[i] += float(np.log(np.maximum(p, _FLOOR)).sum())
+    return total.tolist()
 
 
 def fit_softmax(*, x: np.ndarray, modes: tuple[str, ...], labels: np.ndarray
@@ -193,6 +191,6 @@ def fit_softmax(*, x: np.ndarray, modes: tuple[str, ...], labels: np.ndarray
     labels = np.asarray(labels, dtype=int)
     if len(modes) < 2:
         return SoftmaxModes.build(x=x, modes=modes, labels=labels, l2=L2S[-1])
-    scores = [_held_out(x, modes, labels, l2) for l2 in L2S]
+    scores = _held_out(x, modes, labels)
     best = max(range(len(L2S)), key=lambda i: (scores[i], i))
     return SoftmaxModes.build(x=x, modes=modes, labels=labels, l2=L2S[best])
