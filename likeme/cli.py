@@ -4,13 +4,22 @@ Each command module offers ``HELP`` (one line), ``add_arguments(parser)`` and
 ``run(args) -> int``. Errors that likeme raises on purpose (LikemeError), bad arguments
 and every OS error (permission denied, a folder where a file should be, a symlink loop,
 a full disk, a read-only folder, ...) become one line on stderr naming the path and the
-cause, and exit status 2, never a traceback; Ctrl-C is exit status 130.
+cause, and exit status 2, never a traceback; Ctrl-C is exit status 130. A command that resumes
+also offers ``resume_hint(args) -> str`` (what the interrupted run kept), printed with the
+same "run the same command again to resume" line for every such command.
+
+Run as the program (``main()`` without ``argv``), a process that loaded Ray ends with
+``os._exit`` once its exit handlers ran and its output is flushed: Ray's native threads
+can outlive ``ray.shutdown`` and crash the interpreter's teardown (a SIGSEGV in Ray's
+metrics timer after Ctrl-C), which would turn exit status 130 into -11.
 """
 
 from __future__ import annotations
 
 import argparse
+import atexit
 import importlib
+import os
 import sys
 from collections.abc import Sequence
 from typing import NoReturn
@@ -58,12 +67,31 @@ def build_parser(only: str | None = None) -> argparse.ArgumentParser:
         info = mod.HELP  # type: ignore[attr-defined]
         p = sub.add_parser(name, help=info, description=info, allow_abbrev=False)
         mod.add_arguments(p)  # type: ignore[attr-defined]
-        p.set_defaults(_run=mod.run)  # type: ignore[attr-defined]
+        p.set_defaults(_run=mod.run,  # type: ignore[attr-defined]
+                       _resume=getattr(mod, "resume_hint", None))
     return parser
 
 
 def main(argv: Sequence[str] | None = None) -> int:
-    argv = list(sys.argv[1:] if argv is None else argv)
+    """Run the command ``argv`` (default: the program's arguments); its exit status."""
+    code = _main(list(sys.argv[1:] if argv is None else argv))
+    if argv is None and "ray" in sys.modules:
+        _end(code)
+    return code
+
+
+def _end(code: int) -> NoReturn:
+    """End the process with ``code`` past the interpreter's teardown (see the module doc)."""
+    atexit._run_exitfuncs()
+    for stream in (sys.stdout, sys.stderr):
+        try:
+            stream.flush()
+        except (OSError, ValueError):  # a closed pipe or stream: nothing left to say
+            pass
+    os._exit(code)
+
+
+def _main(argv: list[str]) -> int:
     only = argv[0] if argv and argv[0] in COMMANDS else None
     parser = build_parser(only)
     args = parser.parse_args(argv)
@@ -78,8 +106,16 @@ def main(argv: Sequence[str] | None = None) -> int:
     except RecursionError:
         return _fail(args.command, "input nested too deeply to read")
     except KeyboardInterrupt:
-        print(f"likeme {args.command}: interrupted", file=sys.stderr)
+        print(_interrupted(args), file=sys.stderr)
         return 130
+
+
+def _interrupted(args: argparse.Namespace) -> str:
+    """The Ctrl-C line: what the run kept and how to resume, for a command that resumes."""
+    hint = args._resume(args) if args._resume is not None else None
+    if hint is None:
+        return f"likeme {args.command}: interrupted"
+    return f"likeme {args.command}: interrupted; {hint}: run the same command again to resume"
 
 
 def _fail(command: str, message: str) -> int:

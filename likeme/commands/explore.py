@@ -5,7 +5,6 @@ from __future__ import annotations
 
 import argparse
 import os
-import sys
 from typing import TYPE_CHECKING, Any
 
 from likeme.commands.robot_options import add_robot_options, robot_factory
@@ -56,6 +55,7 @@ def check_executor_flags(args: argparse.Namespace) -> int:
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
+    from likeme.core.uncertainty.objectives import objectives_help  # noqa: PLC0415 (lazy: --help)
     parser.add_argument("--kinds", nargs="+", metavar="KIND", help="object kinds (default: all)")
     parser.add_argument("--states", nargs="+", metavar="STATE",
                         help="start states (default: the table states)")
@@ -86,10 +86,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     # --prior is the decision prior of learn, infer and evaluate; here it names --belief.
     parser.add_argument("--prior", dest="old_prior", default=None, help=argparse.SUPPRESS)
     parser.add_argument("--objective", default=None, metavar="OBJ",
-                        help="with --budget: what the trials serve: 'success' (default; the "
-                             "decisions' expected success) or 'correct' (the chance each "
-                             "decision is right, up to a tie of 0.05) or 'thompson' "
-                             "(top-two Thompson sampling's exact shares)")
+                        help=f"with --budget: what the trials serve: {objectives_help()}")
     parser.add_argument("--tau", default="0.5", metavar="T",
                         help="with --budget: the act-or-ask threshold the decisions use")
     parser.add_argument("--distractors", type=int, default=0, metavar="K",
@@ -129,6 +126,7 @@ def summary(result: ExploreResult | DirectedResult) -> list[str]:
 def _explore(args: argparse.Namespace) -> Any:
     from likeme.base.errors import DataError
     from likeme.base.limits import MAX_TRIALS, check_count_flag
+    from likeme.core.decisions.inference import check_tau
     from likeme.core.uncertainty.objectives import DEFAULT_OBJECTIVE
     from likeme.loops.explore import explore
     from likeme.loops.explore.directed import DEFAULT_BATCH, DEFAULT_BELIEF, explore_directed
@@ -168,18 +166,19 @@ def _explore(args: argparse.Namespace) -> Any:
         actions=args.actions, focus=None if args.decision is None else tuple(args.decision),
         seed=args.seed, workers=args.workers,
         batch=DEFAULT_BATCH if args.batch is None else args.batch,
-        prior=DEFAULT_BELIEF if args.belief is None else args.belief, tau=args.tau,
+        prior=DEFAULT_BELIEF if args.belief is None else args.belief,
+        tau=check_tau(args.tau, name="--tau"),
         objective=DEFAULT_OBJECTIVE if args.objective is None else args.objective,
         progress=not args.quiet, teacher=teacher)
 
 
+def resume_hint(args: argparse.Namespace) -> str:
+    """What an interrupted exploration kept (the CLI prints it on Ctrl-C)."""
+    return f"{args.log} keeps every finished trial"
+
+
 def run(args: argparse.Namespace) -> int:
-    try:
-        result = _explore(args)
-    except KeyboardInterrupt:
-        print(f"likeme explore: interrupted; {args.log} keeps every finished trial: run the "
-              "same command again to resume", file=sys.stderr)
-        return 130
+    result = _explore(args)
     for line in summary(result):
         print(line)
     print(f"next: likeme learn {args.log} -o model.json")
