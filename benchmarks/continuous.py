@@ -67,6 +67,12 @@ def main() -> None:
     print(f"one goal inference + action choice: median {np.median(times) * 1000:.0f} ms, "
           f"max {np.max(times) * 1000:.0f} ms CPU over {len(demos)} demonstrations "
           "(target < 50 ms)")
+    own = [np.asarray(spec.regions["left"].sample(rng)) for _ in demos]
+    times = [cpu(lambda d=d, o=o: decide_place(model, kind=d[0], start=d[1], end=d[2],
+                                               robot_start=o), 1)
+             for d, o in zip(demos, own, strict=True)]
+    print(f"the same with the robot's object elsewhere (no shared coarse pass): median "
+          f"{np.median(times) * 1000:.0f} ms, max {np.max(times) * 1000:.0f} ms CPU")
     m = model.actions_[("lemon", "place_at")]
     gp = m.gps_["completed"]
     reg = _sklearn(gp.x_.shape[1], fit=False)

@@ -54,8 +54,10 @@ _MAX_SECONDS = 3.8      # [s] a demonstration is squeezed to at most this much s
 def demonstrate(model: mujoco.MjModel, data: mujoco.MjData, *, body: str | int, motion: str,
                 target: str, kinect: Kinect, rng: np.random.Generator, fps: float = 15.0,
                 trace: list | None = None, domain: DomainSpec | None = None,
-                person: Person | None = None) -> list[Frame]:
-    """Move object ``body`` to state ``target`` by ``motion`` and return the frames seen.
+                person: Person | None = None,
+                point: tuple[float, float] | None = None) -> list[Frame]:
+    """Move object ``body`` to state ``target`` by ``motion`` and return the frames seen;
+    ``point`` (x, y) [m]: to that point of the table (in ``target``), not a seeded one.
 
     kinect: a ``likeme.world.camera.Kinect`` on ``model``; frames at ``fps`` of simulated
     time, the first before the hand enters, the last after it left (<= 3.8 s, <= 58
@@ -84,7 +86,8 @@ def demonstrate(model: mujoco.MjModel, data: mujoco.MjData, *, body: str | int, 
         raise WorldError(f"demonstrate: {model.body(bid).name!r} is off the table; a slid "
                          f"motion ({motion!r}) cannot slide it back up onto the table (use "
                          f"a lifted one: motion={domain.motion(lifted=True)!r})")
-    goal = _goal_xy(model, data, bid, target, lifted, rng, domain)
+    goal = (_goal_xy(model, data, bid, target, lifted, rng, domain) if point is None
+            else np.asarray(point, dtype=float))
     style = person.grasp if lifted else person.push
     dress(model, person, style="top" if style == "top" else "side")
     if lifted:

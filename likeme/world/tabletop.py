@@ -183,9 +183,16 @@ class Tabletop:
                              hide_groups=(layout.GROUP_OBJECTS, layout.GROUP_HAND))
 
     # ---- Demonstrator ------------------------------------------------------------------
-    def demonstrate(self, name: str, *, motion: str, target: str) -> list[Frame]:
-        """The human moves ``name`` to state ``target`` by ``motion`` (one of the domain's
-        demonstration motions: lifted or slid)."""
+    def demonstrate_at(self, name: str, *, motion: str, point: tuple[float, float]
+                       ) -> list[Frame]:
+        """The human moves ``name`` to ``point`` (x, y) [m] by ``motion``."""
+        xy = (float(point[0]), float(point[1]))
+        return self.demonstrate(name, motion=motion, target=self.domain.state_of(xy), point=xy)
+
+    def demonstrate(self, name: str, *, motion: str, target: str,
+                    point: tuple[float, float] | None = None) -> list[Frame]:
+        """The human moves ``name`` to state ``target`` (to ``point`` in it, if given) by
+        ``motion`` (one of the domain's demonstration motions: lifted or slid)."""
         from likeme.world import human
 
         if name not in self._kinds:
@@ -199,7 +206,7 @@ class Tabletop:
         model, data = self._live("demonstrate")
         return human.demonstrate(model, data, body=name, motion=motion,
                                  target=target, kinect=self._camera(), rng=self._render_rng,
-                                 domain=self.domain)
+                                 domain=self.domain, point=point)
 
     def state(self, name: str) -> str:
         """The true state of object ``name``."""

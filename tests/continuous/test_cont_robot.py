@@ -67,3 +67,25 @@ def test_the_simulator_conforms_and_places_at_a_point(spec) -> None:
         assert max(np.hypot(x - 0.1, y + 0.2) for x, y in done) < 0.05
     finally:
         table.close()
+
+
+@pytest.mark.slow
+def test_the_simulated_human_puts_an_object_at_a_point(spec) -> None:
+    from likeme.perception import Background, detect
+    from likeme.world import Tabletop
+    table = Tabletop(domain=spec)
+    try:
+        for motion, (kind, state, point) in zip(spec.motions, (
+                ("pear", "left", (0.12, -0.25)), ("lemon", "right", (-0.1, -0.3))),
+                strict=True):
+            table.reset({"obj": (kind, state)}, seed=3)
+            background = Background.from_frames([table.observe_background()])
+            frames = table.demonstrate_at("obj", motion=motion, point=point)
+            assert len(frames) > 5
+            assert np.hypot(*(np.asarray(table.position("obj")) - point)) < 0.01
+            seen = detect(table.observe(), camera=table.camera, background=background,
+                          domain=spec)
+            assert np.hypot(*(np.asarray(seen[0].centroid) - point)) < 0.03
+            assert table.state("obj") == spec.state_of(point)
+    finally:
+        table.close()
