@@ -42,3 +42,18 @@ def test_broadcasts_and_limits() -> None:
     np.testing.assert_allclose(p[:, 0], 1.0, atol=1e-9)     # a point mass at the goal
     np.testing.assert_allclose(p[:, 1], 0.0, atol=1e-12)    # far away
     assert np.all(p[:, 2] > 0.999)
+
+
+def test_one_goal_skips_only_means_too_far_to_matter(small_model) -> None:
+    """p_near for one goal (means beyond the radius + CUT sd skipped) is the full sum."""
+    m = small_model.actions_[("pear", "place_at")]
+    rng = np.random.default_rng(5)
+    params = m.low_ + rng.random((400, 2)) * (m.high_ - m.low_)
+    pred = m.predict(np.array([0.1, 0.2]), params)
+    goal = pred.mean[7, 0]                  # some means near it, most far
+    fast = m.p_near(pred, goal, 0.03)
+    full = sum(pred.p_modes[:, k] * disc_probability(mean=pred.mean[:, k],
+                                                     var=pred.var[:, k], goal=goal,
+                                                     radius=0.03)
+               for k, mode in enumerate(m.modes_.modes_) if mode in m.gps_)
+    assert np.abs(fast - full).max() < 2e-9 and (fast > 0.1).any() and (full < 1e-9).any()

@@ -4,8 +4,10 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
-from likeme.continuous.gp import GP, _basis, _sklearn, fit_gp, linear_mean
+from likeme.continuous.gp import GP, PRUNE_ERROR, _basis, _sklearn, fit_gp, linear_mean
 
 
 def _data(n: int, seed: int, noise: float) -> tuple[np.ndarray, np.ndarray]:
@@ -66,3 +68,24 @@ def test_a_linear_map_is_kept_at_the_edges_of_the_data() -> None:
     edge = np.array([[0.99, 0.99], [0.01, 0.02]])
     want = np.stack([0.7 * edge[:, 0] - 0.35, 0.9 * edge[:, 1] - 0.45], axis=1)
     assert np.abs(gp.predict(edge)[0] - want).max() < 0.004
+
+
+@settings(max_examples=25, deadline=None)
+@given(seed=st.integers(0, 10_000), length=st.floats(0.01, 3.0))
+def test_one_start_prediction_leaves_out_only_what_the_bound_allows(seed, length) -> None:
+    """Property: GP.predict(z, shared=2) (training points with a negligible start factor
+    left out) is the full prediction within PRUNE_ERROR in standardised units."""
+    rng = np.random.default_rng(seed)
+    x = rng.random((80, 4))
+    y = rng.normal(size=(80, 2))
+    gp = GP.build(x=x, y=y, signal=1.3, lengths=np.array([length, length, 0.3, 0.5]),
+                  noise=1e-3)
+    z = np.hstack([np.broadcast_to(rng.random(2), (50, 2)), rng.random((50, 2))])
+    full_mean, full_var = gp.predict(z)
+    mean, var = gp.predict(z, shared=2)
+    tol = PRUNE_ERROR * 1.0001 + 1e-12
+    assert np.all(np.abs(mean - full_mean) <= tol * gp.y_std_)
+    assert np.all(np.abs(var - full_var) <= tol * gp.y_std_ ** 2 + 1e-12 * full_var)
+    keep, _ = gp.given(z[0, :2])
+    if length < 0.03:
+        assert len(keep) < len(x)          # a short start length leaves most points out
