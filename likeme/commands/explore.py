@@ -126,6 +126,8 @@ def summary(result: ExploreResult | DirectedResult) -> list[str]:
 
 
 def _explore(args: argparse.Namespace) -> Any:
+    from dataclasses import replace
+
     from likeme.base.errors import DataError
     from likeme.base.limits import MAX_TRIALS, check_count_flag
     from likeme.core.decisions.inference import check_tau
@@ -156,7 +158,9 @@ def _explore(args: argparse.Namespace) -> Any:
                            distractors=args.distractors, appearance=args.appearance,
                            progress=not args.quiet)
     if args.budget is None:
-        return explore(robot_factory(args), settings=what, executor=executor)
+        from likeme.commands import explore_params  # ranged actions: with positions
+        return explore_params.uniform(args, lambda actions: explore(
+            robot_factory(args), settings=replace(what, actions=actions), executor=executor))
     factory = robot_factory(args)
     teacher = None
     if args.teacher is not None:

@@ -4,6 +4,7 @@ Explores the robot with positions and parameters (a learning curve: the same res
 log grown through ``sizes`` trials per cell, the continuous model learned at each), the
 discrete actions too (for the region model), runs N demonstrations per (kind, motion)
 (``likeme.experiments.continuous``) and writes ``continuous.json``, ``continuous.md``
+``continuous.html`` (the report's section, ``likeme.experiments.continuous_html``)
 and two figures: the reliability diagram of the predicted success and the learning curve.
 """
 
@@ -21,10 +22,11 @@ from likeme.base.errors import DataError
 from likeme.base.files import make_folder, write_atomic
 from likeme.continuous import GOAL_TOLERANCE, ContinuousModel, learn_continuous, parameterised
 from likeme.core import learn
+from likeme.experiments.calibration_noise import noise_floor
 from likeme.experiments.continuous import Trial, run_demos
 from likeme.loops.param_trials import explore_continuous
 
-__all__ = ["reproduce_continuous", "summarise", "BINS"]
+__all__ = ["reproduce_continuous", "summarise", "page", "BINS"]
 
 #: Bins of the reliability diagram over predicted success [count].
 BINS = 10
@@ -36,7 +38,10 @@ def _cm(x: Sequence[float], q: float) -> float:
 
 def summarise(trials: list[Trial], *, tolerance: float) -> dict[str, Any]:
     """Per (kind, motion, method) error and success; per (kind, motion) the continuous
-    model's predicted vs executed success; the reliability bins and ECE."""
+    model's predicted vs executed success; the reliability bins, the ECE and its noise
+    floor (``likeme.experiments.calibration_noise``: the ECE of a perfectly calibrated
+    predictor making these predictions); every demonstration's (kind, motion, predicted
+    success, error [m])."""
     rows, cells = [], []
     keys = list(dict.fromkeys((t.kind, t.motion) for t in trials))
     for kind, motion in keys:
@@ -64,7 +69,12 @@ def summarise(trials: list[Trial], *, tolerance: float) -> dict[str, Any]:
             for b in range(BINS)]
     ece = sum(int((index == b).sum()) * abs(hit[index == b].mean() - p[index == b].mean())
               for b in range(BINS) if (index == b).any()) / len(p)
-    return {"rows": rows, "cells": cells, "bins": bins, "ece": round(float(ece), 4)}
+    floor = noise_floor(p, np.ones(len(p), dtype=int), measured=float(ece))
+    return {"rows": rows, "cells": cells, "bins": bins, "ece": round(float(ece), 4),
+            "ece_floor": {"mean": round(floor.mean, 4), "upper": round(floor.upper, 4),
+                          "p_value": floor.p_value},
+            "predictions": [[t.kind, t.motion, round(t.predicted["continuous"], 6),
+                             round(t.error["continuous"], 6)] for t in trials]}
 
 
 def _beats(rows: list[dict[str, Any]]) -> dict[str, bool]:
@@ -117,7 +127,15 @@ def reproduce_continuous(*, out: str | Path, robot: Any, demos: int, trials: int
     write_atomic(out / "continuous.json", json.dumps(summary, indent=1) + "\n")
     write_atomic(out / "continuous.md", markdown(summary))
     _figures(summary, out)
+    write_atomic(out / "continuous.html", page(summary))
     return summary
+
+
+def page(s: dict[str, Any]) -> str:
+    """``continuous.html``: the report's section as a page of its own."""
+    from likeme.experiments.continuous_html import continuous_html
+    return ("<!doctype html><meta charset=utf-8><title>likeme: put it where I put it"
+            f"</title>\n{continuous_html(s)}\n")
 
 
 def _learned(log: Path, spec: Any) -> ContinuousModel:
@@ -143,7 +161,10 @@ def markdown(s: dict[str, Any]) -> str:
     for c in s["cells"]:
         lines.append(f"| {c['kind']} | {c['motion']} | {c['predicted']:.3f} | "
                      f"{c['executed']:.3f} | {c['se']:.3f} | {c['within_2se']} |")
-    lines += ["", f"ECE of the predicted success: {s['ece']:.4f}", ""]
+    f = s["ece_floor"]
+    lines += ["", f"ECE of the predicted success: {s['ece']:.4f} (a perfectly calibrated "
+              f"predictor's, these predictions drawn 2000 times: mean {f['mean']:.4f}, 95 % "
+              f"{f['upper']:.4f}; share at least as large {f['p_value']:.3f})", ""]
     if s["learning_curve"]:
         lines += ["| exploration trials per cell | median error [cm] |", "|---:|---:|"]
         lines += [f"| {c['trials']} | {c['median_cm']:.2f} |" for c in s["learning_curve"]]

@@ -22,6 +22,7 @@ from likeme.experiments.calibration import (
     threshold_sweep,
 )
 from likeme.experiments.calibration_noise import noise_floor
+from likeme.experiments.continuous_html import section_if_ran
 from likeme.experiments.executed import ExecutedTable, executed_table
 from likeme.experiments.exploration import exploration_study
 from likeme.experiments.fewer_trials import fewer_trials_study
@@ -193,6 +194,8 @@ def reproduce(*, out: str | Path, model: Model | str | Path | None = None,
             files["fewer-trials"], files["fewer-trials.md"], section = fewer_trials_study(
                 out, bank.records, model.domain, seeds=study_seeds, tau=tau)
             extra.append(section)
+    if (placed := section_if_ran(out)) is not None:   # reproduce --continuous ran here
+        extra.append(placed)
     notes: list[str] = []
     per_kind: dict[str, int] | None = None
     if explored is not None:

@@ -1,0 +1,196 @@
+"""P(mode | start, params) that depends on where and how: an L2-regularised softmax regression.
+
+The outcome modes of a trial (``likeme.continuous.trials``) depend on the inputs: a place
+far from the robot drops more often than one near it. On the scaled inputs z (D,), each
+standardised by the training trials' mean and sd, the features are
+
+    f(z) = [1, s_1 .. s_D, s_i s_j (i <= j)]        (F = 1 + D + D (D + 1) / 2)
+
+(linear and quadratic: a rate that rises with the distance from the robot's base is a
+quadratic in the position), and with weights W (M, F)
+
+    P(m | z) = exp(W_m f(z)) / sum_m' exp(W_m' f(z))
+
+maximise sum_n log P(m_n | z_n) - l2 / 2 * |W without the intercepts|^2 (- ``RIDGE`` / 2
+|intercepts|^2, which only pins the softmax's free shift): a convex problem, solved by
+Newton's method to ``TOL`` (exact and deterministic). ``l2`` is the one of ``L2S`` with the
+highest held-out log likelihood over ``FOLDS`` folds of the training trials (trial n in
+fold n mod FOLDS; ties: the larger, smoother l2). The effective number of trials the
+estimate rests on at z, for the act-or-ask rule and the success interval, is the inverse
+of z's leverage in the linear design of the trials, 1 / ([1, s]' (X'X)^-1 [1, s]) =
+N / (1 + d^2) with d the Mahalanobis distance of z from the trials' inputs (a linear fit's
+variance at z is sigma^2 / n_eff): N at their centre, falling outside where they were.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+
+__all__ = ["SoftmaxModes", "fit_softmax", "L2S", "FOLDS", "RIDGE", "TOL"]
+
+#: Candidate L2 penalties on the standardised features' weights [1 / weight^2].
+L2S = (0.01, 0.1, 1.0, 10.0, 100.0)
+#: Folds of the held-out likelihood that chooses l2 [count].
+FOLDS = 5
+#: Penalty on the intercepts: fixes the softmax's shift, nothing else [1 / weight^2].
+RIDGE = 1e-6
+#: Newton stops when the step's largest weight change is below this [weight units].
+TOL = 1e-10
+_MAX_NEWTON = 100
+_FLOOR = 1e-12   # the smallest probability a held-out trial's mode gets in its log
+
+
+def features(s: np.ndarray) -> np.ndarray:
+    """(Q, F) features of standardised inputs s (Q, D)."""
+    q, d = s.shape
+    i, j = np.triu_indices(d)
+    out = np.empty((q, 1 + d + len(i)))
+    out[:, 0] = 1.0
+    out[:, 1:1 + d] = s
+    np.multiply(s[:, i], s[:, j], out=out[:, 1 + d:])
+    return out
+
+
+def _softmax(a: np.ndarray) -> np.ndarray:
+    a = a - a.max(axis=1, keepdims=True)
+    e = np.exp(a)
+    return e / e.sum(axis=1, keepdims=True)
+
+
+def _penalty(m: int, f: int, l2: float) -> np.ndarray:
+    pen = np.full((m, f), l2)
+    pen[:, 0] = RIDGE
+    return pen.ravel()
+
+
+def _hessian(x: np.ndarray, p: np.ndarray, pen: np.ndarray) -> np.ndarray:
+    """(M F, M F) the penalised negative log likelihood's Hessian at probabilities p."""
+    m, f = p.shape[1], x.shape[1]
+    h = np.empty((m, f, m, f))
+    for a in range(m):
+        for b in range(a, m):
+            w = p[:, a] * ((a == b) - p[:, b])
+            h[a, :, b, :] = (x * w[:, None]).T @ x
+            h[b, :, a, :] = h[a, :, b, :].T
+    flat = h.reshape(m * f, m * f)
+    flat[np.diag_indices_from(flat)] += pen
+    return flat
+
+
+def _newton(x: np.ndarray, y: np.ndarray, l2: float,
+            start: np.ndarray | None = None) -> np.ndarray:
+    """(M, F) the penalised maximum-likelihood weights; y (N, M) one-hot; ``start``: the
+    weights to start from (default 0; the problem is convex, so only the steps differ)."""
+    m, f = y.shape[1], x.shape[1]
+    pen = _penalty(m, f, l2)
+    w = np.zeros(m * f) if start is None else start.ravel().copy()
+
+    def loss(v: np.ndarray) -> float:
+        a = x @ v.reshape(m, f).T
+        a -= a.max(axis=1, keepdims=True)
+        ll = (y * (a - np.log(np.exp(a).sum(axis=1, keepdims=True)))).sum()
+        return float(-ll + 0.5 * (pen * v * v).sum())
+
+    current = loss(w)
+    for _ in range(_MAX_NEWTON):
+        p = _softmax(x @ w.reshape(m, f).T)
+        grad = ((p - y).T @ x).ravel() + pen * w
+        step = np.linalg.solve(_hessian(x, p, pen), grad)
+        t = 1.0
+        while t > 1e-8:                       # backtracking: the loss never rises
+            trial = loss(w - t * step)
+            if trial <= current:
+                break
+            t *= 0.5
+        w, current = w - t * step, trial
+        if np.abs(t * step).max() < TOL:
+            break
+    return w.reshape(m, f)
+
+
+@dataclass(frozen=True)
+class SoftmaxModes:
+    """modes_: names (M,); x_ (N, D) scaled inputs; labels_ (N,) mode indices; l2_ the
+    penalty; centre_, spread_ (D,) the standardisation; weights_ (M, F); design_
+    (1 + D, 1 + D) the inverse of the linear design matrix X'X (the effective counts)."""
+
+    modes_: tuple[str, ...]
+    x_: np.ndarray
+    labels_: np.ndarray
+    l2_: float
+    centre_: np.ndarray
+    spread_: np.ndarray
+    weights_: np.ndarray
+    design_: np.ndarray
+
+    @classmethod
+    def build(cls, *, x: np.ndarray, modes: tuple[str, ...], labels: np.ndarray,
+              l2: float) -> SoftmaxModes:
+        """Fit the weights for this penalty (no choice of it)."""
+        x = np.asarray(x, dtype=float)
+        labels = np.asarray(labels, dtype=int)
+        centre, spread = x.mean(axis=0), x.std(axis=0)
+        spread = np.where(spread > 0, spread, 1.0)
+        f = features((x - centre) / spread)
+        w = (np.zeros((len(modes), f.shape[1])) if len(modes) < 2 else
+             _newton(f, np.eye(len(modes))[labels], l2))
+        lin = f[:, :1 + x.shape[1]]
+        gram = lin.T @ lin
+        gram[np.diag_indices_from(gram)] += RIDGE        # a constant input: still finite
+        return cls(modes, x, labels, float(l2), centre, spread, w, np.linalg.inv(gram))
+
+    def probs(self, z: np.ndarray) -> np.ndarray:
+        """(Q, M) mode probabilities at scaled inputs z (Q, D)."""
+        z = np.asarray(z, dtype=float)
+        if len(self.modes_) < 2:
+            return np.ones((len(z), len(self.modes_)))
+        return _softmax(features((z - self.centre_) / self.spread_) @ self.weights_.T)
+
+    def effective(self, z: np.ndarray) -> np.ndarray:
+        """(Q,) effective trial counts at z (Q, D): 1 / leverage, at most N."""
+        s = (np.asarray(z, dtype=float) - self.centre_) / self.spread_
+        lin = np.hstack([np.ones((len(s), 1)), s])
+        leverage = ((lin @ self.design_) * lin).sum(axis=1)
+        return np.minimum(1.0 / np.maximum(leverage, 1e-300), float(len(self.x_)))
+
+    def to_dict(self) -> dict[str, Any]:
+        return {"kind": "softmax", "l2": self.l2_}
+
+
+def _held_out(x: np.ndarray, modes: tuple[str, ...], labels: np.ndarray) -> list[float]:
+    """The held-out log likelihood of each of ``L2S``: per fold, standardised by its
+    training trials, the penalties from the largest down, each fit starting from the
+    last one's weights."""
+    fold = np.arange(len(x)) % FOLDS
+    total = np.zeros(len(L2S))
+    onehot = np.eye(len(modes))[labels]
+    for k in range(FOLDS):
+        test, train = fold == k, fold != k
+        if not test.any() or len(set(labels[train])) < 2:
+            continue
+        centre, spread = x[train].mean(axis=0), x[train].std(axis=0)
+        spread = np.where(spread > 0, spread, 1.0)
+        f_train = features((x[train] - centre) / spread)
+        f_test = features((x[test] - centre) / spread)
+        w = None
+        for i in reversed(range(len(L2S))):
+            w = _newton(f_train, onehot[train], L2S[i], start=w)
+            p = _softmax(f_test @ w.T)[np.arange(test.sum()), labels[test]]
+            total[i] += float(np.log(np.maximum(p, _FLOOR)).sum())
+    return total.tolist()
+
+
+def fit_softmax(*, x: np.ndarray, modes: tuple[str, ...], labels: np.ndarray
+                ) -> SoftmaxModes:
+    """The mode model of trials at scaled inputs x (N, D) with labels (N,) into modes,
+    l2 by held-out likelihood (ties: the larger)."""
+    x = np.asarray(x, dtype=float)
+    labels = np.asarray(labels, dtype=int)
+    if len(modes) < 2:
+        return SoftmaxModes.build(x=x, modes=modes, labels=labels, l2=L2S[-1])
+    scores = _held_out(x, modes, labels)
+    best = max(range(len(L2S)), key=lambda i: (scores[i], i))
+    return SoftmaxModes.build(x=x, modes=modes, labels=labels, l2=L2S[best])
