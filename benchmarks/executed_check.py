@@ -42,6 +42,7 @@ from likeme.experiments.calibration_noise import debiased_error, noise_floor
 from likeme.experiments.executed import executed_table
 from likeme.experiments.exploration import Bank, bank_from_records, directed_counts
 from likeme.experiments.holdout import replayed_ece
+from likeme.experiments.settings import ReproduceSettings
 from likeme.loops.explore import ExecutorSettings, simulated_robot
 from likeme.loops.explore.directed import DEFAULT_BATCH, DEFAULT_BELIEF, Planner
 
@@ -66,7 +67,8 @@ def _directed(bank: Bank, objective: str, belief: float | str) -> np.ndarray:
 
 
 def check(model: Model, cache: RunCache, workers: int, label: str) -> dict:
-    table = executed_table(model, simulated_robot, executions=EXECUTIONS, cache=cache,
+    table = executed_table(model, simulated_robot,
+                           settings=ReproduceSettings(executions=EXECUTIONS), cache=cache,
                            executor=ExecutorSettings(workers=workers))
     rel = reliability(model, table, executions=EXECUTIONS)
     pred, freq = reliability_groups(model, table)

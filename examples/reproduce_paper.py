@@ -10,7 +10,7 @@ keep the work under ``if __name__ == "__main__":``.
 
 import argparse
 
-from likeme.experiments import reproduce
+from likeme.experiments import ReproduceSettings, reproduce
 from likeme.loops.explore import ExecutorSettings
 from likeme.testing import ScriptedRobot
 
@@ -27,11 +27,13 @@ def main() -> None:
     args = p.parse_args()
     robot = {"robot": ScriptedRobot} if args.robot == "scripted" else {}
 
-    paper = reproduce(out="paper-report", model="gambit", executions=0)
+    paper = reproduce(out="paper-report", model="gambit",
+                      settings=ReproduceSettings(executions=0))
     print("paper, pear:", paper.predicted["pear"])   # the paper's Table I rows for the pear
 
-    sim = reproduce(out="sim-report", kinds=["lemon"], trials=args.trials,
-                    executions=args.executions, progress=True,
+    run = ReproduceSettings(kinds=["lemon"], trials=args.trials, executions=args.executions,
+                            progress=True)
+    sim = reproduce(out="sim-report", settings=run,
                     executor=ExecutorSettings(workers=args.workers), **robot)
     print(f"{args.robot}, lemon:", sim.executed.rates["lemon"])   # what it actually achieved
     print("open", sim.files["report.html"])

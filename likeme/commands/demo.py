@@ -82,6 +82,7 @@ def run(args: argparse.Namespace) -> int:
     from likeme.core import check_mimic, learn
     from likeme.experiments import reproduce
     from likeme.experiments.provenance import ran_on
+    from likeme.experiments.settings import ReproduceSettings
     from likeme.loops.explore import ExploreSettings, explore, make_executor
 
     tau = check(args)
@@ -117,9 +118,10 @@ def run(args: argparse.Namespace) -> int:
             print("\n".join("    " + line for line in story(done[i])))
         print(f"\n[4/4] reproducing the paper: Fig. 5, Fig. 6, Table I predicted and executed "
               f"({args.executions} runs per demonstration and approach)", flush=True)
-        result = reproduce(out=out, robot=factory, domain=spec, trials=args.trials,
-                           executions=args.executions, tau=tau, seed=args.seed, progress=True,
-                           pool=pool)  # reuses the log
+        result = reproduce(out=out, robot=factory, domain=spec, pool=pool,  # reuses the log
+                           settings=ReproduceSettings(trials=args.trials,
+                                                      executions=args.executions, tau=tau,
+                                                      seed=args.seed, progress=True))
     print((out / "table1.md").read_text().rstrip())
     print(f"\ndone in {time.perf_counter() - start:.0f} s. Open {out / 'report.html'} "
           f"(figures {out / 'fig5.png'}, {out / 'fig6.png'}; table {out / 'table1.md'}; "

@@ -12,6 +12,7 @@ from likeme.commands.robot_options import add_robot_options, robot_factory
 
 if TYPE_CHECKING:
     from likeme.experiments import ReproduceResult
+    from likeme.experiments.settings import ReproduceSettings
     from likeme.loops.explore import ExecutorSettings
 
 HELP = "reproduce the paper's figures and Table I (predicted and executed) into a folder"
@@ -101,6 +102,7 @@ def resume_hint(args: argparse.Namespace) -> str:
 def run(args: argparse.Namespace) -> int:
     from likeme.base.extras import require
     from likeme.experiments import reproduce
+    from likeme.experiments.settings import StudySettings
 
     require("matplotlib", extra="report", what="likeme reproduce (the report's figures)")
     tau = check(args)
@@ -112,14 +114,24 @@ def run(args: argparse.Namespace) -> int:
         return _run_arms(args, tau=tau, prior=prior, confidence=confidence,
                          executor=executor)
     result = reproduce(out=args.out, model=args.model, robot=robot_factory(args),
-                       trials=args.trials, executions=args.executions, tau=tau, seed=args.seed,
-                       prior=prior, confidence=confidence, study_trials=args.study_trials,
-                       study_seeds=args.study_seeds,
-                       executor=executor, kinds=args.kinds, progress=not args.quiet, tidy=args.tidy)
+                       settings=settings(args, tau=tau, prior=prior, confidence=confidence),
+                       studies=StudySettings(trials=args.study_trials, seeds=args.study_seeds,
+                                             tidy=args.tidy),
+                       executor=executor)
     for line in summary(result):
         print(line)
     print(f"open {result.files['report.html']}")
     return 0
+
+
+def settings(args: argparse.Namespace, *, tau: float, prior: float | str | None = None,
+             confidence: float | None = None) -> ReproduceSettings:
+    """The run's ReproduceSettings from the checked flags (``check``, ``belief.check``)."""
+    from likeme.experiments.settings import ReproduceSettings
+
+    return ReproduceSettings(trials=args.trials, executions=args.executions, tau=tau,
+                             seed=args.seed, kinds=args.kinds, prior=prior,
+                             confidence=confidence, progress=not getattr(args, "quiet", False))
 
 
 def _run_arms(args: argparse.Namespace, *, tau: float, prior: Any,
@@ -134,11 +146,9 @@ def _run_arms(args: argparse.Namespace, *, tau: float, prior: Any,
             raise DataError(f"--arms: each arm explores and learns its own model; drop "
                             f"{flag} (valid with --arms: --trials, --executions, --kinds, "
                             "--tau, --confidence, --prior, --seed, --workers, --domain)")
-    result = compare_arms(out=args.out, arms=args.arms, domain=args.domain, tau=tau,
-                          confidence=confidence, prior=prior, trials=args.trials,
-                          executions=args.executions, seed=args.seed,
-                          executor=executor, kinds=args.kinds,
-                          progress=not args.quiet)
+    result = compare_arms(out=args.out, arms=args.arms, domain=args.domain,
+                          settings=settings(args, tau=tau, prior=prior, confidence=confidence),
+                          executor=executor)
     differ = sum(r["differ"] for r in result.rows)
     print(f"{len(result.rows)} demonstrations, the bodies decide differently on {differ}")
     print((result.out / "arms.md").read_text(encoding="utf-8").rstrip())

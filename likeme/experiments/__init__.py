@@ -4,11 +4,13 @@ predicted and executed, and an HTML report comparing them with the paper."""
 from likeme.experiments.executed import DemoRun, ExecutedTable, executed_table
 from likeme.experiments.figures import fig5, fig6
 from likeme.experiments.paper import PaperTable, paper_table
-from likeme.experiments.report import write_report
+from likeme.experiments.report import ReportContents, write_report
 from likeme.experiments.reproduce import ReproduceResult, model_from, reproduce
+from likeme.experiments.settings import ReproduceSettings, StudySettings
 from likeme.experiments.table1 import predicted_table, write_table1
 
 __all__ = [
-    "DemoRun", "ExecutedTable", "PaperTable", "ReproduceResult", "executed_table", "fig5", "fig6",
-    "model_from", "paper_table", "predicted_table", "reproduce", "write_report", "write_table1",
+    "DemoRun", "ExecutedTable", "PaperTable", "ReportContents", "ReproduceResult",
+    "ReproduceSettings", "StudySettings", "executed_table", "fig5", "fig6", "model_from",
+    "paper_table", "predicted_table", "reproduce", "write_report", "write_table1",
 ]

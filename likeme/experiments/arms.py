@@ -26,8 +26,9 @@ from likeme.base.files import make_folder
 from likeme.core import DataError, decide, demonstrations
 from likeme.experiments.arms_report import write_arms
 from likeme.experiments.reproduce import ReproduceResult, reproduce
+from likeme.experiments.settings import DEFAULT_REPRODUCE, ReproduceSettings
 from likeme.experiments.table1 import APPROACHES
-from likeme.loops.explore import RobotFactory
+from likeme.loops.explore import DEFAULT_EXECUTOR, ExecutorSettings, RobotFactory
 
 __all__ = ["ArmsResult", "compare_arms", "decision_rows"]
 
@@ -44,10 +45,12 @@ class ArmsResult:
 
 
 def compare_arms(*, out: str | Path, arms: Sequence[str], domain: str | Path | None = None,
-                 tau: float = 0.5, confidence: float | None = None,
-                 **reproduce_args: Any) -> ArmsResult:
+                 settings: ReproduceSettings = DEFAULT_REPRODUCE,
+                 executor: ExecutorSettings = DEFAULT_EXECUTOR) -> ArmsResult:
     """Reproduce with each of ``arms`` into ``out/ARM`` and compare (module docstring).
-    ``reproduce_args``: passed on to ``reproduce`` (trials, executions, seed, executor ...)."""
+    ``settings`` (likeme.experiments.settings.ReproduceSettings: trials, executions, tau,
+    seed, kinds ...) and ``executor``: passed on to ``reproduce``; the comparison decides
+    with the same tau and confidence."""
     if len(set(arms)) != len(arms) or not arms:
         raise DataError(f"--arms {' '.join(arms)}: give each arm once, at least one")
     out = Path(out)
@@ -56,10 +59,10 @@ def compare_arms(*, out: str | Path, arms: Sequence[str], domain: str | Path | N
     for arm in arms:
         factory = RobotFactory(domain=domain, arm=arm)
         factory.spec()  # an unknown arm fails here, before any work
-        runs[arm] = reproduce(out=out / arm, robot=factory, tau=tau, confidence=confidence,
-                              **reproduce_args)
-    rows = decision_rows(runs, tau=tau, confidence=confidence)
-    files = write_arms(out, runs=runs, rows=rows, tau=tau)
+        runs[arm] = reproduce(out=out / arm, robot=factory, settings=settings,
+                              executor=executor)
+    rows = decision_rows(runs, tau=settings.tau, confidence=settings.confidence)
+    files = write_arms(out, runs=runs, rows=rows, tau=settings.tau)
     return ArmsResult(out=out, runs=runs, rows=rows, files=files)
 
 

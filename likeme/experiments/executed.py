@@ -35,6 +35,7 @@ from likeme.base.files import make_folder
 from likeme.base.seeds import trial_seed
 from likeme.core import Decision, Model, demonstrations
 from likeme.experiments.cache import RunCache
+from likeme.experiments.settings import DEFAULT_REPRODUCE, ReproduceSettings
 from likeme.loops.explore import (
     DEFAULT_EXECUTOR,
     Executor,
@@ -133,20 +134,21 @@ def _scene(seed: int, kind: str, start: str, m: int) -> int:
 
 
 def executed_table(model: Model, robot: Callable[[], Robot], *, spec: Any = None,
-                   executions: int = 10, tau: float = 0.5, seed: int = 0,
-                   progress: bool = False, kinds: Sequence[str] | None = None,
+                   settings: ReproduceSettings = DEFAULT_REPRODUCE,
+                   executor: ExecutorSettings = DEFAULT_EXECUTOR, pool: Executor | None = None,
                    cache: RunCache | None = None,
-                   executor: ExecutorSettings = DEFAULT_EXECUTOR,
-                   pool: Executor | None = None,
-                   confidence: float | None = None,
                    strips: str | Path | None = None) -> ExecutedTable:
-    """Run every approach on every demonstration ``executions`` times (see module doc),
-    for ``kinds`` (default: all the domain's kinds). ``spec``: the robots' DomainSpec
-    (default: see ``likeme.loops.explore.domain_of``). Robots: built by ``robot`` in ``executor``'s
-    workers (see ``likeme.loops.explore.ExecutorSettings``), or an open ``pool``.
-    ``confidence`` as in ``decide``. ``strips``: a folder (created) for each
-    demonstration's picture of what the robot saw (a cached watch without its picture
-    is watched again)."""
+    """Run every approach on every demonstration ``settings.executions`` times (see module
+    doc), for ``settings.kinds`` (default: all the domain's kinds), deciding with its
+    ``tau`` and ``confidence`` (as in ``decide``) on scenes from its ``seed``; its trials
+    and prior are the model's business and not read here. ``spec``: the robots' DomainSpec
+    (default: see ``likeme.loops.explore.domain_of``). Robots: built by ``robot`` in
+    ``executor``'s workers (see ``likeme.loops.explore.ExecutorSettings``), or an open
+    ``pool``. ``cache``: finished runs, reused (default: none kept). ``strips``: a folder
+    (created) for each demonstration's picture of what the robot saw (a cached watch
+    without its picture is watched again)."""
+    executions, tau, seed = settings.executions, settings.tau, settings.seed
+    confidence, progress = settings.confidence, settings.progress
     if executions < 1:
         raise ValueError(f"executions must be >= 1, got {executions}")
     spec = domain_of(robot, spec)
@@ -155,7 +157,7 @@ def executed_table(model: Model, robot: Callable[[], Robot], *, spec: Any = None
     cache = RunCache(None) if cache is None else cache
     own_pool = pool is None
     pool = make_executor(robot, executor) if pool is None else pool
-    kinds = tuple(domain.kinds if kinds is None else kinds)
+    kinds = tuple(domain.kinds if settings.kinds is None else settings.kinds)
     cases = [(k, mo, i, f) for k in kinds for mo in domain.motions
              for i, f in demonstrations(domain)]
     watch_keys = {c: ("watch", c[0], c[2], c[3], c[1],

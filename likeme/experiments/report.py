@@ -7,6 +7,7 @@ import html
 import math
 import os
 from collections.abc import Mapping, Sequence
+from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
@@ -16,8 +17,9 @@ from likeme.experiments.executed import ExecutedTable
 from likeme.experiments.provenance import RanOn, ran_on
 from likeme.experiments.table1 import APPROACHES
 from likeme.experiments.versus_paper import versus_paper
+from likeme.loops.settings import DEFAULT_TAU
 
-__all__ = ["write_report"]
+__all__ = ["ReportContents", "write_report"]
 
 _CSS = """body{font-family:sans-serif;max-width:1100px;margin:2em auto;color:#222}
 table{border-collapse:collapse;margin:.5em 1em .5em 0}td,th{border:1px solid #bbb;
@@ -149,24 +151,46 @@ def _strips(executed: ExecutedTable | None, out: Path) -> str:
             "(the caption says what the robot then went by).</p>" + "".join(items))
 
 
-def write_report(out: str | Path, *, model: Model, tau: float, predicted: Mapping[str, Any],
-                 executed: ExecutedTable | None, executions: int, source: str,
-                 trials: float = 10, kinds: Sequence[str] | None = None,
-                 notes: Sequence[str] = (), disagreements: Mapping[tuple, int] | None = None,
-                 explored_trials: Mapping[str, int] | None = None,
-                 calibration: tuple[Any, ...] | None = None,
-                 sections: Sequence[str] = (), ran: RanOn | None = None) -> Path:
-    """Write ``out/report.html`` (figures expected beside it as fig5.png, fig6.png).
+@dataclass(frozen=True, eq=False)
+class ReportContents:
+    """What ``report.html`` shows besides the model's figures.
 
-    disagreements: exploration's (kind, true state, seen state) -> count where perception
-    and ground truth differed; explored_trials: exploration trials per kind; calibration:
-    (Reliability, Sweep[, NoiseFloor]) drawn in calibration.png, with the ECE's noise
-    floor when given; sections: more HTML sections at the end; ran: the robot and domain
-    (default: the simulator, on the model's domain), named in the title and the text; the
-    paper's numbers stand beside ours only on the domain the paper measured."""
+    predicted: Table I predicted, {kind: {motion: {approach: rate}}}; source: where the
+    model came from (one line); tau: the act-or-ask threshold; executed: Table I executed
+    (None: not run) over ``executions`` runs per demonstration; trials: exploration trials
+    per row behind the prediction; kinds: the rows (default: the predicted table's);
+    notes: lines under the title; disagreements: exploration's (kind, true state, seen
+    state) -> count where perception and ground truth differed; explored_trials:
+    exploration trials per kind; calibration: (Reliability, Sweep[, NoiseFloor]) drawn in
+    calibration.png, with the ECE's noise floor when given; sections: more HTML sections
+    at the end.
+    """
+
+    predicted: Mapping[str, Any]
+    source: str
+    tau: float = DEFAULT_TAU
+    executed: ExecutedTable | None = None
+    executions: int = 0
+    trials: float = 10
+    kinds: Sequence[str] | None = None
+    notes: Sequence[str] = ()
+    disagreements: Mapping[tuple, int] | None = None
+    explored_trials: Mapping[str, int] | None = None
+    calibration: tuple[Any, ...] | None = None
+    sections: Sequence[str] = ()
+
+
+def write_report(out: str | Path, *, model: Model, contents: ReportContents,
+                 ran: RanOn | None = None) -> Path:
+    """Write ``out/report.html`` (figures expected beside it as fig5.png, fig6.png) of
+    ``contents`` (ReportContents). ran: the robot and domain (default: the simulator, on
+    the model's domain), named in the title and the text; the paper's numbers stand beside
+    ours only on the domain the paper measured."""
+    c = contents
+    predicted, executed = c.predicted, c.executed
     out = Path(out)
     ran = ran_on(robot=None, domain=model.domain) if ran is None else ran
-    kinds = tuple(predicted if kinds is None else kinds)
+    kinds = tuple(predicted if c.kinds is None else c.kinds)
     motions = model.domain.motions
     paper = ran.paper
     ref = None if paper is None else paper.rates
@@ -174,8 +198,8 @@ def write_report(out: str | Path, *, model: Model, tau: float, predicted: Mappin
              else f"the paper's experiments {ran.where} ({ran.domain})")
     parts = [f"<!doctype html><meta charset=utf-8><title>likeme report</title><style>{_CSS}"
              f"</style><h1>likeme: {html.escape(title, quote=False)}</h1>",
-             f"<p>Model: {html.escape(source)}. Threshold tau = {tau}. Executions per "
-             f"demonstration: {executions}.</p>", *[f"<p>{html.escape(n)}</p>" for n in notes],
+             f"<p>Model: {html.escape(c.source)}. Threshold tau = {c.tau}. Executions per "
+             f"demonstration: {c.executions}.</p>", *[f"<p>{html.escape(n)}</p>" for n in c.notes],
              "<h2>Fig. 5: the learned transition model</h2><img src=fig5.png>",
              "<h2>Fig. 6: goal inference, action inference, success prediction</h2>"
              "<img src=fig6.png>",
@@ -192,8 +216,8 @@ def write_report(out: str | Path, *, model: Model, tau: float, predicted: Mappin
              "</div>", "<h2>Where and why they differ</h2>"
              + ("" if paper is None else versus_paper(model, paper))
              + "<h3>Executed vs predicted</h3>",
-             *_differences(predicted, executed, executions, trials, kinds, motions),
-             _exploration_errors(disagreements, explored_trials, ran.owner),
+             *_differences(predicted, executed, c.executions, c.trials, kinds, motions),
+             _exploration_errors(c.disagreements, c.explored_trials, ran.owner),
              "<p>Execution tests the model on fresh trials (seeds unseen in exploration): "
              "the gap is the model's estimation error plus the executions' own sampling "
              "noise. The error leans one way for goal-based and interactive imitation: "
@@ -211,9 +235,9 @@ def write_report(out: str | Path, *, model: Model, tau: float, predicted: Mappin
                      "<p class=note>Rates per approach over the executions. Red: perception "
                      "saw something other than what the human did.</p>" + _demos(executed)
                      + _strips(executed, out))
-    if calibration is not None:
-        parts.append(_calibration(*calibration, tau=tau))
-    parts.extend(sections)
+    if c.calibration is not None:
+        parts.append(_calibration(*c.calibration, tau=c.tau))
+    parts.extend(c.sections)
     return write_atomic(out / "report.html", "\n".join(parts) + "\n")
 
 

@@ -3,8 +3,8 @@ Table I (predicted and executed) and report.html in one folder."""
 
 from __future__ import annotations
 
-from collections.abc import Callable, Sequence
-from dataclasses import dataclass
+from collections.abc import Callable
+from dataclasses import dataclass, replace
 from pathlib import Path
 from typing import Any
 
@@ -27,7 +27,13 @@ from likeme.experiments.exploration import exploration_study
 from likeme.experiments.fewer_trials import fewer_trials_study
 from likeme.experiments.figures import fig5, fig6
 from likeme.experiments.provenance import ran_on
-from likeme.experiments.report import write_report
+from likeme.experiments.report import ReportContents, write_report
+from likeme.experiments.settings import (
+    DEFAULT_REPRODUCE,
+    NO_STUDIES,
+    ReproduceSettings,
+    StudySettings,
+)
 from likeme.experiments.table1 import exploration_trials, predicted_table, write_table1
 from likeme.experiments.tidy_report import TidySummary, tidy_experiment, tidy_html, write_tidy
 from likeme.loops.explore import (
@@ -80,35 +86,36 @@ STRIPS = "strips"
 
 def reproduce(*, out: str | Path, model: Model | str | Path | None = None,
               robot: Callable[[], Robot] = simulated_robot, domain: Any = None,
-              trials: int = 10, executions: int = 10, tau: float = 0.5, seed: int = 0,
-              kinds: Sequence[str] | None = None, progress: bool = False,
-              executor: ExecutorSettings = DEFAULT_EXECUTOR, pool: Executor | None = None,
-              prior: float | str | None = None,
-              confidence: float | None = None, study_trials: int = 0,
-              study_seeds: int = 10, tidy: int = 0) -> ReproduceResult:
+              settings: ReproduceSettings = DEFAULT_REPRODUCE,
+              studies: StudySettings = NO_STUDIES,
+              executor: ExecutorSettings = DEFAULT_EXECUTOR,
+              pool: Executor | None = None) -> ReproduceResult:
     """Write ``fig5.png``, ``fig6.png``, ``table1.json``, ``table1.md``, ``report.html``
     (and, when exploring, ``explore.jsonl`` and ``model.json``; when executing,
     ``strips/demoNN.png``: what the robot saw of each demonstration) into ``out``.
 
-    model: what to reproduce from; None explores first (``trials`` per state and action,
-    resumable: the log in ``out`` is reused). executions: runs per demonstration and
-    approach for the executed table (0: predicted only); finished runs are kept in
-    ``out/runs.jsonl`` and reused on the next call. robot / domain: the robot factory and
-    the DomainSpec (or file) it speaks (default: the simulator, the paper's domain).
-    Robots: the workers of ``executor`` (``likeme.loops.explore.ExecutorSettings``) or an
-    open ``pool``, shared by both stages.
-    prior: the Dirichlet pseudo-count (None: the model's own, 0 when exploring; ``"eb"``:
-    fitted to the model's counts, likeme.core.learning.empirical_bayes);
-    confidence: decisions also need the lower credible bound to clear tau. study_trials:
-    with > 0, the exploration study (uniform vs directed, ``study_seeds`` seeds) on a bank
-    of that many trials per row, explored into ``out/study-bank.jsonl`` (seed + 1), and
-    with more than one kind the fewer-trials study on it (likeme.experiments.fewer_trials).
-    tidy: seeded scenes of the tidy-up experiment (0: none; rules from the domain file's
-    ``[rules]``, costs and horizon from its ``[costs]``), written as tidy.json, tidy.png
-    and a section of the report; the appearance model it needs comes from the
-    exploration's own frames (explored with appearance samples), else from a pass of
-    its own.
+    model: what to reproduce from; None explores first (``settings.trials`` per state and
+    action, resumable: the log in ``out`` is reused). settings
+    (likeme.experiments.settings.ReproduceSettings): the trials, the executions per
+    demonstration and approach for the executed table (0: predicted only; finished runs
+    are kept in ``out/runs.jsonl`` and reused on the next call), tau, seed, kinds, the
+    prior (None: the model's own, 0 when exploring) and confidence. robot / domain: the
+    robot factory and the DomainSpec (or file) it speaks (default: the simulator, the
+    paper's domain). Robots: the workers of ``executor``
+    (``likeme.loops.explore.ExecutorSettings``) or an open ``pool``, shared by both stages.
+    studies (StudySettings): with ``trials`` > 0, the exploration study (uniform vs
+    directed, ``seeds`` seeds) on a bank of that many trials per row, explored into
+    ``out/study-bank.jsonl`` (seed + 1), and with more than one kind the fewer-trials study
+    on it (likeme.experiments.fewer_trials). ``tidy``: seeded scenes of the tidy-up
+    experiment (0: none; rules from the domain file's ``[rules]``, costs and horizon from
+    its ``[costs]``), written as tidy.json, tidy.png and a section of the report; the
+    appearance model it needs comes from the exploration's own frames (explored with
+    appearance samples), else from a pass of its own.
     """
+    trials, executions, tau, seed = (settings.trials, settings.executions, settings.tau,
+                                     settings.seed)
+    kinds, prior, confidence = settings.kinds, settings.prior, settings.confidence
+    progress, tidy = settings.progress, studies.tidy
     spec = domain_of(robot, domain)
     if executions > 0 or model is None:
         check_mimic(spec.domain, where=spec.source)   # before any robot work
@@ -141,17 +148,16 @@ def reproduce(*, out: str | Path, model: Model | str | Path | None = None,
         for kind in kinds:
             model.domain.index("kind", kind)
         bank = None
-        if study_trials > 0:
+        if studies.trials > 0:
             bank = explore(robot, settings=ExploreSettings(
-                log=out / "study-bank.jsonl", kinds=kinds, trials=study_trials,
+                log=out / "study-bank.jsonl", kinds=kinds, trials=studies.trials,
                 seed=seed + 1, progress=progress), pool=pool)
         executed = None
         if executions > 0:
             with RunCache(out / "runs.jsonl") as cache:
-                executed = executed_table(model, robot, spec=spec, executions=executions,
-                                          tau=tau, seed=seed, kinds=kinds, progress=progress,
-                                          cache=cache, pool=pool, confidence=confidence,
-                                          strips=out / STRIPS)
+                executed = executed_table(model, robot, spec=spec,
+                                          settings=replace(settings, kinds=kinds),
+                                          cache=cache, pool=pool, strips=out / STRIPS)
     finally:
         if own_pool:
             pool.close()
@@ -186,12 +192,12 @@ def reproduce(*, out: str | Path, model: Model | str | Path | None = None,
     extra = []
     if bank is not None:
         files["exploration"], files["exploration.md"], section = exploration_study(
-            out, bank.records, model.domain, seeds=study_seeds, tau=tau,
+            out, bank.records, model.domain, seeds=studies.seeds, tau=tau,
             robot="simulator" if ran.simulated else ran.robot)
         extra.append(section)
         if len({r["kind"] for r in bank.records}) > 1:  # a kind learned next to others
             files["fewer-trials"], files["fewer-trials.md"], section = fewer_trials_study(
-                out, bank.records, model.domain, seeds=study_seeds, tau=tau)
+                out, bank.records, model.domain, seeds=studies.seeds, tau=tau)
             extra.append(section)
     notes: list[str] = []
     per_kind: dict[str, int] | None = None
@@ -202,16 +208,12 @@ def reproduce(*, out: str | Path, model: Model | str | Path | None = None,
         notes.append(f"Exploration: {len(explored.records)} trials ({explored.ran} run now, "
                      f"{explored.reused} reused from the log); perception disagreed with "
                      f"{ran.owner} ground truth on {explored.n_disagreements} final states.")
-    files["report.html"] = write_report(out, model=model, tau=tau, predicted=predicted,
-                                        executed=executed, executions=executions,
-                                        source=source, trials=exploration_trials(model),
-                                        kinds=kinds, notes=notes,
-                                        disagreements=None if explored is None
-                                        else explored.disagreements,
-                                        explored_trials=per_kind, calibration=calibration,
-                                        ran=ran,
-                                        sections=(*extra, *(() if tidied is None
-                                                            else (tidy_html(tidied),))))
+    files["report.html"] = write_report(out, model=model, ran=ran, contents=ReportContents(
+        predicted=predicted, source=source, tau=tau, executed=executed, executions=executions,
+        trials=exploration_trials(model), kinds=kinds, notes=notes,
+        disagreements=None if explored is None else explored.disagreements,
+        explored_trials=per_kind, calibration=calibration,
+        sections=(*extra, *(() if tidied is None else (tidy_html(tidied),)))))
     if tidied is not None:
         files.update(write_tidy(out, tidied))
     return ReproduceResult(out=out, model=model, source=source, explored=explored,

@@ -11,7 +11,7 @@ from pathlib import Path
 import pytest
 
 from likeme.core import Domain, DomainError, check_mimic
-from likeme.experiments import paper_table, reproduce
+from likeme.experiments import ReproduceSettings, paper_table, reproduce
 from likeme.experiments.figures import letters, short_labels
 from likeme.loops.explore import RobotFactory
 from likeme.spec import load_domain
@@ -26,8 +26,8 @@ PAPER_WORDS = ("place", "push", "pear", "lemon", "chicken", "left", "right", "of
 @pytest.fixture(scope="module")
 def lab(tmp_path_factory):
     out = tmp_path_factory.mktemp("lab")
-    return out, reproduce(out=out, robot=RobotFactory(ROBOT, domain=LAB), trials=2,
-                          executions=1, seed=3)
+    return out, reproduce(out=out, robot=RobotFactory(ROBOT, domain=LAB),
+                          settings=ReproduceSettings(trials=2, executions=1, seed=3))
 
 
 def _words(text: str) -> set[str]:
@@ -80,8 +80,8 @@ def test_reproduce_refuses_an_unmimicked_motion_before_any_robot_work(tmp_path):
     bad = tmp_path / "bad.toml"
     bad.write_text(text)
     with pytest.raises(DomainError, match=r"motion 'slide' toward 'floor'.*\[mimic\.slide\]"):
-        reproduce(out=tmp_path / "out", robot=RobotFactory(ROBOT, domain=bad), trials=1,
-                  executions=1)
+        reproduce(out=tmp_path / "out", robot=RobotFactory(ROBOT, domain=bad),
+                  settings=ReproduceSettings(trials=1, executions=1))
     assert not (tmp_path / "out").exists()
     fixed = tmp_path / "fixed.toml"
     fixed.write_text(text + '\n[mimic.slide]\nfloor = "put_floor"\n')

@@ -10,6 +10,7 @@ import pytest
 from likeme.base.errors import DataError
 from likeme.core import demonstrations
 from likeme.experiments.arms import compare_arms
+from likeme.experiments.settings import ReproduceSettings
 
 ARMS = ["gambit", "jaco"]
 
@@ -17,7 +18,8 @@ ARMS = ["gambit", "jaco"]
 @pytest.fixture(scope="module")
 def compared(tmp_path_factory):
     out = tmp_path_factory.mktemp("arms")
-    return compare_arms(out=out, arms=ARMS, trials=1, executions=0, kinds=["lemon"], seed=3)
+    return compare_arms(out=out, arms=ARMS, settings=ReproduceSettings(
+        trials=1, executions=0, kinds=["lemon"], seed=3))
 
 
 @pytest.mark.slow

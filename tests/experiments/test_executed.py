@@ -9,6 +9,7 @@ import numpy as np
 from likeme.core import learn
 from likeme.experiments.cache import RunCache
 from likeme.experiments.executed import executed_table
+from likeme.experiments.settings import ReproduceSettings
 from likeme.testing import ScriptedRobot
 
 
@@ -35,9 +36,10 @@ class LeavesItOnTheLine(ScriptedRobot):
 def test_every_doubted_demonstration_is_asked_for_by_the_interactive_robot(tmp_path):
     gambit = learn("gambit")
     cache = RunCache(None)
-    doubted = executed_table(gambit, LeavesItOnTheLine, executions=1, kinds=["lemon"],
+    once = ReproduceSettings(executions=1, kinds=["lemon"])
+    doubted = executed_table(gambit, LeavesItOnTheLine, settings=once,
                              strips=tmp_path / "strips", cache=cache)
-    plain = executed_table(gambit, ScriptedRobot, executions=1, kinds=["lemon"])
+    plain = executed_table(gambit, ScriptedRobot, settings=once)
     on_table = [d for d in doubted.demos if d.final != "off_table"]
     assert len(doubted.demos) == 8 and len(on_table) == 4
     for d, p in zip(doubted.demos, plain.demos, strict=True):
@@ -56,7 +58,7 @@ def test_every_doubted_demonstration_is_asked_for_by_the_interactive_robot(tmp_p
     lost = doubted.demos[3].strip
     picture = lost.read_bytes()
     lost.unlink()  # a cached watch without its picture is watched again, the same
-    again = executed_table(gambit, LeavesItOnTheLine, executions=1, kinds=["lemon"],
+    again = executed_table(gambit, LeavesItOnTheLine, settings=once,
                            strips=tmp_path / "strips", cache=cache)
     assert again.runs == 1 and lost.read_bytes() == picture
     assert again.rates == doubted.rates

@@ -10,18 +10,18 @@ import pytest
 from matplotlib.image import imread
 
 from likeme.core import decide, demonstrations, evaluate, learn
-from likeme.experiments import paper_table, reproduce
+from likeme.experiments import ReproduceSettings, StudySettings, paper_table, reproduce
 
 pytestmark = pytest.mark.slow  # one shared reproduce run
 
 APPROACHES = ("trajectory", "goal_based", "interactive")
+SMALL = ReproduceSettings(kinds=["chicken"], trials=2, executions=1, seed=4)
 
 
 @pytest.fixture(scope="module")
 def small(tmp_path_factory):
     out = tmp_path_factory.mktemp("reproduce")
-    return out, reproduce(out=out, kinds=["chicken"], trials=2, executions=1, seed=4,
-                          study_trials=2, study_seeds=2)
+    return out, reproduce(out=out, settings=SMALL, studies=StudySettings(trials=2, seeds=2))
 
 
 def _non_trivial(path):
@@ -104,7 +104,7 @@ def test_executions_follow_the_decisions(small):
 
 def test_second_run_reuses_everything(small):
     out, first = small
-    again = reproduce(out=out, kinds=["chicken"], trials=2, executions=1, seed=4)
+    again = reproduce(out=out, settings=SMALL)
     assert again.explored.ran == 0 and again.executed.runs == 0
     assert again.executed.rates == first.executed.rates
     assert again.predicted == first.predicted

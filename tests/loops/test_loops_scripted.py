@@ -16,7 +16,7 @@ import pytest
 from likeme.base.errors import DataError
 from likeme.commands.imitate import story
 from likeme.core import evaluate, learn
-from likeme.experiments import reproduce
+from likeme.experiments import ReproduceSettings, reproduce
 from likeme.loops.explore import ExploreSettings, RobotFactory, explore
 from likeme.loops.imitate import Demonstration, imitate, watch_recording
 from likeme.perception import look_at, save_recording
@@ -55,8 +55,8 @@ def test_explore_learn_imitate_reproduce(explored, tmp_path):
     assert ep.performer == ("human" if ep.decision.ask_human else "robot")
     assert ep.success == ((ep.result_true or ep.result) == "right")
     gambit = learn("gambit")
-    result = reproduce(out=tmp_path, model=gambit, robot=ScriptedRobot, kinds=["pear"],
-                       executions=1, seed=0)
+    result = reproduce(out=tmp_path, model=gambit, robot=ScriptedRobot,
+                       settings=ReproduceSettings(kinds=["pear"], executions=1, seed=0))
     assert result.executed.disagreements == 0
     predicted = evaluate(gambit)["pear"]
     for motion, row in result.executed.rates["pear"].items():

@@ -155,12 +155,13 @@ def test_killed_ray_driver_resumes_from_its_log_on_any_number_of_actors(
 def test_executed_table_on_ray_equals_the_local_one(ray_address):
     from likeme.core import learn
     from likeme.experiments.executed import executed_table
+    from likeme.experiments.settings import ReproduceSettings
     from likeme.loops.explore import simulated_robot
 
-    model, same = learn("gambit"), {"executions": 1, "kinds": ["chicken"], "seed": 4}
-    local = executed_table(model, simulated_robot, **same)
-    on_ray = executed_table(model, simulated_robot,
-                            executor=ExecutorSettings(kind="ray", workers=2), **same)
+    model, same = learn("gambit"), ReproduceSettings(executions=1, kinds=["chicken"], seed=4)
+    local = executed_table(model, simulated_robot, settings=same)
+    on_ray = executed_table(model, simulated_robot, settings=same,
+                            executor=ExecutorSettings(kind="ray", workers=2))
     assert on_ray.runs == local.runs > 0 and on_ray.rates == local.rates
     assert [d.rates for d in on_ray.demos] == [d.rates for d in local.demos]
     assert [d.seen for d in on_ray.demos] == [d.seen for d in local.demos]
