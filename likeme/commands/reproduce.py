@@ -114,7 +114,7 @@ def run(args: argparse.Namespace) -> int:
         return _run_arms(args, tau=tau, prior=prior, confidence=confidence,
                          executor=executor)
     result = reproduce(out=args.out, model=args.model, robot=robot_factory(args),
-                       settings=settings(args, tau=tau, prior=prior, confidence=confidence),
+                       settings=_settings(args, tau=tau, prior=prior, confidence=confidence),
                        studies=StudySettings(trials=args.study_trials, seeds=args.study_seeds,
                                              tidy=args.tidy),
                        executor=executor)
@@ -124,14 +124,14 @@ def run(args: argparse.Namespace) -> int:
     return 0
 
 
-def settings(args: argparse.Namespace, *, tau: float, prior: float | str | None = None,
-             confidence: float | None = None) -> ReproduceSettings:
+def _settings(args: argparse.Namespace, *, tau: float, prior: float | str | None = None,
+              confidence: float | None = None) -> ReproduceSettings:
     """The run's ReproduceSettings from the checked flags (``check``, ``belief.check``)."""
     from likeme.experiments.settings import ReproduceSettings
 
     return ReproduceSettings(trials=args.trials, executions=args.executions, tau=tau,
                              seed=args.seed, kinds=args.kinds, prior=prior,
-                             confidence=confidence, progress=not getattr(args, "quiet", False))
+                             confidence=confidence, progress=not args.quiet)
 
 
 def _run_arms(args: argparse.Namespace, *, tau: float, prior: Any,
@@ -147,7 +147,7 @@ def _run_arms(args: argparse.Namespace, *, tau: float, prior: Any,
                             f"{flag} (valid with --arms: --trials, --executions, --kinds, "
                             "--tau, --confidence, --prior, --seed, --workers, --domain)")
     result = compare_arms(out=args.out, arms=args.arms, domain=args.domain,
-                          settings=settings(args, tau=tau, prior=prior, confidence=confidence),
+                          settings=_settings(args, tau=tau, prior=prior, confidence=confidence),
                           executor=executor)
     differ = sum(r["differ"] for r in result.rows)
     print(f"{len(result.rows)} demonstrations, the bodies decide differently on {differ}")
