@@ -33,7 +33,7 @@ import numpy as np
 
 from likeme.base.files import make_folder
 from likeme.base.seeds import trial_seed
-from likeme.core import Decision, Model, demonstrations
+from likeme.core import DataError, Decision, Model, demonstrations
 from likeme.experiments.cache import RunCache
 from likeme.experiments.settings import DEFAULT_REPRODUCE, ReproduceSettings
 from likeme.loops.explore import (
@@ -150,7 +150,7 @@ def executed_table(model: Model, robot: Callable[[], Robot], *, spec: Any = None
     executions, tau, seed = settings.executions, settings.tau, settings.seed
     confidence, progress = settings.confidence, settings.progress
     if executions < 1:
-        raise ValueError(f"executions must be >= 1, got {executions}")
+        raise DataError(f"executions must be >= 1, got {executions}")
     spec = domain_of(robot, spec)
     check_model_domain(model.domain, spec)
     domain = model.domain

@@ -55,6 +55,6 @@ def test_the_threshold_named_is_the_one_reproduced(tmp_path):
 
 
 def test_the_executed_table_needs_an_execution():
-    with pytest.raises(ValueError, match="executions must be >= 1"):
+    with pytest.raises(DataError, match="executions must be >= 1"):
         executed_table(learn("gambit"), ScriptedRobot,
                        settings=ReproduceSettings(executions=0))
