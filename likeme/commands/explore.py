@@ -78,7 +78,9 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
                              "are made with, or 'aimed' (default: each action's aimed state "
                              "as the prior mean, strength by empirical Bayes; 0.5 elsewhere), "
                              "or 'shared' (what the other kinds' trials in the log say, e.g. "
-                             "for a new kind given with --kinds)")
+                             "for a new kind given with --kinds), or 'shared-alike' (the same, "
+                             "leaning on the kinds most alike in mass, size, shape and colour "
+                             "in the domain file)")
     parser.add_argument("--teacher", default=None, metavar="DEMOS.jsonl",
                         help="with --budget: weight each decision by how likely the person "
                              "asks for it, from the demonstrations watched so far (one "

@@ -8,7 +8,6 @@ from typing import Any
 import numpy as np
 
 from likeme.core import DATASETS, learn
-from likeme.core.learning.transitions import check_model_prior
 
 __all__ = ["HELP", "add_arguments", "run"]
 
@@ -26,8 +25,10 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--prior", metavar="P", default="0",
                         help="Dirichlet pseudo-count per next state (default 0 = maximum "
                              "likelihood, as in the paper), 'aimed', or 'shared': each kind's "
-                             "rows drawn from a Dirichlet fitted to the other kinds' counts "
-                             "(recorded in the model file)")
+                             "rows drawn from a Dirichlet fitted to the other kinds' counts, "
+                             "or 'shared-alike': the same, the kinds most alike in mass, size, "
+                             "shape and colour (the domain file's) weighing most (recorded in "
+                             "the model file)")
     parser.add_argument("-o", "--output", metavar="MODEL", required=True,
                         help="model file to write (atomically)")
 
@@ -56,12 +57,34 @@ def _continuous(args: argparse.Namespace):
     return learn_continuous(args.input, spec)
 
 
+def _spec(args: argparse.Namespace):
+    """The DomainSpec of --domain, else the one a .jsonl log's header records, else the
+    paper's (the kinds' mass, size, shape and colour for --prior shared-alike)."""
+    from pathlib import Path  # noqa: PLC0415
+
+    from likeme.core.learning.experience import read_log_header  # noqa: PLC0415
+    from likeme.spec import DomainSpec, load_domain  # noqa: PLC0415
+
+    if args.domain:
+        return load_domain(args.domain)
+    if Path(args.input).suffix.lower() == ".jsonl" and Path(args.input).is_file():
+        header = read_log_header(args.input)
+        if header is not None and isinstance(header.get("spec"), dict):
+            return DomainSpec.from_dict(header["spec"], where=f"{args.input}:1: spec")
+    return load_domain(None)
+
+
 def run(args: argparse.Namespace) -> int:
-    prior = check_model_prior(args.prior, flag="--prior")
     from likeme.spec import load_domain
+    from likeme.spec.similarity import SHARED_ALIKE, check_alike_prior, resolve_alike
+
+    prior = check_alike_prior(args.prior, flag="--prior")
+    similarity = None
+    if prior == SHARED_ALIKE:
+        prior, similarity = resolve_alike(prior, _spec(args))
 
     domain = load_domain(args.domain).domain if args.domain else None
-    model = learn(args.input, domain=domain, prior=prior)
+    model = learn(args.input, domain=domain, prior=prior, similarity=similarity)
     continuous = _continuous(args)
     if continuous is None:
         model.save(args.output)
@@ -91,4 +114,5 @@ def _prior_text(model: Any) -> str:
         return str(tm.prior) if isinstance(tm.prior, str) else f"{tm.prior:g}"
     pairs = zip(model.domain.actions, tm.shared_.strength_, strict=True)
     lam = ", ".join(f"{a} {v:.3g}" for a, v in pairs if not np.isnan(v))
-    return f"shared (strength in pseudo-trials: {lam})"
+    alike = ", the kinds weighted by how alike they are" if model.similarity is not None else ""
+    return f"shared (strength in pseudo-trials: {lam}{alike})"

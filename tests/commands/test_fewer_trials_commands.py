@@ -50,4 +50,4 @@ def test_a_bad_teacher_file_is_one_line(tmp_path):
     _one_line_error(likeme("explore", *ROBOT, "--trials", "1", "--teacher", demos, "--log",
                            log, "--quiet"), "--teacher needs --budget")
     _one_line_error(likeme("learn", "gambit", "--prior", "share", "-o", tmp_path / "m.json"),
-                    "aimed or shared, got 'share'")
+                    "aimed, shared or shared-alike, got 'share'")

@@ -28,7 +28,7 @@ from likeme.core.learning.experience import (
     read_log_header,
 )
 from likeme.core.learning.goals import GoalModel
-from likeme.core.learning.shared_prior import SHARED
+from likeme.core.learning.shared_prior import SHARED, check_similarity
 from likeme.core.learning.transitions import TransitionModel, check_model_prior
 
 __all__ = ["Model", "learn", "load_model", "FORMAT", "VERSION", "SHARED_VERSION",
@@ -55,13 +55,23 @@ class Model:
         self.domain: Domain = transitions.domain_
         self.prior: float | str = (transitions.prior if isinstance(transitions.prior, str)
                                    else float(transitions.prior))
+        #: ``(K, K)`` weights of the shared prior (how alike the kinds are), None: alike.
+        self.similarity: np.ndarray | None = transitions.similarity
 
     @classmethod
     def from_counts(cls, counts: np.ndarray, domain: Domain | None = None,
-                    prior: float | str = 0.0) -> Model:
-        """A model from a counts array ``(n_kinds, n_states, n_actions, n_states)``."""
+                    prior: float | str = 0.0, *, similarity: np.ndarray | None = None
+                    ) -> Model:
+        """A model from a counts array ``(n_kinds, n_states, n_actions, n_states)``;
+        ``similarity`` ``(n_kinds, n_kinds)``: the shared prior's weights (only with
+        prior "shared"; None: every kind alike)."""
         domain = domain or Domain.default()
-        return cls(TransitionModel(domain=domain, prior=prior).fit_counts(counts))
+        if similarity is not None:
+            if prior != SHARED:
+                raise DataError(f"kind similarity weights need prior {SHARED!r}, got {prior!r}")
+            similarity = check_similarity(similarity, len(domain.kinds))
+        return cls(TransitionModel(domain=domain, prior=prior,
+                                   similarity=similarity).fit_counts(counts))
 
     @property
     def counts(self) -> np.ndarray:
@@ -70,8 +80,11 @@ class Model:
 
     def to_dict(self) -> dict[str, Any]:
         version = SHARED_VERSION if self.prior == SHARED else VERSION
-        return {"format": FORMAT, "version": version, "domain": self.domain.to_dict(),
-                "prior": self.prior, "counts": self.counts.tolist()}
+        out = {"format": FORMAT, "version": version, "domain": self.domain.to_dict(),
+               "prior": self.prior, "counts": self.counts.tolist()}
+        if self.similarity is not None:
+            out["similarity"] = self.similarity.tolist()
+        return out
 
     def save(self, path: str | Path) -> None:
         """Write atomically (temp file in the same folder + rename): a failure leaves any
@@ -137,11 +150,29 @@ def load_model(path: str | Path) -> Model:
     try:
         domain = Domain.from_dict(data["domain"], where=f"{path}: domain")
         prior = check_model_prior(data.get("prior", 0.0))
+        similarity = _similarity(data.get("similarity"), domain, prior)
     except LikemeError as exc:
         msg = str(exc)
         raise ModelFileError(msg if msg.startswith(str(path)) else f"{path}: {msg}") from None
     counts = _valid_counts(data["counts"], domain, str(path))
-    return Model.from_counts(counts, domain, prior)
+    return Model.from_counts(counts, domain, prior, similarity=similarity)
+
+
+def _similarity(raw: Any, domain: Domain, prior: float | str) -> np.ndarray | None:
+    """A model file's ``"similarity"`` (absent: None), or DataError."""
+    if raw is None:
+        return None
+    if prior != SHARED:
+        raise DataError(f"similarity: only a model with prior {SHARED!r} has one, this one "
+                        f"has prior {prior!r}")
+    if not (isinstance(raw, list) and all(
+            isinstance(row, list) and all(isinstance(x, (int, float)) and not isinstance(x, bool)
+                                          for x in row) for row in raw)):
+        raise DataError("similarity: must be a table (a list of lists) of numbers, one row "
+                        "and column per kind")
+    if len({len(row) for row in raw}) > 1:
+        raise DataError("similarity: rows of different lengths; one row and column per kind")
+    return check_similarity(raw, len(domain.kinds))
 
 
 def _domain(domain: Domain | str | Path | None) -> Domain:
@@ -153,12 +184,20 @@ def _domain(domain: Domain | str | Path | None) -> Domain:
 
 
 def learn(source: str | Path, domain: Domain | str | Path | None = None,
-          prior: float | str = 0.0) -> Model:
+          prior: float | str = 0.0, *, similarity: np.ndarray | None = None) -> Model:
     """Learn a model from a JSON Lines log (``.jsonl``), a counts table (``.csv``) or a
     built-in dataset name (``"gambit"``). ``domain``: a Domain, a TOML path or None (the
     log's own domain when its header records one, else the paper's). ``prior``:
     Dirichlet pseudo-count (0 = maximum likelihood), "aimed" or "shared"
-    (likeme.core.learning.transitions.check_model_prior). Logs are read as a stream."""
+    (likeme.core.learning.transitions.check_model_prior); ``similarity``: the shared
+    prior's ``(K, K)`` weights (Model.from_counts). Logs are read as a stream."""
+    model = _learn(source, domain, prior)
+    if similarity is None:
+        return model
+    return Model.from_counts(model.counts, model.domain, model.prior, similarity=similarity)
+
+
+def _learn(source: str | Path, domain: Domain | str | Path | None, prior: float | str) -> Model:
     path = Path(source)
     if domain is None and path.suffix.lower() == ".jsonl" and path.is_file():
         return _learn_log(path, prior)

@@ -107,11 +107,16 @@ class TransitionModel:
         pseudo_counts_ (n_kinds, n_states, n_actions, n_states) float64 for "aimed" and
                   "shared", else None (the scalar ``prior`` for every cell)
         shared_   the fitted SharedPrior for "shared", else None
+
+    ``similarity``: ``(n_kinds, n_kinds)`` weights of the shared prior (how alike the
+    kinds are; likeme.core.learning.shared_prior), None: all alike. Only "shared" reads it.
     """
 
-    def __init__(self, *, domain: Domain | None = None, prior: float | str = 0.0) -> None:
+    def __init__(self, *, domain: Domain | None = None, prior: float | str = 0.0,
+                 similarity: np.ndarray | None = None) -> None:
         self.domain = domain
         self.prior = prior
+        self.similarity = similarity
 
     def fit(self, experiences: Iterable[Experience]) -> TransitionModel:
         """Learn from trials ``(kind, state, action, next_state)``."""
@@ -134,7 +139,7 @@ class TransitionModel:
             if prior == AIMED:
                 pseudo = aimed_pseudocounts(c, aims(domain), base=0.0)
             else:
-                self.shared_ = fit_shared(c)
+                self.shared_ = fit_shared(c, similarity=self.similarity)
                 pseudo = self.shared_.pseudocounts(base=0.0)
                 self.explored_ = self.explored_ | self.shared_.active_
             pseudo.setflags(write=False)

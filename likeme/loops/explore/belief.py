@@ -20,12 +20,14 @@ __all__ = ["belief_pseudocounts"]
 
 
 def belief_pseudocounts(prior: float | str, counts: np.ndarray, *, aims: np.ndarray,
-                        base: float) -> float | np.ndarray:
+                        base: float, similarity: np.ndarray | None = None
+                        ) -> float | np.ndarray:
     """The pseudo-counts (a number, or ``(K, S, A, S)``) of belief ``prior`` after
-    ``counts`` ``(K, S, A, S)``; ``aims`` ``(A,)`` from likeme.core.learning.aimed_prior.aims."""
+    ``counts`` ``(K, S, A, S)``; ``aims`` ``(A,)`` from likeme.core.learning.aimed_prior.aims;
+    ``similarity`` ``(K, K)``: the shared prior's weights (None: all kinds alike)."""
     if prior == AIMED:
         return aimed_pseudocounts(counts, aims, base=base, stay=True)
     if prior == SHARED:
         aimed = aimed_pseudocounts(counts, aims, base=base, stay=True)
-        return shared_pseudocounts(counts, base=aimed)
+        return shared_pseudocounts(counts, base=aimed, similarity=similarity)
     return float(prior)

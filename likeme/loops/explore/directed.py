@@ -33,7 +33,6 @@ from likeme.core import Domain
 from likeme.core.decisions.inference import check_tau
 from likeme.core.learning.aimed_prior import AIMED, aims
 from likeme.core.learning.experience import DIVERGED
-from likeme.core.learning.transitions import check_model_prior
 from likeme.core.uncertainty.objectives import DEFAULT_OBJECTIVE, check_objective, choose_trials
 from likeme.loops.explore.belief import belief_pseudocounts
 from likeme.loops.explore.executor import open_executor
@@ -49,6 +48,7 @@ from likeme.loops.explore.setting import (
 )
 from likeme.loops.trial import TrialSpec, run_trial
 from likeme.robot import Robot
+from likeme.spec.similarity import SHARED_ALIKE, check_alike_prior, resolve_alike
 
 __all__ = ["DEFAULT_BATCH", "DEFAULT_PRIOR", "DEFAULT_BELIEF", "plan_name", "explore_directed",
            "Planner", "DirectedResult", "check_belief"]
@@ -87,9 +87,10 @@ class Planner:
     def __init__(self, domain: Domain, *, kinds: Sequence[str], states: Sequence[str],
                  actions: Sequence[str], focus: tuple[str, str, str] | None,
                  prior: float | str, tau: float, batch: int,
-                 objective: str = DEFAULT_OBJECTIVE, teacher: np.ndarray | None = None
-                 ) -> None:
+                 objective: str = DEFAULT_OBJECTIVE, teacher: np.ndarray | None = None,
+                 similarity: np.ndarray | None = None) -> None:
         self.domain, self.tau, self.batch = domain, tau, batch
+        self.similarity = similarity  # (K, K) of the shared belief, None: kinds alike
         self.prior = check_belief(prior)
         self.aims = aims(domain)
         self.objective = check_objective(objective)
@@ -115,7 +116,8 @@ class Planner:
     def belief(self, counts: np.ndarray) -> float | np.ndarray:
         """The pseudo-counts the choices after ``counts`` are made with
         (likeme.loops.explore.belief: a fixed prior, the aimed or the shared one)."""
-        return belief_pseudocounts(self.prior, counts, aims=self.aims, base=DEFAULT_PRIOR)
+        return belief_pseudocounts(self.prior, counts, aims=self.aims, base=DEFAULT_PRIOR,
+                                   similarity=self.similarity)
 
     def counts(self, records: Sequence[dict[str, Any]]) -> np.ndarray:
         d = self.domain
@@ -153,8 +155,13 @@ class Planner:
 
 def check_belief(prior: object) -> float | str:
     """A directed exploration's ``--belief``: AIMED, SHARED, or a pseudo-count >= 0
-    (DataError listing them): the values a model's prior takes (check_model_prior)."""
-    return check_model_prior(prior, flag="--belief")
+    (DataError listing them, and SHARED_ALIKE, which explore_directed resolves first): the
+    values a model's prior takes (check_model_prior)."""
+    checked = check_alike_prior(prior, flag="--belief")
+    if checked == SHARED_ALIKE:
+        raise DataError(f"--belief {SHARED_ALIKE} needs the domain; explore_directed "
+                        "resolves it")
+    return checked
 
 
 def _check(budget: object, batch: object) -> tuple[int, int]:
@@ -248,25 +255,30 @@ def explore_directed(robot: Callable[[], Robot] | None = None, *, log: str | Pat
                      prior: float | str = DEFAULT_BELIEF, tau: float = 0.5,
                      objective: str = DEFAULT_OBJECTIVE, progress: bool = False,
                      pool: RobotPool | None = None,
-                     teacher: np.ndarray | None = None) -> DirectedResult:
+                     teacher: np.ndarray | None = None,
+                     plan: str | None = None) -> DirectedResult:
     """Spend ``budget`` trials of plan ``focus`` (None: self-discovery) on ``log``, resuming
-    what is there. ``prior`` and ``tau``: the belief (a pseudo-count, or AIMED) and threshold
+    what is there. ``prior`` and ``tau``: the belief (a pseudo-count, AIMED, SHARED or
+    SHARED_ALIKE: likeme.spec.similarity) and threshold
     the choices are made for; ``objective``: what they serve
     (likeme.core.uncertainty.objectives.OBJECTIVES); ``teacher``: ``(K, S, G)`` weight of
-    each decision (likeme.core.uncertainty.teacher), None: all alike. A budget below the
+    each decision (likeme.core.uncertainty.teacher), None: all alike; ``plan``: the plan's tag
+    in the log (None: plan_name's; likeme.loops.teacher_loop gives each demonstration's
+    trials their own). A budget below the
     rows that need a first trial is a DataError naming ``--budget``."""
     robot = simulated_robot if robot is None else robot
     spec = domain_of(robot, domain)  # the DomainSpec the robots speak (see explore)
     domain = spec.domain
     budget, batch = _check(budget, batch)
+    prior, similarity = resolve_alike(prior, spec)  # "shared-alike": weights of the kinds
     prior, tau = check_belief(prior), check_tau(tau)
-    plan = plan_name(domain, focus)
+    plan = plan_name(domain, focus) if plan is None else plan
     default_states = domain.start_states if focus is None else (focus[1],)
     planner = Planner(domain, kinds=check_names(domain, "kind", kinds, domain.kinds),
                       states=check_names(domain, "state", states, default_states),
                       actions=check_names(domain, "action", actions, domain.actions),
                       focus=focus, prior=prior, tau=tau, batch=batch, objective=objective,
-                      teacher=teacher)
+                      teacher=teacher, similarity=similarity)
     log = Path(log)
     before_any_write = read_log(log, header=True)
     _check_start(log, before_any_write, spec, planner, plan, seed, budget)
