@@ -50,6 +50,10 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
                              "'unsure', first try up to N trials of the rows that decide it "
                              "(appended to MODEL, which must then be a .jsonl log), then "
                              "decide again and act")
+    parser.add_argument("--teacher", metavar="DEMOS.jsonl", default=None,
+                        help="keep the demonstrations watched in this file (appended) and "
+                             "spend --budget trials every demonstration where they say the "
+                             "person's next decisions lie (likeme.loops.teacher_loop)")
     parser.add_argument("--seed", type=int, default=0, help="seed (default 0)")
     parser.add_argument("--json", action="store_true", help="print the episode as JSON")
     add_cost_arguments(parser)
@@ -170,7 +174,11 @@ def run(args: argparse.Namespace) -> int:
                 close()
 
     episode, lines = episode_now(model), []
-    if args.budget is not None and episode.decision.reason == "unsure":
+    if args.teacher is not None:  # a policy over demonstrations (likeme.loops.teacher_loop)
+        from likeme.commands.imitate_teacher import spend_for_teacher
+        lines = story(episode) + spend_for_teacher(args, episode, costs.tau, prior, factory)
+        episode = episode_now(belief.with_prior(model_from(args.model, spec.domain), prior))
+    elif args.budget is not None and episode.decision.reason == "unsure":
         lines, model = _settle(args, episode, costs.tau, prior, factory)
         lines = story(episode) + lines
         episode = episode_now(belief.with_prior(model_from(args.model, spec.domain), prior))
@@ -189,7 +197,8 @@ def _run_scene(args: argparse.Namespace, factory: Any, model: Any, costs: Any,
 
     given = [f for f, v in (("--kind", args.kind), ("--from", args.initial),
                             ("--to", args.final), ("--recording", args.recording),
-                            ("--robot-from", args.robot_from), ("--budget", args.budget))
+                            ("--robot-from", args.robot_from), ("--budget", args.budget),
+                            ("--teacher", args.teacher))
              if v is not None]
     if given:
         raise DataError(f"--scene replaces {given[0]}: the scene names every object")

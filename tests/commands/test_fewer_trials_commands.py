@@ -51,3 +51,40 @@ def test_a_bad_teacher_file_is_one_line(tmp_path):
                            log, "--quiet"), "--teacher needs --budget")
     _one_line_error(likeme("learn", "gambit", "--prior", "share", "-o", tmp_path / "m.json"),
                     "aimed, shared or shared-alike, got 'share'")
+
+
+def test_imitate_with_a_teacher_spends_trials_every_demonstration(tmp_path):
+    log, demos = tmp_path / "explore.jsonl", tmp_path / "demos.jsonl"
+    assert likeme("explore", *ROBOT, "--trials", "1", "--log", log, "--quiet").returncode == 0
+    for kind, budget in (("lemon", "8"), ("lemon", "4")):
+        run = likeme("imitate", log, *ROBOT, "--kind", kind, "--from", "left", "--to", "right",
+                     "--budget", budget, "--teacher", demos)
+        assert run.returncode == 0, run.stderr
+        assert "most likely next: lemon left -> right" in run.stdout
+        assert "then it watches again and decides:" in run.stdout
+    plans = [json.loads(line).get("plan") for line in log.read_text().splitlines()[1:]]
+    assert plans.count("teacher 1") == 8 and plans.count("teacher 2") == 4
+    assert [json.loads(line)["kind"] for line in demos.read_text().splitlines()] == [
+        "lemon", "lemon"]
+    _one_line_error(likeme("imitate", "gambit", *ROBOT, "--budget", "4", "--teacher", demos),
+                    "--budget appends trials to an exploration log")
+
+
+def test_shared_alike_weights_the_kinds_by_the_domain_file(tmp_path):
+    log = tmp_path / "explore.jsonl"
+    assert likeme("explore", *ROBOT, "--trials", "2", "--log", log, "--quiet").returncode == 0
+    learned = likeme("learn", log, "--prior", "shared-alike", "-o", tmp_path / "m.json")
+    assert learned.returncode == 0, learned.stderr
+    assert "the kinds weighted by how alike they are" in learned.stdout
+    saved = json.loads((tmp_path / "m.json").read_text())
+    w = saved["similarity"]
+    assert saved["prior"] == "shared" and len(w) == 3 and all(len(r) == 3 for r in w)
+    assert all(w[i][i] == 1 for i in range(3)) and all(0 < w[i][j] < 1 for i in range(3)
+                                                       for j in range(3) if i != j)
+    shown = likeme("evaluate", tmp_path / "m.json", "--json")
+    assert shown.returncode == 0, shown.stderr
+    new = likeme("explore", *ROBOT, "--budget", "40", "--belief", "shared-alike", "--log",
+                 tmp_path / "d.jsonl", "--quiet")
+    assert new.returncode == 0, new.stderr
+    _one_line_error(likeme("explore", *ROBOT, "--budget", "40", "--belief", "alike", "--log",
+                           tmp_path / "e.jsonl", "--quiet"), "or shared-alike, got 'alike'")
