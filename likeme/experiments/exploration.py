@@ -114,11 +114,13 @@ class Judge:
         best = self.ref[:, self.ii, :, self.ff]  # (n_demos, K, A)
         self.best = np.moveaxis(best, 0, 1).max(axis=-1)  # (K, n_demos)
 
-    def judge(self, counts: np.ndarray, prior: float | str, domain: Domain
-              ) -> tuple[np.ndarray, np.ndarray]:
+    def judge(self, counts: np.ndarray, prior: float | str, domain: Domain, *,
+              similarity: np.ndarray | None = None) -> tuple[np.ndarray, np.ndarray]:
         """``(good, success)``, ``(K, n_demos)`` each: whether each decision agrees with the
-        reference's, and the reference's success of the action chosen (0 when asking)."""
-        batch = Model.from_counts(counts, domain, prior).goals.decide_all(tau=self.tau)
+        reference's, and the reference's success of the action chosen (0 when asking).
+        ``similarity``: the shared prior's kind weights (Model.from_counts)."""
+        batch = Model.from_counts(counts, domain, prior,
+                                  similarity=similarity).goals.decide_all(tau=self.tau)
         action = batch.at_initial("action")[:, self.ii, self.ff]  # (K, n_demos)
         ask = batch.at_initial("ask_human")[:, self.ii, self.ff]
         kk = np.arange(action.shape[0])[:, None]

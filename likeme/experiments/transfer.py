@@ -33,6 +33,9 @@ NEW_KIND_PER_ROW = (0, 1, 2, 3, 5, 10)
 #: The strategies compared: the decisions' prior of each.
 STRATEGIES: dict[str, float | str] = {"shared": SHARED, "alone": 0.0}
 DIRECTED = "shared, directed"
+#: With ``similarity``: the shared prior weighted by how alike the kinds are
+#: (likeme.spec.similarity), uniform and directed trials.
+ALIKE, ALIKE_DIRECTED = "shared-alike", "shared-alike, directed"
 
 
 @dataclass(frozen=True)
@@ -101,29 +104,36 @@ def directed_new_kind(bank: Bank, order: dict, planner: Planner, *, start: np.nd
     return counts
 
 
-def _planner(bank: Bank, kind: int, tau: float) -> Planner:
+def _planner(bank: Bank, kind: int, tau: float,
+             similarity: np.ndarray | None = None) -> Planner:
     d = bank.domain
     states = [d.states[s] for s in sorted({s for _, s, _ in bank.outcomes})]
     planner = Planner(d, kinds=[d.kinds[kind]], states=states, actions=d.actions,
-                      focus=None, prior=SHARED, tau=tau, batch=DEFAULT_BATCH)
+                      focus=None, prior=SHARED, tau=tau, batch=DEFAULT_BATCH,
+                      similarity=similarity)
     planner.rows &= bank.rows
     return planner
 
 
 def transfer_study(bank: Bank, *, per_row: Sequence[int] = NEW_KIND_PER_ROW,
                    seeds: Sequence[int] = tuple(range(10)), others: int | None = 10,
-                   tau: float = 0.5) -> TransferResult:
-    """Leave each kind of the bank out in turn (see the module), over ``seeds``."""
+                   tau: float = 0.5, similarity: np.ndarray | None = None
+                   ) -> TransferResult:
+    """Leave each kind of the bank out in turn (see the module), over ``seeds``;
+    ``similarity`` ``(K, K)``: also the shared prior with these kind weights (ALIKE,
+    ALIKE_DIRECTED)."""
     from likeme.core import Model
 
     d = bank.domain
     kinds = sorted({k for k, _, _ in bank.outcomes})
     judge = Judge(bank, tau)
     shape = (len(kinds), len(seeds), len(per_row))
-    acc = {name: np.zeros(shape) for name in (*STRATEGIES, DIRECTED)}
+    names = (*STRATEGIES, DIRECTED) + (() if similarity is None else (ALIKE, ALIKE_DIRECTED))
+    acc = {name: np.zeros(shape) for name in names}
     strength = np.full(shape, np.nan)
     for i, k in enumerate(kinds):
         planner = _planner(bank, k, tau)
+        alike = None if similarity is None else _planner(bank, k, tau, similarity)
         for j, seed in enumerate(seeds):
             order = replay_order(bank, seed)
             start = transfer_counts(bank, order, new=k, n=0, others=others)
@@ -134,6 +144,13 @@ def transfer_study(bank: Bank, *, per_row: Sequence[int] = NEW_KIND_PER_ROW,
                 chosen = directed_new_kind(bank, order, planner, start=start,
                                            budget=n * int(planner.rows.sum()))
                 acc[DIRECTED][i, j, m] = judge.judge(chosen, SHARED, d)[0][k].mean()
+                if alike is not None:
+                    acc[ALIKE][i, j, m] = judge.judge(counts, SHARED, d,
+                                                      similarity=similarity)[0][k].mean()
+                    chosen = directed_new_kind(bank, order, alike, start=start,
+                                               budget=n * int(alike.rows.sum()))
+                    acc[ALIKE_DIRECTED][i, j, m] = judge.judge(
+                        chosen, SHARED, d, similarity=similarity)[0][k].mean()
                 fitted = Model.from_counts(counts, d, SHARED).transitions.shared_
                 if fitted is not None and not np.isnan(fitted.strength_).all():
                     strength[i, j, m] = np.nanmean(fitted.strength_)
