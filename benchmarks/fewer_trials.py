@@ -20,6 +20,7 @@ from pathlib import Path
 import numpy as np
 
 from likeme.core import Domain
+from likeme.core.learning.aimed_prior import AIMED
 from likeme.core.learning.shared_prior import SHARED
 from likeme.experiments.exploration import bank_from_records, replay_order
 from likeme.experiments.fewer_trials import (
@@ -36,6 +37,8 @@ from likeme.experiments.teacher_study import teacher_study
 from likeme.experiments.transfer import NEW_KIND_PER_ROW, transfer_counts, transfer_study
 from likeme.experiments.whole_table import UNIFORM, whole_table
 from likeme.loops.explore.log import read_log
+from likeme.spec import load_domain
+from likeme.spec.similarity import kind_similarity
 
 HERE = Path(__file__).resolve().parent
 CACHE = HERE / "cache"
@@ -46,6 +49,10 @@ PAPER_PER_ROW = 10  # the paper's trials per (kind, state, action)
 NEW_KIND_TARGET = 3  # the issue's: a new kind with at most this many trials per row
 TABLE_TARGET = 120  # the issue's: uniform-360's accuracy with at most this many trials
 ECE_TARGET = 0.05
+#: The whole table's extra directed curve: the default planner one trial a round (chosen on
+#: dev seeds 0..39: (label, belief, decisions' prior, batch)).
+TABLE_EXTRA = (("directed, aimed belief, prior 0, one trial a round", AIMED, 0.0, 1),
+               ("directed, aimed belief, prior aimed, one trial a round", AIMED, AIMED, 1))
 
 
 def load_bank(paths: list[Path], per_row: int):
@@ -62,12 +69,14 @@ def load_bank(paths: list[Path], per_row: int):
 
 
 def _new_kind(bank, seeds, others: int | None):
-    r = transfer_study(bank, per_row=NEW_KIND_PER_ROW, seeds=seeds, others=others)
+    similarity = kind_similarity(load_domain(None))  # the bank's kinds: the paper's
+    r = transfer_study(bank, per_row=NEW_KIND_PER_ROW, seeds=seeds, others=others,
+                       similarity=similarity)
     print(f"\n(a) a new kind, the others at {others} trials per row "
           f"(kinds left out in turn: {', '.join(r.kinds)}):\n")
     print(transfer_table(r))
     goal = r.mean("alone")[r.per_row.index(PAPER_PER_ROW)]
-    for name in ("shared", "shared, directed"):
+    for name in ("shared", "shared, directed", "shared-alike", "shared-alike, directed"):
         reach = [n for n, a in zip(r.per_row, r.mean(name), strict=True) if a >= goal]
         diff, se = r.paired((name, NEW_KIND_TARGET), ("alone", PAPER_PER_ROW))
         met = bool(reach) and reach[0] <= NEW_KIND_TARGET
@@ -112,8 +121,9 @@ def _teacher(bank, seeds):
     return r
 
 
-def _table(bank, seeds):
-    c = whole_table(bank, seeds=seeds)
+def _table(bank, seeds, per_row):
+    c = whole_table(bank, seeds=seeds, directed=per_row, extra=TABLE_EXTRA,
+                    also=(TABLE_TARGET,))
     print("\n(c) the whole table:\n")
     print(table_table(c))
     goal = c.mean(UNIFORM)[-1]
@@ -137,12 +147,14 @@ def main() -> None:
     p.add_argument("--bank-per-row", type=int, default=40)
     p.add_argument("--seeds", type=int, default=40)
     p.add_argument("--first-seed", type=int, default=2000,
-                   help="seeds FIRST .. FIRST + SEEDS - 1 (choices were tuned on 0..19)")
+                   help="seeds FIRST .. FIRST + SEEDS - 1 (choices were tuned on 0..39)")
     p.add_argument("--others", default=str(PAPER_PER_ROW),
                    help="trials per row of the kinds already known (default 10; 'all': the "
                         "whole bank)")
     p.add_argument("--figures", type=Path, default=HERE / "out",
                    help="folder of the figures (fewer-trials-{new-kind,teacher,table}.png)")
+    p.add_argument("--table-per-row", type=int, nargs="+", default=[1, 2, 3, 4, 5, 6],
+                   help="the whole table's directed budgets, in trials per row")
     p.add_argument("--only", choices=("new-kind", "teacher", "table"), default=None)
     args = p.parse_args()
     bank = load_bank(args.bank, args.bank_per_row)
@@ -153,7 +165,7 @@ def main() -> None:
     start = time.perf_counter()
     parts = {"new-kind": (lambda: _new_kind(bank, seeds, args.others), new_kind_panel),
              "teacher": (lambda: _teacher(bank, seeds), teacher_panel),
-             "table": (lambda: _table(bank, seeds), table_panel)}
+             "table": (lambda: _table(bank, seeds, args.table_per_row), table_panel)}
     for name, (run, panel) in parts.items():
         if args.only not in (None, name):
             continue

@@ -62,28 +62,33 @@ class Curves:
 
 def whole_table(bank: Bank, *, seeds: Sequence[int], tau: float = 0.5,
                 uniform: Sequence[int] = TABLE_UNIFORM_PER_ROW,
-                directed: Sequence[int] = TABLE_DIRECTED_PER_ROW) -> Curves:
-    """The curves of the module over ``seeds`` (budgets in trials per row)."""
+                directed: Sequence[int] = TABLE_DIRECTED_PER_ROW,
+                extra: Sequence[tuple[str, str, float | str, int]] = (),
+                also: Sequence[int] = ()) -> Curves:
+    """The curves of the module over ``seeds`` (budgets in trials per row). ``extra``:
+    more directed curves, each (label, belief, decisions' prior, batch); ``also``: more
+    directed budgets, in trials in all."""
     d = bank.domain
     kinds = [d.kinds[k] for k in sorted({k for k, _, _ in bank.outcomes})]
     states = [d.states[s] for s in sorted({s for _, s, _ in bank.outcomes})]
     planners = []
-    for _, belief, _ in DIRECTED:
+    curves = [(*entry, DEFAULT_BATCH) for entry in DIRECTED] + list(extra)
+    for _, belief, _, batch in curves:
         planner = Planner(d, kinds=kinds, states=states, actions=d.actions, focus=None,
-                          prior=belief, tau=tau, batch=DEFAULT_BATCH)
+                          prior=belief, tau=tau, batch=batch)
         planner.rows &= bank.rows
         planners.append(planner)
     n_rows = int(planners[0].rows.sum())
     budgets = {UNIFORM: np.array([n * n_rows for n in uniform])}
-    budgets.update({label: np.array([n * n_rows for n in directed])
-                    for label, _, _ in DIRECTED})
+    directed_trials = sorted({n * n_rows for n in directed} | {int(b) for b in also})
+    budgets.update({label: np.array(directed_trials) for label, _, _, _ in curves})
     acc = {label: np.zeros((len(seeds), len(b))) for label, b in budgets.items()}
     judge = Judge(bank, tau)
     for i, seed in enumerate(seeds):
         order = replay_order(bank, seed)
         for j, n in enumerate(uniform):
             acc[UNIFORM][i, j] = judge.score(uniform_counts(bank, order, n), 0.0, d)[0]
-        for (label, _, prior), planner in zip(DIRECTED, planners, strict=True):
+        for (label, _, prior, _), planner in zip(curves, planners, strict=True):
             snaps = directed_counts(bank, order, budgets[label], planner)
             for j, counts in enumerate(snaps):
                 acc[label][i, j] = judge.score(counts, prior, d)[0]
