@@ -81,3 +81,28 @@ def test_the_report_section_writes_its_figure_and_tables(tmp_path):
     text = md.read_text()
     assert "## A new kind" in text and "| 2 |" in text and "teacher-directed" in text
     assert "<img src=fewer-trials.png>" in section
+
+
+def test_weights_of_one_are_the_plain_shared_prior_and_no_likeness_is_alone():
+    from likeme.experiments.transfer import ALIKE, ALIKE_DIRECTED, DIRECTED
+
+    bank = _bank(alike=False, per_row=6)
+    r = transfer_study(bank, per_row=(0, 2), seeds=range(2), others=6,
+                       similarity=np.ones((3, 3)))
+    assert np.array_equal(r.accuracy[ALIKE], r.accuracy["shared"])
+    assert np.array_equal(r.accuracy[ALIKE_DIRECTED], r.accuracy[DIRECTED])
+    apart = transfer_study(bank, per_row=(0, 2), seeds=range(2), others=6,
+                           similarity=np.eye(3))  # no kind like another: nothing shared
+    assert np.array_equal(apart.accuracy[ALIKE], apart.accuracy["alone"])
+
+
+def test_the_whole_table_takes_more_curves_and_budgets():
+    from likeme.experiments.whole_table import DIRECTED, UNIFORM, whole_table
+
+    bank = _bank(alike=True, per_row=6)
+    label = "one a round"
+    c = whole_table(bank, seeds=range(2), uniform=(1, 2), directed=(1, 2),
+                    extra=((label, DIRECTED[0][1], 0.0, 1),), also=(40,))
+    assert list(c.budgets[label]) == [36, 40, 72] == list(c.budgets[DIRECTED[0][0]])
+    assert list(c.budgets[UNIFORM]) == [36, 72]
+    assert np.array_equal(c.accuracy[label][:, 0], c.accuracy[DIRECTED[0][0]][:, 0])
