@@ -68,15 +68,17 @@ def load_bank(paths: list[Path], per_row: int):
     return bank_from_records(records, Domain.default())
 
 
-def _new_kind(bank, seeds, others: int | None):
-    similarity = kind_similarity(load_domain(None))  # the bank's kinds: the paper's
+def _new_kind(bank, seeds, others: int | None, alike: bool):
+    # the bank's kinds are the paper's: their likeness from the paper's domain file
+    similarity = kind_similarity(load_domain(None)) if alike else None
     r = transfer_study(bank, per_row=NEW_KIND_PER_ROW, seeds=seeds, others=others,
                        similarity=similarity)
     print(f"\n(a) a new kind, the others at {others} trials per row "
           f"(kinds left out in turn: {', '.join(r.kinds)}):\n")
     print(transfer_table(r))
     goal = r.mean("alone")[r.per_row.index(PAPER_PER_ROW)]
-    for name in ("shared", "shared, directed", "shared-alike", "shared-alike, directed"):
+    for name in [n for n in ("shared", "shared, directed", "shared-alike",
+                              "shared-alike, directed") if n in r.accuracy]:
         reach = [n for n, a in zip(r.per_row, r.mean(name), strict=True) if a >= goal]
         diff, se = r.paired((name, NEW_KIND_TARGET), ("alone", PAPER_PER_ROW))
         met = bool(reach) and reach[0] <= NEW_KIND_TARGET
@@ -153,6 +155,8 @@ def main() -> None:
                         "whole bank)")
     p.add_argument("--figures", type=Path, default=HERE / "out",
                    help="folder of the figures (fewer-trials-{new-kind,teacher,table}.png)")
+    p.add_argument("--alike", action="store_true",
+                   help="(a) also with the kinds weighted by likeness (--prior shared-alike)")
     p.add_argument("--table-per-row", type=int, nargs="+", default=[1, 2, 3, 4, 5, 6],
                    help="the whole table's directed budgets, in trials per row")
     p.add_argument("--only", choices=("new-kind", "teacher", "table"), default=None)
@@ -163,7 +167,8 @@ def main() -> None:
           f"{bank.per_row} per row")
     seeds = tuple(range(args.first_seed, args.first_seed + args.seeds))
     start = time.perf_counter()
-    parts = {"new-kind": (lambda: _new_kind(bank, seeds, args.others), new_kind_panel),
+    parts = {"new-kind": (lambda: _new_kind(bank, seeds, args.others, args.alike),
+                          new_kind_panel),
              "teacher": (lambda: _teacher(bank, seeds), teacher_panel),
              "table": (lambda: _table(bank, seeds, args.table_per_row), table_panel)}
     for name, (run, panel) in parts.items():
