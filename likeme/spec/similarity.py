@@ -12,8 +12,12 @@ clear difference"):
   capsule, ellipsoid), over SHAPE_SCALE;
 - colour: RGB over COLOUR_SCALE.
 
-The weight of two kinds is ``exp(-d² / (2 width²))`` (``d`` the distance of their
-points, ``width`` in feature units: DEFAULT_WIDTH), 1 on the diagonal. A feature one of
+The likeness of two kinds is ``exp(-d² / (2 width²))`` (``d`` the distance of their
+points, ``width`` in feature units: DEFAULT_WIDTH; ``similarity_of``). The weights the
+shared prior gets (``kind_similarity``) are each kind's likenesses divided by that of the
+other kind most like it, so that kind weighs 1 and only *how much more* alike one kind is
+than another counts: weights all well below 1 would shrink the other kinds' counts toward
+the prior mean's pseudo-count and make the prior vaguer rather than more selective. A feature one of
 two kinds does not have (the size and shape of a kind built from an MJCF file or a
 mesh) is left out of their distance. A domain whose kinds say nothing of themselves (a
 names-only file) has no similarity: every weight is then 1 (``None``), which is the
@@ -89,12 +93,20 @@ def similarity_of(kinds: Sequence[KindSpec], *, width: float = DEFAULT_WIDTH) ->
 
 
 def kind_similarity(spec: DomainSpec, *, width: float = DEFAULT_WIDTH) -> np.ndarray | None:
-    """``(K, K)`` similarity of the domain's kinds, in domain order, or None when a kind
-    has no definition in the file (a names-only domain: every weight 1)."""
+    """``(K, K)`` weights of the domain's kinds, in domain order: row ``k`` the likeness of
+    every kind to ``k`` over that of the kind most like ``k`` (1 on the diagonal; see the
+    module), or None when a kind has no definition in the file (a names-only domain: every
+    weight 1)."""
     names = spec.domain.kinds
     if not all(k in spec.kinds for k in names):
         return None
-    return similarity_of([spec.kinds[k] for k in names], width=width)
+    w = similarity_of([spec.kinds[k] for k in names], width=width)
+    if len(names) < 2:
+        return w
+    off = np.where(np.eye(len(names), dtype=bool), 0.0, w)
+    out = w / off.max(axis=1, keepdims=True)
+    np.fill_diagonal(out, 1.0)
+    return out
 
 
 def check_alike_prior(value: object, *, flag: str) -> float | str:

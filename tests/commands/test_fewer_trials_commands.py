@@ -79,8 +79,9 @@ def test_shared_alike_weights_the_kinds_by_the_domain_file(tmp_path):
     saved = json.loads((tmp_path / "m.json").read_text())
     w = saved["similarity"]
     assert saved["prior"] == "shared" and len(w) == 3 and all(len(r) == 3 for r in w)
-    assert all(w[i][i] == 1 for i in range(3)) and all(0 < w[i][j] < 1 for i in range(3)
+    assert all(w[i][i] == 1 for i in range(3)) and all(0 < w[i][j] <= 1 for i in range(3)
                                                        for j in range(3) if i != j)
+    assert all(max(w[i][j] for j in range(3) if j != i) == 1 for i in range(3))
     shown = likeme("evaluate", tmp_path / "m.json", "--json")
     assert shown.returncode == 0, shown.stderr
     new = likeme("explore", *ROBOT, "--budget", "40", "--belief", "shared-alike", "--log",

@@ -65,8 +65,15 @@ def test_no_kind_name_is_special():
 
 
 def test_the_paper_kinds_and_a_names_only_domain():
-    w = kind_similarity(load_domain(None))
-    assert w is not None and w.shape == (3, 3) and np.all((w > 0) & (w < 1) | np.eye(3, dtype=bool))
+    spec = load_domain(None)
+    w = kind_similarity(spec)
+    raw = similarity_of([spec.kinds[k] for k in spec.domain.kinds])
+    off = ~np.eye(3, dtype=bool)
+    assert w is not None and np.all(np.diag(w) == 1) and np.all((w > 0) & (w <= 1))
+    assert np.allclose(np.where(off, w, 0).max(axis=1), 1.0)  # the most alike other weighs 1
+    for k in range(3):  # the same order of likeness as the kernel's
+        assert np.array_equal(np.argsort(w[k][off[k]]), np.argsort(raw[k][off[k]]))
+    assert np.allclose(w[0, 1] / w[0, 2], raw[0, 1] / raw[0, 2])
     names_only = parse_domain({**_HEAD, "kinds": ["cup", "box"]}, where="n")
     assert kind_similarity(names_only) is None
     assert resolve_alike(SHARED_ALIKE, names_only) == ("shared", None)
