@@ -60,6 +60,7 @@ from likeme.loops.explore.settings import (
 from likeme.loops.trial import TrialSpec, run_trial
 from likeme.robot import Robot
 from likeme.spec import DomainSpec
+from likeme.spec.similarity import resolve_alike
 
 __all__ = ["DEFAULT_BATCH", "DEFAULT_PRIOR", "DEFAULT_BELIEF", "SELF_DISCOVERY", "plan_name",
            "explore_directed", "Planner", "DirectedResult", "DirectedSettings", "check_belief"]
@@ -158,13 +159,15 @@ def explore_directed(robot: Callable[[], Robot] = simulated_robot, *,
     spec = domain_of(robot, domain)  # the DomainSpec the robots speak (see explore)
     dom = spec.domain
     budget, batch, seed, focus = directed.budget, directed.batch, settings.seed, directed.focus
-    plan = plan_name(dom, focus)
+    plan = plan_name(dom, focus) if directed.plan is None else directed.plan
+    belief, similarity = resolve_alike(directed.belief, spec)  # shared-alike: kind weights
     default_states = dom.start_states if focus is None else (focus[1],)
     planner = Planner(dom, kinds=check_names(dom, "kind", settings.kinds, dom.kinds),
                       states=check_names(dom, "state", settings.states, default_states),
                       actions=check_names(dom, "action", settings.actions, dom.actions),
-                      focus=focus, prior=directed.belief, tau=directed.tau, batch=batch,
-                      objective=directed.objective, teacher=directed.teacher)
+                      focus=focus, prior=belief, tau=directed.tau, batch=batch,
+                      objective=directed.objective, teacher=directed.teacher,
+                      similarity=similarity)
     log = settings.log
     before_any_write = read_log(log, header=True)
     _check_start(log, before_any_write, spec, planner, plan, seed, budget)

@@ -47,9 +47,10 @@ class Planner:
     def __init__(self, domain: Domain, *, kinds: Sequence[str], states: Sequence[str],
                  actions: Sequence[str], focus: tuple[str, str, str] | None,
                  prior: float | str, tau: float, batch: int,
-                 objective: str = DEFAULT_OBJECTIVE, teacher: np.ndarray | None = None
-                 ) -> None:
+                 objective: str = DEFAULT_OBJECTIVE, teacher: np.ndarray | None = None,
+                 similarity: np.ndarray | None = None) -> None:
         self.domain, self.tau, self.batch = domain, tau, batch
+        self.similarity = similarity  # (K, K) of the shared belief, None: kinds alike
         self.prior = check_belief(prior)
         self.aims = aims(domain)
         self.objective = check_objective(objective)
@@ -75,7 +76,8 @@ class Planner:
     def belief(self, counts: np.ndarray) -> float | np.ndarray:
         """The pseudo-counts the choices after ``counts`` are made with
         (likeme.loops.explore.belief: a fixed prior, the aimed or the shared one)."""
-        return belief_pseudocounts(self.prior, counts, aims=self.aims, base=DEFAULT_PRIOR)
+        return belief_pseudocounts(self.prior, counts, aims=self.aims, base=DEFAULT_PRIOR,
+                                   similarity=self.similarity)
 
     def counts(self, records: Sequence[dict[str, Any]]) -> np.ndarray:
         d = self.domain

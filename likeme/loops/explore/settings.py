@@ -26,8 +26,8 @@ from likeme.base.errors import DataError
 from likeme.base.limits import MAX_TRIALS, check_count_flag
 from likeme.core.decisions.inference import check_tau
 from likeme.core.learning.aimed_prior import AIMED
-from likeme.core.learning.transitions import check_model_prior
 from likeme.core.uncertainty.objectives import DEFAULT_OBJECTIVE, check_objective
+from likeme.spec.similarity import SHARED_ALIKE, check_alike_prior
 
 __all__ = ["ExploreSettings", "DirectedSettings", "DEFAULT_TRIALS", "DEFAULT_BATCH",
            "DEFAULT_PRIOR", "DEFAULT_BELIEF", "check_belief"]
@@ -91,8 +91,13 @@ class ExploreSettings:
 
 def check_belief(prior: object) -> float | str:
     """A directed exploration's ``--belief``: AIMED, SHARED, or a pseudo-count >= 0
-    (DataError listing them): the values a model's prior takes (check_model_prior)."""
-    return check_model_prior(prior, flag="--belief")
+    (DataError listing them, and SHARED_ALIKE, which explore_directed resolves first with
+    the robot's domain): the values a model's prior takes (check_model_prior)."""
+    checked = check_alike_prior(prior, flag="--belief")
+    if checked == SHARED_ALIKE:
+        raise DataError(f"--belief {SHARED_ALIKE} needs the domain; explore_directed "
+                        "resolves it")
+    return checked
 
 
 def _positive(flag: str, value: object) -> int:
@@ -107,10 +112,13 @@ class DirectedSettings:
 
     budget: trials of this plan in all. focus: ``(kind, current, goal)``, the one decision a
     watched demonstration asks for (None: self-discovery, every decision). batch: trials
-    chosen per round. belief: the pseudo-count, AIMED or SHARED the choices are made with;
+    chosen per round. belief: the pseudo-count, AIMED, SHARED or SHARED_ALIKE (the shared
+    prior leaning on the kinds most alike, likeme.spec.similarity) the choices are made with;
     tau: the act-or-ask threshold of the decisions they serve; objective: what they serve
     (likeme.core.uncertainty.objectives.OBJECTIVES); teacher: ``(K, S, G)`` weight of each
-    decision (likeme.core.uncertainty.teacher), None: all alike.
+    decision (likeme.core.uncertainty.teacher), None: all alike. plan: the plan's tag in the
+    log (None: plan_name's; likeme.loops.teacher_loop gives each demonstration's trials
+    their own).
     """
 
     budget: int
@@ -120,11 +128,12 @@ class DirectedSettings:
     tau: float = 0.5
     objective: str = DEFAULT_OBJECTIVE
     teacher: np.ndarray | None = None
+    plan: str | None = None
 
     def __post_init__(self) -> None:
         _positive("--budget", self.budget)
         _positive("--batch", self.batch)
-        object.__setattr__(self, "belief", check_belief(self.belief))
+        object.__setattr__(self, "belief", check_alike_prior(self.belief, flag="--belief"))
         object.__setattr__(self, "tau", check_tau(self.tau))
         object.__setattr__(self, "objective", check_objective(self.objective))
         if self.focus is not None:
