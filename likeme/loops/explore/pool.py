@@ -20,6 +20,7 @@ import threading
 from collections.abc import Callable, Iterator, Sequence
 from concurrent.futures import FIRST_COMPLETED, Future, ProcessPoolExecutor, wait
 from concurrent.futures.process import BrokenProcessPool
+from contextlib import contextmanager
 from typing import Any
 
 from likeme.base.errors import LikemeError, WorldError
@@ -52,6 +53,18 @@ def _init_worker(factory: Callable[[], Any]) -> None:
         _ROBOT = checked_if_robot(factory())
     except LikemeError as exc:
         _BUILD_ERROR = exc
+
+
+@contextmanager
+def _sigint_held() -> Iterator[None]:
+    """Hold Ctrl-C back while a worker may be started: the worker inherits SIGINT blocked
+    (so a Ctrl-C while it starts up is no traceback of its own; ``_init_worker`` then
+    ignores it for good), and the parent gets the held Ctrl-C as soon as this ends."""
+    old = signal.pthread_sigmask(signal.SIG_BLOCK, {signal.SIGINT})
+    try:
+        yield
+    finally:
+        signal.pthread_sigmask(signal.SIG_SETMASK, old)
 
 
 def _call(index: int, task: Callable[..., Any], args: tuple[Any, ...]) -> tuple[int, Any]:
@@ -101,7 +114,8 @@ class RobotPool:
         queued = 0
         while queued < len(jobs) or pending:
             while queued < len(jobs) and len(pending) < IN_FLIGHT_PER_WORKER * self.workers:
-                future = self._executor.submit(_call, queued, task, tuple(jobs[queued]))
+                with _sigint_held():  # a worker may start here
+                    future = self._executor.submit(_call, queued, task, tuple(jobs[queued]))
                 pending[future] = queued
                 queued += 1
             done, _ = wait(pending, return_when=FIRST_COMPLETED)

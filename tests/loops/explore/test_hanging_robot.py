@@ -78,6 +78,18 @@ def _hanging_workers(pid: int, executor: str) -> set[int]:
 @pytest.mark.slow
 @pytest.mark.parametrize("executor", ["local", "ray"])
 def test_ctrl_c_with_two_workers_stuck_in_a_robot(tmp_path, executor):
+    _interrupt(tmp_path, executor, settle_s=3.0, wanted=2)
+
+
+@pytest.mark.slow
+def test_ctrl_c_while_the_workers_start_up(tmp_path):
+    """The Ctrl-C reaches the workers while they are still importing (before their own
+    handler is set): still one line, no worker's traceback."""
+    _interrupt(tmp_path, "local", settle_s=0.0, wanted=1)
+
+
+def _interrupt(tmp_path, executor: str, *, settle_s: float, wanted: int) -> None:
+    """Ctrl-C to the whole process group ``settle_s`` after ``wanted`` workers run."""
     if (os.cpu_count() or 1) < 2:
         pytest.skip("two workers need two CPUs")
     if executor == "ray":
@@ -95,14 +107,14 @@ def test_ctrl_c_with_two_workers_stuck_in_a_robot(tmp_path, executor):
     deadline = time.monotonic() + 180
     workers: set[int] = set()
     every: set[int] = set()
-    while time.monotonic() < deadline and proc.poll() is None and len(workers) < 2:
+    while time.monotonic() < deadline and proc.poll() is None and len(workers) < wanted:
         workers = _hanging_workers(proc.pid, executor)
         every |= _descendants(proc.pid)
-        time.sleep(0.1)
-    time.sleep(3.0)  # the workers build their robots and start hanging
+        time.sleep(0.01 if settle_s == 0 else 0.1)
+    time.sleep(settle_s)  # the workers build their robots and start hanging
     every |= _descendants(proc.pid)
     assert proc.poll() is None, proc.communicate()
-    assert len(workers) >= 2, [_command(p) for p in every]
+    assert len(workers) >= wanted, [_command(p) for p in every]
     start = time.monotonic()
     os.killpg(proc.pid, signal.SIGINT)
     _, err = proc.communicate(timeout=_STOP_WITHIN_S)
