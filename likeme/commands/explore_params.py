@@ -21,18 +21,18 @@ def uniform(args: argparse.Namespace, run_plain: Callable[[list[str] | None], An
     """The uniform exploration of ``args``: ``run_plain(actions)`` for the actions without
     ranges (``likeme.loops.explore.explore``), then the parameterised ones; one result."""
     from likeme.commands.robot_options import robot_factory
-    from likeme.continuous import parameterised
     from likeme.loops.explore import ExploreResult
-    from likeme.loops.param_trials import explore_continuous
 
     factory = robot_factory(args)
     spec = factory.spec()
     wanted = args.actions or list(spec.domain.actions)
     for a in wanted:
         spec.domain.index("action", a, where="--actions")
-    ranged = [a for a in wanted if a in parameterised(spec)]
-    if not ranged:
+    ranged = [a for a in wanted if spec.actions[a].ranges]  # likeme.continuous.parameterised
+    if not ranged:  # a discrete domain: the continuous layer is not even imported
         return run_plain(args.actions)
+    from likeme.loops.param_trials import explore_continuous
+
     plain = [a for a in wanted if a not in ranged]
     first = run_plain(plain) if plain else None
     robot = factory()
