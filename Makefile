@@ -35,10 +35,10 @@ types: $(STAMP_TEST)
 	$(VENV)/bin/mypy
 
 test: lint types
-	$(PY) -m pytest -n 2
+	$(PY) -m pytest -n 2 --dist loadfile
 
 check: lint types
-	$(PY) -m pytest -n 2 -m "not slow"
+	$(PY) -m pytest -n 2 --dist loadfile -m "not slow"
 
 bench: $(STAMP_TEST)
 	$(PY) benchmarks/inference.py

@@ -83,6 +83,7 @@ def test_the_report_section_writes_its_figure_and_tables(tmp_path):
     assert "<img src=fewer-trials.png>" in section
 
 
+@pytest.mark.slow
 def test_weights_of_one_are_the_plain_shared_prior_and_no_likeness_is_alone():
     from likeme.experiments.transfer import ALIKE, ALIKE_DIRECTED, DIRECTED
 
