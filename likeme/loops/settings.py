@@ -2,7 +2,8 @@
 checked on construction (one line naming the value and the valid choices).
 
     from likeme.loops.settings import Demonstration, ImitateSettings
-    shown = Demonstration(kind="pear", initial="left", final="right", motion="place")
+    kind, (start, end), motion = d.kinds[0], d.start_states[:2], d.motions[0]  # d: a Domain
+    shown = Demonstration(kind=kind, initial=start, final=end, motion=motion)
     closed = ImitateSettings()                                  # the closed loop, tau 0.5
     once = ImitateSettings.one_step("goal_based", tau=0.6)      # Table I's goal-based column
     careful = ImitateSettings.one_step(confidence=0.9)          # act only on a sure bound
