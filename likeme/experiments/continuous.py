@@ -32,7 +32,7 @@ from likeme.base.seeds import trial_seed
 from likeme.continuous import ContinuousModel, choose, decide_place, parameterised
 from likeme.core import Model, decide
 from likeme.loops.param_trials import _look
-from likeme.loops.trial import OBJECT, start_scene
+from likeme.loops.trial import OBJECT, PlacingDemonstrator, start_scene
 
 __all__ = ["Trial", "run_demos", "METHODS", "DEMO_TAG"]
 
@@ -62,7 +62,7 @@ def _spot(spec: Any, rng: np.random.Generator) -> np.ndarray:
     return np.asarray(spec.regions[states[int(rng.integers(len(states)))]].sample(rng), float)
 
 
-def _demo(robot: Any, kind: str, motion: str, seed: int) -> tuple[str, np.ndarray,
+def _demo(robot: PlacingDemonstrator, kind: str, motion: str, seed: int) -> tuple[str, np.ndarray,
                                                                    np.ndarray, np.ndarray]:
     """(start state, seen start, seen end, true end) of one demonstration."""
     spec = robot.domain
@@ -75,7 +75,7 @@ def _demo(robot: Any, kind: str, motion: str, seed: int) -> tuple[str, np.ndarra
     return state, np.asarray(start), np.asarray(end), np.asarray(robot.position(OBJECT))
 
 
-def _execute(robot: Any, kind: str, state: str, seed: int,
+def _execute(robot: PlacingDemonstrator, kind: str, state: str, seed: int,
              act: Callable[[np.ndarray], tuple[str, dict[str, float] | None]]) -> np.ndarray:
     """Lay the robot's own object (seeded), choose from its seen position, act; the true
     final position."""
@@ -89,7 +89,8 @@ def _execute(robot: Any, kind: str, state: str, seed: int,
     return np.asarray(robot.position(OBJECT))
 
 
-def run_demos(robot: Any, *, model: ContinuousModel, counts: Model, demos: int, seed: int,
+def run_demos(robot: PlacingDemonstrator, *, model: ContinuousModel, counts: Model,
+              demos: int, seed: int,
               tau: float, tolerance: float, kinds: Sequence[str] | None = None,
               methods: Sequence[str] = METHODS) -> list[Trial]:
     """``demos`` demonstrations per (kind, motion with a parameterised action)."""

@@ -14,7 +14,7 @@ import functools
 import json
 from collections.abc import Sequence
 from pathlib import Path
-from typing import Any
+from typing import Any, cast
 
 import numpy as np
 
@@ -25,6 +25,7 @@ from likeme.core import learn
 from likeme.experiments.calibration_noise import noise_floor
 from likeme.experiments.continuous import Trial, run_demos
 from likeme.loops.param_trials import explore_continuous
+from likeme.loops.trial import PlacingDemonstrator
 
 __all__ = ["reproduce_continuous", "summarise", "page", "BINS"]
 
@@ -88,7 +89,8 @@ def _beats(rows: list[dict[str, Any]]) -> dict[str, bool]:
     return out
 
 
-def reproduce_continuous(*, out: str | Path, robot: Any, demos: int, trials: int = 24,
+def reproduce_continuous(*, out: str | Path, robot: PlacingDemonstrator, demos: int,
+                         trials: int = 24,
                          sizes: Sequence[int] = (), seed: int = 0, tau: float = 0.5,
                          tolerance: float = GOAL_TOLERANCE,
                          kinds: Sequence[str] | None = None) -> dict[str, Any]:
@@ -97,7 +99,7 @@ def reproduce_continuous(*, out: str | Path, robot: Any, demos: int, trials: int
     out = make_folder(out)
     spec = robot.domain
     from likeme.loops.explore import ExploreSettings, explore
-    factory = functools.partial(robot.__class__, domain=spec)
+    factory = functools.partial(cast(Any, type(robot)), domain=spec)  # the same robot class
     discrete = [a for a in spec.domain.actions if a not in parameterised(spec)]
     explore(factory, settings=ExploreSettings(
         log=out / "discrete.jsonl", actions=discrete, trials=max(1, trials // 4), seed=seed,

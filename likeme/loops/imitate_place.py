@@ -24,12 +24,12 @@ from typing import Any
 
 import numpy as np
 
-from likeme.base.errors import FrameError
+from likeme.base.errors import DataError, FrameError
 from likeme.continuous import GOAL_TOLERANCE, ContinuousModel, decide_place
 from likeme.core.decisions.act_or_ask import PERCEPTION_UNCERTAIN, REASONS
 from likeme.loops.param_trials import _look
 from likeme.loops.seen import NOTHING_MOVED, STILL
-from likeme.loops.trial import OBJECT, start_scene
+from likeme.loops.trial import OBJECT, PlacingDemonstrator, start_scene
 from likeme.perception import Background, load_recording, watch
 from likeme.robot import true_position
 
@@ -93,7 +93,7 @@ def seen_recording(recording: str | Path, *, domain: Any) -> SeenPlace:
     return SeenPlace(_point(t.centroid_start), _point(t.centroid_end), None, doubts)
 
 
-def seen_scripted(robot: Any, *, kind: str, initial: str, final: str, motion: str,
+def seen_scripted(robot: PlacingDemonstrator, *, kind: str, initial: str, final: str, motion: str,
                   seed: int) -> SeenPlace:
     """The scripted human moves the object from ``initial`` into ``final`` by
     ``motion``; the robot looks before and after."""
@@ -101,7 +101,7 @@ def seen_scripted(robot: Any, *, kind: str, initial: str, final: str, motion: st
                  lambda: robot.demonstrate(OBJECT, motion=motion, target=final))
 
 
-def seen_at(robot: Any, *, kind: str, initial: str, motion: str, point: Any,
+def seen_at(robot: PlacingDemonstrator, *, kind: str, initial: str, motion: str, point: Any,
             seed: int) -> SeenPlace:
     """The scripted human puts the object from ``initial`` at ``point`` (x, y) [m] by
     ``motion`` (``demonstrate_at``); the robot looks before and after."""
@@ -110,7 +110,7 @@ def seen_at(robot: Any, *, kind: str, initial: str, motion: str, point: Any,
                  lambda: robot.demonstrate_at(OBJECT, motion=motion, point=xy))
 
 
-def _seen(robot: Any, kind: str, initial: str, seed: int, show: Any) -> SeenPlace:
+def _seen(robot: PlacingDemonstrator, kind: str, initial: str, seed: int, show: Any) -> SeenPlace:
     background = start_scene(robot, kind, initial, seed=seed)
     _, start = _look(robot, background)
     show()
@@ -122,7 +122,8 @@ def _seen(robot: Any, kind: str, initial: str, seed: int, show: Any) -> SeenPlac
     return SeenPlace(_point(start), _point(end), None if truth is None else _point(truth))
 
 
-def imitate_place(model: ContinuousModel, robot: Any, *, kind: str, seen: SeenPlace,
+def imitate_place(model: ContinuousModel, robot: PlacingDemonstrator, *, kind: str,
+                  seen: SeenPlace,
                   robot_from: str, tau: float = 0.5, tolerance: float = GOAL_TOLERANCE,
                   seed: int = 0, motion: str | None = None) -> PlaceEpisode:
     """Imitate ``seen`` with the robot's own object laid out in ``robot_from`` (seeded);
@@ -137,9 +138,12 @@ def imitate_place(model: ContinuousModel, robot: Any, *, kind: str, seen: SeenPl
     ask, reason = d.ask_human, d.reason
     if seen.doubts:
         ask, reason = True, REASONS[PERCEPTION_UNCERTAIN]
-    aim = tuple(float(c) for c in d.goal.aim_)
+    aim = (float(d.goal.aim_[0]), float(d.goal.aim_[1]))
     if ask:
         how = motion or robot.domain.motion(lifted=True)
+        if how is None:
+            raise DataError("imitate: the domain has no lifted motion for the person to "
+                            "show the place with; give the motion")
         if callable(getattr(robot, "demonstrate_at", None)):
             robot.demonstrate_at(OBJECT, motion=how, point=aim)
         else:

@@ -11,11 +11,11 @@ import time
 from typing import Any, NamedTuple, Protocol, cast
 
 from likeme.base.errors import RobotError, WorldError
-from likeme.perception import Background, detect
-from likeme.robot import Demonstrator, Outcome, Robot
+from likeme.perception import Background, Frame, detect
+from likeme.robot import Demonstrator, GroundTruthPosition, Outcome, ParameterisedRobot, Robot
 
 __all__ = ["TrialSpec", "OBJECT", "start_scene", "perceive_state", "run_trial", "trial_record",
-           "DemonstratingRobot", "demonstrating"]
+           "DemonstratingRobot", "PlacingDemonstrator", "demonstrating"]
 
 #: The name of the one object on the table during exploration.
 OBJECT = "object"
@@ -33,6 +33,17 @@ class TrialSpec(NamedTuple):
 class DemonstratingRobot(Robot, Demonstrator, Protocol):
     """A robot that also stands in for the human: it demonstrates, and helps when asked
     (the simulator does; likeme.robot.Demonstrator)."""
+
+
+class PlacingDemonstrator(ParameterisedRobot, Demonstrator, GroundTruthPosition, Protocol):
+    """A robot with parameterised actions that also stands in for the human, who may put an
+    object at a point, and knows where objects truly are (ScriptedRobot and the simulator
+    do): what the continuous experiment needs."""
+
+    def demonstrate_at(self, name: str, *, motion: str, point: tuple[float, float]
+                       ) -> list[Frame]:
+        """The human moves object ``name`` to ``point`` (x, y) [m] by ``motion``."""
+        ...
 
 
 def demonstrating(robot: Robot) -> DemonstratingRobot:
