@@ -44,7 +44,7 @@ from likeme.experiments.exploration import Bank, bank_from_records, directed_cou
 from likeme.experiments.holdout import replayed_ece
 from likeme.experiments.settings import ReproduceSettings
 from likeme.loops.explore import ExecutorSettings, simulated_robot
-from likeme.loops.explore.directed import DEFAULT_BATCH, DEFAULT_BELIEF, Planner
+from likeme.loops.explore.directed import DEFAULT_BATCH, DEFAULT_BELIEF, TrialChooser
 
 HERE = Path(__file__).resolve().parent
 BUDGET = 360  # the paper's: 10 trials per (kind, state, action)
@@ -61,7 +61,7 @@ def _uniform(bank: Bank, per_row: int) -> np.ndarray:
 
 def _directed(bank: Bank, objective: str, belief: float | str) -> np.ndarray:
     d = bank.domain
-    planner = Planner(d, kinds=d.kinds, states=d.start_states, actions=d.actions, focus=None,
+    planner = TrialChooser(d, kinds=d.kinds, states=d.start_states, actions=d.actions, focus=None,
                       prior=belief, tau=0.5, batch=DEFAULT_BATCH, objective=objective)
     return directed_counts(bank, bank.outcomes, np.array([BUDGET]), planner)[0]
 

@@ -31,7 +31,7 @@ import numpy as np
 
 from likeme.core import Domain, Model, demonstrations
 from likeme.core.uncertainty.objectives import DEFAULT_OBJECTIVE, choose_trials
-from likeme.loops.explore.directed import DEFAULT_BATCH, DEFAULT_BELIEF, DEFAULT_PRIOR, Planner
+from likeme.loops.explore.directed import DEFAULT_BATCH, DEFAULT_BELIEF, DEFAULT_PRIOR, TrialChooser
 
 __all__ = ["REFERENCE_TIE", "Bank", "Judge", "StudyResult", "bank_from_records", "study",
            "study_figure", "study_table", "replay_order", "uniform_counts", "draw_replayed",
@@ -164,7 +164,7 @@ def draw_replayed(picks: Iterable[tuple[int, int, int]], *, counts: np.ndarray,
     return drawn
 
 
-def directed_counts(bank: Bank, order: dict, budgets: np.ndarray, planner: Planner) -> list:
+def directed_counts(bank: Bank, order: dict, budgets: np.ndarray, planner: TrialChooser) -> list:
     """Counts of a replayed directed exploration after each of ``budgets`` (ascending)."""
     counts = np.zeros_like(bank.counts)
     used = np.zeros(bank.rows.shape, dtype=np.int64)
@@ -196,7 +196,7 @@ def study(bank: Bank, *, per_row: Sequence[int] = STUDY_PER_ROW,
     d = bank.domain
     kinds = [d.kinds[k] for k in sorted({k for k, _, _ in bank.outcomes})]
     states = [d.states[s] for s in sorted({s for _, s, _ in bank.outcomes})]
-    planner = Planner(d, kinds=kinds, states=states, actions=d.actions, focus=None,
+    planner = TrialChooser(d, kinds=kinds, states=states, actions=d.actions, focus=None,
                       prior=belief, tau=tau, batch=batch,
                       objective=objective)
     planner.rows &= bank.rows  # only what the bank has trials of

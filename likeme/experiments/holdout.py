@@ -18,7 +18,7 @@ import numpy as np
 from likeme.core import Model, demonstrations
 from likeme.experiments.calibration import binned
 from likeme.experiments.exploration import Bank, directed_counts, replay_order, uniform_counts
-from likeme.loops.explore.directed import DEFAULT_BATCH, DEFAULT_PRIOR, Planner
+from likeme.loops.explore.directed import DEFAULT_BATCH, DEFAULT_PRIOR, TrialChooser
 
 __all__ = ["Holdout", "holdout", "ReplayedECE", "replayed_ece"]
 
@@ -85,7 +85,7 @@ def holdout(bank: Bank, *, per_row: int = 10, seeds: Sequence[int] = tuple(range
     cells: list = []
     kinds = [d.kinds[k] for k in sorted({k for k, _, _ in bank.outcomes})]
     states = [d.states[s] for s in sorted({s for _, s, _ in bank.outcomes})]
-    planner = Planner(d, kinds=kinds, states=states, actions=d.actions, focus=None,
+    planner = TrialChooser(d, kinds=kinds, states=states, actions=d.actions, focus=None,
                       prior=DEFAULT_PRIOR if directed_prior is None else directed_prior,
                       tau=tau, batch=batch)
     planner.rows &= bank.rows

@@ -29,7 +29,7 @@ from likeme.experiments.exploration import (
     replay_order,
     uniform_counts,
 )
-from likeme.loops.explore.directed import DEFAULT_BATCH, DEFAULT_BELIEF, Planner
+from likeme.loops.explore.directed import DEFAULT_BATCH, DEFAULT_BELIEF, TrialChooser
 
 __all__ = ["FAVOURITES", "FAVOURITE_SHARE", "TEACHER_PER_ROW", "TeacherResult", "teacher",
            "teacher_study"]
@@ -78,7 +78,7 @@ class TeacherResult:
         return float(x.mean()), float(se)
 
 
-def _replay(bank: Bank, order: dict, planner: Planner, budgets: np.ndarray, *,
+def _replay(bank: Bank, order: dict, planner: TrialChooser, budgets: np.ndarray, *,
             truth: np.ndarray | None, per_demo: int, rng: np.random.Generator) -> list:
     """Counts after each budget of a replayed directed exploration; with ``truth`` the
     teacher demonstrates before every ``per_demo`` trials and the weights follow."""
@@ -125,7 +125,7 @@ def teacher_study(bank: Bank, *, per_row: Sequence[int] = TEACHER_PER_ROW,
     d = bank.domain
     kinds = [d.kinds[k] for k in sorted({k for k, _, _ in bank.outcomes})]
     states = [d.states[s] for s in sorted({s for _, s, _ in bank.outcomes})]
-    planner = Planner(d, kinds=kinds, states=states, actions=d.actions, focus=None,
+    planner = TrialChooser(d, kinds=kinds, states=states, actions=d.actions, focus=None,
                       prior=belief, tau=tau, batch=DEFAULT_BATCH)
     planner.rows &= bank.rows
     n_rows = int(planner.rows.sum())

@@ -24,7 +24,7 @@ import numpy as np
 from likeme.core.learning.shared_prior import SHARED
 from likeme.core.uncertainty.objectives import choose_trials
 from likeme.experiments.exploration import Bank, Judge, replay_order
-from likeme.loops.explore.directed import DEFAULT_BATCH, Planner
+from likeme.loops.explore.directed import DEFAULT_BATCH, TrialChooser
 
 __all__ = ["NEW_KIND_PER_ROW", "TransferResult", "transfer_counts", "transfer_study"]
 
@@ -82,7 +82,7 @@ def transfer_counts(bank: Bank, order: dict, *, new: int, n: int,
     return counts
 
 
-def directed_new_kind(bank: Bank, order: dict, planner: Planner, *, start: np.ndarray,
+def directed_new_kind(bank: Bank, order: dict, planner: TrialChooser, *, start: np.ndarray,
                       budget: int) -> np.ndarray:
     """``start`` (the other kinds' counts) plus ``budget`` trials of the planner's rows,
     chosen round by round with its belief, drawn from the bank in ``order``."""
@@ -105,10 +105,10 @@ def directed_new_kind(bank: Bank, order: dict, planner: Planner, *, start: np.nd
 
 
 def _planner(bank: Bank, kind: int, tau: float,
-             similarity: np.ndarray | None = None) -> Planner:
+             similarity: np.ndarray | None = None) -> TrialChooser:
     d = bank.domain
     states = [d.states[s] for s in sorted({s for _, s, _ in bank.outcomes})]
-    planner = Planner(d, kinds=[d.kinds[kind]], states=states, actions=d.actions,
+    planner = TrialChooser(d, kinds=[d.kinds[kind]], states=states, actions=d.actions,
                       focus=None, prior=SHARED, tau=tau, batch=DEFAULT_BATCH,
                       similarity=similarity)
     planner.rows &= bank.rows

@@ -22,7 +22,7 @@ from likeme.experiments.exploration import (
     replay_order,
     uniform_counts,
 )
-from likeme.loops.explore.directed import DEFAULT_BATCH, Planner
+from likeme.loops.explore.directed import DEFAULT_BATCH, TrialChooser
 
 __all__ = ["UNIFORM", "TABLE_DIRECTED_PER_ROW", "Curves", "whole_table"]
 
@@ -74,7 +74,7 @@ def whole_table(bank: Bank, *, seeds: Sequence[int], tau: float = 0.5,
     planners = []
     curves = [(*entry, DEFAULT_BATCH) for entry in DIRECTED] + list(extra)
     for _, belief, _, batch in curves:
-        planner = Planner(d, kinds=kinds, states=states, actions=d.actions, focus=None,
+        planner = TrialChooser(d, kinds=kinds, states=states, actions=d.actions, focus=None,
                           prior=belief, tau=tau, batch=batch)
         planner.rows &= bank.rows
         planners.append(planner)

@@ -13,7 +13,7 @@ import pytest
 from likeme.base.errors import DataError, UnknownNameError
 from likeme.core import Domain
 from likeme.core.uncertainty.teacher import allowed_cells, demonstration_counts, teacher_weights
-from likeme.loops.explore.directed import DEFAULT_BATCH, DEFAULT_BELIEF, Planner
+from likeme.loops.explore.directed import DEFAULT_BATCH, DEFAULT_BELIEF, TrialChooser
 from likeme.loops.explore.log import read_log
 from likeme.loops.teacher_loop import teacher_plan, teacher_step, watched
 from likeme.testing import ScriptedRobot
@@ -42,13 +42,13 @@ def test_each_demonstration_updates_the_belief_and_spends_its_own_trials(tmp_pat
     assert plans.count(teacher_plan(3)) == 8 and len(records) == ROWS + 16
     # the second demonstration's first round is what the planner chooses with its belief
     before = [r for r in records if r["plan"] == teacher_plan(1)]
-    planner = Planner(D, kinds=D.kinds, states=D.start_states, actions=D.actions, focus=None,
+    planner = TrialChooser(D, kinds=D.kinds, states=D.start_states, actions=D.actions, focus=None,
                       prior=DEFAULT_BELIEF, tau=0.5, batch=DEFAULT_BATCH,
                       teacher=steps[1].weights)
     chosen = [(r["kind"], r["state"], r["action"]) for r in records
               if r["plan"] == teacher_plan(2)][:DEFAULT_BATCH]
-    assert [tuple(t)[:3] for t in planner.choose(before, DEFAULT_BATCH)] == chosen
-    alike = Planner(D, kinds=D.kinds, states=D.start_states, actions=D.actions, focus=None,
+    assert [tuple(t)[:3] for t in planner.next_trials(before, DEFAULT_BATCH)] == chosen
+    alike = TrialChooser(D, kinds=D.kinds, states=D.start_states, actions=D.actions, focus=None,
                     prior=DEFAULT_BELIEF, tau=0.5, batch=DEFAULT_BATCH)
     assert not np.array_equal(alike.weights, planner.weights)
     assert "teacher: 3 demonstrations watched" in steps[2].lines()[0]

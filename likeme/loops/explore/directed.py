@@ -11,7 +11,7 @@ number of trials for every (kind, state, action).
 Two modes: *self-discovery* (every decision of the domain: each kind, start state and goal
 aiming elsewhere) and *demonstration-directed* (``focus=(kind, current, goal)``: only the
 decision a watched demonstration asks for; the rows tried are that kind and state's).
-What to try next is the Planner's (likeme.loops.explore.planner).
+What to try next is the TrialChooser's (likeme.loops.explore.planner).
 
 Trials are planned in rounds of ``batch`` (independent of the number of workers). Round
 ``r``'s choice depends only on the log lines before its first line, so a killed run resumes
@@ -40,7 +40,7 @@ from likeme.loops.explore.executor import (
     open_executor,
 )
 from likeme.loops.explore.log import LogContents, LogWriter, read_log, trial_key
-from likeme.loops.explore.planner import SELF_DISCOVERY, Planner, plan_name
+from likeme.loops.explore.planner import SELF_DISCOVERY, TrialChooser, plan_name
 from likeme.loops.explore.progress import progress_bar
 from likeme.loops.explore.setting import (
     check_header,
@@ -63,7 +63,7 @@ from likeme.spec import DomainSpec
 from likeme.spec.similarity import resolve_alike
 
 __all__ = ["DEFAULT_BATCH", "DEFAULT_PRIOR", "DEFAULT_BELIEF", "SELF_DISCOVERY", "plan_name",
-           "explore_directed", "Planner", "DirectedResult", "DirectedSettings", "check_belief"]
+           "explore_directed", "TrialChooser", "DirectedResult", "DirectedSettings", "check_belief"]
 
 
 def _rounds(records: list[dict[str, Any]], plan: str) -> tuple[list[dict[str, Any]], int, int]:
@@ -127,7 +127,7 @@ def _check_seeds(log: Path, mine: list[dict[str, Any]], seed: int) -> None:
                             "run's --seed or give a new --log")
 
 
-def _check_start(log: Path, contents: LogContents, spec: DomainSpec, planner: Planner,
+def _check_start(log: Path, contents: LogContents, spec: DomainSpec, planner: TrialChooser,
                  plan: str, seed: int, budget: int) -> list[dict[str, Any]]:
     """This plan's records in ``contents``, after the checks a start needs."""
     check_header(log, contents.header, spec, seed)
@@ -162,7 +162,7 @@ def explore_directed(robot: Callable[[], Robot] = simulated_robot, *,
     plan = plan_name(dom, focus) if directed.plan is None else directed.plan
     belief, similarity = resolve_alike(directed.belief, spec)  # shared-alike: kind weights
     default_states = dom.start_states if focus is None else (focus[1],)
-    planner = Planner(dom, kinds=check_names(dom, "kind", settings.kinds, dom.kinds),
+    planner = TrialChooser(dom, kinds=check_names(dom, "kind", settings.kinds, dom.kinds),
                       states=check_names(dom, "state", settings.states, default_states),
                       actions=check_names(dom, "action", settings.actions, dom.actions),
                       focus=focus, prior=belief, tau=directed.tau, batch=batch,
@@ -183,7 +183,7 @@ def explore_directed(robot: Callable[[], Robot] = simulated_robot, *,
             before, rnd, have = _rounds(records, plan)
             used_before = len(mine) - have
             if have:
-                specs = planner.choose(before, max(have, min(batch, budget - used_before)))
+                specs = planner.next_trials(before, max(have, min(batch, budget - used_before)))
                 logged = [trial_key(r) for r in records[len(before):] if r.get("plan") == plan]
                 if [tuple(s) for s in specs[:have]] != logged:
                     raise DataError(f"{log}: round {rnd} of {plan!r} is not what this "
@@ -197,7 +197,7 @@ def explore_directed(robot: Callable[[], Robot] = simulated_robot, *,
                 rnd += 1
             used = sum(1 for r in records if r.get("plan") == plan)
             while used < budget:
-                specs = planner.choose(records, min(batch, budget - used))
+                specs = planner.next_trials(records, min(batch, budget - used))
                 new = _run_round(specs, 0, pool=active, writer=writer, seed=seed,
                                  tags={"plan": plan, "round": rnd}, bar=bar)
                 records += new

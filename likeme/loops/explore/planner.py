@@ -1,10 +1,10 @@
 """The choice of a directed exploration: what to try next, from the lines of a log (any
 plans), for the decisions the robot will have to make (likeme.core.uncertainty.value).
 
-    planner = Planner(domain, kinds=domain.kinds, states=domain.start_states,
+    planner = TrialChooser(domain, kinds=domain.kinds, states=domain.start_states,
                       actions=domain.actions, focus=None, prior=DEFAULT_BELIEF, tau=0.5,
                       batch=DEFAULT_BATCH)
-    specs = planner.choose(records, size=4)
+    specs = planner.next_trials(records, size=4)
 """
 
 from __future__ import annotations
@@ -23,7 +23,7 @@ from likeme.loops.explore.belief import belief_pseudocounts
 from likeme.loops.explore.settings import DEFAULT_PRIOR, check_belief
 from likeme.loops.trial import TrialSpec
 
-__all__ = ["Planner", "plan_name", "SELF_DISCOVERY"]
+__all__ = ["TrialChooser", "plan_name", "SELF_DISCOVERY"]
 
 #: The ``plan`` tag of a self-discovery's log lines.
 SELF_DISCOVERY = "self-discovery"
@@ -41,7 +41,7 @@ def plan_name(domain: Domain, focus: tuple[str, str, str] | None) -> str:
     return f"demonstration {kind} {current} {goal}"
 
 
-class Planner:
+class TrialChooser:
     """What to try next, from the lines of a log (any plans) and the exploration's setup."""
 
     def __init__(self, domain: Domain, *, kinds: Sequence[str], states: Sequence[str],
@@ -93,7 +93,7 @@ class Planner:
         """Rows of this exploration with no trial in ``records``."""
         return int((self.rows & (self.counts(records).sum(axis=-1) == 0)).sum())
 
-    def choose(self, records: Sequence[dict[str, Any]], size: int) -> list[TrialSpec]:
+    def next_trials(self, records: Sequence[dict[str, Any]], size: int) -> list[TrialSpec]:
         """The next ``size`` (<= batch) trials after ``records``, numbered after each row's
         last trial."""
         d = self.domain

@@ -15,7 +15,7 @@ from likeme.core.uncertainty.value import row_values
 from likeme.loops.explore import ExploreSettings
 from likeme.loops.explore.directed import (
     DirectedSettings,
-    Planner,
+    TrialChooser,
     check_belief,
     explore_directed,
 )
@@ -88,15 +88,15 @@ def test_budget_below_first_trials_and_other_settings_are_refused(uninterrupted,
 @pytest.mark.parametrize("prior", [1.0, "aimed"])
 def test_choices_depend_only_on_the_counts(prior):
     dom = Domain.default()
-    planner = Planner(dom, kinds=dom.kinds, states=dom.start_states, actions=dom.actions,
+    planner = TrialChooser(dom, kinds=dom.kinds, states=dom.start_states, actions=dom.actions,
                       focus=None, prior=prior, tau=0.5, batch=4)
     rng = np.random.default_rng(5)
     records = [{"kind": k, "state": s, "action": a, "trial": t,
                 "next_state": dom.states[int(rng.integers(len(dom.states)))]}
                for k in dom.kinds for s in dom.start_states for a in dom.actions
                for t in range(3)]
-    first = planner.choose(records, 4)
-    assert planner.choose(list(reversed(records)), 4) == first  # order of lines is irrelevant
+    first = planner.next_trials(records, 4)
+    assert planner.next_trials(list(reversed(records)), 4) == first  # order of lines is irrelevant
     assert all(spec.trial == 3 for spec in first[:1])
 
 
@@ -128,7 +128,7 @@ def test_value_of_information_targets_the_close_call():
 def test_demonstration_directed_tries_only_the_rows_that_decide_it():
     dom = Domain.default()
     focus = ("lemon", "left", "off_table")
-    planner = Planner(dom, kinds=dom.kinds, states=["left"], actions=dom.actions, focus=focus,
+    planner = TrialChooser(dom, kinds=dom.kinds, states=["left"], actions=dom.actions, focus=focus,
                       prior=0.5, tau=0.5, batch=8)
     k, s = dom.index("kind", "lemon"), dom.index("state", "left")
     assert planner.rows.sum() == len(dom.actions) and planner.rows[k, s].all()
@@ -139,7 +139,7 @@ def test_demonstration_directed_tries_only_the_rows_that_decide_it():
     for r in records:
         if r["action"] in ("push_off_table", "place_off_table") and r["trial"] < 2:
             r["next_state"] = "off_table"
-    picks = planner.choose(records, 8)
+    picks = planner.next_trials(records, 8)
     assert {p.action for p in picks} <= {"push_off_table", "place_off_table"}
     assert all(p.kind == "lemon" and p.state == "left" and p.trial >= 4 for p in picks)
     with pytest.raises(DataError, match="unknown goal"):
@@ -167,7 +167,7 @@ def test_the_aimed_belief_writes_off_rows_that_aim_where_the_object_already_is()
     from likeme.loops.explore.directed import DEFAULT_PRIOR
 
     dom = Domain.default()
-    planner = Planner(dom, kinds=dom.kinds, states=dom.start_states, actions=dom.actions,
+    planner = TrialChooser(dom, kinds=dom.kinds, states=dom.start_states, actions=dom.actions,
                       focus=None, prior="aimed", tau=0.5, batch=4)
     aim = aims(dom)
     rng = np.random.default_rng(3)
@@ -187,7 +187,7 @@ def test_the_aimed_belief_writes_off_rows_that_aim_where_the_object_already_is()
     assert row_scores(counts, prior=belief, **args)[planner.rows & ~own].max() > 0
     without = aimed_pseudocounts(counts, aim, base=DEFAULT_PRIOR)
     assert row_scores(counts, prior=without, **args)[own].max() > 0
-    picks = planner.choose(records, 4)
+    picks = planner.next_trials(records, 4)
     assert not any(own[dom.index("kind", p.kind), dom.index("state", p.state),
                        dom.index("action", p.action)] for p in picks)
 
