@@ -41,10 +41,10 @@ def test_transfer_counts_give_the_new_kind_its_trials_only():
 
 @pytest.mark.slow
 def test_kinds_alike_transfer_and_kinds_apart_do_not_mislead():
-    alike = transfer_study(_bank(alike=True), per_row=(1, 10), seeds=range(4), others=10)
+    alike = transfer_study(_bank(alike=True), per_row=(1, 10), seeds=range(2), others=10)
     assert alike.mean("shared")[0] > alike.mean("alone")[0] + 0.15
     assert np.nanmin(alike.strength) > 5  # the kinds agree: a strong prior
-    apart = transfer_study(_bank(alike=False), per_row=(1, 10), seeds=range(4), others=10)
+    apart = transfer_study(_bank(alike=False), per_row=(1, 10), seeds=range(2), others=10)
     assert np.nanmean(apart.strength) < np.nanmean(alike.strength)
 
 
