@@ -18,15 +18,13 @@ from __future__ import annotations
 from collections.abc import Sequence
 from dataclasses import dataclass
 
-import numpy as np
-
 from likeme.base.errors import DataError
 from likeme.base.limits import MAX_EXECUTIONS, MAX_TIDY_CASES, MAX_TRIALS, check_count_flag
 from likeme.core import check_tau
 from likeme.core.learning.empirical_bayes import EB
 from likeme.core.learning.transitions import check_model_prior
 from likeme.core.uncertainty.posterior import check_confidence
-from likeme.loops.explore.settings import DEFAULT_TRIALS
+from likeme.loops.explore.settings import DEFAULT_TRIALS, check_seed, name_tuple
 from likeme.loops.settings import DEFAULT_TAU
 
 __all__ = ["ReproduceSettings", "StudySettings", "DEFAULT_REPRODUCE", "NO_STUDIES",
@@ -36,12 +34,6 @@ __all__ = ["ReproduceSettings", "StudySettings", "DEFAULT_REPRODUCE", "NO_STUDIE
 DEFAULT_EXECUTIONS = 10
 #: Seeds the exploration and fewer-trials studies average over [seeds].
 DEFAULT_STUDY_SEEDS = 10
-
-
-def _kinds(value: Sequence[str] | None) -> tuple[str, ...] | None:
-    if value is None:
-        return None
-    return (value,) if isinstance(value, str) else tuple(value)
 
 
 @dataclass(frozen=True)
@@ -72,9 +64,8 @@ class ReproduceSettings:
         check_count_flag(self.trials, flag="trials", limit=MAX_TRIALS)
         check_count_flag(self.executions, flag="executions", limit=MAX_EXECUTIONS, minimum=0)
         object.__setattr__(self, "tau", check_tau(self.tau))
-        if isinstance(self.seed, bool) or not isinstance(self.seed, int | np.integer):
-            raise DataError(f"seed must be a whole number, got {self.seed!r}")
-        object.__setattr__(self, "kinds", _kinds(self.kinds))
+        check_seed(self.seed)
+        object.__setattr__(self, "kinds", name_tuple(self.kinds))
         if self.prior not in (None, EB):
             object.__setattr__(self, "prior", check_model_prior(self.prior))
         object.__setattr__(self, "confidence", check_confidence(self.confidence))

@@ -30,7 +30,7 @@ from likeme.core.uncertainty.objectives import DEFAULT_OBJECTIVE, check_objectiv
 from likeme.spec.similarity import SHARED_ALIKE, check_alike_prior
 
 __all__ = ["ExploreSettings", "DirectedSettings", "DEFAULT_TRIALS", "DEFAULT_BATCH",
-           "DEFAULT_PRIOR", "DEFAULT_BELIEF", "check_belief"]
+           "DEFAULT_PRIOR", "DEFAULT_BELIEF", "check_belief", "check_seed", "name_tuple"]
 
 #: Trials per (kind, state, action) of a uniform exploration: the paper's.
 DEFAULT_TRIALS = 10
@@ -50,12 +50,19 @@ DEFAULT_PRIOR = 0.5
 DEFAULT_BELIEF = AIMED
 
 
-def _names(value: Sequence[str] | None) -> tuple[str, ...] | None:
+def name_tuple(value: Sequence[str] | None) -> tuple[str, ...] | None:
+    """Names kept as a tuple (one string is one name, not its letters; None stays None)."""
     if value is None:
         return None
     if isinstance(value, str):
         return (value,)
     return tuple(value)
+
+
+def check_seed(seed: object) -> None:
+    """DataError unless ``seed`` is a whole number (a bool is not)."""
+    if isinstance(seed, bool) or not isinstance(seed, int | np.integer):
+        raise DataError(f"seed must be a whole number, got {seed!r}")
 
 
 @dataclass(frozen=True)
@@ -83,10 +90,9 @@ class ExploreSettings:
     def __post_init__(self) -> None:
         object.__setattr__(self, "log", Path(self.log))
         for name in ("kinds", "states", "actions"):
-            object.__setattr__(self, name, _names(getattr(self, name)))
+            object.__setattr__(self, name, name_tuple(getattr(self, name)))
         check_count_flag(self.trials, flag="trials", limit=MAX_TRIALS)
-        if isinstance(self.seed, bool) or not isinstance(self.seed, int | np.integer):
-            raise DataError(f"seed must be a whole number, got {self.seed!r}")
+        check_seed(self.seed)
 
 
 def check_belief(prior: object) -> float | str:
