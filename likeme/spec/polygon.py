@@ -71,10 +71,10 @@ def _within_reach(v: np.ndarray, p: np.ndarray, reach: float) -> np.ndarray:
     xs, ys = p[order, 0], p[order, 1]
     w = np.roll(v, -1, axis=0)
     lo, hi = np.minimum(v, w), np.maximum(v, w)             # each edge's box (n, 2)
-    cross_from = np.searchsorted(ys, lo[:, 1], "left")      # lo_y <= y < hi_y: the
-    cross_to = np.searchsorted(ys, hi[:, 1], "left")        # points the edge crosses
-    near_from = np.searchsorted(ys, lo[:, 1] - reach, "left")
-    near_to = np.searchsorted(ys, hi[:, 1] + reach, "right")
+    cross_from = np.searchsorted(ys, lo[:, 1])              # lo_y <= y < hi_y: the
+    cross_to = np.searchsorted(ys, hi[:, 1])                # points the edge crosses
+    near_from = np.searchsorted(ys, lo[:, 1] - reach)       # (numpy's default side: the
+    near_to = np.searchsorted(ys, hi[:, 1] + reach, side="right")  # first >=; here past <=)
     inside = np.zeros(len(p), dtype=bool)
     dist = np.full(len(p), float(reach))
     for i, (a, b) in enumerate(zip(v, w, strict=True)):
