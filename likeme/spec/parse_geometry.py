@@ -12,7 +12,17 @@ from likeme.base.limits import MAX_POLYGON_POINTS
 from likeme.spec import values as v
 from likeme.spec.polygon import crossing_edges
 from likeme.spec.regions import OUTSIDE_SPAWN, SPAWN_MARGIN, Region, Spawn
-from likeme.spec.shapes import SHAPES, Band, Disc, HalfPlane, Polygon, Rectangle, Shape
+from likeme.spec.shapes import (
+    OUTLINES,
+    SHAPES,
+    Band,
+    Disc,
+    HalfPlane,
+    Outline,
+    Polygon,
+    Rectangle,
+    Shape,
+)
 from likeme.spec.table import Table
 
 __all__ = ["parse_table", "parse_region", "check_centre", "MIN_NORMAL"]
@@ -25,16 +35,15 @@ _SHAPE_KEYS = {"half_plane": ("normal", "offset"), "band": ("normal", "range"),
                "outside": ()}
 _REQUIRED = {**_SHAPE_KEYS, "half_plane": ("normal",), "disc": ("radius",)}
 _REGION_KEYS = ("shape", "reachable", "centre", "spawn")
-_TABLE_SHAPES = ("disc", "rectangle", "polygon")
 _CENTROID_REACH = 0.01  # [m] depths past the spawn margin plus this need not be exact
 
 
 def parse_table(where: v.Where, raw: Any) -> Table:
     d = v.table(where, "table", raw)
-    shape = v.name(where, "table.shape", d.get("shape"), _TABLE_SHAPES, "table shape")
+    shape = v.name(where, "table.shape", d.get("shape"), OUTLINES, "table shape")
     v.keys(where, "table", d, ("shape", *_SHAPE_KEYS[shape]), _REQUIRED[shape])
     outline = _shape(where, "table", shape, d)
-    assert isinstance(outline, Disc | Rectangle | Polygon)   # _TABLE_SHAPES
+    assert isinstance(outline, Outline)   # OUTLINES
     return Table(outline)
 
 

@@ -19,7 +19,8 @@ import numpy as np
 
 from likeme.spec.polygon import polygon_depth
 
-__all__ = ["HalfPlane", "Band", "Rectangle", "Disc", "Polygon", "Shape", "SHAPES", "SIGN_REACH"]
+__all__ = ["HalfPlane", "Band", "Rectangle", "Disc", "Polygon", "Shape", "SHAPES", "Outline",
+           "OUTLINES", "SIGN_REACH"]
 
 #: The reach [m] of a depth wanted only for its sign (inside or not): any positive one
 #: gives the same signs; a short one keeps a polygon's cost low on many points.
@@ -140,3 +141,9 @@ class Polygon:
 
 Shape = HalfPlane | Band | Rectangle | Disc | Polygon
 SHAPES = ("half_plane", "band", "rectangle", "disc", "polygon", "outside")
+
+#: The bounded shapes, which may also be a table's outline: each has ``vertices()``,
+#: the (N, 2) points along its edge [m] in order (what the table's drawing, reach and
+#: the simulator's table top fall back on when there is no exact shortcut for it).
+Outline = Rectangle | Disc | Polygon
+OUTLINES = ("disc", "rectangle", "polygon")

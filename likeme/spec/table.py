@@ -12,16 +12,17 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from likeme.spec.shapes import SIGN_REACH, Disc, Polygon, Rectangle
+from likeme.spec.shapes import SIGN_REACH, Disc, Outline
 
 __all__ = ["Table"]
 
 
 @dataclass(frozen=True)
 class Table:
-    """outline: a Disc, Rectangle or Polygon (closed: the edge is on the table)."""
+    """outline: one of the bounded shapes, ``likeme.spec.shapes.Outline`` (closed: the
+    edge is on the table)."""
 
-    outline: Disc | Rectangle | Polygon
+    outline: Outline
 
     def contains(self, xy) -> np.ndarray | bool:
         """Whether each point (..., 2) [m] is on the table (edge included)."""
