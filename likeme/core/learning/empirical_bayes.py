@@ -23,9 +23,9 @@ from collections.abc import Callable
 from typing import Any, overload
 
 import numpy as np
-from scipy.special import gammaln
 
 from likeme.base.errors import DataError
+from likeme.core.special import gammaln
 
 __all__ = ["PRIOR_RANGE", "TOLERANCE", "EB", "log_evidence", "row_log_evidence", "fit_prior",
            "maximise_log", "resolve_prior"]

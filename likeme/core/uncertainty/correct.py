@@ -24,8 +24,8 @@ scored by its best value per trial over the look-aheads ``LOOKAHEADS``.
 from __future__ import annotations
 
 import numpy as np
-from scipy.special import betainc
 
+from likeme.core.special import betainc
 from likeme.core.uncertainty.value import best_lookahead, beta_fields, betabinom_pmf
 
 __all__ = ["GRID", "DEFAULT_TIE", "p_right", "correct_values"]

@@ -18,9 +18,9 @@ as its mean is.
 from __future__ import annotations
 
 import numpy as np
-from scipy.special import betaincinv
 
 from likeme.base.errors import DataError
+from likeme.core.special import betaincinv
 
 __all__ = ["check_confidence", "beta_params", "beta_mean", "beta_lower"]
 

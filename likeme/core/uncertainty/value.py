@@ -22,8 +22,8 @@ from __future__ import annotations
 from collections.abc import Callable
 
 import numpy as np
-from scipy.special import betaln, gammaln
 
+from likeme.core.special import betaln, gammaln
 from likeme.core.uncertainty.posterior import beta_mean
 
 __all__ = ["LOOKAHEADS", "beta_fields", "row_values", "SCORE_DECIMALS", "betabinom_pmf",

@@ -26,8 +26,6 @@ import numpy as np
 
 from likeme.base.errors import DataError
 from likeme.base.seeds import trial_seed
-from likeme.loops.explore.appearance_trials import RECORD_KEY, labelled_features
-from likeme.loops.table_view import TableView
 from likeme.loops.trial import OBJECT, TrialSpec, perceive_state, run_trial, trial_record
 from likeme.robot import Robot
 
@@ -64,6 +62,11 @@ def run_crowded_trial(robot: Robot, spec: TrialSpec, seed: int, *, distractors_:
                       appearance: bool = False) -> dict[str, Any]:
     """One trial (as ``run_trial``) with ``distractors_`` other objects on the table and,
     with ``appearance``, the appearance samples of its first frame."""
+    # imported here: an exploration without distractors or appearance (its workers too)
+    # then starts without scipy.optimize and the appearance model
+    from likeme.loops.explore.appearance_trials import RECORD_KEY, labelled_features
+    from likeme.loops.table_view import TableView
+
     start = time.perf_counter()
     placed = {OBJECT: (spec.kind, spec.state),
               **distractors(robot.domain, count=distractors_, seed=seed, away_from=spec.state)}
