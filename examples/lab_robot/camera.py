@@ -10,14 +10,14 @@ at ``FLOOR_Z``.
 
 from __future__ import annotations
 
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 
 import numpy as np
 
 from likeme.perception import Camera, Frame
 
-__all__ = ["Prism", "overhead_camera", "render", "FLOOR_Z", "SKIN_RGB", "CAMERA_HEIGHT"]
+__all__ = ["Prism", "Renderer", "overhead_camera", "render", "FLOOR_Z", "SKIN_RGB", "CAMERA_HEIGHT"]
 
 CAMERA_HEIGHT = 1.5         # [m] above the table top, optical axis straight down
 IMAGE = (160, 120)          # [px] width, height: a cup 8 cm across is ~7 px wide
@@ -61,26 +61,42 @@ def overhead_camera(*, table_radius: float) -> Camera:
                   cy=(height - 1) / 2, camera_to_table=pose, table_radius=table_radius)
 
 
-def _ground(camera: Camera, height: float) -> tuple[np.ndarray, np.ndarray]:
-    """Table-frame (x, y) [m] each pixel's ray meets at ``height`` [m]: (H, W) each."""
-    v, u = np.mgrid[0:camera.height, 0:camera.width].astype(float)
-    d = CAMERA_HEIGHT - height
-    return (u - camera.cx) * d / camera.fx, -(v - camera.cy) * d / camera.fy
+class Renderer:
+    """Draws frames of one camera over one table: the pixel grid and the empty table's
+    heights and colours are worked out once, each frame then draws only its prisms.
+
+    on_table(xy): whether points (..., 2) [m] are on the table (the domain's outline).
+    """
+
+    def __init__(self, camera: Camera, on_table: Callable[[np.ndarray], object]) -> None:
+        self.camera = camera
+        v, u = np.mgrid[0:camera.height, 0:camera.width].astype(float)
+        self._du, self._dv = u - camera.cx, v - camera.cy   # (H, W) [px] from the centre
+        x, y = self._ground(0.0)
+        table = np.asarray(on_table(np.stack([x, y], -1)), dtype=bool)
+        self._height = np.where(table, 0.0, FLOOR_Z)                          # (H, W) [m]
+        self._color = np.where(table[..., None], np.array(TABLE_RGB, np.uint8),
+                               np.array(FLOOR_RGB, np.uint8))              # (H, W, 3)
+
+    def _ground(self, height: float) -> tuple[np.ndarray, np.ndarray]:
+        """Table-frame (x, y) [m] each pixel's ray meets at ``height`` [m]: (H, W) each."""
+        d = CAMERA_HEIGHT - height
+        return self._du * d / self.camera.fx, -(self._dv * d) / self.camera.fy
+
+    def frame(self, prisms: Sequence[Prism], *, rng: np.random.Generator) -> Frame:
+        """The frame of the ``prisms`` (nearest the camera on top) over the table and the
+        floor; depth with N(0, NOISE_MM) noise from ``rng``."""
+        height, color = self._height.copy(), self._color.copy()
+        for prism in sorted(prisms, key=lambda p: p.top):
+            px, py = self._ground(prism.top)
+            hit = prism.covers(px, py) & (prism.top > height)
+            height[hit] = prism.top
+            color[hit] = prism.color
+        mm = (CAMERA_HEIGHT - height) * 1000.0 + rng.normal(0.0, NOISE_MM, height.shape)
+        return Frame(color=color, depth=np.clip(np.round(mm), 1, 65535).astype(np.uint16))
 
 
-def render(camera: Camera, on_table, prisms: Sequence[Prism], *,
-           rng: np.random.Generator) -> Frame:
-    """The frame of the ``prisms`` over the table (``on_table(xy)``: whether points (..., 2)
-    [m] are on it) and the floor; depth with N(0, NOISE_MM) noise from ``rng``."""
-    x, y = _ground(camera, 0.0)
-    table = np.asarray(on_table(np.stack([x, y], -1)), dtype=bool)
-    height = np.where(table, 0.0, FLOOR_Z)
-    color = np.where(table[..., None], np.array(TABLE_RGB, float), np.array(FLOOR_RGB, float))
-    for prism in sorted(prisms, key=lambda p: p.top):
-        px, py = _ground(camera, prism.top)
-        hit = prism.covers(px, py) & (prism.top > height)
-        height = np.where(hit, prism.top, height)
-        color = np.where(hit[..., None], np.array(prism.color, float), color)
-    mm = (CAMERA_HEIGHT - height) * 1000.0 + rng.normal(0.0, NOISE_MM, height.shape)
-    return Frame(color=np.clip(np.round(color), 0, 255).astype(np.uint8),
-                 depth=np.clip(np.round(mm), 1, 65535).astype(np.uint16))
+def render(camera: Camera, on_table: Callable[[np.ndarray], object], prisms: Sequence[Prism],
+           *, rng: np.random.Generator) -> Frame:
+    """One frame of the ``prisms`` over the table (``Renderer(camera, on_table).frame``)."""
+    return Renderer(camera, on_table).frame(prisms, rng=rng)

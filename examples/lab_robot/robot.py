@@ -20,7 +20,7 @@ from typing import Any
 
 import numpy as np
 
-from examples.lab_robot.camera import FLOOR_Z, SKIN_RGB, Prism, overhead_camera, render
+from examples.lab_robot.camera import FLOOR_Z, SKIN_RGB, Prism, Renderer, overhead_camera
 from likeme.base.errors import UnknownNameError
 from likeme.perception import Camera, Frame
 from likeme.robot import Outcome
@@ -119,6 +119,7 @@ class LabRobot:
         self.probabilities = (true_probabilities(self._spec) if probabilities is None
                               else np.asarray(probabilities, float))
         self._camera = overhead_camera(table_radius=self._spec.geometry.radius)
+        self._renderer = Renderer(self._camera, self._spec.geometry.contains)
         self._objects: dict[str, list[Any]] = {}   # name -> [kind, state, xy]
         self._rng = self._streams(0)
 
@@ -218,8 +219,7 @@ class LabRobot:
                       half=((x1 - x0) / 2, _ARM))]
 
     def _render(self, prisms: list[Prism]) -> Frame:
-        return render(self._camera, self._spec.geometry.contains, prisms,
-                      rng=self._rng["camera"])
+        return self._renderer.frame(prisms, rng=self._rng["camera"])
 
 
 def make(domain: str | Path | None = None) -> LabRobot:
