@@ -11,7 +11,7 @@ INTEROP := .venv-interop
 LEROBOT ?= lerobot==0.4.4
 export MUJOCO_GL ?= egl
 
-.PHONY: demo test check lint types compile bench clean interop docs serve-docs
+.PHONY: demo test check lint types bench clean interop docs serve-docs
 
 $(PY):
 	$(PYTHON) -m venv $(VENV)
@@ -34,17 +34,17 @@ lint: $(STAMP_TEST)
 types: $(STAMP_TEST)
 	$(VENV)/bin/mypy
 
-# Byte-compiled once per run (an editable install has no .pyc files, and with
-# PYTHONDONTWRITEBYTECODE set no process writes them): every CLI process and worker the
-# tests start then loads likeme instead of compiling it again (about 0.15 s CPU each).
-compile: $(STAMP_TEST)
-	$(PY) -m compileall -q likeme
+# The suite writes byte-code caches even where PYTHONDONTWRITEBYTECODE is set (an empty
+# value is unset): an editable install has none, and the ~200 CLI processes and workers
+# the tests start would each compile likeme again (about 0.15 s CPU each), and pytest
+# would rewrite every test module in each worker.
+TESTENV := PYTHONDONTWRITEBYTECODE=
 
-test: lint types compile
-	$(PY) -m pytest -n 2 --dist loadfile
+test: lint types
+	$(TESTENV) $(PY) -m pytest -n 2 --dist loadfile
 
-check: lint types compile
-	$(PY) -m pytest -n 2 --dist loadfile -m "not slow"
+check: lint types
+	$(TESTENV) $(PY) -m pytest -n 2 --dist loadfile -m "not slow"
 
 bench: $(STAMP_TEST)
 	$(PY) benchmarks/inference.py
