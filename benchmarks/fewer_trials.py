@@ -34,7 +34,13 @@ from likeme.experiments.fewer_trials import (
 )
 from likeme.experiments.holdout import _holdout_seed
 from likeme.experiments.teacher_study import teacher_study
-from likeme.experiments.transfer import NEW_KIND_PER_ROW, transfer_counts, transfer_study
+from likeme.experiments.transfer import (
+    NEW_KIND_PER_ROW,
+    _planner,
+    directed_new_kind,
+    transfer_counts,
+    transfer_study,
+)
 from likeme.experiments.whole_table import UNIFORM, whole_table
 from likeme.loops.explore.log import read_log
 from likeme.spec import load_domain
@@ -90,20 +96,29 @@ def _new_kind(bank, seeds, others: int | None, alike: bool):
 
 
 def _calibration(bank, seeds, others: int | None) -> None:
-    """The new kind's model at NEW_KIND_TARGET per row, on its held-out bank trials."""
+    """The new kind's models at NEW_KIND_TARGET per row (uniform and directed by the shared
+    belief) and alone at PAPER_PER_ROW, on their rows' held-out bank trials."""
     from likeme.experiments.calibration import binned
 
     print(f"\ncalibration of the new kind at {NEW_KIND_TARGET} per row (others at {others}), "
           "held-out bank trials:")
     d = bank.domain
-    for label, prior, n in (("shared", SHARED, NEW_KIND_TARGET), ("alone, prior 0", 0.0,
-                                                                  NEW_KIND_TARGET),
-                            ("alone, prior 0, 10 per row", 0.0, PAPER_PER_ROW)):
+    kinds = sorted({k for k, _, _ in bank.outcomes})
+    planners = {k: _planner(bank, k, 0.5) for k in kinds}
+    for label, prior, n, directed in (
+            ("shared", SHARED, NEW_KIND_TARGET, False),
+            ("shared, directed", SHARED, NEW_KIND_TARGET, True),
+            ("alone, prior 0", 0.0, NEW_KIND_TARGET, False),
+            ("alone, prior 0, 10 per row", 0.0, PAPER_PER_ROW, False)):
         rows_all, cells_all = [], []
-        for k in sorted({k for k, _, _ in bank.outcomes}):
+        for k in kinds:
             for seed in seeds:
                 order = replay_order(bank, seed)
-                counts = transfer_counts(bank, order, new=k, n=n, others=others)
+                counts = transfer_counts(bank, order, new=k, n=0 if directed else n,
+                                         others=others)
+                if directed:
+                    counts = directed_new_kind(bank, order, planners[k], start=counts,
+                                               budget=n * int(planners[k].rows.sum()))
                 rows, cells = [], []
                 _holdout_seed(bank, order, counts, 0.5, rows, cells, seed, prior)
                 rows_all += rows  # every kind's runs: the whole model's calibration
@@ -159,7 +174,8 @@ def main() -> None:
                    help="(a) also with the kinds weighted by likeness (--prior shared-alike)")
     p.add_argument("--table-per-row", type=int, nargs="+", default=[1, 2, 3, 4, 5, 6],
                    help="the whole table's directed budgets, in trials per row")
-    p.add_argument("--only", choices=("new-kind", "teacher", "table"), default=None)
+    p.add_argument("--only", choices=("new-kind", "teacher", "table", "calibration"),
+                   default=None, help="one study (calibration: the new kind's alone)")
     args = p.parse_args()
     bank = load_bank(args.bank, args.bank_per_row)
     args.others = None if args.others == "all" else int(args.others)
@@ -171,6 +187,8 @@ def main() -> None:
                           new_kind_panel),
              "teacher": (lambda: _teacher(bank, seeds), teacher_panel),
              "table": (lambda: _table(bank, seeds, args.table_per_row), table_panel)}
+    if args.only == "calibration":
+        _calibration(bank, seeds, args.others)
     for name, (run, panel) in parts.items():
         if args.only not in (None, name):
             continue
