@@ -34,7 +34,11 @@ import numpy as np
 
 from likeme.base.errors import DomainError
 from likeme.core.domain import Domain
-from likeme.core.learning.empirical_bayes import PRIOR_RANGE, maximise_log, row_log_evidence
+from likeme.core.learning.empirical_bayes import (
+    PRIOR_RANGE,
+    maximise_log,
+    strength_log_evidence,
+)
 
 __all__ = ["AIMED", "aims", "aimed_pseudocounts"]
 
@@ -92,9 +96,7 @@ def _fit_pool(c: np.ndarray, target: np.ndarray, out: np.ndarray) -> None:
     rows = c[pooled]
 
     def evidence(strength: float | np.ndarray) -> np.ndarray:
-        lam = np.atleast_1d(np.asarray(strength, dtype=np.float64))
-        values = np.array([row_log_evidence(rows, v * shape) for v in lam])
-        return values if np.ndim(strength) else values[0]
+        return strength_log_evidence(rows, shape, strength)
 
     # one trial per row says nothing about the strength (its evidence is the rate alone,
     # whatever λ): nothing speaks against pooling, so the pool is trusted fully

@@ -27,8 +27,8 @@ import numpy as np
 from likeme.base.errors import DataError
 from likeme.core.special import gammaln
 
-__all__ = ["PRIOR_RANGE", "TOLERANCE", "EB", "log_evidence", "row_log_evidence", "fit_prior",
-           "maximise_log", "resolve_prior"]
+__all__ = ["PRIOR_RANGE", "TOLERANCE", "EB", "log_evidence", "row_log_evidence",
+           "strength_log_evidence", "fit_prior", "maximise_log", "resolve_prior"]
 
 #: The pseudo-counts searched (per next state): below 1e-3 a prior is no prior, above 100
 #: it outweighs a hundred trials per row.
@@ -70,6 +70,21 @@ def row_log_evidence(counts: np.ndarray, alpha: np.ndarray) -> float:
     per_row = (gammaln(a.sum(axis=-1)) - gammaln(n + a.sum(axis=-1))
                + (gammaln(c + a) - gammaln(a)).sum(axis=-1))
     return float(per_row[n > 0].sum())
+
+
+def strength_log_evidence(counts: np.ndarray, shape: np.ndarray, strength: Any) -> Any:
+    """``row_log_evidence(counts, λ shape)`` for each ``λ`` in ``strength`` (a number, or
+    an array (L,): the answer is a float or (L,)), all at once: the evidence of a
+    Dirichlet's strength about a fixed ``shape`` (broadcast to ``counts`` ``(R, S)``)."""
+    lam = np.atleast_1d(np.asarray(strength, dtype=np.float64))
+    c = np.asarray(counts, dtype=np.float64)
+    a = lam.reshape(-1, *(1,) * c.ndim) * np.broadcast_to(shape, c.shape)   # (L, R, S)
+    n = c.sum(axis=-1)
+    per_row = (gammaln(a.sum(axis=-1)) - gammaln(n + a.sum(axis=-1))
+               + (gammaln(c + a) - gammaln(a)).sum(axis=-1))                # (L, R)
+    # each λ's rows summed on their own, as row_log_evidence sums them: the same floats
+    values = np.array([float(row.sum()) for row in per_row[:, n > 0]])
+    return values if np.ndim(strength) else values[0]
 
 
 def fit_prior(counts: np.ndarray) -> float:

@@ -42,7 +42,11 @@ from typing import Any
 import numpy as np
 
 from likeme.base.errors import DataError
-from likeme.core.learning.empirical_bayes import maximise_log, row_log_evidence
+from likeme.core.learning.empirical_bayes import (
+    maximise_log,
+    row_log_evidence,
+    strength_log_evidence,
+)
 
 __all__ = ["SHARED", "MEAN_PSEUDO", "SharedPrior", "check_similarity", "kind_means",
            "shared_log_evidence", "fit_shared", "shared_pseudocounts"]
@@ -133,9 +137,7 @@ def _fit_strength(rows: np.ndarray, mean: np.ndarray) -> float:
         return float("nan")
 
     def evidence(strength: Any) -> Any:
-        lam = np.atleast_1d(np.asarray(strength, dtype=np.float64))
-        values = np.array([row_log_evidence(rows, v * mean) for v in lam])
-        return values if np.ndim(strength) else values[0]
+        return strength_log_evidence(rows, mean, strength)
 
     return maximise_log(evidence)
 
