@@ -3,10 +3,10 @@
 Each case draws, from its own seed: a camera pose around the table (height 1.35-1.8 m,
 0-0.45 m off centre, tilted to look at the table; "overhead" when under 0.2 m off
 centre, else "tilted"), the moved object's kind (lemon, pear, chicken or a skin-coloured
-kind, by seed), the motion (the domain's lifted or slid one, by seed), the grasp or
-push style (side, top with the palm over the object, fingertip pinch; flat hand or
-fingertips), one to three
-other objects (two of them touching in about half the scenes with two or more), a target
+kind, by seed; each drawn as an ellipsoid of its bounding box and colour in the domain
+file), the motion (the domain's lifted or slid one, by seed), the grasp or push style
+(side, top with the palm over the object, fingertip pinch; flat hand or fingertips), one
+to three other objects (two of them touching in about half the scenes with two or more), a target
 in another state (off the table in a fifth of the scenes), an arm entering from any side,
 a skin tone from dark to light and a sleeve of any colour (or none).
 ``likeme.perception.synthetic`` renders it; ``score`` says whether a watch read it right:
@@ -34,14 +34,17 @@ from likeme.perception.synthetic import (
 )
 from likeme.spec import load_domain
 
-__all__ = ["KINDS", "MATCH", "synthetic_case", "score", "camera_pose"]
+__all__ = ["DRAWN", "SKIN_KIND", "MATCH", "kind_looks", "synthetic_case", "score",
+           "camera_pose"]
 
-KINDS = {  # semi-axes [m], RGB
-    "lemon": ((0.043, 0.03, 0.03), (235, 220, 40)),
-    "pear": ((0.048, 0.046, 0.06), (150, 190, 60)),
-    "chicken": ((0.05, 0.03, 0.028), (237, 224, 199)),
-    "skin-coloured": ((0.045, 0.035, 0.032), (205, 140, 105)),
-}
+#: The domain's kinds the seeds cycle through (``seed % 4`` picks the moved object's kind,
+#: the fourth is SKIN_KIND), in the order that draws the scenes the tests pin; what each
+#: looks like comes from the domain file (``kind_looks``).
+DRAWN = ("lemon", "pear", "chicken")
+#: A kind of the corpus's own, not the domain's: an object the colour of skin, which the
+#: hand segmentation must keep apart from the hand. Semi-axes [m], RGB.
+SKIN_KIND = "skin-coloured"
+SKIN_KIND_LOOKS = ((0.045, 0.035, 0.032), (205, 140, 105))
 SKIN_DARK, SKIN_LIGHT = (115, 64, 41), (225, 165, 130)
 MATCH = 0.06  # [m] a read object is the true object that started this near
 
@@ -50,6 +53,17 @@ def _domain():
     """The paper's domain: the state classifier perception and the truth share (the
     shipped file, parsed once by ``load_domain``)."""
     return load_domain(None)
+
+
+def kind_looks() -> dict[str, tuple[tuple[float, float, float], tuple[int, int, int]]]:
+    """Each drawn kind's ellipsoid: semi-axes [m] (the half extents of the domain kind's
+    bounding box) and RGB (its ``rgba``), and SKIN_KIND's."""
+    kinds = _domain().kinds
+    looks = {}
+    for name in DRAWN:
+        r, g, b = (round(255 * c) for c in kinds[name].rgba[:3])
+        looks[name] = (kinds[name].half_extent, (r, g, b))
+    return {**looks, SKIN_KIND: SKIN_KIND_LOOKS}
 
 
 def camera_pose(rng: np.random.Generator) -> tuple[np.ndarray, np.ndarray, str]:
@@ -83,7 +97,8 @@ def synthetic_case(seed: int, *, frames: bool = True):
     ``frames=False``: the category alone (nothing rendered)."""
     rng = np.random.default_rng(seed)
     camera, pose = _camera(rng)
-    kinds = list(KINDS)
+    looks = kind_looks()
+    kinds = list(looks)
     kind = kinds[seed % len(kinds)]
     lifted = (seed // len(kinds)) % 2 == 0
     motion = _domain().motion(lifted=lifted)   # the domain's name of that way of moving
@@ -92,7 +107,7 @@ def synthetic_case(seed: int, *, frames: bool = True):
     placed: list[tuple[np.ndarray, float]] = []
     shapes: list[Ellipsoid] = []
     for i, k in enumerate([kind] + [kinds[j] for j in rng.integers(0, 3, n_other)]):
-        axes, rgb = KINDS[k]
+        axes, rgb = looks[k]
         if i == 2 and touching:   # against the previous one, along a random direction
             a = rng.uniform(0, 2 * math.pi)
             prev = placed[-1]

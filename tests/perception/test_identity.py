@@ -10,11 +10,19 @@ import numpy as np
 import pytest
 
 from likeme.perception import Tracker
-from likeme.perception.merge import Prior, split_merged
+from likeme.perception.corpus import kind_looks
+from likeme.perception.merge import Prior, pixel_chroma, split_merged
 from likeme.perception.segment import Blob
 from likeme.perception.state import Detection
 
-LEMON, PEAR = (0.472, 0.444), (0.375, 0.474)   # chroma of the corpus's lemon and pear
+
+def _chroma(kind: str) -> tuple[float, float]:
+    """The chromaticity of the corpus's ``kind`` (its colour in the domain file)."""
+    r, g = pixel_chroma(np.array([kind_looks()[kind][1]], dtype=np.uint8))[0]
+    return float(r), float(g)
+
+
+LEMON, PEAR = _chroma("lemon"), _chroma("pear")
 
 def _det(x, y, h=0.06, chroma=LEMON, area=400):
     return Detection(centroid=(x, y), angle=0.0, size=(0.08, 0.06), height=h, area_px=area,
