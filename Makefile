@@ -37,8 +37,9 @@ types: $(STAMP_TEST)
 # The suite writes byte-code caches even where PYTHONDONTWRITEBYTECODE is set (an empty
 # value is unset): an editable install has none, and the ~200 CLI processes and workers
 # the tests start would each compile likeme again (about 0.15 s CPU each), and pytest
-# would rewrite every test module in each worker.
-TESTENV := PYTHONDONTWRITEBYTECODE=
+# would rewrite every test module in each worker. BLAS runs one thread a process: the
+# two test workers already fill the two cores, and OpenBLAS's extra threads only spin.
+TESTENV := PYTHONDONTWRITEBYTECODE= OPENBLAS_NUM_THREADS=1 OMP_NUM_THREADS=1
 
 test: lint types
 	$(TESTENV) $(PY) -m pytest -n 2 --dist loadfile
