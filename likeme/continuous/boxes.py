@@ -45,7 +45,7 @@ def theta(m: ActionModel, u: np.ndarray) -> np.ndarray:
 
 def sd(pred: Prediction) -> np.ndarray:
     """(Q, M) the larger coordinate's predictive sd per mode [m] (NaN: no positions)."""
-    return np.sqrt(pred.var.max(axis=-1))
+    return np.sqrt(np.maximum(pred.var[..., 0], pred.var[..., 1]))   # not max(-1): slow
 
 
 def find_box(u: np.ndarray, box: Box, pred: Prediction, k: int, point: np.ndarray,
@@ -57,9 +57,9 @@ def find_box(u: np.ndarray, box: Box, pred: Prediction, k: int, point: np.ndarra
     mean = pred.mean[:, k]
     # how far the mean can move between neighbouring points: the means' spread times
     # twice the share of the box a spacing covers
-    margin = float(np.ptp(mean, axis=0).max() * np.max(pad / np.maximum(box[1] - box[0],
-                                                                       1e-12)) * 2)
-    gap = np.abs(mean - point).max(-1)
+    spread = max(float(np.ptp(mean[:, 0])), float(np.ptp(mean[:, 1])))
+    margin = spread * float(np.max(pad / np.maximum(box[1] - box[0], 1e-12))) * 2
+    gap = np.maximum(np.abs(mean[:, 0] - point[0]), np.abs(mean[:, 1] - point[1]))
     keep = (gap < reach + EXPLAIN_SD * sd(pred)[:, k] + margin) & (pred.p_modes[:, k] > 1e-6)
     if not keep.any():
         return None

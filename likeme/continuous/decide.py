@@ -51,6 +51,9 @@ MIN_TRIALS = 1.0
 TIE = 0.01
 #: Central credibility of the success interval [probability].
 LEVEL = 0.9
+#: Inputs of highest success bound whose success is integrated first [count]: the best
+#: of them decides which others can still win.
+PROBE = 8
 
 
 @dataclass(frozen=True)
@@ -88,10 +91,9 @@ def _search(m: ActionModel, start: np.ndarray, goal: np.ndarray, tolerance: floa
         pred = first if first is not None else m.predict(start, m.low_ + u * (m.high_ -
                                                                              m.low_))
         first = None
-        p = m.p_near(pred, goal[None, :], tolerance)
-        j = int(np.argmax(p - TIE * _miss(pred, goal) / tolerance ** 2))
-        if p[j] > best_p:
-            best_u, best_p = u[j], float(p[j])
+        j, p_j = _best(m, pred, goal, tolerance)
+        if p_j > best_p:
+            best_u, best_p = u[j], p_j
         if seed is None:
             break
         half = (hi - lo) * len(u) ** (-1.0 / d)
@@ -101,12 +103,34 @@ def _search(m: ActionModel, start: np.ndarray, goal: np.ndarray, tolerance: floa
     return best, best_p, float(m.n_eff(start, best)[0])
 
 
+def _best(m: ActionModel, pred: Prediction, goal: np.ndarray, tolerance: float
+          ) -> tuple[int, float]:
+    """The input of highest success less the miss's cost (``TIE``; ties: the first) and
+    its success, exactly: the success is integrated only where its upper bound
+    (``ActionModel.p_bound``) reaches the best of the ``PROBE`` inputs of highest bound."""
+    cost = TIE * _miss(pred, goal) / tolerance ** 2
+    bound = m.p_bound(pred, goal, tolerance) - cost
+    probe = np.argsort(-bound, kind="stable")[:PROBE]
+    best = float(np.max(m.p_near(pred, goal[None, :], tolerance, rows=probe)[probe]
+                        - cost[probe]))
+    rows = np.flatnonzero(bound >= best)
+    p = m.p_near(pred, goal[None, :], tolerance, rows=rows)
+    score = np.full(len(p), -np.inf)
+    score[rows] = p[rows] - cost[rows]
+    j = int(np.argmax(score))
+    return j, float(p[j])
+
+
 def _miss(pred, goal: np.ndarray) -> np.ndarray:
     """(Q,) the squared distance [m^2] of the likely outcomes' means from the goal
     (modes with positions, weighted by their probability)."""
     w = np.where(np.isfinite(pred.mean[..., 0]), pred.p_modes, 0.0)
-    d2 = np.nan_to_num(((pred.mean - goal) ** 2).sum(-1), nan=0.0)
-    return (w * d2).sum(-1) / np.maximum(w.sum(-1), 1e-12)
+    d2 = np.nan_to_num((pred.mean[..., 0] - goal[0]) ** 2 + (pred.mean[..., 1] - goal[1]) ** 2,
+                       nan=0.0)
+    wd2, total = w[:, 0] * d2[:, 0], w[:, 0]
+    for m in range(1, w.shape[1]):   # numpy's reductions over a few columns are slow
+        wd2, total = wd2 + w[:, m] * d2[:, m], total + w[:, m]
+    return wd2 / np.maximum(total, 1e-12)
 
 
 def _interval(p: float, n: float) -> tuple[float, float]:

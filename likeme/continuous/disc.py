@@ -30,14 +30,16 @@ def disc_probability(*, mean: np.ndarray, var: np.ndarray, goal: np.ndarray,
                      radius: float) -> np.ndarray:
     """P(|X - goal| < radius) for X ~ N(mean, diag(var)), elementwise over broadcast
     shapes. mean, goal: (..., 2) [m]; var: (..., 2) [m^2]; radius [m]. Returns (...)."""
-    mean, var, goal = np.broadcast_arrays(np.asarray(mean, float), np.asarray(var, float),
-                                          np.asarray(goal, float))
+    mean, var, goal = (np.asarray(a, float) for a in (mean, var, goal))
     s = np.sqrt(np.maximum(var, 1e-30))
     flip = s[..., 0] > s[..., 1]          # the outer axis is the narrower one
-    i, j = flip.astype(int), 1 - flip.astype(int)
-    pick = lambda a, k: np.take_along_axis(a, k[..., None], axis=-1)[..., 0]  # noqa: E731
-    m1, m2, s1, s2 = pick(mean, i), pick(mean, j), pick(s, i), pick(s, j)
-    g1, g2 = pick(goal, i), pick(goal, j)
+    # (np.where on the two columns, not a broadcast and take_along_axis: the same values,
+    # a fifth of the fixed cost of a call)
+    m1, m2 = np.where(flip, mean[..., 1], mean[..., 0]), np.where(flip, mean[..., 0],
+                                                                  mean[..., 1])
+    s1, s2 = np.where(flip, s[..., 1], s[..., 0]), np.where(flip, s[..., 0], s[..., 1])
+    g1, g2 = np.where(flip, goal[..., 1], goal[..., 0]), np.where(flip, goal[..., 0],
+                                                                  goal[..., 1])
     lo = np.clip((np.maximum(g1 - radius, m1 - CUT * s1) - g1) / radius, -1.0, 1.0)
     hi = np.clip((np.minimum(g1 + radius, m1 + CUT * s1) - g1) / radius, -1.0, 1.0)
     t_lo, t_hi = np.arcsin(lo), np.arcsin(np.maximum(hi, lo))

@@ -31,7 +31,7 @@ import numpy as np
 from likeme.base.errors import UnknownNameError
 from likeme.continuous import boxes as bx
 from likeme.continuous.boxes import sobol_unit
-from likeme.continuous.model import ActionModel, Prediction
+from likeme.continuous.model import ActionModel, Prediction, mode_density
 from likeme.continuous.raster import bin_masses, within
 from likeme.continuous.store import ContinuousModel
 
@@ -103,9 +103,7 @@ def _modes(m: ActionModel) -> list[int]:
 
 def _lik(m: ActionModel, pred, k: int, end: np.ndarray) -> np.ndarray:
     """(Q,) p_k N_k(end): mode k's share of the density of x_f [1/m^2]."""
-    d2 = ((end - pred.mean[:, k]) ** 2 / pred.var[:, k]).sum(-1)
-    return pred.p_modes[:, k] * np.exp(-0.5 * d2) / (
-        2 * np.pi * np.sqrt(pred.var[:, k].prod(-1)))
+    return mode_density(pred, k, end)
 
 
 def _window_sd(actions, samples: _Samples, end, explain, tolerance) -> float:

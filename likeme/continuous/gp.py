@@ -166,13 +166,22 @@ def _kernel(a: np.ndarray, b: np.ndarray, signal: float, lengths: np.ndarray) ->
     sa, sb = a / lengths, b / lengths
     d2 = sa @ sb.T
     d2 *= -2.0
-    d2 += (sa * sa).sum(1)[:, None]
-    d2 += (sb * sb).sum(1)[None, :]
+    d2 += _row_sq(sa)[:, None]
+    d2 += _row_sq(sb)[None, :]
     np.maximum(d2, 0.0, out=d2)
     d2 *= -0.5
     np.exp(d2, out=d2)
     d2 *= signal
     return d2
+
+
+def _row_sq(a: np.ndarray) -> np.ndarray:
+    """(N,) the rows' squared norms of a (N, D), column by column (the same sums as
+    ``(a * a).sum(1)``; numpy's reductions over a few columns are slow)."""
+    out = a[:, 0] * a[:, 0]
+    for d in range(1, a.shape[1]):
+        out += a[:, d] * a[:, d]
+    return out
 
 
 def _solve(chol: np.ndarray, y: np.ndarray) -> np.ndarray:

@@ -17,14 +17,15 @@ from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
+from scipy.special import ndtr
 
-from likeme.continuous.disc import CUT, disc_probability
+from likeme.continuous.disc import CUT, DISC_ERROR, disc_probability
 from likeme.continuous.gp import GP, fit_gp
 from likeme.continuous.logit import SoftmaxModes, fit_softmax
 from likeme.continuous.modes import ModeModel
 from likeme.continuous.trials import LEFT_TABLE, ActionTrials
 
-__all__ = ["ActionModel", "Prediction", "fit_action"]
+__all__ = ["ActionModel", "Prediction", "fit_action", "mode_density"]
 
 
 @dataclass(frozen=True)
@@ -36,6 +37,22 @@ class Prediction:
     p_modes: np.ndarray
     mean: np.ndarray
     var: np.ndarray
+
+
+def _near(mean: np.ndarray, var: np.ndarray, g: np.ndarray, radius: float) -> np.ndarray:
+    """(Q,) the means (Q, 2) within ``radius`` + ``disc.CUT`` sd of g in both coordinates."""
+    reach = radius + CUT * np.sqrt(var)
+    return ((np.abs(mean[:, 0] - g[0]) < reach[:, 0])
+            & (np.abs(mean[:, 1] - g[1]) < reach[:, 1]))
+
+
+def mode_density(pred: Prediction, m: int, end: np.ndarray) -> np.ndarray:
+    """(Q,) p_m N_m(end): mode m's share of the density of x_f = end (2,) [1/m^2].
+    (Column by column: numpy's reductions over a last axis of length 2 are slow.)"""
+    mean, var = pred.mean[:, m], pred.var[:, m]
+    d2 = (end[0] - mean[:, 0]) ** 2 / var[:, 0] + (end[1] - mean[:, 1]) ** 2 / var[:, 1]
+    return pred.p_modes[:, m] * np.exp(-0.5 * d2) / (
+        2 * np.pi * np.sqrt(var[:, 0] * var[:, 1]))
 
 
 @dataclass(frozen=True)
@@ -82,9 +99,11 @@ class ActionModel:
         (Q, P)."""
         return self.modes_.effective(self.inputs(start, params))
 
-    def p_near(self, pred: Prediction, goal: np.ndarray, radius: float) -> np.ndarray:
+    def p_near(self, pred: Prediction, goal: np.ndarray, radius: float,
+               rows: np.ndarray | None = None) -> np.ndarray:
         """P(|x_f - goal| < radius) at each of the prediction's Q inputs, for goals
-        broadcasting against (Q,): goal (..., Q, 2) -> (..., Q)."""
+        broadcasting against (Q,): goal (..., Q, 2) -> (..., Q). ``rows`` (one goal
+        only): the indices of the inputs wanted, the others' entries are 0."""
         shape = np.broadcast_shapes(np.shape(goal)[:-1], pred.p_modes.shape[:1])
         if np.size(goal) != 2:
             out = np.zeros(shape)
@@ -96,23 +115,39 @@ class ActionModel:
         # one goal: only the inputs whose mean is within the radius + the disc's own cut
         # (``disc.CUT`` sd) of it in both coordinates; the others' chance is below 1e-9
         g, hits = np.reshape(goal, 2), np.zeros(len(pred.p_modes))
-        for m, mode in enumerate(self.modes_.modes_):
-            if mode not in self.gps_:
-                continue
-            near = (np.abs(pred.mean[:, m] - g) < radius + CUT * np.sqrt(pred.var[:, m])
-                    ).all(-1)
+        at = np.arange(len(hits)) if rows is None else np.asarray(rows)
+        for m in self._positioned():
+            mean, var = pred.mean[at, m], pred.var[at, m]
+            near = at[_near(mean, var, g, radius)]
             hits[near] += pred.p_modes[near, m] * disc_probability(
                 mean=pred.mean[near, m], var=pred.var[near, m], goal=g, radius=radius)
         return hits.reshape(shape)
+
+    def p_bound(self, pred: Prediction, goal: np.ndarray, radius: float) -> np.ndarray:
+        """(Q,) an upper bound of ``p_near`` for one goal (2,), at a 12th of its cost: the
+        square of side 2 radius around the goal holds its disc (plus twice the disc
+        integral's stated error, ``disc.DISC_ERROR``); 0 where ``p_near`` is."""
+        g, out = np.reshape(goal, 2), np.zeros(len(pred.p_modes))
+        for m in self._positioned():
+            mean, var = pred.mean[:, m], pred.var[:, m]
+            near = _near(mean, var, g, radius)
+            mu, s = mean[near], np.sqrt(var[near])
+            square = ((ndtr((g[0] + radius - mu[:, 0]) / s[:, 0])
+                       - ndtr((g[0] - radius - mu[:, 0]) / s[:, 0]))
+                      * (ndtr((g[1] + radius - mu[:, 1]) / s[:, 1])
+                         - ndtr((g[1] - radius - mu[:, 1]) / s[:, 1])))
+            out[near] += pred.p_modes[near, m] * (square + 2 * DISC_ERROR)
+        return out
+
+    def _positioned(self) -> list[int]:
+        return [m for m, mode in enumerate(self.modes_.modes_) if mode in self.gps_]
 
     def density(self, pred: Prediction, end: np.ndarray) -> np.ndarray:
         """p(x_f = end | inputs) [1/m^2] at the Q inputs; end (2,)."""
         out = np.zeros(len(pred.p_modes))
         for m, mode in enumerate(self.modes_.modes_):
             if mode in self.gps_:
-                d2 = ((end - pred.mean[:, m]) ** 2 / pred.var[:, m]).sum(-1)
-                out += pred.p_modes[:, m] * np.exp(-0.5 * d2) / (
-                    2 * np.pi * np.sqrt(pred.var[:, m].prod(-1)))
+                out += mode_density(pred, m, end)
         return out
 
     def to_dict(self) -> dict[str, Any]:

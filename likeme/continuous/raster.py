@@ -11,6 +11,7 @@ goal at once, the hit probabilities the goal posterior integrates.
 from __future__ import annotations
 
 from collections.abc import Sequence
+from functools import lru_cache
 
 import numpy as np
 from scipy.signal import fftconvolve
@@ -39,8 +40,9 @@ def bin_masses(pred: Prediction, edges: Sequence[np.ndarray], weight: np.ndarray
         w = weight * pred.p_modes[:, m]
         s = np.sqrt(pred.var[:, m])
         mu = pred.mean[:, m]
-        keep = ((w > PRUNE * max(float(w.max(initial=0.0)), 1e-300))
-                & ((mu > lo - CUT_SD * s) & (mu < hi + CUT_SD * s)).all(-1))
+        keep = w > PRUNE * max(float(w.max(initial=0.0)), 1e-300)
+        for k in range(2):    # not .all(-1): numpy's reductions over 2 columns are slow
+            keep &= (mu[:, k] > lo[k] - CUT_SD * s[:, k]) & (mu[:, k] < hi[k] + CUT_SD * s[:, k])
         if not keep.any():
             continue
         mu, s, w = mu[keep], s[keep], w[keep]
@@ -50,6 +52,7 @@ def bin_masses(pred: Prediction, edges: Sequence[np.ndarray], weight: np.ndarray
     return out
 
 
+@lru_cache(maxsize=4)   # the numerator's and the denominator's of one inference
 def _stencil(radius: float, cell: float) -> np.ndarray:
     n = int(np.ceil(radius / cell)) + 1
     sub = (np.arange(SUPER) + 0.5) / SUPER - 0.5
