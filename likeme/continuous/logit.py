@@ -15,7 +15,19 @@ maximise sum_n log P(m_n | z_n) - l2 / 2 * |W without the intercepts|^2 (- ``RID
 |intercepts|^2, which only pins the softmax's free shift): a convex problem, solved by
 Newton's method to ``TOL`` (exact and deterministic). ``l2`` is the one of ``L2S`` with the
 highest held-out log likelihood over ``FOLDS`` folds of the training trials (trial n in
-fold n mod FOLDS; ties: the larger, smoother l2). The effective number of trials the
+fold n mod FOLDS; ties: the larger, smoother l2).
+
+The mode probabilities the self-model uses are the predictive ones, the softmax
+integrated over the weights' Laplace posterior N(W, H^-1) (H the penalised Hessian at
+the weights), not the plug-in softmax at W (``plug_in``, scikit-learn's): the plug-in is
+over-confident where the trials are few, and the action chosen as the most likely to
+succeed is the one whose estimate is luckiest. With a_m = W_m f(z) and v_mm' the
+posterior variance of a_m - a_m' at z, the probit (mean-field) approximation
+
+    P(m | z) ∝ 1 / (1 + sum_m' exp(-(a_m - a_m') / sqrt(1 + pi v_mm' / 8)))
+
+(MacKay 1992 for two modes, where it is exact up to the probit's error; Lu et al. 2020
+for more), normalised. The effective number of trials the
 estimate rests on at z, for the act-or-ask rule and the success interval, is the inverse
 of z's leverage in the linear design of the trials, 1 / ([1, s]' (X'X)^-1 [1, s]) =
 N / (1 + d^2) with d the Mahalanobis distance of z from the trials' inputs (a linear fit's
@@ -41,6 +53,7 @@ RIDGE = 1e-6
 TOL = 1e-10
 _MAX_NEWTON = 100
 _FLOOR = 1e-12   # the smallest probability a held-out trial's mode gets in its log
+_EXP_MAX = 700.0   # |scaled activation difference| beyond which exp would overflow
 
 
 def features(s: np.ndarray) -> np.ndarray:
@@ -55,9 +68,15 @@ def features(s: np.ndarray) -> np.ndarray:
 
 
 def _softmax(a: np.ndarray) -> np.ndarray:
-    a = a - a.max(axis=1, keepdims=True)
-    e = np.exp(a)
-    return e / e.sum(axis=1, keepdims=True)
+    # column by column (the same sums): numpy's reductions over a few columns are slow
+    top = a[:, 0].copy()
+    for m in range(1, a.shape[1]):
+        np.maximum(top, a[:, m], out=top)
+    e = np.exp(a - top[:, None])
+    total = e[:, 0].copy()
+    for m in range(1, a.shape[1]):
+        total += e[:, m]
+    return e / total[:, None]
 
 
 def _penalty(m: int, f: int, l2: float) -> np.ndarray:
@@ -125,6 +144,10 @@ class SoftmaxModes:
     spread_: np.ndarray
     weights_: np.ndarray
     design_: np.ndarray
+    #: (P, 2) the pairs of modes m < m', (P, F, F) the posterior covariance of the
+    #: weights of a_m - a_m'
+    pairs_: np.ndarray
+    pair_cov_: np.ndarray
 
     @classmethod
     def build(cls, *, x: np.ndarray, modes: tuple[str, ...], labels: np.ndarray,
@@ -140,14 +163,33 @@ class SoftmaxModes:
         lin = f[:, :1 + x.shape[1]]
         gram = lin.T @ lin
         gram[np.diag_indices_from(gram)] += RIDGE        # a constant input: still finite
-        return cls(modes, x, labels, float(l2), centre, spread, w, np.linalg.inv(gram))
+        pairs, pair_cov = _pair_covariances(f, w, l2)
+        return cls(modes, x, labels, float(l2), centre, spread, w, np.linalg.inv(gram),
+                   pairs, pair_cov)
 
-    def probs(self, z: np.ndarray) -> np.ndarray:
-        """(Q, M) mode probabilities at scaled inputs z (Q, D)."""
+    def plug_in(self, z: np.ndarray) -> np.ndarray:
+        """(Q, M) the softmax at the fitted weights, at scaled inputs z (Q, D)."""
         z = np.asarray(z, dtype=float)
         if len(self.modes_) < 2:
             return np.ones((len(z), len(self.modes_)))
         return _softmax(features((z - self.centre_) / self.spread_) @ self.weights_.T)
+
+    def probs(self, z: np.ndarray) -> np.ndarray:
+        """(Q, M) the predictive mode probabilities at scaled inputs z (Q, D): the
+        softmax integrated over the weights' posterior (the module's probit formula)."""
+        z = np.asarray(z, dtype=float)
+        if len(self.modes_) < 2:
+            return np.ones((len(z), len(self.modes_)))
+        f = features((z - self.centre_) / self.spread_)
+        a = f @ self.weights_.T
+        odds = np.ones_like(a)             # 1 + sum_m' exp(-t_mm') per mode m
+        for (m, n), cov in zip(self.pairs_, self.pair_cov_, strict=True):
+            var = ((f @ cov) * f).sum(axis=1)
+            t = (a[:, m] - a[:, n]) / np.sqrt(1.0 + np.pi / 8 * np.maximum(var, 0.0))
+            odds[:, m] += np.exp(-np.clip(t, -_EXP_MAX, _EXP_MAX))
+            odds[:, n] += np.exp(np.clip(t, -_EXP_MAX, _EXP_MAX))
+        p = 1.0 / odds
+        return p / p.sum(axis=1, keepdims=True)
 
     def effective(self, z: np.ndarray) -> np.ndarray:
         """(Q,) effective trial counts at z (Q, D): 1 / leverage, at most N."""
@@ -158,6 +200,27 @@ class SoftmaxModes:
 
     def to_dict(self) -> dict[str, Any]:
         return {"kind": "softmax", "l2": self.l2_}
+
+
+def _pair_covariances(f: np.ndarray, w: np.ndarray, l2: float
+                      ) -> tuple[np.ndarray, np.ndarray]:
+    """The pairs of modes (P, 2) and the Laplace posterior covariance (P, F, F) of the
+    weights of each pair's activation difference, at the fitted weights w (M, F) on the
+    features f (N, F). The softmax's free shift of the intercepts u is an eigenvector
+    of H with the eigenvalue ``RIDGE`` only; it cancels in the differences, so H + u u'
+    (the same differences, well conditioned) is inverted."""
+    m, nf = w.shape
+    pairs = np.array([(a, b) for a in range(m) for b in range(a + 1, m)], dtype=int)
+    if m < 2:
+        return pairs.reshape(0, 2), np.zeros((0, nf, nf))
+    hess = _hessian(f, _softmax(f @ w.T), _penalty(m, nf, l2))
+    shift = np.zeros((m, nf))
+    shift[:, 0] = 1.0 / np.sqrt(m)
+    cov = np.linalg.inv(hess + np.outer(shift.ravel(), shift.ravel()))
+    cov = cov.reshape(m, nf, m, nf)
+    out = np.stack([cov[a, :, a] + cov[b, :, b] - cov[a, :, b] - cov[b, :, a]
+                    for a, b in pairs])
+    return pairs, out
 
 
 def _held_out(x: np.ndarray, modes: tuple[str, ...], labels: np.ndarray) -> list[float]:

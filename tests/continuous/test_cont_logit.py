@@ -8,7 +8,15 @@ import numpy as np
 import pytest
 from sklearn.linear_model import LogisticRegression
 
-from likeme.continuous.logit import L2S, SoftmaxModes, features, fit_softmax
+from likeme.continuous.logit import (
+    L2S,
+    SoftmaxModes,
+    _hessian,
+    _penalty,
+    _softmax,
+    features,
+    fit_softmax,
+)
 from likeme.continuous.modes import ModeModel
 from likeme.continuous.store import KEY, load_continuous
 
@@ -29,11 +37,40 @@ def test_it_is_scikit_learns_penalised_softmax(l2: float) -> None:
     mine = SoftmaxModes.build(x=x, modes=("a", "b", "c"), labels=labels, l2=l2)
     f = features((x - mine.centre_) / mine.spread_)[:, 1:]
     ref = LogisticRegression(C=1 / l2, tol=1e-12, max_iter=10_000).fit(f, labels)
-    np.testing.assert_allclose(mine.probs(x), ref.predict_proba(f), atol=1e-5)
+    np.testing.assert_allclose(mine.plug_in(x), ref.predict_proba(f), atol=1e-5)
     two = SoftmaxModes.build(x=x, modes=("a", "b"), labels=np.minimum(labels, 1), l2=l2)
     # one weight vector for two classes: the symmetric penalty is half as strong
     ref2 = LogisticRegression(C=2 / l2, tol=1e-12, max_iter=10_000).fit(f, np.minimum(labels, 1))
-    np.testing.assert_allclose(two.probs(x), ref2.predict_proba(f), atol=1e-5)
+    np.testing.assert_allclose(two.plug_in(x), ref2.predict_proba(f), atol=1e-5)
+
+
+@pytest.mark.parametrize("n_modes", [2, 3])
+def test_the_predictive_integrates_the_softmax_over_the_laplace_posterior(n_modes) -> None:
+    x, labels = _reach_data(150, 5)          # an action's trials in the experiment
+    labels = np.where(np.random.default_rng(6).random(150) < 0.15, 2, labels) % n_modes
+    m = SoftmaxModes.build(x=x, modes=("a", "b", "c")[:n_modes], labels=labels, l2=0.1)
+    f = features((x - m.centre_) / m.spread_)
+    hess = _hessian(f, _softmax(f @ m.weights_.T), _penalty(n_modes, f.shape[1], 0.1))
+    z = np.vstack([x[:5], np.full((1, 4), 0.5), np.full((1, 4), 1.6)])   # inside, outside
+    # Monte Carlo over N(W, H^-1), the free shift's variance 1 / RIDGE set to 1 (no
+    # softmax sees it): the probit formula's error is about a hundredth
+    shift = np.zeros(m.weights_.shape)
+    shift[:, 0] = 1 / np.sqrt(n_modes)
+    cov = np.linalg.inv(hess + np.outer(shift.ravel(), shift.ravel()))
+    draws = np.random.default_rng(7).multivariate_normal(
+        m.weights_.ravel(), (cov + cov.T) / 2, size=20000).reshape(-1, *m.weights_.shape)
+    fz = features((z - m.centre_) / m.spread_)
+    mc = _softmax_rows(np.einsum("qf,smf->sqm", fz, draws)).mean(axis=0)
+    np.testing.assert_allclose(m.probs(z), mc, atol=0.02)
+    assert np.allclose(m.probs(z).sum(axis=1), 1.0)
+    # far from the trials the plug-in is surer than the posterior allows
+    top = m.plug_in(z[-1:]).argmax()
+    assert m.probs(z[-1:])[0, top] < m.plug_in(z[-1:])[0, top] - 0.05
+
+
+def _softmax_rows(a: np.ndarray) -> np.ndarray:
+    e = np.exp(a - a.max(axis=-1, keepdims=True))
+    return e / e.sum(axis=-1, keepdims=True)
 
 
 def test_it_follows_a_rate_that_depends_on_the_inputs() -> None:
