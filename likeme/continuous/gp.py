@@ -65,8 +65,10 @@ class GP:
     chol_: np.ndarray
     alpha_: np.ndarray
     kinv_: np.ndarray
-    #: given(part) -> (kept indices, factors, K^-1 on them): a start is asked many times
-    _given: dict[bytes, tuple[np.ndarray, np.ndarray, np.ndarray]] = field(
+    #: given(part) -> (the kept points' factors, K^-1 on them, their other inputs over
+    #: the length-scales, those rows' squared norms, alpha on them): a start is asked
+    #: many times
+    _given: dict[bytes, tuple[np.ndarray, ...]] = field(
         default_factory=dict, compare=False, repr=False)
 
     @classmethod
@@ -104,12 +106,14 @@ class GP:
                 if len(self._given) >= _GIVEN_CACHE:
                     self._given.clear()
                 keep, factor = self.given(part)
-                self._given[part.tobytes()] = (keep, factor, self.kinv_[np.ix_(keep, keep)])
-            keep, factor, kinv = self._given[part.tobytes()]
-            ks = _kernel(z[:, shared:], self.x_[keep, shared:], self.signal_,
-                         self.lengths_[shared:])
+                rest = self.x_[keep, shared:] / self.lengths_[shared:]
+                self._given[part.tobytes()] = (factor, self.kinv_[np.ix_(keep, keep)],
+                                               rest, _row_sq(rest), self.alpha_[keep])
+            factor, kinv, rest, rest_sq, alpha = self._given[part.tobytes()]
+            ks = _scaled_kernel(z[:, shared:] / self.lengths_[shared:], rest, rest_sq,
+                                self.signal_)
             ks *= factor
-            mean = ks @ self.alpha_[keep]
+            mean = ks @ alpha
             quad = np.einsum("ij,ij->i", ks @ kinv, ks)
         else:
             ks = _kernel(z, self.x_, self.signal_, self.lengths_)
@@ -163,11 +167,18 @@ def linear_mean(x: np.ndarray, y: np.ndarray) -> np.ndarray:
 
 
 def _kernel(a: np.ndarray, b: np.ndarray, signal: float, lengths: np.ndarray) -> np.ndarray:
-    sa, sb = a / lengths, b / lengths
+    sb = b / lengths
+    return _scaled_kernel(a / lengths, sb, _row_sq(sb), signal)
+
+
+def _scaled_kernel(sa: np.ndarray, sb: np.ndarray, sb_sq: np.ndarray, signal: float
+                   ) -> np.ndarray:
+    """The kernel of inputs already divided by the length-scales; sb_sq: sb's rows'
+    squared norms."""
     d2 = sa @ sb.T
     d2 *= -2.0
     d2 += _row_sq(sa)[:, None]
-    d2 += _row_sq(sb)[None, :]
+    d2 += sb_sq[None, :]
     np.maximum(d2, 0.0, out=d2)
     d2 *= -0.5
     np.exp(d2, out=d2)
