@@ -44,8 +44,9 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--continuous", type=int, default=0, metavar="N",
                         help="instead: the experiment 'put it where I put it' with N "
                              "demonstrations per kind and motion (positions, the GP "
-                             "self-model; on the ScriptedRobot in --domain, default the "
-                             "shipped continuous.toml; --trials per cell)")
+                             "self-model; on the ScriptedRobot, or --robot, e.g. "
+                             "likeme.world:Tabletop for the simulator, in --domain, default "
+                             "the shipped continuous.toml; --trials per cell)")
     parser.add_argument("--out", required=True, help="folder for the figures, tables, report")
     parser.add_argument("--arms", nargs="+", metavar="ARM", default=None,
                         help="one person, several bodies: reproduce with each of these "
@@ -164,6 +165,8 @@ def _continuous(args: argparse.Namespace, tau: float) -> int:
 
     from likeme.base.errors import DataError  # noqa: PLC0415
     from likeme.experiments.continuous_report import reproduce_continuous  # noqa: PLC0415
+    from likeme.loops.explore import RobotFactory  # noqa: PLC0415
+    from likeme.loops.trial import PlacingDemonstrator, placing  # noqa: PLC0415
     from likeme.spec import load_domain  # noqa: PLC0415
     from likeme.testing import ScriptedRobot  # noqa: PLC0415
 
@@ -171,11 +174,16 @@ def _continuous(args: argparse.Namespace, tau: float) -> int:
         raise DataError(f"--continuous must be >= 0, got {args.continuous}")
     path = args.domain or Path(str(resources.files("likeme").joinpath(
         "data/domains/continuous.toml")))
-    robot = ScriptedRobot(domain=load_domain(path))
+    robot: PlacingDemonstrator
+    if args.robot is None:   # the scripted robot itself, its own class the workers' factory
+        robot, factory = ScriptedRobot(domain=load_domain(path)), None
+    else:                    # any robot with positions, behind the boundary checks
+        factory = RobotFactory(args.robot, domain=path, arm=args.arm)
+        robot = placing(factory())
     sizes = sorted({max(2, args.trials // 4), max(2, args.trials // 2)} - {args.trials})
-    s = reproduce_continuous(out=args.out, robot=robot, demos=args.continuous,
-                             trials=args.trials, sizes=sizes, seed=args.seed, tau=tau,
-                             kinds=args.kinds)
+    s = reproduce_continuous(out=args.out, robot=robot, factory=factory,
+                             demos=args.continuous, trials=args.trials, sizes=sizes,
+                             seed=args.seed, tau=tau, kinds=args.kinds)
     out = Path(args.out)
     print(f"put it where I put it: {args.continuous} demonstrations per kind and motion; "
           f"ECE {s['ece']:.4f}; continuous beats both baselines in "

@@ -93,13 +93,17 @@ def reproduce_continuous(*, out: str | Path, robot: PlacingDemonstrator, demos: 
                          trials: int = 24,
                          sizes: Sequence[int] = (), seed: int = 0, tau: float = 0.5,
                          tolerance: float = GOAL_TOLERANCE,
-                         kinds: Sequence[str] | None = None) -> dict[str, Any]:
+                         kinds: Sequence[str] | None = None,
+                         factory: Any = None) -> dict[str, Any]:
     """Run the experiment on ``robot`` (a ParameterisedRobot that is also a
-    Demonstrator with ``demonstrate_at`` and has the ``position`` hook) into ``out``."""
+    Demonstrator with ``demonstrate_at`` and has the ``position`` hook) into ``out``;
+    ``factory`` makes more of it for the discrete exploration's workers (None: the robot's
+    own class on its domain)."""
     out = make_folder(out)
     spec = robot.domain
     from likeme.loops.explore import ExploreSettings, explore
-    factory = functools.partial(cast(Any, type(robot)), domain=spec)  # the same robot class
+    if factory is None:
+        factory = functools.partial(cast(Any, type(robot)), domain=spec)  # the same class
     discrete = [a for a in spec.domain.actions if a not in parameterised(spec)]
     explore(factory, settings=ExploreSettings(
         log=out / "discrete.jsonl", actions=discrete, trials=max(1, trials // 4), seed=seed,
@@ -125,7 +129,7 @@ def reproduce_continuous(*, out: str | Path, robot: PlacingDemonstrator, demos: 
     summary = summarise(result, tolerance=tolerance)
     summary.update(learning_curve=curve, beats_both=_beats(summary["rows"]), demos=demos,
                    trials=trials, tolerance=tolerance, tau=tau, seed=seed,
-                   robot=type(robot).__name__)
+                   robot=getattr(robot, "factory_name", type(robot).__name__))
     write_atomic(out / "continuous.json", json.dumps(summary, indent=1) + "\n")
     write_atomic(out / "continuous.md", markdown(summary))
     _figures(summary, out)

@@ -15,7 +15,7 @@ from likeme.perception import Background, Frame, detect
 from likeme.robot import Demonstrator, GroundTruthPosition, Outcome, ParameterisedRobot, Robot
 
 __all__ = ["TrialSpec", "OBJECT", "start_scene", "perceive_state", "run_trial", "trial_record",
-           "DemonstratingRobot", "PlacingDemonstrator", "demonstrating"]
+           "DemonstratingRobot", "PlacingDemonstrator", "demonstrating", "placing"]
 
 #: The name of the one object on the table during exploration.
 OBJECT = "object"
@@ -52,6 +52,20 @@ def demonstrating(robot: Robot) -> DemonstratingRobot:
         raise RobotError(f"{type(robot).__name__} has no demonstrate(): a scripted human "
                          "needs a robot that is also a Demonstrator (likeme.robot)")
     return cast(DemonstratingRobot, robot)
+
+
+def placing(robot: Robot) -> PlacingDemonstrator:
+    """``robot`` as the continuous experiment's, or a RobotError naming what it lacks."""
+    missing = [m for m in ("act_with", "demonstrate", "demonstrate_at", "position")
+               if not callable(getattr(robot, m, None))]
+    if missing:
+        name = getattr(robot, "factory_name", type(robot).__name__)   # a CheckedRobot's
+        raise RobotError(f"{name} has no {', '.join(m + '()' for m in missing)}"
+                         ": the continuous experiment needs a robot with parameterised actions "
+                         "(act_with) that also puts an object at a point as the human "
+                         "(demonstrate_at) and knows where objects are (position), as "
+                         "likeme.testing:ScriptedRobot and likeme.world:Tabletop do")
+    return cast(PlacingDemonstrator, robot)
 
 
 def start_scene(robot: Robot, kind: str, state: str, *, seed: int) -> Background:

@@ -85,3 +85,25 @@ def test_reproduce_continuous_writes_its_report(tmp_path: Path, capsys) -> None:
     assert (out / "continuous_reliability.png").stat().st_size > 0
     assert "| pear | place | continuous |" in (out / "continuous.md").read_text()
     assert "<h2>Put it where I put it</h2>" in (out / "continuous.html").read_text()
+
+
+@pytest.mark.slow
+def test_reproduce_continuous_runs_on_a_named_robot_as_on_the_scripted_one(tmp_path: Path,
+                                                                         capsys) -> None:
+    rows = {}
+    for name, extra in (("own", ()), ("named", ("--robot", "likeme.testing:ScriptedRobot"))):
+        out = tmp_path / name
+        code, _, err = _run(capsys, "reproduce", "--continuous", "2", "--trials", "4",
+                            "--kinds", "pear", "--out", str(out), "--quiet", *extra)
+        assert code == 0, err
+        rows[name] = json.loads((out / "continuous.json").read_text())["rows"]
+    assert rows["named"] == rows["own"] and rows["own"]
+    assert "likeme.testing:ScriptedRobot" in (tmp_path / "named" / "continuous.md").read_text()
+
+
+def test_reproduce_continuous_on_a_robot_without_positions_is_one_line(tmp_path: Path,
+                                                                      capsys) -> None:
+    code, _, err = _run(capsys, "reproduce", "--continuous", "2", "--out", str(tmp_path / "r"),
+                        "--robot", "examples.lab_robot:make")
+    assert code == 2 and len(err.strip().splitlines()) == 1
+    assert "has no act_with(), demonstrate_at(), position()" in err and "Traceback" not in err
