@@ -26,6 +26,7 @@ from likeme.experiments.calibration_noise import noise_floor
 from likeme.experiments.continuous import Trial, run_demos
 from likeme.loops.param_trials import explore_continuous
 from likeme.loops.trial import PlacingDemonstrator
+from likeme.robot.boundary import shown_name
 
 __all__ = ["reproduce_continuous", "summarise", "page", "BINS"]
 
@@ -129,7 +130,7 @@ def reproduce_continuous(*, out: str | Path, robot: PlacingDemonstrator, demos: 
     summary = summarise(result, tolerance=tolerance)
     summary.update(learning_curve=curve, beats_both=_beats(summary["rows"]), demos=demos,
                    trials=trials, tolerance=tolerance, tau=tau, seed=seed,
-                   robot=getattr(robot, "factory_name", type(robot).__name__))
+                   robot=shown_name(robot))
     write_atomic(out / "continuous.json", json.dumps(summary, indent=1) + "\n")
     write_atomic(out / "continuous.md", markdown(summary))
     _figures(summary, out)

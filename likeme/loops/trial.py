@@ -13,6 +13,7 @@ from typing import Any, NamedTuple, Protocol, cast
 from likeme.base.errors import RobotError, WorldError
 from likeme.perception import Background, Frame, detect
 from likeme.robot import Demonstrator, GroundTruthPosition, Outcome, ParameterisedRobot, Robot
+from likeme.robot.boundary import shown_name
 
 __all__ = ["TrialSpec", "OBJECT", "start_scene", "perceive_state", "run_trial", "trial_record",
            "DemonstratingRobot", "PlacingDemonstrator", "demonstrating", "placing"]
@@ -49,7 +50,7 @@ class PlacingDemonstrator(ParameterisedRobot, Demonstrator, GroundTruthPosition,
 def demonstrating(robot: Robot) -> DemonstratingRobot:
     """``robot`` as the human's stand-in, or a RobotError when it cannot demonstrate."""
     if not callable(getattr(robot, "demonstrate", None)):
-        raise RobotError(f"{type(robot).__name__} has no demonstrate(): a scripted human "
+        raise RobotError(f"{shown_name(robot)} has no demonstrate(): a scripted human "
                          "needs a robot that is also a Demonstrator (likeme.robot)")
     return cast(DemonstratingRobot, robot)
 
@@ -59,8 +60,7 @@ def placing(robot: Robot) -> PlacingDemonstrator:
     missing = [m for m in ("act_with", "demonstrate", "demonstrate_at", "position")
                if not callable(getattr(robot, m, None))]
     if missing:
-        name = getattr(robot, "factory_name", type(robot).__name__)   # a CheckedRobot's
-        raise RobotError(f"{name} has no {', '.join(m + '()' for m in missing)}"
+        raise RobotError(f"{shown_name(robot)} has no {', '.join(m + '()' for m in missing)}"
                          ": the continuous experiment needs a robot with parameterised actions "
                          "(act_with) that also puts an object at a point as the human "
                          "(demonstrate_at) and knows where objects are (position), as "

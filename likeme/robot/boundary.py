@@ -33,13 +33,21 @@ from likeme.base.errors import FrameError, RobotError, RobotFrameError
 from likeme.perception.frames import Camera, Frame, validate_frame
 from likeme.robot.protocol import FAILURES, Outcome, Robot
 
-__all__ = ["CheckedRobot", "checked", "checked_if_robot", "robot_name"]
+__all__ = ["CheckedRobot", "checked", "checked_if_robot", "robot_name", "shown_name"]
 
 
 def robot_name(robot: object) -> str:
     """``module:Class`` of a robot, the name errors give it when no factory is known."""
     kind = type(robot)
     return f"{kind.__module__}:{kind.__qualname__}"
+
+
+def shown_name(robot: object) -> str:
+    """The name a report or an error shows for ``robot``: a CheckedRobot's factory
+    (``module:FACTORY``), else its class's name."""
+    if isinstance(robot, CheckedRobot):
+        return robot.factory_name
+    return type(robot).__name__
 
 
 def checked_if_robot(thing: Any, *, name: str | None = None) -> Any:
