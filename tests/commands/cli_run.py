@@ -8,11 +8,12 @@ from __future__ import annotations
 import contextlib
 import io
 import os
+import signal
 import subprocess
 import sys
 from pathlib import Path
 
-__all__ = ["likeme", "likeme_process", "TIMEOUT"]
+__all__ = ["likeme", "likeme_process", "hears_ctrl_c", "TIMEOUT"]
 
 #: [s] a command test that runs longer than this has hung.
 TIMEOUT = 120
@@ -43,3 +44,11 @@ def likeme_process(*args: object, cwd: Path | None = None) -> subprocess.Complet
     """``python -m likeme.cli ARGS`` (each argument as text) in ``cwd``: a real process."""
     return subprocess.run([sys.executable, "-m", "likeme.cli", *map(str, args)],
                           capture_output=True, text=True, cwd=cwd, timeout=TIMEOUT)
+
+
+def hears_ctrl_c() -> None:
+    """A ``preexec_fn`` for a child the test interrupts: SIGINT back to its default. A shell
+    starts a background job with SIGINT ignored, and a program keeps an ignore it inherits
+    (``nohup`` relies on it), so a suite started in the background would otherwise send its
+    Ctrl-C to a child that never hears it."""
+    signal.signal(signal.SIGINT, signal.SIG_DFL)

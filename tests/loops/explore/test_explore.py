@@ -14,7 +14,7 @@ import pytest
 
 from likeme.core import learn
 from likeme.loops.explore import ExploreSettings, explore
-from tests.commands.cli_run import likeme
+from tests.commands.cli_run import hears_ctrl_c, likeme
 
 ARGS = ["--kinds", "chicken", "--states", "left", "--actions", "push_right", "place_right",
         "--trials", "6", "--seed", "11"]
@@ -173,7 +173,8 @@ def test_ctrl_c_exits_130_with_how_to_resume_and_resume_finishes(uninterrupted, 
     full, _ = uninterrupted
     log = tmp_path / "log.jsonl"
     proc = _explore_in_the_middle(log, stdout=subprocess.PIPE, stderr=subprocess.PIPE,
-                                     text=True, start_new_session=True)
+                                     text=True, start_new_session=True,
+                                     preexec_fn=hears_ctrl_c)
     os.killpg(proc.pid, signal.SIGINT)
     _, err = proc.communicate(timeout=60)
     assert proc.returncode == 130, err

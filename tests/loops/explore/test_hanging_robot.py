@@ -15,6 +15,7 @@ import time
 import pytest
 
 from likeme.base.limits import MAX_WORKERS, usable_cpus
+from tests.commands.cli_run import hears_ctrl_c
 
 _HANGING = """
 import time
@@ -103,7 +104,8 @@ def _interrupt(tmp_path, executor: str, *, settle_s: float, wanted: int) -> None
                              "--trials", "1", "--kinds", "pear", "--quiet", "--log",
                              str(log)], cwd=tmp_path,
                             env=env, stdout=subprocess.PIPE, stderr=subprocess.PIPE,
-                            text=True, start_new_session=True)
+                            text=True, start_new_session=True,
+                            preexec_fn=hears_ctrl_c)
     deadline = time.monotonic() + 180
     workers: set[int] = set()
     every: set[int] = set()
