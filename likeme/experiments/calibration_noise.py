@@ -16,24 +16,35 @@ large that is for the diagram at hand, next to the plain ECE (likeme.experiments
   / n_g`` (``q̂_g (1 - q̂_g) / (n_g - 1)`` per group), weighted by ``n_b / N`` and summed:
   an unbiased estimate of the binned squared calibration error, reported as its square
   root (0 when the estimate is negative) on the scale of an ECE.
+
+One more number is for a table of cells (e.g. each (kind, motion)) whose executed rate is
+compared with its mean prediction within ``CELL_SDS`` standard errors: the **chance that
+a perfectly calibrated predictor has every cell within**, exact (each cell's successes are
+Poisson-binomial: one Bernoulli per run, of its own prediction). With many cells it is
+well below 1, so a cell or two outside is what calibration looks like.
 """
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from dataclasses import dataclass
 
 import numpy as np
 
 from likeme.experiments.calibration import N_BINS
 
-__all__ = ["FLOOR_DRAWS", "FLOOR_QUANTILE", "NoiseFloor", "noise_floor", "debiased_error",
-           "debiased_squared_error"]
+__all__ = ["CELL_SDS", "FLOOR_DRAWS", "FLOOR_QUANTILE", "NoiseFloor", "WithinChance",
+           "cell_within", "debiased_error", "debiased_squared_error", "noise_floor",
+           "within_chance"]
 
 #: Draws of a perfectly calibrated predictor's executions (2000: the floor's mean to about
 #: 2e-4 for an ECE whose spread is ~0.01).
 FLOOR_DRAWS = 2000
 #: The upper quantile of the floor reported (95 %: an ECE above it is unlikely to be noise).
 FLOOR_QUANTILE = 0.95
+#: A cell's executed rate is "within" when it is this many standard errors of its mean
+#: prediction or closer (2: about 95 % for a calibrated predictor and a large cell).
+CELL_SDS = 2.0
 
 
 @dataclass(frozen=True)
@@ -98,3 +109,46 @@ def debiased_squared_error(pred: np.ndarray, freq: np.ndarray, runs: np.ndarray)
     if not total:
         return 0.0
     return float(np.sum((n * (gap**2 - var_b))[full]) / total)
+
+
+def cell_within(predicted: float, executed: float, runs: int) -> tuple[float, bool]:
+    """A cell's standard error ``sqrt(p(1 - p) / n)`` at its mean prediction ``p`` over
+    ``runs`` executions, and whether ``executed`` is within ``CELL_SDS`` of them."""
+    se = float(np.sqrt(max(predicted * (1 - predicted), 1e-12) / runs))
+    return se, bool(abs(executed - predicted) <= CELL_SDS * se)
+
+
+@dataclass(frozen=True)
+class WithinChance:
+    """For a perfectly calibrated predictor making these predictions: ``every``, the
+    chance that all cells are within (``cell_within``); ``expected``, the number of cells
+    within it expects; ``cells``, how many there are."""
+
+    every: float
+    expected: float
+    cells: int
+
+
+def within_chance(cells: Sequence[np.ndarray]) -> WithinChance:
+    """``cells``: each cell's per-run predicted success ``(n_runs,)`` in [0, 1]; exact."""
+    every, expected = 1.0, 0.0
+    for pred in cells:
+        p = np.clip(np.asarray(pred, float), 0.0, 1.0)
+        mass = _poisson_binomial(p)
+        n = len(p)
+        inside = sum(float(mass[x]) for x in range(n + 1)
+                     if cell_within(float(p.mean()), x / n, n)[1])
+        every *= inside
+        expected += inside
+    return WithinChance(every, expected, len(cells))
+
+
+def _poisson_binomial(p: np.ndarray) -> np.ndarray:
+    """``(n + 1,)``: the distribution of the number of successes of independent
+    Bernoulli trials of success ``p`` ``(n,)``."""
+    mass = np.zeros(len(p) + 1)
+    mass[0] = 1.0
+    for i, q in enumerate(p, start=1):
+        mass[1:i + 1] = mass[1:i + 1] * (1 - q) + mass[:i] * q
+        mass[0] *= 1 - q
+    return mass

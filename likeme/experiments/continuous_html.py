@@ -14,7 +14,7 @@ import json
 from pathlib import Path
 from typing import Any
 
-__all__ = ["continuous_html", "section_if_ran", "RESULTS"]
+__all__ = ["cells_chance", "continuous_html", "section_if_ran", "RESULTS"]
 
 #: The experiment's summary in its output folder.
 RESULTS = "continuous.json"
@@ -62,8 +62,19 @@ def continuous_html(s: dict[str, Any]) -> str:
         "<h3>Predicted vs executed success</h3><img src=continuous_reliability.png>"
         "<table><tr><th>kind</th><th>motion</th><th>predicted</th><th>executed</th>"
         f"<th>s.e.</th><th>within 2 s.e.</th></tr>{cells}</table><p>Within two standard "
-        f"errors in {within} of {len(s['cells'])} cells; expected calibration error "
-        f"{s['ece']:.4f} ({len(s['bins'])} bins){_floor(s)}.</p>{learning}")
+        f"errors in {within} of {len(s['cells'])} cells{_esc(cells_chance(s))}; expected "
+        f"calibration error {s['ece']:.4f} ({len(s['bins'])} bins){_floor(s)}.</p>{learning}")
+
+
+def cells_chance(s: dict[str, Any]) -> str:
+    """The sentence's end on the cells a calibrated predictor has within ("" for a
+    summary written before it was reported)."""
+    c = s.get("cells_within_chance")
+    if c is None:
+        return ""
+    return (f" (a perfectly calibrated predictor making these predictions has every cell "
+            f"within with probability {c['every']:.2f}, and {c['expected']:.1f} within on "
+            f"average)")
 
 
 def _floor(s: dict[str, Any]) -> str:

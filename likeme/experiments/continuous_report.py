@@ -22,8 +22,9 @@ from likeme.base.errors import DataError
 from likeme.base.files import make_folder, write_atomic
 from likeme.continuous import GOAL_TOLERANCE, ContinuousModel, learn_continuous, parameterised
 from likeme.core import learn
-from likeme.experiments.calibration_noise import noise_floor
+from likeme.experiments.calibration_noise import cell_within, noise_floor, within_chance
 from likeme.experiments.continuous import Trial, run_demos
+from likeme.experiments.continuous_html import cells_chance
 from likeme.loops.param_trials import explore_continuous
 from likeme.loops.trial import PlacingDemonstrator
 from likeme.robot.boundary import shown_name
@@ -42,9 +43,12 @@ def summarise(trials: list[Trial], *, tolerance: float) -> dict[str, Any]:
     """Per (kind, motion, method) error and success; per (kind, motion) the continuous
     model's predicted vs executed success; the reliability bins, the ECE and its noise
     floor (``likeme.experiments.calibration_noise``: the ECE of a perfectly calibrated
-    predictor making these predictions); every demonstration's (kind, motion, predicted
-    success, error [m])."""
-    rows, cells = [], []
+    predictor making these predictions) and the chance that such a predictor has every
+    (kind, motion) cell within 2 s.e. (``within_chance``); every demonstration's (kind,
+    motion, predicted success, error [m])."""
+    rows: list[dict[str, Any]] = []
+    cells: list[dict[str, Any]] = []
+    cell_predictions: list[np.ndarray] = []
     keys = list(dict.fromkeys((t.kind, t.motion) for t in trials))
     for kind, motion in keys:
         sel = [t for t in trials if (t.kind, t.motion) == (kind, motion)]
@@ -57,10 +61,11 @@ def summarise(trials: list[Trial], *, tolerance: float) -> dict[str, Any]:
                                   if method == "continuous" else None)})
         p = np.array([t.predicted["continuous"] for t in sel])
         hit = np.array([t.error["continuous"] < tolerance for t in sel], dtype=float)
-        se = float(np.sqrt(max(p.mean() * (1 - p.mean()), 1e-12) / len(sel)))
+        se, within = cell_within(float(p.mean()), float(hit.mean()), len(sel))
+        cell_predictions.append(p)
         cells.append({"kind": kind, "motion": motion, "predicted": round(float(p.mean()), 3),
                       "executed": round(float(hit.mean()), 3), "se": round(se, 3),
-                      "within_2se": bool(abs(hit.mean() - p.mean()) <= 2 * se)})
+                      "within_2se": within})
     p = np.array([t.predicted["continuous"] for t in trials])
     hit = np.array([t.error["continuous"] < tolerance for t in trials], dtype=float)
     edges = np.linspace(0, 1, BINS + 1)
@@ -72,9 +77,12 @@ def summarise(trials: list[Trial], *, tolerance: float) -> dict[str, Any]:
     ece = sum(int((index == b).sum()) * abs(hit[index == b].mean() - p[index == b].mean())
               for b in range(BINS) if (index == b).any()) / len(p)
     floor = noise_floor(p, np.ones(len(p), dtype=int), measured=float(ece))
+    chance = within_chance(cell_predictions)
     return {"rows": rows, "cells": cells, "bins": bins, "ece": round(float(ece), 4),
             "ece_floor": {"mean": round(floor.mean, 4), "upper": round(floor.upper, 4),
                           "p_value": floor.p_value},
+            "cells_within_chance": {"every": round(chance.every, 4),
+                                    "expected": round(chance.expected, 2)},
             "predictions": [[t.kind, t.motion, round(t.predicted["continuous"], 6),
                              round(t.error["continuous"], 6)] for t in trials]}
 
@@ -168,6 +176,8 @@ def markdown(s: dict[str, Any]) -> str:
     for c in s["cells"]:
         lines.append(f"| {c['kind']} | {c['motion']} | {c['predicted']:.3f} | "
                      f"{c['executed']:.3f} | {c['se']:.3f} | {c['within_2se']} |")
+    lines += ["", f"Within 2 s.e. in {sum(c['within_2se'] for c in s['cells'])} of "
+              f"{len(s['cells'])} cells{cells_chance(s)}."]
     f = s["ece_floor"]
     lines += ["", f"ECE of the predicted success: {s['ece']:.4f} (a perfectly calibrated "
               f"predictor's, these predictions drawn 2000 times: mean {f['mean']:.4f}, 95 % "

@@ -7,14 +7,18 @@ import itertools
 
 import numpy as np
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 from scipy.stats import binom
 
 from likeme.experiments.calibration import N_BINS, binned
 from likeme.experiments.calibration_noise import (
     _eces,
+    cell_within,
     debiased_error,
     debiased_squared_error,
     noise_floor,
+    within_chance,
 )
 
 
@@ -68,3 +72,34 @@ def test_debiased_squared_error_is_unbiased():
     assert bias > 5 * est.std() / np.sqrt(len(est))
     assert debiased_error(pred, truth, runs) >= 0.0
     assert debiased_error(pred, pred, runs) == 0.0  # no gap, variance estimate subtracted
+
+
+_cell = st.lists(st.floats(0.0, 1.0), min_size=1, max_size=8).map(np.array)
+
+
+@settings(max_examples=60, deadline=None)
+@given(cells=st.lists(_cell, min_size=1, max_size=3))
+def test_within_chance_is_every_outcome_enumerated(cells):
+    """Each cell's 2**n outcomes, weighted by their probability under its predictions: the
+    chance that all cells are within and the number expected within."""
+    inside = []
+    for p in cells:
+        total = 0.0
+        for hits in itertools.product((0, 1), repeat=len(p)):
+            h = np.array(hits)
+            weight = float(np.prod(np.where(h == 1, p, 1 - p)))
+            total += weight * cell_within(float(p.mean()), float(h.mean()), len(p))[1]
+        inside.append(total)
+    chance = within_chance(cells)
+    assert chance.cells == len(cells)
+    assert chance.every == pytest.approx(float(np.prod(inside)), abs=1e-12)
+    assert chance.expected == pytest.approx(sum(inside), abs=1e-12)
+
+
+def test_a_cell_is_within_two_standard_errors_of_its_mean_prediction():
+    se, within = cell_within(0.5, 0.6, 25)  # se = sqrt(0.25 / 25) = 0.1
+    assert se == pytest.approx(0.1) and within
+    assert not cell_within(0.5, 0.71, 25)[1]
+    assert cell_within(0.0, 0.0, 10)[1] and not cell_within(0.0, 0.1, 10)[1]
+    many = within_chance([np.full(20, 0.5)] * 30)  # 30 calibrated cells: rarely all within
+    assert 0.0 < many.every < 0.5 and 27 < many.expected < 30

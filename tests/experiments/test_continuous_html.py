@@ -32,6 +32,15 @@ def test_the_section_shows_the_tables_and_figures() -> None:
     assert ("perfectly calibrated predictor making these predictions has ECE "
             f"{f['mean']:.4f}") in page
     assert len(s["predictions"]) == 4
+    c = s["cells_within_chance"]  # one cell of 4 runs predicted 0.9, 0.8, 0.4, 0.95
+    assert 0 < c["every"] <= 1 and c["expected"] == round(c["every"], 2)  # one cell
+    assert (f"every cell within with probability {c['every']:.2f}") in page
+
+
+def test_a_summary_from_before_the_cells_chance_still_shows() -> None:
+    s = _summary()
+    del s["cells_within_chance"]
+    assert "Within two standard errors in 1 of 1 cells; expected" in continuous_html(s)
 
 
 def test_the_section_appears_only_where_the_experiment_ran(tmp_path) -> None:
