@@ -17,6 +17,7 @@ import numpy as np
 
 from likeme.core import Model, demonstrations
 from likeme.experiments.calibration import binned
+from likeme.experiments.calibration_noise import CELL_SDS
 from likeme.experiments.exploration import Bank, directed_counts, replay_order, uniform_counts
 from likeme.loops.explore.directed import DEFAULT_BATCH, DEFAULT_PRIOR, TrialChooser
 
@@ -36,7 +37,7 @@ class Holdout:
 
     @property
     def within_2se(self) -> float:
-        return float(np.mean([abs(c["executed"] - c["predicted"]) <= 2 * c["se"]
+        return float(np.mean([abs(c["executed"] - c["predicted"]) <= CELL_SDS * c["se"]
                               for c in self.cells]))
 
 

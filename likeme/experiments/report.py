@@ -13,6 +13,7 @@ from typing import Any
 
 from likeme.base.files import write_atomic
 from likeme.core import Model
+from likeme.experiments.calibration_noise import CELL_SDS
 from likeme.experiments.executed import ExecutedTable
 from likeme.experiments.provenance import RanOn, ran_on
 from likeme.experiments.table1 import APPROACHES
@@ -67,7 +68,7 @@ def _differences(predicted: Mapping[str, Any], executed: ExecutedTable | None,
                 e = executed.rates[kind][motion][a]
                 q = min(max((p + e) / 2, 1 / n_exec), 1 - 1 / n_exec)
                 se = math.sqrt(q * (1 - q) * (1 / n_exec + 1 / n_pred))
-                if abs(e - p) > 2 * se:
+                if abs(e - p) > CELL_SDS * se:
                     out.append(f"<li>{kind} / {motion} / {a}: predicted {p:.3f}, executed "
                                f"{e:.3f} (more than twice the standard error ±{se:.3f} of "
                                "the difference)</li>")

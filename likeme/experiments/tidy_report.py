@@ -22,6 +22,7 @@ from typing import Any
 from likeme.base.files import write_atomic
 from likeme.core import Costs, Model
 from likeme.core.tidying.rules import RuleSet
+from likeme.experiments.calibration_noise import CELL_SDS
 from likeme.experiments.figures import new_figure
 from likeme.experiments.tidy import TIDY_APPROACHES, TidyRun, run_case, tidy_cases
 from likeme.loops.explore.appearance_trials import fit_appearance
@@ -65,7 +66,7 @@ class TidySummary:
     def within_noise(self) -> bool:
         """Whether the executed completion is within two standard errors of the predicted
         one (the issue's "within sampling noise")."""
-        return bool(abs(self.executed - self.predicted) <= 2 * self.se)
+        return bool(abs(self.executed - self.predicted) <= CELL_SDS * self.se)
 
     def to_dict(self) -> dict[str, Any]:
         return {"cases": len({r.case.seed for r in self.runs}), "completion": self.completion,
