@@ -20,9 +20,10 @@ import argparse
 import atexit
 import importlib
 import os
+import re
 import sys
 from collections.abc import Sequence
-from typing import NoReturn
+from typing import Any, NoReturn
 
 from likeme.base.errors import LikemeError, os_error_text
 
@@ -51,6 +52,13 @@ def _available(names: Sequence[str] = COMMANDS) -> dict[str, object]:
 class _Parser(argparse.ArgumentParser):
     """argparse with a one-line error: ``likeme CMD: error: ...; see likeme CMD --help``
     (argparse's own prints the whole usage first), exit status 2."""
+
+    def __init__(self, *args: Any, **kwargs: Any) -> None:
+        super().__init__(*args, **kwargs)
+        # A value that starts with a minus and a digit is a value, not an option, as in
+        # Python 3.13's argparse: 3.11's takes only a lone number so, and would read the
+        # point in ``--to -0.1,0.15`` as an unknown option.
+        self._negative_number_matcher = re.compile(r"-\.?\d")
 
     def error(self, message: str) -> NoReturn:
         self.exit(2, f"{self.prog}: error: {message}; see {self.prog} --help\n")

@@ -37,3 +37,14 @@ def test_a_prefix_of_an_option_is_not_that_option(args, prefix, tmp_path):
     assert done.returncode == 2
     assert "unrecognized arguments" in done.stderr and prefix in done.stderr
     assert not (tmp_path / "m.json").exists()
+
+
+def test_a_value_that_starts_with_a_minus_and_a_digit_is_a_value():
+    parsers = list(_parsers(build_parser()))
+    explore = next(p for p in parsers if p.prog.endswith(" explore"))
+    assert explore.parse_args(["--trials", "-1", "--log", "x"]).trials == -1  # refused later
+    infer = next(p for p in parsers if p.prog.endswith(" infer"))
+    args = infer.parse_args(["m.json", "--to", "-0.1,0.15", "--from", "-.2,-0.3"])
+    assert (args.final, args.initial) == ("-0.1,0.15", "-.2,-0.3")
+    with pytest.raises(SystemExit):   # an option that is no number is still an option
+        infer.parse_args(["m.json", "--to", "-x"])
