@@ -90,7 +90,8 @@ def run(args: argparse.Namespace, model: Any) -> int:
                     raise DataError("--to X,Y needs a human that puts an object at a point "
                                     "(demonstrate_at); give --to STATE")
                 seen = seen_at(robot, kind=kind, initial=initial, motion=how,
-                               point=parse_position(args.final, "--to"), seed=args.seed)
+                               point=model.on_table(parse_position(args.final, "--to"),
+                                                    name="--to"), seed=args.seed)
             else:
                 final = args.final or next(s for s in dom.start_states if s != initial)
                 dom.index("state", final, where="--to")

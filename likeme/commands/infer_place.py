@@ -110,9 +110,10 @@ def run(args: argparse.Namespace) -> int:
                              "with positions and parameters), so --from/--to must be states")
     if args.kind is None or args.final is None:
         raise DataError("give --kind K and --to X,Y with --from X,Y")
-    start = parse_position(args.initial, "--from")
-    end = parse_position(args.final, "--to")
-    own = start if args.robot_from is None else parse_position(args.robot_from, "--robot-from")
+    start = model.on_table(parse_position(args.initial, "--from"), name="--from")
+    end = model.on_table(parse_position(args.final, "--to"), name="--to")
+    own = (start if args.robot_from is None else
+           model.on_table(parse_position(args.robot_from, "--robot-from"), name="--robot-from"))
     tau = PAPER_TAU if args.tau is None else check_tau(args.tau, name="--tau")
     decision = decide_place(model, kind=args.kind, start=start, end=end, robot_start=own,
                             tolerance=_tolerance(args.tolerance), tau=tau)

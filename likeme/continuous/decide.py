@@ -31,7 +31,7 @@ from likeme.base.errors import UnknownNameError
 from likeme.continuous.boxes import N_COARSE, sobol_unit
 from likeme.continuous.goals import GOAL_TOLERANCE, GoalPosterior, infer_place
 from likeme.continuous.model import ActionModel, Prediction
-from likeme.continuous.store import ContinuousModel
+from likeme.continuous.store import ContinuousModel, as_point
 from likeme.core.decisions.act_or_ask import REASONS, act_or_ask, asks
 
 __all__ = ["Choice", "PlaceDecision", "choose", "decide_place", "N_SEARCH", "N_REFINE",
@@ -147,7 +147,7 @@ def choose(model: ContinuousModel, *, kind: str, start: np.ndarray, goal: np.nda
     only these (default all the kind's parameterised actions); ``coarse``: action ->
     the goal inference's coarse pass from this same start (``infer_place``'s
     ``coarse_out``), reused as the search's first pass."""
-    start, goal = np.asarray(start, float), np.asarray(goal, float)
+    start, goal = as_point(start, name="start"), as_point(goal, name="goal")
     best: Choice | None = None
     for m in model.for_kind(kind):
         if actions is not None and m.action not in actions:
@@ -170,7 +170,7 @@ def decide_place(model: ContinuousModel, *, kind: str, start: np.ndarray, end: n
     coarse: dict[str, Prediction] = {}
     goal = infer_place(model, kind=kind, start=start, end=end, tolerance=tolerance,
                        coarse_out=coarse)
-    own = np.asarray(start if robot_start is None else robot_start, float)
+    own = as_point(start if robot_start is None else robot_start, name="robot_start")
     same = np.array_equal(own, np.asarray(start, float))
     aim = goal.aim_
     choice = choose(model, kind=kind, start=own, goal=aim, tolerance=tolerance,

@@ -28,12 +28,12 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from likeme.base.errors import UnknownNameError
+from likeme.base.errors import DataError, UnknownNameError
 from likeme.continuous import boxes as bx
 from likeme.continuous.boxes import sobol_unit
 from likeme.continuous.model import ActionModel, Prediction, mode_density
 from likeme.continuous.raster import bin_masses, within
-from likeme.continuous.store import ContinuousModel
+from likeme.continuous.store import ContinuousModel, as_point
 
 __all__ = ["GoalPosterior", "infer_place", "GOAL_TOLERANCE", "WINDOW_SD", "RASTER",
            "STATED_TV", "sobol_unit"]
@@ -132,7 +132,7 @@ def infer_place(model: ContinuousModel, *, kind: str, start: np.ndarray, end: np
     if not actions:
         raise UnknownNameError("kind with a continuous model", kind,
                                sorted({k for k, _ in model.actions_}), where="infer")
-    start, end = np.asarray(start, float), np.asarray(end, float)
+    start, end = as_point(start, name="start"), model.on_table(end, name="end")
     coarse = [m.predict(start, bx.theta(m, sobol_unit(bx.N_COARSE, len(m.names_), 0)))
               for m in actions]
     if coarse_out is not None:
@@ -176,6 +176,9 @@ def _posterior(model: ContinuousModel, num: np.ndarray, den: np.ndarray, edges, 
     goals = np.stack([gx.ravel(), gy.ravel()], axis=1)
     keep = (np.abs(goals - end).max(1) <= half) & np.asarray(
         model.spec.geometry.contains(goals), bool)
+    if not keep.any():
+        raise DataError(f"end ({end[0]:g}, {end[1]:g}): no goal point within "
+                        f"{half * 100:.1f} cm of it lies on the table")
     num, den, goals = num.ravel()[keep], den.ravel()[keep], goals[keep]
     ok = den > DEN_FLOOR * max(float(den.max(initial=0.0)), 1e-300)
     like = np.where(ok, num / np.where(ok, den, 1.0), 0.0)

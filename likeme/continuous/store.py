@@ -26,7 +26,7 @@ from typing import Any
 
 import numpy as np
 
-from likeme.base.errors import LikemeError, ModelFileError
+from likeme.base.errors import DataError, LikemeError, ModelFileError
 from likeme.base.files import load_json, read_bounded, write_atomic
 from likeme.continuous.model import ActionModel, fit_action
 from likeme.continuous.trials import (
@@ -40,8 +40,8 @@ from likeme.core.learning.model import MAX_MODEL_BYTES, Model
 from likeme.spec import DomainSpec
 from likeme.spec.params import check_params
 
-__all__ = ["ContinuousModel", "learn_continuous", "load_continuous", "save_model", "FORMAT",
-           "VERSION", "VERSIONS", "KEY"]
+__all__ = ["ContinuousModel", "as_point", "learn_continuous", "load_continuous", "save_model",
+           "FORMAT", "VERSION", "VERSIONS", "KEY"]
 
 FORMAT = "likeme-continuous"
 VERSION = 2
@@ -62,9 +62,32 @@ class ContinuousModel:
         """The kind's action models in domain order."""
         return [m for (k, _), m in self.actions_.items() if k == kind]
 
+    def on_table(self, point: Any, *, name: str) -> np.ndarray:
+        """``point`` as a (2,) position [m] on the table; else a DataError naming ``name``
+        and the value and the table's extent."""
+        xy = as_point(point, name=name)
+        if not bool(self.spec.geometry.contains(xy)):
+            lo_x, hi_x, lo_y, hi_y = self.spec.geometry.bounds()
+            raise DataError(f"{name} ({xy[0]:g}, {xy[1]:g}) is off the table (x in "
+                            f"[{lo_x:g}, {hi_x:g}], y in [{lo_y:g}, {hi_y:g}] m): the "
+                            "continuous model's positions lie on the table (an end off it "
+                            "is a region goal, the count model's)")
+        return xy
+
     def to_dict(self) -> dict[str, Any]:
         return {"format": FORMAT, "version": VERSION, "spec": self.spec.to_dict(),
                 "actions": [m.to_dict() for m in self.actions_.values()]}
+
+
+def as_point(point: Any, *, name: str) -> np.ndarray:
+    """``point`` as a finite (2,) position [m]; else a DataError naming ``name``."""
+    try:
+        xy = np.asarray(point, dtype=float)
+    except (TypeError, ValueError):
+        xy = np.full(1, math.nan)
+    if xy.shape != (2,) or not np.isfinite(xy).all():
+        raise DataError(f"{name} {point!r}: give a finite position [x, y] in metres")
+    return xy
 
 
 def _order(spec: DomainSpec, keys: Any) -> list[tuple[str, str]]:

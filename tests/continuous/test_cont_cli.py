@@ -26,9 +26,10 @@ def test_learn_writes_both_models_and_infer_decides(tmp_path, capsys, small_log)
     assert code == 0 and "continuous model: 144 trials with positions" in out
     assert load_model(model).counts.sum() == 144
     code, out, _ = _run(capsys, "infer", str(model), "--kind", "pear", "--from", "0.1,0.2",
-                        "--to", "0.15,-0.25", "--robot-from=-0.1,0.3", "--json")
+                        "--to", "0.15,-0.25", "--robot-from", "-0.1,0.3", "--json")
     assert code == 0
     r = json.loads(out)
+    assert r["robot_from"] == [-0.1, 0.3]  # a point whose x is negative is a value
     assert set(r) >= {"goal", "action", "p_success", "ask_human", "reason"}
     assert abs(r["goal"]["mean"][0] - 0.15) < 0.02 and abs(r["goal"]["mean"][1] + 0.25) < 0.02
     assert r["action"]["name"] in ("place_at", "push_along") and r["reason"] == "confident"
@@ -42,6 +43,8 @@ def test_learn_writes_both_models_and_infer_decides(tmp_path, capsys, small_log)
     (("--to", "0.1,x"), "--to '0.1,x': give a position X,Y"),
     (("--to", "0.1,0.1", "--tolerance", "-1"), "--tolerance '-1': give a radius"),
     (("--to", "0.1,0.1", "--kind", "apple"), "valid: chicken, lemon, pear"),
+    (("--to", "5,-5"), "--to (5, -5) is off the table (x in [-0.6, 0.6], y in [-0.6, 0.6] m)"),
+    (("--to", "0.1,0.1", "--robot-from", "-0.7,0"), "--robot-from (-0.7, 0) is off the table"),
 ])
 def test_bad_positions_are_one_line(tmp_path, capsys, small_log, args, says) -> None:
     model = tmp_path / "m.json"

@@ -2,10 +2,12 @@
 
 from __future__ import annotations
 
+import re
+
 import numpy as np
 import pytest
 
-from likeme.base.errors import UnknownNameError
+from likeme.base.errors import DataError, UnknownNameError
 from likeme.continuous import infer_place
 from likeme.continuous.disc import disc_probability
 from likeme.continuous.goals import STATED_TV
@@ -78,3 +80,15 @@ def test_the_posterior_sits_on_the_demonstrated_end(small_model) -> None:
 def test_an_unknown_kind_lists_the_known_ones(small_model) -> None:
     with pytest.raises(UnknownNameError, match="pear"):
         infer_place(small_model, kind="apple", start=np.zeros(2), end=np.zeros(2))
+
+
+@pytest.mark.parametrize(("start", "end", "says"), [
+    ((0.1, 0.2), (5.0, 5.0), "end (5, 5) is off the table"),
+    ((0.1, 0.2), (0.61, 0.0), "end (0.61, 0) is off the table"),
+    ((np.nan, 0.2), (0.1, 0.1), "start (nan, 0.2): give a finite position"),
+    ((0.1,), (0.1, 0.1), "start (0.1,): give a finite position"),
+])
+def test_an_end_off_the_table_or_a_bad_point_is_one_error(small_model, start, end,
+                                                         says) -> None:
+    with pytest.raises(DataError, match=re.escape(says)):
+        infer_place(small_model, kind="pear", start=start, end=end)
