@@ -4,8 +4,7 @@ When ``--from`` and ``--to`` are positions (``X,Y`` in metres, table frame) and 
 file holds a continuous model (``likeme learn`` of a log with positions), the goal is a
 point with a tolerance: its posterior (the most probable point, the mean and covariance),
 the action and parameters the robot uses from its own object's position
-(``--robot-from``, default ``--from``; a negative first coordinate needs the ``=`` form,
-``--robot-from=-0.1,0.3``, as argparse reads a leading ``-`` as a flag), the predicted
+(``--robot-from``, default ``--from``; every point on the table), the predicted
 success with its interval, and the decision (the one act-or-ask rule, threshold ``--tau``).
 """
 
