@@ -22,7 +22,12 @@ from likeme.base.errors import DataError
 from likeme.base.files import make_folder, write_atomic
 from likeme.continuous import GOAL_TOLERANCE, ContinuousModel, learn_continuous, parameterised
 from likeme.core import learn
-from likeme.experiments.calibration_noise import cell_within, noise_floor, within_chance
+from likeme.experiments.calibration_noise import (
+    CELL_SDS,
+    cell_within,
+    noise_floor,
+    within_chance,
+)
 from likeme.experiments.continuous import Trial, run_demos
 from likeme.experiments.continuous_html import cells_chance
 from likeme.loops.param_trials import explore_continuous
@@ -195,10 +200,19 @@ def _figures(s: dict[str, Any], out: Path) -> None:
     fig = Figure(figsize=(4, 4))
     ax = fig.subplots()
     full = [b for b in s["bins"] if b["n"]]
-    ax.plot([0, 1], [0, 1], color="grey", lw=1)
-    ax.plot([b["predicted"] for b in full], [b["executed"] for b in full], "o-")
+    pred = np.array([b["predicted"] for b in full])
+    done = np.array([b["executed"] for b in full])
+    band = CELL_SDS * np.array([cell_within(b["predicted"], b["executed"], b["n"])[0]
+                                for b in full])
+    ax.plot([0, 1], [0, 1], color="grey", lw=1, label="perfectly calibrated")
+    ax.errorbar(pred, done, yerr=band, fmt="o", capsize=3,
+                label=f"executed, ± {CELL_SDS:g} s.e. at the prediction\n(beside: demonstrations)")
+    for x, y, b in zip(pred, done, full, strict=True):
+        ax.annotate(str(b["n"]), (x, y), textcoords="offset points", xytext=(5, -10),
+                    fontsize=7)
     ax.set(xlabel="predicted success", ylabel="executed success",
-           title=f"reliability (ECE {s['ece']:.3f})", xlim=(0, 1), ylim=(0, 1))
+           title=f"reliability (ECE {s['ece']:.3f})", xlim=(0, 1), ylim=(0, 1.05))
+    ax.legend(fontsize=7, loc="lower right")
     save_figure(fig, out / "continuous_reliability.png")
     if s["learning_curve"]:
         fig = Figure(figsize=(4, 3))
