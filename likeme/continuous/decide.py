@@ -16,7 +16,10 @@ its success goes to the project's one act-or-ask
 rule (``likeme.core.decisions.act_or_ask``): ``unexplored`` when the estimate rests on fewer than
 ``MIN_TRIALS`` nearby trials (the mode model's effective count), ``impossible`` when the
 goal lies in a region the domain marks unreachable, else act when p >= tau. The
-uncertainty is a Jeffreys interval of p on that effective count (``LEVEL``).
+uncertainty is a Jeffreys interval of p on that effective count (``LEVEL``). When even the
+best success is below ``HOPELESS`` the same search picks, instead, the (a, θ) whose
+outcome lands nearest the goal in expectation (an end off the table missing by the
+table's extent): the robot then asks, and what it would do lands as near as it can.
 """
 
 from __future__ import annotations
@@ -35,7 +38,7 @@ from likeme.continuous.store import ContinuousModel, as_point
 from likeme.core.decisions.act_or_ask import REASONS, act_or_ask, asks
 
 __all__ = ["Choice", "PlaceDecision", "choose", "decide_place", "N_SEARCH", "N_REFINE",
-           "MIN_TRIALS", "LEVEL"]
+           "MIN_TRIALS", "LEVEL", "HOPELESS"]
 
 #: Sobol points of the first search over an action's whole range [count]: the goal
 #: inference's coarse pass (``boxes.N_COARSE``, seed 0), whose prediction from the same
@@ -49,6 +52,12 @@ MIN_TRIALS = 1.0
 #: a miss of one tolerance costs this much success [probability]. (Many parameters reach a
 #: goal almost surely; the robot should still aim at its centre.)
 TIE = 0.01
+#: Below this best predicted success no action reaches the goal's tolerance
+#: [probability]: the robot (which then asks) picks the action whose outcome lands nearest
+#: the goal in expectation, so that what it does if it must act misses by the least.
+#: (The success's own argmax is arbitrary there: a shove off the table and a near miss
+#: are both "0.01".)
+HOPELESS = 0.05
 #: Central credibility of the success interval [probability].
 LEVEL = 0.9
 #: Inputs of highest success bound whose success is integrated first [count]: the best
@@ -80,27 +89,35 @@ class PlaceDecision:
 
 
 def _search(m: ActionModel, start: np.ndarray, goal: np.ndarray, tolerance: float,
-            first: Prediction | None = None) -> tuple[np.ndarray, float, float]:
-    """(best params (P,), its success, its effective trial count) of one action;
-    ``first``: the prediction at the first pass's points from ``start``, if known."""
+            first: Prediction | None = None, *, far2: float | None = None
+            ) -> tuple[np.ndarray, float, float, float]:
+    """(best params (P,), its success, its effective trial count, its score) of one
+    action: the best success (``_best``), or with ``far2`` the nearest expected miss
+    (``_nearest``; the score is minus the miss [m^2]); ``first``: the prediction at the
+    first pass's points from ``start``, if known."""
     d = len(m.names_)
     lo, hi = np.zeros(d), np.ones(d)
     u = sobol_unit(N_SEARCH, d, 0)
-    best_u, best_p = u[0], -1.0
+    best_u, best_p, best_s = u[0], -1.0, -np.inf
     for seed in (5, 6, None):
         pred = first if first is not None else m.predict(start, m.low_ + u * (m.high_ -
                                                                              m.low_))
         first = None
-        j, p_j = _best(m, pred, goal, tolerance)
-        if p_j > best_p:
-            best_u, best_p = u[j], p_j
+        if far2 is None:
+            j, p_j = _best(m, pred, goal, tolerance)
+            s_j = p_j
+        else:
+            j, s_j = _nearest(pred, goal, far2)
+            p_j = float(m.p_near(pred, goal[None, :], tolerance, rows=np.array([j]))[j])
+        if s_j > best_s:
+            best_u, best_p, best_s = u[j], p_j, s_j
         if seed is None:
             break
         half = (hi - lo) * len(u) ** (-1.0 / d)
         lo, hi = np.clip(best_u - half, 0, 1), np.clip(best_u + half, 0, 1)
         u = lo + sobol_unit(N_REFINE, d, seed) * (hi - lo)
     best = m.low_ + best_u * (m.high_ - m.low_)
-    return best, best_p, float(m.n_eff(start, best)[0])
+    return best, best_p, float(m.n_eff(start, best)[0]), best_s
 
 
 def _best(m: ActionModel, pred: Prediction, goal: np.ndarray, tolerance: float
@@ -133,6 +150,17 @@ def _miss(pred, goal: np.ndarray) -> np.ndarray:
     return wd2 / np.maximum(total, 1e-12)
 
 
+def _nearest(pred: Prediction, goal: np.ndarray, far2: float) -> tuple[int, float]:
+    """The input whose outcome lands nearest ``goal`` in expectation and minus its
+    expected squared miss [m^2]: each mode's ``|mean - goal|^2 + var_x + var_y``, weighted
+    by its probability; a mode without positions (off the table) misses by ``far2``."""
+    d2 = ((pred.mean[..., 0] - goal[0]) ** 2 + (pred.mean[..., 1] - goal[1]) ** 2
+          + pred.var[..., 0] + pred.var[..., 1])
+    miss = np.sum(pred.p_modes * np.where(np.isfinite(d2), d2, far2), axis=1)
+    j = int(np.argmin(miss))
+    return j, -float(miss[j])
+
+
 def _interval(p: float, n: float) -> tuple[float, float]:
     a, b = p * n + 0.5, (1 - p) * n + 0.5
     tail = (1 - LEVEL) / 2
@@ -148,17 +176,30 @@ def choose(model: ContinuousModel, *, kind: str, start: np.ndarray, goal: np.nda
     the goal inference's coarse pass from this same start (``infer_place``'s
     ``coarse_out``), reused as the search's first pass."""
     start, goal = as_point(start, name="start"), as_point(goal, name="goal")
-    best: Choice | None = None
-    for m in model.for_kind(kind):
-        if actions is not None and m.action not in actions:
-            continue
-        theta, p, n = _search(m, start, goal, tolerance, (coarse or {}).get(m.action))
-        if best is None or p > best.p_success:
-            params = {k: round(float(v), 6) for k, v in zip(m.names_, theta, strict=True)}
-            best = Choice(m.action, params, p, _interval(p, n), n)
-    if best is None:
+    own = [m for m in model.for_kind(kind) if actions is None or m.action in actions]
+    if not own:
         raise UnknownNameError("kind with a continuous model", kind,
                                sorted({k for k, _ in model.actions_}), where="choose")
+    best = _choose(own, start, goal, tolerance, coarse or {}, None)
+    if best.p_success < HOPELESS:
+        lo_x, hi_x, lo_y, hi_y = model.spec.geometry.bounds()
+        best = _choose(own, start, goal, tolerance, coarse or {},
+                       (hi_x - lo_x) ** 2 + (hi_y - lo_y) ** 2)
+    return best
+
+
+def _choose(own: list[ActionModel], start: np.ndarray, goal: np.ndarray, tolerance: float,
+            coarse: dict[str, Prediction], far2: float | None) -> Choice:
+    """The best of ``own``'s searches (``_search``): of highest score, ties: the first."""
+    best: Choice | None = None
+    best_s = -np.inf
+    for m in own:
+        theta, p, n, score = _search(m, start, goal, tolerance, coarse.get(m.action),
+                                     far2=far2)
+        if best is None or score > best_s:
+            params = {k: round(float(v), 6) for k, v in zip(m.names_, theta, strict=True)}
+            best, best_s = Choice(m.action, params, p, _interval(p, n), n), score
+    assert best is not None
     return best
 
 
