@@ -54,6 +54,8 @@ STATED_TV = 0.04
 #: The Sobol seed of the points a likelihood term is integrated on (and the window's sd
 #: estimated on), shared so that terms over the same box share one prediction.
 INTEGRAND_SEED = 4
+#: The Sobol seed of the points a hit term of the denominator is integrated on.
+DEN_SEED = 3
 
 
 @dataclass(frozen=True)
@@ -81,20 +83,29 @@ class GoalPosterior:
 
 
 class _Samples:
-    """The box samples of one inference, each predicted once for every mode: the terms of
-    the mixture that integrate over the same box share its points (``INTEGRAND_SEED``)."""
+    """The box samples of one inference, each mode predicted once, when first wanted: the
+    terms of the mixture that integrate over the same box share its points
+    (``INTEGRAND_SEED``), their predictions and their cell masses (``bin_masses``)."""
 
     def __init__(self, start: np.ndarray) -> None:
         self.start = start
-        self.seen: dict[tuple, tuple[np.ndarray, float, Prediction]] = {}
+        self.seen: dict[tuple, tuple[np.ndarray, float, Prediction, set[int], dict]] = {}
 
-    def get(self, m: ActionModel, box: bx.Box, seed: int
-            ) -> tuple[np.ndarray, float, Prediction]:
+    def get(self, m: ActionModel, box: bx.Box, modes: list[int], seed: int = INTEGRAND_SEED
+            ) -> tuple[np.ndarray, float, Prediction, dict]:
+        """(the box's points u (Q, P) of this Sobol seed, its volume, the prediction there
+        with the positions of ``modes`` at least, the cell masses computed there so far)."""
         key = (m.kind, m.action, seed, box[0].tobytes(), box[1].tobytes())
         if key not in self.seen:
             u, vol = bx.sample(box, seed)
-            self.seen[key] = (u, vol, m.predict(self.start, bx.theta(m, u), _modes(m)))
-        return self.seen[key]
+            pred = m.predict(self.start, bx.theta(m, u), modes)
+            self.seen[key] = (u, vol, pred, set(modes), {})
+        u, vol, pred, have, masses = self.seen[key]
+        missing = [k for k in modes if k not in have]
+        if missing:
+            m.predict(self.start, bx.theta(m, u), missing, into=pred)
+            have.update(missing)
+        return u, vol, pred, masses
 
 
 def _modes(m: ActionModel) -> list[int]:
@@ -114,7 +125,7 @@ def _window_sd(actions, samples: _Samples, end, explain, tolerance) -> float:
             box = explain[(m.action, k)]
             if box is None:
                 continue
-            _, vol, pred = samples.get(m, box, INTEGRAND_SEED)
+            _, vol, pred, _ = samples.get(m, box, [k])
             w = _lik(m, pred, k, end) * vol
             if w.sum() > best:
                 best, out = float(w.sum()), float(w @ bx.sd(pred)[:, k] / w.sum())
@@ -155,15 +166,15 @@ def infer_place(model: ContinuousModel, *, kind: str, start: np.ndarray, end: np
             rbox = reaching[k2]
             if rbox is None:
                 continue
-            u, vol = bx.sample(rbox, 3)
-            den += bin_masses(m.predict(start, bx.theta(m, u), [k2]), edges,
-                              np.full(len(u), vol / len(u)), [k2])
+            u, vol, pred, masses = samples.get(m, rbox, [k2], DEN_SEED)
+            den += bin_masses(pred, edges, np.full(len(u), vol / len(u)), k2, masses)
             for k in modes:
                 box = bx.intersect(explain[(m.action, k)], rbox)
                 if box is None:
                     continue
-                u, vol, pred = samples.get(m, box, INTEGRAND_SEED)
-                num += bin_masses(pred, edges, _lik(m, pred, k, end) * vol / len(u), [k2])
+                u, vol, pred, masses = samples.get(m, box, [k, k2])
+                num += bin_masses(pred, edges, _lik(m, pred, k, end) * vol / len(u), k2,
+                                  masses)
     return _posterior(model, within(num, radius=tolerance, cell=cell),
                       within(den, radius=tolerance, cell=cell), edges, cell, end, half,
                       tolerance)

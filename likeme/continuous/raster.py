@@ -30,25 +30,35 @@ CUT_SD = 6.0
 
 
 def bin_masses(pred: Prediction, edges: Sequence[np.ndarray], weight: np.ndarray,
-               modes: Sequence[int]) -> np.ndarray:
-    """(C, C): sum_j weight_j sum_{m in modes} p_jm * mass of N(mu_jm, var_jm) per cell.
-    edges: the cells' x and y edges (C + 1,) each [m]."""
+               mode: int, seen: dict[int, tuple[np.ndarray, ...]] | None = None
+               ) -> np.ndarray:
+    """(C, C): sum_j weight_j p_j * mass of N(mu_j, var_j) per cell, for the mode ``mode``
+    of the prediction's Q inputs. edges: the cells' x and y edges (C + 1,) each [m].
+    ``seen``: mode -> (rows, their x and y cell masses (R, C) each) of earlier terms at
+    the same inputs, used when they hold this term's rows and else extended: terms that
+    share their inputs share the normal CDFs (the same values)."""
     out = np.zeros((len(edges[0]) - 1, len(edges[1]) - 1))
     lo = np.array([e[0] for e in edges])
     hi = np.array([e[-1] for e in edges])
-    for m in modes:
-        w = weight * pred.p_modes[:, m]
-        s = np.sqrt(pred.var[:, m])
-        mu = pred.mean[:, m]
-        keep = w > PRUNE * max(float(w.max(initial=0.0)), 1e-300)
-        for k in range(2):    # not .all(-1): numpy's reductions over 2 columns are slow
-            keep &= (mu[:, k] > lo[k] - CUT_SD * s[:, k]) & (mu[:, k] < hi[k] + CUT_SD * s[:, k])
-        if not keep.any():
-            continue
-        mu, s, w = mu[keep], s[keep], w[keep]
-        a, b = (np.diff(ndtr((e[None, :] - mu[:, k, None]) / s[:, k, None]), axis=1)
-                for k, e in enumerate(edges))                    # (J, C) each
-        out += a.T @ (w[:, None] * b)
+    w = weight * pred.p_modes[:, mode]
+    s = np.sqrt(pred.var[:, mode])
+    mu = pred.mean[:, mode]
+    keep = w > PRUNE * max(float(w.max(initial=0.0)), 1e-300)
+    for k in range(2):    # not .all(-1): numpy's reductions over 2 columns are slow
+        keep &= (mu[:, k] > lo[k] - CUT_SD * s[:, k]) & (mu[:, k] < hi[k] + CUT_SD * s[:, k])
+    rows = np.flatnonzero(keep)
+    if not len(rows):
+        return out
+    old = None if seen is None else seen.get(mode)
+    at = None if old is None else np.minimum(np.searchsorted(old[0], rows), len(old[0]) - 1)
+    if old is not None and at is not None and np.array_equal(old[0][at], rows):
+        a, b = (old[1], old[2]) if len(at) == len(old[0]) else (old[1][at], old[2][at])
+    else:
+        a, b = (np.diff(ndtr((e[None, :] - mu[rows, k, None]) / s[rows, k, None]), axis=1)
+                for k, e in enumerate(edges))                    # (R, C) each
+        if seen is not None and (old is None or len(rows) > len(old[0])):
+            seen[mode] = (rows, a, b)
+    out += a.T @ (w[rows, None] * b)
     return out
 
 
