@@ -88,8 +88,9 @@ def _search(m: ActionModel, start: np.ndarray, goal: np.ndarray, tolerance: floa
     u = sobol_unit(N_SEARCH, d, 0)
     best_u, best_p = u[0], -1.0
     for seed in (5, 6, None):
-        pred = first if first is not None else m.predict(start, m.low_ + u * (m.high_ -
-                                                                             m.low_))
+        # the first pass's points are the same from every start: its GPs remember them
+        pred = first if first is not None else m.predict(
+            start, m.low_ + u * (m.high_ - m.low_), remember=seed == 5)
         first = None
         j, p_j = _best(m, pred, goal, tolerance)
         if p_j > best_p:

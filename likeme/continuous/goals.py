@@ -144,8 +144,8 @@ def infer_place(model: ContinuousModel, *, kind: str, start: np.ndarray, end: np
         raise UnknownNameError("kind with a continuous model", kind,
                                sorted({k for k, _ in model.actions_}), where="infer")
     start, end = as_point(start, name="start"), model.on_table(end, name="end")
-    coarse = [m.predict(start, bx.theta(m, sobol_unit(bx.N_COARSE, len(m.names_), 0)))
-              for m in actions]
+    coarse = [m.predict(start, bx.theta(m, sobol_unit(bx.N_COARSE, len(m.names_), 0)),
+                        remember=True) for m in actions]
     if coarse_out is not None:
         coarse_out.update((m.action, c) for m, c in zip(actions, coarse, strict=True))
     explain = {(m.action, k): bx.refine(m, start, c, k, end, 0.0)

@@ -45,6 +45,7 @@ _JITTER = 1e-10   # [standardised variance] added to the diagonal before the Cho
 #: training points whose kernel factor is negligible (``GP.given``) [standardised units].
 PRUNE_ERROR = 1e-9
 _GIVEN_CACHE = 64   # starts whose kept training points a GP remembers [count]
+_REST_CACHE = 2     # other inputs whose kernel factor a GP remembers [count]
 
 
 @dataclass(frozen=True)
@@ -68,8 +69,11 @@ class GP:
     #: given(part) -> (the kept points' factors, K^-1 on them, their other inputs over
     #: the length-scales, those rows' squared norms, alpha on them): a start is asked
     #: many times
-    _given: dict[bytes, tuple[np.ndarray, ...]] = field(
+    _given: dict[bytes, tuple[Any, ...]] = field(
         default_factory=dict, compare=False, repr=False)
+    #: (other inputs, kept points) -> the rest's kernel factor, for inputs asked from
+    #: every start (an inference's coarse pass)
+    _rest: dict[bytes, np.ndarray] = field(default_factory=dict, compare=False, repr=False)
 
     @classmethod
     def build(cls, *, x: np.ndarray, y: np.ndarray, signal: float, lengths: np.ndarray,
@@ -93,12 +97,15 @@ class GP:
         kinv = _solve(chol, np.eye(len(x)))
         return cls(x, y, float(signal), lengths, float(noise), beta, std, chol, alpha, kinv)
 
-    def predict(self, z: np.ndarray, *, shared: int = 0) -> tuple[np.ndarray, np.ndarray]:
+    def predict(self, z: np.ndarray, *, shared: int = 0, remember: bool = False
+                ) -> tuple[np.ndarray, np.ndarray]:
         """Predictive mean (M, P) and variance (M, P) of a new observation (noise
         included) at scaled inputs z (M, D), in the targets' units. ``shared``: the first
         ``shared`` columns of z are the same in every row (one start position): the
         kernel factors into that part and the rest, and the training points whose factor
-        is negligible are left out (``given``; error at most ``PRUNE_ERROR``)."""
+        is negligible are left out (``given``; error at most ``PRUNE_ERROR``).
+        ``remember`` (with ``shared``): keep the rest's kernel factor, for the same other
+        inputs asked again from another start (the same values)."""
         z = np.asarray(z, dtype=float)
         if shared and len(z):
             part = np.ascontiguousarray(z[0, :shared])
@@ -108,11 +115,22 @@ class GP:
                 keep, factor = self.given(part)
                 rest = self.x_[keep, shared:] / self.lengths_[shared:]
                 self._given[part.tobytes()] = (factor, self.kinv_[np.ix_(keep, keep)],
-                                               rest, _row_sq(rest), self.alpha_[keep])
-            factor, kinv, rest, rest_sq, alpha = self._given[part.tobytes()]
-            ks = _scaled_kernel(z[:, shared:] / self.lengths_[shared:], rest, rest_sq,
-                                self.signal_)
-            ks *= factor
+                                               rest, _row_sq(rest), self.alpha_[keep],
+                                               keep.tobytes())
+            factor, kinv, rest, rest_sq, alpha, kept = self._given[part.tobytes()]
+            other = np.ascontiguousarray(z[:, shared:])
+            key = other.tobytes() + kept if remember else b""
+            known = self._rest.get(key) if remember else None
+            if known is None:
+                ks = _scaled_kernel(other / self.lengths_[shared:], rest, rest_sq,
+                                    self.signal_)
+                if remember:
+                    if len(self._rest) >= _REST_CACHE:
+                        self._rest.clear()
+                    self._rest[key] = ks.copy()
+                ks *= factor
+            else:
+                ks = known * factor
             mean = ks @ alpha
             quad = np.einsum("ij,ij->i", ks @ kinv, ks)
         else:

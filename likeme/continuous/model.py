@@ -81,12 +81,13 @@ class ActionModel:
                           np.broadcast_to(scaled, (len(start), scaled.shape[1]))])
 
     def predict(self, start: np.ndarray, params: np.ndarray,
-                modes: list[int] | None = None, *, into: Prediction | None = None
-                ) -> Prediction:
+                modes: list[int] | None = None, *, into: Prediction | None = None,
+                remember: bool = False) -> Prediction:
         """The mixture at start (Q, 2) or (2,) and params (Q, P); ``modes``: the indices
         of the modes whose positions are wanted (default all; the others' stay NaN).
         ``into``: a prediction at these same inputs, whose positions of ``modes`` are
-        filled in (in place; its mode probabilities are kept) and which is returned."""
+        filled in (in place; its mode probabilities are kept) and which is returned.
+        ``remember``: these params are asked from many starts (``GP.predict``)."""
         z = self.inputs(start, params)
         one = np.asarray(start).size == 2        # one start: the GPs prune (``GP.given``)
         if into is None:
@@ -94,7 +95,8 @@ class ActionModel:
             into = Prediction(self.modes_.probs(z), mean, np.full_like(mean, np.nan))
         for m, mode in enumerate(self.modes_.modes_):
             if mode in self.gps_ and (modes is None or m in modes):
-                into.mean[:, m], into.var[:, m] = self.gps_[mode].predict(z, shared=2 * one)
+                into.mean[:, m], into.var[:, m] = self.gps_[mode].predict(
+                    z, shared=2 * one, remember=remember)
         return into
 
     def n_eff(self, start: np.ndarray, params: np.ndarray) -> np.ndarray:
