@@ -24,6 +24,10 @@ CUT = 6.0
 #: The stated absolute error of :func:`disc_probability` (what its test asserts).
 DISC_ERROR = 1e-6
 _T, _W = np.polynomial.legendre.leggauss(NODES)
+# the nodes' sin and cos over the whole circle, computed as for any row: (t_lo + half)
+# is 0 there and t = half * _T
+_HALF = 0.5 * (np.arcsin(np.ones(1)) - np.arcsin(-np.ones(1)))
+_WHOLE = np.sin(_HALF[:, None] * _T)[0], np.cos(_HALF[:, None] * _T)[0]
 
 
 def disc_probability(*, mean: np.ndarray, var: np.ndarray, goal: np.ndarray,
@@ -40,15 +44,34 @@ def disc_probability(*, mean: np.ndarray, var: np.ndarray, goal: np.ndarray,
     s1, s2 = np.where(flip, s[..., 1], s[..., 0]), np.where(flip, s[..., 0], s[..., 1])
     g1, g2 = np.where(flip, goal[..., 1], goal[..., 0]), np.where(flip, goal[..., 0],
                                                                   goal[..., 1])
-    lo = np.clip((np.maximum(g1 - radius, m1 - CUT * s1) - g1) / radius, -1.0, 1.0)
-    hi = np.clip((np.minimum(g1 + radius, m1 + CUT * s1) - g1) / radius, -1.0, 1.0)
+    # (np.minimum of np.maximum: np.clip's values, without its overhead)
+    lo = np.minimum(np.maximum((np.maximum(g1 - radius, m1 - CUT * s1) - g1) / radius,
+                               -1.0), 1.0)
+    hi = np.minimum(np.maximum((np.minimum(g1 + radius, m1 + CUT * s1) - g1) / radius,
+                               -1.0), 1.0)
     t_lo, t_hi = np.arcsin(lo), np.arcsin(np.maximum(hi, lo))
     half = 0.5 * (t_hi - t_lo)
     t = (t_lo + half)[..., None] + half[..., None] * _T           # (..., NODES)
-    x = g1[..., None] + radius * np.sin(t)
-    w = radius * np.cos(t)
+    sin, cos = _sin_cos(t, (lo == -1.0) & (hi == 1.0))
+    x = g1[..., None] + radius * sin
+    w = radius * cos
     pdf = np.exp(-0.5 * ((x - m1[..., None]) / s1[..., None]) ** 2) / (
         np.sqrt(2 * np.pi) * s1[..., None])
     band = (ndtr((g2[..., None] + w - m2[..., None]) / s2[..., None])
             - ndtr((g2[..., None] - w - m2[..., None]) / s2[..., None]))
-    return np.clip((pdf * band * w * _W).sum(-1) * half, 0.0, 1.0)
+    return np.minimum(np.maximum((pdf * band * w * _W).sum(-1) * half, 0.0), 1.0)
+
+
+def _sin_cos(t: np.ndarray, whole: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """sin and cos of the nodes t (..., NODES); ``whole`` (...): the rows whose range is
+    the whole circle (t_lo = -pi/2, t_hi = pi/2), whose nodes are ``_WHOLE`` exactly."""
+    if t.ndim != 2 or not whole.any():
+        return np.sin(t), np.cos(t)
+    if whole.all():
+        return np.broadcast_to(_WHOLE[0], t.shape), np.broadcast_to(_WHOLE[1], t.shape)
+    sin, cos = np.empty_like(t), np.empty_like(t)
+    sin[whole], cos[whole] = _WHOLE
+    part = ~whole
+    sin[part], cos[part] = np.sin(t[part]), np.cos(t[part])
+    return sin, cos
+

@@ -118,8 +118,8 @@ class GP:
                                                rest, _row_sq(rest), self.alpha_[keep],
                                                keep.tobytes())
             factor, kinv, rest, rest_sq, alpha, kept = self._given[part.tobytes()]
-            other = np.ascontiguousarray(z[:, shared:])
-            key = other.tobytes() + kept if remember else b""
+            other = z[:, shared:]
+            key = np.ascontiguousarray(other).tobytes() + kept if remember else b""
             known = self._rest.get(key) if remember else None
             if known is None:
                 ks = _scaled_kernel(other / self.lengths_[shared:], rest, rest_sq,
@@ -170,7 +170,10 @@ class GP:
 
 
 def _basis(x: np.ndarray) -> np.ndarray:
-    return np.hstack([np.ones((len(x), 1)), x])
+    out = np.empty((len(x), 1 + x.shape[1]))    # np.hstack's values, without its overhead
+    out[:, 0] = 1.0
+    out[:, 1:] = x
+    return out
 
 
 def linear_mean(x: np.ndarray, y: np.ndarray) -> np.ndarray:

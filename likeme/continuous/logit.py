@@ -37,6 +37,7 @@ variance at z is sigma^2 / n_eff): N at their centre, falling outside where they
 from __future__ import annotations
 
 from dataclasses import dataclass
+from functools import lru_cache
 from typing import Any
 
 import numpy as np
@@ -59,12 +60,21 @@ _EXP_MAX = 700.0   # |scaled activation difference| beyond which exp would overf
 def features(s: np.ndarray) -> np.ndarray:
     """(Q, F) features of standardised inputs s (Q, D)."""
     q, d = s.shape
-    i, j = np.triu_indices(d)
+    i, j = _upper(d)
     out = np.empty((q, 1 + d + len(i)))
     out[:, 0] = 1.0
     out[:, 1:1 + d] = s
     np.multiply(s[:, i], s[:, j], out=out[:, 1 + d:])
     return out
+
+
+@lru_cache(maxsize=8)
+def _upper(d: int) -> tuple[np.ndarray, np.ndarray]:
+    """np.triu_indices(d), kept (read-only)."""
+    i, j = np.triu_indices(d)
+    i.setflags(write=False)
+    j.setflags(write=False)
+    return i, j
 
 
 def _softmax(a: np.ndarray) -> np.ndarray:
@@ -186,8 +196,9 @@ class SoftmaxModes:
         for (m, n), cov in zip(self.pairs_, self.pair_cov_, strict=True):
             var = ((f @ cov) * f).sum(axis=1)
             t = (a[:, m] - a[:, n]) / np.sqrt(1.0 + np.pi / 8 * np.maximum(var, 0.0))
-            odds[:, m] += np.exp(-np.clip(t, -_EXP_MAX, _EXP_MAX))
-            odds[:, n] += np.exp(np.clip(t, -_EXP_MAX, _EXP_MAX))
+            t = np.minimum(np.maximum(t, -_EXP_MAX), _EXP_MAX)   # np.clip's, faster
+            odds[:, m] += np.exp(-t)
+            odds[:, n] += np.exp(t)
         p = 1.0 / odds
         return p / p.sum(axis=1, keepdims=True)
 

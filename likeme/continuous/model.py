@@ -75,10 +75,10 @@ class ActionModel:
         """Scaled inputs (Q, 2 + P) of start (Q, 2) [m] and params (Q, P)."""
         start = np.asarray(start, dtype=float).reshape(-1, 2)
         params = np.asarray(params, dtype=float).reshape(-1, len(self.names_))
-        start = np.broadcast_to(start, (max(len(start), len(params)), 2))
-        scaled = (params - self.low_) / (self.high_ - self.low_)
-        return np.hstack([start / self.radius_,
-                          np.broadcast_to(scaled, (len(start), scaled.shape[1]))])
+        out = np.empty((max(len(start), len(params)), 2 + params.shape[1]))
+        out[:, :2] = start / self.radius_            # broadcast: one start for all
+        out[:, 2:] = (params - self.low_) / (self.high_ - self.low_)
+        return out
 
     def predict(self, start: np.ndarray, params: np.ndarray,
                 modes: list[int] | None = None, *, into: Prediction | None = None,
