@@ -185,12 +185,15 @@ def _posterior(model: ContinuousModel, num: np.ndarray, den: np.ndarray, edges, 
     centres = [e[:-1] + cell / 2 for e in edges]
     gx, gy = np.meshgrid(*centres, indexing="ij")
     goals = np.stack([gx.ravel(), gy.ravel()], axis=1)
-    keep = (np.abs(goals - end).max(1) <= half) & np.asarray(
-        model.spec.geometry.contains(goals), bool)
-    if not keep.any():
+    # the window, one axis at a time, then the table only there (the same goals)
+    keep = ((np.abs(centres[0] - end[0]) <= half)[:, None]
+            & (np.abs(centres[1] - end[1]) <= half)[None, :]).ravel()
+    goals = goals[keep]
+    on = np.asarray(model.spec.geometry.contains(goals), bool)
+    if not on.any():
         raise DataError(f"end ({end[0]:g}, {end[1]:g}): no goal point within "
                         f"{half * 100:.1f} cm of it lies on the table")
-    num, den, goals = num.ravel()[keep], den.ravel()[keep], goals[keep]
+    num, den, goals = num.ravel()[keep][on], den.ravel()[keep][on], goals[on]
     ok = den > DEN_FLOOR * max(float(den.max(initial=0.0)), 1e-300)
     like = np.where(ok, num / np.where(ok, den, 1.0), 0.0)
     probs = like / like.sum() if like.sum() > 0 else np.full(len(goals), 1.0 / len(goals))
