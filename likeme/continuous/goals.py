@@ -51,11 +51,11 @@ DEN_FLOOR = 1e-9
 TOP = 0.5
 #: The stated error of the posterior (total variation against brute force).
 STATED_TV = 0.04
-#: The Sobol seed of the points a likelihood term is integrated on (and the window's sd
-#: estimated on), shared so that terms over the same box share one prediction.
+#: The Sobol seed of the points every term is integrated on (and the window's sd
+#: estimated on), shared so that terms over the same box share one prediction and its
+#: cell masses: a numerator's term and the denominator's over the same box then use the
+#: same points (common random numbers): part of their errors cancels in the ratio.
 INTEGRAND_SEED = 4
-#: The Sobol seed of the points a hit term of the denominator is integrated on.
-DEN_SEED = 3
 
 
 @dataclass(frozen=True)
@@ -91,13 +91,13 @@ class _Samples:
         self.start = start
         self.seen: dict[tuple, tuple[np.ndarray, float, Prediction, set[int], dict]] = {}
 
-    def get(self, m: ActionModel, box: bx.Box, modes: list[int], seed: int = INTEGRAND_SEED
+    def get(self, m: ActionModel, box: bx.Box, modes: list[int]
             ) -> tuple[np.ndarray, float, Prediction, dict]:
-        """(the box's points u (Q, P) of this Sobol seed, its volume, the prediction there
-        with the positions of ``modes`` at least, the cell masses computed there so far)."""
-        key = (m.kind, m.action, seed, box[0].tobytes(), box[1].tobytes())
+        """(the box's points u (Q, P), its volume, the prediction there with the positions
+        of ``modes`` at least, the cell masses computed there so far)."""
+        key = (m.kind, m.action, box[0].tobytes(), box[1].tobytes())
         if key not in self.seen:
-            u, vol = bx.sample(box, seed)
+            u, vol = bx.sample(box, INTEGRAND_SEED)
             pred = m.predict(self.start, bx.theta(m, u), modes)
             self.seen[key] = (u, vol, pred, set(modes), {})
         u, vol, pred, have, masses = self.seen[key]
@@ -166,7 +166,7 @@ def infer_place(model: ContinuousModel, *, kind: str, start: np.ndarray, end: np
             rbox = reaching[k2]
             if rbox is None:
                 continue
-            u, vol, pred, masses = samples.get(m, rbox, [k2], DEN_SEED)
+            u, vol, pred, masses = samples.get(m, rbox, [k2])
             den += bin_masses(pred, edges, np.full(len(u), vol / len(u)), k2, masses)
             for k in modes:
                 box = bx.intersect(explain[(m.action, k)], rbox)
