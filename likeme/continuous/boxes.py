@@ -60,7 +60,9 @@ def find_box(u: np.ndarray, box: Box, pred: Prediction, k: int, point: np.ndarra
     spread = max(float(np.ptp(mean[:, 0])), float(np.ptp(mean[:, 1])))
     margin = spread * float(np.max(pad / np.maximum(box[1] - box[0], 1e-12))) * 2
     gap = np.maximum(np.abs(mean[:, 0] - point[0]), np.abs(mean[:, 1] - point[1]))
-    keep = (gap < reach + EXPLAIN_SD * sd(pred)[:, k] + margin) & (pred.p_modes[:, k] > 1e-6)
+    var = pred.var[:, k]                       # sd(pred)[:, k], for mode k only
+    keep = ((gap < reach + EXPLAIN_SD * np.sqrt(np.maximum(var[:, 0], var[:, 1])) + margin)
+            & (pred.p_modes[:, k] > 1e-6))
     if not keep.any():
         return None
     return np.clip(u[keep].min(0) - pad, 0, 1), np.clip(u[keep].max(0) + pad, 0, 1)

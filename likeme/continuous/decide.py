@@ -108,14 +108,17 @@ def _best(m: ActionModel, pred: Prediction, goal: np.ndarray, tolerance: float
           ) -> tuple[int, float]:
     """The input of highest success less the miss's cost (``TIE``; ties: the first) and
     its success, exactly: the success is integrated only where its upper bound
-    (``ActionModel.p_bound``) reaches the best of the ``PROBE`` inputs of highest bound."""
+    (``ActionModel.p_bound``) reaches the best of the ``PROBE`` inputs of highest bound,
+    and once per input."""
     cost = TIE * _miss(pred, goal) / tolerance ** 2
     bound = m.p_bound(pred, goal, tolerance) - cost
     probe = np.argsort(-bound, kind="stable")[:PROBE]
-    best = float(np.max(m.p_near(pred, goal[None, :], tolerance, rows=probe)[probe]
-                        - cost[probe]))
+    p = m.p_near(pred, goal[None, :], tolerance, rows=probe)
+    best = float(np.max(p[probe] - cost[probe]))
     rows = np.flatnonzero(bound >= best)
-    p = m.p_near(pred, goal[None, :], tolerance, rows=rows)
+    rest = np.setdiff1d(rows, probe)          # each input's success is its own
+    if len(rest):
+        p[rest] = m.p_near(pred, goal[None, :], tolerance, rows=rest)[rest]
     score = np.full(len(p), -np.inf)
     score[rows] = p[rows] - cost[rows]
     j = int(np.argmax(score))
