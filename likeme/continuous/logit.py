@@ -194,13 +194,27 @@ class SoftmaxModes:
         a = f @ self.weights_.T
         odds = np.ones_like(a)             # 1 + sum_m' exp(-t_mm') per mode m
         for (m, n), cov in zip(self.pairs_, self.pair_cov_, strict=True):
-            var = ((f @ cov) * f).sum(axis=1)
-            t = (a[:, m] - a[:, n]) / np.sqrt(1.0 + np.pi / 8 * np.maximum(var, 0.0))
-            t = np.minimum(np.maximum(t, -_EXP_MAX), _EXP_MAX)   # np.clip's, faster
-            odds[:, m] += np.exp(-t)
+            # the same operations as (a_m - a_n) / sqrt(1 + pi/8 max(f cov f, 0)), clipped
+            # to +-_EXP_MAX, in place
+            g = f @ cov
+            g *= f
+            var = g.sum(axis=1)
+            np.maximum(var, 0.0, out=var)
+            var *= np.pi / 8
+            var += 1.0
+            t = a[:, m] - a[:, n]
+            t /= np.sqrt(var, out=var)
+            np.minimum(np.maximum(t, -_EXP_MAX, out=t), _EXP_MAX, out=t)
             odds[:, n] += np.exp(t)
-        p = 1.0 / odds
-        return p / p.sum(axis=1, keepdims=True)
+            odds[:, m] += np.exp(np.negative(t, out=t))
+        p = np.divide(1.0, odds, out=odds)
+        if p.shape[1] >= 8:                # numpy sums 8 columns or more pairwise
+            return p / p.sum(axis=1, keepdims=True)
+        total = p[:, 0].copy()
+        for m in range(1, p.shape[1]):     # p.sum(1)'s sums: in order, column by column
+            total += p[:, m]
+        p /= total[:, None]
+        return p
 
     def effective(self, z: np.ndarray) -> np.ndarray:
         """(Q,) effective trial counts at z (Q, D): 1 / leverage, at most N."""

@@ -1,6 +1,7 @@
 """What one inference + choice computes once and shares gives the plain computation's
 values bit for bit: shared predictions and cell masses, a GP's remembered kernel, the disc
-integral's whole-circle nodes, and every cache, whatever the order of the questions."""
+integral's whole-circle nodes, the mode probabilities computed in place, and every cache,
+whatever the order of the questions."""
 
 from __future__ import annotations
 
@@ -10,6 +11,7 @@ import pytest
 from likeme.continuous import boxes as bx
 from likeme.continuous import decide_place, goals, infer_place, learn_continuous
 from likeme.continuous.disc import disc_probability
+from likeme.continuous.logit import _EXP_MAX, features
 from likeme.continuous.raster import bin_masses
 
 CASES = 6   # seeded demonstrations [count]
@@ -108,3 +110,18 @@ def test_the_whole_circle_nodes_are_the_computed_ones() -> None:
     rows = disc_probability(mean=mean, var=var, goal=goal, radius=0.03)
     general = disc_probability(mean=mean[:, None], var=var[:, None], goal=goal, radius=0.03)
     assert np.array_equal(rows, general[:, 0])
+
+
+def test_the_mode_probabilities_are_the_formulas(small_model) -> None:
+    for m in small_model.actions_.values():
+        mm = m.modes_
+        z = m.inputs(np.array([0.2, -0.1]), bx.theta(m, bx.sobol_unit(512, len(m.names_), 3)))
+        f = features((z - mm.centre_) / mm.spread_)
+        a, odds = f @ mm.weights_.T, np.ones((len(z), len(mm.modes_)))
+        for (i, j), cov in zip(mm.pairs_, mm.pair_cov_, strict=True):
+            t = (a[:, i] - a[:, j]) / np.sqrt(
+                1.0 + np.pi / 8 * np.maximum(((f @ cov) * f).sum(axis=1), 0.0))
+            odds[:, i] += np.exp(-np.clip(t, -_EXP_MAX, _EXP_MAX))
+            odds[:, j] += np.exp(np.clip(t, -_EXP_MAX, _EXP_MAX))
+        plain = (1.0 / odds) / (1.0 / odds).sum(axis=1, keepdims=True)
+        assert np.array_equal(mm.probs(z), plain if len(mm.modes_) > 1 else np.ones_like(a))
