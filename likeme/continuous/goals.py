@@ -51,8 +51,10 @@ DEN_FLOOR = 1e-9
 TOP = 0.5
 #: The stated error of the posterior (total variation against brute force).
 STATED_TV = 0.04
-#: The Sobol seed of the points a likelihood term is integrated on (and the window's sd
-#: estimated on), shared so that terms over the same box share one prediction.
+#: The Sobol seed of the points every term is integrated on (and the window's sd
+#: estimated on), shared so that terms over the same box share one prediction and its
+#: cell masses: a numerator's term and the denominator's over the same box then use the
+#: same points (common random numbers): part of their errors cancels in the ratio.
 INTEGRAND_SEED = 4
 
 
@@ -81,20 +83,29 @@ class GoalPosterior:
 
 
 class _Samples:
-    """The box samples of one inference, each predicted once for every mode: the terms of
-    the mixture that integrate over the same box share its points (``INTEGRAND_SEED``)."""
+    """The box samples of one inference, each mode predicted once, when first wanted: the
+    terms of the mixture that integrate over the same box share its points
+    (``INTEGRAND_SEED``), their predictions and their cell masses (``bin_masses``)."""
 
     def __init__(self, start: np.ndarray) -> None:
         self.start = start
-        self.seen: dict[tuple, tuple[np.ndarray, float, Prediction]] = {}
+        self.seen: dict[tuple, tuple[np.ndarray, float, Prediction, set[int], dict]] = {}
 
-    def get(self, m: ActionModel, box: bx.Box, seed: int
-            ) -> tuple[np.ndarray, float, Prediction]:
-        key = (m.kind, m.action, seed, box[0].tobytes(), box[1].tobytes())
+    def get(self, m: ActionModel, box: bx.Box, modes: list[int]
+            ) -> tuple[np.ndarray, float, Prediction, dict]:
+        """(the box's points u (Q, P), its volume, the prediction there with the positions
+        of ``modes`` at least, the cell masses computed there so far)."""
+        key = (m.kind, m.action, box[0].tobytes(), box[1].tobytes())
         if key not in self.seen:
-            u, vol = bx.sample(box, seed)
-            self.seen[key] = (u, vol, m.predict(self.start, bx.theta(m, u), _modes(m)))
-        return self.seen[key]
+            u, vol = bx.sample(box, INTEGRAND_SEED)
+            pred = m.predict(self.start, bx.theta(m, u), modes)
+            self.seen[key] = (u, vol, pred, set(modes), {})
+        u, vol, pred, have, masses = self.seen[key]
+        missing = [k for k in modes if k not in have]
+        if missing:
+            m.predict(self.start, bx.theta(m, u), missing, into=pred)
+            have.update(missing)
+        return u, vol, pred, masses
 
 
 def _modes(m: ActionModel) -> list[int]:
@@ -114,7 +125,7 @@ def _window_sd(actions, samples: _Samples, end, explain, tolerance) -> float:
             box = explain[(m.action, k)]
             if box is None:
                 continue
-            _, vol, pred = samples.get(m, box, INTEGRAND_SEED)
+            _, vol, pred, _ = samples.get(m, box, [k])
             w = _lik(m, pred, k, end) * vol
             if w.sum() > best:
                 best, out = float(w.sum()), float(w @ bx.sd(pred)[:, k] / w.sum())
@@ -133,8 +144,8 @@ def infer_place(model: ContinuousModel, *, kind: str, start: np.ndarray, end: np
         raise UnknownNameError("kind with a continuous model", kind,
                                sorted({k for k, _ in model.actions_}), where="infer")
     start, end = as_point(start, name="start"), model.on_table(end, name="end")
-    coarse = [m.predict(start, bx.theta(m, sobol_unit(bx.N_COARSE, len(m.names_), 0)))
-              for m in actions]
+    coarse = [m.predict(start, bx.theta(m, sobol_unit(bx.N_COARSE, len(m.names_), 0)),
+                        remember=True) for m in actions]
     if coarse_out is not None:
         coarse_out.update((m.action, c) for m, c in zip(actions, coarse, strict=True))
     explain = {(m.action, k): bx.refine(m, start, c, k, end, 0.0)
@@ -155,15 +166,15 @@ def infer_place(model: ContinuousModel, *, kind: str, start: np.ndarray, end: np
             rbox = reaching[k2]
             if rbox is None:
                 continue
-            u, vol = bx.sample(rbox, 3)
-            den += bin_masses(m.predict(start, bx.theta(m, u), [k2]), edges,
-                              np.full(len(u), vol / len(u)), [k2])
+            u, vol, pred, masses = samples.get(m, rbox, [k2])
+            den += bin_masses(pred, edges, np.full(len(u), vol / len(u)), k2, masses)
             for k in modes:
                 box = bx.intersect(explain[(m.action, k)], rbox)
                 if box is None:
                     continue
-                u, vol, pred = samples.get(m, box, INTEGRAND_SEED)
-                num += bin_masses(pred, edges, _lik(m, pred, k, end) * vol / len(u), [k2])
+                u, vol, pred, masses = samples.get(m, box, [k, k2])
+                num += bin_masses(pred, edges, _lik(m, pred, k, end) * vol / len(u), k2,
+                                  masses)
     return _posterior(model, within(num, radius=tolerance, cell=cell),
                       within(den, radius=tolerance, cell=cell), edges, cell, end, half,
                       tolerance)
@@ -174,12 +185,15 @@ def _posterior(model: ContinuousModel, num: np.ndarray, den: np.ndarray, edges, 
     centres = [e[:-1] + cell / 2 for e in edges]
     gx, gy = np.meshgrid(*centres, indexing="ij")
     goals = np.stack([gx.ravel(), gy.ravel()], axis=1)
-    keep = (np.abs(goals - end).max(1) <= half) & np.asarray(
-        model.spec.geometry.contains(goals), bool)
-    if not keep.any():
+    # the window, one axis at a time, then the table only there (the same goals)
+    keep = ((np.abs(centres[0] - end[0]) <= half)[:, None]
+            & (np.abs(centres[1] - end[1]) <= half)[None, :]).ravel()
+    goals = goals[keep]
+    on = np.asarray(model.spec.geometry.contains(goals), bool)
+    if not on.any():
         raise DataError(f"end ({end[0]:g}, {end[1]:g}): no goal point within "
                         f"{half * 100:.1f} cm of it lies on the table")
-    num, den, goals = num.ravel()[keep], den.ravel()[keep], goals[keep]
+    num, den, goals = num.ravel()[keep][on], den.ravel()[keep][on], goals[on]
     ok = den > DEN_FLOOR * max(float(den.max(initial=0.0)), 1e-300)
     like = np.where(ok, num / np.where(ok, den, 1.0), 0.0)
     probs = like / like.sum() if like.sum() > 0 else np.full(len(goals), 1.0 / len(goals))

@@ -37,6 +37,7 @@ variance at z is sigma^2 / n_eff): N at their centre, falling outside where they
 from __future__ import annotations
 
 from dataclasses import dataclass
+from functools import lru_cache
 from typing import Any
 
 import numpy as np
@@ -59,12 +60,21 @@ _EXP_MAX = 700.0   # |scaled activation difference| beyond which exp would overf
 def features(s: np.ndarray) -> np.ndarray:
     """(Q, F) features of standardised inputs s (Q, D)."""
     q, d = s.shape
-    i, j = np.triu_indices(d)
+    i, j = _upper(d)
     out = np.empty((q, 1 + d + len(i)))
     out[:, 0] = 1.0
     out[:, 1:1 + d] = s
     np.multiply(s[:, i], s[:, j], out=out[:, 1 + d:])
     return out
+
+
+@lru_cache(maxsize=8)
+def _upper(d: int) -> tuple[np.ndarray, np.ndarray]:
+    """np.triu_indices(d), kept (read-only)."""
+    i, j = np.triu_indices(d)
+    i.setflags(write=False)
+    j.setflags(write=False)
+    return i, j
 
 
 def _softmax(a: np.ndarray) -> np.ndarray:
@@ -184,12 +194,27 @@ class SoftmaxModes:
         a = f @ self.weights_.T
         odds = np.ones_like(a)             # 1 + sum_m' exp(-t_mm') per mode m
         for (m, n), cov in zip(self.pairs_, self.pair_cov_, strict=True):
-            var = ((f @ cov) * f).sum(axis=1)
-            t = (a[:, m] - a[:, n]) / np.sqrt(1.0 + np.pi / 8 * np.maximum(var, 0.0))
-            odds[:, m] += np.exp(-np.clip(t, -_EXP_MAX, _EXP_MAX))
-            odds[:, n] += np.exp(np.clip(t, -_EXP_MAX, _EXP_MAX))
-        p = 1.0 / odds
-        return p / p.sum(axis=1, keepdims=True)
+            # the same operations as (a_m - a_n) / sqrt(1 + pi/8 max(f cov f, 0)), clipped
+            # to +-_EXP_MAX, in place
+            g = f @ cov
+            g *= f
+            var = g.sum(axis=1)
+            np.maximum(var, 0.0, out=var)
+            var *= np.pi / 8
+            var += 1.0
+            t = a[:, m] - a[:, n]
+            t /= np.sqrt(var, out=var)
+            np.minimum(np.maximum(t, -_EXP_MAX, out=t), _EXP_MAX, out=t)
+            odds[:, n] += np.exp(t)
+            odds[:, m] += np.exp(np.negative(t, out=t))
+        p = np.divide(1.0, odds, out=odds)
+        if p.shape[1] >= 8:                # numpy sums 8 columns or more pairwise
+            return p / p.sum(axis=1, keepdims=True)
+        total = p[:, 0].copy()
+        for m in range(1, p.shape[1]):     # p.sum(1)'s sums: in order, column by column
+            total += p[:, m]
+        p /= total[:, None]
+        return p
 
     def effective(self, z: np.ndarray) -> np.ndarray:
         """(Q,) effective trial counts at z (Q, D): 1 / leverage, at most N."""
