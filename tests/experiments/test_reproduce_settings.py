@@ -31,7 +31,7 @@ def test_settings_are_frozen_and_keep_kinds_as_a_tuple():
     (lambda: ReproduceSettings(tau=1.5), "tau must be in"),
     (lambda: ReproduceSettings(seed=True), "seed must be a whole number"),
     (lambda: ReproduceSettings(prior=-1), "prior must be a number"),
-    (lambda: ReproduceSettings(prior="flat"), "aimed or shared"),
+    (lambda: ReproduceSettings(prior="flat"), "aimed, shared or shared-tilt"),
     (lambda: ReproduceSettings(confidence=1), "confidence must be strictly between"),
     (lambda: StudySettings(trials=-1), "study trials"),
     (lambda: StudySettings(seeds=0), "study seeds must be a whole number >= 1"),

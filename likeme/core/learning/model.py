@@ -1,6 +1,7 @@
 """Model: a domain, its learned transition model and goal model; learned from data, saved
 and loaded as a validated JSON file (``"format": "likeme-model"``, ``"version"``: 1, or 2
-for a model with the shared prior, which a reader of version 1 would not know; both load)."""
+for a model with the shared prior, plain or tilted, which a reader of version 1 would not
+know; both load)."""
 
 from __future__ import annotations
 
@@ -29,6 +30,7 @@ from likeme.core.learning.experience import (
 )
 from likeme.core.learning.goals import GoalModel
 from likeme.core.learning.shared_prior import SHARED, check_similarity
+from likeme.core.learning.tilted_prior import SHARED_TILT
 from likeme.core.learning.transitions import TransitionModel, check_model_prior
 
 __all__ = ["Model", "learn", "load_model", "FORMAT", "VERSION", "SHARED_VERSION",
@@ -38,6 +40,8 @@ FORMAT = "likeme-model"
 VERSION = 1
 #: The version a model with the shared prior is written as (likeme.core.learning.shared_prior).
 SHARED_VERSION = 2
+#: The priors with kind weights (``similarity``): the shared prior and the tilted one.
+_WEIGHTED = (SHARED, SHARED_TILT)
 _READS = (VERSION, SHARED_VERSION)
 
 #: Largest model file read [bytes], checked before reading: 64 MiB holds the counts of a
@@ -64,11 +68,12 @@ class Model:
                     ) -> Model:
         """A model from a counts array ``(n_kinds, n_states, n_actions, n_states)``;
         ``similarity`` ``(n_kinds, n_kinds)``: the shared prior's weights (only with
-        prior "shared"; None: every kind alike)."""
+        prior "shared" or "shared-tilt"; None: every kind alike)."""
         domain = domain or Domain.default()
         if similarity is not None:
-            if prior != SHARED:
-                raise DataError(f"kind similarity weights need prior {SHARED!r}, got {prior!r}")
+            if prior not in _WEIGHTED:
+                raise DataError(f"kind similarity weights need prior {SHARED!r} or "
+                                f"{SHARED_TILT!r}, got {prior!r}")
             similarity = check_similarity(similarity, len(domain.kinds))
         return cls(TransitionModel(domain=domain, prior=prior,
                                    similarity=similarity).fit_counts(counts))
@@ -79,7 +84,7 @@ class Model:
         return self.transitions.counts_
 
     def to_dict(self) -> dict[str, Any]:
-        version = SHARED_VERSION if self.prior == SHARED else VERSION
+        version = SHARED_VERSION if self.prior in _WEIGHTED else VERSION
         out = {"format": FORMAT, "version": version, "domain": self.domain.to_dict(),
                "prior": self.prior, "counts": self.counts.tolist()}
         if self.similarity is not None:
@@ -162,9 +167,9 @@ def _similarity(raw: Any, domain: Domain, prior: float | str) -> np.ndarray | No
     """A model file's ``"similarity"`` (absent: None), or DataError."""
     if raw is None:
         return None
-    if prior != SHARED:
-        raise DataError(f"similarity: only a model with prior {SHARED!r} has one, this one "
-                        f"has prior {prior!r}")
+    if prior not in _WEIGHTED:
+        raise DataError(f"similarity: only a model with prior {SHARED!r} or {SHARED_TILT!r} "
+                        f"has one, this one has prior {prior!r}")
     if not (isinstance(raw, list) and all(
             isinstance(row, list) and all(isinstance(x, (int, float)) and not isinstance(x, bool)
                                           for x in row) for row in raw)):
@@ -190,7 +195,7 @@ def learn(source: str | Path, domain: Domain | str | Path | None = None,
     a file or folder of that name exists: a path to one is a ``Path`` or ``"./gambit"``).
     ``domain``: a Domain, a TOML path or None (the
     log's own domain when its header records one, else the paper's). ``prior``:
-    Dirichlet pseudo-count (0 = maximum likelihood), "aimed" or "shared"
+    Dirichlet pseudo-count (0 = maximum likelihood), "aimed", "shared" or "shared-tilt"
     (likeme.core.learning.transitions.check_model_prior); ``similarity``: the shared
     prior's ``(K, K)`` weights (Model.from_counts). Logs are read as a stream."""
     model = _learn(source, domain, prior)

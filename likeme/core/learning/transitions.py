@@ -13,6 +13,7 @@ from likeme.core.domain import Domain
 from likeme.core.learning.aimed_prior import AIMED, aimed_pseudocounts, aims
 from likeme.core.learning.experience import MAX_COUNT, Experience, count_experiences
 from likeme.core.learning.shared_prior import SHARED, fit_shared
+from likeme.core.learning.tilted_prior import SHARED_TILT, action_motions, fit_tilted
 
 __all__ = ["TransitionModel", "check_prior", "check_model_prior", "check_nonnegative",
            "check_counts", "total_count"]
@@ -43,15 +44,16 @@ def check_prior(prior: object, *, flag: str = "prior") -> float:
 
 def check_model_prior(prior: object, *, flag: str = "prior") -> float | str:
     """A model's prior: a pseudo-count >= 0 (check_prior), AIMED
-    (likeme.core.learning.aimed_prior) or SHARED (likeme.core.learning.shared_prior), or
-    DataError naming ``flag`` and the choices."""
-    if prior in (AIMED, SHARED):
+    (likeme.core.learning.aimed_prior), SHARED (likeme.core.learning.shared_prior) or
+    SHARED_TILT (likeme.core.learning.tilted_prior), or DataError naming ``flag`` and the
+    choices."""
+    if prior in (AIMED, SHARED, SHARED_TILT):
         return str(prior)
     try:
         return check_prior(prior, flag=flag)
     except DataError:
-        raise DataError(f"{flag} must be a number in 0..{MAX_PRIOR:.0f}, {AIMED} or {SHARED}, got "
-                        f"{prior!r}") from None
+        raise DataError(f"{flag} must be a number in 0..{MAX_PRIOR:.0f}, {AIMED}, {SHARED} or "
+                        f"{SHARED_TILT}, got {prior!r}") from None
 
 
 def check_counts(counts: object, domain: Domain, *, where: str = "counts") -> np.ndarray:
@@ -97,19 +99,22 @@ class TransitionModel:
     base 0: the other rows keep the paper's estimates). ``prior="shared"`` gives every row
     the Dirichlet the other kinds' counts of its (state, action) support
     (likeme.core.learning.shared_prior, base 0); such a row counts as explored (it has the
-    other kinds' evidence) even before its own first trial.
+    other kinds' evidence) even before its own first trial. ``prior="shared-tilt"`` is the
+    shared prior with each kind's tilt per motion (likeme.core.learning.tilted_prior).
 
     Attributes after ``fit``:
         counts_   (n_kinds, n_states, n_actions, n_states) int64
         explored_ (n_kinds, n_states, n_actions) bool, any trial (for "shared": or any
                   trial of another kind from the same state with the same action)
         probs_    (n_kinds, n_states, n_actions, n_states) float64, rows sum to 1 or are 0
-        pseudo_counts_ (n_kinds, n_states, n_actions, n_states) float64 for "aimed" and
-                  "shared", else None (the scalar ``prior`` for every cell)
-        shared_   the fitted SharedPrior for "shared", else None
+        pseudo_counts_ (n_kinds, n_states, n_actions, n_states) float64 for "aimed",
+                  "shared" and "shared-tilt", else None (the scalar ``prior`` for every cell)
+        shared_   the fitted SharedPrior for "shared" and "shared-tilt", else None
+        tilt_     the fitted TiltedPrior for "shared-tilt", else None
 
     ``similarity``: ``(n_kinds, n_kinds)`` weights of the shared prior (how alike the
-    kinds are; likeme.core.learning.shared_prior), None: all alike. Only "shared" reads it.
+    kinds are; likeme.core.learning.shared_prior), None: all alike. Only "shared" and
+    "shared-tilt" read it.
     """
 
     def __init__(self, *, domain: Domain | None = None, prior: float | str = 0.0,
@@ -135,9 +140,16 @@ class TransitionModel:
         self.explored_ = totals[..., 0] > 0
         self.pseudo_counts_ = None
         self.shared_ = None
-        if prior in (AIMED, SHARED):  # each row's own pseudo-counts (None: the scalar)
+        self.tilt_ = None
+        if prior in (AIMED, SHARED, SHARED_TILT):  # each row's own pseudo-counts
             if prior == AIMED:
                 pseudo = aimed_pseudocounts(c, aims(domain), base=0.0)
+            elif prior == SHARED_TILT:
+                self.tilt_ = fit_tilted(c, aim=aims(domain), motion=action_motions(domain),
+                                        similarity=self.similarity)
+                self.shared_ = self.tilt_.shared_
+                pseudo = self.tilt_.pseudocounts(base=0.0)
+                self.explored_ = self.explored_ | self.shared_.active_
             else:
                 self.shared_ = fit_shared(c, similarity=self.similarity)
                 pseudo = self.shared_.pseudocounts(base=0.0)

@@ -72,7 +72,8 @@ def test_weights_need_the_shared_prior_and_a_valid_table():
     ("shared", [[1, 0, "x"], [0, 1, 0], [0, 0, 1]], "a list of lists\\) of numbers"),
     ("shared", [[1, 0, True], [0, 1, 0], [0, 0, 1]], "a list of lists\\) of numbers"),
     ("shared", 3, "a list of lists\\) of numbers"),
-    (0.0, [[1, 0, 0], [0, 1, 0], [0, 0, 1]], "only a model with prior 'shared' has one"),
+    (0.0, [[1, 0, 0], [0, 1, 0], [0, 0, 1]],
+     "only a model with prior 'shared' or 'shared-tilt' has one"),
 ])
 def test_a_bad_similarity_in_the_file_is_one_line(tmp_path, prior, table, match):
     m = Model.from_counts(_counts(), D, "shared").to_dict()

@@ -33,7 +33,8 @@ def test_prior_gives_the_posterior_mean():
 def test_params_stored_untouched_and_validated_on_fit():
     tm = TransitionModel(domain=DOM, prior=-1)
     assert tm.prior == -1
-    with pytest.raises(DataError, match="prior must be a number in 0..1000000, aimed or shared"):
+    with pytest.raises(DataError,
+                       match="prior must be a number in 0..1000000, aimed, shared or shared-tilt"):
         tm.fit_counts(_counts())
     with pytest.raises(DataError, match="shape"):
         TransitionModel(domain=DOM).fit_counts(np.zeros((1, 2, 2)))
