@@ -12,6 +12,7 @@ from likeme.core import Model, check_prior
 from likeme.core.learning.aimed_prior import AIMED
 from likeme.core.learning.empirical_bayes import EB, resolve_prior
 from likeme.core.learning.shared_prior import SHARED
+from likeme.core.learning.tilted_prior import SHARED_TILT
 from likeme.core.uncertainty.posterior import check_confidence
 
 __all__ = ["add_arguments", "check", "with_prior"]
@@ -29,22 +30,25 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
                              "toward the pooled rate of reaching the aim, strength by "
                              "empirical Bayes; 'shared': each kind's rows drawn from a "
                              "Dirichlet fitted to the other kinds' counts of the same state "
-                             "and action; "
+                             "and action; 'shared-tilt': the same with each kind's "
+                             "tilt per motion (how much more often its actions reach "
+                             "their aim than the other kinds say); "
                              "default: the model's own, 0 for logs and counts); use e.g. "
                              "eb or 1 with --confidence, since prior 0 makes 10/10 a "
                              "certainty")
 
 
 def check(args: argparse.Namespace) -> tuple[float | str | None, float | None]:
-    """``(prior: a number, 'eb', 'aimed', 'shared' or None; confidence or None)`` from the
+    """``(prior: a number, 'eb', 'aimed', 'shared', 'shared-tilt' or None; confidence or
+    None)`` from the
     flags, or a DataError naming one."""
     prior = args.prior
-    if prior not in (None, EB, AIMED, SHARED):
+    if prior not in (None, EB, AIMED, SHARED, SHARED_TILT):
         try:
             prior = check_prior(prior, flag="--prior")
         except DataError:
-            raise DataError(f"--prior must be a finite number >= 0, {EB}, {AIMED} or "
-                            f"{SHARED}, got {args.prior!r}") from None
+            raise DataError(f"--prior must be a finite number >= 0, {EB}, {AIMED}, {SHARED} "
+                            f"or {SHARED_TILT}, got {args.prior!r}") from None
     return prior, check_confidence(args.confidence, flag="--confidence")
 
 

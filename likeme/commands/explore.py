@@ -82,7 +82,8 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
                              "or 'shared' (what the other kinds' trials in the log say, e.g. "
                              "for a new kind given with --kinds), or 'shared-alike' (the same, "
                              "leaning on the kinds most alike in mass, size, shape and colour "
-                             "in the domain file)")
+                             "in the domain file), or 'shared-tilt' (the shared belief with "
+                             "each kind's tilt per motion)")
     parser.add_argument("--teacher", default=None, metavar="DEMOS.jsonl",
                         help="with --budget: weight each decision by how likely the person "
                              "asks for it, from the demonstrations watched so far (one "

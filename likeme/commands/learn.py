@@ -27,7 +27,9 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
                              "likelihood, as in the paper), 'aimed', or 'shared': each kind's "
                              "rows drawn from a Dirichlet fitted to the other kinds' counts, "
                              "or 'shared-alike': the same, the kinds most alike in mass, size, "
-                             "shape and colour (the domain file's) weighing most (recorded in "
+                             "shape and colour (the domain file's) weighing most, or "
+                             "'shared-tilt': the shared prior with each kind's tilt per motion "
+                             "(how much more often its actions reach their aim) (recorded in "
                              "the model file)")
     parser.add_argument("-o", "--output", metavar="MODEL", required=True,
                         help="model file to write (atomically)")
@@ -108,11 +110,18 @@ def run(args: argparse.Namespace) -> int:
 
 
 def _prior_text(model: Any) -> str:
-    """The prior as the summary line prints it (the shared prior with its strengths)."""
+    """The prior as the summary line prints it (the shared prior with its strengths, the
+    tilted one also with each kind's tilt per motion)."""
     tm = model.transitions
     if tm.shared_ is None or np.isnan(tm.shared_.strength_).all():
         return str(tm.prior) if isinstance(tm.prior, str) else f"{tm.prior:g}"
     pairs = zip(model.domain.actions, tm.shared_.strength_, strict=True)
     lam = ", ".join(f"{a} {v:.3g}" for a, v in pairs if not np.isnan(v))
     alike = ", the kinds weighted by how alike they are" if model.similarity is not None else ""
-    return f"shared (strength in pseudo-trials: {lam}{alike})"
+    tilt = ""
+    if tm.tilt_ is not None and tm.tilt_.delta_.size:
+        d = model.domain
+        tilt = "; tilt in logits: " + ", ".join(
+            f"{k} {u} {tm.tilt_.delta_[i, j]:+.2f}" for i, k in enumerate(d.kinds)
+            for j, u in enumerate(d.motions[:tm.tilt_.delta_.shape[1]]))
+    return f"{tm.prior} (strength in pseudo-trials: {lam}{alike}{tilt})"

@@ -39,6 +39,7 @@ from likeme.base.errors import DataError
 from likeme.base.limits import MAX_PRIOR
 from likeme.core.learning.aimed_prior import AIMED
 from likeme.core.learning.shared_prior import SHARED
+from likeme.core.learning.tilted_prior import SHARED_TILT
 from likeme.core.learning.transitions import check_model_prior
 from likeme.spec.domain_spec import DomainSpec
 from likeme.spec.kinds import PRIMITIVES, KindSpec
@@ -117,8 +118,8 @@ def check_alike_prior(value: object, *, flag: str) -> float | str:
     try:
         return check_model_prior(value, flag=flag)
     except DataError:
-        raise DataError(f"{flag} must be a number in 0..{MAX_PRIOR:.0f}, {AIMED}, {SHARED} or "
-                        f"{SHARED_ALIKE}, got {value!r}") from None
+        raise DataError(f"{flag} must be a number in 0..{MAX_PRIOR:.0f}, {AIMED}, {SHARED}, "
+                        f"{SHARED_TILT} or {SHARED_ALIKE}, got {value!r}") from None
 
 
 def resolve_alike(prior: float | str, spec: DomainSpec

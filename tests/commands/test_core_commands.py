@@ -128,4 +128,5 @@ def test_infer_and_evaluate_bad_arguments(model):
     _assert_one_line_error(likeme(*base, "--kind", "pear", "--tau", "1.5"), "tau must be in [0, 1]")
     _assert_one_line_error(likeme("evaluate", model, "--tau", "abc"), "tau must be a number")
     _assert_one_line_error(likeme("learn", "gambit", "--prior", "-1", "-o", model),
-                           "prior must be a number in 0..1000000, aimed, shared or shared-alike")
+                           "prior must be a number in 0..1000000, aimed, shared, shared-tilt "
+                           "or shared-alike")

@@ -50,7 +50,7 @@ def test_a_bad_teacher_file_is_one_line(tmp_path):
     _one_line_error(likeme("explore", *ROBOT, "--trials", "1", "--teacher", demos, "--log",
                            log, "--quiet"), "--teacher needs --budget")
     _one_line_error(likeme("learn", "gambit", "--prior", "share", "-o", tmp_path / "m.json"),
-                    "aimed, shared or shared-alike, got 'share'")
+                    "aimed, shared, shared-tilt or shared-alike, got 'share'")
 
 
 def test_imitate_with_a_teacher_spends_trials_every_demonstration(tmp_path):

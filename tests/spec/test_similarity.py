@@ -95,6 +95,7 @@ def test_a_bad_width_is_refused(width):
 def test_the_prior_choices_name_shared_alike():
     assert check_alike_prior(SHARED_ALIKE, flag="--prior") == SHARED_ALIKE
     assert check_alike_prior("3", flag="--prior") == 3.0
-    with pytest.raises(DataError, match="--prior must be .*aimed, shared or shared-alike, "
+    with pytest.raises(DataError, match="--prior must be .*aimed, shared, shared-tilt or "
+                                        "shared-alike, "
                                         "got 'alike'"):
         check_alike_prior("alike", flag="--prior")

@@ -18,6 +18,7 @@ from likeme.base.errors import DataError
 from likeme.core import Domain
 from likeme.core.learning.aimed_prior import aims
 from likeme.core.learning.experience import DIVERGED
+from likeme.core.learning.tilted_prior import action_motions
 from likeme.core.uncertainty.objectives import DEFAULT_OBJECTIVE, check_objective, choose_trials
 from likeme.loops.explore.belief import belief_pseudocounts
 from likeme.loops.explore.settings import DEFAULT_PRIOR, check_belief
@@ -53,6 +54,7 @@ class TrialChooser:
         self.similarity = similarity  # (K, K) of the shared belief, None: kinds alike
         self.prior = check_belief(prior)
         self.aims = aims(domain)
+        self.motions = action_motions(domain)
         self.objective = check_objective(objective)
         d = domain
         self.targets = np.asarray(d.targets(), dtype=np.int64)
@@ -77,7 +79,7 @@ class TrialChooser:
         """The pseudo-counts the choices after ``counts`` are made with
         (likeme.loops.explore.belief: a fixed prior, the aimed or the shared one)."""
         return belief_pseudocounts(self.prior, counts, aims=self.aims, base=DEFAULT_PRIOR,
-                                   similarity=self.similarity)
+                                   similarity=self.similarity, motions=self.motions)
 
     def counts(self, records: Sequence[dict[str, Any]]) -> np.ndarray:
         d = self.domain

@@ -96,7 +96,7 @@ class ExploreSettings:
 
 
 def check_belief(prior: object) -> float | str:
-    """A directed exploration's ``--belief``: AIMED, SHARED, or a pseudo-count >= 0
+    """A directed exploration's ``--belief``: AIMED, SHARED, SHARED_TILT, or a pseudo-count >= 0
     (DataError listing them, and SHARED_ALIKE, which explore_directed resolves first with
     the robot's domain): the values a model's prior takes (check_model_prior)."""
     checked = check_alike_prior(prior, flag="--belief")

@@ -103,7 +103,7 @@ def test_choices_depend_only_on_the_counts(prior):
 def test_a_belief_is_a_pseudo_count_or_aimed():
     assert check_belief("aimed") == "aimed" and check_belief("0.5") == 0.5
     with pytest.raises(DataError, match="--belief must be a number in 0..1000000, aimed, "
-                                        "shared or shared-alike, got .eb."):
+                                        "shared, shared-tilt or shared-alike, got .eb."):
         check_belief("eb")
     with pytest.raises(DataError, match="--belief shared-alike needs the domain"):
         check_belief("shared-alike")  # explore_directed resolves it with the robot's domain
