@@ -22,6 +22,7 @@ import numpy as np
 from likeme.core import Domain
 from likeme.core.learning.aimed_prior import AIMED
 from likeme.core.learning.shared_prior import SHARED
+from likeme.core.learning.tilted_prior import SHARED_TILT
 from likeme.experiments.exploration import bank_from_records, replay_order
 from likeme.experiments.fewer_trials import (
     new_kind_panel,
@@ -74,17 +75,18 @@ def load_bank(paths: list[Path], per_row: int):
     return bank_from_records(records, Domain.default())
 
 
-def _new_kind(bank, seeds, others: int | None, alike: bool):
+def _new_kind(bank, seeds, others: int | None, alike: bool, tilt: bool):
     # the bank's kinds are the paper's: their likeness from the paper's domain file
     similarity = kind_similarity(load_domain(None)) if alike else None
     r = transfer_study(bank, per_row=NEW_KIND_PER_ROW, seeds=seeds, others=others,
-                       similarity=similarity)
+                       similarity=similarity, tilt=tilt)
     print(f"\n(a) a new kind, the others at {others} trials per row "
           f"(kinds left out in turn: {', '.join(r.kinds)}):\n")
     print(transfer_table(r))
     goal = r.mean("alone")[r.per_row.index(PAPER_PER_ROW)]
-    for name in [n for n in ("shared", "shared, directed", "shared-alike",
-                              "shared-alike, directed") if n in r.accuracy]:
+    names = [n for n in ("shared", "shared, directed", "shared-alike", "shared-alike, directed",
+                         "shared-tilt", "shared-tilt, directed") if n in r.accuracy]
+    for name in names:
         reach = [n for n, a in zip(r.per_row, r.mean(name), strict=True) if a >= goal]
         diff, se = r.paired((name, NEW_KIND_TARGET), ("alone", PAPER_PER_ROW))
         met = bool(reach) and reach[0] <= NEW_KIND_TARGET
@@ -92,10 +94,17 @@ def _new_kind(bank, seeds, others: int | None, alike: bool):
               f"first reaches it at {reach[0] if reach else None} per row; at "
               f"{NEW_KIND_TARGET} - alone at {PAPER_PER_ROW} = {diff:+.3f} +- {se:.3f} "
               f"(paired): {'MET' if met else 'NOT MET'}")
+    ten, at = r.per_row.index(PAPER_PER_ROW), r.per_row.index(NEW_KIND_TARGET)
+    for name in names:
+        per_kind = " / ".join(f"{kind} {r.accuracy[name][i, :, at].mean():.3f} vs "
+                              f"{r.accuracy['alone'][i, :, ten].mean():.3f}"
+                              for i, kind in enumerate(r.kinds))
+        print(f"per kind left out, {name} at {NEW_KIND_TARGET} vs alone at {PAPER_PER_ROW}: "
+              f"{per_kind}")
     return r
 
 
-def _calibration(bank, seeds, others: int | None) -> None:
+def _calibration(bank, seeds, others: int | None, tilt: bool = False) -> None:
     """The new kind's models at NEW_KIND_TARGET per row (uniform and directed by the shared
     belief) and alone at PAPER_PER_ROW, on their rows' held-out bank trials."""
     from likeme.experiments.calibration import binned
@@ -104,12 +113,16 @@ def _calibration(bank, seeds, others: int | None) -> None:
           "held-out bank trials:")
     d = bank.domain
     kinds = sorted({k for k, _, _ in bank.outcomes})
-    planners = {k: _planner(bank, k, 0.5) for k in kinds}
-    for label, prior, n, directed in (
-            ("shared", SHARED, NEW_KIND_TARGET, False),
+    planners = {(k, b): _planner(bank, k, 0.5, belief=b)
+                for k in kinds for b in ((SHARED, SHARED_TILT) if tilt else (SHARED,))}
+    runs = [("shared", SHARED, NEW_KIND_TARGET, False),
             ("shared, directed", SHARED, NEW_KIND_TARGET, True),
             ("alone, prior 0", 0.0, NEW_KIND_TARGET, False),
-            ("alone, prior 0, 10 per row", 0.0, PAPER_PER_ROW, False)):
+            ("alone, prior 0, 10 per row", 0.0, PAPER_PER_ROW, False)]
+    if tilt:
+        runs[2:2] = [("shared-tilt", SHARED_TILT, NEW_KIND_TARGET, False),
+                     ("shared-tilt, directed", SHARED_TILT, NEW_KIND_TARGET, True)]
+    for label, prior, n, directed in runs:
         rows_all, cells_all = [], []
         for k in kinds:
             for seed in seeds:
@@ -117,8 +130,9 @@ def _calibration(bank, seeds, others: int | None) -> None:
                 counts = transfer_counts(bank, order, new=k, n=0 if directed else n,
                                          others=others)
                 if directed:
-                    counts = directed_new_kind(bank, order, planners[k], start=counts,
-                                               budget=n * int(planners[k].rows.sum()))
+                    planner = planners[k, prior]
+                    counts = directed_new_kind(bank, order, planner, start=counts,
+                                               budget=n * int(planner.rows.sum()))
                 rows, cells = [], []
                 _holdout_seed(bank, order, counts, 0.5, rows, cells, seed, prior)
                 rows_all += rows  # every kind's runs: the whole model's calibration
@@ -172,6 +186,8 @@ def main() -> None:
                    help="folder of the figures (fewer-trials-{new-kind,teacher,table}.png)")
     p.add_argument("--alike", action="store_true",
                    help="(a) also with the kinds weighted by likeness (--prior shared-alike)")
+    p.add_argument("--tilt", action="store_true",
+                   help="(a) also with each kind's tilt per motion (--prior shared-tilt)")
     p.add_argument("--table-per-row", type=int, nargs="+", default=[1, 2, 3, 4, 5, 6],
                    help="the whole table's directed budgets, in trials per row")
     p.add_argument("--only", choices=("new-kind", "teacher", "table", "calibration"),
@@ -183,12 +199,12 @@ def main() -> None:
           f"{bank.per_row} per row")
     seeds = tuple(range(args.first_seed, args.first_seed + args.seeds))
     start = time.perf_counter()
-    parts = {"new-kind": (lambda: _new_kind(bank, seeds, args.others, args.alike),
+    parts = {"new-kind": (lambda: _new_kind(bank, seeds, args.others, args.alike, args.tilt),
                           new_kind_panel),
              "teacher": (lambda: _teacher(bank, seeds), teacher_panel),
              "table": (lambda: _table(bank, seeds, args.table_per_row), table_panel)}
     if args.only == "calibration":
-        _calibration(bank, seeds, args.others)
+        _calibration(bank, seeds, args.others, args.tilt)
     for name, (run, panel) in parts.items():
         if args.only not in (None, name):
             continue
@@ -196,7 +212,7 @@ def main() -> None:
         path = panel_figure(panel, result, args.figures / f"fewer-trials-{name}.png")
         print(f"wrote {path}")
         if name == "new-kind":
-            _calibration(bank, seeds, args.others)
+            _calibration(bank, seeds, args.others, args.tilt)
     print(f"\n{len(seeds)} seeds ({seeds[0]}..{seeds[-1]}), {time.perf_counter() - start:.0f} s")
 
 

@@ -25,7 +25,8 @@ __all__ = ["new_kind_panel", "teacher_panel", "table_panel", "panel_figure",
 _COLOURS = ("#1f77b4", "#d62728", "#2ca02c", "#ff7f0e", "#9467bd")
 _NEW_KIND_LABELS = {"shared": "shared prior, uniform trials", "alone": "learned alone (prior 0)",
                     "shared, directed": "shared prior, directed trials (shared belief)",
-                    "shared-alike, directed": "kinds weighted by likeness, directed trials"}
+                    "shared-alike, directed": "kinds weighted by likeness, directed trials",
+                    "shared-tilt, directed": "tilted per kind and motion, directed trials"}
 
 
 def _curve(ax: Any, x: np.ndarray, mean: np.ndarray, sem: np.ndarray, label: str,
@@ -36,8 +37,8 @@ def _curve(ax: Any, x: np.ndarray, mean: np.ndarray, sem: np.ndarray, label: str
 
 def new_kind_panel(ax: Any, r: TransferResult) -> None:
     """The new kind's decision accuracy against its trials per row, per strategy."""
-    order = [n for n in ("alone", "shared", "shared, directed", "shared-alike, directed")
-             if n in r.accuracy]
+    order = [n for n in ("alone", "shared", "shared, directed", "shared-alike, directed",
+                         "shared-tilt, directed") if n in r.accuracy]
     for colour, name in zip(_COLOURS, order, strict=False):
         _curve(ax, np.array(r.per_row), r.mean(name), r.sem(name),
                _NEW_KIND_LABELS.get(name, name), colour)

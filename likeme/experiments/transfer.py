@@ -22,6 +22,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from likeme.core.learning.shared_prior import SHARED
+from likeme.core.learning.tilted_prior import SHARED_TILT
 from likeme.core.uncertainty.objectives import choose_trials
 from likeme.experiments.exploration import Bank, Judge, replay_order
 from likeme.loops.explore.directed import DEFAULT_BATCH, TrialChooser
@@ -36,6 +37,9 @@ DIRECTED = "shared, directed"
 #: With ``similarity``: the shared prior weighted by how alike the kinds are
 #: (likeme.spec.similarity), uniform and directed trials.
 ALIKE, ALIKE_DIRECTED = "shared-alike", "shared-alike, directed"
+#: With ``tilt``: the shared prior with each kind's tilt per motion
+#: (likeme.core.learning.tilted_prior), uniform trials and trials directed by its belief.
+TILT, TILT_DIRECTED = SHARED_TILT, "shared-tilt, directed"
 
 
 @dataclass(frozen=True)
@@ -104,12 +108,12 @@ def directed_new_kind(bank: Bank, order: dict, planner: TrialChooser, *, start: 
     return counts
 
 
-def _planner(bank: Bank, kind: int, tau: float,
-             similarity: np.ndarray | None = None) -> TrialChooser:
+def _planner(bank: Bank, kind: int, tau: float, similarity: np.ndarray | None = None,
+             belief: str = SHARED) -> TrialChooser:
     d = bank.domain
     states = [d.states[s] for s in sorted({s for _, s, _ in bank.outcomes})]
     planner = TrialChooser(d, kinds=[d.kinds[kind]], states=states, actions=d.actions,
-                      focus=None, prior=SHARED, tau=tau, batch=DEFAULT_BATCH,
+                      focus=None, prior=belief, tau=tau, batch=DEFAULT_BATCH,
                       similarity=similarity)
     planner.rows &= bank.rows
     return planner
@@ -117,23 +121,25 @@ def _planner(bank: Bank, kind: int, tau: float,
 
 def transfer_study(bank: Bank, *, per_row: Sequence[int] = NEW_KIND_PER_ROW,
                    seeds: Sequence[int] = tuple(range(10)), others: int | None = 10,
-                   tau: float = 0.5, similarity: np.ndarray | None = None
-                   ) -> TransferResult:
+                   tau: float = 0.5, similarity: np.ndarray | None = None,
+                   tilt: bool = False) -> TransferResult:
     """Leave each kind of the bank out in turn (see the module), over ``seeds``;
     ``similarity`` ``(K, K)``: also the shared prior with these kind weights (ALIKE,
-    ALIKE_DIRECTED)."""
+    ALIKE_DIRECTED); ``tilt``: also the tilted shared prior (TILT, TILT_DIRECTED)."""
     from likeme.core import Model
 
     d = bank.domain
     kinds = sorted({k for k, _, _ in bank.outcomes})
     judge = Judge(bank, tau)
     shape = (len(kinds), len(seeds), len(per_row))
-    names = (*STRATEGIES, DIRECTED) + (() if similarity is None else (ALIKE, ALIKE_DIRECTED))
+    names = ((*STRATEGIES, DIRECTED) + (() if similarity is None else (ALIKE, ALIKE_DIRECTED))
+             + ((TILT, TILT_DIRECTED) if tilt else ()))
     acc = {name: np.zeros(shape) for name in names}
     strength = np.full(shape, np.nan)
     for i, k in enumerate(kinds):
         planner = _planner(bank, k, tau)
         alike = None if similarity is None else _planner(bank, k, tau, similarity)
+        tilted = _planner(bank, k, tau, belief=SHARED_TILT) if tilt else None
         for j, seed in enumerate(seeds):
             order = replay_order(bank, seed)
             start = transfer_counts(bank, order, new=k, n=0, others=others)
@@ -151,6 +157,12 @@ def transfer_study(bank: Bank, *, per_row: Sequence[int] = NEW_KIND_PER_ROW,
                                                budget=n * int(alike.rows.sum()))
                     acc[ALIKE_DIRECTED][i, j, m] = judge.judge(
                         chosen, SHARED, d, similarity=similarity)[0][k].mean()
+                if tilted is not None:
+                    acc[TILT][i, j, m] = judge.judge(counts, SHARED_TILT, d)[0][k].mean()
+                    chosen = directed_new_kind(bank, order, tilted, start=start,
+                                               budget=n * int(tilted.rows.sum()))
+                    acc[TILT_DIRECTED][i, j, m] = judge.judge(chosen, SHARED_TILT,
+                                                              d)[0][k].mean()
                 fitted = Model.from_counts(counts, d, SHARED).transitions.shared_
                 if fitted is not None and not np.isnan(fitted.strength_).all():
                     strength[i, j, m] = np.nanmean(fitted.strength_)

@@ -136,15 +136,19 @@ class TiltedPrior:
         self.tilted_ = shared.active_ & elsewhere[None]                    # (K, S, A)
         n_motions = int(self.motion.max()) + 1 if aimed.any() else 0
         self.delta_ = np.zeros((n_kinds, n_motions))
+        self._fit_deltas(c)
+        return self
+
+    def _fit_deltas(self, c: np.ndarray) -> None:
+        """Each kind's tilt per motion, at the strengths ``strength_``."""
+        n_states, n_actions = c.shape[1:3]
         aim_of = np.broadcast_to(self.aim[None, :], (n_states, n_actions))
         lam_of = np.broadcast_to(np.nan_to_num(self.strength_)[None, :], (n_states, n_actions))
-        for k in range(n_kinds):
-            for u in range(n_motions):
-                rows = self.tilted_[k] & (self.motion[None, :] == u) & (c[k].sum(axis=-1) > 0)
-                if rows.any():
-                    self.delta_[k, u] = _fit_delta(c[k][rows], shared.mean_[k][rows],
-                                                   lam_of[rows], aim_of[rows])
-        return self
+        for k, u in np.ndindex(*self.delta_.shape):
+            rows = self.tilted_[k] & (self.motion[None, :] == u) & (c[k].sum(axis=-1) > 0)
+            if rows.any():
+                self.delta_[k, u] = _fit_delta(c[k][rows], self.shared_.mean_[k][rows],
+                                               lam_of[rows], aim_of[rows])
 
     def mean(self, delta: np.ndarray | None = None) -> np.ndarray:
         """``(K, S, A, S)``: the shared prior's means, tilted by ``delta`` ``(K, U)``
