@@ -89,3 +89,22 @@ def test_shared_alike_weights_the_kinds_by_the_domain_file(tmp_path):
     assert new.returncode == 0, new.stderr
     _one_line_error(likeme("explore", *ROBOT, "--budget", "40", "--belief", "alike", "--log",
                            tmp_path / "e.jsonl", "--quiet"), "or shared-alike, got 'alike'")
+
+
+def test_shared_tilt_is_learned_recorded_decided_and_explored_with(tmp_path):
+    log = tmp_path / "explore.jsonl"
+    assert likeme("explore", *ROBOT, "--kinds", "pear", "lemon", "--trials", "2", "--log",
+                  log, "--quiet").returncode == 0
+    new = likeme("explore", *ROBOT, "--kinds", "chicken", "--budget", "12", "--belief",
+                 "shared-tilt", "--log", log, "--quiet")
+    assert new.returncode == 0, new.stderr
+    learned = likeme("learn", log, "--prior", "shared-tilt", "-o", tmp_path / "m.json")
+    assert learned.returncode == 0, learned.stderr
+    assert "prior shared-tilt (strength" in learned.stdout and "tilt in logits" in learned.stdout
+    saved = json.loads((tmp_path / "m.json").read_text())
+    assert saved["prior"] == "shared-tilt" and saved["version"] == 2
+    shown = likeme("evaluate", tmp_path / "m.json", "--json")
+    assert shown.returncode == 0, shown.stderr
+    assert likeme("learn", log, "-o", tmp_path / "m0.json").returncode == 0
+    again = likeme("evaluate", tmp_path / "m0.json", "--prior", "shared-tilt", "--json")
+    assert again.returncode == 0 and again.stdout == shown.stdout, again.stderr
