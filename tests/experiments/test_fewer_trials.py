@@ -97,6 +97,18 @@ def test_weights_of_one_are_the_plain_shared_prior_and_no_likeness_is_alone():
     assert np.array_equal(apart.accuracy[ALIKE], apart.accuracy["alone"])
 
 
+@pytest.mark.slow
+def test_the_tilted_prior_before_the_new_kinds_first_trial_is_the_shared_one():
+    from likeme.experiments.transfer import DIRECTED, TILT, TILT_DIRECTED
+
+    r = transfer_study(_bank(alike=False, per_row=6), per_row=(0, 2), seeds=range(2),
+                       others=6, tilt=True)
+    assert np.array_equal(r.accuracy[TILT][:, :, 0], r.accuracy["shared"][:, :, 0])
+    assert np.array_equal(r.accuracy[TILT_DIRECTED][:, :, 0], r.accuracy[DIRECTED][:, :, 0])
+    assert "shared-tilt" not in transfer_study(_bank(alike=True, per_row=6), per_row=(0,),
+                                               seeds=range(1), others=6).accuracy
+
+
 def test_the_whole_table_takes_more_curves_and_budgets():
     from likeme.experiments.whole_table import DIRECTED, UNIFORM, whole_table
 
