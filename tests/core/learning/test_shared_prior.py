@@ -20,19 +20,9 @@ from likeme.core.learning.shared_prior import (
     kind_means,
     shared_log_evidence,
 )
+from tests.core.learning.polya import polya_log
 
 SMALL = (3, 2, 2, 3)  # kinds, states, actions, next states
-
-
-def _polya_log(row: np.ndarray, alpha: np.ndarray) -> float:
-    """log P(one sequence with these counts) under Dirichlet(alpha): the urn, draw by draw."""
-    seen = np.zeros_like(alpha)
-    total = 0.0
-    for s in np.repeat(np.arange(len(row)), row.astype(int)):
-        total += math.log((alpha[s] + seen[s]) / (alpha.sum() + seen.sum()))
-        seen[s] += 1
-    return total
-
 
 def _direct_evidence(counts: np.ndarray, strength: np.ndarray,
                      similarity: np.ndarray | None = None) -> float:
@@ -49,7 +39,7 @@ def _direct_evidence(counts: np.ndarray, strength: np.ndarray,
                     continue
                 pool = sum(w[k, j] * counts[j, s, a] for j in others)
                 mean = (pool + MEAN_PSEUDO) / (pool.sum() + t_n * MEAN_PSEUDO)
-                total += _polya_log(counts[k, s, a], strength[a] * mean)
+                total += polya_log(counts[k, s, a], strength[a] * mean)
     return total
 
 
@@ -87,11 +77,11 @@ def test_posterior_mean_is_the_evidence_ratio(counts):
     for idx in np.argwhere(prior.active_):
         k, s, a = idx
         row, alpha = counts[k, s, a], pseudo[k, s, a]
-        base = _polya_log(row, alpha)
+        base = polya_log(row, alpha)
         for t in range(SMALL[-1]):
             more = row.copy()
             more[t] += 1
-            ratio = math.exp(_polya_log(more, alpha) - base)
+            ratio = math.exp(polya_log(more, alpha) - base)
             assert ratio == pytest.approx((row[t] + alpha[t]) / (row.sum() + alpha.sum()),
                                           rel=1e-9)
 

@@ -5,8 +5,6 @@ loaded and explored with."""
 
 from __future__ import annotations
 
-import math
-
 import numpy as np
 import pytest
 from hypothesis import given, settings
@@ -24,6 +22,7 @@ from likeme.core.learning.tilted_prior import (
     tilt_mean,
 )
 from likeme.loops.explore.belief import belief_pseudocounts
+from tests.core.learning.polya import polya_log
 
 DOMAIN = Domain.default()
 AIM, MOTION = aims(DOMAIN), action_motions(DOMAIN)
@@ -31,17 +30,6 @@ AIM, MOTION = aims(DOMAIN), action_motions(DOMAIN)
 tables = st.lists(st.integers(0, 4), min_size=int(np.prod(DOMAIN.shape)),
                   max_size=int(np.prod(DOMAIN.shape))).map(
                       lambda v: np.array(v).reshape(DOMAIN.shape))
-
-
-def _polya_log(row: np.ndarray, alpha: np.ndarray) -> float:
-    """log P(one sequence with these counts) under Dirichlet(alpha): the urn, draw by draw."""
-    seen = np.zeros_like(alpha)
-    total = 0.0
-    for s in np.repeat(np.arange(len(row)), row.astype(int)):
-        total += math.log((alpha[s] + seen[s]) / (alpha.sum() + seen.sum()))
-        seen[s] += 1
-    return total
-
 
 def _kind_motion_evidence(counts, prior, k: int, u: int, delta: float) -> float:
     """The evidence of kind k's own rows of motion u under the tilt ``delta``, row by row."""
@@ -51,7 +39,7 @@ def _kind_motion_evidence(counts, prior, k: int, u: int, delta: float) -> float:
     total = 0.0
     for s, a in zip(*np.nonzero(prior.tilted_[k]), strict=True):
         if MOTION[a] == u:
-            total += _polya_log(counts[k, s, a], prior.strength_[a] * mean[k, s, a])
+            total += polya_log(counts[k, s, a], prior.strength_[a] * mean[k, s, a])
     return total
 
 
