@@ -27,8 +27,9 @@ import numpy as np
 from likeme.base.errors import DataError
 from likeme.core.special import gammaln
 
-__all__ = ["PRIOR_RANGE", "TOLERANCE", "EB", "log_evidence", "row_log_evidence",
-           "strength_log_evidence", "fit_prior", "maximise_log", "resolve_prior"]
+__all__ = ["PRIOR_RANGE", "TOLERANCE", "EB", "log_evidence", "row_evidences",
+           "row_log_evidence", "strength_log_evidence", "fit_prior", "maximise_log",
+           "golden_max", "resolve_prior"]
 
 #: The pseudo-counts searched (per next state): below 1e-3 a prior is no prior, above 100
 #: it outweighs a hundred trials per row.
@@ -60,16 +61,24 @@ def log_evidence(counts: np.ndarray, prior: float | np.ndarray) -> np.ndarray:
     return per_row.sum(axis=-1)
 
 
+def row_evidences(counts: np.ndarray, alpha: np.ndarray) -> np.ndarray:
+    """``(..., R)``: ``log p(c | a)`` of each row ``c`` of ``counts`` ``(R, S)`` under its
+    own Dirichlet pseudo-counts ``a`` of ``alpha`` ``(..., R, S)`` (> 0; the two broadcast),
+    without the multinomial coefficients; an untried row's is 0."""
+    c = np.asarray(counts, dtype=np.float64)
+    a = np.asarray(alpha, dtype=np.float64)
+    a0 = a.sum(axis=-1)
+    return (gammaln(a0) - gammaln(c.sum(axis=-1) + a0)
+            + (gammaln(c + a) - gammaln(a)).sum(axis=-1))
+
+
 def row_log_evidence(counts: np.ndarray, alpha: np.ndarray) -> float:
     """``log p(counts | alpha)`` summed over the tried rows of ``counts`` ``(..., S)``, each
     row with its own Dirichlet pseudo-counts ``alpha`` (broadcast to ``counts``, > 0), without
     the multinomial coefficients."""
     c = np.asarray(counts, dtype=np.float64)
-    a = np.broadcast_to(np.asarray(alpha, dtype=np.float64), c.shape)
-    n = c.sum(axis=-1)
-    per_row = (gammaln(a.sum(axis=-1)) - gammaln(n + a.sum(axis=-1))
-               + (gammaln(c + a) - gammaln(a)).sum(axis=-1))
-    return float(per_row[n > 0].sum())
+    per_row = row_evidences(c, np.broadcast_to(np.asarray(alpha, dtype=np.float64), c.shape))
+    return float(per_row[c.sum(axis=-1) > 0].sum())
 
 
 def strength_log_evidence(counts: np.ndarray, shape: np.ndarray, strength: Any) -> Any:
@@ -79,11 +88,9 @@ def strength_log_evidence(counts: np.ndarray, shape: np.ndarray, strength: Any) 
     lam = np.atleast_1d(np.asarray(strength, dtype=np.float64))
     c = np.asarray(counts, dtype=np.float64)
     a = lam.reshape(-1, *(1,) * c.ndim) * np.broadcast_to(shape, c.shape)   # (L, R, S)
-    n = c.sum(axis=-1)
-    per_row = (gammaln(a.sum(axis=-1)) - gammaln(n + a.sum(axis=-1))
-               + (gammaln(c + a) - gammaln(a)).sum(axis=-1))                # (L, R)
+    per_row = row_evidences(c, a)                                           # (L, R)
     # each λ's rows summed on their own, as row_log_evidence sums them: the same floats
-    values = np.array([float(row.sum()) for row in per_row[:, n > 0]])
+    values = np.array([float(row.sum()) for row in per_row[:, c.sum(axis=-1) > 0]])
     return values if np.ndim(strength) else values[0]
 
 
@@ -100,18 +107,26 @@ def maximise_log(evidence: Callable[[Any], Any]) -> float:
     ``x``): a grid of _GRID points on log x, then golden section to TOLERANCE."""
     lo, hi = (math.log(v) for v in PRIOR_RANGE)
     grid = np.linspace(lo, hi, _GRID)
-    values = evidence(np.exp(grid))
+    best = golden_max(lambda x: evidence(math.exp(x)), grid, evidence(np.exp(grid)),
+                      tolerance=TOLERANCE)
+    return float(math.exp(best))
+
+
+def golden_max(f: Callable[[Any], Any], grid: np.ndarray, values: np.ndarray, *,
+               tolerance: float) -> float:
+    """The maximiser of ``f`` (of one number) near the best of ``values`` (``f`` on the
+    increasing ``grid``): golden section between that point's two neighbours, to a bracket
+    narrower than ``tolerance``; the bracket's midpoint."""
     i = int(np.argmax(values))
-    a, b = grid[max(i - 1, 0)], grid[min(i + 1, _GRID - 1)]
+    a, b = grid[max(i - 1, 0)], grid[min(i + 1, len(grid) - 1)]
     ratio = (math.sqrt(5.0) - 1.0) / 2.0
-    while b - a > TOLERANCE:
+    while b - a > tolerance:
         x1, x2 = b - ratio * (b - a), a + ratio * (b - a)
-        f1, f2 = evidence(math.exp(x1)), evidence(math.exp(x2))
-        if f1 >= f2:
+        if f(x1) >= f(x2):
             b = x2
         else:
             a = x1
-    return float(math.exp(0.5 * (a + b)))
+    return 0.5 * (a + b)
 
 
 @overload

@@ -30,8 +30,8 @@ import numpy as np
 
 from likeme.base.errors import DomainError
 from likeme.core.domain import Domain
+from likeme.core.learning.empirical_bayes import golden_max, row_evidences
 from likeme.core.learning.shared_prior import fit_shared
-from likeme.core.special import gammaln
 
 __all__ = ["SHARED_TILT", "DELTA_SCALE", "DELTA_RANGE", "action_motions", "tilt_mean",
            "TiltedPrior", "fit_tilted", "tilted_pseudocounts"]
@@ -78,15 +78,6 @@ def tilt_mean(mean: np.ndarray, aim: np.ndarray, delta: np.ndarray) -> np.ndarra
     return out
 
 
-def _evidence(rows: np.ndarray, alpha: np.ndarray) -> np.ndarray:
-    """``(...)`` exact log evidence of ``rows`` ``(R, S)`` (each with a trial) under
-    pseudo-counts ``alpha`` ``(..., R, S)``, summed over the rows."""
-    a0 = alpha.sum(axis=-1)
-    per_row = (gammaln(a0) - gammaln(rows.sum(axis=-1) + a0)
-               + (gammaln(rows + alpha) - gammaln(alpha)).sum(axis=-1))
-    return per_row.sum(axis=-1)
-
-
 def _fit_delta(rows: np.ndarray, mean: np.ndarray, lam: np.ndarray, aim: np.ndarray) -> float:
     """The tilt of highest evidence plus Gaussian log prior (see the module) of ``rows``
     ``(R, S)`` under ``Dirichlet(lam (R,) × tilted mean (R, S))``: a grid on
@@ -95,20 +86,12 @@ def _fit_delta(rows: np.ndarray, mean: np.ndarray, lam: np.ndarray, aim: np.ndar
     def objective(delta: np.ndarray) -> np.ndarray:
         d = np.asarray(delta, dtype=np.float64)
         alpha = lam[:, None] * tilt_mean(mean, aim, d[..., None] + np.zeros(len(aim)))
-        return _evidence(rows, alpha) - 0.5 * (d / DELTA_SCALE) ** 2
+        return row_evidences(rows, alpha).sum(axis=-1) - 0.5 * (d / DELTA_SCALE) ** 2
 
     grid = np.linspace(-DELTA_RANGE, DELTA_RANGE, _GRID)
     values = objective(grid)
+    best = golden_max(lambda x: objective(np.array(x)), grid, values, tolerance=_TOLERANCE)
     i = int(np.argmax(values))
-    lo, hi = grid[max(i - 1, 0)], grid[min(i + 1, _GRID - 1)]
-    ratio = (np.sqrt(5.0) - 1.0) / 2.0
-    while hi - lo > _TOLERANCE:
-        x1, x2 = hi - ratio * (hi - lo), lo + ratio * (hi - lo)
-        if objective(np.array(x1)) >= objective(np.array(x2)):
-            hi = x2
-        else:
-            lo = x1
-    best = 0.5 * (lo + hi)
     return float(best) if objective(np.array(best)) >= values[i] else float(grid[i])
 
 
